@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.25)
+project(MarkerLabel VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Auto-annotation and review of ArUco markers for YOLO training sets")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(MARKERLABEL_BUILD_TESTS "Build the Qt Test suite" ON)
+option(MARKERLABEL_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Sql Concurrent Charts Svg Test)
+qt_standard_project_setup()
+
+# Name every OpenCV module: ${OpenCV_LIBS} without COMPONENTS would pull in highgui, which Debian
+# builds against Qt5, and Qt5 + Qt6 in one process crashes.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d dnn)
+if(OpenCV_VERSION VERSION_LESS 4.7)
+    find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d dnn aruco)
+else()
+    find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d dnn objdetect)
+endif()
+if(OpenCV_LIBS MATCHES "highgui")
+    message(FATAL_ERROR "opencv_highgui must not be linked (Qt5): ${OpenCV_LIBS}")
+endif()
+message(STATUS "OpenCV ${OpenCV_VERSION}: ${OpenCV_LIBS}")
+
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
+endif()
+
+add_subdirectory(src)
+add_subdirectory(app)
+
+if(MARKERLABEL_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+endif()
+if(MARKERLABEL_BUILD_BENCHMARKS)
+    add_subdirectory(bench)
+endif()
+add_subdirectory(packaging)

@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds, and runs every test (GUI tests on the offscreen platform).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/build.sh
+export QT_QPA_PLATFORM=offscreen
+ctest --test-dir build --output-on-failure -j "$(nproc)" --timeout 600

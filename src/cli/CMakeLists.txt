@@ -1,0 +1,7 @@
+# The CLI's commands as a library, so app/cli compiles only main() and tests can call it.
+qt_add_library(markerlabel_cli STATIC
+    cliapp.h cliapp.cpp
+    progressprinter.h progressprinter.cpp
+)
+target_include_directories(markerlabel_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(markerlabel_cli PUBLIC markerlabel_core)

@@ -1,0 +1,359 @@
+#include "cliapp.h"
+
+#include "progressprinter.h"
+
+#include "demo/demogenerator.h"
+#include "detection/framedetector.h"
+#include "jobs/annotatejob.h"
+#include "media/importer.h"
+#include "project/projectstore.h"
+#include "project/reportwriter.h"
+
+#include <QCommandLineParser>
+#include <QCoreApplication>
+#include <QEventLoop>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QThread>
+#include <QTimer>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+
+namespace markerlabel {
+
+namespace {
+constexpr int kOk = 0;
+constexpr int kInputsFailed = 1;
+constexpr int kUsage = 2;
+
+std::atomic<bool> interrupted{false};
+
+void printErr(const QString &text) { std::fprintf(stderr, "%s\n", qPrintable(text)); }
+void printOut(const QString &text) { std::fprintf(stdout, "%s\n", qPrintable(text)); }
+
+int usageError(const QString &command, const QString &message)
+{
+    printErr(QStringLiteral("markerlabel-cli %1: %2").arg(command, message));
+    printErr(QStringLiteral("Try 'markerlabel-cli %1 --help'.").arg(command));
+    return kUsage;
+}
+
+// Parses `args` (starting with the subcommand). Returns -1 to go on, or an exit code.
+int parse(QCommandLineParser &parser, const QString &command, const QString &description, const QStringList &args)
+{
+    parser.setApplicationDescription(description);
+    const QCommandLineOption help(QStringList{QStringLiteral("h"), QStringLiteral("help")},
+                                  QStringLiteral("Show this help."));
+    parser.addOption(help);
+    QStringList withProgram = args;
+    withProgram[0] = QStringLiteral("markerlabel-cli %1").arg(command);
+    if (!parser.parse(withProgram))
+        return usageError(command, parser.errorText());
+    if (parser.isSet(help)) {
+        printOut(parser.helpText());
+        return kOk;
+    }
+    return -1;
+}
+
+void printSummary(const ProjectStore &store)
+{
+    const ProjectCounts c = store.counts();
+    printOut(QStringLiteral("project:       %1").arg(store.filePath()));
+    printOut(QStringLiteral("frames:        %1 (%2 annotated, %3 failed, %4 pending)")
+                 .arg(c.frames).arg(c.done).arg(c.failed).arg(c.pending));
+    printOut(QStringLiteral("labels:        %1").arg(c.labels));
+    printOut(QStringLiteral("ignored:       %1 markers outside the whitelist").arg(c.ignoredMarkers));
+    printOut(QStringLiteral("needs review:  %1 frames").arg(c.needsReview));
+    printOut(QStringLiteral("sequences:     %1").arg(c.sequences));
+}
+
+int runDemo(const QStringList &args)
+{
+    QCommandLineParser parser;
+    parser.addPositionalArgument(QStringLiteral("DIR"), QStringLiteral("Folder to write the demo set into."));
+    const QCommandLineOption seed(QStringLiteral("seed"), QStringLiteral("Random seed (default 1)."),
+                                  QStringLiteral("N"), QStringLiteral("1"));
+    parser.addOption(seed);
+    if (int code = parse(parser, QStringLiteral("demo"),
+                         QStringLiteral("Render a deterministic synthetic RCLL marker set with ground truth."), args);
+        code >= 0)
+        return code;
+    if (parser.positionalArguments().size() != 1)
+        return usageError(QStringLiteral("demo"), QStringLiteral("give exactly one DIR"));
+    bool ok = false;
+    DemoOptions options;
+    options.seed = parser.value(seed).toULongLong(&ok);
+    if (!ok)
+        return usageError(QStringLiteral("demo"), QStringLiteral("--seed takes a non-negative integer"));
+    ProgressPrinter progress(QStringLiteral("demo"));
+    QString error;
+    const QList<DemoFrame> frames = DemoGenerator::generate(
+        parser.positionalArguments().first(), options, &error, [&](int done, int total) { progress.update(done, total); });
+    progress.finish();
+    if (frames.isEmpty()) {
+        printErr(QStringLiteral("markerlabel-cli demo: %1").arg(error));
+        return kInputsFailed;
+    }
+    printOut(QStringLiteral("wrote %1 frames and ground_truth.json to %2").arg(frames.size()).arg(parser.positionalArguments().first()));
+    return kOk;
+}
+
+int runAnnotate(const QStringList &args)
+{
+    const QString cmd = QStringLiteral("annotate");
+    QCommandLineParser parser;
+    parser.addPositionalArgument(QStringLiteral("INPUT"), QStringLiteral("Folders, images or videos to import."),
+                                 QStringLiteral("INPUT..."));
+    const QCommandLineOption project(QStringLiteral("project"), QStringLiteral("Project file (created if missing)."),
+                                     QStringLiteral("FILE"));
+    const QCommandLineOption dictionary(QStringLiteral("dictionary"),
+                                        QStringLiteral("OpenCV dictionary name (default DICT_ARUCO_ORIGINAL)."),
+                                        QStringLiteral("NAME"));
+    const QCommandLineOption preset(QStringLiteral("preset"), QStringLiteral("Marker preset: rcll."),
+                                    QStringLiteral("NAME"));
+    const QCommandLineOption ids(QStringLiteral("ids"), QStringLiteral("Whitelist of IDs, e.g. 0-249,1000."),
+                                 QStringLiteral("LIST"));
+    const QCommandLineOption jobs(QStringLiteral("jobs"), QStringLiteral("Worker threads (default: all cores)."),
+                                  QStringLiteral("N"));
+    const QCommandLineOption report(QStringLiteral("report"), QStringLiteral("Write the JSON report here."),
+                                    QStringLiteral("FILE"));
+    const QCommandLineOption resume(QStringLiteral("resume"),
+                                    QStringLiteral("Only annotate frames not finished by an earlier run."));
+    const QCommandLineOption every(QStringLiteral("every"), QStringLiteral("Keep every N-th video frame (default 1)."),
+                                   QStringLiteral("N"), QStringLiteral("1"));
+    const QCommandLineOption minSide(QStringLiteral("min-side"),
+                                     QStringLiteral("Smallest marker side in pixels to label (default 20)."),
+                                     QStringLiteral("PX"));
+    for (const auto &o : {project, dictionary, preset, ids, jobs, report, resume, every, minSide})
+        parser.addOption(o);
+    if (int code = parse(parser, cmd,
+                         QStringLiteral("Import frames into a project and label every marker ArUco detection finds."),
+                         args);
+        code >= 0)
+        return code;
+    if (!parser.isSet(project))
+        return usageError(cmd, QStringLiteral("--project FILE is required"));
+    if (parser.positionalArguments().isEmpty() && !parser.isSet(resume))
+        return usageError(cmd, QStringLiteral("give at least one INPUT (or --resume)"));
+    if (parser.isSet(preset) && parser.isSet(ids))
+        return usageError(cmd, QStringLiteral("--preset and --ids exclude each other"));
+    int threads = QThread::idealThreadCount();
+    if (parser.isSet(jobs)) {
+        bool ok = false;
+        threads = parser.value(jobs).toInt(&ok);
+        if (!ok || threads < 1)
+            return usageError(cmd, QStringLiteral("--jobs takes a positive integer"));
+    }
+    bool ok = false;
+    const int everyN = parser.value(every).toInt(&ok);
+    if (!ok || everyN < 1)
+        return usageError(cmd, QStringLiteral("--every takes a positive integer"));
+
+    // The marker set: explicit options win; otherwise what the project has; otherwise RCLL.
+    std::optional<MarkerSet> markers;
+    const QString dictionaryName = parser.value(dictionary);
+    if (!dictionaryName.isEmpty() && !isKnownDictionary(dictionaryName))
+        return usageError(cmd, QStringLiteral("unknown dictionary '%1'").arg(dictionaryName));
+    if (parser.isSet(preset)) {
+        markers = MarkerSet::preset(parser.value(preset));
+        if (!markers)
+            return usageError(cmd, QStringLiteral("unknown preset '%1' (known: %2)")
+                                       .arg(parser.value(preset), MarkerSet::presetNames().join(QStringLiteral(", "))));
+        if (!dictionaryName.isEmpty())
+            markers = MarkerSet(dictionaryName, markers->classes());
+    } else if (parser.isSet(ids)) {
+        QString error;
+        const std::optional<QList<int>> list = MarkerSet::parseIdList(parser.value(ids), &error);
+        if (!list)
+            return usageError(cmd, QStringLiteral("--ids: %1").arg(error));
+        markers = MarkerSet::fromIds(dictionaryName.isEmpty() ? QStringLiteral("DICT_ARUCO_ORIGINAL") : dictionaryName, *list);
+    } else if (!dictionaryName.isEmpty()) {
+        markers = MarkerSet::fromIds(dictionaryName, allMarkerIds(dictionaryName));
+    }
+
+    ProjectStore store;
+    QString error;
+    if (!store.open(parser.value(project), ProjectStore::OpenMode::CreateIfMissing, &error)) {
+        printErr(QStringLiteral("markerlabel-cli annotate: %1").arg(error));
+        return kInputsFailed;
+    }
+    if (!markers)
+        markers = store.markerSet();
+    if (!markers)
+        markers = MarkerSet::preset(QStringLiteral("rcll"));
+    DetectorConfig config;
+    if (const std::optional<QString> stored = store.setting(QStringLiteral("detector")))
+        if (auto parsed = DetectorConfig::fromJson(QJsonDocument::fromJson(stored->toUtf8()).object()))
+            config = *parsed;
+    config.markers = *markers;
+    if (parser.isSet(minSide)) {
+        config.minMarkerSide = parser.value(minSide).toInt(&ok);
+        if (!ok || config.minMarkerSide < 1)
+            return usageError(cmd, QStringLiteral("--min-side takes a positive integer"));
+    }
+    std::shared_ptr<const FrameDetector> detector = FrameDetector::create(config, &error);
+    if (!detector)
+        return usageError(cmd, error);
+    if (!store.setMarkerSet(*markers)
+        || !store.setSetting(QStringLiteral("detector"),
+                             QString::fromUtf8(QJsonDocument(config.toJson()).toJson(QJsonDocument::Compact)))) {
+        printErr(QStringLiteral("markerlabel-cli annotate: cannot write %1: %2").arg(store.filePath(), store.lastError()));
+        return kInputsFailed;
+    }
+
+    QList<ReportProblem> problems;
+    if (!parser.positionalArguments().isEmpty()) {
+        ImportOptions importOptions;
+        importOptions.every = everyN;
+        importOptions.framesDir = store.framesDir();
+        importOptions.skipDir = store.framesDir();
+        ProgressPrinter importProgress(QStringLiteral("import"));
+        const ImportResult imported = Importer(importOptions).collect(
+            parser.positionalArguments(), [&](int done, int total, const QString &) {
+                importProgress.update(done, total);
+                return !interrupted.load();
+            });
+        importProgress.finish();
+        for (const ImportProblem &p : imported.problems) {
+            printErr(QStringLiteral("%1: %2").arg(p.file, p.message));
+            problems.append({p.file, p.message});
+        }
+        if (store.addFrames(imported.frames, &error) == 0 && !imported.frames.isEmpty() && !error.isEmpty()) {
+            printErr(QStringLiteral("markerlabel-cli annotate: cannot add frames to %1: %2").arg(store.filePath(), error));
+            return kInputsFailed;
+        }
+    }
+
+    const QList<Frame> todo = store.framesToAnnotate(!parser.isSet(resume));
+    AnnotateJob job(&store, detector, todo, threads);
+    ProgressPrinter progress(QStringLiteral("annotate"));
+    QEventLoop loop;
+    int failedThisRun = 0;
+    QObject::connect(&job, &AnnotateJob::progress, &loop, [&](int done, int total) { progress.update(done, total); });
+    QObject::connect(&job, &AnnotateJob::frameFailed, &loop, [&](const QString &name, const QString &message) {
+        progress.finish();
+        printErr(QStringLiteral("%1: %2").arg(name, message));
+        ++failedThisRun;
+    });
+    QObject::connect(&job, &AnnotateJob::finished, &loop, &QEventLoop::quit);
+    QTimer interruptPoll;
+    QObject::connect(&interruptPoll, &QTimer::timeout, &loop, [&] {
+        if (interrupted.load())
+            job.cancel();
+    });
+    interruptPoll.start(100);
+    QTimer::singleShot(0, &job, &AnnotateJob::start);
+    loop.exec();
+    progress.finish();
+
+    const AnnotateSummary summary = job.summary();
+    if (!summary.storeError.isEmpty()) {
+        printErr(QStringLiteral("markerlabel-cli annotate: writing %1 failed: %2").arg(store.filePath(), summary.storeError));
+        return kInputsFailed;
+    }
+    if (parser.isSet(report) && !ReportWriter::write(ReportWriter::build(store, problems), parser.value(report), &error)) {
+        printErr(QStringLiteral("markerlabel-cli annotate: %1").arg(error));
+        return kInputsFailed;
+    }
+    printOut(QStringLiteral("annotated %1 frames (%2 labels), %3 failed%4")
+                 .arg(summary.processed)
+                 .arg(summary.labels)
+                 .arg(summary.failed)
+                 .arg(summary.cancelled ? QStringLiteral("; interrupted: run again with --resume") : QString()));
+    if (summary.cancelled)
+        return kInputsFailed;
+    return problems.isEmpty() && failedThisRun == 0 ? kOk : kInputsFailed;
+}
+
+int runReport(const QStringList &args)
+{
+    const QString cmd = QStringLiteral("report");
+    QCommandLineParser parser;
+    const QCommandLineOption project(QStringLiteral("project"), QStringLiteral("Project file."), QStringLiteral("FILE"));
+    const QCommandLineOption out(QStringLiteral("out"), QStringLiteral("JSON file to write."), QStringLiteral("FILE"));
+    parser.addOption(project);
+    parser.addOption(out);
+    if (int code = parse(parser, cmd, QStringLiteral("Write the JSON report of a project."), args); code >= 0)
+        return code;
+    if (!parser.isSet(project) || !parser.isSet(out))
+        return usageError(cmd, QStringLiteral("--project FILE and --out FILE are required"));
+    ProjectStore store;
+    QString error;
+    if (!store.open(parser.value(project), ProjectStore::OpenMode::OpenExisting, &error)
+        || !ReportWriter::write(ReportWriter::build(store), parser.value(out), &error)) {
+        printErr(QStringLiteral("markerlabel-cli report: %1").arg(error));
+        return kInputsFailed;
+    }
+    return kOk;
+}
+
+int runSummary(const QStringList &args)
+{
+    const QString cmd = QStringLiteral("summary");
+    QCommandLineParser parser;
+    const QCommandLineOption project(QStringLiteral("project"), QStringLiteral("Project file."), QStringLiteral("FILE"));
+    parser.addOption(project);
+    if (int code = parse(parser, cmd, QStringLiteral("Print what a project holds."), args); code >= 0)
+        return code;
+    if (!parser.isSet(project))
+        return usageError(cmd, QStringLiteral("--project FILE is required"));
+    ProjectStore store;
+    QString error;
+    if (!store.open(parser.value(project), ProjectStore::OpenMode::OpenExisting, &error)) {
+        printErr(QStringLiteral("markerlabel-cli summary: %1").arg(error));
+        return kInputsFailed;
+    }
+    printSummary(store);
+    return kOk;
+}
+
+QString overview()
+{
+    return QStringLiteral(
+        "Usage: markerlabel-cli COMMAND [OPTIONS]\n\n"
+        "Auto-annotation and review of ArUco markers for YOLO training sets.\n\n"
+        "Commands:\n"
+        "  annotate INPUT... --project FILE   import frames and label markers found by ArUco\n"
+        "  report --project FILE --out FILE   write the project's JSON report\n"
+        "  summary --project FILE             print what a project holds\n"
+        "  demo DIR [--seed N]                render the synthetic demo set with ground truth\n\n"
+        "Run 'markerlabel-cli COMMAND --help' for a command's options.\n"
+        "Exit codes: 0 all good, 1 some inputs failed, 2 usage error.");
+}
+} // namespace
+
+int CliApp::run(const QStringList &arguments)
+{
+    std::signal(SIGINT, [](int) { interrupted.store(true); });
+    std::signal(SIGTERM, [](int) { interrupted.store(true); });
+    const QStringList args = arguments.mid(1);
+    if (args.isEmpty()) {
+        printErr(overview());
+        return kUsage;
+    }
+    const QString command = args.first();
+    if (command == QLatin1String("--help") || command == QLatin1String("-h") || command == QLatin1String("help")) {
+        printOut(overview());
+        return kOk;
+    }
+    if (command == QLatin1String("--version") || command == QLatin1String("-v")) {
+        printOut(QStringLiteral("markerlabel-cli %1 (OpenCV %2, Qt %3)")
+                     .arg(QStringLiteral(MARKERLABEL_VERSION), openCvVersion(), QString::fromLatin1(qVersion())));
+        return kOk;
+    }
+    if (command == QLatin1String("annotate"))
+        return runAnnotate(args);
+    if (command == QLatin1String("report"))
+        return runReport(args);
+    if (command == QLatin1String("summary"))
+        return runSummary(args);
+    if (command == QLatin1String("demo"))
+        return runDemo(args);
+    printErr(QStringLiteral("markerlabel-cli: unknown command '%1'\n\n%2").arg(command, overview()));
+    return kUsage;
+}
+
+} // namespace markerlabel

@@ -1,0 +1,23 @@
+# markerlabel_core: everything but widgets. Links Qt Core/Gui/Sql/Concurrent and OpenCV.
+qt_add_library(markerlabel_core STATIC
+    project/types.h project/types.cpp
+    project/projectstore.h project/projectstore.cpp
+    project/reportwriter.h project/reportwriter.cpp
+    media/imageio.h media/imageio.cpp
+    media/importer.h media/importer.cpp
+    media/naturalsort.h media/naturalsort.cpp
+    detection/arucoadapter.h detection/arucoadapter.cpp
+    detection/markerset.h detection/markerset.cpp
+    detection/framedetector.h detection/framedetector.cpp
+    review/sequencebuilder.h review/sequencebuilder.cpp
+    review/framelistmodel.h review/framelistmodel.cpp
+    jobs/annotatejob.h jobs/annotatejob.cpp
+    demo/demogenerator.h demo/demogenerator.cpp
+)
+target_include_directories(markerlabel_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(markerlabel_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(markerlabel_core
+    PUBLIC Qt6::Core Qt6::Gui Qt6::Sql Qt6::Concurrent
+    PRIVATE ${OpenCV_LIBS})
+target_compile_definitions(markerlabel_core PUBLIC
+    MARKERLABEL_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,48 @@
+#pragma once
+
+#include "detection/markerset.h"
+#include "project/projectstore.h"
+
+#include <QJsonObject>
+
+#include <memory>
+
+namespace markerlabel {
+
+// Dictionaries by OpenCV's names, without exposing OpenCV types.
+QStringList dictionaryNames();
+bool isKnownDictionary(const QString &name);
+QList<int> allMarkerIds(const QString &dictionary); // 0 .. size-1, empty if unknown
+QString openCvVersion();
+
+// How auto-annotation runs; stored in the project and echoed in reports.
+struct DetectorConfig {
+    MarkerSet markers;
+    int minMarkerSide = 20;      // px; OpenCV reads spurious IDs off smaller blobs
+    double lowSharpness = 40.0;  // variance of the Laplacian below which a frame is flagged
+    int borderMargin = 2;        // px; a marker this close to the edge may be cut off
+    QString passes = QStringLiteral("default");
+
+    QJsonObject toJson() const;
+    static std::optional<DetectorConfig> fromJson(const QJsonObject &json, QString *error = nullptr);
+};
+
+// Detects markers on one image file. Thread-safe: detect() may run on many threads at once.
+class FrameDetector
+{
+public:
+    // Fails (returns nullptr and sets *error) for an unknown dictionary.
+    static std::unique_ptr<FrameDetector> create(const DetectorConfig &config, QString *error);
+    ~FrameDetector();
+
+    const DetectorConfig &config() const { return m_config; }
+    FrameDetection detectFile(qint64 frameId, const QString &path) const;
+
+private:
+    explicit FrameDetector(const DetectorConfig &config, int dictionaryId);
+    struct Impl;
+    DetectorConfig m_config;
+    std::unique_ptr<Impl> m_impl;
+};
+
+} // namespace markerlabel

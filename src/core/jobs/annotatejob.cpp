@@ -1,0 +1,123 @@
+#include "jobs/annotatejob.h"
+
+#include "review/sequencebuilder.h"
+
+#include <QtConcurrent/QtConcurrentMap>
+
+namespace markerlabel {
+
+namespace {
+// Small chunks keep memory flat for 100k frames; two in flight keep every thread busy.
+constexpr qsizetype kChunkSize = 32;
+constexpr int kChunksInFlight = 2;
+} // namespace
+
+AnnotateJob::AnnotateJob(ProjectStore *store, std::shared_ptr<const FrameDetector> detector,
+                         QList<Frame> frames, int threads, QObject *parent)
+    : QObject(parent)
+    , m_store(store)
+    , m_detector(std::move(detector))
+    , m_frames(std::move(frames))
+{
+    m_pool.setMaxThreadCount(std::max(1, threads));
+    for (const Frame &f : m_frames)
+        m_names.insert(f.id, f.displayName);
+}
+
+AnnotateJob::~AnnotateJob()
+{
+    for (auto *watcher : m_active) {
+        watcher->disconnect(this);
+        watcher->cancel();
+        watcher->waitForFinished();
+    }
+    m_pool.waitForDone();
+}
+
+void AnnotateJob::start()
+{
+    m_running = true;
+    emit progress(0, int(m_frames.size()));
+    if (m_frames.isEmpty()) {
+        finish();
+        return;
+    }
+    for (int i = 0; i < kChunksInFlight; ++i)
+        startNextChunk();
+}
+
+void AnnotateJob::cancel()
+{
+    if (!m_running)
+        return;
+    m_cancelled = true;
+    for (auto *watcher : m_active)
+        watcher->cancel();
+}
+
+void AnnotateJob::startNextChunk()
+{
+    if (m_cancelled || m_next >= m_frames.size())
+        return;
+    QList<Task> tasks;
+    const qsizetype end = std::min(m_frames.size(), m_next + kChunkSize);
+    for (; m_next < end; ++m_next)
+        tasks.append({m_frames[m_next].id, m_store->absolutePath(m_frames[m_next].path)});
+    auto *watcher = new QFutureWatcher<FrameDetection>(this);
+    connect(watcher, &QFutureWatcher<FrameDetection>::resultsReadyAt, this,
+            [this, watcher](int begin, int endIndex) { onResults(watcher, begin, endIndex); });
+    connect(watcher, &QFutureWatcher<FrameDetection>::finished, this,
+            [this, watcher] { onChunkFinished(watcher); });
+    m_active.append(watcher);
+    std::shared_ptr<const FrameDetector> detector = m_detector;
+    watcher->setFuture(QtConcurrent::mapped(&m_pool, std::move(tasks), [detector](const Task &task) {
+        return detector->detectFile(task.id, task.path);
+    }));
+}
+
+void AnnotateJob::onResults(QFutureWatcher<FrameDetection> *watcher, int begin, int end)
+{
+    if (!m_summary.storeError.isEmpty())
+        return;
+    QList<FrameDetection> batch;
+    for (int i = begin; i < end; ++i)
+        batch.append(watcher->resultAt(i));
+    if (!m_store->saveDetections(batch)) {
+        m_summary.storeError = m_store->lastError();
+        cancel();
+        return;
+    }
+    for (const FrameDetection &d : batch) {
+        ++m_done;
+        if (d.ok) {
+            ++m_summary.processed;
+            m_summary.labels += int(d.labels.size());
+        } else {
+            ++m_summary.failed;
+            emit frameFailed(m_names.value(d.frameId), d.error);
+        }
+    }
+    emit progress(m_done, int(m_frames.size()));
+}
+
+void AnnotateJob::onChunkFinished(QFutureWatcher<FrameDetection> *watcher)
+{
+    m_active.removeOne(watcher);
+    watcher->deleteLater();
+    startNextChunk();
+    if (m_active.isEmpty())
+        finish();
+}
+
+void AnnotateJob::finish()
+{
+    m_summary.cancelled = m_cancelled;
+    if (!m_cancelled && m_summary.storeError.isEmpty()) {
+        if (!m_store->setSequences(SequenceBuilder::build(m_store->signatures())))
+            m_summary.storeError = m_store->lastError();
+    }
+    m_running = false;
+    emit finished(m_summary);
+}
+
+} // namespace markerlabel

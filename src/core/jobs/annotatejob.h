@@ -1,0 +1,67 @@
+#pragma once
+
+#include "detection/framedetector.h"
+#include "project/projectstore.h"
+
+#include <QFutureWatcher>
+#include <QObject>
+#include <QThreadPool>
+
+#include <memory>
+
+namespace markerlabel {
+
+struct AnnotateSummary {
+    int processed = 0;
+    int failed = 0;
+    int labels = 0;
+    bool cancelled = false;
+    QString storeError; // set if writing to the project failed; the job stops then
+};
+
+// Runs auto-annotation over frames of an open project on a private thread pool and writes each
+// result to the store as it arrives (one transaction per batch), so an interrupted run loses at
+// most the frames in flight. The job object lives on the store's thread; workers only get
+// (id, path) values and return FrameDetection values. Sequences are rebuilt at the end.
+class AnnotateJob : public QObject
+{
+    Q_OBJECT
+public:
+    AnnotateJob(ProjectStore *store, std::shared_ptr<const FrameDetector> detector, QList<Frame> frames,
+                int threads, QObject *parent = nullptr);
+    ~AnnotateJob() override;
+
+    void start();
+    void cancel();
+    bool isRunning() const { return m_running; }
+    const AnnotateSummary &summary() const { return m_summary; }
+
+signals:
+    void progress(int done, int total);
+    void frameFailed(const QString &displayName, const QString &message);
+    void finished(const markerlabel::AnnotateSummary &summary);
+
+private:
+    struct Task {
+        qint64 id;
+        QString path;
+    };
+    void startNextChunk();
+    void onResults(QFutureWatcher<FrameDetection> *watcher, int begin, int end);
+    void onChunkFinished(QFutureWatcher<FrameDetection> *watcher);
+    void finish();
+
+    ProjectStore *m_store;
+    std::shared_ptr<const FrameDetector> m_detector;
+    QList<Frame> m_frames;
+    QHash<qint64, QString> m_names;
+    QThreadPool m_pool;
+    QList<QFutureWatcher<FrameDetection> *> m_active;
+    qsizetype m_next = 0;
+    int m_done = 0;
+    bool m_running = false;
+    bool m_cancelled = false;
+    AnnotateSummary m_summary;
+};
+
+} // namespace markerlabel

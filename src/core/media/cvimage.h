@@ -1,0 +1,23 @@
+#pragma once
+
+// The one cv::Mat <-> QImage boundary, and decoding for detection. Internal to src/core.
+
+#include "media/imageio.h"
+
+#include <opencv2/core.hpp>
+
+namespace markerlabel {
+
+struct DecodedImage {
+    cv::Mat pixels; // 8-bit, EXIF orientation applied; empty on error
+    QString error;
+};
+
+// Reads `path` and decodes it with OpenCV. `grayscale` decodes straight to one channel,
+// which is what detection needs and is faster for JPEG.
+DecodedImage decodeImage(const QString &path, bool grayscale, qint64 maxPixels = kMaxImagePixels);
+
+QImage toQImage(const cv::Mat &mat);
+cv::Mat toMat(const QImage &image); // 8-bit BGR copy
+
+} // namespace markerlabel

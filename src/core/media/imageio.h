@@ -1,0 +1,32 @@
+#pragma once
+
+#include <QImage>
+#include <QSize>
+#include <QString>
+#include <QStringList>
+
+namespace markerlabel {
+
+// Refuse images over this many pixels before decoding them (decompression bombs).
+inline constexpr qint64 kMaxImagePixels = 100'000'000;
+
+QStringList imageSuffixes(); // lower case, without dot
+QStringList videoSuffixes();
+bool hasImageSuffix(const QString &path);
+bool hasVideoSuffix(const QString &path);
+
+struct ImageHeader {
+    bool ok = false;
+    QSize size; // as stored, before EXIF orientation; invalid when the header did not tell
+    QString error;
+};
+
+// Cheap checks before decoding: readable, not empty, not truncated, within kMaxImagePixels.
+ImageHeader checkImageFile(const QString &path, const QByteArray &bytes,
+                           qint64 maxPixels = kMaxImagePixels);
+
+// The image as a person sees it: EXIF orientation applied, exactly as detection sees it.
+QImage loadDisplayImage(const QString &path, QString *error = nullptr,
+                        qint64 maxPixels = kMaxImagePixels);
+
+} // namespace markerlabel

@@ -1,0 +1,166 @@
+#include "media/importer.h"
+
+#include "media/imageio.h"
+#include "media/naturalsort.h"
+
+#include <QDir>
+#include <QFileInfo>
+#include <QSaveFile>
+#include <QSet>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+namespace markerlabel {
+
+namespace {
+QString seriesKey(const QFileInfo &info)
+{
+    const NumberedName name = splitNumberedName(info.fileName());
+    if (name.number < 0)
+        return {};
+    return QStringLiteral("series:%1/%2|%3").arg(info.absolutePath(), name.prefix, name.suffix);
+}
+
+NewFrame stillFrame(const QFileInfo &info, const QString &displayName)
+{
+    NewFrame f;
+    f.absolutePath = info.absoluteFilePath();
+    f.displayName = displayName;
+    f.groupKey = seriesKey(info);
+    f.groupOrder = f.groupKey.isEmpty() ? -1 : splitNumberedName(info.fileName()).number;
+    return f;
+}
+} // namespace
+
+Importer::Importer(ImportOptions options)
+    : m_options(std::move(options))
+{
+    if (m_options.every < 1)
+        m_options.every = 1;
+}
+
+ImportResult Importer::collect(const QStringList &inputs, const Progress &progress) const
+{
+    ImportResult result;
+    for (const QString &input : inputs) {
+        const QFileInfo info(input);
+        if (!info.exists()) {
+            result.problems.append({input, info.isSymLink() ? QStringLiteral("broken symbolic link")
+                                                            : QStringLiteral("does not exist")});
+        } else if (info.isDir()) {
+            addFolder(info.absoluteFilePath(), result);
+        } else if (hasVideoSuffix(input)) {
+            addVideo(info.absoluteFilePath(), result, progress);
+        } else if (hasImageSuffix(input)) {
+            result.frames.append(stillFrame(info, info.fileName()));
+        } else {
+            result.problems.append({input, QStringLiteral("unsupported file type '.%1' (images: %2; videos: %3)")
+                                               .arg(info.suffix(), imageSuffixes().join(u' '),
+                                                    videoSuffixes().join(u' '))});
+        }
+        if (result.cancelled)
+            break;
+    }
+    return result;
+}
+
+void Importer::addFolder(const QString &root, ImportResult &result) const
+{
+    const QDir rootDir(root);
+    QSet<QString> visited; // canonical paths, so a symlink loop is walked once
+    QStringList pending{root};
+    QStringList images;
+    const QString skip = m_options.skipDir.isEmpty() ? QString() : QFileInfo(m_options.skipDir).canonicalFilePath();
+    while (!pending.isEmpty()) {
+        const QString dirPath = pending.takeFirst();
+        const QString canonical = QFileInfo(dirPath).canonicalFilePath();
+        if (canonical.isEmpty() || visited.contains(canonical) || (!skip.isEmpty() && canonical == skip))
+            continue;
+        visited.insert(canonical);
+        QDir dir(dirPath);
+        if (!dir.isReadable()) {
+            result.problems.append({dirPath, QStringLiteral("folder cannot be read")});
+            continue;
+        }
+        const QFileInfoList entries =
+            dir.entryInfoList(QDir::Files | QDir::Dirs | QDir::NoDotAndDotDot | QDir::System);
+        for (const QFileInfo &entry : entries) {
+            if (entry.isDir()) {
+                pending.append(entry.absoluteFilePath());
+            } else if (!entry.exists()) {
+                result.problems.append({entry.absoluteFilePath(), QStringLiteral("broken symbolic link")});
+            } else if (hasImageSuffix(entry.fileName())) {
+                images.append(entry.absoluteFilePath());
+            } else if (hasVideoSuffix(entry.fileName())) {
+                result.problems.append({entry.absoluteFilePath(),
+                                        QStringLiteral("video inside a folder is not imported; pass it on its own")});
+            } else {
+                ++result.skippedFiles;
+            }
+        }
+    }
+    naturalSort(images);
+    for (const QString &path : images)
+        result.frames.append(stillFrame(QFileInfo(path), rootDir.relativeFilePath(path)));
+}
+
+void Importer::addVideo(const QString &path, ImportResult &result, const Progress &progress) const
+{
+    cv::VideoCapture capture;
+    try {
+        capture.open(path.toStdString());
+    } catch (const cv::Exception &) {
+    }
+    if (!capture.isOpened()) {
+        result.problems.append({path, QStringLiteral("cannot open video (corrupt, or no decoder for it)")});
+        return;
+    }
+    const QFileInfo info(path);
+    const QString outDir = QDir(m_options.framesDir).filePath(info.fileName());
+    if (!QDir().mkpath(outDir)) {
+        result.problems.append({path, QStringLiteral("cannot create %1 for its frames").arg(outDir)});
+        return;
+    }
+    const int total = int(capture.get(cv::CAP_PROP_FRAME_COUNT));
+    const QString key = QStringLiteral("video:%1").arg(info.absoluteFilePath());
+    cv::Mat image;
+    std::vector<uchar> encoded;
+    for (int index = 0;; ++index) {
+        bool more = false;
+        try {
+            more = capture.read(image);
+        } catch (const cv::Exception &) {
+        }
+        if (!more)
+            break;
+        if (index % m_options.every != 0)
+            continue;
+        const QString name = QStringLiteral("frame_%1.jpg").arg(index, 6, 10, QChar(u'0'));
+        const QString file = QDir(outDir).filePath(name);
+        if (!QFileInfo::exists(file)) { // an earlier, interrupted import may have written it
+            cv::imencode(".jpg", image, encoded, {cv::IMWRITE_JPEG_QUALITY, 95});
+            QSaveFile out(file); // written whole or not at all
+            if (!out.open(QIODevice::WriteOnly)
+                || out.write(reinterpret_cast<const char *>(encoded.data()), qint64(encoded.size())) < 0
+                || !out.commit()) {
+                result.problems.append({path, QStringLiteral("cannot write frame %1: %2").arg(file, out.errorString())});
+                return;
+            }
+        }
+        NewFrame f;
+        f.absolutePath = file;
+        f.displayName = QStringLiteral("%1/%2").arg(info.fileName(), name);
+        f.groupKey = key;
+        f.groupOrder = index;
+        result.frames.append(f);
+        if (progress && !progress(index + 1, total, info.fileName())) {
+            result.cancelled = true;
+            return;
+        }
+    }
+    if (result.frames.isEmpty() || result.frames.last().groupKey != key)
+        result.problems.append({path, QStringLiteral("video has no readable frames")});
+}
+
+} // namespace markerlabel

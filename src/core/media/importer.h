@@ -1,0 +1,46 @@
+#pragma once
+
+#include "project/projectstore.h"
+
+#include <QStringList>
+
+#include <atomic>
+#include <functional>
+
+namespace markerlabel {
+
+struct ImportOptions {
+    int every = 1;     // keep every N-th video frame
+    QString framesDir; // where extracted video frames go (ProjectStore::framesDir())
+    QString skipDir;   // never descend here (the project's own frames folder)
+};
+
+struct ImportProblem {
+    QString file;
+    QString message;
+};
+
+struct ImportResult {
+    QList<NewFrame> frames;
+    QList<ImportProblem> problems;
+    int skippedFiles = 0; // files in folders that are neither images nor videos
+    bool cancelled = false;
+};
+
+// Turns command-line or dropped inputs (folders, images, videos) into frames to add.
+// Folders are walked recursively in natural order; videos are extracted to JPEG frames.
+// Runs on any thread; `progress(done, total, what)` returning false cancels.
+class Importer
+{
+public:
+    using Progress = std::function<bool(int done, int total, const QString &what)>;
+    explicit Importer(ImportOptions options);
+    ImportResult collect(const QStringList &inputs, const Progress &progress = {}) const;
+
+private:
+    void addFolder(const QString &root, ImportResult &result) const;
+    void addVideo(const QString &path, ImportResult &result, const Progress &progress) const;
+    ImportOptions m_options;
+};
+
+} // namespace markerlabel

@@ -1,0 +1,618 @@
+#include "project/projectstore.h"
+
+#include <QAtomicInteger>
+#include <QFile>
+#include <QFileInfo>
+#include <QJsonDocument>
+#include <QSqlError>
+#include <QSqlQuery>
+#include <QVariant>
+
+namespace markerlabel {
+
+namespace {
+QAtomicInteger<quint64> connectionCounter;
+
+// Schema history; migration i brings a file from version i to i + 1. A new project runs them all.
+const QStringList migrations[] = {
+    // v1: frames, labels, settings.
+    {
+        QStringLiteral("CREATE TABLE settings (key TEXT PRIMARY KEY, value TEXT NOT NULL)"),
+        QStringLiteral(
+            "CREATE TABLE frames ("
+            " id INTEGER PRIMARY KEY,"
+            " path TEXT NOT NULL UNIQUE,"
+            " display_name TEXT NOT NULL,"
+            " group_key TEXT NOT NULL DEFAULT '',"
+            " group_order INTEGER NOT NULL DEFAULT -1,"
+            " width INTEGER NOT NULL DEFAULT 0,"
+            " height INTEGER NOT NULL DEFAULT 0,"
+            " sharpness REAL NOT NULL DEFAULT -1,"
+            " signature BLOB,"
+            " sequence_id INTEGER NOT NULL DEFAULT 0,"
+            " sequence_index INTEGER NOT NULL DEFAULT -1,"
+            " review_state TEXT NOT NULL DEFAULT 'unreviewed'"
+            "   CHECK (review_state IN ('unreviewed','reviewed','negative','excluded')),"
+            " detect_state TEXT NOT NULL DEFAULT 'pending'"
+            "   CHECK (detect_state IN ('pending','done','failed')),"
+            " flags TEXT NOT NULL DEFAULT '',"
+            " error TEXT NOT NULL DEFAULT '',"
+            " rejected_candidates INTEGER NOT NULL DEFAULT 0,"
+            " created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ','now')),"
+            " updated_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ','now')))"),
+        QStringLiteral(
+            "CREATE TABLE labels ("
+            " id INTEGER PRIMARY KEY,"
+            " frame_id INTEGER NOT NULL REFERENCES frames(id) ON DELETE CASCADE,"
+            " marker_id INTEGER NOT NULL,"
+            " class_index INTEGER NOT NULL,"
+            " x1 REAL NOT NULL, y1 REAL NOT NULL, x2 REAL NOT NULL, y2 REAL NOT NULL,"
+            " x3 REAL NOT NULL, y3 REAL NOT NULL, x4 REAL NOT NULL, y4 REAL NOT NULL,"
+            " box_x REAL NOT NULL, box_y REAL NOT NULL, box_w REAL NOT NULL, box_h REAL NOT NULL,"
+            " source TEXT NOT NULL CHECK (source IN ('aruco','propagated','manual')),"
+            " status TEXT NOT NULL CHECK (status IN ('auto','suggested','accepted','rejected')),"
+            " pass TEXT NOT NULL DEFAULT '',"
+            " created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ','now')),"
+            " updated_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ','now')))"),
+        QStringLiteral("CREATE INDEX labels_frame ON labels(frame_id)"),
+    },
+    // v2: markers outside the whitelist are recorded, and frames are found by review state.
+    {
+        QStringLiteral(
+            "CREATE TABLE ignored_markers ("
+            " id INTEGER PRIMARY KEY,"
+            " frame_id INTEGER NOT NULL REFERENCES frames(id) ON DELETE CASCADE,"
+            " marker_id INTEGER NOT NULL,"
+            " x1 REAL NOT NULL, y1 REAL NOT NULL, x2 REAL NOT NULL, y2 REAL NOT NULL,"
+            " x3 REAL NOT NULL, y3 REAL NOT NULL, x4 REAL NOT NULL, y4 REAL NOT NULL)"),
+        QStringLiteral("CREATE INDEX ignored_markers_frame ON ignored_markers(frame_id)"),
+        QStringLiteral("CREATE INDEX frames_review ON frames(review_state, detect_state)"),
+    },
+};
+static_assert(std::size(migrations) == ProjectStore::kSchemaVersion);
+
+QString frameColumns()
+{
+    return QStringLiteral("f.id, f.path, f.display_name, f.width, f.height, f.sharpness, f.sequence_id,"
+                          " f.sequence_index, f.review_state, f.detect_state, f.flags, f.error");
+}
+
+Frame frameFromQuery(const QSqlQuery &q)
+{
+    Frame f;
+    f.id = q.value(0).toLongLong();
+    f.path = q.value(1).toString();
+    f.displayName = q.value(2).toString();
+    f.width = q.value(3).toInt();
+    f.height = q.value(4).toInt();
+    f.sharpness = q.value(5).toDouble();
+    f.sequenceId = q.value(6).toLongLong();
+    f.sequenceIndex = q.value(7).toInt();
+    f.reviewState = reviewStateFromString(q.value(8).toString()).value_or(ReviewState::Unreviewed);
+    f.detectState = detectStateFromString(q.value(9).toString()).value_or(DetectState::Pending);
+    f.flags = q.value(10).toString().split(u',', Qt::SkipEmptyParts);
+    f.error = q.value(11).toString();
+    return f;
+}
+
+void bindCorners(QSqlQuery &q, const Corners &c)
+{
+    for (const QPointF &p : c) {
+        q.addBindValue(p.x());
+        q.addBindValue(p.y());
+    }
+}
+
+Corners cornersFromQuery(const QSqlQuery &q, int first)
+{
+    Corners c;
+    for (int i = 0; i < 4; ++i)
+        c[i] = QPointF(q.value(first + 2 * i).toDouble(), q.value(first + 2 * i + 1).toDouble());
+    return c;
+}
+
+// Qt binds a null QString as SQL NULL; the schema wants '' for "none".
+QString notNull(const QString &text) { return text.isNull() ? QStringLiteral("") : text; }
+
+bool looksLikeSqlite(const QString &path, QString *error)
+{
+    QFile file(path);
+    if (!file.open(QIODevice::ReadOnly)) {
+        *error = QStringLiteral("cannot read project %1: %2").arg(path, file.errorString());
+        return false;
+    }
+    const QByteArray head = file.read(16);
+    if (head.isEmpty())
+        return true; // an empty file is a project not yet written
+    if (head != QByteArray("SQLite format 3\0", 16)) {
+        *error = QStringLiteral("%1 is not a MarkerLabel project (not an SQLite file); left unchanged")
+                     .arg(path);
+        return false;
+    }
+    return true;
+}
+} // namespace
+
+ProjectStore::ProjectStore()
+    : m_connectionName(QStringLiteral("markerlabel-%1").arg(connectionCounter.fetchAndAddRelaxed(1)))
+{
+}
+
+ProjectStore::~ProjectStore() { close(); }
+
+bool ProjectStore::isOpen() const
+{
+    return QSqlDatabase::contains(m_connectionName) && QSqlDatabase::database(m_connectionName, false).isOpen();
+}
+
+void ProjectStore::close()
+{
+    if (QSqlDatabase::contains(m_connectionName)) {
+        {
+            QSqlDatabase db = QSqlDatabase::database(m_connectionName, false);
+            if (db.isOpen()) {
+                QSqlQuery(db).exec(QStringLiteral("PRAGMA wal_checkpoint(TRUNCATE)"));
+                db.close();
+            }
+        }
+        QSqlDatabase::removeDatabase(m_connectionName);
+    }
+    m_lock.reset();
+}
+
+bool ProjectStore::fail(const QString &message) const
+{
+    m_lastError = message;
+    return false;
+}
+
+bool ProjectStore::open(const QString &file, OpenMode mode, QString *error)
+{
+    close();
+    auto failed = [&](const QString &message) {
+        close();
+        m_lastError = message;
+        if (error)
+            *error = message;
+        return false;
+    };
+    const QFileInfo info(file);
+    m_filePath = info.absoluteFilePath();
+    const bool exists = info.exists();
+    if (!exists && mode == OpenMode::OpenExisting)
+        return failed(QStringLiteral("project %1 does not exist").arg(m_filePath));
+    if (exists && !info.isFile())
+        return failed(QStringLiteral("project %1 is not a file").arg(m_filePath));
+    const QFileInfo dirInfo(info.absolutePath());
+    if (!dirInfo.exists() || !dirInfo.isDir())
+        return failed(QStringLiteral("cannot create project %1: folder %2 does not exist")
+                          .arg(m_filePath, dirInfo.absoluteFilePath()));
+    QString message;
+    if (exists && !looksLikeSqlite(m_filePath, &message))
+        return failed(message);
+
+    m_lock = std::make_unique<QLockFile>(m_filePath + QStringLiteral(".lock"));
+    m_lock->setStaleLockTime(0); // only a dead owner makes the lock stale, never its age
+    if (!m_lock->tryLock(0)) {
+        qint64 pid = 0;
+        QString host, app;
+        if (m_lock->error() == QLockFile::LockFailedError && m_lock->getLockInfo(&pid, &host, &app))
+            return failed(QStringLiteral("project %1 is open in another process (%2, pid %3); close it first")
+                              .arg(m_filePath, app)
+                              .arg(pid));
+        return failed(QStringLiteral("cannot create project %1: cannot write in %2 (lock file)")
+                          .arg(m_filePath, dirInfo.absoluteFilePath()));
+    }
+
+    QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), m_connectionName);
+    db.setDatabaseName(m_filePath);
+    db.setConnectOptions(QStringLiteral("QSQLITE_BUSY_TIMEOUT=5000"));
+    if (!db.open())
+        return failed(QStringLiteral("cannot open project %1: %2").arg(m_filePath, db.lastError().text()));
+
+    QSqlQuery q(db);
+    if (!q.exec(QStringLiteral("PRAGMA user_version")) || !q.next())
+        return failed(QStringLiteral("project %1 is damaged or not an SQLite file: %2")
+                          .arg(m_filePath, q.lastError().text()));
+    const int version = q.value(0).toInt();
+    q.exec(QStringLiteral("PRAGMA application_id"));
+    const qint32 appId = q.next() ? q.value(0).toInt() : 0;
+    q.finish();
+    if (version > kSchemaVersion)
+        return failed(QStringLiteral("project %1 has schema version %2, newer than this MarkerLabel reads (%3);"
+                                     " update MarkerLabel. The file was not changed.")
+                          .arg(m_filePath)
+                          .arg(version)
+                          .arg(kSchemaVersion));
+    if (version > 0 && appId != kApplicationId)
+        return failed(QStringLiteral("%1 is an SQLite file but not a MarkerLabel project; left unchanged").arg(m_filePath));
+    if (version == 0) {
+        q.exec(QStringLiteral("SELECT count(*) FROM sqlite_master"));
+        if (q.next() && q.value(0).toInt() > 0)
+            return failed(QStringLiteral("%1 is an SQLite file but not a MarkerLabel project; left unchanged").arg(m_filePath));
+        q.finish();
+    }
+
+    if (version > 0 && version < kSchemaVersion) {
+        // Keep the old file as it was, in case the user needs an older MarkerLabel again.
+        m_migrationBackup = QStringLiteral("%1.v%2.bak").arg(m_filePath).arg(version);
+        QSqlQuery backup(db);
+        QFile::remove(m_migrationBackup);
+        if (!backup.exec(QStringLiteral("VACUUM INTO '%1'").arg(QString(m_migrationBackup).replace(u'\'', QStringLiteral("''")))))
+            return failed(QStringLiteral("cannot back up %1 before migrating it: %2")
+                              .arg(m_filePath, backup.lastError().text()));
+    }
+
+    for (const char *pragma : {"PRAGMA journal_mode=WAL", "PRAGMA synchronous=NORMAL", "PRAGMA foreign_keys=ON"}) {
+        if (!q.exec(QString::fromLatin1(pragma)))
+            return failed(QStringLiteral("cannot open project %1: %2").arg(m_filePath, q.lastError().text()));
+        q.finish();
+    }
+    if (!createOrMigrate(version, &message))
+        return failed(QStringLiteral("cannot set up project %1: %2").arg(m_filePath, message));
+    return true;
+}
+
+bool ProjectStore::createOrMigrate(int fromVersion, QString *error)
+{
+    if (fromVersion == kSchemaVersion)
+        return true;
+    QSqlDatabase db = QSqlDatabase::database(m_connectionName, false);
+    if (!db.transaction()) {
+        *error = db.lastError().text();
+        return false;
+    }
+    QSqlQuery q(db);
+    for (int v = fromVersion; v < kSchemaVersion; ++v) {
+        for (const QString &statement : migrations[v]) {
+            if (!q.exec(statement)) {
+                *error = QStringLiteral("migration to v%1: %2").arg(v + 1).arg(q.lastError().text());
+                db.rollback();
+                return false;
+            }
+        }
+    }
+    if (!q.exec(QStringLiteral("PRAGMA application_id=%1").arg(kApplicationId))
+        || !q.exec(QStringLiteral("PRAGMA user_version=%1").arg(kSchemaVersion)) || !db.commit()) {
+        *error = q.lastError().text();
+        db.rollback();
+        return false;
+    }
+    return true;
+}
+
+bool ProjectStore::inTransaction(const std::function<bool()> &work)
+{
+    QSqlDatabase db = QSqlDatabase::database(m_connectionName, false);
+    if (!db.isOpen())
+        return fail(QStringLiteral("no project is open"));
+    if (!db.transaction())
+        return fail(db.lastError().text());
+    if (!work()) {
+        db.rollback();
+        return false;
+    }
+    if (!db.commit()) {
+        const QString message = db.lastError().text();
+        db.rollback();
+        return fail(message);
+    }
+    return true;
+}
+
+QDir ProjectStore::projectDir() const { return QFileInfo(m_filePath).absoluteDir(); }
+
+QString ProjectStore::framesDir() const { return m_filePath + QStringLiteral(".frames"); }
+
+QString ProjectStore::absolutePath(const QString &storedPath) const
+{
+    return QDir::cleanPath(projectDir().absoluteFilePath(storedPath));
+}
+
+QString ProjectStore::storedPath(const QString &absolutePath) const
+{
+    return projectDir().relativeFilePath(absolutePath);
+}
+
+std::optional<QString> ProjectStore::setting(const QString &key) const
+{
+    QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+    q.prepare(QStringLiteral("SELECT value FROM settings WHERE key = ?"));
+    q.addBindValue(key);
+    if (q.exec() && q.next())
+        return q.value(0).toString();
+    return std::nullopt;
+}
+
+bool ProjectStore::setSetting(const QString &key, const QString &value)
+{
+    return inTransaction([&] {
+        QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+        q.prepare(QStringLiteral("INSERT INTO settings(key, value) VALUES(?, ?)"
+                                 " ON CONFLICT(key) DO UPDATE SET value = excluded.value"));
+        q.addBindValue(key);
+        q.addBindValue(value);
+        return q.exec() || fail(q.lastError().text());
+    });
+}
+
+std::optional<MarkerSet> ProjectStore::markerSet() const
+{
+    const std::optional<QString> text = setting(QStringLiteral("marker_set"));
+    if (!text)
+        return std::nullopt;
+    return MarkerSet::fromJson(QJsonDocument::fromJson(text->toUtf8()).object());
+}
+
+bool ProjectStore::setMarkerSet(const MarkerSet &markers)
+{
+    return setSetting(QStringLiteral("marker_set"),
+                      QString::fromUtf8(QJsonDocument(markers.toJson()).toJson(QJsonDocument::Compact)));
+}
+
+int ProjectStore::addFrames(const QList<NewFrame> &frames, QString *error)
+{
+    int added = 0;
+    const bool ok = inTransaction([&] {
+        QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+        q.prepare(QStringLiteral("INSERT OR IGNORE INTO frames(path, display_name, group_key, group_order)"
+                                 " VALUES(?, ?, ?, ?)"));
+        for (const NewFrame &f : frames) {
+            q.addBindValue(storedPath(f.absolutePath));
+            q.addBindValue(notNull(f.displayName));
+            q.addBindValue(notNull(f.groupKey));
+            q.addBindValue(f.groupOrder);
+            if (!q.exec())
+                return fail(q.lastError().text());
+            added += q.numRowsAffected();
+        }
+        return true;
+    });
+    if (!ok) {
+        added = 0;
+        if (error)
+            *error = m_lastError;
+    }
+    return added;
+}
+
+int ProjectStore::frameCount() const
+{
+    QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+    return q.exec(QStringLiteral("SELECT count(*) FROM frames")) && q.next() ? q.value(0).toInt() : 0;
+}
+
+std::optional<Frame> ProjectStore::frame(qint64 id) const
+{
+    QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+    q.prepare(QStringLiteral("SELECT %1, (SELECT count(*) FROM labels l WHERE l.frame_id = f.id)"
+                             " FROM frames f WHERE f.id = ?").arg(frameColumns()));
+    q.addBindValue(id);
+    if (!q.exec() || !q.next())
+        return std::nullopt;
+    Frame f = frameFromQuery(q);
+    f.labelCount = q.value(12).toInt();
+    return f;
+}
+
+QList<Frame> ProjectStore::frames() const
+{
+    QList<Frame> result;
+    QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+    q.setForwardOnly(true);
+    q.exec(QStringLiteral("SELECT %1, coalesce(c.n, 0) FROM frames f"
+                          " LEFT JOIN (SELECT frame_id, count(*) AS n FROM labels GROUP BY frame_id) c"
+                          " ON c.frame_id = f.id ORDER BY f.id").arg(frameColumns()));
+    while (q.next()) {
+        result.append(frameFromQuery(q));
+        result.last().labelCount = q.value(12).toInt();
+    }
+    return result;
+}
+
+QList<Frame> ProjectStore::framesToAnnotate(bool includeDone) const
+{
+    // A frame a person has touched (reviewed, or any label not straight from the detector) is
+    // never re-annotated: auto-annotation must not undo human work.
+    const QString untouched = QStringLiteral(
+        "(f.review_state = 'unreviewed' AND NOT EXISTS (SELECT 1 FROM labels l WHERE l.frame_id = f.id"
+        " AND NOT (l.source = 'aruco' AND l.status = 'auto')))");
+    const QString where = includeDone ? QStringLiteral("f.detect_state <> 'done' OR %1").arg(untouched)
+                                      : QStringLiteral("f.detect_state <> 'done'");
+    QList<Frame> result;
+    QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+    q.setForwardOnly(true);
+    q.exec(QStringLiteral("SELECT %1 FROM frames f WHERE %2 ORDER BY f.id").arg(frameColumns(), where));
+    while (q.next())
+        result.append(frameFromQuery(q));
+    return result;
+}
+
+bool ProjectStore::writeDetection(const FrameDetection &d)
+{
+    QSqlDatabase db = QSqlDatabase::database(m_connectionName, false);
+    QSqlQuery q(db);
+    q.prepare(QStringLiteral(
+        "UPDATE frames SET width = ?, height = ?, sharpness = ?, signature = ?, detect_state = ?,"
+        " flags = ?, error = ?, rejected_candidates = ?,"
+        " updated_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') WHERE id = ?"));
+    q.addBindValue(d.width);
+    q.addBindValue(d.height);
+    q.addBindValue(d.sharpness);
+    q.addBindValue(d.signature);
+    q.addBindValue(toString(d.ok ? DetectState::Done : DetectState::Failed));
+    q.addBindValue(notNull(d.flags.join(u',')));
+    q.addBindValue(notNull(d.error));
+    q.addBindValue(d.rejectedCandidates);
+    q.addBindValue(d.frameId);
+    if (!q.exec())
+        return fail(q.lastError().text());
+    if (q.numRowsAffected() != 1)
+        return fail(QStringLiteral("frame %1 is not in the project").arg(d.frameId));
+
+    // Replace only what the detector itself wrote before; people's labels stay.
+    for (const char *sql : {"DELETE FROM labels WHERE frame_id = ? AND source = 'aruco' AND status = 'auto'",
+                            "DELETE FROM ignored_markers WHERE frame_id = ?"}) {
+        QSqlQuery del(db);
+        del.prepare(QString::fromLatin1(sql));
+        del.addBindValue(d.frameId);
+        if (!del.exec())
+            return fail(del.lastError().text());
+    }
+    QSqlQuery ins(db);
+    ins.prepare(QStringLiteral(
+        "INSERT INTO labels(frame_id, marker_id, class_index, x1, y1, x2, y2, x3, y3, x4, y4,"
+        " box_x, box_y, box_w, box_h, source, status, pass) VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)"));
+    for (const Label &l : d.labels) {
+        ins.addBindValue(d.frameId);
+        ins.addBindValue(l.markerId);
+        ins.addBindValue(l.classIndex);
+        bindCorners(ins, l.corners);
+        const QRectF box = l.box.isValid() ? l.box : boundingBox(l.corners);
+        ins.addBindValue(box.x());
+        ins.addBindValue(box.y());
+        ins.addBindValue(box.width());
+        ins.addBindValue(box.height());
+        ins.addBindValue(toString(l.source));
+        ins.addBindValue(toString(l.status));
+        ins.addBindValue(notNull(l.pass));
+        if (!ins.exec())
+            return fail(ins.lastError().text());
+    }
+    QSqlQuery ign(db);
+    ign.prepare(QStringLiteral("INSERT INTO ignored_markers(frame_id, marker_id, x1, y1, x2, y2, x3, y3, x4, y4)"
+                               " VALUES(?,?,?,?,?,?,?,?,?,?)"));
+    for (const IgnoredMarker &m : d.ignored) {
+        ign.addBindValue(d.frameId);
+        ign.addBindValue(m.markerId);
+        bindCorners(ign, m.corners);
+        if (!ign.exec())
+            return fail(ign.lastError().text());
+    }
+    return true;
+}
+
+bool ProjectStore::saveDetection(const FrameDetection &detection)
+{
+    return inTransaction([&] { return writeDetection(detection); });
+}
+
+bool ProjectStore::saveDetections(const QList<FrameDetection> &detections)
+{
+    return inTransaction([&] {
+        for (const FrameDetection &d : detections)
+            if (!writeDetection(d))
+                return false;
+        return true;
+    });
+}
+
+QList<FrameSignature> ProjectStore::signatures() const
+{
+    QList<FrameSignature> result;
+    QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+    q.setForwardOnly(true);
+    q.exec(QStringLiteral("SELECT id, group_key, group_order, signature FROM frames ORDER BY id"));
+    while (q.next())
+        result.append({q.value(0).toLongLong(), q.value(1).toString(), q.value(2).toLongLong(),
+                       q.value(3).toByteArray()});
+    return result;
+}
+
+bool ProjectStore::setSequences(const QList<SequenceAssignment> &assignments)
+{
+    return inTransaction([&] {
+        QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+        q.prepare(QStringLiteral("UPDATE frames SET sequence_id = ?, sequence_index = ? WHERE id = ?"));
+        for (const SequenceAssignment &a : assignments) {
+            q.addBindValue(a.sequenceId);
+            q.addBindValue(a.index);
+            q.addBindValue(a.frameId);
+            if (!q.exec())
+                return fail(q.lastError().text());
+        }
+        return true;
+    });
+}
+
+QList<Label> ProjectStore::labels(qint64 frameId) const
+{
+    QList<Label> result;
+    QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+    q.prepare(QStringLiteral("SELECT id, frame_id, marker_id, class_index, x1, y1, x2, y2, x3, y3, x4, y4,"
+                             " box_x, box_y, box_w, box_h, source, status, pass, created_at, updated_at"
+                             " FROM labels WHERE frame_id = ? ORDER BY id"));
+    q.addBindValue(frameId);
+    q.exec();
+    while (q.next()) {
+        Label l;
+        l.id = q.value(0).toLongLong();
+        l.frameId = q.value(1).toLongLong();
+        l.markerId = q.value(2).toInt();
+        l.classIndex = q.value(3).toInt();
+        l.corners = cornersFromQuery(q, 4);
+        l.box = QRectF(q.value(12).toDouble(), q.value(13).toDouble(), q.value(14).toDouble(),
+                       q.value(15).toDouble());
+        l.source = labelSourceFromString(q.value(16).toString()).value_or(LabelSource::Aruco);
+        l.status = labelStatusFromString(q.value(17).toString()).value_or(LabelStatus::Auto);
+        l.pass = q.value(18).toString();
+        l.createdAt = q.value(19).toString();
+        l.updatedAt = q.value(20).toString();
+        result.append(l);
+    }
+    return result;
+}
+
+QList<IgnoredMarker> ProjectStore::ignoredMarkers(qint64 frameId) const
+{
+    QList<IgnoredMarker> result;
+    QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+    q.prepare(QStringLiteral("SELECT marker_id, x1, y1, x2, y2, x3, y3, x4, y4 FROM ignored_markers"
+                             " WHERE frame_id = ? ORDER BY id"));
+    q.addBindValue(frameId);
+    q.exec();
+    while (q.next())
+        result.append({q.value(0).toInt(), cornersFromQuery(q, 1)});
+    return result;
+}
+
+ProjectCounts ProjectStore::counts() const
+{
+    ProjectCounts c;
+    QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+    q.exec(QStringLiteral(
+        "SELECT count(*), sum(detect_state = 'pending'), sum(detect_state = 'done'),"
+        " sum(detect_state = 'failed'), sum(instr(',' || flags || ',', ',needs_review,') > 0),"
+        " count(DISTINCT nullif(sequence_id, 0)),"
+        " (SELECT count(*) FROM labels), (SELECT count(*) FROM ignored_markers) FROM frames"));
+    if (q.next()) {
+        c.frames = q.value(0).toInt();
+        c.pending = q.value(1).toInt();
+        c.done = q.value(2).toInt();
+        c.failed = q.value(3).toInt();
+        c.needsReview = q.value(4).toInt();
+        c.sequences = q.value(5).toInt();
+        c.labels = q.value(6).toInt();
+        c.ignoredMarkers = q.value(7).toInt();
+    }
+    return c;
+}
+
+bool ProjectStore::integrityCheck(QString *error) const
+{
+    QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+    if (!q.exec(QStringLiteral("PRAGMA integrity_check")) || !q.next()) {
+        if (error)
+            *error = q.lastError().text();
+        return false;
+    }
+    const QString result = q.value(0).toString();
+    if (result != QLatin1String("ok")) {
+        if (error)
+            *error = result;
+        return false;
+    }
+    return true;
+}
+
+} // namespace markerlabel

@@ -1,0 +1,134 @@
+#pragma once
+
+#include "detection/markerset.h"
+#include "project/types.h"
+
+#include <QDir>
+#include <QLockFile>
+#include <QSqlDatabase>
+#include <QString>
+
+#include <functional>
+#include <memory>
+#include <optional>
+
+namespace markerlabel {
+
+// A frame to add to a project, as found by the importer.
+struct NewFrame {
+    QString absolutePath;
+    QString displayName; // relative to the input root
+    QString groupKey;    // frames that may form a sequence share it (a video, a numbered series)
+    qint64 groupOrder = -1;
+};
+
+// What auto-annotation found on one frame; written in one transaction.
+struct FrameDetection {
+    qint64 frameId = 0;
+    bool ok = false;
+    QString error;
+    int width = 0;
+    int height = 0;
+    double sharpness = -1;
+    QByteArray signature; // tiny grey thumbnail, to tell continuous frames from unrelated ones
+    QList<Label> labels;
+    QList<IgnoredMarker> ignored;
+    int rejectedCandidates = 0;
+    QStringList flags;
+};
+
+struct SequenceAssignment {
+    qint64 frameId = 0;
+    qint64 sequenceId = 0; // 0: none
+    int index = -1;
+};
+
+struct FrameSignature {
+    qint64 frameId = 0;
+    QString groupKey;
+    qint64 groupOrder = -1;
+    QByteArray signature;
+};
+
+struct ProjectCounts {
+    int frames = 0;
+    int pending = 0;
+    int done = 0;
+    int failed = 0;
+    int labels = 0;
+    int ignoredMarkers = 0;
+    int needsReview = 0;
+    int sequences = 0;
+};
+
+// The project: one SQLite file (WAL) through Qt Sql, image paths relative to it.
+// Every mutating call is one transaction, so a process killed at any moment leaves every
+// committed change. A lock file beside the project keeps a second process out.
+// Threading: use an instance only from the thread that opened it.
+class ProjectStore
+{
+public:
+    static constexpr int kSchemaVersion = 2;
+    static constexpr qint32 kApplicationId = 0x4D4C4250; // "MLBP"
+
+    enum class OpenMode { OpenExisting, CreateIfMissing };
+
+    ProjectStore();
+    ~ProjectStore();
+    ProjectStore(const ProjectStore &) = delete;
+    ProjectStore &operator=(const ProjectStore &) = delete;
+
+    bool open(const QString &file, OpenMode mode, QString *error);
+    void close();
+    bool isOpen() const;
+    QString filePath() const { return m_filePath; }
+    QDir projectDir() const;
+    // Where imported video frames are stored: "<project>.frames/" beside the project file.
+    QString framesDir() const;
+    QString absolutePath(const QString &storedPath) const;
+    QString storedPath(const QString &absolutePath) const;
+    QString lastError() const { return m_lastError; }
+    // Set when open() migrated an older file; names the backup it made first.
+    QString migrationBackup() const { return m_migrationBackup; }
+
+    // Settings (key -> text).
+    std::optional<QString> setting(const QString &key) const;
+    bool setSetting(const QString &key, const QString &value);
+    std::optional<MarkerSet> markerSet() const;
+    bool setMarkerSet(const MarkerSet &markers);
+
+    // Frames. addFrames skips paths already in the project and returns how many it added.
+    int addFrames(const QList<NewFrame> &frames, QString *error = nullptr);
+    int frameCount() const;
+    std::optional<Frame> frame(qint64 id) const;
+    QList<Frame> frames() const; // in import order, with label counts
+    // Frames auto-annotation should (re)run on: pending or failed ones, or with
+    // `includeDone` also finished ones that no person has touched.
+    QList<Frame> framesToAnnotate(bool includeDone) const;
+
+    bool saveDetection(const FrameDetection &detection);
+    bool saveDetections(const QList<FrameDetection> &detections);
+
+    QList<FrameSignature> signatures() const;
+    bool setSequences(const QList<SequenceAssignment> &assignments);
+
+    QList<Label> labels(qint64 frameId) const;
+    QList<IgnoredMarker> ignoredMarkers(qint64 frameId) const;
+
+    ProjectCounts counts() const;
+    bool integrityCheck(QString *error = nullptr) const;
+
+private:
+    bool createOrMigrate(int fromVersion, QString *error);
+    bool inTransaction(const std::function<bool()> &work);
+    bool writeDetection(const FrameDetection &detection);
+    bool fail(const QString &message) const;
+
+    QString m_connectionName;
+    QString m_filePath;
+    std::unique_ptr<QLockFile> m_lock;
+    QString m_migrationBackup;
+    mutable QString m_lastError;
+};
+
+} // namespace markerlabel

@@ -1,0 +1,52 @@
+#include "project/types.h"
+
+#include <algorithm>
+
+namespace markerlabel {
+
+namespace {
+template <typename Enum, std::size_t N>
+std::optional<Enum> lookup(const std::array<const char *, N> &names, const QString &text)
+{
+    for (std::size_t i = 0; i < N; ++i)
+        if (text == QLatin1String(names[i]))
+            return static_cast<Enum>(i);
+    return std::nullopt;
+}
+
+constexpr std::array<const char *, 3> sourceNames{"aruco", "propagated", "manual"};
+constexpr std::array<const char *, 4> statusNames{"auto", "suggested", "accepted", "rejected"};
+constexpr std::array<const char *, 4> reviewNames{"unreviewed", "reviewed", "negative", "excluded"};
+constexpr std::array<const char *, 3> detectNames{"pending", "done", "failed"};
+} // namespace
+
+QString toString(LabelSource source) { return QString::fromLatin1(sourceNames[int(source)]); }
+QString toString(LabelStatus status) { return QString::fromLatin1(statusNames[int(status)]); }
+QString toString(ReviewState state) { return QString::fromLatin1(reviewNames[int(state)]); }
+QString toString(DetectState state) { return QString::fromLatin1(detectNames[int(state)]); }
+
+std::optional<LabelSource> labelSourceFromString(const QString &text)
+{
+    return lookup<LabelSource>(sourceNames, text);
+}
+std::optional<LabelStatus> labelStatusFromString(const QString &text)
+{
+    return lookup<LabelStatus>(statusNames, text);
+}
+std::optional<ReviewState> reviewStateFromString(const QString &text)
+{
+    return lookup<ReviewState>(reviewNames, text);
+}
+std::optional<DetectState> detectStateFromString(const QString &text)
+{
+    return lookup<DetectState>(detectNames, text);
+}
+
+QRectF boundingBox(const Corners &corners)
+{
+    auto [minX, maxX] = std::minmax({corners[0].x(), corners[1].x(), corners[2].x(), corners[3].x()});
+    auto [minY, maxY] = std::minmax({corners[0].y(), corners[1].y(), corners[2].y(), corners[3].y()});
+    return QRectF(QPointF(minX, minY), QPointF(maxX, maxY));
+}
+
+} // namespace markerlabel

@@ -1,0 +1,83 @@
+#pragma once
+
+#include <QList>
+#include <QPointF>
+#include <QRectF>
+#include <QString>
+#include <QStringList>
+
+#include <array>
+#include <optional>
+
+namespace markerlabel {
+
+// Where a label came from.
+enum class LabelSource { Aruco, Propagated, Manual };
+// Where a label stands in review. Suggestions count as labels only once accepted.
+enum class LabelStatus { Auto, Suggested, Accepted, Rejected };
+// A person's verdict on a whole frame.
+enum class ReviewState { Unreviewed, Reviewed, Negative, Excluded };
+// Whether auto-annotation has run on a frame.
+enum class DetectState { Pending, Done, Failed };
+
+QString toString(LabelSource source);
+QString toString(LabelStatus status);
+QString toString(ReviewState state);
+QString toString(DetectState state);
+std::optional<LabelSource> labelSourceFromString(const QString &text);
+std::optional<LabelStatus> labelStatusFromString(const QString &text);
+std::optional<ReviewState> reviewStateFromString(const QString &text);
+std::optional<DetectState> detectStateFromString(const QString &text);
+
+using Corners = std::array<QPointF, 4>; // OpenCV order: TL, TR, BR, BL of the printed marker
+
+QRectF boundingBox(const Corners &corners);
+
+struct Label {
+    qint64 id = 0; // 0 until stored
+    qint64 frameId = 0;
+    int markerId = 0;
+    int classIndex = -1;
+    Corners corners{};
+    QRectF box;
+    LabelSource source = LabelSource::Aruco;
+    LabelStatus status = LabelStatus::Auto;
+    QString pass; // detector pass that found it, empty for manual labels
+    QString createdAt;
+    QString updatedAt;
+};
+
+// A detected marker outside the whitelist: never a label, kept so the report can say so.
+struct IgnoredMarker {
+    int markerId = 0;
+    Corners corners{};
+};
+
+// Known reasons for a frame to be flagged; `needs_review` is set whenever any reason is.
+namespace flag {
+inline constexpr auto NeedsReview = "needs_review";
+inline constexpr auto NoMarkerFound = "no_marker_found";
+inline constexpr auto RejectedCandidates = "rejected_candidates";
+inline constexpr auto LowSharpness = "low_sharpness";
+inline constexpr auto MarkerAtBorder = "marker_at_border";
+inline constexpr auto IgnoredMarker = "ignored_marker";
+inline constexpr auto FewerThanNeighbours = "fewer_than_neighbours";
+} // namespace flag
+
+struct Frame {
+    qint64 id = 0;
+    QString path;        // relative to the project file's folder
+    QString displayName; // relative to the input root it was imported from
+    int width = 0;
+    int height = 0;
+    double sharpness = -1; // variance of the Laplacian; < 0 while unknown
+    qint64 sequenceId = 0; // 0: not part of a sequence
+    int sequenceIndex = -1;
+    ReviewState reviewState = ReviewState::Unreviewed;
+    DetectState detectState = DetectState::Pending;
+    QStringList flags;
+    QString error;
+    int labelCount = 0; // filled by queries that count labels
+};
+
+} // namespace markerlabel

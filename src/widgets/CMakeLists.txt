@@ -1,0 +1,12 @@
+# markerlabel_widgets: thin views over the core models.
+qt_add_library(markerlabel_widgets STATIC
+    mainwindow.h mainwindow.cpp
+    canvas/framecanvas.h canvas/framecanvas.cpp
+)
+set_target_properties(markerlabel_widgets PROPERTIES AUTOUIC_SEARCH_PATHS ${PROJECT_SOURCE_DIR}/ui)
+target_include_directories(markerlabel_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(markerlabel_widgets PUBLIC markerlabel_core Qt6::Widgets)
+qt_add_resources(markerlabel_widgets "markerlabel_resources"
+    PREFIX "/"
+    BASE ${PROJECT_SOURCE_DIR}/resources
+    FILES ${PROJECT_SOURCE_DIR}/resources/icons/markerlabel.svg)
