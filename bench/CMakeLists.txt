@@ -1,0 +1,3 @@
+qt_add_executable(bench_annotate bench_annotate.cpp)
+target_link_libraries(bench_annotate PRIVATE markerlabel_core ${OpenCV_LIBS})
+target_include_directories(bench_annotate SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

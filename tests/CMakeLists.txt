@@ -1,0 +1,33 @@
+# One Qt Test per class. Core tests run GUI-less; widget tests on the offscreen platform.
+qt_add_library(markerlabel_testsupport STATIC testsupport.h testsupport.cpp)
+target_link_libraries(markerlabel_testsupport PUBLIC markerlabel_core Qt6::Test PRIVATE ${OpenCV_LIBS})
+target_include_directories(markerlabel_testsupport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(markerlabel_testsupport SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(markerlabel_testsupport PUBLIC
+    MARKERLABEL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    MARKERLABEL_CLI="$<TARGET_FILE:markerlabel-cli>")
+
+function(markerlabel_add_test name)
+    cmake_parse_arguments(ARG "WIDGETS" "" "" ${ARGN})
+    qt_add_executable(${name} ${name}.cpp)
+    target_link_libraries(${name} PRIVATE markerlabel_testsupport ${OpenCV_LIBS})
+    if(ARG_WIDGETS)
+        target_link_libraries(${name} PRIVATE markerlabel_widgets)
+    endif()
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 300)
+endfunction()
+
+markerlabel_add_test(tst_markerset)
+markerlabel_add_test(tst_naturalsort)
+markerlabel_add_test(tst_imageio)
+markerlabel_add_test(tst_projectstore)
+markerlabel_add_test(tst_importer)
+markerlabel_add_test(tst_sequencebuilder)
+markerlabel_add_test(tst_framedetector)
+markerlabel_add_test(tst_annotatejob)
+markerlabel_add_test(tst_reportwriter)
+markerlabel_add_test(tst_demogenerator)
+markerlabel_add_test(tst_cliapp)
+add_dependencies(tst_cliapp markerlabel-cli)
+markerlabel_add_test(tst_mainwindow WIDGETS)

@@ -4,6 +4,8 @@
 #include <QCommandLineParser>
 #include <QMessageBox>
 
+#include <cstdio>
+
 int main(int argc, char *argv[])
 {
     QApplication app(argc, argv);
@@ -16,14 +18,28 @@ int main(int argc, char *argv[])
     parser.addHelpOption();
     parser.addVersionOption();
     parser.addPositionalArgument(QStringLiteral("PROJECT"), QApplication::translate("main", "Project file to open."));
+    const QCommandLineOption screenshot(
+        QStringLiteral("screenshot"),
+        QApplication::translate("main", "Save a PNG of the window with PROJECT open, then quit."),
+        QStringLiteral("FILE"));
+    parser.addOption(screenshot);
     parser.process(app);
 
     markerlabel::MainWindow window;
+    window.resize(1280, 800);
     window.show();
-    if (!parser.positionalArguments().isEmpty()) {
-        QString error;
-        if (!window.openProject(parser.positionalArguments().first(), &error))
-            QMessageBox::warning(&window, QApplication::translate("main", "Cannot open project"), error);
+    QString error;
+    const bool opened =
+        !parser.positionalArguments().isEmpty() && window.openProject(parser.positionalArguments().first(), &error);
+    if (parser.isSet(screenshot)) {
+        if (!opened) {
+            std::fprintf(stderr, "markerlabel: %s\n", qPrintable(error.isEmpty() ? QStringLiteral("no PROJECT given") : error));
+            return 1;
+        }
+        QApplication::processEvents();
+        return window.grab().save(parser.value(screenshot)) ? 0 : 1;
     }
+    if (!error.isEmpty())
+        QMessageBox::warning(&window, QApplication::translate("main", "Cannot open project"), error);
     return app.exec();
 }

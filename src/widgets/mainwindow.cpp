@@ -65,13 +65,15 @@ void MainWindow::showFrameAt(const QModelIndex &index)
     if (!index.isValid()) {
         m_canvas->clear();
         m_currentFrameId = 0;
+        m_currentLabels.clear();
         return;
     }
     const Frame &frame = m_frames.frameAt(index.row());
     m_currentFrameId = frame.id;
     QString error;
     const QImage image = loadDisplayImage(m_store.absolutePath(frame.path), &error);
-    const QList<Label> labels = m_store.labels(frame.id);
+    m_currentLabels = m_store.labels(frame.id);
+    const QList<Label> &labels = m_currentLabels;
     if (image.isNull()) {
         m_canvas->clear();
         m_ui->frameInfo->setText(tr("%1: %2").arg(frame.displayName, error));

@@ -28,6 +28,7 @@ public:
     FrameListModel *frameModel() { return &m_frames; }
     FrameCanvas *canvas() { return m_canvas; }
     qint64 currentFrameId() const { return m_currentFrameId; }
+    const QList<Label> &currentLabels() const { return m_currentLabels; }
 
 private:
     void chooseProject();
@@ -39,6 +40,7 @@ private:
     MarkerSet m_markers;
     FrameListModel m_frames;
     qint64 m_currentFrameId = 0;
+    QList<Label> m_currentLabels;
 };
 
 } // namespace markerlabel

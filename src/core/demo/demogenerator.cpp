@@ -341,7 +341,8 @@ QList<DemoFrame> DemoGenerator::generate(const QString &dir, const DemoOptions &
     }
 
     // Sequences: a camera passing a machine; the scene is a wide canvas, the frame a moving crop.
-    const int travel = 900;
+    // A pan of about 60 px per frame on average: fast enough to blur, slow enough to overlap.
+    const int travel = std::min(700, 60 * std::max(1, options.sequenceLength - 1));
     for (int s = 0; s < options.sequences; ++s) {
         const QString folder = s % 2 == 0 ? QStringLiteral("sequence_a") : QStringLiteral("sequence_b");
         const cv::Size canvasSize(size.width + travel, size.height + 80);
@@ -350,7 +351,8 @@ QList<DemoFrame> DemoGenerator::generate(const QString &dir, const DemoOptions &
         const int machine = rng.uniform(0, 14) * 2; // an output/input pair of one machine
         for (int m = 0; m < 2; ++m) {
             const double side = rng.uniform(100.0, 140.0);
-            const cv::Point2f centre(float(travel + 120 + m * 200 + rng.uniform(-20, 20)),
+            // Inside [travel, width] on the canvas, the part every crop of the pass shows.
+            const cv::Point2f centre(float(travel + 130 + m * 230 + rng.uniform(-15, 15)),
                                      float(size.height / 2 + rng.uniform(-150, 150)));
             const Quad q = makeQuad(rng, centre, side, 30, 10);
             placed.push_back({q, ids[machine + m], true});

@@ -34,7 +34,7 @@ Corners toCorners(const aruco::Quad &q)
 double sharpnessOf(const cv::Mat &gray)
 {
     cv::Mat laplacian;
-    cv::Laplacian(gray, laplacian, CV_32F);
+    cv::Laplacian(gray, laplacian, CV_16S); // 16-bit holds any 3x3 Laplacian of 8-bit input
     cv::Scalar mean, stddev;
     cv::meanStdDev(laplacian, mean, stddev);
     return stddev[0] * stddev[0];

@@ -20,7 +20,7 @@ struct DetectorConfig {
     MarkerSet markers;
     int minMarkerSide = 20;      // px; OpenCV reads spurious IDs off smaller blobs
     double lowSharpness = 40.0;  // variance of the Laplacian below which a frame is flagged
-    int borderMargin = 2;        // px; a marker this close to the edge may be cut off
+    int borderMargin = 8;        // px; a marker this close to the edge may be cut off
     QString passes = QStringLiteral("default");
 
     QJsonObject toJson() const;

@@ -21,9 +21,9 @@ QList<MarkerClass> rcllClasses()
             for (int side = 0; side < 2; ++side) {
                 const int id = team * 100 + m.base + side;
                 const QString name = QStringLiteral("%1-%2-%3")
-                                         .arg(team == 1 ? u'C' : u'M')
+                                         .arg(QChar(team == 1 ? u'C' : u'M'))
                                          .arg(QLatin1String(m.name))
-                                         .arg(side == 0 ? u'O' : u'I');
+                                         .arg(QChar(side == 0 ? u'O' : u'I'));
                 classes.append({id, 0, name});
             }
         }

@@ -50,6 +50,22 @@ bool jpegHasEndMarker(const QByteArray &bytes)
     return false;
 }
 
+// PNG's size sits at a fixed place in IHDR; read it directly, so a file that is only a header
+// claiming a huge size is still measured.
+QSize pngSize(const QByteArray &bytes)
+{
+    if (bytes.size() < 24 || !bytes.startsWith(QByteArray("\x89PNG\r\n\x1a\n", 8)) || bytes.mid(12, 4) != "IHDR")
+        return {};
+    auto be32 = [&](int at) {
+        return (quint32(uchar(bytes[at])) << 24) | (quint32(uchar(bytes[at + 1])) << 16)
+               | (quint32(uchar(bytes[at + 2])) << 8) | quint32(uchar(bytes[at + 3]));
+    };
+    const quint32 w = be32(16), h = be32(20);
+    if (w == 0 || h == 0 || w > 0x7FFFFFFF || h > 0x7FFFFFFF)
+        return {};
+    return QSize(int(w), int(h));
+}
+
 bool readWholeFile(const QString &path, QByteArray *bytes, QString *error)
 {
     QFileInfo info(path);
@@ -83,11 +99,14 @@ ImageHeader checkImageFile(const QString &path, const QByteArray &bytes, qint64 
         header.error = QStringLiteral("truncated JPEG (no end-of-image marker)");
         return header;
     }
-    QBuffer buffer;
-    buffer.setData(bytes);
-    buffer.open(QIODevice::ReadOnly);
-    QImageReader reader(&buffer); // format by content, not by file name
-    header.size = reader.size();
+    header.size = pngSize(bytes);
+    if (!header.size.isValid()) {
+        QBuffer buffer;
+        buffer.setData(bytes);
+        buffer.open(QIODevice::ReadOnly);
+        QImageReader reader(&buffer); // format by content, not by file name
+        header.size = reader.size();
+    }
     if (header.size.isValid() && qint64(header.size.width()) * header.size.height() > maxPixels) {
         header.error = QStringLiteral("image is %1x%2 (%3 MP), over the %4 MP limit")
                            .arg(header.size.width())

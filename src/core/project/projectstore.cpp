@@ -440,7 +440,7 @@ bool ProjectStore::writeDetection(const FrameDetection &d)
     q.addBindValue(d.height);
     q.addBindValue(d.sharpness);
     q.addBindValue(d.signature);
-    q.addBindValue(toString(d.ok ? DetectState::Done : DetectState::Failed));
+    q.addBindValue(keyword(d.ok ? DetectState::Done : DetectState::Failed));
     q.addBindValue(notNull(d.flags.join(u',')));
     q.addBindValue(notNull(d.error));
     q.addBindValue(d.rejectedCandidates);
@@ -473,8 +473,8 @@ bool ProjectStore::writeDetection(const FrameDetection &d)
         ins.addBindValue(box.y());
         ins.addBindValue(box.width());
         ins.addBindValue(box.height());
-        ins.addBindValue(toString(l.source));
-        ins.addBindValue(toString(l.status));
+        ins.addBindValue(keyword(l.source));
+        ins.addBindValue(keyword(l.status));
         ins.addBindValue(notNull(l.pass));
         if (!ins.exec())
             return fail(ins.lastError().text());
@@ -533,6 +533,47 @@ bool ProjectStore::setSequences(const QList<SequenceAssignment> &assignments)
         }
         return true;
     });
+}
+
+bool ProjectStore::setReviewState(qint64 frameId, ReviewState state)
+{
+    return inTransaction([&] {
+        QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+        q.prepare(QStringLiteral("UPDATE frames SET review_state = ?, updated_at = strftime('%Y-%m-%dT%H:%M:%fZ','now')"
+                                 " WHERE id = ?"));
+        q.addBindValue(keyword(state));
+        q.addBindValue(frameId);
+        if (!q.exec())
+            return fail(q.lastError().text());
+        return q.numRowsAffected() == 1 || fail(QStringLiteral("frame %1 is not in the project").arg(frameId));
+    });
+}
+
+bool ProjectStore::createAtVersion(const QString &file, int version, QString *error)
+{
+    if (version < 1 || version > kSchemaVersion || QFileInfo::exists(file)) {
+        if (error)
+            *error = QStringLiteral("cannot create %1 at schema version %2").arg(file).arg(version);
+        return false;
+    }
+    const QString name = QStringLiteral("markerlabel-create-%1").arg(connectionCounter.fetchAndAddRelaxed(1));
+    bool ok = true;
+    {
+        QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), name);
+        db.setDatabaseName(file);
+        ok = db.open();
+        QSqlQuery q(db);
+        for (int v = 0; ok && v < version; ++v)
+            for (const QString &statement : migrations[v])
+                ok = ok && q.exec(statement);
+        ok = ok && q.exec(QStringLiteral("PRAGMA application_id=%1").arg(kApplicationId))
+             && q.exec(QStringLiteral("PRAGMA user_version=%1").arg(version));
+        if (!ok && error)
+            *error = q.lastError().text();
+        db.close();
+    }
+    QSqlDatabase::removeDatabase(name);
+    return ok;
 }
 
 QList<Label> ProjectStore::labels(qint64 frameId) const

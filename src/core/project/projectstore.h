@@ -112,11 +112,17 @@ public:
     QList<FrameSignature> signatures() const;
     bool setSequences(const QList<SequenceAssignment> &assignments);
 
+    bool setReviewState(qint64 frameId, ReviewState state);
+
     QList<Label> labels(qint64 frameId) const;
     QList<IgnoredMarker> ignoredMarkers(qint64 frameId) const;
 
     ProjectCounts counts() const;
     bool integrityCheck(QString *error = nullptr) const;
+
+    // Writes an empty project at an older schema `version`, as an older MarkerLabel would have;
+    // for migration tests and tools.
+    static bool createAtVersion(const QString &file, int version, QString *error);
 
 private:
     bool createOrMigrate(int fromVersion, QString *error);

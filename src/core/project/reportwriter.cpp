@@ -45,8 +45,8 @@ QJsonObject ReportWriter::build(const ProjectStore &store, const QList<ReportPro
                                       {"name", cls ? cls->name : QString::number(l.markerId)},
                                       {"corners", cornersJson(l.corners)},
                                       {"box", QJsonArray{l.box.x(), l.box.y(), l.box.width(), l.box.height()}},
-                                      {"source", toString(l.source)},
-                                      {"status", toString(l.status)},
+                                      {"source", keyword(l.source)},
+                                      {"status", keyword(l.status)},
                                       {"pass", l.pass}});
             ++perId[l.markerId];
             ++labelCount;
@@ -61,7 +61,7 @@ QJsonObject ReportWriter::build(const ProjectStore &store, const QList<ReportPro
                           {"height", f.height},
                           {"flags", QJsonArray::fromStringList(f.flags)},
                           {"sharpness", f.sharpness},
-                          {"review", toString(f.reviewState)},
+                          {"review", keyword(f.reviewState)},
                           {"labels", labels}};
         if (!ignored.isEmpty())
             image.insert(QStringLiteral("ignored"), ignored);

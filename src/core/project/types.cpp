@@ -20,10 +20,10 @@ constexpr std::array<const char *, 4> reviewNames{"unreviewed", "reviewed", "neg
 constexpr std::array<const char *, 3> detectNames{"pending", "done", "failed"};
 } // namespace
 
-QString toString(LabelSource source) { return QString::fromLatin1(sourceNames[int(source)]); }
-QString toString(LabelStatus status) { return QString::fromLatin1(statusNames[int(status)]); }
-QString toString(ReviewState state) { return QString::fromLatin1(reviewNames[int(state)]); }
-QString toString(DetectState state) { return QString::fromLatin1(detectNames[int(state)]); }
+QString keyword(LabelSource source) { return QString::fromLatin1(sourceNames[int(source)]); }
+QString keyword(LabelStatus status) { return QString::fromLatin1(statusNames[int(status)]); }
+QString keyword(ReviewState state) { return QString::fromLatin1(reviewNames[int(state)]); }
+QString keyword(DetectState state) { return QString::fromLatin1(detectNames[int(state)]); }
 
 std::optional<LabelSource> labelSourceFromString(const QString &text)
 {

@@ -20,10 +20,10 @@ enum class ReviewState { Unreviewed, Reviewed, Negative, Excluded };
 // Whether auto-annotation has run on a frame.
 enum class DetectState { Pending, Done, Failed };
 
-QString toString(LabelSource source);
-QString toString(LabelStatus status);
-QString toString(ReviewState state);
-QString toString(DetectState state);
+QString keyword(LabelSource source);
+QString keyword(LabelStatus status);
+QString keyword(ReviewState state);
+QString keyword(DetectState state);
 std::optional<LabelSource> labelSourceFromString(const QString &text);
 std::optional<LabelStatus> labelStatusFromString(const QString &text);
 std::optional<ReviewState> reviewStateFromString(const QString &text);

@@ -10,7 +10,7 @@ namespace markerlabel {
 namespace {
 constexpr int kWidth = 32;
 constexpr int kHeight = 18;
-constexpr int kMaxShiftX = 4;
+constexpr int kMaxShiftX = 5;
 constexpr int kMaxShiftY = 2;
 // Neighbouring numbers in a series may skip a few (a dropped or deleted frame), no more.
 constexpr qint64 kMaxSeriesGap = 3;

@@ -33,11 +33,22 @@ QColor FrameCanvas::colourFor(const Label &label)
     return Qt::white;
 }
 
-void FrameCanvas::clear() { m_scene.clear(); }
+void FrameCanvas::clear()
+{
+    m_overlay.clear();
+    m_scene.clear();
+}
+
+void FrameCanvas::setLabelsVisible(bool visible)
+{
+    m_labelsVisible = visible;
+    for (QGraphicsItem *item : m_overlay)
+        item->setVisible(visible);
+}
 
 void FrameCanvas::showFrame(const QImage &image, const QList<Label> &labels, const MarkerSet &markers)
 {
-    m_scene.clear();
+    clear();
     m_scene.addPixmap(QPixmap::fromImage(image));
     m_scene.setSceneRect(QRectF(QPointF(0, 0), image.size()));
     const double penWidth = std::max(2.0, image.width() / 500.0);
@@ -48,10 +59,10 @@ void FrameCanvas::showFrame(const QImage &image, const QList<Label> &labels, con
             polygon << p;
         QPen boxPen(colour, penWidth, Qt::DashLine);
         boxPen.setCosmetic(false);
-        m_scene.addRect(label.box, boxPen);
-        m_scene.addPolygon(polygon, QPen(colour, penWidth));
+        m_overlay << m_scene.addRect(label.box, boxPen);
+        m_overlay << m_scene.addPolygon(polygon, QPen(colour, penWidth));
         // The first corner (the marker's top-left as printed) gets a dot, so orientation shows.
-        m_scene.addEllipse(QRectF(label.corners[0] - QPointF(penWidth * 2, penWidth * 2), QSizeF(penWidth * 4, penWidth * 4)),
+        m_overlay << m_scene.addEllipse(QRectF(label.corners[0] - QPointF(penWidth * 2, penWidth * 2), QSizeF(penWidth * 4, penWidth * 4)),
                            QPen(colour), QBrush(colour));
         const std::optional<MarkerClass> cls = markers.classFor(label.markerId);
         auto *text = m_scene.addSimpleText(
@@ -68,7 +79,9 @@ void FrameCanvas::showFrame(const QImage &image, const QList<Label> &labels, con
         text->setPos(at);
         text->setZValue(2);
         backing->setZValue(1);
+        m_overlay << text << backing;
     }
+    setLabelsVisible(m_labelsVisible);
     fit();
 }
 

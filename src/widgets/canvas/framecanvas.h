@@ -16,6 +16,9 @@ public:
 
     void showFrame(const QImage &image, const QList<Label> &labels, const MarkerSet &markers);
     void clear();
+    // Hides or shows the label overlay (the image stays), e.g. to look at a marker unobstructed.
+    void setLabelsVisible(bool visible);
+    bool labelsVisible() const { return m_labelsVisible; }
     static QColor colourFor(const Label &label);
 
 protected:
@@ -24,6 +27,8 @@ protected:
 private:
     void fit();
     QGraphicsScene m_scene;
+    QList<QGraphicsItem *> m_overlay;
+    bool m_labelsVisible = true;
 };
 
 } // namespace markerlabel

@@ -1,0 +1,110 @@
+// Annotate throughput against a plain loop (imread + one detectMarkers) on the same threads,
+// in the same run. Prints frames per second for both and the ratio. Not a test: no pass/fail.
+//
+//   bench_annotate [--threads N] [--copies K]
+
+#include "demo/demogenerator.h"
+#include "detection/arucoadapter.h"
+#include "detection/framedetector.h"
+#include "jobs/annotatejob.h"
+#include "media/importer.h"
+#include "project/projectstore.h"
+
+#include <QCoreApplication>
+#include <QDir>
+#include <QElapsedTimer>
+#include <QEventLoop>
+#include <QFile>
+#include <QTemporaryDir>
+#include <QThreadPool>
+#include <QtConcurrent/QtConcurrentMap>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <sys/resource.h>
+
+using namespace markerlabel;
+
+namespace {
+double plainLoopSeconds(const QStringList &files, int threads)
+{
+    QThreadPool pool;
+    pool.setMaxThreadCount(threads);
+    const int dictionary = *aruco::dictionaryId(QStringLiteral("DICT_ARUCO_ORIGINAL"));
+    const aruco::Detector detector(dictionary, aruco::DetectorTuning{});
+    QElapsedTimer timer;
+    timer.start();
+    QtConcurrent::blockingMap(&pool, files, [&](const QString &file) {
+        const cv::Mat image = cv::imread(file.toStdString());
+        std::vector<aruco::Quad> corners, rejected;
+        std::vector<int> ids;
+        detector.detect(image, corners, ids, rejected);
+    });
+    return timer.nsecsElapsed() / 1e9;
+}
+
+double annotateSeconds(const QString &dir, const QStringList &inputs, int threads, int round)
+{
+    ProjectStore store;
+    QString error;
+    if (!store.open(QDir(dir).filePath(QStringLiteral("bench-%1.mlproj").arg(round)),
+                    ProjectStore::OpenMode::CreateIfMissing, &error))
+        qFatal("%s", qPrintable(error));
+    store.addFrames(Importer({}).collect(inputs).frames);
+    DetectorConfig config;
+    config.markers = *MarkerSet::preset(QStringLiteral("rcll"));
+    AnnotateJob job(&store, FrameDetector::create(config, &error), store.framesToAnnotate(false), threads);
+    QEventLoop loop;
+    QObject::connect(&job, &AnnotateJob::finished, &loop, &QEventLoop::quit);
+    QElapsedTimer timer;
+    timer.start();
+    job.start();
+    if (job.isRunning())
+        loop.exec();
+    return timer.nsecsElapsed() / 1e9;
+}
+} // namespace
+
+int main(int argc, char *argv[])
+{
+    QCoreApplication app(argc, argv);
+    int threads = QThread::idealThreadCount();
+    int copies = 4;
+    const QStringList args = app.arguments();
+    for (int i = 1; i + 1 < args.size(); ++i) {
+        if (args[i] == QLatin1String("--threads"))
+            threads = args[i + 1].toInt();
+        if (args[i] == QLatin1String("--copies"))
+            copies = args[i + 1].toInt();
+    }
+    QTemporaryDir dir;
+    QString error;
+    const QList<DemoFrame> demo = DemoGenerator::generate(dir.filePath(QStringLiteral("demo")), {}, &error);
+    QStringList files, inputs;
+    for (int c = 0; c < copies; ++c) {
+        const QString copyDir = dir.filePath(QStringLiteral("copy%1").arg(c));
+        inputs << copyDir;
+        for (const DemoFrame &f : demo) {
+            const QString target = QDir(copyDir).filePath(f.file);
+            QDir().mkpath(QFileInfo(target).absolutePath());
+            QFile::copy(QDir(dir.filePath(QStringLiteral("demo"))).filePath(f.file), target);
+            files << target;
+        }
+    }
+    plainLoopSeconds(files, threads); // warm the page cache
+    double bestLoop = 1e9, bestAnnotate = 1e9;
+    for (int round = 0; round < 3; ++round) {
+        bestLoop = std::min(bestLoop, plainLoopSeconds(files, threads));
+        bestAnnotate = std::min(bestAnnotate, annotateSeconds(dir.path(), inputs, threads, round));
+    }
+    const double loopFps = files.size() / bestLoop, annotateFps = files.size() / bestAnnotate;
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    std::printf("frames: %lld (1280x720 JPEG), threads: %d, OpenCV %s\n", qlonglong(files.size()), threads,
+                qPrintable(aruco::openCvVersion()));
+    std::printf("plain loop (imread + detectMarkers): %.1f frames/s\n", loopFps);
+    std::printf("markerlabel annotate (single pass, store writes included): %.1f frames/s\n", annotateFps);
+    std::printf("ratio annotate / plain loop: %.2f\n", annotateFps / loopFps);
+    std::printf("peak RSS: %.0f MB\n", usage.ru_maxrss / 1024.0);
+    return 0;
+}

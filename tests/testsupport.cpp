@@ -1,0 +1,109 @@
+#include "testsupport.h"
+
+#include "detection/arucoadapter.h"
+
+#include <QDir>
+#include <QFile>
+#include <QTest>
+#include <QtEndian>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <unistd.h>
+
+namespace markerlabel::test {
+
+QList<DemoFrame> makeDemo(const QString &dir, bool full, quint64 seed)
+{
+    DemoOptions options;
+    options.seed = seed;
+    if (!full) {
+        options.stills = 16;
+        options.sequenceLength = 8;
+    }
+    QString error;
+    QList<DemoFrame> frames = DemoGenerator::generate(dir, options, &error);
+    if (frames.isEmpty())
+        qFatal("demo generation failed: %s", qPrintable(error));
+    return frames;
+}
+
+QString realDataDir() { return QStringLiteral(MARKERLABEL_TEST_DATA "/realdata"); }
+
+void writeBytes(const QString &path, const QByteArray &bytes)
+{
+    QFile file(path);
+    if (!file.open(QIODevice::WriteOnly) || file.write(bytes) != bytes.size())
+        qFatal("cannot write %s", qPrintable(path));
+}
+
+QByteArray encode(const cv::Mat &image, const char *extension)
+{
+    std::vector<uchar> buffer;
+    cv::imencode(extension, image, buffer);
+    return QByteArray(reinterpret_cast<const char *>(buffer.data()), qsizetype(buffer.size()));
+}
+
+QByteArray jpegWithExifOrientation(const cv::Mat &image, int orientation)
+{
+    const QByteArray jpeg = encode(image, ".jpg");
+    // APP1 "Exif": little-endian TIFF header, one IFD with one entry: Orientation (0x0112, SHORT).
+    QByteArray tiff;
+    tiff.append("II*\0", 4);
+    tiff.append("\x08\x00\x00\x00", 4);           // IFD at offset 8
+    tiff.append("\x01\x00", 2);                   // one entry
+    tiff.append("\x12\x01\x03\x00\x01\x00\x00\x00", 8);
+    tiff.append(char(orientation));
+    tiff.append("\x00\x00\x00", 3);
+    tiff.append("\x00\x00\x00\x00", 4);           // no next IFD
+    QByteArray app1("Exif\0\0", 6);
+    app1.append(tiff);
+    QByteArray segment("\xFF\xE1", 2);
+    const quint16 length = quint16(app1.size() + 2);
+    segment.append(char(length >> 8)).append(char(length & 0xFF));
+    segment.append(app1);
+    return jpeg.left(2) + segment + jpeg.mid(2);
+}
+
+namespace {
+quint32 crc32Of(const QByteArray &data)
+{
+    quint32 crc = 0xFFFFFFFFu;
+    for (char c : data) {
+        crc ^= uchar(c);
+        for (int k = 0; k < 8; ++k)
+            crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+    }
+    return ~crc;
+}
+} // namespace
+
+QByteArray pngHeaderClaiming(quint32 width, quint32 height)
+{
+    QByteArray png("\x89PNG\r\n\x1a\n", 8);
+    QByteArray ihdr("IHDR", 4);
+    const quint32 w = qToBigEndian(width), h = qToBigEndian(height);
+    ihdr.append(reinterpret_cast<const char *>(&w), 4).append(reinterpret_cast<const char *>(&h), 4);
+    ihdr.append("\x08\x02\x00\x00\x00", 5); // 8-bit RGB
+    const quint32 length = qToBigEndian(quint32(13));
+    const quint32 crc = qToBigEndian(crc32Of(ihdr));
+    png.append(reinterpret_cast<const char *>(&length), 4).append(ihdr).append(reinterpret_cast<const char *>(&crc), 4);
+    png.append(QByteArray(64, '\0')); // a little garbage where IDAT would be
+    return png;
+}
+
+cv::Mat imageWithMarker(int id, int side, int x, int y, int w, int h)
+{
+    cv::Mat image(h, w, CV_8UC1, cv::Scalar(200));
+    const int dict = *aruco::dictionaryId(QStringLiteral("DICT_ARUCO_ORIGINAL"));
+    const int quiet = side / 4;
+    const cv::Rect paper = cv::Rect(x - quiet, y - quiet, side + 2 * quiet, side + 2 * quiet) & cv::Rect(0, 0, w, h);
+    image(paper).setTo(255);
+    aruco::renderMarker(dict, id, side).copyTo(image(cv::Rect(x, y, side, side)));
+    return image;
+}
+
+bool runningAsRoot() { return ::geteuid() == 0; }
+
+} // namespace markerlabel::test

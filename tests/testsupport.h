@@ -1,0 +1,27 @@
+#pragma once
+
+// Test fixtures: demo data, bad image files, small helpers. Never used by the product.
+
+#include "demo/demogenerator.h"
+
+#include <QString>
+
+#include <opencv2/core.hpp>
+
+namespace markerlabel::test {
+
+// A small demo set (fast to render) or the full one, rendered into `dir`.
+QList<DemoFrame> makeDemo(const QString &dir, bool full = false, quint64 seed = 1);
+
+QString realDataDir();
+void writeBytes(const QString &path, const QByteArray &bytes);
+QByteArray encode(const cv::Mat &image, const char *extension);
+// A JPEG whose EXIF Orientation tag is `orientation` (1..8).
+QByteArray jpegWithExifOrientation(const cv::Mat &image, int orientation);
+// A valid-looking PNG header claiming width x height, with no pixel data behind it.
+QByteArray pngHeaderClaiming(quint32 width, quint32 height);
+// Renders DICT_ARUCO_ORIGINAL marker `id`, `side` px, on white, in a (w x h) grey image at (x, y).
+cv::Mat imageWithMarker(int id, int side, int x, int y, int w = 640, int h = 480);
+bool runningAsRoot();
+
+} // namespace markerlabel::test

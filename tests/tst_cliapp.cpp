@@ -1,0 +1,208 @@
+#include "project/projectstore.h"
+#include "testsupport.h"
+
+#include <QDir>
+#include <QFile>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
+#include <QRandomGenerator>
+#include <QTemporaryDir>
+#include <QTest>
+
+#include <csignal>
+
+using namespace markerlabel;
+
+namespace {
+struct Run {
+    int code = -1;
+    QString out;
+    QString err;
+};
+
+Run cli(const QStringList &args, int timeoutMs = 120000)
+{
+    QProcess p;
+    p.start(QStringLiteral(MARKERLABEL_CLI), args);
+    p.waitForFinished(timeoutMs);
+    return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, QString::fromUtf8(p.readAllStandardOutput()),
+            QString::fromUtf8(p.readAllStandardError())};
+}
+
+QJsonObject readJson(const QString &path)
+{
+    QFile f(path);
+    f.open(QIODevice::ReadOnly);
+    return QJsonDocument::fromJson(f.readAll()).object();
+}
+} // namespace
+
+class TestCliApp : public QObject
+{
+    Q_OBJECT
+private:
+    QTemporaryDir m_dir;
+    QString path(const QString &name) const { return m_dir.filePath(name); }
+
+private slots:
+    void initTestCase()
+    {
+        QVERIFY(m_dir.isValid());
+        const Run demo = cli({"demo", path("demo"), "--seed", "3"});
+        QCOMPARE(demo.code, 0);
+        QVERIFY(QFile::exists(path("demo/ground_truth.json")));
+    }
+
+    void usageErrorsExitWithTwo_data()
+    {
+        QTest::addColumn<QStringList>("args");
+        QTest::addColumn<QString>("messagePart");
+        QTest::newRow("no command") << QStringList{} << "Usage";
+        QTest::newRow("unknown command") << QStringList{"frobnicate"} << "unknown command";
+        QTest::newRow("unknown option") << QStringList{"annotate", "x", "--project", "p", "--bogus"} << "bogus";
+        QTest::newRow("no project") << QStringList{"annotate", "x"} << "--project";
+        QTest::newRow("no input") << QStringList{"annotate", "--project", "p.mlproj"} << "INPUT";
+        QTest::newRow("bad ids") << QStringList{"annotate", "x", "--project", "p", "--ids", "5-1"} << "backwards";
+        QTest::newRow("bad preset") << QStringList{"annotate", "x", "--project", "p", "--preset", "nope"} << "unknown preset";
+        QTest::newRow("preset and ids") << QStringList{"annotate", "x", "--project", "p", "--preset", "rcll", "--ids", "1"} << "exclude";
+        QTest::newRow("bad dictionary") << QStringList{"annotate", "x", "--project", "p", "--dictionary", "DICT_1X1"} << "DICT_1X1";
+        QTest::newRow("bad jobs") << QStringList{"annotate", "x", "--project", "p", "--jobs", "0"} << "--jobs";
+        QTest::newRow("report without out") << QStringList{"report", "--project", "p"} << "--out";
+        QTest::newRow("demo without dir") << QStringList{"demo"} << "DIR";
+    }
+    void usageErrorsExitWithTwo()
+    {
+        QFETCH(QStringList, args);
+        QFETCH(QString, messagePart);
+        const Run r = cli(args);
+        QCOMPARE(r.code, 2);
+        QVERIFY2(r.err.contains(messagePart), qPrintable(r.err));
+    }
+
+    void helpAndVersion()
+    {
+        const Run help = cli({"--help"});
+        QCOMPARE(help.code, 0);
+        for (const char *command : {"annotate", "report", "demo"})
+            QVERIFY(help.out.contains(command));
+        const Run annotateHelp = cli({"annotate", "--help"});
+        QCOMPARE(annotateHelp.code, 0);
+        for (const char *option : {"--project", "--dictionary", "--preset", "--ids", "--jobs", "--report", "--resume"})
+            QVERIFY2(annotateHelp.out.contains(option), option);
+        const Run version = cli({"--version"});
+        QCOMPARE(version.code, 0);
+        QVERIFY(version.out.contains("OpenCV"));
+    }
+
+    void annotateDemoWritesReport()
+    {
+        const Run r = cli({"annotate", path("demo"), "--project", path("demo.mlproj"), "--preset", "rcll", "--jobs", "2",
+                           "--report", path("report.json")});
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+        QVERIFY(r.err.contains("annotate:")); // plain progress lines when stderr is not a terminal
+        const QJsonObject report = readJson(path("report.json"));
+        const QJsonArray images = report.value("images").toArray();
+        QVERIFY(images.size() >= 60);
+        int labels = 0, flagged = 0;
+        for (const QJsonValue &v : images) {
+            const QJsonObject image = v.toObject();
+            QVERIFY(!image.value("file").toString().startsWith('/'));
+            QCOMPARE(image.value("width").toInt(), 1280);
+            for (const QJsonValue &lv : image.value("labels").toArray()) {
+                const QJsonObject l = lv.toObject();
+                QVERIFY(MarkerSet::preset("rcll")->allows(l.value("id").toInt()));
+                QCOMPARE(l.value("corners").toArray().size(), 4);
+                QCOMPARE(l.value("box").toArray().size(), 4);
+                ++labels;
+            }
+            if (image.value("labels").toArray().isEmpty())
+                QVERIFY(image.value("flags").toArray().contains("needs_review"));
+            flagged += image.value("flags").toArray().contains("needs_review") ? 1 : 0;
+        }
+        QVERIFY(labels > 50);
+        QVERIFY(flagged > 0 && flagged < images.size());
+        QCOMPARE(report.value("summary").toObject().value("labels").toInt(), labels);
+        QCOMPARE(report.value("detector").toObject().value("markers").toObject().value("dictionary").toString(),
+                 QStringLiteral("DICT_ARUCO_ORIGINAL"));
+
+        // `report` reproduces the same content from the project.
+        QCOMPARE(cli({"report", "--project", path("demo.mlproj"), "--out", path("again.json")}).code, 0);
+        QCOMPARE(readJson(path("again.json")).value("images"), report.value("images"));
+        const Run summary = cli({"summary", "--project", path("demo.mlproj")});
+        QCOMPARE(summary.code, 0);
+        QVERIFY(summary.out.contains(QStringLiteral("labels:        %1").arg(labels)));
+
+        // Annotating again adds nothing and keeps the labels.
+        const Run again = cli({"annotate", path("demo"), "--project", path("demo.mlproj"), "--resume"});
+        QCOMPARE(again.code, 0);
+        QVERIFY2(again.out.contains("annotated 0 frames"), qPrintable(again.out));
+    }
+
+    void badInputsAreNamedAndTheRunGoesOn()
+    {
+        QDir().mkpath(path("mixed/sub dir"));
+        test::writeBytes(path("mixed/zero.jpg"), QByteArray());
+        test::writeBytes(path("mixed/text.jpg"), "hello");
+        test::writeBytes(path("mixed/bomb.png"), test::pngHeaderClaiming(30000, 30000));
+        const QByteArray jpeg = test::encode(test::imageWithMarker(131, 120, 100, 100), ".jpg");
+        test::writeBytes(path("mixed/cut.jpg"), jpeg.left(jpeg.size() / 2));
+        test::writeBytes(path("mixed/sub dir/Ärger mit Marker.jpg"), jpeg);
+        const Run r = cli({"annotate", path("mixed"), path("nowhere.png"), "--project", path("mixed.mlproj"),
+                           "--report", path("mixed.json")});
+        QCOMPARE(r.code, 1);
+        for (const char *name : {"zero.jpg", "text.jpg", "bomb.png", "cut.jpg", "nowhere.png"})
+            QVERIFY2(r.err.contains(name), name);
+        const QJsonObject report = readJson(path("mixed.json"));
+        QCOMPARE(report.value("errors").toArray().size(), 5);
+        const QJsonArray images = report.value("images").toArray();
+        QCOMPARE(images.size(), 1);
+        QCOMPARE(images[0].toObject().value("file").toString(), QStringLiteral("sub dir/Ärger mit Marker.jpg"));
+        QCOMPARE(images[0].toObject().value("labels").toArray()[0].toObject().value("id").toInt(), 131);
+    }
+
+    void lockedProjectIsAClearError()
+    {
+        ProjectStore holder;
+        QVERIFY(holder.open(path("held.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
+        const Run r = cli({"annotate", path("demo/stills"), "--project", path("held.mlproj")});
+        QCOMPARE(r.code, 1);
+        QVERIFY2(r.err.contains("open in another process"), qPrintable(r.err));
+        holder.close();
+        ProjectStore check;
+        QVERIFY(check.open(path("held.mlproj"), ProjectStore::OpenMode::OpenExisting, nullptr));
+        QCOMPARE(check.frameCount(), 0);
+    }
+
+    // SIGKILL at random moments: the project always opens, passes its integrity check, and
+    // --resume completes the job with the same result as an uninterrupted run.
+    void killedRunsResume()
+    {
+        QRandomGenerator rng(42);
+        const QString project = path("killed.mlproj");
+        for (int round = 0; round < 3; ++round) {
+            QProcess p;
+            p.start(QStringLiteral(MARKERLABEL_CLI), {"annotate", path("demo"), "--project", project, "--resume", "--jobs", "2"});
+            QVERIFY(p.waitForStarted());
+            QTest::qWait(int(rng.bounded(50, 600)));
+            ::kill(pid_t(p.processId()), SIGKILL);
+            p.waitForFinished();
+            ProjectStore store;
+            QString error;
+            QVERIFY2(store.open(project, ProjectStore::OpenMode::OpenExisting, &error), qPrintable(error));
+            QVERIFY(store.integrityCheck(&error));
+        }
+        const Run finish = cli({"annotate", "--project", project, "--resume"});
+        QVERIFY2(finish.code == 0, qPrintable(finish.err));
+        ProjectStore killed, clean;
+        QVERIFY(killed.open(project, ProjectStore::OpenMode::OpenExisting, nullptr));
+        QVERIFY(clean.open(path("demo.mlproj"), ProjectStore::OpenMode::OpenExisting, nullptr));
+        QCOMPARE(killed.counts().done, clean.counts().done);
+        QCOMPARE(killed.counts().labels, clean.counts().labels);
+        QCOMPARE(killed.counts().pending, 0);
+    }
+};
+
+QTEST_GUILESS_MAIN(TestCliApp)
+#include "tst_cliapp.moc"

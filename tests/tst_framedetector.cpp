@@ -1,0 +1,211 @@
+#include "detection/framedetector.h"
+#include "testsupport.h"
+
+#include <QDir>
+#include <QFile>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QTemporaryDir>
+#include <QTest>
+
+using namespace markerlabel;
+
+namespace {
+double iou(const QRectF &a, const QRectF &b)
+{
+    const QRectF i = a.intersected(b);
+    const double inter = i.width() * i.height();
+    return inter / (a.width() * a.height() + b.width() * b.height() - inter);
+}
+
+std::unique_ptr<FrameDetector> detectorFor(const MarkerSet &markers)
+{
+    DetectorConfig config;
+    config.markers = markers;
+    QString error;
+    auto detector = FrameDetector::create(config, &error);
+    if (!detector)
+        qFatal("%s", qPrintable(error));
+    return detector;
+}
+} // namespace
+
+class TestFrameDetector : public QObject
+{
+    Q_OBJECT
+private:
+    QTemporaryDir m_dir;
+    QList<DemoFrame> m_demo;
+
+private slots:
+    void initTestCase()
+    {
+        QVERIFY(m_dir.isValid());
+        m_demo = test::makeDemo(m_dir.filePath("demo"), true);
+    }
+
+    void demoHasNoWrongIdsAndFindsSharpMarkers()
+    {
+        auto detector = detectorFor(*MarkerSet::preset("rcll"));
+        QHash<QString, int> truth, found;
+        int wrong = 0, ignoredForeign = 0, foreign = 0;
+        for (const DemoFrame &frame : m_demo) {
+            const FrameDetection d = detector->detectFile(1, QDir(m_dir.filePath("demo")).filePath(frame.file));
+            QVERIFY2(d.ok, qPrintable(d.error));
+            QCOMPARE(QSize(d.width, d.height), QSize(1280, 720));
+            for (const DemoMarker &m : frame.markers) {
+                if (!m.whitelisted) {
+                    ++foreign;
+                    continue;
+                }
+                ++truth[frame.condition];
+                for (const Label &l : d.labels)
+                    if (l.markerId == m.id && iou(l.box, boundingBox(m.corners)) >= 0.5)
+                        ++found[frame.condition];
+            }
+            for (const Label &l : d.labels) {
+                bool matched = false;
+                for (const DemoMarker &m : frame.markers)
+                    matched |= m.id == l.markerId && iou(l.box, boundingBox(m.corners)) >= 0.5;
+                if (!matched)
+                    ++wrong;
+                QCOMPARE(l.source, LabelSource::Aruco);
+                QCOMPARE(l.status, LabelStatus::Auto);
+                QCOMPARE(l.pass, QStringLiteral("default"));
+            }
+            for (const IgnoredMarker &m : d.ignored) {
+                QVERIFY(!MarkerSet::preset("rcll")->allows(m.markerId));
+                ++ignoredForeign;
+            }
+            if (frame.condition == QLatin1String("negative")) {
+                QVERIFY(d.labels.isEmpty());
+                QVERIFY(d.flags.contains("needs_review"));
+                QVERIFY(d.flags.contains("no_marker_found"));
+            }
+        }
+        QCOMPARE(wrong, 0);
+        QVERIFY(foreign > 0);
+        QVERIFY(ignoredForeign > 0);
+        const double sharpRecall = double(found["sharp"]) / truth["sharp"];
+        const double motionRecall = double(found["motion"]) / truth["motion"];
+        qInfo("plain OpenCV recall on demo: sharp %.2f, motion %.2f, defocus %.2f", sharpRecall, motionRecall,
+              double(found["defocus"]) / truth["defocus"]);
+        QVERIFY(sharpRecall >= 0.9);
+        QVERIFY(motionRecall < sharpRecall); // the demo has frames plain OpenCV cannot read
+    }
+
+    void realPhotoCornersMatchGroundTruth()
+    {
+        QFile file(QDir(test::realDataDir()).filePath("ground_truth.json"));
+        QVERIFY(file.open(QIODevice::ReadOnly));
+        const QJsonObject truth = QJsonDocument::fromJson(file.readAll()).object().value("singlemarkersoriginal.jpg").toObject();
+        auto detector = detectorFor(MarkerSet::fromIds("DICT_6X6_250", allMarkerIds("DICT_6X6_250")));
+        const FrameDetection d = detector->detectFile(1, QDir(test::realDataDir()).filePath("singlemarkersoriginal.jpg"));
+        QVERIFY(d.ok);
+        const QJsonArray markers = truth.value("markers").toArray();
+        QCOMPARE(d.labels.size(), markers.size());
+        for (const QJsonValue &v : markers) {
+            const int id = v.toObject().value("id").toInt();
+            const auto it = std::find_if(d.labels.cbegin(), d.labels.cend(), [&](const Label &l) { return l.markerId == id; });
+            QVERIFY2(it != d.labels.cend(), qPrintable(QString::number(id)));
+            const QJsonArray corners = v.toObject().value("corners").toArray();
+            for (int i = 0; i < 4; ++i) {
+                const QPointF expected(corners[i].toArray()[0].toDouble(), corners[i].toArray()[1].toDouble());
+                QVERIFY((it->corners[i] - expected).manhattanLength() < 4);
+            }
+        }
+    }
+
+    void whitelistDecidesLabelOrIgnored_data()
+    {
+        QTest::addColumn<QString>("ids");
+        QTest::addColumn<int>("labels");
+        QTest::addColumn<int>("ignored");
+        QTest::newRow("whitelisted") << "100" << 1 << 0;
+        QTest::newRow("whole dictionary") << "0-1023" << 1 << 0;
+        QTest::newRow("not whitelisted") << "1,2,3" << 0 << 1;
+    }
+    void whitelistDecidesLabelOrIgnored()
+    {
+        QFETCH(QString, ids);
+        QFETCH(int, labels);
+        QFETCH(int, ignored);
+        auto detector = detectorFor(MarkerSet::fromIds("DICT_ARUCO_ORIGINAL", *MarkerSet::parseIdList(ids)));
+        const FrameDetection d = detector->detectFile(7, QDir(test::realDataDir()).filePath("aruco_test_img_01.jpg"));
+        QVERIFY(d.ok);
+        QCOMPARE(d.labels.size(), labels);
+        QCOMPARE(d.ignored.size(), ignored);
+        if (labels) {
+            QCOMPARE(d.labels[0].markerId, 100);
+            QCOMPARE(d.labels[0].frameId, 7);
+            QVERIFY(d.labels[0].box.width() > 80);
+        } else {
+            QCOMPARE(d.ignored[0].markerId, 100);
+            QVERIFY(d.flags.contains("ignored_marker"));
+        }
+    }
+
+    void smallMarkersAndBorders_data()
+    {
+        QTest::addColumn<int>("side");
+        QTest::addColumn<int>("x");
+        QTest::addColumn<int>("labels");
+        QTest::addColumn<bool>("atBorder");
+        QTest::newRow("large") << 120 << 200 << 1 << false;
+        QTest::newRow("below minimum side") << 14 << 200 << 0 << false;
+        QTest::newRow("touching the edge") << 120 << 1 << 1 << true;
+    }
+    void smallMarkersAndBorders()
+    {
+        QFETCH(int, side);
+        QFETCH(int, x);
+        QFETCH(int, labels);
+        QFETCH(bool, atBorder);
+        const QString file = m_dir.filePath(QStringLiteral("synthetic-%1-%2.png").arg(side).arg(x));
+        test::writeBytes(file, test::encode(test::imageWithMarker(101, side, x, 150), ".png"));
+        auto detector = detectorFor(*MarkerSet::preset("rcll"));
+        const FrameDetection d = detector->detectFile(1, file);
+        QVERIFY(d.ok);
+        QCOMPARE(d.labels.size(), labels);
+        QCOMPARE(d.flags.contains("marker_at_border"), atBorder);
+        QCOMPARE(d.flags.contains("needs_review"), labels == 0 || atBorder);
+        QVERIFY(d.sharpness > 0);
+        QCOMPARE(d.signature.size(), 32 * 18);
+    }
+
+    void unknownDictionaryIsAnError()
+    {
+        DetectorConfig config;
+        config.markers = MarkerSet::fromIds("DICT_9X9_7", {1});
+        QString error;
+        QVERIFY(!FrameDetector::create(config, &error));
+        QVERIFY(error.contains("DICT_9X9_7") && error.contains("DICT_ARUCO_ORIGINAL"));
+        QVERIFY(isKnownDictionary("dict_6x6_250"));
+        QCOMPARE(allMarkerIds("DICT_4X4_50").size(), 50);
+    }
+
+    void unreadableFileIsAFailedFrame()
+    {
+        test::writeBytes(m_dir.filePath("broken.jpg"), "garbage");
+        const FrameDetection d = detectorFor(*MarkerSet::preset("rcll"))->detectFile(3, m_dir.filePath("broken.jpg"));
+        QVERIFY(!d.ok);
+        QCOMPARE(d.frameId, 3);
+        QVERIFY(!d.error.isEmpty());
+    }
+
+    void configRoundTrip()
+    {
+        DetectorConfig config;
+        config.markers = *MarkerSet::preset("rcll");
+        config.minMarkerSide = 33;
+        const std::optional<DetectorConfig> back = DetectorConfig::fromJson(config.toJson());
+        QVERIFY(back);
+        QCOMPARE(back->minMarkerSide, 33);
+        QCOMPARE(back->markers, config.markers);
+        QCOMPARE(config.toJson().value("opencv").toString(), openCvVersion());
+    }
+};
+
+QTEST_GUILESS_MAIN(TestFrameDetector)
+#include "tst_framedetector.moc"

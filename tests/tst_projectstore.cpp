@@ -1,0 +1,279 @@
+#include "project/projectstore.h"
+#include "testsupport.h"
+
+#include <QDir>
+#include <QFile>
+#include <QSqlDatabase>
+#include <QSqlQuery>
+#include <QTemporaryDir>
+#include <QTest>
+
+using namespace markerlabel;
+
+namespace {
+QByteArray readAll(const QString &path)
+{
+    QFile f(path);
+    f.open(QIODevice::ReadOnly);
+    return f.readAll();
+}
+
+FrameDetection detectionWithLabel(qint64 frameId, int markerId)
+{
+    FrameDetection d;
+    d.frameId = frameId;
+    d.ok = true;
+    d.width = 640;
+    d.height = 480;
+    d.sharpness = 123.5;
+    Label l;
+    l.markerId = markerId;
+    l.classIndex = 0;
+    l.corners = {QPointF(10, 10), QPointF(50, 12), QPointF(48, 52), QPointF(9, 50)};
+    l.box = boundingBox(l.corners);
+    l.pass = QStringLiteral("default");
+    d.labels.append(l);
+    d.flags = {QStringLiteral("needs_review"), QStringLiteral("low_sharpness")};
+    return d;
+}
+} // namespace
+
+class TestProjectStore : public QObject
+{
+    Q_OBJECT
+private slots:
+    void createWriteReopen()
+    {
+        QTemporaryDir dir;
+        const QString file = dir.filePath("p.mlproj");
+        qint64 frameId = 0;
+        {
+            ProjectStore store;
+            QString error;
+            QVERIFY2(store.open(file, ProjectStore::OpenMode::CreateIfMissing, &error), qPrintable(error));
+            QVERIFY(store.setMarkerSet(*MarkerSet::preset("rcll")));
+            QCOMPARE(store.addFrames({{dir.filePath("images/a.jpg"), "a.jpg", "", -1},
+                                      {dir.filePath("images/b.jpg"), "b.jpg", "", -1}}),
+                     2);
+            QCOMPARE(store.addFrames({{dir.filePath("images/a.jpg"), "a.jpg", "", -1}}), 0); // no duplicates
+            frameId = store.frames().first().id;
+            QVERIFY(store.saveDetection(detectionWithLabel(frameId, 101)));
+        }
+        ProjectStore store;
+        QVERIFY(store.open(file, ProjectStore::OpenMode::OpenExisting, nullptr));
+        QCOMPARE(store.frameCount(), 2);
+        const Frame f = *store.frame(frameId);
+        QCOMPARE(f.path, QStringLiteral("images/a.jpg")); // relative to the project
+        QCOMPARE(f.detectState, DetectState::Done);
+        QCOMPARE(f.sharpness, 123.5);
+        QCOMPARE(f.flags, (QStringList{"needs_review", "low_sharpness"}));
+        QCOMPARE(f.labelCount, 1);
+        const QList<Label> labels = store.labels(frameId);
+        QCOMPARE(labels.size(), 1);
+        QCOMPARE(labels[0].markerId, 101);
+        QCOMPARE(labels[0].corners[2], QPointF(48, 52));
+        QCOMPARE(labels[0].source, LabelSource::Aruco);
+        QCOMPARE(labels[0].status, LabelStatus::Auto);
+        QVERIFY(!labels[0].createdAt.isEmpty());
+        QCOMPARE(store.markerSet()->classes().size(), 28);
+        QVERIFY(store.integrityCheck());
+        QCOMPARE(store.counts().needsReview, 1);
+    }
+
+    void pathsStayValidWhenTheFolderMoves()
+    {
+        QTemporaryDir dir;
+        QDir().mkpath(dir.filePath("old/images"));
+        {
+            ProjectStore store;
+            QVERIFY(store.open(dir.filePath("old/p.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
+            store.addFrames({{dir.filePath("old/images/x.jpg"), "x.jpg", "", -1}});
+        }
+        QVERIFY(QDir().rename(dir.filePath("old"), dir.filePath("new")));
+        ProjectStore store;
+        QVERIFY(store.open(dir.filePath("new/p.mlproj"), ProjectStore::OpenMode::OpenExisting, nullptr));
+        QCOMPARE(store.absolutePath(store.frames().first().path), dir.filePath("new/images/x.jpg"));
+    }
+
+    void redetectionKeepsHumanLabels()
+    {
+        QTemporaryDir dir;
+        ProjectStore store;
+        QVERIFY(store.open(dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
+        store.addFrames({{dir.filePath("a.jpg"), "a.jpg", "", -1}, {dir.filePath("b.jpg"), "b.jpg", "", -1}});
+        const QList<Frame> frames = store.frames();
+        QVERIFY(store.saveDetection(detectionWithLabel(frames[0].id, 101)));
+        QVERIFY(store.saveDetection(detectionWithLabel(frames[1].id, 102)));
+        QVERIFY(store.setReviewState(frames[1].id, ReviewState::Reviewed));
+        // Only untouched frames are offered for re-annotation, and a second save replaces, not adds.
+        const QList<Frame> again = store.framesToAnnotate(true);
+        QCOMPARE(again.size(), 1);
+        QCOMPARE(again[0].id, frames[0].id);
+        QVERIFY(store.framesToAnnotate(false).isEmpty());
+        QVERIFY(store.saveDetection(detectionWithLabel(frames[0].id, 103)));
+        QCOMPARE(store.labels(frames[0].id).size(), 1);
+        QCOMPARE(store.labels(frames[0].id)[0].markerId, 103);
+    }
+
+    void failedWriteLeavesNothingHalfDone()
+    {
+        QTemporaryDir dir;
+        ProjectStore store;
+        QVERIFY(store.open(dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
+        store.addFrames({{dir.filePath("a.jpg"), "a.jpg", "", -1}});
+        const qint64 id = store.frames().first().id;
+        QVERIFY(store.saveDetection(detectionWithLabel(id, 101)));
+        // The second detection in the batch names a frame that does not exist: all of it rolls back.
+        QVERIFY(!store.saveDetections({detectionWithLabel(id, 104), detectionWithLabel(id + 99, 105)}));
+        QVERIFY(!store.lastError().isEmpty());
+        QCOMPARE(store.labels(id).size(), 1);
+        QCOMPARE(store.labels(id)[0].markerId, 101);
+    }
+
+    void secondOpenerIsRefused()
+    {
+        QTemporaryDir dir;
+        const QString file = dir.filePath("p.mlproj");
+        ProjectStore first;
+        QVERIFY(first.open(file, ProjectStore::OpenMode::CreateIfMissing, nullptr));
+        ProjectStore second;
+        QString error;
+        QVERIFY(!second.open(file, ProjectStore::OpenMode::OpenExisting, &error));
+        QVERIFY2(error.contains(QLatin1String("open in another process")), qPrintable(error));
+        first.close();
+        QVERIFY(second.open(file, ProjectStore::OpenMode::OpenExisting, &error));
+    }
+
+    void badFilesAreRefusedAndLeftUnchanged_data()
+    {
+        QTest::addColumn<QByteArray>("bytes");
+        QTest::addColumn<QString>("messagePart");
+        QTest::newRow("garbage") << QByteArray("this is not a database at all, just text\n").repeated(50)
+                                 << "not an SQLite file";
+        QTest::newRow("truncated sqlite") << QByteArray("SQLite format 3\0", 16) + QByteArray(100, '\x01')
+                                          << "damaged";
+    }
+    void badFilesAreRefusedAndLeftUnchanged()
+    {
+        QFETCH(QByteArray, bytes);
+        QFETCH(QString, messagePart);
+        QTemporaryDir dir;
+        const QString file = dir.filePath("bad.mlproj");
+        test::writeBytes(file, bytes);
+        ProjectStore store;
+        QString error;
+        QVERIFY(!store.open(file, ProjectStore::OpenMode::CreateIfMissing, &error));
+        QVERIFY2(error.contains(messagePart) && error.contains(file), qPrintable(error));
+        QCOMPARE(readAll(file), bytes);
+    }
+
+    void foreignSqliteIsRefused()
+    {
+        QTemporaryDir dir;
+        const QString file = dir.filePath("other.sqlite");
+        {
+            QSqlDatabase db = QSqlDatabase::addDatabase("QSQLITE", "foreign");
+            db.setDatabaseName(file);
+            QVERIFY(db.open());
+            QSqlQuery(db).exec("CREATE TABLE t(x)");
+            db.close();
+        }
+        QSqlDatabase::removeDatabase("foreign");
+        const QByteArray before = readAll(file);
+        ProjectStore store;
+        QString error;
+        QVERIFY(!store.open(file, ProjectStore::OpenMode::OpenExisting, &error));
+        QVERIFY2(error.contains(QLatin1String("not a MarkerLabel project")), qPrintable(error));
+        QCOMPARE(readAll(file), before);
+    }
+
+    void newerSchemaIsRefusedUnchanged()
+    {
+        QTemporaryDir dir;
+        const QString file = dir.filePath("future.mlproj");
+        {
+            ProjectStore store;
+            QVERIFY(store.open(file, ProjectStore::OpenMode::CreateIfMissing, nullptr));
+        }
+        {
+            QSqlDatabase db = QSqlDatabase::addDatabase("QSQLITE", "future");
+            db.setDatabaseName(file);
+            QVERIFY(db.open());
+            QSqlQuery(db).exec(QStringLiteral("PRAGMA user_version=%1").arg(ProjectStore::kSchemaVersion + 1));
+            db.close();
+        }
+        QSqlDatabase::removeDatabase("future");
+        const QByteArray before = readAll(file);
+        ProjectStore store;
+        QString error;
+        QVERIFY(!store.open(file, ProjectStore::OpenMode::OpenExisting, &error));
+        QVERIFY2(error.contains(QLatin1String("newer")), qPrintable(error));
+        QCOMPARE(readAll(file), before);
+    }
+
+    void olderSchemaMigratesWithBackup()
+    {
+        QTemporaryDir dir;
+        const QString file = dir.filePath("old.mlproj");
+        QString error;
+        QVERIFY2(ProjectStore::createAtVersion(file, 1, &error), qPrintable(error));
+        {
+            QSqlDatabase db = QSqlDatabase::addDatabase("QSQLITE", "v1");
+            db.setDatabaseName(file);
+            QVERIFY(db.open());
+            QVERIFY(QSqlQuery(db).exec("INSERT INTO frames(path, display_name) VALUES('a.jpg', 'a.jpg')"));
+            db.close();
+        }
+        QSqlDatabase::removeDatabase("v1");
+        ProjectStore store;
+        QVERIFY2(store.open(file, ProjectStore::OpenMode::OpenExisting, &error), qPrintable(error));
+        QCOMPARE(store.frameCount(), 1);
+        QVERIFY(QFile::exists(store.migrationBackup()));
+        QVERIFY(store.ignoredMarkers(store.frames().first().id).isEmpty()); // v2 table exists
+        QVERIFY(store.integrityCheck());
+        ProjectStore backup;
+        QVERIFY(backup.open(store.migrationBackup(), ProjectStore::OpenMode::OpenExisting, &error));
+    }
+
+    void unusableLocations_data()
+    {
+        QTest::addColumn<QString>("relative");
+        QTest::addColumn<QString>("messagePart");
+        QTest::newRow("missing folder") << "no/such/folder/p.mlproj" << "does not exist";
+        QTest::newRow("file as folder") << "plain.txt/p.mlproj" << "does not exist";
+        QTest::newRow("folder as project") << "." << "not a file";
+    }
+    void unusableLocations()
+    {
+        QFETCH(QString, relative);
+        QFETCH(QString, messagePart);
+        QTemporaryDir dir;
+        test::writeBytes(dir.filePath("plain.txt"), "x");
+        ProjectStore store;
+        QString error;
+        QVERIFY(!store.open(dir.filePath(relative), ProjectStore::OpenMode::CreateIfMissing, &error));
+        QVERIFY2(error.contains(messagePart), qPrintable(error));
+    }
+
+    void readOnlyLocation()
+    {
+        // /proc refuses new files even to root.
+        ProjectStore store;
+        QString error;
+        QVERIFY(!store.open("/proc/markerlabel-test.mlproj", ProjectStore::OpenMode::CreateIfMissing, &error));
+        QVERIFY2(error.contains(QLatin1String("/proc")), qPrintable(error));
+    }
+
+    void openExistingDoesNotCreate()
+    {
+        QTemporaryDir dir;
+        ProjectStore store;
+        QString error;
+        QVERIFY(!store.open(dir.filePath("missing.mlproj"), ProjectStore::OpenMode::OpenExisting, &error));
+        QVERIFY(error.contains(QLatin1String("does not exist")));
+        QVERIFY(!QFile::exists(dir.filePath("missing.mlproj")));
+    }
+};
+
+QTEST_GUILESS_MAIN(TestProjectStore)
+#include "tst_projectstore.moc"
