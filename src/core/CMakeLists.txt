@@ -11,6 +11,8 @@ qt_add_library(markerlabel_core STATIC
     detection/framedetector.h detection/framedetector.cpp
     review/sequencebuilder.h review/sequencebuilder.cpp
     review/framelistmodel.h review/framelistmodel.cpp
+    review/reviewsession.h review/reviewsession.cpp
+    media/framecache.h media/framecache.cpp
     jobs/annotatejob.h jobs/annotatejob.cpp
     demo/demogenerator.h demo/demogenerator.cpp
 )

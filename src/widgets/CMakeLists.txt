@@ -2,6 +2,11 @@
 qt_add_library(markerlabel_widgets STATIC
     mainwindow.h mainwindow.cpp
     canvas/framecanvas.h canvas/framecanvas.cpp
+    canvas/labelitem.h canvas/labelitem.cpp
+    dialogs/idpicker.h dialogs/idpicker.cpp
+    dialogs/settingsdialog.h dialogs/settingsdialog.cpp
+    helpoverlay.h helpoverlay.cpp
+    shortcuts.h shortcuts.cpp
 )
 set_target_properties(markerlabel_widgets PROPERTIES AUTOUIC_SEARCH_PATHS ${PROJECT_SOURCE_DIR}/ui)
 target_include_directories(markerlabel_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

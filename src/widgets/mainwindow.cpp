@@ -1,13 +1,65 @@
 #include "mainwindow.h"
 
 #include "canvas/framecanvas.h"
+#include "detection/framedetector.h"
+#include "dialogs/idpicker.h"
+#include "dialogs/settingsdialog.h"
+#include "helpoverlay.h"
+#include "jobs/annotatejob.h"
 #include "media/imageio.h"
+#include "review/reviewsession.h"
+#include "shortcuts.h"
 #include "ui_mainwindow.h"
 
+#include <QCloseEvent>
+#include <QDragEnterEvent>
 #include <QFileDialog>
+#include <QJsonDocument>
+#include <QKeyEvent>
 #include <QMessageBox>
+#include <QMimeData>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSettings>
+#include <QThread>
+#include <QtConcurrent/QtConcurrentRun>
 
 namespace markerlabel {
+
+namespace {
+constexpr int kMaxRecent = 8;
+
+struct FilterEntry {
+    FrameFilter filter;
+    const char *text;
+};
+const FilterEntry filterEntries[] = {
+    {FrameFilter::All, QT_TRANSLATE_NOOP("MainWindow", "All frames")},
+    {FrameFilter::NeedsReview, QT_TRANSLATE_NOOP("MainWindow", "Needs review")},
+    {FrameFilter::Unreviewed, QT_TRANSLATE_NOOP("MainWindow", "Unreviewed")},
+    {FrameFilter::HasSuggestions, QT_TRANSLATE_NOOP("MainWindow", "Has suggestions")},
+    {FrameFilter::Accepted, QT_TRANSLATE_NOOP("MainWindow", "Accepted")},
+    {FrameFilter::Manual, QT_TRANSLATE_NOOP("MainWindow", "Manual labels")},
+    {FrameFilter::Negatives, QT_TRANSLATE_NOOP("MainWindow", "Negatives")},
+    {FrameFilter::Excluded, QT_TRANSLATE_NOOP("MainWindow", "Excluded")},
+    {FrameFilter::HardExamples, QT_TRANSLATE_NOOP("MainWindow", "Hard examples")},
+};
+
+Corners cornersOf(const QRectF &box)
+{
+    return {box.topLeft(), box.topRight(), box.bottomRight(), box.bottomLeft()};
+}
+
+DetectorConfig detectorConfigOf(const ProjectStore &store)
+{
+    DetectorConfig config;
+    if (const std::optional<QString> stored = store.setting(QStringLiteral("detector")))
+        if (auto parsed = DetectorConfig::fromJson(QJsonDocument::fromJson(stored->toUtf8()).object()))
+            config = *parsed;
+    config.markers = store.markerSet().value_or(*MarkerSet::preset(QStringLiteral("rcll")));
+    return config;
+}
+} // namespace
 
 MainWindow::MainWindow(QWidget *parent)
     : QMainWindow(parent)
@@ -19,36 +71,581 @@ MainWindow::MainWindow(QWidget *parent)
     m_canvas->setObjectName(QStringLiteral("frameCanvas"));
     m_ui->canvasLayout->addWidget(m_canvas, 1);
     m_ui->splitter->setStretchFactor(1, 1);
-    m_ui->splitter->setSizes({260, 1020});
+    m_ui->splitter->setSizes({280, 1000});
     m_ui->frameList->setModel(&m_frames);
+    m_help = new HelpOverlay(this);
+
+    m_progress = new QProgressBar(this);
+    m_progress->setObjectName(QStringLiteral("progress"));
+    m_progress->setMaximumWidth(240);
+    m_cancel = new QPushButton(tr("Cancel"), this);
+    m_cancel->setObjectName(QStringLiteral("cancelButton"));
+    statusBar()->addPermanentWidget(m_progress);
+    statusBar()->addPermanentWidget(m_cancel);
+    clearBusy();
+    connect(m_cancel, &QPushButton::clicked, this, &MainWindow::cancelBackgroundWork);
+
+    for (const FilterEntry &e : filterEntries)
+        m_ui->filterCombo->addItem(tr(e.text), int(e.filter));
+    m_ui->sortCombo->addItem(tr("Import order"), int(FrameSort::ImportOrder));
+    m_ui->sortCombo->addItem(tr("Name"), int(FrameSort::Name));
+    m_ui->sortCombo->addItem(tr("Sequence"), int(FrameSort::Sequence));
+    m_ui->sortCombo->addItem(tr("Sharpness (blurriest first)"), int(FrameSort::Sharpness));
+    connect(m_ui->filterCombo, &QComboBox::activated, this, [this](int index) {
+        m_frames.setFilter(FrameFilter(m_ui->filterCombo->itemData(index).toInt()));
+        if (m_frames.rowCount() > 0)
+            m_ui->frameList->setCurrentIndex(m_frames.index(0));
+        else
+            showRow(-1);
+    });
+    connect(m_ui->sortCombo, &QComboBox::activated, this, [this](int index) {
+        const qint64 keep = m_currentFrameId;
+        m_frames.setSort(FrameSort(m_ui->sortCombo->itemData(index).toInt()));
+        goToFrame(keep);
+    });
     connect(m_ui->frameList->selectionModel(), &QItemSelectionModel::currentChanged, this,
-            [this](const QModelIndex &current) { showFrameAt(current); });
+            [this](const QModelIndex &current) { showRow(current.isValid() ? current.row() : -1); });
+
+    connect(m_canvas, &FrameCanvas::labelMoved, this, [this](qint64 id, const Corners &corners) {
+        if (m_session)
+            m_session->moveLabel(id, corners);
+    });
+    connect(m_canvas, &FrameCanvas::boxDrawn, this, &MainWindow::onBoxDrawn);
+    connect(m_canvas, &FrameCanvas::labelActivated, this, &MainWindow::pickIdForSelected);
+    connect(m_canvas, &FrameCanvas::selectionChanged, this, [this] { m_typedId.clear(); });
+
     connect(m_ui->actionOpen, &QAction::triggered, this, &MainWindow::chooseProject);
+    connect(m_ui->actionImportFolder, &QAction::triggered, this, [this] { chooseImport(false); });
+    connect(m_ui->actionImportVideo, &QAction::triggered, this, [this] { chooseImport(true); });
+    connect(m_ui->actionAnnotate, &QAction::triggered, this, &MainWindow::annotatePending);
+    connect(m_ui->actionSettings, &QAction::triggered, this, [this] {
+        auto *dialog = new SettingsDialog(this);
+        dialog->setAttribute(Qt::WA_DeleteOnClose);
+        connect(dialog, &QDialog::accepted, this, &MainWindow::applyShortcuts);
+        dialog->open();
+    });
     connect(m_ui->actionQuit, &QAction::triggered, this, &QWidget::close);
+    m_recentMenu = new QMenu(tr("Open &Recent"), this);
+    m_ui->menuFile->insertMenu(m_ui->actionImportFolder, m_recentMenu);
+    rebuildRecentMenu();
+
+    buildActions();
+    applyShortcuts();
+
+    // Digits typed anywhere in the window go to the selected label's ID.
+    m_ui->frameList->installEventFilter(this);
+    m_canvas->installEventFilter(this);
+    m_canvas->viewport()->installEventFilter(this);
+    m_ui->filterCombo->installEventFilter(this);
+    m_ui->sortCombo->installEventFilter(this);
+
+    m_countsTimer.setSingleShot(true);
+    m_countsTimer.setInterval(150);
+    connect(&m_countsTimer, &QTimer::timeout, this, &MainWindow::updateFilterCounts);
+    connect(&m_importWatcher, &QFutureWatcher<ImportResult>::finished, this, &MainWindow::onImportFinished);
 }
 
-MainWindow::~MainWindow() = default;
+MainWindow::~MainWindow()
+{
+    cancelBackgroundWork();
+    m_importWatcher.waitForFinished();
+}
+
+QAction *MainWindow::reviewAction(const QString &name) const { return m_actions.value(name); }
+
+void MainWindow::buildActions()
+{
+    const QHash<QString, std::function<void()>> handlers{
+        {"accept_next", [this] { acceptAndNext(); }},
+        {"next", [this] { step(1); }},
+        {"previous", [this] { step(-1); }},
+        {"next_flagged", [this] { nextFlagged(); }},
+        {"next_label", [this] { m_canvas->selectNextLabel(1); }},
+        {"previous_label", [this] { m_canvas->selectNextLabel(-1); }},
+        {"pick_id", [this] { pickIdForSelected(); }},
+        {"delete_label", [this] {
+             if (m_session && m_canvas->selectedLabelId())
+                 m_session->deleteLabel(m_canvas->selectedLabelId());
+         }},
+        {"reject_label", [this] {
+             if (m_session && m_canvas->selectedLabelId())
+                 m_session->rejectLabel(m_canvas->selectedLabelId());
+         }},
+        {"draw_box", [this] {
+             if (m_currentFrameId) {
+                 m_canvas->setDrawMode(true);
+                 showMessage(tr("Drag a box around the marker; then pick its ID."));
+             }
+         }},
+        {"accept_suggestions", [this] {
+             if (m_session && m_currentFrameId && !m_session->acceptSuggestions(m_currentFrameId))
+                 showMessage(tr("No suggestions in this frame."));
+         }},
+        {"mark_negative", [this] {
+             if (m_session && m_currentFrameId)
+                 m_session->setFrameState(m_currentFrameId, ReviewState::Negative);
+         }},
+        {"mark_excluded", [this] {
+             if (m_session && m_currentFrameId)
+                 m_session->setFrameState(m_currentFrameId, ReviewState::Excluded);
+         }},
+        {"undo", [this] {
+             if (m_session)
+                 withUndoNavigation([this] { m_session->undoStack()->undo(); });
+         }},
+        {"redo", [this] {
+             if (m_session)
+                 withUndoNavigation([this] { m_session->undoStack()->redo(); });
+         }},
+        {"toggle_labels", [this] { m_canvas->setLabelsVisible(!m_canvas->labelsVisible()); }},
+        {"fit", [this] { m_canvas->fitToWindow(); }},
+        {"actual_size", [this] { m_canvas->zoomActualSize(); }},
+        {"hard_examples", [this] {
+             m_ui->sortCombo->setCurrentIndex(m_ui->sortCombo->findData(int(FrameSort::Sharpness)));
+             m_frames.setSort(FrameSort::Sharpness);
+             setFilter(FrameFilter::HardExamples);
+         }},
+        {"help", [this] { m_help->toggle(); }},
+    };
+    const QStringList viewActions{"toggle_labels", "fit", "actual_size", "hard_examples", "help"};
+    for (const ShortcutSpec &spec : Shortcuts::specs()) {
+        auto *action = new QAction(spec.text, this);
+        action->setObjectName(spec.name);
+        action->setShortcutContext(Qt::WindowShortcut);
+        connect(action, &QAction::triggered, this, handlers.value(spec.name));
+        addAction(action);
+        (viewActions.contains(spec.name) ? m_ui->menuView : m_ui->menuEdit)->addAction(action);
+        m_actions.insert(spec.name, action);
+    }
+}
+
+void MainWindow::applyShortcuts()
+{
+    for (const ShortcutSpec &spec : Shortcuts::specs())
+        m_actions.value(spec.name)->setShortcuts(Shortcuts::keys(spec.name));
+}
+
+void MainWindow::withUndoNavigation(const std::function<void()> &work)
+{
+    m_navigateOnChange = true;
+    work();
+    m_navigateOnChange = false;
+}
 
 bool MainWindow::openProject(const QString &file, QString *error)
 {
+    cancelBackgroundWork();
+    m_session.reset();
+    m_frames.setStore(nullptr);
+    m_images.clear();
     QString message;
     if (!m_store.open(file, ProjectStore::OpenMode::OpenExisting, &message)) {
         if (error)
             *error = message;
-        statusBar()->showMessage(message);
+        showMessage(message, true);
         return false;
     }
-    m_markers = m_store.markerSet().value_or(MarkerSet());
-    m_frames.reload(m_store);
+    m_session = std::make_unique<ReviewSession>(&m_store);
+    connect(m_session.get(), &ReviewSession::frameChanged, this, &MainWindow::onFrameChanged);
+    connect(m_session.get(), &ReviewSession::editFailed, this, [this](const QString &m) { showMessage(m, true); });
+    m_frames.setStore(&m_store);
+    updateFilterCounts();
     setWindowTitle(tr("%1 — MarkerLabel").arg(QFileInfo(file).fileName()));
+    addRecent(m_store.filePath());
     const ProjectCounts counts = m_store.counts();
-    statusBar()->showMessage(tr("%1 frames, %2 labels, %3 need review")
-                                 .arg(counts.frames)
-                                 .arg(counts.labels)
-                                 .arg(counts.needsReview));
+    showMessage(tr("%1 frames, %2 labels, %3 need review").arg(counts.frames).arg(counts.labels).arg(counts.needsReview));
     if (m_frames.rowCount() > 0)
         m_ui->frameList->setCurrentIndex(m_frames.index(0));
+    else
+        showRow(-1);
     return true;
+}
+
+bool MainWindow::openPath(const QString &path, QString *error)
+{
+    const QFileInfo info(path);
+    if (info.suffix().compare(QLatin1String("mlproj"), Qt::CaseInsensitive) == 0)
+        return openProject(path, error);
+    if (!info.exists()) {
+        const QString message = tr("%1 does not exist").arg(path);
+        if (error)
+            *error = message;
+        showMessage(message, true);
+        return false;
+    }
+    const QString base = info.isDir() ? info.absoluteFilePath() : QDir(info.absolutePath()).filePath(info.completeBaseName());
+    const QString project = base + QStringLiteral(".mlproj");
+    if (!QFileInfo::exists(project)) {
+        ProjectStore fresh;
+        QString message;
+        if (!fresh.open(project, ProjectStore::OpenMode::CreateIfMissing, &message)
+            || !fresh.setMarkerSet(*MarkerSet::preset(QStringLiteral("rcll")))) {
+            if (error)
+                *error = message;
+            showMessage(message, true);
+            return false;
+        }
+    }
+    if (!openProject(project, error))
+        return false;
+    importAndAnnotate({info.absoluteFilePath()});
+    return true;
+}
+
+bool MainWindow::isBusy() const { return m_importWatcher.isRunning() || (m_annotate && m_annotate->isRunning()); }
+
+void MainWindow::cancelBackgroundWork()
+{
+    if (m_importCancel)
+        m_importCancel->store(true);
+    if (m_annotate && m_annotate->isRunning())
+        m_annotate->cancel();
+}
+
+void MainWindow::importAndAnnotate(const QStringList &inputs)
+{
+    if (!m_store.isOpen() || isBusy()) {
+        showMessage(isBusy() ? tr("Still working; wait or cancel first.") : tr("Open a project first."), true);
+        return;
+    }
+    ImportOptions options;
+    options.framesDir = m_store.framesDir();
+    options.skipDir = m_store.framesDir();
+    m_importCancel = std::make_shared<std::atomic<bool>>(false);
+    auto cancel = m_importCancel;
+    setBusy(tr("Importing"), 0, 0);
+    QPointer<MainWindow> self(this);
+    m_importWatcher.setFuture(QtConcurrent::run([options, inputs, cancel, self] {
+        return Importer(options).collect(inputs, [cancel, self](int done, int total, const QString &) {
+            QMetaObject::invokeMethod(
+                self.data(), [self, done, total] {
+                    if (self)
+                        self->setBusy(tr("Importing"), done, total);
+                },
+                Qt::QueuedConnection);
+            return !cancel->load();
+        });
+    }));
+}
+
+void MainWindow::onImportFinished()
+{
+    const ImportResult result = m_importWatcher.result();
+    QString error;
+    const int added = m_store.addFrames(result.frames, &error);
+    if (!error.isEmpty())
+        showMessage(error, true);
+    if (!result.problems.isEmpty()) {
+        QStringList lines;
+        for (const ImportProblem &p : result.problems)
+            lines << QStringLiteral("%1: %2").arg(p.file, p.message);
+        showMessage(tr("%1 inputs could not be imported: %2").arg(result.problems.size()).arg(lines.join(QStringLiteral("; "))), true);
+    }
+    m_frames.refresh();
+    updateFilterCounts();
+    if (result.cancelled) {
+        clearBusy();
+        showMessage(tr("Import cancelled after %1 new frames.").arg(added));
+        emit backgroundWorkFinished();
+        return;
+    }
+    annotatePending();
+}
+
+void MainWindow::annotatePending()
+{
+    if (!m_store.isOpen() || (m_annotate && m_annotate->isRunning()))
+        return;
+    QString error;
+    std::shared_ptr<const FrameDetector> detector = FrameDetector::create(detectorConfigOf(m_store), &error);
+    if (!detector) {
+        showMessage(error, true);
+        clearBusy();
+        emit backgroundWorkFinished();
+        return;
+    }
+    m_annotate = std::make_unique<AnnotateJob>(&m_store, detector, m_store.framesToAnnotate(false),
+                                               QThread::idealThreadCount());
+    connect(m_annotate.get(), &AnnotateJob::progress, this,
+            [this](int done, int total) { setBusy(tr("Annotating"), done, total); });
+    connect(m_annotate.get(), &AnnotateJob::finished, this, &MainWindow::onAnnotateFinished, Qt::QueuedConnection);
+    m_annotate->start();
+}
+
+void MainWindow::onAnnotateFinished()
+{
+    const AnnotateSummary summary = m_annotate->summary();
+    clearBusy();
+    const qint64 keep = m_currentFrameId;
+    m_frames.refresh();
+    updateFilterCounts();
+    if (keep)
+        goToFrame(keep);
+    if (!m_currentFrameId && m_frames.rowCount() > 0)
+        m_ui->frameList->setCurrentIndex(m_frames.index(0));
+    if (!summary.storeError.isEmpty())
+        showMessage(summary.storeError, true);
+    else
+        showMessage(tr("Annotated %1 frames (%2 labels, %3 failed)%4")
+                        .arg(summary.processed)
+                        .arg(summary.labels)
+                        .arg(summary.failed)
+                        .arg(summary.cancelled ? tr("; cancelled, run Annotate again to finish") : QString()));
+    emit backgroundWorkFinished();
+}
+
+void MainWindow::setBusy(const QString &what, int done, int total)
+{
+    m_progress->setVisible(true);
+    m_cancel->setVisible(true);
+    m_progress->setRange(0, std::max(0, total));
+    m_progress->setValue(done);
+    m_progress->setFormat(QStringLiteral("%1 %v/%m").arg(what));
+}
+
+void MainWindow::clearBusy()
+{
+    m_progress->setVisible(false);
+    m_cancel->setVisible(false);
+}
+
+void MainWindow::setFilter(FrameFilter filter)
+{
+    m_ui->filterCombo->setCurrentIndex(m_ui->filterCombo->findData(int(filter)));
+    m_frames.setFilter(filter);
+    if (m_frames.rowCount() > 0)
+        m_ui->frameList->setCurrentIndex(m_frames.index(0));
+    else
+        showRow(-1);
+}
+
+void MainWindow::updateFilterCounts()
+{
+    const QList<int> counts = m_frames.filterCounts();
+    for (int i = 0; i < m_ui->filterCombo->count(); ++i) {
+        const int filter = m_ui->filterCombo->itemData(i).toInt();
+        m_ui->filterCombo->setItemText(i, QStringLiteral("%1 (%2)").arg(tr(filterEntries[i].text)).arg(counts.value(filter)));
+    }
+}
+
+void MainWindow::showRow(int row)
+{
+    m_typedId.clear();
+    if (row < 0 || row >= m_frames.rowCount()) {
+        m_canvas->clear();
+        m_currentFrameId = 0;
+        m_currentLabels.clear();
+        m_ui->frameInfo->setText(m_store.isOpen() ? tr("No frame in this view.") : tr("No project open."));
+        return;
+    }
+    const Frame frame = m_frames.frameAt(row);
+    m_currentFrameId = frame.id;
+    QString error;
+    const QImage image = m_images.image(m_store.absolutePath(frame.path), &error);
+    m_currentLabels = m_store.labels(frame.id);
+    if (image.isNull()) {
+        m_canvas->clear();
+        m_ui->frameInfo->setText(tr("%1: %2").arg(frame.displayName, error.isEmpty() ? frame.error : error));
+    } else {
+        m_canvas->showFrame(image, m_currentLabels, m_session->markers());
+        refreshCurrentLabels();
+    }
+    // Decode the neighbours while the person looks at this one.
+    QStringList upcoming;
+    for (int r : {row + 1, row + 2, row - 1})
+        if (r >= 0 && r < m_frames.rowCount())
+            upcoming << m_store.absolutePath(m_frames.frameAt(r).path);
+    m_images.prefetch(upcoming);
+    emit frameShown(frame.id);
+}
+
+void MainWindow::refreshCurrentLabels()
+{
+    const std::optional<Frame> frame = m_store.frame(m_currentFrameId);
+    if (!frame)
+        return;
+    QStringList ids;
+    for (const Label &l : m_currentLabels)
+        if (l.status != LabelStatus::Rejected)
+            ids << QString::number(l.markerId);
+    QString text = tr("<b>%1</b> — %2×%3 — sharpness %4 — <b>%5</b> — labels: %6")
+                       .arg(frame->displayName.toHtmlEscaped())
+                       .arg(frame->width)
+                       .arg(frame->height)
+                       .arg(frame->sharpness, 0, 'f', 0)
+                       .arg(keyword(frame->reviewState))
+                       .arg(ids.isEmpty() ? tr("none") : ids.join(QStringLiteral(", ")));
+    if (frame->sequenceId > 0)
+        text += tr(" — sequence %1, frame %2").arg(frame->sequenceId).arg(frame->sequenceIndex + 1);
+    if (!frame->flags.isEmpty())
+        text += tr(" — <span style='color:#e67e22'>flags: %1</span>").arg(frame->flags.join(QStringLiteral(", ")));
+    m_ui->frameInfo->setText(text);
+}
+
+void MainWindow::step(int delta)
+{
+    const int row = m_ui->frameList->currentIndex().row() + delta;
+    if (row >= 0 && row < m_frames.rowCount())
+        m_ui->frameList->setCurrentIndex(m_frames.index(row));
+    else
+        showMessage(delta > 0 ? tr("Last frame in this view.") : tr("First frame in this view."));
+}
+
+void MainWindow::goToFrame(qint64 frameId)
+{
+    const int row = m_frames.rowOf(frameId);
+    if (row >= 0)
+        m_ui->frameList->setCurrentIndex(m_frames.index(row));
+}
+
+void MainWindow::nextFlagged()
+{
+    if (!m_store.isOpen())
+        return;
+    const QList<qint64> flagged = m_store.frameIds(FrameFilter::NeedsReview, m_frames.sort());
+    const QSet<qint64> wanted(flagged.cbegin(), flagged.cend());
+    for (int row = m_ui->frameList->currentIndex().row() + 1; row < m_frames.rowCount(); ++row) {
+        if (wanted.contains(m_frames.idAt(row))) {
+            m_ui->frameList->setCurrentIndex(m_frames.index(row));
+            return;
+        }
+    }
+    showMessage(tr("No flagged frame after this one in this view."));
+}
+
+void MainWindow::acceptAndNext()
+{
+    if (!m_session || !m_currentFrameId)
+        return;
+    m_session->acceptFrame(m_currentFrameId);
+    step(1);
+}
+
+void MainWindow::onFrameChanged(qint64 frameId)
+{
+    m_frames.refreshFrame(frameId);
+    m_countsTimer.start();
+    if (frameId != m_currentFrameId && m_navigateOnChange)
+        goToFrame(frameId); // undo/redo show what they changed
+    if (frameId == m_currentFrameId) {
+        m_currentLabels = m_store.labels(frameId);
+        m_canvas->setLabels(m_currentLabels);
+        refreshCurrentLabels();
+    }
+}
+
+void MainWindow::onBoxDrawn(const QRectF &box)
+{
+    if (!m_session || !m_currentFrameId)
+        return;
+    const qint64 frameId = m_currentFrameId;
+    auto *picker = new IdPicker(m_session->markers(), this);
+    picker->setAttribute(Qt::WA_DeleteOnClose);
+    connect(picker, &IdPicker::picked, this, [this, frameId, box](int markerId) {
+        const qint64 id = m_session->addManualLabel(frameId, cornersOf(box), markerId);
+        if (id)
+            m_canvas->selectLabel(id);
+    });
+    picker->open();
+    picker->setInitialText(QString());
+}
+
+void MainWindow::pickIdForSelected()
+{
+    const qint64 labelId = m_canvas->selectedLabelId();
+    if (!m_session || !labelId)
+        return;
+    auto *picker = new IdPicker(m_session->markers(), this);
+    picker->setAttribute(Qt::WA_DeleteOnClose);
+    connect(picker, &IdPicker::picked, this, [this, labelId](int markerId) { m_session->setLabelMarker(labelId, markerId); });
+    picker->open();
+    picker->setInitialText(QString());
+}
+
+void MainWindow::applyTypedId()
+{
+    bool ok = false;
+    const int id = m_typedId.toInt(&ok);
+    const qint64 labelId = m_canvas->selectedLabelId();
+    m_typedId.clear();
+    if (!ok || !labelId || !m_session)
+        return;
+    if (!m_session->setLabelMarker(labelId, id))
+        return; // editFailed shows why
+    showMessage(tr("ID set to %1").arg(id));
+}
+
+bool MainWindow::eventFilter(QObject *watched, QEvent *event)
+{
+    if (event->type() != QEvent::KeyPress && event->type() != QEvent::ShortcutOverride)
+        return QMainWindow::eventFilter(watched, event);
+    auto *key = static_cast<QKeyEvent *>(event);
+    const bool typing = !m_typedId.isEmpty();
+    const bool editKey = key->key() == Qt::Key_Return || key->key() == Qt::Key_Enter || key->key() == Qt::Key_Escape
+                         || key->key() == Qt::Key_Backspace;
+    const bool digit = key->text().size() == 1 && key->text()[0].isDigit()
+                       && !(key->modifiers() & (Qt::ControlModifier | Qt::AltModifier));
+    if (event->type() == QEvent::ShortcutOverride) {
+        // While an ID is being typed, Enter/Esc/Backspace belong to it, not to their shortcuts.
+        if (typing && editKey) {
+            event->accept();
+            return true;
+        }
+        return QMainWindow::eventFilter(watched, event);
+    }
+    if (digit && m_canvas->selectedLabelId()) {
+        m_typedId += key->text();
+        const MarkerSet &markers = m_session->markers();
+        bool ok = false;
+        const int value = m_typedId.toInt(&ok);
+        // Apply at once when no longer ID in the whitelist starts with what was typed.
+        bool longerExists = false;
+        for (int id : markers.whitelist())
+            longerExists |= QString::number(id).startsWith(m_typedId) && QString::number(id) != m_typedId;
+        if (ok && markers.allows(value) && !longerExists)
+            applyTypedId();
+        else
+            showMessage(tr("New ID: %1… (Enter applies, Esc cancels)").arg(m_typedId));
+        return true;
+    }
+    if (typing && editKey) {
+        if (key->key() == Qt::Key_Escape) {
+            m_typedId.clear();
+            showMessage(tr("ID change cancelled."));
+        } else if (key->key() == Qt::Key_Backspace) {
+            m_typedId.chop(1);
+            showMessage(tr("New ID: %1…").arg(m_typedId));
+        } else {
+            applyTypedId();
+        }
+        return true;
+    }
+    return QMainWindow::eventFilter(watched, event);
+}
+
+void MainWindow::showMessage(const QString &text, bool error)
+{
+    statusBar()->setStyleSheet(error ? QStringLiteral("color: #c0392b") : QString());
+    statusBar()->showMessage(text, error ? 15000 : 6000);
+}
+
+void MainWindow::addRecent(const QString &file)
+{
+    QSettings settings;
+    QStringList recent = settings.value(QStringLiteral("recentProjects")).toStringList();
+    recent.removeAll(file);
+    recent.prepend(file);
+    settings.setValue(QStringLiteral("recentProjects"), recent.mid(0, kMaxRecent));
+    rebuildRecentMenu();
+}
+
+void MainWindow::rebuildRecentMenu()
+{
+    m_recentMenu->clear();
+    const QStringList recent = QSettings().value(QStringLiteral("recentProjects")).toStringList();
+    for (const QString &file : recent)
+        m_recentMenu->addAction(QFileInfo(file).fileName(), this, [this, file] { openProject(file); })->setToolTip(file);
+    m_recentMenu->setEnabled(!recent.isEmpty());
 }
 
 void MainWindow::chooseProject()
@@ -60,36 +657,49 @@ void MainWindow::chooseProject()
         QMessageBox::warning(this, tr("Cannot open project"), error);
 }
 
-void MainWindow::showFrameAt(const QModelIndex &index)
+void MainWindow::chooseImport(bool video)
 {
-    if (!index.isValid()) {
-        m_canvas->clear();
-        m_currentFrameId = 0;
-        m_currentLabels.clear();
+    const QString path = video ? QFileDialog::getOpenFileName(this, tr("Import Video"), QString(),
+                                                              tr("Videos (*.%1)").arg(videoSuffixes().join(QStringLiteral(" *."))))
+                               : QFileDialog::getExistingDirectory(this, tr("Import Folder"));
+    if (path.isEmpty())
         return;
-    }
-    const Frame &frame = m_frames.frameAt(index.row());
-    m_currentFrameId = frame.id;
-    QString error;
-    const QImage image = loadDisplayImage(m_store.absolutePath(frame.path), &error);
-    m_currentLabels = m_store.labels(frame.id);
-    const QList<Label> &labels = m_currentLabels;
-    if (image.isNull()) {
-        m_canvas->clear();
-        m_ui->frameInfo->setText(tr("%1: %2").arg(frame.displayName, error));
+    if (m_store.isOpen())
+        importAndAnnotate({path});
+    else
+        openPath(path);
+}
+
+void MainWindow::dragEnterEvent(QDragEnterEvent *event)
+{
+    if (event->mimeData()->hasUrls())
+        event->acceptProposedAction();
+}
+
+void MainWindow::dropEvent(QDropEvent *event)
+{
+    QStringList paths;
+    for (const QUrl &url : event->mimeData()->urls())
+        if (url.isLocalFile())
+            paths << url.toLocalFile();
+    if (paths.isEmpty())
         return;
-    }
-    m_canvas->showFrame(image, labels, m_markers);
-    QStringList ids;
-    for (const Label &l : labels)
-        ids << QString::number(l.markerId);
-    m_ui->frameInfo->setText(tr("%1 — %2×%3 — sharpness %4 — labels: %5%6")
-                                 .arg(frame.displayName)
-                                 .arg(image.width())
-                                 .arg(image.height())
-                                 .arg(frame.sharpness, 0, 'f', 0)
-                                 .arg(ids.isEmpty() ? tr("none") : ids.join(QStringLiteral(", ")))
-                                 .arg(frame.flags.isEmpty() ? QString() : tr(" — flags: %1").arg(frame.flags.join(QStringLiteral(", ")))));
+    event->acceptProposedAction();
+    for (const QString &p : paths)
+        if (p.endsWith(QLatin1String(".mlproj"), Qt::CaseInsensitive)) {
+            openProject(p);
+            return;
+        }
+    if (m_store.isOpen())
+        importAndAnnotate(paths);
+    else
+        openPath(paths.first());
+}
+
+void MainWindow::closeEvent(QCloseEvent *event)
+{
+    cancelBackgroundWork();
+    event->accept();
 }
 
 } // namespace markerlabel

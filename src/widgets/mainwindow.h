@@ -1,22 +1,35 @@
 #pragma once
 
+#include "media/framecache.h"
+#include "media/importer.h"
 #include "project/projectstore.h"
 #include "review/framelistmodel.h"
 
+#include <QFutureWatcher>
 #include <QMainWindow>
+#include <QTimer>
 
+#include <atomic>
 #include <memory>
 
 namespace Ui {
 class MainWindow;
 }
+class QProgressBar;
+class QPushButton;
 
 namespace markerlabel {
 
+class AnnotateJob;
 class FrameCanvas;
+class HelpOverlay;
+class IdPicker;
+class ReviewSession;
 
-// The review window: the project's frames on the left, the current frame with its labels on the
-// right. Owns the open ProjectStore.
+// The review window: filtered frame list on the left, the current frame with its labels on the
+// right, every review command on a key. Owns the open project (store, review session, frame
+// list model); the canvas and list only show model state and report input. Auto-annotation and
+// import run as background jobs with progress and cancel, so the window never blocks.
 class MainWindow : public QMainWindow
 {
     Q_OBJECT
@@ -25,22 +38,81 @@ public:
     ~MainWindow() override;
 
     bool openProject(const QString &file, QString *error = nullptr);
+    // A project opens; a folder, video or image becomes (or extends) the project beside it,
+    // named after it, and auto-annotation starts.
+    bool openPath(const QString &path, QString *error = nullptr);
+    void importAndAnnotate(const QStringList &inputs);
+    void annotatePending();
+    void cancelBackgroundWork();
+    bool isBusy() const;
+
     FrameListModel *frameModel() { return &m_frames; }
     FrameCanvas *canvas() { return m_canvas; }
+    ReviewSession *session() { return m_session.get(); }
+    ProjectStore *store() { return &m_store; }
     qint64 currentFrameId() const { return m_currentFrameId; }
     const QList<Label> &currentLabels() const { return m_currentLabels; }
+    QAction *reviewAction(const QString &name) const;
+    QString typedId() const { return m_typedId; }
+    void setFilter(FrameFilter filter);
+
+signals:
+    void frameShown(qint64 frameId);
+    void backgroundWorkFinished();
+
+protected:
+    bool eventFilter(QObject *watched, QEvent *event) override;
+    void dragEnterEvent(QDragEnterEvent *event) override;
+    void dropEvent(QDropEvent *event) override;
+    void closeEvent(QCloseEvent *event) override;
 
 private:
+    void buildActions();
+    void applyShortcuts();
+    void fillFilterCombo();
+    void updateFilterCounts();
+    void showRow(int row);
+    void refreshCurrentLabels();
+    void step(int delta);
+    void goToFrame(qint64 frameId);
+    void nextFlagged();
+    void acceptAndNext();
+    void onFrameChanged(qint64 frameId);
+    void onBoxDrawn(const QRectF &box);
+    void pickIdForSelected();
+    void applyTypedId();
+    void showMessage(const QString &text, bool error = false);
+    void setBusy(const QString &what, int done, int total);
+    void clearBusy();
+    void addRecent(const QString &file);
+    void rebuildRecentMenu();
     void chooseProject();
-    void showFrameAt(const QModelIndex &index);
+    void chooseImport(bool video);
+    void onImportFinished();
+    void onAnnotateFinished();
+    void withUndoNavigation(const std::function<void()> &work);
 
     std::unique_ptr<Ui::MainWindow> m_ui;
     FrameCanvas *m_canvas = nullptr;
+    HelpOverlay *m_help = nullptr;
+    QMenu *m_recentMenu = nullptr;
+    QProgressBar *m_progress = nullptr;
+    QPushButton *m_cancel = nullptr;
+    QHash<QString, QAction *> m_actions;
+
     ProjectStore m_store;
-    MarkerSet m_markers;
+    std::unique_ptr<ReviewSession> m_session;
     FrameListModel m_frames;
+    FrameCache m_images;
     qint64 m_currentFrameId = 0;
     QList<Label> m_currentLabels;
+    QString m_typedId;
+    bool m_navigateOnChange = false;
+    QTimer m_countsTimer;
+
+    QFutureWatcher<ImportResult> m_importWatcher;
+    std::shared_ptr<std::atomic<bool>> m_importCancel;
+    std::unique_ptr<AnnotateJob> m_annotate;
 };
 
 } // namespace markerlabel

@@ -1,6 +1,7 @@
 #include "project/projectstore.h"
 
 #include <QAtomicInteger>
+#include <QHash>
 #include <QFile>
 #include <QFileInfo>
 #include <QJsonDocument>
@@ -70,6 +71,51 @@ const QStringList migrations[] = {
     },
 };
 static_assert(std::size(migrations) == ProjectStore::kSchemaVersion);
+
+const char *const filterKeywords[] = {"all",      "needs_review", "unreviewed", "has_suggestions", "accepted",
+                                      "manual",   "negatives",    "excluded",   "hard_examples"};
+static_assert(std::size(filterKeywords) == kFrameFilterCount);
+
+QString filterCondition(FrameFilter filter)
+{
+    const QString flagged = QStringLiteral("instr(',' || f.flags || ',', ',needs_review,') > 0");
+    switch (filter) {
+    case FrameFilter::All:
+        return QStringLiteral("1");
+    case FrameFilter::NeedsReview:
+        return flagged + QStringLiteral(" AND f.review_state = 'unreviewed'");
+    case FrameFilter::Unreviewed:
+        return QStringLiteral("f.review_state = 'unreviewed'");
+    case FrameFilter::HasSuggestions:
+        return QStringLiteral("EXISTS (SELECT 1 FROM labels l WHERE l.frame_id = f.id AND l.status = 'suggested')");
+    case FrameFilter::Accepted:
+        return QStringLiteral("f.review_state = 'reviewed'");
+    case FrameFilter::Manual:
+        return QStringLiteral("EXISTS (SELECT 1 FROM labels l WHERE l.frame_id = f.id AND l.source = 'manual')");
+    case FrameFilter::Negatives:
+        return QStringLiteral("f.review_state = 'negative'");
+    case FrameFilter::Excluded:
+        return QStringLiteral("f.review_state = 'excluded'");
+    case FrameFilter::HardExamples:
+        return flagged + QStringLiteral(" AND f.review_state <> 'excluded'");
+    }
+    return QStringLiteral("1");
+}
+
+QString sortClause(FrameSort sort)
+{
+    switch (sort) {
+    case FrameSort::ImportOrder:
+        return QStringLiteral("f.id");
+    case FrameSort::Name:
+        return QStringLiteral("f.display_name, f.id");
+    case FrameSort::Sequence:
+        return QStringLiteral("f.sequence_id = 0, f.sequence_id, f.sequence_index, f.id");
+    case FrameSort::Sharpness:
+        return QStringLiteral("f.sharpness, f.id");
+    }
+    return QStringLiteral("f.id");
+}
 
 QString frameColumns()
 {
@@ -535,6 +581,160 @@ bool ProjectStore::setSequences(const QList<SequenceAssignment> &assignments)
     });
 }
 
+QString keyword(FrameFilter filter) { return QString::fromLatin1(filterKeywords[int(filter)]); }
+
+QList<qint64> ProjectStore::frameIds(FrameFilter filter, FrameSort sort) const
+{
+    QList<qint64> ids;
+    QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+    q.setForwardOnly(true);
+    q.exec(QStringLiteral("SELECT f.id FROM frames f WHERE %1 ORDER BY %2").arg(filterCondition(filter), sortClause(sort)));
+    while (q.next())
+        ids.append(q.value(0).toLongLong());
+    return ids;
+}
+
+QList<Frame> ProjectStore::framesByIds(const QList<qint64> &ids) const
+{
+    if (ids.isEmpty())
+        return {};
+    QStringList idTexts;
+    idTexts.reserve(ids.size());
+    for (qint64 id : ids)
+        idTexts.append(QString::number(id));
+    QHash<qint64, Frame> found;
+    QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+    q.setForwardOnly(true);
+    q.exec(QStringLiteral("SELECT %1, (SELECT count(*) FROM labels l WHERE l.frame_id = f.id AND l.status <> 'rejected')"
+                          " FROM frames f WHERE f.id IN (%2)")
+               .arg(frameColumns(), idTexts.join(u',')));
+    while (q.next()) {
+        Frame f = frameFromQuery(q);
+        f.labelCount = q.value(12).toInt();
+        found.insert(f.id, f);
+    }
+    QList<Frame> result;
+    result.reserve(found.size());
+    for (qint64 id : ids)
+        if (auto it = found.constFind(id); it != found.cend())
+            result.append(*it);
+    return result;
+}
+
+QList<int> ProjectStore::filterCounts() const
+{
+    QStringList sums;
+    for (int i = 0; i < kFrameFilterCount; ++i)
+        sums << QStringLiteral("coalesce(sum(%1), 0)").arg(filterCondition(FrameFilter(i)));
+    QList<int> counts(kFrameFilterCount, 0);
+    QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+    if (q.exec(QStringLiteral("SELECT %1 FROM frames f").arg(sums.join(u','))) && q.next())
+        for (int i = 0; i < kFrameFilterCount; ++i)
+            counts[i] = q.value(i).toInt();
+    return counts;
+}
+
+namespace {
+Label labelFromQuery(const QSqlQuery &q)
+{
+    Label l;
+    l.id = q.value(0).toLongLong();
+    l.frameId = q.value(1).toLongLong();
+    l.markerId = q.value(2).toInt();
+    l.classIndex = q.value(3).toInt();
+    l.corners = cornersFromQuery(q, 4);
+    l.box = QRectF(q.value(12).toDouble(), q.value(13).toDouble(), q.value(14).toDouble(), q.value(15).toDouble());
+    l.source = labelSourceFromString(q.value(16).toString()).value_or(LabelSource::Aruco);
+    l.status = labelStatusFromString(q.value(17).toString()).value_or(LabelStatus::Auto);
+    l.pass = q.value(18).toString();
+    l.createdAt = q.value(19).toString();
+    l.updatedAt = q.value(20).toString();
+    return l;
+}
+
+const QString labelColumns = QStringLiteral(
+    "id, frame_id, marker_id, class_index, x1, y1, x2, y2, x3, y3, x4, y4,"
+    " box_x, box_y, box_w, box_h, source, status, pass, created_at, updated_at");
+} // namespace
+
+std::optional<Label> ProjectStore::label(qint64 id) const
+{
+    QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+    q.prepare(QStringLiteral("SELECT %1 FROM labels WHERE id = ?").arg(labelColumns));
+    q.addBindValue(id);
+    if (q.exec() && q.next())
+        return labelFromQuery(q);
+    return std::nullopt;
+}
+
+qint64 ProjectStore::insertLabel(const Label &label)
+{
+    qint64 id = 0;
+    const bool ok = inTransaction([&] {
+        QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+        q.prepare(QStringLiteral(
+            "INSERT INTO labels(id, frame_id, marker_id, class_index, x1, y1, x2, y2, x3, y3, x4, y4,"
+            " box_x, box_y, box_w, box_h, source, status, pass, created_at)"
+            " VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?, coalesce(?, strftime('%Y-%m-%dT%H:%M:%fZ','now')))"));
+        q.addBindValue(label.id > 0 ? QVariant(label.id) : QVariant());
+        q.addBindValue(label.frameId);
+        q.addBindValue(label.markerId);
+        q.addBindValue(label.classIndex);
+        bindCorners(q, label.corners);
+        const QRectF box = boundingBox(label.corners);
+        q.addBindValue(box.x());
+        q.addBindValue(box.y());
+        q.addBindValue(box.width());
+        q.addBindValue(box.height());
+        q.addBindValue(keyword(label.source));
+        q.addBindValue(keyword(label.status));
+        q.addBindValue(notNull(label.pass));
+        q.addBindValue(label.createdAt.isEmpty() ? QVariant() : QVariant(label.createdAt));
+        if (!q.exec())
+            return fail(q.lastError().text());
+        id = q.lastInsertId().toLongLong();
+        return true;
+    });
+    return ok ? id : 0;
+}
+
+bool ProjectStore::updateLabel(const Label &label)
+{
+    return inTransaction([&] {
+        QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+        q.prepare(QStringLiteral(
+            "UPDATE labels SET marker_id = ?, class_index = ?, x1 = ?, y1 = ?, x2 = ?, y2 = ?, x3 = ?, y3 = ?,"
+            " x4 = ?, y4 = ?, box_x = ?, box_y = ?, box_w = ?, box_h = ?, source = ?, status = ?,"
+            " updated_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') WHERE id = ?"));
+        q.addBindValue(label.markerId);
+        q.addBindValue(label.classIndex);
+        bindCorners(q, label.corners);
+        const QRectF box = boundingBox(label.corners);
+        q.addBindValue(box.x());
+        q.addBindValue(box.y());
+        q.addBindValue(box.width());
+        q.addBindValue(box.height());
+        q.addBindValue(keyword(label.source));
+        q.addBindValue(keyword(label.status));
+        q.addBindValue(label.id);
+        if (!q.exec())
+            return fail(q.lastError().text());
+        return q.numRowsAffected() == 1 || fail(QStringLiteral("label %1 is not in the project").arg(label.id));
+    });
+}
+
+bool ProjectStore::deleteLabel(qint64 id)
+{
+    return inTransaction([&] {
+        QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+        q.prepare(QStringLiteral("DELETE FROM labels WHERE id = ?"));
+        q.addBindValue(id);
+        if (!q.exec())
+            return fail(q.lastError().text());
+        return q.numRowsAffected() == 1 || fail(QStringLiteral("label %1 is not in the project").arg(id));
+    });
+}
+
 bool ProjectStore::setReviewState(qint64 frameId, ReviewState state)
 {
     return inTransaction([&] {
@@ -580,27 +780,11 @@ QList<Label> ProjectStore::labels(qint64 frameId) const
 {
     QList<Label> result;
     QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
-    q.prepare(QStringLiteral("SELECT id, frame_id, marker_id, class_index, x1, y1, x2, y2, x3, y3, x4, y4,"
-                             " box_x, box_y, box_w, box_h, source, status, pass, created_at, updated_at"
-                             " FROM labels WHERE frame_id = ? ORDER BY id"));
+    q.prepare(QStringLiteral("SELECT %1 FROM labels WHERE frame_id = ? ORDER BY id").arg(labelColumns));
     q.addBindValue(frameId);
     q.exec();
-    while (q.next()) {
-        Label l;
-        l.id = q.value(0).toLongLong();
-        l.frameId = q.value(1).toLongLong();
-        l.markerId = q.value(2).toInt();
-        l.classIndex = q.value(3).toInt();
-        l.corners = cornersFromQuery(q, 4);
-        l.box = QRectF(q.value(12).toDouble(), q.value(13).toDouble(), q.value(14).toDouble(),
-                       q.value(15).toDouble());
-        l.source = labelSourceFromString(q.value(16).toString()).value_or(LabelSource::Aruco);
-        l.status = labelStatusFromString(q.value(17).toString()).value_or(LabelStatus::Auto);
-        l.pass = q.value(18).toString();
-        l.createdAt = q.value(19).toString();
-        l.updatedAt = q.value(20).toString();
-        result.append(l);
-    }
+    while (q.next())
+        result.append(labelFromQuery(q));
     return result;
 }
 

@@ -50,6 +50,23 @@ struct FrameSignature {
     QByteArray signature;
 };
 
+// Which frames a review list shows. Counts for each come from ProjectStore::filterCounts().
+enum class FrameFilter {
+    All,
+    NeedsReview,    // flagged and not yet reviewed
+    Unreviewed,
+    HasSuggestions,
+    Accepted,       // reviewed
+    Manual,         // has a label drawn by a person
+    Negatives,
+    Excluded,
+    HardExamples,   // flagged at any time and not excluded; best sorted by sharpness
+};
+inline constexpr int kFrameFilterCount = 9;
+QString keyword(FrameFilter filter);
+
+enum class FrameSort { ImportOrder, Name, Sequence, Sharpness };
+
 struct ProjectCounts {
     int frames = 0;
     int pending = 0;
@@ -113,6 +130,18 @@ public:
     bool setSequences(const QList<SequenceAssignment> &assignments);
 
     bool setReviewState(qint64 frameId, ReviewState state);
+
+    // Lazy access for review lists: ids first (cheap even for 100k frames), rows on demand.
+    QList<qint64> frameIds(FrameFilter filter, FrameSort sort) const;
+    QList<Frame> framesByIds(const QList<qint64> &ids) const; // same order as ids, missing ones skipped
+    QList<int> filterCounts() const;                          // indexed by FrameFilter
+
+    // Label edits, one transaction each. insertLabel keeps label.id when it is set (undo of a
+    // delete puts the very same row back) and returns the id.
+    std::optional<Label> label(qint64 id) const;
+    qint64 insertLabel(const Label &label);
+    bool updateLabel(const Label &label);
+    bool deleteLabel(qint64 id);
 
     QList<Label> labels(qint64 frameId) const;
     QList<IgnoredMarker> ignoredMarkers(qint64 frameId) const;

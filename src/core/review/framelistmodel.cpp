@@ -1,45 +1,128 @@
 #include "review/framelistmodel.h"
 
+#include <QColor>
+
 namespace markerlabel {
+
+namespace {
+constexpr int kPage = 128;          // rows fetched around a miss
+constexpr int kMaxCached = 4096;    // rows kept; past that the cache starts over
+} // namespace
 
 FrameListModel::FrameListModel(QObject *parent)
     : QAbstractListModel(parent)
 {
 }
 
-void FrameListModel::reload(const ProjectStore &store)
+void FrameListModel::setStore(const ProjectStore *store)
+{
+    m_store = store;
+    refresh();
+}
+
+void FrameListModel::setFilter(FrameFilter filter)
+{
+    m_filter = filter;
+    refresh();
+}
+
+void FrameListModel::setSort(FrameSort sort)
+{
+    m_sort = sort;
+    refresh();
+}
+
+void FrameListModel::refresh()
 {
     beginResetModel();
-    m_frames = store.frames();
+    m_cache.clear();
+    m_ids = m_store ? m_store->frameIds(m_filter, m_sort) : QList<qint64>();
     endResetModel();
+}
+
+void FrameListModel::refreshFrame(qint64 frameId)
+{
+    m_cache.remove(frameId);
+    const int row = rowOf(frameId);
+    if (row >= 0)
+        emit dataChanged(index(row), index(row));
+}
+
+QList<int> FrameListModel::filterCounts() const
+{
+    return m_store ? m_store->filterCounts() : QList<int>(kFrameFilterCount, 0);
 }
 
 int FrameListModel::rowCount(const QModelIndex &parent) const
 {
-    return parent.isValid() ? 0 : int(m_frames.size());
+    return parent.isValid() ? 0 : int(m_ids.size());
+}
+
+int FrameListModel::rowOf(qint64 frameId) const { return int(m_ids.indexOf(frameId)); }
+
+const Frame *FrameListModel::cached(int row) const
+{
+    if (row < 0 || row >= m_ids.size() || !m_store)
+        return nullptr;
+    const qint64 id = m_ids[row];
+    auto it = m_cache.constFind(id);
+    if (it != m_cache.cend())
+        return &*it;
+    if (m_cache.size() > kMaxCached)
+        m_cache.clear();
+    const int first = std::max(0, row - kPage / 2);
+    const int last = std::min(int(m_ids.size()), first + kPage);
+    for (const Frame &f : m_store->framesByIds(m_ids.mid(first, last - first)))
+        m_cache.insert(f.id, f);
+    it = m_cache.constFind(id);
+    return it != m_cache.cend() ? &*it : nullptr;
+}
+
+Frame FrameListModel::frameAt(int row) const
+{
+    const Frame *f = cached(row);
+    return f ? *f : Frame();
 }
 
 QVariant FrameListModel::data(const QModelIndex &index, int role) const
 {
-    if (!index.isValid() || index.row() >= m_frames.size())
+    if (!index.isValid())
         return {};
-    const Frame &f = m_frames.at(index.row());
-    const bool needsReview = f.flags.contains(QLatin1String(flag::NeedsReview));
+    const Frame *f = cached(index.row());
+    if (!f)
+        return {};
+    const bool needsReview = f->flags.contains(QLatin1String(flag::NeedsReview));
     switch (role) {
     case Qt::DisplayRole:
-        return QStringLiteral("%1  (%2)%3").arg(f.displayName).arg(f.labelCount).arg(needsReview ? QStringLiteral("  !") : QString());
+        return QStringLiteral("%1  (%2)").arg(f->displayName).arg(f->labelCount);
     case Qt::ToolTipRole:
-        return f.error.isEmpty() ? f.flags.join(QStringLiteral(", ")) : f.error;
+        return f->error.isEmpty() ? tr("%1\nreview: %2\nflags: %3\nsharpness: %4")
+                                        .arg(f->displayName, keyword(f->reviewState),
+                                             f->flags.isEmpty() ? tr("none") : f->flags.join(QStringLiteral(", ")))
+                                        .arg(f->sharpness, 0, 'f', 0)
+                                  : f->error;
+    case Qt::DecorationRole:
+        switch (f->reviewState) {
+        case ReviewState::Reviewed:
+            return QColor(26, 188, 156);
+        case ReviewState::Negative:
+            return QColor(52, 152, 219);
+        case ReviewState::Excluded:
+            return QColor(120, 120, 120);
+        case ReviewState::Unreviewed:
+            return needsReview ? QColor(230, 126, 34) : QColor(200, 200, 200);
+        }
+        return {};
     case FrameIdRole:
-        return f.id;
+        return f->id;
     case FlagsRole:
-        return f.flags;
+        return f->flags;
     case LabelCountRole:
-        return f.labelCount;
+        return f->labelCount;
     case NeedsReviewRole:
         return needsReview;
-    case PathRole:
-        return f.path;
+    case ReviewStateRole:
+        return keyword(f->reviewState);
     default:
         return {};
     }

@@ -3,26 +3,47 @@
 #include "project/projectstore.h"
 
 #include <QAbstractListModel>
+#include <QHash>
 
 namespace markerlabel {
 
-// The frames of a project as a list model: one row per frame, in import order. Holds only the
-// compact per-frame row (no images, no labels), so 100k frames cost a few MB.
+// The frames of a project under a filter and a sort order, as a lazy list model: it holds the
+// matching frame ids (8 bytes per frame) and fetches rows from the store in pages as views ask
+// for them, so 100k frames cost no widget and no query per row.
+// A frame that stops matching the filter after an edit stays in the list until refresh(), so
+// "accept and go to the next frame" does not make rows jump under the reviewer.
 class FrameListModel : public QAbstractListModel
 {
     Q_OBJECT
 public:
-    enum Role { FrameIdRole = Qt::UserRole + 1, FlagsRole, LabelCountRole, NeedsReviewRole, PathRole };
+    enum Role { FrameIdRole = Qt::UserRole + 1, FlagsRole, LabelCountRole, NeedsReviewRole, ReviewStateRole };
 
     explicit FrameListModel(QObject *parent = nullptr);
 
-    void reload(const ProjectStore &store);
+    void setStore(const ProjectStore *store); // nullptr closes
+    void setFilter(FrameFilter filter);
+    void setSort(FrameSort sort);
+    FrameFilter filter() const { return m_filter; }
+    FrameSort sort() const { return m_sort; }
+    void refresh();                  // re-runs the filter
+    void refreshFrame(qint64 frameId); // re-reads one row after an edit
+    QList<int> filterCounts() const;
+
     int rowCount(const QModelIndex &parent = {}) const override;
     QVariant data(const QModelIndex &index, int role = Qt::DisplayRole) const override;
-    const Frame &frameAt(int row) const { return m_frames.at(row); }
+
+    qint64 idAt(int row) const { return m_ids.value(row, 0); }
+    int rowOf(qint64 frameId) const;
+    Frame frameAt(int row) const;
 
 private:
-    QList<Frame> m_frames;
+    const Frame *cached(int row) const;
+
+    const ProjectStore *m_store = nullptr;
+    FrameFilter m_filter = FrameFilter::All;
+    FrameSort m_sort = FrameSort::ImportOrder;
+    QList<qint64> m_ids;
+    mutable QHash<qint64, Frame> m_cache;
 };
 
 } // namespace markerlabel

@@ -1,9 +1,12 @@
 #include "canvas/framecanvas.h"
 
+#include "canvas/labelitem.h"
+
 #include <QGraphicsPixmapItem>
-#include <QGraphicsSimpleTextItem>
-#include <QPen>
-#include <QResizeEvent>
+#include <QGraphicsRectItem>
+#include <QMouseEvent>
+#include <QScrollBar>
+#include <QWheelEvent>
 
 namespace markerlabel {
 
@@ -14,10 +17,14 @@ FrameCanvas::FrameCanvas(QWidget *parent)
     setRenderHints(QPainter::Antialiasing | QPainter::SmoothPixmapTransform);
     setBackgroundBrush(QColor(40, 40, 40));
     setDragMode(QGraphicsView::ScrollHandDrag);
+    setTransformationAnchor(QGraphicsView::AnchorUnderMouse);
+    setFocusPolicy(Qt::StrongFocus);
 }
 
 QColor FrameCanvas::colourFor(const Label &label)
 {
+    if (label.status == LabelStatus::Rejected)
+        return QColor(231, 76, 60); // red
     if (label.source == LabelSource::Manual)
         return QColor(52, 152, 219); // blue
     switch (label.status) {
@@ -28,73 +35,182 @@ QColor FrameCanvas::colourFor(const Label &label)
     case LabelStatus::Accepted:
         return QColor(26, 188, 156); // teal
     case LabelStatus::Rejected:
-        return QColor(231, 76, 60); // red
+        break;
     }
     return Qt::white;
 }
 
 void FrameCanvas::clear()
 {
-    m_overlay.clear();
+    m_items.clear();
     m_scene.clear();
+    m_pixmap = nullptr;
+    m_rubberBand = nullptr;
+    if (m_selected != 0) {
+        m_selected = 0;
+        emit selectionChanged(0);
+    }
 }
 
 void FrameCanvas::setLabelsVisible(bool visible)
 {
     m_labelsVisible = visible;
-    for (QGraphicsItem *item : m_overlay)
+    for (LabelItem *item : m_items)
         item->setVisible(visible);
 }
 
 void FrameCanvas::showFrame(const QImage &image, const QList<Label> &labels, const MarkerSet &markers)
 {
     clear();
-    m_scene.addPixmap(QPixmap::fromImage(image));
+    m_markers = markers;
+    m_pixmap = m_scene.addPixmap(QPixmap::fromImage(image));
+    m_pixmap->setZValue(0);
     m_scene.setSceneRect(QRectF(QPointF(0, 0), image.size()));
-    const double penWidth = std::max(2.0, image.width() / 500.0);
-    for (const Label &label : labels) {
-        const QColor colour = colourFor(label);
-        QPolygonF polygon;
-        for (const QPointF &p : label.corners)
-            polygon << p;
-        QPen boxPen(colour, penWidth, Qt::DashLine);
-        boxPen.setCosmetic(false);
-        m_overlay << m_scene.addRect(label.box, boxPen);
-        m_overlay << m_scene.addPolygon(polygon, QPen(colour, penWidth));
-        // The first corner (the marker's top-left as printed) gets a dot, so orientation shows.
-        m_overlay << m_scene.addEllipse(QRectF(label.corners[0] - QPointF(penWidth * 2, penWidth * 2), QSizeF(penWidth * 4, penWidth * 4)),
-                           QPen(colour), QBrush(colour));
-        const std::optional<MarkerClass> cls = markers.classFor(label.markerId);
-        auto *text = m_scene.addSimpleText(
-            cls ? QStringLiteral("%1 %2").arg(label.markerId).arg(cls->name) : QString::number(label.markerId));
-        QFont font = text->font();
-        font.setPixelSize(int(std::max(14.0, image.height() / 36.0)));
-        font.setBold(true);
-        text->setFont(font);
-        text->setBrush(colour);
-        const QRectF textRect = text->boundingRect();
-        auto *backing = m_scene.addRect(QRectF(QPointF(0, 0), textRect.size()), Qt::NoPen, QColor(0, 0, 0, 160));
-        const QPointF at(label.box.left(), std::max(0.0, label.box.top() - textRect.height() - 2));
-        backing->setPos(at);
-        text->setPos(at);
-        text->setZValue(2);
-        backing->setZValue(1);
-        m_overlay << text << backing;
-    }
-    setLabelsVisible(m_labelsVisible);
-    fit();
+    rebuildLabels(labels);
+    if (m_fitMode)
+        fitToWindow();
 }
 
-void FrameCanvas::fit()
+void FrameCanvas::setLabels(const QList<Label> &labels)
 {
+    const qint64 keep = m_selected;
+    for (LabelItem *item : m_items) {
+        m_scene.removeItem(item);
+        delete item;
+    }
+    m_items.clear();
+    m_selected = 0;
+    rebuildLabels(labels);
+    selectLabel(keep);
+}
+
+void FrameCanvas::rebuildLabels(const QList<Label> &labels)
+{
+    const double unit = std::max(1.5, m_scene.sceneRect().width() / 640.0);
+    for (const Label &label : labels) {
+        const std::optional<MarkerClass> cls = m_markers.classFor(label.markerId);
+        const QString tag = cls && cls->name != QString::number(label.markerId)
+                                ? QStringLiteral("%1 %2").arg(label.markerId).arg(cls->name)
+                                : QString::number(label.markerId);
+        auto *item = new LabelItem(this, label, tag, unit);
+        item->setVisible(m_labelsVisible);
+        m_scene.addItem(item);
+        m_items.append(item);
+    }
+}
+
+void FrameCanvas::selectLabel(qint64 labelId)
+{
+    bool found = false;
+    for (LabelItem *item : m_items) {
+        const bool selected = item->label().id == labelId;
+        item->setSelectedLook(selected);
+        found |= selected;
+    }
+    const qint64 now = found ? labelId : 0;
+    if (now != m_selected) {
+        m_selected = now;
+        emit selectionChanged(now);
+    }
+}
+
+void FrameCanvas::selectNextLabel(int step)
+{
+    if (m_items.isEmpty())
+        return;
+    qsizetype current = -1;
+    for (qsizetype i = 0; i < m_items.size(); ++i)
+        if (m_items[i]->label().id == m_selected)
+            current = i;
+    const qsizetype n = m_items.size();
+    const qsizetype next = current < 0 ? (step > 0 ? 0 : n - 1) : ((current + step) % n + n) % n;
+    selectLabel(m_items[next]->label().id);
+}
+
+void FrameCanvas::setDrawMode(bool on)
+{
+    m_drawMode = on;
+    setDragMode(on ? QGraphicsView::NoDrag : QGraphicsView::ScrollHandDrag);
+    viewport()->setCursor(on ? Qt::CrossCursor : Qt::OpenHandCursor);
+}
+
+void FrameCanvas::fitToWindow()
+{
+    m_fitMode = true;
     if (!m_scene.sceneRect().isEmpty())
         fitInView(m_scene.sceneRect(), Qt::KeepAspectRatio);
 }
 
+void FrameCanvas::zoomActualSize()
+{
+    m_fitMode = false;
+    resetTransform();
+}
+
+double FrameCanvas::zoom() const { return transform().m11(); }
+
 void FrameCanvas::resizeEvent(QResizeEvent *event)
 {
     QGraphicsView::resizeEvent(event);
-    fit();
+    if (m_fitMode)
+        fitToWindow();
+}
+
+void FrameCanvas::wheelEvent(QWheelEvent *event)
+{
+    const double steps = event->angleDelta().y() / 120.0;
+    if (steps == 0)
+        return;
+    const double factor = std::pow(1.2, steps);
+    const double next = std::clamp(zoom() * factor, 0.05, 40.0);
+    m_fitMode = false;
+    scale(next / zoom(), next / zoom()); // anchored under the mouse
+    event->accept();
+}
+
+void FrameCanvas::mousePressEvent(QMouseEvent *event)
+{
+    if (m_drawMode && event->button() == Qt::LeftButton) {
+        m_drawStart = mapToScene(event->pos());
+        m_rubberBand = m_scene.addRect(QRectF(m_drawStart, m_drawStart), QPen(QColor(52, 152, 219), 2, Qt::DashLine));
+        m_rubberBand->setZValue(10);
+        event->accept();
+        return;
+    }
+    QGraphicsView::mousePressEvent(event);
+    if (!itemAt(event->pos()) || itemAt(event->pos()) == m_pixmap)
+        selectLabel(0);
+}
+
+void FrameCanvas::mouseMoveEvent(QMouseEvent *event)
+{
+    if (m_rubberBand) {
+        m_rubberBand->setRect(QRectF(m_drawStart, mapToScene(event->pos())).normalized());
+        return;
+    }
+    QGraphicsView::mouseMoveEvent(event);
+}
+
+void FrameCanvas::mouseReleaseEvent(QMouseEvent *event)
+{
+    if (m_rubberBand) {
+        const QRectF box = m_rubberBand->rect().intersected(m_scene.sceneRect());
+        m_scene.removeItem(m_rubberBand);
+        delete m_rubberBand;
+        m_rubberBand = nullptr;
+        setDrawMode(false);
+        if (box.width() >= 3 && box.height() >= 3)
+            emit boxDrawn(box);
+        return;
+    }
+    QGraphicsView::mouseReleaseEvent(event);
+}
+
+void FrameCanvas::mouseDoubleClickEvent(QMouseEvent *event)
+{
+    QGraphicsView::mouseDoubleClickEvent(event);
+    if (m_selected != 0)
+        emit labelActivated(m_selected);
 }
 
 } // namespace markerlabel

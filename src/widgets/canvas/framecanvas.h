@@ -7,7 +7,12 @@
 
 namespace markerlabel {
 
-// Shows one frame with its labels: corner polygon, box, and "ID name", coloured by status.
+class LabelItem;
+
+// Shows one frame with its labels (corner polygon, box, "ID name", coloured by status) and turns
+// mouse input into edit requests: select, drag to move, corner handles, draw a new box. It never
+// changes labels itself: it emits what the person did, and the window applies it to the model,
+// which sends the new state back through showFrame()/setLabels().
 class FrameCanvas : public QGraphicsView
 {
     Q_OBJECT
@@ -15,20 +20,56 @@ public:
     explicit FrameCanvas(QWidget *parent = nullptr);
 
     void showFrame(const QImage &image, const QList<Label> &labels, const MarkerSet &markers);
+    void setLabels(const QList<Label> &labels); // same image, new label state; keeps the selection
     void clear();
-    // Hides or shows the label overlay (the image stays), e.g. to look at a marker unobstructed.
+
     void setLabelsVisible(bool visible);
     bool labelsVisible() const { return m_labelsVisible; }
+
+    qint64 selectedLabelId() const { return m_selected; }
+    void selectLabel(qint64 labelId); // 0 clears
+    void selectNextLabel(int step = 1);
+
+    void setDrawMode(bool on);
+    bool drawMode() const { return m_drawMode; }
+
+    void fitToWindow();
+    void zoomActualSize();
+    double zoom() const;
+
     static QColor colourFor(const Label &label);
+    const MarkerSet &markers() const { return m_markers; }
+
+    // Called by label items.
+    void itemEdited(qint64 labelId, const Corners &corners) { emit labelMoved(labelId, corners); }
+    void itemPressed(qint64 labelId) { selectLabel(labelId); }
+
+signals:
+    void selectionChanged(qint64 labelId);
+    void labelMoved(qint64 labelId, const markerlabel::Corners &corners);
+    void boxDrawn(const QRectF &box); // image coordinates
+    void labelActivated(qint64 labelId); // double click: pick another ID
 
 protected:
     void resizeEvent(QResizeEvent *event) override;
+    void wheelEvent(QWheelEvent *event) override;
+    void mousePressEvent(QMouseEvent *event) override;
+    void mouseMoveEvent(QMouseEvent *event) override;
+    void mouseReleaseEvent(QMouseEvent *event) override;
+    void mouseDoubleClickEvent(QMouseEvent *event) override;
 
 private:
-    void fit();
+    void rebuildLabels(const QList<Label> &labels);
     QGraphicsScene m_scene;
-    QList<QGraphicsItem *> m_overlay;
+    QGraphicsPixmapItem *m_pixmap = nullptr;
+    QList<LabelItem *> m_items;
+    MarkerSet m_markers;
+    qint64 m_selected = 0;
     bool m_labelsVisible = true;
+    bool m_fitMode = true;
+    bool m_drawMode = false;
+    QPointF m_drawStart;
+    QGraphicsRectItem *m_rubberBand = nullptr;
 };
 
 } // namespace markerlabel
