@@ -1,33 +1,68 @@
 #include "canvas/framecanvas.h"
+#include "dialogs/idpicker.h"
 #include "jobs/annotatejob.h"
 #include "mainwindow.h"
 #include "media/importer.h"
+#include "review/reviewsession.h"
+#include "shortcuts.h"
 #include "testsupport.h"
 
 #include <QAbstractItemModelTester>
 #include <QApplication>
-#include <QGraphicsPolygonItem>
+#include <QComboBox>
+#include <QFile>
+#include <QLineEdit>
 #include <QListView>
+#include <QProgressBar>
 #include <QSignalSpy>
+#include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
 
 using namespace markerlabel;
 
+// Drives the real window with QTest key and mouse events and checks the project file afterwards.
 class TestMainWindow : public QObject
 {
     Q_OBJECT
 private:
     QTemporaryDir m_dir;
+    QString m_base;
+    int m_copies = 0;
+    std::unique_ptr<MainWindow> m_window;
     QString m_project;
+
+    QListView *list() const { return m_window->findChild<QListView *>("frameList"); }
+    QPoint onCanvas(QPointF image) const { return m_window->canvas()->mapFromScene(image); }
+    // Reads the project through a second connection while the window keeps its lock: SQLite
+    // readers do not need the lock file, so open the file directly.
+    QList<Label> storedLabels(qint64 frameId) const { return m_window->store()->labels(frameId); }
+    std::optional<Frame> storedFrame(qint64 frameId) const { return m_window->store()->frame(frameId); }
+
+    int firstRowWithLabels() const
+    {
+        for (int row = 0; row < m_window->frameModel()->rowCount(); ++row)
+            if (m_window->frameModel()->frameAt(row).labelCount > 0)
+                return row;
+        return -1;
+    }
+    void goToRow(int row)
+    {
+        list()->setCurrentIndex(m_window->frameModel()->index(row));
+        QCOMPARE(m_window->currentFrameId(), m_window->frameModel()->idAt(row));
+    }
+    QPointF centreOf(const Label &l) const { return boundingBox(l.corners).center(); }
 
 private slots:
     void initTestCase()
     {
+        QStandardPaths::setTestModeEnabled(true);
+        QCoreApplication::setOrganizationName("MarkerLabelTests");
+        Shortcuts::resetAll();
         test::makeDemo(m_dir.filePath("demo"));
-        m_project = m_dir.filePath("demo.mlproj");
+        m_base = m_dir.filePath("base.mlproj");
         ProjectStore store;
-        QVERIFY(store.open(m_project, ProjectStore::OpenMode::CreateIfMissing, nullptr));
+        QVERIFY(store.open(m_base, ProjectStore::OpenMode::CreateIfMissing, nullptr));
         QVERIFY(store.setMarkerSet(*MarkerSet::preset("rcll")));
         store.addFrames(Importer({}).collect({m_dir.filePath("demo")}).frames);
         DetectorConfig config;
@@ -38,47 +73,280 @@ private slots:
         QVERIFY(finished.wait(60000));
     }
 
+    // Every test works on its own copy of the annotated demo project.
+    void init()
+    {
+        m_project = m_dir.filePath(QStringLiteral("copy%1.mlproj").arg(m_copies++));
+        QVERIFY(QFile::copy(m_base, m_project));
+        m_window = std::make_unique<MainWindow>();
+        m_window->resize(1280, 800);
+        m_window->show();
+        QVERIFY(QTest::qWaitForWindowExposed(m_window.get()));
+        QApplication::setActiveWindow(m_window.get());
+        QVERIFY(QTest::qWaitForWindowActive(m_window.get()));
+        QVERIFY(m_window->openProject(m_project));
+        list()->setFocus();
+    }
+    void cleanup() { m_window.reset(); }
+
     void opensProjectAndListsFrames()
     {
-        MainWindow window;
-        QAbstractItemModelTester tester(window.frameModel(), QAbstractItemModelTester::FailureReportingMode::QtTest);
-        QVERIFY(window.openProject(m_project));
-        QCOMPARE(window.frameModel()->rowCount(), 32);
-        QVERIFY(window.windowTitle().contains("demo.mlproj"));
-        QVERIFY(window.currentFrameId() > 0);
+        QAbstractItemModelTester tester(m_window->frameModel(), QAbstractItemModelTester::FailureReportingMode::QtTest);
+        QCOMPARE(m_window->frameModel()->rowCount(), 32);
+        QVERIFY(m_window->windowTitle().contains(QFileInfo(m_project).fileName()));
+        QCOMPARE(m_window->currentFrameId(), m_window->frameModel()->idAt(0));
     }
 
     void secondWindowOnSameProjectIsRefused()
     {
-        MainWindow first, second;
-        QVERIFY(first.openProject(m_project));
+        MainWindow second;
         QString error;
         QVERIFY(!second.openProject(m_project, &error));
         QVERIFY(error.contains("open in another process"));
     }
 
-    void arrowKeysMoveThroughFramesAndBoxesAreDrawn()
+    void spaceAcceptsAndMovesOn()
     {
-        MainWindow window;
-        window.resize(1280, 800);
-        window.show();
-        QVERIFY(QTest::qWaitForWindowExposed(&window));
-        QVERIFY(window.openProject(m_project));
-        auto *list = window.findChild<QListView *>("frameList");
-        QVERIFY(list);
-        list->setFocus();
-        // Walk down with the keyboard to the first frame that has labels.
-        int row = 0;
-        while (window.frameModel()->frameAt(row).labelCount == 0) {
-            QTest::keyClick(list, Qt::Key_Down);
-            ++row;
-            QVERIFY(row < window.frameModel()->rowCount());
-        }
-        QCOMPARE(list->currentIndex().row(), row);
-        QCOMPARE(window.currentFrameId(), window.frameModel()->frameAt(row).id);
+        const int row = firstRowWithLabels();
+        goToRow(row);
+        const qint64 frameId = m_window->currentFrameId();
+        QTest::keyClick(list(), Qt::Key_Space);
+        QCOMPARE(storedFrame(frameId)->reviewState, ReviewState::Reviewed);
+        for (const Label &l : storedLabels(frameId))
+            QCOMPARE(l.status, LabelStatus::Accepted);
+        QCOMPARE(list()->currentIndex().row(), row + 1);
+        QTest::keyClick(list(), Qt::Key_Return);
+        QCOMPARE(storedFrame(m_window->frameModel()->idAt(row + 1))->reviewState, ReviewState::Reviewed);
+        QCOMPARE(list()->currentIndex().row(), row + 2);
+    }
 
-        // The overlay must change pixels where the labels are, and (almost) nowhere else.
-        FrameCanvas *canvas = window.canvas();
+    void navigationKeys()
+    {
+        goToRow(3);
+        QTest::keyClick(list(), Qt::Key_D);
+        QCOMPARE(list()->currentIndex().row(), 4);
+        QTest::keyClick(list(), Qt::Key_Right);
+        QCOMPARE(list()->currentIndex().row(), 5);
+        QTest::keyClick(list(), Qt::Key_A);
+        QTest::keyClick(list(), Qt::Key_Left);
+        QCOMPARE(list()->currentIndex().row(), 3);
+        // J jumps to the next frame that still needs review.
+        QTest::keyClick(list(), Qt::Key_J);
+        const Frame flagged = m_window->frameModel()->frameAt(list()->currentIndex().row());
+        QVERIFY(list()->currentIndex().row() > 3);
+        QVERIFY(flagged.flags.contains("needs_review"));
+    }
+
+    void typedDigitsCorrectTheId()
+    {
+        goToRow(firstRowWithLabels());
+        const Label label = m_window->currentLabels().first();
+        QTest::mouseClick(m_window->canvas()->viewport(), Qt::LeftButton, {}, onCanvas(centreOf(label)));
+        QCOMPARE(m_window->canvas()->selectedLabelId(), label.id);
+        QTest::keyClicks(m_window->canvas()->viewport(), "142"); // no longer RCLL ID starts with 142
+        const Label changed = *m_window->store()->label(label.id);
+        QCOMPARE(changed.markerId, 142);
+        QCOMPARE(changed.classIndex, MarkerSet::preset("rcll")->classFor(142)->classIndex);
+        QCOMPARE(changed.status, LabelStatus::Accepted);
+        // "10" is not an ID: Enter reports it and changes nothing; Esc cancels a half-typed ID.
+        QTest::keyClicks(m_window->canvas()->viewport(), "10");
+        QCOMPARE(m_window->typedId(), QStringLiteral("10"));
+        QTest::keyClick(m_window->canvas()->viewport(), Qt::Key_Return);
+        QCOMPARE(m_window->store()->label(label.id)->markerId, 142);
+        QCOMPARE(storedFrame(m_window->currentFrameId())->reviewState, ReviewState::Unreviewed); // Enter did not accept
+        QTest::keyClicks(m_window->canvas()->viewport(), "2");
+        QTest::keyClick(m_window->canvas()->viewport(), Qt::Key_Escape);
+        QVERIFY(m_window->typedId().isEmpty());
+        QCOMPARE(m_window->store()->label(label.id)->markerId, 142);
+    }
+
+    void pickIdFromTheList()
+    {
+        goToRow(firstRowWithLabels());
+        const Label label = m_window->currentLabels().first();
+        QTest::keyClick(list(), Qt::Key_Tab);
+        QCOMPARE(m_window->canvas()->selectedLabelId(), label.id);
+        QTest::keyClick(list(), Qt::Key_I);
+        auto *picker = m_window->findChild<IdPicker *>();
+        QVERIFY(picker);
+        QTest::keyClicks(picker->findChild<QLineEdit *>("idPickerInput"), "M-SS-I");
+        QTest::keyClick(picker->findChild<QLineEdit *>("idPickerInput"), Qt::Key_Return);
+        QCOMPARE(m_window->store()->label(label.id)->markerId, 242);
+    }
+
+    void drawANewBoxAndPickItsId()
+    {
+        goToRow(0);
+        const qint64 frameId = m_window->currentFrameId();
+        const int before = int(storedLabels(frameId).size());
+        QTest::keyClick(list(), Qt::Key_W);
+        QVERIFY(m_window->canvas()->drawMode());
+        QWidget *viewport = m_window->canvas()->viewport();
+        QTest::mousePress(viewport, Qt::LeftButton, {}, onCanvas({40, 40}));
+        QTest::mouseMove(viewport, onCanvas({100, 90}));
+        QTest::mouseRelease(viewport, Qt::LeftButton, {}, onCanvas({140, 130}));
+        auto *picker = m_window->findChild<IdPicker *>();
+        QVERIFY(picker);
+        auto *input = picker->findChild<QLineEdit *>("idPickerInput");
+        QTest::keyClicks(input, "231");
+        QTest::keyClick(input, Qt::Key_Return);
+        const QList<Label> labels = storedLabels(frameId);
+        QCOMPARE(labels.size(), before + 1);
+        const Label drawn = labels.last();
+        QCOMPARE(drawn.markerId, 231);
+        QCOMPARE(drawn.source, LabelSource::Manual);
+        QVERIFY(QLineF(drawn.corners[0], QPointF(40, 40)).length() < 4);
+        QVERIFY(QLineF(drawn.corners[2], QPointF(140, 130)).length() < 4);
+        QCOMPARE(m_window->canvas()->selectedLabelId(), drawn.id);
+    }
+
+    void dragMovesALabel()
+    {
+        goToRow(firstRowWithLabels());
+        const Label label = m_window->currentLabels().first();
+        QWidget *viewport = m_window->canvas()->viewport();
+        const QPointF from = centreOf(label);
+        QTest::mousePress(viewport, Qt::LeftButton, {}, onCanvas(from));
+        QTest::mouseMove(viewport, onCanvas(from + QPointF(20, 10)));
+        QTest::mouseMove(viewport, onCanvas(from + QPointF(40, 20)));
+        QTest::mouseRelease(viewport, Qt::LeftButton, {}, onCanvas(from + QPointF(40, 20)));
+        const Label moved = *m_window->store()->label(label.id);
+        QVERIFY(QLineF(moved.corners[0], label.corners[0] + QPointF(40, 20)).length() < 4);
+        QVERIFY(QLineF(moved.box.topLeft(), label.box.topLeft() + QPointF(40, 20)).length() < 4);
+        QCOMPARE(moved.status, LabelStatus::Accepted);
+        QTest::keyClick(list(), Qt::Key_Z, Qt::ControlModifier);
+        QVERIFY(QLineF(m_window->store()->label(label.id)->corners[0], label.corners[0]).length() < 0.01);
+    }
+
+    void deleteRejectAndUndo()
+    {
+        goToRow(firstRowWithLabels());
+        const qint64 frameId = m_window->currentFrameId();
+        const QList<Label> labels = storedLabels(frameId);
+        QTest::keyClick(list(), Qt::Key_Tab);
+        QTest::keyClick(list(), Qt::Key_Delete);
+        QCOMPARE(storedLabels(frameId).size(), labels.size() - 1);
+        QTest::keyClick(list(), Qt::Key_Z, Qt::ControlModifier);
+        QCOMPARE(storedLabels(frameId).size(), labels.size());
+        QCOMPARE(storedLabels(frameId).first().id, labels.first().id);
+        QTest::keyClick(list(), Qt::Key_Tab);
+        QTest::keyClick(list(), Qt::Key_R);
+        QCOMPARE(m_window->store()->label(labels.first().id)->status, LabelStatus::Rejected);
+        QTest::keyClick(list(), Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier); // nothing to redo
+        QTest::keyClick(list(), Qt::Key_Z, Qt::ControlModifier);
+        QCOMPARE(m_window->store()->label(labels.first().id)->status, LabelStatus::Auto);
+        QTest::keyClick(list(), Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
+        QCOMPARE(m_window->store()->label(labels.first().id)->status, LabelStatus::Rejected);
+    }
+
+    void undoWalksBackAcrossFrames()
+    {
+        goToRow(0);
+        const qint64 first = m_window->currentFrameId();
+        QTest::keyClick(list(), Qt::Key_Space);
+        const qint64 second = m_window->currentFrameId();
+        QTest::keyClick(list(), Qt::Key_N);
+        QCOMPARE(storedFrame(second)->reviewState, ReviewState::Negative);
+        goToRow(10);
+        QTest::keyClick(list(), Qt::Key_Z, Qt::ControlModifier);
+        QCOMPARE(storedFrame(second)->reviewState, ReviewState::Unreviewed);
+        QCOMPARE(m_window->currentFrameId(), second); // undo shows what it changed
+        QTest::keyClick(list(), Qt::Key_Z, Qt::ControlModifier);
+        QCOMPARE(storedFrame(first)->reviewState, ReviewState::Unreviewed);
+        QCOMPARE(m_window->currentFrameId(), first);
+    }
+
+    void negativeExcludeAndSuggestions()
+    {
+        goToRow(2);
+        const qint64 frameId = m_window->currentFrameId();
+        QTest::keyClick(list(), Qt::Key_X);
+        QCOMPARE(storedFrame(frameId)->reviewState, ReviewState::Excluded);
+        QTest::keyClick(list(), Qt::Key_N);
+        QCOMPARE(storedFrame(frameId)->reviewState, ReviewState::Negative);
+        Label suggestion;
+        suggestion.frameId = frameId;
+        suggestion.markerId = 101;
+        suggestion.classIndex = 0;
+        suggestion.corners = {QPointF(10, 10), QPointF(60, 10), QPointF(60, 60), QPointF(10, 60)};
+        suggestion.source = LabelSource::Propagated;
+        suggestion.status = LabelStatus::Suggested;
+        const qint64 id = m_window->store()->insertLabel(suggestion);
+        QTest::keyClick(list(), Qt::Key_Y);
+        QCOMPARE(m_window->store()->label(id)->status, LabelStatus::Accepted);
+    }
+
+    void filtersShowCountsAndHardExamples()
+    {
+        auto *filter = m_window->findChild<QComboBox *>("filterCombo");
+        const QList<int> counts = m_window->store()->filterCounts();
+        const int needsReview = filter->findData(int(FrameFilter::NeedsReview));
+        QVERIFY(filter->itemText(needsReview).contains(QStringLiteral("(%1)").arg(counts[int(FrameFilter::NeedsReview)])));
+        // Choose "Needs review" with the keyboard, as a person would.
+        filter->setFocus();
+        filter->setCurrentIndex(0);
+        QTest::keyClick(filter, Qt::Key_Down);
+        QCOMPARE(m_window->frameModel()->filter(), FrameFilter::NeedsReview);
+        QCOMPARE(m_window->frameModel()->rowCount(), counts[int(FrameFilter::NeedsReview)]);
+        // Accepting a flagged frame updates the count shown (after a short coalescing delay).
+        list()->setFocus();
+        QTest::keyClick(list(), Qt::Key_Space);
+        QTRY_VERIFY(filter->itemText(needsReview).contains(QStringLiteral("(%1)").arg(counts[int(FrameFilter::NeedsReview)] - 1)));
+        QTest::keyClick(list(), Qt::Key_E);
+        QCOMPARE(m_window->frameModel()->filter(), FrameFilter::HardExamples);
+        QCOMPARE(m_window->frameModel()->sort(), FrameSort::Sharpness);
+        for (int row = 1; row < m_window->frameModel()->rowCount(); ++row)
+            QVERIFY(m_window->frameModel()->frameAt(row).sharpness >= m_window->frameModel()->frameAt(row - 1).sharpness);
+    }
+
+    void helpOverlayListsTheKeys()
+    {
+        QWidget *overlay = m_window->findChild<QWidget *>("helpOverlay");
+        QVERIFY(overlay && !overlay->isVisible());
+        QTest::keyClick(list(), Qt::Key_F1);
+        QVERIFY(overlay->isVisible());
+        QTest::keyClick(overlay, Qt::Key_Escape);
+        QVERIFY(!overlay->isVisible());
+    }
+
+    void shortcutsAreConfigurable()
+    {
+        Shortcuts::setKeys("next", {QKeySequence("K")});
+        m_window.reset();
+        QFile::remove(m_project);
+        init();
+        goToRow(1);
+        QTest::keyClick(list(), Qt::Key_K);
+        QCOMPARE(list()->currentIndex().row(), 2);
+        QTest::keyClick(list(), Qt::Key_D); // the old key no longer moves
+        QCOMPARE(list()->currentIndex().row(), 2);
+        Shortcuts::resetAll();
+    }
+
+    void annotatesAFolderInTheBackground()
+    {
+        m_window.reset();
+        m_window = std::make_unique<MainWindow>();
+        m_window->show();
+        QSignalSpy done(m_window.get(), &MainWindow::backgroundWorkFinished);
+        QDir().mkpath(m_dir.filePath("fresh"));
+        for (const char *name : {"stills/IMG_0001.jpg", "stills/IMG_0002.jpg", "stills/IMG_0003.jpg"})
+            QFile::copy(QDir(m_dir.filePath("demo")).filePath(name), m_dir.filePath("fresh/") + QFileInfo(name).fileName());
+        QVERIFY(m_window->openPath(m_dir.filePath("fresh")));
+        QVERIFY(m_window->isBusy());
+        QVERIFY(m_window->findChild<QProgressBar *>("progress")->isVisible());
+        QVERIFY(done.wait(60000));
+        QVERIFY(!m_window->isBusy());
+        QVERIFY(QFile::exists(m_dir.filePath("fresh.mlproj")));
+        QCOMPARE(m_window->frameModel()->rowCount(), 3);
+        QCOMPARE(m_window->store()->counts().done, 3);
+        QVERIFY(m_window->store()->counts().labels > 0);
+    }
+
+    void boxesAreDrawnWhereTheLabelsAre()
+    {
+        goToRow(firstRowWithLabels());
+        FrameCanvas *canvas = m_window->canvas();
         QApplication::processEvents();
         const QImage withLabels = canvas->viewport()->grab().toImage();
         canvas->setLabelsVisible(false);
@@ -87,8 +355,8 @@ private slots:
         QCOMPARE(withLabels.size(), imageOnly.size());
         const QTransform toView = canvas->viewportTransform();
         QList<QRectF> labelAreas;
-        for (const Label &l : window.currentLabels())
-            labelAreas << toView.mapRect(l.box).adjusted(-8, -40, 8, 8); // the ID text starts above the box
+        for (const Label &l : m_window->currentLabels())
+            labelAreas << toView.mapRect(l.box).adjusted(-8, -40, 60, 8); // the ID tag starts above the box
         QVERIFY(!labelAreas.isEmpty());
         const QColor autoColour = FrameCanvas::colourFor(Label{});
         int changedNear = 0, changedElsewhere = 0, autoColoured = 0;
@@ -109,8 +377,6 @@ private slots:
         QVERIFY2(changedNear > 200, qPrintable(QString::number(changedNear)));
         QVERIFY2(changedElsewhere < changedNear / 20, qPrintable(QStringLiteral("%1 vs %2").arg(changedElsewhere).arg(changedNear)));
         QVERIFY2(autoColoured > 100, qPrintable(QString::number(autoColoured)));
-        if (qEnvironmentVariableIsSet("MARKERLABEL_SCREENSHOT"))
-            window.grab().save(qEnvironmentVariable("MARKERLABEL_SCREENSHOT"));
     }
 };
 

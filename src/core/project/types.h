@@ -1,6 +1,7 @@
 #pragma once
 
 #include <QList>
+#include <QMetaType>
 #include <QPointF>
 #include <QRectF>
 #include <QString>
@@ -81,3 +82,5 @@ struct Frame {
 };
 
 } // namespace markerlabel
+
+Q_DECLARE_METATYPE(markerlabel::Corners)

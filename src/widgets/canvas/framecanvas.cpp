@@ -13,11 +13,12 @@ namespace markerlabel {
 FrameCanvas::FrameCanvas(QWidget *parent)
     : QGraphicsView(parent)
 {
+    qRegisterMetaType<Corners>("markerlabel::Corners");
     setScene(&m_scene);
     setRenderHints(QPainter::Antialiasing | QPainter::SmoothPixmapTransform);
     setBackgroundBrush(QColor(40, 40, 40));
     setDragMode(QGraphicsView::ScrollHandDrag);
-    setTransformationAnchor(QGraphicsView::AnchorUnderMouse);
+    setTransformationAnchor(QGraphicsView::NoAnchor);
     setFocusPolicy(Qt::StrongFocus);
 }
 
@@ -164,7 +165,14 @@ void FrameCanvas::wheelEvent(QWheelEvent *event)
     const double factor = std::pow(1.2, steps);
     const double next = std::clamp(zoom() * factor, 0.05, 40.0);
     m_fitMode = false;
-    scale(next / zoom(), next / zoom()); // anchored under the mouse
+    // Keep the image point under the cursor where it is (the wheel's position, not the pointer's,
+    // which may differ for synthetic events).
+    const QPointF cursor = event->position();
+    const QPointF anchor = mapToScene(cursor.toPoint());
+    const QPointF centre = mapToScene(viewport()->rect().center());
+    const double f = next / zoom();
+    scale(f, f);
+    centerOn(anchor + (centre - anchor) / f);
     event->accept();
 }
 
@@ -194,7 +202,7 @@ void FrameCanvas::mouseMoveEvent(QMouseEvent *event)
 void FrameCanvas::mouseReleaseEvent(QMouseEvent *event)
 {
     if (m_rubberBand) {
-        const QRectF box = m_rubberBand->rect().intersected(m_scene.sceneRect());
+        const QRectF box = QRectF(m_drawStart, mapToScene(event->pos())).normalized().intersected(m_scene.sceneRect());
         m_scene.removeItem(m_rubberBand);
         delete m_rubberBand;
         m_rubberBand = nullptr;
