@@ -1,3 +1,6 @@
 qt_add_executable(bench_annotate bench_annotate.cpp)
 target_link_libraries(bench_annotate PRIVATE markerlabel_core ${OpenCV_LIBS})
 target_include_directories(bench_annotate SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+qt_add_executable(bench_review bench_review.cpp)
+target_link_libraries(bench_review PRIVATE markerlabel_widgets Qt6::Test)

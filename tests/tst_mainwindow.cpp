@@ -281,7 +281,7 @@ private slots:
         auto *filter = m_window->findChild<QComboBox *>("filterCombo");
         const QList<int> counts = m_window->store()->filterCounts();
         const int needsReview = filter->findData(int(FrameFilter::NeedsReview));
-        QVERIFY(filter->itemText(needsReview).contains(QStringLiteral("(%1)").arg(counts[int(FrameFilter::NeedsReview)])));
+        QTRY_VERIFY(filter->itemText(needsReview).contains(QStringLiteral("(%1)").arg(counts[int(FrameFilter::NeedsReview)])));
         // Choose "Needs review" with the keyboard, as a person would.
         filter->setFocus();
         filter->setCurrentIndex(0);

@@ -24,6 +24,8 @@
 #include <QThread>
 #include <QtConcurrent/QtConcurrentRun>
 
+#include <utility>
+
 namespace markerlabel {
 
 namespace {
@@ -141,7 +143,12 @@ MainWindow::MainWindow(QWidget *parent)
 
     m_countsTimer.setSingleShot(true);
     m_countsTimer.setInterval(150);
-    connect(&m_countsTimer, &QTimer::timeout, this, &MainWindow::updateFilterCounts);
+    connect(&m_countsTimer, &QTimer::timeout, this, &MainWindow::updateFilterCountsLater);
+    connect(&m_countsWatcher, &QFutureWatcher<QList<int>>::finished, this, [this] {
+        showFilterCounts(m_countsWatcher.result());
+        if (std::exchange(m_countsAgain, false))
+            updateFilterCountsLater();
+    });
     connect(&m_importWatcher, &QFutureWatcher<ImportResult>::finished, this, &MainWindow::onImportFinished);
 }
 
@@ -149,6 +156,7 @@ MainWindow::~MainWindow()
 {
     cancelBackgroundWork();
     m_importWatcher.waitForFinished();
+    m_countsWatcher.waitForFinished();
 }
 
 QAction *MainWindow::reviewAction(const QString &name) const { return m_actions.value(name); }
@@ -249,7 +257,8 @@ bool MainWindow::openProject(const QString &file, QString *error)
     connect(m_session.get(), &ReviewSession::frameChanged, this, &MainWindow::onFrameChanged);
     connect(m_session.get(), &ReviewSession::editFailed, this, [this](const QString &m) { showMessage(m, true); });
     m_frames.setStore(&m_store);
-    updateFilterCounts();
+    fillFilterCombo();
+    updateFilterCountsLater();
     setWindowTitle(tr("%1 — MarkerLabel").arg(QFileInfo(file).fileName()));
     addRecent(m_store.filePath());
     const ProjectCounts counts = m_store.counts();
@@ -342,7 +351,7 @@ void MainWindow::onImportFinished()
         showMessage(tr("%1 inputs could not be imported: %2").arg(result.problems.size()).arg(lines.join(QStringLiteral("; "))), true);
     }
     m_frames.refresh();
-    updateFilterCounts();
+    updateFilterCountsLater();
     if (result.cancelled) {
         clearBusy();
         showMessage(tr("Import cancelled after %1 new frames.").arg(added));
@@ -378,7 +387,7 @@ void MainWindow::onAnnotateFinished()
     clearBusy();
     const qint64 keep = m_currentFrameId;
     m_frames.refresh();
-    updateFilterCounts();
+    updateFilterCountsLater();
     if (keep)
         goToFrame(keep);
     if (!m_currentFrameId && m_frames.rowCount() > 0)
@@ -419,9 +428,25 @@ void MainWindow::setFilter(FrameFilter filter)
         showRow(-1);
 }
 
-void MainWindow::updateFilterCounts()
+void MainWindow::fillFilterCombo()
 {
-    const QList<int> counts = m_frames.filterCounts();
+    for (int i = 0; i < m_ui->filterCombo->count(); ++i)
+        m_ui->filterCombo->setItemText(i, tr(filterEntries[i].text));
+}
+
+void MainWindow::updateFilterCountsLater()
+{
+    if (!m_store.isOpen())
+        return;
+    if (m_countsWatcher.isRunning()) {
+        m_countsAgain = true; // one more round once this one is in
+        return;
+    }
+    m_countsWatcher.setFuture(QtConcurrent::run(&ProjectStore::filterCountsOf, m_store.filePath()));
+}
+
+void MainWindow::showFilterCounts(const QList<int> &counts)
+{
     for (int i = 0; i < m_ui->filterCombo->count(); ++i) {
         const int filter = m_ui->filterCombo->itemData(i).toInt();
         m_ui->filterCombo->setItemText(i, QStringLiteral("%1 (%2)").arg(tr(filterEntries[i].text)).arg(counts.value(filter)));

@@ -70,7 +70,8 @@ private:
     void buildActions();
     void applyShortcuts();
     void fillFilterCombo();
-    void updateFilterCounts();
+    void updateFilterCountsLater();  // in the background, coalescing bursts of edits
+    void showFilterCounts(const QList<int> &counts);
     void showRow(int row);
     void refreshCurrentLabels();
     void step(int delta);
@@ -110,6 +111,8 @@ private:
     bool m_navigateOnChange = false;
     QTimer m_countsTimer;
 
+    QFutureWatcher<QList<int>> m_countsWatcher;
+    bool m_countsAgain = false;
     QFutureWatcher<ImportResult> m_importWatcher;
     std::shared_ptr<std::atomic<bool>> m_importCancel;
     std::unique_ptr<AnnotateJob> m_annotate;

@@ -69,6 +69,11 @@ const QStringList migrations[] = {
         QStringLiteral("CREATE INDEX ignored_markers_frame ON ignored_markers(frame_id)"),
         QStringLiteral("CREATE INDEX frames_review ON frames(review_state, detect_state)"),
     },
+    // v3: review filters find frames with suggestions or manual labels through an index.
+    {
+        QStringLiteral("CREATE INDEX labels_status ON labels(status, frame_id)"),
+        QStringLiteral("CREATE INDEX labels_source ON labels(source, frame_id)"),
+    },
 };
 static_assert(std::size(migrations) == ProjectStore::kSchemaVersion);
 
@@ -87,11 +92,11 @@ QString filterCondition(FrameFilter filter)
     case FrameFilter::Unreviewed:
         return QStringLiteral("f.review_state = 'unreviewed'");
     case FrameFilter::HasSuggestions:
-        return QStringLiteral("EXISTS (SELECT 1 FROM labels l WHERE l.frame_id = f.id AND l.status = 'suggested')");
+        return QStringLiteral("f.id IN (SELECT frame_id FROM labels WHERE status = 'suggested')");
     case FrameFilter::Accepted:
         return QStringLiteral("f.review_state = 'reviewed'");
     case FrameFilter::Manual:
-        return QStringLiteral("EXISTS (SELECT 1 FROM labels l WHERE l.frame_id = f.id AND l.source = 'manual')");
+        return QStringLiteral("f.id IN (SELECT frame_id FROM labels WHERE source = 'manual')");
     case FrameFilter::Negatives:
         return QStringLiteral("f.review_state = 'negative'");
     case FrameFilter::Excluded:
@@ -621,16 +626,36 @@ QList<Frame> ProjectStore::framesByIds(const QList<qint64> &ids) const
     return result;
 }
 
-QList<int> ProjectStore::filterCounts() const
+namespace {
+QList<int> countFilters(const QSqlDatabase &db)
 {
     QStringList sums;
     for (int i = 0; i < kFrameFilterCount; ++i)
         sums << QStringLiteral("coalesce(sum(%1), 0)").arg(filterCondition(FrameFilter(i)));
     QList<int> counts(kFrameFilterCount, 0);
-    QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+    QSqlQuery q(db);
     if (q.exec(QStringLiteral("SELECT %1 FROM frames f").arg(sums.join(u','))) && q.next())
         for (int i = 0; i < kFrameFilterCount; ++i)
             counts[i] = q.value(i).toInt();
+    return counts;
+}
+} // namespace
+
+QList<int> ProjectStore::filterCounts() const { return countFilters(QSqlDatabase::database(m_connectionName, false)); }
+
+QList<int> ProjectStore::filterCountsOf(const QString &file)
+{
+    const QString name = QStringLiteral("markerlabel-counts-%1").arg(connectionCounter.fetchAndAddRelaxed(1));
+    QList<int> counts(kFrameFilterCount, 0);
+    {
+        QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), name);
+        db.setDatabaseName(file);
+        db.setConnectOptions(QStringLiteral("QSQLITE_OPEN_READONLY;QSQLITE_BUSY_TIMEOUT=2000"));
+        if (db.open())
+            counts = countFilters(db);
+        db.close();
+    }
+    QSqlDatabase::removeDatabase(name);
     return counts;
 }
 

@@ -85,7 +85,7 @@ struct ProjectCounts {
 class ProjectStore
 {
 public:
-    static constexpr int kSchemaVersion = 2;
+    static constexpr int kSchemaVersion = 3;
     static constexpr qint32 kApplicationId = 0x4D4C4250; // "MLBP"
 
     enum class OpenMode { OpenExisting, CreateIfMissing };
@@ -135,6 +135,9 @@ public:
     QList<qint64> frameIds(FrameFilter filter, FrameSort sort) const;
     QList<Frame> framesByIds(const QList<qint64> &ids) const; // same order as ids, missing ones skipped
     QList<int> filterCounts() const;                          // indexed by FrameFilter
+    // The same from any thread, through a read-only connection of its own (WAL lets it read
+    // while the owner writes); for views that must not wait on a large project.
+    static QList<int> filterCountsOf(const QString &file);
 
     // Label edits, one transaction each. insertLabel keeps label.id when it is set (undo of a
     // delete puts the very same row back) and returns the id.

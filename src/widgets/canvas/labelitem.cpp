@@ -12,7 +12,7 @@ namespace {
 QFont tagFont(double unit)
 {
     QFont font;
-    font.setPixelSize(int(std::max(12.0, unit * 7)));
+    font.setPixelSize(int(std::max(13.0, unit * 9)));
     font.setBold(true);
     return font;
 }
