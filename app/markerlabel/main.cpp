@@ -17,7 +17,9 @@ int main(int argc, char *argv[])
     parser.setApplicationDescription(QApplication::translate("main", "Review ArUco marker labels."));
     parser.addHelpOption();
     parser.addVersionOption();
-    parser.addPositionalArgument(QStringLiteral("PROJECT"), QApplication::translate("main", "Project file to open."));
+    parser.addPositionalArgument(QStringLiteral("PATH"),
+                                 QApplication::translate("main", "A project to open, or a folder or video to make one from."),
+                                 QStringLiteral("[PROJECT | FOLDER | VIDEO]"));
     const QCommandLineOption screenshot(
         QStringLiteral("screenshot"),
         QApplication::translate("main", "Save a PNG of the window with PROJECT open, then quit."),
@@ -30,7 +32,7 @@ int main(int argc, char *argv[])
     window.show();
     QString error;
     const bool opened =
-        !parser.positionalArguments().isEmpty() && window.openProject(parser.positionalArguments().first(), &error);
+        !parser.positionalArguments().isEmpty() && window.openPath(parser.positionalArguments().first(), &error);
     if (parser.isSet(screenshot)) {
         if (!opened) {
             std::fprintf(stderr, "markerlabel: %s\n", qPrintable(error.isEmpty() ? QStringLiteral("no PROJECT given") : error));

@@ -3,6 +3,8 @@
 #include "progressprinter.h"
 
 #include "demo/demogenerator.h"
+#include "export/datasetexporter.h"
+#include "export/yoloimporter.h"
 #include "detection/framedetector.h"
 #include "jobs/annotatejob.h"
 #include "media/importer.h"
@@ -11,6 +13,7 @@
 
 #include <QCommandLineParser>
 #include <QCoreApplication>
+#include <QDir>
 #include <QEventLoop>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -310,6 +313,179 @@ int runSummary(const QStringList &args)
     return kOk;
 }
 
+int runExport(const QStringList &args)
+{
+    const QString cmd = QStringLiteral("export");
+    QCommandLineParser parser;
+    const QCommandLineOption project(QStringLiteral("project"), QStringLiteral("Project file."), QStringLiteral("FILE"));
+    const QCommandLineOption out(QStringLiteral("out"), QStringLiteral("Dataset folder to write."), QStringLiteral("DIR"));
+    const QCommandLineOption format(QStringLiteral("format"), QStringLiteral("detect (default), obb or pose."),
+                                    QStringLiteral("FORMAT"), QStringLiteral("detect"));
+    const QCommandLineOption split(QStringLiteral("split"), QStringLiteral("Train,val,test ratios (default 0.7,0.15,0.15)."),
+                                   QStringLiteral("R,R,R"));
+    const QCommandLineOption perClass(QStringLiteral("per-class"),
+                                      QStringLiteral("Labels per class and split, e.g. 130,25,200 (or 'paper')."),
+                                      QStringLiteral("N,N,N"));
+    const QCommandLineOption seed(QStringLiteral("seed"), QStringLiteral("Split and augmentation seed (default 0)."),
+                                  QStringLiteral("N"), QStringLiteral("0"));
+    const QCommandLineOption include(QStringLiteral("include"),
+                                     QStringLiteral("accepted (default): accepted and manual labels; reviewed: only frames a "
+                                                    "person reviewed; all: also unreviewed automatic labels."),
+                                     QStringLiteral("WHAT"), QStringLiteral("accepted"));
+    const QCommandLineOption includeFlagged(QStringLiteral("include-flagged"),
+                                            QStringLiteral("Also export frames still flagged needs_review."));
+    const QCommandLineOption augment(QStringLiteral("augment"), QStringLiteral("Augmented variants per training image."),
+                                     QStringLiteral("N"), QStringLiteral("0"));
+    const QCommandLineOption blurSynthesis(QStringLiteral("blur-synthesis"),
+                                           QStringLiteral("Motion-blurred or defocused variants per sharp training image."),
+                                           QStringLiteral("N"), QStringLiteral("0"));
+    const QCommandLineOption link(QStringLiteral("link"), QStringLiteral("copy (default), hardlink or symlink."),
+                                  QStringLiteral("HOW"), QStringLiteral("copy"));
+    const QCommandLineOption negatives(QStringLiteral("negatives"),
+                                       QStringLiteral("Largest share of background images (default 0.1)."),
+                                       QStringLiteral("RATIO"), QStringLiteral("0.1"));
+    const QCommandLineOption resplit(QStringLiteral("resplit"),
+                                     QStringLiteral("Split anew, ignoring the splits of earlier exports."));
+    const QCommandLineOption force(QStringLiteral("force"),
+                                   QStringLiteral("Write into a non-empty folder that is not an earlier export."));
+    for (const auto &o : {project, out, format, split, perClass, seed, include, includeFlagged, augment, blurSynthesis,
+                          link, negatives, resplit, force})
+        parser.addOption(o);
+    if (int code = parse(parser, cmd, QStringLiteral("Write an Ultralytics YOLO dataset from a project."), args); code >= 0)
+        return code;
+    if (!parser.isSet(project) || !parser.isSet(out))
+        return usageError(cmd, QStringLiteral("--project FILE and --out DIR are required"));
+    ExportOptions options;
+    options.outDir = parser.value(out);
+    const std::optional<YoloFormat> fmt = yoloFormatFromString(parser.value(format));
+    if (!fmt)
+        return usageError(cmd, QStringLiteral("--format takes detect, obb or pose"));
+    options.format = *fmt;
+    if (parser.isSet(split) && parser.isSet(perClass))
+        return usageError(cmd, QStringLiteral("--split and --per-class exclude each other"));
+    auto numbers = [](const QString &text, int count, bool integers, bool *ok) {
+        QList<double> values;
+        const QStringList parts = text.split(u',');
+        *ok = parts.size() == count;
+        for (const QString &p : parts) {
+            bool good = false;
+            const double v = integers ? double(p.trimmed().toInt(&good)) : p.trimmed().toDouble(&good);
+            *ok = *ok && good && v >= 0;
+            values << v;
+        }
+        return values;
+    };
+    bool ok = false;
+    if (parser.isSet(split)) {
+        const QList<double> r = numbers(parser.value(split), 3, false, &ok);
+        if (!ok || r[0] + r[1] + r[2] <= 0 || r[1] <= 0)
+            return usageError(cmd, QStringLiteral("--split takes three non-negative ratios with val > 0, e.g. 0.7,0.15,0.15"));
+        const double sum = r[0] + r[1] + r[2];
+        options.split.ratios = {r[0] / sum, r[1] / sum, r[2] / sum};
+    }
+    if (parser.isSet(perClass)) {
+        if (parser.value(perClass) == QLatin1String("paper")) {
+            options.split.perClass = SplitOptions::paperCounts();
+        } else {
+            const QList<double> c = numbers(parser.value(perClass), 3, true, &ok);
+            if (!ok || c[1] <= 0)
+                return usageError(cmd, QStringLiteral("--per-class takes three counts with val > 0, e.g. 130,25,200"));
+            options.split.perClass = std::array<int, kSplitCount>{int(c[0]), int(c[1]), int(c[2])};
+        }
+    }
+    options.split.seed = parser.value(seed).toULongLong(&ok);
+    if (!ok)
+        return usageError(cmd, QStringLiteral("--seed takes a non-negative integer"));
+    const QString includeText = parser.value(include);
+    if (includeText == QLatin1String("accepted"))
+        options.include = IncludeMode::Accepted;
+    else if (includeText == QLatin1String("reviewed"))
+        options.include = IncludeMode::Reviewed;
+    else if (includeText == QLatin1String("all"))
+        options.include = IncludeMode::All;
+    else
+        return usageError(cmd, QStringLiteral("--include takes accepted, reviewed or all"));
+    options.includeFlagged = parser.isSet(includeFlagged);
+    options.augment = parser.value(augment).toInt(&ok);
+    if (!ok || options.augment < 0)
+        return usageError(cmd, QStringLiteral("--augment takes a non-negative integer"));
+    options.blurSynthesis = parser.value(blurSynthesis).toInt(&ok);
+    if (!ok || options.blurSynthesis < 0)
+        return usageError(cmd, QStringLiteral("--blur-synthesis takes a non-negative integer"));
+    const QString linkText = parser.value(link);
+    if (linkText == QLatin1String("copy"))
+        options.link = LinkMode::Copy;
+    else if (linkText == QLatin1String("hardlink"))
+        options.link = LinkMode::Hardlink;
+    else if (linkText == QLatin1String("symlink"))
+        options.link = LinkMode::Symlink;
+    else
+        return usageError(cmd, QStringLiteral("--link takes copy, hardlink or symlink"));
+    options.negatives = parser.value(negatives).toDouble(&ok);
+    if (!ok || options.negatives < 0 || options.negatives > 1)
+        return usageError(cmd, QStringLiteral("--negatives takes a ratio from 0 to 1"));
+    options.resplit = parser.isSet(resplit);
+    options.force = parser.isSet(force);
+
+    ProjectStore store;
+    QString error;
+    if (!store.open(parser.value(project), ProjectStore::OpenMode::OpenExisting, &error)) {
+        printErr(QStringLiteral("markerlabel-cli export: %1").arg(error));
+        return kInputsFailed;
+    }
+    ExportPlan plan;
+    ExportSummary summary;
+    ProgressPrinter progress(QStringLiteral("export"));
+    const bool written = DatasetExporter::exportProject(&store, options, &plan, &summary, &error, [&](int done, int total) {
+        progress.update(done, total);
+        return !interrupted.load();
+    });
+    progress.finish();
+    printOut(DatasetExporter::summaryText(plan, &summary));
+    if (!written) {
+        printErr(QStringLiteral("markerlabel-cli export: %1").arg(error));
+        for (const QString &p : summary.problems.mid(1))
+            printErr(QStringLiteral("  %1").arg(p));
+        return kInputsFailed;
+    }
+    printOut(QStringLiteral("dataset: %1").arg(QDir(options.outDir).absoluteFilePath(QStringLiteral("data.yaml"))));
+    return kOk;
+}
+
+int runImportYolo(const QStringList &args)
+{
+    const QString cmd = QStringLiteral("import-yolo");
+    QCommandLineParser parser;
+    parser.addPositionalArgument(QStringLiteral("DIR"), QStringLiteral("YOLO dataset folder (data.yaml or classes.txt)."));
+    const QCommandLineOption project(QStringLiteral("project"), QStringLiteral("Project file (created if missing)."),
+                                     QStringLiteral("FILE"));
+    parser.addOption(project);
+    if (int code = parse(parser, cmd, QStringLiteral("Read a YOLO dataset into a project as accepted labels."), args); code >= 0)
+        return code;
+    if (parser.positionalArguments().size() != 1 || !parser.isSet(project))
+        return usageError(cmd, QStringLiteral("give one DIR and --project FILE"));
+    ProjectStore store;
+    QString error;
+    if (!store.open(parser.value(project), ProjectStore::OpenMode::CreateIfMissing, &error)) {
+        printErr(QStringLiteral("markerlabel-cli import-yolo: %1").arg(error));
+        return kInputsFailed;
+    }
+    YoloImportSummary summary;
+    if (!YoloImporter::import(&store, parser.positionalArguments().first(), &summary, &error)) {
+        printErr(QStringLiteral("markerlabel-cli import-yolo: %1").arg(error));
+        return kInputsFailed;
+    }
+    for (const QString &p : summary.problems)
+        printErr(p);
+    printOut(QStringLiteral("imported %1 frames (%2 labels, %3 backgrounds); %4 were already in the project; %5 skipped")
+                 .arg(summary.frames)
+                 .arg(summary.labels)
+                 .arg(summary.backgrounds)
+                 .arg(summary.alreadyInProject)
+                 .arg(summary.problems.size()));
+    return summary.problems.isEmpty() ? kOk : kInputsFailed;
+}
+
 QString overview()
 {
     return QStringLiteral(
@@ -319,6 +495,8 @@ QString overview()
         "  annotate INPUT... --project FILE   import frames and label markers found by ArUco\n"
         "  report --project FILE --out FILE   write the project's JSON report\n"
         "  summary --project FILE             print what a project holds\n"
+        "  export --project FILE --out DIR    write an Ultralytics YOLO dataset\n"
+        "  import-yolo DIR --project FILE     read a YOLO dataset as accepted labels\n"
         "  demo DIR [--seed N]                render the synthetic demo set with ground truth\n\n"
         "Run 'markerlabel-cli COMMAND --help' for a command's options.\n"
         "Exit codes: 0 all good, 1 some inputs failed, 2 usage error.");
@@ -352,6 +530,10 @@ int CliApp::run(const QStringList &arguments)
         return runSummary(args);
     if (command == QLatin1String("demo"))
         return runDemo(args);
+    if (command == QLatin1String("export"))
+        return runExport(args);
+    if (command == QLatin1String("import-yolo"))
+        return runImportYolo(args);
     printErr(QStringLiteral("markerlabel-cli: unknown command '%1'\n\n%2").arg(command, overview()));
     return kUsage;
 }

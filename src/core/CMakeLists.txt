@@ -15,6 +15,13 @@ qt_add_library(markerlabel_core STATIC
     media/framecache.h media/framecache.cpp
     jobs/annotatejob.h jobs/annotatejob.cpp
     demo/demogenerator.h demo/demogenerator.cpp
+    media/blur.h media/blur.cpp
+    export/yoloformat.h export/yoloformat.cpp
+    export/datasetsplitter.h export/datasetsplitter.cpp
+    export/augmenter.h export/augmenter.cpp
+    export/datasetvalidator.h export/datasetvalidator.cpp
+    export/datasetexporter.h export/datasetexporter.cpp
+    export/yoloimporter.h export/yoloimporter.cpp
 )
 target_include_directories(markerlabel_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(markerlabel_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

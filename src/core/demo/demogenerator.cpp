@@ -2,6 +2,7 @@
 
 #include "detection/arucoadapter.h"
 #include "detection/markerset.h"
+#include "media/blur.h"
 
 #include <QDir>
 #include <QFile>
@@ -173,31 +174,6 @@ void applyLighting(cv::Mat &frame, cv::RNG &rng)
     }
 }
 
-void motionBlur(cv::Mat &frame, double length, double angleDeg)
-{
-    if (length < 1.5)
-        return;
-    const int size = int(std::ceil(length)) | 1;
-    cv::Mat kernel(size, size, CV_32F, cv::Scalar(0));
-    const cv::Point2d c(size / 2.0, size / 2.0);
-    const cv::Point2d d(std::cos(angleDeg * kPi / 180) * length / 2, std::sin(angleDeg * kPi / 180) * length / 2);
-    cv::line(kernel, cv::Point(cvRound(c.x - d.x - 0.5), cvRound(c.y - d.y - 0.5)),
-             cv::Point(cvRound(c.x + d.x - 0.5), cvRound(c.y + d.y - 0.5)), cv::Scalar(1), 1, cv::LINE_AA);
-    kernel /= cv::sum(kernel)[0];
-    cv::filter2D(frame, frame, -1, kernel, cv::Point(-1, -1), 0, cv::BORDER_REFLECT);
-}
-
-void defocus(cv::Mat &frame, double radius)
-{
-    if (radius < 0.8)
-        return;
-    const int r = int(std::ceil(radius));
-    cv::Mat kernel(2 * r + 1, 2 * r + 1, CV_32F, cv::Scalar(0));
-    cv::circle(kernel, cv::Point(r, r), int(std::round(radius)), cv::Scalar(1), cv::FILLED, cv::LINE_AA);
-    kernel /= cv::sum(kernel)[0];
-    cv::filter2D(frame, frame, -1, kernel, cv::Point(-1, -1), 0, cv::BORDER_REFLECT);
-}
-
 bool writeJpeg(const cv::Mat &frameF, const QString &path, int quality, cv::RNG &rng, double noiseSigma, QString *error)
 {
     cv::Mat noisy = frameF.clone();
@@ -328,10 +304,10 @@ QList<DemoFrame> DemoGenerator::generate(const QString &dir, const DemoOptions &
         if (frame.condition == QLatin1String("motion")) {
             frame.motionLength = rng.uniform(4.0, 40.0);
             frame.motionAngle = rng.uniform(-30.0, 30.0) + (rng.uniform(0, 4) == 0 ? 90 : 0);
-            motionBlur(image, frame.motionLength, frame.motionAngle);
+            blur::motion(image, frame.motionLength, frame.motionAngle);
         } else if (frame.condition == QLatin1String("defocus")) {
             frame.defocusRadius = rng.uniform(2.0, 10.0);
-            defocus(image, frame.defocusRadius);
+            blur::defocus(image, frame.defocusRadius);
         }
         if (!writeJpeg(image, root.filePath(frame.file), rng.uniform(60, 96), rng, rng.uniform(1.0, 6.0), &message))
             return failed(message);
@@ -377,11 +353,11 @@ QList<DemoFrame> DemoGenerator::generate(const QString &dir, const DemoOptions &
                 frame.condition = speed > 2 ? QStringLiteral("motion") : QStringLiteral("sharp");
                 frame.motionLength = 0.45 * speed;
                 frame.motionAngle = angle;
-                motionBlur(image, frame.motionLength, frame.motionAngle);
+                blur::motion(image, frame.motionLength, frame.motionAngle);
             } else {
                 frame.defocusRadius = 0.5 + 8.5 * std::sin(kPi * t);
                 frame.condition = frame.defocusRadius >= 0.8 ? QStringLiteral("defocus") : QStringLiteral("sharp");
-                defocus(image, frame.defocusRadius);
+                blur::defocus(image, frame.defocusRadius);
             }
             for (const Placement &p : placed) {
                 Quad q = p.quad;

@@ -74,6 +74,10 @@ const QStringList migrations[] = {
         QStringLiteral("CREATE INDEX labels_status ON labels(status, frame_id)"),
         QStringLiteral("CREATE INDEX labels_source ON labels(source, frame_id)"),
     },
+    // v4: the dataset split a frame was exported to (or imported from), so re-exports keep it.
+    {
+        QStringLiteral("ALTER TABLE frames ADD COLUMN split TEXT NOT NULL DEFAULT ''"),
+    },
 };
 static_assert(std::size(migrations) == ProjectStore::kSchemaVersion);
 
@@ -125,7 +129,7 @@ QString sortClause(FrameSort sort)
 QString frameColumns()
 {
     return QStringLiteral("f.id, f.path, f.display_name, f.width, f.height, f.sharpness, f.sequence_id,"
-                          " f.sequence_index, f.review_state, f.detect_state, f.flags, f.error");
+                          " f.sequence_index, f.review_state, f.detect_state, f.flags, f.error, f.split");
 }
 
 Frame frameFromQuery(const QSqlQuery &q)
@@ -143,6 +147,7 @@ Frame frameFromQuery(const QSqlQuery &q)
     f.detectState = detectStateFromString(q.value(9).toString()).value_or(DetectState::Pending);
     f.flags = q.value(10).toString().split(u',', Qt::SkipEmptyParts);
     f.error = q.value(11).toString();
+    f.split = q.value(12).toString();
     return f;
 }
 
@@ -442,7 +447,7 @@ std::optional<Frame> ProjectStore::frame(qint64 id) const
     if (!q.exec() || !q.next())
         return std::nullopt;
     Frame f = frameFromQuery(q);
-    f.labelCount = q.value(12).toInt();
+    f.labelCount = q.value(13).toInt();
     return f;
 }
 
@@ -456,7 +461,7 @@ QList<Frame> ProjectStore::frames() const
                           " ON c.frame_id = f.id ORDER BY f.id").arg(frameColumns()));
     while (q.next()) {
         result.append(frameFromQuery(q));
-        result.last().labelCount = q.value(12).toInt();
+        result.last().labelCount = q.value(13).toInt();
     }
     return result;
 }
@@ -615,7 +620,7 @@ QList<Frame> ProjectStore::framesByIds(const QList<qint64> &ids) const
                .arg(frameColumns(), idTexts.join(u',')));
     while (q.next()) {
         Frame f = frameFromQuery(q);
-        f.labelCount = q.value(12).toInt();
+        f.labelCount = q.value(13).toInt();
         found.insert(f.id, f);
     }
     QList<Frame> result;
@@ -801,6 +806,52 @@ bool ProjectStore::createAtVersion(const QString &file, int version, QString *er
     return ok;
 }
 
+bool ProjectStore::setSplits(const QHash<qint64, QString> &splits)
+{
+    return inTransaction([&] {
+        QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+        q.prepare(QStringLiteral("UPDATE frames SET split = ? WHERE id = ?"));
+        for (auto it = splits.cbegin(); it != splits.cend(); ++it) {
+            q.addBindValue(notNull(it.value()));
+            q.addBindValue(it.key());
+            if (!q.exec())
+                return fail(q.lastError().text());
+        }
+        return true;
+    });
+}
+
+bool ProjectStore::addImportedFrame(const NewFrame &frame, int width, int height, ReviewState state,
+                                    const QString &split, const QList<Label> &labels, qint64 *frameId)
+{
+    return inTransaction([&] {
+        QSqlDatabase db = QSqlDatabase::database(m_connectionName, false);
+        QSqlQuery q(db);
+        q.prepare(QStringLiteral("INSERT INTO frames(path, display_name, group_key, group_order, width, height,"
+                                 " review_state, detect_state, split) VALUES(?, ?, ?, ?, ?, ?, ?, 'done', ?)"));
+        q.addBindValue(storedPath(frame.absolutePath));
+        q.addBindValue(notNull(frame.displayName));
+        q.addBindValue(notNull(frame.groupKey));
+        q.addBindValue(frame.groupOrder);
+        q.addBindValue(width);
+        q.addBindValue(height);
+        q.addBindValue(keyword(state));
+        q.addBindValue(notNull(split));
+        if (!q.exec())
+            return fail(q.lastError().text());
+        const qint64 id = q.lastInsertId().toLongLong();
+        if (frameId)
+            *frameId = id;
+        FrameDetection d;
+        d.frameId = id;
+        d.ok = true;
+        d.width = width;
+        d.height = height;
+        d.labels = labels;
+        return writeDetection(d); // the same label rows auto-annotation writes
+    });
+}
+
 QList<Label> ProjectStore::labels(qint64 frameId) const
 {
     QList<Label> result;
@@ -810,6 +861,19 @@ QList<Label> ProjectStore::labels(qint64 frameId) const
     q.exec();
     while (q.next())
         result.append(labelFromQuery(q));
+    return result;
+}
+
+QHash<qint64, QList<Label>> ProjectStore::labelsByFrame() const
+{
+    QHash<qint64, QList<Label>> result;
+    QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+    q.setForwardOnly(true);
+    q.exec(QStringLiteral("SELECT %1 FROM labels ORDER BY frame_id, id").arg(labelColumns));
+    while (q.next()) {
+        Label l = labelFromQuery(q);
+        result[l.frameId].append(l);
+    }
     return result;
 }
 

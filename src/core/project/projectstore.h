@@ -4,6 +4,7 @@
 #include "project/types.h"
 
 #include <QDir>
+#include <QHash>
 #include <QLockFile>
 #include <QSqlDatabase>
 #include <QString>
@@ -85,7 +86,7 @@ struct ProjectCounts {
 class ProjectStore
 {
 public:
-    static constexpr int kSchemaVersion = 3;
+    static constexpr int kSchemaVersion = 4;
     static constexpr qint32 kApplicationId = 0x4D4C4250; // "MLBP"
 
     enum class OpenMode { OpenExisting, CreateIfMissing };
@@ -127,6 +128,10 @@ public:
     bool saveDetections(const QList<FrameDetection> &detections);
 
     QList<FrameSignature> signatures() const;
+    bool setSplits(const QHash<qint64, QString> &splits); // frame id -> "train" | "val" | "test" | ""
+    // A frame that arrives already labelled (an imported dataset), in one transaction.
+    bool addImportedFrame(const NewFrame &frame, int width, int height, ReviewState state, const QString &split,
+                          const QList<Label> &labels, qint64 *frameId = nullptr);
     bool setSequences(const QList<SequenceAssignment> &assignments);
 
     bool setReviewState(qint64 frameId, ReviewState state);
@@ -147,6 +152,7 @@ public:
     bool deleteLabel(qint64 id);
 
     QList<Label> labels(qint64 frameId) const;
+    QHash<qint64, QList<Label>> labelsByFrame() const; // every label in one query
     QList<IgnoredMarker> ignoredMarkers(qint64 frameId) const;
 
     ProjectCounts counts() const;

@@ -78,6 +78,7 @@ struct Frame {
     DetectState detectState = DetectState::Pending;
     QStringList flags;
     QString error;
+    QString split; // dataset split it was exported to or imported from, empty if none
     int labelCount = 0; // filled by queries that count labels
 };
 

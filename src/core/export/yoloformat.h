@@ -1,0 +1,50 @@
+#pragma once
+
+#include "project/types.h"
+
+#include <QMap>
+#include <QSize>
+#include <QString>
+#include <QStringList>
+
+#include <optional>
+
+namespace markerlabel {
+
+enum class YoloFormat { Detect, Obb, Pose };
+QString keyword(YoloFormat format);
+std::optional<YoloFormat> yoloFormatFromString(const QString &text);
+
+// One label line as Ultralytics reads it: class, then normalised coordinates.
+struct YoloLabel {
+    int classIndex = 0;
+    Corners corners{}; // image pixels; for detect lines the box corners
+};
+
+// The one reader and the one writer of the YOLO label line and data.yaml formats.
+class YoloFormatIo
+{
+public:
+    // detect: "cls cx cy w h"; obb: "cls x1 y1 .. x4 y4"; pose: "cls cx cy w h x1 y1 2 .. x4 y4 2".
+    // Normalised by the image size, clamped to [0, 1], 6 decimals.
+    static QString formatLine(YoloFormat format, int classIndex, const Corners &corners, QSize imageSize);
+    // Parses one line of any of the three formats (told apart by the column count), with an
+    // optional trailing confidence when `allowConfidence`. Returns nullopt and sets *error.
+    static std::optional<YoloLabel> parseLine(const QString &line, QSize imageSize, QString *error,
+                                              YoloFormat *format = nullptr);
+    static int columns(YoloFormat format);
+
+    struct DataYaml {
+        QString path;
+        QMap<QString, QStringList> splits; // "train"/"val"/"test" -> folders or list files
+        QMap<int, QString> names;
+        int nc = -1;
+        QString kptShape;
+    };
+    static QString writeDataYaml(const DataYaml &yaml, const QStringList &headerComments);
+    // Reads the subset of YAML that data.yaml files use: scalars, `names` as a map or a list
+    // (block or flow style), split entries as a string or a list. Errors name the line.
+    static std::optional<DataYaml> readDataYaml(const QString &text, QString *error);
+};
+
+} // namespace markerlabel
