@@ -188,12 +188,14 @@ private slots:
             QTest::qWait(int(rng.bounded(50, 600)));
             ::kill(pid_t(p.processId()), SIGKILL);
             p.waitForFinished();
+            if (!QFile::exists(project))
+                continue; // killed before it created the project: nothing was committed
             ProjectStore store;
             QString error;
             QVERIFY2(store.open(project, ProjectStore::OpenMode::OpenExisting, &error), qPrintable(error));
             QVERIFY(store.integrityCheck(&error));
         }
-        const Run finish = cli({"annotate", "--project", project, "--resume"});
+        const Run finish = cli({"annotate", path("demo"), "--project", project, "--resume"});
         QVERIFY2(finish.code == 0, qPrintable(finish.err));
         ProjectStore killed, clean;
         QVERIFY(killed.open(project, ProjectStore::OpenMode::OpenExisting, nullptr));

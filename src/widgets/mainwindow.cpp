@@ -301,7 +301,7 @@ bool MainWindow::openPath(const QString &path, QString *error)
     return true;
 }
 
-bool MainWindow::isBusy() const { return m_importWatcher.isRunning() || (m_annotate && m_annotate->isRunning()); }
+bool MainWindow::isBusy() const { return m_busy || m_importWatcher.isRunning() || (m_annotate && m_annotate->isRunning()); }
 
 void MainWindow::cancelBackgroundWork()
 {
@@ -322,6 +322,7 @@ void MainWindow::importAndAnnotate(const QStringList &inputs)
     options.skipDir = m_store.framesDir();
     m_importCancel = std::make_shared<std::atomic<bool>>(false);
     auto cancel = m_importCancel;
+    m_busy = true;
     setBusy(tr("Importing"), 0, 0);
     QPointer<MainWindow> self(this);
     m_importWatcher.setFuture(QtConcurrent::run([options, inputs, cancel, self] {
@@ -365,6 +366,7 @@ void MainWindow::annotatePending()
 {
     if (!m_store.isOpen() || (m_annotate && m_annotate->isRunning()))
         return;
+    m_busy = true;
     QString error;
     std::shared_ptr<const FrameDetector> detector = FrameDetector::create(detectorConfigOf(m_store), &error);
     if (!detector) {
@@ -414,6 +416,7 @@ void MainWindow::setBusy(const QString &what, int done, int total)
 
 void MainWindow::clearBusy()
 {
+    m_busy = false;
     m_progress->setVisible(false);
     m_cancel->setVisible(false);
 }

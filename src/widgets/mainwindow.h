@@ -109,6 +109,7 @@ private:
     QList<Label> m_currentLabels;
     QString m_typedId;
     bool m_navigateOnChange = false;
+    bool m_busy = false; // from the start of an import until annotation has finished
     QTimer m_countsTimer;
 
     QFutureWatcher<QList<int>> m_countsWatcher;

@@ -60,9 +60,12 @@ QString DatasetExporter::safeStem(const QString &displayName)
                        : QFileInfo(displayName).path() + u'/' + QFileInfo(displayName).completeBaseName();
     stem.replace(u'\\', u'/');
     QStringList parts;
-    for (const QString &part : stem.split(u'/', Qt::SkipEmptyParts))
-        if (part != QLatin1String(".") && part != QLatin1String(".."))
+    for (QString part : stem.split(u'/', Qt::SkipEmptyParts)) {
+        while (part.startsWith(u'.')) // "..", "." and hidden names alike
+            part.remove(0, 1);
+        if (!part.isEmpty())
             parts << part;
+    }
     QString safe;
     for (const QChar c : parts.join(QStringLiteral("__")))
         safe += (c.isLetterOrNumber() && c.unicode() < 128) || c == u'-' || c == u'_' || c == u'.' ? c : u'_';

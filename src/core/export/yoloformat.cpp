@@ -48,16 +48,25 @@ QString YoloFormatIo::formatLine(YoloFormat format, int classIndex, const Corner
 {
     const double w = size.width(), h = size.height();
     QStringList parts{QString::number(classIndex)};
-    const QRectF box = boundingBox(corners).intersected(QRectF(0, 0, w, h));
-    if (format == YoloFormat::Detect || format == YoloFormat::Pose)
+    if (format == YoloFormat::Detect) {
+        const QRectF box = boundingBox(corners).intersected(QRectF(0, 0, w, h));
         parts << number(box.center().x() / w) << number(box.center().y() / h) << number(box.width() / w)
               << number(box.height() / h);
-    if (format == YoloFormat::Obb || format == YoloFormat::Pose) {
-        for (const QPointF &p : corners) {
-            parts << number(p.x() / w) << number(p.y() / h);
-            if (format == YoloFormat::Pose)
-                parts << QStringLiteral("2"); // visible
-        }
+        return parts.join(u' ');
+    }
+    // Corners as written (clamped, 6 decimals); a pose box is derived from exactly these, so
+    // reading the line back and writing it again gives the same text.
+    std::array<QPointF, 4> n;
+    for (int i = 0; i < 4; ++i)
+        n[i] = QPointF(number(corners[i].x() / w).toDouble(), number(corners[i].y() / h).toDouble());
+    if (format == YoloFormat::Pose) {
+        const QRectF box = boundingBox(n);
+        parts << number(box.center().x()) << number(box.center().y()) << number(box.width()) << number(box.height());
+    }
+    for (const QPointF &p : n) {
+        parts << number(p.x()) << number(p.y());
+        if (format == YoloFormat::Pose)
+            parts << QStringLiteral("2"); // visible
     }
     return parts.join(u' ');
 }
@@ -89,7 +98,10 @@ std::optional<YoloLabel> YoloFormatIo::parseLine(const QString &line, QSize size
         const double x = parts[i].toDouble(&ok);
         if (!ok || !std::isfinite(x))
             return fail(QStringLiteral("'%1' is not a number").arg(parts[i]));
-        if (x < -0.01 || x > 1.01)
+        const bool visibility = kind == YoloFormat::Pose && i >= 5 && (i - 5) % 3 == 2;
+        if (visibility && x != 0 && x != 1 && x != 2)
+            return fail(QStringLiteral("keypoint visibility %1 is not 0, 1 or 2").arg(parts[i]));
+        if (!visibility && (x < -0.01 || x > 1.01))
             return fail(QStringLiteral("value %1 is outside [0, 1]").arg(parts[i]));
         v << x;
     }

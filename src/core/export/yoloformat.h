@@ -28,8 +28,8 @@ public:
     // detect: "cls cx cy w h"; obb: "cls x1 y1 .. x4 y4"; pose: "cls cx cy w h x1 y1 2 .. x4 y4 2".
     // Normalised by the image size, clamped to [0, 1], 6 decimals.
     static QString formatLine(YoloFormat format, int classIndex, const Corners &corners, QSize imageSize);
-    // Parses one line of any of the three formats (told apart by the column count), with an
-    // optional trailing confidence when `allowConfidence`. Returns nullopt and sets *error.
+    // Parses one line of any of the three formats (told apart by the column count).
+    // Returns nullopt and sets *error.
     static std::optional<YoloLabel> parseLine(const QString &line, QSize imageSize, QString *error,
                                               YoloFormat *format = nullptr);
     static int columns(YoloFormat format);

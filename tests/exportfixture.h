@@ -1,0 +1,50 @@
+#pragma once
+
+// A reviewed demo project for the export tests: the small demo set, auto-annotated, with about
+// half the labelled frames accepted, two negatives, one exclusion, one rejected label.
+
+#include "jobs/annotatejob.h"
+#include "media/importer.h"
+#include "review/reviewsession.h"
+#include "testsupport.h"
+
+#include <QSignalSpy>
+
+namespace markerlabel::test {
+
+inline bool makeReviewedProject(const QString &dir, const QString &file, ProjectStore &store)
+{
+    makeDemo(dir + QStringLiteral("/demo"));
+    if (!store.open(file, ProjectStore::OpenMode::CreateIfMissing, nullptr))
+        return false;
+    store.setMarkerSet(*MarkerSet::preset(QStringLiteral("rcll")));
+    store.addFrames(Importer({}).collect({dir + QStringLiteral("/demo")}).frames);
+    DetectorConfig config;
+    config.markers = *MarkerSet::preset(QStringLiteral("rcll"));
+    AnnotateJob job(&store, FrameDetector::create(config, nullptr), store.framesToAnnotate(false), 2);
+    QSignalSpy finished(&job, &AnnotateJob::finished);
+    job.start();
+    if (!finished.wait(60000))
+        return false;
+    ReviewSession session(&store);
+    int labelled = 0, negatives = 0;
+    bool excluded = false, rejected = false;
+    for (const Frame &f : store.frames()) {
+        if (f.labelCount > 0 && labelled++ % 2 == 0) {
+            if (!rejected && f.labelCount > 1) {
+                session.rejectLabel(store.labels(f.id).first().id);
+                rejected = true;
+            }
+            session.acceptFrame(f.id);
+        } else if (f.labelCount == 0 && negatives < 2 && f.displayName.startsWith(QLatin1String("stills/"))) {
+            session.setFrameState(f.id, ReviewState::Negative);
+            ++negatives;
+        } else if (f.labelCount > 0 && !excluded) {
+            session.setFrameState(f.id, ReviewState::Excluded);
+            excluded = true;
+        }
+    }
+    return rejected && excluded && negatives == 2;
+}
+
+} // namespace markerlabel::test

@@ -1,0 +1,140 @@
+#include "export/yoloformat.h"
+
+#include <QTest>
+
+using namespace markerlabel;
+
+namespace {
+const Corners kQuad{QPointF(100, 50), QPointF(300, 60), QPointF(290, 250), QPointF(90, 240)};
+}
+
+class TestYoloFormat : public QObject
+{
+    Q_OBJECT
+private slots:
+    void formatLine_data()
+    {
+        QTest::addColumn<int>("format");
+        QTest::addColumn<QString>("expected");
+        QTest::newRow("detect") << int(YoloFormat::Detect) << "3 0.487500 0.375000 0.525000 0.500000";
+        QTest::newRow("obb") << int(YoloFormat::Obb)
+                             << "3 0.250000 0.125000 0.750000 0.150000 0.725000 0.625000 0.225000 0.600000";
+        QTest::newRow("pose") << int(YoloFormat::Pose)
+                              << "3 0.487500 0.375000 0.525000 0.500000 0.250000 0.125000 2 0.750000 0.150000 2 "
+                                 "0.725000 0.625000 2 0.225000 0.600000 2";
+    }
+    void formatLine()
+    {
+        QFETCH(int, format);
+        QFETCH(QString, expected);
+        QCOMPARE(YoloFormatIo::formatLine(YoloFormat(format), 3, kQuad, QSize(400, 400)), expected);
+        // and back
+        QString error;
+        YoloFormat parsedFormat;
+        const std::optional<YoloLabel> back = YoloFormatIo::parseLine(expected, QSize(400, 400), &error, &parsedFormat);
+        QVERIFY2(back, qPrintable(error));
+        QCOMPARE(int(parsedFormat), format);
+        QCOMPARE(back->classIndex, 3);
+        if (YoloFormat(format) != YoloFormat::Detect)
+            for (int i = 0; i < 4; ++i)
+                QVERIFY(QLineF(back->corners[i], kQuad[i]).length() < 0.01);
+        else
+            QCOMPARE(boundingBox(back->corners), boundingBox(kQuad));
+    }
+
+    void coordinatesAreClamped()
+    {
+        const Corners outside{QPointF(-10, -5), QPointF(50, -5), QPointF(50, 30), QPointF(-10, 30)};
+        QCOMPARE(YoloFormatIo::formatLine(YoloFormat::Obb, 0, outside, QSize(100, 100)),
+                 QStringLiteral("0 0.000000 0.000000 0.500000 0.000000 0.500000 0.300000 0.000000 0.300000"));
+        QCOMPARE(YoloFormatIo::formatLine(YoloFormat::Detect, 0, outside, QSize(100, 100)),
+                 QStringLiteral("0 0.250000 0.150000 0.500000 0.300000"));
+    }
+
+    void badLines_data()
+    {
+        QTest::addColumn<QString>("line");
+        QTest::addColumn<QString>("messagePart");
+        QTest::newRow("too few") << "1 0.5 0.5 0.2" << "4 columns";
+        QTest::newRow("six columns") << "1 0.5 0.5 0.2 0.2 0.9" << "6 columns";
+        QTest::newRow("class word") << "a 0.5 0.5 0.2 0.2" << "class 'a'";
+        QTest::newRow("negative class") << "-1 0.5 0.5 0.2 0.2" << "class '-1'";
+        QTest::newRow("not a number") << "1 0.5 x 0.2 0.2" << "'x' is not a number";
+        QTest::newRow("out of range") << "1 0.5 1.5 0.2 0.2" << "outside";
+        QTest::newRow("nan") << "1 0.5 nan 0.2 0.2" << "not a number";
+        QTest::newRow("pose visibility") << "1 0.5 0.5 0.2 0.2 0.1 0.1 2 0.2 0.1 2 0.2 0.2 2 0.1 0.2 5" << "visibility";
+    }
+    void badLines()
+    {
+        QFETCH(QString, line);
+        QFETCH(QString, messagePart);
+        QString error;
+        QVERIFY(!YoloFormatIo::parseLine(line, QSize(10, 10), &error));
+        QVERIFY2(error.contains(messagePart), qPrintable(error));
+    }
+
+    void dataYamlRoundTrip()
+    {
+        YoloFormatIo::DataYaml yaml;
+        yaml.path = "/data/it's here";
+        yaml.splits = {{"train", {"images/train"}}, {"val", {"images/val"}}};
+        yaml.names = {{0, "C-CS1-O"}, {1, "M-SS-I"}};
+        yaml.kptShape = "[4, 3]";
+        const QString text = YoloFormatIo::writeDataYaml(yaml, {"a comment", "yolo detect train data=x fliplr=0"});
+        QVERIFY(text.startsWith("# a comment\n"));
+        QVERIFY(text.contains("fliplr=0"));
+        QVERIFY(text.contains("flip_idx: [1, 0, 3, 2]"));
+        QString error;
+        const auto back = YoloFormatIo::readDataYaml(text, &error);
+        QVERIFY2(back, qPrintable(error));
+        QCOMPARE(back->path, yaml.path);
+        QCOMPARE(back->splits, yaml.splits);
+        QCOMPARE(back->names, yaml.names);
+        QCOMPARE(back->nc, 2);
+    }
+
+    void readsUltralyticsStyles_data()
+    {
+        QTest::addColumn<QString>("text");
+        QTest::addColumn<int>("names");
+        QTest::addColumn<QString>("firstName");
+        QTest::newRow("block map") << "path: ../ds  # root\ntrain: images/train\nval: images/val\nnames:\n  0: person\n  1: bicycle\n"
+                                   << 2 << "person";
+        QTest::newRow("flow list") << "train: [a/train, b/train]\nval: v\nnc: 3\nnames: ['x', \"y\", z]\n" << 3 << "x";
+        QTest::newRow("flow map") << "train: t\nval: v\nnames: {0: '101', 1: '102'}\n" << 2 << "101";
+        QTest::newRow("block list") << "train: t\nval: v\nnames:\n  - C-CS1-O\n  - C-CS1-I\n" << 2 << "C-CS1-O";
+    }
+    void readsUltralyticsStyles()
+    {
+        QFETCH(QString, text);
+        QFETCH(int, names);
+        QFETCH(QString, firstName);
+        QString error;
+        const auto yaml = YoloFormatIo::readDataYaml(text, &error);
+        QVERIFY2(yaml, qPrintable(error));
+        QCOMPARE(yaml->names.size(), names);
+        QCOMPARE(yaml->names.value(0), firstName);
+        QVERIFY(yaml->splits.contains("train"));
+    }
+
+    void badYamlNamesTheLine_data()
+    {
+        QTest::addColumn<QString>("text");
+        QTest::addColumn<QString>("messagePart");
+        QTest::newRow("nc mismatch") << "train: t\nval: v\nnc: 3\nnames: [a, b]\n" << "nc is 3";
+        QTest::newRow("no names") << "train: t\nval: v\n" << "no class names";
+        QTest::newRow("garbage line") << "train: t\njust words\n" << "line 2";
+        QTest::newRow("bad index") << "names:\n  zero: a\n" << "line 2";
+    }
+    void badYamlNamesTheLine()
+    {
+        QFETCH(QString, text);
+        QFETCH(QString, messagePart);
+        QString error;
+        QVERIFY(!YoloFormatIo::readDataYaml(text, &error));
+        QVERIFY2(error.contains(messagePart), qPrintable(error));
+    }
+};
+
+QTEST_GUILESS_MAIN(TestYoloFormat)
+#include "tst_yoloformat.moc"
