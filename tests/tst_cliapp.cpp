@@ -140,6 +140,51 @@ private slots:
         QVERIFY2(again.out.contains("annotated 0 frames"), qPrintable(again.out));
     }
 
+    void exportAndImportYolo()
+    {
+        // The annotated demo project from annotateDemoWritesReport, with unreviewed labels.
+        const Run refused = cli({"export", "--project", path("demo.mlproj"), "--out", path("ds")});
+        QCOMPARE(refused.code, 1); // nothing reviewed yet: nothing qualifies
+        QVERIFY2(refused.err.contains("nothing to export"), qPrintable(refused.err));
+        const Run ok = cli({"export", "--project", path("demo.mlproj"), "--out", path("ds"), "--include", "all",
+                            "--format", "obb", "--split", "0.6,0.2,0.2", "--seed", "4"});
+        QVERIFY2(ok.code == 0, qPrintable(ok.err));
+        QVERIFY(ok.out.contains("left out"));
+        QVERIFY(QFile::exists(path("ds/data.yaml")));
+        QVERIFY(QFile::exists(path("ds/images/val")));
+        const Run imported = cli({"import-yolo", path("ds"), "--project", path("fromyolo.mlproj")});
+        QVERIFY2(imported.code == 0, qPrintable(imported.err));
+        QVERIFY(imported.out.contains("imported"));
+        ProjectStore store;
+        QVERIFY(store.open(path("fromyolo.mlproj"), ProjectStore::OpenMode::OpenExisting, nullptr));
+        QVERIFY(store.counts().labels > 0);
+        // Into a foreign non-empty folder only with --force.
+        QDir().mkpath(path("foreign"));
+        test::writeBytes(path("foreign/keep.txt"), "x");
+        QCOMPARE(cli({"export", "--project", path("demo.mlproj"), "--out", path("foreign"), "--include", "all"}).code, 1);
+        QCOMPARE(cli({"export", "--project", path("demo.mlproj"), "--out", path("foreign"), "--include", "all", "--force"}).code, 0);
+        QVERIFY(QFile::exists(path("foreign/keep.txt")));
+    }
+
+    void exportUsageErrors_data()
+    {
+        QTest::addColumn<QStringList>("args");
+        QTest::newRow("bad format") << QStringList{"export", "--project", "p", "--out", "o", "--format", "seg"};
+        QTest::newRow("bad split") << QStringList{"export", "--project", "p", "--out", "o", "--split", "1,0"};
+        QTest::newRow("zero val") << QStringList{"export", "--project", "p", "--out", "o", "--split", "1,0,1"};
+        QTest::newRow("split and per-class") << QStringList{"export", "--project", "p", "--out", "o", "--split", "1,1,1", "--per-class", "paper"};
+        QTest::newRow("bad include") << QStringList{"export", "--project", "p", "--out", "o", "--include", "some"};
+        QTest::newRow("bad link") << QStringList{"export", "--project", "p", "--out", "o", "--link", "move"};
+        QTest::newRow("bad negatives") << QStringList{"export", "--project", "p", "--out", "o", "--negatives", "2"};
+        QTest::newRow("no out") << QStringList{"export", "--project", "p"};
+        QTest::newRow("import without project") << QStringList{"import-yolo", "dir"};
+    }
+    void exportUsageErrors()
+    {
+        QFETCH(QStringList, args);
+        QCOMPARE(cli(args).code, 2);
+    }
+
     void badInputsAreNamedAndTheRunGoesOn()
     {
         QDir().mkpath(path("mixed/sub dir"));

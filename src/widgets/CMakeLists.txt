@@ -4,6 +4,7 @@ qt_add_library(markerlabel_widgets STATIC
     canvas/framecanvas.h canvas/framecanvas.cpp
     canvas/labelitem.h canvas/labelitem.cpp
     dialogs/idpicker.h dialogs/idpicker.cpp
+    dialogs/exportdialog.h dialogs/exportdialog.cpp
     dialogs/settingsdialog.h dialogs/settingsdialog.cpp
     helpoverlay.h helpoverlay.cpp
     shortcuts.h shortcuts.cpp

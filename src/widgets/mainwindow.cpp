@@ -2,6 +2,7 @@
 
 #include "canvas/framecanvas.h"
 #include "detection/framedetector.h"
+#include "dialogs/exportdialog.h"
 #include "dialogs/idpicker.h"
 #include "dialogs/settingsdialog.h"
 #include "helpoverlay.h"
@@ -120,6 +121,7 @@ MainWindow::MainWindow(QWidget *parent)
     connect(m_ui->actionImportFolder, &QAction::triggered, this, [this] { chooseImport(false); });
     connect(m_ui->actionImportVideo, &QAction::triggered, this, [this] { chooseImport(true); });
     connect(m_ui->actionAnnotate, &QAction::triggered, this, &MainWindow::annotatePending);
+    connect(m_ui->actionExport, &QAction::triggered, this, &MainWindow::openExportDialog);
     connect(m_ui->actionSettings, &QAction::triggered, this, [this] {
         auto *dialog = new SettingsDialog(this);
         dialog->setAttribute(Qt::WA_DeleteOnClose);
@@ -674,6 +676,19 @@ void MainWindow::rebuildRecentMenu()
     for (const QString &file : recent)
         m_recentMenu->addAction(QFileInfo(file).fileName(), this, [this, file] { openProject(file); })->setToolTip(file);
     m_recentMenu->setEnabled(!recent.isEmpty());
+}
+
+ExportDialog *MainWindow::openExportDialog()
+{
+    if (!m_store.isOpen()) {
+        showMessage(tr("Open a project first."), true);
+        return nullptr;
+    }
+    auto *dialog = new ExportDialog(&m_store, this);
+    dialog->setAttribute(Qt::WA_DeleteOnClose);
+    connect(dialog, &ExportDialog::exportFinished, this, [this] { m_frames.refresh(); });
+    dialog->open();
+    return dialog;
 }
 
 void MainWindow::chooseProject()

@@ -21,6 +21,7 @@ class QPushButton;
 namespace markerlabel {
 
 class AnnotateJob;
+class ExportDialog;
 class FrameCanvas;
 class HelpOverlay;
 class IdPicker;
@@ -55,6 +56,7 @@ public:
     QAction *reviewAction(const QString &name) const;
     QString typedId() const { return m_typedId; }
     void setFilter(FrameFilter filter);
+    ExportDialog *openExportDialog();
 
 signals:
     void frameShown(qint64 frameId);

@@ -207,7 +207,8 @@ void ProjectStore::close()
         {
             QSqlDatabase db = QSqlDatabase::database(m_connectionName, false);
             if (db.isOpen()) {
-                QSqlQuery(db).exec(QStringLiteral("PRAGMA wal_checkpoint(TRUNCATE)"));
+                if (m_lock) // only the writer checkpoints
+                    QSqlQuery(db).exec(QStringLiteral("PRAGMA wal_checkpoint(TRUNCATE)"));
                 db.close();
             }
         }
@@ -235,7 +236,7 @@ bool ProjectStore::open(const QString &file, OpenMode mode, QString *error)
     const QFileInfo info(file);
     m_filePath = info.absoluteFilePath();
     const bool exists = info.exists();
-    if (!exists && mode == OpenMode::OpenExisting)
+    if (!exists && mode != OpenMode::CreateIfMissing)
         return failed(QStringLiteral("project %1 does not exist").arg(m_filePath));
     if (exists && !info.isFile())
         return failed(QStringLiteral("project %1 is not a file").arg(m_filePath));
@@ -247,6 +248,19 @@ bool ProjectStore::open(const QString &file, OpenMode mode, QString *error)
     if (exists && !looksLikeSqlite(m_filePath, &message))
         return failed(message);
 
+    if (mode == OpenMode::ReadOnly) {
+        QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), m_connectionName);
+        db.setDatabaseName(m_filePath);
+        db.setConnectOptions(QStringLiteral("QSQLITE_OPEN_READONLY;QSQLITE_BUSY_TIMEOUT=5000"));
+        if (!db.open())
+            return failed(QStringLiteral("cannot read project %1: %2").arg(m_filePath, db.lastError().text()));
+        QSqlQuery q(db);
+        if (!q.exec(QStringLiteral("PRAGMA user_version")) || !q.next() || q.value(0).toInt() != kSchemaVersion)
+            return failed(QStringLiteral("project %1 is not at schema version %2; open it for writing once first")
+                              .arg(m_filePath)
+                              .arg(kSchemaVersion));
+        return true;
+    }
     m_lock = std::make_unique<QLockFile>(m_filePath + QStringLiteral(".lock"));
     m_lock->setStaleLockTime(0); // only a dead owner makes the lock stale, never its age
     if (!m_lock->tryLock(0)) {

@@ -89,7 +89,9 @@ public:
     static constexpr int kSchemaVersion = 4;
     static constexpr qint32 kApplicationId = 0x4D4C4250; // "MLBP"
 
-    enum class OpenMode { OpenExisting, CreateIfMissing };
+    // ReadOnly: a second, read-only view of a project someone else (this process included) has
+    // open; it takes no lock and changes nothing, so it can run on a worker thread.
+    enum class OpenMode { OpenExisting, CreateIfMissing, ReadOnly };
 
     ProjectStore();
     ~ProjectStore();

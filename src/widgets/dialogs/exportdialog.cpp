@@ -1,0 +1,291 @@
+#include "dialogs/exportdialog.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDialogButtonBox>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QLineEdit>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QTableWidget>
+#include <QtConcurrent/QtConcurrentRun>
+
+namespace markerlabel {
+
+namespace {
+ExportPlan planReadOnly(const QString &projectFile, const ExportOptions &options)
+{
+    ProjectStore view;
+    if (!view.open(projectFile, ProjectStore::OpenMode::ReadOnly, nullptr))
+        return {};
+    return DatasetExporter(&view, options).plan();
+}
+} // namespace
+
+ExportDialog::ExportDialog(ProjectStore *store, QWidget *parent)
+    : QDialog(parent)
+    , m_store(store)
+{
+    setWindowTitle(tr("Export YOLO Dataset"));
+    setObjectName(QStringLiteral("exportDialog"));
+    m_out = new QLineEdit(this);
+    m_out->setObjectName(QStringLiteral("exportOut"));
+    m_out->setText(QFileInfo(store->filePath()).absolutePath() + QStringLiteral("/dataset"));
+    auto *browse = new QPushButton(tr("Browse…"), this);
+    connect(browse, &QPushButton::clicked, this, [this] {
+        const QString dir = QFileDialog::getExistingDirectory(this, tr("Dataset Folder"), m_out->text());
+        if (!dir.isEmpty())
+            m_out->setText(dir);
+    });
+    auto *outRow = new QHBoxLayout;
+    outRow->addWidget(m_out, 1);
+    outRow->addWidget(browse);
+
+    m_format = new QComboBox(this);
+    m_format->setObjectName(QStringLiteral("exportFormat"));
+    m_format->addItem(tr("detect: boxes"), int(YoloFormat::Detect));
+    m_format->addItem(tr("obb: the 4 marker corners"), int(YoloFormat::Obb));
+    m_format->addItem(tr("pose: box + 4 corner keypoints"), int(YoloFormat::Pose));
+    m_splitMode = new QComboBox(this);
+    m_splitMode->addItem(tr("Ratios train,val,test"));
+    m_splitMode->addItem(tr("Labels per class train,val,test"));
+    m_splitMode->addItem(tr("Paper: 130 / 25 / 200 per marker"));
+    m_splitValues = new QLineEdit(QStringLiteral("0.7,0.15,0.15"), this);
+    m_seed = new QSpinBox(this);
+    m_seed->setRange(0, 1'000'000);
+    m_include = new QComboBox(this);
+    m_include->setObjectName(QStringLiteral("exportInclude"));
+    m_include->addItem(tr("Accepted and manual labels"), int(IncludeMode::Accepted));
+    m_include->addItem(tr("Only frames a person reviewed"), int(IncludeMode::Reviewed));
+    m_include->addItem(tr("Also unreviewed automatic labels"), int(IncludeMode::All));
+    m_flagged = new QCheckBox(tr("Include frames still flagged needs_review"), this);
+    m_negatives = new QDoubleSpinBox(this);
+    m_negatives->setRange(0, 1);
+    m_negatives->setSingleStep(0.05);
+    m_negatives->setValue(0.1);
+    m_augment = new QSpinBox(this);
+    m_augment->setRange(0, 20);
+    m_blur = new QSpinBox(this);
+    m_blur->setRange(0, 20);
+    m_link = new QComboBox(this);
+    m_link->addItem(tr("Copy images"), int(LinkMode::Copy));
+    m_link->addItem(tr("Hard-link images"), int(LinkMode::Hardlink));
+    m_link->addItem(tr("Symlink images"), int(LinkMode::Symlink));
+    m_resplit = new QCheckBox(tr("Split anew (ignore the splits of earlier exports)"), this);
+    m_force = new QCheckBox(tr("Write into a non-empty folder that is not an earlier export"), this);
+
+    auto *form = new QFormLayout;
+    form->addRow(tr("Folder"), outRow);
+    form->addRow(tr("Format"), m_format);
+    form->addRow(tr("Split"), m_splitMode);
+    form->addRow(QString(), m_splitValues);
+    form->addRow(tr("Seed"), m_seed);
+    form->addRow(tr("Labels"), m_include);
+    form->addRow(QString(), m_flagged);
+    form->addRow(tr("Background share"), m_negatives);
+    form->addRow(tr("Augmented variants"), m_augment);
+    form->addRow(tr("Blur-synthesised variants"), m_blur);
+    form->addRow(tr("Images"), m_link);
+    form->addRow(QString(), m_resplit);
+    form->addRow(QString(), m_force);
+
+    m_table = new QTableWidget(0, 3, this);
+    m_table->setObjectName(QStringLiteral("exportPreview"));
+    m_table->setHorizontalHeaderLabels({tr("train"), tr("val"), tr("test")});
+    m_table->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+    m_table->setEditTriggers(QAbstractItemView::NoEditTriggers);
+    m_summary = new QLabel(this);
+    m_summary->setObjectName(QStringLiteral("exportSummary"));
+    m_summary->setWordWrap(true);
+    m_result = new QLabel(this);
+    m_result->setObjectName(QStringLiteral("exportResult"));
+    m_result->setWordWrap(true);
+    m_result->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    m_progress = new QProgressBar(this);
+    m_progress->hide();
+    m_export = new QPushButton(tr("Export"), this);
+    m_export->setObjectName(QStringLiteral("exportButton"));
+    m_export->setDefault(true);
+    m_cancel = new QPushButton(tr("Cancel"), this);
+    connect(m_export, &QPushButton::clicked, this, &ExportDialog::startExport);
+    connect(m_cancel, &QPushButton::clicked, this, [this] {
+        if (m_exportWatcher.isRunning())
+            m_cancelFlag->store(true);
+        else
+            reject();
+    });
+    auto *buttons = new QHBoxLayout;
+    buttons->addWidget(m_progress, 1);
+    buttons->addStretch();
+    buttons->addWidget(m_export);
+    buttons->addWidget(m_cancel);
+
+    auto *preview = new QVBoxLayout;
+    preview->addWidget(new QLabel(tr("<b>Preview</b>: labels per class and split"), this));
+    preview->addWidget(m_table, 1);
+    preview->addWidget(m_summary);
+    auto *columns = new QHBoxLayout;
+    columns->addLayout(form);
+    columns->addLayout(preview, 1);
+    auto *layout = new QVBoxLayout(this);
+    layout->addLayout(columns, 1);
+    layout->addWidget(m_result);
+    layout->addLayout(buttons);
+    resize(980, 640);
+
+    m_previewTimer.setSingleShot(true);
+    m_previewTimer.setInterval(250);
+    connect(&m_previewTimer, &QTimer::timeout, this, &ExportDialog::runPreview);
+    connect(&m_previewWatcher, &QFutureWatcher<ExportPlan>::finished, this, [this] {
+        m_preview = m_previewWatcher.result();
+        showPreview();
+        if (std::exchange(m_previewAgain, false))
+            runPreview();
+    });
+    connect(&m_exportWatcher, &QFutureWatcher<Outcome>::finished, this, &ExportDialog::onExportDone);
+    connect(m_splitMode, &QComboBox::currentIndexChanged, this, [this](int mode) {
+        m_splitValues->setEnabled(mode != 2);
+        m_splitValues->setText(mode == 0 ? QStringLiteral("0.7,0.15,0.15") : QStringLiteral("130,25,200"));
+    });
+    for (QComboBox *c : {m_format, m_splitMode, m_include, m_link})
+        connect(c, &QComboBox::currentIndexChanged, this, &ExportDialog::schedulePreview);
+    for (QSpinBox *b : {m_seed, m_augment, m_blur})
+        connect(b, &QSpinBox::valueChanged, this, &ExportDialog::schedulePreview);
+    connect(m_negatives, &QDoubleSpinBox::valueChanged, this, &ExportDialog::schedulePreview);
+    for (QCheckBox *c : {m_flagged, m_resplit})
+        connect(c, &QCheckBox::toggled, this, &ExportDialog::schedulePreview);
+    connect(m_splitValues, &QLineEdit::textChanged, this, &ExportDialog::schedulePreview);
+    runPreview();
+}
+
+ExportDialog::~ExportDialog()
+{
+    if (m_cancelFlag)
+        m_cancelFlag->store(true);
+    m_previewWatcher.waitForFinished();
+    m_exportWatcher.waitForFinished();
+}
+
+void ExportDialog::setOutputDir(const QString &dir) { m_out->setText(dir); }
+
+ExportOptions ExportDialog::options() const
+{
+    ExportOptions o;
+    o.outDir = m_out->text();
+    o.format = YoloFormat(m_format->currentData().toInt());
+    o.split.seed = quint64(m_seed->value());
+    const QStringList parts = m_splitValues->text().split(u',');
+    if (m_splitMode->currentIndex() == 2) {
+        o.split.perClass = SplitOptions::paperCounts();
+    } else if (parts.size() == 3) {
+        const double a = parts[0].toDouble(), b = parts[1].toDouble(), c = parts[2].toDouble();
+        if (m_splitMode->currentIndex() == 1 && b > 0)
+            o.split.perClass = std::array<int, kSplitCount>{int(a), int(b), int(c)};
+        else if (a + b + c > 0 && b > 0)
+            o.split.ratios = {a / (a + b + c), b / (a + b + c), c / (a + b + c)};
+    }
+    o.include = IncludeMode(m_include->currentData().toInt());
+    o.includeFlagged = m_flagged->isChecked();
+    o.negatives = m_negatives->value();
+    o.augment = m_augment->value();
+    o.blurSynthesis = m_blur->value();
+    o.link = LinkMode(m_link->currentData().toInt());
+    o.resplit = m_resplit->isChecked();
+    o.force = m_force->isChecked();
+    return o;
+}
+
+void ExportDialog::schedulePreview() { m_previewTimer.start(); }
+
+void ExportDialog::runPreview()
+{
+    if (m_previewWatcher.isRunning()) {
+        m_previewAgain = true;
+        return;
+    }
+    m_previewWatcher.setFuture(QtConcurrent::run(&planReadOnly, m_store->filePath(), options()));
+}
+
+void ExportDialog::showPreview()
+{
+    const ExportPlan &plan = m_preview;
+    QStringList rows;
+    QList<std::array<int, kSplitCount>> values;
+    for (const MarkerClass &c : plan.markers.classes()) {
+        std::array<int, kSplitCount> v{};
+        int sum = 0;
+        for (int s = 0; s < kSplitCount; ++s)
+            sum += v[s] = plan.split.labelsPerClass[s].value(c.classIndex);
+        if (sum > 0) {
+            rows << (c.name == QString::number(c.markerId) ? c.name : QStringLiteral("%1 (%2)").arg(c.name).arg(c.markerId));
+            values << v;
+        }
+    }
+    rows << tr("images") << tr("backgrounds");
+    values << plan.split.images << plan.split.backgrounds;
+    m_table->setRowCount(int(rows.size()));
+    m_table->setVerticalHeaderLabels(rows);
+    for (int r = 0; r < rows.size(); ++r)
+        for (int s = 0; s < kSplitCount; ++s)
+            m_table->setItem(r, s, new QTableWidgetItem(QString::number(values[r][s])));
+    QStringList lines{tr("<b>%1 images</b> with %2 labels would be written.").arg(plan.items.size()).arg(plan.labels)};
+    for (auto it = plan.leftOut.cbegin(); it != plan.leftOut.cend(); ++it)
+        lines << tr("Left out: %1 frames, %2.").arg(it.value()).arg(it.key().toHtmlEscaped());
+    m_summary->setText(lines.join(QStringLiteral("<br>")));
+    m_export->setEnabled(!plan.items.isEmpty() && !m_exportWatcher.isRunning());
+    emit previewUpdated();
+}
+
+void ExportDialog::startExport()
+{
+    if (m_exportWatcher.isRunning())
+        return;
+    const ExportOptions o = options();
+    const QString project = m_store->filePath();
+    m_cancelFlag = std::make_shared<std::atomic<bool>>(false);
+    auto cancel = m_cancelFlag;
+    QPointer<QProgressBar> bar(m_progress);
+    m_progress->setValue(0);
+    m_progress->show();
+    m_export->setEnabled(false);
+    m_result->setText(tr("Exporting…"));
+    m_exportWatcher.setFuture(QtConcurrent::run([o, project, cancel, bar] {
+        Outcome outcome;
+        outcome.plan = planReadOnly(project, o);
+        outcome.ok = DatasetExporter::write(o, outcome.plan, &outcome.summary, &outcome.error, [cancel, bar](int done, int total) {
+            QMetaObject::invokeMethod(bar.data(), [bar, done, total] {
+                if (bar) {
+                    bar->setRange(0, total);
+                    bar->setValue(done);
+                }
+            }, Qt::QueuedConnection);
+            return !cancel->load();
+        });
+        return outcome;
+    }));
+}
+
+void ExportDialog::onExportDone()
+{
+    const Outcome outcome = m_exportWatcher.result();
+    m_progress->hide();
+    if (!outcome.summary.newSplits.isEmpty())
+        m_store->setSplits(outcome.summary.newSplits); // on the store's own thread
+    QString text = outcome.ok ? tr("Written to %1. Train with: <code>yolo %2 train data=%1/data.yaml fliplr=0</code>")
+                                    .arg(QDir(m_out->text()).absolutePath().toHtmlEscaped(), keyword(options().format))
+                              : tr("<span style='color:#c0392b'>Export failed: %1</span>").arg(outcome.error.toHtmlEscaped());
+    text += QStringLiteral("<pre>%1</pre>").arg(DatasetExporter::summaryText(outcome.plan, &outcome.summary).toHtmlEscaped());
+    m_result->setText(text);
+    m_export->setEnabled(true);
+    emit exportFinished(outcome.ok);
+}
+
+QString ExportDialog::resultText() const { return m_result->text(); }
+
+} // namespace markerlabel

@@ -1,0 +1,75 @@
+#pragma once
+
+#include "export/datasetexporter.h"
+
+#include <QDialog>
+#include <QFutureWatcher>
+#include <QTimer>
+
+#include <atomic>
+#include <memory>
+
+class QCheckBox;
+class QComboBox;
+class QDoubleSpinBox;
+class QLabel;
+class QLineEdit;
+class QProgressBar;
+class QPushButton;
+class QSpinBox;
+class QTableWidget;
+
+namespace markerlabel {
+
+// Export options with a live preview of what would be written (images and labels per split
+// and class, frames left out and why). Planning and writing run on worker threads through a
+// read-only view of the project; the splits are remembered in the project afterwards.
+class ExportDialog : public QDialog
+{
+    Q_OBJECT
+public:
+    ExportDialog(ProjectStore *store, QWidget *parent = nullptr);
+    ~ExportDialog() override;
+
+    ExportOptions options() const;
+    void setOutputDir(const QString &dir);
+    void startExport();
+    const ExportPlan &previewPlan() const { return m_preview; }
+    QString resultText() const;
+
+signals:
+    void previewUpdated();
+    void exportFinished(bool ok);
+
+private:
+    void schedulePreview();
+    void runPreview();
+    void showPreview();
+    void onExportDone();
+
+    ProjectStore *m_store;
+    QLineEdit *m_out;
+    QComboBox *m_format, *m_splitMode, *m_include, *m_link;
+    QLineEdit *m_splitValues;
+    QSpinBox *m_seed, *m_augment, *m_blur;
+    QDoubleSpinBox *m_negatives;
+    QCheckBox *m_flagged, *m_force, *m_resplit;
+    QTableWidget *m_table;
+    QLabel *m_summary, *m_result;
+    QProgressBar *m_progress;
+    QPushButton *m_export, *m_cancel;
+    QTimer m_previewTimer;
+    QFutureWatcher<ExportPlan> m_previewWatcher;
+    bool m_previewAgain = false;
+    ExportPlan m_preview;
+    struct Outcome {
+        bool ok = false;
+        QString error;
+        ExportSummary summary;
+        ExportPlan plan;
+    };
+    QFutureWatcher<Outcome> m_exportWatcher;
+    std::shared_ptr<std::atomic<bool>> m_cancelFlag;
+};
+
+} // namespace markerlabel
