@@ -4,3 +4,6 @@ target_include_directories(bench_annotate SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 qt_add_executable(bench_review bench_review.cpp)
 target_link_libraries(bench_review PRIVATE markerlabel_widgets Qt6::Test)
+
+qt_add_executable(bench_export bench_export.cpp)
+target_link_libraries(bench_export PRIVATE markerlabel_core)

@@ -28,8 +28,20 @@ quint64 mix(quint64 seed, qint64 id)
 
 bool writeText(const QString &path, const QByteArray &bytes, QString *error)
 {
-    QSaveFile file(path); // whole or not at all
+    QSaveFile file(path); // whole or not at all, synced: for the files that describe the dataset
     if (!file.open(QIODevice::WriteOnly) || file.write(bytes) != bytes.size() || !file.commit()) {
+        *error = QStringLiteral("cannot write %1: %2").arg(path, file.errorString());
+        return false;
+    }
+    return true;
+}
+
+// Label files and images are many and small; syncing each would double the export time. The
+// manifest, written before them and again after, is what makes an interrupted export cleanable.
+bool writePlain(const QString &path, const QByteArray &bytes, QString *error)
+{
+    QFile file(path);
+    if (!file.open(QIODevice::WriteOnly | QIODevice::Truncate) || file.write(bytes) != bytes.size()) {
         *error = QStringLiteral("cannot write %1: %2").arg(path, file.errorString());
         return false;
     }
@@ -303,11 +315,32 @@ bool DatasetExporter::write(const ExportOptions &options, const ExportPlan &plan
         const std::optional<QString> path = inside(out, relative);
         if (!path)
             return failed(QStringLiteral("refusing to write outside %1: %2").arg(out.path(), relative));
-        if (!writeText(*path, bytes, &message))
+        if (!writePlain(*path, bytes, &message))
             return failed(message);
         written << relative;
         return true;
     };
+
+    // A manifest of everything this export may write comes first, so a re-export can remove the
+    // files of one that was interrupted.
+    {
+        QStringList planned{QStringLiteral("data.yaml"), QStringLiteral("classes.txt")};
+        for (const ExportItem &item : plan.items) {
+            planned << QStringLiteral("images/%1/%2.%3").arg(keyword(item.split), item.name, QFileInfo(item.source).suffix().toLower())
+                    << QStringLiteral("labels/%1/%2.txt").arg(keyword(item.split), item.name);
+            if (item.split == Split::Train && !item.labels.isEmpty()) {
+                for (int k = 1; k <= options.augment; ++k)
+                    planned << QStringLiteral("images/train/%1_aug%2.jpg").arg(item.name).arg(k)
+                            << QStringLiteral("labels/train/%1_aug%2.txt").arg(item.name).arg(k);
+                for (int k = 1; k <= options.blurSynthesis; ++k)
+                    planned << QStringLiteral("images/train/%1_blur%2.jpg").arg(item.name).arg(k)
+                            << QStringLiteral("labels/train/%1_blur%2.txt").arg(item.name).arg(k);
+            }
+        }
+        const QJsonObject manifest{{"tool", "MarkerLabel"}, {"complete", false}, {"files", QJsonArray::fromStringList(planned)}};
+        if (!writeText(out.filePath(QString::fromLatin1(kManifest)), QJsonDocument(manifest).toJson(), &message))
+            return failed(message);
+    }
 
     QHash<qint64, QString> &newSplits = s.newSplits;
     for (const ExportItem &item : plan.items) {
@@ -359,7 +392,7 @@ bool DatasetExporter::write(const ExportOptions &options, const ExportPlan &plan
         const QString stem = QStringLiteral("%1_%2").arg(item.name, tag);
         const QString imageRel = QStringLiteral("images/train/%1.jpg").arg(stem);
         const std::optional<QString> path = inside(out, imageRel);
-        if (!path || !writeText(*path, image.jpeg, &message))
+        if (!path || !writePlain(*path, image.jpeg, &message))
             return failed(path ? message : QStringLiteral("refusing to write outside %1").arg(out.path()));
         written << imageRel;
         QStringList lines;
@@ -432,6 +465,7 @@ bool DatasetExporter::write(const ExportOptions &options, const ExportPlan &plan
     written << QStringLiteral("classes.txt");
     s.filesWritten = int(written.size());
     const QJsonObject manifest{{"tool", "MarkerLabel"},
+                               {"complete", !s.cancelled},
                                {"version", MARKERLABEL_VERSION},
                                {"project", plan.projectFile},
                                {"format", keyword(options.format)},

@@ -47,7 +47,7 @@ QStringList DatasetValidator::validate(const QString &datasetDir, YoloFormat for
                 QImageReader reader(image);
                 reader.setAutoTransform(true);
                 const QSize size = reader.size();
-                if (!size.isValid() || !reader.canRead())
+                if (!size.isValid())
                     problem(QStringLiteral("%1: image cannot be read").arg(image));
                 else if (size.width() <= 9 || size.height() <= 9)
                     problem(QStringLiteral("%1: image is %2x%3, not over 9 px").arg(image).arg(size.width()).arg(size.height()));
