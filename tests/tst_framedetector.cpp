@@ -12,13 +12,6 @@
 using namespace markerlabel;
 
 namespace {
-double iou(const QRectF &a, const QRectF &b)
-{
-    const QRectF i = a.intersected(b);
-    const double inter = i.width() * i.height();
-    return inter / (a.width() * a.height() + b.width() * b.height() - inter);
-}
-
 std::unique_ptr<FrameDetector> detectorFor(const MarkerSet &markers)
 {
     DetectorConfig config;

@@ -22,11 +22,17 @@ qt_add_library(markerlabel_core STATIC
     export/datasetvalidator.h export/datasetvalidator.cpp
     export/datasetexporter.h export/datasetexporter.cpp
     export/yoloimporter.h export/yoloimporter.cpp
+    evaluation/matching.h evaluation/matching.cpp
+    evaluation/predictionreader.h evaluation/predictionreader.cpp
+    evaluation/onnxdetector.h evaluation/onnxdetector.cpp
+    evaluation/sweep.h evaluation/sweep.cpp
+    evaluation/sweepplot.h evaluation/sweepplot.cpp
+    evaluation/sweeprunner.h evaluation/sweeprunner.cpp
 )
 target_include_directories(markerlabel_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(markerlabel_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(markerlabel_core
-    PUBLIC Qt6::Core Qt6::Gui Qt6::Sql Qt6::Concurrent
+    PUBLIC Qt6::Core Qt6::Gui Qt6::Sql Qt6::Concurrent Qt6::Svg
     PRIVATE ${OpenCV_LIBS})
 target_compile_definitions(markerlabel_core PUBLIC
     MARKERLABEL_VERSION="${PROJECT_VERSION}")

@@ -78,6 +78,19 @@ const QStringList migrations[] = {
     {
         QStringLiteral("ALTER TABLE frames ADD COLUMN split TEXT NOT NULL DEFAULT ''"),
     },
+    // v5: cached detections of evaluated methods (a model, a predictions folder, OpenCV), so a
+    // threshold sweep never runs inference twice.
+    {
+        QStringLiteral("CREATE TABLE prediction_sets (id INTEGER PRIMARY KEY, method TEXT NOT NULL,"
+                       " fingerprint TEXT NOT NULL, created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ','now')),"
+                       " UNIQUE(method, fingerprint))"),
+        QStringLiteral("CREATE TABLE prediction_frames (set_id INTEGER NOT NULL REFERENCES prediction_sets(id) ON DELETE CASCADE,"
+                       " frame_id INTEGER NOT NULL REFERENCES frames(id) ON DELETE CASCADE, PRIMARY KEY(set_id, frame_id))"),
+        QStringLiteral("CREATE TABLE predictions (set_id INTEGER NOT NULL REFERENCES prediction_sets(id) ON DELETE CASCADE,"
+                       " frame_id INTEGER NOT NULL REFERENCES frames(id) ON DELETE CASCADE, marker_id INTEGER NOT NULL,"
+                       " x REAL NOT NULL, y REAL NOT NULL, w REAL NOT NULL, h REAL NOT NULL, confidence REAL NOT NULL)"),
+        QStringLiteral("CREATE INDEX predictions_set ON predictions(set_id, frame_id)"),
+    },
 };
 static_assert(std::size(migrations) == ProjectStore::kSchemaVersion);
 
@@ -864,6 +877,91 @@ bool ProjectStore::addImportedFrame(const NewFrame &frame, int width, int height
         d.labels = labels;
         return writeDetection(d); // the same label rows auto-annotation writes
     });
+}
+
+qint64 ProjectStore::predictionSet(const QString &method, const QString &fingerprint)
+{
+    qint64 id = 0;
+    inTransaction([&] {
+        QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+        q.prepare(QStringLiteral("INSERT OR IGNORE INTO prediction_sets(method, fingerprint) VALUES(?, ?)"));
+        q.addBindValue(method);
+        q.addBindValue(fingerprint);
+        if (!q.exec())
+            return fail(q.lastError().text());
+        q.prepare(QStringLiteral("SELECT id FROM prediction_sets WHERE method = ? AND fingerprint = ?"));
+        q.addBindValue(method);
+        q.addBindValue(fingerprint);
+        if (!q.exec() || !q.next())
+            return fail(q.lastError().text());
+        id = q.value(0).toLongLong();
+        return true;
+    });
+    return id;
+}
+
+QSet<qint64> ProjectStore::framesWithPredictions(qint64 setId) const
+{
+    QSet<qint64> ids;
+    QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+    q.prepare(QStringLiteral("SELECT frame_id FROM prediction_frames WHERE set_id = ?"));
+    q.addBindValue(setId);
+    q.exec();
+    while (q.next())
+        ids.insert(q.value(0).toLongLong());
+    return ids;
+}
+
+bool ProjectStore::savePredictions(qint64 setId, const QHash<qint64, QList<Detection>> &detections)
+{
+    return inTransaction([&] {
+        QSqlDatabase db = QSqlDatabase::database(m_connectionName, false);
+        QSqlQuery mark(db), del(db), ins(db);
+        mark.prepare(QStringLiteral("INSERT OR IGNORE INTO prediction_frames(set_id, frame_id) VALUES(?, ?)"));
+        del.prepare(QStringLiteral("DELETE FROM predictions WHERE set_id = ? AND frame_id = ?"));
+        ins.prepare(QStringLiteral("INSERT INTO predictions(set_id, frame_id, marker_id, x, y, w, h, confidence) VALUES(?,?,?,?,?,?,?,?)"));
+        for (auto it = detections.cbegin(); it != detections.cend(); ++it) {
+            for (QSqlQuery *q : {&mark, &del}) {
+                q->addBindValue(setId);
+                q->addBindValue(it.key());
+                if (!q->exec())
+                    return fail(q->lastError().text());
+            }
+            for (const Detection &d : it.value()) {
+                ins.addBindValue(setId);
+                ins.addBindValue(it.key());
+                ins.addBindValue(d.markerId);
+                ins.addBindValue(d.box.x());
+                ins.addBindValue(d.box.y());
+                ins.addBindValue(d.box.width());
+                ins.addBindValue(d.box.height());
+                ins.addBindValue(d.confidence);
+                if (!ins.exec())
+                    return fail(ins.lastError().text());
+            }
+        }
+        return true;
+    });
+}
+
+QHash<qint64, QList<Detection>> ProjectStore::predictions(qint64 setId) const
+{
+    QHash<qint64, QList<Detection>> result;
+    QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+    q.setForwardOnly(true);
+    q.prepare(QStringLiteral("SELECT frame_id FROM prediction_frames WHERE set_id = ?"));
+    q.addBindValue(setId);
+    q.exec();
+    while (q.next())
+        result.insert(q.value(0).toLongLong(), {});
+    q.prepare(QStringLiteral("SELECT frame_id, marker_id, x, y, w, h, confidence FROM predictions WHERE set_id = ?"));
+    q.addBindValue(setId);
+    q.exec();
+    while (q.next())
+        result[q.value(0).toLongLong()].append(
+            {q.value(1).toInt(), QRectF(q.value(2).toDouble(), q.value(3).toDouble(), q.value(4).toDouble(), q.value(5).toDouble()),
+             q.value(6).toDouble()});
+    return result;
 }
 
 QList<Label> ProjectStore::labels(qint64 frameId) const

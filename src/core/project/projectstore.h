@@ -1,10 +1,12 @@
 #pragma once
 
 #include "detection/markerset.h"
+#include "evaluation/matching.h"
 #include "project/types.h"
 
 #include <QDir>
 #include <QHash>
+#include <QSet>
 #include <QLockFile>
 #include <QSqlDatabase>
 #include <QString>
@@ -86,7 +88,7 @@ struct ProjectCounts {
 class ProjectStore
 {
 public:
-    static constexpr int kSchemaVersion = 4;
+    static constexpr int kSchemaVersion = 5;
     static constexpr qint32 kApplicationId = 0x4D4C4250; // "MLBP"
 
     // ReadOnly: a second, read-only view of a project someone else (this process included) has
@@ -152,6 +154,14 @@ public:
     qint64 insertLabel(const Label &label);
     bool updateLabel(const Label &label);
     bool deleteLabel(qint64 id);
+
+    // Cached detections of an evaluated method; a set is one method with one fingerprint (model
+    // file, predictions folder or detector configuration). A frame in a set without detections
+    // was evaluated and had none.
+    qint64 predictionSet(const QString &method, const QString &fingerprint);
+    QSet<qint64> framesWithPredictions(qint64 setId) const;
+    bool savePredictions(qint64 setId, const QHash<qint64, QList<Detection>> &detections);
+    QHash<qint64, QList<Detection>> predictions(qint64 setId) const;
 
     QList<Label> labels(qint64 frameId) const;
     QHash<qint64, QList<Label>> labelsByFrame() const; // every label in one query

@@ -1,0 +1,232 @@
+#include "evaluation/onnxdetector.h"
+
+#include "media/cvimage.h"
+
+#include <QFile>
+#include <QRegularExpression>
+
+#include <opencv2/dnn.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace markerlabel {
+
+namespace {
+// Protobuf wire format, as far as ModelProto.metadata_props needs it.
+bool readVarint(const QByteArray &b, qsizetype &at, quint64 *value)
+{
+    quint64 v = 0;
+    for (int shift = 0; shift < 64 && at < b.size(); shift += 7) {
+        const uchar c = uchar(b[at++]);
+        v |= quint64(c & 0x7F) << shift;
+        if (!(c & 0x80)) {
+            *value = v;
+            return true;
+        }
+    }
+    return false;
+}
+
+bool skipField(const QByteArray &b, qsizetype &at, int wireType)
+{
+    quint64 v = 0;
+    switch (wireType) {
+    case 0:
+        return readVarint(b, at, &v);
+    case 1:
+        at += 8;
+        return at <= b.size();
+    case 2:
+        if (!readVarint(b, at, &v) || v > quint64(b.size() - at))
+            return false;
+        at += qsizetype(v);
+        return true;
+    case 5:
+        at += 4;
+        return at <= b.size();
+    default:
+        return false;
+    }
+}
+} // namespace
+
+QMap<QString, QString> OnnxDetector::readMetadata(const QByteArray &onnx)
+{
+    QMap<QString, QString> metadata;
+    qsizetype at = 0;
+    while (at < onnx.size()) {
+        quint64 key = 0;
+        if (!readVarint(onnx, at, &key))
+            break;
+        const int field = int(key >> 3), wireType = int(key & 7);
+        if (field == 14 && wireType == 2) { // ModelProto.metadata_props
+            quint64 length = 0;
+            if (!readVarint(onnx, at, &length) || length > quint64(onnx.size() - at))
+                break;
+            const QByteArray entry = onnx.mid(at, qsizetype(length));
+            at += qsizetype(length);
+            QString k, v;
+            qsizetype e = 0;
+            while (e < entry.size()) {
+                quint64 ek = 0, len = 0;
+                if (!readVarint(entry, e, &ek))
+                    break;
+                if ((ek & 7) != 2) {
+                    if (!skipField(entry, e, int(ek & 7)))
+                        break;
+                    continue;
+                }
+                if (!readVarint(entry, e, &len) || len > quint64(entry.size() - e))
+                    break;
+                const QString text = QString::fromUtf8(entry.mid(e, qsizetype(len)));
+                e += qsizetype(len);
+                ((ek >> 3) == 1 ? k : v) = text;
+            }
+            if (!k.isEmpty())
+                metadata.insert(k, v);
+        } else if (!skipField(onnx, at, wireType)) {
+            break;
+        }
+    }
+    return metadata;
+}
+
+QMap<int, QString> OnnxDetector::parseNames(const QString &pythonDict)
+{
+    QMap<int, QString> names;
+    static const QRegularExpression entry(QStringLiteral(R"re((\d+)\s*:\s*(?:'((?:[^'\\]|\\.)*)'|"((?:[^"\\]|\\.)*)"))re"));
+    for (auto it = entry.globalMatch(pythonDict); it.hasNext();) {
+        const QRegularExpressionMatch m = it.next();
+        names.insert(m.captured(1).toInt(), m.captured(2).isNull() ? m.captured(3) : m.captured(2));
+    }
+    return names;
+}
+
+struct OnnxDetector::Impl {
+    cv::dnn::Net net;
+};
+
+OnnxDetector::~OnnxDetector() = default;
+
+std::unique_ptr<OnnxDetector> OnnxDetector::load(const QString &path, QString *error)
+{
+    auto fail = [&](const QString &message) -> std::unique_ptr<OnnxDetector> {
+        if (error)
+            *error = message;
+        return nullptr;
+    };
+    QFile file(path);
+    if (!file.open(QIODevice::ReadOnly))
+        return fail(QStringLiteral("cannot read model %1: %2").arg(path, file.errorString()));
+    const QByteArray bytes = file.readAll();
+    std::unique_ptr<OnnxDetector> detector(new OnnxDetector);
+    detector->m_impl = std::make_unique<Impl>();
+    detector->m_path = path;
+    try {
+        detector->m_impl->net = cv::dnn::readNetFromONNX(reinterpret_cast<const char *>(bytes.constData()), size_t(bytes.size()));
+    } catch (const cv::Exception &e) {
+        return fail(QStringLiteral("%1 is not an ONNX model OpenCV %2 can load: %3")
+                        .arg(path, QString::fromLatin1(CV_VERSION), QString::fromStdString(e.msg).trimmed()));
+    }
+    if (detector->m_impl->net.empty())
+        return fail(QStringLiteral("%1: OpenCV loaded an empty network").arg(path));
+    const QMap<QString, QString> metadata = readMetadata(bytes);
+    detector->m_names = parseNames(metadata.value(QStringLiteral("names")));
+    static const QRegularExpression digits(QStringLiteral("\\d+"));
+    QList<int> size;
+    for (auto it = digits.globalMatch(metadata.value(QStringLiteral("imgsz"))); it.hasNext();)
+        size << it.next().captured().toInt();
+    if (size.size() == 2 && size[0] > 0 && size[1] > 0)
+        detector->m_input = QSize(size[1], size[0]); // imgsz is [h, w]
+    else if (size.size() == 1 && size[0] > 0)
+        detector->m_input = QSize(size[0], size[0]);
+    return detector;
+}
+
+QList<ModelDetection> OnnxDetector::detect(const QString &imagePath, double minConfidence, double nmsIou, QString *error)
+{
+    auto fail = [&](const QString &message) {
+        if (error)
+            *error = message;
+        return QList<ModelDetection>();
+    };
+    DecodedImage decoded = decodeImage(imagePath, false);
+    if (decoded.pixels.empty())
+        return fail(QStringLiteral("%1: %2").arg(imagePath, decoded.error));
+    const cv::Mat &image = decoded.pixels;
+    // Letterbox as Ultralytics does: scale to fit, pad with grey 114, centred.
+    const int S = m_input.width(), T = m_input.height();
+    const double r = std::min(double(S) / image.cols, double(T) / image.rows);
+    const int nw = int(std::round(image.cols * r)), nh = int(std::round(image.rows * r));
+    const int left = int(std::round((S - nw) / 2.0 - 0.1)), top = int(std::round((T - nh) / 2.0 - 0.1));
+    cv::Mat resized, boxed(T, S, CV_8UC3, cv::Scalar(114, 114, 114));
+    cv::resize(image, resized, cv::Size(nw, nh), 0, 0, cv::INTER_LINEAR);
+    resized.copyTo(boxed(cv::Rect(left, top, nw, nh)));
+    cv::Mat blob = cv::dnn::blobFromImage(boxed, 1.0 / 255.0, cv::Size(S, T), cv::Scalar(), true, false, CV_32F);
+    cv::Mat out;
+    try {
+        m_impl->net.setInput(blob);
+        out = m_impl->net.forward();
+    } catch (const cv::Exception &e) {
+        return fail(QStringLiteral("%1: inference failed: %2").arg(m_path, QString::fromStdString(e.msg).trimmed()));
+    }
+    auto shape = [&] {
+        QStringList dims;
+        for (int i = 0; i < out.dims; ++i)
+            dims << QString::number(out.size[i]);
+        return u'[' + dims.join(QStringLiteral(", ")) + u']';
+    };
+    if (out.dims != 3 || out.size[0] != 1)
+        return fail(QStringLiteral("%1: unexpected output shape %2; expected [1, 4 + nc, N] or [1, N, 6]").arg(m_path, shape()));
+    const int a = out.size[1], b = out.size[2];
+    const int nc = int(m_names.size());
+    auto toImage = [&](double x1, double y1, double x2, double y2) {
+        return QRectF(QPointF((x1 - left) / r, (y1 - top) / r), QPointF((x2 - left) / r, (y2 - top) / r));
+    };
+    QList<ModelDetection> result;
+    const float *data = out.ptr<float>();
+    const bool endToEnd = b == 6 && (nc == 0 || a != 4 + nc);
+    if (endToEnd) {
+        for (int i = 0; i < a; ++i) {
+            const float *row = data + i * 6;
+            if (row[4] < minConfidence)
+                continue;
+            result.append({int(std::lround(row[5])), toImage(row[0], row[1], row[2], row[3]), row[4]});
+        }
+        return result;
+    }
+    if (a <= 4)
+        return fail(QStringLiteral("%1: unexpected output shape %2; expected [1, 4 + nc, N] or [1, N, 6]").arg(m_path, shape()));
+    if (nc > 0 && a - 4 != nc)
+        return fail(QStringLiteral("%1: the output has %2 classes but the model's names list %3").arg(m_path).arg(a - 4).arg(nc));
+    // Per-class NMS over candidates (columns) at or above the confidence floor.
+    QHash<int, std::vector<cv::Rect2d>> boxes;
+    QHash<int, std::vector<float>> scores;
+    QHash<int, QList<QRectF>> imageBoxes;
+    for (int j = 0; j < b; ++j) {
+        int best = -1;
+        float bestScore = 0;
+        for (int c = 0; c < a - 4; ++c) {
+            const float score = data[(4 + c) * b + j];
+            if (score > bestScore) {
+                bestScore = score;
+                best = c;
+            }
+        }
+        if (best < 0 || bestScore < minConfidence)
+            continue;
+        const double cx = data[0 * b + j], cy = data[1 * b + j], w = data[2 * b + j], h = data[3 * b + j];
+        boxes[best].push_back(cv::Rect2d(cx - w / 2, cy - h / 2, w, h));
+        scores[best].push_back(bestScore);
+        imageBoxes[best].append(toImage(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2));
+    }
+    for (auto it = boxes.cbegin(); it != boxes.cend(); ++it) {
+        std::vector<int> keep;
+        cv::dnn::NMSBoxes(it.value(), scores.value(it.key()), float(minConfidence), float(nmsIou), keep);
+        for (int k : keep)
+            result.append({it.key(), imageBoxes.value(it.key())[k], scores.value(it.key())[size_t(k)]});
+    }
+    std::sort(result.begin(), result.end(), [](const ModelDetection &x, const ModelDetection &y) { return x.confidence > y.confidence; });
+    return result;
+}
+
+} // namespace markerlabel
