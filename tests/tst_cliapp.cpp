@@ -166,6 +166,35 @@ private slots:
         QVERIFY(QFile::exists(path("foreign/keep.txt")));
     }
 
+    void sweepWithTheTinyModel()
+    {
+        // ds (from exportAndImportYolo) has a test split; fromyolo.mlproj holds it as reviewed frames.
+        const Run r = cli({"sweep", "--project", path("fromyolo.mlproj"), "--model",
+                           QStringLiteral(MARKERLABEL_TEST_DATA "/onnx/tiny_yolo.onnx"), "--out", path("sweep")});
+        QVERIFY2(r.code == 0, qPrintable(r.err + r.out));
+        QFile csv(path("sweep/sweep.csv"));
+        QVERIFY(csv.open(QIODevice::ReadOnly));
+        const QList<QByteArray> lines = csv.readAll().trimmed().split('\n');
+        QCOMPARE(lines[0], QByteArray("method,threshold,recognition_rate,misidentification_rate,correct,wrong_id,"
+                                      "false_detections,missed,ground_truth,detections"));
+        QCOMPARE(lines.size(), 1 + 6 + 1);
+        QVERIFY(lines[1].startsWith("model,0.30,"));
+        QVERIFY(lines.last().startsWith("opencv_default,,"));
+        for (const char *f : {"sweep.json", "recognition.png", "recognition.svg", "misidentification.png", "misidentification.svg"})
+            QVERIFY2(QFile::exists(path("sweep/") + f), f);
+        // Bad inputs: clear errors naming the file.
+        const Run missing = cli({"sweep", "--project", path("fromyolo.mlproj"), "--model", path("nope.onnx"), "--out", path("s2")});
+        QCOMPARE(missing.code, 1);
+        QVERIFY(missing.err.contains("nope.onnx"));
+        const Run shape = cli({"sweep", "--project", path("fromyolo.mlproj"), "--model",
+                               QStringLiteral(MARKERLABEL_TEST_DATA "/onnx/tiny_bad_shape.onnx"), "--out", path("s3")});
+        QCOMPARE(shape.code, 1);
+        QVERIFY2(shape.err.contains("unexpected output shape"), qPrintable(shape.err));
+        QCOMPARE(cli({"sweep", "--project", path("fromyolo.mlproj"), "--out", path("s4")}).code, 2);
+        QCOMPARE(cli({"sweep", "--project", path("fromyolo.mlproj"), "--predictions", path("x"), "--thresholds", "0.9:0.1:0.1",
+                      "--out", path("s5")}).code, 2);
+    }
+
     void exportUsageErrors_data()
     {
         QTest::addColumn<QStringList>("args");

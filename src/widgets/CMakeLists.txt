@@ -5,13 +5,15 @@ qt_add_library(markerlabel_widgets STATIC
     canvas/labelitem.h canvas/labelitem.cpp
     dialogs/idpicker.h dialogs/idpicker.cpp
     dialogs/exportdialog.h dialogs/exportdialog.cpp
+    dialogs/evaluationdialog.h dialogs/evaluationdialog.cpp
+    charts/sweepchart.h charts/sweepchart.cpp
     dialogs/settingsdialog.h dialogs/settingsdialog.cpp
     helpoverlay.h helpoverlay.cpp
     shortcuts.h shortcuts.cpp
 )
 set_target_properties(markerlabel_widgets PROPERTIES AUTOUIC_SEARCH_PATHS ${PROJECT_SOURCE_DIR}/ui)
 target_include_directories(markerlabel_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(markerlabel_widgets PUBLIC markerlabel_core Qt6::Widgets)
+target_link_libraries(markerlabel_widgets PUBLIC markerlabel_core Qt6::Widgets Qt6::Charts)
 qt_add_resources(markerlabel_widgets "markerlabel_resources"
     PREFIX "/"
     BASE ${PROJECT_SOURCE_DIR}/resources

@@ -2,6 +2,7 @@
 
 #include "canvas/framecanvas.h"
 #include "detection/framedetector.h"
+#include "dialogs/evaluationdialog.h"
 #include "dialogs/exportdialog.h"
 #include "dialogs/idpicker.h"
 #include "dialogs/settingsdialog.h"
@@ -122,6 +123,7 @@ MainWindow::MainWindow(QWidget *parent)
     connect(m_ui->actionImportVideo, &QAction::triggered, this, [this] { chooseImport(true); });
     connect(m_ui->actionAnnotate, &QAction::triggered, this, &MainWindow::annotatePending);
     connect(m_ui->actionExport, &QAction::triggered, this, &MainWindow::openExportDialog);
+    connect(m_ui->actionEvaluate, &QAction::triggered, this, &MainWindow::openEvaluationDialog);
     connect(m_ui->actionSettings, &QAction::triggered, this, [this] {
         auto *dialog = new SettingsDialog(this);
         dialog->setAttribute(Qt::WA_DeleteOnClose);
@@ -689,6 +691,32 @@ ExportDialog *MainWindow::openExportDialog()
     connect(dialog, &ExportDialog::exportFinished, this, [this] { m_frames.refresh(); });
     dialog->open();
     return dialog;
+}
+
+EvaluationDialog *MainWindow::openEvaluationDialog()
+{
+    if (!m_store.isOpen()) {
+        showMessage(tr("Open a project first."), true);
+        return nullptr;
+    }
+    auto *dialog = new EvaluationDialog(&m_store, this);
+    dialog->setAttribute(Qt::WA_DeleteOnClose);
+    connect(dialog, &EvaluationDialog::frameActivated, this, &MainWindow::goToFrameNamed);
+    dialog->show();
+    return dialog;
+}
+
+void MainWindow::goToFrameNamed(const QString &displayName)
+{
+    for (const Frame &f : m_store.frames()) {
+        if (f.displayName != displayName)
+            continue;
+        if (m_frames.rowOf(f.id) < 0)
+            setFilter(FrameFilter::All);
+        goToFrame(f.id);
+        raise();
+        return;
+    }
 }
 
 void MainWindow::chooseProject()

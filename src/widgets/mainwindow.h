@@ -21,6 +21,7 @@ class QPushButton;
 namespace markerlabel {
 
 class AnnotateJob;
+class EvaluationDialog;
 class ExportDialog;
 class FrameCanvas;
 class HelpOverlay;
@@ -57,6 +58,8 @@ public:
     QString typedId() const { return m_typedId; }
     void setFilter(FrameFilter filter);
     ExportDialog *openExportDialog();
+    EvaluationDialog *openEvaluationDialog();
+    void goToFrameNamed(const QString &displayName);
 
 signals:
     void frameShown(qint64 frameId);

@@ -1,0 +1,130 @@
+#include "dialogs/evaluationdialog.h"
+
+#include "charts/sweepchart.h"
+
+#include <QApplication>
+#include <QComboBox>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QVBoxLayout>
+
+namespace markerlabel {
+
+EvaluationDialog::EvaluationDialog(ProjectStore *store, QWidget *parent)
+    : QDialog(parent)
+    , m_store(store)
+    , m_source(new QLineEdit(this))
+    , m_thresholds(new QLineEdit(QStringLiteral("0.3:0.8:0.1"), this))
+    , m_ceiling(new QLineEdit(this))
+    , m_frames(new QComboBox(this))
+    , m_progress(new QProgressBar(this))
+    , m_run(new QPushButton(tr("Run sweep"), this))
+    , m_cancel(new QPushButton(tr("Cancel"), this))
+    , m_status(new QLabel(this))
+    , m_chart(new SweepChart(this))
+{
+    setWindowTitle(tr("Evaluate a Model"));
+    setObjectName(QStringLiteral("evaluationDialog"));
+    m_source->setPlaceholderText(tr("model.onnx, or a folder of yolo predict save_txt files"));
+    m_ceiling->setPlaceholderText(tr("optional, e.g. 0.05"));
+    m_frames->addItem(tr("Reviewed frames of the test split"), int(SweepFrames::Test));
+    m_frames->addItem(tr("All reviewed frames"), int(SweepFrames::Reviewed));
+    auto *model = new QPushButton(tr("Model…"), this);
+    auto *folder = new QPushButton(tr("Predictions…"), this);
+    connect(model, &QPushButton::clicked, this, [this] {
+        const QString f = QFileDialog::getOpenFileName(this, tr("ONNX Model"), QString(), tr("ONNX (*.onnx)"));
+        if (!f.isEmpty())
+            m_source->setText(f);
+    });
+    connect(folder, &QPushButton::clicked, this, [this] {
+        const QString d = QFileDialog::getExistingDirectory(this, tr("Predictions Folder"));
+        if (!d.isEmpty())
+            m_source->setText(d);
+    });
+    auto *sourceRow = new QHBoxLayout;
+    sourceRow->addWidget(m_source, 1);
+    sourceRow->addWidget(model);
+    sourceRow->addWidget(folder);
+    auto *form = new QFormLayout;
+    form->addRow(tr("Detections"), sourceRow);
+    form->addRow(tr("Ground truth"), m_frames);
+    form->addRow(tr("Thresholds"), m_thresholds);
+    form->addRow(tr("Misidentification ceiling"), m_ceiling);
+    auto *buttons = new QHBoxLayout;
+    buttons->addWidget(m_status, 1);
+    buttons->addWidget(m_progress);
+    buttons->addWidget(m_run);
+    buttons->addWidget(m_cancel);
+    m_progress->hide();
+    auto *layout = new QVBoxLayout(this);
+    layout->addLayout(form);
+    layout->addLayout(buttons);
+    layout->addWidget(m_chart, 1);
+    connect(m_run, &QPushButton::clicked, this, &EvaluationDialog::runSweep);
+    connect(m_cancel, &QPushButton::clicked, this, [this] {
+        if (m_running)
+            m_cancelled = true;
+        else
+            reject();
+    });
+    connect(m_chart, &SweepChart::frameActivated, this, &EvaluationDialog::frameActivated);
+    resize(1100, 800);
+}
+
+void EvaluationDialog::setSource(const QString &modelOrPredictions) { m_source->setText(modelOrPredictions); }
+
+QString EvaluationDialog::statusText() const { return m_status->text(); }
+
+bool EvaluationDialog::runSweep()
+{
+    if (m_running)
+        return false;
+    SweepRequest request;
+    const QString source = m_source->text().trimmed();
+    if (QFileInfo(source).isDir())
+        request.predictionsDir = source;
+    else
+        request.model = source;
+    request.frames = SweepFrames(m_frames->currentData().toInt());
+    QString error;
+    const std::optional<QList<double>> thresholds = Sweep::parseThresholds(m_thresholds->text(), &error);
+    if (source.isEmpty() || !thresholds) {
+        m_status->setText(source.isEmpty() ? tr("Choose a model or a predictions folder.") : error);
+        return false;
+    }
+    request.options.thresholds = *thresholds;
+    if (!m_ceiling->text().trimmed().isEmpty())
+        request.options.maxMisidentification = m_ceiling->text().toDouble();
+    m_running = true;
+    m_cancelled = false;
+    m_run->setEnabled(false);
+    m_progress->show();
+    SweepResult result;
+    QStringList problems;
+    const bool ok = SweepRunner::run(m_store, request, &result, &problems, &error, [this](const QString &what, int done, int total) {
+        m_progress->setRange(0, total);
+        m_progress->setValue(done);
+        m_status->setText(tr("%1 %2/%3").arg(what).arg(done).arg(total));
+        QApplication::processEvents(); // between frames: the window stays responsive, Cancel works
+        return !m_cancelled;
+    });
+    m_running = false;
+    m_run->setEnabled(true);
+    m_progress->hide();
+    if (!ok) {
+        m_status->setText(tr("<span style='color:#c0392b'>%1</span>").arg(error.toHtmlEscaped()));
+        return false;
+    }
+    m_chart->setResult(result);
+    m_status->setText(problems.isEmpty() ? tr("Done: %1 frames.").arg(result.frames)
+                                         : tr("Done, %1 lines skipped: %2").arg(problems.size()).arg(problems.first().toHtmlEscaped()));
+    return true;
+}
+
+} // namespace markerlabel

@@ -1,0 +1,45 @@
+#pragma once
+
+#include "evaluation/sweeprunner.h"
+
+#include <QDialog>
+
+class QComboBox;
+class QLabel;
+class QLineEdit;
+class QProgressBar;
+class QPushButton;
+
+namespace markerlabel {
+
+class SweepChart;
+
+// Runs a threshold sweep from the GUI (an ONNX model or a predictions folder) and shows it.
+// Inference is cached in the project; the first run of a model shows progress and can be
+// cancelled, and the window keeps handling events between frames.
+class EvaluationDialog : public QDialog
+{
+    Q_OBJECT
+public:
+    EvaluationDialog(ProjectStore *store, QWidget *parent = nullptr);
+    void setSource(const QString &modelOrPredictions);
+    bool runSweep(); // false with the reason shown
+    SweepChart *chart() const { return m_chart; }
+    QString statusText() const;
+
+signals:
+    void frameActivated(const QString &displayName);
+
+private:
+    ProjectStore *m_store;
+    QLineEdit *m_source, *m_thresholds, *m_ceiling;
+    QComboBox *m_frames;
+    QProgressBar *m_progress;
+    QPushButton *m_run, *m_cancel;
+    QLabel *m_status;
+    SweepChart *m_chart;
+    bool m_running = false;
+    bool m_cancelled = false;
+};
+
+} // namespace markerlabel
