@@ -55,6 +55,7 @@ private slots:
         chart.resize(1000, 700);
         chart.show();
         chart.setResult(sample());
+        QTest::qWait(50);
         QTemporaryDir dir;
         QString error;
         QVERIFY(chart.saveImages(dir.filePath("plot"), &error));
@@ -73,6 +74,7 @@ private slots:
         emit better->itemActivated(better->item(0));
         QCOMPARE(activated.size(), 1);
         QCOMPARE(activated[0][0].toString(), QStringLiteral("a.jpg"));
+        QTest::qWait(50); // the chart lays out its axes and titles in the event loop
         if (qEnvironmentVariableIsSet("MARKERLABEL_SCREENSHOT_SWEEP"))
             chart.grab().save(qEnvironmentVariable("MARKERLABEL_SCREENSHOT_SWEEP"));
     }

@@ -107,7 +107,9 @@ void SweepChart::rebuild()
             chart->removeAxis(axis);
         chart->setTitle(QStringLiteral("<b>%1</b> vs confidence threshold").arg(titles[metric]));
         auto *x = new QValueAxis;
-        x->setRange(xMin - 0.02, xMax + 0.02);
+        x->setRange(xMin, xMax);
+        if (thresholds.size() >= 2)
+            x->setTickCount(int(thresholds.size())); // a grid line at every threshold
         x->setTitleText(tr("confidence threshold"));
         x->setLabelFormat(QStringLiteral("%.2f"));
         auto *y = new QValueAxis;
@@ -152,8 +154,8 @@ void SweepChart::rebuild()
             auto *line = new QLineSeries;
             line->setName(tr("%1 (%2 %)").arg(methodLabel(r.method)).arg(value(r.counts), 0, 'f', 1));
             line->setPen(QPen(r.method == QLatin1String("opencv_default") ? QColor(214, 39, 40) : QColor(44, 160, 44), 2.5, Qt::DashLine));
-            line->append(xMin - 0.02, value(r.counts));
-            line->append(xMax + 0.02, value(r.counts));
+            line->append(xMin, value(r.counts));
+            line->append(xMax, value(r.counts));
             chart->addSeries(line);
             line->attachAxis(x);
             line->attachAxis(y);
