@@ -7,3 +7,6 @@ target_link_libraries(bench_review PRIVATE markerlabel_widgets Qt6::Test)
 
 qt_add_executable(bench_export bench_export.cpp)
 target_link_libraries(bench_export PRIVATE markerlabel_core)
+
+qt_add_executable(bench_sweep bench_sweep.cpp)
+target_link_libraries(bench_sweep PRIVATE markerlabel_core)
