@@ -43,16 +43,17 @@ double plainLoopSeconds(const QStringList &files, int threads)
     return timer.nsecsElapsed() / 1e9;
 }
 
-double annotateSeconds(const QString &dir, const QStringList &inputs, int threads, int round)
+double annotateSeconds(const QString &dir, const QStringList &inputs, int threads, int round, const QString &passes)
 {
     ProjectStore store;
     QString error;
-    if (!store.open(QDir(dir).filePath(QStringLiteral("bench-%1.mlproj").arg(round)),
+    if (!store.open(QDir(dir).filePath(QStringLiteral("bench-%1-%2.mlproj").arg(passes).arg(round)),
                     ProjectStore::OpenMode::CreateIfMissing, &error))
         qFatal("%s", qPrintable(error));
     store.addFrames(Importer({}).collect(inputs).frames);
     DetectorConfig config;
     config.markers = *MarkerSet::preset(QStringLiteral("rcll"));
+    config.passes = passes;
     AnnotateJob job(&store, FrameDetector::create(config, &error), store.framesToAnnotate(false), threads);
     QEventLoop loop;
     QObject::connect(&job, &AnnotateJob::finished, &loop, &QEventLoop::quit);
@@ -92,10 +93,11 @@ int main(int argc, char *argv[])
         }
     }
     plainLoopSeconds(files, threads); // warm the page cache
-    double bestLoop = 1e9, bestAnnotate = 1e9;
+    double bestLoop = 1e9, bestAnnotate = 1e9, bestRobust = 1e9;
     for (int round = 0; round < 3; ++round) {
         bestLoop = std::min(bestLoop, plainLoopSeconds(files, threads));
-        bestAnnotate = std::min(bestAnnotate, annotateSeconds(dir.path(), inputs, threads, round));
+        bestAnnotate = std::min(bestAnnotate, annotateSeconds(dir.path(), inputs, threads, round, QStringLiteral("default")));
+        bestRobust = std::min(bestRobust, annotateSeconds(dir.path(), inputs, threads, round, QStringLiteral("robust")));
     }
     const double loopFps = files.size() / bestLoop, annotateFps = files.size() / bestAnnotate;
     rusage usage{};
@@ -105,6 +107,8 @@ int main(int argc, char *argv[])
     std::printf("plain loop (imread + detectMarkers): %.1f frames/s\n", loopFps);
     std::printf("markerlabel annotate (single pass, store writes included): %.1f frames/s\n", annotateFps);
     std::printf("ratio annotate / plain loop: %.2f\n", annotateFps / loopFps);
+    std::printf("markerlabel annotate, robust passes: %.1f frames/s (%.2fx the single-pass time)\n",
+                files.size() / bestRobust, bestRobust / bestAnnotate);
     std::printf("peak RSS: %.0f MB\n", usage.ru_maxrss / 1024.0);
     return 0;
 }

@@ -12,10 +12,11 @@
 using namespace markerlabel;
 
 namespace {
-std::unique_ptr<FrameDetector> detectorFor(const MarkerSet &markers)
+std::unique_ptr<FrameDetector> detectorFor(const MarkerSet &markers, const QString &passes = QStringLiteral("default"))
 {
     DetectorConfig config;
     config.markers = markers;
+    config.passes = passes;
     QString error;
     auto detector = FrameDetector::create(config, &error);
     if (!detector)
@@ -86,6 +87,38 @@ private slots:
               double(found["defocus"]) / truth["defocus"]);
         QVERIFY(sharpRecall >= 0.9);
         QVERIFY(motionRecall < sharpRecall); // the demo has frames plain OpenCV cannot read
+    }
+
+    // The robust passes find at least what plain OpenCV finds, more on blurred frames, and never
+    // a wrong ID; what only one weak pass read is a suggestion, not a label.
+    void robustPassesAddRecallWithoutWrongIds()
+    {
+        auto plain = detectorFor(*MarkerSet::preset("rcll"), "default");
+        auto robust = detectorFor(*MarkerSet::preset("rcll"), "robust");
+        int plainFound = 0, robustFound = 0, wrong = 0, extraPasses = 0;
+        for (const DemoFrame &frame : m_demo) {
+            const QString file = QDir(m_dir.filePath("demo")).filePath(frame.file);
+            const FrameDetection p = plain->detectFile(1, file), r = robust->detectFile(1, file);
+            auto found = [&](const FrameDetection &d) {
+                int n = 0;
+                for (const DemoMarker &m : frame.markers)
+                    for (const Label &l : d.labels)
+                        n += l.status == LabelStatus::Auto && l.markerId == m.id && iou(l.box, boundingBox(m.corners)) >= 0.5;
+                return n;
+            };
+            plainFound += found(p);
+            robustFound += found(r);
+            for (const Label &l : r.labels) {
+                bool matched = false;
+                for (const DemoMarker &m : frame.markers)
+                    matched |= m.id == l.markerId && iou(l.box, boundingBox(m.corners)) >= 0.5;
+                wrong += !matched;
+                extraPasses += l.pass != QLatin1String("default");
+            }
+        }
+        qInfo("auto labels on the demo: plain %d, robust %d (%d from extra passes)", plainFound, robustFound, extraPasses);
+        QVERIFY(robustFound > plainFound);
+        QCOMPARE(wrong, 0);
     }
 
     void realPhotoCornersMatchGroundTruth()

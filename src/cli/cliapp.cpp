@@ -132,7 +132,11 @@ int runAnnotate(const QStringList &args)
     const QCommandLineOption minSide(QStringLiteral("min-side"),
                                      QStringLiteral("Smallest marker side in pixels to label (default 20)."),
                                      QStringLiteral("PX"));
-    for (const auto &o : {project, dictionary, preset, ids, jobs, report, resume, every, minSide})
+    const QCommandLineOption passes(QStringLiteral("passes"),
+                                    QStringLiteral("robust (default): extra passes where markers look missed; "
+                                                   "default: plain OpenCV, for comparison."),
+                                    QStringLiteral("WHICH"));
+    for (const auto &o : {project, dictionary, preset, ids, jobs, report, resume, every, minSide, passes})
         parser.addOption(o);
     if (int code = parse(parser, cmd,
                          QStringLiteral("Import frames into a project and label every marker ArUco detection finds."),
@@ -199,6 +203,8 @@ int runAnnotate(const QStringList &args)
         if (!ok || config.minMarkerSide < 1)
             return usageError(cmd, QStringLiteral("--min-side takes a positive integer"));
     }
+    if (parser.isSet(passes))
+        config.passes = parser.value(passes);
     std::shared_ptr<const FrameDetector> detector = FrameDetector::create(config, &error);
     if (!detector)
         return usageError(cmd, error);

@@ -4,6 +4,7 @@
 #include "media/cvimage.h"
 
 #include <QJsonArray>
+#include <QSet>
 
 #include <opencv2/imgproc.hpp>
 
@@ -127,12 +128,45 @@ std::optional<DetectorConfig> DetectorConfig::fromJson(const QJsonObject &json, 
     return c;
 }
 
+namespace {
+// Wider adaptive-threshold windows and a looser polygon fit find the blurred squares the defaults
+// miss; the bit reading (and so the error correction) stays OpenCV's default.
+aruco::DetectorTuning blurTuning()
+{
+    aruco::DetectorTuning t;
+    t.adaptiveThreshWinSizeMin = 3;
+    t.adaptiveThreshWinSizeMax = 73;
+    t.adaptiveThreshWinSizeStep = 10;
+    t.polygonalApproxAccuracyRate = 0.05;
+    t.minMarkerPerimeterRate = 0.02;
+    return t;
+}
+
+struct Candidate {
+    int id = 0;
+    aruco::Quad quad;
+    QString pass;
+    bool plain = false; // found by OpenCV's defaults on the full image
+};
+
+cv::Rect2f boxOf(const aruco::Quad &q) { return cv::boundingRect(q); }
+
+double quadIou(const aruco::Quad &a, const aruco::Quad &b)
+{
+    const cv::Rect2f ra = boxOf(a), rb = boxOf(b);
+    const double inter = (ra & rb).area();
+    return inter / (ra.area() + rb.area() - inter);
+}
+} // namespace
+
 struct FrameDetector::Impl {
     Impl(int dictionaryId)
         : plain(dictionaryId, aruco::DetectorTuning{})
+        , tuned(dictionaryId, blurTuning())
     {
     }
     aruco::Detector plain; // OpenCV's defaults: the paper's conventional method
+    aruco::Detector tuned;
 };
 
 std::unique_ptr<FrameDetector> FrameDetector::create(const DetectorConfig &config, QString *error)
@@ -144,9 +178,9 @@ std::unique_ptr<FrameDetector> FrameDetector::create(const DetectorConfig &confi
                          .arg(config.markers.dictionary(), aruco::dictionaryNames().join(QStringLiteral(", ")));
         return nullptr;
     }
-    if (config.passes != QLatin1String("default")) {
+    if (config.passes != QLatin1String("default") && config.passes != QLatin1String("robust")) {
         if (error)
-            *error = QStringLiteral("unknown detector passes '%1' (known: default)").arg(config.passes);
+            *error = QStringLiteral("unknown detector passes '%1' (known: robust, default)").arg(config.passes);
         return nullptr;
     }
     return std::unique_ptr<FrameDetector>(new FrameDetector(config, *dictionary));
@@ -183,40 +217,128 @@ FrameDetection FrameDetector::detectFile(qint64 frameId, const QString &path) co
         result.error = QStringLiteral("detection failed: %1").arg(QString::fromStdString(e.msg).trimmed());
         return result;
     }
+    std::vector<Candidate> candidates;
+    for (size_t i = 0; i < ids.size(); ++i)
+        candidates.push_back({ids[i], corners[i], QStringLiteral("default"), true});
+    int markerLike = 0;
+    for (const aruco::Quad &q : rejected)
+        if (isMarkerLike(gray, q, m_config.minMarkerSide) && !overlapsAny(q, corners))
+            ++markerLike;
 
-    std::vector<aruco::Quad> accepted;
+    // Extra passes only where they can help: nothing found, marker-like squares left unread, or
+    // a blurred frame.
+    const bool robust = m_config.passes == QLatin1String("robust");
+    if (robust && (ids.empty() || markerLike > 0 || result.sharpness < m_config.lowSharpness)) {
+        auto run = [&](const aruco::Detector &detector, const cv::Mat &image, double scale, const QString &name) {
+            std::vector<aruco::Quad> c, r;
+            std::vector<int> found;
+            try {
+                detector.detect(image, c, found, r);
+            } catch (const cv::Exception &) {
+                return;
+            }
+            for (size_t i = 0; i < found.size(); ++i) {
+                for (cv::Point2f &p : c[i])
+                    p *= float(1.0 / scale);
+                candidates.push_back({found[i], c[i], name, false});
+            }
+        };
+        cv::Mat half, quarter, equalised;
+        cv::resize(gray, half, cv::Size(), 0.5, 0.5, cv::INTER_AREA); // downscaling shortens blur
+        run(m_impl->plain, half, 0.5, QStringLiteral("half"));
+        run(m_impl->tuned, half, 0.5, QStringLiteral("tuned_half"));
+        if (gray.cols >= 640) {
+            cv::resize(half, quarter, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+            run(m_impl->plain, quarter, 0.25, QStringLiteral("quarter"));
+        }
+        run(m_impl->tuned, gray, 1.0, QStringLiteral("tuned"));
+        cv::createCLAHE(2.0, cv::Size(8, 8))->apply(gray, equalised);
+        run(m_impl->plain, equalised, 1.0, QStringLiteral("clahe"));
+        // Unsharp masking restores some of the edge contrast blur took away.
+        cv::Mat soft, sharpened;
+        cv::GaussianBlur(half, soft, cv::Size(0, 0), 3.0);
+        cv::addWeighted(half, 2.5, soft, -1.5, 0, sharpened);
+        run(m_impl->tuned, sharpened, 0.5, QStringLiteral("sharpened_half"));
+        run(m_impl->plain, sharpened, 0.5, QStringLiteral("sharpened_half_plain"));
+    }
+
+    // One marker per place. A place OpenCV's defaults read keeps that reading. Elsewhere, the
+    // weaker passes must agree on the ID in at least two of them to make an automatic label;
+    // one pass alone makes a suggestion, and disagreeing passes make nothing (no wrong IDs).
+    std::vector<bool> used(candidates.size(), false);
     bool atBorder = false;
     const double margin = m_config.borderMargin;
-    for (size_t i = 0; i < ids.size(); ++i) {
-        if (shortestSide(corners[i]) < m_config.minMarkerSide)
-            continue; // too small to trust its ID
-        const std::optional<MarkerClass> cls = m_config.markers.classFor(ids[i]);
-        if (!cls) {
-            result.ignored.append({ids[i], toCorners(corners[i])});
+    for (size_t i = 0; i < candidates.size(); ++i) {
+        if (used[i])
             continue;
+        std::vector<size_t> cluster{i};
+        used[i] = true;
+        for (size_t j = i + 1; j < candidates.size(); ++j)
+            if (!used[j] && quadIou(candidates[i].quad, candidates[j].quad) >= 0.5) {
+                cluster.push_back(j);
+                used[j] = true;
+            }
+        const auto plainIt = std::find_if(cluster.begin(), cluster.end(), [&](size_t k) { return candidates[k].plain; });
+        const Candidate &best = candidates[plainIt != cluster.end() ? *plainIt : cluster.front()];
+        LabelStatus status = LabelStatus::Auto;
+        QString pass = best.pass;
+        if (plainIt == cluster.end()) {
+            QSet<int> idsSeen;
+            QSet<QString> passes;
+            for (size_t k : cluster) {
+                idsSeen.insert(candidates[k].id);
+                passes.insert(candidates[k].pass);
+            }
+            if (idsSeen.size() > 1)
+                continue; // the passes disagree: not safe to label
+            QStringList names(passes.cbegin(), passes.cend());
+            names.sort();
+            pass = names.join(u'+');
+            if (passes.size() < 2)
+                status = LabelStatus::Suggested;
+        }
+        if (shortestSide(best.quad) < m_config.minMarkerSide)
+            continue; // too small to trust its ID
+        const std::optional<MarkerClass> cls = m_config.markers.classFor(best.id);
+        if (!cls) {
+            if (best.plain)
+                result.ignored.append({best.id, toCorners(best.quad)});
+            continue; // a weak pass reading an ID outside the whitelist is a misread
         }
         Label label;
         label.frameId = frameId;
-        label.markerId = ids[i];
+        label.markerId = best.id;
         label.classIndex = cls->classIndex;
-        label.corners = toCorners(corners[i]);
+        label.corners = toCorners(best.quad);
         label.box = boundingBox(label.corners);
         label.source = LabelSource::Aruco;
-        label.status = LabelStatus::Auto;
-        label.pass = QStringLiteral("default");
+        label.status = status;
+        label.pass = pass;
         result.labels.append(label);
-        accepted.push_back(corners[i]);
         if (label.box.left() < margin || label.box.top() < margin || label.box.right() > gray.cols - 1 - margin
             || label.box.bottom() > gray.rows - 1 - margin)
             atBorder = true;
     }
+    std::vector<aruco::Quad> labelled;
+    for (const Label &l : result.labels) {
+        aruco::Quad q;
+        for (const QPointF &p : l.corners)
+            q.emplace_back(float(p.x()), float(p.y()));
+        labelled.push_back(q);
+    }
     for (const aruco::Quad &q : rejected)
-        if (isMarkerLike(gray, q, m_config.minMarkerSide) && !overlapsAny(q, corners))
+        if (isMarkerLike(gray, q, m_config.minMarkerSide) && !overlapsAny(q, labelled))
             ++result.rejectedCandidates;
+    const bool suggestions = std::any_of(result.labels.cbegin(), result.labels.cend(),
+                                         [](const Label &l) { return l.status == LabelStatus::Suggested; });
+    const bool automatic = std::any_of(result.labels.cbegin(), result.labels.cend(),
+                                       [](const Label &l) { return l.status == LabelStatus::Auto; });
 
     QStringList reasons;
-    if (result.labels.isEmpty())
+    if (!automatic)
         reasons << QLatin1String(flag::NoMarkerFound);
+    if (suggestions)
+        reasons << QLatin1String(flag::UncertainMarker);
     if (result.rejectedCandidates > 0)
         reasons << QLatin1String(flag::RejectedCandidates);
     if (result.sharpness < m_config.lowSharpness)

@@ -21,7 +21,9 @@ struct DetectorConfig {
     int minMarkerSide = 20;      // px; OpenCV reads spurious IDs off smaller blobs
     double lowSharpness = 40.0;  // variance of the Laplacian below which a frame is flagged
     int borderMargin = 8;        // px; a marker this close to the edge may be cut off
-    QString passes = QStringLiteral("default");
+    // "robust": OpenCV's defaults, then (only where something looks missed) downscaled, tuned and
+    // contrast-normalised passes with cross-pass agreement; "default": OpenCV's defaults alone.
+    QString passes = QStringLiteral("robust");
 
     QJsonObject toJson() const;
     static std::optional<DetectorConfig> fromJson(const QJsonObject &json, QString *error = nullptr);

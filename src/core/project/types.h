@@ -63,6 +63,7 @@ inline constexpr auto LowSharpness = "low_sharpness";
 inline constexpr auto MarkerAtBorder = "marker_at_border";
 inline constexpr auto IgnoredMarker = "ignored_marker";
 inline constexpr auto FewerThanNeighbours = "fewer_than_neighbours";
+inline constexpr auto UncertainMarker = "uncertain_marker"; // a marker only one weak pass read: a suggestion
 } // namespace flag
 
 struct Frame {
