@@ -177,9 +177,10 @@ private slots:
         const QList<QByteArray> lines = csv.readAll().trimmed().split('\n');
         QCOMPARE(lines[0], QByteArray("method,threshold,recognition_rate,misidentification_rate,correct,wrong_id,"
                                       "false_detections,missed,ground_truth,detections"));
-        QCOMPARE(lines.size(), 1 + 6 + 1);
+        QCOMPARE(lines.size(), 1 + 6 + 2);
         QVERIFY(lines[1].startsWith("model,0.30,"));
-        QVERIFY(lines.last().startsWith("opencv_default,,"));
+        QVERIFY(lines[7].startsWith("opencv_default,,"));
+        QVERIFY(lines[8].startsWith("opencv_robust,,"));
         for (const char *f : {"sweep.json", "recognition.png", "recognition.svg", "misidentification.png", "misidentification.svg"})
             QVERIFY2(QFile::exists(path("sweep/") + f), f);
         // Bad inputs: clear errors naming the file.

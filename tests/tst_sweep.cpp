@@ -199,7 +199,8 @@ private slots:
         request.predictionsDir.clear();
         request.model = QStringLiteral(MARKERLABEL_TEST_DATA "/onnx/tiny_yolo.onnx");
         QVERIFY2(SweepRunner::run(&store, request, &result, &problems, &error), qPrintable(error));
-        QCOMPARE(result.rows.size(), 7);
+        QCOMPARE(result.rows.size(), 8); // 6 thresholds, plain and robust OpenCV
+        QCOMPARE(result.rows[7].method, QStringLiteral("opencv_robust"));
         // Inference ran once per frame and is cached: a second sweep reads the cache.
         const qint64 cached = store.predictionSet("model", [&] {
             const QFileInfo i(request.model);

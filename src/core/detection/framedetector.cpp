@@ -251,15 +251,14 @@ FrameDetection FrameDetector::detectFile(qint64 frameId, const QString &path) co
             cv::resize(half, quarter, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
             run(m_impl->plain, quarter, 0.25, QStringLiteral("quarter"));
         }
-        run(m_impl->tuned, gray, 1.0, QStringLiteral("tuned"));
-        cv::createCLAHE(2.0, cv::Size(8, 8))->apply(gray, equalised);
-        run(m_impl->plain, equalised, 1.0, QStringLiteral("clahe"));
+        // Full-resolution passes cost four times the half-size ones: only the cheap defaults.
+        cv::createCLAHE(2.0, cv::Size(8, 8))->apply(half, equalised);
+        run(m_impl->plain, equalised, 0.5, QStringLiteral("clahe_half"));
         // Unsharp masking restores some of the edge contrast blur took away.
         cv::Mat soft, sharpened;
         cv::GaussianBlur(half, soft, cv::Size(0, 0), 3.0);
         cv::addWeighted(half, 2.5, soft, -1.5, 0, sharpened);
         run(m_impl->tuned, sharpened, 0.5, QStringLiteral("sharpened_half"));
-        run(m_impl->plain, sharpened, 0.5, QStringLiteral("sharpened_half_plain"));
     }
 
     // One marker per place. A place OpenCV's defaults read keeps that reading. Elsewhere, the

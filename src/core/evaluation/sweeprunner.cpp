@@ -179,32 +179,39 @@ bool SweepRunner::run(ProjectStore *store, const SweepRequest &request, SweepRes
         model = read.detections;
     }
 
-    // Plain OpenCV, every ID of the dictionary (a misread ID counts against it, as in the paper).
-    DetectorConfig config;
-    config.markers = MarkerSet::fromIds(markers.dictionary(), allMarkerIds(markers.dictionary()));
-    const std::unique_ptr<FrameDetector> openCv = FrameDetector::create(config, &message);
-    if (!openCv)
-        return fail(message);
-    const qint64 baselineSet = store->predictionSet(QStringLiteral("opencv_default"),
-                                                    QString::fromUtf8(QJsonDocument(config.toJson()).toJson(QJsonDocument::Compact)));
-    const QSet<qint64> cachedBaseline = store->framesWithPredictions(baselineSet);
-    QHash<qint64, QList<Detection>> batch;
-    int done = 0;
-    for (const SweepFrame &f : frames) {
-        ++done;
-        if (cachedBaseline.contains(f.frameId))
-            continue;
-        const FrameDetection d = openCv->detectFile(f.frameId, paths.value(f.frameId));
-        QList<Detection> list;
-        for (const Label &l : d.labels)
-            list.append({l.markerId, boundingBox(l.corners), 1.0});
-        batch.insert(f.frameId, list);
-        if (progress && !progress(QStringLiteral("OpenCV baseline"), done, int(frames.size())))
-            return fail(QStringLiteral("cancelled"));
+    // Plain OpenCV with every ID of the dictionary (a misread ID counts against it, as in the
+    // paper), and MarkerLabel's robust passes with the project's whitelist (automatic labels only).
+    QHash<QString, QHash<qint64, QList<Detection>>> baselines;
+    for (const QString &method : {QStringLiteral("opencv_default"), QStringLiteral("opencv_robust")}) {
+        const bool robust = method == QLatin1String("opencv_robust");
+        DetectorConfig config;
+        config.markers = robust ? markers : MarkerSet::fromIds(markers.dictionary(), allMarkerIds(markers.dictionary()));
+        config.passes = robust ? QStringLiteral("robust") : QStringLiteral("default");
+        const std::unique_ptr<FrameDetector> openCv = FrameDetector::create(config, &message);
+        if (!openCv)
+            return fail(message);
+        const qint64 set = store->predictionSet(method, QString::fromUtf8(QJsonDocument(config.toJson()).toJson(QJsonDocument::Compact)));
+        const QSet<qint64> cached = store->framesWithPredictions(set);
+        QHash<qint64, QList<Detection>> batch;
+        int done = 0;
+        for (const SweepFrame &f : frames) {
+            ++done;
+            if (cached.contains(f.frameId))
+                continue;
+            const FrameDetection d = openCv->detectFile(f.frameId, paths.value(f.frameId));
+            QList<Detection> list;
+            for (const Label &l : d.labels)
+                if (l.status == LabelStatus::Auto)
+                    list.append({l.markerId, boundingBox(l.corners), 1.0});
+            batch.insert(f.frameId, list);
+            if (progress && !progress(robust ? QStringLiteral("robust OpenCV baseline") : QStringLiteral("OpenCV baseline"), done,
+                                      int(frames.size())))
+                return fail(QStringLiteral("cancelled"));
+        }
+        if (!batch.isEmpty() && !store->savePredictions(set, batch))
+            return fail(store->lastError());
+        baselines.insert(method, store->predictions(set));
     }
-    if (!batch.isEmpty() && !store->savePredictions(baselineSet, batch))
-        return fail(store->lastError());
-    QHash<QString, QHash<qint64, QList<Detection>>> baselines{{QStringLiteral("opencv_default"), store->predictions(baselineSet)}};
     *result = Sweep::run(frames, model, baselines, request.options);
     return true;
 }
