@@ -58,7 +58,7 @@ private slots:
         QCOMPARE(progress.last().at(0).toInt(), int(m_demo.size()));
         const ProjectCounts counts = store.counts();
         QCOMPARE(counts.done, int(m_demo.size()));
-        QCOMPARE(counts.labels, summary.labels);
+        QCOMPARE(counts.labels, summary.labels + summary.suggestions); // detected, then propagated
         QVERIFY(counts.labels > 0);
         QCOMPARE(counts.sequences, 2); // the two camera passes, not the numbered stills
         for (const Frame &f : store.frames()) {

@@ -12,10 +12,12 @@ qt_add_library(markerlabel_core STATIC
     review/sequencebuilder.h review/sequencebuilder.cpp
     review/framelistmodel.h review/framelistmodel.cpp
     review/reviewsession.h review/reviewsession.cpp
+    review/neighboursuggester.h review/neighboursuggester.cpp
     media/framecache.h media/framecache.cpp
     jobs/annotatejob.h jobs/annotatejob.cpp
     demo/demogenerator.h demo/demogenerator.cpp
     media/blur.h media/blur.cpp
+    media/patchtracker.h media/patchtracker.cpp
     export/yoloformat.h export/yoloformat.cpp
     export/datasetsplitter.h export/datasetsplitter.cpp
     export/augmenter.h export/augmenter.cpp

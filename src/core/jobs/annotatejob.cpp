@@ -1,5 +1,6 @@
 #include "jobs/annotatejob.h"
 
+#include "review/neighboursuggester.h"
 #include "review/sequencebuilder.h"
 
 #include <QtConcurrent/QtConcurrentMap>
@@ -113,8 +114,14 @@ void AnnotateJob::finish()
 {
     m_summary.cancelled = m_cancelled;
     if (!m_cancelled && m_summary.storeError.isEmpty()) {
-        if (!m_store->setSequences(SequenceBuilder::build(m_store->signatures())))
+        if (!m_store->setSequences(SequenceBuilder::build(m_store->signatures()))) {
             m_summary.storeError = m_store->lastError();
+        } else {
+            QString error;
+            m_summary.suggestions = NeighbourSuggester::run(m_store, &error).suggestions;
+            if (!error.isEmpty())
+                m_summary.storeError = error;
+        }
     }
     m_running = false;
     emit finished(m_summary);

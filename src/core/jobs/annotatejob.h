@@ -15,6 +15,7 @@ struct AnnotateSummary {
     int processed = 0;
     int failed = 0;
     int labels = 0;
+    int suggestions = 0; // propagated from neighbouring frames of sequences
     bool cancelled = false;
     QString storeError; // set if writing to the project failed; the job stops then
 };

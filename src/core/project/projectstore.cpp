@@ -964,6 +964,59 @@ QHash<qint64, QList<Detection>> ProjectStore::predictions(qint64 setId) const
     return result;
 }
 
+bool ProjectStore::replaceSuggestions(const QList<qint64> &stale, const QList<Label> &fresh,
+                                      const QHash<qint64, QStringList> &addFlags)
+{
+    return inTransaction([&] {
+        QSqlDatabase db = QSqlDatabase::database(m_connectionName, false);
+        QSqlQuery del(db);
+        del.prepare(QStringLiteral("DELETE FROM labels WHERE id = ?"));
+        for (qint64 id : stale) {
+            del.addBindValue(id);
+            if (!del.exec())
+                return fail(del.lastError().text());
+        }
+        QSqlQuery ins(db);
+        ins.prepare(QStringLiteral(
+            "INSERT INTO labels(frame_id, marker_id, class_index, x1, y1, x2, y2, x3, y3, x4, y4,"
+            " box_x, box_y, box_w, box_h, source, status, pass) VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)"));
+        for (const Label &l : fresh) {
+            ins.addBindValue(l.frameId);
+            ins.addBindValue(l.markerId);
+            ins.addBindValue(l.classIndex);
+            bindCorners(ins, l.corners);
+            const QRectF box = boundingBox(l.corners);
+            ins.addBindValue(box.x());
+            ins.addBindValue(box.y());
+            ins.addBindValue(box.width());
+            ins.addBindValue(box.height());
+            ins.addBindValue(keyword(l.source));
+            ins.addBindValue(keyword(l.status));
+            ins.addBindValue(notNull(l.pass));
+            if (!ins.exec())
+                return fail(ins.lastError().text());
+        }
+        QSqlQuery flags(db);
+        for (auto it = addFlags.cbegin(); it != addFlags.cend(); ++it) {
+            const std::optional<Frame> f = frame(it.key());
+            if (!f)
+                continue;
+            QStringList all = f->flags;
+            if (!all.contains(QLatin1String(flag::NeedsReview)))
+                all.prepend(QLatin1String(flag::NeedsReview));
+            for (const QString &fl : it.value())
+                if (!all.contains(fl))
+                    all << fl;
+            flags.prepare(QStringLiteral("UPDATE frames SET flags = ? WHERE id = ?"));
+            flags.addBindValue(all.join(u','));
+            flags.addBindValue(it.key());
+            if (!flags.exec())
+                return fail(flags.lastError().text());
+        }
+        return true;
+    });
+}
+
 QList<Label> ProjectStore::labels(qint64 frameId) const
 {
     QList<Label> result;

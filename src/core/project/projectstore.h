@@ -163,6 +163,9 @@ public:
     bool savePredictions(qint64 setId, const QHash<qint64, QList<Detection>> &detections);
     QHash<qint64, QList<Detection>> predictions(qint64 setId) const;
 
+    // One transaction: delete `stale` labels, insert `fresh` ones, add flags (and needs_review).
+    bool replaceSuggestions(const QList<qint64> &stale, const QList<Label> &fresh, const QHash<qint64, QStringList> &addFlags);
+
     QList<Label> labels(qint64 frameId) const;
     QHash<qint64, QList<Label>> labelsByFrame() const; // every label in one query
     QList<IgnoredMarker> ignoredMarkers(qint64 frameId) const;

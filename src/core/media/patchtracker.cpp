@@ -1,0 +1,40 @@
+#include "media/patchtracker.h"
+
+#include "media/cvimage.h"
+
+#include <opencv2/imgproc.hpp>
+
+namespace markerlabel {
+
+std::optional<QPointF> trackPatch(const QString &fromImage, const QRectF &fromBox, const QString &toImage,
+                                  const QPointF &expectedTopLeft, double searchRadius, double minScore)
+{
+    const DecodedImage from = decodeImage(fromImage, true), to = decodeImage(toImage, true);
+    if (from.pixels.empty() || to.pixels.empty())
+        return std::nullopt;
+    constexpr double s = 0.5;
+    cv::Mat a, b;
+    cv::resize(from.pixels, a, cv::Size(), s, s, cv::INTER_AREA);
+    cv::resize(to.pixels, b, cv::Size(), s, s, cv::INTER_AREA);
+    const cv::Rect patch = cv::Rect(int(fromBox.x() * s), int(fromBox.y() * s), int(fromBox.width() * s),
+                                    int(fromBox.height() * s))
+                           & cv::Rect(0, 0, a.cols, a.rows);
+    if (patch.width < 8 || patch.height < 8)
+        return std::nullopt;
+    const int r = int(searchRadius * s);
+    const cv::Rect window = cv::Rect(int(expectedTopLeft.x() * s) - r, int(expectedTopLeft.y() * s) - r,
+                                     patch.width + 2 * r, patch.height + 2 * r)
+                            & cv::Rect(0, 0, b.cols, b.rows);
+    if (window.width <= patch.width || window.height <= patch.height)
+        return std::nullopt;
+    cv::Mat score;
+    cv::matchTemplate(b(window), a(patch), score, cv::TM_CCOEFF_NORMED);
+    double best = 0;
+    cv::Point at;
+    cv::minMaxLoc(score, nullptr, &best, nullptr, &at);
+    if (best < minScore)
+        return std::nullopt;
+    return QPointF((window.x + at.x) / s, (window.y + at.y) / s);
+}
+
+} // namespace markerlabel
