@@ -207,6 +207,7 @@ private slots:
         QTest::newRow("bad link") << QStringList{"export", "--project", "p", "--out", "o", "--link", "move"};
         QTest::newRow("bad negatives") << QStringList{"export", "--project", "p", "--out", "o", "--negatives", "2"};
         QTest::newRow("no out") << QStringList{"export", "--project", "p"};
+        QTest::newRow("bad range") << QStringList{"export", "--project", "p", "--out", "o", "--augment-ranges", "glow=2"};
         QTest::newRow("import without project") << QStringList{"import-yolo", "dir"};
     }
     void exportUsageErrors()

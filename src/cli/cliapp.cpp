@@ -352,12 +352,16 @@ int runExport(const QStringList &args)
     const QCommandLineOption negatives(QStringLiteral("negatives"),
                                        QStringLiteral("Largest share of background images (default 0.1)."),
                                        QStringLiteral("RATIO"), QStringLiteral("0.1"));
+    const QCommandLineOption ranges(QStringLiteral("augment-ranges"),
+                                    QStringLiteral("Augmentation ranges, e.g. brightness=1,contrast=0.5,hue=0.028,"
+                                                   "saturation=0.1,scale=0.5,location=1,motion=35,defocus=8 (the defaults)."),
+                                    QStringLiteral("K=V,..."));
     const QCommandLineOption resplit(QStringLiteral("resplit"),
                                      QStringLiteral("Split anew, ignoring the splits of earlier exports."));
     const QCommandLineOption force(QStringLiteral("force"),
                                    QStringLiteral("Write into a non-empty folder that is not an earlier export."));
     for (const auto &o : {project, out, format, split, perClass, seed, include, includeFlagged, augment, blurSynthesis,
-                          link, negatives, resplit, force})
+                          ranges, link, negatives, resplit, force})
         parser.addOption(o);
     if (int code = parse(parser, cmd, QStringLiteral("Write an Ultralytics YOLO dataset from a project."), args); code >= 0)
         return code;
@@ -420,6 +424,23 @@ int runExport(const QStringList &args)
     options.blurSynthesis = parser.value(blurSynthesis).toInt(&ok);
     if (!ok || options.blurSynthesis < 0)
         return usageError(cmd, QStringLiteral("--blur-synthesis takes a non-negative integer"));
+    if (parser.isSet(ranges)) {
+        AugmentOptions &a = options.augmentOptions;
+        const QHash<QString, double *> keys{{"brightness", &a.brightness}, {"contrast", &a.contrast}, {"hue", &a.hue},
+                                            {"saturation", &a.saturation}, {"scale", &a.scale},
+                                            {"motion", &a.maxMotionBlur}, {"defocus", &a.maxDefocus}};
+        for (const QString &entry : parser.value(ranges).split(u',', Qt::SkipEmptyParts)) {
+            const QString key = entry.section(u'=', 0, 0).trimmed();
+            const double v = entry.section(u'=', 1).toDouble(&ok);
+            if (!ok || v < 0 || (!keys.contains(key) && key != QLatin1String("location")))
+                return usageError(cmd, QStringLiteral("--augment-ranges: cannot read '%1' (keys: brightness, contrast, hue, "
+                                                      "saturation, scale, location, motion, defocus)").arg(entry));
+            if (key == QLatin1String("location"))
+                a.randomLocation = v != 0;
+            else
+                *keys.value(key) = v;
+        }
+    }
     const QString linkText = parser.value(link);
     if (linkText == QLatin1String("copy"))
         options.link = LinkMode::Copy;

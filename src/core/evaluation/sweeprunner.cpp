@@ -14,6 +14,12 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <QEventLoop>
+#include <QMutex>
+#include <QTimer>
+#include <QtConcurrent/QtConcurrentRun>
+
+#include <atomic>
 
 namespace markerlabel {
 
@@ -59,6 +65,80 @@ QHash<int, int> classMap(const QMap<int, QString> &names, const MarkerSet &marke
         map.insert(it.key(), cls->markerId);
     }
     return map;
+}
+using DetectFn = std::function<QList<Detection>(const SweepFrame &, QString *frameError, bool *fatal)>;
+
+// Runs `detect` over `todo` on a worker thread while this (the store's) thread keeps handling
+// events, reports progress and writes what is done to the cache set `setId` as it arrives, so
+// the window stays responsive and an interrupted run keeps its results.
+bool detectInBackground(ProjectStore *store, qint64 setId, const QList<SweepFrame> &todo, const DetectFn &detect,
+                        const QString &what, const SweepRunner::Progress &progress, QStringList *problems, QString *error)
+{
+    std::atomic<int> done{0};
+    std::atomic<bool> cancel{false};
+    QMutex mutex;
+    QHash<qint64, QList<Detection>> pending;
+    QStringList frameProblems;
+    QString fatalError;
+    QFuture<void> worker = QtConcurrent::run([&] {
+        for (const SweepFrame &f : todo) {
+            if (cancel.load())
+                break;
+            QString frameError;
+            bool fatal = false;
+            const QList<Detection> list = detect(f, &frameError, &fatal);
+            QMutexLocker lock(&mutex);
+            if (fatal) {
+                fatalError = frameError;
+                return;
+            }
+            if (frameError.isEmpty())
+                pending.insert(f.frameId, list);
+            else
+                frameProblems << frameError;
+            ++done;
+        }
+    });
+    bool cancelled = false;
+    auto flush = [&] {
+        QHash<qint64, QList<Detection>> batch;
+        {
+            QMutexLocker lock(&mutex);
+            batch.swap(pending);
+        }
+        return batch.isEmpty() || store->savePredictions(setId, batch);
+    };
+    while (!worker.isFinished()) {
+        QEventLoop loop;
+        QTimer::singleShot(40, &loop, &QEventLoop::quit);
+        loop.exec();
+        if (progress && !progress(what, done.load(), int(todo.size())) && !cancelled) {
+            cancelled = true;
+            cancel.store(true);
+        }
+        if (!flush()) {
+            cancel.store(true);
+            worker.waitForFinished();
+            *error = store->lastError();
+            return false;
+        }
+    }
+    const bool saved = flush();
+    if (problems)
+        *problems << frameProblems;
+    if (!fatalError.isEmpty()) {
+        *error = fatalError;
+        return false;
+    }
+    if (!saved) {
+        *error = store->lastError();
+        return false;
+    }
+    if (cancelled) {
+        *error = QStringLiteral("cancelled; the detections so far are cached");
+        return false;
+    }
+    return true;
 }
 } // namespace
 
@@ -130,39 +210,28 @@ bool SweepRunner::run(ProjectStore *store, const SweepRequest &request, SweepRes
         const qint64 set = store->predictionSet(QStringLiteral("model"),
                                                 fingerprintOfFile(request.model) + QStringLiteral("|floor=%1").arg(floor));
         const QSet<qint64> cached = store->framesWithPredictions(set);
-        QHash<qint64, QList<Detection>> batch;
-        int done = 0;
-        for (const SweepFrame &f : frames) {
-            ++done;
-            if (cached.contains(f.frameId))
-                continue;
-            QString frameError;
+        QList<SweepFrame> todo;
+        for (const SweepFrame &f : frames)
+            if (!cached.contains(f.frameId))
+                todo << f;
+        OnnxDetector *net = detector.get(); // used by the worker thread only while it runs
+        const QString modelPath = request.model;
+        const double nms = request.nmsIou;
+        const DetectFn detect = [&, net](const SweepFrame &f, QString *frameError, bool *fatal) {
             QList<Detection> list;
-            for (const ModelDetection &d : detector->detect(paths.value(f.frameId), floor, request.nmsIou, &frameError)) {
+            for (const ModelDetection &d : net->detect(paths.value(f.frameId), floor, nms, frameError)) {
                 if (!classes.contains(d.classIndex)) {
-                    frameError = QStringLiteral("%1: the model output class %2, which has no name").arg(request.model).arg(d.classIndex);
-                    break;
+                    *frameError = QStringLiteral("%1: the model output class %2, which has no name").arg(modelPath).arg(d.classIndex);
+                    *fatal = true;
+                    return list;
                 }
                 list.append({classes.value(d.classIndex), d.box, d.confidence});
             }
-            if (!frameError.isEmpty()) {
-                if (frameError.startsWith(request.model))
-                    return fail(frameError); // the model itself is unusable
-                if (problems)
-                    *problems << frameError;
-                continue;
-            }
-            batch.insert(f.frameId, list);
-            if (batch.size() >= 16 || done == frames.size()) {
-                if (!store->savePredictions(set, batch))
-                    return fail(store->lastError());
-                batch.clear();
-            }
-            if (progress && !progress(QStringLiteral("inference"), done, int(frames.size())))
-                return fail(QStringLiteral("cancelled; the detections so far are cached"));
-        }
-        if (!batch.isEmpty() && !store->savePredictions(set, batch))
-            return fail(store->lastError());
+            *fatal = frameError->startsWith(modelPath); // the model itself is unusable
+            return list;
+        };
+        if (!detectInBackground(store, set, todo, detect, QStringLiteral("inference"), progress, problems, &message))
+            return fail(message);
         model = store->predictions(set);
     } else {
         const QString yamlDir = request.exportDir.isEmpty() ? QString() : request.exportDir;
@@ -192,24 +261,22 @@ bool SweepRunner::run(ProjectStore *store, const SweepRequest &request, SweepRes
             return fail(message);
         const qint64 set = store->predictionSet(method, QString::fromUtf8(QJsonDocument(config.toJson()).toJson(QJsonDocument::Compact)));
         const QSet<qint64> cached = store->framesWithPredictions(set);
-        QHash<qint64, QList<Detection>> batch;
-        int done = 0;
-        for (const SweepFrame &f : frames) {
-            ++done;
-            if (cached.contains(f.frameId))
-                continue;
-            const FrameDetection d = openCv->detectFile(f.frameId, paths.value(f.frameId));
+        QList<SweepFrame> todo;
+        for (const SweepFrame &f : frames)
+            if (!cached.contains(f.frameId))
+                todo << f;
+        const FrameDetector *detectorPtr = openCv.get();
+        const DetectFn detect = [&, detectorPtr](const SweepFrame &f, QString *, bool *) {
             QList<Detection> list;
-            for (const Label &l : d.labels)
+            for (const Label &l : detectorPtr->detectFile(f.frameId, paths.value(f.frameId)).labels)
                 if (l.status == LabelStatus::Auto)
                     list.append({l.markerId, boundingBox(l.corners), 1.0});
-            batch.insert(f.frameId, list);
-            if (progress && !progress(robust ? QStringLiteral("robust OpenCV baseline") : QStringLiteral("OpenCV baseline"), done,
-                                      int(frames.size())))
-                return fail(QStringLiteral("cancelled"));
-        }
-        if (!batch.isEmpty() && !store->savePredictions(set, batch))
-            return fail(store->lastError());
+            return list;
+        };
+        if (!detectInBackground(store, set, todo, detect,
+                                robust ? QStringLiteral("robust OpenCV baseline") : QStringLiteral("OpenCV baseline"), progress,
+                                problems, &message))
+            return fail(message);
         baselines.insert(method, store->predictions(set));
     }
     *result = Sweep::run(frames, model, baselines, request.options);

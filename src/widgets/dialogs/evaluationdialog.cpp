@@ -111,8 +111,7 @@ bool EvaluationDialog::runSweep()
         m_progress->setRange(0, total);
         m_progress->setValue(done);
         m_status->setText(tr("%1 %2/%3").arg(what).arg(done).arg(total));
-        QApplication::processEvents(); // between frames: the window stays responsive, Cancel works
-        return !m_cancelled;
+        return !m_cancelled; // detection runs on a worker thread; this thread keeps handling events
     });
     m_running = false;
     m_run->setEnabled(true);

@@ -15,8 +15,8 @@ namespace markerlabel {
 class SweepChart;
 
 // Runs a threshold sweep from the GUI (an ONNX model or a predictions folder) and shows it.
-// Inference is cached in the project; the first run of a model shows progress and can be
-// cancelled, and the window keeps handling events between frames.
+// Inference runs on a worker thread and is cached in the project; the first run of a model
+// shows progress and can be cancelled while the window stays responsive.
 class EvaluationDialog : public QDialog
 {
     Q_OBJECT
