@@ -183,6 +183,27 @@ Corners cornersFromQuery(const QSqlQuery &q, int first)
 // Qt binds a null QString as SQL NULL; the schema wants '' for "none".
 QString notNull(const QString &text) { return text.isNull() ? QStringLiteral("") : text; }
 
+// The one INSERT for label rows written by detection, import and suggestions.
+const QString insertLabelSql = QStringLiteral(
+    "INSERT INTO labels(frame_id, marker_id, class_index, x1, y1, x2, y2, x3, y3, x4, y4,"
+    " box_x, box_y, box_w, box_h, source, status, pass) VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+
+void bindLabel(QSqlQuery &q, qint64 frameId, const Label &l)
+{
+    q.addBindValue(frameId);
+    q.addBindValue(l.markerId);
+    q.addBindValue(l.classIndex);
+    bindCorners(q, l.corners);
+    const QRectF box = boundingBox(l.corners);
+    q.addBindValue(box.x());
+    q.addBindValue(box.y());
+    q.addBindValue(box.width());
+    q.addBindValue(box.height());
+    q.addBindValue(keyword(l.source));
+    q.addBindValue(keyword(l.status));
+    q.addBindValue(notNull(l.pass));
+}
+
 bool looksLikeSqlite(const QString &path, QString *error)
 {
     QFile file(path);
@@ -543,22 +564,9 @@ bool ProjectStore::writeDetection(const FrameDetection &d)
             return fail(del.lastError().text());
     }
     QSqlQuery ins(db);
-    ins.prepare(QStringLiteral(
-        "INSERT INTO labels(frame_id, marker_id, class_index, x1, y1, x2, y2, x3, y3, x4, y4,"
-        " box_x, box_y, box_w, box_h, source, status, pass) VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)"));
+    ins.prepare(insertLabelSql);
     for (const Label &l : d.labels) {
-        ins.addBindValue(d.frameId);
-        ins.addBindValue(l.markerId);
-        ins.addBindValue(l.classIndex);
-        bindCorners(ins, l.corners);
-        const QRectF box = l.box.isValid() ? l.box : boundingBox(l.corners);
-        ins.addBindValue(box.x());
-        ins.addBindValue(box.y());
-        ins.addBindValue(box.width());
-        ins.addBindValue(box.height());
-        ins.addBindValue(keyword(l.source));
-        ins.addBindValue(keyword(l.status));
-        ins.addBindValue(notNull(l.pass));
+        bindLabel(ins, d.frameId, l);
         if (!ins.exec())
             return fail(ins.lastError().text());
     }
@@ -977,22 +985,9 @@ bool ProjectStore::replaceSuggestions(const QList<qint64> &stale, const QList<La
                 return fail(del.lastError().text());
         }
         QSqlQuery ins(db);
-        ins.prepare(QStringLiteral(
-            "INSERT INTO labels(frame_id, marker_id, class_index, x1, y1, x2, y2, x3, y3, x4, y4,"
-            " box_x, box_y, box_w, box_h, source, status, pass) VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)"));
+        ins.prepare(insertLabelSql);
         for (const Label &l : fresh) {
-            ins.addBindValue(l.frameId);
-            ins.addBindValue(l.markerId);
-            ins.addBindValue(l.classIndex);
-            bindCorners(ins, l.corners);
-            const QRectF box = boundingBox(l.corners);
-            ins.addBindValue(box.x());
-            ins.addBindValue(box.y());
-            ins.addBindValue(box.width());
-            ins.addBindValue(box.height());
-            ins.addBindValue(keyword(l.source));
-            ins.addBindValue(keyword(l.status));
-            ins.addBindValue(notNull(l.pass));
+            bindLabel(ins, l.frameId, l);
             if (!ins.exec())
                 return fail(ins.lastError().text());
         }
