@@ -737,23 +737,13 @@ qint64 ProjectStore::insertLabel(const Label &label)
     qint64 id = 0;
     const bool ok = inTransaction([&] {
         QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+        // The common row, plus the id and creation time an undone delete brings back.
         q.prepare(QStringLiteral(
-            "INSERT INTO labels(id, frame_id, marker_id, class_index, x1, y1, x2, y2, x3, y3, x4, y4,"
-            " box_x, box_y, box_w, box_h, source, status, pass, created_at)"
+            "INSERT INTO labels(frame_id, marker_id, class_index, x1, y1, x2, y2, x3, y3, x4, y4,"
+            " box_x, box_y, box_w, box_h, source, status, pass, id, created_at)"
             " VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?, coalesce(?, strftime('%Y-%m-%dT%H:%M:%fZ','now')))"));
+        bindLabel(q, label.frameId, label);
         q.addBindValue(label.id > 0 ? QVariant(label.id) : QVariant());
-        q.addBindValue(label.frameId);
-        q.addBindValue(label.markerId);
-        q.addBindValue(label.classIndex);
-        bindCorners(q, label.corners);
-        const QRectF box = boundingBox(label.corners);
-        q.addBindValue(box.x());
-        q.addBindValue(box.y());
-        q.addBindValue(box.width());
-        q.addBindValue(box.height());
-        q.addBindValue(keyword(label.source));
-        q.addBindValue(keyword(label.status));
-        q.addBindValue(notNull(label.pass));
         q.addBindValue(label.createdAt.isEmpty() ? QVariant() : QVariant(label.createdAt));
         if (!q.exec())
             return fail(q.lastError().text());
