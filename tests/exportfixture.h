@@ -8,6 +8,7 @@
 #include "review/reviewsession.h"
 #include "testsupport.h"
 
+#include <QDir>
 #include <QSignalSpy>
 
 namespace markerlabel::test {
@@ -45,6 +46,30 @@ inline bool makeReviewedProject(const QString &dir, const QString &file, Project
         }
     }
     return rejected && excluded && negatives == 2;
+}
+
+// `yolo predict save_txt=True save_conf=True` output that agrees exactly with the accepted labels
+// of the test split, at confidence 0.87. Returns the number of markers written.
+inline int writePerfectPredictions(const ProjectStore &store, const QString &dir)
+{
+    QDir().mkpath(dir);
+    int markers = 0;
+    for (const Frame &f : store.frames()) {
+        if (f.split != QLatin1String("test"))
+            continue;
+        QStringList lines;
+        for (const Label &l : store.labels(f.id)) {
+            if (l.status != LabelStatus::Accepted)
+                continue;
+            const QRectF b = boundingBox(l.corners);
+            lines << QStringLiteral("%1 %2 %3 %4 %5 0.87").arg(l.classIndex).arg(b.center().x() / f.width)
+                         .arg(b.center().y() / f.height).arg(b.width() / f.width).arg(b.height() / f.height);
+            ++markers;
+        }
+        writeBytes(dir + u'/' + QFileInfo(f.displayName).completeBaseName() + QStringLiteral(".txt"),
+                   (lines.join(u'\n') + u'\n').toUtf8());
+    }
+    return markers;
 }
 
 } // namespace markerlabel::test

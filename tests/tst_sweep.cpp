@@ -165,24 +165,8 @@ private slots:
         exportOptions.split.ratios = {0.4, 0.3, 0.3};
         QString error;
         QVERIFY2(DatasetExporter::exportProject(&store, exportOptions, nullptr, nullptr, &error), qPrintable(error));
-        // Perfect predictions for every reviewed frame, written as `yolo predict` would.
-        QDir().mkpath(dir.filePath("preds"));
-        int truthMarkers = 0;
-        for (const Frame &f : store.frames()) {
-            if (f.split != QLatin1String("test"))
-                continue;
-            QStringList lines;
-            for (const Label &l : store.labels(f.id)) {
-                if (l.status != LabelStatus::Accepted)
-                    continue;
-                const QRectF b = boundingBox(l.corners);
-                lines << QStringLiteral("%1 %2 %3 %4 %5 0.87").arg(l.classIndex).arg(b.center().x() / f.width)
-                             .arg(b.center().y() / f.height).arg(b.width() / f.width).arg(b.height() / f.height);
-                ++truthMarkers;
-            }
-            test::writeBytes(dir.filePath("preds/" + QFileInfo(f.displayName).completeBaseName() + ".txt"),
-                             (lines.join('\n') + '\n').toUtf8());
-        }
+        // Perfect predictions for every test frame, written as `yolo predict` would.
+        const int truthMarkers = test::writePerfectPredictions(store, dir.filePath("preds"));
         QVERIFY(truthMarkers > 0);
         SweepRequest request;
         request.predictionsDir = dir.filePath("preds");
