@@ -6,8 +6,9 @@ packages=(
   qt6-base-dev qt6-charts-dev qt6-svg-dev libqt6sql6-sqlite libgl-dev
   libopencv-dev libopencv-contrib-dev
   xvfb xauth
-  python3-onnx python3-opencv
 )
+# The tiny ONNX models in tests/data/onnx are committed; regenerating them needs python3-onnx
+# (see tests/data/onnx/make_tiny_models.py), which the build and the tests do not.
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

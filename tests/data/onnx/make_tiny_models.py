@@ -2,7 +2,8 @@
 """Writes the tiny ONNX models the sweep tests run through OpenCV DNN.
 
 Each model ignores its image: GlobalAveragePool -> Flatten -> Gemm with zero weights, so the
-Gemm bias *is* the output, reshaped to the layout under test. Made with Debian's python3-onnx:
+Gemm bias *is* the output, reshaped to the layout under test. Made with Debian's python3-onnx (apt-get install python3-onnx; the build and the tests use the
+committed files and need no Python):
     /usr/bin/python3 tests/data/onnx/make_tiny_models.py tests/data/onnx
 """
 import sys
