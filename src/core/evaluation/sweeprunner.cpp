@@ -234,7 +234,6 @@ bool SweepRunner::run(ProjectStore *store, const SweepRequest &request, SweepRes
             return fail(message);
         model = store->predictions(set);
     } else {
-        const QString yamlDir = request.exportDir.isEmpty() ? QString() : request.exportDir;
         const QHash<int, int> classes = classMap(exportNames, markers, &message);
         if (classes.isEmpty())
             return fail(message);

@@ -3,6 +3,7 @@
 #include <QMap>
 
 #include <algorithm>
+#include <functional>
 #include <random>
 
 namespace markerlabel {
@@ -29,6 +30,24 @@ std::optional<Split> splitFromString(const QString &text)
 }
 
 namespace {
+// The split with the highest score; `score` returns nullopt for a split that must not be chosen.
+// -1 when none may be chosen. Ties go to the earlier split (train, then val, then test).
+int bestSplit(const std::array<double, kSplitCount> &share, const std::function<std::optional<double>(int)> &score)
+{
+    int best = -1;
+    double bestScore = -1e18;
+    for (int s = 0; s < kSplitCount; ++s) {
+        if (share[s] <= 0)
+            continue;
+        const std::optional<double> value = score(s);
+        if (value && *value > bestScore) {
+            bestScore = *value;
+            best = s;
+        }
+    }
+    return best;
+}
+
 struct Group {
     QList<const SplitItem *> items;
     QMap<int, int> classes; // class -> labels in the group
@@ -108,51 +127,32 @@ SplitResult DatasetSplitter::split(const QList<SplitItem> &items, const SplitOpt
                 labelledIn[int(*g.fixed)].append(&g);
             continue;
         }
-        if (g.labels == 0) {
-            int best = -1;
-            double bestDeficit = -1e18;
-            for (int s = 0; s < kSplitCount; ++s) {
-                if (share[s] <= 0)
-                    continue;
-                const double deficit = share[s] * backgroundTotal - backgroundHave[s];
-                if (deficit > bestDeficit) {
-                    bestDeficit = deficit;
-                    best = s;
-                }
-            }
-            if (best < 0) {
-                for (const SplitItem *item : g.items)
-                    result.leftOut.append(item->frameId);
-                continue;
-            }
-            assign(g, Split(best));
-            backgroundHave[best] += int(g.items.size());
-            continue;
-        }
-        int best = -1;
-        double bestScore = -1e18;
-        for (int s = 0; s < kSplitCount; ++s) {
-            if (share[s] <= 0)
-                continue;
-            double score = 0;
-            bool wanted = false;
-            // Relative deficit: the split that is furthest from its share of these classes wins.
-            for (auto it = g.classes.cbegin(); it != g.classes.cend(); ++it) {
-                const double want = target(s, it.key());
-                const double deficit = want - have[s].value(it.key());
-                wanted |= deficit > 0;
-                score += want > 0 ? deficit / want : -1.0;
-            }
-            if (options.perClass && !wanted)
-                continue; // this split already has its count of these classes
-            if (score > bestScore) {
-                bestScore = score;
-                best = s;
-            }
-        }
+        const int best = g.labels == 0
+                             ? bestSplit(share, [&](int s) -> std::optional<double> {
+                                   return share[s] * backgroundTotal - backgroundHave[s];
+                               })
+                             : bestSplit(share, [&](int s) -> std::optional<double> {
+                                   // Relative deficit: the split furthest from its share of these classes wins.
+                                   double score = 0;
+                                   bool wanted = false;
+                                   for (auto it = g.classes.cbegin(); it != g.classes.cend(); ++it) {
+                                       const double want = target(s, it.key());
+                                       const double deficit = want - have[s].value(it.key());
+                                       wanted |= deficit > 0;
+                                       score += want > 0 ? deficit / want : -1.0;
+                                   }
+                                   if (options.perClass && !wanted)
+                                       return std::nullopt; // this split already has its count of these classes
+                                   return score;
+                               });
         if (best < 0) {
             for (const SplitItem *item : g.items)
                 result.leftOut.append(item->frameId);
+            continue;
+        }
+        if (g.labels == 0) {
+            assign(g, Split(best));
+            backgroundHave[best] += int(g.items.size());
             continue;
         }
         assign(g, Split(best));
