@@ -8,6 +8,7 @@
 #include <QJsonObject>
 #include <QProcess>
 #include <QRandomGenerator>
+#include <QRegularExpression>
 #include <QTemporaryDir>
 #include <QTest>
 
@@ -71,6 +72,11 @@ private slots:
         QTest::newRow("bad jobs") << QStringList{"annotate", "x", "--project", "p", "--jobs", "0"} << "--jobs";
         QTest::newRow("report without out") << QStringList{"report", "--project", "p"} << "--out";
         QTest::newRow("demo without dir") << QStringList{"demo"} << "DIR";
+        QTest::newRow("shard zero") << QStringList{"annotate", "x", "--project", "p", "--shard", "0/4"} << "1 <= i <= n";
+        QTest::newRow("shard past count") << QStringList{"annotate", "x", "--project", "p", "--shard", "5/4"} << "1 <= i <= n";
+        QTest::newRow("shard not a fraction") << QStringList{"annotate", "x", "--project", "p", "--shard", "2"} << "not a shard";
+        QTest::newRow("merge without project") << QStringList{"merge", "a.mlproj"} << "--project";
+        QTest::newRow("merge without parts") << QStringList{"merge", "--project", "p.mlproj"} << "PART";
     }
     void usageErrorsExitWithTwo()
     {
@@ -94,6 +100,35 @@ private slots:
         const Run version = cli({"--version"});
         QCOMPARE(version.code, 0);
         QVERIFY(version.out.contains("OpenCV"));
+    }
+
+    // Every command has help that names it, `help COMMAND` is the same, and the manual page holds
+    // every option of every command (it is made from these texts).
+    void commandHelpAndManPage_data()
+    {
+        QTest::addColumn<QString>("command");
+        for (const char *c : {"annotate", "report", "summary", "merge", "export", "import-yolo", "sweep", "demo"})
+            QTest::newRow(c) << QString::fromLatin1(c);
+    }
+    void commandHelpAndManPage()
+    {
+        QFETCH(QString, command);
+        const Run help = cli({command, "--help"});
+        QCOMPARE(help.code, 0);
+        QVERIFY2(help.out.startsWith(QStringLiteral("Usage: markerlabel-cli %1 [options]").arg(command)), qPrintable(help.out));
+        QVERIFY(cli({"--help"}).out.contains(QStringLiteral("  %1 ").arg(command)));
+        QCOMPARE(cli({"help", command}).out, help.out);
+        const Run man = cli({"man"});
+        QCOMPARE(man.code, 0);
+        QVERIFY(man.out.startsWith(".TH MARKERLABEL\\-CLI 1"));
+        QVERIFY(man.out.contains(QStringLiteral(".SS %1\n").arg(QString(command).replace('-', "\\-"))));
+        const QRegularExpression option(QStringLiteral("^  (?:-\\w, )?(--[\\w-]+)"), QRegularExpression::MultilineOption);
+        int options = 0;
+        for (auto it = option.globalMatch(help.out); it.hasNext(); ++options) {
+            const QString name = it.next().captured(1);
+            QVERIFY2(man.out.contains(QString(name).replace('-', "\\-")), qPrintable(command + ' ' + name));
+        }
+        QVERIFY(options >= 2);
     }
 
     void annotateDemoWritesReport()
@@ -279,6 +314,76 @@ private slots:
         QCOMPARE(killed.counts().done, clean.counts().done);
         QCOMPARE(killed.counts().labels, clean.counts().labels);
         QCOMPARE(killed.counts().pending, 0);
+    }
+
+    // A collection annotated as three shards and merged gives the same labels as one run, with
+    // image paths rebased onto the merged project's folder.
+    void shardsMergeIntoOneRun()
+    {
+        QStringList parts;
+        int framesInShards = 0;
+        for (int i = 1; i <= 3; ++i) {
+            const QString part = path(QStringLiteral("shards/part%1.mlproj").arg(i));
+            QVERIFY(QDir().mkpath(path("shards")));
+            const Run r = cli({"annotate", path("demo"), "--project", part, "--preset", "rcll", "--shard",
+                               QStringLiteral("%1/3").arg(i)});
+            QVERIFY2(r.code == 0, qPrintable(r.err));
+            ProjectStore store;
+            QVERIFY(store.open(part, ProjectStore::OpenMode::ReadOnly, nullptr));
+            QVERIFY(store.frameCount() > 10);
+            framesInShards += store.frameCount();
+            parts << part;
+        }
+        QVERIFY(QDir().mkpath(path("merged")));
+        const QString merged = path("merged/all.mlproj");
+        const Run missing = cli(QStringList{"merge", "--project", path("merged/partial.mlproj")} << parts.mid(0, 2));
+        QCOMPARE(missing.code, 1);
+        QVERIFY2(missing.err.contains("shards missing: 3/3"), qPrintable(missing.err));
+
+        const Run r = cli(QStringList{"merge", "--project", merged} << parts);
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+        ProjectStore all, whole;
+        QVERIFY(all.open(merged, ProjectStore::OpenMode::OpenExisting, nullptr));
+        QVERIFY(whole.open(path("demo.mlproj"), ProjectStore::OpenMode::ReadOnly, nullptr));
+        QCOMPARE(all.frameCount(), framesInShards);
+        QCOMPARE(all.frameCount(), whole.frameCount());
+        QVERIFY(all.integrityCheck());
+        QStringList missingImages;
+        auto labelsByName = [&missingImages](const ProjectStore &store) {
+            QMap<QString, QStringList> out;
+            const QHash<qint64, QList<Label>> labels = store.labelsByFrame();
+            for (const Frame &f : store.frames()) {
+                if (!QFile::exists(store.absolutePath(f.path)))
+                    missingImages << f.path;
+                QStringList items;
+                for (const Label &l : labels.value(f.id))
+                    items << QStringLiteral("%1 %2 %3 %4,%5").arg(l.markerId).arg(keyword(l.status), keyword(l.source))
+                                 .arg(qRound(l.corners[0].x())).arg(qRound(l.corners[0].y()));
+                items.sort();
+                out.insert(f.displayName, items);
+            }
+            return out;
+        };
+        QCOMPARE(labelsByName(all), labelsByName(whole));
+        QVERIFY2(missingImages.isEmpty(), qPrintable(missingImages.join(' ')));
+        QCOMPARE(all.counts().sequences, whole.counts().sequences);
+
+        // Merging a shard again adds nothing; a project of another detector setup is refused.
+        all.close();
+        const Run again = cli({"merge", "--project", merged, parts[0]});
+        QVERIFY2(again.out.contains("0 frames") && again.out.contains("already there"), qPrintable(again.out));
+        QCOMPARE(cli({"annotate", path("demo/stills"), "--project", path("other.mlproj"), "--passes", "default"}).code, 0);
+        const Run foreign = cli({"merge", "--project", merged, path("other.mlproj")});
+        QCOMPARE(foreign.code, 1);
+        QVERIFY2(foreign.err.contains("other.mlproj") && foreign.err.contains("different detector"), qPrintable(foreign.err));
+        QCOMPARE(ProjectStore::filterCountsOf(merged).value(0), whole.frameCount());
+
+        // A shard still being written is not merged.
+        ProjectStore busy;
+        QVERIFY(busy.open(parts[1], ProjectStore::OpenMode::OpenExisting, nullptr));
+        const Run locked = cli({"merge", "--project", merged, parts[1]});
+        QCOMPARE(locked.code, 1);
+        QVERIFY2(locked.err.contains("still open"), qPrintable(locked.err));
     }
 };
 

@@ -115,6 +115,78 @@ private slots:
         QCOMPARE(Importer(options).collect({video}).frames.size(), expected);
     }
 
+    // n shards together import every input exactly once, in contiguous slices; a video is never
+    // split (each shard would otherwise decode all of it).
+    void shardsPartitionTheInputs_data()
+    {
+        QTest::addColumn<int>("count");
+        QTest::newRow("1") << 1;
+        QTest::newRow("3") << 3;
+        QTest::newRow("more shards than inputs") << 9;
+    }
+    void shardsPartitionTheInputs()
+    {
+        QFETCH(int, count);
+        QTemporaryDir dir;
+        const QByteArray png = test::encode(cv::Mat(8, 8, CV_8UC3, cv::Scalar::all(0)), ".png");
+        QVERIFY(QDir().mkpath(dir.filePath("run")));
+        for (int i = 1; i <= 5; ++i)
+            test::writeBytes(dir.filePath(QStringLiteral("run/img%1.png").arg(i)), png);
+        const QString video = dir.filePath("clip.avi");
+        {
+            cv::VideoWriter writer(video.toStdString(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, cv::Size(64, 48));
+            QVERIFY(writer.isOpened());
+            for (int i = 0; i < 4; ++i)
+                writer.write(cv::Mat(48, 64, CV_8UC3, cv::Scalar(i * 40, 90, 30)));
+        }
+        ImportOptions options;
+        options.framesDir = dir.filePath("frames");
+        const QStringList all = names(Importer(options).collect({dir.filePath("run"), video}));
+        QCOMPARE(all.size(), 9);
+        QStringList joined;
+        int shardsWithVideo = 0;
+        for (int i = 1; i <= count; ++i) {
+            options.shardIndex = i;
+            options.shardCount = count;
+            const QStringList part = names(Importer(options).collect({dir.filePath("run"), video}));
+            shardsWithVideo += part.filter("clip.avi").isEmpty() ? 0 : 1;
+            if (part.filter("clip.avi").size() > 0)
+                QCOMPARE(part.filter("clip.avi").size(), 4);
+            joined += part;
+        }
+        QCOMPARE(joined, all);
+        QCOMPARE(shardsWithVideo, 1);
+    }
+
+    void shardSpecIsParsed_data()
+    {
+        QTest::addColumn<QString>("text");
+        QTest::addColumn<int>("index");
+        QTest::addColumn<int>("count");
+        QTest::newRow("first") << "1/4" << 1 << 4;
+        QTest::newRow("last") << "4/4" << 4 << 4;
+        QTest::newRow("zero-based is refused") << "0/4" << 0 << 0;
+        QTest::newRow("past the end") << "5/4" << 0 << 0;
+        QTest::newRow("no count") << "3" << 0 << 0;
+        QTest::newRow("garbage") << "a/b" << 0 << 0;
+        QTest::newRow("negative") << "-1/2" << 0 << 0;
+    }
+    void shardSpecIsParsed()
+    {
+        QFETCH(QString, text);
+        QFETCH(int, index);
+        QFETCH(int, count);
+        QString error;
+        const std::optional<Shard> shard = parseShard(text, &error);
+        QCOMPARE(shard.has_value(), index > 0);
+        if (shard) {
+            QCOMPARE(shard->index, index);
+            QCOMPARE(shard->count, count);
+        } else {
+            QVERIFY(error.contains(text));
+        }
+    }
+
     void brokenVideoIsReported()
     {
         QTemporaryDir dir;

@@ -1,6 +1,9 @@
 #include "cliapp.h"
 
+#include <QDir>
 #include <QGuiApplication>
+
+#include <unistd.h>
 
 int main(int argc, char *argv[])
 {
@@ -8,6 +11,12 @@ int main(int argc, char *argv[])
     // the CLI must run on machines without a display.
     if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM"))
         qputenv("QT_QPA_PLATFORM", "offscreen");
+    // Qt warns on every start without a runtime folder (cron, CI, ssh): give it a private one.
+    if (qEnvironmentVariableIsEmpty("XDG_RUNTIME_DIR")) {
+        const QString runtime = QDir::temp().filePath(QStringLiteral("markerlabel-runtime-%1").arg(getuid()));
+        if (QDir().mkpath(runtime) && QFile::setPermissions(runtime, QFileDevice::ReadOwner | QFileDevice::WriteOwner | QFileDevice::ExeOwner))
+            qputenv("XDG_RUNTIME_DIR", runtime.toLocal8Bit());
+    }
     QGuiApplication app(argc, argv);
     QGuiApplication::setApplicationName(QStringLiteral("markerlabel-cli"));
     QGuiApplication::setApplicationVersion(QStringLiteral(MARKERLABEL_VERSION));

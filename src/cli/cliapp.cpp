@@ -12,6 +12,8 @@
 #include "media/importer.h"
 #include "project/projectstore.h"
 #include "project/reportwriter.h"
+#include "review/neighboursuggester.h"
+#include "review/sequencebuilder.h"
 
 #include <QCommandLineParser>
 #include <QCoreApplication>
@@ -20,6 +22,8 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QThread>
+#include <QSaveFile>
+#include <QSet>
 #include <QTimer>
 
 #include <atomic>
@@ -34,6 +38,9 @@ constexpr int kInputsFailed = 1;
 constexpr int kUsage = 2;
 
 std::atomic<bool> interrupted{false};
+
+// While the manual page is made, help texts are collected here instead of printed.
+QString *helpCapture = nullptr;
 
 void printErr(const QString &text) { std::fprintf(stderr, "%s\n", qPrintable(text)); }
 void printOut(const QString &text) { std::fprintf(stdout, "%s\n", qPrintable(text)); }
@@ -57,7 +64,17 @@ int parse(QCommandLineParser &parser, const QString &command, const QString &des
     if (!parser.parse(withProgram))
         return usageError(command, parser.errorText());
     if (parser.isSet(help)) {
-        printOut(parser.helpText());
+        // Qt names the program by argv[0]; the usage line should name the command.
+        QString text = parser.helpText();
+        const qsizetype firstLineEnd = text.indexOf(u'\n');
+        const QString firstLine = text.left(firstLineEnd);
+        const qsizetype options = firstLine.indexOf(QLatin1String(" [options]"));
+        if (firstLine.startsWith(QLatin1String("Usage: ")) && options > 0)
+            text.replace(0, options, QStringLiteral("Usage: markerlabel-cli %1").arg(command));
+        if (helpCapture)
+            *helpCapture = text;
+        else
+            printOut(text.trimmed());
         return kOk;
     }
     return -1;
@@ -136,7 +153,11 @@ int runAnnotate(const QStringList &args)
                                     QStringLiteral("robust (default): extra passes where markers look missed; "
                                                    "default: plain OpenCV, for comparison."),
                                     QStringLiteral("WHICH"));
-    for (const auto &o : {project, dictionary, preset, ids, jobs, report, resume, every, minSide, passes})
+    const QCommandLineOption shard(QStringLiteral("shard"),
+                                   QStringLiteral("Import only the i-th of n equal slices of the inputs (1-based), for "
+                                                  "parallel runs with one project each; combine them with 'merge'."),
+                                   QStringLiteral("i/n"));
+    for (const auto &o : {project, dictionary, preset, ids, jobs, report, resume, every, minSide, passes, shard})
         parser.addOption(o);
     if (int code = parse(parser, cmd,
                          QStringLiteral("Import frames into a project and label every marker ArUco detection finds."),
@@ -160,6 +181,14 @@ int runAnnotate(const QStringList &args)
     const int everyN = parser.value(every).toInt(&ok);
     if (!ok || everyN < 1)
         return usageError(cmd, QStringLiteral("--every takes a positive integer"));
+    Shard slice;
+    if (parser.isSet(shard)) {
+        QString shardError;
+        const std::optional<Shard> parsed = parseShard(parser.value(shard), &shardError);
+        if (!parsed)
+            return usageError(cmd, QStringLiteral("--shard: %1").arg(shardError));
+        slice = *parsed;
+    }
 
     // The marker set: explicit options win; otherwise what the project has; otherwise RCLL.
     std::optional<MarkerSet> markers;
@@ -221,6 +250,13 @@ int runAnnotate(const QStringList &args)
         importOptions.every = everyN;
         importOptions.framesDir = store.framesDir();
         importOptions.skipDir = store.framesDir();
+        importOptions.shardIndex = slice.index;
+        importOptions.shardCount = slice.count;
+        if (parser.isSet(shard)
+            && !store.setSetting(QStringLiteral("shard"), QStringLiteral("%1/%2").arg(slice.index).arg(slice.count))) {
+            printErr(QStringLiteral("markerlabel-cli annotate: cannot write %1: %2").arg(store.filePath(), store.lastError()));
+            return kInputsFailed;
+        }
         ProgressPrinter importProgress(QStringLiteral("import"));
         const ImportResult imported = Importer(importOptions).collect(
             parser.positionalArguments(), [&](int done, int total, const QString &) {
@@ -277,6 +313,76 @@ int runAnnotate(const QStringList &args)
     if (summary.cancelled)
         return kInputsFailed;
     return problems.isEmpty() && failedThisRun == 0 ? kOk : kInputsFailed;
+}
+
+int runMerge(const QStringList &args)
+{
+    const QString cmd = QStringLiteral("merge");
+    QCommandLineParser parser;
+    parser.addPositionalArgument(QStringLiteral("PART"), QStringLiteral("Projects to merge, e.g. the shards of a parallel run."),
+                                 QStringLiteral("PART..."));
+    const QCommandLineOption project(QStringLiteral("project"),
+                                     QStringLiteral("Project to merge into (created if missing)."), QStringLiteral("FILE"));
+    parser.addOption(project);
+    if (int code = parse(parser, cmd,
+                         QStringLiteral("Merge projects (the shards of 'annotate --shard i/n') into one, then find sequences "
+                                        "and neighbour suggestions across them."),
+                         args);
+        code >= 0)
+        return code;
+    if (!parser.isSet(project))
+        return usageError(cmd, QStringLiteral("--project FILE is required"));
+    if (parser.positionalArguments().isEmpty())
+        return usageError(cmd, QStringLiteral("give at least one PART project"));
+    ProjectStore store;
+    QString error;
+    if (!store.open(parser.value(project), ProjectStore::OpenMode::CreateIfMissing, &error)) {
+        printErr(QStringLiteral("markerlabel-cli merge: %1").arg(error));
+        return kInputsFailed;
+    }
+    int failures = 0;
+    QSet<int> shardsSeen;
+    int shardCount = 0;
+    for (const QString &part : parser.positionalArguments()) {
+        MergeSummary merged;
+        if (!store.mergeFrom(part, &merged, &error)) {
+            printErr(QStringLiteral("%1: %2").arg(part, error));
+            ++failures;
+            continue;
+        }
+        ProjectStore view;
+        if (view.open(part, ProjectStore::OpenMode::ReadOnly, nullptr))
+            if (const std::optional<Shard> shard = parseShard(view.setting(QStringLiteral("shard")).value_or(QString()), nullptr)) {
+                shardsSeen.insert(shard->index);
+                shardCount = std::max(shardCount, shard->count);
+            }
+        printOut(QStringLiteral("%1: %2 frames, %3 labels%4")
+                     .arg(part)
+                     .arg(merged.frames)
+                     .arg(merged.labels)
+                     .arg(merged.duplicates ? QStringLiteral(" (%1 frames were already there)").arg(merged.duplicates) : QString()));
+    }
+    QStringList missing;
+    for (int i = 1; i <= shardCount; ++i)
+        if (!shardsSeen.contains(i))
+            missing << QStringLiteral("%1/%2").arg(i).arg(shardCount);
+    if (!missing.isEmpty()) {
+        printErr(QStringLiteral("markerlabel-cli merge: shards missing: %1").arg(missing.join(QStringLiteral(", "))));
+        ++failures;
+    }
+    // Sequences and suggestions may cross shard boundaries: found once over the whole project.
+    if (!store.setSequences(SequenceBuilder::build(store.signatures()))) {
+        printErr(QStringLiteral("markerlabel-cli merge: cannot write %1: %2").arg(store.filePath(), store.lastError()));
+        return kInputsFailed;
+    }
+    const SuggestionSummary suggested = NeighbourSuggester::run(&store, &error);
+    if (!error.isEmpty()) {
+        printErr(QStringLiteral("markerlabel-cli merge: %1").arg(error));
+        return kInputsFailed;
+    }
+    printSummary(store);
+    printOut(QStringLiteral("suggestions:   %1 from neighbouring frames").arg(suggested.suggestions));
+    return failures == 0 ? kOk : kInputsFailed;
 }
 
 int runReport(const QStringList &args)
@@ -601,22 +707,144 @@ int runSweep(const QStringList &args)
     return problems.isEmpty() ? kOk : kInputsFailed;
 }
 
+struct Command {
+    const char *name;
+    const char *synopsis;
+    const char *summary;
+    int (*run)(const QStringList &args);
+};
+
+const Command commands[] = {
+    {"annotate", "INPUT... --project FILE", "import frames and label the markers ArUco detection finds", runAnnotate},
+    {"report", "--project FILE --out FILE", "write the project's JSON report", runReport},
+    {"summary", "--project FILE", "print what a project holds", runSummary},
+    {"merge", "PART... --project FILE", "merge shard projects into one", runMerge},
+    {"export", "--project FILE --out DIR", "write an Ultralytics YOLO dataset", runExport},
+    {"import-yolo", "DIR --project FILE", "read a YOLO dataset as accepted labels", runImportYolo},
+    {"sweep", "--project FILE (--model M.onnx | --predictions DIR) --out DIR",
+     "recognition and misidentification vs confidence threshold, next to OpenCV", runSweep},
+    {"demo", "DIR [--seed N]", "render the synthetic demo set with ground truth", runDemo},
+    {"man", "", "print the manual page (roff): man -l <(markerlabel-cli man)", nullptr},
+};
+
+const char *const description = "Auto-annotation and review of ArUco markers for YOLO training sets.";
+const char *const exitCodes = "0 all good, 1 some inputs failed (each is named on stderr; the rest was done), 2 usage error.";
+
 QString overview()
 {
-    return QStringLiteral(
-        "Usage: markerlabel-cli COMMAND [OPTIONS]\n\n"
-        "Auto-annotation and review of ArUco markers for YOLO training sets.\n\n"
-        "Commands:\n"
-        "  annotate INPUT... --project FILE   import frames and label markers found by ArUco\n"
-        "  report --project FILE --out FILE   write the project's JSON report\n"
-        "  summary --project FILE             print what a project holds\n"
-        "  export --project FILE --out DIR    write an Ultralytics YOLO dataset\n"
-        "  import-yolo DIR --project FILE     read a YOLO dataset as accepted labels\n"
-        "  sweep --project FILE (--model M.onnx | --predictions DIR) --out DIR\n"
-        "                                     rates vs confidence threshold, against OpenCV\n"
-        "  demo DIR [--seed N]                render the synthetic demo set with ground truth\n\n"
-        "Run 'markerlabel-cli COMMAND --help' for a command's options.\n"
-        "Exit codes: 0 all good, 1 some inputs failed, 2 usage error.");
+    QString text = QStringLiteral("Usage: markerlabel-cli COMMAND [OPTIONS]\n       markerlabel-cli --version\n\n%1\n\nCommands:\n")
+                       .arg(QLatin1String(description));
+    for (const Command &c : commands) {
+        const QString head = QStringLiteral("%1 %2").arg(QLatin1String(c.name), QLatin1String(c.synopsis)).trimmed();
+        text += head.size() <= 34 ? QStringLiteral("  %1 %2\n").arg(head, -34).arg(QLatin1String(c.summary))
+                                  : QStringLiteral("  %1\n  %2 %3\n").arg(head, QString(34, u' '), QLatin1String(c.summary));
+    }
+    text += QStringLiteral("\nRun 'markerlabel-cli COMMAND --help' for a command's options.\nExit codes: %1")
+                .arg(QLatin1String(exitCodes));
+    return text;
+}
+
+// roff needs its backslash, a leading dot or quote and hyphens in option names escaped.
+QString roffEscape(QString text)
+{
+    text.replace(u'\\', QLatin1String("\\e"));
+    text.replace(u'-', QLatin1String("\\-"));
+    if (text.startsWith(u'.') || text.startsWith(u'\''))
+        text.prepend(QLatin1String("\\&"));
+    return text;
+}
+
+// One command's --help text as man page paragraphs: options and arguments as tagged items.
+QString roffOfHelp(const QString &help)
+{
+    QString out;
+    QString item;
+    const QStringList lines = help.split(u'\n');
+    for (qsizetype i = 1; i < lines.size(); ++i) { // line 0, the usage line, is the subsection title
+        const QString &line = lines[i];
+        if (line.trimmed().isEmpty())
+            continue;
+        if (!line.startsWith(u' ')) { // "Options:", "Arguments:" or the description
+            out += line.endsWith(u':') ? QStringLiteral(".PP\n\\fI%1\\fR\n").arg(roffEscape(line))
+                                       : QStringLiteral(".PP\n%1\n").arg(roffEscape(line));
+            continue;
+        }
+        const QString trimmed = line.trimmed();
+        const qsizetype gap = trimmed.indexOf(QLatin1String("  "));
+        if (line.startsWith(QLatin1String("  ")) && !line.startsWith(QLatin1String("   ")) && gap > 0) {
+            out += QStringLiteral(".TP\n\\fB%1\\fR\n%2\n").arg(roffEscape(trimmed.left(gap)), roffEscape(trimmed.mid(gap).trimmed()));
+        } else if (line.startsWith(QLatin1String("  ")) && !line.startsWith(QLatin1String("   "))) {
+            out += QStringLiteral(".TP\n\\fB%1\\fR\n").arg(roffEscape(trimmed)); // a term too long for its column
+        } else {
+            out += roffEscape(trimmed) + u'\n'; // continuation of the item above
+        }
+    }
+    return out;
+}
+
+QString manPage()
+{
+    QString page = QStringLiteral(".TH MARKERLABEL\\-CLI 1 \"\" \"markerlabel-cli %1\" \"User Commands\"\n"
+                                  ".SH NAME\nmarkerlabel\\-cli \\- %2\n"
+                                  ".SH SYNOPSIS\n.B markerlabel\\-cli\n\\fICOMMAND\\fR [\\fIOPTIONS\\fR]\n.br\n"
+                                  ".B markerlabel\\-cli\n\\-\\-version | \\-\\-help\n"
+                                  ".SH DESCRIPTION\n"
+                                  "Runs every step of MarkerLabel without a display: import frames and videos into a project, "
+                                  "label ArUco markers automatically, merge shards of parallel runs, export Ultralytics YOLO datasets, "
+                                  "import them back, and evaluate a trained model against the confidence threshold. "
+                                  "Projects are SQLite files shared with the \\fBmarkerlabel\\fR review application.\n"
+                                  ".SH COMMANDS\n")
+                       .arg(QStringLiteral(MARKERLABEL_VERSION), roffEscape(QStringLiteral("auto-annotation and review of ArUco markers for YOLO training sets")));
+    for (const Command &c : commands) {
+        if (!c.run)
+            continue;
+        QString help;
+        helpCapture = &help;
+        c.run({QLatin1String(c.name), QStringLiteral("--help")});
+        helpCapture = nullptr;
+        page += QStringLiteral(".SS %1\n.B markerlabel\\-cli %1\n%2\n")
+                    .arg(roffEscape(QLatin1String(c.name)), roffEscape(QLatin1String(c.synopsis)));
+        page += roffOfHelp(help);
+    }
+    page += QStringLiteral(
+        ".SH PARALLEL RUNS\n"
+        "A large collection is split into \\fIn\\fR shards that run at once, each with a project of its own, "
+        "and merged afterwards:\n"
+        ".PP\n.nf\n"
+        "parallel markerlabel\\-cli annotate /data/frames \\-\\-project part{}.mlproj \\-\\-shard {}/8 ::: $(seq 8)\n"
+        "markerlabel\\-cli merge \\-\\-project all.mlproj part*.mlproj\n"
+        ".fi\n"
+        ".SH EXIT STATUS\n%1\n"
+        ".SH ENVIRONMENT\n"
+        ".TP\n.B QT_QPA_PLATFORM\nQt platform plugin; \\fBoffscreen\\fR unless set, so no display is needed.\n"
+        ".SH FILES\n"
+        ".TP\n.I PROJECT.mlproj\nThe project (SQLite); \\fIPROJECT.mlproj.lock\\fR keeps a second process out, "
+        "\\fIPROJECT.mlproj.frames/\\fR holds frames extracted from videos.\n"
+        ".SH SEE ALSO\n\\fBmarkerlabel\\fR(1), the user guide in /usr/share/doc/markerlabel.\n")
+                .arg(roffEscape(QLatin1String(exitCodes)));
+    return page;
+}
+
+int runMan(const QStringList &args)
+{
+    QCommandLineParser parser;
+    const QCommandLineOption out(QStringLiteral("out"), QStringLiteral("Write the page to FILE instead of standard output."),
+                                 QStringLiteral("FILE"));
+    parser.addOption(out);
+    if (int code = parse(parser, QStringLiteral("man"), QStringLiteral("Print the manual page of markerlabel-cli (roff)."), args);
+        code >= 0)
+        return code;
+    const QByteArray page = manPage().toUtf8();
+    if (!parser.isSet(out)) {
+        std::fwrite(page.constData(), 1, size_t(page.size()), stdout);
+        return kOk;
+    }
+    QSaveFile file(parser.value(out));
+    if (!file.open(QIODevice::WriteOnly) || file.write(page) != page.size() || !file.commit()) {
+        printErr(QStringLiteral("markerlabel-cli man: cannot write %1: %2").arg(parser.value(out), file.errorString()));
+        return kInputsFailed;
+    }
+    return kOk;
 }
 } // namespace
 
@@ -630,6 +858,8 @@ int CliApp::run(const QStringList &arguments)
         return kUsage;
     }
     const QString command = args.first();
+    if (command == QLatin1String("help") && args.size() > 1) // help COMMAND = COMMAND --help
+        return run({arguments.first(), args[1], QStringLiteral("--help")});
     if (command == QLatin1String("--help") || command == QLatin1String("-h") || command == QLatin1String("help")) {
         printOut(overview());
         return kOk;
@@ -639,20 +869,11 @@ int CliApp::run(const QStringList &arguments)
                      .arg(QStringLiteral(MARKERLABEL_VERSION), openCvVersion(), QString::fromLatin1(qVersion())));
         return kOk;
     }
-    if (command == QLatin1String("annotate"))
-        return runAnnotate(args);
-    if (command == QLatin1String("report"))
-        return runReport(args);
-    if (command == QLatin1String("summary"))
-        return runSummary(args);
-    if (command == QLatin1String("demo"))
-        return runDemo(args);
-    if (command == QLatin1String("export"))
-        return runExport(args);
-    if (command == QLatin1String("import-yolo"))
-        return runImportYolo(args);
-    if (command == QLatin1String("sweep"))
-        return runSweep(args);
+    if (command == QLatin1String("man"))
+        return runMan(args);
+    for (const Command &c : commands)
+        if (c.run && command == QLatin1String(c.name))
+            return c.run(args);
     printErr(QStringLiteral("markerlabel-cli: unknown command '%1'\n\n%2").arg(command, overview()));
     return kUsage;
 }

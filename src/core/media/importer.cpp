@@ -8,6 +8,8 @@
 #include <QSaveFile>
 #include <QSet>
 
+#include <algorithm>
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -40,8 +42,28 @@ Importer::Importer(ImportOptions options)
         m_options.every = 1;
 }
 
+std::optional<Shard> parseShard(const QString &text, QString *error)
+{
+    const QStringList parts = text.split(u'/');
+    bool okIndex = false;
+    bool okCount = false;
+    const Shard shard{parts.value(0).toInt(&okIndex), parts.value(1).toInt(&okCount)};
+    if (parts.size() != 2 || !okIndex || !okCount || shard.count < 1 || shard.index < 1 || shard.index > shard.count) {
+        if (error)
+            *error = QStringLiteral("'%1' is not a shard: give i/n with 1 <= i <= n, e.g. 1/4").arg(text);
+        return std::nullopt;
+    }
+    return shard;
+}
+
 ImportResult Importer::collect(const QStringList &inputs, const Progress &progress) const
 {
+    // Everything is listed first (cheap), so that every shard sees the same order.
+    struct Unit {
+        QString video;
+        NewFrame still;
+    };
+    QList<Unit> units;
     ImportResult result;
     for (const QString &input : inputs) {
         const QFileInfo info(input);
@@ -49,18 +71,31 @@ ImportResult Importer::collect(const QStringList &inputs, const Progress &progre
             result.problems.append({input, info.isSymLink() ? QStringLiteral("broken symbolic link")
                                                             : QStringLiteral("does not exist")});
         } else if (info.isDir()) {
-            addFolder(info.absoluteFilePath(), result);
+            ImportResult folder;
+            addFolder(info.absoluteFilePath(), folder);
+            result.problems += folder.problems;
+            result.skippedFiles += folder.skippedFiles;
+            for (const NewFrame &f : std::as_const(folder.frames))
+                units.append({{}, f});
         } else if (hasVideoSuffix(input)) {
-            addVideo(info.absoluteFilePath(), result, progress);
+            units.append({info.absoluteFilePath(), {}});
         } else if (hasImageSuffix(input)) {
-            result.frames.append(stillFrame(info, info.fileName()));
+            units.append({{}, stillFrame(info, info.fileName())});
         } else {
             result.problems.append({input, QStringLiteral("unsupported file type '.%1' (images: %2; videos: %3)")
                                                .arg(info.suffix(), imageSuffixes().join(u' '),
                                                     videoSuffixes().join(u' '))});
         }
-        if (result.cancelled)
-            break;
+    }
+    const int count = std::max(1, m_options.shardCount);
+    const int index = std::clamp(m_options.shardIndex, 1, count);
+    const qsizetype begin = units.size() * (index - 1) / count;
+    const qsizetype end = units.size() * index / count;
+    for (qsizetype i = begin; i < end && !result.cancelled; ++i) {
+        if (units[i].video.isEmpty())
+            result.frames.append(units[i].still);
+        else
+            addVideo(units[i].video, result, progress);
     }
     return result;
 }

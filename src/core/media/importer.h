@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <functional>
+#include <optional>
 
 namespace markerlabel {
 
@@ -13,7 +14,19 @@ struct ImportOptions {
     int every = 1;     // keep every N-th video frame
     QString framesDir; // where extracted video frames go (ProjectStore::framesDir())
     QString skipDir;   // never descend here (the project's own frames folder)
+    // Shard `shardIndex` of `shardCount` (1-based): of all inputs in import order (each image one
+    // unit, each video one unit), only this contiguous slice is imported, so n processes can
+    // share one large collection and their projects be merged afterwards.
+    int shardIndex = 1;
+    int shardCount = 1;
 };
+
+struct Shard {
+    int index = 1; // 1-based
+    int count = 1;
+};
+// Parses "i/n" with 1 <= i <= n.
+std::optional<Shard> parseShard(const QString &text, QString *error);
 
 struct ImportProblem {
     QString file;

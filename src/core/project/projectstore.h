@@ -70,6 +70,13 @@ QString keyword(FrameFilter filter);
 
 enum class FrameSort { ImportOrder, Name, Sequence, Sharpness };
 
+// What ProjectStore::mergeFrom() took over from another project.
+struct MergeSummary {
+    int frames = 0;
+    int labels = 0;
+    int duplicates = 0; // frames whose image was already in this project: left as they were
+};
+
 struct ProjectCounts {
     int frames = 0;
     int pending = 0;
@@ -170,6 +177,13 @@ public:
     QHash<qint64, QList<Label>> labelsByFrame() const; // every label in one query
     QList<IgnoredMarker> ignoredMarkers(qint64 frameId) const;
 
+    // Takes over every frame of the project `file` (one shard of a parallel run) with its
+    // detection results, labels, review state and split, in one transaction; image paths are
+    // rebased onto this project's folder. Frames already here are kept as they are. The marker
+    // set and detector configuration must match this project's (they are taken over if it has
+    // none). Sequences and suggestions are not rebuilt here: they span shards, so the caller
+    // rebuilds them once all parts are in.
+    bool mergeFrom(const QString &file, MergeSummary *summary, QString *error);
     ProjectCounts counts() const;
     bool integrityCheck(QString *error = nullptr) const;
 

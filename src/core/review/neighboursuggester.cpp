@@ -60,11 +60,11 @@ SuggestionSummary NeighbourSuggester::run(ProjectStore *store, QString *error)
                     // Linear interpolation misses where the camera sped up: look for the marker
                     // itself (as it looked in the nearer known frame) around the estimate.
                     const int nearer = (i - a) <= (b - i) ? a : b;
-                    const QRectF known = boundingBox(nearer == a ? ca : cb);
+                    const QRectF knownBox = boundingBox(nearer == a ? ca : cb);
                     if (const std::optional<QPointF> found =
-                            trackPatch(store->absolutePath(frames[nearer].path), known, store->absolutePath(f.path),
-                                       s.box.topLeft(), std::max(known.width(), known.height()) * 1.5)) {
-                        const QPointF shift = *found - known.topLeft();
+                            trackPatch(store->absolutePath(frames[nearer].path), knownBox, store->absolutePath(f.path),
+                                       s.box.topLeft(), std::max(knownBox.width(), knownBox.height()) * 1.5)) {
+                        const QPointF shift = *found - knownBox.topLeft();
                         for (int c = 0; c < 4; ++c)
                             s.corners[c] = (nearer == a ? ca : cb)[c] + shift;
                         s.box = boundingBox(s.corners);
