@@ -101,7 +101,8 @@ int main(int argc, char *argv[])
     MainWindow window;
     window.resize(1280, 800);
     window.show();
-    QTest::qWaitForWindowExposed(&window);
+    if (!QTest::qWaitForWindowExposed(&window))
+        std::fprintf(stderr, "window was not exposed\n");
     timer.restart();
     window.openProject(project);
     window.canvas()->viewport()->repaint(); // first paint of the first frame with its labels
@@ -119,7 +120,6 @@ int main(int argc, char *argv[])
     }
     std::sort(switches.begin(), switches.end());
     QList<double> filterSwitches;
-    auto *filter = window.findChild<QComboBox *>(QStringLiteral("filterCombo"));
     for (int i = 0; i < 3; ++i) {
         for (FrameFilter f : {FrameFilter::NeedsReview, FrameFilter::All, FrameFilter::HardExamples, FrameFilter::All}) {
             timer.restart();

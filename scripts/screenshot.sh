@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Renders the main window on the demo project (offscreen) to docs/screenshot-main.png.
+# Renders the user guide's pictures (docs/images/*.png) on the offscreen platform: the demo set
+# is generated, annotated and reviewed by the real window, driven by keys (tools/doc_screenshots.cpp).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh
@@ -8,5 +9,7 @@ out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 "$cli" demo "$out/frames" --seed 1 >/dev/null
 "$cli" annotate "$out/frames" --project "$out/demo.mlproj" --preset rcll >/dev/null 2>&1 || true
-QT_QPA_PLATFORM=offscreen build/app/markerlabel/markerlabel "$out/demo.mlproj" --screenshot docs/screenshot-main.png
-echo "wrote docs/screenshot-main.png"
+export QT_QPA_PLATFORM=offscreen
+build/tools/doc_screenshots "$out/demo.mlproj" docs/images
+MARKERLABEL_SCREENSHOT_SWEEP=docs/images/sweep.png build/tests/tst_sweepchart >/dev/null
+echo "wrote docs/images/sweep.png"

@@ -14,7 +14,9 @@
 #include <QLineEdit>
 #include <QListView>
 #include <QProgressBar>
+#include <QSettings>
 #include <QSignalSpy>
+#include <QSplitter>
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
@@ -58,6 +60,9 @@ private slots:
     {
         QStandardPaths::setTestModeEnabled(true);
         QCoreApplication::setOrganizationName("MarkerLabelTests");
+        // Preferences of this run only, never the person's.
+        QSettings::setDefaultFormat(QSettings::IniFormat);
+        QSettings::setPath(QSettings::IniFormat, QSettings::UserScope, m_dir.filePath("settings"));
         Shortcuts::resetAll();
         test::makeDemo(m_dir.filePath("demo"));
         m_base = m_dir.filePath("base.mlproj");
@@ -341,6 +346,23 @@ private slots:
         QCOMPARE(m_window->frameModel()->rowCount(), 3);
         QCOMPARE(m_window->store()->counts().done, 3);
         QVERIFY(m_window->store()->counts().labels > 0);
+    }
+
+    // Size, splitter and toolbars come back as they were when the last window closed.
+    void windowLayoutIsRestored()
+    {
+        m_window->resize(1000, 700);
+        auto *splitter = m_window->findChild<QSplitter *>("splitter");
+        QVERIFY(splitter);
+        splitter->setSizes({420, 580});
+        const QList<int> sizes = splitter->sizes();
+        m_window->close();
+        m_window.reset();
+        MainWindow again;
+        again.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&again));
+        QCOMPARE(again.size(), QSize(1000, 700));
+        QCOMPARE(again.findChild<QSplitter *>("splitter")->sizes(), sizes);
     }
 
     void boxesAreDrawnWhereTheLabelsAre()

@@ -1,4 +1,5 @@
 #include "mainwindow.h"
+#include "theme.h"
 
 #include <QApplication>
 #include <QCommandLineParser>
@@ -12,6 +13,8 @@ int main(int argc, char *argv[])
     QApplication::setApplicationName(QStringLiteral("MarkerLabel"));
     QApplication::setApplicationVersion(QStringLiteral(MARKERLABEL_VERSION));
     QApplication::setOrganizationName(QStringLiteral("MarkerLabel"));
+    QApplication::setDesktopFileName(QStringLiteral("io.github.markerlabel.MarkerLabel"));
+    markerlabel::ThemeManager::apply(markerlabel::AppSettings::theme());
 
     QCommandLineParser parser;
     parser.setApplicationDescription(QApplication::translate("main", "Review ArUco marker labels."));
@@ -27,8 +30,9 @@ int main(int argc, char *argv[])
     parser.addOption(screenshot);
     parser.process(app);
 
-    markerlabel::MainWindow window;
-    window.resize(1280, 800);
+    markerlabel::MainWindow window; // restores the size it had last time
+    if (parser.isSet(screenshot))
+        window.resize(1280, 800); // screenshots for the docs: always the same size
     window.show();
     QString error;
     const bool opened =

@@ -10,6 +10,8 @@ qt_add_library(markerlabel_widgets STATIC
     dialogs/settingsdialog.h dialogs/settingsdialog.cpp
     helpoverlay.h helpoverlay.cpp
     shortcuts.h shortcuts.cpp
+    appsettings.h appsettings.cpp
+    theme.h theme.cpp
 )
 set_target_properties(markerlabel_widgets PROPERTIES AUTOUIC_SEARCH_PATHS ${PROJECT_SOURCE_DIR}/ui)
 target_include_directories(markerlabel_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -10,6 +10,7 @@
 #include "jobs/annotatejob.h"
 #include "media/imageio.h"
 #include "review/reviewsession.h"
+#include "appsettings.h"
 #include "shortcuts.h"
 #include "ui_mainwindow.h"
 
@@ -54,9 +55,10 @@ Corners cornersOf(const QRectF &box)
     return {box.topLeft(), box.topRight(), box.bottomRight(), box.bottomLeft()};
 }
 
+// The project's own detector settings; the person's defaults for a project not annotated yet.
 DetectorConfig detectorConfigOf(const ProjectStore &store)
 {
-    DetectorConfig config;
+    DetectorConfig config = AppSettings::detectorDefaults();
     if (const std::optional<QString> stored = store.setting(QStringLiteral("detector")))
         if (auto parsed = DetectorConfig::fromJson(QJsonDocument::fromJson(stored->toUtf8()).object()))
             config = *parsed;
@@ -154,6 +156,28 @@ MainWindow::MainWindow(QWidget *parent)
             updateFilterCountsLater();
     });
     connect(&m_importWatcher, &QFutureWatcher<ImportResult>::finished, this, &MainWindow::onImportFinished);
+    restoreLayout();
+}
+
+void MainWindow::restoreLayout()
+{
+    QSettings settings;
+    settings.beginGroup(QStringLiteral("window"));
+    if (const QByteArray geometry = settings.value(QStringLiteral("geometry")).toByteArray(); !geometry.isEmpty())
+        restoreGeometry(geometry);
+    if (const QByteArray state = settings.value(QStringLiteral("state")).toByteArray(); !state.isEmpty())
+        restoreState(state);
+    if (const QByteArray splitter = settings.value(QStringLiteral("splitter")).toByteArray(); !splitter.isEmpty())
+        m_ui->splitter->restoreState(splitter);
+}
+
+void MainWindow::saveLayout() const
+{
+    QSettings settings;
+    settings.beginGroup(QStringLiteral("window"));
+    settings.setValue(QStringLiteral("geometry"), saveGeometry());
+    settings.setValue(QStringLiteral("state"), saveState());
+    settings.setValue(QStringLiteral("splitter"), m_ui->splitter->saveState());
 }
 
 MainWindow::~MainWindow()
@@ -379,6 +403,11 @@ void MainWindow::annotatePending()
         emit backgroundWorkFinished();
         return;
     }
+    // Recorded like the CLI does, so the report shows it and later runs use the same settings.
+    if (!m_store.setting(QStringLiteral("detector"))
+        && !m_store.setSetting(QStringLiteral("detector"),
+                               QString::fromUtf8(QJsonDocument(detector->config().toJson()).toJson(QJsonDocument::Compact))))
+        showMessage(tr("Cannot write %1: %2").arg(m_store.filePath(), m_store.lastError()), true);
     m_annotate = std::make_unique<AnnotateJob>(&m_store, detector, m_store.framesToAnnotate(false),
                                                QThread::idealThreadCount());
     connect(m_annotate.get(), &AnnotateJob::progress, this,
@@ -769,6 +798,7 @@ void MainWindow::dropEvent(QDropEvent *event)
 
 void MainWindow::closeEvent(QCloseEvent *event)
 {
+    saveLayout();
     cancelBackgroundWork();
     event->accept();
 }

@@ -97,6 +97,8 @@ private:
     void onImportFinished();
     void onAnnotateFinished();
     void withUndoNavigation(const std::function<void()> &work);
+    void restoreLayout(); // window geometry, toolbars and splitter, from QSettings
+    void saveLayout() const;
 
     std::unique_ptr<Ui::MainWindow> m_ui;
     FrameCanvas *m_canvas = nullptr;

@@ -1,12 +1,19 @@
 #include "dialogs/settingsdialog.h"
 
+#include "appsettings.h"
 #include "shortcuts.h"
+#include "theme.h"
 
+#include <QComboBox>
 #include <QDialogButtonBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
 #include <QHeaderView>
 #include <QKeySequenceEdit>
 #include <QLabel>
 #include <QPushButton>
+#include <QSpinBox>
+#include <QTabWidget>
 #include <QTableWidget>
 #include <QVBoxLayout>
 
@@ -14,10 +21,33 @@ namespace markerlabel {
 
 SettingsDialog::SettingsDialog(QWidget *parent)
     : QDialog(parent)
-    , m_table(new QTableWidget(int(Shortcuts::specs().size()), 2, this))
 {
     setWindowTitle(tr("Settings"));
     setObjectName(QStringLiteral("settingsDialog"));
+    auto *tabs = new QTabWidget(this);
+    tabs->setObjectName(QStringLiteral("settingsTabs"));
+    tabs->addTab(buildKeysPage(), tr("Keys"));
+    tabs->addTab(buildDetectionPage(), tr("Detection"));
+    tabs->addTab(buildAppearancePage(), tr("Appearance"));
+
+    auto *buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel | QDialogButtonBox::RestoreDefaults, this);
+    connect(buttons, &QDialogButtonBox::accepted, this, [this] {
+        save();
+        accept();
+    });
+    connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
+    connect(buttons->button(QDialogButtonBox::RestoreDefaults), &QPushButton::clicked, this, &SettingsDialog::restoreDefaults);
+    auto *layout = new QVBoxLayout(this);
+    layout->addWidget(tabs);
+    layout->addWidget(buttons);
+    resize(560, 620);
+}
+
+QWidget *SettingsDialog::buildKeysPage()
+{
+    auto *page = new QWidget(this);
+    m_table = new QTableWidget(int(Shortcuts::specs().size()), 2, page);
+    m_table->setObjectName(QStringLiteral("keysTable"));
     m_table->setHorizontalHeaderLabels({tr("Command"), tr("Key")});
     m_table->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
     m_table->verticalHeader()->hide();
@@ -31,22 +61,66 @@ SettingsDialog::SettingsDialog(QWidget *parent)
         edit->setObjectName(spec.name);
         m_table->setCellWidget(row, 1, edit);
     }
-    auto *buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel | QDialogButtonBox::RestoreDefaults, this);
-    connect(buttons, &QDialogButtonBox::accepted, this, [this] {
-        save();
-        accept();
-    });
-    connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
-    connect(buttons->button(QDialogButtonBox::RestoreDefaults), &QPushButton::clicked, this, [this] {
-        for (int row = 0; row < Shortcuts::specs().size(); ++row)
-            static_cast<QKeySequenceEdit *>(m_table->cellWidget(row, 1))
-                ->setKeySequence(Shortcuts::specs()[row].defaults.value(0));
-    });
-    auto *layout = new QVBoxLayout(this);
-    layout->addWidget(new QLabel(tr("Click a key field and press the new key. The first key of each command is shown."), this));
+    auto *layout = new QVBoxLayout(page);
+    layout->addWidget(new QLabel(tr("Click a key field and press the new key. The first key of each command is shown."), page));
     layout->addWidget(m_table);
-    layout->addWidget(buttons);
-    resize(560, 620);
+    return page;
+}
+
+QWidget *SettingsDialog::buildDetectionPage()
+{
+    auto *page = new QWidget(this);
+    const DetectorConfig config = AppSettings::detectorDefaults();
+    m_passes = new QComboBox(page);
+    m_passes->setObjectName(QStringLiteral("passesCombo"));
+    m_passes->addItem(tr("Robust: extra passes where markers look missed"), QStringLiteral("robust"));
+    m_passes->addItem(tr("Default: plain OpenCV, for comparison"), QStringLiteral("default"));
+    m_passes->setCurrentIndex(std::max(0, m_passes->findData(config.passes)));
+    m_minSide = new QSpinBox(page);
+    m_minSide->setObjectName(QStringLiteral("minSideSpin"));
+    m_minSide->setRange(1, 1000);
+    m_minSide->setSuffix(tr(" px"));
+    m_minSide->setValue(config.minMarkerSide);
+    m_lowSharpness = new QDoubleSpinBox(page);
+    m_lowSharpness->setObjectName(QStringLiteral("lowSharpnessSpin"));
+    m_lowSharpness->setRange(0, 10000);
+    m_lowSharpness->setDecimals(1);
+    m_lowSharpness->setValue(config.lowSharpness);
+    auto *form = new QFormLayout(page);
+    auto *note = new QLabel(tr("Used for projects that are annotated for the first time; a project keeps the settings "
+                               "it was annotated with."),
+                            page);
+    note->setWordWrap(true);
+    form->addRow(note);
+    form->addRow(tr("Detection passes:"), m_passes);
+    form->addRow(tr("Smallest marker side:"), m_minSide);
+    form->addRow(tr("Flag frames less sharp than:"), m_lowSharpness);
+    return page;
+}
+
+QWidget *SettingsDialog::buildAppearancePage()
+{
+    auto *page = new QWidget(this);
+    m_theme = new QComboBox(page);
+    m_theme->setObjectName(QStringLiteral("themeCombo"));
+    m_theme->addItem(tr("Follow the system"), int(Theme::System));
+    m_theme->addItem(tr("Light"), int(Theme::Light));
+    m_theme->addItem(tr("Dark"), int(Theme::Dark));
+    m_theme->setCurrentIndex(m_theme->findData(int(AppSettings::theme())));
+    auto *form = new QFormLayout(page);
+    form->addRow(tr("Colours:"), m_theme);
+    return page;
+}
+
+void SettingsDialog::restoreDefaults()
+{
+    for (int row = 0; row < Shortcuts::specs().size(); ++row)
+        static_cast<QKeySequenceEdit *>(m_table->cellWidget(row, 1))->setKeySequence(Shortcuts::specs()[row].defaults.value(0));
+    const DetectorConfig defaults;
+    m_passes->setCurrentIndex(m_passes->findData(defaults.passes));
+    m_minSide->setValue(defaults.minMarkerSide);
+    m_lowSharpness->setValue(defaults.lowSharpness);
+    m_theme->setCurrentIndex(m_theme->findData(int(Theme::System)));
 }
 
 void SettingsDialog::save()
@@ -59,6 +133,16 @@ void SettingsDialog::save()
             continue; // unchanged: keep the alternates too
         Shortcuts::setKeys(spec.name, chosen.isEmpty() ? QList<QKeySequence>{} : QList<QKeySequence>{chosen});
     }
+    DetectorConfig detector = AppSettings::detectorDefaults();
+    detector.passes = m_passes->currentData().toString();
+    detector.minMarkerSide = m_minSide->value();
+    detector.lowSharpness = m_lowSharpness->value();
+    AppSettings::setDetectorDefaults(detector);
+    const Theme theme = Theme(m_theme->currentData().toInt());
+    const bool themeChanged = theme != AppSettings::theme();
+    AppSettings::setTheme(theme);
+    if (themeChanged)
+        ThemeManager::apply(theme);
 }
 
 } // namespace markerlabel
