@@ -6,6 +6,7 @@ packages=(
   qt6-base-dev qt6-charts-dev qt6-svg-dev libqt6sql6-sqlite libgl-dev
   libopencv-dev libopencv-contrib-dev
   xvfb xauth
+  qt6-tools-dev qt6-l10n-tools
   dpkg-dev file appstream desktop-file-utils groff-base
 )
 # The tiny ONNX models in tests/data/onnx are committed; regenerating them needs python3-onnx

@@ -6,6 +6,7 @@
 #include "review/reviewsession.h"
 #include "shortcuts.h"
 #include "testsupport.h"
+#include "translations.h"
 
 #include <QAbstractItemModelTester>
 #include <QApplication>
@@ -13,6 +14,7 @@
 #include <QFile>
 #include <QLineEdit>
 #include <QListView>
+#include <QMenu>
 #include <QProgressBar>
 #include <QSettings>
 #include <QSignalSpy>
@@ -363,6 +365,22 @@ private slots:
         QVERIFY(QTest::qWaitForWindowExposed(&again));
         QCOMPARE(again.size(), QSize(1000, 700));
         QCOMPARE(again.findChild<QSplitter *>("splitter")->sizes(), sizes);
+    }
+
+    // The window's texts go through tr(): with the German translation installed, menus, filters
+    // and review commands are German; without one, English.
+    void textsAreTranslated()
+    {
+        QVERIFY(installTranslations(QLocale(QLocale::German, QLocale::Germany)));
+        {
+            MainWindow german;
+            QCOMPARE(german.findChild<QMenu *>("menuFile")->title(), QStringLiteral("&Datei"));
+            QVERIFY(german.findChild<QComboBox *>("filterCombo")->itemText(0).startsWith(QStringLiteral("Alle Bilder")));
+            QCOMPARE(german.reviewAction("next")->text(), QStringLiteral("Nächstes Bild"));
+        }
+        QVERIFY(!installTranslations(QLocale(QLocale::English, QLocale::UnitedStates)));
+        MainWindow english;
+        QCOMPARE(english.findChild<QMenu *>("menuFile")->title(), QStringLiteral("&File"));
     }
 
     void boxesAreDrawnWhereTheLabelsAre()

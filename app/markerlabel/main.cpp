@@ -1,5 +1,6 @@
 #include "mainwindow.h"
 #include "theme.h"
+#include "translations.h"
 
 #include <QApplication>
 #include <QCommandLineParser>
@@ -15,6 +16,7 @@ int main(int argc, char *argv[])
     QApplication::setOrganizationName(QStringLiteral("MarkerLabel"));
     QApplication::setDesktopFileName(QStringLiteral("io.github.markerlabel.MarkerLabel"));
     markerlabel::ThemeManager::apply(markerlabel::AppSettings::theme());
+    markerlabel::installTranslations(QLocale());
 
     QCommandLineParser parser;
     parser.setApplicationDescription(QApplication::translate("main", "Review ArUco marker labels."));

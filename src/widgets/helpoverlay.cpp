@@ -24,7 +24,7 @@ QString HelpOverlay::text() const
         QStringList keys;
         for (const QKeySequence &k : Shortcuts::keys(spec.name))
             keys << k.toString(QKeySequence::NativeText);
-        lines << QStringLiteral("%1\t%2").arg(keys.join(QStringLiteral(", ")), spec.text);
+        lines << QStringLiteral("%1\t%2").arg(keys.join(QStringLiteral(", ")), spec.text());
     }
     lines << tr("0–9\tType a new ID for the selected label (Enter applies, Esc cancels)");
     lines << tr("Mouse\tClick selects, drag moves, corner handles reshape, wheel zooms, drag the image to pan");

@@ -92,7 +92,7 @@ MainWindow::MainWindow(QWidget *parent)
     connect(m_cancel, &QPushButton::clicked, this, &MainWindow::cancelBackgroundWork);
 
     for (const FilterEntry &e : filterEntries)
-        m_ui->filterCombo->addItem(tr(e.text), int(e.filter));
+        m_ui->filterCombo->addItem(QCoreApplication::translate("MainWindow", e.text), int(e.filter));
     m_ui->sortCombo->addItem(tr("Import order"), int(FrameSort::ImportOrder));
     m_ui->sortCombo->addItem(tr("Name"), int(FrameSort::Name));
     m_ui->sortCombo->addItem(tr("Sequence"), int(FrameSort::Sequence));
@@ -245,7 +245,7 @@ void MainWindow::buildActions()
     };
     const QStringList viewActions{"toggle_labels", "fit", "actual_size", "hard_examples", "help"};
     for (const ShortcutSpec &spec : Shortcuts::specs()) {
-        auto *action = new QAction(spec.text, this);
+        auto *action = new QAction(spec.text(), this);
         action->setObjectName(spec.name);
         action->setShortcutContext(Qt::WindowShortcut);
         connect(action, &QAction::triggered, this, handlers.value(spec.name));
@@ -467,7 +467,7 @@ void MainWindow::setFilter(FrameFilter filter)
 void MainWindow::fillFilterCombo()
 {
     for (int i = 0; i < m_ui->filterCombo->count(); ++i)
-        m_ui->filterCombo->setItemText(i, tr(filterEntries[i].text));
+        m_ui->filterCombo->setItemText(i, QCoreApplication::translate("MainWindow", filterEntries[i].text));
 }
 
 void MainWindow::updateFilterCountsLater()
@@ -485,7 +485,7 @@ void MainWindow::showFilterCounts(const QList<int> &counts)
 {
     for (int i = 0; i < m_ui->filterCombo->count(); ++i) {
         const int filter = m_ui->filterCombo->itemData(i).toInt();
-        m_ui->filterCombo->setItemText(i, QStringLiteral("%1 (%2)").arg(tr(filterEntries[i].text)).arg(counts.value(filter)));
+        m_ui->filterCombo->setItemText(i, QStringLiteral("%1 (%2)").arg(QCoreApplication::translate("MainWindow", filterEntries[i].text)).arg(counts.value(filter)));
     }
 }
 

@@ -6,33 +6,34 @@
 namespace markerlabel {
 
 namespace {
-QString tr(const char *text) { return QCoreApplication::translate("Shortcuts", text); }
 QKeySequence key(const char *text) { return QKeySequence(QString::fromLatin1(text)); }
 } // namespace
+
+QString ShortcutSpec::text() const { return Shortcuts::tr(sourceText); }
 
 const QList<ShortcutSpec> &Shortcuts::specs()
 {
     static const QList<ShortcutSpec> all{
-        {"accept_next", tr("Accept frame and go to the next"), {key("Space"), key("Return"), key("Enter")}},
-        {"next", tr("Next frame"), {key("D"), key("Right")}},
-        {"previous", tr("Previous frame"), {key("A"), key("Left")}},
-        {"next_flagged", tr("Next frame that needs review"), {key("J")}},
-        {"next_label", tr("Select next label"), {key("Tab")}},
-        {"previous_label", tr("Select previous label"), {key("Shift+Tab")}},
-        {"pick_id", tr("Choose the selected label's ID from the list"), {key("I")}},
-        {"delete_label", tr("Delete the selected label"), {key("Delete")}},
-        {"reject_label", tr("Reject the selected label"), {key("R")}},
-        {"draw_box", tr("Draw a new box, then pick its ID"), {key("W")}},
-        {"accept_suggestions", tr("Accept all suggestions in the frame"), {key("Y")}},
-        {"mark_negative", tr("Mark the frame negative (no markers)"), {key("N")}},
-        {"mark_excluded", tr("Exclude the frame"), {key("X")}},
-        {"undo", tr("Undo"), {key("Ctrl+Z")}},
-        {"redo", tr("Redo"), {key("Ctrl+Shift+Z"), key("Ctrl+Y")}},
-        {"toggle_labels", tr("Hide or show labels"), {key("H")}},
-        {"fit", tr("Fit the frame to the window"), {key("F")}},
-        {"actual_size", tr("Zoom to 1:1"), {key("Ctrl+1")}},
-        {"hard_examples", tr("Show hard examples (flagged, blurriest first)"), {key("E")}},
-        {"help", tr("Show or hide this help"), {key("F1"), key("?")}},
+        {"accept_next", QT_TRANSLATE_NOOP("Shortcuts", "Accept frame and go to the next"), {key("Space"), key("Return"), key("Enter")}},
+        {"next", QT_TRANSLATE_NOOP("Shortcuts", "Next frame"), {key("D"), key("Right")}},
+        {"previous", QT_TRANSLATE_NOOP("Shortcuts", "Previous frame"), {key("A"), key("Left")}},
+        {"next_flagged", QT_TRANSLATE_NOOP("Shortcuts", "Next frame that needs review"), {key("J")}},
+        {"next_label", QT_TRANSLATE_NOOP("Shortcuts", "Select next label"), {key("Tab")}},
+        {"previous_label", QT_TRANSLATE_NOOP("Shortcuts", "Select previous label"), {key("Shift+Tab")}},
+        {"pick_id", QT_TRANSLATE_NOOP("Shortcuts", "Choose the selected label's ID from the list"), {key("I")}},
+        {"delete_label", QT_TRANSLATE_NOOP("Shortcuts", "Delete the selected label"), {key("Delete")}},
+        {"reject_label", QT_TRANSLATE_NOOP("Shortcuts", "Reject the selected label"), {key("R")}},
+        {"draw_box", QT_TRANSLATE_NOOP("Shortcuts", "Draw a new box, then pick its ID"), {key("W")}},
+        {"accept_suggestions", QT_TRANSLATE_NOOP("Shortcuts", "Accept all suggestions in the frame"), {key("Y")}},
+        {"mark_negative", QT_TRANSLATE_NOOP("Shortcuts", "Mark the frame negative (no markers)"), {key("N")}},
+        {"mark_excluded", QT_TRANSLATE_NOOP("Shortcuts", "Exclude the frame"), {key("X")}},
+        {"undo", QT_TRANSLATE_NOOP("Shortcuts", "Undo"), {key("Ctrl+Z")}},
+        {"redo", QT_TRANSLATE_NOOP("Shortcuts", "Redo"), {key("Ctrl+Shift+Z"), key("Ctrl+Y")}},
+        {"toggle_labels", QT_TRANSLATE_NOOP("Shortcuts", "Hide or show labels"), {key("H")}},
+        {"fit", QT_TRANSLATE_NOOP("Shortcuts", "Fit the frame to the window"), {key("F")}},
+        {"actual_size", QT_TRANSLATE_NOOP("Shortcuts", "Zoom to 1:1"), {key("Ctrl+1")}},
+        {"hard_examples", QT_TRANSLATE_NOOP("Shortcuts", "Show hard examples (flagged, blurriest first)"), {key("E")}},
+        {"help", QT_TRANSLATE_NOOP("Shortcuts", "Show or hide this help"), {key("F1"), key("?")}},
     };
     return all;
 }

@@ -53,7 +53,7 @@ QWidget *SettingsDialog::buildKeysPage()
     m_table->verticalHeader()->hide();
     for (int row = 0; row < Shortcuts::specs().size(); ++row) {
         const ShortcutSpec &spec = Shortcuts::specs()[row];
-        auto *item = new QTableWidgetItem(spec.text);
+        auto *item = new QTableWidgetItem(spec.text());
         item->setFlags(Qt::ItemIsEnabled);
         m_table->setItem(row, 0, item);
         const QList<QKeySequence> keys = Shortcuts::keys(spec.name);
