@@ -106,4 +106,59 @@ cv::Mat imageWithMarker(int id, int side, int x, int y, int w, int h)
 
 bool runningAsRoot() { return ::geteuid() == 0; }
 
+QList<CorpusFile> writeImageCorpus(const QString &dir)
+{
+    QDir().mkpath(dir + QStringLiteral("/sub dir"));
+    cv::Mat marked = imageWithMarker(131, 120, 150, 100);
+    if (marked.channels() == 1)
+        cv::cvtColor(marked, marked, cv::COLOR_GRAY2BGR);
+    const QByteArray jpeg = encode(marked, ".jpg");
+    const QByteArray png = encode(marked, ".png");
+    cv::Mat deep;
+    marked.convertTo(deep, CV_16UC3, 257);
+    cv::Mat grey;
+    cv::cvtColor(marked, grey, cv::COLOR_BGR2GRAY);
+    cv::Mat rgba;
+    cv::cvtColor(marked, rgba, cv::COLOR_BGR2BGRA);
+    QList<CorpusFile> files{
+        {QStringLiteral("zero.jpg"), false, -1, QStringLiteral("empty file")},
+        {QStringLiteral("truncated.jpg"), false, -1, QStringLiteral("truncated")},
+        {QStringLiteral("truncated.png"), false, -1, QString()},
+        {QStringLiteral("notes.jpg"), false, -1, QStringLiteral("not an image")},
+        {QStringLiteral("bomb.png"), false, -1, QStringLiteral("limit")},
+        {QStringLiteral("dangling.jpg"), false, -1, QStringLiteral("broken symbolic link")},
+        {QStringLiteral("really-png.jpg"), true, 131, {}},
+        {QStringLiteral("dot.png"), true, -1, {}},
+        {QStringLiteral("deep16.png"), true, 131, {}},
+        {QStringLiteral("cmyk.jpg"), true, 131, {}},
+        {QStringLiteral("grey.png"), true, 131, {}},
+        {QStringLiteral("alpha.png"), true, 131, {}},
+        {QStringLiteral("exif-rotated.jpg"), true, 131, {}},
+        {QStringLiteral("sub dir/Ärger mit Marker ü.jpg"), true, 131, {}},
+    };
+    const QString d = dir + u'/';
+    writeBytes(d + QStringLiteral("zero.jpg"), QByteArray());
+    writeBytes(d + QStringLiteral("truncated.jpg"), jpeg.left(jpeg.size() / 2));
+    writeBytes(d + QStringLiteral("truncated.png"), png.left(png.size() / 2));
+    writeBytes(d + QStringLiteral("notes.jpg"), "just some text\n");
+    writeBytes(d + QStringLiteral("bomb.png"), pngHeaderClaiming(30000, 30000));
+    QFile::link(d + QStringLiteral("nowhere.jpg"), d + QStringLiteral("dangling.jpg"));
+    QFile::link(dir, d + QStringLiteral("sub dir/loop")); // walking into it leads back here
+    writeBytes(d + QStringLiteral("really-png.jpg"), png);
+    writeBytes(d + QStringLiteral("dot.png"), encode(cv::Mat(1, 1, CV_8UC3, cv::Scalar(9, 9, 9)), ".png"));
+    writeBytes(d + QStringLiteral("deep16.png"), encode(deep, ".png"));
+    QFile::copy(QStringLiteral(MARKERLABEL_TEST_DATA "/corpus/cmyk-marker-131.jpg"), d + QStringLiteral("cmyk.jpg"));
+    writeBytes(d + QStringLiteral("grey.png"), encode(grey, ".png"));
+    writeBytes(d + QStringLiteral("alpha.png"), encode(rgba, ".png"));
+    writeBytes(d + QStringLiteral("exif-rotated.jpg"), jpegWithExifOrientation(marked, 6));
+    writeBytes(d + QStringLiteral("sub dir/Ärger mit Marker ü.jpg"), jpeg);
+    if (!runningAsRoot()) {
+        writeBytes(d + QStringLiteral("locked.png"), png);
+        QFile::setPermissions(d + QStringLiteral("locked.png"), QFileDevice::WriteOwner);
+        files.append({QStringLiteral("locked.png"), false, -1, QStringLiteral("cannot read")});
+    }
+    return files;
+}
+
 } // namespace markerlabel::test
+

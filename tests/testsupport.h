@@ -24,4 +24,17 @@ QByteArray pngHeaderClaiming(quint32 width, quint32 height);
 cv::Mat imageWithMarker(int id, int side, int x, int y, int w = 640, int h = 480);
 bool runningAsRoot();
 
+// One file of the image corpus every input path is tested with (import, annotate, display, export).
+struct CorpusFile {
+    QString name;       // relative to the corpus folder
+    bool readable;      // false: must be reported by name, and the rest processed
+    int markerId;       // marker 131 is in every readable image that has one, else -1
+    QString errorPart;  // for unreadable ones: what the message must say
+};
+// Writes the corpus into `dir`: zero-byte, truncated JPEG and PNG, text named .jpg, PNG named .jpg,
+// 1x1, a PNG header claiming 30000x30000, 16-bit, CMYK, grey, RGBA, EXIF-rotated, names with
+// spaces and non-ASCII, a broken link, a symlink loop, and (unless root) a file without read
+// permission. Returns what each file must give.
+QList<CorpusFile> writeImageCorpus(const QString &dir);
+
 } // namespace markerlabel::test

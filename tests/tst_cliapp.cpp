@@ -273,6 +273,54 @@ private slots:
         QCOMPARE(images[0].toObject().value("labels").toArray()[0].toObject().value("id").toInt(), 131);
     }
 
+    // The whole image corpus through import, annotate and export on the command line: every bad
+    // file is named with a clear message, every readable one is labelled and exported.
+    void imageCorpusThroughAnnotateAndExport()
+    {
+        const QList<test::CorpusFile> corpus = test::writeImageCorpus(path("corpus"));
+        const Run r = cli({"annotate", path("corpus"), "--project", path("corpus.mlproj"), "--report", path("corpus.json")});
+        QCOMPARE(r.code, 1);
+        const QJsonObject report = readJson(path("corpus.json"));
+        QMap<QString, QJsonObject> images;
+        for (const QJsonValue &v : report.value("images").toArray())
+            images.insert(v.toObject().value("file").toString(), v.toObject());
+        QStringList errors;
+        for (const QJsonValue &v : report.value("errors").toArray())
+            errors << v.toObject().value("file").toString() + ": " + v.toObject().value("error").toString();
+        int readable = 0;
+        for (const test::CorpusFile &f : corpus) {
+            if (!f.readable) {
+                QVERIFY2(r.err.contains(QFileInfo(f.name).fileName()), qPrintable(f.name + "\n" + r.err + "\nout: " + r.out));
+                const QStringList mine = errors.filter(QFileInfo(f.name).fileName());
+                QCOMPARE(mine.size(), 1);
+                QVERIFY2(mine[0].contains(f.errorPart), qPrintable(mine[0]));
+                continue;
+            }
+            ++readable;
+            QVERIFY2(images.contains(f.name), qPrintable(f.name));
+            const QJsonArray labels = images[f.name].value("labels").toArray();
+            if (f.markerId < 0) {
+                QVERIFY(labels.isEmpty());
+            } else {
+                QCOMPARE(labels.size(), 1);
+                QCOMPARE(labels[0].toObject().value("id").toInt(), f.markerId);
+            }
+        }
+        QCOMPARE(images.size(), readable);
+
+        // Every labelled readable frame goes into a valid dataset; the failed ones stay out.
+        const Run exported = cli({"export", "--project", path("corpus.mlproj"), "--out", path("corpus-set"), "--include", "all",
+                                  "--include-flagged", "--split", "0.5,0.5,0"});
+        QVERIFY2(exported.code == 0, qPrintable(exported.out + exported.err));
+        int exportedImages = 0;
+        for (const QString &split : {"train", "val"})
+            exportedImages += QDir(path("corpus-set/images/") + split).entryList(QDir::Files).size();
+        int withMarker = 0;
+        for (const test::CorpusFile &f : corpus)
+            withMarker += f.readable && f.markerId >= 0 ? 1 : 0;
+        QCOMPARE(exportedImages, withMarker);
+    }
+
     void lockedProjectIsAClearError()
     {
         ProjectStore holder;

@@ -93,6 +93,37 @@ private slots:
         QVERIFY(DatasetExporter::summaryText(plan, &summary).contains("left out"));
     }
 
+    // Images that vanished or were overwritten with something else after annotation are named and
+    // left out; everything else is written, and the dataset is valid without them.
+    void brokenSourcesAreSkippedAndTheRestWritten()
+    {
+        ExportOptions options;
+        options.outDir = newOut();
+        options.augment = 1;
+        ExportPlan plan = DatasetExporter(&m_store, options).plan();
+        QVERIFY(plan.items.size() > 4);
+        int gone = -1, garbage = -1;
+        for (int i = 0; i < plan.items.size() && (gone < 0 || garbage < 0); ++i)
+            if (plan.items[i].split == Split::Train && !plan.items[i].labels.isEmpty())
+                (gone < 0 ? gone : garbage) = i;
+        QVERIFY(gone >= 0 && garbage >= 0);
+        plan.items[gone].source = m_dir.filePath("vanished.jpg");
+        test::writeBytes(m_dir.filePath("overwritten.jpg"), "this is a text file now");
+        plan.items[garbage].source = m_dir.filePath("overwritten.jpg");
+        ExportSummary summary;
+        QString error;
+        QVERIFY2(DatasetExporter::write(options, plan, &summary, &error), qPrintable(error + summary.problems.join('\n')));
+        QCOMPARE(summary.skipped.size(), 2);
+        QVERIFY(summary.skipped[0].contains("vanished.jpg") && summary.skipped[0].contains("gone"));
+        QVERIFY(summary.skipped[1].contains("overwritten.jpg"));
+        QCOMPARE(summary.images, plan.items.size() - 2);
+        QVERIFY(!QFile::exists(QStringLiteral("%1/images/train/%2.jpg").arg(options.outDir, plan.items[gone].name)));
+        QVERIFY(!QFile::exists(QStringLiteral("%1/images/train/%2_aug1.jpg").arg(options.outDir, plan.items[gone].name)));
+        QVERIFY(!summary.newSplits.contains(plan.items[gone].frame.id));
+        QCOMPARE(DatasetValidator::validate(options.outDir, YoloFormat::Detect), QStringList());
+        QVERIFY(DatasetExporter::summaryText(plan, &summary).contains("skipped: " + m_dir.filePath("vanished.jpg")));
+    }
+
     void whatGoesIn()
     {
         const QHash<qint64, QList<Label>> all = m_store.labelsByFrame();

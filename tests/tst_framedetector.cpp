@@ -220,6 +220,28 @@ private slots:
         QVERIFY(!d.error.isEmpty());
     }
 
+    // Images too small for a marker are detected (nothing found), never an error, with both
+    // pass sets: a throw there once ended the rest of an annotate run.
+    void tinyImagesAreFramesWithoutMarkers_data()
+    {
+        QTest::addColumn<QSize>("size");
+        QTest::addColumn<QString>("passes");
+        for (const char *passes : {"default", "robust"})
+            for (const QSize size : {QSize(1, 1), QSize(2, 2), QSize(1, 300), QSize(300, 3), QSize(39, 39)})
+                QTest::addRow("%s %dx%d", passes, size.width(), size.height()) << size << QString::fromLatin1(passes);
+    }
+    void tinyImagesAreFramesWithoutMarkers()
+    {
+        QFETCH(QSize, size);
+        QFETCH(QString, passes);
+        const QString file = m_dir.filePath(QStringLiteral("tiny-%1x%2.png").arg(size.width()).arg(size.height()));
+        test::writeBytes(file, test::encode(cv::Mat(size.height(), size.width(), CV_8UC3, cv::Scalar(30, 200, 90)), ".png"));
+        const FrameDetection d = detectorFor(*MarkerSet::preset("rcll"), passes)->detectFile(5, file);
+        QVERIFY2(d.ok, qPrintable(d.error));
+        QCOMPARE(d.width, size.width());
+        QVERIFY(d.labels.isEmpty());
+    }
+
     void configRoundTrip()
     {
         DetectorConfig config;

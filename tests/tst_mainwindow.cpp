@@ -13,6 +13,7 @@
 #include <QComboBox>
 #include <QFile>
 #include <QLineEdit>
+#include <QLabel>
 #include <QListView>
 #include <QMenu>
 #include <QProgressBar>
@@ -348,6 +349,47 @@ private slots:
         QCOMPARE(m_window->frameModel()->rowCount(), 3);
         QCOMPARE(m_window->store()->counts().done, 3);
         QVERIFY(m_window->store()->counts().labels > 0);
+    }
+
+    // The image corpus in the window: imported and annotated in the background, then every frame
+    // shown with D; a file that cannot be read says so with its name instead of an image, and the
+    // readable ones show their label.
+    void imageCorpusIsShown()
+    {
+        m_window.reset();
+        const QList<test::CorpusFile> corpus = test::writeImageCorpus(m_dir.filePath("corpus"));
+        m_window = std::make_unique<MainWindow>();
+        m_window->show();
+        QSignalSpy done(m_window.get(), &MainWindow::backgroundWorkFinished);
+        QVERIFY(m_window->openPath(m_dir.filePath("corpus")));
+        QVERIFY(done.wait(60000));
+        int expectedFrames = 0;
+        for (const test::CorpusFile &f : corpus)
+            expectedFrames += f.name != QLatin1String("dangling.jpg") ? 1 : 0; // a broken link is no frame
+        QCOMPARE(m_window->frameModel()->rowCount(), expectedFrames);
+        auto *info = m_window->findChild<QLabel *>("frameInfo");
+        list()->setFocus();
+        goToRow(0);
+        QSet<QString> seen;
+        for (int row = 0; row < m_window->frameModel()->rowCount(); ++row) {
+            if (row > 0)
+                QTest::keyClick(list(), Qt::Key_D);
+            QCOMPARE(list()->currentIndex().row(), row);
+            const Frame frame = m_window->frameModel()->frameAt(row);
+            const auto f = std::find_if(corpus.begin(), corpus.end(), [&](const test::CorpusFile &c) { return c.name == frame.displayName; });
+            QVERIFY2(f != corpus.end(), qPrintable(frame.displayName));
+            seen.insert(f->name);
+            if (f->readable) {
+                QCOMPARE(m_window->currentLabels().size(), f->markerId >= 0 ? 1 : 0);
+                if (f->markerId >= 0)
+                    QCOMPARE(m_window->currentLabels()[0].markerId, f->markerId);
+            } else {
+                QVERIFY(m_window->currentLabels().isEmpty());
+                QVERIFY2(info->text().contains(frame.displayName) && info->text().size() > frame.displayName.size() + 4,
+                         qPrintable(info->text()));
+            }
+        }
+        QCOMPARE(seen.size(), expectedFrames);
     }
 
     // Size, splitter and toolbars come back as they were when the last window closed.

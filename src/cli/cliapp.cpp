@@ -583,8 +583,10 @@ int runExport(const QStringList &args)
             printErr(QStringLiteral("  %1").arg(p));
         return kInputsFailed;
     }
+    for (const QString &skipped : summary.skipped)
+        printErr(skipped);
     printOut(QStringLiteral("dataset: %1").arg(QDir(options.outDir).absoluteFilePath(QStringLiteral("data.yaml"))));
-    return kOk;
+    return summary.skipped.isEmpty() ? kOk : kInputsFailed;
 }
 
 int runImportYolo(const QStringList &args)

@@ -203,7 +203,23 @@ FrameDetection FrameDetector::detectFile(qint64 frameId, const QString &path) co
         result.error = decoded.error;
         return result;
     }
-    const cv::Mat &gray = decoded.pixels;
+    // OpenCV reports odd inputs by throwing; one frame's failure must never end a whole run.
+    try {
+        detectImage(decoded.pixels, result);
+    } catch (const cv::Exception &e) {
+        result = FrameDetection{};
+        result.frameId = frameId;
+        result.error = QStringLiteral("detection failed: %1").arg(QString::fromStdString(e.msg).trimmed());
+    } catch (const std::exception &e) {
+        result = FrameDetection{};
+        result.frameId = frameId;
+        result.error = QStringLiteral("detection failed: %1").arg(QString::fromLocal8Bit(e.what()));
+    }
+    return result;
+}
+
+void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) const
+{
     result.width = gray.cols;
     result.height = gray.rows;
     result.sharpness = sharpnessOf(gray);
@@ -211,12 +227,7 @@ FrameDetection FrameDetector::detectFile(qint64 frameId, const QString &path) co
 
     std::vector<aruco::Quad> corners, rejected;
     std::vector<int> ids;
-    try {
-        m_impl->plain.detect(gray, corners, ids, rejected);
-    } catch (const cv::Exception &e) {
-        result.error = QStringLiteral("detection failed: %1").arg(QString::fromStdString(e.msg).trimmed());
-        return result;
-    }
+    m_impl->plain.detect(gray, corners, ids, rejected);
     std::vector<Candidate> candidates;
     for (size_t i = 0; i < ids.size(); ++i)
         candidates.push_back({ids[i], corners[i], QStringLiteral("default"), true});
@@ -227,7 +238,8 @@ FrameDetection FrameDetector::detectFile(qint64 frameId, const QString &path) co
 
     // Extra passes only where they can help: nothing found, marker-like squares left unread, or
     // a blurred frame.
-    const bool robust = m_config.passes == QLatin1String("robust");
+    // (A frame too small to hold a marker at half size has nothing to gain from them.)
+    const bool robust = m_config.passes == QLatin1String("robust") && std::min(gray.cols, gray.rows) >= 2 * m_config.minMarkerSide;
     if (robust && (ids.empty() || markerLike > 0 || result.sharpness < m_config.lowSharpness)) {
         auto run = [&](const aruco::Detector &detector, const cv::Mat &image, double scale, const QString &name) {
             std::vector<aruco::Quad> c, r;
@@ -305,7 +317,7 @@ FrameDetection FrameDetector::detectFile(qint64 frameId, const QString &path) co
             continue; // a weak pass reading an ID outside the whitelist is a misread
         }
         Label label;
-        label.frameId = frameId;
+        label.frameId = result.frameId;
         label.markerId = best.id;
         label.classIndex = cls->classIndex;
         label.corners = toCorners(best.quad);
@@ -349,7 +361,6 @@ FrameDetection FrameDetector::detectFile(qint64 frameId, const QString &path) co
     if (!result.ignored.isEmpty())
         result.flags << QLatin1String(flag::IgnoredMarker);
     result.ok = true;
-    return result;
 }
 
 } // namespace markerlabel

@@ -7,6 +7,10 @@
 
 #include <memory>
 
+namespace cv {
+class Mat;
+}
+
 namespace markerlabel {
 
 // Dictionaries by OpenCV's names, without exposing OpenCV types.
@@ -42,6 +46,7 @@ public:
 
 private:
     explicit FrameDetector(const DetectorConfig &config, int dictionaryId);
+    void detectImage(const cv::Mat &gray, FrameDetection &result) const; // may throw cv::Exception
     struct Impl;
     DetectorConfig m_config;
     std::unique_ptr<Impl> m_impl;

@@ -7,6 +7,8 @@
 #include <QDir>
 #include <QDirIterator>
 #include <QFile>
+#include <QFileInfo>
+#include <QImageReader>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -265,6 +267,22 @@ bool DatasetExporter::exportProject(ProjectStore *store, const ExportOptions &op
     return ok;
 }
 
+namespace {
+// Why `path` cannot go into a dataset any more, or empty: gone, empty, or not an image.
+QString unusableImage(const QString &path)
+{
+    const QFileInfo info(path);
+    if (!info.exists())
+        return QStringLiteral("image file is gone (moved or deleted since it was annotated)");
+    if (info.size() == 0)
+        return QStringLiteral("image file is empty");
+    QImageReader reader(path);
+    if (!reader.canRead() || !reader.size().isValid())
+        return QStringLiteral("no longer an image Qt can read (%1)").arg(reader.errorString());
+    return {};
+}
+} // namespace
+
 bool DatasetExporter::write(const ExportOptions &options, const ExportPlan &plan, ExportSummary *summary,
                             QString *error, const Progress &progress)
 {
@@ -343,8 +361,17 @@ bool DatasetExporter::write(const ExportOptions &options, const ExportPlan &plan
     }
 
     QHash<qint64, QString> &newSplits = s.newSplits;
+    QSet<qint64> skippedFrames;
     for (const ExportItem &item : plan.items) {
         const QString &source = item.source;
+        // Only the header is read: a full decode would cost more than the copy.
+        if (const QString why = unusableImage(source); !why.isEmpty()) {
+            s.skipped << QStringLiteral("%1: %2; left out").arg(source, why);
+            skippedFrames.insert(item.frame.id);
+            if (!tick())
+                break;
+            continue;
+        }
         const QString suffix = QFileInfo(source).suffix().toLower();
         const QString imageRel = QStringLiteral("images/%1/%2.%3").arg(keyword(item.split), item.name, suffix);
         const std::optional<QString> target = inside(out, imageRel);
@@ -381,6 +408,8 @@ bool DatasetExporter::write(const ExportOptions &options, const ExportPlan &plan
             break;
     }
 
+    trainLabelled.removeIf([&](const ExportItem *item) { return skippedFrames.contains(item->frame.id); });
+
     // Augmented and blur-synthesised variants of labelled training images.
     auto toAugment = [](const QList<Label> &labels) {
         QList<AugmentLabel> result;
@@ -413,8 +442,11 @@ bool DatasetExporter::write(const ExportOptions &options, const ExportPlan &plan
             const std::optional<AugmentedImage> image = augmenter.augment(
                 source, toAugment(item.labels), other ? other->source : QString(),
                 other ? toAugment(other->labels) : QList<AugmentLabel>(), key, &message);
-            if (!image)
-                return failed(message);
+            if (!image) { // this image could not be augmented; the others still are
+                s.skipped << QStringLiteral("%1: no augmented variant: %2").arg(source, message);
+                tick();
+                continue;
+            }
             if (!writeVariant(item, *image, QStringLiteral("aug%1").arg(k + 1)))
                 return false;
             ++s.augmented;
@@ -427,8 +459,11 @@ bool DatasetExporter::write(const ExportOptions &options, const ExportPlan &plan
             }
             const std::optional<AugmentedImage> image = augmenter.blurSynthesis(
                 source, toAugment(item.labels), mix(options.split.seed + 104729 + quint64(k), item.frame.id), &message);
-            if (!image)
-                return failed(message);
+            if (!image) {
+                s.skipped << QStringLiteral("%1: no blur-synthesised variant: %2").arg(source, message);
+                tick();
+                continue;
+            }
             if (!writeVariant(item, *image, QStringLiteral("blur%1").arg(k + 1)))
                 return false;
             ++s.blurred;
@@ -522,6 +557,9 @@ QString DatasetExporter::summaryText(const ExportPlan &plan, const ExportSummary
                      .arg(summary->filesWritten)
                      .arg(summary->augmented)
                      .arg(summary->blurred);
+    if (summary)
+        for (const QString &skipped : summary->skipped)
+            lines << QStringLiteral("skipped: %1").arg(skipped);
     return lines.join(u'\n');
 }
 

@@ -60,6 +60,9 @@ struct ExportSummary {
     int blurred = 0;
     int filesWritten = 0;
     QStringList problems; // validation or write problems; empty on success
+    // Frames left out while writing because their image is gone or no longer an image since it
+    // was annotated ("file: reason"); the rest is written and validated without them.
+    QStringList skipped;
     bool cancelled = false;
     QHash<qint64, QString> newSplits; // frames whose split the project should remember
 };
