@@ -364,6 +364,36 @@ private slots:
         QCOMPARE(killed.counts().pending, 0);
     }
 
+    // `export` killed with SIGKILL at random moments: the project is untouched and sound, and the
+    // next export into the same folder (no --force: the manifest says the folder is ours) gives a
+    // valid dataset with exactly the files an uninterrupted export writes.
+    void killedExportsLeaveAValidReexport()
+    {
+        const QStringList args{"export", "--project", path("demo.mlproj"), "--out", path("killed-set"), "--include", "all",
+                               "--include-flagged", "--augment", "2", "--seed", "4"};
+        QRandomGenerator rng(11);
+        for (int round = 0; round < 4; ++round) {
+            QProcess p;
+            p.start(QStringLiteral(MARKERLABEL_CLI), args);
+            QVERIFY(p.waitForStarted());
+            QTest::qWait(int(rng.bounded(40, 900)));
+            ::kill(pid_t(p.processId()), SIGKILL);
+            p.waitForFinished();
+            ProjectStore store;
+            QString error;
+            QVERIFY2(store.open(path("demo.mlproj"), ProjectStore::OpenMode::OpenExisting, &error), qPrintable(error));
+            QVERIFY2(store.integrityCheck(&error), qPrintable(error));
+        }
+        const Run finished = cli(args);
+        QVERIFY2(finished.code == 0, qPrintable(finished.out + finished.err));
+        QVERIFY(finished.out.contains("dataset:"));
+        QStringList clean = cli(QStringList(args).replaceInStrings(path("killed-set"), path("clean-set"))).code == 0
+                                ? QDir(path("clean-set/images/train")).entryList(QDir::Files)
+                                : QStringList{"clean export failed"};
+        QCOMPARE(QDir(path("killed-set/images/train")).entryList(QDir::Files), clean);
+        QCOMPARE(QDir(path("killed-set/labels/train")).entryList(QDir::Files).size(), clean.size());
+    }
+
     // A collection annotated as three shards and merged gives the same labels as one run, with
     // image paths rebased onto the merged project's folder.
     void shardsMergeIntoOneRun()

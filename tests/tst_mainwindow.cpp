@@ -18,11 +18,15 @@
 #include <QMenu>
 #include <QProgressBar>
 #include <QSettings>
+#include <QProcess>
+#include <QRandomGenerator>
 #include <QSignalSpy>
 #include <QSplitter>
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
+
+#include <csignal>
 
 using namespace markerlabel;
 
@@ -390,6 +394,50 @@ private slots:
             }
         }
         QCOMPARE(seen.size(), expectedFrames);
+    }
+
+    // The window in a child process reviews frame after frame with keys and is killed with SIGKILL
+    // at a random moment, several times: the project opens, passes its integrity check, and every
+    // edit the window reported before the kill is in it.
+    void killedWhileEditingKeepsEveryEdit()
+    {
+        QRandomGenerator rng(7);
+        for (int round = 0; round < 3; ++round) {
+            const QString project = m_dir.filePath(QStringLiteral("killed%1.mlproj").arg(round));
+            QVERIFY(QFile::copy(m_base, project));
+            QProcess worker;
+            worker.setProcessChannelMode(QProcess::SeparateChannels);
+            QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+            env.insert("QT_QPA_PLATFORM", "offscreen");
+            worker.setProcessEnvironment(env);
+            worker.start(QStringLiteral(MARKERLABEL_GUI_EDIT_WORKER), {project});
+            QVERIFY(worker.waitForStarted());
+            QByteArray out;
+            while (!out.contains("ready\n") && worker.waitForReadyRead(20000))
+                out += worker.readAllStandardOutput();
+            QVERIFY2(out.contains("ready\n"), worker.readAllStandardError().constData());
+            QTest::qWait(int(rng.bounded(80, 700)));
+            ::kill(pid_t(worker.processId()), SIGKILL);
+            worker.waitForFinished();
+            out += worker.readAllStandardOutput();
+
+            QHash<qint64, QString> reported; // the last state reported for each frame
+            for (const QByteArray &line : out.split('\n')) {
+                const QList<QByteArray> parts = line.split(' ');
+                if (parts.size() == 2)
+                    reported.insert(parts[0].toLongLong(), QString::fromLatin1(parts[1]));
+            }
+            QVERIFY2(reported.size() >= 3, qPrintable(QStringLiteral("round %1: only %2 edits before the kill").arg(round).arg(reported.size())));
+            ProjectStore store;
+            QString error;
+            QVERIFY2(store.open(project, ProjectStore::OpenMode::OpenExisting, &error), qPrintable(error));
+            QVERIFY2(store.integrityCheck(&error), qPrintable(error));
+            for (auto it = reported.cbegin(); it != reported.cend(); ++it) {
+                const std::optional<Frame> frame = store.frame(it.key());
+                QVERIFY(frame);
+                QCOMPARE(keyword(frame->reviewState), it.value());
+            }
+        }
     }
 
     // Size, splitter and toolbars come back as they were when the last window closed.
