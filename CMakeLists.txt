@@ -8,6 +8,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(MARKERLABEL_BUILD_TESTS "Build the Qt Test suite" ON)
 option(MARKERLABEL_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(MARKERLABEL_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MARKERLABEL_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Sql Concurrent Charts Svg Test)
 qt_standard_project_setup()
@@ -29,6 +31,18 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
 endif()
 
+if(MARKERLABEL_SANITIZE)
+    # Any report fails the run: UB does not recover, ASan stops at the first error.
+    add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+    add_link_options(-fsanitize=address,undefined)
+endif()
+if(MARKERLABEL_FUZZ)
+    if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+        message(FATAL_ERROR "MARKERLABEL_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
+    endif()
+    add_compile_options(-fsanitize=fuzzer-no-link) # coverage for libFuzzer in all code it reaches
+endif()
+
 add_subdirectory(src)
 add_subdirectory(app)
 
@@ -38,6 +52,9 @@ if(MARKERLABEL_BUILD_TESTS)
 endif()
 if(MARKERLABEL_BUILD_BENCHMARKS)
     add_subdirectory(bench)
+endif()
+if(MARKERLABEL_FUZZ)
+    add_subdirectory(fuzz)
 endif()
 add_subdirectory(tools)
 add_subdirectory(packaging)

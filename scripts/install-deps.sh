@@ -7,6 +7,7 @@ packages=(
   libopencv-dev libopencv-contrib-dev
   xvfb xauth
   qt6-tools-dev qt6-l10n-tools
+  clang libclang-rt-14-dev
   dpkg-dev file appstream desktop-file-utils groff-base
 )
 # The tiny ONNX models in tests/data/onnx are committed; regenerating them needs python3-onnx

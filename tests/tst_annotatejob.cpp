@@ -1,5 +1,6 @@
 #include "jobs/annotatejob.h"
 #include "media/importer.h"
+#include "evaluation/matching.h"
 #include "testsupport.h"
 
 #include <QSignalSpy>
@@ -65,6 +66,74 @@ private slots:
             QCOMPARE(f.sequenceId > 0, !f.displayName.startsWith("stills/"));
             QVERIFY(f.sharpness >= 0);
         }
+    }
+
+    // Flags against the demo's ground truth, the whole pipeline (robust passes, sequences,
+    // neighbours): a frame where a marker is missing from the automatic labels is a failure and
+    // must be flagged needs_review; a sharp frame whose markers are all labelled (or that has none
+    // and nothing marker-like) is clean and should not be.
+    void flagsFindTheFailuresAndSpareCleanFrames_data()
+    {
+        QTest::addColumn<quint64>("seed");
+        for (quint64 seed : {1, 2, 3})
+            QTest::addRow("seed %llu", seed) << seed;
+    }
+    void flagsFindTheFailuresAndSpareCleanFrames()
+    {
+        QFETCH(quint64, seed);
+        QTemporaryDir dir;
+        const QList<DemoFrame> demo = test::makeDemo(dir.filePath("demo"), true, seed);
+        ProjectStore store;
+        QVERIFY(store.open(dir.filePath("flags.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
+        store.addFrames(Importer({}).collect({dir.filePath("demo")}).frames);
+        AnnotateJob job(&store, rcllDetector(), store.framesToAnnotate(false), 2);
+        QSignalSpy finished(&job, &AnnotateJob::finished);
+        job.start();
+        QVERIFY(finished.wait(120000));
+        QHash<QString, Frame> byName;
+        for (const Frame &f : store.frames())
+            byName.insert(f.displayName, f);
+        const QHash<qint64, QList<Label>> labels = store.labelsByFrame();
+        int failures = 0, flaggedFailures = 0, clean = 0, flaggedClean = 0, blurredComplete = 0, flaggedBlurredComplete = 0;
+        QMap<QString, int> cleanReasons;
+        for (const DemoFrame &truth : demo) {
+            const Frame f = byName.value(truth.file);
+            QVERIFY2(f.id, qPrintable(truth.file));
+            bool complete = true;
+            for (const DemoMarker &m : truth.markers) {
+                if (!m.whitelisted)
+                    continue;
+                bool found = false;
+                for (const Label &l : labels.value(f.id))
+                    found |= l.status == LabelStatus::Auto && l.markerId == m.id && iou(l.box, boundingBox(m.corners)) >= 0.5;
+                complete &= found;
+            }
+            const bool flagged = f.flags.contains(QLatin1String(flag::NeedsReview));
+            if (!complete) {
+                ++failures;
+                flaggedFailures += flagged;
+                if (!flagged)
+                    qInfo("unflagged failure %s (%s, sharpness %.0f): %s", qPrintable(truth.file), qPrintable(truth.condition),
+                          f.sharpness, qPrintable(f.flags.join(',')));
+            } else if (truth.condition == QLatin1String("sharp") || truth.condition == QLatin1String("negative")) {
+                ++clean;
+                flaggedClean += flagged;
+                if (flagged)
+                    for (const QString &reason : f.flags)
+                        ++cleanReasons[reason];
+            } else {
+                ++blurredComplete;
+                flaggedBlurredComplete += flagged;
+            }
+        }
+        QStringList reasons;
+        for (auto it = cleanReasons.cbegin(); it != cleanReasons.cend(); ++it)
+            reasons << QStringLiteral("%1 %2").arg(it.key()).arg(it.value());
+        qInfo("flagged: %d of %d failures; %d of %d clean frames (%s); %d of %d complete blurred frames", flaggedFailures,
+              failures, flaggedClean, clean, qPrintable(reasons.join(", ")), flaggedBlurredComplete, blurredComplete);
+        QVERIFY(failures > 5);
+        QVERIFY2(flaggedFailures * 10 >= failures * 9, "at least nine failures in ten are flagged");
+        QVERIFY2(flaggedClean * 10 <= clean, "at most one clean frame in ten is flagged");
     }
 
     void cancelThenResumeFinishesWithoutRedoing()

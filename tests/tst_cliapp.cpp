@@ -152,8 +152,9 @@ private slots:
                 QCOMPARE(l.value("box").toArray().size(), 4);
                 ++labels;
             }
-            if (image.value("labels").toArray().isEmpty())
-                QVERIFY(image.value("flags").toArray().contains("needs_review"));
+            // An empty frame is flagged only with a reason (then no_marker_found says it is empty).
+            if (image.value("labels").toArray().isEmpty() && image.value("flags").toArray().contains("needs_review"))
+                QVERIFY(image.value("flags").toArray().contains("no_marker_found"));
             flagged += image.value("flags").toArray().contains("needs_review") ? 1 : 0;
         }
         QVERIFY(labels > 50);
@@ -313,7 +314,7 @@ private slots:
                                   "--include-flagged", "--split", "0.5,0.5,0"});
         QVERIFY2(exported.code == 0, qPrintable(exported.out + exported.err));
         int exportedImages = 0;
-        for (const QString &split : {"train", "val"})
+        for (const char *split : {"train", "val"})
             exportedImages += QDir(path("corpus-set/images/") + split).entryList(QDir::Files).size();
         int withMarker = 0;
         for (const test::CorpusFile &f : corpus)

@@ -74,8 +74,8 @@ private slots:
             }
             if (frame.condition == QLatin1String("negative")) {
                 QVERIFY(d.labels.isEmpty());
-                QVERIFY(d.flags.contains("needs_review"));
-                QVERIFY(d.flags.contains("no_marker_found"));
+                // Flagged only with a reason beyond being empty; then no_marker_found says so too.
+                QCOMPARE(d.flags.contains("needs_review"), d.flags.contains("no_marker_found"));
             }
         }
         QCOMPARE(wrong, 0);
@@ -196,6 +196,7 @@ private slots:
         QCOMPARE(d.labels.size(), labels);
         QCOMPARE(d.flags.contains("marker_at_border"), atBorder);
         QCOMPARE(d.flags.contains("needs_review"), labels == 0 || atBorder);
+        QCOMPARE(d.flags.contains("small_marker"), labels == 0); // read, but too small to label
         QVERIFY(d.sharpness > 0);
         QCOMPARE(d.signature.size(), 32 * 18);
     }

@@ -416,7 +416,10 @@ private slots:
             while (!out.contains("ready\n") && worker.waitForReadyRead(20000))
                 out += worker.readAllStandardOutput();
             QVERIFY2(out.contains("ready\n"), worker.readAllStandardError().constData());
-            QTest::qWait(int(rng.bounded(80, 700)));
+            // At least a few edits, then a random moment (the sanitizer build is several times slower).
+            while (out.count('\n') < 4 && worker.waitForReadyRead(20000))
+                out += worker.readAllStandardOutput();
+            QTest::qWait(int(rng.bounded(0, 400)));
             ::kill(pid_t(worker.processId()), SIGKILL);
             worker.waitForFinished();
             out += worker.readAllStandardOutput();

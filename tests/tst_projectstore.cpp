@@ -167,6 +167,42 @@ private slots:
         QCOMPARE(readAll(file), bytes);
     }
 
+    // A real project cut short (a full disk, a copy interrupted), at several lengths: refused with a
+    // message naming it, or, where SQLite still reads it whole, opened sound; never overwritten.
+    void realProjectCutShort_data()
+    {
+        QTest::addColumn<double>("keep");
+        for (double keep : {0.1, 0.35, 0.5, 0.75, 0.95})
+            QTest::addRow("%d %%", int(keep * 100)) << keep;
+    }
+    void realProjectCutShort()
+    {
+        QFETCH(double, keep);
+        QTemporaryDir dir;
+        const QString file = dir.filePath("cut.mlproj");
+        {
+            ProjectStore store;
+            QVERIFY(store.open(file, ProjectStore::OpenMode::CreateIfMissing, nullptr));
+            QList<NewFrame> frames;
+            for (int i = 0; i < 3000; ++i)
+                frames.append({dir.filePath(QStringLiteral("f%1.jpg").arg(i)), QStringLiteral("f%1.jpg").arg(i), QStringLiteral("g"), i});
+            QCOMPARE(store.addFrames(frames), 3000);
+        }
+        QByteArray bytes = readAll(file);
+        QVERIFY(bytes.size() > 8192);
+        bytes.truncate(qsizetype(bytes.size() * keep));
+        test::writeBytes(file, bytes);
+        ProjectStore store;
+        QString error;
+        if (store.open(file, ProjectStore::OpenMode::OpenExisting, &error)) {
+            QVERIFY2(store.integrityCheck(&error), qPrintable(error)); // opened means sound
+            store.close();
+        } else {
+            QVERIFY2(error.contains(file) && error.size() > file.size() + 10, qPrintable(error));
+            QCOMPARE(readAll(file), bytes);
+        }
+    }
+
     void foreignSqliteIsRefused()
     {
         QTemporaryDir dir;

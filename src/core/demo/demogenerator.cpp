@@ -137,16 +137,27 @@ cv::Mat distractorTexture(cv::RNG &rng)
 
 cv::Mat background(cv::RNG &rng, cv::Size size)
 {
-    cv::Mat small(rng.uniform(3, 7), rng.uniform(4, 9), CV_32FC3);
+    // Each draw on its own line: the order of arguments is unspecified in C++, and the same seed
+    // must give the same bytes with every compiler (the order is the one GCC used).
+    const int smallCols = rng.uniform(4, 9);
+    const int smallRows = rng.uniform(3, 7);
+    cv::Mat small(smallRows, smallCols, CV_32FC3);
     rng.fill(small, cv::RNG::UNIFORM, cv::Scalar::all(30), cv::Scalar::all(220));
     cv::Mat bg;
     cv::resize(small, bg, size, 0, 0, cv::INTER_CUBIC);
     // Machines, walls, floor markings.
     const int shapes = rng.uniform(5, 14);
     for (int i = 0; i < shapes; ++i) {
-        const cv::Scalar colour(rng.uniform(10, 245), rng.uniform(10, 245), rng.uniform(10, 245));
-        const cv::Point a(rng.uniform(-100, size.width), rng.uniform(-100, size.height));
-        const cv::Point b(a.x + rng.uniform(40, 500), a.y + rng.uniform(40, 400));
+        const int red = rng.uniform(10, 245);
+        const int green = rng.uniform(10, 245);
+        const int blue = rng.uniform(10, 245);
+        const cv::Scalar colour(blue, green, red);
+        const int ay = rng.uniform(-100, size.height);
+        const int ax = rng.uniform(-100, size.width);
+        const cv::Point a(ax, ay);
+        const int by = a.y + rng.uniform(40, 400);
+        const int bx = a.x + rng.uniform(40, 500);
+        const cv::Point b(bx, by);
         if (rng.uniform(0, 3) == 0)
             cv::line(bg, a, b, colour, rng.uniform(2, 12), cv::LINE_AA);
         else
@@ -274,7 +285,9 @@ QList<DemoFrame> DemoGenerator::generate(const QString &dir, const DemoOptions &
         const bool foreign = i % 20 == 9;
         for (int m = 0, attempts = 0; m < markerCount + (foreign ? 1 : 0) && attempts < 200; ++attempts) {
             const double side = rng.uniform(60.0, 240.0);
-            const cv::Point2f centre(float(rng.uniform(0.0, double(size.width))), float(rng.uniform(0.0, double(size.height))));
+            const float cy = float(rng.uniform(0.0, double(size.height)));
+            const float cx = float(rng.uniform(0.0, double(size.width)));
+            const cv::Point2f centre(cx, cy);
             const Quad q = makeQuad(rng, centre, side, 55, kind == 7 ? 180 : 35);
             const cv::Rect2f bounds = quadBounds(q, float(side * 0.3));
             if (!fits(bounds, taken, size))
@@ -287,7 +300,9 @@ QList<DemoFrame> DemoGenerator::generate(const QString &dir, const DemoOptions &
         const int distractors = kind >= 6 ? rng.uniform(1, 4) : rng.uniform(0, 2);
         for (int d = 0, attempts = 0; d < distractors && attempts < 200; ++attempts) {
             const double side = rng.uniform(50.0, 200.0);
-            const cv::Point2f centre(float(rng.uniform(0.0, double(size.width))), float(rng.uniform(0.0, double(size.height))));
+            const float cy = float(rng.uniform(0.0, double(size.height)));
+            const float cx = float(rng.uniform(0.0, double(size.width)));
+            const cv::Point2f centre(cx, cy);
             const Quad q = makeQuad(rng, centre, side, 45, 40);
             const cv::Rect2f bounds = quadBounds(q, float(side * 0.3));
             if (!fits(bounds, taken, size))
@@ -303,13 +318,16 @@ QList<DemoFrame> DemoGenerator::generate(const QString &dir, const DemoOptions &
         applyLighting(image, rng);
         if (frame.condition == QLatin1String("motion")) {
             frame.motionLength = rng.uniform(4.0, 40.0);
-            frame.motionAngle = rng.uniform(-30.0, 30.0) + (rng.uniform(0, 4) == 0 ? 90 : 0);
+            const double tilt = rng.uniform(-30.0, 30.0);
+            frame.motionAngle = tilt + (rng.uniform(0, 4) == 0 ? 90 : 0);
             blur::motion(image, frame.motionLength, frame.motionAngle);
         } else if (frame.condition == QLatin1String("defocus")) {
             frame.defocusRadius = rng.uniform(2.0, 10.0);
             blur::defocus(image, frame.defocusRadius);
         }
-        if (!writeJpeg(image, root.filePath(frame.file), rng.uniform(60, 96), rng, rng.uniform(1.0, 6.0), &message))
+        const double noiseSigma = rng.uniform(1.0, 6.0);
+        const int quality = rng.uniform(60, 96);
+        if (!writeJpeg(image, root.filePath(frame.file), quality, rng, noiseSigma, &message))
             return failed(message);
         frames.append(frame);
         if (progress)
@@ -328,8 +346,9 @@ QList<DemoFrame> DemoGenerator::generate(const QString &dir, const DemoOptions &
         for (int m = 0; m < 2; ++m) {
             const double side = rng.uniform(100.0, 140.0);
             // Inside [travel, width] on the canvas, the part every crop of the pass shows.
-            const cv::Point2f centre(float(travel + 130 + m * 230 + rng.uniform(-15, 15)),
-                                     float(size.height / 2 + rng.uniform(-150, 150)));
+            const int dy = rng.uniform(-150, 150);
+            const int dx = rng.uniform(-15, 15);
+            const cv::Point2f centre(float(travel + 130 + m * 230 + dx), float(size.height / 2 + dy));
             const Quad q = makeQuad(rng, centre, side, 30, 10);
             placed.push_back({q, ids[machine + m], true});
             pasteTexture(scene, markerTexture(dictionaryId, ids[machine + m], rng), q);

@@ -8,7 +8,10 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <array>
+#include <cstdio>
+#include <vector>
 #include <cmath>
 
 namespace markerlabel {
@@ -32,10 +35,12 @@ Corners toCorners(const aruco::Quad &q)
     return c;
 }
 
-double sharpnessOf(const cv::Mat &gray)
+// Variance of the Laplacian of the half-size image: halving averages sensor noise away (at full
+// size noise made heavily blurred frames look sharp) and keeps the edges of anything in focus.
+double sharpnessOf(const cv::Mat &half)
 {
     cv::Mat laplacian;
-    cv::Laplacian(gray, laplacian, CV_16S); // 16-bit holds any 3x3 Laplacian of 8-bit input
+    cv::Laplacian(half, laplacian, CV_16S); // 16-bit holds any 3x3 Laplacian of 8-bit input
     cv::Scalar mean, stddev;
     cv::meanStdDev(laplacian, mean, stddev);
     return stddev[0] * stddev[0];
@@ -50,6 +55,41 @@ QByteArray signatureOf(const cv::Mat &gray)
 
 // A rejected quad may be a marker OpenCV could not read: large enough, convex, roughly square,
 // and with a marker's layout once rectified: a dark border around a mix of dark and light cells.
+// Edge widths, as a share of the marker's side, past which a marker counts as blurred: sharp demo
+// and real markers measure up to 0.043 (0.30 of a DICT_ARUCO_ORIGINAL cell), blurred readable ones
+// mostly more. A rejected square must be more blurred still (0.5 of a cell) to count as a missed
+// marker: crisp distractors measure up to 0.06.
+constexpr double kBlurredLabelEdge = 0.047;
+constexpr double kBlurredCandidateEdge = 0.071;
+
+// How wide, in image pixels, the black-white edges of the quad's square are: a sharp marker's
+// edges are one or two pixels, blur widens them. Measured along both sides of the rectified square
+// and the wider taken, because motion blur leaves edges parallel to the motion sharp.
+double edgeWidth(const cv::Mat &gray, const aruco::Quad &q)
+{
+    constexpr int side = 64;
+    const std::array<cv::Point2f, 4> square{cv::Point2f(0, 0), cv::Point2f(side, 0), cv::Point2f(side, side), cv::Point2f(0, side)};
+    cv::Mat patch, gx, gy;
+    cv::warpPerspective(gray, patch, cv::getPerspectiveTransform(q.data(), square.data()), cv::Size(side, side),
+                        cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    cv::Sobel(patch, gx, CV_32F, 1, 0);
+    cv::Sobel(patch, gy, CV_32F, 0, 1);
+    auto percentile = [](const cv::Mat &m, double p) {
+        std::vector<float> v(m.begin<float>(), m.end<float>());
+        for (float &x : v)
+            x = std::abs(x);
+        std::nth_element(v.begin(), v.begin() + qsizetype(p * double(v.size() - 1)), v.end());
+        return double(v[size_t(p * double(v.size() - 1))]);
+    };
+    cv::Mat values;
+    patch.convertTo(values, CV_32F);
+    const double range = percentile(values, 0.95) - percentile(values, 0.05);
+    const double steepest = std::min(percentile(gx, 0.98), percentile(gy, 0.98)) / 8.0; // Sobel gains 8
+    if (range < 10 || steepest <= 0)
+        return 1e9; // no contrast: as blurred as it gets
+    return range / steepest * shortestSide(q) / side;
+}
+
 bool isMarkerLike(const cv::Mat &gray, const aruco::Quad &q, int minSide)
 {
     if (q.size() != 4 || shortestSide(q) < minSide)
@@ -222,7 +262,13 @@ void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) con
 {
     result.width = gray.cols;
     result.height = gray.rows;
-    result.sharpness = sharpnessOf(gray);
+    // Half size serves the sharpness score and the robust passes.
+    cv::Mat half;
+    if (gray.cols >= 4 && gray.rows >= 4)
+        cv::resize(gray, half, cv::Size(), 0.5, 0.5, cv::INTER_AREA); // downscaling shortens blur
+    else
+        half = gray;
+    result.sharpness = sharpnessOf(half);
     result.signature = signatureOf(gray);
 
     std::vector<aruco::Quad> corners, rejected;
@@ -255,8 +301,7 @@ void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) con
                 candidates.push_back({found[i], c[i], name, false});
             }
         };
-        cv::Mat half, quarter, equalised;
-        cv::resize(gray, half, cv::Size(), 0.5, 0.5, cv::INTER_AREA); // downscaling shortens blur
+        cv::Mat quarter, equalised;
         run(m_impl->plain, half, 0.5, QStringLiteral("half"));
         run(m_impl->tuned, half, 0.5, QStringLiteral("tuned_half"));
         if (gray.cols >= 640) {
@@ -278,6 +323,8 @@ void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) con
     // one pass alone makes a suggestion, and disagreeing passes make nothing (no wrong IDs).
     std::vector<bool> used(candidates.size(), false);
     bool atBorder = false;
+    bool blurredMarker = false; // a label whose edges blur widened: others may have been missed
+    bool smallMarker = false;   // a whitelisted marker read below the smallest side to label
     const double margin = m_config.borderMargin;
     for (size_t i = 0; i < candidates.size(); ++i) {
         if (used[i])
@@ -308,8 +355,10 @@ void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) con
             if (passes.size() < 2)
                 status = LabelStatus::Suggested;
         }
-        if (shortestSide(best.quad) < m_config.minMarkerSide)
+        if (shortestSide(best.quad) < m_config.minMarkerSide) {
+            smallMarker |= best.plain && m_config.markers.allows(best.id); // there, but for a person to label
             continue; // too small to trust its ID
+        }
         const std::optional<MarkerClass> cls = m_config.markers.classFor(best.id);
         if (!cls) {
             if (best.plain)
@@ -326,6 +375,7 @@ void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) con
         label.status = status;
         label.pass = pass;
         result.labels.append(label);
+        blurredMarker |= edgeWidth(gray, best.quad) > kBlurredLabelEdge * shortestSide(best.quad);
         if (label.box.left() < margin || label.box.top() < margin || label.box.right() > gray.cols - 1 - margin
             || label.box.bottom() > gray.rows - 1 - margin)
             atBorder = true;
@@ -337,25 +387,32 @@ void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) con
             q.emplace_back(float(p.x()), float(p.y()));
         labelled.push_back(q);
     }
+    // A crisp square OpenCV could not read is a distractor or another dictionary's marker; a
+    // blurred one is probably a marker the blur made unreadable.
     for (const aruco::Quad &q : rejected)
-        if (isMarkerLike(gray, q, m_config.minMarkerSide) && !overlapsAny(q, labelled))
+        if (isMarkerLike(gray, q, m_config.minMarkerSide) && !overlapsAny(q, labelled)
+            && edgeWidth(gray, q) > kBlurredCandidateEdge * shortestSide(q))
             ++result.rejectedCandidates;
     const bool suggestions = std::any_of(result.labels.cbegin(), result.labels.cend(),
                                          [](const Label &l) { return l.status == LabelStatus::Suggested; });
     const bool automatic = std::any_of(result.labels.cbegin(), result.labels.cend(),
                                        [](const Label &l) { return l.status == LabelStatus::Auto; });
 
+    // A frame is flagged where a marker is probably present but not labelled. An empty, sharp
+    // frame without anything marker-like is clean: probably there is nothing to label.
     QStringList reasons;
-    if (!automatic)
-        reasons << QLatin1String(flag::NoMarkerFound);
     if (suggestions)
         reasons << QLatin1String(flag::UncertainMarker);
     if (result.rejectedCandidates > 0)
         reasons << QLatin1String(flag::RejectedCandidates);
-    if (result.sharpness < m_config.lowSharpness)
+    if (result.sharpness < m_config.lowSharpness || blurredMarker)
         reasons << QLatin1String(flag::LowSharpness);
     if (atBorder)
         reasons << QLatin1String(flag::MarkerAtBorder);
+    if (smallMarker)
+        reasons << QLatin1String(flag::SmallMarker);
+    if (!automatic && !reasons.isEmpty())
+        reasons.prepend(QLatin1String(flag::NoMarkerFound));
     if (!reasons.isEmpty())
         result.flags << QLatin1String(flag::NeedsReview) << reasons;
     if (!result.ignored.isEmpty())

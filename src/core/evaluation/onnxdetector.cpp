@@ -169,6 +169,26 @@ QList<ModelDetection> OnnxDetector::detect(const QString &imagePath, double minC
     } catch (const cv::Exception &e) {
         return fail(QStringLiteral("%1: inference failed: %2").arg(m_path, QString::fromStdString(e.msg).trimmed()));
     }
+    QString decodeError;
+    std::optional<QList<ModelDetection>> detections =
+        decodeOutput(out, int(m_names.size()), Letterbox{r, left, top}, minConfidence, nmsIou, &decodeError);
+    if (!detections)
+        return fail(QStringLiteral("%1: %2").arg(m_path, decodeError));
+    return *detections;
+}
+
+std::optional<QList<ModelDetection>> OnnxDetector::decodeOutput(const cv::Mat &out, int nc, const Letterbox &letterbox,
+                                                                double minConfidence, double nmsIou, QString *error)
+{
+    auto fail = [&](const QString &message) -> std::optional<QList<ModelDetection>> {
+        if (error)
+            *error = message;
+        return std::nullopt;
+    };
+    if (out.type() != CV_32F)
+        return fail(QStringLiteral("output is not float32"));
+    const double r = letterbox.scale > 0 ? letterbox.scale : 1.0;
+    const int left = letterbox.left, top = letterbox.top;
     auto shape = [&] {
         QStringList dims;
         for (int i = 0; i < out.dims; ++i)
@@ -176,9 +196,8 @@ QList<ModelDetection> OnnxDetector::detect(const QString &imagePath, double minC
         return u'[' + dims.join(QStringLiteral(", ")) + u']';
     };
     if (out.dims != 3 || out.size[0] != 1)
-        return fail(QStringLiteral("%1: unexpected output shape %2; expected [1, 4 + nc, N] or [1, N, 6]").arg(m_path, shape()));
+        return fail(QStringLiteral("unexpected output shape %1; expected [1, 4 + nc, N] or [1, N, 6]").arg(shape()));
     const int a = out.size[1], b = out.size[2];
-    const int nc = int(m_names.size());
     auto toImage = [&](double x1, double y1, double x2, double y2) {
         return QRectF(QPointF((x1 - left) / r, (y1 - top) / r), QPointF((x2 - left) / r, (y2 - top) / r));
     };
@@ -195,9 +214,9 @@ QList<ModelDetection> OnnxDetector::detect(const QString &imagePath, double minC
         return result;
     }
     if (a <= 4)
-        return fail(QStringLiteral("%1: unexpected output shape %2; expected [1, 4 + nc, N] or [1, N, 6]").arg(m_path, shape()));
+        return fail(QStringLiteral("unexpected output shape %1; expected [1, 4 + nc, N] or [1, N, 6]").arg(shape()));
     if (nc > 0 && a - 4 != nc)
-        return fail(QStringLiteral("%1: the output has %2 classes but the model's names list %3").arg(m_path).arg(a - 4).arg(nc));
+        return fail(QStringLiteral("the output has %1 classes but the model's names list %2").arg(a - 4).arg(nc));
     // Per-class NMS over candidates (columns) at or above the confidence floor.
     QHash<int, std::vector<cv::Rect2d>> boxes;
     QHash<int, std::vector<float>> scores;

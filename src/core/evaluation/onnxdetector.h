@@ -6,6 +6,11 @@
 #include <QString>
 
 #include <memory>
+#include <optional>
+
+namespace cv {
+class Mat;
+}
 
 namespace markerlabel {
 
@@ -36,6 +41,17 @@ public:
     // Reads the metadata_props of an ONNX file (a protobuf) without a protobuf library.
     static QMap<QString, QString> readMetadata(const QByteArray &onnx);
     static QMap<int, QString> parseNames(const QString &pythonDict);
+
+    // Where the letterboxed model input sits in the image: input = image * scale + (left, top).
+    struct Letterbox {
+        double scale = 1;
+        int left = 0;
+        int top = 0;
+    };
+    // Decodes one output tensor of `classCount` classes (0: unknown) into image detections; a
+    // shape it does not know is nullopt with *error. Any tensor content is safe.
+    static std::optional<QList<ModelDetection>> decodeOutput(const cv::Mat &output, int classCount, const Letterbox &letterbox,
+                                                             double minConfidence, double nmsIou, QString *error);
 
 private:
     OnnxDetector() = default;

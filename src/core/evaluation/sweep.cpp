@@ -37,7 +37,8 @@ std::optional<QList<double>> Sweep::parseThresholds(const QString &text, QString
         return fail(QStringLiteral("thresholds '%1' are not FROM:TO:STEP (e.g. 0.3:0.8:0.1)").arg(text));
     bool a = false, b = false, c = false;
     const double from = parts[0].toDouble(&a), to = parts[1].toDouble(&b), step = parts[2].toDouble(&c);
-    if (!a || !b || !c || from < 0 || to > 1 || from > to || step <= 0)
+    if (!a || !b || !c || !std::isfinite(from) || !std::isfinite(to) || !std::isfinite(step) || from < 0 || to > 1
+        || from > to || step <= 0)
         return fail(QStringLiteral("thresholds '%1' need 0 <= FROM <= TO <= 1 and STEP > 0").arg(text));
     QList<double> values;
     for (int i = 0;; ++i) {

@@ -106,7 +106,9 @@ std::optional<AugmentedImage> Augmenter::augment(const QString &path, const QLis
             if (scaled.width >= image.cols || scaled.height >= image.rows)
                 continue;
             for (int attempt = 0; attempt < 30; ++attempt) {
-                const cv::Point at(rng.uniform(0, image.cols - scaled.width), rng.uniform(0, image.rows - scaled.height));
+                const int y = rng.uniform(0, image.rows - scaled.height); // one draw per line: the same
+                const int x = rng.uniform(0, image.cols - scaled.width);  // seed, the same image with any compiler
+                const cv::Point at(x, y);
                 const cv::Rect2d place(at.x, at.y, scaled.width, scaled.height);
                 if (std::any_of(taken.begin(), taken.end(), [&](const cv::Rect2d &t) { return (t & place).area() > 0; }))
                     continue;

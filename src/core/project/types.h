@@ -64,6 +64,8 @@ inline constexpr auto MarkerAtBorder = "marker_at_border";
 inline constexpr auto IgnoredMarker = "ignored_marker";
 inline constexpr auto FewerThanNeighbours = "fewer_than_neighbours";
 inline constexpr auto UncertainMarker = "uncertain_marker"; // a marker only one weak pass read: a suggestion
+inline constexpr auto SmallMarker = "small_marker";         // read, but below the smallest side to label
+inline constexpr auto MarkerVanished = "marker_vanished";   // labelled before and after in its sequence, not here
 } // namespace flag
 
 struct Frame {
@@ -72,7 +74,7 @@ struct Frame {
     QString displayName; // relative to the input root it was imported from
     int width = 0;
     int height = 0;
-    double sharpness = -1; // variance of the Laplacian; < 0 while unknown
+    double sharpness = -1; // variance of the Laplacian at half size; < 0 while unknown
     qint64 sequenceId = 0; // 0: not part of a sequence
     int sequenceIndex = -1;
     ReviewState reviewState = ReviewState::Unreviewed;

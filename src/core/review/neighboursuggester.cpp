@@ -78,14 +78,19 @@ SuggestionSummary NeighbourSuggester::run(ProjectStore *store, QString *error)
                     for (const Label &l : labels.value(f.id))
                         overlaps |= l.status != LabelStatus::Rejected && l.source != LabelSource::Propagated
                                     && iou(l.box, s.box) >= 0.3;
-                    if (!overlaps)
+                    if (!overlaps) {
                         fresh << s;
+                        if (!f.flags.contains(QLatin1String(flag::MarkerVanished))
+                            && !newFlags.value(f.id).contains(QLatin1String(flag::MarkerVanished)))
+                            newFlags[f.id] << QLatin1String(flag::MarkerVanished);
+                    }
                 }
             }
         }
         for (int i = 1; i + 1 < frames.size(); ++i)
             if (counts[i] < counts[i - 1] && counts[i] < counts[i + 1]
-                && !frames[i].flags.contains(QLatin1String(flag::FewerThanNeighbours)))
+                && !frames[i].flags.contains(QLatin1String(flag::FewerThanNeighbours))
+                && !newFlags.value(frames[i].id).contains(QLatin1String(flag::FewerThanNeighbours)))
                 newFlags[frames[i].id] << QLatin1String(flag::FewerThanNeighbours);
     }
     const MarkerSet markers = store->markerSet().value_or(MarkerSet());
