@@ -98,9 +98,11 @@ private slots:
     void sameSeedSameBytesOtherSeedOtherBytes()
     {
         test::makeDemo(m_dir.filePath("b"), true, 1);
-        test::makeDemo(m_dir.filePath("c"), true, 2);
         QCOMPARE(treeHash(m_dir.filePath("a")), treeHash(m_dir.filePath("b")));
-        QVERIFY(treeHash(m_dir.filePath("a")) != treeHash(m_dir.filePath("c")));
+        // Another seed, another set (the small set is enough to see that).
+        test::makeDemo(m_dir.filePath("c1"), false, 1);
+        test::makeDemo(m_dir.filePath("c2"), false, 2);
+        QVERIFY(treeHash(m_dir.filePath("c1")) != treeHash(m_dir.filePath("c2")));
     }
 
     void unwritableTargetIsAnError()

@@ -5,6 +5,12 @@
 #include <QTemporaryDir>
 #include <QTest>
 
+#include <opencv2/core.hpp>
+
+#include <array>
+#include <cmath>
+#include <limits>
+
 using namespace markerlabel;
 
 namespace {
@@ -94,6 +100,47 @@ private slots:
         test::writeBytes(m_dir.filePath("junk.onnx"), QByteArray("not a protobuf at all").repeated(10));
         QVERIFY(!OnnxDetector::load(m_dir.filePath("junk.onnx"), &error));
         QVERIFY(error.contains("junk.onnx"));
+    }
+
+    // A broken model's output (NaN, infinities, absurd class values) gives no detection from
+    // those columns and never a non-finite box; found by fuzz_onnx_output.
+    void brokenOutputValuesAreSkipped_data()
+    {
+        QTest::addColumn<bool>("endToEnd");
+        QTest::newRow("[1, 4 + nc, N]") << false;
+        QTest::newRow("[1, N, 6]") << true;
+    }
+    void brokenOutputValuesAreSkipped()
+    {
+        QFETCH(bool, endToEnd);
+        const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+        // Four candidates: one good, then NaN box, NaN score, infinite box.
+        const std::vector<std::array<float, 6>> rows{{100, 100, 40, 40, 0.9f, 1}, {nan, 100, 40, 40, 0.9f, 1},
+                                                    {200, 200, 40, 40, nan, 1}, {300, 300, inf, 40, 0.9f, 1}};
+        cv::Mat out;
+        if (endToEnd) {
+            const int shape[] = {1, 4, 6};
+            out = cv::Mat(3, shape, CV_32F);
+            for (int i = 0; i < 4; ++i)
+                for (int k = 0; k < 6; ++k)
+                    out.ptr<float>()[i * 6 + k] = k < 4 ? (k < 2 ? rows[i][k] : rows[i][k - 2] + rows[i][k]) : rows[i][k];
+            out.ptr<float>()[0 * 6 + 5] = 1; // the good one's class
+        } else {
+            const int shape[] = {1, 6, 4}; // 4 + 2 classes, 4 candidates
+            out = cv::Mat(3, shape, CV_32F, cv::Scalar(0));
+            for (int j = 0; j < 4; ++j) {
+                for (int k = 0; k < 4; ++k)
+                    out.ptr<float>()[k * 4 + j] = rows[j][k];
+                out.ptr<float>()[(4 + 1) * 4 + j] = rows[j][4];
+            }
+        }
+        QString error;
+        const std::optional<QList<ModelDetection>> detections =
+            OnnxDetector::decodeOutput(out, endToEnd ? 0 : 2, OnnxDetector::Letterbox{1.0, 0, 0}, 0.3, 0.45, &error);
+        QVERIFY2(detections, qPrintable(error));
+        QCOMPARE(detections->size(), 1);
+        QCOMPARE(detections->first().classIndex, 1);
+        QVERIFY(std::isfinite(detections->first().box.width()));
     }
 
     void namesFromPythonDicts()

@@ -5,6 +5,9 @@
 #include <QFile>
 #include <QRegularExpression>
 
+#include <algorithm>
+#include <cmath>
+
 #include <opencv2/dnn.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -177,6 +180,13 @@ QList<ModelDetection> OnnxDetector::detect(const QString &imagePath, double minC
     return *detections;
 }
 
+namespace {
+bool finite(const float *values, int count)
+{
+    return std::all_of(values, values + count, [](float v) { return std::isfinite(v); });
+}
+} // namespace
+
 std::optional<QList<ModelDetection>> OnnxDetector::decodeOutput(const cv::Mat &out, int nc, const Letterbox &letterbox,
                                                                 double minConfidence, double nmsIou, QString *error)
 {
@@ -207,7 +217,9 @@ std::optional<QList<ModelDetection>> OnnxDetector::decodeOutput(const cv::Mat &o
     if (endToEnd) {
         for (int i = 0; i < a; ++i) {
             const float *row = data + i * 6;
-            if (row[4] < minConfidence)
+            // NaN fails every comparison: written so that it is skipped, like scores below the floor.
+            if (!(row[4] >= minConfidence) || !std::isfinite(row[4]) || !finite(row, 4) || !(row[5] >= 0)
+                || !(row[5] < 1e6f))
                 continue;
             result.append({int(std::lround(row[5])), toImage(row[0], row[1], row[2], row[3]), row[4]});
         }
@@ -231,9 +243,11 @@ std::optional<QList<ModelDetection>> OnnxDetector::decodeOutput(const cv::Mat &o
                 best = c;
             }
         }
-        if (best < 0 || bestScore < minConfidence)
+        if (best < 0 || bestScore < minConfidence || !std::isfinite(bestScore))
             continue;
         const double cx = data[0 * b + j], cy = data[1 * b + j], w = data[2 * b + j], h = data[3 * b + j];
+        if (!std::isfinite(cx) || !std::isfinite(cy) || !std::isfinite(w) || !std::isfinite(h))
+            continue; // a broken model output is no detection
         boxes[best].push_back(cv::Rect2d(cx - w / 2, cy - h / 2, w, h));
         scores[best].push_back(bestScore);
         imageBoxes[best].append(toImage(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2));
