@@ -15,7 +15,7 @@ targets=$(ls fuzz/corpus)
 run() {
   local target=$1
   mkdir -p "$work/$target"
-  if "$build/fuzz/$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+  if "$build/fuzz/$target" -seed="${FUZZ_SEED:-1}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
        -artifact_prefix="$work/crashes/$target-" "$work/$target" "fuzz/corpus/$target" >"$work/$target.log" 2>&1; then
     echo "$target: $(grep -oE 'stat::number_of_executed_units: [0-9]+' "$work/$target.log" | grep -oE '[0-9]+$') runs, no failure"
   else

@@ -103,7 +103,30 @@ private slots:
         QTest::newRow("flow list") << "train: [a/train, b/train]\nval: v\nnc: 3\nnames: ['x', \"y\", z]\n" << 3 << "x";
         QTest::newRow("flow map") << "train: t\nval: v\nnames: {0: '101', 1: '102'}\n" << 2 << "101";
         QTest::newRow("block list") << "train: t\nval: v\nnames:\n  - C-CS1-O\n  - C-CS1-I\n" << 2 << "C-CS1-O";
+        QTest::newRow("quoted commas") << "train: t\nnames: {0: 'a, b', 1: \"c, d\"}\n" << 2 << "a, b";
+        QTest::newRow("other blocks ignored") << "train: t\ndownload:\n  - url\n  x: y\nnames: [n]\n" << 1 << "n";
     }
+    // Whatever the reader takes, the writer gives back: splits with several folders or none, names
+    // with commas and quotes, unknown blocks dropped (found by fuzz_data_yaml).
+    void writtenYamlReadsBackTheSame()
+    {
+        YoloFormatIo::DataYaml yaml;
+        yaml.path = QStringLiteral("/data/it's here");
+        yaml.splits.insert("train", {"images/train", "extra/train.txt"});
+        yaml.splits.insert("val", {"images/val"});
+        yaml.splits.insert("test", {});
+        yaml.names = {{0, QStringLiteral("a, b")}, {1, QStringLiteral("it's")}, {2, QStringLiteral("x # y")}};
+        QString error;
+        const auto back = YoloFormatIo::readDataYaml(YoloFormatIo::writeDataYaml(yaml, {"header"}), &error);
+        QVERIFY2(back, qPrintable(error));
+        QCOMPARE(back->splits, yaml.splits);
+        QCOMPARE(back->names, yaml.names);
+        QCOMPARE(back->path, yaml.path);
+        const auto odd = YoloFormatIo::readDataYaml("c:\n  - x\ntrain: t\nnames: [n]\n", &error);
+        QVERIFY2(odd, qPrintable(error));
+        QCOMPARE(odd->splits.keys(), QStringList{"train"});
+    }
+
     void readsUltralyticsStyles()
     {
         QFETCH(QString, text);

@@ -127,9 +127,20 @@ QString YoloFormatIo::writeDataYaml(const DataYaml &yaml, const QStringList &hea
         lines << QStringLiteral("# ") + c;
     auto quoted = [](QString s) { return u'\'' + s.replace(u'\'', QStringLiteral("''")) + u'\''; };
     lines << QStringLiteral("path: %1").arg(quoted(yaml.path));
-    for (const char *split : {"train", "val", "test"})
-        if (yaml.splits.contains(QString::fromLatin1(split)))
-            lines << QStringLiteral("%1: %2").arg(QString::fromLatin1(split), quoted(yaml.splits.value(QString::fromLatin1(split)).value(0)));
+    for (const char *split : {"train", "val", "test"}) {
+        const QString key = QString::fromLatin1(split);
+        if (!yaml.splits.contains(key))
+            continue;
+        const QStringList folders = yaml.splits.value(key);
+        if (folders.size() == 1) {
+            lines << QStringLiteral("%1: %2").arg(key, quoted(folders.first()));
+        } else { // several folders or list files, or none: a flow list
+            QStringList items;
+            for (const QString &f : folders)
+                items << quoted(f);
+            lines << QStringLiteral("%1: [%2]").arg(key, items.join(QStringLiteral(", ")));
+        }
+    }
     lines << QStringLiteral("nc: %1").arg(yaml.names.size());
     lines << QStringLiteral("names:");
     for (auto it = yaml.names.cbegin(); it != yaml.names.cend(); ++it)
@@ -165,14 +176,35 @@ QString stripComment(const QString &line)
     return line;
 }
 
+// "[a, 'b, c']" or "{0: 'x, y'}": items split at commas outside quotes.
 QStringList flowList(const QString &text)
 {
     QString inner = text.trimmed();
     inner = inner.mid(1, inner.size() - 2);
     QStringList items;
-    for (const QString &item : inner.split(u',', Qt::SkipEmptyParts))
-        items << unquote(item);
+    QString current;
+    bool inSingle = false, inDouble = false;
+    for (const QChar c : std::as_const(inner)) {
+        if (c == u'\'' && !inDouble)
+            inSingle = !inSingle;
+        else if (c == u'"' && !inSingle)
+            inDouble = !inDouble;
+        if (c == u',' && !inSingle && !inDouble) {
+            if (!current.trimmed().isEmpty())
+                items << unquote(current);
+            current.clear();
+        } else {
+            current += c;
+        }
+    }
+    if (!current.trimmed().isEmpty())
+        items << unquote(current);
     return items;
+}
+
+bool isSplitKey(const QString &key)
+{
+    return key == QLatin1String("train") || key == QLatin1String("val") || key == QLatin1String("test");
 }
 } // namespace
 
@@ -200,11 +232,13 @@ std::optional<YoloFormatIo::DataYaml> YoloFormatIo::readDataYaml(const QString &
                 const QString item = unquote(line.mid(2));
                 if (block == QLatin1String("names"))
                     yaml.names.insert(listIndex++, item);
-                else
+                else if (isSplitKey(block))
                     yaml.splits[block].append(item);
-                continue;
+                continue; // items of other keys (flip_idx, download lists) are not ours to read
             }
             const qsizetype colon = line.indexOf(u':');
+            if (block != QLatin1String("names") && !isSplitKey(block))
+                continue; // nested maps of keys we do not read
             if (block != QLatin1String("names") || colon < 0)
                 return fail(n + 1, QStringLiteral("cannot read '%1'").arg(line));
             bool ok = false;
@@ -249,7 +283,7 @@ std::optional<YoloFormatIo::DataYaml> YoloFormatIo::readDataYaml(const QString &
                 return fail(n + 1, QStringLiteral("nc '%1' is not an integer").arg(value));
         } else if (key == QLatin1String("path")) {
             yaml.path = unquote(value);
-        } else if (key == QLatin1String("train") || key == QLatin1String("val") || key == QLatin1String("test")) {
+        } else if (isSplitKey(key)) {
             yaml.splits[key] = value.startsWith(u'[') ? flowList(value) : QStringList{unquote(value)};
         } else if (key == QLatin1String("kpt_shape")) {
             yaml.kptShape = value;
