@@ -350,12 +350,10 @@ int runMerge(const QStringList &args)
             ++failures;
             continue;
         }
-        ProjectStore view;
-        if (view.open(part, ProjectStore::OpenMode::ReadOnly, nullptr))
-            if (const std::optional<Shard> shard = parseShard(view.setting(QStringLiteral("shard")).value_or(QString()), nullptr)) {
-                shardsSeen.insert(shard->index);
-                shardCount = std::max(shardCount, shard->count);
-            }
+        if (const std::optional<Shard> shard = parseShard(merged.shard, nullptr)) {
+            shardsSeen.insert(shard->index);
+            shardCount = std::max(shardCount, shard->count);
+        }
         printOut(QStringLiteral("%1: %2 frames, %3 labels%4")
                      .arg(part)
                      .arg(merged.frames)

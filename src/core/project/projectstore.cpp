@@ -1060,12 +1060,14 @@ bool ProjectStore::mergeFrom(const QString &file, MergeSummary *summary, QString
                           .arg(partPath));
 
     // Opening it checks that it is a project of this schema version.
+    MergeSummary merged;
     QHash<qint64, QString> rebased; // part frame id -> path stored in this project
     {
         ProjectStore part;
         QString openError;
         if (!part.open(partPath, OpenMode::ReadOnly, &openError))
             return failed(openError);
+        merged.shard = part.setting(QStringLiteral("shard")).value_or(QString());
         for (const QString &key : {QStringLiteral("marker_set"), QStringLiteral("detector")}) {
             const std::optional<QString> theirs = part.setting(key);
             const std::optional<QString> ours = setting(key);
@@ -1094,7 +1096,6 @@ bool ProjectStore::mergeFrom(const QString &file, MergeSummary *summary, QString
     q.addBindValue(partPath);
     if (!q.exec())
         return failed(QStringLiteral("cannot read %1: %2").arg(partPath, q.lastError().text()));
-    MergeSummary merged;
     const bool ok = inTransaction([&] {
         QSqlQuery w(db);
         auto run = [&](const QString &sql) { return w.exec(sql) || fail(QStringLiteral("%1: %2").arg(partPath, w.lastError().text())); };

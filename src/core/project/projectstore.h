@@ -75,6 +75,7 @@ struct MergeSummary {
     int frames = 0;
     int labels = 0;
     int duplicates = 0; // frames whose image was already in this project: left as they were
+    QString shard;      // the part's "i/n" from annotate --shard, empty if it was no shard
 };
 
 struct ProjectCounts {
