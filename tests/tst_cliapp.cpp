@@ -12,7 +12,6 @@
 #include <QTemporaryDir>
 #include <QTest>
 
-#include <csignal>
 
 using namespace markerlabel;
 
@@ -346,7 +345,7 @@ private slots:
             p.start(QStringLiteral(MARKERLABEL_CLI), {"annotate", path("demo"), "--project", project, "--resume", "--jobs", "2"});
             QVERIFY(p.waitForStarted());
             QTest::qWait(int(rng.bounded(50, 600)));
-            ::kill(pid_t(p.processId()), SIGKILL);
+            p.kill(); // SIGKILL; a no-op if it already exited (never kill(0, ...): the whole group)
             p.waitForFinished();
             if (!QFile::exists(project))
                 continue; // killed before it created the project: nothing was committed
@@ -378,7 +377,7 @@ private slots:
             p.start(QStringLiteral(MARKERLABEL_CLI), args);
             QVERIFY(p.waitForStarted());
             QTest::qWait(int(rng.bounded(40, 900)));
-            ::kill(pid_t(p.processId()), SIGKILL);
+            p.kill(); // SIGKILL; a no-op if it already exited (never kill(0, ...): the whole group)
             p.waitForFinished();
             ProjectStore store;
             QString error;

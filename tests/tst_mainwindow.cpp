@@ -26,7 +26,6 @@
 #include <QTemporaryDir>
 #include <QTest>
 
-#include <csignal>
 
 using namespace markerlabel;
 
@@ -420,7 +419,7 @@ private slots:
             while (out.count('\n') < 4 && worker.waitForReadyRead(20000))
                 out += worker.readAllStandardOutput();
             QTest::qWait(int(rng.bounded(0, 400)));
-            ::kill(pid_t(worker.processId()), SIGKILL);
+            worker.kill(); // SIGKILL; a no-op if it already exited (never kill(0, ...): the whole group)
             worker.waitForFinished();
             out += worker.readAllStandardOutput();
 
