@@ -75,7 +75,7 @@ private slots:
     void flagsFindTheFailuresAndSpareCleanFrames_data()
     {
         QTest::addColumn<quint64>("seed");
-        for (quint64 seed : {1, 2}) // the README's table also has seed 3
+        for (quint64 seed : {1, 2, 3}) // the README's table
             QTest::addRow("seed %llu", seed) << seed;
     }
     void flagsFindTheFailuresAndSpareCleanFrames()

@@ -363,11 +363,16 @@ private slots:
         for (const ExportItem &i : second.items)
             if (before.contains(i.frame.id))
                 QCOMPARE(i.split, before.value(i.frame.id));
+        // With --resplit the remembered splits give way to the seed's: some seed moves a frame
+        // (any one seed may happen to draw the same split for the few groups there are).
         options.resplit = true;
-        const ExportPlan fresh = DatasetExporter(&m_store, options).plan();
         int moved = 0;
-        for (const ExportItem &i : fresh.items)
-            moved += before.contains(i.frame.id) && before.value(i.frame.id) != i.split;
+        for (quint64 seed = 2; seed < 12 && moved == 0; ++seed) {
+            options.split.seed = seed;
+            const ExportPlan fresh = DatasetExporter(&m_store, options).plan();
+            for (const ExportItem &i : fresh.items)
+                moved += before.contains(i.frame.id) && before.value(i.frame.id) != i.split;
+        }
         QVERIFY(moved > 0);
     }
 

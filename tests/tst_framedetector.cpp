@@ -6,6 +6,7 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <QSet>
 #include <QTemporaryDir>
 #include <QTest>
 
@@ -89,13 +90,18 @@ private slots:
         QVERIFY(motionRecall < sharpRecall); // the demo has frames plain OpenCV cannot read
     }
 
-    // The robust passes find at least what plain OpenCV finds, more on blurred frames, and never
-    // a wrong ID; what only one weak pass read is a suggestion, not a label.
+    // The robust passes find what plain OpenCV finds and, on the blurred frames, at least 15
+    // points more of the markers (the target), never a wrong ID. An automatic label from the
+    // extra passes was read on two different images; what one image alone gave is a suggestion.
     void robustPassesAddRecallWithoutWrongIds()
     {
         auto plain = detectorFor(*MarkerSet::preset("rcll"), "default");
         auto robust = detectorFor(*MarkerSet::preset("rcll"), "robust");
-        int plainFound = 0, robustFound = 0, wrong = 0, extraPasses = 0;
+        int blurred = 0, plainFound = 0, robustFound = 0, sharp = 0, plainSharp = 0, robustSharp = 0;
+        int wrong = 0, deblurred = 0, suggested = 0;
+        // The images behind each pass: a label needs passes from two of them.
+        const QHash<QString, int> imageOf{{"half", 1}, {"tuned_half", 1}, {"deblurred_half", 2},
+                                          {"deblurred_tuned_half", 2}, {"deblurred_quarter", 3}};
         for (const DemoFrame &frame : m_demo) {
             const QString file = QDir(m_dir.filePath("demo")).filePath(frame.file);
             const FrameDetection p = plain->detectFile(1, file), r = robust->detectFile(1, file);
@@ -106,18 +112,38 @@ private slots:
                         n += l.status == LabelStatus::Auto && l.markerId == m.id && iou(l.box, boundingBox(m.corners)) >= 0.5;
                 return n;
             };
-            plainFound += found(p);
-            robustFound += found(r);
+            const bool isBlurred = frame.condition == QLatin1String("motion") || frame.condition == QLatin1String("defocus");
+            int whitelisted = 0;
+            for (const DemoMarker &m : frame.markers)
+                whitelisted += m.whitelisted;
+            (isBlurred ? blurred : sharp) += whitelisted;
+            (isBlurred ? plainFound : plainSharp) += found(p);
+            (isBlurred ? robustFound : robustSharp) += found(r);
             for (const Label &l : r.labels) {
                 bool matched = false;
                 for (const DemoMarker &m : frame.markers)
                     matched |= m.id == l.markerId && iou(l.box, boundingBox(m.corners)) >= 0.5;
                 wrong += !matched;
-                extraPasses += l.pass != QLatin1String("default");
+                suggested += l.status == LabelStatus::Suggested;
+                deblurred += l.status == LabelStatus::Auto && l.pass.contains("deblurred");
+                if (l.pass == QLatin1String("default")) {
+                    QCOMPARE(l.status, LabelStatus::Auto);
+                    continue;
+                }
+                QSet<int> images;
+                for (const QString &pass : l.pass.split(u'+')) {
+                    QVERIFY2(imageOf.contains(pass), qPrintable(l.pass));
+                    images.insert(imageOf.value(pass));
+                }
+                QCOMPARE(l.status, images.size() >= 2 ? LabelStatus::Auto : LabelStatus::Suggested);
             }
         }
-        qInfo("auto labels on the demo: plain %d, robust %d (%d from extra passes)", plainFound, robustFound, extraPasses);
-        QVERIFY(robustFound > plainFound);
+        const double plainRecall = double(plainFound) / blurred, robustRecall = double(robustFound) / blurred;
+        qInfo("blurred frames: plain %d, robust %d of %d (recall %.2f -> %.2f; %d deblurred); sharp: %d, %d of %d; %d suggestions",
+              plainFound, robustFound, blurred, plainRecall, robustRecall, deblurred, plainSharp, robustSharp, sharp, suggested);
+        QVERIFY(robustRecall >= plainRecall + 0.15);
+        QVERIFY(robustSharp >= plainSharp);
+        QVERIFY(deblurred > 0);
         QCOMPARE(wrong, 0);
     }
 

@@ -40,6 +40,9 @@ private slots:
         m_store.addFrames(Importer({}).collect({m_dir.filePath("demo")}).frames);
         DetectorConfig config;
         config.markers = *MarkerSet::preset("rcll");
+        // OpenCV's defaults leave gaps in both demo sequences to fill; the robust passes close
+        // most of them (tst_annotatejob measures suggestions after those).
+        config.passes = QStringLiteral("default");
         AnnotateJob job(&m_store, FrameDetector::create(config, nullptr), m_store.framesToAnnotate(false), 2);
         QSignalSpy finished(&job, &AnnotateJob::finished);
         job.start(); // runs the suggester at the end

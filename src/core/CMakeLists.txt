@@ -9,6 +9,7 @@ qt_add_library(markerlabel_core STATIC
     detection/arucoadapter.h detection/arucoadapter.cpp
     detection/markerset.h detection/markerset.cpp
     detection/framedetector.h detection/framedetector.cpp
+    detection/deblur.h detection/deblur.cpp
     review/sequencebuilder.h review/sequencebuilder.cpp
     review/framelistmodel.h review/framelistmodel.cpp
     review/reviewsession.h review/reviewsession.cpp

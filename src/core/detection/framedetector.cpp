@@ -1,6 +1,8 @@
 #include "detection/framedetector.h"
 
 #include "detection/arucoadapter.h"
+#include "detection/deblur.h"
+#include "media/blur.h"
 #include "media/cvimage.h"
 
 #include <QJsonArray>
@@ -60,6 +62,9 @@ QByteArray signatureOf(const cv::Mat &gray)
 // mostly more. A rejected square must be more blurred still (0.5 of a cell) to count as a missed
 // marker: crisp distractors measure up to 0.06.
 constexpr double kBlurredLabelEdge = 0.047;
+// Wiener's noise-to-signal ratio for the demo's and real cameras' noise: 0.003 rings, 0.03
+// leaves too much blur (measured on the demo's motion-blurred frames).
+constexpr double kNoiseToSignal = 0.01;
 constexpr double kBlurredCandidateEdge = 0.071;
 
 // How wide, in image pixels, the black-white edges of the quad's square are: a sharp marker's
@@ -174,9 +179,11 @@ namespace {
 aruco::DetectorTuning blurTuning()
 {
     aruco::DetectorTuning t;
-    t.adaptiveThreshWinSizeMin = 3;
-    t.adaptiveThreshWinSizeMax = 73;
-    t.adaptiveThreshWinSizeStep = 10;
+    // Three windows, as many as the defaults (3..23): 3..73 in steps of 10 read one marker more in
+    // 236 blurred ones at 2.3 times the cost.
+    t.adaptiveThreshWinSizeMin = 23;
+    t.adaptiveThreshWinSizeMax = 63;
+    t.adaptiveThreshWinSizeStep = 20;
     t.polygonalApproxAccuracyRate = 0.05;
     t.minMarkerPerimeterRate = 0.02;
     return t;
@@ -186,7 +193,8 @@ struct Candidate {
     int id = 0;
     aruco::Quad quad;
     QString pass;
-    bool plain = false; // found by OpenCV's defaults on the full image
+    bool plain = false;    // found by OpenCV's defaults on the full image
+    int view = 0;       // the image the pass read: two detectors on one image are one view of it
 };
 
 cv::Rect2f boxOf(const aruco::Quad &q) { return cv::boundingRect(q); }
@@ -287,6 +295,7 @@ void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) con
     // (A frame too small to hold a marker at half size has nothing to gain from them.)
     const bool robust = m_config.passes == QLatin1String("robust") && std::min(gray.cols, gray.rows) >= 2 * m_config.minMarkerSide;
     if (robust && (ids.empty() || markerLike > 0 || result.sharpness < m_config.lowSharpness)) {
+        int view = 0;
         auto run = [&](const aruco::Detector &detector, const cv::Mat &image, double scale, const QString &name) {
             std::vector<aruco::Quad> c, r;
             std::vector<int> found;
@@ -298,29 +307,36 @@ void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) con
             for (size_t i = 0; i < found.size(); ++i) {
                 for (cv::Point2f &p : c[i])
                     p *= float(1.0 / scale);
-                candidates.push_back({found[i], c[i], name, false});
+                candidates.push_back({found[i], c[i], name, false, view});
             }
         };
-        cv::Mat quarter, equalised;
+        view = 1;
         run(m_impl->plain, half, 0.5, QStringLiteral("half"));
         run(m_impl->tuned, half, 0.5, QStringLiteral("tuned_half"));
-        if (gray.cols >= 640) {
+        // Motion blur longer than a cell defeats thresholding at any scale; undo it instead: the
+        // streak estimated from the cepstrum, removed by Wiener deconvolution at half and at
+        // quarter size. The two restorations differ in sampling, noise and ringing, so a marker
+        // both read is no artefact of one of them. (The lengths a little under the estimate read
+        // best: the cepstrum's peak sits about a pixel beyond the streak.)
+        if (const std::optional<deblur::MotionEstimate> motion = deblur::estimateMotion(half, 2.5, 30.0)) {
+            const cv::Mat restored = deblur::wienerDeconvolve(
+                half, blur::motionKernel(std::max(1.0, motion->length - 1.0), motion->angleDegrees), kNoiseToSignal);
+            view = 2;
+            run(m_impl->plain, restored, 0.5, QStringLiteral("deblurred_half"));
+            run(m_impl->tuned, restored, 0.5, QStringLiteral("deblurred_tuned_half"));
+            cv::Mat quarter;
             cv::resize(half, quarter, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
-            run(m_impl->plain, quarter, 0.25, QStringLiteral("quarter"));
+            const cv::Mat restoredQuarter = deblur::wienerDeconvolve(
+                quarter, blur::motionKernel(std::max(1.0, motion->length / 2 - 1.5), motion->angleDegrees), kNoiseToSignal);
+            view = 3;
+            run(m_impl->plain, restoredQuarter, 0.25, QStringLiteral("deblurred_quarter"));
         }
-        // Full-resolution passes cost four times the half-size ones: only the cheap defaults.
-        cv::createCLAHE(2.0, cv::Size(8, 8))->apply(half, equalised);
-        run(m_impl->plain, equalised, 0.5, QStringLiteral("clahe_half"));
-        // Unsharp masking restores some of the edge contrast blur took away.
-        cv::Mat soft, sharpened;
-        cv::GaussianBlur(half, soft, cv::Size(0, 0), 3.0);
-        cv::addWeighted(half, 2.5, soft, -1.5, 0, sharpened);
-        run(m_impl->tuned, sharpened, 0.5, QStringLiteral("sharpened_half"));
     }
 
     // One marker per place. A place OpenCV's defaults read keeps that reading. Elsewhere, the
-    // weaker passes must agree on the ID in at least two of them to make an automatic label;
-    // one pass alone makes a suggestion, and disagreeing passes make nothing (no wrong IDs).
+    // weaker passes must read the same ID on at least two different images (half size, restored
+    // half, restored quarter) to make an automatic label; one image alone makes a suggestion, and
+    // passes that disagree make nothing (no wrong IDs).
     std::vector<bool> used(candidates.size(), false);
     bool atBorder = false;
     bool blurredMarker = false; // a label whose edges blur widened: others may have been missed
@@ -343,16 +359,18 @@ void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) con
         if (plainIt == cluster.end()) {
             QSet<int> idsSeen;
             QSet<QString> passes;
+            QSet<int> views;
             for (size_t k : cluster) {
                 idsSeen.insert(candidates[k].id);
                 passes.insert(candidates[k].pass);
+                views.insert(candidates[k].view);
             }
             if (idsSeen.size() > 1)
                 continue; // the passes disagree: not safe to label
             QStringList names(passes.cbegin(), passes.cend());
             names.sort();
             pass = names.join(u'+');
-            if (passes.size() < 2)
+            if (views.size() < 2)
                 status = LabelStatus::Suggested;
         }
         if (shortestSide(best.quad) < m_config.minMarkerSide) {

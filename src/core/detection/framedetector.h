@@ -25,8 +25,8 @@ struct DetectorConfig {
     int minMarkerSide = 20;      // px; OpenCV reads spurious IDs off smaller blobs
     double lowSharpness = 60.0;  // variance of the Laplacian at half size below which a frame is flagged
     int borderMargin = 8;        // px; a marker this close to the edge may be cut off
-    // "robust": OpenCV's defaults, then (only where something looks missed) downscaled, tuned and
-    // contrast-normalised passes with cross-pass agreement; "default": OpenCV's defaults alone.
+    // "robust": OpenCV's defaults, then (only where something looks missed) half-size, tuned and
+    // deblurred passes that must agree on two images; "default": OpenCV's defaults alone.
     QString passes = QStringLiteral("robust");
 
     QJsonObject toJson() const;

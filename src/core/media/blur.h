@@ -6,6 +6,11 @@
 
 namespace markerlabel::blur {
 
+// The kernels themselves, normalised to sum 1: a line of `length` pixels at `angleDegrees`
+// (anti-aliased), and a uniform disc. Deblurring inverts the same kernels.
+cv::Mat motionKernel(double length, double angleDegrees);
+cv::Mat defocusKernel(double radius);
+
 // Linear motion blur of `length` pixels at `angleDegrees`, in place; any depth and channels.
 void motion(cv::Mat &image, double length, double angleDegrees);
 // Defocus: a uniform disc of `radius` pixels, in place.

@@ -1,0 +1,97 @@
+#include "detection/deblur.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+
+namespace markerlabel::deblur {
+
+std::optional<MotionEstimate> estimateMotion(const cv::Mat &gray, double minLength, double maxLength)
+{
+    const int reach = int(std::ceil(maxLength));
+    if (gray.empty() || gray.cols < 4 * reach || gray.rows < 4 * reach)
+        return std::nullopt;
+    cv::Mat image, window;
+    gray.convertTo(image, CV_32F);
+    image -= cv::mean(image)[0];
+    // A window keeps the image's borders from adding their own lines to the spectrum.
+    cv::createHanningWindow(window, image.size(), CV_32F);
+    image = image.mul(window);
+    const cv::Size size(cv::getOptimalDFTSize(image.cols), cv::getOptimalDFTSize(image.rows));
+    cv::Mat padded, spectrum;
+    cv::copyMakeBorder(image, padded, 0, size.height - image.rows, 0, size.width - image.cols, cv::BORDER_CONSTANT, 0);
+    cv::dft(padded, spectrum, cv::DFT_COMPLEX_OUTPUT);
+    cv::Mat planes[2];
+    cv::split(spectrum, planes);
+    cv::Mat logMagnitude;
+    cv::magnitude(planes[0], planes[1], logMagnitude);
+    logMagnitude += 1.0f;
+    cv::log(logMagnitude, logMagnitude);
+    // The log spectrum is real and even, so its forward transform is the (scaled) cepstrum.
+    cv::Mat transformed, cepstrum;
+    cv::dft(logMagnitude, transformed, cv::DFT_COMPLEX_OUTPUT);
+    cv::extractChannel(transformed, cepstrum, 0);
+
+    // The cepstrum is symmetric about the origin: half the disc around it is enough.
+    double deepest = 0;
+    cv::Point at;
+    for (int dy = 0; dy <= reach; ++dy) {
+        const float *row = cepstrum.ptr<float>(dy);
+        for (int dx = -reach; dx <= reach; ++dx) {
+            if (dy == 0 && dx < 0)
+                continue;
+            const double r = std::hypot(dx, dy);
+            if (r < minLength || r > maxLength)
+                continue;
+            const double v = row[(dx + size.width) % size.width];
+            if (v < deepest) {
+                deepest = v;
+                at = cv::Point(dx, dy);
+            }
+        }
+    }
+    if (deepest >= 0)
+        return std::nullopt;
+    double angle = std::atan2(double(at.y), double(at.x)) * 180.0 / CV_PI;
+    if (angle < 0)
+        angle += 180.0;
+    return MotionEstimate{std::hypot(double(at.x), double(at.y)), angle};
+}
+
+cv::Mat wienerDeconvolve(const cv::Mat &gray, const cv::Mat &kernel, double noiseToSignal)
+{
+    const int pad = std::max(kernel.cols, kernel.rows);
+    cv::Mat image, padded;
+    gray.convertTo(image, CV_32F, 1.0 / 255.0);
+    const cv::Size size(cv::getOptimalDFTSize(image.cols + 2 * pad), cv::getOptimalDFTSize(image.rows + 2 * pad));
+    cv::copyMakeBorder(image, padded, pad, size.height - image.rows - pad, pad, size.width - image.cols - pad,
+                       cv::BORDER_REFLECT);
+    // The kernel, centred on the origin of a periodic plane of the padded image's size.
+    cv::Mat psf = cv::Mat::zeros(size, CV_32F);
+    for (int y = 0; y < kernel.rows; ++y)
+        for (int x = 0; x < kernel.cols; ++x)
+            psf.at<float>((y - kernel.rows / 2 + size.height) % size.height, (x - kernel.cols / 2 + size.width) % size.width) =
+                kernel.at<float>(y, x);
+    cv::Mat imageSpectrum, psfSpectrum;
+    cv::dft(padded, imageSpectrum, cv::DFT_COMPLEX_OUTPUT);
+    cv::dft(psf, psfSpectrum, cv::DFT_COMPLEX_OUTPUT);
+    // F = G conj(H) / (|H|^2 + NSR)
+    const float nsr = float(noiseToSignal);
+    for (int y = 0; y < size.height; ++y) {
+        cv::Vec2f *g = imageSpectrum.ptr<cv::Vec2f>(y);
+        const cv::Vec2f *h = psfSpectrum.ptr<cv::Vec2f>(y);
+        for (int x = 0; x < size.width; ++x) {
+            const float hr = h[x][0], hi = h[x][1];
+            const float denominator = hr * hr + hi * hi + nsr;
+            const float gr = g[x][0], gi = g[x][1];
+            g[x] = cv::Vec2f((gr * hr + gi * hi) / denominator, (gi * hr - gr * hi) / denominator);
+        }
+    }
+    cv::Mat restored;
+    cv::dft(imageSpectrum, restored, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_REAL_OUTPUT);
+    cv::Mat result;
+    restored(cv::Rect(pad, pad, image.cols, image.rows)).convertTo(result, CV_8U, 255.0);
+    return result;
+}
+
+} // namespace markerlabel::deblur
