@@ -62,10 +62,10 @@ QByteArray signatureOf(const cv::Mat &gray)
 // mostly more. A rejected square must be more blurred still (0.5 of a cell) to count as a missed
 // marker: crisp distractors measure up to 0.06.
 constexpr double kBlurredLabelEdge = 0.047;
+constexpr double kBlurredCandidateEdge = 0.071;
 // Wiener's noise-to-signal ratio for the demo's and real cameras' noise: 0.003 rings, 0.03
 // leaves too much blur (measured on the demo's motion-blurred frames).
 constexpr double kNoiseToSignal = 0.01;
-constexpr double kBlurredCandidateEdge = 0.071;
 
 // How wide, in image pixels, the black-white edges of the quad's square are: a sharp marker's
 // edges are one or two pixels, blur widens them. Measured along both sides of the rectified square
@@ -179,8 +179,8 @@ namespace {
 aruco::DetectorTuning blurTuning()
 {
     aruco::DetectorTuning t;
-    // Three windows, as many as the defaults (3..23): 3..73 in steps of 10 read one marker more in
-    // 236 blurred ones at 2.3 times the cost.
+    // Three windows, as many as the defaults (3..23): eight (3..73 in steps of 10) read one
+    // marker more of 236 blurred ones at nearly three times the cost.
     t.adaptiveThreshWinSizeMin = 23;
     t.adaptiveThreshWinSizeMax = 63;
     t.adaptiveThreshWinSizeStep = 20;
@@ -193,7 +193,7 @@ struct Candidate {
     int id = 0;
     aruco::Quad quad;
     QString pass;
-    bool plain = false;    // found by OpenCV's defaults on the full image
+    bool plain = false; // found by OpenCV's defaults on the full image
     int view = 0;       // the image the pass read: two detectors on one image are one view of it
 };
 
@@ -318,18 +318,21 @@ void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) con
         // quarter size. The two restorations differ in sampling, noise and ringing, so a marker
         // both read is no artefact of one of them. (The lengths a little under the estimate read
         // best: the cepstrum's peak sits about a pixel beyond the streak.)
-        if (const std::optional<deblur::MotionEstimate> motion = deblur::estimateMotion(half, 2.5, 30.0)) {
-            const cv::Mat restored = deblur::wienerDeconvolve(
-                half, blur::motionKernel(std::max(1.0, motion->length - 1.0), motion->angleDegrees), kNoiseToSignal);
-            view = 2;
-            run(m_impl->plain, restored, 0.5, QStringLiteral("deblurred_half"));
-            run(m_impl->tuned, restored, 0.5, QStringLiteral("deblurred_tuned_half"));
-            cv::Mat quarter;
-            cv::resize(half, quarter, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
-            const cv::Mat restoredQuarter = deblur::wienerDeconvolve(
-                quarter, blur::motionKernel(std::max(1.0, motion->length / 2 - 1.5), motion->angleDegrees), kNoiseToSignal);
-            view = 3;
-            run(m_impl->plain, restoredQuarter, 0.25, QStringLiteral("deblurred_quarter"));
+        try { // a failed restoration costs its passes, never the frame's other labels
+            if (const std::optional<deblur::MotionEstimate> motion = deblur::estimateMotion(half, 2.5, 30.0)) {
+                const cv::Mat restored = deblur::wienerDeconvolve(
+                    half, blur::motionKernel(std::max(1.0, motion->length - 1.0), motion->angleDegrees), kNoiseToSignal);
+                view = 2;
+                run(m_impl->plain, restored, 0.5, QStringLiteral("deblurred_half"));
+                run(m_impl->tuned, restored, 0.5, QStringLiteral("deblurred_tuned_half"));
+                cv::Mat quarter;
+                cv::resize(half, quarter, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+                const cv::Mat restoredQuarter = deblur::wienerDeconvolve(
+                    quarter, blur::motionKernel(std::max(1.0, motion->length / 2 - 1.5), motion->angleDegrees), kNoiseToSignal);
+                view = 3;
+                run(m_impl->plain, restoredQuarter, 0.25, QStringLiteral("deblurred_quarter"));
+            }
+        } catch (const cv::Exception &) {
         }
     }
 
