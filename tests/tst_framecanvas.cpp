@@ -2,6 +2,7 @@
 
 #include <QSignalSpy>
 #include <QTest>
+#include <QToolTip>
 
 using namespace markerlabel;
 
@@ -35,6 +36,26 @@ private slots:
         image.fill(Qt::gray);
         m_canvas->showFrame(image, {square(1, 101, {100, 100}, 200), square(2, 102, {700, 300}, 150)},
                             *MarkerSet::preset("rcll"));
+    }
+
+    // Hovering a label tells its ID, status and which detector passes read it.
+    void tooltipNamesThePasses()
+    {
+        Label read = square(3, 203, {300, 420}, 120);
+        read.source = LabelSource::Aruco;
+        read.status = LabelStatus::Suggested;
+        read.pass = QStringLiteral("deblurred_half+deblurred_quarter");
+        QImage image(1280, 720, QImage::Format_RGB32);
+        image.fill(Qt::gray);
+        m_canvas->showFrame(image, {read}, *MarkerSet::preset("rcll"));
+        const QPoint at = viewPoint({360, 480});
+        QHelpEvent help(QEvent::ToolTip, at, m_canvas->viewport()->mapToGlobal(at));
+        QApplication::sendEvent(m_canvas->viewport(), &help);
+        QTRY_VERIFY(QToolTip::isVisible());
+        const QString text = QToolTip::text();
+        QVERIFY2(text.contains("203") && text.contains("suggested") && text.contains("deblurred_half, deblurred_quarter"),
+                 qPrintable(text));
+        QToolTip::hideText();
     }
 
     void fitsAndZoomsAtTheCursor()

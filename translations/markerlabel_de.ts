@@ -481,6 +481,17 @@
     </message>
 </context>
 <context>
+    <name>markerlabel::FrameCanvas</name>
+    <message>
+        <source>ArUco, read by %1</source>
+        <translation>ArUco, gelesen von %1</translation>
+    </message>
+    <message>
+        <source>%1 — %2, %3</source>
+        <translation>%1 — %2, %3</translation>
+    </message>
+</context>
+<context>
     <name>markerlabel::HelpOverlay</name>
     <message>
         <source>0–9	Type a new ID for the selected label (Enter applies, Esc cancels)</source>

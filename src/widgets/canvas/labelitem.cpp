@@ -27,6 +27,11 @@ LabelItem::LabelItem(FrameCanvas *canvas, const Label &label, const QString &tag
     setAcceptedMouseButtons(Qt::LeftButton);
     setCursor(Qt::SizeAllCursor);
     setZValue(label.status == LabelStatus::Rejected ? 1 : 2);
+    // Hovering tells where a label came from: a person, a neighbour, or which detector passes.
+    QString origin = keyword(label.source);
+    if (label.source == LabelSource::Aruco && !label.pass.isEmpty())
+        origin = FrameCanvas::tr("ArUco, read by %1").arg(QString(label.pass).replace(u'+', QStringLiteral(", ")));
+    setToolTip(FrameCanvas::tr("%1 — %2, %3").arg(tag, keyword(label.status), origin));
 }
 
 void LabelItem::setSelectedLook(bool selected)
