@@ -87,6 +87,11 @@ int main(int argc, char *argv[])
 
     window.setFilter(FrameFilter::HasSuggestions);
     save(&window, "suggestions.png");
+    // The picker's popup took the focus (and the window's activation) with it; shortcuts need both.
+    window.activateWindow();
+    if (!QTest::qWaitForWindowActive(&window))
+        std::fprintf(stderr, "doc_screenshots: the window did not become active again\n");
+    list->setFocus();
     press(list, Qt::Key_E);
     save(&window, "hard-examples.png");
     press(list, Qt::Key_F1);
