@@ -2,6 +2,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 namespace markerlabel::deblur {
@@ -52,10 +53,26 @@ std::optional<MotionEstimate> estimateMotion(const cv::Mat &gray, double minLeng
     }
     if (deepest >= 0)
         return std::nullopt;
-    double angle = std::atan2(double(at.y), double(at.x)) * 180.0 / CV_PI;
+    auto value = [&](int dx, int dy) {
+        if (dy < 0) { // symmetric about the origin
+            dx = -dx;
+            dy = -dy;
+        }
+        return double(cepstrum.at<float>(dy % size.height, (dx + size.width) % size.width));
+    };
+    // Sub-pixel peak, a parabola through the neighbours in x and in y: at 8 px a whole pixel is
+    // 7 degrees of direction.
+    auto offset = [](double before, double centre, double after) {
+        const double curvature = before - 2 * centre + after;
+        return curvature > 0 ? std::clamp(0.5 * (before - after) / curvature, -0.5, 0.5) : 0.0;
+    };
+    double x = at.x, y = at.y;
+    x += offset(value(at.x - 1, at.y), deepest, value(at.x + 1, at.y));
+    y += offset(value(at.x, at.y - 1), deepest, value(at.x, at.y + 1));
+    double angle = std::atan2(y, x) * 180.0 / CV_PI;
     if (angle < 0)
         angle += 180.0;
-    return MotionEstimate{std::hypot(double(at.x), double(at.y)), angle};
+    return MotionEstimate{std::hypot(x, y), angle};
 }
 
 cv::Mat wienerDeconvolve(const cv::Mat &gray, const cv::Mat &kernel, double noiseToSignal)
