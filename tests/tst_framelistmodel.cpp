@@ -90,17 +90,17 @@ private slots:
     {
         FrameListModel model;
         model.setStore(&m_store);
-        model.setSort(FrameSort::Name);
+        model.setFrameSort(FrameSort::Name);
         QCOMPARE(model.frameAt(0).displayName, QStringLiteral("f0001.jpg"));
         QCOMPARE(model.frameAt(kFrames - 1).displayName, QStringLiteral("f1000.jpg"));
-        model.setSort(FrameSort::Sharpness);
+        model.setFrameSort(FrameSort::Sharpness);
         double last = -1;
         for (int row = 0; row < model.rowCount(); row += 7) { // crosses many fetch pages
             const double s = model.frameAt(row).sharpness;
             QVERIFY(s >= last);
             last = s;
         }
-        model.setSort(FrameSort::ImportOrder);
+        model.setFrameSort(FrameSort::ImportOrder);
         QCOMPARE(model.frameAt(0).displayName, QStringLiteral("f1000.jpg"));
     }
 

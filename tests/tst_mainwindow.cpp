@@ -305,7 +305,7 @@ private slots:
         QTRY_VERIFY(filter->itemText(needsReview).contains(QStringLiteral("(%1)").arg(counts[int(FrameFilter::NeedsReview)] - 1)));
         QTest::keyClick(list(), Qt::Key_E);
         QCOMPARE(m_window->frameModel()->filter(), FrameFilter::HardExamples);
-        QCOMPARE(m_window->frameModel()->sort(), FrameSort::Sharpness);
+        QCOMPARE(m_window->frameModel()->frameSort(), FrameSort::Sharpness);
         for (int row = 1; row < m_window->frameModel()->rowCount(); ++row)
             QVERIFY(m_window->frameModel()->frameAt(row).sharpness >= m_window->frameModel()->frameAt(row - 1).sharpness);
     }

@@ -106,7 +106,7 @@ MainWindow::MainWindow(QWidget *parent)
     });
     connect(m_ui->sortCombo, &QComboBox::activated, this, [this](int index) {
         const qint64 keep = m_currentFrameId;
-        m_frames.setSort(FrameSort(m_ui->sortCombo->itemData(index).toInt()));
+        m_frames.setFrameSort(FrameSort(m_ui->sortCombo->itemData(index).toInt()));
         goToFrame(keep);
     });
     connect(m_ui->frameList->selectionModel(), &QItemSelectionModel::currentChanged, this,
@@ -238,7 +238,7 @@ void MainWindow::buildActions()
         {"actual_size", [this] { m_canvas->zoomActualSize(); }},
         {"hard_examples", [this] {
              m_ui->sortCombo->setCurrentIndex(m_ui->sortCombo->findData(int(FrameSort::Sharpness)));
-             m_frames.setSort(FrameSort::Sharpness);
+             m_frames.setFrameSort(FrameSort::Sharpness);
              setFilter(FrameFilter::HardExamples);
          }},
         {"help", [this] { m_help->toggle(); }},
@@ -563,7 +563,7 @@ void MainWindow::nextFlagged()
 {
     if (!m_store.isOpen())
         return;
-    const QList<qint64> flagged = m_store.frameIds(FrameFilter::NeedsReview, m_frames.sort());
+    const QList<qint64> flagged = m_store.frameIds(FrameFilter::NeedsReview, m_frames.frameSort());
     const QSet<qint64> wanted(flagged.cbegin(), flagged.cend());
     for (int row = m_ui->frameList->currentIndex().row() + 1; row < m_frames.rowCount(); ++row) {
         if (wanted.contains(m_frames.idAt(row))) {

@@ -1,6 +1,7 @@
 #include "detection/markerset.h"
 
 #include <QJsonArray>
+#include <QSet>
 
 #include <algorithm>
 
@@ -36,8 +37,9 @@ MarkerSet::MarkerSet(QString dictionary, QList<MarkerClass> classes)
     : m_dictionary(std::move(dictionary))
     , m_classes(std::move(classes))
 {
-    std::sort(m_classes.begin(), m_classes.end(),
-              [](const MarkerClass &a, const MarkerClass &b) { return a.markerId < b.markerId; });
+    // Stable, so a set built from a list keeps its order among equal IDs (fromJson refuses those).
+    std::stable_sort(m_classes.begin(), m_classes.end(),
+                     [](const MarkerClass &a, const MarkerClass &b) { return a.markerId < b.markerId; });
 }
 
 QStringList MarkerSet::presetNames() { return {QStringLiteral("rcll")}; }
@@ -144,16 +146,27 @@ std::optional<MarkerSet> MarkerSet::fromJson(const QJsonObject &json, QString *e
             *error = QStringLiteral("marker set without a dictionary");
         return std::nullopt;
     }
+    auto fail = [&](const QString &message) -> std::optional<MarkerSet> {
+        if (error)
+            *error = message;
+        return std::nullopt;
+    };
     QList<MarkerClass> classes;
+    QSet<int> markerIds, classIndices;
     for (const QJsonValue &v : json.value(QLatin1String("classes")).toArray()) {
         const QJsonObject o = v.toObject();
-        classes.append({o.value(QLatin1String("id")).toInt(-1), o.value(QLatin1String("class")).toInt(-1),
-                        o.value(QLatin1String("name")).toString()});
-        if (classes.last().markerId < 0 || classes.last().classIndex < 0) {
-            if (error)
-                *error = QStringLiteral("class map entry without id or class index");
-            return std::nullopt;
-        }
+        const MarkerClass c{o.value(QLatin1String("id")).toInt(-1), o.value(QLatin1String("class")).toInt(-1),
+                            o.value(QLatin1String("name")).toString()};
+        if (c.markerId < 0 || c.classIndex < 0)
+            return fail(QStringLiteral("class map entry without id or class index"));
+        // One class per ID and one ID per class: labels, exports and the sweep map both ways.
+        if (markerIds.contains(c.markerId))
+            return fail(QStringLiteral("class map lists marker ID %1 twice").arg(c.markerId));
+        if (classIndices.contains(c.classIndex))
+            return fail(QStringLiteral("class map gives class index %1 to two markers").arg(c.classIndex));
+        markerIds.insert(c.markerId);
+        classIndices.insert(c.classIndex);
+        classes.append(c);
     }
     return MarkerSet(dictionary, classes);
 }

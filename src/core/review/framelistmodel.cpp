@@ -26,7 +26,7 @@ void FrameListModel::setFilter(FrameFilter filter)
     refresh();
 }
 
-void FrameListModel::setSort(FrameSort sort)
+void FrameListModel::setFrameSort(FrameSort sort)
 {
     m_sort = sort;
     refresh();

@@ -22,9 +22,9 @@ public:
 
     void setStore(const ProjectStore *store); // nullptr closes
     void setFilter(FrameFilter filter);
-    void setSort(FrameSort sort);
+    void setFrameSort(FrameSort sort);
     FrameFilter filter() const { return m_filter; }
-    FrameSort sort() const { return m_sort; }
+    FrameSort frameSort() const { return m_sort; }
     void refresh();                  // re-runs the filter
     void refreshFrame(qint64 frameId); // re-reads one row after an edit
     QList<int> filterCounts() const;
