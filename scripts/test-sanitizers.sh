@@ -18,6 +18,8 @@ export QT_QPA_PLATFORM=offscreen
 # OpenCV's videoio leak on purpose at exit.
 export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+echo "== $(date +%T) sanitizer tests"
 ctest --test-dir "$build" --output-on-failure -j "$(nproc)" --timeout 900
 
+echo "== $(date +%T) fuzzing"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 scripts/fuzz.sh "$build" "${FUZZ_SECONDS:-60}"
