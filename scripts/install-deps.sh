@@ -9,7 +9,9 @@ packages=(
   qt6-tools-dev qt6-l10n-tools
   clang libclang-rt-14-dev
   dpkg-dev file appstream desktop-file-utils groff-base
+  strace
 )
+# strace: the export kill test stops the CLI at chosen file-system steps.
 # The tiny ONNX models in tests/data/onnx are committed; regenerating them needs python3-onnx
 # (see tests/data/onnx/make_tiny_models.py), which the build and the tests do not.
 missing=()

@@ -3,6 +3,7 @@
 #include "detection/arucoadapter.h"
 
 #include <QDir>
+#include <QDirIterator>
 #include <QFile>
 #include <QTest>
 #include <QtEndian>
@@ -30,6 +31,16 @@ QList<DemoFrame> makeDemo(const QString &dir, bool full, quint64 seed)
 }
 
 QString realDataDir() { return QStringLiteral(MARKERLABEL_TEST_DATA "/realdata"); }
+
+QStringList filesUnder(const QString &dir)
+{
+    QStringList files;
+    QDirIterator it(dir, QDir::Files | QDir::Hidden | QDir::System, QDirIterator::Subdirectories);
+    while (it.hasNext())
+        files << QDir(dir).relativeFilePath(it.next());
+    files.sort();
+    return files;
+}
 
 void writeBytes(const QString &path, const QByteArray &bytes)
 {

@@ -15,6 +15,8 @@ QList<DemoFrame> makeDemo(const QString &dir, bool full = false, quint64 seed = 
 
 QString realDataDir();
 void writeBytes(const QString &path, const QByteArray &bytes);
+// Every file below `dir` (hidden ones too), relative to it, sorted.
+QStringList filesUnder(const QString &dir);
 QByteArray encode(const cv::Mat &image, const char *extension);
 // A JPEG whose EXIF Orientation tag is `orientation` (1..8).
 QByteArray jpegWithExifOrientation(const cv::Mat &image, int orientation);

@@ -311,7 +311,7 @@ private slots:
         // Every labelled readable frame goes into a valid dataset; the failed ones stay out.
         const Run exported = cli({"export", "--project", path("corpus.mlproj"), "--out", path("corpus-set"), "--include", "all",
                                   "--include-flagged", "--split", "0.5,0.5,0"});
-        QVERIFY2(exported.code == 0, qPrintable(exported.out + exported.err));
+        QVERIFY2(exported.code == 0, qPrintable(exported.err + exported.out));
         int exportedImages = 0;
         for (const char *split : {"train", "val"})
             exportedImages += QDir(path("corpus-set/images/") + split).entryList(QDir::Files).size();
@@ -385,13 +385,80 @@ private slots:
             QVERIFY2(store.integrityCheck(&error), qPrintable(error));
         }
         const Run finished = cli(args);
-        QVERIFY2(finished.code == 0, qPrintable(finished.out + finished.err));
+        QVERIFY2(finished.code == 0, qPrintable(finished.err + finished.out));
         QVERIFY(finished.out.contains("dataset:"));
         QStringList clean = cli(QStringList(args).replaceInStrings(path("killed-set"), path("clean-set"))).code == 0
                                 ? QDir(path("clean-set/images/train")).entryList(QDir::Files)
                                 : QStringList{"clean export failed"};
         QCOMPARE(QDir(path("killed-set/images/train")).entryList(QDir::Files), clean);
         QCOMPARE(QDir(path("killed-set/labels/train")).entryList(QDir::Files).size(), clean.size());
+    }
+
+    // The same, at chosen steps instead of random moments: strace kills the export just before
+    // its n-th mkdir / unlink / rmdir / linkat (file commit) / rename / fdatasync, in an empty
+    // folder and over an earlier, different export. Whatever the step, the project stays sound and
+    // the next export without --force writes exactly the files of an uninterrupted one.
+    void exportKilledAtEachFileSystemStep_data()
+    {
+        QTest::addColumn<bool>("overEarlierExport");
+        QTest::addColumn<QString>("syscall");
+        QTest::addColumn<int>("n");
+        const QList<std::pair<const char *, QList<int>>> fresh{
+            {"mkdir", {4, 6, 9}}, {"linkat", {1, 3, 30}}, {"fdatasync", {30}}};
+        const QList<std::pair<const char *, QList<int>>> over{
+            {"unlink", {1, 100, 200}}, {"rmdir", {1}}, {"mkdir", {6}},
+            {"linkat", {1, 2, 40}},     {"rename", {1}}, {"fdatasync", {40}}};
+        for (const auto &[syscall, steps] : fresh)
+            for (int n : steps)
+                QTest::addRow("empty folder, %s #%d", syscall, n) << false << QString::fromLatin1(syscall) << n;
+        for (const auto &[syscall, steps] : over)
+            for (int n : steps)
+                QTest::addRow("over an earlier export, %s #%d", syscall, n) << true << QString::fromLatin1(syscall) << n;
+    }
+    void exportKilledAtEachFileSystemStep()
+    {
+        QFETCH(bool, overEarlierExport);
+        QFETCH(QString, syscall);
+        QFETCH(int, n);
+        QProcess probe;
+        probe.start(QStringLiteral("strace"), {"-f", "-qq", "-o", "/dev/null", "true"});
+        if (!probe.waitForFinished(30000) || probe.exitStatus() != QProcess::NormalExit || probe.exitCode() != 0)
+            QSKIP("strace cannot trace here (not installed, or ptrace is not allowed)");
+
+        const QStringList args{"export", "--project", path("demo.mlproj"), "--out", path("step-set"), "--include", "all",
+                               "--include-flagged", "--seed", "4"};
+        // Made once: an uninterrupted export's files, and an earlier export with augmented images
+        // (files the next export does not write) that each row starts from.
+        static QStringList cleanFiles;
+        if (cleanFiles.isEmpty()) {
+            const Run clean = cli(QStringList(args).replaceInStrings(path("step-set"), path("step-clean")));
+            QVERIFY2(clean.code == 0, qPrintable(clean.err));
+            cleanFiles = test::filesUnder(path("step-clean"));
+            QVERIFY(cleanFiles.size() > 50);
+            const Run earlier = cli(QStringList(args).replaceInStrings(path("step-set"), path("step-earlier")) << "--augment" << "1");
+            QVERIFY2(earlier.code == 0, qPrintable(earlier.err));
+            QVERIFY(test::filesUnder(path("step-earlier")).filter("_aug").size() > 10);
+        }
+        QVERIFY(QDir(path("step-set")).removeRecursively());
+        if (overEarlierExport)
+            QCOMPARE(QProcess::execute("cp", {"-a", path("step-earlier"), path("step-set")}), 0);
+
+        QProcess killed;
+        killed.start(QStringLiteral("strace"), QStringList{"-f", "-qq", "-o", "/dev/null", "-e", "trace=" + syscall, "-e",
+                                                           QStringLiteral("inject=%1:signal=KILL:when=%2").arg(syscall).arg(n),
+                                                           QStringLiteral(MARKERLABEL_CLI)}
+                                                   << args);
+        QVERIFY(killed.waitForFinished(120000));
+        QVERIFY2(killed.exitStatus() == QProcess::CrashExit, "the export ended before the step it was to be killed at");
+
+        ProjectStore store;
+        QString error;
+        QVERIFY2(store.open(path("demo.mlproj"), ProjectStore::OpenMode::OpenExisting, &error), qPrintable(error));
+        QVERIFY2(store.integrityCheck(&error), qPrintable(error));
+        store.close();
+        const Run again = cli(args);
+        QVERIFY2(again.code == 0, qPrintable(again.err));
+        QCOMPARE(test::filesUnder(path("step-set")), cleanFiles);
     }
 
     // A collection annotated as three shards and merged gives the same labels as one run, with

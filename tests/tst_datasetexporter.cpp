@@ -16,15 +16,6 @@
 using namespace markerlabel;
 
 namespace {
-QStringList filesUnder(const QString &dir)
-{
-    QStringList files;
-    QDirIterator it(dir, QDir::Files | QDir::System, QDirIterator::Subdirectories);
-    while (it.hasNext())
-        files << QDir(dir).relativeFilePath(it.next());
-    files.sort();
-    return files;
-}
 QByteArray hashOf(const QString &path)
 {
     QFile f(path);
@@ -72,7 +63,7 @@ private slots:
         QCOMPARE(classes.readAll().split('\n').first(), QByteArray("C-CS1-O"));
         // Each image has its label file; the manifest lists every file written.
         QStringList images, labels;
-        for (const QString &f : filesUnder(options.outDir)) {
+        for (const QString &f : test::filesUnder(options.outDir)) {
             if (f.startsWith("images/"))
                 images << f;
             if (f.startsWith("labels/"))
@@ -203,7 +194,7 @@ private slots:
         QString error;
         QVERIFY2(run(options, nullptr, nullptr, &error), qPrintable(error));
         int lines = 0;
-        for (const QString &f : filesUnder(options.outDir + "/labels")) {
+        for (const QString &f : test::filesUnder(options.outDir + "/labels")) {
             QFile file(options.outDir + "/labels/" + f);
             file.open(QIODevice::ReadOnly);
             for (const QByteArray &line : file.readAll().split('\n'))
@@ -223,7 +214,7 @@ private slots:
         ExportOptions options;
         options.outDir = newOut();
         QVERIFY(run(options));
-        const QStringList first = filesUnder(options.outDir);
+        const QStringList first = test::filesUnder(options.outDir);
         test::writeBytes(options.outDir + "/notes.txt", "mine");
         test::writeBytes(options.outDir + "/images/train/mine.md", "mine");
         test::writeBytes(options.outDir + "/labels/train.cache", "stale");
@@ -234,7 +225,7 @@ private slots:
         QVERIFY(session.setFrameState(gone.frame.id, ReviewState::Excluded));
         QString error;
         QVERIFY2(run(options, nullptr, nullptr, &error), qPrintable(error));
-        const QStringList second = filesUnder(options.outDir);
+        const QStringList second = test::filesUnder(options.outDir);
         QVERIFY(second.contains("notes.txt"));
         QVERIFY(second.contains("images/train/mine.md"));
         QVERIFY(!second.contains("labels/train.cache"));
@@ -253,10 +244,76 @@ private slots:
         QString error;
         QVERIFY(!run(options, nullptr, nullptr, &error));
         QVERIFY(error.contains("not empty"));
-        QCOMPARE(filesUnder(options.outDir), QStringList{"thesis.tex"});
+        QCOMPARE(test::filesUnder(options.outDir), QStringList{"thesis.tex"});
         options.force = true;
         QVERIFY(run(options, nullptr, nullptr, &error));
-        QVERIFY(filesUnder(options.outDir).contains("thesis.tex"));
+        QVERIFY(test::filesUnder(options.outDir).contains("thesis.tex"));
+    }
+
+    // Whenever an export could be killed, the folder's manifest lists every file in it, so the
+    // next export recognises the folder as its own and removes exactly what an earlier one wrote.
+    void aManifestCoversTheFolderAtEveryMoment()
+    {
+        ExportOptions options;
+        options.outDir = newOut();
+        options.augment = 2;
+        QVERIFY(run(options));
+        const QStringList augmented = test::filesUnder(options.outDir).filter("_aug");
+        QVERIFY(!augmented.isEmpty());
+        options.augment = 0;
+        const QString manifestPath = QDir(options.outDir).filePath(DatasetExporter::kManifest);
+        int ticks = 0;
+        QStringList uncovered;
+        bool oldFilesLeft = false;
+        const DatasetExporter::Progress check = [&](int, int) {
+            ++ticks;
+            QFile file(manifestPath);
+            if (!file.open(QIODevice::ReadOnly)) {
+                uncovered << "(no manifest)";
+                return true;
+            }
+            QStringList listed;
+            for (const QJsonValue &v : QJsonDocument::fromJson(file.readAll()).object().value("files").toArray())
+                listed << v.toString();
+            for (const QString &f : test::filesUnder(options.outDir))
+                if (f != QLatin1String(DatasetExporter::kManifest) && !listed.contains(f))
+                    uncovered << f;
+            for (const QString &f : augmented)
+                oldFilesLeft = oldFilesLeft || QFile::exists(QDir(options.outDir).filePath(f));
+            return true;
+        };
+        QString error;
+        QVERIFY2(DatasetExporter::exportProject(&m_store, options, nullptr, nullptr, &error, check), qPrintable(error));
+        QVERIFY(ticks > 10);
+        QVERIFY2(uncovered.isEmpty(), qPrintable(uncovered.join(", ")));
+        QVERIFY(!oldFilesLeft); // gone before the first new file is written
+        QVERIFY(test::filesUnder(options.outDir).filter("_aug").isEmpty());
+    }
+
+    // QSaveFile's temporary of the manifest (a kill during the first write, on a file system
+    // without O_TMPFILE) is ours; a look-alike of somebody else's file is not.
+    void saveFileLeftovers_data()
+    {
+        QTest::addColumn<QString>("entry");
+        QTest::addColumn<bool>("ours");
+        QTest::newRow("manifest temporary") << QStringLiteral("%1.Ab12Cd").arg(DatasetExporter::kManifest) << true;
+        QTest::newRow("data.yaml temporary") << QStringLiteral("data.yaml.x9Y8z7") << true;
+        QTest::newRow("foreign file") << QStringLiteral("notes.txt.Ab12Cd") << false;
+        QTest::newRow("longer suffix") << QStringLiteral("data.yaml.backup1") << false;
+    }
+    void saveFileLeftovers()
+    {
+        QFETCH(QString, entry);
+        QFETCH(bool, ours);
+        ExportOptions options;
+        options.outDir = newOut();
+        QDir().mkpath(options.outDir);
+        test::writeBytes(QDir(options.outDir).filePath(entry), "half written");
+        QString error;
+        QCOMPARE(run(options, nullptr, nullptr, &error), ours);
+        QCOMPARE(QFile::exists(QDir(options.outDir).filePath(entry)), !ours);
+        if (!ours)
+            QVERIFY(error.contains("not empty"));
     }
 
     void safeStems_data()
@@ -310,13 +367,13 @@ private slots:
         ExportOptions options;
         options.outDir = dir.filePath("out/ds");
         options.split.ratios = {0.5, 0.5, 0};
-        const QStringList before = filesUnder(dir.path());
+        const QStringList before = test::filesUnder(dir.path());
         QString error;
         QVERIFY2(DatasetExporter::exportProject(&store, options, nullptr, nullptr, &error), qPrintable(error));
         // Everything new is inside the dataset folder.
-        for (const QString &f : filesUnder(dir.path()))
+        for (const QString &f : test::filesUnder(dir.path()))
             QVERIFY2(before.contains(f) || f.startsWith("out/ds/"), qPrintable(f));
-        QCOMPARE(filesUnder(options.outDir).filter("images/").size(), 4);
+        QCOMPARE(test::filesUnder(options.outDir).filter("images/").size(), 4);
     }
 
     void linkModes_data()
@@ -392,10 +449,10 @@ private slots:
             labelledTrain += i.split == Split::Train && !i.labels.isEmpty();
         QCOMPARE(summary.augmented, 2 * labelledTrain);
         QCOMPARE(summary.blurred, labelledTrain);
-        const QStringList files = filesUnder(options.outDir + "/images/train");
+        const QStringList files = test::filesUnder(options.outDir + "/images/train");
         QCOMPARE(int(files.filter("_aug").size()), 2 * labelledTrain);
         QCOMPARE(int(files.filter("_blur").size()), labelledTrain);
-        QVERIFY(filesUnder(options.outDir + "/images/val").filter("_aug").isEmpty()); // only training images
+        QVERIFY(test::filesUnder(options.outDir + "/images/val").filter("_aug").isEmpty()); // only training images
         QCOMPARE(DatasetValidator::validate(options.outDir, YoloFormat::Detect), QStringList());
     }
 

@@ -15,6 +15,8 @@
 #include <QSaveFile>
 #include <QSet>
 
+#include <algorithm>
+
 #include <unistd.h>
 
 namespace markerlabel {
@@ -208,7 +210,22 @@ ExportPlan DatasetExporter::plan() const
 }
 
 namespace {
-bool prepareOutput(const ExportOptions &options, QString *error)
+// QSaveFile's temporary name for `name` (name.XXXXXX), left behind only by a kill mid-write where
+// the file system has no O_TMPFILE.
+bool isSaveFileLeftover(const QString &entry)
+{
+    for (const char *name : {DatasetExporter::kManifest, "data.yaml", "classes.txt"}) {
+        const QString base = QString::fromLatin1(name) + u'.';
+        if (entry.size() == base.size() + 6 && entry.startsWith(base))
+            return true;
+    }
+    return false;
+}
+
+// Makes `options.outDir` ready for the files in `planned`. From the first write on, the folder is
+// covered by a manifest: the new one lists the old export's files too until they are removed, so
+// a kill at any moment leaves a folder the next export recognises as its own and can clean.
+bool prepareOutput(const ExportOptions &options, const QStringList &planned, QString *error)
 {
     QDir out(options.outDir);
     if (QFileInfo(options.outDir).exists() && !QFileInfo(options.outDir).isDir()) {
@@ -220,31 +237,64 @@ bool prepareOutput(const ExportOptions &options, QString *error)
         return false;
     }
     const QString manifestPath = out.filePath(QString::fromLatin1(DatasetExporter::kManifest));
-    const bool empty = out.isEmpty(QDir::AllEntries | QDir::NoDotAndDotDot | QDir::Hidden | QDir::System);
+    const QStringList entries = out.entryList(QDir::AllEntries | QDir::NoDotAndDotDot | QDir::Hidden | QDir::System);
+    QStringList previous;
     if (QFile::exists(manifestPath)) {
-        // A previous export: remove exactly the files it wrote, then the folders it left empty.
         QFile file(manifestPath);
         if (!file.open(QIODevice::ReadOnly)) {
             *error = QStringLiteral("cannot read %1").arg(manifestPath);
             return false;
         }
-        const QJsonObject manifest = QJsonDocument::fromJson(file.readAll()).object();
-        for (const QJsonValue &v : manifest.value(QLatin1String("files")).toArray())
-            if (const std::optional<QString> path = inside(out, v.toString()); path && QFileInfo(*path).isFile())
-                QFile::remove(*path);
-        for (const char *sub : {"images/train", "images/val", "images/test", "labels/train", "labels/val", "labels/test",
-                                "images", "labels"})
-            out.rmdir(QString::fromLatin1(sub)); // only succeeds when empty
-        QFile::remove(manifestPath);
-    } else if (!empty && !options.force) {
-        *error = QStringLiteral("%1 is not empty and holds no earlier MarkerLabel export; choose another folder or use --force")
-                     .arg(options.outDir);
-        return false;
+        for (const QJsonValue &v : QJsonDocument::fromJson(file.readAll()).object().value(QLatin1String("files")).toArray())
+            previous << v.toString();
+    } else {
+        const bool onlyLeftovers = std::all_of(entries.cbegin(), entries.cend(), isSaveFileLeftover);
+        if (!onlyLeftovers && !options.force) {
+            *error = QStringLiteral("%1 is not empty and holds no earlier MarkerLabel export; choose another folder or use --force")
+                         .arg(options.outDir);
+            return false;
+        }
     }
+    QStringList covered = previous;
+    for (const QString &file : planned)
+        if (!covered.contains(file))
+            covered << file;
+    const QJsonObject manifest{{"tool", "MarkerLabel"}, {"complete", false}, {"files", QJsonArray::fromStringList(covered)}};
+    if (!writeText(manifestPath, QJsonDocument(manifest).toJson(), error))
+        return false;
+    // The previous export's files (exactly those), our own temporaries, then folders left empty.
+    for (const QString &relative : previous)
+        if (const std::optional<QString> path = inside(out, relative); path && QFileInfo(*path).isFile())
+            QFile::remove(*path);
+    for (const QString &entry : entries)
+        if (isSaveFileLeftover(entry))
+            QFile::remove(out.filePath(entry));
+    for (const char *sub : {"images/train", "images/val", "images/test", "labels/train", "labels/val", "labels/test",
+                            "images", "labels"})
+        out.rmdir(QString::fromLatin1(sub)); // only succeeds when empty
     // Ultralytics keys its label cache on file sizes and paths: a stale one would hide our labels.
     for (const QFileInfo &cache : QDir(out.filePath(QStringLiteral("labels"))).entryInfoList({QStringLiteral("*.cache")}, QDir::Files))
         QFile::remove(cache.absoluteFilePath());
     return true;
+}
+
+// Every file an export of `plan` may write, relative to its folder.
+QStringList plannedFiles(const ExportOptions &options, const ExportPlan &plan)
+{
+    QStringList planned{QStringLiteral("data.yaml"), QStringLiteral("classes.txt")};
+    for (const ExportItem &item : plan.items) {
+        planned << QStringLiteral("images/%1/%2.%3").arg(keyword(item.split), item.name, QFileInfo(item.source).suffix().toLower())
+                << QStringLiteral("labels/%1/%2.txt").arg(keyword(item.split), item.name);
+        if (item.split == Split::Train && !item.labels.isEmpty()) {
+            for (int k = 1; k <= options.augment; ++k)
+                planned << QStringLiteral("images/train/%1_aug%2.jpg").arg(item.name).arg(k)
+                        << QStringLiteral("labels/train/%1_aug%2.txt").arg(item.name).arg(k);
+            for (int k = 1; k <= options.blurSynthesis; ++k)
+                planned << QStringLiteral("images/train/%1_blur%2.jpg").arg(item.name).arg(k)
+                        << QStringLiteral("labels/train/%1_blur%2.txt").arg(item.name).arg(k);
+        }
+    }
+    return planned;
 }
 } // namespace
 
@@ -298,7 +348,7 @@ bool DatasetExporter::write(const ExportOptions &options, const ExportPlan &plan
     };
     if (plan.items.isEmpty())
         return failed(QStringLiteral("nothing to export: no frame qualifies (%1)").arg(summaryText(plan)));
-    if (!prepareOutput(options, &message))
+    if (!prepareOutput(options, plannedFiles(options, plan), &message))
         return failed(message);
     const QDir out(QFileInfo(options.outDir).absoluteFilePath());
     QStringList written;
@@ -338,27 +388,6 @@ bool DatasetExporter::write(const ExportOptions &options, const ExportPlan &plan
         written << relative;
         return true;
     };
-
-    // A manifest of everything this export may write comes first, so a re-export can remove the
-    // files of one that was interrupted.
-    {
-        QStringList planned{QStringLiteral("data.yaml"), QStringLiteral("classes.txt")};
-        for (const ExportItem &item : plan.items) {
-            planned << QStringLiteral("images/%1/%2.%3").arg(keyword(item.split), item.name, QFileInfo(item.source).suffix().toLower())
-                    << QStringLiteral("labels/%1/%2.txt").arg(keyword(item.split), item.name);
-            if (item.split == Split::Train && !item.labels.isEmpty()) {
-                for (int k = 1; k <= options.augment; ++k)
-                    planned << QStringLiteral("images/train/%1_aug%2.jpg").arg(item.name).arg(k)
-                            << QStringLiteral("labels/train/%1_aug%2.txt").arg(item.name).arg(k);
-                for (int k = 1; k <= options.blurSynthesis; ++k)
-                    planned << QStringLiteral("images/train/%1_blur%2.jpg").arg(item.name).arg(k)
-                            << QStringLiteral("labels/train/%1_blur%2.txt").arg(item.name).arg(k);
-            }
-        }
-        const QJsonObject manifest{{"tool", "MarkerLabel"}, {"complete", false}, {"files", QJsonArray::fromStringList(planned)}};
-        if (!writeText(out.filePath(QString::fromLatin1(kManifest)), QJsonDocument(manifest).toJson(), &message))
-            return failed(message);
-    }
 
     QHash<qint64, QString> &newSplits = s.newSplits;
     QSet<qint64> skippedFrames;
