@@ -33,19 +33,25 @@ std::optional<MotionEstimate> estimateMotion(const cv::Mat &gray, double minLeng
     cv::dft(logMagnitude, transformed, cv::DFT_COMPLEX_OUTPUT);
     cv::extractChannel(transformed, cepstrum, 0);
 
-    // The cepstrum is symmetric about the origin: half the disc around it is enough.
+    // Cepstrum at an offset from the origin; it is symmetric about the origin and periodic.
+    auto value = [&](int dx, int dy) {
+        if (dy < 0) {
+            dx = -dx;
+            dy = -dy;
+        }
+        return double(cepstrum.at<float>(dy % size.height, (dx + size.width) % size.width));
+    };
+    // By that symmetry half the disc around the origin is enough.
     double deepest = 0;
     cv::Point at;
     for (int dy = 0; dy <= reach; ++dy) {
-        const float *row = cepstrum.ptr<float>(dy);
         for (int dx = -reach; dx <= reach; ++dx) {
             if (dy == 0 && dx < 0)
                 continue;
             const double r = std::hypot(dx, dy);
             if (r < minLength || r > maxLength)
                 continue;
-            const double v = row[(dx + size.width) % size.width];
-            if (v < deepest) {
+            if (const double v = value(dx, dy); v < deepest) {
                 deepest = v;
                 at = cv::Point(dx, dy);
             }
@@ -53,13 +59,6 @@ std::optional<MotionEstimate> estimateMotion(const cv::Mat &gray, double minLeng
     }
     if (deepest >= 0)
         return std::nullopt;
-    auto value = [&](int dx, int dy) {
-        if (dy < 0) { // symmetric about the origin
-            dx = -dx;
-            dy = -dy;
-        }
-        return double(cepstrum.at<float>(dy % size.height, (dx + size.width) % size.width));
-    };
     // Sub-pixel peak, a parabola through the neighbours in x and in y: at 8 px a whole pixel is
     // 7 degrees of direction.
     auto offset = [](double before, double centre, double after) {
