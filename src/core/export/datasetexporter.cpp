@@ -256,8 +256,9 @@ bool prepareOutput(const ExportOptions &options, const QStringList &planned, QSt
         }
     }
     QStringList covered = previous;
+    const QSet<QString> known(previous.cbegin(), previous.cend()); // tens of thousands of names
     for (const QString &file : planned)
-        if (!covered.contains(file))
+        if (!known.contains(file))
             covered << file;
     const QJsonObject manifest{{"tool", "MarkerLabel"}, {"complete", false}, {"files", QJsonArray::fromStringList(covered)}};
     if (!writeText(manifestPath, QJsonDocument(manifest).toJson(), error))
