@@ -45,6 +45,7 @@ class TestCliApp : public QObject
 private:
     QTemporaryDir m_dir;
     QString path(const QString &name) const { return m_dir.filePath(name); }
+    QStringList m_uninterruptedExportFiles; // exportKilledAtEachFileSystemStep's reference
 
 private slots:
     void initTestCase()
@@ -429,7 +430,7 @@ private slots:
                                "--include-flagged", "--seed", "4"};
         // Made once: an uninterrupted export's files, and an earlier export with augmented images
         // (files the next export does not write) that each row starts from.
-        static QStringList cleanFiles;
+        QStringList &cleanFiles = m_uninterruptedExportFiles;
         if (cleanFiles.isEmpty()) {
             const Run clean = cli(QStringList(args).replaceInStrings(path("step-set"), path("step-clean")));
             QVERIFY2(clean.code == 0, qPrintable(clean.err));
