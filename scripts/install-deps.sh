@@ -3,13 +3,13 @@
 set -euo pipefail
 packages=(
   cmake ninja-build g++ pkg-config
-  qt6-base-dev qt6-charts-dev qt6-svg-dev libqt6sql6-sqlite libgl-dev
+  qt6-base-dev qt6-charts-dev qt6-svg-dev libqt6sql6-sqlite libgl-dev libqt6opengl6-dev
   libopencv-dev libopencv-contrib-dev
   xvfb xauth
   qt6-tools-dev qt6-l10n-tools
   clang libclang-rt-14-dev
   dpkg-dev file appstream desktop-file-utils groff-base
-  strace
+  strace libyaml-cpp-dev
 )
 # strace: the export kill test stops the CLI at chosen file-system steps.
 # The tiny ONNX models in tests/data/onnx are committed; regenerating them needs python3-onnx

@@ -396,7 +396,7 @@ private slots:
     }
 
     // The same, at chosen steps instead of random moments: strace kills the export just before
-    // its n-th mkdir / unlink / rmdir / linkat (file commit) / rename / fdatasync, in an empty
+    // its n-th mkdirat / unlinkat / copy_file_range (an image) / renameat / fdatasync, in an empty
     // folder and over an earlier, different export. Whatever the step, the project stays sound and
     // the next export without --force writes exactly the files of an uninterrupted one.
     void exportKilledAtEachFileSystemStep_data()
@@ -404,11 +404,13 @@ private slots:
         QTest::addColumn<bool>("overEarlierExport");
         QTest::addColumn<QString>("syscall");
         QTest::addColumn<int>("n");
+        // The export writes through directory descriptors: mkdirat, copy_file_range (an image),
+        // unlinkat (files and empty folders), renameat (manifest, data.yaml, classes.txt).
         const QList<std::pair<const char *, QList<int>>> fresh{
-            {"mkdir", {4, 6, 9}}, {"linkat", {1, 3, 30}}, {"fdatasync", {30}}};
+            {"mkdirat", {1, 4, 8}}, {"copy_file_range", {1, 3, 30}}, {"renameat", {1, 3}}, {"fdatasync", {2}}};
         const QList<std::pair<const char *, QList<int>>> over{
-            {"unlink", {1, 100, 200}}, {"rmdir", {1}}, {"mkdir", {6}},
-            {"linkat", {1, 2, 40}},     {"rename", {1}}, {"fdatasync", {40}}};
+            {"unlinkat", {1, 100, 200}}, {"mkdirat", {6}}, {"copy_file_range", {1, 2, 40}},
+            {"renameat", {1, 2, 4}},     {"fdatasync", {3}}};
         for (const auto &[syscall, steps] : fresh)
             for (int n : steps)
                 QTest::addRow("empty folder, %s #%d", syscall, n) << false << QString::fromLatin1(syscall) << n;

@@ -5,6 +5,7 @@
 #include "demo/demogenerator.h"
 #include "export/datasetexporter.h"
 #include "export/yoloimporter.h"
+#include "files/outputguard.h"
 #include "evaluation/sweepplot.h"
 #include "evaluation/sweeprunner.h"
 #include "detection/framedetector.h"
@@ -18,6 +19,7 @@
 #include <QCommandLineParser>
 #include <QCoreApplication>
 #include <QDir>
+#include <QFileInfo>
 #include <QEventLoop>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -78,6 +80,27 @@ int parse(QCommandLineParser &parser, const QString &command, const QString &des
         return kOk;
     }
     return -1;
+}
+
+// What a command must never write over: the project, its inputs, its frames.
+ProtectedFiles protectedFilesOf(const ProjectStore &store, const QStringList &inputs = {})
+{
+    ProtectedFiles files{store.filePath(), inputs, {}};
+    for (const Frame &f : store.frames())
+        files.frames << store.absolutePath(f.path);
+    return files;
+}
+
+// A project this command created and then put nothing into is removed again: a failed command
+// must not leave an empty project behind that looks like a result.
+void discardIfEmptyAndNew(ProjectStore &store, bool existedBefore)
+{
+    if (existedBefore || !store.isOpen() || store.frameCount() > 0)
+        return;
+    const QString file = store.filePath();
+    store.close();
+    for (const char *suffix : {"", "-wal", "-shm", "-journal"})
+        QFile::remove(file + QLatin1String(suffix));
 }
 
 void printSummary(const ProjectStore &store)
@@ -218,6 +241,12 @@ int runAnnotate(const QStringList &args)
         printErr(QStringLiteral("markerlabel-cli annotate: %1").arg(error));
         return kInputsFailed;
     }
+    // Before any work: a report over the project or an input would destroy what it reports on.
+    if (parser.isSet(report)
+        && !OutputGuard::checkFile(parser.value(report), {store.filePath(), parser.positionalArguments(), {}}, &error)) {
+        printErr(QStringLiteral("markerlabel-cli annotate: %1").arg(error));
+        return kUsage;
+    }
     if (!markers)
         markers = store.markerSet();
     if (!markers)
@@ -250,6 +279,7 @@ int runAnnotate(const QStringList &args)
         importOptions.every = everyN;
         importOptions.framesDir = store.framesDir();
         importOptions.skipDir = store.framesDir();
+        importOptions.videoFolders = store.videoFrameFolders();
         importOptions.shardIndex = slice.index;
         importOptions.shardCount = slice.count;
         if (parser.isSet(shard)
@@ -268,6 +298,8 @@ int runAnnotate(const QStringList &args)
             printErr(QStringLiteral("%1: %2").arg(p.file, p.message));
             problems.append({p.file, p.message});
         }
+        for (const QString &note : imported.notes)
+            printErr(note);
         if (store.addFrames(imported.frames, &error) == 0 && !imported.frames.isEmpty() && !error.isEmpty()) {
             printErr(QStringLiteral("markerlabel-cli annotate: cannot add frames to %1: %2").arg(store.filePath(), error));
             return kInputsFailed;
@@ -301,7 +333,9 @@ int runAnnotate(const QStringList &args)
         printErr(QStringLiteral("markerlabel-cli annotate: writing %1 failed: %2").arg(store.filePath(), summary.storeError));
         return kInputsFailed;
     }
-    if (parser.isSet(report) && !ReportWriter::write(ReportWriter::build(store, problems), parser.value(report), &error)) {
+    if (parser.isSet(report)
+        && (!OutputGuard::checkFile(parser.value(report), protectedFilesOf(store, parser.positionalArguments()), &error)
+            || !ReportWriter::write(ReportWriter::build(store, problems), parser.value(report), &error))) {
         printErr(QStringLiteral("markerlabel-cli annotate: %1").arg(error));
         return kInputsFailed;
     }
@@ -336,6 +370,7 @@ int runMerge(const QStringList &args)
         return usageError(cmd, QStringLiteral("give at least one PART project"));
     ProjectStore store;
     QString error;
+    const bool existed = QFileInfo::exists(parser.value(project));
     if (!store.open(parser.value(project), ProjectStore::OpenMode::CreateIfMissing, &error)) {
         printErr(QStringLiteral("markerlabel-cli merge: %1").arg(error));
         return kInputsFailed;
@@ -368,6 +403,10 @@ int runMerge(const QStringList &args)
         printErr(QStringLiteral("markerlabel-cli merge: shards missing: %1").arg(missing.join(QStringLiteral(", "))));
         ++failures;
     }
+    if (failures == parser.positionalArguments().size()) {
+        discardIfEmptyAndNew(store, existed);
+        return kInputsFailed;
+    }
     // Sequences and suggestions may cross shard boundaries: found once over the whole project.
     if (!store.setSequences(SequenceBuilder::build(store.signatures()))) {
         printErr(QStringLiteral("markerlabel-cli merge: cannot write %1: %2").arg(store.filePath(), store.lastError()));
@@ -398,6 +437,7 @@ int runReport(const QStringList &args)
     ProjectStore store;
     QString error;
     if (!store.open(parser.value(project), ProjectStore::OpenMode::OpenExisting, &error)
+        || !OutputGuard::checkFile(parser.value(out), protectedFilesOf(store), &error)
         || !ReportWriter::write(ReportWriter::build(store), parser.value(out), &error)) {
         printErr(QStringLiteral("markerlabel-cli report: %1").arg(error));
         return kInputsFailed;
@@ -601,17 +641,22 @@ int runImportYolo(const QStringList &args)
         return usageError(cmd, QStringLiteral("give one DIR and --project FILE"));
     ProjectStore store;
     QString error;
+    const bool existed = QFileInfo::exists(parser.value(project));
     if (!store.open(parser.value(project), ProjectStore::OpenMode::CreateIfMissing, &error)) {
         printErr(QStringLiteral("markerlabel-cli import-yolo: %1").arg(error));
         return kInputsFailed;
     }
     YoloImportSummary summary;
-    if (!YoloImporter::import(&store, parser.positionalArguments().first(), &summary, &error)) {
+    if (!YoloImporter::import(&store, parser.positionalArguments().first(), &summary, &error, [] { return !interrupted.load(); })) {
         printErr(QStringLiteral("markerlabel-cli import-yolo: %1").arg(error));
+        discardIfEmptyAndNew(store, existed);
         return kInputsFailed;
     }
+    discardIfEmptyAndNew(store, existed);
     for (const QString &p : summary.problems)
         printErr(p);
+    for (const QString &note : summary.notes)
+        printErr(note);
     printOut(QStringLiteral("imported %1 frames (%2 labels, %3 backgrounds); %4 were already in the project; %5 skipped")
                  .arg(summary.frames)
                  .arg(summary.labels)
@@ -694,6 +739,16 @@ int runSweep(const QStringList &args)
         printErr(p);
     if (!ok) {
         printErr(QStringLiteral("markerlabel-cli sweep: %1").arg(error));
+        return kInputsFailed;
+    }
+    for (const char *name : {"sweep.csv", "sweep.json", "recognition.png", "recognition.svg", "misidentification.png",
+                             "misidentification.svg"})
+        if (!OutputGuard::checkFile(QDir(parser.value(out)).filePath(QString::fromLatin1(name)), protectedFilesOf(store), &error)) {
+            printErr(QStringLiteral("markerlabel-cli sweep: %1").arg(error));
+            return kInputsFailed;
+        }
+    if (QFileInfo(parser.value(out)).exists() && !QFileInfo(parser.value(out)).isDir()) {
+        printErr(QStringLiteral("markerlabel-cli sweep: --out %1 is a file, not a folder").arg(parser.value(out)));
         return kInputsFailed;
     }
     if (!Sweep::write(result, parser.value(out), &error) || !SweepPlot::writeAll(result, parser.value(out), &error)) {
@@ -818,7 +873,7 @@ QString manPage()
         ".SH ENVIRONMENT\n"
         ".TP\n.B QT_QPA_PLATFORM\nQt platform plugin; \\fBoffscreen\\fR unless set, so no display is needed.\n"
         ".SH FILES\n"
-        ".TP\n.I PROJECT.mlproj\nThe project (SQLite); \\fIPROJECT.mlproj.lock\\fR keeps a second process out, "
+        ".TP\n.I PROJECT.mlproj\nThe project (SQLite); a lock on the file itself (not on its name) keeps a second writing process out, "
         "\\fIPROJECT.mlproj.frames/\\fR holds frames extracted from videos.\n"
         ".SH SEE ALSO\n\\fBmarkerlabel\\fR(1), the user guide in /usr/share/doc/markerlabel.\n")
                 .arg(roffEscape(QLatin1String(exitCodes)));

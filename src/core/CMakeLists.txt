@@ -23,6 +23,10 @@ qt_add_library(markerlabel_core STATIC
     export/datasetsplitter.h export/datasetsplitter.cpp
     export/augmenter.h export/augmenter.cpp
     export/datasetvalidator.h export/datasetvalidator.cpp
+    files/outputfolder.h files/outputfolder.cpp
+    files/filelock.h files/filelock.cpp
+    files/outputguard.h files/outputguard.cpp
+    export/exportmanifest.h export/exportmanifest.cpp
     export/datasetexporter.h export/datasetexporter.cpp
     export/yoloimporter.h export/yoloimporter.cpp
     evaluation/matching.h evaluation/matching.cpp

@@ -348,6 +348,7 @@ void MainWindow::importAndAnnotate(const QStringList &inputs)
     ImportOptions options;
     options.framesDir = m_store.framesDir();
     options.skipDir = m_store.framesDir();
+    options.videoFolders = m_store.videoFrameFolders();
     m_importCancel = std::make_shared<std::atomic<bool>>(false);
     auto cancel = m_importCancel;
     m_busy = true;

@@ -5,6 +5,8 @@
 #include "media/blur.h"
 
 #include <QDir>
+
+#include <algorithm>
 #include <QFile>
 #include <QJsonArray>
 #include <QJsonDocument>
@@ -257,6 +259,18 @@ QList<DemoFrame> DemoGenerator::generate(const QString &dir, const DemoOptions &
         return QList<DemoFrame>();
     };
     const QDir root(dir);
+    // Only an empty folder or an earlier demo is written into: the demo's names (IMG_0001.jpg,
+    // ground_truth.json) are common enough to be a user's own files.
+    const QStringList entries = root.entryList(QDir::AllEntries | QDir::NoDotAndDotDot | QDir::Hidden | QDir::System);
+    if (!entries.isEmpty()) {
+        const QStringList ours{QStringLiteral("stills"), QStringLiteral("sequence_a"), QStringLiteral("sequence_b"),
+                               QStringLiteral("ground_truth.json")};
+        QString why;
+        const bool earlierDemo = std::all_of(entries.cbegin(), entries.cend(), [&](const QString &e) { return ours.contains(e); })
+                                 && !readGroundTruth(dir, &why).isEmpty();
+        if (!earlierDemo)
+            return failed(QStringLiteral("%1 is not empty and holds no earlier demo set; choose an empty or new folder").arg(dir));
+    }
     for (const char *sub : {"stills", "sequence_a", "sequence_b"})
         if (!QDir().mkpath(root.filePath(QString::fromLatin1(sub))))
             return failed(QStringLiteral("cannot create %1").arg(root.filePath(QString::fromLatin1(sub))));

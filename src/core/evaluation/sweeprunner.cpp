@@ -158,13 +158,13 @@ bool SweepRunner::run(ProjectStore *store, const SweepRequest &request, SweepRes
     QSet<QString> exportTest;
     QMap<int, QString> exportNames;
     if (request.frames == SweepFrames::Export) {
-        QFile manifest(QDir(request.exportDir).filePath(QString::fromLatin1(DatasetExporter::kManifest)));
-        if (!manifest.open(QIODevice::ReadOnly))
-            return fail(QStringLiteral("%1 is not a MarkerLabel export (no %2)").arg(request.exportDir, manifest.fileName()));
-        for (const QJsonValue &v : QJsonDocument::fromJson(manifest.readAll()).object().value(QLatin1String("images")).toArray())
-            if (v.toObject().value(QLatin1String("split")).toString() == QLatin1String("test")
-                && !v.toObject().contains(QLatin1String("augmentation")))
-                exportTest.insert(v.toObject().value(QLatin1String("frame")).toString());
+        QString why;
+        const std::optional<ExportManifest> manifest = ExportManifest::read(request.exportDir, &why);
+        if (!manifest)
+            return fail(why);
+        for (const ManifestImage &image : manifest->images)
+            if (image.split == QLatin1String("test") && image.augmentation.isEmpty())
+                exportTest.insert(image.frame);
         QFile yaml(QDir(request.exportDir).filePath(QStringLiteral("data.yaml")));
         if (yaml.open(QIODevice::ReadOnly))
             if (auto parsed = YoloFormatIo::readDataYaml(QString::fromUtf8(yaml.readAll()), nullptr))

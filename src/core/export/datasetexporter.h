@@ -2,6 +2,7 @@
 
 #include "export/augmenter.h"
 #include "export/datasetsplitter.h"
+#include "export/exportmanifest.h"
 #include "export/yoloformat.h"
 #include "project/projectstore.h"
 
@@ -50,6 +51,7 @@ struct ExportPlan {
     SplitResult split;
     MarkerSet markers;
     int labels = 0;
+    QStringList protectedPaths; // every frame's image: an export never writes where these are
 };
 
 struct ExportSummary {
@@ -63,6 +65,9 @@ struct ExportSummary {
     // Frames left out while writing because their image is gone or no longer an image since it
     // was annotated ("file: reason"); the rest is written and validated without them.
     QStringList skipped;
+    QStringList renamed; // "planned -> written" where a file that is not the export's had the name
+    QStringList kept;    // the earlier export's files left in place because they changed since
+    QStringList foreign; // validation problems of files the export did not write
     bool cancelled = false;
     QHash<qint64, QString> newSplits; // frames whose split the project should remember
 };
@@ -77,7 +82,7 @@ class DatasetExporter
 public:
     using Progress = std::function<bool(int done, int total)>; // false cancels
 
-    static constexpr auto kManifest = "markerlabel-manifest.json";
+    static constexpr auto kManifest = ExportManifest::kFileName;
 
     DatasetExporter(const ProjectStore *store, ExportOptions options);
     ExportPlan plan() const;

@@ -115,6 +115,10 @@ std::optional<YoloLabel> YoloFormatIo::parseLine(const QString &line, QSize size
         for (int i = 0; i < 4; ++i)
             label.corners[i] = QPointF(v[first + i * stride] * w, v[first + i * stride + 1] * h);
     }
+    // A box without area labels nothing; written back it would become "0 0 0 0 0".
+    const QRectF extent = boundingBox(label.corners);
+    if (!(extent.width() > 0) || !(extent.height() > 0))
+        return fail(QStringLiteral("the box has zero width or height"));
     if (format)
         *format = kind;
     return label;
@@ -126,7 +130,8 @@ QString YoloFormatIo::writeDataYaml(const DataYaml &yaml, const QStringList &hea
     for (const QString &c : headerComments)
         lines << QStringLiteral("# ") + c;
     auto quoted = [](QString s) { return u'\'' + s.replace(u'\'', QStringLiteral("''")) + u'\''; };
-    lines << QStringLiteral("path: %1").arg(quoted(yaml.path));
+    if (!yaml.path.isEmpty())
+        lines << QStringLiteral("path: %1").arg(quoted(yaml.path));
     for (const char *split : {"train", "val", "test"}) {
         const QString key = QString::fromLatin1(split);
         if (!yaml.splits.contains(key))

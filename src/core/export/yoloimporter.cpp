@@ -10,6 +10,7 @@
 #include <QFile>
 #include <QImageIOHandler>
 #include <QImageReader>
+#include <QSet>
 
 namespace markerlabel {
 
@@ -25,7 +26,170 @@ QSize orientedSize(const QString &path)
 }
 } // namespace
 
-bool YoloImporter::import(ProjectStore *store, const QString &datasetDir, YoloImportSummary *summary, QString *error)
+namespace {
+// A split entry as Ultralytics resolves it: relative to the dataset root; a "../" that leads
+// nowhere is tried without it (Roboflow writes "../train/images" beside train/).
+QString resolveSplit(const QDir &base, const QString &entry)
+{
+    const QString direct = QDir::cleanPath(base.absoluteFilePath(entry));
+    if (QFileInfo::exists(direct) || !entry.startsWith(QLatin1String("../")))
+        return direct;
+    return QDir::cleanPath(base.absoluteFilePath(entry.mid(3)));
+}
+
+// The images of one split entry: a folder (walked) or a .txt list of image paths.
+QStringList imagesOf(const QString &entry, QStringList *problems)
+{
+    QStringList images;
+    const QFileInfo info(entry);
+    if (info.isFile() && entry.endsWith(QLatin1String(".txt"), Qt::CaseInsensitive)) {
+        QFile list(entry);
+        if (info.size() > YoloImporter::kMaxLabelFileBytes || !list.open(QIODevice::ReadOnly)) {
+            *problems << QStringLiteral("%1: cannot read the image list").arg(entry);
+            return images;
+        }
+        const QDir parent = info.absoluteDir();
+        for (const QByteArray &raw : list.readAll().split('\n'))
+            if (const QString line = QString::fromUtf8(raw).trimmed(); !line.isEmpty())
+                images << QDir::cleanPath(parent.absoluteFilePath(line));
+        return images;
+    }
+    QDirIterator it(entry, QDir::Files | QDir::System, QDirIterator::Subdirectories);
+    while (it.hasNext()) {
+        const QString path = it.next();
+        if (hasImageSuffix(path))
+            images << path;
+    }
+    naturalSort(images);
+    return images;
+}
+
+// Label path as Ultralytics derives it: the last /images/ becomes /labels/, the suffix .txt.
+QString labelPathOf(const QString &image)
+{
+    const qsizetype at = image.lastIndexOf(QLatin1String("/images/"));
+    if (at < 0)
+        return {};
+    return QDir::cleanPath(image.left(at) + QStringLiteral("/labels/") + image.mid(at + 8)).section(u'.', 0, -2)
+           + QStringLiteral(".txt");
+}
+
+enum class LabelRead { Ok, Missing, Bad };
+
+// Reads one label file into labels; a bad line names the file and line.
+LabelRead readLabels(const QString &labelPath, QSize size, const QHash<int, MarkerClass> &classes, QList<Label> *labels,
+                     YoloImportSummary &s)
+{
+    const QFileInfo info(labelPath);
+    if (labelPath.isEmpty() || (!info.exists() && !info.isSymLink()))
+        return LabelRead::Missing;
+    if (!info.isFile()) {
+        s.problems << QStringLiteral("%1: not a regular file (a FIFO, device or broken link); frame skipped").arg(labelPath);
+        return LabelRead::Bad;
+    }
+    if (info.size() > YoloImporter::kMaxLabelFileBytes) {
+        s.problems << QStringLiteral("%1: %2 MB, more than a label file may have (%3 MB); frame skipped")
+                          .arg(labelPath)
+                          .arg(info.size() >> 20)
+                          .arg(YoloImporter::kMaxLabelFileBytes >> 20);
+        return LabelRead::Bad;
+    }
+    QFile file(labelPath);
+    if (!file.open(QIODevice::ReadOnly)) {
+        s.problems << QStringLiteral("%1: cannot read (%2); frame skipped").arg(labelPath, file.errorString());
+        return LabelRead::Bad;
+    }
+    QSet<QString> seen;
+    int lineNumber = 0;
+    for (const QByteArray &raw : file.readAll().split('\n')) {
+        ++lineNumber;
+        const QString line = QString::fromUtf8(raw).simplified();
+        if (line.isEmpty())
+            continue;
+        if (seen.contains(line)) { // Ultralytics drops duplicate rows too
+            ++s.duplicateLines;
+            continue;
+        }
+        seen.insert(line);
+        QString message;
+        const std::optional<YoloLabel> parsed = YoloFormatIo::parseLine(line, size, &message);
+        if (!parsed || !classes.contains(parsed->classIndex)) {
+            s.problems << QStringLiteral("%1 line %2: %3; frame skipped")
+                              .arg(labelPath)
+                              .arg(lineNumber)
+                              .arg(parsed ? QStringLiteral("class %1 is not in the class names").arg(parsed->classIndex) : message);
+            return LabelRead::Bad; // the frame is skipped whole, so no marker in it goes unlabelled
+        }
+        Label l;
+        l.markerId = classes.value(parsed->classIndex).markerId;
+        l.classIndex = classes.value(parsed->classIndex).classIndex;
+        l.corners = parsed->corners;
+        l.box = boundingBox(l.corners);
+        l.source = LabelSource::Manual;
+        l.status = LabelStatus::Accepted;
+        l.pass = QStringLiteral("import");
+        labels->append(l);
+    }
+    return LabelRead::Ok;
+}
+
+std::optional<YoloFormatIo::DataYaml> readDatasetDescription(const QDir &root, QDir *base, YoloImportSummary &s,
+                                                             QString *error)
+{
+    YoloFormatIo::DataYaml yaml;
+    const QString yamlPath = root.filePath(QStringLiteral("data.yaml"));
+    *base = root;
+    if (QFileInfo::exists(yamlPath)) {
+        QFile file(yamlPath);
+        if (!QFileInfo(yamlPath).isFile() || QFileInfo(yamlPath).size() > YoloImporter::kMaxLabelFileBytes
+            || !file.open(QIODevice::ReadOnly)) {
+            *error = QStringLiteral("cannot read %1 (not a regular file of at most 16 MB)").arg(yamlPath);
+            return std::nullopt;
+        }
+        QString message;
+        const std::optional<YoloFormatIo::DataYaml> parsed = YoloFormatIo::readDataYaml(QString::fromUtf8(file.readAll()), &message);
+        if (!parsed) {
+            *error = QStringLiteral("%1: %2").arg(yamlPath, message);
+            return std::nullopt;
+        }
+        yaml = *parsed;
+        // The folder data.yaml is in wins when its splits are there: a copied and edited dataset
+        // must not silently import the original that `path:` still names.
+        auto splitsThere = [&](const QDir &dir) {
+            for (auto it = yaml.splits.cbegin(); it != yaml.splits.cend(); ++it)
+                for (const QString &entry : it.value())
+                    if (QFileInfo::exists(resolveSplit(dir, entry)))
+                        return true;
+            return false;
+        };
+        if (!yaml.path.isEmpty() && !splitsThere(root)) {
+            const QDir named(root.absoluteFilePath(yaml.path));
+            if (named.exists() && splitsThere(named)) {
+                *base = named;
+                s.notes << QStringLiteral("%1: the splits were read from %2, the folder its 'path:' names")
+                               .arg(yamlPath, named.absolutePath());
+            }
+        }
+    } else {
+        QFile file(root.filePath(QStringLiteral("classes.txt")));
+        if (!QFileInfo(file.fileName()).isFile() || !file.open(QIODevice::ReadOnly)) {
+            *error = QStringLiteral("%1 has neither data.yaml nor classes.txt").arg(root.path());
+            return std::nullopt;
+        }
+        int index = 0;
+        for (const QByteArray &line : file.read(YoloImporter::kMaxLabelFileBytes).split('\n'))
+            if (!line.trimmed().isEmpty())
+                yaml.names.insert(index++, QString::fromUtf8(line.trimmed()));
+        for (const char *split : {"train", "val", "test"})
+            if (root.exists(QStringLiteral("images/") + QString::fromLatin1(split)))
+                yaml.splits.insert(QString::fromLatin1(split), {QStringLiteral("images/") + QString::fromLatin1(split)});
+    }
+    return yaml;
+}
+} // namespace
+
+bool YoloImporter::import(ProjectStore *store, const QString &datasetDir, YoloImportSummary *summary, QString *error,
+                          const std::function<bool()> &keepGoing)
 {
     YoloImportSummary local;
     YoloImportSummary &s = summary ? *summary : local;
@@ -37,39 +201,17 @@ bool YoloImporter::import(ProjectStore *store, const QString &datasetDir, YoloIm
     const QDir root(datasetDir);
     if (!root.exists())
         return fail(QStringLiteral("%1 does not exist").arg(datasetDir));
-
-    // Class names and splits from data.yaml, else classes.txt with the usual folders.
-    YoloFormatIo::DataYaml yaml;
-    const QString yamlPath = root.filePath(QStringLiteral("data.yaml"));
-    QDir base = root;
-    if (QFile::exists(yamlPath)) {
-        QFile file(yamlPath);
-        if (!file.open(QIODevice::ReadOnly))
-            return fail(QStringLiteral("cannot read %1").arg(yamlPath));
-        QString message;
-        const std::optional<YoloFormatIo::DataYaml> parsed = YoloFormatIo::readDataYaml(QString::fromUtf8(file.readAll()), &message);
-        if (!parsed)
-            return fail(QStringLiteral("%1: %2").arg(yamlPath, message));
-        yaml = *parsed;
-        // `path` may point to where the dataset was made; the folder it is in now wins if that is gone.
-        if (!yaml.path.isEmpty() && QDir(root.absoluteFilePath(yaml.path)).exists())
-            base = QDir(root.absoluteFilePath(yaml.path));
-    } else {
-        QFile file(root.filePath(QStringLiteral("classes.txt")));
-        if (!file.open(QIODevice::ReadOnly))
-            return fail(QStringLiteral("%1 has neither data.yaml nor classes.txt").arg(datasetDir));
-        int index = 0;
-        for (const QByteArray &line : file.readAll().split('\n'))
-            if (!line.trimmed().isEmpty())
-                yaml.names.insert(index++, QString::fromUtf8(line.trimmed()));
-        for (const char *split : {"train", "val", "test"})
-            if (root.exists(QStringLiteral("images/") + QString::fromLatin1(split)))
-                yaml.splits.insert(QString::fromLatin1(split), {QStringLiteral("images/") + QString::fromLatin1(split)});
-    }
+    QDir base;
+    QString message;
+    const std::optional<YoloFormatIo::DataYaml> description = readDatasetDescription(root, &base, s, &message);
+    if (!description)
+        return fail(message);
+    const YoloFormatIo::DataYaml &yaml = *description;
+    if (yaml.splits.isEmpty())
+        return fail(QStringLiteral("%1 names no split (train, val or test) and has no images/train, images/val or images/test")
+                        .arg(datasetDir));
 
     const MarkerSet markers = store->markerSet().value_or(*MarkerSet::preset(QStringLiteral("rcll")));
-    if (!store->markerSet())
-        store->setMarkerSet(markers);
     QHash<int, MarkerClass> classes; // dataset class index -> project class
     for (auto it = yaml.names.cbegin(); it != yaml.names.cend(); ++it) {
         bool isNumber = false;
@@ -81,24 +223,33 @@ bool YoloImporter::import(ProjectStore *store, const QString &datasetDir, YoloIm
                             .arg(it.value(), datasetDir));
         classes.insert(it.key(), *cls);
     }
+    if (!store->markerSet())
+        store->setMarkerSet(markers);
 
     QSet<QString> known;
     for (const Frame &f : store->frames())
         known.insert(store->absolutePath(f.path));
+    int foundFolders = 0;
     for (auto split = yaml.splits.cbegin(); split != yaml.splits.cend(); ++split) {
         for (const QString &entry : split.value()) {
-            const QString imagesDir = base.absoluteFilePath(entry);
-            QStringList images;
-            QDirIterator it(imagesDir, QDir::Files, QDirIterator::Subdirectories);
-            while (it.hasNext()) {
-                const QString path = it.next();
-                if (hasImageSuffix(path))
-                    images << path;
+            const QString imagesDir = resolveSplit(base, entry);
+            if (!QFileInfo::exists(imagesDir)) {
+                s.problems << QStringLiteral("%1: the %2 split's folder does not exist (from '%3' in %4)")
+                                  .arg(imagesDir, split.key(), entry, datasetDir);
+                continue;
             }
-            naturalSort(images);
-            for (const QString &image : images) {
+            ++foundFolders;
+            int withLabels = 0, images = 0;
+            for (const QString &image : imagesOf(imagesDir, &s.problems)) {
+                if (keepGoing && !keepGoing())
+                    return fail(QStringLiteral("interrupted after %1 frames; run again to import the rest").arg(s.frames));
                 if (known.contains(QDir::cleanPath(image))) {
                     ++s.alreadyInProject;
+                    continue;
+                }
+                ++images;
+                if (!QFileInfo(image).isFile()) {
+                    s.problems << QStringLiteral("%1: not a regular file (a FIFO, device or broken link); not read").arg(image);
                     continue;
                 }
                 const QSize size = orientedSize(image);
@@ -106,46 +257,15 @@ bool YoloImporter::import(ProjectStore *store, const QString &datasetDir, YoloIm
                     s.problems << QStringLiteral("%1: image cannot be read").arg(image);
                     continue;
                 }
-                const qsizetype at = image.lastIndexOf(QLatin1String("/images/"));
-                const QString labelPath = at < 0 ? QString()
-                                                 : QDir::cleanPath(image.left(at) + QStringLiteral("/labels/") + image.mid(at + 8))
-                                                       .section(u'.', 0, -2) + QStringLiteral(".txt");
                 QList<Label> labels;
-                bool bad = false;
-                QFile labelFile(labelPath);
-                if (!labelPath.isEmpty() && labelFile.open(QIODevice::ReadOnly)) {
-                    int lineNumber = 0;
-                    for (const QByteArray &raw : labelFile.readAll().split('\n')) {
-                        ++lineNumber;
-                        const QString line = QString::fromUtf8(raw).trimmed();
-                        if (line.isEmpty())
-                            continue;
-                        QString message;
-                        const std::optional<YoloLabel> parsed = YoloFormatIo::parseLine(line, size, &message);
-                        if (!parsed || !classes.contains(parsed->classIndex)) {
-                            s.problems << QStringLiteral("%1 line %2: %3")
-                                              .arg(labelPath)
-                                              .arg(lineNumber)
-                                              .arg(parsed ? QStringLiteral("class %1 is not in the class names").arg(parsed->classIndex) : message);
-                            bad = true;
-                            break;
-                        }
-                        Label l;
-                        l.markerId = classes.value(parsed->classIndex).markerId;
-                        l.classIndex = classes.value(parsed->classIndex).classIndex;
-                        l.corners = parsed->corners;
-                        l.box = boundingBox(l.corners);
-                        l.source = LabelSource::Manual;
-                        l.status = LabelStatus::Accepted;
-                        l.pass = QStringLiteral("import");
-                        labels << l;
-                    }
-                }
-                if (bad)
-                    continue; // the frame is skipped whole, so no marker in it goes unlabelled
+                const LabelRead read = readLabels(labelPathOf(image), size, classes, &labels, s);
+                if (read == LabelRead::Bad)
+                    continue;
+                withLabels += read == LabelRead::Ok ? 1 : 0;
                 NewFrame frame;
                 frame.absolutePath = image;
-                frame.displayName = QDir(imagesDir).relativeFilePath(image);
+                frame.displayName = QFileInfo(imagesDir).isDir() ? QDir(imagesDir).relativeFilePath(image)
+                                                                  : QFileInfo(image).fileName();
                 if (!store->addImportedFrame(frame, size.width(), size.height(),
                                              labels.isEmpty() ? ReviewState::Negative : ReviewState::Reviewed,
                                              splitFromString(split.key()) ? split.key() : QString(), labels)) {
@@ -156,8 +276,18 @@ bool YoloImporter::import(ProjectStore *store, const QString &datasetDir, YoloIm
                 s.labels += int(labels.size());
                 s.backgrounds += labels.isEmpty() ? 1 : 0;
             }
+            if (images > 0 && withLabels == 0)
+                s.notes << QStringLiteral("%1: no label file for any of its %2 images (no labels/ folder beside images/?); "
+                                          "they were imported as reviewed backgrounds")
+                               .arg(imagesDir)
+                               .arg(images);
         }
     }
+    if (s.duplicateLines > 0)
+        s.notes << QStringLiteral("%1 duplicate label lines were read once").arg(s.duplicateLines);
+    if (foundFolders == 0)
+        return fail(QStringLiteral("none of the split folders of %1 exists; nothing was imported (%2)")
+                        .arg(datasetDir, s.problems.join(QStringLiteral("; "))));
     return true;
 }
 

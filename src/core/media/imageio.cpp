@@ -77,6 +77,16 @@ bool readWholeFile(const QString &path, QByteArray *bytes, QString *error)
         *error = QStringLiteral("is a folder, not an image");
         return false;
     }
+    if (!info.isFile()) { // a FIFO would block, a device never end
+        *error = QStringLiteral("not a regular file (a FIFO, device or socket); not read");
+        return false;
+    }
+    if (info.size() > kMaxImageFileBytes) {
+        *error = QStringLiteral("file is %1 MB, more than the %2 MB an image may have; not read")
+                     .arg(info.size() >> 20)
+                     .arg(kMaxImageFileBytes >> 20);
+        return false;
+    }
     QFile file(path);
     if (!file.open(QIODevice::ReadOnly)) {
         *error = QStringLiteral("cannot read: %1").arg(file.errorString());

@@ -9,6 +9,8 @@ namespace markerlabel {
 
 // Refuse images over this many pixels before decoding them (decompression bombs).
 inline constexpr qint64 kMaxImagePixels = 100'000'000;
+// Larger files are refused before they are read (a 100 MP PNG compresses to far less).
+inline constexpr qint64 kMaxImageFileBytes = 512LL << 20;
 
 QStringList imageSuffixes(); // lower case, without dot
 QStringList videoSuffixes();

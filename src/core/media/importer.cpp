@@ -3,7 +3,9 @@
 #include "media/imageio.h"
 #include "media/naturalsort.h"
 
+#include <QCryptographicHash>
 #include <QDir>
+#include <QFile>
 #include <QFileInfo>
 #include <QSaveFile>
 #include <QSet>
@@ -75,10 +77,13 @@ ImportResult Importer::collect(const QStringList &inputs, const Progress &progre
             addFolder(info.absoluteFilePath(), folder);
             result.problems += folder.problems;
             result.skippedFiles += folder.skippedFiles;
+            result.notes += folder.notes;
             for (const NewFrame &f : std::as_const(folder.frames))
                 units.append({{}, f});
         } else if (hasVideoSuffix(input)) {
             units.append({info.absoluteFilePath(), {}});
+        } else if (hasImageSuffix(input) && !info.isFile()) {
+            result.problems.append({input, QStringLiteral("not a regular file (a FIFO, device or socket); not read")});
         } else if (hasImageSuffix(input)) {
             units.append({{}, stillFrame(info, info.fileName())});
         } else {
@@ -114,6 +119,14 @@ void Importer::addFolder(const QString &root, ImportResult &result) const
             continue;
         visited.insert(canonical);
         QDir dir(dirPath);
+        // A dataset MarkerLabel exported (perhaps into this very input folder): its images are
+        // copies of frames, and importing them would add every frame twice.
+        if (QFileInfo::exists(dir.filePath(QStringLiteral("markerlabel-manifest.json")))) {
+            result.notes << QStringLiteral("%1: a MarkerLabel export (markerlabel-manifest.json); not imported again "
+                                           "(read a dataset with import-yolo)")
+                                .arg(dirPath);
+            continue;
+        }
         if (!dir.isReadable()) {
             result.problems.append({dirPath, QStringLiteral("folder cannot be read")});
             continue;
@@ -125,6 +138,9 @@ void Importer::addFolder(const QString &root, ImportResult &result) const
                 pending.append(entry.absoluteFilePath());
             } else if (!entry.exists()) {
                 result.problems.append({entry.absoluteFilePath(), QStringLiteral("broken symbolic link")});
+            } else if (hasImageSuffix(entry.fileName()) && !entry.isFile()) {
+                result.problems.append({entry.absoluteFilePath(),
+                                        QStringLiteral("not a regular file (a FIFO, device or socket); not read")});
             } else if (hasImageSuffix(entry.fileName())) {
                 images.append(entry.absoluteFilePath());
             } else if (hasVideoSuffix(entry.fileName())) {
@@ -140,6 +156,17 @@ void Importer::addFolder(const QString &root, ImportResult &result) const
         result.frames.append(stillFrame(QFileInfo(path), rootDir.relativeFilePath(path)));
 }
 
+// One folder per video file, named after it and its absolute path: two videos of the same name
+// in different folders never share (or reuse) each other's frames.
+QString Importer::framesFolderFor(const QFileInfo &video) const
+{
+    const QString source = video.absoluteFilePath();
+    if (const auto known = m_options.videoFolders.constFind(source); known != m_options.videoFolders.cend())
+        return *known;
+    const QByteArray digest = QCryptographicHash::hash(QFile::encodeName(source), QCryptographicHash::Sha1).toHex().left(10);
+    return QDir(m_options.framesDir).filePath(QStringLiteral("%1-%2").arg(video.fileName(), QString::fromLatin1(digest)));
+}
+
 void Importer::addVideo(const QString &path, ImportResult &result, const Progress &progress) const
 {
     cv::VideoCapture capture;
@@ -152,7 +179,7 @@ void Importer::addVideo(const QString &path, ImportResult &result, const Progres
         return;
     }
     const QFileInfo info(path);
-    const QString outDir = QDir(m_options.framesDir).filePath(info.fileName());
+    const QString outDir = framesFolderFor(info);
     if (!QDir().mkpath(outDir)) {
         result.problems.append({path, QStringLiteral("cannot create %1 for its frames").arg(outDir)});
         return;

@@ -2,6 +2,8 @@
 
 #include "project/projectstore.h"
 
+#include <QFileInfo>
+#include <QHash>
 #include <QStringList>
 
 #include <atomic>
@@ -19,6 +21,9 @@ struct ImportOptions {
     // share one large collection and their projects be merged afterwards.
     int shardIndex = 1;
     int shardCount = 1;
+    // Videos already extracted by earlier runs: absolute video path -> its frames folder, so a
+    // re-run finds them (ProjectStore::videoFrameFolders()).
+    QHash<QString, QString> videoFolders;
 };
 
 struct Shard {
@@ -37,6 +42,7 @@ struct ImportResult {
     QList<NewFrame> frames;
     QList<ImportProblem> problems;
     int skippedFiles = 0; // files in folders that are neither images nor videos
+    QStringList notes;    // what was left out on purpose (e.g. an export folder), said but no failure
     bool cancelled = false;
 };
 
@@ -53,6 +59,7 @@ public:
 private:
     void addFolder(const QString &root, ImportResult &result) const;
     void addVideo(const QString &path, ImportResult &result, const Progress &progress) const;
+    QString framesFolderFor(const QFileInfo &video) const;
     ImportOptions m_options;
 };
 

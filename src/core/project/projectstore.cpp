@@ -1,13 +1,19 @@
 #include "project/projectstore.h"
 
+#include "files/filelock.h"
+
 #include <QAtomicInteger>
 #include <QHash>
 #include <QFile>
 #include <QFileInfo>
 #include <QJsonDocument>
 #include <QSqlError>
+#include <QUrl>
 #include <QSqlQuery>
 #include <QVariant>
+
+#include <cerrno>
+#include <cstring>
 
 namespace markerlabel {
 
@@ -248,7 +254,7 @@ void ProjectStore::close()
         }
         QSqlDatabase::removeDatabase(m_connectionName);
     }
-    m_lock.reset();
+    m_lock.reset(); // after SQLite let go of the file: closing a descriptor drops its POSIX locks
 }
 
 bool ProjectStore::fail(const QString &message) const
@@ -257,24 +263,92 @@ bool ProjectStore::fail(const QString &message) const
     return false;
 }
 
+namespace {
+// SQLite's primary result codes that say what went wrong, so a message can say it too.
+constexpr int kSqliteReadOnly = 8;
+constexpr int kSqliteIoError = 10;
+constexpr int kSqliteCorrupt = 11;
+constexpr int kSqliteFull = 13;
+constexpr int kSqliteCantOpen = 14;
+constexpr int kSqliteNotADatabase = 26;
+
+int primaryCode(const QSqlError &e) { return e.nativeErrorCode().toInt() & 0xff; }
+
+// Why an open or a first statement failed, in the user's terms.
+QString openFailure(const QString &path, const QSqlError &e)
+{
+    const QString dir = QFileInfo(path).absolutePath();
+    switch (primaryCode(e)) {
+    case kSqliteFull:
+        return QStringLiteral("cannot open project %1: the disk is full (%2); the project itself was not changed")
+            .arg(path, e.text());
+    case kSqliteReadOnly:
+    case kSqliteCantOpen:
+        return QStringLiteral("cannot open project %1 for writing: %2 or the file is read-only or not accessible (%3)")
+            .arg(path, dir, e.text());
+    case kSqliteIoError:
+        return QStringLiteral("cannot open project %1: input/output error (%2); the disk may be full or failing")
+            .arg(path, e.text());
+    case kSqliteCorrupt:
+    case kSqliteNotADatabase:
+        return QStringLiteral("project %1 is damaged or not an SQLite file (%2); it was not changed").arg(path, e.text());
+    default:
+        return QStringLiteral("cannot open project %1: %2").arg(path, e.text());
+    }
+}
+
+QString lockFailure(const QString &path, const FileLock &lock, FileLock::Result result)
+{
+    const QString dir = QFileInfo(path).absolutePath();
+    if (result == FileLock::Result::Busy)
+        return QStringLiteral("project %1 is open in another process (a MarkerLabel writing to it, perhaps under "
+                              "another name or link); close it first")
+            .arg(path);
+    switch (lock.errorCode()) {
+    case EACCES:
+    case EPERM:
+    case EROFS:
+        return QFileInfo::exists(path)
+                   ? QStringLiteral("project %1 is read-only (no write permission on the file or its folder %2): it can "
+                                    "be read (summary, report) but not changed")
+                         .arg(path, dir)
+                   : QStringLiteral("cannot create project %1: no write permission in %2").arg(path, dir);
+    case ENOSPC:
+    case EDQUOT:
+        return QStringLiteral("cannot create project %1: the disk is full").arg(path);
+    default:
+        return QStringLiteral("cannot open project %1: %2").arg(path, QString::fromLocal8Bit(std::strerror(lock.errorCode())));
+    }
+}
+} // namespace
+
 bool ProjectStore::open(const QString &file, OpenMode mode, QString *error)
 {
     close();
+    bool removeOnFailure = false;
+    QString databasePath;
     auto failed = [&](const QString &message) {
         close();
+        if (removeOnFailure) // nothing of the user's was in it: a half-made project is no project
+            for (const char *suffix : {"", "-wal", "-shm", "-journal"})
+                QFile::remove(databasePath + QLatin1String(suffix));
         m_lastError = message;
         if (error)
             *error = message;
         return false;
     };
     const QFileInfo info(file);
+    // Paths of frames are stored relative to the project as the user spells it; SQLite gets the
+    // file with its links resolved, so a link and its target share one -wal and -shm.
     m_filePath = info.absoluteFilePath();
+    const QString database = info.exists() ? info.canonicalFilePath() : m_filePath;
+    databasePath = database;
     const bool exists = info.exists();
     if (!exists && mode != OpenMode::CreateIfMissing)
         return failed(QStringLiteral("project %1 does not exist").arg(m_filePath));
     if (exists && !info.isFile())
         return failed(QStringLiteral("project %1 is not a file").arg(m_filePath));
-    const QFileInfo dirInfo(info.absolutePath());
+    const QFileInfo dirInfo(QFileInfo(m_filePath).absolutePath());
     if (!dirInfo.exists() || !dirInfo.isDir())
         return failed(QStringLiteral("cannot create project %1: folder %2 does not exist")
                           .arg(m_filePath, dirInfo.absoluteFilePath()));
@@ -284,40 +358,43 @@ bool ProjectStore::open(const QString &file, OpenMode mode, QString *error)
 
     if (mode == OpenMode::ReadOnly) {
         QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), m_connectionName);
-        db.setDatabaseName(m_filePath);
-        db.setConnectOptions(QStringLiteral("QSQLITE_OPEN_READONLY;QSQLITE_BUSY_TIMEOUT=5000"));
+        // In a folder nobody can write in, no writer can exist, and SQLite could not make the
+        // -shm file a WAL reader needs: read the file as immutable.
+        const bool folderWritable = QFileInfo(dirInfo.absoluteFilePath()).isWritable();
+        if (folderWritable) {
+            db.setDatabaseName(database);
+            db.setConnectOptions(QStringLiteral("QSQLITE_OPEN_READONLY;QSQLITE_BUSY_TIMEOUT=5000"));
+        } else {
+            db.setDatabaseName(QStringLiteral("file:%1?immutable=1").arg(QString::fromUtf8(QUrl::toPercentEncoding(database, "/"))));
+            db.setConnectOptions(QStringLiteral("QSQLITE_OPEN_READONLY;QSQLITE_OPEN_URI;QSQLITE_BUSY_TIMEOUT=5000"));
+        }
         if (!db.open())
             return failed(QStringLiteral("cannot read project %1: %2").arg(m_filePath, db.lastError().text()));
         QSqlQuery q(db);
-        if (!q.exec(QStringLiteral("PRAGMA user_version")) || !q.next() || q.value(0).toInt() != kSchemaVersion)
+        if (!q.exec(QStringLiteral("PRAGMA user_version")) || !q.next())
+            return failed(openFailure(m_filePath, q.lastError()));
+        if (q.value(0).toInt() != kSchemaVersion)
             return failed(QStringLiteral("project %1 is not at schema version %2; open it for writing once first")
                               .arg(m_filePath)
                               .arg(kSchemaVersion));
         return true;
     }
-    m_lock = std::make_unique<QLockFile>(m_filePath + QStringLiteral(".lock"));
-    m_lock->setStaleLockTime(0); // only a dead owner makes the lock stale, never its age
-    if (!m_lock->tryLock(0)) {
-        qint64 pid = 0;
-        QString host, app;
-        if (m_lock->error() == QLockFile::LockFailedError && m_lock->getLockInfo(&pid, &host, &app))
-            return failed(QStringLiteral("project %1 is open in another process (%2, pid %3); close it first")
-                              .arg(m_filePath, app)
-                              .arg(pid));
-        return failed(QStringLiteral("cannot create project %1: cannot write in %2 (lock file)")
-                          .arg(m_filePath, dirInfo.absoluteFilePath()));
-    }
+    // One writer per file, whatever name or link it is reached by.
+    m_lock = std::make_unique<FileLock>();
+    const FileLock::Result locked = m_lock->lockExclusive(database, mode == OpenMode::CreateIfMissing);
+    if (locked != FileLock::Result::Locked)
+        return failed(lockFailure(m_filePath, *m_lock, locked));
+    removeOnFailure = m_lock->created();
 
     QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), m_connectionName);
-    db.setDatabaseName(m_filePath);
+    db.setDatabaseName(database);
     db.setConnectOptions(QStringLiteral("QSQLITE_BUSY_TIMEOUT=5000"));
     if (!db.open())
-        return failed(QStringLiteral("cannot open project %1: %2").arg(m_filePath, db.lastError().text()));
+        return failed(openFailure(m_filePath, db.lastError()));
 
     QSqlQuery q(db);
     if (!q.exec(QStringLiteral("PRAGMA user_version")) || !q.next())
-        return failed(QStringLiteral("project %1 is damaged or not an SQLite file: %2")
-                          .arg(m_filePath, q.lastError().text()));
+        return failed(openFailure(m_filePath, q.lastError()));
     const int version = q.value(0).toInt();
     q.exec(QStringLiteral("PRAGMA application_id"));
     const qint32 appId = q.next() ? q.value(0).toInt() : 0;
@@ -336,6 +413,12 @@ bool ProjectStore::open(const QString &file, OpenMode mode, QString *error)
             return failed(QStringLiteral("%1 is an SQLite file but not a MarkerLabel project; left unchanged").arg(m_filePath));
         q.finish();
     }
+    // A damaged page would be read as if sound (rows missing, labels lost on export) and written
+    // over: check before anything is written.
+    if (version > 0 && m_verifyOnOpen && !quickCheck(&message))
+        return failed(QStringLiteral("project %1 is damaged (SQLite reports: %2); it was not changed. Restore a "
+                                     "backup, or recover what is readable with: sqlite3 %1 .recover")
+                          .arg(m_filePath, message));
 
     if (version > 0 && version < kSchemaVersion) {
         // Keep the old file as it was, in case the user needs an older MarkerLabel again.
@@ -349,12 +432,30 @@ bool ProjectStore::open(const QString &file, OpenMode mode, QString *error)
 
     for (const char *pragma : {"PRAGMA journal_mode=WAL", "PRAGMA synchronous=NORMAL", "PRAGMA foreign_keys=ON"}) {
         if (!q.exec(QString::fromLatin1(pragma)))
-            return failed(QStringLiteral("cannot open project %1: %2").arg(m_filePath, q.lastError().text()));
+            return failed(openFailure(m_filePath, q.lastError()));
         q.finish();
     }
     if (!createOrMigrate(version, &message))
-        return failed(QStringLiteral("cannot set up project %1: %2").arg(m_filePath, message));
+        return failed(primaryCode(db.lastError()) == kSqliteFull || message.contains(QLatin1String("full"))
+                          ? QStringLiteral("cannot set up project %1: the disk is full (%2)").arg(m_filePath, message)
+                          : QStringLiteral("cannot set up project %1: %2").arg(m_filePath, message));
     return true;
+}
+
+bool ProjectStore::quickCheck(QString *error) const
+{
+    QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+    if (!q.exec(QStringLiteral("PRAGMA quick_check(5)"))) {
+        *error = q.lastError().text();
+        return false;
+    }
+    QStringList problems;
+    while (q.next())
+        problems << q.value(0).toString();
+    if (problems == QStringList{QStringLiteral("ok")})
+        return true;
+    *error = problems.isEmpty() ? QStringLiteral("no answer from quick_check") : problems.join(QStringLiteral("; "));
+    return false;
 }
 
 bool ProjectStore::createOrMigrate(int fromVersion, QString *error)
@@ -596,6 +697,18 @@ bool ProjectStore::saveDetections(const QList<FrameDetection> &detections)
                 return false;
         return true;
     });
+}
+
+QHash<QString, QString> ProjectStore::videoFrameFolders() const
+{
+    QHash<QString, QString> folders;
+    QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+    q.setForwardOnly(true);
+    if (!q.exec(QStringLiteral("SELECT group_key, min(path) FROM frames WHERE group_key LIKE 'video:%' GROUP BY group_key")))
+        return folders;
+    while (q.next())
+        folders.insert(q.value(0).toString().mid(6), QFileInfo(absolutePath(q.value(1).toString())).absolutePath());
+    return folders;
 }
 
 QList<FrameSignature> ProjectStore::signatures() const
@@ -1053,11 +1166,14 @@ bool ProjectStore::mergeFrom(const QString &file, MergeSummary *summary, QString
     const QString partPath = QFileInfo(file).absoluteFilePath();
     if (partPath == m_filePath)
         return failed(QStringLiteral("%1 cannot be merged into itself").arg(partPath));
-    // A shard still being written would be copied half-way.
-    QLockFile partLock(partPath + QStringLiteral(".lock"));
-    if (!partLock.tryLock(0))
-        return failed(QStringLiteral("%1 is still open in another MarkerLabel process; merge it when that has finished")
+    // A shard still being written would be copied half-way. A shared lock, so a read-only shard is fine.
+    FileLock partLock;
+    const FileLock::Result partLocked = partLock.lockShared(partPath);
+    if (partLocked == FileLock::Result::Busy)
+        return failed(QStringLiteral("%1 is still open for writing in another MarkerLabel process; merge it when that has finished")
                           .arg(partPath));
+    if (partLocked == FileLock::Result::CannotOpen)
+        return failed(QStringLiteral("cannot read %1: %2").arg(partPath, QString::fromLocal8Bit(std::strerror(partLock.errorCode()))));
 
     // Opening it checks that it is a project of this schema version.
     MergeSummary merged;

@@ -2,12 +2,12 @@
 
 #include "detection/markerset.h"
 #include "evaluation/matching.h"
+#include "files/filelock.h"
 #include "project/types.h"
 
 #include <QDir>
 #include <QHash>
 #include <QSet>
-#include <QLockFile>
 #include <QSqlDatabase>
 #include <QString>
 
@@ -140,6 +140,8 @@ public:
     bool saveDetections(const QList<FrameDetection> &detections);
 
     QList<FrameSignature> signatures() const;
+    // Videos imported so far: absolute video path -> the folder its frames were extracted to.
+    QHash<QString, QString> videoFrameFolders() const;
     bool setSplits(const QHash<qint64, QString> &splits); // frame id -> "train" | "val" | "test" | ""
     // A frame that arrives already labelled (an imported dataset), in one transaction.
     bool addImportedFrame(const NewFrame &frame, int width, int height, ReviewState state, const QString &split,
@@ -187,6 +189,10 @@ public:
     bool mergeFrom(const QString &file, MergeSummary *summary, QString *error);
     ProjectCounts counts() const;
     bool integrityCheck(QString *error = nullptr) const;
+    // SQLite's quick_check on the open file; open() runs it before writing unless told not to
+    // (the window opens large projects at once and checks on a worker, see verifyFile()).
+    bool quickCheck(QString *error) const;
+    void setVerifyOnOpen(bool verify) { m_verifyOnOpen = verify; }
 
     // Writes an empty project at an older schema `version`, as an older MarkerLabel would have;
     // for migration tests and tools.
@@ -200,7 +206,8 @@ private:
 
     QString m_connectionName;
     QString m_filePath;
-    std::unique_ptr<QLockFile> m_lock;
+    std::unique_ptr<FileLock> m_lock;
+    bool m_verifyOnOpen = true;
     QString m_migrationBackup;
     mutable QString m_lastError;
 };
