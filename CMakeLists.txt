@@ -12,6 +12,8 @@ option(MARKERLABEL_SANITIZE "Build everything with AddressSanitizer and Undefine
 option(MARKERLABEL_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Sql Concurrent Charts Svg Test)
+# data.yaml files come from Ultralytics, Roboflow, CVAT...: read them with a real YAML parser.
+find_package(yaml-cpp 0.7 REQUIRED)
 qt_standard_project_setup()
 
 # Name every OpenCV module: ${OpenCV_LIBS} without COMPONENTS would pull in highgui, which Debian

@@ -2,6 +2,7 @@
 
 #include "detection/arucoadapter.h"
 
+#include <QCryptographicHash>
 #include <QDir>
 #include <QDirIterator>
 #include <QFile>
@@ -40,6 +41,32 @@ QStringList filesUnder(const QString &dir)
         files << QDir(dir).relativeFilePath(it.next());
     files.sort();
     return files;
+}
+
+QByteArray fileHash(const QString &path)
+{
+    QFile f(path);
+    if (!f.open(QIODevice::ReadOnly))
+        return "unreadable";
+    return QCryptographicHash::hash(f.readAll(), QCryptographicHash::Sha1).toHex();
+}
+
+QMap<QString, QByteArray> snapshot(const QString &dir)
+{
+    QMap<QString, QByteArray> result;
+    QDirIterator it(dir, QDir::AllEntries | QDir::NoDotAndDotDot | QDir::Hidden | QDir::System, QDirIterator::Subdirectories);
+    while (it.hasNext()) {
+        const QString path = it.next();
+        const QFileInfo info(path);
+        const QString rel = QDir(dir).relativeFilePath(path);
+        if (info.isSymLink())
+            result.insert(rel, "link:" + info.symLinkTarget().toUtf8());
+        else if (info.isDir())
+            result.insert(rel, "dir");
+        else
+            result.insert(rel, fileHash(path));
+    }
+    return result;
 }
 
 void writeBytes(const QString &path, const QByteArray &bytes)

@@ -4,6 +4,7 @@
 
 #include "demo/demogenerator.h"
 
+#include <QMap>
 #include <QString>
 
 #include <opencv2/core.hpp>
@@ -17,6 +18,9 @@ QString realDataDir();
 void writeBytes(const QString &path, const QByteArray &bytes);
 // Every file below `dir` (hidden ones too), relative to it, sorted.
 QStringList filesUnder(const QString &dir);
+// Every entry below `dir` (links not followed), relative to it -> its SHA-1, "link:TARGET" or "dir".
+QMap<QString, QByteArray> snapshot(const QString &dir);
+QByteArray fileHash(const QString &path);
 QByteArray encode(const cv::Mat &image, const char *extension);
 // A JPEG whose EXIF Orientation tag is `orientation` (1..8).
 QByteArray jpegWithExifOrientation(const cv::Mat &image, int orientation);

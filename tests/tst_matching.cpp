@@ -1,6 +1,10 @@
 #include "evaluation/matching.h"
 
+#include <QRandomGenerator>
 #include <QTest>
+
+#include <algorithm>
+#include <cmath>
 
 using namespace markerlabel;
 
@@ -10,6 +14,38 @@ Q_DECLARE_METATYPE(markerlabel::MatchCounts)
 
 namespace {
 QRectF at(double x) { return QRectF(x, 0, 10, 10); }
+// The rule as written in the CONTEXT, scanning every marker for every detection: the reference
+// the indexed matcher must agree with.
+MatchCounts reference(const QList<GroundTruthMarker> &truth, QList<Detection> detections, double threshold)
+{
+    QList<Detection> unique;
+    for (const Detection &d : std::as_const(detections))
+        if (d.confidence >= threshold && !unique.contains(d))
+            unique.append(d);
+    std::stable_sort(unique.begin(), unique.end(), [](const Detection &a, const Detection &b) { return a.confidence > b.confidence; });
+    MatchCounts c;
+    c.groundTruth = int(truth.size());
+    c.detections = int(unique.size());
+    QList<bool> taken(truth.size(), false);
+    for (const Detection &d : std::as_const(unique)) {
+        qsizetype best = -1;
+        double bestIou = -1;
+        for (qsizetype i = 0; i < truth.size(); ++i)
+            if (!taken[i] && iou(d.box, truth[i].box) >= 0.5 && iou(d.box, truth[i].box) > bestIou) {
+                bestIou = iou(d.box, truth[i].box);
+                best = i;
+            }
+        if (best < 0) {
+            ++c.falseDetections;
+            continue;
+        }
+        taken[best] = true;
+        ++(truth[best].markerId == d.markerId ? c.correct : c.wrongId);
+    }
+    c.missed = int(std::count(taken.cbegin(), taken.cend(), false));
+    return c;
+}
+
 MatchCounts counts(int correct, int wrong, int falseDet, int missed, int gt, int det)
 {
     MatchCounts c;
@@ -92,6 +128,41 @@ private slots:
         QFETCH(double, misidentification);
         QCOMPARE(c.recognitionRate(), recognition);
         QCOMPARE(c.misidentificationRate(), misidentification);
+    }
+
+    // Random frames, crowded with overlapping boxes of many sizes and duplicates: the matcher that
+    // looks only at neighbouring markers counts exactly what the full scan counts.
+    void indexedMatchingAgreesWithTheFullScan()
+    {
+        QRandomGenerator rng(12);
+        for (int round = 0; round < 300; ++round) {
+            QList<GroundTruthMarker> truth;
+            QList<Detection> detections;
+            const int markers = rng.bounded(0, 40), dets = rng.bounded(0, 120);
+            auto box = [&] {
+                const double w = 1 + rng.bounded(60.0);
+                return QRectF(rng.bounded(200.0), rng.bounded(200.0), w, w * (0.5 + rng.bounded(1.0)));
+            };
+            for (int i = 0; i < markers; ++i)
+                truth.append({rng.bounded(3), box()});
+            for (int i = 0; i < dets; ++i) {
+                QRectF b = truth.isEmpty() || rng.bounded(3) == 0 ? box() : truth[rng.bounded(qsizetype(truth.size()))].box;
+                b.translate(rng.bounded(8.0) - 4, rng.bounded(8.0) - 4);
+                b.setWidth(b.width() * (0.7 + rng.bounded(0.6)));
+                detections.append({rng.bounded(3), b, std::round(rng.bounded(1.0) * 10) / 10}); // ties in confidence
+                if (rng.bounded(5) == 0)
+                    detections.append(detections.last()); // an exact duplicate
+            }
+            for (double threshold : {0.0, 0.5}) {
+                const MatchCounts fast = markerlabel::matchFrame(truth, detections, threshold);
+                const MatchCounts slow = reference(truth, detections, threshold);
+                QCOMPARE(fast.correct, slow.correct);
+                QCOMPARE(fast.wrongId, slow.wrongId);
+                QCOMPARE(fast.falseDetections, slow.falseDetections);
+                QCOMPARE(fast.missed, slow.missed);
+                QCOMPARE(fast.detections, slow.detections);
+            }
+        }
     }
 
     void iouOfBoxes()

@@ -104,7 +104,64 @@ private slots:
         QTest::newRow("flow map") << "train: t\nval: v\nnames: {0: '101', 1: '102'}\n" << 2 << "101";
         QTest::newRow("block list") << "train: t\nval: v\nnames:\n  - C-CS1-O\n  - C-CS1-I\n" << 2 << "C-CS1-O";
         QTest::newRow("quoted commas") << "train: t\nnames: {0: 'a, b', 1: \"c, d\"}\n" << 2 << "a, b";
-        QTest::newRow("other blocks ignored") << "train: t\ndownload:\n  - url\n  x: y\nnames: [n]\n" << 1 << "n";
+        QTest::newRow("other blocks ignored") << "train: t\ndownload:\n  - url\n  - x: y\nnames: [n]\n" << 1 << "n";
+        // As the tools write them (abridged): Ultralytics' VOC.yaml, with a download script in a
+        // block scalar and block lists of split folders.
+        QTest::newRow("Ultralytics VOC.yaml") << R"(# Ultralytics YOLO, AGPL-3.0 license
+# PASCAL VOC dataset http://host.robots.ox.ac.uk/pascal/VOC by University of Oxford
+# Example usage: yolo train data=VOC.yaml
+
+# Train/val/test sets as 1) dir: path/to/imgs, 2) file: path/to/imgs.txt, or 3) list: [path/to/imgs1, path/to/imgs2, ..]
+path: ../datasets/VOC
+train: # train images (relative to 'path')  16551 images
+  - images/train2012
+  - images/train2007
+  - images/val2012
+  - images/val2007
+val: # val images (relative to 'path')  4952 images
+  - images/test2007
+test: # test images (optional)
+  - images/test2007
+
+# Classes
+names:
+  0: aeroplane
+  1: bicycle
+  2: bird
+
+# Download script/URL (optional) ---------------------------------------------------------------------------------------
+download: |
+  import xml.etree.ElementTree as ET
+
+  from tqdm import tqdm
+  from ultralytics.utils.downloads import download
+  from ultralytics.utils import TQDM
+
+  def convert_label(path, lb_path, year, image_id):
+      def convert_box(size, box):
+          dw, dh = 1. / size[0], 1. / size[1]
+          x, y, w, h = (box[0] + box[1]) / 2.0 - 1, (box[2] + box[3]) / 2.0 - 1, box[1] - box[0], box[3] - box[2]
+          return x * dw, y * dh, w * dw, h * dh
+      in_file = open(path / f'VOC{year}/Annotations/{image_id}.xml')
+      names = list(yaml['names'].values())  # names list
+      for obj in root.iter('object'):
+          cls = obj.find('name').text
+          if cls in names and int(obj.find('difficult').text) != 1:
+              xmlbox = obj.find('bndbox')
+              bb = convert_box((w, h), [float(xmlbox.find(x).text) for x in ('xmin', 'xmax', 'ymin', 'ymax')])
+)" << 3 << "aeroplane";
+        QTest::newRow("Ultralytics coco8.yaml") << "path: ../datasets/coco8 # dataset root dir\ntrain: images/train # train images (relative to 'path') 4 images\n"
+                                                   "val: images/val # val images (relative to 'path') 4 images\ntest: # test images (optional)\n\n"
+                                                   "# Classes\nnames:\n  0: person\n  1: bicycle\n\n# Download script/URL (optional)\n"
+                                                   "download: https://github.com/ultralytics/assets/releases/download/v0.0.0/coco8.zip\n"
+                                                << 2 << "person";
+        QTest::newRow("Roboflow export") << "train: ../train/images\nval: ../valid/images\ntest: ../test/images\n\nnc: 2\n"
+                                            "names: ['C-CS1-I', 'C-CS1-O']\n\nroboflow:\n  workspace: rcll-team\n  project: markers\n"
+                                            "  version: 4\n  license: CC BY 4.0\n  url: https://universe.roboflow.com/rcll-team/markers/dataset/4\n"
+                                         << 2 << "C-CS1-I";
+        QTest::newRow("CVAT Ultralytics YOLO export") << "names:\n  0: '101'\n  1: '102'\npath: .\ntrain: train.txt\nval: val.txt\n"
+                                                      << 2 << "101";
+        QTest::newRow("quoted keys and anchors") << "\"train\": &t images/train\n'val': *t\nnames: {0: \"a: b\", 1: c}\n" << 2 << "a: b";
     }
     // Whatever the reader takes, the writer gives back: splits with several folders or none, names
     // with commas and quotes, unknown blocks dropped (found by fuzz_data_yaml).
@@ -146,7 +203,8 @@ private slots:
         QTest::addColumn<QString>("messagePart");
         QTest::newRow("nc mismatch") << "train: t\nval: v\nnc: 3\nnames: [a, b]\n" << "nc is 3";
         QTest::newRow("no names") << "train: t\nval: v\n" << "no class names";
-        QTest::newRow("garbage line") << "train: t\njust words\n" << "line 2";
+        QTest::newRow("garbage line") << "names: [a]\ntrain: 't'\n  bad: x\n" << "line 3";
+        QTest::newRow("unclosed list") << "names: [a, b\ntrain: t\n" << "line";
         QTest::newRow("bad index") << "names:\n  zero: a\n" << "line 2";
     }
     void badYamlNamesTheLine()

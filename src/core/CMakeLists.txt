@@ -40,6 +40,6 @@ target_include_directories(markerlabel_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(markerlabel_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(markerlabel_core
     PUBLIC Qt6::Core Qt6::Gui Qt6::Sql Qt6::Concurrent Qt6::Svg
-    PRIVATE ${OpenCV_LIBS})
+    PRIVATE ${OpenCV_LIBS} yaml-cpp)
 target_compile_definitions(markerlabel_core PUBLIC
     MARKERLABEL_VERSION="${PROJECT_VERSION}")

@@ -138,6 +138,14 @@ std::unique_ptr<OnnxDetector> OnnxDetector::load(const QString &path, QString *e
     QList<int> size;
     for (auto it = digits.globalMatch(metadata.value(QStringLiteral("imgsz"))); it.hasNext();)
         size << it.next().captured().toInt();
+    // What the metadata may ask for is capped: an input of [100000, 100000] would allocate 120 GB.
+    constexpr int kLargestInput = 8192;
+    for (int side : std::as_const(size))
+        if (side > kLargestInput)
+            return fail(QStringLiteral("%1: its metadata asks for an input of %2 pixels a side (imgsz); at most %3 is supported")
+                            .arg(path)
+                            .arg(side)
+                            .arg(kLargestInput));
     if (size.size() == 2 && size[0] > 0 && size[1] > 0)
         detector->m_input = QSize(size[1], size[0]); // imgsz is [h, w]
     else if (size.size() == 1 && size[0] > 0)
@@ -159,7 +167,8 @@ QList<ModelDetection> OnnxDetector::detect(const QString &imagePath, double minC
     // Letterbox as Ultralytics does: scale to fit, pad with grey 114, centred.
     const int S = m_input.width(), T = m_input.height();
     const double r = std::min(double(S) / image.cols, double(T) / image.rows);
-    const int nw = int(std::round(image.cols * r)), nh = int(std::round(image.rows * r));
+    // A very thin image scales to less than a pixel on its short side: keep at least one.
+    const int nw = std::clamp(int(std::round(image.cols * r)), 1, S), nh = std::clamp(int(std::round(image.rows * r)), 1, T);
     const int left = int(std::round((S - nw) / 2.0 - 0.1)), top = int(std::round((T - nh) / 2.0 - 0.1));
     cv::Mat resized, boxed(T, S, CV_8UC3, cv::Scalar(114, 114, 114));
     cv::resize(image, resized, cv::Size(nw, nh), 0, 0, cv::INTER_LINEAR);
@@ -169,8 +178,9 @@ QList<ModelDetection> OnnxDetector::detect(const QString &imagePath, double minC
     try {
         m_impl->net.setInput(blob);
         out = m_impl->net.forward();
-    } catch (const cv::Exception &e) {
-        return fail(QStringLiteral("%1: inference failed: %2").arg(m_path, QString::fromStdString(e.msg).trimmed()));
+    } catch (const cv::Exception &e) { // this image; the next may work (the runner stops if none does)
+        return fail(QStringLiteral("%1: inference failed with %2: %3")
+                        .arg(imagePath, m_path, QString::fromStdString(e.msg).trimmed()));
     }
     QString decodeError;
     std::optional<QList<ModelDetection>> detections =

@@ -1,5 +1,7 @@
 #include "evaluation/sweep.h"
 
+#include <algorithm>
+
 #include <QDir>
 #include <QJsonArray>
 #include <QJsonDocument>
@@ -63,7 +65,7 @@ SweepResult Sweep::run(const QList<SweepFrame> &frames, const QHash<qint64, QLis
                : f.sharpness < options.highSharpness ? QStringLiteral("medium sharpness")
                                                      : QStringLiteral("high sharpness");
     };
-    const bool haveModel = !model.isEmpty();
+    const bool haveModel = !model.isEmpty() || options.modelEvaluated;
     if (haveModel) {
         for (double t : options.thresholds) {
             SweepRow row{QStringLiteral("model"), t, {}};
@@ -93,7 +95,12 @@ SweepResult Sweep::run(const QList<SweepFrame> &frames, const QHash<qint64, QLis
             result.recommended = row.threshold;
         }
     }
-    if (options.maxMisidentification && best <= -1e9) {
+    const bool anyModelRow = std::any_of(result.rows.cbegin(), result.rows.cend(),
+                                         [](const SweepRow &row) { return row.method == QLatin1String("model"); });
+    if (!anyModelRow) {
+        result.recommended.reset();
+        result.recommendation = QStringLiteral("the model gave no results for any frame");
+    } else if (options.maxMisidentification && best <= -1e9) {
         result.recommended.reset();
         result.recommendation = QStringLiteral("no threshold keeps misidentification at or below %1").arg(*options.maxMisidentification);
     } else if (result.recommended) {

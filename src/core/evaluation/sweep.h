@@ -28,6 +28,8 @@ struct SweepOptions {
     std::optional<double> maxMisidentification; // recommend under this ceiling, else best recognition - misidentification
     double lowSharpness = 40;   // sharpness buckets for the per-condition rates
     double highSharpness = 150;
+    // A model was evaluated even if it detected nothing at all: its rows are then all misses.
+    bool modelEvaluated = false;
 };
 
 struct SweepResult {

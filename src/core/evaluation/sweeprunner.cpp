@@ -230,9 +230,17 @@ bool SweepRunner::run(ProjectStore *store, const SweepRequest &request, SweepRes
             *fatal = frameError->startsWith(modelPath); // the model itself is unusable
             return list;
         };
-        if (!detectInBackground(store, set, todo, detect, QStringLiteral("inference"), progress, problems, &message))
+        QStringList frameProblems;
+        if (!detectInBackground(store, set, todo, detect, QStringLiteral("inference"), progress, &frameProblems, &message))
             return fail(message);
+        if (problems)
+            *problems << frameProblems;
         model = store->predictions(set);
+        if (!frames.isEmpty() && frameProblems.size() >= frames.size() && model.isEmpty())
+            return fail(QStringLiteral("%1 could not process any of the %2 frames (first: %3)")
+                            .arg(request.model)
+                            .arg(frames.size())
+                            .arg(frameProblems.value(0)));
     } else {
         const QHash<int, int> classes = classMap(exportNames, markers, &message);
         if (classes.isEmpty())
@@ -278,7 +286,9 @@ bool SweepRunner::run(ProjectStore *store, const SweepRequest &request, SweepRes
             return fail(message);
         baselines.insert(method, store->predictions(set));
     }
-    *result = Sweep::run(frames, model, baselines, request.options);
+    SweepOptions options = request.options;
+    options.modelEvaluated = true; // by the model or from the predictions folder, perhaps with no detection at all
+    *result = Sweep::run(frames, model, baselines, options);
     return true;
 }
 

@@ -1,5 +1,7 @@
 #include "export/yoloformat.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <QRegularExpression>
 
 #include <algorithm>
@@ -129,7 +131,26 @@ QString YoloFormatIo::writeDataYaml(const DataYaml &yaml, const QStringList &hea
     QStringList lines;
     for (const QString &c : headerComments)
         lines << QStringLiteral("# ") + c;
-    auto quoted = [](QString s) { return u'\'' + s.replace(u'\'', QStringLiteral("''")) + u'\''; };
+    // Plain ASCII in single quotes; anything else double-quoted with escapes, so a YAML reader
+    // gives back exactly this text (YAML folds line breaks, also U+0085 and U+2028, in quotes).
+    auto quoted = [](QString s) {
+        const bool plain = std::all_of(s.cbegin(), s.cend(), [](QChar c) { return c.unicode() >= 0x20 && c.unicode() < 0x7f; });
+        if (plain)
+            return u'\'' + s.replace(u'\'', QStringLiteral("''")) + u'\'';
+        QString out = QStringLiteral("\"");
+        const QList<uint> points = s.toUcs4();
+        for (const uint c : points) {
+            if (c == '"' || c == '\\')
+                out += u'\\' + QChar(c);
+            else if (c >= 0x20 && c < 0x7f)
+                out += QChar(c);
+            else if (c <= 0xffff)
+                out += QStringLiteral("\\u%1").arg(c, 4, 16, QChar(u'0'));
+            else
+                out += QStringLiteral("\\U%1").arg(c, 8, 16, QChar(u'0'));
+        }
+        return out + u'"';
+    };
     if (!yaml.path.isEmpty())
         lines << QStringLiteral("path: %1").arg(quoted(yaml.path));
     for (const char *split : {"train", "val", "test"}) {
@@ -158,62 +179,39 @@ QString YoloFormatIo::writeDataYaml(const DataYaml &yaml, const QStringList &hea
 }
 
 namespace {
-QString unquote(QString s)
-{
-    s = s.trimmed();
-    if (s.size() >= 2 && ((s.startsWith(u'\'') && s.endsWith(u'\'')) || (s.startsWith(u'"') && s.endsWith(u'"'))))
-        return s.mid(1, s.size() - 2).replace(QStringLiteral("''"), QStringLiteral("'"));
-    return s;
-}
-
-QString stripComment(const QString &line)
-{
-    bool inSingle = false, inDouble = false;
-    for (qsizetype i = 0; i < line.size(); ++i) {
-        const QChar c = line[i];
-        if (c == u'\'' && !inDouble)
-            inSingle = !inSingle;
-        else if (c == u'"' && !inSingle)
-            inDouble = !inDouble;
-        else if (c == u'#' && !inSingle && !inDouble && (i == 0 || line[i - 1].isSpace()))
-            return line.left(i);
-    }
-    return line;
-}
-
-// "[a, 'b, c']" or "{0: 'x, y'}": items split at commas outside quotes.
-QStringList flowList(const QString &text)
-{
-    QString inner = text.trimmed();
-    inner = inner.mid(1, inner.size() - 2);
-    QStringList items;
-    QString current;
-    bool inSingle = false, inDouble = false;
-    for (const QChar c : std::as_const(inner)) {
-        if (c == u'\'' && !inDouble)
-            inSingle = !inSingle;
-        else if (c == u'"' && !inSingle)
-            inDouble = !inDouble;
-        if (c == u',' && !inSingle && !inDouble) {
-            if (!current.trimmed().isEmpty())
-                items << unquote(current);
-            current.clear();
-        } else {
-            current += c;
-        }
-    }
-    if (!current.trimmed().isEmpty())
-        items << unquote(current);
-    return items;
-}
-
 bool isSplitKey(const QString &key)
 {
     return key == QLatin1String("train") || key == QLatin1String("val") || key == QLatin1String("test");
 }
+
+QString text(const YAML::Node &node) { return QString::fromStdString(node.Scalar()); }
+int lineOf(const YAML::Node &node) { return node.Mark().line + 1; }
+
+// yaml-cpp parses nested collections recursively: refuse nesting no data.yaml needs before it
+// could exhaust the stack.
+bool tooDeep(const QString &input)
+{
+    int depth = 0;
+    for (const QChar c : input) {
+        if (c == u'[' || c == u'{')
+            ++depth;
+        else if (c == u']' || c == u'}')
+            --depth;
+        if (depth > 64)
+            return true;
+    }
+    for (const QStringView line : QStringView(input).split(u'\n')) {
+        qsizetype indent = 0;
+        while (indent < line.size() && (line[indent] == u' ' || line[indent] == u'-'))
+            ++indent;
+        if (indent > 256)
+            return true;
+    }
+    return false;
+}
 } // namespace
 
-std::optional<YoloFormatIo::DataYaml> YoloFormatIo::readDataYaml(const QString &text, QString *error)
+std::optional<YoloFormatIo::DataYaml> YoloFormatIo::readDataYaml(const QString &input, QString *error)
 {
     DataYaml yaml;
     auto fail = [&](int line, const QString &message) -> std::optional<DataYaml> {
@@ -221,83 +219,82 @@ std::optional<YoloFormatIo::DataYaml> YoloFormatIo::readDataYaml(const QString &
             *error = QStringLiteral("line %1: %2").arg(line).arg(message);
         return std::nullopt;
     };
-    const QStringList lines = text.split(u'\n');
-    QString block; // the top-level key whose indented children we are reading
-    int listIndex = 0;
-    for (int n = 0; n < lines.size(); ++n) {
-        const QString raw = stripComment(lines[n]);
-        if (raw.trimmed().isEmpty())
-            continue;
-        const bool indented = raw.startsWith(u' ') || raw.startsWith(u'\t');
-        const QString line = raw.trimmed();
-        if (indented) {
-            if (block.isEmpty())
-                return fail(n + 1, QStringLiteral("indented line outside a block"));
-            if (line.startsWith(QLatin1String("- "))) {
-                const QString item = unquote(line.mid(2));
-                if (block == QLatin1String("names"))
-                    yaml.names.insert(listIndex++, item);
-                else if (isSplitKey(block))
-                    yaml.splits[block].append(item);
-                continue; // items of other keys (flip_idx, download lists) are not ours to read
-            }
-            const qsizetype colon = line.indexOf(u':');
-            if (block != QLatin1String("names") && !isSplitKey(block))
-                continue; // nested maps of keys we do not read
-            if (block != QLatin1String("names") || colon < 0)
-                return fail(n + 1, QStringLiteral("cannot read '%1'").arg(line));
-            bool ok = false;
-            const int index = line.left(colon).trimmed().toInt(&ok);
-            if (!ok)
-                return fail(n + 1, QStringLiteral("class index '%1' is not an integer").arg(line.left(colon)));
-            yaml.names.insert(index, unquote(line.mid(colon + 1)));
-            continue;
-        }
-        const qsizetype colon = line.indexOf(u':');
-        if (colon < 0)
-            return fail(n + 1, QStringLiteral("expected 'key: value', got '%1'").arg(line));
-        const QString key = line.left(colon).trimmed();
-        const QString value = line.mid(colon + 1).trimmed();
-        block.clear();
-        listIndex = 0;
-        if (value.isEmpty()) {
-            block = key;
-            continue;
-        }
-        if (key == QLatin1String("names")) {
-            if (value.startsWith(u'[')) {
-                const QStringList names = flowList(value);
-                for (int i = 0; i < names.size(); ++i)
-                    yaml.names.insert(i, names[i]);
-            } else if (value.startsWith(u'{')) {
-                for (const QString &entry : flowList(value)) {
-                    const qsizetype c = entry.indexOf(u':');
-                    bool ok = false;
-                    const int index = entry.left(c).trimmed().toInt(&ok);
-                    if (c < 0 || !ok)
-                        return fail(n + 1, QStringLiteral("cannot read names entry '%1'").arg(entry));
-                    yaml.names.insert(index, unquote(entry.mid(c + 1)));
+    if (tooDeep(input))
+        return fail(1, QStringLiteral("nested too deeply for a data.yaml"));
+    YAML::Node root;
+    try {
+        root = YAML::Load(input.toStdString());
+    } catch (const YAML::Exception &e) {
+        return fail(e.mark.line + 1, QString::fromStdString(e.msg));
+    }
+    const int lastLine = int(input.count(u'\n')) + 1;
+    if (!root.IsMap())
+        return fail(1, QStringLiteral("expected 'key: value' lines (a map), not %1")
+                           .arg(root.IsNull() ? QStringLiteral("an empty file") : QStringLiteral("a single value or a list")));
+    try {
+        for (auto it = root.begin(); it != root.end(); ++it) {
+            if (!it->first.IsScalar())
+                continue;
+            const QString key = text(it->first);
+            const YAML::Node value = it->second;
+            if (key == QLatin1String("names")) {
+                if (value.IsSequence()) {
+                    int index = 0;
+                    for (const YAML::Node &name : value) {
+                        if (!name.IsScalar())
+                            return fail(lineOf(name), QStringLiteral("a class name must be a plain value"));
+                        yaml.names.insert(index++, text(name));
+                    }
+                } else if (value.IsMap()) {
+                    for (auto n = value.begin(); n != value.end(); ++n) {
+                        bool ok = false;
+                        const int index = n->first.IsScalar() ? text(n->first).toInt(&ok) : 0;
+                        if (!ok)
+                            return fail(lineOf(n->first), QStringLiteral("class index '%1' is not an integer")
+                                                              .arg(n->first.IsScalar() ? text(n->first) : QStringLiteral("?")));
+                        if (!n->second.IsScalar())
+                            return fail(lineOf(n->second), QStringLiteral("a class name must be a plain value"));
+                        yaml.names.insert(index, text(n->second));
+                    }
+                } else {
+                    return fail(lineOf(value), QStringLiteral("names must be a map or a list"));
                 }
-            } else {
-                return fail(n + 1, QStringLiteral("names must be a map or a list"));
+            } else if (key == QLatin1String("nc")) {
+                bool ok = false;
+                yaml.nc = value.IsScalar() ? text(value).toInt(&ok) : -1;
+                if (!ok)
+                    return fail(lineOf(value), QStringLiteral("nc '%1' is not an integer").arg(value.IsScalar() ? text(value) : QString()));
+            } else if (key == QLatin1String("path")) {
+                if (value.IsScalar())
+                    yaml.path = text(value);
+            } else if (isSplitKey(key)) {
+                QStringList folders;
+                if (value.IsScalar()) {
+                    folders << text(value);
+                } else if (value.IsSequence()) {
+                    for (const YAML::Node &entry : value)
+                        if (entry.IsScalar())
+                            folders << text(entry);
+                } else if (!value.IsNull()) {
+                    return fail(lineOf(value), QStringLiteral("%1 must be a folder, a list file or a list of them").arg(key));
+                }
+                if (!value.IsNull())
+                    yaml.splits[key] = folders;
+            } else if (key == QLatin1String("kpt_shape") && value.IsSequence()) {
+                QStringList numbers;
+                for (const YAML::Node &n : value)
+                    numbers << (n.IsScalar() ? text(n) : QStringLiteral("?"));
+                yaml.kptShape = u'[' + numbers.join(QStringLiteral(", ")) + u']';
             }
-        } else if (key == QLatin1String("nc")) {
-            bool ok = false;
-            yaml.nc = value.toInt(&ok);
-            if (!ok)
-                return fail(n + 1, QStringLiteral("nc '%1' is not an integer").arg(value));
-        } else if (key == QLatin1String("path")) {
-            yaml.path = unquote(value);
-        } else if (isSplitKey(key)) {
-            yaml.splits[key] = value.startsWith(u'[') ? flowList(value) : QStringList{unquote(value)};
-        } else if (key == QLatin1String("kpt_shape")) {
-            yaml.kptShape = value;
+            // Other keys (download:, roboflow:, flip_idx, ...) are not ours to read.
         }
+    } catch (const YAML::Exception &e) {
+        return fail(e.mark.line + 1, QString::fromStdString(e.msg));
     }
     if (yaml.names.isEmpty())
-        return fail(lines.size(), QStringLiteral("no class names"));
+        return fail(lastLine, QStringLiteral("no class names"));
     if (yaml.nc >= 0 && yaml.nc != yaml.names.size())
-        return fail(lines.size(), QStringLiteral("nc is %1 but %2 names are given").arg(yaml.nc).arg(yaml.names.size()));
+        return fail(lastLine, QStringLiteral("nc is %1 but %2 names are given").arg(yaml.nc).arg(yaml.names.size()));
     return yaml;
 }
 
