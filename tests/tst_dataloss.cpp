@@ -14,6 +14,7 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QProcess>
+#include <QScopeGuard>
 #include <QSqlDatabase>
 #include <QSqlQuery>
 #include <QTemporaryDir>
@@ -646,6 +647,55 @@ private slots:
         QVERIFY2(store.open(path("many.mlproj"), ProjectStore::OpenMode::OpenExisting, &error), qPrintable(error));
         QVERIFY(store.integrityCheck(&error));
         QVERIFY(store.frameCount() < 3000);
+    }
+
+    // 12. On a full disk or a read-only folder, messages say so (not "damaged", not "open in another
+    //     process"), nothing is left half-made, and commands that only read still work.
+    void fullDiskAndReadOnlyFolderSayWhatIsWrong()
+    {
+        if (!test::runningAsRoot())
+            QSKIP("mounting a small file system needs root");
+        const QString small = path("small");
+        QDir().mkpath(small);
+        if (QProcess::execute("mount", {"-t", "tmpfs", "-o", "size=6m", "tmpfs", small}) != 0)
+            QSKIP("cannot mount a tmpfs here");
+        auto unmount = qScopeGuard([&] { QProcess::execute("umount", {"-l", small}); });
+        const QString project = small + "/p.mlproj";
+        QVERIFY(QFile::copy(path("a.mlproj"), project));
+        // Fill the disk.
+        {
+            QFile filler(small + "/filler");
+            QVERIFY(filler.open(QIODevice::WriteOnly));
+            const QByteArray block(64 * 1024, 'x');
+            while (filler.write(block) == block.size() && filler.flush()) {
+            }
+        }
+        const Run full = cli({"annotate", path("demo/sequence_a"), "--project", project});
+        QCOMPARE(full.code, 1);
+        QVERIFY2(full.err.contains("full") && !full.err.contains("damaged"), qPrintable(full.err));
+        const Run fresh = cli({"annotate", path("demo/stills"), "--project", small + "/new.mlproj"});
+        QCOMPARE(fresh.code, 1);
+        QVERIFY2(fresh.err.contains("full"), qPrintable(fresh.err));
+        QVERIFY(!QFileInfo::exists(small + "/new.mlproj"));
+        QFile::remove(small + "/filler");
+        ProjectStore check;
+        QString error;
+        QVERIFY2(check.open(project, ProjectStore::OpenMode::OpenExisting, &error), qPrintable(error));
+        QVERIFY2(check.integrityCheck(&error), qPrintable(error));
+        check.close();
+
+        QCOMPARE(QProcess::execute("mount", {"-o", "remount,ro", small}), 0);
+        const Run summary = cli({"summary", "--project", project});
+        QVERIFY2(summary.code == 0, qPrintable(summary.err));
+        QVERIFY(summary.out.contains("frames:"));
+        const Run report = cli({"report", "--project", project, "--out", path("ro-report.json")});
+        QVERIFY2(report.code == 0, qPrintable(report.err));
+        const Run write = cli({"annotate", path("demo/stills"), "--project", project});
+        QCOMPARE(write.code, 1);
+        QVERIFY2(write.err.contains("read-only") && !write.err.contains("another process"), qPrintable(write.err));
+        const Run merged = cli({"merge", project, "--project", path("from-ro.mlproj")});
+        QVERIFY2(merged.code == 0, qPrintable(merged.err));
+        QVERIFY2(!merged.err.contains("still open"), qPrintable(merged.err));
     }
 
     // The export inside its own input folder: re-annotating the folder does not import the copies.

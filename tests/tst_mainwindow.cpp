@@ -24,6 +24,8 @@
 #include <QSplitter>
 #include <QStandardPaths>
 #include <QTemporaryDir>
+#include <QSqlDatabase>
+#include <QSqlQuery>
 #include <QTest>
 
 
@@ -114,6 +116,43 @@ private slots:
         QString error;
         QVERIFY(!second.openProject(m_project, &error));
         QVERIFY(error.contains("open in another process"));
+    }
+
+    // A damaged project opens at once (its check runs on a worker), then is closed with a word,
+    // its bytes untouched.
+    void damagedProjectIsClosedAfterItsCheck()
+    {
+        const QString damaged = m_dir.filePath(QStringLiteral("damaged%1.mlproj").arg(m_copies++));
+        QVERIFY(QFile::copy(m_base, damaged));
+        QFile::setPermissions(damaged, QFile::ReadOwner | QFile::WriteOwner);
+        int page = 0, pageSize = 0;
+        {
+            QSqlDatabase db = QSqlDatabase::addDatabase("QSQLITE", "inspect-damaged");
+            db.setDatabaseName(damaged);
+            QVERIFY(db.open());
+            QSqlQuery q(db);
+            QVERIFY(q.exec("PRAGMA page_size") && q.next());
+            pageSize = q.value(0).toInt();
+            QVERIFY(q.exec("SELECT rootpage FROM sqlite_master WHERE name = 'labels'") && q.next());
+            page = q.value(0).toInt();
+            q.finish();
+            db.close();
+        }
+        QSqlDatabase::removeDatabase("inspect-damaged");
+        {
+            QFile f(damaged);
+            QVERIFY(f.open(QIODevice::ReadWrite));
+            f.seek(qint64(page - 1) * pageSize + 8);
+            f.write(QByteArray(pageSize - 8, '\0'));
+        }
+        const QByteArray before = test::fileHash(damaged);
+        QSignalSpy closed(m_window.get(), &MainWindow::projectDamaged);
+        m_window->openProject(damaged);
+        QVERIFY(closed.wait(20000));
+        QVERIFY(closed.first().first().toString().contains("damaged"));
+        QCOMPARE(m_window->frameModel()->rowCount(), 0);
+        QTest::keyClick(list(), Qt::Key_Space); // nothing to accept, nothing written
+        QCOMPARE(test::fileHash(damaged), before);
     }
 
     void spaceAcceptsAndMovesOn()

@@ -62,7 +62,24 @@ private slots:
         QTest::newRow("not a number") << "1 0.5 x 0.2 0.2" << "'x' is not a number";
         QTest::newRow("out of range") << "1 0.5 1.5 0.2 0.2" << "outside";
         QTest::newRow("nan") << "1 0.5 nan 0.2 0.2" << "not a number";
+        QTest::newRow("zero-size box") << "0 0.5 0.5 0 0" << "zero width or height";
+        QTest::newRow("zero-width box") << "0 0.5 0.5 0 0.2" << "zero width or height";
+        QTest::newRow("box outside the image") << "0 1.005 0.5 0.004 0.2" << "zero width or height";
+        QTest::newRow("obb on a line") << "0 0.1 0.1 0.1 0.2 0.1 0.3 0.1 0.4" << "zero width or height";
         QTest::newRow("pose visibility") << "1 0.5 0.5 0.2 0.2 0.1 0.1 2 0.2 0.1 2 0.2 0.2 2 0.1 0.2 5" << "visibility";
+    }
+    // A box below the 6-decimal resolution is written at the resolution, so it reads back.
+    void tinyBoxesReadBack()
+    {
+        const QSize image(640, 480);
+        const Corners tiny{QPointF(320, 240), QPointF(320.0001, 240), QPointF(320.0001, 240.0001), QPointF(320, 240.0001)};
+        for (YoloFormat format : {YoloFormat::Detect, YoloFormat::Obb, YoloFormat::Pose}) {
+            const QString line = YoloFormatIo::formatLine(format, 3, tiny, image);
+            QString error;
+            const auto back = YoloFormatIo::parseLine(line, image, &error);
+            QVERIFY2(back, qPrintable(line + ": " + error));
+            QCOMPARE(YoloFormatIo::formatLine(format, 3, back->corners, image), line);
+        }
     }
     void badLines()
     {

@@ -103,6 +103,28 @@ void discardIfEmptyAndNew(ProjectStore &store, bool existedBefore)
         QFile::remove(file + QLatin1String(suffix));
 }
 
+// Commands that only read take no write lock (the window may have the project open) and work in a
+// read-only folder; a project of an older schema is opened for writing once to migrate it. A
+// damaged file is refused as for writers.
+bool openForReading(ProjectStore &store, const QString &file, QString *error)
+{
+    if (!store.open(file, ProjectStore::OpenMode::ReadOnly, error)) {
+        if (!error->contains(QLatin1String("schema version")))
+            return false;
+        if (!store.open(file, ProjectStore::OpenMode::OpenExisting, error))
+            return false;
+    }
+    QString problem;
+    if (!store.quickCheck(&problem)) {
+        *error = QStringLiteral("project %1 is damaged (SQLite reports: %2); it was not changed. Restore a backup, or "
+                                "recover what is readable with: sqlite3 %1 .recover")
+                     .arg(store.filePath(), problem);
+        store.close();
+        return false;
+    }
+    return true;
+}
+
 void printSummary(const ProjectStore &store)
 {
     const ProjectCounts c = store.counts();
@@ -339,10 +361,12 @@ int runAnnotate(const QStringList &args)
         printErr(QStringLiteral("markerlabel-cli annotate: %1").arg(error));
         return kInputsFailed;
     }
-    printOut(QStringLiteral("annotated %1 frames (%2 labels), %3 failed%4")
+    printOut(QStringLiteral("annotated %1 frames (%2 labels), %3 failed%4%5")
                  .arg(summary.processed)
                  .arg(summary.labels)
                  .arg(summary.failed)
+                 .arg(problems.isEmpty() ? QString()
+                                         : QStringLiteral("; %1 inputs could not be imported (named above)").arg(problems.size()))
                  .arg(summary.cancelled ? QStringLiteral("; interrupted: run again with --resume") : QString()));
     if (summary.cancelled)
         return kInputsFailed;
@@ -436,7 +460,7 @@ int runReport(const QStringList &args)
         return usageError(cmd, QStringLiteral("--project FILE and --out FILE are required"));
     ProjectStore store;
     QString error;
-    if (!store.open(parser.value(project), ProjectStore::OpenMode::OpenExisting, &error)
+    if (!openForReading(store, parser.value(project), &error)
         || !OutputGuard::checkFile(parser.value(out), protectedFilesOf(store), &error)
         || !ReportWriter::write(ReportWriter::build(store), parser.value(out), &error)) {
         printErr(QStringLiteral("markerlabel-cli report: %1").arg(error));
@@ -457,7 +481,7 @@ int runSummary(const QStringList &args)
         return usageError(cmd, QStringLiteral("--project FILE is required"));
     ProjectStore store;
     QString error;
-    if (!store.open(parser.value(project), ProjectStore::OpenMode::OpenExisting, &error)) {
+    if (!openForReading(store, parser.value(project), &error)) {
         printErr(QStringLiteral("markerlabel-cli summary: %1").arg(error));
         return kInputsFailed;
     }
@@ -737,8 +761,8 @@ int runSweep(const QStringList &args)
     progress.finish();
     for (const QString &p : problems)
         printErr(p);
-    if (!ok) {
-        printErr(QStringLiteral("markerlabel-cli sweep: %1").arg(error));
+    if (!ok || interrupted.load()) {
+        printErr(QStringLiteral("markerlabel-cli sweep: %1").arg(ok ? QStringLiteral("interrupted") : error));
         return kInputsFailed;
     }
     for (const char *name : {"sweep.csv", "sweep.json", "recognition.png", "recognition.svg", "misidentification.png",

@@ -156,6 +156,20 @@ MainWindow::MainWindow(QWidget *parent)
             updateFilterCountsLater();
     });
     connect(&m_importWatcher, &QFutureWatcher<ImportResult>::finished, this, &MainWindow::onImportFinished);
+    connect(&m_verifyWatcher, &QFutureWatcher<QString>::finished, this, [this] {
+        const QString problem = m_verifyWatcher.result();
+        if (problem.isEmpty() || !m_store.isOpen() || m_store.filePath() != m_verifying)
+            return; // sound, or another project was opened meanwhile
+        cancelBackgroundWork();
+        m_session.reset();
+        m_frames.setStore(nullptr);
+        m_images.clear();
+        m_store.close();
+        showRow(-1);
+        setWindowTitle(QStringLiteral("MarkerLabel"));
+        showMessage(problem, true);
+        emit projectDamaged(problem);
+    });
     restoreLayout();
 }
 
@@ -185,6 +199,7 @@ MainWindow::~MainWindow()
     cancelBackgroundWork();
     m_importWatcher.waitForFinished();
     m_countsWatcher.waitForFinished();
+    m_verifyWatcher.waitForFinished();
 }
 
 QAction *MainWindow::reviewAction(const QString &name) const { return m_actions.value(name); }
@@ -275,12 +290,17 @@ bool MainWindow::openProject(const QString &file, QString *error)
     m_frames.setStore(nullptr);
     m_images.clear();
     QString message;
+    // A 100k-frame project opens at once; its quick_check (half a second) runs on a worker and
+    // closes the project again if the file is damaged.
+    m_store.setVerifyOnOpen(false);
     if (!m_store.open(file, ProjectStore::OpenMode::OpenExisting, &message)) {
         if (error)
             *error = message;
         showMessage(message, true);
         return false;
     }
+    m_verifying = m_store.filePath();
+    m_verifyWatcher.setFuture(QtConcurrent::run(&ProjectStore::verifyFile, m_verifying));
     m_session = std::make_unique<ReviewSession>(&m_store);
     connect(m_session.get(), &ReviewSession::frameChanged, this, &MainWindow::onFrameChanged);
     connect(m_session.get(), &ReviewSession::editFailed, this, [this](const QString &m) { showMessage(m, true); });

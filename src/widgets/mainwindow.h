@@ -64,6 +64,7 @@ public:
 signals:
     void frameShown(qint64 frameId);
     void backgroundWorkFinished();
+    void projectDamaged(const QString &message); // the open project failed its check and was closed
 
 protected:
     bool eventFilter(QObject *watched, QEvent *event) override;
@@ -120,6 +121,8 @@ private:
     QTimer m_countsTimer;
 
     QFutureWatcher<QList<int>> m_countsWatcher;
+    QFutureWatcher<QString> m_verifyWatcher; // quick_check of the open project, off the GUI thread
+    QString m_verifying;                     // the project it checks
     bool m_countsAgain = false;
     QFutureWatcher<ImportResult> m_importWatcher;
     std::shared_ptr<std::atomic<bool>> m_importCancel;

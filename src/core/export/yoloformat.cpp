@@ -52,8 +52,10 @@ QString YoloFormatIo::formatLine(YoloFormat format, int classIndex, const Corner
     QStringList parts{QString::number(classIndex)};
     if (format == YoloFormat::Detect) {
         const QRectF box = boundingBox(corners).intersected(QRectF(0, 0, w, h));
-        parts << number(box.center().x() / w) << number(box.center().y() / h) << number(box.width() / w)
-              << number(box.height() / h);
+        // A box below the 6-decimal resolution is written at that resolution, not as zero.
+        parts << number(box.center().x() / w) << number(box.center().y() / h)
+              << number(box.width() > 0 ? std::max(box.width() / w, 1e-6) : 0.0)
+              << number(box.height() > 0 ? std::max(box.height() / h, 1e-6) : 0.0);
         return parts.join(u' ');
     }
     // Corners as written (clamped, 6 decimals); a pose box is derived from exactly these, so
@@ -61,6 +63,33 @@ QString YoloFormatIo::formatLine(YoloFormat format, int classIndex, const Corner
     std::array<QPointF, 4> n;
     for (int i = 0; i < 4; ++i)
         n[i] = QPointF(number(corners[i].x() / w).toDouble(), number(corners[i].y() / h).toDouble());
+    // Corners closer than the resolution would round onto one line: keep them 1e-6 apart.
+    auto keepApart = [&](auto coordinate, auto set, double scale) {
+        const auto [lo, hi] = std::minmax_element(n.cbegin(), n.cend(), [&](const QPointF &a, const QPointF &b) {
+            return coordinate(a) < coordinate(b);
+        });
+        double rawLo = 1e300, rawHi = -1e300;
+        int hiIndex = 0, loIndex = 0;
+        for (int i = 0; i < 4; ++i) {
+            const double v = std::clamp(coordinate(corners[i]) / scale, 0.0, 1.0);
+            if (v > rawHi) {
+                rawHi = v;
+                hiIndex = i;
+            }
+            if (v < rawLo) {
+                rawLo = v;
+                loIndex = i;
+            }
+        }
+        if (coordinate(*lo) == coordinate(*hi) && rawHi > rawLo) {
+            if (coordinate(n[hiIndex]) < 1.0)
+                set(n[hiIndex], number(coordinate(n[hiIndex]) + 1e-6).toDouble());
+            else
+                set(n[loIndex], number(coordinate(n[loIndex]) - 1e-6).toDouble());
+        }
+    };
+    keepApart([](const QPointF &p) { return p.x(); }, [](QPointF &p, double v) { p.setX(v); }, w);
+    keepApart([](const QPointF &p) { return p.y(); }, [](QPointF &p, double v) { p.setY(v); }, h);
     if (format == YoloFormat::Pose) {
         const QRectF box = boundingBox(n);
         parts << number(box.center().x()) << number(box.center().y()) << number(box.width()) << number(box.height());
@@ -117,10 +146,10 @@ std::optional<YoloLabel> YoloFormatIo::parseLine(const QString &line, QSize size
         for (int i = 0; i < 4; ++i)
             label.corners[i] = QPointF(v[first + i * stride] * w, v[first + i * stride + 1] * h);
     }
-    // A box without area labels nothing; written back it would become "0 0 0 0 0".
-    const QRectF extent = boundingBox(label.corners);
+    // A box without area inside the image labels nothing; written back it would be "0 0 0 0 0".
+    const QRectF extent = boundingBox(label.corners).intersected(QRectF(0, 0, w, h));
     if (!(extent.width() > 0) || !(extent.height() > 0))
-        return fail(QStringLiteral("the box has zero width or height"));
+        return fail(QStringLiteral("the box has zero width or height inside the image"));
     if (format)
         *format = kind;
     return label;
@@ -191,9 +220,24 @@ int lineOf(const YAML::Node &node) { return node.Mark().line + 1; }
 // could exhaust the stack.
 bool tooDeep(const QString &input)
 {
+    // Quotes are judged loosely here, so a stray apostrophe cannot hide unbounded nesting.
+    if (input.count(u'[') + input.count(u'{') > 10000)
+        return true;
     int depth = 0;
-    for (const QChar c : input) {
-        if (c == u'[' || c == u'{')
+    bool inSingle = false, inDouble = false, escaped = false;
+    for (const QChar c : input) { // brackets inside quotes are text
+        if (inDouble) {
+            inDouble = escaped || c != u'"';
+            escaped = !escaped && c == u'\\';
+            continue;
+        }
+        if (c == u'\'')
+            inSingle = !inSingle;
+        else if (inSingle)
+            continue;
+        else if (c == u'"')
+            inDouble = true;
+        else if (c == u'[' || c == u'{')
             ++depth;
         else if (c == u']' || c == u'}')
             --depth;
@@ -281,10 +325,15 @@ std::optional<YoloFormatIo::DataYaml> YoloFormatIo::readDataYaml(const QString &
                 if (!value.IsNull())
                     yaml.splits[key] = folders;
             } else if (key == QLatin1String("kpt_shape") && value.IsSequence()) {
-                QStringList numbers;
-                for (const YAML::Node &n : value)
-                    numbers << (n.IsScalar() ? text(n) : QStringLiteral("?"));
-                yaml.kptShape = u'[' + numbers.join(QStringLiteral(", ")) + u']';
+                QStringList numbers; // kept only as whole numbers: it is written back as it is
+                bool ok = true;
+                for (const YAML::Node &n : value) {
+                    bool isInt = false;
+                    numbers << QString::number(n.IsScalar() ? text(n).toInt(&isInt) : 0);
+                    ok = ok && isInt;
+                }
+                if (ok)
+                    yaml.kptShape = u'[' + numbers.join(QStringLiteral(", ")) + u']';
             }
             // Other keys (download:, roboflow:, flip_idx, ...) are not ours to read.
         }

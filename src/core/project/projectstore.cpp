@@ -8,6 +8,7 @@
 #include <QFileInfo>
 #include <QJsonDocument>
 #include <QSqlError>
+#include <QStorageInfo>
 #include <QUrl>
 #include <QSqlQuery>
 #include <QVariant>
@@ -274,10 +275,21 @@ constexpr int kSqliteNotADatabase = 26;
 
 int primaryCode(const QSqlError &e) { return e.nativeErrorCode().toInt() & 0xff; }
 
+// SQLite says "unable to open" or "disk I/O error" when it cannot make its -shm or -wal file on a
+// full disk: ask the file system.
+bool diskFull(const QString &dir)
+{
+    const QStorageInfo storage(dir);
+    return storage.isValid() && storage.bytesAvailable() < 256 * 1024;
+}
+
 // Why an open or a first statement failed, in the user's terms.
 QString openFailure(const QString &path, const QSqlError &e)
 {
     const QString dir = QFileInfo(path).absolutePath();
+    if (diskFull(dir) && primaryCode(e) != kSqliteCorrupt && primaryCode(e) != kSqliteNotADatabase)
+        return QStringLiteral("cannot open project %1: the disk is full (%2); the project itself was not changed")
+            .arg(path, e.text());
     switch (primaryCode(e)) {
     case kSqliteFull:
         return QStringLiteral("cannot open project %1: the disk is full (%2); the project itself was not changed")
@@ -300,6 +312,8 @@ QString openFailure(const QString &path, const QSqlError &e)
 QString lockFailure(const QString &path, const FileLock &lock, FileLock::Result result)
 {
     const QString dir = QFileInfo(path).absolutePath();
+    if (result != FileLock::Result::Busy && diskFull(dir))
+        return QStringLiteral("cannot create project %1: the disk is full").arg(path);
     if (result == FileLock::Result::Busy)
         return QStringLiteral("project %1 is open in another process (a MarkerLabel writing to it, perhaps under "
                               "another name or link); close it first")
@@ -388,7 +402,7 @@ bool ProjectStore::open(const QString &file, OpenMode mode, QString *error)
 
     QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), m_connectionName);
     db.setDatabaseName(database);
-    db.setConnectOptions(QStringLiteral("QSQLITE_BUSY_TIMEOUT=5000"));
+    db.setConnectOptions(QStringLiteral("QSQLITE_BUSY_TIMEOUT=5000;QSQLITE_OPEN_URI")); // URIs for ATTACH (merge)
     if (!db.open())
         return failed(openFailure(m_filePath, db.lastError()));
 
@@ -437,9 +451,23 @@ bool ProjectStore::open(const QString &file, OpenMode mode, QString *error)
     }
     if (!createOrMigrate(version, &message))
         return failed(primaryCode(db.lastError()) == kSqliteFull || message.contains(QLatin1String("full"))
+                              || diskFull(dirInfo.absoluteFilePath())
                           ? QStringLiteral("cannot set up project %1: the disk is full (%2)").arg(m_filePath, message)
                           : QStringLiteral("cannot set up project %1: %2").arg(m_filePath, message));
     return true;
+}
+
+QString ProjectStore::verifyFile(const QString &file)
+{
+    ProjectStore reader;
+    QString error;
+    if (!reader.open(file, OpenMode::ReadOnly, &error))
+        return error;
+    if (!reader.quickCheck(&error))
+        return QStringLiteral("project %1 is damaged (SQLite reports: %2). It was closed; restore a backup, or recover "
+                              "what is readable with: sqlite3 %1 .recover")
+            .arg(file, error);
+    return {};
 }
 
 bool ProjectStore::quickCheck(QString *error) const
@@ -1209,7 +1237,12 @@ bool ProjectStore::mergeFrom(const QString &file, MergeSummary *summary, QString
     QSqlDatabase db = QSqlDatabase::database(m_connectionName, false);
     QSqlQuery q(db);
     q.prepare(QStringLiteral("ATTACH DATABASE ? AS part"));
-    q.addBindValue(partPath);
+    // A shard in a folder nobody can write in (an archive, a read-only mount) has no writer and
+    // no room for SQLite's -shm file: attach it as immutable.
+    if (QFileInfo(QFileInfo(partPath).absolutePath()).isWritable())
+        q.addBindValue(partPath);
+    else
+        q.addBindValue(QStringLiteral("file:%1?immutable=1").arg(QString::fromUtf8(QUrl::toPercentEncoding(partPath, "/"))));
     if (!q.exec())
         return failed(QStringLiteral("cannot read %1: %2").arg(partPath, q.lastError().text()));
     const bool ok = inTransaction([&] {

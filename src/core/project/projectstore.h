@@ -193,6 +193,8 @@ public:
     // (the window opens large projects at once and checks on a worker, see verifyFile()).
     bool quickCheck(QString *error) const;
     void setVerifyOnOpen(bool verify) { m_verifyOnOpen = verify; }
+    // quick_check of `file` on a read-only connection of its own (any thread); empty when sound.
+    static QString verifyFile(const QString &file);
 
     // Writes an empty project at an older schema `version`, as an older MarkerLabel would have;
     // for migration tests and tools.
