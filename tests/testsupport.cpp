@@ -6,6 +6,9 @@
 #include <QDir>
 #include <QDirIterator>
 #include <QFile>
+#include <QSqlDatabase>
+#include <QSqlQuery>
+#include <QProcess>
 #include <QTest>
 #include <QtEndian>
 
@@ -67,6 +70,49 @@ QMap<QString, QByteArray> snapshot(const QString &dir)
             result.insert(rel, fileHash(path));
     }
     return result;
+}
+
+CliRun runCli(const QStringList &args, int timeoutMs)
+{
+    QProcess p;
+    p.start(QStringLiteral(MARKERLABEL_CLI), args);
+    if (!p.waitForFinished(timeoutMs)) {
+        p.kill();
+        p.waitForFinished();
+        return {-2, QString::fromUtf8(p.readAllStandardOutput()), QStringLiteral("timed out")};
+    }
+    return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, QString::fromUtf8(p.readAllStandardOutput()),
+            QString::fromUtf8(p.readAllStandardError())};
+}
+
+bool damageTablePage(const QString &project, const QString &table, bool zeroes)
+{
+    int page = 0, pageSize = 0;
+    const QString connection = QStringLiteral("damage-") + project;
+    {
+        QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), connection);
+        db.setDatabaseName(project);
+        if (!db.open())
+            return false;
+        QSqlQuery q(db);
+        if (q.exec(QStringLiteral("PRAGMA page_size")) && q.next())
+            pageSize = q.value(0).toInt();
+        if (q.exec(QStringLiteral("SELECT rootpage FROM sqlite_master WHERE name = '%1'").arg(table)) && q.next())
+            page = q.value(0).toInt();
+        q.finish();
+        db.close();
+    }
+    QSqlDatabase::removeDatabase(connection);
+    if (page <= 1 || pageSize <= 0)
+        return false;
+    QFile f(project);
+    if (!f.open(QIODevice::ReadWrite) || !f.seek(qint64(page - 1) * pageSize + 8))
+        return false;
+    QByteArray bytes(pageSize - 8, '\0');
+    if (!zeroes)
+        for (qsizetype i = 0; i < bytes.size(); ++i)
+            bytes[i] = char((i * 131 + 7) % 251);
+    return f.write(bytes) == bytes.size();
 }
 
 void writeBytes(const QString &path, const QByteArray &bytes)

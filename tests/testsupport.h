@@ -21,6 +21,9 @@ QStringList filesUnder(const QString &dir);
 // Every entry below `dir` (links not followed), relative to it -> its SHA-1, "link:TARGET" or "dir".
 QMap<QString, QByteArray> snapshot(const QString &dir);
 QByteArray fileHash(const QString &path);
+// Overwrites the root page of `table` in the SQLite file `project` (after its 8-byte header) with
+// zeroes or with pseudo-random bytes, as a failing disk would. False if the page was not found.
+bool damageTablePage(const QString &project, const QString &table, bool zeroes);
 QByteArray encode(const cv::Mat &image, const char *extension);
 // A JPEG whose EXIF Orientation tag is `orientation` (1..8).
 QByteArray jpegWithExifOrientation(const cv::Mat &image, int orientation);
@@ -29,6 +32,14 @@ QByteArray pngHeaderClaiming(quint32 width, quint32 height);
 // Renders DICT_ARUCO_ORIGINAL marker `id`, `side` px, on white, in a (w x h) grey image at (x, y).
 cv::Mat imageWithMarker(int id, int side, int x, int y, int w = 640, int h = 480);
 bool runningAsRoot();
+
+// One run of the built markerlabel-cli: exit code (-1 crashed, -2 timed out and killed), output.
+struct CliRun {
+    int code = -1;
+    QString out;
+    QString err;
+};
+CliRun runCli(const QStringList &args, int timeoutMs = 120000);
 
 // One file of the image corpus every input path is tested with (import, annotate, display, export).
 struct CorpusFile {

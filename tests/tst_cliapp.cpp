@@ -16,20 +16,8 @@
 using namespace markerlabel;
 
 namespace {
-struct Run {
-    int code = -1;
-    QString out;
-    QString err;
-};
-
-Run cli(const QStringList &args, int timeoutMs = 120000)
-{
-    QProcess p;
-    p.start(QStringLiteral(MARKERLABEL_CLI), args);
-    p.waitForFinished(timeoutMs);
-    return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, QString::fromUtf8(p.readAllStandardOutput()),
-            QString::fromUtf8(p.readAllStandardError())};
-}
+using Run = test::CliRun;
+Run cli(const QStringList &args, int timeoutMs = 120000) { return test::runCli(args, timeoutMs); }
 
 QJsonObject readJson(const QString &path)
 {

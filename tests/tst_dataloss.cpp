@@ -34,24 +34,8 @@ namespace {
 using test::fileHash;
 using test::snapshot;
 
-struct Run {
-    int code = -1;
-    QString out;
-    QString err;
-};
-
-Run cli(const QStringList &args, int timeoutMs = 120000)
-{
-    QProcess p;
-    p.start(QStringLiteral(MARKERLABEL_CLI), args);
-    if (!p.waitForFinished(timeoutMs)) {
-        p.kill();
-        p.waitForFinished();
-        return {-2, {}, QStringLiteral("timed out")};
-    }
-    return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, QString::fromUtf8(p.readAllStandardOutput()),
-            QString::fromUtf8(p.readAllStandardError())};
-}
+using Run = test::CliRun;
+Run cli(const QStringList &args, int timeoutMs = 120000) { return test::runCli(args, timeoutMs); }
 
 QString mustLink(const QString &target, const QString &link)
 {
@@ -324,32 +308,7 @@ private slots:
         QFile::remove(project);
         QVERIFY(QFile::copy(path("a.mlproj"), project));
         QFile::setPermissions(project, QFile::ReadOwner | QFile::WriteOwner);
-        int page = 0, pageSize = 0;
-        {
-            QSqlDatabase db = QSqlDatabase::addDatabase("QSQLITE", "inspect");
-            db.setDatabaseName(project);
-            QVERIFY(db.open());
-            QSqlQuery q(db);
-            QVERIFY(q.exec("PRAGMA page_size") && q.next());
-            pageSize = q.value(0).toInt();
-            // A leaf page in the middle of the table's b-tree.
-            QVERIFY(q.exec(QStringLiteral("SELECT rootpage FROM sqlite_master WHERE name = '%1'").arg(table)) && q.next());
-            page = q.value(0).toInt();
-            q.finish();
-            db.close();
-        }
-        QSqlDatabase::removeDatabase("inspect");
-        QVERIFY(page > 1);
-        {
-            QFile f(project);
-            QVERIFY(f.open(QIODevice::ReadWrite));
-            f.seek(qint64(page - 1) * pageSize + 8);
-            QByteArray bytes(pageSize - 8, '\0');
-            if (!zeroes)
-                for (qsizetype i = 0; i < bytes.size(); ++i)
-                    bytes[i] = char((i * 131 + 7) % 251);
-            f.write(bytes);
-        }
+        QVERIFY(test::damageTablePage(project, table, zeroes));
         const QByteArray before = fileHash(project);
         const QList<QStringList> commands{
             {"summary", "--project", project},
@@ -485,12 +444,13 @@ private slots:
     void sweepSkipsFramesTheModelCannotUse()
     {
         const QString ds = path("thin");
-        QDir().mkpath(ds + "/images/test");
-        QDir().mkpath(ds + "/labels/test");
-        test::writeBytes(ds + "/data.yaml", "test: images/test\nval: images/test\ntrain: images/test\nnames: {0: 'C-CS1-O', 1: '102'}\n");
+        // The test split is one 1280x9 image, as in the report.
+        for (const char *sub : {"images/test", "labels/test", "images/train", "labels/train"})
+            QDir().mkpath(ds + "/" + sub);
+        test::writeBytes(ds + "/data.yaml", "test: images/test\nval: images/train\ntrain: images/train\nnames: {0: 'C-CS1-O', 1: '102'}\n");
         QVERIFY(cv::imwrite((ds + "/images/test/wide.png").toStdString(), cv::Mat(9, 1280, CV_8UC3, cv::Scalar(200, 200, 200))));
-        QVERIFY(cv::imwrite((ds + "/images/test/marker.png").toStdString(), test::imageWithMarker(101, 120, 200, 150)));
-        test::writeBytes(ds + "/labels/test/marker.txt", "0 0.406250 0.437500 0.187500 0.250000\n");
+        QVERIFY(cv::imwrite((ds + "/images/train/marker.png").toStdString(), test::imageWithMarker(101, 120, 200, 150)));
+        test::writeBytes(ds + "/labels/train/marker.txt", "0 0.406250 0.437500 0.187500 0.250000\n");
         test::writeBytes(ds + "/labels/test/wide.txt", "");
         const Run imported = cli({"import-yolo", ds, "--project", path("thin.mlproj")});
         QVERIFY2(imported.code == 0, qPrintable(imported.err));
@@ -548,6 +508,8 @@ private slots:
         const Run r = cli({"import-yolo", ds, "--project", path("unbounded-" + what + ".mlproj")}, 60000);
         QVERIFY2(r.code == 1, qPrintable(r.err));
         QVERIFY2(r.err.contains(QFileInfo(victim).fileName()), qPrintable(r.err));
+        if (what == "big-label") // refused for its size, not read and found wanting
+            QVERIFY2(r.err.contains("more than a label file may have"), qPrintable(r.err));
         QVERIFY2(r.out.contains("imported 1 frames"), qPrintable(r.out));
         if (what.endsWith("image")) { // the same file through annotate
             const Run a = cli({"annotate", ds + "/images/train", "--project", path("unbounded-a-" + what + ".mlproj")}, 60000);
@@ -716,6 +678,17 @@ private slots:
         const Run again = cli({"annotate", input, "--project", project});
         QVERIFY2(again.code == 0, qPrintable(again.err));
         QVERIFY2(again.err.contains("not imported again"), qPrintable(again.err));
+        QVERIFY(store.open(project, ProjectStore::OpenMode::OpenExisting, nullptr));
+        QCOMPARE(store.frameCount(), frames);
+        store.close();
+        // The same images copied elsewhere (no manifest) are found by their bytes.
+        const QString copies = path("copied-stills");
+        QDir().mkpath(copies);
+        for (const QString &name : QDir(input).entryList({"*.jpg"}, QDir::Files))
+            QVERIFY(QFile::copy(input + u'/' + name, copies + "/copy_" + name));
+        const Run copied = cli({"annotate", copies, "--project", project});
+        QVERIFY2(copied.code == 0, qPrintable(copied.err));
+        QVERIFY2(copied.err.contains("the same image as"), qPrintable(copied.err));
         QVERIFY(store.open(project, ProjectStore::OpenMode::OpenExisting, nullptr));
         QCOMPARE(store.frameCount(), frames);
     }

@@ -167,6 +167,19 @@ private slots:
                 QVERIFY2(failure.isEmpty(), qPrintable(failure));
             }
         }
+        // The project's own images inside --out (the folder they are in, a parent of it, the folder
+        // of the project itself), with and without --force: refused, nothing changed.
+        for (const QString &out : {m_dir.filePath("demo/stills"), m_dir.filePath("demo"), m_dir.path()}) {
+            for (bool force : {false, true}) {
+                QRandomGenerator rng(7);
+                ExportOptions options = randomOptions(rng, out);
+                options.force = force;
+                const auto before = test::snapshot(m_dir.filePath("demo"));
+                QVERIFY2(!exportOnce(options), qPrintable(out));
+                QCOMPARE(test::snapshot(m_dir.filePath("demo")), before);
+                QVERIFY(!QFileInfo::exists(out + "/data.yaml"));
+            }
+        }
         // Both outcomes were exercised: exports that wrote, and refusals (links, foreign data.yaml).
         QVERIFY(exportsRun > 5);
         QVERIFY(exportsRefused > 5);

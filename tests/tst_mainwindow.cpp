@@ -125,26 +125,7 @@ private slots:
         const QString damaged = m_dir.filePath(QStringLiteral("damaged%1.mlproj").arg(m_copies++));
         QVERIFY(QFile::copy(m_base, damaged));
         QFile::setPermissions(damaged, QFile::ReadOwner | QFile::WriteOwner);
-        int page = 0, pageSize = 0;
-        {
-            QSqlDatabase db = QSqlDatabase::addDatabase("QSQLITE", "inspect-damaged");
-            db.setDatabaseName(damaged);
-            QVERIFY(db.open());
-            QSqlQuery q(db);
-            QVERIFY(q.exec("PRAGMA page_size") && q.next());
-            pageSize = q.value(0).toInt();
-            QVERIFY(q.exec("SELECT rootpage FROM sqlite_master WHERE name = 'labels'") && q.next());
-            page = q.value(0).toInt();
-            q.finish();
-            db.close();
-        }
-        QSqlDatabase::removeDatabase("inspect-damaged");
-        {
-            QFile f(damaged);
-            QVERIFY(f.open(QIODevice::ReadWrite));
-            f.seek(qint64(page - 1) * pageSize + 8);
-            f.write(QByteArray(pageSize - 8, '\0'));
-        }
+        QVERIFY(test::damageTablePage(damaged, "labels", true));
         const QByteArray before = test::fileHash(damaged);
         QSignalSpy closed(m_window.get(), &MainWindow::projectDamaged);
         m_window->openProject(damaged);
@@ -153,6 +134,62 @@ private slots:
         QCOMPARE(m_window->frameModel()->rowCount(), 0);
         QTest::keyClick(list(), Qt::Key_Space); // nothing to accept, nothing written
         QCOMPARE(test::fileHash(damaged), before);
+    }
+
+    // Enter in a dropdown picks its entry and nothing else: no frame is accepted behind the
+    // user's back (issue 14, bug 1). Both with the list open and with the closed combo focused.
+    void enterInADropdownAcceptsNothing_data()
+    {
+        QTest::addColumn<QString>("combo");
+        QTest::addColumn<bool>("popupOpen");
+        for (const char *combo : {"sortCombo", "filterCombo"})
+            for (bool open : {false, true})
+                QTest::addRow("%s, list %s", combo, open ? "open" : "closed") << combo << open;
+    }
+    void enterInADropdownAcceptsNothing()
+    {
+        QFETCH(QString, combo);
+        QFETCH(bool, popupOpen);
+        goToRow(firstRowWithLabels());
+        const qint64 frameId = m_window->currentFrameId();
+        auto *box = m_window->findChild<QComboBox *>(combo);
+        QVERIFY(box);
+        box->setFocus();
+        QTRY_VERIFY(box->hasFocus());
+        const int before = box->currentIndex();
+        QWidget *target = box;
+        if (popupOpen) {
+            box->showPopup();
+            QTRY_VERIFY(box->view()->isVisible());
+            target = box->view();
+        }
+        QTest::keyClick(target, Qt::Key_Down);
+        QTest::keyClick(target, Qt::Key_Return);
+        QTest::keyClick(popupOpen ? static_cast<QWidget *>(box) : target, Qt::Key_Enter);
+        QVERIFY(box->currentIndex() != before);
+        QCOMPARE(storedFrame(frameId)->reviewState, ReviewState::Unreviewed);
+    }
+
+    // A project is opened by its content whatever its name; a file that is neither a project nor
+    // an input is refused with the CLI's words, and no empty project appears (issue 14, bug 2).
+    void projectOrInputIsToldByContent()
+    {
+        const QString renamed = m_dir.filePath(QStringLiteral("renamed%1.db").arg(m_copies++));
+        QVERIFY(QFile::copy(m_base, renamed));
+        QFile::setPermissions(renamed, QFile::ReadOwner | QFile::WriteOwner);
+        QString error;
+        QVERIFY2(m_window->openPath(renamed, &error), qPrintable(error));
+        QCOMPARE(m_window->frameModel()->rowCount(), 32);
+        QVERIFY(!QFileInfo::exists(QFileInfo(renamed).absolutePath() + "/" + QFileInfo(renamed).completeBaseName() + ".mlproj"));
+        QVERIFY(!m_window->isBusy()); // nothing imported
+
+        const QString notes = m_dir.filePath("notes.txt");
+        test::writeBytes(notes, "shopping list");
+        const QStringList recentBefore = QSettings().value("recentProjects").toStringList();
+        QVERIFY(!m_window->openPath(notes, &error));
+        QVERIFY2(error.contains("unsupported file type"), qPrintable(error));
+        QVERIFY(!QFileInfo::exists(m_dir.filePath("notes.mlproj")));
+        QCOMPARE(QSettings().value("recentProjects").toStringList(), recentBefore);
     }
 
     void spaceAcceptsAndMovesOn()

@@ -10,6 +10,7 @@
 #include "evaluation/sweeprunner.h"
 #include "detection/framedetector.h"
 #include "jobs/annotatejob.h"
+#include "media/duplicatefinder.h"
 #include "media/importer.h"
 #include "project/projectstore.h"
 #include "project/reportwriter.h"
@@ -310,7 +311,7 @@ int runAnnotate(const QStringList &args)
             return kInputsFailed;
         }
         ProgressPrinter importProgress(QStringLiteral("import"));
-        const ImportResult imported = Importer(importOptions).collect(
+        ImportResult imported = Importer(importOptions).collect(
             parser.positionalArguments(), [&](int done, int total, const QString &) {
                 importProgress.update(done, total);
                 return !interrupted.load();
@@ -320,9 +321,13 @@ int runAnnotate(const QStringList &args)
             printErr(QStringLiteral("%1: %2").arg(p.file, p.message));
             problems.append({p.file, p.message});
         }
+        QStringList existing;
+        for (const Frame &f : store.frames())
+            existing << store.absolutePath(f.path);
+        const QList<NewFrame> fresh = DuplicateFinder::withoutDuplicates(existing, imported.frames, &imported.notes);
         for (const QString &note : imported.notes)
             printErr(note);
-        if (store.addFrames(imported.frames, &error) == 0 && !imported.frames.isEmpty() && !error.isEmpty()) {
+        if (store.addFrames(fresh, &error) == 0 && !fresh.isEmpty() && !error.isEmpty()) {
             printErr(QStringLiteral("markerlabel-cli annotate: cannot add frames to %1: %2").arg(store.filePath(), error));
             return kInputsFailed;
         }

@@ -6,6 +6,7 @@ qt_add_library(markerlabel_core STATIC
     media/imageio.h media/imageio.cpp
     media/importer.h media/importer.cpp
     media/naturalsort.h media/naturalsort.cpp
+    media/duplicatefinder.h media/duplicatefinder.cpp
     detection/arucoadapter.h detection/arucoadapter.cpp
     detection/markerset.h detection/markerset.cpp
     detection/framedetector.h detection/framedetector.cpp

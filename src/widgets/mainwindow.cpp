@@ -8,6 +8,7 @@
 #include "dialogs/settingsdialog.h"
 #include "helpoverlay.h"
 #include "jobs/annotatejob.h"
+#include "media/duplicatefinder.h"
 #include "media/imageio.h"
 #include "review/reviewsession.h"
 #include "appsettings.h"
@@ -146,6 +147,8 @@ MainWindow::MainWindow(QWidget *parent)
     m_canvas->viewport()->installEventFilter(this);
     m_ui->filterCombo->installEventFilter(this);
     m_ui->sortCombo->installEventFilter(this);
+    m_ui->filterCombo->view()->installEventFilter(this);
+    m_ui->sortCombo->view()->installEventFilter(this);
 
     m_countsTimer.setSingleShot(true);
     m_countsTimer.setInterval(150);
@@ -321,14 +324,23 @@ bool MainWindow::openProject(const QString &file, QString *error)
 bool MainWindow::openPath(const QString &path, QString *error)
 {
     const QFileInfo info(path);
-    if (info.suffix().compare(QLatin1String("mlproj"), Qt::CaseInsensitive) == 0)
-        return openProject(path, error);
-    if (!info.exists()) {
-        const QString message = tr("%1 does not exist").arg(path);
+    auto refuse = [&](const QString &message) {
         if (error)
             *error = message;
         showMessage(message, true);
         return false;
+    };
+    // A project is told by its content, not its name (x.db made by the CLI is one).
+    if (ProjectStore::isProjectFile(path) || info.suffix().compare(QLatin1String("mlproj"), Qt::CaseInsensitive) == 0)
+        return openProject(path, error);
+    if (!info.exists())
+        return refuse(tr("%1 does not exist").arg(path));
+    if (info.isFile() && !hasImageSuffix(path) && !hasVideoSuffix(path)) {
+        QFile file(path);
+        const bool sqlite = file.open(QIODevice::ReadOnly) && file.read(16) == QByteArray("SQLite format 3\0", 16);
+        return refuse(sqlite ? tr("%1 is an SQLite file but not a MarkerLabel project").arg(path)
+                             : tr("%1: unsupported file type '.%2' (images: %3; videos: %4)")
+                                   .arg(path, info.suffix(), imageSuffixes().join(u' '), videoSuffixes().join(u' ')));
     }
     const QString base = info.isDir() ? info.absoluteFilePath() : QDir(info.absolutePath()).filePath(info.completeBaseName());
     const QString project = base + QStringLiteral(".mlproj");
@@ -374,8 +386,11 @@ void MainWindow::importAndAnnotate(const QStringList &inputs)
     m_busy = true;
     setBusy(tr("Importing"), 0, 0);
     QPointer<MainWindow> self(this);
-    m_importWatcher.setFuture(QtConcurrent::run([options, inputs, cancel, self] {
-        return Importer(options).collect(inputs, [cancel, self](int done, int total, const QString &) {
+    QStringList existing; // for the duplicate check on the worker
+    for (const Frame &f : m_store.frames())
+        existing << m_store.absolutePath(f.path);
+    m_importWatcher.setFuture(QtConcurrent::run([options, inputs, cancel, self, existing] {
+        ImportResult result = Importer(options).collect(inputs, [cancel, self](int done, int total, const QString &) {
             QMetaObject::invokeMethod(
                 self.data(), [self, done, total] {
                     if (self)
@@ -384,6 +399,8 @@ void MainWindow::importAndAnnotate(const QStringList &inputs)
                 Qt::QueuedConnection);
             return !cancel->load();
         });
+        result.frames = DuplicateFinder::withoutDuplicates(existing, result.frames, &result.notes);
+        return result;
     }));
 }
 
@@ -400,6 +417,9 @@ void MainWindow::onImportFinished()
             lines << QStringLiteral("%1: %2").arg(p.file, p.message);
         showMessage(tr("%1 inputs could not be imported: %2").arg(result.problems.size()).arg(lines.join(QStringLiteral("; "))), true);
     }
+    if (!result.notes.isEmpty() && result.problems.isEmpty())
+        showMessage(result.notes.size() == 1 ? result.notes.first()
+                                             : tr("%1 images were left out: %2").arg(result.notes.size()).arg(result.notes.join(QStringLiteral("; "))));
     m_frames.refresh();
     updateFilterCountsLater();
     if (result.cancelled) {
@@ -670,6 +690,14 @@ bool MainWindow::eventFilter(QObject *watched, QEvent *event)
     if (event->type() == QEvent::ShortcutOverride) {
         // While an ID is being typed, Enter/Esc/Backspace belong to it, not to their shortcuts.
         if (typing && editKey) {
+            event->accept();
+            return true;
+        }
+        // In a dropdown (or its open list) every plain key belongs to it: Enter picks an entry
+        // and never also accepts the frame; Space opens the list.
+        const bool dropdown = watched == m_ui->filterCombo || watched == m_ui->sortCombo
+                              || watched == m_ui->filterCombo->view() || watched == m_ui->sortCombo->view();
+        if (dropdown && !(key->modifiers() & (Qt::ControlModifier | Qt::AltModifier | Qt::MetaModifier))) {
             event->accept();
             return true;
         }

@@ -457,6 +457,24 @@ bool ProjectStore::open(const QString &file, OpenMode mode, QString *error)
     return true;
 }
 
+bool ProjectStore::isProjectFile(const QString &file)
+{
+    const QFileInfo info(file);
+    if (!info.isFile())
+        return false;
+    if (info.size() == 0)
+        return info.suffix().compare(QLatin1String("mlproj"), Qt::CaseInsensitive) == 0;
+    QFile f(file);
+    if (!f.open(QIODevice::ReadOnly))
+        return false;
+    const QByteArray head = f.read(100);
+    if (head.size() < 72 || !head.startsWith(QByteArray("SQLite format 3\0", 16)))
+        return false;
+    const quint32 id = (quint32(uchar(head[68])) << 24) | (quint32(uchar(head[69])) << 16) | (quint32(uchar(head[70])) << 8)
+                       | quint32(uchar(head[71]));
+    return id == quint32(kApplicationId);
+}
+
 QString ProjectStore::verifyFile(const QString &file)
 {
     ProjectStore reader;

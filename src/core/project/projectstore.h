@@ -195,6 +195,9 @@ public:
     void setVerifyOnOpen(bool verify) { m_verifyOnOpen = verify; }
     // quick_check of `file` on a read-only connection of its own (any thread); empty when sound.
     static QString verifyFile(const QString &file);
+    // Whether `file` is a MarkerLabel project by its content (SQLite header and application id),
+    // whatever its name; an empty file named *.mlproj counts (a project not written yet).
+    static bool isProjectFile(const QString &file);
 
     // Writes an empty project at an older schema `version`, as an older MarkerLabel would have;
     // for migration tests and tools.
