@@ -698,8 +698,8 @@ bool MainWindow::eventFilter(QObject *watched, QEvent *event)
         const bool dropdown = watched == m_ui->filterCombo || watched == m_ui->sortCombo
                               || watched == m_ui->filterCombo->view() || watched == m_ui->sortCombo->view();
         if (dropdown && !(key->modifiers() & (Qt::ControlModifier | Qt::AltModifier | Qt::MetaModifier))) {
-            event->accept();
-            return true;
+            event->accept(); // no shortcut; the open list still sees the event and picks its entry
+            return false;
         }
         return QMainWindow::eventFilter(watched, event);
     }
