@@ -317,6 +317,11 @@ private slots:
         const Run r = cli({"annotate", path("demo/stills"), "--project", path("held.mlproj")});
         QCOMPARE(r.code, 1);
         QVERIFY2(r.err.contains("open in another process"), qPrintable(r.err));
+        // Readers need no write lock: summary and report work while the holder (the window) writes.
+        const Run summary = cli({"summary", "--project", path("held.mlproj")});
+        QVERIFY2(summary.code == 0, qPrintable(summary.err));
+        const Run report = cli({"report", "--project", path("held.mlproj"), "--out", path("held.json")});
+        QVERIFY2(report.code == 0, qPrintable(report.err));
         holder.close();
         ProjectStore check;
         QVERIFY(check.open(path("held.mlproj"), ProjectStore::OpenMode::OpenExisting, nullptr));

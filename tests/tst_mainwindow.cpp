@@ -22,6 +22,7 @@
 #include <QRandomGenerator>
 #include <QSignalSpy>
 #include <QSplitter>
+#include <QStatusBar>
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QSqlDatabase>
@@ -49,6 +50,13 @@ private:
     QList<Label> storedLabels(qint64 frameId) const { return m_window->store()->labels(frameId); }
     std::optional<Frame> storedFrame(qint64 frameId) const { return m_window->store()->frame(frameId); }
 
+    int firstRowWithoutLabels(int from = 0) const
+    {
+        for (int row = from; row < m_window->frameModel()->rowCount(); ++row)
+            if (m_window->frameModel()->frameAt(row).labelCount == 0)
+                return row;
+        return -1;
+    }
     int firstRowWithLabels() const
     {
         for (int row = 0; row < m_window->frameModel()->rowCount(); ++row)
@@ -192,6 +200,19 @@ private slots:
         QCOMPARE(QSettings().value("recentProjects").toStringList(), recentBefore);
     }
 
+    // N on a frame with labels is refused with a word; it stays as it was (issue 14, bug 5).
+    void negativeWithLabelsIsRefused()
+    {
+        goToRow(firstRowWithLabels());
+        const qint64 frameId = m_window->currentFrameId();
+        QTest::keyClick(list(), Qt::Key_N);
+        QCOMPARE(storedFrame(frameId)->reviewState, ReviewState::Unreviewed);
+        QVERIFY2(m_window->statusBar()->currentMessage().contains("before marking it negative"),
+                 qPrintable(m_window->statusBar()->currentMessage()));
+        for (const Label &l : storedLabels(frameId))
+            QVERIFY(l.status != LabelStatus::Rejected);
+    }
+
     void spaceAcceptsAndMovesOn()
     {
         const int row = firstRowWithLabels();
@@ -331,6 +352,7 @@ private slots:
         goToRow(0);
         const qint64 first = m_window->currentFrameId();
         QTest::keyClick(list(), Qt::Key_Space);
+        goToRow(firstRowWithoutLabels(1)); // a negative has no labels
         const qint64 second = m_window->currentFrameId();
         QTest::keyClick(list(), Qt::Key_N);
         QCOMPARE(storedFrame(second)->reviewState, ReviewState::Negative);
@@ -345,7 +367,7 @@ private slots:
 
     void negativeExcludeAndSuggestions()
     {
-        goToRow(2);
+        goToRow(firstRowWithoutLabels());
         const qint64 frameId = m_window->currentFrameId();
         QTest::keyClick(list(), Qt::Key_X);
         QCOMPARE(storedFrame(frameId)->reviewState, ReviewState::Excluded);

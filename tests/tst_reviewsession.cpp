@@ -28,14 +28,16 @@ private:
     std::unique_ptr<ProjectStore> m_store;
     QList<qint64> m_frames;
 
-    // A fresh project: frame 0 with labels 101 (auto) and 102 (suggested), frame 1 with 103 (auto).
+    // A fresh project: frame 0 with labels 101 (auto) and 102 (suggested), frame 1 with 103 (auto),
+    // frame 2 without labels.
     void makeProject()
     {
         m_store = std::make_unique<ProjectStore>();
         QVERIFY(m_store->open(m_dir.filePath(QStringLiteral("p%1.mlproj").arg(m_projects++)),
                               ProjectStore::OpenMode::CreateIfMissing, nullptr));
         QVERIFY(m_store->setMarkerSet(*MarkerSet::preset("rcll")));
-        m_store->addFrames({{m_dir.filePath("a.jpg"), "a.jpg", "", -1}, {m_dir.filePath("b.jpg"), "b.jpg", "", -1}});
+        m_store->addFrames({{m_dir.filePath("a.jpg"), "a.jpg", "", -1}, {m_dir.filePath("b.jpg"), "b.jpg", "", -1},
+                            {m_dir.filePath("c.jpg"), "c.jpg", "", -1}});
         m_frames.clear();
         for (const Frame &f : m_store->frames())
             m_frames << f.id;
@@ -48,7 +50,10 @@ private:
         b.frameId = m_frames[1];
         b.ok = true;
         b.labels = {autoLabel(103, 100)};
-        QVERIFY(m_store->saveDetections({a, b}));
+        FrameDetection c;
+        c.frameId = m_frames[2];
+        c.ok = true;
+        QVERIFY(m_store->saveDetections({a, b, c}));
         Label suggestion = autoLabel(102, 200);
         suggestion.frameId = m_frames[0];
         suggestion.source = LabelSource::Propagated;
@@ -122,7 +127,7 @@ private slots:
         else if (edit == "accept suggestions")
             ok = session.acceptSuggestions(m_frames[0]);
         else if (edit == "negative")
-            ok = session.setFrameState(m_frames[1], ReviewState::Negative);
+            ok = session.setFrameState(m_frames[2], ReviewState::Negative);
         else if (edit == "excluded")
             ok = session.setFrameState(m_frames[1], ReviewState::Excluded);
         else if (edit == "draw")
@@ -182,15 +187,29 @@ private slots:
         QCOMPARE(m_store->label(l.id)->corners[0], l.corners[0]);
     }
 
+    // Never a negative with labels: refused while a label is not rejected, allowed once all are.
+    void negativeNeedsAFrameWithoutLabels()
+    {
+        ReviewSession session(m_store.get());
+        QSignalSpy failed(&session, &ReviewSession::editFailed);
+        QVERIFY(!session.setFrameState(m_frames[1], ReviewState::Negative));
+        QCOMPARE(failed.size(), 1);
+        QVERIFY(failed.first().first().toString().contains("b.jpg"));
+        QCOMPARE(m_store->frame(m_frames[1])->reviewState, ReviewState::Unreviewed);
+        QVERIFY(session.rejectLabel(labelWith(m_frames[1], 103).id));
+        QVERIFY(session.setFrameState(m_frames[1], ReviewState::Negative));
+        QCOMPARE(m_store->frame(m_frames[1])->reviewState, ReviewState::Negative);
+    }
+
     void undoWalksBackAcrossFrames()
     {
         ReviewSession session(m_store.get());
         QSignalSpy changed(&session, &ReviewSession::frameChanged);
         QVERIFY(session.acceptFrame(m_frames[0]));
-        QVERIFY(session.setFrameState(m_frames[1], ReviewState::Negative));
+        QVERIFY(session.setFrameState(m_frames[2], ReviewState::Negative));
         changed.clear();
         session.undoStack()->undo();
-        QCOMPARE(changed.last()[0].toLongLong(), m_frames[1]);
+        QCOMPARE(changed.last()[0].toLongLong(), m_frames[2]);
         session.undoStack()->undo();
         QCOMPARE(changed.last()[0].toLongLong(), m_frames[0]);
         QCOMPARE(m_store->frame(m_frames[0])->reviewState, ReviewState::Unreviewed);

@@ -145,6 +145,17 @@ bool ReviewSession::setFrameState(qint64 frameId, ReviewState state)
         return fail(tr("frame %1 is not in the project").arg(frameId));
     if (frame->reviewState == state)
         return true;
+    // A negative is a frame with no marker: one with labels would go into a dataset as a
+    // background that contradicts its own labels.
+    if (state == ReviewState::Negative) {
+        int active = 0;
+        for (const Label &l : m_store->labels(frameId))
+            active += l.status != LabelStatus::Rejected ? 1 : 0;
+        if (active > 0)
+            return fail(tr("%1 has %n label(s): delete or reject them before marking it negative (X excludes the frame)",
+                           nullptr, active)
+                            .arg(frame->displayName));
+    }
     auto *command = new FrameStateCommand(this, frameId, frame->reviewState, state);
     command->setText(tr("Mark %1 %2").arg(frame->displayName, keyword(state)));
     m_undo.push(command);
