@@ -213,6 +213,31 @@ private slots:
             QVERIFY(l.status != LabelStatus::Rejected);
     }
 
+    // Undo of a change to a frame outside the current filter shows that frame (the view switches
+    // to all frames) and says what was undone (issue 14, bug 3).
+    void undoShowsAFrameOutsideTheFilter()
+    {
+        goToRow(firstRowWithLabels());
+        const qint64 frameId = m_window->currentFrameId();
+        QTest::keyClick(list(), Qt::Key_Space);
+        QCOMPARE(storedFrame(frameId)->reviewState, ReviewState::Reviewed);
+        auto *filter = m_window->findChild<QComboBox *>("filterCombo"); // chosen with the keyboard
+        filter->setFocus();
+        filter->setCurrentIndex(filter->findData(int(FrameFilter::Negatives)) - 1);
+        QTest::keyClick(filter, Qt::Key_Down);
+        QCOMPARE(m_window->frameModel()->filter(), FrameFilter::Negatives);
+        QCOMPARE(m_window->frameModel()->rowOf(frameId), -1);
+        list()->setFocus();
+        QTest::keyClick(list(), Qt::Key_Z, Qt::ControlModifier);
+        QCOMPARE(storedFrame(frameId)->reviewState, ReviewState::Unreviewed);
+        QCOMPARE(m_window->currentFrameId(), frameId);
+        QCOMPARE(m_window->frameModel()->filter(), FrameFilter::All);
+        QVERIFY2(m_window->statusBar()->currentMessage().startsWith("Undone:"),
+                 qPrintable(m_window->statusBar()->currentMessage()));
+        QTest::keyClick(list(), Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
+        QVERIFY(m_window->statusBar()->currentMessage().startsWith("Redone:"));
+    }
+
     void spaceAcceptsAndMovesOn()
     {
         const int row = firstRowWithLabels();

@@ -244,12 +244,22 @@ void MainWindow::buildActions()
                  m_session->setFrameState(m_currentFrameId, ReviewState::Excluded);
          }},
         {"undo", [this] {
-             if (m_session)
-                 withUndoNavigation([this] { m_session->undoStack()->undo(); });
+             if (!m_session)
+                 return;
+             const QString what = m_session->undoStack()->undoText();
+             if (!m_session->undoStack()->canUndo())
+                 return showMessage(tr("Nothing to undo."));
+             withUndoNavigation([this] { m_session->undoStack()->undo(); });
+             showMessage(tr("Undone: %1").arg(what));
          }},
         {"redo", [this] {
-             if (m_session)
-                 withUndoNavigation([this] { m_session->undoStack()->redo(); });
+             if (!m_session)
+                 return;
+             const QString what = m_session->undoStack()->redoText();
+             if (!m_session->undoStack()->canRedo())
+                 return showMessage(tr("Nothing to redo."));
+             withUndoNavigation([this] { m_session->undoStack()->redo(); });
+             showMessage(tr("Redone: %1").arg(what));
          }},
         {"toggle_labels", [this] { m_canvas->setLabelsVisible(!m_canvas->labelsVisible()); }},
         {"fit", [this] { m_canvas->fitToWindow(); }},
@@ -627,8 +637,11 @@ void MainWindow::onFrameChanged(qint64 frameId)
 {
     m_frames.refreshFrame(frameId);
     m_countsTimer.start();
-    if (frameId != m_currentFrameId && m_navigateOnChange)
-        goToFrame(frameId); // undo/redo show what they changed
+    if (frameId != m_currentFrameId && m_navigateOnChange) { // undo/redo show what they changed
+        if (m_frames.rowOf(frameId) < 0)
+            setFilter(FrameFilter::All); // the frame is outside this view: show every frame
+        goToFrame(frameId);
+    }
     if (frameId == m_currentFrameId) {
         m_currentLabels = m_store.labels(frameId);
         m_canvas->setLabels(m_currentLabels);
