@@ -141,6 +141,9 @@ private slots:
             QCOMPARE(changed.markerId, 142);
             QCOMPARE(changed.classIndex, MarkerSet::preset("rcll")->classFor(142)->classIndex);
             QCOMPARE(changed.status, LabelStatus::Accepted);
+            // The person's label now, and the original read is kept (issue 14, bug 4).
+            QCOMPARE(changed.source, LabelSource::Manual);
+            QVERIFY2(changed.pass.startsWith(QStringLiteral("corrected from %1 (").arg(target.markerId)), qPrintable(changed.pass));
         } else if (edit == "reject") {
             QCOMPARE(m_store->label(target.id)->status, LabelStatus::Rejected);
         } else if (edit == "delete") {

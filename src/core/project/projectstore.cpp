@@ -918,7 +918,7 @@ bool ProjectStore::updateLabel(const Label &label)
         QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
         q.prepare(QStringLiteral(
             "UPDATE labels SET marker_id = ?, class_index = ?, x1 = ?, y1 = ?, x2 = ?, y2 = ?, x3 = ?, y3 = ?,"
-            " x4 = ?, y4 = ?, box_x = ?, box_y = ?, box_w = ?, box_h = ?, source = ?, status = ?,"
+            " x4 = ?, y4 = ?, box_x = ?, box_y = ?, box_w = ?, box_h = ?, source = ?, status = ?, pass = ?,"
             " updated_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') WHERE id = ?"));
         q.addBindValue(label.markerId);
         q.addBindValue(label.classIndex);
@@ -930,6 +930,7 @@ bool ProjectStore::updateLabel(const Label &label)
         q.addBindValue(box.height());
         q.addBindValue(keyword(label.source));
         q.addBindValue(keyword(label.status));
+        q.addBindValue(notNull(label.pass)); // undo restores the original read of a corrected label
         q.addBindValue(label.id);
         if (!q.exec())
             return fail(q.lastError().text());

@@ -174,6 +174,12 @@ bool ReviewSession::setLabelMarker(qint64 labelId, int markerId)
     changed.markerId = markerId;
     changed.classIndex = cls->classIndex;
     changed.status = LabelStatus::Accepted; // a person decided this ID
+    // A corrected ID is the person's label; the original read stays in `pass` for the report.
+    const bool personsOwn = label->source == LabelSource::Manual && label->status != LabelStatus::Auto;
+    if (markerId != label->markerId && !personsOwn) {
+        changed.source = LabelSource::Manual;
+        changed.pass = QStringLiteral("corrected from %1 (%2 %3)").arg(label->markerId).arg(keyword(label->source), label->pass);
+    }
     m_undo.push(new ChangeLabelCommand(this, *label, changed, tr("Set ID %1").arg(markerId), false));
     return true;
 }
