@@ -111,7 +111,9 @@ private slots:
         const QModelIndex first = model.index(0);
         QCOMPARE(model.data(first, FrameListModel::FrameIdRole).toLongLong(), model.idAt(0));
         QCOMPARE(model.rowOf(model.idAt(0)), 0);
-        QVERIFY(model.data(first, FrameListModel::NeedsReviewRole).toBool());
+        // Frame 0 is flagged but reviewed: out of the review queue, its flags kept as history.
+        QVERIFY(!model.data(first, FrameListModel::NeedsReviewRole).toBool());
+        QVERIFY(model.data(model.index(4), FrameListModel::NeedsReviewRole).toBool()); // flagged, unreviewed
         QCOMPARE(model.data(model.index(1), FrameListModel::LabelCountRole).toInt(), 1);
         QVERIFY(model.data(first, Qt::DisplayRole).toString().contains("f1000.jpg"));
         QVERIFY(model.data(first, Qt::ToolTipRole).toString().contains("needs_review"));

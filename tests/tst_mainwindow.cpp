@@ -238,6 +238,28 @@ private slots:
         QVERIFY(m_window->statusBar()->currentMessage().startsWith("Redone:"));
     }
 
+    // One count of the review queue: after Space on a flagged frame, the window's filter count,
+    // the store's summary count and the list's marker agree, and the frame's flags stay visible as
+    // history (issue 14, bug 6).
+    void reviewQueueCountsAgree()
+    {
+        int row = -1;
+        for (int r = 0; r < m_window->frameModel()->rowCount() && row < 0; ++r)
+            if (m_window->frameModel()->frameAt(r).flags.contains("needs_review"))
+                row = r;
+        QVERIFY(row >= 0);
+        goToRow(row);
+        const qint64 frameId = m_window->currentFrameId();
+        const int before = m_window->store()->counts().needsReview;
+        QTest::keyClick(list(), Qt::Key_Space);
+        QCOMPARE(m_window->store()->counts().needsReview, before - 1);
+        QCOMPARE(m_window->store()->filterCounts()[int(FrameFilter::NeedsReview)], before - 1);
+        QVERIFY(!m_window->frameModel()->index(m_window->frameModel()->rowOf(frameId)).data(FrameListModel::NeedsReviewRole).toBool());
+        goToRow(m_window->frameModel()->rowOf(frameId));
+        auto *info = m_window->findChild<QLabel *>("frameInfo");
+        QVERIFY2(info->text().contains("was flagged: needs_review"), qPrintable(info->text()));
+    }
+
     void spaceAcceptsAndMovesOn()
     {
         const int row = firstRowWithLabels();

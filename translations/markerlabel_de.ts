@@ -108,8 +108,8 @@
         <translation>Mit Vorschlägen</translation>
     </message>
     <message>
-        <source>Accepted</source>
-        <translation>Angenommen</translation>
+        <source>Reviewed</source>
+        <translation>Geprüft</translation>
     </message>
     <message>
         <source>Manual labels</source>

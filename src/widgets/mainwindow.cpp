@@ -44,7 +44,7 @@ const FilterEntry filterEntries[] = {
     {FrameFilter::NeedsReview, QT_TRANSLATE_NOOP("MainWindow", "Needs review")},
     {FrameFilter::Unreviewed, QT_TRANSLATE_NOOP("MainWindow", "Unreviewed")},
     {FrameFilter::HasSuggestions, QT_TRANSLATE_NOOP("MainWindow", "Has suggestions")},
-    {FrameFilter::Accepted, QT_TRANSLATE_NOOP("MainWindow", "Accepted")},
+    {FrameFilter::Accepted, QT_TRANSLATE_NOOP("MainWindow", "Reviewed")}, // the report's word
     {FrameFilter::Manual, QT_TRANSLATE_NOOP("MainWindow", "Manual labels")},
     {FrameFilter::Negatives, QT_TRANSLATE_NOOP("MainWindow", "Negatives")},
     {FrameFilter::Excluded, QT_TRANSLATE_NOOP("MainWindow", "Excluded")},
@@ -589,8 +589,11 @@ void MainWindow::refreshCurrentLabels()
                        .arg(ids.isEmpty() ? tr("none") : ids.join(QStringLiteral(", ")));
     if (frame->sequenceId > 0)
         text += tr(" — sequence %1, frame %2").arg(frame->sequenceId).arg(frame->sequenceIndex + 1);
+    // A reviewed frame is out of the review queue; its flags stay visible as what the detector said.
     if (!frame->flags.isEmpty())
-        text += tr(" — <span style='color:#e67e22'>flags: %1</span>").arg(frame->flags.join(QStringLiteral(", ")));
+        text += frame->reviewState == ReviewState::Unreviewed
+                    ? tr(" — <span style='color:#e67e22'>flags: %1</span>").arg(frame->flags.join(QStringLiteral(", ")))
+                    : tr(" — was flagged: %1").arg(frame->flags.join(QStringLiteral(", ")));
     m_ui->frameInfo->setText(text);
 }
 

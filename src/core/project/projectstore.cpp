@@ -1320,7 +1320,7 @@ ProjectCounts ProjectStore::counts() const
     QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
     q.exec(QStringLiteral(
         "SELECT count(*), sum(detect_state = 'pending'), sum(detect_state = 'done'),"
-        " sum(detect_state = 'failed'), sum(instr(',' || flags || ',', ',needs_review,') > 0),"
+        " sum(detect_state = 'failed'), sum(instr(',' || flags || ',', ',needs_review,') > 0 AND review_state = 'unreviewed'),"
         " count(DISTINCT nullif(sequence_id, 0)),"
         " (SELECT count(*) FROM labels), (SELECT count(*) FROM ignored_markers) FROM frames"));
     if (q.next()) {

@@ -67,8 +67,8 @@ QJsonObject ReportWriter::build(const ProjectStore &store, const QList<ReportPro
             image.insert(QStringLiteral("ignored"), ignored);
         if (f.sequenceId > 0)
             image.insert(QStringLiteral("sequence"), QJsonObject{{"id", f.sequenceId}, {"index", f.sequenceIndex}});
-        if (f.flags.contains(QLatin1String(flag::NeedsReview)))
-            ++needsReview;
+        if (f.flags.contains(QLatin1String(flag::NeedsReview)) && f.reviewState == ReviewState::Unreviewed)
+            ++needsReview; // the review queue, as the window counts it; flags stay as history
         for (const QString &fl : f.flags)
             ++perFlag[fl];
         images.append(image);

@@ -91,7 +91,8 @@ QVariant FrameListModel::data(const QModelIndex &index, int role) const
     const Frame *f = cached(index.row());
     if (!f)
         return {};
-    const bool needsReview = f->flags.contains(QLatin1String(flag::NeedsReview));
+    // One meaning everywhere (filter, counts, summary): flagged and not yet reviewed.
+    const bool needsReview = f->flags.contains(QLatin1String(flag::NeedsReview)) && f->reviewState == ReviewState::Unreviewed;
     switch (role) {
     case Qt::DisplayRole:
         return QStringLiteral("%1  (%2)").arg(f->displayName).arg(f->labelCount);
