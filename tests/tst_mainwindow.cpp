@@ -381,8 +381,11 @@ private slots:
         QTest::keyClick(list(), Qt::Key_Tab);
         QTest::keyClick(list(), Qt::Key_Delete);
         QCOMPARE(storedLabels(frameId).size(), labels.size() - 1);
+        QVERIFY2(m_window->statusBar()->currentMessage().startsWith("Deleted label"), // issue 14, bug 10
+                 qPrintable(m_window->statusBar()->currentMessage()));
         QTest::keyClick(list(), Qt::Key_Z, Qt::ControlModifier);
         QCOMPARE(storedLabels(frameId).size(), labels.size());
+        QVERIFY(m_window->statusBar()->currentMessage().startsWith("Undone:"));
         QCOMPARE(storedLabels(frameId).first().id, labels.first().id);
         QTest::keyClick(list(), Qt::Key_Tab);
         QTest::keyClick(list(), Qt::Key_R);

@@ -218,12 +218,18 @@ void MainWindow::buildActions()
         {"previous_label", [this] { m_canvas->selectNextLabel(-1); }},
         {"pick_id", [this] { pickIdForSelected(); }},
         {"delete_label", [this] {
-             if (m_session && m_canvas->selectedLabelId())
-                 m_session->deleteLabel(m_canvas->selectedLabelId());
+             const std::optional<Label> label = m_store.label(m_canvas->selectedLabelId());
+             if (!m_session || !label)
+                 return showMessage(tr("Select a label first (Tab, or click it)."));
+             if (m_session->deleteLabel(label->id))
+                 showMessage(tr("Deleted label %1 (Ctrl+Z brings it back).").arg(label->markerId));
          }},
         {"reject_label", [this] {
-             if (m_session && m_canvas->selectedLabelId())
-                 m_session->rejectLabel(m_canvas->selectedLabelId());
+             const std::optional<Label> label = m_store.label(m_canvas->selectedLabelId());
+             if (!m_session || !label)
+                 return showMessage(tr("Select a label first (Tab, or click it)."));
+             if (m_session->rejectLabel(label->id))
+                 showMessage(tr("Rejected label %1.").arg(label->markerId));
          }},
         {"draw_box", [this] {
              if (m_currentFrameId) {
@@ -595,6 +601,7 @@ void MainWindow::refreshCurrentLabels()
                     ? tr(" — <span style='color:#e67e22'>flags: %1</span>").arg(frame->flags.join(QStringLiteral(", ")))
                     : tr(" — was flagged: %1").arg(frame->flags.join(QStringLiteral(", ")));
     m_ui->frameInfo->setText(text);
+    m_ui->frameInfo->setToolTip(text); // one line that does not push the image down; all of it here
 }
 
 void MainWindow::step(int delta)
@@ -659,10 +666,13 @@ void MainWindow::onBoxDrawn(const QRectF &box)
     const qint64 frameId = m_currentFrameId;
     auto *picker = new IdPicker(m_session->markers(), this);
     picker->setAttribute(Qt::WA_DeleteOnClose);
+    statusBar()->clearMessage(); // the drawing hint is done with
     connect(picker, &IdPicker::picked, this, [this, frameId, box](int markerId) {
         const qint64 id = m_session->addManualLabel(frameId, cornersOf(box), markerId);
-        if (id)
+        if (id) {
             m_canvas->selectLabel(id);
+            showMessage(tr("Added label %1.").arg(markerId));
+        }
     });
     picker->open();
     picker->setInitialText(QString());
@@ -675,7 +685,10 @@ void MainWindow::pickIdForSelected()
         return;
     auto *picker = new IdPicker(m_session->markers(), this);
     picker->setAttribute(Qt::WA_DeleteOnClose);
-    connect(picker, &IdPicker::picked, this, [this, labelId](int markerId) { m_session->setLabelMarker(labelId, markerId); });
+    connect(picker, &IdPicker::picked, this, [this, labelId](int markerId) {
+        if (m_session->setLabelMarker(labelId, markerId))
+            showMessage(tr("ID set to %1").arg(markerId));
+    });
     picker->open();
     picker->setInitialText(QString());
 }
