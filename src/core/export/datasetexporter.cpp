@@ -265,21 +265,15 @@ bool inspectFolder(const OutputFolder &folder, const ExportOptions &options, Fol
         if (onlyLeftovers)
             state->leftovers = entries;
     }
-    for (const char *sub : {"images", "labels"}) {
-        const EntryStat st = folder.stat(QString::fromLatin1(sub));
+    // The parents first, so a linked images/ is named rather than images/train behind it.
+    QStringList folders{QStringLiteral("images"), QStringLiteral("labels")};
+    for (const char *sub : kSplitFolders)
+        folders << QString::fromLatin1(sub);
+    for (const QString &sub : std::as_const(folders)) {
+        const EntryStat st = folder.stat(sub);
         if (st.exists && !st.directory) {
             *error = QStringLiteral("%1 is %2; MarkerLabel never writes through links. Choose another folder")
-                         .arg(folder.filePath(QString::fromLatin1(sub)),
-                              st.symlink ? QStringLiteral("a symbolic link") : QStringLiteral("not a folder"));
-            return false;
-        }
-    }
-    for (const char *sub : kSplitFolders) {
-        const EntryStat st = folder.stat(QString::fromLatin1(sub));
-        if (st.exists && !st.directory) {
-            *error = QStringLiteral("%1 is %2; MarkerLabel never writes through links. Choose another folder")
-                         .arg(folder.filePath(QString::fromLatin1(sub)),
-                              st.symlink ? QStringLiteral("a symbolic link") : QStringLiteral("not a folder"));
+                         .arg(folder.filePath(sub), st.symlink ? QStringLiteral("a symbolic link") : QStringLiteral("not a folder"));
             return false;
         }
     }
