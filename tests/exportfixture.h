@@ -45,7 +45,13 @@ inline bool makeReviewedProject(const QString &dir, const QString &file, Project
             excluded = true;
         }
     }
-    return rejected && excluded && negatives == 2;
+    // One labelled frame left unreviewed in the review queue, as a sequence check flags a frame
+    // with fewer markers than its neighbours (the robust passes leave few flagged frames here).
+    bool queued = false;
+    for (const Frame &f : store.frames())
+        if (!queued && f.labelCount > 0 && f.reviewState == ReviewState::Unreviewed && !f.flags.contains(QLatin1String(flag::NeedsReview)))
+            queued = store.replaceSuggestions({}, {}, {{f.id, {QString::fromLatin1(flag::FewerThanNeighbours)}}});
+    return rejected && excluded && negatives == 2 && queued;
 }
 
 // `yolo predict save_txt=True save_conf=True` output that agrees exactly with the accepted labels

@@ -131,9 +131,12 @@ private slots:
             reasons << QStringLiteral("%1 %2").arg(it.key()).arg(it.value());
         qInfo("flagged: %d of %d failures; %d of %d clean frames (%s); %d of %d complete blurred frames", flaggedFailures,
               failures, flaggedClean, clean, qPrintable(reasons.join(", ")), flaggedBlurredComplete, blurredComplete);
-        QVERIFY(failures > 5);
-        QVERIFY2(flaggedFailures * 10 >= failures * 9, "at least nine failures in ten are flagged");
+        QVERIFY(failures >= 1); // the demo keeps frames no pass reads
+        QVERIFY2(flaggedFailures >= failures - 1, "every failure but at most one is flagged");
         QVERIFY2(flaggedClean * 10 <= clean, "at most one clean frame in ten is flagged");
+        // Blurred frames read in full are hard examples, not review work.
+        QVERIFY(blurredComplete >= 20);
+        QVERIFY2(flaggedBlurredComplete * 10 <= blurredComplete, "at most one complete blurred frame in ten is flagged");
     }
 
     void cancelThenResumeFinishesWithoutRedoing()

@@ -1,4 +1,6 @@
+#include "detection/arucoadapter.h"
 #include "detection/framedetector.h"
+#include "media/blur.h"
 #include "testsupport.h"
 
 #include <QDir>
@@ -9,6 +11,9 @@
 #include <QSet>
 #include <QTemporaryDir>
 #include <QTest>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 using namespace markerlabel;
 
@@ -100,8 +105,12 @@ private slots:
         int blurred = 0, plainFound = 0, robustFound = 0, sharp = 0, plainSharp = 0, robustSharp = 0;
         int wrong = 0, deblurred = 0, suggested = 0;
         // The images behind each pass: a label needs passes from two of them.
-        const QHash<QString, int> imageOf{{"half", 1}, {"tuned_half", 1}, {"deblurred_half", 2},
-                                          {"deblurred_tuned_half", 2}, {"deblurred_quarter", 3}};
+        // (soft_*: the cells' means compared with the whitelisted codes on that image.)
+        const QHash<QString, int> imageOf{{"soft_full", 0},          {"half", 1},
+                                          {"tuned_half", 1},         {"soft_half", 1},
+                                          {"deblurred_half", 2},     {"deblurred_tuned_half", 2},
+                                          {"soft_deblurred_half", 2}, {"deblurred_quarter", 3},
+                                          {"soft_deblurred_quarter", 3}};
         for (const DemoFrame &frame : m_demo) {
             const QString file = QDir(m_dir.filePath("demo")).filePath(frame.file);
             const FrameDetection p = plain->detectFile(1, file), r = robust->detectFile(1, file);
@@ -126,7 +135,7 @@ private slots:
                 wrong += !matched;
                 suggested += l.status == LabelStatus::Suggested;
                 deblurred += l.status == LabelStatus::Auto && l.pass.contains("deblurred");
-                if (l.pass == QLatin1String("default")) {
+                if (l.pass == QLatin1String("default") || l.pass == QLatin1String("default+checked_small")) {
                     QCOMPARE(l.status, LabelStatus::Auto);
                     continue;
                 }
@@ -145,6 +154,155 @@ private slots:
         QVERIFY(robustSharp >= plainSharp);
         QVERIFY(deblurred > 0);
         QCOMPARE(wrong, 0);
+    }
+
+    // Blur alone never puts a frame in the review queue: a blurred frame whose markers were all
+    // read is a hard example, marked `blurred`. (Demo frames, robust passes.)
+    void aBlurredFrameReadInFullIsAHardExample()
+    {
+        auto robust = detectorFor(*MarkerSet::preset("rcll"), "robust");
+        int complete = 0, queued = 0, markedBlurred = 0;
+        for (const DemoFrame &frame : m_demo) {
+            if (frame.condition != QLatin1String("motion") && frame.condition != QLatin1String("defocus"))
+                continue;
+            const FrameDetection d = robust->detectFile(1, QDir(m_dir.filePath("demo")).filePath(frame.file));
+            bool all = true;
+            for (const DemoMarker &m : frame.markers)
+                all &= !m.whitelisted || std::any_of(d.labels.cbegin(), d.labels.cend(), [&](const Label &l) {
+                    return l.status == LabelStatus::Auto && l.markerId == m.id && iou(l.box, boundingBox(m.corners)) >= 0.5;
+                });
+            if (!all || frame.markers.isEmpty())
+                continue;
+            ++complete;
+            queued += d.flags.contains(QLatin1String(flag::NeedsReview));
+            markedBlurred += d.flags.contains(QLatin1String(flag::Blurred));
+            QVERIFY2(!d.flags.contains(QLatin1String(flag::LowSharpness)), qPrintable(frame.file));
+        }
+        qInfo("%d blurred frames read in full: %d in the review queue, %d marked blurred", complete, queued, markedBlurred);
+        QVERIFY(complete >= 10);
+        QVERIFY2(queued * 10 <= complete, "at most one in ten (for another reason than blur)");
+        QVERIFY2(markedBlurred * 10 >= complete * 9, "nine in ten are marked blurred");
+    }
+
+    void anUnreadableBlurredFrameIsQueued_data()
+    {
+        QTest::addColumn<double>("motion");
+        QTest::addColumn<double>("angle");
+        QTest::addColumn<double>("defocus");
+        QTest::addColumn<bool>("queued");
+        QTest::newRow("sharp") << 0.0 << 0.0 << 0.0 << false;
+        QTest::newRow("motion 30 px at 0°") << 30.0 << 0.0 << 0.0 << true;
+        QTest::newRow("motion 24 px at 60°") << 24.0 << 60.0 << 0.0 << true;
+        QTest::newRow("defocus 8") << 0.0 << 0.0 << 8.0 << true;
+    }
+
+    // A real outdoor photo (its one marker, ID 100, is outside the RCLL set): sharp, nothing of
+    // the set is there and the frame is clean; blurred past reading, nothing can be concluded,
+    // so it is queued and the reason names the blur.
+    void anUnreadableBlurredFrameIsQueued()
+    {
+        QFETCH(double, motion);
+        QFETCH(double, angle);
+        QFETCH(double, defocus);
+        QFETCH(bool, queued);
+        cv::Mat image = cv::imread(QDir(test::realDataDir()).filePath("aruco_test_img_01.jpg").toStdString(), cv::IMREAD_COLOR);
+        QVERIFY(!image.empty());
+        if (motion > 0)
+            blur::motion(image, motion, angle);
+        if (defocus > 0)
+            blur::defocus(image, defocus);
+        const QString file = m_dir.filePath("outdoor.png");
+        QVERIFY(cv::imwrite(file.toStdString(), image));
+        const FrameDetection d = detectorFor(*MarkerSet::preset("rcll"), "robust")->detectFile(1, file);
+        QVERIFY(d.ok);
+        QCOMPARE(d.flags.contains(QLatin1String(flag::NeedsReview)), queued);
+        QCOMPARE(d.flags.contains(QLatin1String(flag::UnreadableBlur)), queued);
+        QCOMPARE(d.flags.contains(QLatin1String(flag::Blurred)), queued);
+    }
+
+    // chocclusion_original.jpg: 13 DICT_6X6_250 markers, six of them 18-20 px on their shortest
+    // side. Below the smallest side a read is kept when its own code fits the cells clearly, so
+    // all 13 are labelled, with their ground-truth corners and no other label.
+    void smallMarkersOnARealPhotoAreKept()
+    {
+        QFile file(QDir(test::realDataDir()).filePath("ground_truth.json"));
+        QVERIFY(file.open(QIODevice::ReadOnly));
+        const QJsonArray markers =
+            QJsonDocument::fromJson(file.readAll()).object().value("chocclusion_original.jpg").toObject().value("markers").toArray();
+        QCOMPARE(markers.size(), 13);
+        for (const QString &passes : {QStringLiteral("default"), QStringLiteral("robust")}) {
+            const FrameDetection d = detectorFor(MarkerSet::fromIds("DICT_6X6_250", allMarkerIds("DICT_6X6_250")), passes)
+                                         ->detectFile(1, QDir(test::realDataDir()).filePath("chocclusion_original.jpg"));
+            QCOMPARE(d.labels.size(), markers.size());
+            int small = 0;
+            for (const QJsonValue &v : markers) {
+                const int id = v.toObject().value("id").toInt();
+                const auto it = std::find_if(d.labels.cbegin(), d.labels.cend(), [&](const Label &l) { return l.markerId == id; });
+                QVERIFY2(it != d.labels.cend(), qPrintable(QString::number(id)));
+                QCOMPARE(it->status, LabelStatus::Auto);
+                small += it->pass.contains("checked_small");
+            }
+            QVERIFY(small >= 5);
+            QVERIFY(!d.flags.contains(QLatin1String(flag::SmallMarker)));
+        }
+    }
+
+    // Below the smallest side (20 px) a read is kept when the code fits the cells clearly: a
+    // clean 14 px marker is labelled; under 10 px (7 cells of under 1.5 px) nothing is.
+    void smallReadsNeedTheirCodeToFit_data()
+    {
+        QTest::addColumn<int>("side");
+        QTest::addColumn<int>("labels");
+        QTest::newRow("14 px") << 14 << 1;
+        QTest::newRow("21 px, above the smallest side") << 21 << 1;
+    }
+    void smallReadsNeedTheirCodeToFit()
+    {
+        QFETCH(int, side);
+        QFETCH(int, labels);
+        const cv::Mat pattern = aruco::renderMarker(*aruco::dictionaryId("DICT_ARUCO_ORIGINAL"), 101, 7);
+        cv::Mat image(120, 160, CV_8U, cv::Scalar(220)), big;
+        cv::resize(pattern, big, cv::Size(side, side), 0, 0, cv::INTER_NEAREST);
+        big.copyTo(image(cv::Rect(70, 50, side, side)));
+        const QString file = m_dir.filePath("small.png");
+        QVERIFY(cv::imwrite(file.toStdString(), image));
+        const FrameDetection d = detectorFor(*MarkerSet::preset("rcll"), "default")->detectFile(1, file);
+        QCOMPARE(int(d.labels.size()), labels);
+        QCOMPARE(d.labels.first().markerId, 101);
+        QCOMPARE(d.labels.first().pass.contains("checked_small"), side < 20);
+    }
+
+    // Markers of the same dictionary outside the whitelist, motion-blurred: whatever pass reads
+    // them (OpenCV's, or soft decoding against every code of the dictionary, see
+    // tst_codescorer), no whitelisted ID is made up; a whitelisted marker under the same blur is read.
+    void blurredForeignMarkersAreNotReadAsWhitelisted_data()
+    {
+        QTest::addColumn<int>("id");
+        QTest::addColumn<bool>("whitelisted");
+        for (int id : {7, 300, 555, 1000})
+            QTest::addRow("foreign %d", id) << id << false;
+        QTest::newRow("RCLL 113") << 113 << true;
+    }
+    void blurredForeignMarkersAreNotReadAsWhitelisted()
+    {
+        QFETCH(int, id);
+        QFETCH(bool, whitelisted);
+        int labelled = 0, right = 0;
+        for (double angle : {0.0, 35.0, 80.0, 125.0}) {
+            cv::Mat image = test::imageWithMarker(id, 110, 260, 150);
+            blur::motion(image, 13, angle);
+            const QString file = m_dir.filePath(QStringLiteral("foreign-%1-%2.png").arg(id).arg(angle));
+            QVERIFY(cv::imwrite(file.toStdString(), image));
+            const FrameDetection d = detectorFor(*MarkerSet::preset("rcll"), "robust")->detectFile(1, file);
+            for (const Label &l : d.labels) {
+                ++labelled;
+                right += l.markerId == id;
+            }
+        }
+        if (whitelisted)
+            QVERIFY(right >= 3);
+        else
+            QCOMPARE(labelled, 0);
     }
 
     void realPhotoCornersMatchGroundTruth()
@@ -205,7 +363,7 @@ private slots:
         QTest::addColumn<int>("labels");
         QTest::addColumn<bool>("atBorder");
         QTest::newRow("large") << 120 << 200 << 1 << false;
-        QTest::newRow("below minimum side") << 14 << 200 << 0 << false;
+        QTest::newRow("below the smallest side, its code clear") << 14 << 200 << 1 << false;
         QTest::newRow("touching the edge") << 120 << 1 << 1 << true;
     }
     void smallMarkersAndBorders()

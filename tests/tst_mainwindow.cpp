@@ -88,6 +88,8 @@ private slots:
         store.addFrames(Importer({}).collect({m_dir.filePath("demo")}).frames);
         DetectorConfig config;
         config.markers = *MarkerSet::preset("rcll");
+        // OpenCV's defaults alone leave failures behind: frames in the review queue to work with.
+        config.passes = QStringLiteral("default");
         AnnotateJob job(&store, FrameDetector::create(config, nullptr), store.framesToAnnotate(false), 2);
         QSignalSpy finished(&job, &AnnotateJob::finished);
         job.start();

@@ -22,6 +22,10 @@
 #include <QMap>
 #include <QtConcurrent>
 
+#include "media/blur.h"
+
+#include <opencv2/imgcodecs.hpp>
+
 #include <cstdio>
 
 using namespace markerlabel;
@@ -30,8 +34,10 @@ namespace {
 struct TruthMarker {
     int id = 0;
     QRectF box;
-    bool counted = true; // false: outside the marker set, neither found nor missed
+    bool counted = true; // false: outside the marker set, cut by the border or occluded: neither found nor missed
     bool hasBox = true;  // false: ground truth names the ID only
+    bool wantsLook = false; // a whitelisted marker cut by the border or occluded: its frame should be flagged unless labelled
+    QString kind;           // "cut" or "occluded" for those
 };
 
 struct TruthFrame {
@@ -43,6 +49,14 @@ struct TruthFrame {
 
 struct Tally {
     int markers = 0, found = 0, wrong = 0, suggestedRight = 0, suggestedWrong = 0;
+    int frames = 0, missedFrames = 0, flagged = 0, flaggedMissed = 0, foreignLabelled = 0;
+    int blurredFlag = 0; // frames carrying the informational `blurred` flag
+    void add(const Tally &o)
+    {
+        markers += o.markers, found += o.found, wrong += o.wrong, suggestedRight += o.suggestedRight;
+        suggestedWrong += o.suggestedWrong, frames += o.frames, missedFrames += o.missedFrames, flagged += o.flagged;
+        flaggedMissed += o.flaggedMissed, foreignLabelled += o.foreignLabelled, blurredFlag += o.blurredFlag;
+    }
     QMap<QString, int> byPass; // right automatic labels by the pass that made them
 };
 
@@ -57,11 +71,12 @@ QList<TruthFrame> readTruth(const QString &dir, QString *error)
     QList<TruthFrame> frames;
     if (root.contains(QLatin1String("frames"))) { // the demo generator's
         const QList<DemoFrame> demo = DemoGenerator::readGroundTruth(dir, error);
-        const MarkerSet rcll = *MarkerSet::preset(QStringLiteral("rcll"));
         for (const DemoFrame &f : demo) {
-            TruthFrame t{QDir(dir).filePath(f.file), f.condition, rcll.dictionary(), {}};
+            TruthFrame t{QDir(dir).filePath(f.file), f.condition, QStringLiteral("rcll"), {}};
             for (const DemoMarker &m : f.markers)
-                t.markers.append({m.id, boundingBox(m.corners), m.whitelisted});
+                t.markers.append({m.id, boundingBox(m.corners), m.whitelisted && !m.cut && !m.occluded, true,
+                                  m.whitelisted && (m.cut || m.occluded),
+                                  m.cut ? QStringLiteral("cut") : m.occluded ? QStringLiteral("occluded") : QString()});
             frames.append(t);
         }
         return frames;
@@ -81,11 +96,60 @@ QList<TruthFrame> readTruth(const QString &dir, QString *error)
             const QJsonArray corners = v.toObject().value(QLatin1String("corners")).toArray();
             for (int i = 0; i < 4 && i < corners.size(); ++i)
                 c[i] = QPointF(corners[i].toArray()[0].toDouble(), corners[i].toArray()[1].toDouble());
-            t.markers.append({v.toObject().value(QLatin1String("id")).toInt(), boundingBox(c), true, corners.size() == 4});
+            t.markers.append({v.toObject().value(QLatin1String("id")).toInt(), boundingBox(c), true, corners.size() == 4, false, {}});
         }
         frames.append(t);
     }
     return frames;
+}
+
+// Blur ladders over real photographs: each photo motion-blurred 0..30 px at three angles and
+// defocused at radius 2..8, written losslessly to `dir`. Ground truth: the photo's own where it
+// has one, else what OpenCV's defaults read on the sharp photo.
+QList<TruthFrame> blurLadders(const QList<TruthFrame> &real, const QString &dir)
+{
+    QList<TruthFrame> ladder;
+    for (const TruthFrame &photo : real) {
+        cv::Mat image = cv::imread(photo.path.toStdString(), cv::IMREAD_COLOR);
+        if (image.empty())
+            continue;
+        TruthFrame truth = photo;
+        if (truth.markers.isEmpty()) { // no ground truth: the sharp photo's plain reads
+            DetectorConfig config;
+            config.markers = MarkerSet::fromIds(photo.dictionary, allMarkerIds(photo.dictionary));
+            config.passes = QStringLiteral("default");
+            QString error;
+            const auto detector = FrameDetector::create(config, &error);
+            for (const Label &l : detector->detectFile(0, photo.path).labels)
+                truth.markers.append({l.markerId, l.box, true, true, false, {}});
+            if (truth.markers.isEmpty())
+                continue;
+        }
+        auto add = [&](const QString &condition, const QString &suffix, const cv::Mat &blurred) {
+            TruthFrame f = truth;
+            f.condition = condition;
+            f.path = QDir(dir).filePath(QFileInfo(photo.path).completeBaseName() + suffix + QStringLiteral(".png"));
+            cv::imwrite(f.path.toStdString(), blurred);
+            ladder.append(f);
+        };
+        for (int angle : {0, 60, 120})
+            for (int length : {6, 12, 18, 24, 30}) {
+                cv::Mat b = image.clone();
+                blur::motion(b, length, angle);
+                add(QStringLiteral("ladder_motion"), QStringLiteral("_m%1_%2").arg(length).arg(angle), b);
+            }
+        for (int radius : {2, 4, 6, 8}) {
+            cv::Mat b = image.clone();
+            blur::defocus(b, radius);
+            add(QStringLiteral("ladder_defocus"), QStringLiteral("_d%1").arg(radius), b);
+        }
+    }
+    return ladder;
+}
+
+bool isBlurredCondition(const QString &c)
+{
+    return c == QLatin1String("motion") || c == QLatin1String("defocus") || c.startsWith(QLatin1String("ladder_"));
 }
 } // namespace
 
@@ -97,6 +161,8 @@ int main(int argc, char **argv)
     parser.addOption({QStringLiteral("passes"), QStringLiteral("Comma-separated detector settings."), QStringLiteral("LIST"),
                       QStringLiteral("default,robust")});
     parser.addOption({QStringLiteral("verbose"), QStringLiteral("One line per frame.")});
+    parser.addOption({QStringLiteral("ladders"), QStringLiteral("Add blur ladders of the real photos, written to DIR."),
+                      QStringLiteral("DIR")});
     parser.addPositionalArgument(QStringLiteral("DIR"), QStringLiteral("Folders with a ground_truth.json."));
     parser.process(app);
 
@@ -116,17 +182,25 @@ int main(int argc, char **argv)
     if (frames.isEmpty()) {
         parser.showHelp(2);
     }
+    if (parser.isSet(QStringLiteral("ladders"))) {
+        QList<TruthFrame> real;
+        for (const TruthFrame &f : frames)
+            if (f.condition == QLatin1String("real"))
+                real.append(f);
+        QDir().mkpath(parser.value(QStringLiteral("ladders")));
+        frames << blurLadders(real, parser.value(QStringLiteral("ladders")));
+    }
 
     for (const QString &passes : parser.value(QStringLiteral("passes")).split(u',')) {
         QMap<QString, Tally> tallies;
         // One detector per marker set: the demo's RCLL set, or a real photo's whole dictionary.
-        auto setOf = [](const TruthFrame &f) { return f.condition == QLatin1String("real") ? f.dictionary : QStringLiteral("rcll"); };
+        auto setOf = [](const TruthFrame &f) { return f.dictionary == QLatin1String("rcll") ? f.dictionary : f.dictionary + QStringLiteral("/all"); };
         QMap<QString, std::shared_ptr<FrameDetector>> detectors;
         for (const TruthFrame &f : frames) {
             if (detectors.contains(setOf(f)))
                 continue;
             DetectorConfig config;
-            config.markers = setOf(f) == QLatin1String("rcll") ? *MarkerSet::preset(QStringLiteral("rcll"))
+            config.markers = f.dictionary == QLatin1String("rcll") ? *MarkerSet::preset(QStringLiteral("rcll"))
                                  : MarkerSet::fromIds(f.dictionary, allMarkerIds(f.dictionary));
             config.passes = passes;
             QString error;
@@ -136,22 +210,39 @@ int main(int argc, char **argv)
                 return 1;
             }
         }
-        const QList<FrameDetection> detections = QtConcurrent::blockingMapped(frames, [&](const TruthFrame &f) {
-            return detectors.value(setOf(f))->detectFile(0, f.path);
-        });
+        QList<FrameDetection> detections;
+        if (qEnvironmentVariableIsSet("ML_DEBUG_CAND")) { // one by one: candidates printed with the frame's index
+            for (qsizetype i = 0; i < frames.size(); ++i) {
+                std::printf("FRAME %lld %s\n", qint64(i), qPrintable(frames[i].path));
+                detections.append(detectors.value(setOf(frames[i]))->detectFile(i, frames[i].path));
+            }
+        } else {
+            detections = QtConcurrent::blockingMapped(frames, [&](const TruthFrame &f) {
+                return detectors.value(setOf(f))->detectFile(0, f.path);
+            });
+        }
         for (qsizetype i = 0; i < frames.size(); ++i) {
             const TruthFrame &f = frames[i];
+            const FrameDetection &d = detections[i];
             Tally &t = tallies[f.condition];
             QString line;
             for (const TruthMarker &m : f.markers)
                 t.markers += m.counted;
-            for (const Label &l : detections[i].labels) {
-                const auto match = std::find_if(f.markers.cbegin(), f.markers.cend(), [&](const TruthMarker &m) {
-                    return m.id == l.markerId && (!m.hasBox || iou(l.box, m.box) >= 0.5);
-                });
+            auto matches = [](const Label &l, const TruthMarker &m) {
+                return m.id == l.markerId && (!m.hasBox || iou(l.box, m.box) >= 0.5);
+            };
+            for (const Label &l : d.labels) {
+                const auto match = std::find_if(f.markers.cbegin(), f.markers.cend(), [&](const TruthMarker &m) { return matches(l, m); });
                 const bool right = match != f.markers.cend();
+                const bool foreign = std::any_of(f.markers.cbegin(), f.markers.cend(), [&](const TruthMarker &m) {
+                    return !m.counted && !m.wantsLook && m.hasBox && iou(l.box, m.box) >= 0.5;
+                });
                 if (l.status == LabelStatus::Auto) {
-                    (right ? t.found : t.wrong)++;
+                    if (!right)
+                        ++t.wrong;
+                    else if (match->counted)
+                        ++t.found; // a right read of a cut or occluded marker is neither found nor wrong
+                    t.foreignLabelled += !right && foreign;
                     if (right)
                         ++t.byPass[l.pass];
                 } else {
@@ -160,31 +251,59 @@ int main(int argc, char **argv)
                 line += QStringLiteral(" %1%2:%3").arg(l.status == LabelStatus::Auto ? QString() : QStringLiteral("?"),
                                                         right ? QStringLiteral("ok") : QStringLiteral("WRONG"), l.pass);
             }
+            // A frame with a missed marker: a marker of the set with no right automatic label, or
+            // a cut or occluded one with no label at all.
+            bool missed = false;
+            for (const TruthMarker &m : f.markers) {
+                if (!m.counted && !m.wantsLook)
+                    continue;
+                const bool labelled = std::any_of(d.labels.cbegin(), d.labels.cend(), [&](const Label &l) {
+                    return (m.wantsLook || l.status == LabelStatus::Auto) && (m.wantsLook ? iou(l.box, m.box) >= 0.3 : matches(l, m));
+                });
+                missed |= !labelled;
+                if (!labelled)
+                    line += QStringLiteral(" miss:%1%2:%3px").arg(m.id).arg(m.kind.isEmpty() ? QString() : QStringLiteral("(%1)").arg(m.kind))
+                                .arg(std::min(m.box.width(), m.box.height()), 0, 'f', 0);
+            }
+            const bool flagged = d.flags.contains(QLatin1String(flag::NeedsReview));
+            ++t.frames;
+            t.missedFrames += missed;
+            t.flagged += flagged;
+            t.flaggedMissed += missed && flagged;
+            t.blurredFlag += d.flags.contains(QLatin1String(flag::Blurred));
             if (parser.isSet(QStringLiteral("verbose")))
-                std::printf("%-8s %-40s %d markers:%s\n", qPrintable(f.condition), qPrintable(QFileInfo(f.path).fileName()),
-                            int(f.markers.size()), qPrintable(line));
+                std::printf("%-14s %-34s %d markers:%s%s [%s]\n", qPrintable(f.condition), qPrintable(QFileInfo(f.path).fileName()),
+                            int(f.markers.size()), qPrintable(line), missed ? " MISSED" : "", qPrintable(d.flags.join(u',')));
         }
         std::printf("passes %s\n", qPrintable(passes));
-        std::printf("  %-9s %7s %6s %7s %6s %10s %10s  by pass\n", "condition", "markers", "found", "recall", "wrong",
-                    "suggested", "sugg.wrong");
-        Tally blurred;
+        std::printf("  %-14s %7s %6s %7s %6s %7s %6s %7s  %6s %7s %7s %7s  by pass\n", "condition", "markers", "found",
+                    "recall", "wrong", "foreign", "sugg.", "s.wrong", "frames", "missed", "flagged", "f.miss");
+        auto print = [](const char *name, const Tally &t, const QString &byPass) {
+            std::printf("  %-14s %7d %6d %7.3f %6d %7d %6d %7d  %6d %7d %7d %7d  %s\n", name, t.markers, t.found,
+                        t.markers ? double(t.found) / t.markers : 0.0, t.wrong, t.foreignLabelled, t.suggestedRight,
+                        t.suggestedWrong, t.frames, t.missedFrames, t.flagged, t.flaggedMissed, qPrintable(byPass));
+        };
+        Tally blurred, all;
         for (auto it = tallies.cbegin(); it != tallies.cend(); ++it) {
             const Tally &t = it.value();
             QStringList byPass;
             for (auto p = t.byPass.cbegin(); p != t.byPass.cend(); ++p)
                 byPass << QStringLiteral("%1=%2").arg(p.key()).arg(p.value());
-            std::printf("  %-9s %7d %6d %7.3f %6d %10d %10d  %s\n", qPrintable(it.key()), t.markers, t.found,
-                        t.markers ? double(t.found) / t.markers : 0.0, t.wrong, t.suggestedRight, t.suggestedWrong,
-                        qPrintable(byPass.join(u' ')));
-            if (it.key() == QLatin1String("motion") || it.key() == QLatin1String("defocus")) {
-                blurred.markers += t.markers;
-                blurred.found += t.found;
-                blurred.wrong += t.wrong;
-            }
+            print(qPrintable(it.key()), t, byPass.join(u' '));
+            if (isBlurredCondition(it.key()) && !it.key().startsWith(QLatin1String("ladder_")))
+                blurred.add(t);
+            all.add(t);
         }
         if (blurred.markers)
-            std::printf("  %-9s %7d %6d %7.3f %6d\n", "blurred", blurred.markers, blurred.found,
-                        double(blurred.found) / blurred.markers, blurred.wrong);
+            print("blurred", blurred, {});
+        print("all", all, {});
+        // Flag recall: flagged frames with a missed marker / frames with a missed marker;
+        // precision: flagged frames with a missed marker / flagged frames.
+        std::printf("  flags: recall %.3f (%d of %d frames with a missed marker), precision %.3f (%d flagged), "
+                    "flagged without a miss %d = %.1f%% of all frames; blurred flag on %d frames\n",
+                    all.missedFrames ? double(all.flaggedMissed) / all.missedFrames : 1.0, all.flaggedMissed, all.missedFrames,
+                    all.flagged ? double(all.flaggedMissed) / all.flagged : 1.0, all.flagged, all.flagged - all.flaggedMissed,
+                    all.frames ? 100.0 * (all.flagged - all.flaggedMissed) / all.frames : 0.0, all.blurredFlag);
     }
     return 0;
 }

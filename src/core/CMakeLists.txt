@@ -11,6 +11,9 @@ qt_add_library(markerlabel_core STATIC
     detection/markerset.h detection/markerset.cpp
     detection/framedetector.h detection/framedetector.cpp
     detection/deblur.h detection/deblur.cpp
+    detection/blurmeasure.h detection/blurmeasure.cpp
+    detection/codescorer.h detection/codescorer.cpp
+    detection/cutmarkers.h detection/cutmarkers.cpp
     review/sequencebuilder.h review/sequencebuilder.cpp
     review/framelistmodel.h review/framelistmodel.cpp
     review/reviewsession.h review/reviewsession.cpp

@@ -21,6 +21,8 @@ struct DemoMarker {
     int id = 0;
     Corners corners{};
     bool whitelisted = true; // false for a marker outside the RCLL set
+    bool cut = false;        // partly outside the image: not readable, but its frame wants a look
+    bool occluded = false;   // partly covered by something in front of it
 };
 
 struct DemoFrame {
@@ -33,6 +35,19 @@ struct DemoFrame {
     QList<DemoMarker> markers;
 };
 
+// Frames that look like a robot's camera: crops of real photographs as backgrounds, markers on
+// light plates in perspective, lighting gradients, sensor noise, JPEG, motion blur up to 30 px and
+// defocus up to radius 8, partial occlusion, markers cut by the image border, foreign IDs of the
+// same dictionary. For measuring the detector on data it was not tuned on (see README).
+struct CameraSetOptions {
+    quint64 seed = 1;
+    int frames = 120;         // stills
+    int sequences = 2;        // camera passes, as in the demo set, over a photograph
+    int sequenceLength = 12;
+    QSize size{1280, 720};
+    QStringList backgrounds;  // photographs (files); at least one
+};
+
 // Renders a deterministic synthetic RCLL data set (DICT_ARUCO_ORIGINAL) with exact ground truth
 // in DIR/ground_truth.json: perspective, uneven light, noise, JPEG, motion blur and defocus,
 // negatives and marker-like distractors, and short sequences. Same seed, same bytes.
@@ -42,6 +57,12 @@ public:
     using Progress = std::function<void(int done, int total)>;
     static QList<DemoFrame> generate(const QString &dir, const DemoOptions &options, QString *error,
                                      const Progress &progress = {});
+    // The camera-like evaluation set into DIR (stills in camera/, passes in camera_pass_a|b/).
+    static QList<DemoFrame> generateCameraSet(const QString &dir, const CameraSetOptions &options, QString *error,
+                                              const Progress &progress = {});
+    // Photographs usable as backgrounds under `folder` (JPEG/PNG, at least 320 px each way, and
+    // not an image of markers or calibration patterns by its name), sorted for determinism.
+    static QStringList backgroundPhotos(const QString &folder);
     static QList<DemoFrame> readGroundTruth(const QString &dir, QString *error);
 };
 

@@ -79,6 +79,8 @@ std::optional<int> dictionaryId(const QString &name)
 
 int dictionarySize(int dictionaryId) { return deref(dictionary(dictionaryId)).bytesList.rows; }
 
+int markerBits(int dictionaryId) { return deref(dictionary(dictionaryId)).markerSize; }
+
 cv::Mat renderMarker(int dictionaryId, int id, int side)
 {
     cv::Mat image;

@@ -32,6 +32,7 @@ struct DetectorTuning {
 QStringList dictionaryNames();
 std::optional<int> dictionaryId(const QString &name);
 int dictionarySize(int dictionaryId);
+int markerBits(int dictionaryId); // inner cells per side (5 for DICT_ARUCO_ORIGINAL)
 
 // Renders marker `id` as a (side x side) 8-bit image with a one-cell black border.
 cv::Mat renderMarker(int dictionaryId, int id, int side);

@@ -1,6 +1,9 @@
 #include "detection/framedetector.h"
 
 #include "detection/arucoadapter.h"
+#include "detection/blurmeasure.h"
+#include "detection/codescorer.h"
+#include "detection/cutmarkers.h"
 #include "detection/deblur.h"
 #include "media/blur.h"
 #include "media/cvimage.h"
@@ -208,13 +211,17 @@ double quadIou(const aruco::Quad &a, const aruco::Quad &b)
 } // namespace
 
 struct FrameDetector::Impl {
-    Impl(int dictionaryId)
-        : plain(dictionaryId, aruco::DetectorTuning{})
-        , tuned(dictionaryId, blurTuning())
+    explicit Impl(int dictionary)
+        : plain(dictionary, aruco::DetectorTuning{})
+        , tuned(dictionary, blurTuning())
+        , scorer(dictionary)
+        , dictionaryId(dictionary)
     {
     }
     aruco::Detector plain; // OpenCV's defaults: the paper's conventional method
     aruco::Detector tuned;
+    aruco::CodeScorer scorer;
+    int dictionaryId = 0;
 };
 
 std::unique_ptr<FrameDetector> FrameDetector::create(const DetectorConfig &config, QString *error)
@@ -266,6 +273,55 @@ FrameDetection FrameDetector::detectFile(qint64 frameId, const QString &path) co
     return result;
 }
 
+namespace {
+// Soft decoding (CodeScorer): the best code's correlation with the cell means, its lead over the
+// best other ID of the whole dictionary, and the border's darkness against the light margin.
+// (On camera-set seeds 1-3, squares on the photographs' textures fit some code of the 1024 with
+// a median of 0.71, blurred markers 0.90; what tells them apart is that the best code is one of
+// the 28 whitelisted ones: at fit 0.7 and margin 0.03, 82 frames with a missed marker against 5
+// others.)
+constexpr double kSoftFit = 0.80;
+constexpr double kSoftMargin = 0.10;
+constexpr double kSoftBorder = 0.45;
+// Weaker, as evidence of a missed marker only (flag, no label).
+constexpr double kHintFit = 0.70;
+constexpr double kHintMargin = 0.03;
+// Below the smallest side, a plain read is kept only with a clear fit of its own code.
+constexpr double kSmallFit = 0.85;
+constexpr double kSmallMargin = 0.15; // DICT_ARUCO_ORIGINAL: a perfect read leads by about 0.2
+constexpr int kSmallestReadable = 10;
+// A square cut by the border (camera-set seeds 1-3: about 36 frames with a cut marker, 3 without).
+constexpr int kCutVisibleBits = 6;
+constexpr double kCutFit = 0.85;
+constexpr double kCutBorder = 0.6;
+constexpr double kCutClearBorder = 0.7; // px: 7 cells of under 1.5 px cannot be told apart
+
+// One image a pass looked at: full size, half size, restored half, restored quarter.
+struct View {
+    const cv::Mat *image = nullptr;
+    double scale = 1;
+    const char *soft = ""; // the pass name of soft decoding on it
+};
+
+aruco::Quad scaled(const aruco::Quad &q, double factor)
+{
+    aruco::Quad out = q;
+    for (cv::Point2f &p : out)
+        p *= float(factor);
+    return out;
+}
+
+bool softRead(const aruco::CodeScore &s)
+{
+    return s.id >= 0 && s.fit >= kSoftFit && s.margin >= kSoftMargin && s.borderDark >= kSoftBorder;
+}
+
+bool hint(const aruco::CodeScore &s)
+{
+    return s.id >= 0 && s.fit >= kHintFit && s.margin >= kHintMargin && s.borderDark >= kSoftBorder;
+}
+} // namespace
+
 void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) const
 {
     result.width = gray.cols;
@@ -278,6 +334,8 @@ void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) con
         half = gray;
     result.sharpness = sharpnessOf(half);
     result.signature = signatureOf(gray);
+    const double frameBlur = blurmeasure::directionalBlur(half);
+    const bool frameBlurred = frameBlur > blurmeasure::kBlurredAbove;
 
     std::vector<aruco::Quad> corners, rejected;
     std::vector<int> ids;
@@ -287,14 +345,18 @@ void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) con
         candidates.push_back({ids[i], corners[i], QStringLiteral("default"), true});
     int markerLike = 0;
     for (const aruco::Quad &q : rejected)
-        if (isMarkerLike(gray, q, m_config.minMarkerSide) && !overlapsAny(q, corners))
+        if (isMarkerLike(gray, q, kSmallestReadable) && !overlapsAny(q, corners))
             ++markerLike;
 
+    // Squares no pass could decode, in full-size coordinates: soft decoding's candidates.
+    std::vector<aruco::Quad> unread = rejected;
+    std::vector<View> views{{&gray, 1.0, "soft_full"}};
+    cv::Mat restored, quarter, restoredQuarter;
+
     // Extra passes only where they can help: nothing found, marker-like squares left unread, or
-    // a blurred frame.
-    // (A frame too small to hold a marker at half size has nothing to gain from them.)
-    const bool robust = m_config.passes == QLatin1String("robust") && std::min(gray.cols, gray.rows) >= 2 * m_config.minMarkerSide;
-    if (robust && (ids.empty() || markerLike > 0 || result.sharpness < m_config.lowSharpness)) {
+    // a blurred frame. (A frame too small to hold a marker at half size has nothing to gain.)
+    const bool robust = m_config.passes == QLatin1String("robust") && std::min(gray.cols, gray.rows) >= 2 * kSmallestReadable * 2;
+    if (robust && (ids.empty() || markerLike > 0 || result.sharpness < m_config.lowSharpness || frameBlurred)) {
         int view = 0;
         auto run = [&](const aruco::Detector &detector, const cv::Mat &image, double scale, const QString &name) {
             std::vector<aruco::Quad> c, r;
@@ -304,13 +366,13 @@ void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) con
             } catch (const cv::Exception &) {
                 return;
             }
-            for (size_t i = 0; i < found.size(); ++i) {
-                for (cv::Point2f &p : c[i])
-                    p *= float(1.0 / scale);
-                candidates.push_back({found[i], c[i], name, false, view});
-            }
+            for (size_t i = 0; i < found.size(); ++i)
+                candidates.push_back({found[i], scaled(c[i], 1.0 / scale), name, false, view});
+            for (const aruco::Quad &q : r)
+                unread.push_back(scaled(q, 1.0 / scale));
         };
         view = 1;
+        views.push_back({&half, 0.5, "soft_half"});
         run(m_impl->plain, half, 0.5, QStringLiteral("half"));
         run(m_impl->tuned, half, 0.5, QStringLiteral("tuned_half"));
         // Motion blur longer than a cell defeats thresholding at any scale; undo it instead: the
@@ -320,16 +382,17 @@ void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) con
         // best: the cepstrum's peak sits about a pixel beyond the streak.)
         try { // a failed restoration costs its passes, never the frame's other labels
             if (const std::optional<deblur::MotionEstimate> motion = deblur::estimateMotion(half, 2.5, 30.0)) {
-                const cv::Mat restored = deblur::wienerDeconvolve(
+                restored = deblur::wienerDeconvolve(
                     half, blur::motionKernel(std::max(1.0, motion->length - 1.0), motion->angleDegrees), kNoiseToSignal);
                 view = 2;
+                views.push_back({&restored, 0.5, "soft_deblurred_half"});
                 run(m_impl->plain, restored, 0.5, QStringLiteral("deblurred_half"));
                 run(m_impl->tuned, restored, 0.5, QStringLiteral("deblurred_tuned_half"));
-                cv::Mat quarter;
                 cv::resize(half, quarter, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
-                const cv::Mat restoredQuarter = deblur::wienerDeconvolve(
+                restoredQuarter = deblur::wienerDeconvolve(
                     quarter, blur::motionKernel(std::max(1.0, motion->length / 2 - 1.5), motion->angleDegrees), kNoiseToSignal);
                 view = 3;
+                views.push_back({&restoredQuarter, 0.25, "soft_deblurred_quarter"});
                 run(m_impl->plain, restoredQuarter, 0.25, QStringLiteral("deblurred_quarter"));
             }
         } catch (const cv::Exception &) {
@@ -343,8 +406,26 @@ void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) con
     std::vector<bool> used(candidates.size(), false);
     bool atBorder = false;
     bool blurredMarker = false; // a label whose edges blur widened: others may have been missed
-    bool smallMarker = false;   // a whitelisted marker read below the smallest side to label
+    bool smallMarker = false;   // a whitelisted marker read too small to trust
     const double margin = m_config.borderMargin;
+    auto addLabel = [&](int id, const aruco::Quad &quad, LabelStatus status, const QString &pass) {
+        const std::optional<MarkerClass> cls = m_config.markers.classFor(id);
+        Label label;
+        label.frameId = result.frameId;
+        label.markerId = id;
+        label.classIndex = cls->classIndex;
+        label.corners = toCorners(quad);
+        label.box = boundingBox(label.corners);
+        label.source = LabelSource::Aruco;
+        label.status = status;
+        label.pass = pass;
+        result.labels.append(label);
+        blurredMarker |= edgeWidth(gray, quad) > kBlurredLabelEdge * shortestSide(quad);
+        if (label.box.left() < margin || label.box.top() < margin || label.box.right() > gray.cols - 1 - margin
+            || label.box.bottom() > gray.rows - 1 - margin)
+            atBorder = true;
+    };
+    std::vector<aruco::Quad> labelled;
     for (size_t i = 0; i < candidates.size(); ++i) {
         if (used[i])
             continue;
@@ -362,80 +443,181 @@ void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) con
         if (plainIt == cluster.end()) {
             QSet<int> idsSeen;
             QSet<QString> passes;
-            QSet<int> views;
+            QSet<int> viewsSeen;
             for (size_t k : cluster) {
                 idsSeen.insert(candidates[k].id);
                 passes.insert(candidates[k].pass);
-                views.insert(candidates[k].view);
+                viewsSeen.insert(candidates[k].view);
             }
             if (idsSeen.size() > 1)
                 continue; // the passes disagree: not safe to label
             QStringList names(passes.cbegin(), passes.cend());
             names.sort();
             pass = names.join(u'+');
-            if (views.size() < 2)
+            if (viewsSeen.size() < 2) {
                 status = LabelStatus::Suggested;
+                // A second image agreeing by soft decoding (a different decoder on a different
+                // image) makes the two the rule asks for.
+                for (size_t v = 0; v < views.size() && status == LabelStatus::Suggested; ++v) {
+                    if (viewsSeen.contains(int(v)) || (v == 0 && best.view == 0))
+                        continue;
+                    const aruco::CodeScore check = m_impl->scorer.score(*views[v].image, scaled(best.quad, views[v].scale));
+                    if (softRead(check) && check.id == best.id) {
+                        status = LabelStatus::Auto;
+                        pass += u'+' + QLatin1String(views[v].soft);
+                    }
+                }
+            }
         }
+        labelled.push_back(best.quad); // a place some pass decoded is no unread square
+        // Small reads: OpenCV reads spurious IDs off small blobs; below the smallest side a
+        // read is kept only where its own code fits the cells clearly (and no other code does).
         if (shortestSide(best.quad) < m_config.minMarkerSide) {
-            smallMarker |= best.plain && m_config.markers.allows(best.id); // there, but for a person to label
-            continue; // too small to trust its ID
+            const aruco::CodeScore check = m_impl->scorer.score(gray, best.quad);
+            const bool clear = shortestSide(best.quad) >= kSmallestReadable && check.id == best.id
+                               && check.fit >= kSmallFit && check.margin >= kSmallMargin && check.borderDark >= kSoftBorder;
+            if (!clear) {
+                smallMarker |= best.plain && m_config.markers.allows(best.id); // there, but for a person to label
+                continue;
+            }
+            pass += QStringLiteral("+checked_small"); // its own code fits clearly: see above
         }
-        const std::optional<MarkerClass> cls = m_config.markers.classFor(best.id);
-        if (!cls) {
+        if (!m_config.markers.allows(best.id)) {
             if (best.plain)
                 result.ignored.append({best.id, toCorners(best.quad)});
             continue; // a weak pass reading an ID outside the whitelist is a misread
         }
-        Label label;
-        label.frameId = result.frameId;
-        label.markerId = best.id;
-        label.classIndex = cls->classIndex;
-        label.corners = toCorners(best.quad);
-        label.box = boundingBox(label.corners);
-        label.source = LabelSource::Aruco;
-        label.status = status;
-        label.pass = pass;
-        result.labels.append(label);
-        blurredMarker |= edgeWidth(gray, best.quad) > kBlurredLabelEdge * shortestSide(best.quad);
-        if (label.box.left() < margin || label.box.top() < margin || label.box.right() > gray.cols - 1 - margin
-            || label.box.bottom() > gray.rows - 1 - margin)
-            atBorder = true;
+        addLabel(best.id, best.quad, status, pass);
     }
-    std::vector<aruco::Quad> labelled;
-    for (const Label &l : result.labels) {
-        aruco::Quad q;
-        for (const QPointF &p : l.corners)
-            q.emplace_back(float(p.x()), float(p.y()));
-        labelled.push_back(q);
+
+    // Soft decoding of the squares no pass decoded, on every image the passes looked at; the
+    // same rule as above: the same whitelisted ID on two images labels, one image suggests. A
+    // weaker fit of a whitelisted code is evidence of a marker the blur made unreadable.
+    bool cutMarker = false;
+    int hints = 0;
+    // Constraining to the whitelist is what makes soft reads safe: a square of texture fits some
+    // code of the dictionary about as well as a blurred marker, but rarely one of a few
+    // whitelisted ones. With most of the dictionary allowed there is nothing to constrain to
+    // (on a real outdoor photo with all 1024 IDs allowed, textures soft-read as IDs 0 and 1023).
+    const bool constrained = m_config.markers.whitelist().size() * 8 <= aruco::dictionarySize(m_impl->dictionaryId);
+    if (robust) {
+        struct Place {
+            aruco::Quad quad;
+            QSet<int> ids;
+            QSet<int> viewsRead;
+            QStringList passes;
+            bool foreign = false; // a clear read of a code outside the whitelist
+            bool hinted = false;
+        };
+        std::vector<Place> places;
+        for (const aruco::Quad &q : unread) {
+            if (q.size() != 4 || shortestSide(q) < kSmallestReadable || overlapsAny(q, labelled))
+                continue;
+            if (std::any_of(places.cbegin(), places.cend(), [&](const Place &p) { return quadIou(p.quad, q) >= 0.5; }))
+                continue;
+            Place place{q, {}, {}, {}};
+            for (size_t v = 0; v < views.size(); ++v) {
+                const aruco::Quad inView = scaled(q, views[v].scale);
+                if (shortestSide(inView) < kSmallestReadable / 2.0)
+                    continue;
+                const aruco::CodeScore read = m_impl->scorer.score(*views[v].image, inView);
+                const bool whitelisted = m_config.markers.allows(read.id);
+                // Unconstrained, a read is a hint only where it would have been a clear soft read.
+                place.hinted |= whitelisted && (constrained ? hint(read) : softRead(read));
+                if (!softRead(read))
+                    continue;
+                if (!whitelisted) {
+                    place.foreign = true;
+                    continue;
+                }
+                place.ids.insert(read.id);
+                place.viewsRead.insert(int(v));
+                place.passes << QLatin1String(views[v].soft);
+                place.quad = scaled(read.corners, 1.0 / views[v].scale);
+            }
+            places.push_back(place);
+        }
+        for (const Place &p : places) {
+            if (constrained && p.ids.size() == 1 && !p.foreign) {
+                addLabel(*p.ids.cbegin(), p.quad, p.viewsRead.size() >= 2 ? LabelStatus::Auto : LabelStatus::Suggested,
+                         p.passes.join(u'+'));
+                labelled.push_back(p.quad);
+            } else if (p.hinted && !overlapsAny(p.quad, labelled)) {
+                ++hints;
+            }
+        }
     }
-    // A crisp square OpenCV could not read is a distractor or another dictionary's marker; a
-    // blurred one is probably a marker the blur made unreadable.
-    for (const aruco::Quad &q : rejected)
-        if (isMarkerLike(gray, q, m_config.minMarkerSide) && !overlapsAny(q, labelled)
-            && edgeWidth(gray, q) > kBlurredCandidateEdge * shortestSide(q))
-            ++result.rejectedCandidates;
+    result.rejectedCandidates = hints;
+
+    // A marker cut by the image border: OpenCV never sees it. A square of dark border, light
+    // margin and a whitelisted code in its visible cells flags the frame: a person may label
+    // the part or exclude the frame.
+    if (robust) {
+        std::vector<aruco::Quad> cutSquares = cutmarkers::findCutSquares(half, kSmallestReadable / 2.0);
+        if (!restored.empty()) { // a streak smears the frame's edge into the margin: the restored image keeps it
+            const std::vector<aruco::Quad> more = cutmarkers::findCutSquares(restored, kSmallestReadable / 2.0);
+            cutSquares.insert(cutSquares.end(), more.begin(), more.end());
+        }
+        for (const aruco::Quad &halfSquare : cutSquares) {
+            if (cutMarker)
+                break;
+            const aruco::Quad found = scaled(halfSquare, 2.0);
+            if (overlapsAny(found, labelled))
+                continue;
+            // The completed square is a guess past the border: a few sizes around it.
+            const cv::Point2f centre = (found[0] + found[1] + found[2] + found[3]) * 0.25f;
+            for (const float grow : {1.0f, 0.92f, 1.08f}) {
+                aruco::Quad square = found;
+                for (cv::Point2f &p : square)
+                    p = centre + (p - centre) * grow;
+                std::vector<double> fits;
+                const aruco::CodeScore read = m_impl->scorer.score(gray, square, &fits);
+                double whitelistedFit = -2;
+                for (size_t id = 0; id < fits.size(); ++id)
+                    if (m_config.markers.allows(int(id)))
+                        whitelistedFit = std::max(whitelistedFit, fits[id]);
+                // Few cells are visible, so several codes may fit alike: enough that a
+                // whitelisted code is among the best, on a square with a dark frame and a light
+                // margin; or, with a clearly dark frame, that some code fits the visible cells
+                // well (a cut marker of any ID is worth a look, to label or exclude).
+                const bool cut = read.visibleBits >= kCutVisibleBits && read.visibleBits < m_impl->scorer.bitsPerMarker();
+                if (cut && read.fit >= kCutFit
+                    && ((whitelistedFit >= read.fit - 0.02 && read.borderDark >= kCutBorder) || read.borderDark >= kCutClearBorder)) {
+                    cutMarker = true;
+                    break;
+                }
+            }
+        }
+    }
+
     const bool suggestions = std::any_of(result.labels.cbegin(), result.labels.cend(),
                                          [](const Label &l) { return l.status == LabelStatus::Suggested; });
     const bool automatic = std::any_of(result.labels.cbegin(), result.labels.cend(),
                                        [](const Label &l) { return l.status == LabelStatus::Auto; });
 
-    // A frame is flagged where a marker is probably present but not labelled. An empty, sharp
-    // frame without anything marker-like is clean: probably there is nothing to label.
+    // A frame is flagged where there is evidence of a marker present and not labelled, or of an
+    // uncertain label. Blur alone is no such evidence: a blurred frame whose markers were all
+    // read is a hard example, the most valuable training image, and carries `blurred` only.
+    // A frame too blurred to read anything proves nothing either way, so it is flagged.
     QStringList reasons;
     if (suggestions)
         reasons << QLatin1String(flag::UncertainMarker);
     if (result.rejectedCandidates > 0)
         reasons << QLatin1String(flag::RejectedCandidates);
-    if (result.sharpness < m_config.lowSharpness || blurredMarker)
-        reasons << QLatin1String(flag::LowSharpness);
+    if (!automatic && frameBlurred)
+        reasons << QLatin1String(flag::UnreadableBlur);
     if (atBorder)
         reasons << QLatin1String(flag::MarkerAtBorder);
+    if (cutMarker)
+        reasons << QLatin1String(flag::MarkerCut);
     if (smallMarker)
         reasons << QLatin1String(flag::SmallMarker);
     if (!automatic && !reasons.isEmpty())
         reasons.prepend(QLatin1String(flag::NoMarkerFound));
     if (!reasons.isEmpty())
         result.flags << QLatin1String(flag::NeedsReview) << reasons;
+    if (frameBlurred || blurredMarker)
+        result.flags << QLatin1String(flag::Blurred);
     if (!result.ignored.isEmpty())
         result.flags << QLatin1String(flag::IgnoredMarker);
     result.ok = true;

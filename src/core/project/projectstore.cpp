@@ -125,8 +125,9 @@ QString filterCondition(FrameFilter filter)
         return QStringLiteral("f.review_state = 'negative'");
     case FrameFilter::Excluded:
         return QStringLiteral("f.review_state = 'excluded'");
-    case FrameFilter::HardExamples:
-        return flagged + QStringLiteral(" AND f.review_state <> 'excluded'");
+    case FrameFilter::HardExamples: // failures and blurred frames, labelled or not
+        return QStringLiteral("(") + flagged + QStringLiteral(" OR instr(',' || f.flags || ',', ',blurred,') > 0)"
+                                                             " AND f.review_state <> 'excluded'");
     }
     return QStringLiteral("1");
 }

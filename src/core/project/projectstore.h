@@ -63,7 +63,7 @@ enum class FrameFilter {
     Manual,         // has a label drawn by a person
     Negatives,
     Excluded,
-    HardExamples,   // flagged at any time and not excluded; best sorted by sharpness
+    HardExamples,   // flagged for review at any time, or blurred, and not excluded; best sorted by sharpness
 };
 inline constexpr int kFrameFilterCount = 9;
 QString keyword(FrameFilter filter);

@@ -1,0 +1,20 @@
+#pragma once
+
+// How blurred a frame is, measured the way blur hurts decoding. Internal to src/core.
+
+#include <opencv2/core.hpp>
+
+namespace markerlabel::blurmeasure {
+
+// Blur along the frame's most blurred direction, in [0, 1]: for each of four directions, the
+// share of the image's variation along that direction that a further 9-pixel streak along it
+// would leave (Crété-Roffet's no-reference blur metric, per direction). Motion blur has a
+// direction: on a textured scene an isotropic sharpness stays high under a long streak, but the
+// variation along the streak is already gone. Defocus raises all four. `gray` is 8-bit, ideally
+// at half size (noise averaged away).
+double directionalBlur(const cv::Mat &gray);
+
+// Above this a frame counts as blurred (tuned on demo seed 1 and camera-set seeds 1-3; README).
+inline constexpr double kBlurredAbove = 0.45;
+
+} // namespace markerlabel::blurmeasure

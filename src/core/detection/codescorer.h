@@ -1,0 +1,47 @@
+#pragma once
+
+// Soft decoding of a marker candidate against every code of its dictionary. Internal to src/core.
+//
+// OpenCV decodes a candidate by thresholding each cell into a bit and correcting a few wrong
+// bits; a blurred cell sits near the threshold and a small square's cells are a few pixels, so
+// either reads are lost or, rarely, an ID is invented. Here each cell keeps its mean intensity
+// and the whole pattern is compared with every code (in all four rotations): a read is believable
+// when its code fits clearly better than any other code of the dictionary — so a foreign marker,
+// printed in the same dictionary but outside the whitelist, is matched to its own code and never
+// to a whitelisted one.
+
+#include "detection/arucoadapter.h"
+
+#include <vector>
+
+namespace markerlabel::aruco {
+
+struct CodeScore {
+    int id = -1;            // best code of the dictionary; -1 if the candidate has no contrast
+    double fit = 0;         // correlation of the cell means with the best code, up to 1
+    double margin = 0;      // fit of the best code minus that of the best other ID
+    double borderDark = 0;  // darkness of the marker's border cells against its light margin, 0..1
+    int visibleBits = 0;    // inner cells inside the image
+    Quad corners;           // the candidate's corners in OpenCV's order for the best code
+};
+
+class CodeScorer
+{
+public:
+    explicit CodeScorer(int dictionaryId);
+
+    // `quad` in `gray`'s pixel coordinates, any corner first. Part of it may lie outside the
+    // image (a marker cut by the border): only the cells inside are compared, and with fewer
+    // cells more codes fit alike, so the margin shrinks as it should.
+    // `fitPerId`, if given, receives every ID's best fit (over the rotations).
+    CodeScore score(const cv::Mat &gray, const Quad &quad, std::vector<double> *fitPerId = nullptr) const;
+    int cellsPerSide() const { return m_bits + 2; }
+    int bitsPerMarker() const { return m_bits * m_bits; }
+
+private:
+    int m_bits = 0;                         // inner bits per side (5 for DICT_ARUCO_ORIGINAL)
+    std::vector<std::vector<float>> m_bitsPerId; // per ID: bits as -1/+1, row by row
+    std::vector<std::vector<float>> m_codes;     // the same, zero mean and unit norm
+};
+
+} // namespace markerlabel::aruco

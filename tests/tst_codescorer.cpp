@@ -1,0 +1,147 @@
+#include "detection/arucoadapter.h"
+#include "detection/codescorer.h"
+#include "detection/markerset.h"
+#include "media/blur.h"
+
+#include <QTest>
+
+#include <opencv2/imgproc.hpp>
+
+using namespace markerlabel;
+
+namespace {
+int originalDictionary() { return *aruco::dictionaryId(QStringLiteral("DICT_ARUCO_ORIGINAL")); }
+
+// Marker `id` on white paper, pasted in perspective onto a mid-grey image; `quad` gets its
+// corners in OpenCV's order (top-left of the printed marker first).
+cv::Mat scene(int id, double side, aruco::Quad &quad)
+{
+    const int cell = 20, quiet = 2 * cell, markerSide = 7 * cell, canvas = markerSide + 2 * quiet;
+    cv::Mat paper(canvas, canvas, CV_8U, cv::Scalar(235));
+    cv::Mat marker = aruco::renderMarker(originalDictionary(), id, markerSide);
+    marker = marker * (200.0 / 255.0) + 25; // ink is never black, paper never white
+    marker.copyTo(paper(cv::Rect(quiet, quiet, markerSide, markerSide)));
+    const cv::Point2f c(320, 240);
+    const float h = float(side / 2);
+    quad = {c + cv::Point2f(-h, -h * 0.9f), c + cv::Point2f(h, -h), c + cv::Point2f(h * 0.95f, h), c + cv::Point2f(-h, h * 1.05f)};
+    const std::array<cv::Point2f, 4> src{cv::Point2f(quiet, quiet), cv::Point2f(quiet + markerSide, quiet),
+                                         cv::Point2f(quiet + markerSide, quiet + markerSide), cv::Point2f(quiet, quiet + markerSide)};
+    cv::Mat image(480, 640, CV_8U, cv::Scalar(110));
+    cv::warpPerspective(paper, image, cv::getPerspectiveTransform(src.data(), quad.data()), image.size(), cv::INTER_AREA,
+                        cv::BORDER_TRANSPARENT);
+    return image;
+}
+
+aruco::Quad rotatedOrder(const aruco::Quad &q, int shift)
+{
+    aruco::Quad out;
+    for (int i = 0; i < 4; ++i)
+        out.push_back(q[size_t((i + shift) % 4)]);
+    return out;
+}
+} // namespace
+
+class TestCodeScorer : public QObject
+{
+    Q_OBJECT
+private slots:
+    void readsTheRightCodeInAnyCornerOrder_data()
+    {
+        QTest::addColumn<int>("id");
+        QTest::addColumn<double>("side");
+        QTest::addColumn<int>("shift");
+        QTest::newRow("RCLL C-CS1-I, upright") << 101 << 120.0 << 0;
+        QTest::newRow("RCLL C-CS1-O, a quarter turn") << 102 << 120.0 << 1;
+        QTest::newRow("RCLL M-BS-I, half a turn") << 221 << 90.0 << 2;
+        QTest::newRow("RCLL M-SS-O, three quarters") << 242 << 60.0 << 3;
+        QTest::newRow("small, 14 px") << 131 << 14.0 << 1;
+        QTest::newRow("a foreign ID") << 555 << 100.0 << 0;
+    }
+
+    // The best code is the printed one, by a clear margin over every other code of the
+    // dictionary, and the corners come back in OpenCV's order whichever corner was given first.
+    void readsTheRightCodeInAnyCornerOrder()
+    {
+        QFETCH(int, id);
+        QFETCH(double, side);
+        QFETCH(int, shift);
+        aruco::Quad truth;
+        const cv::Mat image = scene(id, side, truth);
+        const aruco::CodeScorer scorer(originalDictionary());
+        const aruco::CodeScore s = scorer.score(image, rotatedOrder(truth, shift));
+        QCOMPARE(s.id, id);
+        QVERIFY2(s.fit > 0.9, qPrintable(QString::number(s.fit)));
+        // DICT_ARUCO_ORIGINAL's nearest codes differ in 3 of 25 cells: a perfect read leads by
+        // about 2 * 3 / 25 = 0.24 at most.
+        QVERIFY2(s.margin > 0.18, qPrintable(QString::number(s.margin)));
+        QVERIFY2(s.borderDark > 0.5, qPrintable(QString::number(s.borderDark)));
+        for (int i = 0; i < 4; ++i)
+            QVERIFY(cv::norm(s.corners[size_t(i)] - truth[size_t(i)]) < 1e-3);
+    }
+
+    void blurLowersTheMarginButKeepsTheCode_data()
+    {
+        QTest::addColumn<double>("motion");
+        QTest::addColumn<double>("defocus");
+        QTest::newRow("motion 12 px") << 12.0 << 0.0;
+        QTest::newRow("defocus radius 4") << 0.0 << 4.0;
+    }
+
+    // A blurred marker still fits its own code best, never better than the sharp one.
+    void blurLowersTheMarginButKeepsTheCode()
+    {
+        QFETCH(double, motion);
+        QFETCH(double, defocus);
+        aruco::Quad truth;
+        const cv::Mat sharp = scene(113, 140, truth);
+        cv::Mat blurred = sharp.clone();
+        if (motion > 0)
+            blur::motion(blurred, motion, 30);
+        if (defocus > 0)
+            blur::defocus(blurred, defocus);
+        const aruco::CodeScorer scorer(originalDictionary());
+        const aruco::CodeScore a = scorer.score(sharp, truth), b = scorer.score(blurred, truth);
+        QCOMPARE(b.id, 113);
+        QVERIFY(b.fit <= a.fit + 1e-9);
+        QVERIFY(b.margin > 0);
+    }
+
+    void blurredForeignMarkerFitsItsOwnCode_data()
+    {
+        QTest::addColumn<int>("id");
+        for (int id : {7, 300, 555, 1000})
+            QTest::addRow("foreign %d", id) << id;
+    }
+
+    // A foreign marker (same dictionary, not whitelisted) under motion blur: compared with
+    // every code of the dictionary, its own code is the best, so the detector refuses it; a
+    // decoder comparing it with the whitelisted codes alone would have picked one of those.
+    void blurredForeignMarkerFitsItsOwnCode()
+    {
+        QFETCH(int, id);
+        aruco::Quad truth;
+        cv::Mat image = scene(id, 110, truth);
+        blur::motion(image, 10, 30);
+        std::vector<double> fits;
+        const aruco::CodeScore s = aruco::CodeScorer(originalDictionary()).score(image, truth, &fits);
+        QCOMPARE(s.id, id);
+        const QList<int> rcll = MarkerSet::preset("rcll")->whitelist();
+        double bestWhitelisted = -2;
+        for (int w : rcll)
+            bestWhitelisted = std::max(bestWhitelisted, fits[size_t(w)]);
+        QVERIFY(bestWhitelisted < s.fit - 0.05);
+    }
+
+    // Nothing to read: a plain dark square (no pattern) and an empty patch give no ID.
+    void aSquareWithoutPatternHasNoCode()
+    {
+        cv::Mat image(480, 640, CV_8U, cv::Scalar(200));
+        cv::rectangle(image, cv::Rect(250, 170, 140, 140), cv::Scalar(30), cv::FILLED);
+        const aruco::Quad quad{{250, 170}, {390, 170}, {390, 310}, {250, 310}};
+        const aruco::CodeScorer scorer(originalDictionary());
+        QCOMPARE(scorer.score(image, quad).id, -1);
+    }
+};
+
+QTEST_GUILESS_MAIN(TestCodeScorer)
+#include "tst_codescorer.moc"
