@@ -108,7 +108,7 @@ private slots:
         // (soft_*: the cells' means compared with the whitelisted codes on that image.)
         const QHash<QString, int> imageOf{{"soft_full", 0},          {"half", 1},
                                           {"tuned_half", 1},         {"soft_half", 1},
-                                          {"deblurred_half", 2},     {"deblurred_tuned_half", 2},
+                                          {"deblurred_half", 2},
                                           {"soft_deblurred_half", 2}, {"deblurred_quarter", 3},
                                           {"soft_deblurred_quarter", 3}};
         for (const DemoFrame &frame : m_demo) {

@@ -33,7 +33,6 @@ CodeScorer::CodeScorer(int dictionaryId)
 {
     const int count = dictionarySize(dictionaryId);
     m_bits = markerBits(dictionaryId);
-    m_codes.resize(size_t(count));
     m_bitsPerId.resize(size_t(count));
     for (int id = 0; id < count; ++id) {
         const cv::Mat m = renderMarker(dictionaryId, id, m_bits + 2);
@@ -41,12 +40,11 @@ CodeScorer::CodeScorer(int dictionaryId)
         for (int y = 1; y <= m_bits; ++y)
             for (int x = 1; x <= m_bits; ++x)
                 bits.push_back(m.at<uchar>(y, x) > 127 ? 1.0f : -1.0f);
-        m_codes[size_t(id)] = normalised(bits);
         m_bitsPerId[size_t(id)] = bits;
     }
 }
 
-CodeScore CodeScorer::score(const cv::Mat &gray, const Quad &quad, std::vector<double> *fitPerId) const
+CodeScore CodeScorer::score(const cv::Mat &gray, const Quad &quad, std::vector<double> *fitPerId, double minBorder) const
 {
     CodeScore result;
     if (quad.size() != 4 || m_bits == 0)
@@ -109,11 +107,13 @@ CodeScore CodeScorer::score(const cv::Mat &gray, const Quad &quad, std::vector<d
         return result;
     const double light = std::max(margin, double(innerMax));
     result.borderDark = light > border ? std::clamp((light - border) / std::max(1.0, light), 0.0, 1.0) : 0.0;
+    if (result.borderDark < minBorder)
+        return result;
 
     // Four readings, one per corner taken as the first: each is one rotation of the pattern.
     int bestId = -1, bestShift = 0;
     double best = -2;
-    std::vector<double> bestPerId(m_codes.size(), -2);
+    std::vector<double> bestPerId(m_bitsPerId.size(), -2);
     for (int shift = 0; shift < 4; ++shift) {
         std::vector<float> rotated(inner.size());
         // Starting the corners at q[shift] turns the rectified patch by `shift` quarter turns
@@ -136,19 +136,21 @@ CodeScore CodeScorer::score(const cv::Mat &gray, const Quad &quad, std::vector<d
         const std::vector<float> v = normalised(values);
         if (v.empty())
             return result;
-        for (size_t id = 0; id < m_codes.size(); ++id) {
-            std::vector<float> partial;
-            if (!allVisible) {
-                for (size_t i : seen)
-                    partial.push_back(m_bitsPerId[id][i]);
-                partial = normalised(partial);
+        // Each code restricted to those cells, centred and scaled, without building it: for
+        // bits c of +-1 over n cells, |c - mean| = sqrt(n - (sum c)^2 / n), and the candidate's
+        // values are centred already, so the mean drops out of the product.
+        const double n = double(seen.size());
+        for (size_t id = 0; id < m_bitsPerId.size(); ++id) {
+            const std::vector<float> &bits = m_bitsPerId[id];
+            double dot = 0, sum = 0;
+            for (size_t k = 0; k < seen.size(); ++k) {
+                dot += double(v[k]) * bits[seen[k]];
+                sum += bits[seen[k]];
             }
-            const std::vector<float> &code = allVisible ? m_codes[id] : partial;
-            if (code.empty())
-                continue;
-            double fit = 0;
-            for (size_t i = 0; i < v.size(); ++i)
-                fit += double(v[i]) * code[i];
+            const double norm2 = n - sum * sum / n;
+            if (norm2 < 1e-9)
+                continue; // the code is uniform on these cells: nothing to compare
+            const double fit = dot / std::sqrt(norm2);
             bestPerId[id] = std::max(bestPerId[id], fit);
             if (fit > best)
                 best = fit, bestId = int(id), bestShift = shift;

@@ -33,15 +33,15 @@ public:
     // `quad` in `gray`'s pixel coordinates, any corner first. Part of it may lie outside the
     // image (a marker cut by the border): only the cells inside are compared, and with fewer
     // cells more codes fit alike, so the margin shrinks as it should.
-    // `fitPerId`, if given, receives every ID's best fit (over the rotations).
-    CodeScore score(const cv::Mat &gray, const Quad &quad, std::vector<double> *fitPerId = nullptr) const;
+    // `fitPerId`, if given, receives every ID's best fit (over the rotations). Below `minBorder`
+    // (borderDark) the codes are not compared at all (id stays -1): nothing marker-like to read.
+    CodeScore score(const cv::Mat &gray, const Quad &quad, std::vector<double> *fitPerId = nullptr, double minBorder = 0) const;
     int cellsPerSide() const { return m_bits + 2; }
     int bitsPerMarker() const { return m_bits * m_bits; }
 
 private:
     int m_bits = 0;                         // inner bits per side (5 for DICT_ARUCO_ORIGINAL)
     std::vector<std::vector<float>> m_bitsPerId; // per ID: bits as -1/+1, row by row
-    std::vector<std::vector<float>> m_codes;     // the same, zero mean and unit norm
 };
 
 } // namespace markerlabel::aruco

@@ -42,8 +42,13 @@ std::vector<aruco::Quad> findCutSquares(const cv::Mat &gray, double minSide)
     // pass (at half size: markers of 40 to 200 px have cells of 3 to 14 px there).
     cv::Mat dark;
     cv::adaptiveThreshold(gray, dark, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY_INV, 23, 7);
+    // Only a band along the border can hold the visible part of a cut square; tracing the
+    // texture of the whole frame's inside cost as much as OpenCV's detection.
+    const int band = std::max(int(4 * minSide), int(0.25 * std::min(gray.cols, gray.rows)));
+    if (gray.cols > 2 * band + 2 && gray.rows > 2 * band + 2)
+        dark(cv::Rect(band, band, gray.cols - 2 * band, gray.rows - 2 * band)).setTo(0);
     std::vector<std::vector<cv::Point>> contours;
-    cv::findContours(dark, contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE);
+    cv::findContours(dark, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE); // a cut marker's frame is outermost
     const cv::Point2f centre(float(gray.cols) / 2, float(gray.rows) / 2);
     const double largest = 0.6 * std::min(gray.cols, gray.rows);
     for (const std::vector<cv::Point> &contour : contours) {

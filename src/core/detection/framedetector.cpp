@@ -311,6 +311,17 @@ aruco::Quad scaled(const aruco::Quad &q, double factor)
     return out;
 }
 
+// Worth decoding at all: four corners, convex, the longest side at most three times the shortest.
+bool plausibleSquare(const aruco::Quad &q, double minSide)
+{
+    if (q.size() != 4 || shortestSide(q) < minSide || !cv::isContourConvex(std::vector<cv::Point2f>(q.begin(), q.end())))
+        return false;
+    double longest = 0;
+    for (int i = 0; i < 4; ++i)
+        longest = std::max(longest, double(cv::norm(q[size_t(i)] - q[size_t((i + 1) % 4)])));
+    return longest <= 3.0 * shortestSide(q);
+}
+
 bool softRead(const aruco::CodeScore &s)
 {
     return s.id >= 0 && s.fit >= kSoftFit && s.margin >= kSoftMargin && s.borderDark >= kSoftBorder;
@@ -334,12 +345,20 @@ void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) con
         half = gray;
     result.sharpness = sharpnessOf(half);
     result.signature = signatureOf(gray);
-    const double frameBlur = blurmeasure::directionalBlur(half);
-    const bool frameBlurred = frameBlur > blurmeasure::kBlurredAbove;
 
     std::vector<aruco::Quad> corners, rejected;
     std::vector<int> ids;
     m_impl->plain.detect(gray, corners, ids, rejected);
+    // Blur: where OpenCV read markers, their own edges tell (cheap, and about the markers, not
+    // the background); where it read none, the whole frame's directional blur.
+    // (Only markers of the set count: a foreign marker says nothing about the frame's labels.)
+    bool plainBlurred = false, anyAllowed = false;
+    for (size_t i = 0; i < ids.size(); ++i)
+        if (m_config.markers.allows(ids[i])) {
+            anyAllowed = true;
+            plainBlurred |= edgeWidth(gray, corners[i]) > kBlurredLabelEdge * shortestSide(corners[i]);
+        }
+    const bool frameBlurred = anyAllowed ? plainBlurred : blurmeasure::directionalBlur(half) > blurmeasure::kBlurredAbove;
     std::vector<Candidate> candidates;
     for (size_t i = 0; i < ids.size(); ++i)
         candidates.push_back({ids[i], corners[i], QStringLiteral("default"), true});
@@ -378,7 +397,8 @@ void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) con
         // Motion blur longer than a cell defeats thresholding at any scale; undo it instead: the
         // streak estimated from the cepstrum, removed by Wiener deconvolution at half and at
         // quarter size. The two restorations differ in sampling, noise and ringing, so a marker
-        // both read is no artefact of one of them. (The lengths a little under the estimate read
+        // both read is no artefact of one of them. (The tuned detector on the restored half read
+        // 1 marker more of 569 blurred ones at a third of the robust passes' time: dropped.) (The lengths a little under the estimate read
         // best: the cepstrum's peak sits about a pixel beyond the streak.)
         try { // a failed restoration costs its passes, never the frame's other labels
             if (const std::optional<deblur::MotionEstimate> motion = deblur::estimateMotion(half, 2.5, 30.0)) {
@@ -387,7 +407,6 @@ void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) con
                 view = 2;
                 views.push_back({&restored, 0.5, "soft_deblurred_half"});
                 run(m_impl->plain, restored, 0.5, QStringLiteral("deblurred_half"));
-                run(m_impl->tuned, restored, 0.5, QStringLiteral("deblurred_tuned_half"));
                 cv::resize(half, quarter, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
                 restoredQuarter = deblur::wienerDeconvolve(
                     quarter, blur::motionKernel(std::max(1.0, motion->length / 2 - 1.5), motion->angleDegrees), kNoiseToSignal);
@@ -511,7 +530,7 @@ void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) con
         };
         std::vector<Place> places;
         for (const aruco::Quad &q : unread) {
-            if (q.size() != 4 || shortestSide(q) < kSmallestReadable || overlapsAny(q, labelled))
+            if (!plausibleSquare(q, kSmallestReadable) || overlapsAny(q, labelled))
                 continue;
             if (std::any_of(places.cbegin(), places.cend(), [&](const Place &p) { return quadIou(p.quad, q) >= 0.5; }))
                 continue;
@@ -520,7 +539,7 @@ void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) con
                 const aruco::Quad inView = scaled(q, views[v].scale);
                 if (shortestSide(inView) < kSmallestReadable / 2.0)
                     continue;
-                const aruco::CodeScore read = m_impl->scorer.score(*views[v].image, inView);
+                const aruco::CodeScore read = m_impl->scorer.score(*views[v].image, inView, nullptr, kSoftBorder);
                 const bool whitelisted = m_config.markers.allows(read.id);
                 // Unconstrained, a read is a hint only where it would have been a clear soft read.
                 place.hinted |= whitelisted && (constrained ? hint(read) : softRead(read));
@@ -553,11 +572,8 @@ void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) con
     // margin and a whitelisted code in its visible cells flags the frame: a person may label
     // the part or exclude the frame.
     if (robust) {
-        std::vector<aruco::Quad> cutSquares = cutmarkers::findCutSquares(half, kSmallestReadable / 2.0);
-        if (!restored.empty()) { // a streak smears the frame's edge into the margin: the restored image keeps it
-            const std::vector<aruco::Quad> more = cutmarkers::findCutSquares(restored, kSmallestReadable / 2.0);
-            cutSquares.insert(cutSquares.end(), more.begin(), more.end());
-        }
+        // (Searching the restored image too found 2 more cut markers in 432 frames at twice the cost.)
+        const std::vector<aruco::Quad> cutSquares = cutmarkers::findCutSquares(half, kSmallestReadable / 2.0);
         for (const aruco::Quad &halfSquare : cutSquares) {
             if (cutMarker)
                 break;
