@@ -5,6 +5,7 @@
 #include <QDir>
 #include <QDirIterator>
 #include <QImageReader>
+#include <QMap>
 #include <QTemporaryDir>
 #include <QTest>
 
@@ -103,6 +104,66 @@ private slots:
         test::makeDemo(m_dir.filePath("c1"), false, 1);
         test::makeDemo(m_dir.filePath("c2"), false, 2);
         QVERIFY(treeHash(m_dir.filePath("c1")) != treeHash(m_dir.filePath("c2")));
+    }
+
+    // The camera-like evaluation set: real photographs behind, every kind of frame the
+    // evaluation needs (sharp, motion, defocus, negative; cut, occluded and foreign markers),
+    // deterministic, and never written over a user's files.
+    void cameraSetCoversTheHardCases()
+    {
+        CameraSetOptions options;
+        options.seed = 5;
+        options.frames = 40;
+        options.sequences = 2;
+        options.sequenceLength = 4;
+        options.backgrounds = {QDir(test::realDataDir()).filePath("aruco_test_img_01.jpg"),
+                               QDir(test::realDataDir()).filePath("chocclusion_original.jpg")};
+        QString error;
+        const QList<DemoFrame> frames = DemoGenerator::generateCameraSet(m_dir.filePath("cam1"), options, &error);
+        QVERIFY2(!frames.isEmpty(), qPrintable(error));
+        QCOMPARE(frames.size(), 40 + 2 * 4);
+        QMap<QString, int> conditions;
+        int cut = 0, occluded = 0, foreign = 0;
+        for (const DemoFrame &f : frames) {
+            ++conditions[f.condition];
+            for (const DemoMarker &m : f.markers) {
+                cut += m.cut;
+                occluded += m.occluded;
+                foreign += !m.whitelisted;
+                if (m.cut) { // really across the border
+                    const QRectF box = boundingBox(m.corners);
+                    QVERIFY(box.left() < 0 || box.top() < 0 || box.right() > 1280 || box.bottom() > 720);
+                }
+            }
+            QCOMPARE(QImageReader(QDir(m_dir.filePath("cam1")).filePath(f.file)).size(), QSize(1280, 720));
+        }
+        for (const char *c : {"sharp", "motion", "defocus", "negative"})
+            QVERIFY2(conditions.value(QLatin1String(c)) > 0, c);
+        QVERIFY(cut > 0);
+        QVERIFY(occluded > 0);
+        QVERIFY(foreign > 0);
+        QCOMPARE(DemoGenerator::readGroundTruth(m_dir.filePath("cam1"), &error).size(), frames.size());
+        QVERIFY(!DemoGenerator::generateCameraSet(m_dir.filePath("cam2"), options, &error).isEmpty());
+        QCOMPARE(treeHash(m_dir.filePath("cam1")), treeHash(m_dir.filePath("cam2")));
+        // A folder with someone's files is refused; a photo that cannot be read is named.
+        QDir().mkpath(m_dir.filePath("theirs"));
+        test::writeBytes(m_dir.filePath("theirs/notes.txt"), "mine");
+        QVERIFY(DemoGenerator::generateCameraSet(m_dir.filePath("theirs"), options, &error).isEmpty());
+        QVERIFY(error.contains("not empty"));
+        options.backgrounds << m_dir.filePath("theirs/notes.txt");
+        QVERIFY(DemoGenerator::generateCameraSet(m_dir.filePath("cam3"), options, &error).isEmpty());
+        QVERIFY(error.contains("notes.txt"));
+    }
+
+    // Background photos are found by content and size, and images of markers, boards and
+    // text are left out by their names.
+    void backgroundPhotosLeaveMarkerImagesOut()
+    {
+        const QStringList photos = DemoGenerator::backgroundPhotos(test::realDataDir());
+        QVERIFY(!photos.isEmpty());
+        for (const QString &p : photos)
+            QVERIFY2(!p.contains("aruco") && !p.contains("marker"), qPrintable(p));
+        QVERIFY(DemoGenerator::backgroundPhotos(m_dir.filePath("nothing-here")).isEmpty());
     }
 
     void unwritableTargetIsAnError()
