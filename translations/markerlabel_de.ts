@@ -743,8 +743,16 @@
         <translation>Kleinste Markerseite:</translation>
     </message>
     <message>
-        <source>Flag frames less sharp than:</source>
-        <translation>Bilder markieren, die unschärfer sind als:</translation>
+        <source>Search harder in frames less sharp than:</source>
+        <translation>Gründlicher suchen in Bildern, die unschärfer sind als:</translation>
+    </message>
+    <message>
+        <source>Below this side a marker is labelled only where its code fits the cells clearly.</source>
+        <translation>Unter dieser Seitenlänge wird ein Marker nur beschriftet, wenn sein Code eindeutig zu den Zellen passt.</translation>
+    </message>
+    <message>
+        <source>Frames less sharp than this get the extra passes; blur alone never puts a frame in the review queue.</source>
+        <translation>Unschärfere Bilder bekommen die zusätzlichen Durchläufe; Unschärfe allein stellt kein Bild zur Prüfung.</translation>
     </message>
     <message>
         <source>Follow the system</source>

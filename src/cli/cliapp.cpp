@@ -224,7 +224,8 @@ int runAnnotate(const QStringList &args)
     const QCommandLineOption every(QStringLiteral("every"), QStringLiteral("Keep every N-th video frame (default 1)."),
                                    QStringLiteral("N"), QStringLiteral("1"));
     const QCommandLineOption minSide(QStringLiteral("min-side"),
-                                     QStringLiteral("Smallest marker side in pixels to label (default 20)."),
+                                     QStringLiteral("Below this marker side in pixels (default 20), a read is labelled only where its code fits "
+                                                    "the cells clearly."),
                                      QStringLiteral("PX"));
     const QCommandLineOption passes(QStringLiteral("passes"),
                                     QStringLiteral("robust (default): extra passes where markers look missed; "

@@ -93,8 +93,11 @@ QWidget *SettingsDialog::buildDetectionPage()
     note->setWordWrap(true);
     form->addRow(note);
     form->addRow(tr("Detection passes:"), m_passes);
+    m_minSide->setToolTip(tr("Below this side a marker is labelled only where its code fits the cells clearly."));
+    m_lowSharpness->setToolTip(tr("Frames less sharp than this get the extra passes; blur alone never puts a frame "
+                                  "in the review queue."));
     form->addRow(tr("Smallest marker side:"), m_minSide);
-    form->addRow(tr("Flag frames less sharp than:"), m_lowSharpness);
+    form->addRow(tr("Search harder in frames less sharp than:"), m_lowSharpness);
     return page;
 }
 
