@@ -60,12 +60,10 @@ QByteArray signatureOf(const cv::Mat &gray)
 
 // A rejected quad may be a marker OpenCV could not read: large enough, convex, roughly square,
 // and with a marker's layout once rectified: a dark border around a mix of dark and light cells.
-// Edge widths, as a share of the marker's side, past which a marker counts as blurred: sharp demo
+// Edge width, as a share of the marker's side, past which a marker counts as blurred: sharp demo
 // and real markers measure up to 0.043 (0.30 of a DICT_ARUCO_ORIGINAL cell), blurred readable ones
-// mostly more. A rejected square must be more blurred still (0.5 of a cell) to count as a missed
-// marker: crisp distractors measure up to 0.06.
+// mostly more.
 constexpr double kBlurredLabelEdge = 0.047;
-constexpr double kBlurredCandidateEdge = 0.071;
 // Wiener's noise-to-signal ratio for the demo's and real cameras' noise: 0.003 rings, 0.03
 // leaves too much blur (measured on the demo's motion-blurred frames).
 constexpr double kNoiseToSignal = 0.01;
@@ -98,17 +96,20 @@ double edgeWidth(const cv::Mat &gray, const aruco::Quad &q)
     return range / steepest * shortestSide(q) / side;
 }
 
-bool isMarkerLike(const cv::Mat &gray, const aruco::Quad &q, int minSide)
+// Worth decoding at all: four corners, convex, the longest side at most three times the shortest.
+bool plausibleSquare(const aruco::Quad &q, double minSide)
 {
-    if (q.size() != 4 || shortestSide(q) < minSide)
-        return false;
-    std::vector<cv::Point2f> hull(q.begin(), q.end());
-    if (!cv::isContourConvex(hull))
+    if (q.size() != 4 || shortestSide(q) < minSide || !cv::isContourConvex(std::vector<cv::Point2f>(q.begin(), q.end())))
         return false;
     double longest = 0;
     for (int i = 0; i < 4; ++i)
-        longest = std::max(longest, double(cv::norm(q[i] - q[(i + 1) % 4])));
-    if (longest > 3.0 * shortestSide(q))
+        longest = std::max(longest, double(cv::norm(q[size_t(i)] - q[size_t((i + 1) % 4)])));
+    return longest <= 3.0 * shortestSide(q);
+}
+
+bool isMarkerLike(const cv::Mat &gray, const aruco::Quad &q, int minSide)
+{
+    if (!plausibleSquare(q, minSide))
         return false;
     constexpr int cell = 4, cells = 7, side = cell * cells;
     const std::array<cv::Point2f, 4> square{cv::Point2f(0, 0), cv::Point2f(side, 0), cv::Point2f(side, side),
@@ -309,17 +310,6 @@ aruco::Quad scaled(const aruco::Quad &q, double factor)
     for (cv::Point2f &p : out)
         p *= float(factor);
     return out;
-}
-
-// Worth decoding at all: four corners, convex, the longest side at most three times the shortest.
-bool plausibleSquare(const aruco::Quad &q, double minSide)
-{
-    if (q.size() != 4 || shortestSide(q) < minSide || !cv::isContourConvex(std::vector<cv::Point2f>(q.begin(), q.end())))
-        return false;
-    double longest = 0;
-    for (int i = 0; i < 4; ++i)
-        longest = std::max(longest, double(cv::norm(q[size_t(i)] - q[size_t((i + 1) % 4)])));
-    return longest <= 3.0 * shortestSide(q);
 }
 
 bool softRead(const aruco::CodeScore &s)
