@@ -53,6 +53,19 @@ private slots:
         QCOMPARE(dialog.chart()->result().rows[0].method, QStringLiteral("model"));
     }
 
+    // A project never exported has no test split: the dialog says which choice helps, not a flag.
+    void noTestSplitNamesTheGroundTruthChoice()
+    {
+        ProjectStore fresh;
+        QVERIFY(test::makeReviewedProject(m_dir.filePath("fresh"), m_dir.filePath("fresh.mlproj"), fresh));
+        EvaluationDialog dialog(&fresh);
+        dialog.show();
+        dialog.setSource(m_dir.filePath("preds"));
+        QVERIFY(!dialog.runSweep());
+        QVERIFY2(dialog.statusText().contains("All reviewed frames"), qPrintable(dialog.statusText()));
+        QVERIFY2(!dialog.statusText().contains("--"), qPrintable(dialog.statusText()));
+    }
+
     void badSourceIsExplained()
     {
         EvaluationDialog dialog(&m_store);

@@ -2,7 +2,10 @@
 #include "export/datasetvalidator.h"
 #include "exportfixture.h"
 
+#include <QCheckBox>
 #include <QComboBox>
+#include <QLineEdit>
+#include <QMessageBox>
 #include <QPushButton>
 #include <QTableWidget>
 #include <QTemporaryDir>
@@ -50,6 +53,15 @@ private slots:
         QVERIFY(finished.wait(60000));
         QVERIFY2(finished[0][0].toBool(), qPrintable(dialog.resultText()));
         QVERIFY(dialog.resultText().contains("fliplr=0"));
+        // Done says what was written where, and offers Close and the folder instead of Export.
+        QVERIFY2(dialog.resultText().contains(QDir(m_dir.filePath("dataset")).absolutePath()), qPrintable(dialog.resultText()));
+        QVERIFY2(dialog.summaryText().contains("were written"), qPrintable(dialog.summaryText()));
+        QVERIFY(!dialog.summaryText().contains("would be"));
+        QVERIFY(!dialog.resultText().contains("--"));
+        QVERIFY(!dialog.findChild<QPushButton *>("exportButton")->isVisible());
+        QVERIFY(dialog.findChild<QPushButton *>("openFolderButton")->isVisible());
+        auto *close = dialog.findChild<QPushButton *>("cancelButton");
+        QCOMPARE(close->text(), QStringLiteral("Close"));
         QCOMPARE(DatasetValidator::validate(m_dir.filePath("dataset"), YoloFormat::Detect), QStringList());
         int withSplit = 0;
         for (const Frame &f : m_store.frames())
@@ -57,6 +69,70 @@ private slots:
         QCOMPARE(withSplit, int(dialog.previewPlan().items.size()));
         if (qEnvironmentVariableIsSet("MARKERLABEL_SCREENSHOT_EXPORT"))
             dialog.grab().save(qEnvironmentVariable("MARKERLABEL_SCREENSHOT_EXPORT"));
+        QTest::mouseClick(close, Qt::LeftButton);
+        QVERIFY(!dialog.isVisible());
+        QCOMPARE(dialog.result(), int(QDialog::Accepted));
+    }
+
+    // An empty split is said in the preview and asked about before a file is written.
+    void anEmptySplitIsWarnedBeforeWriting()
+    {
+        ExportDialog dialog(&m_store);
+        dialog.show();
+        QSignalSpy updated(&dialog, &ExportDialog::previewUpdated);
+        QVERIFY(updated.wait(10000));
+        const QString out = m_dir.filePath("no-test");
+        dialog.setOutputDir(out);
+        auto *split = dialog.findChild<QLineEdit *>("exportSplitValues");
+        split->selectAll();
+        QTest::keyClicks(split, "0.8,0.2,0");
+        dialog.findChild<QCheckBox *>("exportResplit")->setChecked(true); // the earlier test's splits stay otherwise
+        QVERIFY(updated.wait(10000));
+        QCOMPARE(dialog.previewPlan().split.images[int(Split::Test)], 0);
+        QVERIFY2(dialog.summaryText().contains("No image goes to test"), qPrintable(dialog.summaryText()));
+        auto *exportButton = dialog.findChild<QPushButton *>("exportButton");
+        QVERIFY(exportButton->isEnabled());
+        QTest::mouseClick(exportButton, Qt::LeftButton);
+        QMessageBox *ask = nullptr;
+        QTRY_VERIFY((ask = dialog.findChild<QMessageBox *>("emptySplitWarning")) && ask->isVisible());
+        QTest::keyClick(ask, Qt::Key_Escape); // the default: do not write
+        QTRY_VERIFY(!dialog.findChild<QMessageBox *>("emptySplitWarning"));
+        QVERIFY(!QFileInfo::exists(out));
+        QTest::mouseClick(exportButton, Qt::LeftButton);
+        QTRY_VERIFY((ask = dialog.findChild<QMessageBox *>("emptySplitWarning")) && ask->isVisible());
+        QSignalSpy finished(&dialog, &ExportDialog::exportFinished);
+        QTest::mouseClick(ask->findChild<QPushButton *>("exportAnywayButton"), Qt::LeftButton);
+        QVERIFY(finished.wait(60000));
+        QVERIFY2(finished[0][0].toBool(), qPrintable(dialog.resultText()));
+        QVERIFY(dialog.resultText().contains("test 0"));
+        QVERIFY(QFileInfo::exists(out + "/data.yaml"));
+    }
+
+    // The dialog's messages name its own controls, never the CLI's flags.
+    void messagesUseTheDialogsWords()
+    {
+        const QString foreign = m_dir.filePath("foreign");
+        QVERIFY(QDir().mkpath(foreign));
+        QFile note(foreign + "/notes.txt");
+        QVERIFY(note.open(QIODevice::WriteOnly));
+        note.write("mine");
+        note.close();
+        ExportDialog dialog(&m_store);
+        dialog.show();
+        QSignalSpy updated(&dialog, &ExportDialog::previewUpdated);
+        QVERIFY(updated.wait(10000));
+        dialog.findChild<QCheckBox *>("exportResplit")->setChecked(true); // no empty split from the last test
+        QVERIFY(updated.wait(10000));
+        QVERIFY2(!dialog.summaryText().contains("--"), qPrintable(dialog.summaryText()));
+        dialog.setOutputDir(foreign);
+        QSignalSpy finished(&dialog, &ExportDialog::exportFinished);
+        QTest::mouseClick(dialog.findChild<QPushButton *>("exportButton"), Qt::LeftButton);
+        QVERIFY(finished.wait(60000));
+        QVERIFY(!finished[0][0].toBool());
+        QVERIFY2(dialog.resultText().contains("Write into a non-empty folder"), qPrintable(dialog.resultText()));
+        QVERIFY2(!dialog.resultText().contains("--"), qPrintable(dialog.resultText()));
+        QVERIFY(dialog.findChild<QPushButton *>("exportButton")->isVisible()); // nothing written: try again
+        QCOMPARE(QDir(foreign).entryList(QDir::NoDotAndDotDot | QDir::AllEntries), QStringList{"notes.txt"});
     }
 };
 

@@ -504,6 +504,46 @@ private slots:
         QVERIFY(m_window->store()->counts().labels > 0);
     }
 
+    // While a folder is annotated the window already shows what exists: the first frame, rows
+    // that say they are not annotated yet (not "(0)"), each batch's counts as it is saved.
+    void countsAndTheFrameAreLiveWhileAnnotating()
+    {
+        m_window.reset();
+        m_window = std::make_unique<MainWindow>();
+        m_window->show();
+        FrameListModel *model = m_window->frameModel();
+        QSignalSpy done(m_window.get(), &MainWindow::backgroundWorkFinished);
+        qint64 shownAtStart = 0;
+        QString pendingRow, headerAtStart, annotatedRow, expectedRow, statusDuring;
+        connect(m_window.get(), &MainWindow::framesAnnotated, this, [&](int annotated, int total) {
+            if (annotated == 0) {
+                shownAtStart = m_window->currentFrameId();
+                pendingRow = model->index(0).data().toString();
+                headerAtStart = m_window->findChild<QLabel *>("frameInfo")->text();
+                return;
+            }
+            if (annotated == total || !annotatedRow.isEmpty())
+                return;
+            statusDuring = m_window->statusBar()->currentMessage();
+            const std::optional<Frame> first = m_window->store()->frame(model->idAt(0));
+            QVERIFY(first);
+            if (first->detectState == DetectState::Pending)
+                return;
+            annotatedRow = model->index(0).data().toString();
+            expectedRow = QStringLiteral("%1  (%2)").arg(first->displayName).arg(m_window->store()->labels(first->id).size());
+        });
+        QVERIFY(m_window->openPath(m_dir.filePath("demo")));
+        QVERIFY(done.wait(120000));
+        QCOMPARE(shownAtStart, model->idAt(0));
+        QVERIFY2(pendingRow.endsWith(QStringLiteral("(…)")), qPrintable(pendingRow));
+        QVERIFY2(headerAtStart.contains("not annotated yet"), qPrintable(headerAtStart));
+        QVERIFY2(!annotatedRow.isEmpty(), "no batch before the last one annotated the first frame");
+        QCOMPARE(annotatedRow, expectedRow);
+        QVERIFY2(statusDuring.contains(QStringLiteral("of %1 frames").arg(model->rowCount())), qPrintable(statusDuring));
+        QTRY_VERIFY(m_window->findChild<QComboBox *>("filterCombo")->itemText(0).endsWith(QStringLiteral("(%1)").arg(model->rowCount())));
+        QVERIFY(!m_window->findChild<QLabel *>("frameInfo")->text().contains("not annotated yet"));
+    }
+
     // The image corpus in the window: imported and annotated in the background, then every frame
     // shown with D; a file that cannot be read says so with its name instead of an image, and the
     // readable ones show their label.

@@ -1,8 +1,15 @@
 #include "charts/sweepchart.h"
 
+#include <QApplication>
 #include <QChart>
 #include <QChartView>
 #include <QFile>
+#include <QFileDialog>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QTimer>
+#include <QValueAxis>
 #include <QImage>
 #include <QLineSeries>
 #include <QListWidget>
@@ -39,6 +46,24 @@ private slots:
             auto *curve = qobject_cast<QLineSeries *>(series[0]);
             QCOMPARE(curve->count(), 6);
         }
+        // End points are drawn whole: the axes reach past the first and last threshold and 100 %.
+        for (QChartView *view : chart.views()) {
+            auto *x = qobject_cast<QValueAxis *>(view->chart()->axes(Qt::Horizontal).value(0));
+            auto *y = qobject_cast<QValueAxis *>(view->chart()->axes(Qt::Vertical).value(0));
+            QVERIFY(x && y);
+            QVERIFY2(x->min() < 0.3 - 0.01 && x->max() > 0.8 + 0.01, qPrintable(QString("%1..%2").arg(x->min()).arg(x->max())));
+            QVERIFY(y->min() < 0 && y->max() > 100);
+            QVERIFY(!view->chart()->legend()->isVisible()); // one legend for both, below
+        }
+        // The shared legend names every line in full, wrapped rather than cut in a narrow window.
+        QVERIFY2(chart.legendText().contains("YOLO model")
+                     && chart.legendText().contains("OpenCV, default parameters: recognition 50.0 %, misidentification 0.0 %"),
+                 qPrintable(chart.legendText()));
+        chart.resize(500, 700);
+        QTest::qWait(20);
+        auto *legend = chart.findChild<QLabel *>("sweepLegend");
+        QVERIFY(legend->wordWrap());
+        QVERIFY(legend->height() >= legend->heightForWidth(legend->width()));
         auto *recognition = qobject_cast<QLineSeries *>(chart.views()[0]->chart()->series()[0]);
         QCOMPARE(recognition->at(0), QPointF(0.3, 100.0));
         QCOMPARE(recognition->at(2), QPointF(0.5, 50.0));
@@ -58,8 +83,32 @@ private slots:
         QTest::qWait(50);
         QTemporaryDir dir;
         QString error;
-        QVERIFY(chart.saveImages(dir.filePath("plot"), &error));
-        QVERIFY(!QImage(dir.filePath("plot-recognition.png")).isNull());
+        // Saved through the button and its file dialog, as a person does; the chart says so.
+        QPushButton *save = nullptr;
+        for (QPushButton *b : chart.findChildren<QPushButton *>())
+            if (b->text().startsWith("Save PNG"))
+                save = b;
+        QVERIFY(save);
+        bool answered = false;
+        QTimer::singleShot(200, this, [&] {
+            auto *dialog = qobject_cast<QFileDialog *>(QApplication::activeModalWidget());
+            if (!dialog)
+                return;
+            auto *name = dialog->findChild<QLineEdit *>("fileNameEdit");
+            if (!name)
+                return;
+            name->setText(dir.filePath("plot"));
+            answered = true;
+            QMetaObject::invokeMethod(dialog, "accept");
+        });
+        QTest::mouseClick(save, Qt::LeftButton);
+        QVERIFY(answered);
+        QVERIFY2(chart.hoverText().startsWith("Saved plot-recognition.png/.svg and plot-misidentification.png/.svg"),
+                 qPrintable(chart.hoverText()));
+        const QImage saved(dir.filePath("plot-recognition.png"));
+        QCOMPARE(saved.size(), QSize(1000, 680)); // the same picture whatever the window's size
+        QVERIFY(chart.saveImages(dir.filePath("small"), &error));
+        QVERIFY(!QImage(dir.filePath("small-recognition.png")).isNull());
         QFile svg(dir.filePath("plot-misidentification.svg"));
         QVERIFY(svg.open(QIODevice::ReadOnly));
         QVERIFY(svg.readAll().contains("<svg"));
@@ -76,7 +125,10 @@ private slots:
         QCOMPARE(activated[0][0].toString(), QStringLiteral("a.jpg"));
         QTest::qWait(50); // the chart lays out its axes and titles in the event loop
         if (qEnvironmentVariableIsSet("MARKERLABEL_SCREENSHOT_SWEEP"))
+        {
             chart.grab().save(qEnvironmentVariable("MARKERLABEL_SCREENSHOT_SWEEP"));
+            QFile::copy(dir.filePath("plot-recognition.png"), qEnvironmentVariable("MARKERLABEL_SCREENSHOT_SWEEP") + ".saved.png");
+        }
     }
 };
 

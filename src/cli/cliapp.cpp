@@ -676,6 +676,11 @@ int runExport(const QStringList &args)
     });
     progress.finish();
     printOut(DatasetExporter::summaryText(plan, &summary));
+    for (Split s : {Split::Train, Split::Val, Split::Test})
+        if (!plan.items.isEmpty() && plan.split.images[int(s)] == 0)
+            printErr(QStringLiteral("markerlabel-cli export: warning: no image in the %1 split (training needs train and "
+                                    "val; `sweep` evaluates on test)")
+                         .arg(keyword(s)));
     if (!written) {
         printErr(QStringLiteral("markerlabel-cli export: %1").arg(error));
         for (const QString &p : summary.problems.mid(1))

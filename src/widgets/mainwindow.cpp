@@ -438,6 +438,9 @@ void MainWindow::onImportFinished()
                                              : tr("%1 images were left out: %2").arg(result.notes.size()).arg(result.notes.join(QStringLiteral("; "))));
     m_frames.refresh();
     updateFilterCountsLater();
+    // The first frame is there to look at while the rest is annotated.
+    if (m_frames.rowOf(m_currentFrameId) < 0 && m_frames.rowCount() > 0)
+        m_ui->frameList->setCurrentIndex(m_frames.index(0));
     if (result.cancelled) {
         clearBusy();
         showMessage(tr("Import cancelled after %1 new frames.").arg(added));
@@ -467,8 +470,17 @@ void MainWindow::annotatePending()
         showMessage(tr("Cannot write %1: %2").arg(m_store.filePath(), m_store.lastError()), true);
     m_annotate = std::make_unique<AnnotateJob>(&m_store, detector, m_store.framesToAnnotate(false),
                                                QThread::idealThreadCount());
-    connect(m_annotate.get(), &AnnotateJob::progress, this,
-            [this](int done, int total) { setBusy(tr("Annotating"), done, total); });
+    connect(m_annotate.get(), &AnnotateJob::progress, this, [this](int done, int total) {
+        setBusy(tr("Annotating"), done, total);
+        const AnnotateSummary &sofar = m_annotate->summary();
+        showMessage(tr("Annotating: %1 of %2 frames, %3 labels, %4 need review so far")
+                        .arg(done)
+                        .arg(total)
+                        .arg(sofar.labels)
+                        .arg(sofar.needsReview));
+        emit framesAnnotated(done, total);
+    });
+    connect(m_annotate.get(), &AnnotateJob::framesSaved, this, &MainWindow::onFramesAnnotated);
     connect(m_annotate.get(), &AnnotateJob::finished, this, &MainWindow::onAnnotateFinished, Qt::QueuedConnection);
     m_annotate->start();
 }
@@ -493,6 +505,18 @@ void MainWindow::onAnnotateFinished()
                         .arg(summary.failed)
                         .arg(summary.cancelled ? tr("; cancelled, run Annotate again to finish") : QString()));
     emit backgroundWorkFinished();
+}
+
+void MainWindow::onFramesAnnotated(const QList<qint64> &frameIds)
+{
+    for (qint64 id : frameIds)
+        m_frames.refreshFrame(id);
+    if (!m_countsTimer.isActive())
+        m_countsTimer.start(); // a steady stream of batches still updates the counts
+    if (frameIds.contains(m_currentFrameId))
+        onFrameChanged(m_currentFrameId);
+    else if (!m_currentFrameId && m_frames.rowCount() > 0)
+        m_ui->frameList->setCurrentIndex(m_frames.index(0));
 }
 
 void MainWindow::setBusy(const QString &what, int done, int total)
@@ -593,6 +617,8 @@ void MainWindow::refreshCurrentLabels()
                        .arg(frame->sharpness, 0, 'f', 0)
                        .arg(keyword(frame->reviewState))
                        .arg(ids.isEmpty() ? tr("none") : ids.join(QStringLiteral(", ")));
+    if (frame->detectState == DetectState::Pending)
+        text = tr("<b>%1</b> — not annotated yet").arg(frame->displayName.toHtmlEscaped());
     if (frame->sequenceId > 0)
         text += tr(" — sequence %1, frame %2").arg(frame->sequenceId).arg(frame->sequenceIndex + 1);
     // A reviewed frame is out of the review queue; its flags stay visible as what the detector said.

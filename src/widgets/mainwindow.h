@@ -64,6 +64,7 @@ public:
 signals:
     void frameShown(qint64 frameId);
     void backgroundWorkFinished();
+    void framesAnnotated(int done, int total); // after the rows of a batch show its results
     void projectDamaged(const QString &message); // the open project failed its check and was closed
 
 protected:
@@ -97,6 +98,7 @@ private:
     void chooseImport(bool video);
     void onImportFinished();
     void onAnnotateFinished();
+    void onFramesAnnotated(const QList<qint64> &frameIds);
     void withUndoNavigation(const std::function<void()> &work);
     void restoreLayout(); // window geometry, toolbars and splitter, from QSettings
     void saveLayout() const;

@@ -96,16 +96,20 @@ void AnnotateJob::onResults(QFutureWatcher<FrameDetection> *watcher, int begin, 
         cancel();
         return;
     }
+    QList<qint64> saved;
     for (const FrameDetection &d : batch) {
         ++m_done;
+        saved.append(d.frameId);
         if (d.ok) {
             ++m_summary.processed;
             m_summary.labels += int(d.labels.size());
+            m_summary.needsReview += d.flags.contains(QLatin1String(flag::NeedsReview)) ? 1 : 0;
         } else {
             ++m_summary.failed;
             emit frameFailed(m_names.value(d.frameId), d.error);
         }
     }
+    emit framesSaved(saved);
     emit progress(m_done, int(m_frames.size()));
 }
 

@@ -15,6 +15,7 @@ struct AnnotateSummary {
     int processed = 0;
     int failed = 0;
     int labels = 0;
+    int needsReview = 0; // frames the detector put in the review queue
     int suggestions = 0; // propagated from neighbouring frames of sequences
     bool cancelled = false;
     QString storeError; // set if writing to the project failed; the job stops then
@@ -39,6 +40,8 @@ public:
 
 signals:
     void progress(int done, int total);
+    // After each batch is in the store: views refresh these rows at once, not at the end.
+    void framesSaved(const QList<qint64> &frameIds);
     void frameFailed(const QString &displayName, const QString &message);
     void finished(const markerlabel::AnnotateSummary &summary);
 

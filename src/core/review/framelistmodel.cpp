@@ -95,8 +95,12 @@ QVariant FrameListModel::data(const QModelIndex &index, int role) const
     const bool needsReview = f->flags.contains(QLatin1String(flag::NeedsReview)) && f->reviewState == ReviewState::Unreviewed;
     switch (role) {
     case Qt::DisplayRole:
-        return QStringLiteral("%1  (%2)").arg(f->displayName).arg(f->labelCount);
+        // A frame not annotated yet has no count: "(0)" would say the detector found nothing.
+        return f->detectState == DetectState::Pending ? QStringLiteral("%1  (…)").arg(f->displayName)
+                                                      : QStringLiteral("%1  (%2)").arg(f->displayName).arg(f->labelCount);
     case Qt::ToolTipRole:
+        if (f->detectState == DetectState::Pending)
+            return tr("%1\nnot annotated yet").arg(f->displayName);
         return f->error.isEmpty() ? tr("%1\nreview: %2\nflags: %3\nsharpness: %4")
                                         .arg(f->displayName, keyword(f->reviewState),
                                              f->flags.isEmpty() ? tr("none") : f->flags.join(QStringLiteral(", ")))

@@ -4,6 +4,7 @@
 
 #include <QWidget>
 
+class QChart;
 class QChartView;
 class QLabel;
 class QListWidget;
@@ -22,7 +23,8 @@ public:
 
     void setResult(const SweepResult &result);
     const SweepResult &result() const { return m_result; }
-    QString hoverText() const;
+    QString hoverText() const; // also what saving said
+    QString legendText() const;
     bool saveImages(const QString &basePath, QString *error) const; // BASE-recognition.png/.svg, ...
     bool saveCsv(const QString &path, QString *error) const;
     QList<QChartView *> views() const { return m_views; }
@@ -32,10 +34,12 @@ signals:
 
 private:
     void rebuild();
+    QChart *makeChart(int metric, bool withLegend) const; // 0 recognition, 1 misidentification
     SweepResult m_result;
     QList<QChartView *> m_views;
     QLabel *m_hover;
     QLabel *m_recommendation;
+    QLabel *m_legend;
     QListWidget *m_modelBetter;
     QListWidget *m_openCvBetter;
 };

@@ -117,6 +117,8 @@ bool EvaluationDialog::runSweep()
     m_run->setEnabled(true);
     m_progress->hide();
     if (!ok) {
+        // The runner speaks to the CLI too; here its flag is the ground-truth choice above.
+        error.replace(QLatin1String("use --frames reviewed"), tr("choose “All reviewed frames” as ground truth"));
         m_status->setText(tr("<span style='color:#c0392b'>%1</span>").arg(error.toHtmlEscaped()));
         return false;
     }

@@ -2,6 +2,8 @@
 
 #include <QCheckBox>
 #include <QComboBox>
+#include <QCoreApplication>
+#include <QDesktopServices>
 #include <QDialogButtonBox>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
@@ -10,10 +12,12 @@
 #include <QHeaderView>
 #include <QLabel>
 #include <QLineEdit>
+#include <QMessageBox>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSpinBox>
 #include <QTableWidget>
+#include <QUrl>
 #include <QtConcurrent/QtConcurrentRun>
 
 namespace markerlabel {
@@ -57,6 +61,7 @@ ExportDialog::ExportDialog(ProjectStore *store, QWidget *parent)
     m_splitMode->addItem(tr("Labels per class train,val,test"));
     m_splitMode->addItem(tr("Paper: 130 / 25 / 200 per marker"));
     m_splitValues = new QLineEdit(QStringLiteral("0.7,0.15,0.15"), this);
+    m_splitValues->setObjectName(QStringLiteral("exportSplitValues"));
     m_seed = new QSpinBox(this);
     m_seed->setRange(0, 1'000'000);
     m_include = new QComboBox(this);
@@ -78,7 +83,9 @@ ExportDialog::ExportDialog(ProjectStore *store, QWidget *parent)
     m_link->addItem(tr("Hard-link images"), int(LinkMode::Hardlink));
     m_link->addItem(tr("Symlink images"), int(LinkMode::Symlink));
     m_resplit = new QCheckBox(tr("Split anew (ignore the splits of earlier exports)"), this);
+    m_resplit->setObjectName(QStringLiteral("exportResplit"));
     m_force = new QCheckBox(tr("Write into a non-empty folder that is not an earlier export"), this);
+    m_force->setObjectName(QStringLiteral("exportForce"));
 
     auto *form = new QFormLayout;
     form->addRow(tr("Folder"), outRow);
@@ -113,16 +120,25 @@ ExportDialog::ExportDialog(ProjectStore *store, QWidget *parent)
     m_export->setObjectName(QStringLiteral("exportButton"));
     m_export->setDefault(true);
     m_cancel = new QPushButton(tr("Cancel"), this);
+    m_cancel->setObjectName(QStringLiteral("cancelButton"));
+    m_openFolder = new QPushButton(tr("Open folder"), this);
+    m_openFolder->setObjectName(QStringLiteral("openFolderButton"));
+    m_openFolder->hide();
     connect(m_export, &QPushButton::clicked, this, &ExportDialog::startExport);
     connect(m_cancel, &QPushButton::clicked, this, [this] {
         if (m_exportWatcher.isRunning())
             m_cancelFlag->store(true);
+        else if (!m_writtenTo.isEmpty())
+            accept();
         else
             reject();
     });
+    connect(m_openFolder, &QPushButton::clicked, this,
+            [this] { QDesktopServices::openUrl(QUrl::fromLocalFile(m_writtenTo)); });
     auto *buttons = new QHBoxLayout;
     buttons->addWidget(m_progress, 1);
     buttons->addStretch();
+    buttons->addWidget(m_openFolder);
     buttons->addWidget(m_export);
     buttons->addWidget(m_cancel);
 
@@ -201,7 +217,43 @@ ExportOptions ExportDialog::options() const
     return o;
 }
 
-void ExportDialog::schedulePreview() { m_previewTimer.start(); }
+void ExportDialog::schedulePreview()
+{
+    // Changed options make a new export: Export is offered again, Close becomes Cancel.
+    if (!m_writtenTo.isEmpty() && !m_exportWatcher.isRunning()) {
+        m_writtenTo.clear();
+        m_openFolder->hide();
+        m_export->show();
+        m_cancel->setText(tr("Cancel"));
+    }
+    m_export->setEnabled(false); // until the preview (and its empty-split check) matches the options
+    m_previewTimer.start();
+}
+
+QString ExportDialog::inDialogWords(QString text)
+{
+    static const std::pair<const char *, const char *> words[] = {
+        {"use --force", QT_TRANSLATE_NOOP("ExportDialog", "tick “Write into a non-empty folder”")},
+        {"even with --force", QT_TRANSLATE_NOOP("ExportDialog", "even when writing into a non-empty folder")},
+        {"(see --include all)", QT_TRANSLATE_NOOP("ExportDialog", "(“Also unreviewed automatic labels” adds them)")},
+        {"(--include reviewed)", QT_TRANSLATE_NOOP("ExportDialog", "(“Only frames a person reviewed”)")},
+        {"the --negatives share", QT_TRANSLATE_NOOP("ExportDialog", "the background share")},
+    };
+    for (const auto &[cli, dialog] : words)
+        text.replace(QLatin1String(cli), QCoreApplication::translate("ExportDialog", dialog));
+    return text;
+}
+
+QStringList ExportDialog::emptySplits(const ExportPlan &plan) const
+{
+    QStringList empty;
+    if (plan.items.isEmpty())
+        return empty;
+    for (Split s : {Split::Train, Split::Val, Split::Test})
+        if (plan.split.images[int(s)] == 0)
+            empty << keyword(s);
+    return empty;
+}
 
 void ExportDialog::runPreview()
 {
@@ -236,13 +288,38 @@ void ExportDialog::showPreview()
             m_table->setItem(r, s, new QTableWidgetItem(QString::number(values[r][s])));
     QStringList lines{tr("<b>%1 images</b> with %2 labels would be written.").arg(plan.items.size()).arg(plan.labels)};
     for (auto it = plan.leftOut.cbegin(); it != plan.leftOut.cend(); ++it)
-        lines << tr("Left out: %1 frames, %2.").arg(it.value()).arg(it.key().toHtmlEscaped());
+        lines << tr("Left out: %1 frames, %2.").arg(it.value()).arg(inDialogWords(it.key()).toHtmlEscaped());
+    if (const QStringList empty = emptySplits(plan); !empty.isEmpty())
+        lines << tr("<span style='color:#b35900'>No image goes to %1: training needs train and val images, and an "
+                    "evaluation on the test split has nothing to use. Change the split or review more frames.</span>")
+                     .arg(empty.join(tr(" and ")));
     m_summary->setText(lines.join(QStringLiteral("<br>")));
     m_export->setEnabled(!plan.items.isEmpty() && !m_exportWatcher.isRunning());
     emit previewUpdated();
 }
 
 void ExportDialog::startExport()
+{
+    if (m_exportWatcher.isRunning())
+        return;
+    const QStringList empty = emptySplits(m_preview);
+    if (empty.isEmpty())
+        return writeExport();
+    // Asked before anything is written: an empty split is a dataset that cannot be trained on
+    // or evaluated, and is easy to miss in the table.
+    auto *ask = new QMessageBox(QMessageBox::Warning, tr("Empty split"),
+                                tr("No image goes to %1. Export anyway?").arg(empty.join(tr(" and "))),
+                                QMessageBox::NoButton, this);
+    ask->setObjectName(QStringLiteral("emptySplitWarning"));
+    ask->setAttribute(Qt::WA_DeleteOnClose);
+    QPushButton *anyway = ask->addButton(tr("Export anyway"), QMessageBox::AcceptRole);
+    anyway->setObjectName(QStringLiteral("exportAnywayButton"));
+    ask->setDefaultButton(ask->addButton(QMessageBox::Cancel));
+    connect(anyway, &QPushButton::clicked, this, &ExportDialog::writeExport);
+    ask->open();
+}
+
+void ExportDialog::writeExport()
 {
     if (m_exportWatcher.isRunning())
         return;
@@ -277,15 +354,53 @@ void ExportDialog::onExportDone()
     m_progress->hide();
     if (!outcome.summary.newSplits.isEmpty())
         m_store->setSplits(outcome.summary.newSplits); // on the store's own thread
-    QString text = outcome.ok ? tr("Written to %1. Train with: <code>yolo %2 train data=%1/data.yaml fliplr=0</code>")
-                                    .arg(QDir(m_out->text()).absolutePath().toHtmlEscaped(), keyword(options().format))
-                              : tr("<span style='color:#c0392b'>Export failed: %1</span>").arg(outcome.error.toHtmlEscaped());
-    text += QStringLiteral("<pre>%1</pre>").arg(DatasetExporter::summaryText(outcome.plan, &outcome.summary).toHtmlEscaped());
-    m_result->setText(text);
+    const ExportSummary &s = outcome.summary;
+    const QString folder = QDir(outcome.plan.items.isEmpty() ? m_out->text() : options().outDir).absolutePath();
+    QStringList lines;
+    if (outcome.ok && !s.cancelled) {
+        const auto &images = outcome.plan.split.images;
+        lines << tr("<b>Written:</b> %1 images (train %2, val %3, test %4) with %5 labels to <b>%6</b>.")
+                     .arg(s.images)
+                     .arg(images[0])
+                     .arg(images[1])
+                     .arg(images[2])
+                     .arg(s.labels)
+                     .arg(folder.toHtmlEscaped());
+        if (s.augmented + s.blurred > 0)
+            lines << tr("Also %1 augmented and %2 blur-synthesised training images.").arg(s.augmented).arg(s.blurred);
+        lines << tr("Train with: <code>yolo %1 train data=%2/data.yaml fliplr=0</code>")
+                     .arg(keyword(options().format), folder.toHtmlEscaped());
+    } else if (s.cancelled) {
+        lines << tr("Export cancelled; %1 images were written to %2 and are listed there, so the next export "
+                    "replaces them.").arg(s.images).arg(folder.toHtmlEscaped());
+    } else {
+        lines << tr("<span style='color:#c0392b'>Export failed: %1</span>").arg(inDialogWords(outcome.error).toHtmlEscaped());
+    }
+    auto list = [&](const QString &title, const QStringList &items) {
+        if (!items.isEmpty())
+            lines << tr("%1: %2").arg(title, items.mid(0, 5).join(QStringLiteral("; ")).toHtmlEscaped())
+                         + (items.size() > 5 ? tr(" and %1 more").arg(items.size() - 5) : QString());
+    };
+    list(tr("Left out while writing"), s.skipped);
+    list(tr("Written under another name"), s.renamed);
+    list(tr("Kept (changed since the earlier export)"), s.kept);
+    list(tr("Not written by this export"), s.foreign);
+    m_result->setText(lines.join(QStringLiteral("<br>")));
+    const bool written = outcome.ok && !s.cancelled;
+    if (written) {
+        m_writtenTo = folder;
+        m_summary->setText(tr("<b>%1 images</b> with %2 labels were written.").arg(s.images).arg(s.labels));
+        m_export->hide();
+        m_openFolder->show();
+        m_cancel->setText(tr("Close"));
+        m_cancel->setDefault(true);
+    }
     m_export->setEnabled(true);
     emit exportFinished(outcome.ok);
 }
 
 QString ExportDialog::resultText() const { return m_result->text(); }
+
+QString ExportDialog::summaryText() const { return m_summary->text(); }
 
 } // namespace markerlabel

@@ -36,6 +36,9 @@ public:
     void startExport();
     const ExportPlan &previewPlan() const { return m_preview; }
     QString resultText() const;
+    QString summaryText() const;
+    // The CLI's messages in the dialog's words: its flags named as the controls that set them.
+    static QString inDialogWords(QString text);
 
 signals:
     void previewUpdated();
@@ -46,6 +49,8 @@ private:
     void runPreview();
     void showPreview();
     void onExportDone();
+    void writeExport();
+    QStringList emptySplits(const ExportPlan &plan) const;
 
     ProjectStore *m_store;
     QLineEdit *m_out;
@@ -57,11 +62,12 @@ private:
     QTableWidget *m_table;
     QLabel *m_summary, *m_result;
     QProgressBar *m_progress;
-    QPushButton *m_export, *m_cancel;
+    QPushButton *m_export, *m_cancel, *m_openFolder;
     QTimer m_previewTimer;
     QFutureWatcher<ExportPlan> m_previewWatcher;
     bool m_previewAgain = false;
     ExportPlan m_preview;
+    QString m_writtenTo; // the folder of the last successful export, until an option changes
     struct Outcome {
         bool ok = false;
         QString error;
