@@ -8,7 +8,8 @@ cli=build/app/cli/markerlabel-cli
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 "$cli" demo "$out/frames" --seed 1 >/dev/null
-"$cli" annotate "$out/frames" --project "$out/demo.mlproj" --preset rcll >/dev/null 2>&1 || true
+# Plain OpenCV passes: the demo set then has frames in the review queue for the pictures to show.
+"$cli" annotate "$out/frames" --project "$out/demo.mlproj" --preset rcll --passes default >/dev/null 2>&1 || true
 export QT_QPA_PLATFORM=offscreen
 build/tools/doc_screenshots "$out/demo.mlproj" docs/images
 MARKERLABEL_SCREENSHOT_SWEEP=docs/images/sweep.png build/tests/tst_sweepchart >/dev/null

@@ -116,7 +116,10 @@ private slots:
         QVERIFY(model.data(model.index(4), FrameListModel::NeedsReviewRole).toBool()); // flagged, unreviewed
         QCOMPARE(model.data(model.index(1), FrameListModel::LabelCountRole).toInt(), 1);
         QVERIFY(model.data(first, Qt::DisplayRole).toString().contains("f1000.jpg"));
-        QVERIFY(model.data(first, Qt::ToolTipRole).toString().contains("needs_review"));
+        // The tooltip says the flags in words, why each is set, and where the file is.
+        const QString tip = model.data(first, Qt::ToolTipRole).toString();
+        QVERIFY2(tip.contains("no marker found: Nothing was read") && !tip.contains("no_marker_found"), qPrintable(tip));
+        QVERIFY2(tip.contains(m_store.absolutePath(model.frameAt(0).path)), qPrintable(tip));
     }
 
     void editedRowUpdatesButStaysUntilRefresh()
@@ -143,7 +146,7 @@ private slots:
         model.setStore(nullptr);
         QCOMPARE(model.rowCount(), 0);
         QCOMPARE(model.frameAt(3).id, 0);
-        QCOMPARE(model.filterCounts().size(), kFrameFilterCount);
+        QCOMPARE(model.filterCounts().size(), 2 * kFrameFilterCount);
     }
 };
 

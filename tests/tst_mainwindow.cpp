@@ -1,8 +1,10 @@
 #include "canvas/framecanvas.h"
 #include "dialogs/idpicker.h"
 #include "jobs/annotatejob.h"
+#include "labelpanel.h"
 #include "mainwindow.h"
 #include "media/importer.h"
+#include "review/flagwords.h"
 #include "review/reviewsession.h"
 #include "shortcuts.h"
 #include "testsupport.h"
@@ -15,11 +17,15 @@
 #include <QLineEdit>
 #include <QLabel>
 #include <QListView>
+#include <QListWidget>
+#include <QTableWidget>
+#include <QToolBar>
 #include <QMenu>
 #include <QProgressBar>
 #include <QSettings>
 #include <QProcess>
 #include <QRandomGenerator>
+#include <QRegularExpression>
 #include <QSignalSpy>
 #include <QSplitter>
 #include <QStatusBar>
@@ -209,6 +215,7 @@ private slots:
         const qint64 frameId = m_window->currentFrameId();
         QTest::keyClick(list(), Qt::Key_N);
         QCOMPARE(storedFrame(frameId)->reviewState, ReviewState::Unreviewed);
+        QCOMPARE(m_window->currentFrameId(), frameId); // refused: the view stays on the frame
         QVERIFY2(m_window->statusBar()->currentMessage().contains("before marking it negative"),
                  qPrintable(m_window->statusBar()->currentMessage()));
         for (const Label &l : storedLabels(frameId))
@@ -259,7 +266,12 @@ private slots:
         QVERIFY(!m_window->frameModel()->index(m_window->frameModel()->rowOf(frameId)).data(FrameListModel::NeedsReviewRole).toBool());
         goToRow(m_window->frameModel()->rowOf(frameId));
         auto *info = m_window->findChild<QLabel *>("frameInfo");
-        QVERIFY2(info->text().contains("was flagged: needs_review"), qPrintable(info->text()));
+        // In words, needs_review left out (the reasons say it), and explained in the tooltip.
+        QVERIFY2(info->text().contains("was flagged: ") && !info->text().contains("needs_review")
+                     && !info->text().contains("needs review"), qPrintable(info->text()));
+        const QString firstReason = storedFrame(frameId)->flags.filter(QRegularExpression("^(?!needs_review$)")).value(0);
+        QVERIFY(info->text().contains(FlagWords::name(firstReason)));
+        QVERIFY2(info->toolTip().contains(FlagWords::explanation(firstReason)), qPrintable(info->toolTip()));
     }
 
     void spaceAcceptsAndMovesOn()
@@ -329,6 +341,139 @@ private slots:
         QTest::keyClicks(picker->findChild<QLineEdit *>("idPickerInput"), "M-SS-I");
         QTest::keyClick(picker->findChild<QLineEdit *>("idPickerInput"), Qt::Key_Return);
         QCOMPARE(m_window->store()->label(label.id)->markerId, 242);
+    }
+
+    // The picker opens beside the label, not over it, with the label's ID highlighted (issue 14, item 16).
+    void idPickerOpensBesideTheLabelOnItsId()
+    {
+        goToRow(firstRowWithLabels());
+        const Label label = m_window->currentLabels().first();
+        QTest::keyClick(list(), Qt::Key_Tab);
+        QTest::keyClick(list(), Qt::Key_I);
+        auto *picker = m_window->findChild<IdPicker *>();
+        QVERIFY(picker);
+        QTRY_VERIFY(picker->isVisible());
+        const QRect onView = m_window->canvas()->mapFromScene(boundingBox(label.corners)).boundingRect();
+        const QRect box(m_window->canvas()->viewport()->mapToGlobal(onView.topLeft()), onView.size());
+        QVERIFY2(!picker->frameGeometry().intersects(box),
+                 qPrintable(QString("picker %1,%2 %3x%4 over the box %5,%6 %7x%8")
+                                .arg(picker->x()).arg(picker->y()).arg(picker->width()).arg(picker->height())
+                                .arg(box.x()).arg(box.y()).arg(box.width()).arg(box.height())));
+        auto *ids = picker->findChild<QListWidget *>("idPickerList");
+        QCOMPARE(ids->currentItem()->data(Qt::UserRole).toInt(), label.markerId);
+        QTest::keyClick(picker->findChild<QLineEdit *>("idPickerInput"), Qt::Key_Return); // Enter keeps it
+        QCOMPARE(m_window->store()->label(label.id)->markerId, label.markerId);
+    }
+
+    // The label panel lists the frame's labels; a row selected there is the canvas's selection,
+    // and the review keys act on it (issue 14, item 13).
+    void labelPanelSelectsAndTheKeysWork()
+    {
+        const int row = firstRowWithLabels();
+        goToRow(row);
+        QTableWidget *table = m_window->labelPanel()->table();
+        QCOMPARE(table->rowCount(), int(m_window->currentLabels().size()));
+        const Label label = m_window->currentLabels().last();
+        const int panelRow = m_window->labelPanel()->rowOf(label.id);
+        QCOMPARE(table->item(panelRow, 0)->text(), QString::number(label.markerId));
+        QTest::mouseClick(table->viewport(), Qt::LeftButton, {}, table->visualItemRect(table->item(panelRow, 1)).center());
+        QCOMPARE(m_window->canvas()->selectedLabelId(), label.id);
+        QTest::keyClick(table, Qt::Key_R); // reject, with the focus in the panel
+        QCOMPARE(m_window->store()->label(label.id)->status, LabelStatus::Rejected);
+        QCOMPARE(table->item(m_window->labelPanel()->rowOf(label.id), 2)->text(), QStringLiteral("rejected"));
+        // Tab on the canvas moves the selection; the panel's row follows.
+        m_window->canvas()->setFocus();
+        QTest::keyClick(m_window->canvas(), Qt::Key_Tab);
+        QCOMPARE(m_window->labelPanel()->selectedLabelId(), m_window->canvas()->selectedLabelId());
+        QVERIFY(m_window->canvas()->selectedLabelId() != 0);
+    }
+
+    // Progress of the review per view and in all, and the zoom, in the status bar (item 15).
+    void reviewProgressAndZoomAreShown()
+    {
+        auto *progress = m_window->findChild<QLabel *>("reviewProgress");
+        const int total = m_window->frameModel()->rowCount();
+        QTRY_COMPARE(progress->text(), QStringLiteral("Reviewed 0 of %1").arg(total));
+        QTest::keyClick(list(), Qt::Key_Space);
+        QTRY_COMPARE(progress->text(), QStringLiteral("Reviewed 1 of %1").arg(total));
+        m_window->setFilter(FrameFilter::NeedsReview);
+        const int queued = m_window->frameModel()->rowCount();
+        QTRY_VERIFY2(progress->text() == QStringLiteral("Needs review: 0 of %1 reviewed · all frames: 1 of %2").arg(queued).arg(total),
+                     qPrintable(progress->text()));
+        auto *zoom = m_window->findChild<QLabel *>("zoomLabel");
+        QVERIFY2(zoom->text().startsWith("Zoom ") && zoom->text().endsWith(" %"), qPrintable(zoom->text()));
+        QTest::keyClick(list(), Qt::Key_1, Qt::ControlModifier);
+        QCOMPARE(zoom->text(), QStringLiteral("Zoom 100 %"));
+    }
+
+    // H says that the labels are hidden, and Space does not accept labels nobody can see (item 16).
+    void hiddenLabelsAreNotAccepted()
+    {
+        goToRow(firstRowWithLabels());
+        const qint64 frameId = m_window->currentFrameId();
+        auto *hidden = m_window->findChild<QLabel *>("labelsHidden");
+        QVERIFY(!hidden->isVisible());
+        QTest::keyClick(list(), Qt::Key_H);
+        QVERIFY(hidden->isVisible());
+        QTest::keyClick(list(), Qt::Key_Space);
+        QCOMPARE(storedFrame(frameId)->reviewState, ReviewState::Unreviewed);
+        QCOMPARE(m_window->currentFrameId(), frameId);
+        QVERIFY2(m_window->statusBar()->currentMessage().contains("hidden"), qPrintable(m_window->statusBar()->currentMessage()));
+        QTest::keyClick(list(), Qt::Key_H);
+        QVERIFY(!hidden->isVisible());
+        QTest::keyClick(list(), Qt::Key_Space);
+        QCOMPARE(storedFrame(frameId)->reviewState, ReviewState::Reviewed);
+    }
+
+    // A marker read outside the marker set is drawn (greyed), so it does not look missed (item 14).
+    void ignoredMarkersAreDrawn()
+    {
+        int row = -1;
+        for (int r = 0; r < m_window->frameModel()->rowCount() && row < 0; ++r)
+            if (!m_window->store()->ignoredMarkers(m_window->frameModel()->idAt(r)).isEmpty())
+                row = r;
+        QVERIFY2(row >= 0, "the demo set has foreign markers");
+        goToRow(row);
+        QCOMPARE(m_window->canvas()->ignoredMarkerCount(), int(m_window->store()->ignoredMarkers(m_window->currentFrameId()).size()));
+        auto *info = m_window->findChild<QLabel *>("frameInfo");
+        QVERIFY2(info->text().contains("marker outside the set"), qPrintable(info->text()));
+    }
+
+    // The toolbar's buttons are the same actions as the keys.
+    void toolbarAccepts()
+    {
+        goToRow(0);
+        const qint64 frameId = m_window->currentFrameId();
+        auto *bar = m_window->findChild<QToolBar *>("mainToolBar");
+        QVERIFY(bar && bar->isVisible());
+        QWidget *accept = bar->widgetForAction(m_window->reviewAction("accept_next"));
+        QVERIFY(accept);
+        QVERIFY2(accept->toolTip().contains("Space"), qPrintable(accept->toolTip()));
+        QTest::mouseClick(accept, Qt::LeftButton);
+        QCOMPARE(storedFrame(frameId)->reviewState, ReviewState::Reviewed);
+        QCOMPARE(m_window->currentFrameId(), m_window->frameModel()->idAt(1));
+    }
+
+    // With no project, the window offers the ways in and the recent projects with full paths.
+    void startScreenOffersRecentProjects()
+    {
+        m_window.reset(); // the copy opened in init() is now a recent project
+        m_window = std::make_unique<MainWindow>();
+        m_window->show();
+        auto *start = m_window->findChild<QWidget *>("startPage");
+        QVERIFY(start && start->isVisible());
+        QVERIFY(!m_window->canvas()->isVisible());
+        auto *recent = start->findChild<QListWidget *>("startRecent");
+        QVERIFY(recent->count() >= 1);
+        const QString newest = QFileInfo(m_project).absoluteFilePath();
+        QVERIFY2(recent->item(0)->text().contains(newest), qPrintable(recent->item(0)->text()));
+        recent->setCurrentRow(0);
+        recent->setFocus();
+        QTest::keyClick(recent, Qt::Key_Return);
+        QCOMPARE(m_window->store()->filePath(), newest);
+        QVERIFY(!start->isVisible());
+        QVERIFY(m_window->canvas()->isVisible());
+        QVERIFY(m_window->findChild<QListView *>("frameList")->textElideMode() == Qt::ElideMiddle);
     }
 
     void drawANewBoxAndPickItsId()
@@ -419,12 +564,18 @@ private slots:
 
     void negativeExcludeAndSuggestions()
     {
-        goToRow(firstRowWithoutLabels());
+        const int row = firstRowWithoutLabels();
+        goToRow(row);
         const qint64 frameId = m_window->currentFrameId();
+        // X and N are verdicts on the frame: like Space they move on to the next one.
         QTest::keyClick(list(), Qt::Key_X);
         QCOMPARE(storedFrame(frameId)->reviewState, ReviewState::Excluded);
+        QCOMPARE(m_window->currentFrameId(), m_window->frameModel()->idAt(row + 1));
+        goToRow(row);
         QTest::keyClick(list(), Qt::Key_N);
         QCOMPARE(storedFrame(frameId)->reviewState, ReviewState::Negative);
+        QCOMPARE(m_window->currentFrameId(), m_window->frameModel()->idAt(row + 1));
+        goToRow(row);
         Label suggestion;
         suggestion.frameId = frameId;
         suggestion.markerId = 101;
@@ -638,7 +789,9 @@ private slots:
         m_window->resize(1000, 700);
         auto *splitter = m_window->findChild<QSplitter *>("splitter");
         QVERIFY(splitter);
-        splitter->setSizes({420, 580});
+        QTRY_COMPARE(m_window->width(), 1000);
+        QTest::qWait(20); // laid out at the new size, beside the docks, as a person drags the splitter
+        splitter->setSizes({320, 400});
         const QList<int> sizes = splitter->sizes();
         m_window->close();
         m_window.reset();

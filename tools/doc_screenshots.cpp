@@ -9,6 +9,7 @@
 
 #include <QApplication>
 #include <QDir>
+#include <QFileInfo>
 #include <QListView>
 #include <QSettings>
 #include <QTabWidget>
@@ -60,11 +61,13 @@ int main(int argc, char *argv[])
     QApplication::setOrganizationName(QStringLiteral("MarkerLabelScreenshots"));
     ThemeManager::apply(Theme::Light);
 
+    QSettings().setValue(QStringLiteral("recentProjects"), QStringList{QFileInfo(QString::fromLocal8Bit(argv[1])).absoluteFilePath()});
     MainWindow window;
-    window.resize(1280, 800);
+    window.resize(1500, 900);
     window.show();
     if (!QTest::qWaitForWindowExposed(&window))
         return 1;
+    save(&window, "start.png");
     QString error;
     if (!window.openProject(QString::fromLocal8Bit(argv[1]), &error)) {
         std::fprintf(stderr, "doc_screenshots: %s\n", qPrintable(error));
@@ -75,7 +78,7 @@ int main(int argc, char *argv[])
     save(&window, "review.png");
 
     // The next frame that needs review, its first label selected, the ID picker narrowed by typing.
-    press(list, Qt::Key_J);
+    window.setFilter(FrameFilter::NeedsReview);
     press(list, Qt::Key_Tab);
     save(&window, "needs-review.png");
     press(list, Qt::Key_I);

@@ -16,6 +16,7 @@ qt_add_library(markerlabel_core STATIC
     detection/cutmarkers.h detection/cutmarkers.cpp
     review/sequencebuilder.h review/sequencebuilder.cpp
     review/framelistmodel.h review/framelistmodel.cpp
+    review/flagwords.h review/flagwords.cpp
     review/reviewsession.h review/reviewsession.cpp
     review/neighboursuggester.h review/neighboursuggester.cpp
     media/framecache.h media/framecache.cpp

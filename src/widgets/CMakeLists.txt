@@ -3,12 +3,16 @@ qt_add_library(markerlabel_widgets STATIC
     mainwindow.h mainwindow.cpp
     canvas/framecanvas.h canvas/framecanvas.cpp
     canvas/labelitem.h canvas/labelitem.cpp
+    canvas/labelstyle.h canvas/labelstyle.cpp
+    canvas/legendwidget.h canvas/legendwidget.cpp
     dialogs/idpicker.h dialogs/idpicker.cpp
     dialogs/exportdialog.h dialogs/exportdialog.cpp
     dialogs/evaluationdialog.h dialogs/evaluationdialog.cpp
     charts/sweepchart.h charts/sweepchart.cpp
     dialogs/settingsdialog.h dialogs/settingsdialog.cpp
     helpoverlay.h helpoverlay.cpp
+    labelpanel.h labelpanel.cpp
+    startpage.h startpage.cpp
     shortcuts.h shortcuts.cpp
     appsettings.h appsettings.cpp
     theme.h theme.cpp

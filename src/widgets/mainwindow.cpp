@@ -1,31 +1,39 @@
 #include "mainwindow.h"
 
 #include "canvas/framecanvas.h"
+#include "canvas/legendwidget.h"
 #include "detection/framedetector.h"
 #include "dialogs/evaluationdialog.h"
 #include "dialogs/exportdialog.h"
 #include "dialogs/idpicker.h"
 #include "dialogs/settingsdialog.h"
 #include "helpoverlay.h"
+#include "labelpanel.h"
+#include "startpage.h"
 #include "jobs/annotatejob.h"
 #include "media/duplicatefinder.h"
 #include "media/imageio.h"
+#include "review/flagwords.h"
 #include "review/reviewsession.h"
 #include "appsettings.h"
 #include "shortcuts.h"
 #include "ui_mainwindow.h"
 
 #include <QCloseEvent>
+#include <QDockWidget>
 #include <QDragEnterEvent>
 #include <QFileDialog>
 #include <QJsonDocument>
 #include <QKeyEvent>
+#include <QLabel>
 #include <QMessageBox>
 #include <QMimeData>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSettings>
+#include <QTableWidget>
 #include <QThread>
+#include <QToolBar>
 #include <QtConcurrent/QtConcurrentRun>
 
 #include <utility>
@@ -77,9 +85,44 @@ MainWindow::MainWindow(QWidget *parent)
     m_canvas = new FrameCanvas(m_ui->canvasHost);
     m_canvas->setObjectName(QStringLiteral("frameCanvas"));
     m_ui->canvasLayout->addWidget(m_canvas, 1);
+    m_start = new StartPage(m_ui->canvasHost);
+    m_ui->canvasLayout->addWidget(m_start, 1);
+    connect(m_start, &StartPage::openProjectClicked, this, &MainWindow::chooseProject);
+    connect(m_start, &StartPage::openFolderClicked, this, [this] { chooseImport(false); });
+    connect(m_start, &StartPage::openVideoClicked, this, [this] { chooseImport(true); });
+    connect(m_start, &StartPage::recentChosen, this, [this](const QString &file) {
+        QString error;
+        if (!openProject(file, &error))
+            QMessageBox::warning(this, tr("Cannot open project"), error);
+    });
     m_ui->splitter->setStretchFactor(1, 1);
     m_ui->splitter->setSizes({280, 1000});
     m_ui->frameList->setModel(&m_frames);
+    m_ui->frameList->setTextElideMode(Qt::ElideMiddle); // long video frame names keep their ends
+    connect(m_canvas, &FrameCanvas::zoomChanged, this, [this](double zoom) {
+        m_zoomLabel->setText(m_currentFrameId ? tr("Zoom %1 %").arg(qRound(zoom * 100)) : QString());
+    });
+
+    // The frame's labels and the legend, beside the canvas; View toggles them, the layout is kept.
+    m_labelPanel = new LabelPanel(this);
+    auto *labelsDock = new QDockWidget(tr("Labels"), this);
+    labelsDock->setObjectName(QStringLiteral("labelsDock"));
+    labelsDock->setWidget(m_labelPanel);
+    addDockWidget(Qt::RightDockWidgetArea, labelsDock);
+    m_legend = new LegendWidget(this);
+    auto *legendDock = new QDockWidget(tr("Legend"), this);
+    legendDock->setObjectName(QStringLiteral("legendDock"));
+    legendDock->setWidget(m_legend);
+    addDockWidget(Qt::RightDockWidgetArea, legendDock);
+    m_ui->menuView->addAction(labelsDock->toggleViewAction());
+    m_ui->menuView->addAction(legendDock->toggleViewAction());
+    m_ui->menuView->addSeparator();
+    connect(m_labelPanel, &LabelPanel::labelSelected, this, [this](qint64 id) { m_canvas->selectLabel(id); });
+    connect(m_canvas, &FrameCanvas::selectionChanged, m_labelPanel, &LabelPanel::selectLabel);
+    connect(m_labelPanel, &LabelPanel::labelActivated, this, [this](qint64 id) {
+        m_canvas->selectLabel(id);
+        pickIdForSelected();
+    });
     m_help = new HelpOverlay(this);
 
     m_progress = new QProgressBar(this);
@@ -87,6 +130,17 @@ MainWindow::MainWindow(QWidget *parent)
     m_progress->setMaximumWidth(240);
     m_cancel = new QPushButton(tr("Cancel"), this);
     m_cancel->setObjectName(QStringLiteral("cancelButton"));
+    m_hiddenLabel = new QLabel(tr("<b>Labels hidden</b> (H shows them)"), this);
+    m_hiddenLabel->setObjectName(QStringLiteral("labelsHidden"));
+    m_hiddenLabel->hide();
+    m_reviewProgress = new QLabel(this);
+    m_reviewProgress->setObjectName(QStringLiteral("reviewProgress"));
+    m_zoomLabel = new QLabel(this);
+    m_zoomLabel->setObjectName(QStringLiteral("zoomLabel"));
+    m_zoomLabel->setToolTip(tr("Zoom: F fits the frame, Ctrl+1 shows it 1:1, the wheel zooms at the cursor"));
+    statusBar()->addPermanentWidget(m_hiddenLabel);
+    statusBar()->addPermanentWidget(m_reviewProgress);
+    statusBar()->addPermanentWidget(m_zoomLabel);
     statusBar()->addPermanentWidget(m_progress);
     statusBar()->addPermanentWidget(m_cancel);
     clearBusy();
@@ -100,6 +154,7 @@ MainWindow::MainWindow(QWidget *parent)
     m_ui->sortCombo->addItem(tr("Sharpness (blurriest first)"), int(FrameSort::Sharpness));
     connect(m_ui->filterCombo, &QComboBox::activated, this, [this](int index) {
         m_frames.setFilter(FrameFilter(m_ui->filterCombo->itemData(index).toInt()));
+        showReviewProgress();
         if (m_frames.rowCount() > 0)
             m_ui->frameList->setCurrentIndex(m_frames.index(0));
         else
@@ -139,10 +194,12 @@ MainWindow::MainWindow(QWidget *parent)
     rebuildRecentMenu();
 
     buildActions();
+    buildToolBar();
     applyShortcuts();
 
     // Digits typed anywhere in the window go to the selected label's ID.
     m_ui->frameList->installEventFilter(this);
+    m_labelPanel->table()->installEventFilter(this);
     m_canvas->installEventFilter(this);
     m_canvas->viewport()->installEventFilter(this);
     m_ui->filterCombo->installEventFilter(this);
@@ -170,10 +227,22 @@ MainWindow::MainWindow(QWidget *parent)
         m_store.close();
         showRow(-1);
         setWindowTitle(QStringLiteral("MarkerLabel"));
+        updateStartPage();
         showMessage(problem, true);
         emit projectDamaged(problem);
     });
     restoreLayout();
+    updateStartPage();
+}
+
+void MainWindow::updateStartPage()
+{
+    const bool open = m_store.isOpen();
+    m_start->setVisible(!open);
+    m_canvas->setVisible(open);
+    m_ui->frameInfo->setVisible(open);
+    if (!open)
+        m_start->setRecent(QSettings().value(QStringLiteral("recentProjects")).toStringList());
 }
 
 void MainWindow::restoreLayout()
@@ -184,7 +253,15 @@ void MainWindow::restoreLayout()
         restoreGeometry(geometry);
     if (const QByteArray state = settings.value(QStringLiteral("state")).toByteArray(); !state.isEmpty())
         restoreState(state);
-    if (const QByteArray splitter = settings.value(QStringLiteral("splitter")).toByteArray(); !splitter.isEmpty())
+}
+
+void MainWindow::showEvent(QShowEvent *event)
+{
+    QMainWindow::showEvent(event);
+    // The splitter's sizes only hold once the docks beside it have their restored widths.
+    if (std::exchange(m_splitterRestored, true))
+        return;
+    if (const QByteArray splitter = QSettings().value(QStringLiteral("window/splitter")).toByteArray(); !splitter.isEmpty())
         m_ui->splitter->restoreState(splitter);
 }
 
@@ -241,13 +318,14 @@ void MainWindow::buildActions()
              if (m_session && m_currentFrameId && !m_session->acceptSuggestions(m_currentFrameId))
                  showMessage(tr("No suggestions in this frame."));
          }},
+        // Like Space, a verdict on the frame moves on to the next one.
         {"mark_negative", [this] {
-             if (m_session && m_currentFrameId)
-                 m_session->setFrameState(m_currentFrameId, ReviewState::Negative);
+             if (m_session && m_currentFrameId && m_session->setFrameState(m_currentFrameId, ReviewState::Negative))
+                 step(1);
          }},
         {"mark_excluded", [this] {
-             if (m_session && m_currentFrameId)
-                 m_session->setFrameState(m_currentFrameId, ReviewState::Excluded);
+             if (m_session && m_currentFrameId && m_session->setFrameState(m_currentFrameId, ReviewState::Excluded))
+                 step(1);
          }},
         {"undo", [this] {
              if (!m_session)
@@ -267,7 +345,7 @@ void MainWindow::buildActions()
              withUndoNavigation([this] { m_session->undoStack()->redo(); });
              showMessage(tr("Redone: %1").arg(what));
          }},
-        {"toggle_labels", [this] { m_canvas->setLabelsVisible(!m_canvas->labelsVisible()); }},
+        {"toggle_labels", [this] { setLabelsShown(!m_canvas->labelsVisible()); }},
         {"fit", [this] { m_canvas->fitToWindow(); }},
         {"actual_size", [this] { m_canvas->zoomActualSize(); }},
         {"hard_examples", [this] {
@@ -289,10 +367,64 @@ void MainWindow::buildActions()
     }
 }
 
+void MainWindow::buildToolBar()
+{
+    m_toolBar = addToolBar(tr("Main"));
+    m_toolBar->setObjectName(QStringLiteral("mainToolBar"));
+    m_toolBar->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+    m_toolBar->setMovable(false);
+    QStyle *st = style();
+    const std::pair<QAction *, QStyle::StandardPixmap> files[] = {
+        {m_ui->actionOpen, QStyle::SP_DialogOpenButton},
+        {m_ui->actionImportFolder, QStyle::SP_DirOpenIcon},
+        {m_ui->actionExport, QStyle::SP_DialogSaveButton},
+    };
+    for (const auto &[action, icon] : files) {
+        action->setIcon(st->standardIcon(icon));
+        m_toolBar->addAction(action);
+    }
+    m_ui->actionOpen->setIconText(tr("Open"));
+    m_ui->actionImportFolder->setIconText(tr("Import"));
+    m_ui->actionExport->setIconText(tr("Export"));
+    m_toolBar->addSeparator();
+    // Short names on the buttons; the tooltip has the whole text and the keys.
+    const std::tuple<const char *, const char *, QStyle::StandardPixmap> review[] = {
+        {"previous", QT_TR_NOOP("Previous"), QStyle::SP_ArrowLeft},
+        {"accept_next", QT_TR_NOOP("Accept"), QStyle::SP_DialogApplyButton},
+        {"next", QT_TR_NOOP("Next"), QStyle::SP_ArrowRight},
+        {"next_flagged", QT_TR_NOOP("Next flagged"), QStyle::SP_MessageBoxWarning},
+        {"draw_box", QT_TR_NOOP("Draw"), QStyle::SP_FileDialogNewFolder},
+        {"mark_negative", QT_TR_NOOP("Negative"), QStyle::SP_DialogNoButton},
+        {"undo", QT_TR_NOOP("Undo"), QStyle::SP_ArrowBack},
+        {"toggle_labels", QT_TR_NOOP("Labels"), QStyle::SP_TitleBarShadeButton},
+        {"fit", QT_TR_NOOP("Fit"), QStyle::SP_TitleBarMaxButton},
+        {"help", QT_TR_NOOP("Keys"), QStyle::SP_DialogHelpButton},
+    };
+    for (const auto &[name, text, icon] : review) {
+        QAction *action = m_actions.value(QString::fromLatin1(name));
+        action->setIconText(tr(text));
+        action->setIcon(st->standardIcon(icon));
+        m_toolBar->addAction(action);
+    }
+}
+
 void MainWindow::applyShortcuts()
 {
-    for (const ShortcutSpec &spec : Shortcuts::specs())
-        m_actions.value(spec.name)->setShortcuts(Shortcuts::keys(spec.name));
+    for (const ShortcutSpec &spec : Shortcuts::specs()) {
+        QAction *action = m_actions.value(spec.name);
+        action->setShortcuts(Shortcuts::keys(spec.name));
+        QStringList keys;
+        for (const QKeySequence &k : action->shortcuts())
+            keys << k.toString(QKeySequence::NativeText);
+        action->setToolTip(keys.isEmpty() ? spec.text() : tr("%1 (%2)").arg(spec.text(), keys.join(QStringLiteral(", "))));
+    }
+}
+
+void MainWindow::setLabelsShown(bool shown)
+{
+    m_canvas->setLabelsVisible(shown);
+    m_hiddenLabel->setVisible(!shown);
+    showMessage(shown ? tr("Labels shown.") : tr("Labels hidden: H shows them again; Space accepts only what you can see."));
 }
 
 void MainWindow::withUndoNavigation(const std::function<void()> &work)
@@ -316,8 +448,10 @@ bool MainWindow::openProject(const QString &file, QString *error)
         if (error)
             *error = message;
         showMessage(message, true);
+        updateStartPage();
         return false;
     }
+    updateStartPage();
     m_verifying = m_store.filePath();
     m_verifyWatcher.setFuture(QtConcurrent::run(&ProjectStore::verifyFile, m_verifying));
     m_session = std::make_unique<ReviewSession>(&m_store);
@@ -539,6 +673,7 @@ void MainWindow::setFilter(FrameFilter filter)
 {
     m_ui->filterCombo->setCurrentIndex(m_ui->filterCombo->findData(int(filter)));
     m_frames.setFilter(filter);
+    showReviewProgress();
     if (m_frames.rowCount() > 0)
         m_ui->frameList->setCurrentIndex(m_frames.index(0));
     else
@@ -562,12 +697,34 @@ void MainWindow::updateFilterCountsLater()
     m_countsWatcher.setFuture(QtConcurrent::run(&ProjectStore::filterCountsOf, m_store.filePath()));
 }
 
+void MainWindow::showReviewProgress()
+{
+    if (!m_store.isOpen() || m_counts.size() < 2 * kFrameFilterCount) {
+        m_reviewProgress->clear();
+        return;
+    }
+    const int filter = int(m_frames.filter());
+    const int all = int(FrameFilter::All);
+    const QString view = m_ui->filterCombo->itemText(m_ui->filterCombo->findData(filter)).section(QStringLiteral(" ("), 0, 0);
+    QString text = tr("Reviewed %1 of %2").arg(m_counts[kFrameFilterCount + all]).arg(m_counts[all]);
+    if (m_frames.filter() != FrameFilter::All)
+        text = tr("%1: %2 of %3 reviewed · all frames: %4 of %5")
+                   .arg(view)
+                   .arg(m_counts[kFrameFilterCount + filter])
+                   .arg(m_counts[filter])
+                   .arg(m_counts[kFrameFilterCount + all])
+                   .arg(m_counts[all]);
+    m_reviewProgress->setText(text);
+}
+
 void MainWindow::showFilterCounts(const QList<int> &counts)
 {
+    m_counts = counts;
     for (int i = 0; i < m_ui->filterCombo->count(); ++i) {
         const int filter = m_ui->filterCombo->itemData(i).toInt();
         m_ui->filterCombo->setItemText(i, QStringLiteral("%1 (%2)").arg(QCoreApplication::translate("MainWindow", filterEntries[i].text)).arg(counts.value(filter)));
     }
+    showReviewProgress();
 }
 
 void MainWindow::showRow(int row)
@@ -577,6 +734,8 @@ void MainWindow::showRow(int row)
         m_canvas->clear();
         m_currentFrameId = 0;
         m_currentLabels.clear();
+        m_labelPanel->setLabels({}, {}, 0);
+        m_zoomLabel->clear();
         m_ui->frameInfo->setText(m_store.isOpen() ? tr("No frame in this view.") : tr("No project open."));
         return;
     }
@@ -590,6 +749,7 @@ void MainWindow::showRow(int row)
         m_ui->frameInfo->setText(tr("%1: %2").arg(frame.displayName, error.isEmpty() ? frame.error : error));
     } else {
         m_canvas->showFrame(image, m_currentLabels, m_session->markers());
+        m_canvas->setIgnoredMarkers(m_store.ignoredMarkers(frame.id));
         refreshCurrentLabels();
     }
     // Decode the neighbours while the person looks at this one.
@@ -622,12 +782,18 @@ void MainWindow::refreshCurrentLabels()
     if (frame->sequenceId > 0)
         text += tr(" — sequence %1, frame %2").arg(frame->sequenceId).arg(frame->sequenceIndex + 1);
     // A reviewed frame is out of the review queue; its flags stay visible as what the detector said.
+    const QString flags = FlagWords::names(frame->flags).join(QStringLiteral(", ")).toHtmlEscaped();
     if (!frame->flags.isEmpty())
         text += frame->reviewState == ReviewState::Unreviewed
-                    ? tr(" — <span style='color:#e67e22'>flags: %1</span>").arg(frame->flags.join(QStringLiteral(", ")))
-                    : tr(" — was flagged: %1").arg(frame->flags.join(QStringLiteral(", ")));
+                    ? tr(" — <span style='color:#d55e00'>%1</span>").arg(flags)
+                    : tr(" — was flagged: %1").arg(flags);
     m_ui->frameInfo->setText(text);
-    m_ui->frameInfo->setToolTip(text); // one line that does not push the image down; all of it here
+    // One line that does not push the image down; all of it, and why each flag is set, here.
+    QString tip = text;
+    if (!frame->flags.isEmpty())
+        tip += QStringLiteral("<br><br>") + FlagWords::explained(*frame, detectorConfigOf(m_store).lowSharpness).toHtmlEscaped().replace(u'\n', QStringLiteral("<br>"));
+    m_ui->frameInfo->setToolTip(tip);
+    m_labelPanel->setLabels(m_currentLabels, m_session ? m_session->markers() : MarkerSet(), m_canvas->ignoredMarkerCount());
 }
 
 void MainWindow::step(int delta)
@@ -665,6 +831,8 @@ void MainWindow::acceptAndNext()
 {
     if (!m_session || !m_currentFrameId)
         return;
+    if (!m_canvas->labelsVisible() && !m_currentLabels.isEmpty())
+        return showMessage(tr("The labels are hidden: H shows them; Space accepts only labels you can see."), true);
     m_session->acceptFrame(m_currentFrameId);
     step(1);
 }
@@ -702,6 +870,13 @@ void MainWindow::onBoxDrawn(const QRectF &box)
     });
     picker->open();
     picker->setInitialText(QString());
+    placePicker(picker, box);
+}
+
+void MainWindow::placePicker(IdPicker *picker, const QRectF &imageRect)
+{
+    const QRect onView = m_canvas->mapFromScene(imageRect).boundingRect();
+    picker->placeBeside(QRect(m_canvas->viewport()->mapToGlobal(onView.topLeft()), onView.size()));
 }
 
 void MainWindow::pickIdForSelected()
@@ -717,6 +892,10 @@ void MainWindow::pickIdForSelected()
     });
     picker->open();
     picker->setInitialText(QString());
+    if (const std::optional<Label> label = m_store.label(labelId)) {
+        picker->setCurrentId(label->markerId);
+        placePicker(picker, boundingBox(label->corners));
+    }
 }
 
 void MainWindow::applyTypedId()
@@ -809,8 +988,12 @@ void MainWindow::rebuildRecentMenu()
     m_recentMenu->clear();
     const QStringList recent = QSettings().value(QStringLiteral("recentProjects")).toStringList();
     for (const QString &file : recent)
-        m_recentMenu->addAction(QFileInfo(file).fileName(), this, [this, file] { openProject(file); })->setToolTip(file);
+        m_recentMenu->addAction(QStringLiteral("%1 — %2").arg(QFileInfo(file).fileName(), file), this,
+                                [this, file] { openProject(file); })
+            ->setToolTip(file);
     m_recentMenu->setEnabled(!recent.isEmpty());
+    if (m_start)
+        m_start->setRecent(recent);
 }
 
 ExportDialog *MainWindow::openExportDialog()

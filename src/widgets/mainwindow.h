@@ -15,8 +15,10 @@
 namespace Ui {
 class MainWindow;
 }
+class QLabel;
 class QProgressBar;
 class QPushButton;
+class QToolBar;
 
 namespace markerlabel {
 
@@ -26,6 +28,9 @@ class ExportDialog;
 class FrameCanvas;
 class HelpOverlay;
 class IdPicker;
+class LabelPanel;
+class LegendWidget;
+class StartPage;
 class ReviewSession;
 
 // The review window: filtered frame list on the left, the current frame with its labels on the
@@ -60,6 +65,7 @@ public:
     ExportDialog *openExportDialog();
     EvaluationDialog *openEvaluationDialog();
     void goToFrameNamed(const QString &displayName);
+    LabelPanel *labelPanel() const { return m_labelPanel; }
 
 signals:
     void frameShown(qint64 frameId);
@@ -72,6 +78,7 @@ protected:
     void dragEnterEvent(QDragEnterEvent *event) override;
     void dropEvent(QDropEvent *event) override;
     void closeEvent(QCloseEvent *event) override;
+    void showEvent(QShowEvent *event) override;
 
 private:
     void buildActions();
@@ -79,6 +86,11 @@ private:
     void fillFilterCombo();
     void updateFilterCountsLater();  // in the background, coalescing bursts of edits
     void showFilterCounts(const QList<int> &counts);
+    void showReviewProgress();
+    void buildToolBar();
+    void setLabelsShown(bool shown);
+    void updateStartPage(); // shown while no project is open
+    void placePicker(IdPicker *picker, const QRectF &imageRect);
     void showRow(int row);
     void refreshCurrentLabels();
     void step(int delta);
@@ -110,6 +122,15 @@ private:
     QProgressBar *m_progress = nullptr;
     QPushButton *m_cancel = nullptr;
     QHash<QString, QAction *> m_actions;
+    LabelPanel *m_labelPanel = nullptr;
+    LegendWidget *m_legend = nullptr;
+    StartPage *m_start = nullptr;
+    QToolBar *m_toolBar = nullptr;
+    QLabel *m_reviewProgress = nullptr; // "n of N reviewed" in this view and in the project
+    QLabel *m_zoomLabel = nullptr;
+    QLabel *m_hiddenLabel = nullptr;    // says that H has hidden the labels
+    bool m_splitterRestored = false;
+    QList<int> m_counts;                // the last filter counts (see ProjectStore::filterCounts)
 
     ProjectStore m_store;
     std::unique_ptr<ReviewSession> m_session;

@@ -832,10 +832,12 @@ QList<int> countFilters(const QSqlDatabase &db)
     QStringList sums;
     for (int i = 0; i < kFrameFilterCount; ++i)
         sums << QStringLiteral("coalesce(sum(%1), 0)").arg(filterCondition(FrameFilter(i)));
-    QList<int> counts(kFrameFilterCount, 0);
+    for (int i = 0; i < kFrameFilterCount; ++i)
+        sums << QStringLiteral("coalesce(sum((%1) AND f.review_state <> 'unreviewed'), 0)").arg(filterCondition(FrameFilter(i)));
+    QList<int> counts(2 * kFrameFilterCount, 0);
     QSqlQuery q(db);
     if (q.exec(QStringLiteral("SELECT %1 FROM frames f").arg(sums.join(u','))) && q.next())
-        for (int i = 0; i < kFrameFilterCount; ++i)
+        for (int i = 0; i < counts.size(); ++i)
             counts[i] = q.value(i).toInt();
     return counts;
 }

@@ -153,7 +153,9 @@ public:
     // Lazy access for review lists: ids first (cheap even for 100k frames), rows on demand.
     QList<qint64> frameIds(FrameFilter filter, FrameSort sort) const;
     QList<Frame> framesByIds(const QList<qint64> &ids) const; // same order as ids, missing ones skipped
-    QList<int> filterCounts() const;                          // indexed by FrameFilter
+    // Indexed by FrameFilter; then, at kFrameFilterCount + filter, how many of those frames a
+    // person has decided on (reviewed, negative or excluded): "n of N reviewed" per view.
+    QList<int> filterCounts() const;
     // The same from any thread, through a read-only connection of its own (WAL lets it read
     // while the owner writes); for views that must not wait on a large project.
     static QList<int> filterCountsOf(const QString &file);

@@ -1,5 +1,7 @@
 #include "review/framelistmodel.h"
 
+#include "review/flagwords.h"
+
 #include <QColor>
 
 namespace markerlabel {
@@ -8,6 +10,34 @@ namespace {
 constexpr int kPage = 128;          // rows fetched around a miss
 constexpr int kMaxCached = 4096;    // rows kept; past that the cache starts over
 } // namespace
+
+QColor FrameListModel::stateColour(ReviewState state, bool needsReview)
+{
+    // The canvas's palette (Okabe–Ito): reviewed is the accepted labels' teal.
+    switch (state) {
+    case ReviewState::Reviewed:
+        return QColor(0x00, 0x99, 0x88);
+    case ReviewState::Negative:
+        return QColor(0x00, 0x72, 0xb2);
+    case ReviewState::Excluded:
+        return QColor(0x5a, 0x5a, 0x5a);
+    case ReviewState::Unreviewed:
+        break;
+    }
+    return needsReview ? QColor(0xd5, 0x5e, 0x00) : QColor(0xc8, 0xc8, 0xc8);
+}
+
+QList<FrameListModel::StateLook> FrameListModel::stateLooks()
+{
+    return {
+        {tr("needs review"), tr("The detector found evidence of a missed or uncertain marker (J goes to the next)"),
+         stateColour(ReviewState::Unreviewed, true)},
+        {tr("unreviewed"), tr("Not looked at by a person yet"), stateColour(ReviewState::Unreviewed, false)},
+        {tr("reviewed"), tr("A person accepted the frame's labels"), stateColour(ReviewState::Reviewed, false)},
+        {tr("negative"), tr("A person said the frame holds no marker: a background image"), stateColour(ReviewState::Negative, false)},
+        {tr("excluded"), tr("Left out of every export"), stateColour(ReviewState::Excluded, false)},
+    };
+}
 
 FrameListModel::FrameListModel(QObject *parent)
     : QAbstractListModel(parent)
@@ -50,7 +80,7 @@ void FrameListModel::refreshFrame(qint64 frameId)
 
 QList<int> FrameListModel::filterCounts() const
 {
-    return m_store ? m_store->filterCounts() : QList<int>(kFrameFilterCount, 0);
+    return m_store ? m_store->filterCounts() : QList<int>(2 * kFrameFilterCount, 0);
 }
 
 int FrameListModel::rowCount(const QModelIndex &parent) const
@@ -100,24 +130,15 @@ QVariant FrameListModel::data(const QModelIndex &index, int role) const
                                                       : QStringLiteral("%1  (%2)").arg(f->displayName).arg(f->labelCount);
     case Qt::ToolTipRole:
         if (f->detectState == DetectState::Pending)
-            return tr("%1\nnot annotated yet").arg(f->displayName);
-        return f->error.isEmpty() ? tr("%1\nreview: %2\nflags: %3\nsharpness: %4")
-                                        .arg(f->displayName, keyword(f->reviewState),
-                                             f->flags.isEmpty() ? tr("none") : f->flags.join(QStringLiteral(", ")))
-                                        .arg(f->sharpness, 0, 'f', 0)
-                                  : f->error;
+            return tr("%1\n%2\nnot annotated yet").arg(f->displayName, m_store->absolutePath(f->path));
+        if (!f->error.isEmpty())
+            return tr("%1\n%2").arg(m_store->absolutePath(f->path), f->error);
+        return tr("%1\n%2\nreview: %3 — sharpness %4\n%5")
+            .arg(f->displayName, m_store->absolutePath(f->path), keyword(f->reviewState))
+            .arg(f->sharpness, 0, 'f', 0)
+            .arg(f->flags.isEmpty() ? tr("no flags") : FlagWords::explained(*f));
     case Qt::DecorationRole:
-        switch (f->reviewState) {
-        case ReviewState::Reviewed:
-            return QColor(26, 188, 156);
-        case ReviewState::Negative:
-            return QColor(52, 152, 219);
-        case ReviewState::Excluded:
-            return QColor(120, 120, 120);
-        case ReviewState::Unreviewed:
-            return needsReview ? QColor(230, 126, 34) : QColor(200, 200, 200);
-        }
-        return {};
+        return stateColour(f->reviewState, needsReview);
     case FrameIdRole:
         return f->id;
     case FlagsRole:

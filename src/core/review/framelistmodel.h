@@ -3,6 +3,7 @@
 #include "project/projectstore.h"
 
 #include <QAbstractListModel>
+#include <QColor>
 #include <QHash>
 
 namespace markerlabel {
@@ -19,6 +20,15 @@ public:
     enum Role { FrameIdRole = Qt::UserRole + 1, FlagsRole, LabelCountRole, NeedsReviewRole, ReviewStateRole };
 
     explicit FrameListModel(QObject *parent = nullptr);
+
+    // The status squares of the list, as the legend explains them.
+    struct StateLook {
+        QString name;
+        QString meaning;
+        QColor colour;
+    };
+    static QColor stateColour(ReviewState state, bool needsReview);
+    static QList<StateLook> stateLooks();
 
     void setStore(const ProjectStore *store); // nullptr closes
     void setFilter(FrameFilter filter);

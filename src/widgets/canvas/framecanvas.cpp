@@ -1,9 +1,11 @@
 #include "canvas/framecanvas.h"
+#include "canvas/labelstyle.h"
 
 #include "canvas/labelitem.h"
 
 #include <QGraphicsPixmapItem>
 #include <QGraphicsRectItem>
+#include <QGraphicsSimpleTextItem>
 #include <QMouseEvent>
 #include <QScrollBar>
 #include <QWheelEvent>
@@ -22,28 +24,12 @@ FrameCanvas::FrameCanvas(QWidget *parent)
     setFocusPolicy(Qt::StrongFocus);
 }
 
-QColor FrameCanvas::colourFor(const Label &label)
-{
-    if (label.status == LabelStatus::Rejected)
-        return QColor(231, 76, 60); // red
-    if (label.source == LabelSource::Manual)
-        return QColor(52, 152, 219); // blue
-    switch (label.status) {
-    case LabelStatus::Auto:
-        return QColor(46, 204, 113); // green
-    case LabelStatus::Suggested:
-        return QColor(241, 196, 15); // yellow
-    case LabelStatus::Accepted:
-        return QColor(26, 188, 156); // teal
-    case LabelStatus::Rejected:
-        break;
-    }
-    return Qt::white;
-}
+QColor FrameCanvas::colourFor(const Label &label) { return LabelStyle::lookFor(label).colour; }
 
 void FrameCanvas::clear()
 {
     m_items.clear();
+    m_ignored.clear();
     m_scene.clear();
     m_pixmap = nullptr;
     m_rubberBand = nullptr;
@@ -58,6 +44,45 @@ void FrameCanvas::setLabelsVisible(bool visible)
     m_labelsVisible = visible;
     for (LabelItem *item : m_items)
         item->setVisible(visible);
+    for (QGraphicsItemGroup *group : m_ignored)
+        group->setVisible(visible);
+}
+
+void FrameCanvas::setIgnoredMarkers(const QList<IgnoredMarker> &markers)
+{
+    for (QGraphicsItemGroup *group : m_ignored) {
+        m_scene.removeItem(group);
+        delete group;
+    }
+    m_ignored.clear();
+    const double unit = std::max(1.5, m_scene.sceneRect().width() / 640.0);
+    const LabelStyle::Look look = LabelStyle::look(LabelStyle::Kind::Ignored);
+    for (const IgnoredMarker &marker : markers) {
+        QPolygonF outline;
+        for (const QPointF &c : marker.corners)
+            outline << c;
+        auto *group = new QGraphicsItemGroup;
+        auto *halo = new QGraphicsPolygonItem(outline);
+        halo->setPen(QPen(LabelStyle::haloFor(look.colour), 2.2 * unit));
+        auto *line = new QGraphicsPolygonItem(outline);
+        line->setPen(LabelStyle::pen(LabelStyle::Kind::Ignored, 0.8 * unit));
+        auto *tag = new QGraphicsSimpleTextItem(tr("%1 · not in the set").arg(marker.markerId));
+        QFont font;
+        font.setPixelSize(int(std::max(12.0, unit * 7)));
+        tag->setFont(font);
+        tag->setBrush(look.colour);
+        tag->setPos(boundingBox(marker.corners).bottomLeft() + QPointF(0, unit));
+        auto *tagBack = new QGraphicsRectItem(tag->mapRectToParent(tag->boundingRect()).adjusted(-unit, 0, unit, 0));
+        tagBack->setPen(Qt::NoPen);
+        tagBack->setBrush(QColor(0, 0, 0, 150));
+        for (QGraphicsItem *item : std::initializer_list<QGraphicsItem *>{halo, line, tagBack, tag})
+            group->addToGroup(item);
+        group->setToolTip(tr("%1 — %2").arg(marker.markerId).arg(look.meaning));
+        group->setZValue(1);
+        group->setVisible(m_labelsVisible);
+        m_scene.addItem(group);
+        m_ignored.append(group);
+    }
 }
 
 void FrameCanvas::showFrame(const QImage &image, const QList<Label> &labels, const MarkerSet &markers)
@@ -140,12 +165,14 @@ void FrameCanvas::fitToWindow()
     m_fitMode = true;
     if (!m_scene.sceneRect().isEmpty())
         fitInView(m_scene.sceneRect(), Qt::KeepAspectRatio);
+    emit zoomChanged(zoom());
 }
 
 void FrameCanvas::zoomActualSize()
 {
     m_fitMode = false;
     resetTransform();
+    emit zoomChanged(zoom());
 }
 
 double FrameCanvas::zoom() const { return transform().m11(); }
@@ -174,6 +201,7 @@ void FrameCanvas::wheelEvent(QWheelEvent *event)
     scale(f, f);
     centerOn(anchor + (centre - anchor) / f);
     event->accept();
+    emit zoomChanged(zoom());
 }
 
 void FrameCanvas::mousePressEvent(QMouseEvent *event)

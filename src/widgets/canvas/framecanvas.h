@@ -3,6 +3,7 @@
 #include "detection/markerset.h"
 #include "project/types.h"
 
+#include <QGraphicsItemGroup>
 #include <QGraphicsView>
 
 namespace markerlabel {
@@ -21,6 +22,9 @@ public:
 
     void showFrame(const QImage &image, const QList<Label> &labels, const MarkerSet &markers);
     void setLabels(const QList<Label> &labels); // same image, new label state; keeps the selection
+    // Markers read outside the marker set: drawn grey, so they do not look like missed ones.
+    void setIgnoredMarkers(const QList<IgnoredMarker> &markers);
+    int ignoredMarkerCount() const { return int(m_ignored.size()); }
     void clear();
 
     void setLabelsVisible(bool visible);
@@ -49,6 +53,7 @@ signals:
     void labelMoved(qint64 labelId, const markerlabel::Corners &corners);
     void boxDrawn(const QRectF &box); // image coordinates
     void labelActivated(qint64 labelId); // double click: pick another ID
+    void zoomChanged(double zoom);       // 1 is one image pixel per screen pixel
 
 protected:
     void resizeEvent(QResizeEvent *event) override;
@@ -63,6 +68,7 @@ private:
     QGraphicsScene m_scene;
     QGraphicsPixmapItem *m_pixmap = nullptr;
     QList<LabelItem *> m_items;
+    QList<QGraphicsItemGroup *> m_ignored;
     MarkerSet m_markers;
     qint64 m_selected = 0;
     bool m_labelsVisible = true;

@@ -1,6 +1,7 @@
 #include "canvas/labelitem.h"
 
 #include "canvas/framecanvas.h"
+#include "canvas/labelstyle.h"
 
 #include <QFontMetricsF>
 #include <QGraphicsSceneMouseEvent>
@@ -31,7 +32,10 @@ LabelItem::LabelItem(FrameCanvas *canvas, const Label &label, const QString &tag
     QString origin = keyword(label.source);
     if (label.source == LabelSource::Aruco && !label.pass.isEmpty())
         origin = FrameCanvas::tr("ArUco, read by %1").arg(QString(label.pass).replace(u'+', QStringLiteral(", ")));
-    setToolTip(FrameCanvas::tr("%1 — %2, %3").arg(tag, keyword(label.status), origin));
+    QString state = keyword(label.status);
+    if (label.source == LabelSource::Manual && label.pass.startsWith(QLatin1String("corrected")))
+        state += QStringLiteral(", ") + label.pass; // "corrected from 213 (aruco default)"
+    setToolTip(FrameCanvas::tr("%1 — %2, %3").arg(tag, state, origin));
 }
 
 void LabelItem::setSelectedLook(bool selected)
@@ -77,22 +81,32 @@ QPainterPath LabelItem::shape() const
 
 void LabelItem::paint(QPainter *painter, const QStyleOptionGraphicsItem *, QWidget *)
 {
-    const QColor colour = FrameCanvas::colourFor(m_label);
-    const bool dashed = m_label.status == LabelStatus::Suggested || m_label.status == LabelStatus::Rejected;
+    const LabelStyle::Kind kind = LabelStyle::kindOf(m_label);
+    const QColor colour = LabelStyle::look(kind).colour;
+    const QColor halo = LabelStyle::haloFor(colour);
+    const double width = m_selectedLook ? m_unit * 2 : m_unit;
     painter->setRenderHint(QPainter::Antialiasing);
     painter->setBrush(Qt::NoBrush);
-    painter->setPen(QPen(colour, m_unit * 0.6, Qt::DashLine));
+    // A faint box: what a detect export writes for this label.
+    QColor faint = colour;
+    faint.setAlpha(140);
+    painter->setPen(QPen(faint, m_unit * 0.4, Qt::DashLine));
     painter->drawRect(boundingBox(m_label.corners));
-    painter->setPen(QPen(colour, m_selectedLook ? m_unit * 2 : m_unit, dashed ? Qt::DashLine : Qt::SolidLine));
+    // The outline on a halo, so every colour shows on light plates and dark floors alike; the
+    // line style says the status without colour.
+    painter->setPen(QPen(halo, width + 1.4 * m_unit, Qt::SolidLine, Qt::FlatCap, Qt::MiterJoin));
+    painter->drawPolygon(polygon());
+    painter->setPen(LabelStyle::pen(kind, width));
     painter->drawPolygon(polygon());
     // The first corner (the marker's top-left as printed) gets a dot, so orientation shows.
-    painter->setPen(Qt::NoPen);
+    painter->setPen(QPen(halo, 0.6 * m_unit));
     painter->setBrush(colour);
     painter->drawEllipse(m_label.corners[0], 2 * m_unit, 2 * m_unit);
     const QRectF tag = tagRect();
-    painter->setBrush(QColor(0, 0, 0, m_selectedLook ? 220 : 160));
+    painter->setPen(m_selectedLook ? QPen(Qt::white, 0.6 * m_unit) : Qt::NoPen);
+    painter->setBrush(colour);
     painter->drawRect(tag);
-    painter->setPen(colour);
+    painter->setPen(colour.lightness() > 110 ? Qt::black : Qt::white);
     painter->setFont(tagFont(m_unit));
     painter->drawText(tag, Qt::AlignCenter, m_tag);
     if (m_selectedLook) {

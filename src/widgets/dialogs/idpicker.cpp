@@ -1,6 +1,8 @@
 #include "dialogs/idpicker.h"
 
+#include <QGuiApplication>
 #include <QKeyEvent>
+#include <QScreen>
 #include <QLabel>
 #include <QLineEdit>
 #include <QListWidget>
@@ -42,6 +44,35 @@ void IdPicker::setInitialText(const QString &text)
 {
     m_input->setText(text);
     m_input->setFocus();
+}
+
+void IdPicker::setCurrentId(int markerId)
+{
+    for (int i = 0; i < m_list->count(); ++i)
+        if (m_list->item(i)->data(Qt::UserRole).toInt() == markerId) {
+            m_list->setCurrentRow(i);
+            m_list->scrollToItem(m_list->item(i));
+            return;
+        }
+}
+
+void IdPicker::placeBeside(const QRect &global)
+{
+    const QScreen *screen = QGuiApplication::screenAt(global.center());
+    const QRect area = screen ? screen->availableGeometry() : QRect(QPoint(0, 0), QSize(1 << 20, 1 << 20));
+    const QSize size = frameGeometry().size().expandedTo(sizeHint());
+    const int gap = 12;
+    QPoint at(global.right() + gap, global.top());
+    if (at.x() + size.width() > area.right())
+        at.setX(global.left() - gap - size.width());
+    if (at.x() < area.left()) { // no room on either side: below, or above
+        at = QPoint(global.left(), global.bottom() + gap);
+        if (at.y() + size.height() > area.bottom())
+            at.setY(global.top() - gap - size.height());
+    }
+    at.setY(std::clamp(at.y(), area.top(), std::max(area.top(), area.bottom() - size.height())));
+    at.setX(std::clamp(at.x(), area.left(), std::max(area.left(), area.right() - size.width())));
+    move(at);
 }
 
 void IdPicker::filter(const QString &text)

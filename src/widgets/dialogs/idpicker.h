@@ -17,6 +17,10 @@ class IdPicker : public QDialog
 public:
     IdPicker(const MarkerSet &markers, QWidget *parent = nullptr);
     void setInitialText(const QString &text);
+    // The label's ID now, highlighted, so Enter keeps it and Down/Up start from it.
+    void setCurrentId(int markerId);
+    // Beside a rectangle (global coordinates), never over it: right, else left, else below.
+    void placeBeside(const QRect &global);
     int pickedId() const { return m_picked; }
 
 signals:
