@@ -3,7 +3,7 @@
 # and open the GUI on the project when a display is available.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/build.sh
+scripts/build.sh markerlabel-cli markerlabel # only the two programs: no test is built first
 cli=build/app/cli/markerlabel-cli
 out=demo-data
 "$cli" demo "$out/frames" --seed 1

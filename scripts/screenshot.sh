@@ -3,7 +3,7 @@
 # is generated, annotated and reviewed by the real window, driven by keys (tools/doc_screenshots.cpp).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/build.sh
+scripts/build.sh markerlabel-cli doc_screenshots tst_sweepchart
 cli=build/app/cli/markerlabel-cli
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT

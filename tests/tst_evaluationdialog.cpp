@@ -3,6 +3,9 @@
 #include "export/datasetexporter.h"
 #include "exportfixture.h"
 
+#include <QComboBox>
+#include <QLabel>
+#include <QLineEdit>
 #include <QListWidget>
 #include <QPushButton>
 #include <QTemporaryDir>
@@ -64,6 +67,57 @@ private slots:
         QVERIFY(!dialog.runSweep());
         QVERIFY2(dialog.statusText().contains("All reviewed frames"), qPrintable(dialog.statusText()));
         QVERIFY2(!dialog.statusText().contains("--"), qPrintable(dialog.statusText()));
+    }
+
+    // The CLI's --export DIR ground truth, chosen in the dialog with its folder.
+    void groundTruthFromAnExport()
+    {
+        EvaluationDialog dialog(&m_store);
+        dialog.show();
+        dialog.setSource(m_dir.filePath("preds"));
+        auto *truth = dialog.findChild<QComboBox *>("groundTruth");
+        auto *folder = dialog.findChild<QLineEdit *>("groundTruthExport");
+        QVERIFY(!folder->isVisible());
+        truth->setCurrentIndex(truth->findData(int(SweepFrames::Export)));
+        QVERIFY(folder->isVisible());
+        QVERIFY(!dialog.runSweep()); // no folder yet
+        QVERIFY2(dialog.statusText().contains("exported dataset"), qPrintable(dialog.statusText()));
+        QTest::keyClicks(folder, m_dir.filePath("ds"));
+        QVERIFY2(dialog.runSweep(), qPrintable(dialog.statusText()));
+        int testImages = 0;
+        for (const Frame &f : m_store.frames())
+            testImages += f.split == QLatin1String("test") ? 1 : 0;
+        QCOMPARE(dialog.chart()->result().frames, testImages);
+    }
+
+    // Ground truth that is partly the robust detector's own accepted reads is said, with the count.
+    void groundTruthFromTheRobustPassesIsWarned()
+    {
+        EvaluationDialog dialog(&m_store);
+        dialog.show();
+        // Prediction files are named by stem, which the demo's sequences share; the model is not.
+        dialog.setSource(QStringLiteral(MARKERLABEL_TEST_DATA "/onnx/tiny_yolo.onnx"));
+        auto *truth = dialog.findChild<QComboBox *>("groundTruth");
+        truth->setCurrentIndex(truth->findData(int(SweepFrames::Reviewed)));
+        QVERIFY2(dialog.runSweep(), qPrintable(dialog.statusText()));
+        int expected = 0, labels = 0;
+        for (const Frame &f : m_store.frames()) {
+            if (f.reviewState != ReviewState::Reviewed && f.reviewState != ReviewState::Negative)
+                continue;
+            for (const Label &l : m_store.labels(f.id))
+                if (l.status == LabelStatus::Accepted) {
+                    ++labels;
+                    expected += l.source == LabelSource::Aruco && !l.pass.split('+').contains("default") ? 1 : 0;
+                }
+        }
+        QVERIFY2(expected > 0, "the fixture accepts frames the robust passes read");
+        QCOMPARE(dialog.chart()->result().truthFromRobustPasses, expected);
+        QCOMPARE(dialog.chart()->result().truthLabels, labels);
+        auto *warning = dialog.findChild<QLabel *>("sweepWarning");
+        QVERIFY(warning->isVisible());
+        QVERIFY2(warning->text().contains(QString("%1 of %2 ground-truth labels").arg(expected).arg(labels))
+                     && warning->text().contains("upper bound"),
+                 qPrintable(warning->text()));
     }
 
     void badSourceIsExplained()

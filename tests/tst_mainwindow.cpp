@@ -502,6 +502,85 @@ private slots:
         QCOMPARE(m_window->canvas()->selectedLabelId(), drawn.id);
     }
 
+    // Drawn labels are quadrilaterals: a loose box around a marker, or four rough clicks, snap to
+    // the marker's own corners (with its orientation); where no such marker is read, the person's
+    // corners stay (issue 14, item 17).
+    void drawnLabelsSnapToTheMarkersCorners()
+    {
+        const int row = firstRowWithLabels();
+        goToRow(row);
+        const qint64 frameId = m_window->currentFrameId();
+        const Label read = m_window->currentLabels().first();
+        QTest::keyClick(list(), Qt::Key_Tab);
+        while (m_window->canvas()->selectedLabelId() != read.id)
+            QTest::keyClick(list(), Qt::Key_Tab);
+        QTest::keyClick(list(), Qt::Key_Delete);
+        QVERIFY(!m_window->store()->label(read.id));
+        QWidget *viewport = m_window->canvas()->viewport();
+        auto pickId = [&](int markerId) {
+            IdPicker *picker = nullptr; // the open one: a closed picker waits for deleteLater
+            for (IdPicker *p : m_window->findChildren<IdPicker *>())
+                if (p->isVisible())
+                    picker = p;
+            QVERIFY(picker);
+            auto *input = picker->findChild<QLineEdit *>("idPickerInput");
+            QTest::keyClicks(input, QString::number(markerId));
+            QTest::keyClick(input, Qt::Key_Return);
+        };
+        auto newest = [&] {
+            Label last;
+            for (const Label &l : storedLabels(frameId))
+                if (l.id > last.id)
+                    last = l;
+            return last;
+        };
+        auto worstError = [](const Corners &a, const Corners &b) {
+            double worst = 0;
+            for (int i = 0; i < 4; ++i)
+                worst = std::max(worst, QLineF(a[i], b[i]).length());
+            return worst;
+        };
+        // A loose box, 15 px out on every side.
+        const QRectF box = boundingBox(read.corners).adjusted(-15, -15, 15, 15);
+        QTest::keyClick(list(), Qt::Key_W);
+        QTest::mousePress(viewport, Qt::LeftButton, {}, onCanvas(box.topLeft()));
+        QTest::mouseMove(viewport, onCanvas(box.center()));
+        QTest::mouseRelease(viewport, Qt::LeftButton, {}, onCanvas(box.bottomRight()));
+        pickId(read.markerId);
+        Label snapped = newest();
+        QCOMPARE(snapped.markerId, read.markerId);
+        QCOMPARE(snapped.source, LabelSource::Manual);
+        QVERIFY2(worstError(snapped.corners, read.corners) < 2.5, qPrintable(QString::number(worstError(snapped.corners, read.corners))));
+        QVERIFY2(m_window->statusBar()->currentMessage().contains("snapped"), qPrintable(m_window->statusBar()->currentMessage()));
+        // Four rough clicks in the printed order, 4 px off each corner, after undoing the box.
+        QTest::keyClick(list(), Qt::Key_Z, Qt::ControlModifier);
+        QTest::keyClick(list(), Qt::Key_Q);
+        QVERIFY(m_window->canvas()->cornerMode());
+        for (const QPointF &c : read.corners)
+            QTest::mouseClick(viewport, Qt::LeftButton, {}, onCanvas(c + QPointF(4, -4)));
+        QVERIFY(!m_window->canvas()->cornerMode());
+        pickId(read.markerId);
+        snapped = newest();
+        QVERIFY2(worstError(snapped.corners, read.corners) < 2.5, qPrintable(QString::number(worstError(snapped.corners, read.corners))));
+        // Four clicks on the background: kept as clicked, in the order clicked.
+        const Corners clicked{QPointF(30, 30), QPointF(90, 34), QPointF(88, 92), QPointF(28, 88)};
+        QTest::keyClick(list(), Qt::Key_Q);
+        for (const QPointF &c : clicked)
+            QTest::mouseClick(viewport, Qt::LeftButton, {}, onCanvas(c));
+        pickId(101);
+        const Label kept = newest();
+        QCOMPARE(kept.markerId, 101);
+        QVERIFY2(worstError(kept.corners, clicked) < 2, qPrintable(QString::number(worstError(kept.corners, clicked))));
+        QVERIFY2(m_window->statusBar()->currentMessage().contains("your corners"), qPrintable(m_window->statusBar()->currentMessage()));
+        // Esc leaves the corner mode with nothing added.
+        const int before = int(storedLabels(frameId).size());
+        QTest::keyClick(list(), Qt::Key_Q);
+        QTest::mouseClick(viewport, Qt::LeftButton, {}, onCanvas({200, 200}));
+        QTest::keyClick(list(), Qt::Key_Escape);
+        QVERIFY(!m_window->canvas()->cornerMode());
+        QCOMPARE(int(storedLabels(frameId).size()), before);
+    }
+
     void dragMovesALabel()
     {
         goToRow(firstRowWithLabels());

@@ -821,6 +821,8 @@ int runSweep(const QStringList &args)
         printErr(QStringLiteral("markerlabel-cli sweep: %1").arg(error));
         return kInputsFailed;
     }
+    if (const QString warning = result.truthWarning(); !warning.isEmpty())
+        printErr(QStringLiteral("markerlabel-cli sweep: warning: %1").arg(warning));
     std::fputs(qPrintable(Sweep::toCsv(result)), stdout);
     printOut(result.recommended ? QStringLiteral("recommended threshold: %1 (%2)").arg(*result.recommended, 0, 'f', 2).arg(result.recommendation)
                                 : QStringLiteral("no threshold recommended: %1").arg(result.recommendation));

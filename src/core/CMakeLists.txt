@@ -10,6 +10,7 @@ qt_add_library(markerlabel_core STATIC
     detection/arucoadapter.h detection/arucoadapter.cpp
     detection/markerset.h detection/markerset.cpp
     detection/framedetector.h detection/framedetector.cpp
+    detection/markersnap.h detection/markersnap.cpp
     detection/deblur.h detection/deblur.cpp
     detection/blurmeasure.h detection/blurmeasure.cpp
     detection/codescorer.h detection/codescorer.cpp

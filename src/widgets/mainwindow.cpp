@@ -3,6 +3,7 @@
 #include "canvas/framecanvas.h"
 #include "canvas/legendwidget.h"
 #include "detection/framedetector.h"
+#include "detection/markersnap.h"
 #include "dialogs/evaluationdialog.h"
 #include "dialogs/exportdialog.h"
 #include "dialogs/idpicker.h"
@@ -173,6 +174,8 @@ MainWindow::MainWindow(QWidget *parent)
             m_session->moveLabel(id, corners);
     });
     connect(m_canvas, &FrameCanvas::boxDrawn, this, &MainWindow::onBoxDrawn);
+    connect(m_canvas, &FrameCanvas::quadDrawn, this, [this](const Corners &corners) { addDrawnLabel(corners, boundingBox(corners)); });
+    connect(m_canvas, &FrameCanvas::drawingCancelled, this, [this] { showMessage(tr("Drawing cancelled.")); });
     connect(m_canvas, &FrameCanvas::labelActivated, this, &MainWindow::pickIdForSelected);
     connect(m_canvas, &FrameCanvas::selectionChanged, this, [this] { m_typedId.clear(); });
 
@@ -312,6 +315,12 @@ void MainWindow::buildActions()
              if (m_currentFrameId) {
                  m_canvas->setDrawMode(true);
                  showMessage(tr("Drag a box around the marker; then pick its ID."));
+             }
+         }},
+        {"draw_corners", [this] {
+             if (m_currentFrameId) {
+                 m_canvas->setCornerMode(true);
+                 showMessage(tr("Click the marker's four corners: the printed top-left first, then clockwise. Esc cancels."));
              }
          }},
         {"accept_suggestions", [this] {
@@ -853,7 +862,9 @@ void MainWindow::onFrameChanged(qint64 frameId)
     }
 }
 
-void MainWindow::onBoxDrawn(const QRectF &box)
+void MainWindow::onBoxDrawn(const QRectF &box) { addDrawnLabel(cornersOf(box), box); }
+
+void MainWindow::addDrawnLabel(const Corners &drawn, const QRectF &region)
 {
     if (!m_session || !m_currentFrameId)
         return;
@@ -861,16 +872,27 @@ void MainWindow::onBoxDrawn(const QRectF &box)
     auto *picker = new IdPicker(m_session->markers(), this);
     picker->setAttribute(Qt::WA_DeleteOnClose);
     statusBar()->clearMessage(); // the drawing hint is done with
-    connect(picker, &IdPicker::picked, this, [this, frameId, box](int markerId) {
-        const qint64 id = m_session->addManualLabel(frameId, cornersOf(box), markerId);
-        if (id) {
-            m_canvas->selectLabel(id);
-            showMessage(tr("Added label %1.").arg(markerId));
-        }
+    connect(picker, &IdPicker::picked, this, [this, frameId, drawn, region](int markerId) {
+        const std::optional<Frame> frame = m_store.frame(frameId);
+        if (!frame)
+            return;
+        // A box has box corners; the marker's own quad (and its orientation) makes OBB and pose
+        // exports right. A crop of the frame: fast enough to wait for.
+        QString problem;
+        const std::optional<Corners> snapped =
+            MarkerSnap::find(detectorConfigOf(m_store), m_store.absolutePath(frame->path), region, markerId, &problem);
+        const qint64 id = m_session->addManualLabel(frameId, snapped.value_or(drawn), markerId);
+        if (!id)
+            return;
+        m_canvas->selectLabel(id);
+        showMessage(snapped ? tr("Added label %1, snapped to the marker's corners (Ctrl+Z and draw again to keep yours).").arg(markerId)
+                            : tr("Added label %1 with your corners: no marker %1 was read inside%2. Drag a corner to adjust.")
+                                  .arg(markerId)
+                                  .arg(problem.isEmpty() ? QString() : QStringLiteral(" (%1)").arg(problem)));
     });
     picker->open();
     picker->setInitialText(QString());
-    placePicker(picker, box);
+    placePicker(picker, region);
 }
 
 void MainWindow::placePicker(IdPicker *picker, const QRectF &imageRect)
@@ -916,6 +938,13 @@ bool MainWindow::eventFilter(QObject *watched, QEvent *event)
     if (event->type() != QEvent::KeyPress && event->type() != QEvent::ShortcutOverride)
         return QMainWindow::eventFilter(watched, event);
     auto *key = static_cast<QKeyEvent *>(event);
+    // Esc ends drawing wherever the focus is.
+    if (event->type() == QEvent::KeyPress && key->key() == Qt::Key_Escape && (m_canvas->drawMode() || m_canvas->cornerMode())) {
+        m_canvas->setDrawMode(false);
+        m_canvas->setCornerMode(false);
+        showMessage(tr("Drawing cancelled."));
+        return true;
+    }
     const bool typing = !m_typedId.isEmpty();
     const bool editKey = key->key() == Qt::Key_Return || key->key() == Qt::Key_Enter || key->key() == Qt::Key_Escape
                          || key->key() == Qt::Key_Backspace;

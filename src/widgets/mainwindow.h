@@ -99,6 +99,9 @@ private:
     void acceptAndNext();
     void onFrameChanged(qint64 frameId);
     void onBoxDrawn(const QRectF &box);
+    // A box or four clicked corners and then an ID: snapped to the marker's own corners where the
+    // detector, allowed only that ID, reads it inside.
+    void addDrawnLabel(const Corners &drawn, const QRectF &region);
     void pickIdForSelected();
     void applyTypedId();
     void showMessage(const QString &text, bool error = false);

@@ -24,6 +24,7 @@ const QList<ShortcutSpec> &Shortcuts::specs()
         {"delete_label", QT_TRANSLATE_NOOP("Shortcuts", "Delete the selected label"), {key("Delete")}},
         {"reject_label", QT_TRANSLATE_NOOP("Shortcuts", "Reject the selected label"), {key("R")}},
         {"draw_box", QT_TRANSLATE_NOOP("Shortcuts", "Draw a new box, then pick its ID"), {key("W")}},
+        {"draw_corners", QT_TRANSLATE_NOOP("Shortcuts", "Click a new marker's four corners, then pick its ID"), {key("Q")}},
         {"accept_suggestions", QT_TRANSLATE_NOOP("Shortcuts", "Accept all suggestions in the frame"), {key("Y")}},
         {"mark_negative", QT_TRANSLATE_NOOP("Shortcuts", "Mark the frame negative (no markers)"), {key("N")}},
         {"mark_excluded", QT_TRANSLATE_NOOP("Shortcuts", "Exclude the frame"), {key("X")}},

@@ -274,6 +274,43 @@ FrameDetection FrameDetector::detectFile(qint64 frameId, const QString &path) co
     return result;
 }
 
+FrameDetection FrameDetector::detectRegion(const QString &path, const QRectF &region) const
+{
+    FrameDetection result;
+    DecodedImage decoded = decodeImage(path, true);
+    if (decoded.pixels.empty()) {
+        result.error = QStringLiteral("%1: %2").arg(path, decoded.error);
+        return result;
+    }
+    const double pad = std::max(32.0, 0.5 * std::max(region.width(), region.height())); // streaks reach past a marker
+    const cv::Rect wanted(cvFloor(region.left() - pad), cvFloor(region.top() - pad), cvCeil(region.width() + 2 * pad),
+                          cvCeil(region.height() + 2 * pad));
+    const cv::Rect crop = wanted & cv::Rect(0, 0, decoded.pixels.cols, decoded.pixels.rows);
+    if (crop.width < 8 || crop.height < 8) {
+        result.error = QStringLiteral("the region lies outside the image");
+        return result;
+    }
+    try {
+        detectImage(decoded.pixels(crop).clone(), result);
+    } catch (const cv::Exception &e) {
+        result = FrameDetection{};
+        result.error = QStringLiteral("detection failed: %1").arg(QString::fromStdString(e.msg).trimmed());
+        return result;
+    }
+    const QPointF offset(crop.x, crop.y);
+    for (Label &l : result.labels) {
+        for (QPointF &c : l.corners)
+            c += offset;
+        l.box = boundingBox(l.corners);
+    }
+    for (IgnoredMarker &m : result.ignored)
+        for (QPointF &c : m.corners)
+            c += offset;
+    result.width = decoded.pixels.cols;
+    result.height = decoded.pixels.rows;
+    return result;
+}
+
 namespace {
 // Soft decoding (CodeScorer): the best code's correlation with the cell means, its lead over the
 // best other ID of the whole dictionary, and the border's darkness against the light margin.

@@ -44,6 +44,9 @@ public:
 
     const DetectorConfig &config() const { return m_config; }
     FrameDetection detectFile(qint64 frameId, const QString &path) const;
+    // The same inside `region` of the image only (image coordinates, padded a little so a
+    // marker's light margin is in); labels come back in the whole image's coordinates.
+    FrameDetection detectRegion(const QString &path, const QRectF &region) const;
 
 private:
     explicit FrameDetector(const DetectorConfig &config, int dictionaryId);

@@ -182,12 +182,25 @@ QJsonObject SweepResult::toJson() const
         conditionsJson.append(o);
     }
     return QJsonObject{{"frames", frames},
+                       {"truth_labels", truthLabels},
+                       {"truth_from_robust_passes", truthFromRobustPasses},
                        {"rows", rowsJson},
                        {"recommended_threshold", recommended ? QJsonValue(*recommended) : QJsonValue()},
                        {"recommendation", recommendation},
                        {"conditions", conditionsJson},
                        {"model_right_opencv_missed", QJsonArray::fromStringList(modelRightOpencvMissed)},
                        {"opencv_right_model_missed", QJsonArray::fromStringList(opencvRightModelMissed)}};
+}
+
+QString SweepResult::truthWarning() const
+{
+    if (truthFromRobustPasses == 0)
+        return {};
+    return QStringLiteral("%1 of %2 ground-truth labels are reads of the robust passes that a person accepted (OpenCV's "
+                          "defaults missed them): the robust baseline is measured partly against its own output, so its "
+                          "recognition rate is an upper bound")
+        .arg(truthFromRobustPasses)
+        .arg(truthLabels);
 }
 
 bool Sweep::write(const SweepResult &result, const QString &dir, QString *error)

@@ -46,8 +46,14 @@ struct SweepResult {
     QStringList modelRightOpencvMissed; // at the recommended threshold, frame display names
     QStringList opencvRightModelMissed;
     int frames = 0;
+    // Ground-truth labels, and how many of them are accepted reads of the robust passes alone
+    // (OpenCV's defaults did not read them): the robust baseline is partly measured against its
+    // own output there, so its recognition rate is an upper bound.
+    int truthLabels = 0;
+    int truthFromRobustPasses = 0;
 
     QJsonObject toJson() const;
+    QString truthWarning() const; // empty when the ground truth does not come from the robust passes
 };
 
 // The threshold sweep: recognition and misidentification rates of a model's detections at each

@@ -172,6 +172,7 @@ bool SweepRunner::run(ProjectStore *store, const SweepRequest &request, SweepRes
     }
     const QHash<qint64, QList<Label>> allLabels = store->labelsByFrame();
     QList<SweepFrame> frames;
+    int truthLabels = 0, truthFromRobust = 0;
     QList<PredictionFrame> predictionFrames;
     QHash<qint64, QString> paths;
     for (const Frame &f : store->frames()) {
@@ -183,8 +184,14 @@ bool SweepRunner::run(ProjectStore *store, const SweepRequest &request, SweepRes
             continue;
         SweepFrame frame{f.id, f.displayName, f.sharpness, {}};
         for (const Label &l : allLabels.value(f.id))
-            if (l.status == LabelStatus::Accepted)
+            if (l.status == LabelStatus::Accepted) {
                 frame.truth.append({l.markerId, boundingBox(l.corners)});
+                ++truthLabels;
+                // Pass lists name every pass that read it ("default+soft_half"); without "default",
+                // only the robust passes did.
+                const QStringList passes = l.pass.split(u'+');
+                truthFromRobust += l.source == LabelSource::Aruco && !passes.contains(QLatin1String("default")) ? 1 : 0;
+            }
         frames << frame;
         predictionFrames.append({f.id, f.displayName, QSize(f.width, f.height)});
         paths.insert(f.id, store->absolutePath(f.path));
@@ -289,6 +296,8 @@ bool SweepRunner::run(ProjectStore *store, const SweepRequest &request, SweepRes
     SweepOptions options = request.options;
     options.modelEvaluated = true; // by the model or from the predictions folder, perhaps with no detection at all
     *result = Sweep::run(frames, model, baselines, options);
+    result->truthLabels = truthLabels;
+    result->truthFromRobustPasses = truthFromRobust;
     return true;
 }
 

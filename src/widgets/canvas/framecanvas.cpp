@@ -6,6 +6,8 @@
 #include <QGraphicsPixmapItem>
 #include <QGraphicsRectItem>
 #include <QGraphicsSimpleTextItem>
+#include <QGraphicsPathItem>
+#include <QKeyEvent>
 #include <QMouseEvent>
 #include <QScrollBar>
 #include <QWheelEvent>
@@ -33,6 +35,8 @@ void FrameCanvas::clear()
     m_scene.clear();
     m_pixmap = nullptr;
     m_rubberBand = nullptr;
+    m_cornerPath = nullptr;
+    m_cornerClicks.clear();
     if (m_selected != 0) {
         m_selected = 0;
         emit selectionChanged(0);
@@ -204,8 +208,70 @@ void FrameCanvas::wheelEvent(QWheelEvent *event)
     emit zoomChanged(zoom());
 }
 
+void FrameCanvas::setCornerMode(bool on)
+{
+    m_cornerMode = on;
+    m_cornerClicks.clear();
+    if (on)
+        setDrawMode(false);
+    viewport()->setCursor(on ? Qt::CrossCursor : Qt::OpenHandCursor);
+    setDragMode(on ? QGraphicsView::NoDrag : QGraphicsView::ScrollHandDrag);
+    showCornerClicks();
+}
+
+void FrameCanvas::showCornerClicks()
+{
+    if (m_cornerClicks.isEmpty()) {
+        if (m_cornerPath) {
+            m_scene.removeItem(m_cornerPath);
+            delete m_cornerPath;
+            m_cornerPath = nullptr;
+        }
+        return;
+    }
+    if (!m_cornerPath) {
+        m_cornerPath = m_scene.addPath(QPainterPath(), QPen(QColor(0x00, 0x72, 0xb2), 2, Qt::DashLine));
+        m_cornerPath->setZValue(10);
+    }
+    const double unit = std::max(1.5, m_scene.sceneRect().width() / 640.0);
+    QPainterPath path;
+    path.moveTo(m_cornerClicks.first());
+    for (const QPointF &p : m_cornerClicks) {
+        path.lineTo(p);
+        path.addEllipse(p, 2 * unit, 2 * unit);
+        path.moveTo(p);
+    }
+    m_cornerPath->setPath(path);
+}
+
+void FrameCanvas::keyPressEvent(QKeyEvent *event)
+{
+    if (event->key() == Qt::Key_Escape && (m_cornerMode || m_drawMode)) {
+        setCornerMode(false);
+        setDrawMode(false);
+        emit drawingCancelled();
+        event->accept();
+        return;
+    }
+    QGraphicsView::keyPressEvent(event);
+}
+
 void FrameCanvas::mousePressEvent(QMouseEvent *event)
 {
+    if (m_cornerMode && event->button() == Qt::LeftButton) {
+        const QRectF bounds = m_scene.sceneRect();
+        const QPointF p = mapToScene(event->pos());
+        m_cornerClicks << QPointF(std::clamp(p.x(), bounds.left(), bounds.right()), std::clamp(p.y(), bounds.top(), bounds.bottom()));
+        event->accept();
+        if (m_cornerClicks.size() < 4) {
+            showCornerClicks();
+            return;
+        }
+        const Corners corners{m_cornerClicks[0], m_cornerClicks[1], m_cornerClicks[2], m_cornerClicks[3]};
+        setCornerMode(false);
+        emit quadDrawn(corners);
+        return;
+    }
     if (m_drawMode && event->button() == Qt::LeftButton) {
         m_drawStart = mapToScene(event->pos());
         m_rubberBand = m_scene.addRect(QRectF(m_drawStart, m_drawStart), QPen(QColor(52, 152, 219), 2, Qt::DashLine));

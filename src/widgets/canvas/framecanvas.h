@@ -36,6 +36,9 @@ public:
 
     void setDrawMode(bool on);
     bool drawMode() const { return m_drawMode; }
+    // Four clicks place a marker's corners, the printed top-left first, clockwise; Esc cancels.
+    void setCornerMode(bool on);
+    bool cornerMode() const { return m_cornerMode; }
 
     void fitToWindow();
     void zoomActualSize();
@@ -52,6 +55,8 @@ signals:
     void selectionChanged(qint64 labelId);
     void labelMoved(qint64 labelId, const markerlabel::Corners &corners);
     void boxDrawn(const QRectF &box); // image coordinates
+    void quadDrawn(const markerlabel::Corners &corners);
+    void drawingCancelled();
     void labelActivated(qint64 labelId); // double click: pick another ID
     void zoomChanged(double zoom);       // 1 is one image pixel per screen pixel
 
@@ -62,6 +67,7 @@ protected:
     void mouseMoveEvent(QMouseEvent *event) override;
     void mouseReleaseEvent(QMouseEvent *event) override;
     void mouseDoubleClickEvent(QMouseEvent *event) override;
+    void keyPressEvent(QKeyEvent *event) override;
 
 private:
     void rebuildLabels(const QList<Label> &labels);
@@ -76,6 +82,10 @@ private:
     bool m_drawMode = false;
     QPointF m_drawStart;
     QGraphicsRectItem *m_rubberBand = nullptr;
+    bool m_cornerMode = false;
+    QList<QPointF> m_cornerClicks;
+    QGraphicsPathItem *m_cornerPath = nullptr;
+    void showCornerClicks();
 };
 
 } // namespace markerlabel

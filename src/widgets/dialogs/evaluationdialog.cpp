@@ -33,8 +33,32 @@ EvaluationDialog::EvaluationDialog(ProjectStore *store, QWidget *parent)
     setObjectName(QStringLiteral("evaluationDialog"));
     m_source->setPlaceholderText(tr("model.onnx, or a folder of yolo predict save_txt files"));
     m_ceiling->setPlaceholderText(tr("optional, e.g. 0.05"));
+    m_frames->setObjectName(QStringLiteral("groundTruth"));
     m_frames->addItem(tr("Reviewed frames of the test split"), int(SweepFrames::Test));
     m_frames->addItem(tr("All reviewed frames"), int(SweepFrames::Reviewed));
+    m_frames->addItem(tr("The test split of an export folder"), int(SweepFrames::Export));
+    // The export folder, asked for only when that ground truth is chosen.
+    m_exportDir = new QLineEdit(this);
+    m_exportDir->setObjectName(QStringLiteral("groundTruthExport"));
+    m_exportDir->setPlaceholderText(tr("a dataset folder MarkerLabel exported"));
+    auto *exportBrowse = new QPushButton(tr("Folder…"), this);
+    connect(exportBrowse, &QPushButton::clicked, this, [this] {
+        const QString d = QFileDialog::getExistingDirectory(this, tr("Exported Dataset"), m_exportDir->text());
+        if (!d.isEmpty())
+            m_exportDir->setText(d);
+    });
+    m_exportRow = new QWidget(this);
+    auto *exportLayout = new QHBoxLayout(m_exportRow);
+    exportLayout->setContentsMargins(0, 0, 0, 0);
+    exportLayout->addWidget(m_exportDir, 1);
+    exportLayout->addWidget(exportBrowse);
+    m_exportRow->setVisible(false);
+    connect(m_frames, &QComboBox::currentIndexChanged, this,
+            [this] { m_exportRow->setVisible(SweepFrames(m_frames->currentData().toInt()) == SweepFrames::Export); });
+    m_warning = new QLabel(this);
+    m_warning->setObjectName(QStringLiteral("sweepWarning"));
+    m_warning->setWordWrap(true);
+    m_warning->hide();
     auto *model = new QPushButton(tr("Model…"), this);
     auto *folder = new QPushButton(tr("Predictions…"), this);
     connect(model, &QPushButton::clicked, this, [this] {
@@ -54,6 +78,7 @@ EvaluationDialog::EvaluationDialog(ProjectStore *store, QWidget *parent)
     auto *form = new QFormLayout;
     form->addRow(tr("Detections"), sourceRow);
     form->addRow(tr("Ground truth"), m_frames);
+    form->addRow(QString(), m_exportRow);
     form->addRow(tr("Thresholds"), m_thresholds);
     form->addRow(tr("Misidentification ceiling"), m_ceiling);
     auto *buttons = new QHBoxLayout;
@@ -65,6 +90,7 @@ EvaluationDialog::EvaluationDialog(ProjectStore *store, QWidget *parent)
     auto *layout = new QVBoxLayout(this);
     layout->addLayout(form);
     layout->addLayout(buttons);
+    layout->addWidget(m_warning);
     layout->addWidget(m_chart, 1);
     connect(m_run, &QPushButton::clicked, this, &EvaluationDialog::runSweep);
     connect(m_cancel, &QPushButton::clicked, this, [this] {
@@ -78,6 +104,12 @@ EvaluationDialog::EvaluationDialog(ProjectStore *store, QWidget *parent)
 }
 
 void EvaluationDialog::setSource(const QString &modelOrPredictions) { m_source->setText(modelOrPredictions); }
+
+void EvaluationDialog::setGroundTruthExport(const QString &exportDir)
+{
+    m_frames->setCurrentIndex(m_frames->findData(int(SweepFrames::Export)));
+    m_exportDir->setText(exportDir);
+}
 
 QString EvaluationDialog::statusText() const { return m_status->text(); }
 
@@ -93,6 +125,13 @@ bool EvaluationDialog::runSweep()
         request.model = source;
     request.frames = SweepFrames(m_frames->currentData().toInt());
     QString error;
+    if (request.frames == SweepFrames::Export) {
+        request.exportDir = m_exportDir->text().trimmed();
+        if (request.exportDir.isEmpty()) {
+            m_status->setText(tr("Choose the exported dataset whose test split is the ground truth."));
+            return false;
+        }
+    }
     const std::optional<QList<double>> thresholds = Sweep::parseThresholds(m_thresholds->text(), &error);
     if (source.isEmpty() || !thresholds) {
         m_status->setText(source.isEmpty() ? tr("Choose a model or a predictions folder.") : error);
@@ -123,6 +162,9 @@ bool EvaluationDialog::runSweep()
         return false;
     }
     m_chart->setResult(result);
+    const QString warning = result.truthWarning();
+    m_warning->setText(tr("<span style='color:#b35900'><b>Ground truth:</b> %1.</span>").arg(warning.toHtmlEscaped()));
+    m_warning->setVisible(!warning.isEmpty());
     m_status->setText(problems.isEmpty() ? tr("Done: %1 frames.").arg(result.frames)
                                          : tr("Done, %1 lines skipped: %2").arg(problems.size()).arg(problems.first().toHtmlEscaped()));
     return true;

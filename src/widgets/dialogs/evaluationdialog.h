@@ -23,6 +23,7 @@ class EvaluationDialog : public QDialog
 public:
     EvaluationDialog(ProjectStore *store, QWidget *parent = nullptr);
     void setSource(const QString &modelOrPredictions);
+    void setGroundTruthExport(const QString &exportDir); // the test split of that export
     bool runSweep(); // false with the reason shown
     SweepChart *chart() const { return m_chart; }
     QString statusText() const;
@@ -32,7 +33,9 @@ signals:
 
 private:
     ProjectStore *m_store;
-    QLineEdit *m_source, *m_thresholds, *m_ceiling;
+    QLineEdit *m_source, *m_thresholds, *m_ceiling, *m_exportDir;
+    QWidget *m_exportRow;
+    QLabel *m_warning;
     QComboBox *m_frames;
     QProgressBar *m_progress;
     QPushButton *m_run, *m_cancel;
