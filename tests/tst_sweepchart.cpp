@@ -8,6 +8,7 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
+#include <QRegularExpression>
 #include <QTimer>
 #include <QValueAxis>
 #include <QImage>
@@ -127,7 +128,10 @@ private slots:
         if (qEnvironmentVariableIsSet("MARKERLABEL_SCREENSHOT_SWEEP"))
         {
             chart.grab().save(qEnvironmentVariable("MARKERLABEL_SCREENSHOT_SWEEP"));
-            QFile::copy(dir.filePath("plot-recognition.png"), qEnvironmentVariable("MARKERLABEL_SCREENSHOT_SWEEP") + ".saved.png");
+            QString saved = qEnvironmentVariable("MARKERLABEL_SCREENSHOT_SWEEP"); // sweep.png -> sweep-plot.png
+            saved.replace(QRegularExpression("\\.png$"), "-plot.png");
+            QFile::remove(saved);
+            QFile::copy(dir.filePath("plot-recognition.png"), saved);
         }
     }
 };

@@ -382,39 +382,48 @@ void MainWindow::buildToolBar()
     m_toolBar->setObjectName(QStringLiteral("mainToolBar"));
     m_toolBar->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
     m_toolBar->setMovable(false);
-    QStyle *st = style();
-    const std::pair<QAction *, QStyle::StandardPixmap> files[] = {
-        {m_ui->actionOpen, QStyle::SP_DialogOpenButton},
-        {m_ui->actionImportFolder, QStyle::SP_DirOpenIcon},
-        {m_ui->actionExport, QStyle::SP_DialogSaveButton},
-    };
-    for (const auto &[action, icon] : files) {
-        action->setIcon(st->standardIcon(icon));
+    for (QAction *action : {m_ui->actionOpen, m_ui->actionImportFolder, m_ui->actionExport})
         m_toolBar->addAction(action);
-    }
     m_ui->actionOpen->setIconText(tr("Open"));
     m_ui->actionImportFolder->setIconText(tr("Import"));
     m_ui->actionExport->setIconText(tr("Export"));
     m_toolBar->addSeparator();
     // Short names on the buttons; the tooltip has the whole text and the keys.
-    const std::tuple<const char *, const char *, QStyle::StandardPixmap> review[] = {
-        {"previous", QT_TR_NOOP("Previous"), QStyle::SP_ArrowLeft},
-        {"accept_next", QT_TR_NOOP("Accept"), QStyle::SP_DialogApplyButton},
-        {"next", QT_TR_NOOP("Next"), QStyle::SP_ArrowRight},
-        {"next_flagged", QT_TR_NOOP("Next flagged"), QStyle::SP_MessageBoxWarning},
-        {"draw_box", QT_TR_NOOP("Draw"), QStyle::SP_FileDialogNewFolder},
-        {"mark_negative", QT_TR_NOOP("Negative"), QStyle::SP_DialogNoButton},
-        {"undo", QT_TR_NOOP("Undo"), QStyle::SP_ArrowBack},
-        {"toggle_labels", QT_TR_NOOP("Labels"), QStyle::SP_TitleBarShadeButton},
-        {"fit", QT_TR_NOOP("Fit"), QStyle::SP_TitleBarMaxButton},
-        {"help", QT_TR_NOOP("Keys"), QStyle::SP_DialogHelpButton},
+    const std::pair<const char *, const char *> review[] = {
+        {"previous", QT_TR_NOOP("Previous")},   {"accept_next", QT_TR_NOOP("Accept")},
+        {"next", QT_TR_NOOP("Next")},           {"next_flagged", QT_TR_NOOP("Next flagged")},
+        {"draw_box", QT_TR_NOOP("Draw")},       {"mark_negative", QT_TR_NOOP("Negative")},
+        {"undo", QT_TR_NOOP("Undo")},           {"toggle_labels", QT_TR_NOOP("Labels")},
+        {"fit", QT_TR_NOOP("Fit")},             {"help", QT_TR_NOOP("Keys")},
     };
-    for (const auto &[name, text, icon] : review) {
+    for (const auto &[name, text] : review) {
         QAction *action = m_actions.value(QString::fromLatin1(name));
         action->setIconText(tr(text));
-        action->setIcon(st->standardIcon(icon));
         m_toolBar->addAction(action);
     }
+    refreshToolBarIcons();
+}
+
+void MainWindow::refreshToolBarIcons()
+{
+    // Only the style's coloured icons: its title-bar glyphs are black on the dark palette too, so
+    // Labels and Fit are text only.
+    QStyle *st = style();
+    const std::pair<QAction *, QStyle::StandardPixmap> icons[] = {
+        {m_ui->actionOpen, QStyle::SP_DialogOpenButton},
+        {m_ui->actionImportFolder, QStyle::SP_DirOpenIcon},
+        {m_ui->actionExport, QStyle::SP_DialogSaveButton},
+        {m_actions.value(QStringLiteral("previous")), QStyle::SP_ArrowLeft},
+        {m_actions.value(QStringLiteral("accept_next")), QStyle::SP_DialogApplyButton},
+        {m_actions.value(QStringLiteral("next")), QStyle::SP_ArrowRight},
+        {m_actions.value(QStringLiteral("next_flagged")), QStyle::SP_MessageBoxWarning},
+        {m_actions.value(QStringLiteral("draw_box")), QStyle::SP_FileDialogNewFolder},
+        {m_actions.value(QStringLiteral("mark_negative")), QStyle::SP_DialogNoButton},
+        {m_actions.value(QStringLiteral("undo")), QStyle::SP_ArrowBack},
+        {m_actions.value(QStringLiteral("help")), QStyle::SP_DialogHelpButton},
+    };
+    for (const auto &[action, icon] : icons)
+        action->setIcon(st->standardIcon(icon, nullptr, this));
 }
 
 void MainWindow::applyShortcuts()

@@ -88,6 +88,7 @@ private:
     void showFilterCounts(const QList<int> &counts);
     void showReviewProgress();
     void buildToolBar();
+    void refreshToolBarIcons();
     void setLabelsShown(bool shown);
     void updateStartPage(); // shown while no project is open
     void placePicker(IdPicker *picker, const QRectF &imageRect);
