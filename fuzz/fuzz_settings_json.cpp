@@ -2,7 +2,7 @@
 // values the CLI and the settings take (ID lists, thresholds): any input, a value or an error,
 // and a value read survives being written and read again.
 #include "detection/framedetector.h"
-#include "detection/markerset.h"
+#include "domain/markerset.h"
 #include "evaluation/sweep.h"
 #include "fuzzcheck.h"
 

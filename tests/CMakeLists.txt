@@ -24,6 +24,7 @@ function(markerlabel_add_test name)
     set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT ${timeout})
 endfunction()
 
+markerlabel_add_test(tst_layering)
 markerlabel_add_test(tst_markerset)
 markerlabel_add_test(tst_naturalsort)
 markerlabel_add_test(tst_imageio)

@@ -1,6 +1,6 @@
 #include "detection/arucoadapter.h"
 #include "detection/codescorer.h"
-#include "detection/markerset.h"
+#include "domain/markerset.h"
 #include "media/blur.h"
 
 #include <QTest>

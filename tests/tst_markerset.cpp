@@ -1,4 +1,4 @@
-#include "detection/markerset.h"
+#include "domain/markerset.h"
 
 #include <QJsonDocument>
 #include <QTest>

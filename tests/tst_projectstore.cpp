@@ -42,6 +42,39 @@ class TestProjectStore : public QObject
 {
     Q_OBJECT
 private slots:
+    // Typed settings: the marker set with its default, the detector configuration as stored.
+    void markerSetAndDetectorSettings()
+    {
+        QTemporaryDir dir;
+        const QString file = dir.filePath("p.mlproj");
+        {
+            ProjectStore store;
+            QVERIFY(store.open(file, ProjectStore::OpenMode::CreateIfMissing, nullptr));
+            QVERIFY(!store.markerSet());
+            QCOMPARE(store.markerSetOrDefault().whitelist(), MarkerSet::preset("rcll")->whitelist());
+            QVERIFY(!store.detectorConfig());
+            QVERIFY(!store.detectorRecord());
+            DetectorConfig config;
+            config.markers = MarkerSet::fromIds("DICT_6X6_250", {1, 2, 3});
+            config.minMarkerSide = 14;
+            config.passes = "default";
+            QVERIFY(store.setMarkerSet(config.markers));
+            QVERIFY(store.setDetectorConfig(config));
+        }
+        ProjectStore store;
+        QVERIFY(store.open(file, ProjectStore::OpenMode::OpenExisting, nullptr));
+        QCOMPARE(store.markerSetOrDefault().whitelist(), (QList<int>{1, 2, 3}));
+        const std::optional<DetectorConfig> config = store.detectorConfig();
+        QVERIFY(config);
+        QCOMPARE(config->minMarkerSide, 14);
+        QCOMPARE(config->passes, QStringLiteral("default"));
+        QCOMPARE(config->markers.dictionary(), QStringLiteral("DICT_6X6_250"));
+        QVERIFY(store.detectorRecord()->value("opencv").toString().startsWith("4.")); // the run's OpenCV
+        // A damaged setting reads as none, not as a half configuration.
+        QVERIFY(store.setSetting("detector", "{not json"));
+        QVERIFY(!store.detectorConfig());
+    }
+
     void createWriteReopen()
     {
         QTemporaryDir dir;

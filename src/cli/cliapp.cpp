@@ -303,13 +303,8 @@ int runAnnotate(const QStringList &args)
         return kUsage;
     }
     if (!markers)
-        markers = store.markerSet();
-    if (!markers)
-        markers = MarkerSet::preset(QStringLiteral("rcll"));
-    DetectorConfig config;
-    if (const std::optional<QString> stored = store.setting(QStringLiteral("detector")))
-        if (auto parsed = DetectorConfig::fromJson(QJsonDocument::fromJson(stored->toUtf8()).object()))
-            config = *parsed;
+        markers = store.markerSetOrDefault();
+    DetectorConfig config = store.detectorConfig().value_or(DetectorConfig());
     config.markers = *markers;
     if (parser.isSet(minSide)) {
         config.minMarkerSide = parser.value(minSide).toInt(&ok);
@@ -321,9 +316,7 @@ int runAnnotate(const QStringList &args)
     std::shared_ptr<const FrameDetector> detector = FrameDetector::create(config, &error);
     if (!detector)
         return usageError(cmd, error);
-    if (!store.setMarkerSet(*markers)
-        || !store.setSetting(QStringLiteral("detector"),
-                             QString::fromUtf8(QJsonDocument(config.toJson()).toJson(QJsonDocument::Compact)))) {
+    if (!store.setMarkerSet(*markers) || !store.setDetectorConfig(config)) {
         printErr(QStringLiteral("markerlabel-cli annotate: cannot write %1: %2").arg(store.filePath(), store.lastError()));
         return kInputsFailed;
     }

@@ -1,6 +1,8 @@
 # markerlabel_core: everything but widgets. Links Qt Core/Gui/Sql/Concurrent and OpenCV.
 qt_add_library(markerlabel_core STATIC
-    project/types.h project/types.cpp
+    domain/types.h domain/types.cpp
+    domain/records.h domain/records.cpp
+    domain/detection.h
     project/projectstore.h project/projectstore.cpp
     project/reportwriter.h project/reportwriter.cpp
     media/imageio.h media/imageio.cpp
@@ -8,7 +10,8 @@ qt_add_library(markerlabel_core STATIC
     media/naturalsort.h media/naturalsort.cpp
     media/duplicatefinder.h media/duplicatefinder.cpp
     detection/arucoadapter.h detection/arucoadapter.cpp
-    detection/markerset.h detection/markerset.cpp
+    domain/markerset.h domain/markerset.cpp
+    detection/detectorconfig.h detection/detectorconfig.cpp
     detection/framedetector.h detection/framedetector.cpp
     detection/markersnap.h detection/markersnap.cpp
     detection/deblur.h detection/deblur.cpp

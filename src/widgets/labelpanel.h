@@ -1,7 +1,7 @@
 #pragma once
 
-#include "detection/markerset.h"
-#include "project/types.h"
+#include "domain/markerset.h"
+#include "domain/types.h"
 
 #include <QWidget>
 

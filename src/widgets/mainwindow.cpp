@@ -68,11 +68,8 @@ Corners cornersOf(const QRectF &box)
 // The project's own detector settings; the person's defaults for a project not annotated yet.
 DetectorConfig detectorConfigOf(const ProjectStore &store)
 {
-    DetectorConfig config = AppSettings::detectorDefaults();
-    if (const std::optional<QString> stored = store.setting(QStringLiteral("detector")))
-        if (auto parsed = DetectorConfig::fromJson(QJsonDocument::fromJson(stored->toUtf8()).object()))
-            config = *parsed;
-    config.markers = store.markerSet().value_or(*MarkerSet::preset(QStringLiteral("rcll")));
+    DetectorConfig config = store.detectorConfig().value_or(AppSettings::detectorDefaults());
+    config.markers = store.markerSetOrDefault();
     return config;
 }
 } // namespace
@@ -616,9 +613,7 @@ void MainWindow::annotatePending()
         return;
     }
     // Recorded like the CLI does, so the report shows it and later runs use the same settings.
-    if (!m_store.setting(QStringLiteral("detector"))
-        && !m_store.setSetting(QStringLiteral("detector"),
-                               QString::fromUtf8(QJsonDocument(detector->config().toJson()).toJson(QJsonDocument::Compact))))
+    if (!m_store.detectorRecord() && !m_store.setDetectorConfig(detector->config()))
         showMessage(tr("Cannot write %1: %2").arg(m_store.filePath(), m_store.lastError()), true);
     m_annotate = std::make_unique<AnnotateJob>(&m_store, detector, m_store.framesToAnnotate(false),
                                                QThread::idealThreadCount());

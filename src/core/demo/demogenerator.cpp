@@ -1,7 +1,7 @@
 #include "demo/demogenerator.h"
 
 #include "detection/arucoadapter.h"
-#include "detection/markerset.h"
+#include "domain/markerset.h"
 #include "media/blur.h"
 
 #include <QDir>

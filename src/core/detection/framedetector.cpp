@@ -153,30 +153,6 @@ QList<int> allMarkerIds(const QString &dictionary)
     return ids;
 }
 
-QJsonObject DetectorConfig::toJson() const
-{
-    return QJsonObject{{"markers", markers.toJson()},
-                       {"min_marker_side", minMarkerSide},
-                       {"low_sharpness", lowSharpness},
-                       {"border_margin", borderMargin},
-                       {"passes", passes},
-                       {"opencv", aruco::openCvVersion()}};
-}
-
-std::optional<DetectorConfig> DetectorConfig::fromJson(const QJsonObject &json, QString *error)
-{
-    DetectorConfig c;
-    const std::optional<MarkerSet> markers = MarkerSet::fromJson(json.value(QLatin1String("markers")).toObject(), error);
-    if (!markers)
-        return std::nullopt;
-    c.markers = *markers;
-    c.minMarkerSide = json.value(QLatin1String("min_marker_side")).toInt(c.minMarkerSide);
-    c.lowSharpness = json.value(QLatin1String("low_sharpness")).toDouble(c.lowSharpness);
-    c.borderMargin = json.value(QLatin1String("border_margin")).toInt(c.borderMargin);
-    c.passes = json.value(QLatin1String("passes")).toString(c.passes);
-    return c;
-}
-
 namespace {
 // Wider adaptive-threshold windows and a looser polygon fit find the blurred squares the defaults
 // miss; the bit reading (and so the error correction) stays OpenCV's default.

@@ -19,14 +19,6 @@ MatchCounts &MatchCounts::operator+=(const MatchCounts &o)
     return *this;
 }
 
-double iou(const QRectF &a, const QRectF &b)
-{
-    const QRectF i = a.intersected(b);
-    const double inter = i.isValid() ? i.width() * i.height() : 0.0;
-    const double uni = a.width() * a.height() + b.width() * b.height() - inter;
-    return uni > 0 ? inter / uni : 0.0;
-}
-
 namespace {
 // The bytes of a detection, to find exact duplicates in one pass.
 QByteArray keyOf(const Detection &d)

@@ -1,18 +1,12 @@
 #pragma once
 
+#include "domain/detection.h"
+#include "domain/types.h"
+
 #include <QList>
 #include <QRectF>
 
 namespace markerlabel {
-
-// One detection of a method on a frame: marker ID, axis-aligned box in image pixels, confidence
-// (1 for OpenCV, which gives none).
-struct Detection {
-    int markerId = 0;
-    QRectF box;
-    double confidence = 1.0;
-    friend bool operator==(const Detection &, const Detection &) = default;
-};
 
 struct GroundTruthMarker {
     int markerId = 0;
@@ -34,8 +28,6 @@ struct MatchCounts {
     double misidentificationRate() const { return detections ? double(wrongId + falseDetections) / detections : 0.0; }
     friend bool operator==(const MatchCounts &, const MatchCounts &) = default;
 };
-
-double iou(const QRectF &a, const QRectF &b);
 
 // The matching rule (../shared/CONTEXT.md): detections at or above `threshold`, in order of
 // falling confidence, each take the still-unmatched ground-truth marker with the highest

@@ -152,7 +152,7 @@ bool SweepRunner::run(ProjectStore *store, const SweepRequest &request, SweepRes
     };
     if (request.model.isEmpty() == request.predictionsDir.isEmpty())
         return fail(QStringLiteral("give either a model or a predictions folder"));
-    const MarkerSet markers = store->markerSet().value_or(*MarkerSet::preset(QStringLiteral("rcll")));
+    const MarkerSet markers = store->markerSetOrDefault();
 
     // The frames and their ground truth.
     QSet<QString> exportTest;

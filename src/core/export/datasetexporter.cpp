@@ -64,7 +64,7 @@ ExportPlan DatasetExporter::plan() const
 {
     ExportPlan plan;
     plan.projectFile = m_store->filePath();
-    plan.markers = m_store->markerSet().value_or(*MarkerSet::preset(QStringLiteral("rcll")));
+    plan.markers = m_store->markerSetOrDefault();
     const QHash<qint64, QList<Label>> allLabels = m_store->labelsByFrame();
     QList<ExportItem> labelled, backgrounds;
     const QList<Frame> frames = m_store->frames();

@@ -1,6 +1,6 @@
 #pragma once
 
-#include "project/types.h"
+#include "domain/types.h"
 
 #include <QMap>
 #include <QSize>

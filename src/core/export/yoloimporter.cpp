@@ -211,7 +211,7 @@ bool YoloImporter::import(ProjectStore *store, const QString &datasetDir, YoloIm
         return fail(QStringLiteral("%1 names no split (train, val or test) and has no images/train, images/val or images/test")
                         .arg(datasetDir));
 
-    const MarkerSet markers = store->markerSet().value_or(*MarkerSet::preset(QStringLiteral("rcll")));
+    const MarkerSet markers = store->markerSetOrDefault();
     QHash<int, MarkerClass> classes; // dataset class index -> project class
     for (auto it = yaml.names.cbegin(); it != yaml.names.cend(); ++it) {
         bool isNumber = false;

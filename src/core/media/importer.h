@@ -1,6 +1,6 @@
 #pragma once
 
-#include "project/projectstore.h"
+#include "domain/records.h"
 
 #include <QFileInfo>
 #include <QHash>

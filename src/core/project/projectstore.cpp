@@ -101,9 +101,6 @@ const QStringList migrations[] = {
 };
 static_assert(std::size(migrations) == ProjectStore::kSchemaVersion);
 
-const char *const filterKeywords[] = {"all",      "needs_review", "unreviewed", "has_suggestions", "accepted",
-                                      "manual",   "negatives",    "excluded",   "hard_examples"};
-static_assert(std::size(filterKeywords) == kFrameFilterCount);
 
 QString filterCondition(FrameFilter filter)
 {
@@ -596,6 +593,30 @@ std::optional<MarkerSet> ProjectStore::markerSet() const
     return MarkerSet::fromJson(QJsonDocument::fromJson(text->toUtf8()).object());
 }
 
+MarkerSet ProjectStore::markerSetOrDefault() const
+{
+    return markerSet().value_or(*MarkerSet::preset(QStringLiteral("rcll")));
+}
+
+std::optional<QJsonObject> ProjectStore::detectorRecord() const
+{
+    const std::optional<QString> text = setting(QStringLiteral("detector"));
+    if (!text)
+        return std::nullopt;
+    return QJsonDocument::fromJson(text->toUtf8()).object();
+}
+
+std::optional<DetectorConfig> ProjectStore::detectorConfig() const
+{
+    const std::optional<QJsonObject> record = detectorRecord();
+    return record ? DetectorConfig::fromJson(*record) : std::nullopt;
+}
+
+bool ProjectStore::setDetectorConfig(const DetectorConfig &config)
+{
+    return setSetting(QStringLiteral("detector"), QString::fromUtf8(QJsonDocument(config.toJson()).toJson(QJsonDocument::Compact)));
+}
+
 bool ProjectStore::setMarkerSet(const MarkerSet &markers)
 {
     return setSetting(QStringLiteral("marker_set"),
@@ -785,8 +806,6 @@ bool ProjectStore::setSequences(const QList<SequenceAssignment> &assignments)
         return true;
     });
 }
-
-QString keyword(FrameFilter filter) { return QString::fromLatin1(filterKeywords[int(filter)]); }
 
 QList<qint64> ProjectStore::frameIds(FrameFilter filter, FrameSort sort) const
 {

@@ -1,11 +1,14 @@
 #pragma once
 
-#include "detection/markerset.h"
-#include "evaluation/matching.h"
+#include "detection/detectorconfig.h"
+#include "domain/detection.h"
+#include "domain/markerset.h"
+#include "domain/records.h"
+#include "domain/types.h"
 #include "files/filelock.h"
-#include "project/types.h"
 
 #include <QDir>
+#include <QJsonObject>
 #include <QHash>
 #include <QSet>
 #include <QSqlDatabase>
@@ -16,78 +19,6 @@
 #include <optional>
 
 namespace markerlabel {
-
-// A frame to add to a project, as found by the importer.
-struct NewFrame {
-    QString absolutePath;
-    QString displayName; // relative to the input root
-    QString groupKey;    // frames that may form a sequence share it (a video, a numbered series)
-    qint64 groupOrder = -1;
-};
-
-// What auto-annotation found on one frame; written in one transaction.
-struct FrameDetection {
-    qint64 frameId = 0;
-    bool ok = false;
-    QString error;
-    int width = 0;
-    int height = 0;
-    double sharpness = -1;
-    QByteArray signature; // tiny grey thumbnail, to tell continuous frames from unrelated ones
-    QList<Label> labels;
-    QList<IgnoredMarker> ignored;
-    int rejectedCandidates = 0;
-    QStringList flags;
-};
-
-struct SequenceAssignment {
-    qint64 frameId = 0;
-    qint64 sequenceId = 0; // 0: none
-    int index = -1;
-};
-
-struct FrameSignature {
-    qint64 frameId = 0;
-    QString groupKey;
-    qint64 groupOrder = -1;
-    QByteArray signature;
-};
-
-// Which frames a review list shows. Counts for each come from ProjectStore::filterCounts().
-enum class FrameFilter {
-    All,
-    NeedsReview,    // flagged and not yet reviewed
-    Unreviewed,
-    HasSuggestions,
-    Accepted,       // reviewed
-    Manual,         // has a label drawn by a person
-    Negatives,
-    Excluded,
-    HardExamples,   // flagged for review at any time, or blurred, and not excluded; best sorted by sharpness
-};
-inline constexpr int kFrameFilterCount = 9;
-QString keyword(FrameFilter filter);
-
-enum class FrameSort { ImportOrder, Name, Sequence, Sharpness };
-
-// What ProjectStore::mergeFrom() took over from another project.
-struct MergeSummary {
-    int frames = 0;
-    int labels = 0;
-    int duplicates = 0; // frames whose image was already in this project: left as they were
-    QString shard;      // the part's "i/n" from annotate --shard, empty if it was no shard
-};
-
-struct ProjectCounts {
-    int frames = 0;
-    int pending = 0;
-    int done = 0;
-    int failed = 0;
-    int labels = 0;
-    int ignoredMarkers = 0;
-    int needsReview = 0;
-    int sequences = 0;
-};
 
 // The project: one SQLite file (WAL) through Qt Sql, image paths relative to it.
 // Every mutating call is one transaction, so a process killed at any moment leaves every
@@ -125,7 +56,13 @@ public:
     std::optional<QString> setting(const QString &key) const;
     bool setSetting(const QString &key, const QString &value);
     std::optional<MarkerSet> markerSet() const;
+    MarkerSet markerSetOrDefault() const; // the RCLL set for a project that names none
     bool setMarkerSet(const MarkerSet &markers);
+    // The detector settings the project was annotated with (the "detector" setting), as the
+    // record it stores (with the OpenCV version) and parsed; nullopt before the first annotation.
+    std::optional<QJsonObject> detectorRecord() const;
+    std::optional<DetectorConfig> detectorConfig() const;
+    bool setDetectorConfig(const DetectorConfig &config);
 
     // Frames. addFrames skips paths already in the project and returns how many it added.
     int addFrames(const QList<NewFrame> &frames, QString *error = nullptr);

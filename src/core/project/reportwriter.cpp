@@ -90,8 +90,8 @@ QJsonObject ReportWriter::build(const ProjectStore &store, const QList<ReportPro
                         {"labels_by_id", byId},
                         {"flags", byFlag}};
     QJsonObject report{{"images", images}, {"errors", errors}, {"summary", summary}};
-    if (const std::optional<QString> detector = store.setting(QStringLiteral("detector")))
-        report.insert(QStringLiteral("detector"), QJsonDocument::fromJson(detector->toUtf8()).object());
+    if (const std::optional<QJsonObject> detector = store.detectorRecord())
+        report.insert(QStringLiteral("detector"), *detector);
     return report;
 }
 

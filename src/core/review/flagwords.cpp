@@ -1,6 +1,6 @@
 #include "review/flagwords.h"
 
-#include "project/types.h"
+#include "domain/types.h"
 
 #include <QCoreApplication>
 

@@ -1,6 +1,5 @@
 #include "review/neighboursuggester.h"
 
-#include "evaluation/matching.h"
 #include "media/patchtracker.h"
 
 #include <QMap>

@@ -1,6 +1,6 @@
 #pragma once
 
-#include "detection/markerset.h"
+#include "domain/markerset.h"
 
 #include <QDialog>
 

@@ -1,4 +1,4 @@
-#include "project/types.h"
+#include "domain/types.h"
 
 #include <algorithm>
 
@@ -40,6 +40,14 @@ std::optional<ReviewState> reviewStateFromString(const QString &text)
 std::optional<DetectState> detectStateFromString(const QString &text)
 {
     return lookup<DetectState>(detectNames, text);
+}
+
+double iou(const QRectF &a, const QRectF &b)
+{
+    const QRectF i = a.intersected(b);
+    const double inter = i.isValid() ? i.width() * i.height() : 0.0;
+    const double uni = a.width() * a.height() + b.width() * b.height() - inter;
+    return uni > 0 ? inter / uni : 0.0;
 }
 
 QRectF boundingBox(const Corners &corners)

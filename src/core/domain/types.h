@@ -33,6 +33,7 @@ std::optional<DetectState> detectStateFromString(const QString &text);
 using Corners = std::array<QPointF, 4>; // OpenCV order: TL, TR, BR, BL of the printed marker
 
 QRectF boundingBox(const Corners &corners);
+double iou(const QRectF &a, const QRectF &b); // intersection over union, 0 for empty boxes
 
 struct Label {
     qint64 id = 0; // 0 until stored
