@@ -1,0 +1,105 @@
+#include "clicommon.h"
+
+#include <QFile>
+
+#include <cstdio>
+
+namespace markerlabel::cli {
+
+std::atomic<bool> interrupted{false};
+QString *helpCapture = nullptr;
+
+void printErr(const QString &text) { std::fprintf(stderr, "%s\n", qPrintable(text)); }
+void printOut(const QString &text) { std::fprintf(stdout, "%s\n", qPrintable(text)); }
+
+int usageError(const QString &command, const QString &message)
+{
+    printErr(QStringLiteral("markerlabel-cli %1: %2").arg(command, message));
+    printErr(QStringLiteral("Try 'markerlabel-cli %1 --help'.").arg(command));
+    return kUsage;
+}
+
+// Parses `args` (starting with the subcommand). Returns -1 to go on, or an exit code.
+int parse(QCommandLineParser &parser, const QString &command, const QString &description, const QStringList &args)
+{
+    parser.setApplicationDescription(description);
+    const QCommandLineOption help(QStringList{QStringLiteral("h"), QStringLiteral("help")},
+                                  QStringLiteral("Show this help."));
+    parser.addOption(help);
+    QStringList withProgram = args;
+    withProgram[0] = QStringLiteral("markerlabel-cli %1").arg(command);
+    if (!parser.parse(withProgram))
+        return usageError(command, parser.errorText());
+    if (parser.isSet(help)) {
+        // Qt names the program by argv[0]; the usage line should name the command.
+        QString text = parser.helpText();
+        const qsizetype firstLineEnd = text.indexOf(u'\n');
+        const QString firstLine = text.left(firstLineEnd);
+        const qsizetype options = firstLine.indexOf(QLatin1String(" [options]"));
+        if (firstLine.startsWith(QLatin1String("Usage: ")) && options > 0)
+            text.replace(0, options, QStringLiteral("Usage: markerlabel-cli %1").arg(command));
+        if (helpCapture)
+            *helpCapture = text;
+        else
+            printOut(text.trimmed());
+        return kOk;
+    }
+    return -1;
+}
+
+// What a command must never write over: the project, its inputs, its frames.
+ProtectedFiles protectedFilesOf(const ProjectStore &store, const QStringList &inputs)
+{
+    ProtectedFiles files{store.filePath(), inputs, {}};
+    for (const Frame &f : store.frames())
+        files.frames << store.absolutePath(f.path);
+    return files;
+}
+
+// A project this command created and then put nothing into is removed again: a failed command
+// must not leave an empty project behind that looks like a result.
+void discardIfEmptyAndNew(ProjectStore &store, bool existedBefore)
+{
+    if (existedBefore || !store.isOpen() || store.frameCount() > 0)
+        return;
+    const QString file = store.filePath();
+    store.close();
+    for (const char *suffix : {"", "-wal", "-shm", "-journal"})
+        QFile::remove(file + QLatin1String(suffix));
+}
+
+// Commands that only read take no write lock (the window may have the project open) and work in a
+// read-only folder; a project of an older schema is opened for writing once to migrate it. A
+// damaged file is refused as for writers.
+bool openForReading(ProjectStore &store, const QString &file, QString *error)
+{
+    if (!store.open(file, ProjectStore::OpenMode::ReadOnly, error)) {
+        if (!error->contains(QLatin1String("schema version")))
+            return false;
+        if (!store.open(file, ProjectStore::OpenMode::OpenExisting, error))
+            return false;
+    }
+    QString problem;
+    if (!store.quickCheck(&problem)) {
+        *error = QStringLiteral("project %1 is damaged (SQLite reports: %2); it was not changed. Restore a backup, or "
+                                "recover what is readable with: sqlite3 %1 .recover")
+                     .arg(store.filePath(), problem);
+        store.close();
+        return false;
+    }
+    return true;
+}
+
+void printSummary(const ProjectStore &store)
+{
+    const ProjectCounts c = store.counts();
+    printOut(QStringLiteral("project:       %1").arg(store.filePath()));
+    printOut(QStringLiteral("frames:        %1 (%2 annotated, %3 failed, %4 pending)")
+                 .arg(c.frames).arg(c.done).arg(c.failed).arg(c.pending));
+    printOut(QStringLiteral("labels:        %1").arg(c.labels));
+    printOut(QStringLiteral("ignored:       %1 markers outside the whitelist").arg(c.ignoredMarkers));
+    printOut(QStringLiteral("needs review:  %1 frames").arg(c.needsReview));
+    printOut(QStringLiteral("sequences:     %1").arg(c.sequences));
+}
+
+} // namespace markerlabel::cli
