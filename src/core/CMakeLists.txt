@@ -4,6 +4,8 @@ qt_add_library(markerlabel_core STATIC
     domain/records.h domain/records.cpp
     domain/detection.h
     project/projectstore.h project/projectstore.cpp
+    project/storesql.h project/storesql.cpp project/storeschema.cpp project/storeframes.cpp
+    project/storelabels.cpp project/storepredictions.cpp project/storemerge.cpp
     project/reportwriter.h project/reportwriter.cpp
     media/imageio.h media/imageio.cpp
     media/importer.h media/importer.cpp

@@ -1,0 +1,154 @@
+#include "project/storesql.h"
+
+#include <QFile>
+#include <QVariant>
+
+namespace markerlabel::storesql {
+
+QAtomicInteger<quint64> connectionCounter;
+
+QString filterCondition(FrameFilter filter)
+{
+    const QString flagged = QStringLiteral("instr(',' || f.flags || ',', ',needs_review,') > 0");
+    switch (filter) {
+    case FrameFilter::All:
+        return QStringLiteral("1");
+    case FrameFilter::NeedsReview:
+        return flagged + QStringLiteral(" AND f.review_state = 'unreviewed'");
+    case FrameFilter::Unreviewed:
+        return QStringLiteral("f.review_state = 'unreviewed'");
+    case FrameFilter::HasSuggestions:
+        return QStringLiteral("f.id IN (SELECT frame_id FROM labels WHERE status = 'suggested')");
+    case FrameFilter::Accepted:
+        return QStringLiteral("f.review_state = 'reviewed'");
+    case FrameFilter::Manual:
+        return QStringLiteral("f.id IN (SELECT frame_id FROM labels WHERE source = 'manual')");
+    case FrameFilter::Negatives:
+        return QStringLiteral("f.review_state = 'negative'");
+    case FrameFilter::Excluded:
+        return QStringLiteral("f.review_state = 'excluded'");
+    case FrameFilter::HardExamples: // failures and blurred frames, labelled or not
+        return QStringLiteral("(") + flagged + QStringLiteral(" OR instr(',' || f.flags || ',', ',blurred,') > 0)"
+                                                             " AND f.review_state <> 'excluded'");
+    }
+    return QStringLiteral("1");
+}
+
+QString sortClause(FrameSort sort)
+{
+    switch (sort) {
+    case FrameSort::ImportOrder:
+        return QStringLiteral("f.id");
+    case FrameSort::Name:
+        return QStringLiteral("f.display_name, f.id");
+    case FrameSort::Sequence:
+        return QStringLiteral("f.sequence_id = 0, f.sequence_id, f.sequence_index, f.id");
+    case FrameSort::Sharpness:
+        return QStringLiteral("f.sharpness, f.id");
+    }
+    return QStringLiteral("f.id");
+}
+
+QString frameColumns()
+{
+    return QStringLiteral("f.id, f.path, f.display_name, f.width, f.height, f.sharpness, f.sequence_id,"
+                          " f.sequence_index, f.review_state, f.detect_state, f.flags, f.error, f.split");
+}
+
+Frame frameFromQuery(const QSqlQuery &q)
+{
+    Frame f;
+    f.id = q.value(0).toLongLong();
+    f.path = q.value(1).toString();
+    f.displayName = q.value(2).toString();
+    f.width = q.value(3).toInt();
+    f.height = q.value(4).toInt();
+    f.sharpness = q.value(5).toDouble();
+    f.sequenceId = q.value(6).toLongLong();
+    f.sequenceIndex = q.value(7).toInt();
+    f.reviewState = reviewStateFromString(q.value(8).toString()).value_or(ReviewState::Unreviewed);
+    f.detectState = detectStateFromString(q.value(9).toString()).value_or(DetectState::Pending);
+    f.flags = q.value(10).toString().split(u',', Qt::SkipEmptyParts);
+    f.error = q.value(11).toString();
+    f.split = q.value(12).toString();
+    return f;
+}
+
+void bindCorners(QSqlQuery &q, const Corners &c)
+{
+    for (const QPointF &p : c) {
+        q.addBindValue(p.x());
+        q.addBindValue(p.y());
+    }
+}
+
+Corners cornersFromQuery(const QSqlQuery &q, int first)
+{
+    Corners c;
+    for (int i = 0; i < 4; ++i)
+        c[i] = QPointF(q.value(first + 2 * i).toDouble(), q.value(first + 2 * i + 1).toDouble());
+    return c;
+}
+
+QString notNull(const QString &text) { return text.isNull() ? QStringLiteral("") : text; }
+
+const QString insertLabelSql = QStringLiteral(
+    "INSERT INTO labels(frame_id, marker_id, class_index, x1, y1, x2, y2, x3, y3, x4, y4,"
+    " box_x, box_y, box_w, box_h, source, status, pass) VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+
+void bindLabel(QSqlQuery &q, qint64 frameId, const Label &l)
+{
+    q.addBindValue(frameId);
+    q.addBindValue(l.markerId);
+    q.addBindValue(l.classIndex);
+    bindCorners(q, l.corners);
+    const QRectF box = boundingBox(l.corners);
+    q.addBindValue(box.x());
+    q.addBindValue(box.y());
+    q.addBindValue(box.width());
+    q.addBindValue(box.height());
+    q.addBindValue(keyword(l.source));
+    q.addBindValue(keyword(l.status));
+    q.addBindValue(notNull(l.pass));
+}
+
+bool looksLikeSqlite(const QString &path, QString *error)
+{
+    QFile file(path);
+    if (!file.open(QIODevice::ReadOnly)) {
+        *error = QStringLiteral("cannot read project %1: %2").arg(path, file.errorString());
+        return false;
+    }
+    const QByteArray head = file.read(16);
+    if (head.isEmpty())
+        return true; // an empty file is a project not yet written
+    if (head != QByteArray("SQLite format 3\0", 16)) {
+        *error = QStringLiteral("%1 is not a MarkerLabel project (not an SQLite file); left unchanged")
+                     .arg(path);
+        return false;
+    }
+    return true;
+}
+
+Label labelFromQuery(const QSqlQuery &q)
+{
+    Label l;
+    l.id = q.value(0).toLongLong();
+    l.frameId = q.value(1).toLongLong();
+    l.markerId = q.value(2).toInt();
+    l.classIndex = q.value(3).toInt();
+    l.corners = cornersFromQuery(q, 4);
+    l.box = QRectF(q.value(12).toDouble(), q.value(13).toDouble(), q.value(14).toDouble(), q.value(15).toDouble());
+    l.source = labelSourceFromString(q.value(16).toString()).value_or(LabelSource::Aruco);
+    l.status = labelStatusFromString(q.value(17).toString()).value_or(LabelStatus::Auto);
+    l.pass = q.value(18).toString();
+    l.createdAt = q.value(19).toString();
+    l.updatedAt = q.value(20).toString();
+    return l;
+}
+
+const QString labelColumns = QStringLiteral(
+    "id, frame_id, marker_id, class_index, x1, y1, x2, y2, x3, y3, x4, y4,"
+    " box_x, box_y, box_w, box_h, source, status, pass, created_at, updated_at");
+
+} // namespace markerlabel::storesql

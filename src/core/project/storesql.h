@@ -1,0 +1,30 @@
+#pragma once
+
+// SQL pieces the store's files share (internal to src/core/project): the filter and sort
+// clauses, frame columns, and how label rows are bound and read.
+
+#include "project/projectstore.h"
+
+#include <QAtomicInteger>
+#include <QSqlQuery>
+
+namespace markerlabel::storesql {
+
+extern QAtomicInteger<quint64> connectionCounter; // names of Qt Sql connections, unique per process
+
+QString filterCondition(FrameFilter filter);
+QString sortClause(FrameSort sort);
+QString frameColumns();
+Frame frameFromQuery(const QSqlQuery &q);
+void bindCorners(QSqlQuery &q, const Corners &c);
+Corners cornersFromQuery(const QSqlQuery &q, int first);
+// Qt binds a null QString as SQL NULL; the schema wants '' for "none".
+QString notNull(const QString &text);
+// The one INSERT for label rows written by detection, import and suggestions.
+extern const QString insertLabelSql;
+void bindLabel(QSqlQuery &q, qint64 frameId, const Label &l);
+extern const QString labelColumns; // what labelFromQuery reads, in its order
+Label labelFromQuery(const QSqlQuery &q);
+bool looksLikeSqlite(const QString &path, QString *error);
+
+} // namespace markerlabel::storesql
