@@ -224,6 +224,7 @@ void ExportDialog::schedulePreview()
         m_writtenTo.clear();
         m_openFolder->hide();
         m_export->show();
+        m_export->setDefault(true); // Enter exports again, not closes
         m_cancel->setText(tr("Cancel"));
     }
     m_export->setEnabled(false); // until the preview (and its empty-split check) matches the options
