@@ -1,5 +1,7 @@
 #include "testsupport.h"
 
+#include <QSignalSpy>
+
 #include "detection/arucoadapter.h"
 
 #include <QCryptographicHash>
@@ -186,6 +188,13 @@ cv::Mat imageWithMarker(int id, int side, int x, int y, int w, int h)
     image(paper).setTo(255);
     aruco::renderMarker(dict, id, side).copyTo(image(cv::Rect(x, y, side, side)));
     return image;
+}
+
+bool runToEnd(Job &job, int timeoutMs)
+{
+    QSignalSpy finished(&job, &Job::finished);
+    job.start();
+    return finished.size() > 0 || finished.wait(timeoutMs);
 }
 
 bool runningAsRoot() { return ::geteuid() == 0; }

@@ -3,6 +3,7 @@
 // Test fixtures: demo data, bad image files, small helpers. Never used by the product.
 
 #include "demo/demogenerator.h"
+#include "jobs/job.h"
 
 #include <QMap>
 #include <QString>
@@ -32,6 +33,8 @@ QByteArray pngHeaderClaiming(quint32 width, quint32 height);
 // Renders DICT_ARUCO_ORIGINAL marker `id`, `side` px, on white, in a (w x h) grey image at (x, y).
 cv::Mat imageWithMarker(int id, int side, int x, int y, int w = 640, int h = 480);
 bool runningAsRoot();
+// Starts `job` and waits (handling events) until it has finished; false on timeout.
+bool runToEnd(markerlabel::Job &job, int timeoutMs = 120000);
 
 // One run of the built markerlabel-cli: exit code (-1 crashed, -2 timed out and killed), output.
 struct CliRun {

@@ -1,6 +1,6 @@
 #include "evaluation/sweep.h"
 #include "evaluation/sweepplot.h"
-#include "evaluation/sweeprunner.h"
+#include "jobs/sweepjob.h"
 #include "export/datasetexporter.h"
 #include "exportfixture.h"
 
@@ -153,6 +153,22 @@ private slots:
         }
     }
 
+private:
+    static bool runSweep(ProjectStore &store, const SweepRequest &request, SweepResult *result, QStringList *problems,
+                         QString *error)
+    {
+        SweepJob job(&store, request);
+        if (!test::runToEnd(job)) {
+            *error = QStringLiteral("the sweep did not finish");
+            return false;
+        }
+        *result = job.result();
+        *problems = job.problems();
+        *error = job.errorString();
+        return !job.hasFailed();
+    }
+
+private slots:
     // The whole path on a project: reviewed ground truth, a predictions folder made from it, the
     // tiny ONNX model, and the cache.
     void runnerOnAProject()
@@ -172,7 +188,7 @@ private slots:
         request.predictionsDir = dir.filePath("preds");
         SweepResult result;
         QStringList problems;
-        QVERIFY2(SweepRunner::run(&store, request, &result, &problems, &error), qPrintable(error));
+        QVERIFY2(runSweep(store, request, &result, &problems, &error), qPrintable(error));
         QVERIFY(problems.isEmpty());
         const SweepRow &at05 = result.rows[2];
         QCOMPARE(at05.counts.groundTruth, truthMarkers);
@@ -182,7 +198,7 @@ private slots:
 
         request.predictionsDir.clear();
         request.model = QStringLiteral(MARKERLABEL_TEST_DATA "/onnx/tiny_yolo.onnx");
-        QVERIFY2(SweepRunner::run(&store, request, &result, &problems, &error), qPrintable(error));
+        QVERIFY2(runSweep(store, request, &result, &problems, &error), qPrintable(error));
         QCOMPARE(result.rows.size(), 8); // 6 thresholds, plain and robust OpenCV
         QCOMPARE(result.rows[7].method, QStringLiteral("opencv_robust"));
         // Inference ran once per frame and is cached: a second sweep reads the cache.
@@ -192,7 +208,7 @@ private slots:
         }());
         QCOMPARE(int(store.framesWithPredictions(cached).size()), result.frames);
         request.frames = SweepFrames::Reviewed;
-        QVERIFY(SweepRunner::run(&store, request, &result, &problems, &error));
+        QVERIFY(runSweep(store, request, &result, &problems, &error));
         QVERIFY(result.frames > 0);
     }
 };

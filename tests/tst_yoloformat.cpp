@@ -51,6 +51,67 @@ private slots:
                  QStringLiteral("0 0.250000 0.150000 0.500000 0.300000"));
     }
 
+    // Prediction lines (`yolo predict save_conf=True`): one reader with the label lines, the
+    // confidence last, boxes allowed past the border, pose keypoints with a confidence.
+    void predictionLines_data()
+    {
+        QTest::addColumn<QString>("line");
+        QTest::addColumn<double>("confidence");
+        QTest::addColumn<QRectF>("box"); // in a 100×100 image
+        QTest::newRow("detect") << "2 0.5 0.5 0.2 0.4 0.87" << 0.87 << QRectF(40, 30, 20, 40);
+        QTest::newRow("past the border") << "0 0.98 0.5 0.1 0.2 0.5" << 0.5 << QRectF(93, 40, 10, 20);
+        QTest::newRow("obb") << "1 0.1 0.1 0.3 0.1 0.3 0.2 0.1 0.2 0.4" << 0.4 << QRectF(10, 10, 20, 10);
+        QTest::newRow("pose") << "3 0.5 0.5 0.2 0.2 0.4 0.4 0.9 0.6 0.4 0.8 0.6 0.6 0.95 0.4 0.6 0.3 0.71" << 0.71
+                              << QRectF(40, 40, 20, 20);
+    }
+    void predictionLines()
+    {
+        QFETCH(QString, line);
+        QFETCH(double, confidence);
+        QFETCH(QRectF, box);
+        QString error;
+        const auto parsed = YoloFormatIo::parseLine(line, QSize(100, 100), &error, nullptr, YoloLine::Prediction);
+        QVERIFY2(parsed, qPrintable(error));
+        QCOMPARE(parsed->confidence, confidence);
+        const QRectF got = boundingBox(parsed->corners);
+        QVERIFY2(std::abs(got.x() - box.x()) < 1e-6 && std::abs(got.width() - box.width()) < 1e-6
+                     && std::abs(got.y() - box.y()) < 1e-6 && std::abs(got.height() - box.height()) < 1e-6,
+                 qPrintable(QStringLiteral("%1 %2 %3 %4").arg(got.x()).arg(got.y()).arg(got.width()).arg(got.height())));
+        // The same text is no label line: it has one column too many.
+        QVERIFY(!YoloFormatIo::parseLine(line, QSize(100, 100), &error));
+        QVERIFY2(error.contains("columns"), qPrintable(error));
+    }
+
+    void badPredictionLines_data()
+    {
+        QTest::addColumn<QString>("line");
+        QTest::addColumn<QString>("messagePart");
+        QTest::newRow("label line") << "0 0.5 0.5 0.1 0.1" << "5 columns";
+        QTest::newRow("confidence") << "0 0.5 0.5 0.1 0.1 -0.1" << "confidence";
+        QTest::newRow("pixels") << "0 50 50 10 10 0.9" << "normalised";
+        QTest::newRow("keypoint confidence") << "3 0.5 0.5 0.2 0.2 0.4 0.4 2 0.6 0.4 2 0.6 0.6 2 0.4 0.6 2 0.7"
+                                             << "keypoint confidence";
+    }
+    void badPredictionLines()
+    {
+        QFETCH(QString, line);
+        QFETCH(QString, messagePart);
+        QString error;
+        QVERIFY(!YoloFormatIo::parseLine(line, QSize(100, 100), &error, nullptr, YoloLine::Prediction));
+        QVERIFY2(error.contains(messagePart), qPrintable(error));
+    }
+
+    // Enum words are defined once (keywordTable next to the enum) and read both ways.
+    void keywordsRoundTrip()
+    {
+        for (YoloFormat f : {YoloFormat::Detect, YoloFormat::Obb, YoloFormat::Pose})
+            QCOMPARE(fromKeyword<YoloFormat>(keywordOf(f)), f);
+        QCOMPARE(keyword(YoloFormat::Obb), QStringLiteral("obb"));
+        QCOMPARE(yoloFormatFromString("pose"), YoloFormat::Pose);
+        QVERIFY(!fromKeyword<YoloFormat>("Detect")); // exact words only
+        QCOMPARE(keywordList<YoloFormat>(), QStringLiteral("detect, obb or pose"));
+    }
+
     void badLines_data()
     {
         QTest::addColumn<QString>("line");

@@ -1,8 +1,13 @@
 #include "clicommon.h"
 
+#include "progressprinter.h"
+
+#include <QEventLoop>
 #include <QFile>
+#include <QTimer>
 
 #include <cstdio>
+#include <memory>
 
 namespace markerlabel::cli {
 
@@ -100,6 +105,27 @@ void printSummary(const ProjectStore &store)
     printOut(QStringLiteral("ignored:       %1 markers outside the whitelist").arg(c.ignoredMarkers));
     printOut(QStringLiteral("needs review:  %1 frames").arg(c.needsReview));
     printOut(QStringLiteral("sequences:     %1").arg(c.sequences));
+}
+
+void runJob(Job &job, const QString &label)
+{
+    auto progress = std::make_unique<ProgressPrinter>(label);
+    QEventLoop loop;
+    QObject::connect(&job, &Job::progress, &loop, [&](int done, int total) { progress->update(done, total); });
+    QObject::connect(&job, &Job::titleChanged, &loop, [&](const QString &title) {
+        progress->finish();
+        progress = std::make_unique<ProgressPrinter>(QStringLiteral("%1: %2").arg(label, title.toLower()));
+    });
+    QObject::connect(&job, &Job::finished, &loop, &QEventLoop::quit);
+    QTimer interruptPoll;
+    QObject::connect(&interruptPoll, &QTimer::timeout, &loop, [&] {
+        if (interrupted.load())
+            job.cancel();
+    });
+    interruptPoll.start(100);
+    QTimer::singleShot(0, &job, &Job::start);
+    loop.exec();
+    progress->finish();
 }
 
 } // namespace markerlabel::cli

@@ -4,6 +4,7 @@
 // the files a command must never write over, opening a project only to read it.
 
 #include "files/outputguard.h"
+#include "jobs/job.h"
 #include "project/projectstore.h"
 
 #include <QCommandLineParser>
@@ -32,6 +33,9 @@ void discardIfEmptyAndNew(ProjectStore &store, bool existedBefore);
 // Without the write lock (the window may have the project open); migrates an older schema once.
 bool openForReading(ProjectStore &store, const QString &file, QString *error);
 void printSummary(const ProjectStore &store);
+// Starts `job` and waits for it, printing its progress under `label` (the step's title is
+// added when it changes); Ctrl-C cancels it. Returns when finished() was emitted.
+void runJob(Job &job, const QString &label);
 
 // The commands, one file each under commands/.
 int runDemo(const QStringList &args);

@@ -26,7 +26,12 @@ qt_add_library(markerlabel_core STATIC
     review/reviewsession.h review/reviewsession.cpp
     review/neighboursuggester.h review/neighboursuggester.cpp
     media/framecache.h media/framecache.cpp
+    jobs/job.h jobs/job.cpp
+    jobs/importjob.h jobs/importjob.cpp
     jobs/annotatejob.h jobs/annotatejob.cpp
+    jobs/annotatepipeline.h jobs/annotatepipeline.cpp
+    jobs/exportjob.h jobs/exportjob.cpp
+    jobs/sweepjob.h jobs/sweepjob.cpp
     demo/demogenerator.h demo/demogenerator.cpp
     media/blur.h media/blur.cpp
     media/patchtracker.h media/patchtracker.cpp
@@ -45,7 +50,6 @@ qt_add_library(markerlabel_core STATIC
     evaluation/onnxdetector.h evaluation/onnxdetector.cpp
     evaluation/sweep.h evaluation/sweep.cpp
     evaluation/sweepplot.h evaluation/sweepplot.cpp
-    evaluation/sweeprunner.h evaluation/sweeprunner.cpp
 )
 target_include_directories(markerlabel_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(markerlabel_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

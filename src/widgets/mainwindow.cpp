@@ -11,7 +11,7 @@
 #include "helpoverlay.h"
 #include "labelpanel.h"
 #include "startpage.h"
-#include "jobs/annotatejob.h"
+#include "jobs/annotatepipeline.h"
 #include "media/duplicatefinder.h"
 #include "media/imageio.h"
 #include "review/flagwords.h"
@@ -215,12 +215,11 @@ MainWindow::MainWindow(QWidget *parent)
         if (std::exchange(m_countsAgain, false))
             updateFilterCountsLater();
     });
-    connect(&m_importWatcher, &QFutureWatcher<ImportResult>::finished, this, &MainWindow::onImportFinished);
     connect(&m_verifyWatcher, &QFutureWatcher<QString>::finished, this, [this] {
         const QString problem = m_verifyWatcher.result();
         if (problem.isEmpty() || !m_store.isOpen() || m_store.filePath() != m_verifying)
             return; // sound, or another project was opened meanwhile
-        cancelBackgroundWork();
+        m_pipeline.reset();
         m_session.reset();
         m_frames.setStore(nullptr);
         m_images.clear();
@@ -276,8 +275,7 @@ void MainWindow::saveLayout() const
 
 MainWindow::~MainWindow()
 {
-    cancelBackgroundWork();
-    m_importWatcher.waitForFinished();
+    m_pipeline.reset(); // cancels and waits for its workers
     m_countsWatcher.waitForFinished();
     m_verifyWatcher.waitForFinished();
 }
@@ -451,7 +449,7 @@ void MainWindow::withUndoNavigation(const std::function<void()> &work)
 
 bool MainWindow::openProject(const QString &file, QString *error)
 {
-    cancelBackgroundWork();
+    m_pipeline.reset(); // its frames belong to the project being closed
     m_session.reset();
     m_frames.setStore(nullptr);
     m_images.clear();
@@ -526,14 +524,12 @@ bool MainWindow::openPath(const QString &path, QString *error)
     return true;
 }
 
-bool MainWindow::isBusy() const { return m_busy || m_importWatcher.isRunning() || (m_annotate && m_annotate->isRunning()); }
+bool MainWindow::isBusy() const { return m_pipeline && m_pipeline->isRunning(); }
 
 void MainWindow::cancelBackgroundWork()
 {
-    if (m_importCancel)
-        m_importCancel->store(true);
-    if (m_annotate && m_annotate->isRunning())
-        m_annotate->cancel();
+    if (isBusy())
+        m_pipeline->cancel();
 }
 
 void MainWindow::importAndAnnotate(const QStringList &inputs)
@@ -542,40 +538,58 @@ void MainWindow::importAndAnnotate(const QStringList &inputs)
         showMessage(isBusy() ? tr("Still working; wait or cancel first.") : tr("Open a project first."), true);
         return;
     }
-    ImportOptions options;
-    options.framesDir = m_store.framesDir();
-    options.skipDir = m_store.framesDir();
-    options.videoFolders = m_store.videoFrameFolders();
-    m_importCancel = std::make_shared<std::atomic<bool>>(false);
-    auto cancel = m_importCancel;
-    m_busy = true;
-    setBusy(tr("Importing"), 0, 0);
-    QPointer<MainWindow> self(this);
-    QStringList existing; // for the duplicate check on the worker
-    for (const Frame &f : m_store.frames())
-        existing << m_store.absolutePath(f.path);
-    m_importWatcher.setFuture(QtConcurrent::run([options, inputs, cancel, self, existing] {
-        ImportResult result = Importer(options).collect(inputs, [cancel, self](int done, int total, const QString &) {
-            QMetaObject::invokeMethod(
-                self.data(), [self, done, total] {
-                    if (self)
-                        self->setBusy(tr("Importing"), done, total);
-                },
-                Qt::QueuedConnection);
-            return !cancel->load();
-        });
-        result.frames = DuplicateFinder::withoutDuplicates(existing, result.frames, &result.notes);
-        return result;
-    }));
+    startPipeline(inputs);
 }
 
-void MainWindow::onImportFinished()
+void MainWindow::annotatePending()
 {
-    const ImportResult result = m_importWatcher.result();
+    if (m_store.isOpen() && !isBusy())
+        startPipeline({});
+}
+
+// Import (when there are inputs) → detect → sequences → suggestions, the CLI's path too.
+void MainWindow::startPipeline(const QStringList &inputs)
+{
     QString error;
-    const int added = m_store.addFrames(result.frames, &error);
-    if (!error.isEmpty())
+    std::shared_ptr<const FrameDetector> detector = FrameDetector::create(detectorConfigOf(m_store), &error);
+    if (!detector) {
         showMessage(error, true);
+        emit backgroundWorkFinished();
+        return;
+    }
+    // Recorded like the CLI does, so the report shows it and later runs use the same settings.
+    if (!m_store.detectorRecord() && !m_store.setDetectorConfig(detector->config()))
+        showMessage(tr("Cannot write %1: %2").arg(m_store.filePath(), m_store.lastError()), true);
+    AnnotatePipelineOptions options;
+    options.inputs = inputs;
+    options.threads = QThread::idealThreadCount();
+    m_pipeline.reset(); // the last run's results were shown when it finished
+    m_pipeline = std::make_unique<AnnotatePipeline>(&m_store, detector, options);
+    connect(m_pipeline.get(), &Job::progress, this, [this](int done, int total) {
+        setBusy(m_pipeline->title(), done, total);
+        if (!m_pipeline->detectionStarted())
+            return;
+        const AnnotateSummary &sofar = m_pipeline->summary();
+        showMessage(tr("Annotating: %1 of %2 frames, %3 labels, %4 need review so far")
+                        .arg(done)
+                        .arg(total)
+                        .arg(sofar.labels)
+                        .arg(sofar.needsReview));
+        emit framesAnnotated(done, total);
+    });
+    connect(m_pipeline.get(), &AnnotatePipeline::framesImported, this, &MainWindow::onFramesImported);
+    connect(m_pipeline.get(), &AnnotatePipeline::framesSaved, this, &MainWindow::onFramesAnnotated);
+    connect(m_pipeline.get(), &Job::finished, this, &MainWindow::onPipelineFinished, Qt::QueuedConnection);
+    setBusy(m_pipeline->title(), 0, 0);
+    m_pipeline->start();
+}
+
+void MainWindow::onFramesImported()
+{
+    const ImportOutcome &outcome = m_pipeline->imported();
+    const ImportResult &result = outcome.result;
+    if (!outcome.storeError.isEmpty())
+        showMessage(outcome.storeError, true);
     if (!result.problems.isEmpty()) {
         QStringList lines;
         for (const ImportProblem &p : result.problems)
@@ -590,52 +604,20 @@ void MainWindow::onImportFinished()
     // The first frame is there to look at while the rest is annotated.
     if (m_frames.rowOf(m_currentFrameId) < 0 && m_frames.rowCount() > 0)
         m_ui->frameList->setCurrentIndex(m_frames.index(0));
-    if (result.cancelled) {
-        clearBusy();
-        showMessage(tr("Import cancelled after %1 new frames.").arg(added));
-        emit backgroundWorkFinished();
-        return;
-    }
-    annotatePending();
 }
 
-void MainWindow::annotatePending()
+void MainWindow::onPipelineFinished()
 {
-    if (!m_store.isOpen() || (m_annotate && m_annotate->isRunning()))
-        return;
-    m_busy = true;
-    QString error;
-    std::shared_ptr<const FrameDetector> detector = FrameDetector::create(detectorConfigOf(m_store), &error);
-    if (!detector) {
-        showMessage(error, true);
-        clearBusy();
-        emit backgroundWorkFinished();
-        return;
-    }
-    // Recorded like the CLI does, so the report shows it and later runs use the same settings.
-    if (!m_store.detectorRecord() && !m_store.setDetectorConfig(detector->config()))
-        showMessage(tr("Cannot write %1: %2").arg(m_store.filePath(), m_store.lastError()), true);
-    m_annotate = std::make_unique<AnnotateJob>(&m_store, detector, m_store.framesToAnnotate(false),
-                                               QThread::idealThreadCount());
-    connect(m_annotate.get(), &AnnotateJob::progress, this, [this](int done, int total) {
-        setBusy(tr("Annotating"), done, total);
-        const AnnotateSummary &sofar = m_annotate->summary();
-        showMessage(tr("Annotating: %1 of %2 frames, %3 labels, %4 need review so far")
-                        .arg(done)
-                        .arg(total)
-                        .arg(sofar.labels)
-                        .arg(sofar.needsReview));
-        emit framesAnnotated(done, total);
-    });
-    connect(m_annotate.get(), &AnnotateJob::framesSaved, this, &MainWindow::onFramesAnnotated);
-    connect(m_annotate.get(), &AnnotateJob::finished, this, &MainWindow::onAnnotateFinished, Qt::QueuedConnection);
-    m_annotate->start();
-}
-
-void MainWindow::onAnnotateFinished()
-{
-    const AnnotateSummary summary = m_annotate->summary();
     clearBusy();
+    if (!m_pipeline->detectionStarted()) { // stopped while importing
+        if (m_pipeline->hasFailed())
+            showMessage(m_pipeline->errorString(), true);
+        else
+            showMessage(tr("Import cancelled after %1 new frames.").arg(m_pipeline->imported().added));
+        emit backgroundWorkFinished();
+        return;
+    }
+    const AnnotateSummary summary = m_pipeline->summary();
     const qint64 keep = m_currentFrameId;
     m_frames.refresh();
     updateFilterCountsLater();
@@ -677,7 +659,6 @@ void MainWindow::setBusy(const QString &what, int done, int total)
 
 void MainWindow::clearBusy()
 {
-    m_busy = false;
     m_progress->setVisible(false);
     m_cancel->setVisible(false);
 }

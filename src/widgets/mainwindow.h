@@ -1,7 +1,6 @@
 #pragma once
 
 #include "media/framecache.h"
-#include "media/importer.h"
 #include "project/projectstore.h"
 #include "review/framelistmodel.h"
 
@@ -9,7 +8,6 @@
 #include <QMainWindow>
 #include <QTimer>
 
-#include <atomic>
 #include <memory>
 
 namespace Ui {
@@ -22,7 +20,7 @@ class QToolBar;
 
 namespace markerlabel {
 
-class AnnotateJob;
+class AnnotatePipeline;
 class EvaluationDialog;
 class ExportDialog;
 class FrameCanvas;
@@ -112,8 +110,9 @@ private:
     void rebuildRecentMenu();
     void chooseProject();
     void chooseImport(bool video);
-    void onImportFinished();
-    void onAnnotateFinished();
+    void startPipeline(const QStringList &inputs);
+    void onFramesImported();
+    void onPipelineFinished();
     void onFramesAnnotated(const QList<qint64> &frameIds);
     void withUndoNavigation(const std::function<void()> &work);
     void restoreLayout(); // window geometry, toolbars and splitter, from QSettings
@@ -144,16 +143,13 @@ private:
     QList<Label> m_currentLabels;
     QString m_typedId;
     bool m_navigateOnChange = false;
-    bool m_busy = false; // from the start of an import until annotation has finished
     QTimer m_countsTimer;
 
     QFutureWatcher<QList<int>> m_countsWatcher;
     QFutureWatcher<QString> m_verifyWatcher; // quick_check of the open project, off the GUI thread
     QString m_verifying;                     // the project it checks
     bool m_countsAgain = false;
-    QFutureWatcher<ImportResult> m_importWatcher;
-    std::shared_ptr<std::atomic<bool>> m_importCancel;
-    std::unique_ptr<AnnotateJob> m_annotate;
+    std::unique_ptr<AnnotatePipeline> m_pipeline; // import and annotation, one at a time
 };
 
 } // namespace markerlabel

@@ -3,14 +3,10 @@
 
 #include "detection/framedetector.h"
 #include "files/outputguard.h"
-#include "jobs/annotatejob.h"
-#include "media/duplicatefinder.h"
-#include "media/importer.h"
+#include "jobs/annotatepipeline.h"
 #include "project/reportwriter.h"
 
-#include <QEventLoop>
 #include <QThread>
-#include <QTimer>
 
 namespace markerlabel::cli {
 
@@ -136,64 +132,38 @@ int runAnnotate(const QStringList &args)
     }
 
     QList<ReportProblem> problems;
-    if (!parser.positionalArguments().isEmpty()) {
-        ImportOptions importOptions;
-        importOptions.every = everyN;
-        importOptions.framesDir = store.framesDir();
-        importOptions.skipDir = store.framesDir();
-        importOptions.videoFolders = store.videoFrameFolders();
-        importOptions.shardIndex = slice.index;
-        importOptions.shardCount = slice.count;
-        if (parser.isSet(shard)
-            && !store.setSetting(QStringLiteral("shard"), QStringLiteral("%1/%2").arg(slice.index).arg(slice.count))) {
-            printErr(QStringLiteral("markerlabel-cli annotate: cannot write %1: %2").arg(store.filePath(), store.lastError()));
-            return kInputsFailed;
-        }
-        ProgressPrinter importProgress(QStringLiteral("import"));
-        ImportResult imported = Importer(importOptions).collect(
-            parser.positionalArguments(), [&](int done, int total, const QString &) {
-                importProgress.update(done, total);
-                return !interrupted.load();
-            });
-        importProgress.finish();
+    if (parser.isSet(shard)
+        && !store.setSetting(QStringLiteral("shard"), QStringLiteral("%1/%2").arg(slice.index).arg(slice.count))) {
+        printErr(QStringLiteral("markerlabel-cli annotate: cannot write %1: %2").arg(store.filePath(), store.lastError()));
+        return kInputsFailed;
+    }
+    AnnotatePipelineOptions steps;
+    steps.inputs = parser.positionalArguments();
+    steps.import.every = everyN;
+    steps.import.shardIndex = slice.index;
+    steps.import.shardCount = slice.count;
+    steps.includeAnnotated = !parser.isSet(resume);
+    steps.threads = threads;
+    AnnotatePipeline job(&store, detector, steps);
+    int failedThisRun = 0;
+    QObject::connect(&job, &AnnotatePipeline::framesImported, &job, [&] {
+        const ImportResult &imported = job.imported().result;
         for (const ImportProblem &p : imported.problems) {
             printErr(QStringLiteral("%1: %2").arg(p.file, p.message));
             problems.append({p.file, p.message});
         }
-        QStringList existing;
-        for (const Frame &f : store.frames())
-            existing << store.absolutePath(f.path);
-        const QList<NewFrame> fresh = DuplicateFinder::withoutDuplicates(existing, imported.frames, &imported.notes);
         for (const QString &note : imported.notes)
             printErr(note);
-        if (store.addFrames(fresh, &error) == 0 && !fresh.isEmpty() && !error.isEmpty()) {
-            printErr(QStringLiteral("markerlabel-cli annotate: cannot add frames to %1: %2").arg(store.filePath(), error));
-            return kInputsFailed;
-        }
-    }
-
-    const QList<Frame> todo = store.framesToAnnotate(!parser.isSet(resume));
-    AnnotateJob job(&store, detector, todo, threads);
-    ProgressPrinter progress(QStringLiteral("annotate"));
-    QEventLoop loop;
-    int failedThisRun = 0;
-    QObject::connect(&job, &AnnotateJob::progress, &loop, [&](int done, int total) { progress.update(done, total); });
-    QObject::connect(&job, &AnnotateJob::frameFailed, &loop, [&](const QString &name, const QString &message) {
-        progress.finish();
+    });
+    QObject::connect(&job, &AnnotatePipeline::frameFailed, &job, [&](const QString &name, const QString &message) {
         printErr(QStringLiteral("%1: %2").arg(name, message));
         ++failedThisRun;
     });
-    QObject::connect(&job, &AnnotateJob::finished, &loop, &QEventLoop::quit);
-    QTimer interruptPoll;
-    QObject::connect(&interruptPoll, &QTimer::timeout, &loop, [&] {
-        if (interrupted.load())
-            job.cancel();
-    });
-    interruptPoll.start(100);
-    QTimer::singleShot(0, &job, &AnnotateJob::start);
-    loop.exec();
-    progress.finish();
-
+    runJob(job, cmd);
+    if (job.hasFailed() && job.summary().storeError.isEmpty()) {
+        printErr(QStringLiteral("markerlabel-cli annotate: %1").arg(job.errorString()));
+        return kInputsFailed;
+    }
     const AnnotateSummary summary = job.summary();
     if (!summary.storeError.isEmpty()) {
         printErr(QStringLiteral("markerlabel-cli annotate: writing %1 failed: %2").arg(store.filePath(), summary.storeError));
@@ -211,8 +181,8 @@ int runAnnotate(const QStringList &args)
                  .arg(summary.failed)
                  .arg(problems.isEmpty() ? QString()
                                          : QStringLiteral("; %1 inputs could not be imported (named above)").arg(problems.size()))
-                 .arg(summary.cancelled ? QStringLiteral("; interrupted: run again with --resume") : QString()));
-    if (summary.cancelled)
+                 .arg(job.isCancelled() ? QStringLiteral("; interrupted: run again with --resume") : QString()));
+    if (job.isCancelled())
         return kInputsFailed;
     return problems.isEmpty() && failedThisRun == 0 ? kOk : kInputsFailed;
 }

@@ -1,7 +1,7 @@
 #include "clicommon.h"
 #include "progressprinter.h"
 
-#include "export/datasetexporter.h"
+#include "jobs/exportjob.h"
 
 #include <QDir>
 
@@ -57,7 +57,7 @@ int runExport(const QStringList &args)
     options.outDir = parser.value(out);
     const std::optional<YoloFormat> fmt = yoloFormatFromString(parser.value(format));
     if (!fmt)
-        return usageError(cmd, QStringLiteral("--format takes detect, obb or pose"));
+        return usageError(cmd, QStringLiteral("--format takes %1").arg(keywordList<YoloFormat>()));
     options.format = *fmt;
     if (parser.isSet(split) && parser.isSet(perClass))
         return usageError(cmd, QStringLiteral("--split and --per-class exclude each other"));
@@ -94,15 +94,10 @@ int runExport(const QStringList &args)
     options.split.seed = parser.value(seed).toULongLong(&ok);
     if (!ok)
         return usageError(cmd, QStringLiteral("--seed takes a non-negative integer"));
-    const QString includeText = parser.value(include);
-    if (includeText == QLatin1String("accepted"))
-        options.include = IncludeMode::Accepted;
-    else if (includeText == QLatin1String("reviewed"))
-        options.include = IncludeMode::Reviewed;
-    else if (includeText == QLatin1String("all"))
-        options.include = IncludeMode::All;
+    if (const auto mode = fromKeyword<IncludeMode>(parser.value(include)))
+        options.include = *mode;
     else
-        return usageError(cmd, QStringLiteral("--include takes accepted, reviewed or all"));
+        return usageError(cmd, QStringLiteral("--include takes %1").arg(keywordList<IncludeMode>()));
     options.includeFlagged = parser.isSet(includeFlagged);
     options.augment = parser.value(augment).toInt(&ok);
     if (!ok || options.augment < 0)
@@ -127,15 +122,10 @@ int runExport(const QStringList &args)
                 *keys.value(key) = v;
         }
     }
-    const QString linkText = parser.value(link);
-    if (linkText == QLatin1String("copy"))
-        options.link = LinkMode::Copy;
-    else if (linkText == QLatin1String("hardlink"))
-        options.link = LinkMode::Hardlink;
-    else if (linkText == QLatin1String("symlink"))
-        options.link = LinkMode::Symlink;
+    if (const auto mode = fromKeyword<LinkMode>(parser.value(link)))
+        options.link = *mode;
     else
-        return usageError(cmd, QStringLiteral("--link takes copy, hardlink or symlink"));
+        return usageError(cmd, QStringLiteral("--link takes %1").arg(keywordList<LinkMode>()));
     options.negatives = parser.value(negatives).toDouble(&ok);
     if (!ok || options.negatives < 0 || options.negatives > 1)
         return usageError(cmd, QStringLiteral("--negatives takes a ratio from 0 to 1"));
@@ -148,14 +138,12 @@ int runExport(const QStringList &args)
         printErr(QStringLiteral("markerlabel-cli export: %1").arg(error));
         return kInputsFailed;
     }
-    ExportPlan plan;
-    ExportSummary summary;
-    ProgressPrinter progress(QStringLiteral("export"));
-    const bool written = DatasetExporter::exportProject(&store, options, &plan, &summary, &error, [&](int done, int total) {
-        progress.update(done, total);
-        return !interrupted.load();
-    });
-    progress.finish();
+    ExportJob job(&store, options);
+    runJob(job, cmd);
+    const ExportPlan &plan = job.outcome().plan;
+    const ExportSummary &summary = job.outcome().summary;
+    const bool written = !job.hasFailed();
+    error = job.errorString();
     printOut(DatasetExporter::summaryText(plan, &summary));
     for (Split s : {Split::Train, Split::Val, Split::Test})
         if (!plan.items.isEmpty() && plan.split.images[int(s)] == 0)

@@ -1,8 +1,7 @@
 #include "clicommon.h"
 
 #include "media/importer.h"
-#include "review/neighboursuggester.h"
-#include "review/sequencebuilder.h"
+#include "jobs/annotatejob.h"
 
 #include <QFileInfo>
 #include <QSet>
@@ -68,17 +67,13 @@ int runMerge(const QStringList &args)
         return kInputsFailed;
     }
     // Sequences and suggestions may cross shard boundaries: found once over the whole project.
-    if (!store.setSequences(SequenceBuilder::build(store.signatures()))) {
-        printErr(QStringLiteral("markerlabel-cli merge: cannot write %1: %2").arg(store.filePath(), store.lastError()));
-        return kInputsFailed;
-    }
-    const SuggestionSummary suggested = NeighbourSuggester::run(&store, &error);
+    const int suggestions = AnnotateJob::linkFrames(&store, &error);
     if (!error.isEmpty()) {
-        printErr(QStringLiteral("markerlabel-cli merge: %1").arg(error));
+        printErr(QStringLiteral("markerlabel-cli merge: cannot write %1: %2").arg(store.filePath(), error));
         return kInputsFailed;
     }
     printSummary(store);
-    printOut(QStringLiteral("suggestions:   %1 from neighbouring frames").arg(suggested.suggestions));
+    printOut(QStringLiteral("suggestions:   %1 from neighbouring frames").arg(suggestions));
     return failures == 0 ? kOk : kInputsFailed;
 }
 

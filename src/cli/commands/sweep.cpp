@@ -2,7 +2,7 @@
 #include "progressprinter.h"
 
 #include "evaluation/sweepplot.h"
-#include "evaluation/sweeprunner.h"
+#include "jobs/sweepjob.h"
 #include "files/outputguard.h"
 
 #include <QDir>
@@ -52,10 +52,10 @@ int runSweep(const QStringList &args)
     if (parser.isSet(exportDir)) {
         request.frames = SweepFrames::Export;
         request.exportDir = parser.value(exportDir);
-    } else if (parser.value(frames) == QLatin1String("reviewed")) {
-        request.frames = SweepFrames::Reviewed;
-    } else if (parser.value(frames) != QLatin1String("test")) {
-        return usageError(cmd, QStringLiteral("--frames takes test or reviewed"));
+    } else if (const auto which = fromKeyword<SweepFrames>(parser.value(frames))) {
+        request.frames = *which;
+    } else {
+        return usageError(cmd, QStringLiteral("--frames takes %1").arg(keywordList<SweepFrames>()));
     }
     QString error;
     const std::optional<QList<double>> values = Sweep::parseThresholds(parser.value(thresholds), &error);
@@ -73,14 +73,12 @@ int runSweep(const QStringList &args)
         printErr(QStringLiteral("markerlabel-cli sweep: %1").arg(error));
         return kInputsFailed;
     }
-    SweepResult result;
-    QStringList problems;
-    ProgressPrinter progress(QStringLiteral("sweep"));
-    const bool ok = SweepRunner::run(&store, request, &result, &problems, &error, [&](const QString &, int done, int total) {
-        progress.update(done, total);
-        return !interrupted.load();
-    });
-    progress.finish();
+    SweepJob job(&store, request);
+    runJob(job, cmd);
+    const SweepResult &result = job.result();
+    const QStringList &problems = job.problems();
+    const bool ok = !job.hasFailed();
+    error = job.errorString();
     for (const QString &p : problems)
         printErr(p);
     if (!ok || interrupted.load()) {

@@ -4,10 +4,12 @@
 #include "export/datasetsplitter.h"
 #include "export/exportmanifest.h"
 #include "export/yoloformat.h"
+#include "domain/keywords.h"
 #include "project/projectstore.h"
 
 #include <QMap>
 
+#include <array>
 #include <atomic>
 #include <functional>
 
@@ -19,6 +21,15 @@ enum class IncludeMode {
     All,      // accepted, manual and unreviewed automatic labels
 };
 enum class LinkMode { Copy, Hardlink, Symlink };
+
+constexpr std::array<std::pair<IncludeMode, const char *>, 3> keywordTable(IncludeMode)
+{
+    return {{{IncludeMode::Accepted, "accepted"}, {IncludeMode::Reviewed, "reviewed"}, {IncludeMode::All, "all"}}};
+}
+constexpr std::array<std::pair<LinkMode, const char *>, 3> keywordTable(LinkMode)
+{
+    return {{{LinkMode::Copy, "copy"}, {LinkMode::Hardlink, "hardlink"}, {LinkMode::Symlink, "symlink"}}};
+}
 
 struct ExportOptions {
     QString outDir;

@@ -8,26 +8,9 @@
 
 namespace markerlabel {
 
-QString keyword(Split split)
-{
-    switch (split) {
-    case Split::Train:
-        return QStringLiteral("train");
-    case Split::Val:
-        return QStringLiteral("val");
-    case Split::Test:
-        return QStringLiteral("test");
-    }
-    return {};
-}
+QString keyword(Split split) { return keywordOf(split); }
 
-std::optional<Split> splitFromString(const QString &text)
-{
-    for (Split s : {Split::Train, Split::Val, Split::Test})
-        if (text == keyword(s))
-            return s;
-    return std::nullopt;
-}
+std::optional<Split> splitFromString(const QString &text) { return fromKeyword<Split>(text); }
 
 namespace {
 // The split with the highest score; `score` returns nullopt for a split that must not be chosen.

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "domain/keywords.h"
+
 #include <QHash>
 #include <QList>
 #include <QString>
@@ -11,6 +13,10 @@ namespace markerlabel {
 
 enum class Split { Train = 0, Val = 1, Test = 2 };
 inline constexpr int kSplitCount = 3;
+constexpr std::array<std::pair<Split, const char *>, kSplitCount> keywordTable(Split)
+{
+    return {{{Split::Train, "train"}, {Split::Val, "val"}, {Split::Test, "test"}}};
+}
 QString keyword(Split split);
 std::optional<Split> splitFromString(const QString &text);
 

@@ -59,35 +59,32 @@ QStringList DatasetValidator::validate(const QString &datasetDir, YoloFormat for
                 const QString labelPath = image.left(at) + QStringLiteral("/labels/")
                                           + QFileInfo(image.mid(at + 8)).path() + u'/' + QFileInfo(image).completeBaseName()
                                           + QStringLiteral(".txt");
-                QFile label(QDir::cleanPath(labelPath));
-                if (!label.exists())
+                const QString labelFile = QDir::cleanPath(labelPath);
+                if (!QFileInfo::exists(labelFile))
                     continue; // a background image
-                if (!label.open(QIODevice::ReadOnly)) {
-                    problem(QStringLiteral("%1: cannot read").arg(label.fileName()));
+                QString why;
+                const auto lines = YoloFormatIo::readTextLines(labelFile, &why);
+                if (!lines) {
+                    problem(QStringLiteral("%1: cannot read (%2)").arg(labelFile, why));
                     continue;
                 }
                 QSet<QString> seen;
-                int lineNumber = 0;
-                for (const QByteArray &raw : label.readAll().split('\n')) {
-                    ++lineNumber;
-                    const QString line = QString::fromUtf8(raw).trimmed();
-                    if (line.isEmpty())
-                        continue;
-                    const QStringList parts = line.split(u' ', Qt::SkipEmptyParts);
-                    if (parts.size() != YoloFormatIo::columns(format)) {
+                for (const auto &[lineNumber, line] : *lines) {
+                    const qsizetype columns = line.count(u' ') + 1;
+                    if (columns != YoloFormatIo::columns(format)) {
                         problem(QStringLiteral("%1 line %2: %3 columns, %4 needs %5")
-                                    .arg(label.fileName()).arg(lineNumber).arg(parts.size())
+                                    .arg(labelFile).arg(lineNumber).arg(columns)
                                     .arg(keyword(format)).arg(YoloFormatIo::columns(format)));
                         continue;
                     }
                     QString parseError;
                     const std::optional<YoloLabel> parsed = YoloFormatIo::parseLine(line, QSize(1, 1), &parseError);
                     if (!parsed)
-                        problem(QStringLiteral("%1 line %2: %3").arg(label.fileName()).arg(lineNumber).arg(parseError));
+                        problem(QStringLiteral("%1 line %2: %3").arg(labelFile).arg(lineNumber).arg(parseError));
                     else if (parsed->classIndex >= nc)
-                        problem(QStringLiteral("%1 line %2: class %3 but nc is %4").arg(label.fileName()).arg(lineNumber).arg(parsed->classIndex).arg(nc));
+                        problem(QStringLiteral("%1 line %2: class %3 but nc is %4").arg(labelFile).arg(lineNumber).arg(parsed->classIndex).arg(nc));
                     if (seen.contains(line))
-                        problem(QStringLiteral("%1 line %2: duplicate row").arg(label.fileName()).arg(lineNumber));
+                        problem(QStringLiteral("%1 line %2: duplicate row").arg(labelFile).arg(lineNumber));
                     seen.insert(line);
                 }
             }

@@ -1,5 +1,8 @@
 #include "export/exportmanifest.h"
 
+#include "export/yoloformat.h"
+
+#include <QDir>
 #include <QFile>
 #include <QFileInfo>
 #include <QJsonArray>
@@ -127,6 +130,24 @@ bool ExportManifest::stillOurs(const ManifestFile &file, const EntryStat &now) c
     if (version < 2)
         return true; // written before identities were recorded: the name is all there is
     return (file.planned || !file.written) && now.ctimeNs + kClockMarginNs >= startedNs;
+}
+
+QSet<QString> ExportManifest::framesIn(const QString &split) const
+{
+    QSet<QString> frames;
+    for (const ManifestImage &image : images)
+        if (image.split == split && image.augmentation.isEmpty())
+            frames.insert(image.frame);
+    return frames;
+}
+
+QMap<int, QString> ExportManifest::classNamesOf(const QString &folder)
+{
+    QFile yaml(QDir(folder).filePath(QStringLiteral("data.yaml")));
+    if (!yaml.open(QIODevice::ReadOnly))
+        return {};
+    const std::optional<YoloFormatIo::DataYaml> parsed = YoloFormatIo::readDataYaml(QString::fromUtf8(yaml.readAll()), nullptr);
+    return parsed ? parsed->names : QMap<int, QString>();
 }
 
 } // namespace markerlabel

@@ -4,6 +4,8 @@
 
 #include <QByteArray>
 #include <QList>
+#include <QMap>
+#include <QSet>
 #include <QString>
 
 #include <optional>
@@ -49,6 +51,11 @@ struct ExportManifest {
     static std::optional<ExportManifest> fromJson(const QByteArray &bytes, QString *error);
     // Reads the manifest of `folder` (a dataset folder path), following no link.
     static std::optional<ExportManifest> read(const QString &folder, QString *error);
+
+    // The project frames whose original image (no augmented variant) went to `split`.
+    QSet<QString> framesIn(const QString &split) const;
+    // The class names in the data.yaml of the dataset `folder`; empty if it has none readable.
+    static QMap<int, QString> classNamesOf(const QString &folder);
 
     // Whether the entry at `file.path` (as `now` says) is still the file the export wrote.
     bool stillOurs(const ManifestFile &file, const EntryStat &now) const;

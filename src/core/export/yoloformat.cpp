@@ -1,5 +1,7 @@
 #include "export/yoloformat.h"
 
+#include <QFile>
+
 #include <yaml-cpp/yaml.h>
 
 #include <QRegularExpression>
@@ -8,26 +10,9 @@
 
 namespace markerlabel {
 
-QString keyword(YoloFormat format)
-{
-    switch (format) {
-    case YoloFormat::Detect:
-        return QStringLiteral("detect");
-    case YoloFormat::Obb:
-        return QStringLiteral("obb");
-    case YoloFormat::Pose:
-        return QStringLiteral("pose");
-    }
-    return {};
-}
+QString keyword(YoloFormat format) { return keywordOf(format); }
 
-std::optional<YoloFormat> yoloFormatFromString(const QString &text)
-{
-    for (YoloFormat f : {YoloFormat::Detect, YoloFormat::Obb, YoloFormat::Pose})
-        if (text == keyword(f))
-            return f;
-    return std::nullopt;
-}
+std::optional<YoloFormat> yoloFormatFromString(const QString &text) { return fromKeyword<YoloFormat>(text); }
 
 int YoloFormatIo::columns(YoloFormat format)
 {
@@ -102,23 +87,34 @@ QString YoloFormatIo::formatLine(YoloFormat format, int classIndex, const Corner
     return parts.join(u' ');
 }
 
-std::optional<YoloLabel> YoloFormatIo::parseLine(const QString &line, QSize size, QString *error, YoloFormat *format)
+namespace {
+std::optional<YoloFormat> formatOfColumns(qsizetype columns)
+{
+    for (YoloFormat f : {YoloFormat::Detect, YoloFormat::Obb, YoloFormat::Pose})
+        if (YoloFormatIo::columns(f) == columns)
+            return f;
+    return std::nullopt;
+}
+
+// The value at column `i` (1-based after the class) is a pose keypoint's third value.
+bool isKeypointThird(YoloFormat format, qsizetype i) { return format == YoloFormat::Pose && i >= 5 && (i - 5) % 3 == 2; }
+} // namespace
+
+std::optional<YoloLabel> YoloFormatIo::parseLine(const QString &line, QSize size, QString *error, YoloFormat *format,
+                                                 YoloLine kind)
 {
     auto fail = [&](const QString &message) -> std::optional<YoloLabel> {
         if (error)
             *error = message;
         return std::nullopt;
     };
-    const QStringList parts = line.simplified().split(u' ', Qt::SkipEmptyParts);
-    YoloFormat kind;
-    if (parts.size() == 5)
-        kind = YoloFormat::Detect;
-    else if (parts.size() == 9)
-        kind = YoloFormat::Obb;
-    else if (parts.size() == 17)
-        kind = YoloFormat::Pose;
-    else
-        return fail(QStringLiteral("%1 columns (detect has 5, obb 9, pose 17)").arg(parts.size()));
+    const bool prediction = kind == YoloLine::Prediction;
+    QStringList parts = line.simplified().split(u' ', Qt::SkipEmptyParts);
+    const std::optional<YoloFormat> shape = formatOfColumns(parts.size() - (prediction ? 1 : 0));
+    if (!shape)
+        return fail(prediction ? QStringLiteral("%1 columns; expected 'cls cx cy w h conf' (6), OBB (10) or pose (18) with conf")
+                                     .arg(parts.size())
+                               : QStringLiteral("%1 columns (detect has 5, obb 9, pose 17)").arg(parts.size()));
     bool ok = false;
     YoloLabel label;
     label.classIndex = parts[0].toInt(&ok);
@@ -129,30 +125,63 @@ std::optional<YoloLabel> YoloFormatIo::parseLine(const QString &line, QSize size
         const double x = parts[i].toDouble(&ok);
         if (!ok || !std::isfinite(x))
             return fail(QStringLiteral("'%1' is not a number").arg(parts[i]));
-        const bool visibility = kind == YoloFormat::Pose && i >= 5 && (i - 5) % 3 == 2;
-        if (visibility && x != 0 && x != 1 && x != 2)
-            return fail(QStringLiteral("keypoint visibility %1 is not 0, 1 or 2").arg(parts[i]));
-        if (!visibility && (x < -0.01 || x > 1.01))
-            return fail(QStringLiteral("value %1 is outside [0, 1]").arg(parts[i]));
         v << x;
     }
+    if (prediction) {
+        label.confidence = v.takeLast();
+        if (label.confidence < 0 || label.confidence > 1)
+            return fail(QStringLiteral("confidence %1 is outside [0, 1]").arg(parts.last()));
+        parts.removeLast();
+    }
+    for (qsizetype i = 0; i < v.size(); ++i) {
+        const double x = v[i];
+        if (!isKeypointThird(*shape, i + 1)) {
+            if (prediction && (x < -0.5 || x > 1.5))
+                return fail(QStringLiteral("coordinate %1 is not normalised").arg(parts[i + 1]));
+            if (!prediction && (x < -0.01 || x > 1.01))
+                return fail(QStringLiteral("value %1 is outside [0, 1]").arg(parts[i + 1]));
+        } else if (prediction ? (x < 0 || x > 1) : (x != 0 && x != 1 && x != 2)) {
+            return fail(prediction ? QStringLiteral("keypoint confidence %1 is outside [0, 1]").arg(parts[i + 1])
+                                   : QStringLiteral("keypoint visibility %1 is not 0, 1 or 2").arg(parts[i + 1]));
+        }
+    }
     const double w = size.width(), h = size.height();
-    if (kind == YoloFormat::Detect) {
+    if (*shape == YoloFormat::Obb) {
+        for (int i = 0; i < 4; ++i)
+            label.corners[i] = QPointF(v[i * 2] * w, v[i * 2 + 1] * h);
+    } else if (*shape == YoloFormat::Pose && !prediction) {
+        for (int i = 0; i < 4; ++i)
+            label.corners[i] = QPointF(v[4 + i * 3] * w, v[4 + i * 3 + 1] * h);
+    } else { // detect, and a predicted pose's box (its keypoints are the model's guess)
         const QRectF box(QPointF((v[0] - v[2] / 2) * w, (v[1] - v[3] / 2) * h), QSizeF(v[2] * w, v[3] * h));
         label.corners = {box.topLeft(), box.topRight(), box.bottomRight(), box.bottomLeft()};
-    } else {
-        const int first = kind == YoloFormat::Obb ? 0 : 4;
-        const int stride = kind == YoloFormat::Obb ? 2 : 3;
-        for (int i = 0; i < 4; ++i)
-            label.corners[i] = QPointF(v[first + i * stride] * w, v[first + i * stride + 1] * h);
     }
     // A box without area inside the image labels nothing; written back it would be "0 0 0 0 0".
     const QRectF extent = boundingBox(label.corners).intersected(QRectF(0, 0, w, h));
-    if (!(extent.width() > 0) || !(extent.height() > 0))
+    if (!prediction && (!(extent.width() > 0) || !(extent.height() > 0)))
         return fail(QStringLiteral("the box has zero width or height inside the image"));
     if (format)
-        *format = kind;
+        *format = *shape;
     return label;
+}
+
+std::optional<QList<YoloFormatIo::TextLine>> YoloFormatIo::readTextLines(const QString &path, QString *error)
+{
+    QFile file(path);
+    if (!file.open(QIODevice::ReadOnly)) {
+        if (error)
+            *error = file.errorString();
+        return std::nullopt;
+    }
+    QList<TextLine> lines;
+    int number = 0;
+    for (const QByteArray &raw : file.readAll().split('\n')) {
+        ++number;
+        const QString text = QString::fromUtf8(raw).simplified();
+        if (!text.isEmpty())
+            lines.append({number, text});
+    }
+    return lines;
 }
 
 QString YoloFormatIo::writeDataYaml(const DataYaml &yaml, const QStringList &headerComments)

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "domain/keywords.h"
 #include "domain/types.h"
 
 #include <QMap>
@@ -7,11 +8,16 @@
 #include <QString>
 #include <QStringList>
 
+#include <array>
 #include <optional>
 
 namespace markerlabel {
 
 enum class YoloFormat { Detect, Obb, Pose };
+constexpr std::array<std::pair<YoloFormat, const char *>, 3> keywordTable(YoloFormat)
+{
+    return {{{YoloFormat::Detect, "detect"}, {YoloFormat::Obb, "obb"}, {YoloFormat::Pose, "pose"}}};
+}
 QString keyword(YoloFormat format);
 std::optional<YoloFormat> yoloFormatFromString(const QString &text);
 
@@ -19,7 +25,14 @@ std::optional<YoloFormat> yoloFormatFromString(const QString &text);
 struct YoloLabel {
     int classIndex = 0;
     Corners corners{}; // image pixels; for detect lines the box corners
+    double confidence = -1; // a prediction line's last column; -1 on a label line
 };
+
+// Label: a dataset's label file (5, 9 or 17 columns, inside the image, with an area).
+// Prediction: `yolo predict save_txt=True save_conf=True` output, the same with the confidence
+// appended (6, 10 or 18 columns); a predicted box may reach past the border (to -0.5 … 1.5)
+// and pose keypoints carry a confidence where labels have a visibility.
+enum class YoloLine { Label, Prediction };
 
 // The one reader and the one writer of the YOLO label line and data.yaml formats.
 class YoloFormatIo
@@ -31,8 +44,16 @@ public:
     // Parses one line of any of the three formats (told apart by the column count).
     // Returns nullopt and sets *error.
     static std::optional<YoloLabel> parseLine(const QString &line, QSize imageSize, QString *error,
-                                              YoloFormat *format = nullptr);
+                                              YoloFormat *format = nullptr, YoloLine kind = YoloLine::Label);
     static int columns(YoloFormat format);
+
+    // The non-empty lines of a label or prediction file, whitespace simplified, with their
+    // 1-based line numbers; nullopt with the reason when it cannot be read.
+    struct TextLine {
+        int number = 0;
+        QString text;
+    };
+    static std::optional<QList<TextLine>> readTextLines(const QString &path, QString *error);
 
     struct DataYaml {
         QString path;

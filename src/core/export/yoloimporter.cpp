@@ -94,18 +94,14 @@ LabelRead readLabels(const QString &labelPath, QSize size, const QHash<int, Mark
                           .arg(YoloImporter::kMaxLabelFileBytes >> 20);
         return LabelRead::Bad;
     }
-    QFile file(labelPath);
-    if (!file.open(QIODevice::ReadOnly)) {
-        s.problems << QStringLiteral("%1: cannot read (%2); frame skipped").arg(labelPath, file.errorString());
+    QString why;
+    const auto lines = YoloFormatIo::readTextLines(labelPath, &why);
+    if (!lines) {
+        s.problems << QStringLiteral("%1: cannot read (%2); frame skipped").arg(labelPath, why);
         return LabelRead::Bad;
     }
     QSet<QString> seen;
-    int lineNumber = 0;
-    for (const QByteArray &raw : file.readAll().split('\n')) {
-        ++lineNumber;
-        const QString line = QString::fromUtf8(raw).simplified();
-        if (line.isEmpty())
-            continue;
+    for (const auto &[lineNumber, line] : *lines) {
         if (seen.contains(line)) { // Ultralytics drops duplicate rows too
             ++s.duplicateLines;
             continue;

@@ -15,7 +15,7 @@ constexpr int kChunksInFlight = 2;
 
 AnnotateJob::AnnotateJob(ProjectStore *store, std::shared_ptr<const FrameDetector> detector,
                          QList<Frame> frames, int threads, QObject *parent)
-    : QObject(parent)
+    : Job(tr("Annotating"), parent)
     , m_store(store)
     , m_detector(std::move(detector))
     , m_frames(std::move(frames))
@@ -35,9 +35,8 @@ AnnotateJob::~AnnotateJob()
     m_pool.waitForDone();
 }
 
-void AnnotateJob::start()
+void AnnotateJob::run()
 {
-    m_running = true;
     emit progress(0, int(m_frames.size()));
     if (m_frames.isEmpty()) {
         finish();
@@ -47,18 +46,15 @@ void AnnotateJob::start()
         startNextChunk();
 }
 
-void AnnotateJob::cancel()
+void AnnotateJob::onCancel()
 {
-    if (!m_running)
-        return;
-    m_cancelled = true;
     for (auto *watcher : m_active)
         watcher->cancel();
 }
 
 void AnnotateJob::startNextChunk()
 {
-    if (m_cancelled || m_next >= m_frames.size())
+    if (isCancelled() || m_next >= m_frames.size())
         return;
     QList<Task> tasks;
     const qsizetype end = std::min(m_frames.size(), m_next + kChunkSize);
@@ -122,21 +118,24 @@ void AnnotateJob::onChunkFinished(QFutureWatcher<FrameDetection> *watcher)
         finish();
 }
 
+int AnnotateJob::linkFrames(ProjectStore *store, QString *error)
+{
+    if (!store->setSequences(SequenceBuilder::build(store->signatures()))) {
+        *error = store->lastError();
+        return 0;
+    }
+    return NeighbourSuggester::run(store, error).suggestions;
+}
+
 void AnnotateJob::finish()
 {
-    m_summary.cancelled = m_cancelled;
-    if (!m_cancelled && m_summary.storeError.isEmpty()) {
-        if (!m_store->setSequences(SequenceBuilder::build(m_store->signatures()))) {
-            m_summary.storeError = m_store->lastError();
-        } else {
-            QString error;
-            m_summary.suggestions = NeighbourSuggester::run(m_store, &error).suggestions;
-            if (!error.isEmpty())
-                m_summary.storeError = error;
-        }
-    }
-    m_running = false;
-    emit finished(m_summary);
+    m_summary.cancelled = isCancelled();
+    if (!m_summary.cancelled && m_summary.storeError.isEmpty())
+        m_summary.suggestions = linkFrames(m_store, &m_summary.storeError);
+    if (m_summary.storeError.isEmpty())
+        complete();
+    else
+        fail(m_summary.storeError);
 }
 
 } // namespace markerlabel

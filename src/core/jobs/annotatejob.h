@@ -3,8 +3,9 @@
 #include "detection/framedetector.h"
 #include "project/projectstore.h"
 
+#include "jobs/job.h"
+
 #include <QFutureWatcher>
-#include <QObject>
 #include <QThreadPool>
 
 #include <memory>
@@ -24,8 +25,9 @@ struct AnnotateSummary {
 // Runs auto-annotation over frames of an open project on a private thread pool and writes each
 // result to the store as it arrives (one transaction per batch), so an interrupted run loses at
 // most the frames in flight. The job object lives on the store's thread; workers only get
-// (id, path) values and return FrameDetection values. Sequences are rebuilt at the end.
-class AnnotateJob : public QObject
+// (id, path) values and return FrameDetection values. At the end the frames are linked:
+// sequences rebuilt and suggestions made from neighbouring frames (linkFrames).
+class AnnotateJob : public Job
 {
     Q_OBJECT
 public:
@@ -33,17 +35,20 @@ public:
                 int threads, QObject *parent = nullptr);
     ~AnnotateJob() override;
 
-    void start();
-    void cancel();
-    bool isRunning() const { return m_running; }
     const AnnotateSummary &summary() const { return m_summary; }
 
+    // Sequences from the frames' signatures, then suggestions from neighbouring frames: the step
+    // after detection, over the whole project (merge runs it too). Returns the suggestions made.
+    static int linkFrames(ProjectStore *store, QString *error);
+
 signals:
-    void progress(int done, int total);
     // After each batch is in the store: views refresh these rows at once, not at the end.
     void framesSaved(const QList<qint64> &frameIds);
     void frameFailed(const QString &displayName, const QString &message);
-    void finished(const markerlabel::AnnotateSummary &summary);
+
+protected:
+    void run() override;
+    void onCancel() override;
 
 private:
     struct Task {
@@ -63,8 +68,6 @@ private:
     QList<QFutureWatcher<FrameDetection> *> m_active;
     qsizetype m_next = 0;
     int m_done = 0;
-    bool m_running = false;
-    bool m_cancelled = false;
     AnnotateSummary m_summary;
 };
 

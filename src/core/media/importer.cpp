@@ -97,10 +97,14 @@ ImportResult Importer::collect(const QStringList &inputs, const Progress &progre
     const qsizetype begin = units.size() * (index - 1) / count;
     const qsizetype end = units.size() * index / count;
     for (qsizetype i = begin; i < end && !result.cancelled; ++i) {
-        if (units[i].video.isEmpty())
-            result.frames.append(units[i].still);
-        else
-            addVideo(units[i].video, result, progress);
+        if (!units[i].video.isEmpty()) {
+            addVideo(units[i].video, result, progress); // reports its own frames
+            continue;
+        }
+        result.frames.append(units[i].still);
+        const bool last = i + 1 == end;
+        if (progress && ((i - begin) % 256 == 0 || last) && !progress(int(i - begin + 1), int(end - begin), QString()))
+            result.cancelled = !last;
     }
     return result;
 }

@@ -94,8 +94,8 @@ EvaluationDialog::EvaluationDialog(ProjectStore *store, QWidget *parent)
     layout->addWidget(m_chart, 1);
     connect(m_run, &QPushButton::clicked, this, &EvaluationDialog::runSweep);
     connect(m_cancel, &QPushButton::clicked, this, [this] {
-        if (m_running)
-            m_cancelled = true;
+        if (isRunning())
+            m_job->cancel();
         else
             reject();
     });
@@ -113,9 +113,11 @@ void EvaluationDialog::setGroundTruthExport(const QString &exportDir)
 
 QString EvaluationDialog::statusText() const { return m_status->text(); }
 
+bool EvaluationDialog::isRunning() const { return m_job && m_job->isRunning(); }
+
 bool EvaluationDialog::runSweep()
 {
-    if (m_running)
+    if (isRunning())
         return false;
     SweepRequest request;
     const QString source = m_source->text().trimmed();
@@ -140,34 +142,42 @@ bool EvaluationDialog::runSweep()
     request.options.thresholds = *thresholds;
     if (!m_ceiling->text().trimmed().isEmpty())
         request.options.maxMisidentification = m_ceiling->text().toDouble();
-    m_running = true;
-    m_cancelled = false;
     m_run->setEnabled(false);
+    m_progress->setRange(0, 0);
     m_progress->show();
-    SweepResult result;
-    QStringList problems;
-    const bool ok = SweepRunner::run(m_store, request, &result, &problems, &error, [this](const QString &what, int done, int total) {
+    m_status->setText(tr("Preparing…"));
+    m_job = std::make_unique<SweepJob>(m_store, request);
+    connect(m_job.get(), &Job::progress, this, [this](int done, int total) {
         m_progress->setRange(0, total);
         m_progress->setValue(done);
-        m_status->setText(tr("%1 %2/%3").arg(what).arg(done).arg(total));
-        return !m_cancelled; // detection runs on a worker thread; this thread keeps handling events
+        m_status->setText(tr("%1 %2/%3").arg(m_job->title()).arg(done).arg(total));
     });
-    m_running = false;
+    connect(m_job.get(), &Job::finished, this, &EvaluationDialog::onSweepFinished);
+    m_job->start(); // fails at once when the request cannot run (no frames, no model)
+    return isRunning() || !m_job->hasFailed();
+}
+
+void EvaluationDialog::onSweepFinished()
+{
     m_run->setEnabled(true);
     m_progress->hide();
-    if (!ok) {
-        // The runner speaks to the CLI too; here its flag is the ground-truth choice above.
+    if (m_job->hasFailed()) {
+        // The job speaks to the CLI too; here its flag is the ground-truth choice above.
+        QString error = m_job->errorString();
         error.replace(QLatin1String("use --frames reviewed"), tr("choose “All reviewed frames” as ground truth"));
         m_status->setText(tr("<span style='color:#c0392b'>%1</span>").arg(error.toHtmlEscaped()));
-        return false;
+        emit sweepFinished(false);
+        return;
     }
+    const SweepResult &result = m_job->result();
+    const QStringList &problems = m_job->problems();
     m_chart->setResult(result);
     const QString warning = result.truthWarning();
     m_warning->setText(tr("<span style='color:#b35900'><b>Ground truth:</b> %1.</span>").arg(warning.toHtmlEscaped()));
     m_warning->setVisible(!warning.isEmpty());
     m_status->setText(problems.isEmpty() ? tr("Done: %1 frames.").arg(result.frames)
                                          : tr("Done, %1 lines skipped: %2").arg(problems.size()).arg(problems.first().toHtmlEscaped()));
-    return true;
+    emit sweepFinished(true);
 }
 
 } // namespace markerlabel

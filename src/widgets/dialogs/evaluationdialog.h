@@ -1,8 +1,10 @@
 #pragma once
 
-#include "evaluation/sweeprunner.h"
+#include "jobs/sweepjob.h"
 
 #include <QDialog>
+
+#include <memory>
 
 class QComboBox;
 class QLabel;
@@ -15,8 +17,8 @@ namespace markerlabel {
 class SweepChart;
 
 // Runs a threshold sweep from the GUI (an ONNX model or a predictions folder) and shows it.
-// Inference runs on a worker thread and is cached in the project; the first run of a model
-// shows progress and can be cancelled while the window stays responsive.
+// The sweep is a SweepJob: inference on a worker, cached in the project; the dialog shows its
+// progress, Cancel stops it, and the window stays responsive throughout.
 class EvaluationDialog : public QDialog
 {
     Q_OBJECT
@@ -24,14 +26,20 @@ public:
     EvaluationDialog(ProjectStore *store, QWidget *parent = nullptr);
     void setSource(const QString &modelOrPredictions);
     void setGroundTruthExport(const QString &exportDir); // the test split of that export
-    bool runSweep(); // false with the reason shown
+    // Starts a sweep; false (with the reason shown) when it cannot start or fails at once.
+    // sweepFinished() follows when it ran.
+    bool runSweep();
+    bool isRunning() const;
     SweepChart *chart() const { return m_chart; }
     QString statusText() const;
 
 signals:
     void frameActivated(const QString &displayName);
+    void sweepFinished(bool ok);
 
 private:
+    void onSweepFinished();
+
     ProjectStore *m_store;
     QLineEdit *m_source, *m_thresholds, *m_ceiling, *m_exportDir;
     QWidget *m_exportRow;
@@ -41,8 +49,7 @@ private:
     QPushButton *m_run, *m_cancel;
     QLabel *m_status;
     SweepChart *m_chart;
-    bool m_running = false;
-    bool m_cancelled = false;
+    std::unique_ptr<SweepJob> m_job;
 };
 
 } // namespace markerlabel

@@ -22,16 +22,6 @@
 
 namespace markerlabel {
 
-namespace {
-ExportPlan planReadOnly(const QString &projectFile, const ExportOptions &options)
-{
-    ProjectStore view;
-    if (!view.open(projectFile, ProjectStore::OpenMode::ReadOnly, nullptr))
-        return {};
-    return DatasetExporter(&view, options).plan();
-}
-} // namespace
-
 ExportDialog::ExportDialog(ProjectStore *store, QWidget *parent)
     : QDialog(parent)
     , m_store(store)
@@ -126,8 +116,8 @@ ExportDialog::ExportDialog(ProjectStore *store, QWidget *parent)
     m_openFolder->hide();
     connect(m_export, &QPushButton::clicked, this, &ExportDialog::startExport);
     connect(m_cancel, &QPushButton::clicked, this, [this] {
-        if (m_exportWatcher.isRunning())
-            m_cancelFlag->store(true);
+        if (isExporting())
+            m_job->cancel();
         else if (!m_writtenTo.isEmpty())
             accept();
         else
@@ -164,7 +154,6 @@ ExportDialog::ExportDialog(ProjectStore *store, QWidget *parent)
         if (std::exchange(m_previewAgain, false))
             runPreview();
     });
-    connect(&m_exportWatcher, &QFutureWatcher<Outcome>::finished, this, &ExportDialog::onExportDone);
     connect(m_splitMode, &QComboBox::currentIndexChanged, this, [this](int mode) {
         m_splitValues->setEnabled(mode != 2);
         m_splitValues->setText(mode == 0 ? QStringLiteral("0.7,0.15,0.15") : QStringLiteral("130,25,200"));
@@ -182,10 +171,8 @@ ExportDialog::ExportDialog(ProjectStore *store, QWidget *parent)
 
 ExportDialog::~ExportDialog()
 {
-    if (m_cancelFlag)
-        m_cancelFlag->store(true);
+    m_job.reset(); // cancels a running export and waits for its worker
     m_previewWatcher.waitForFinished();
-    m_exportWatcher.waitForFinished();
 }
 
 void ExportDialog::setOutputDir(const QString &dir) { m_out->setText(dir); }
@@ -220,7 +207,7 @@ ExportOptions ExportDialog::options() const
 void ExportDialog::schedulePreview()
 {
     // Changed options make a new export: Export is offered again, Close becomes Cancel.
-    if (!m_writtenTo.isEmpty() && !m_exportWatcher.isRunning()) {
+    if (!m_writtenTo.isEmpty() && !isExporting()) {
         m_writtenTo.clear();
         m_openFolder->hide();
         m_export->show();
@@ -262,7 +249,7 @@ void ExportDialog::runPreview()
         m_previewAgain = true;
         return;
     }
-    m_previewWatcher.setFuture(QtConcurrent::run(&planReadOnly, m_store->filePath(), options()));
+    m_previewWatcher.setFuture(QtConcurrent::run(&ExportJob::planOf, m_store->filePath(), options()));
 }
 
 void ExportDialog::showPreview()
@@ -295,13 +282,13 @@ void ExportDialog::showPreview()
                     "evaluation on the test split has nothing to use. Change the split or review more frames.</span>")
                      .arg(empty.join(tr(" and ")));
     m_summary->setText(lines.join(QStringLiteral("<br>")));
-    m_export->setEnabled(!plan.items.isEmpty() && !m_exportWatcher.isRunning());
+    m_export->setEnabled(!plan.items.isEmpty() && !isExporting());
     emit previewUpdated();
 }
 
 void ExportDialog::startExport()
 {
-    if (m_exportWatcher.isRunning())
+    if (isExporting())
         return;
     const QStringList empty = emptySplits(m_preview);
     if (empty.isEmpty())
@@ -322,43 +309,31 @@ void ExportDialog::startExport()
 
 void ExportDialog::writeExport()
 {
-    if (m_exportWatcher.isRunning())
+    if (isExporting())
         return;
-    const ExportOptions o = options();
-    const QString project = m_store->filePath();
-    m_cancelFlag = std::make_shared<std::atomic<bool>>(false);
-    auto cancel = m_cancelFlag;
-    QPointer<QProgressBar> bar(m_progress);
     m_progress->setValue(0);
     m_progress->show();
     m_export->setEnabled(false);
     m_result->setText(tr("Exporting…"));
-    m_exportWatcher.setFuture(QtConcurrent::run([o, project, cancel, bar] {
-        Outcome outcome;
-        outcome.plan = planReadOnly(project, o);
-        outcome.ok = DatasetExporter::write(o, outcome.plan, &outcome.summary, &outcome.error, [cancel, bar](int done, int total) {
-            QMetaObject::invokeMethod(bar.data(), [bar, done, total] {
-                if (bar) {
-                    bar->setRange(0, total);
-                    bar->setValue(done);
-                }
-            }, Qt::QueuedConnection);
-            return !cancel->load();
-        });
-        return outcome;
-    }));
+    m_job = std::make_unique<ExportJob>(m_store, options());
+    connect(m_job.get(), &Job::progress, this, [this](int done, int total) {
+        m_progress->setRange(0, total);
+        m_progress->setValue(done);
+    });
+    connect(m_job.get(), &Job::finished, this, &ExportDialog::onExportDone);
+    m_job->start();
 }
+
+bool ExportDialog::isExporting() const { return m_job && m_job->isRunning(); }
 
 void ExportDialog::onExportDone()
 {
-    const Outcome outcome = m_exportWatcher.result();
+    const ExportOutcome &outcome = m_job->outcome();
     m_progress->hide();
-    if (!outcome.summary.newSplits.isEmpty())
-        m_store->setSplits(outcome.summary.newSplits); // on the store's own thread
     const ExportSummary &s = outcome.summary;
     const QString folder = QDir(outcome.plan.items.isEmpty() ? m_out->text() : options().outDir).absolutePath();
     QStringList lines;
-    if (outcome.ok && !s.cancelled) {
+    if (outcome.written) {
         const auto &images = outcome.plan.split.images;
         lines << tr("<b>Written:</b> %1 images (train %2, val %3, test %4) with %5 labels to <b>%6</b>.")
                      .arg(s.images)
@@ -375,7 +350,7 @@ void ExportDialog::onExportDone()
         lines << tr("Export cancelled; %1 images were written to %2 and are listed there, so the next export "
                     "replaces them.").arg(s.images).arg(folder.toHtmlEscaped());
     } else {
-        lines << tr("<span style='color:#c0392b'>Export failed: %1</span>").arg(inDialogWords(outcome.error).toHtmlEscaped());
+        lines << tr("<span style='color:#c0392b'>Export failed: %1</span>").arg(inDialogWords(m_job->errorString()).toHtmlEscaped());
     }
     auto list = [&](const QString &title, const QStringList &items) {
         if (!items.isEmpty())
@@ -387,8 +362,7 @@ void ExportDialog::onExportDone()
     list(tr("Kept (changed since the earlier export)"), s.kept);
     list(tr("Not written by this export"), s.foreign);
     m_result->setText(lines.join(QStringLiteral("<br>")));
-    const bool written = outcome.ok && !s.cancelled;
-    if (written) {
+    if (outcome.written) {
         m_writtenTo = folder;
         m_summary->setText(tr("<b>%1 images</b> with %2 labels were written.").arg(s.images).arg(s.labels));
         m_export->hide();
@@ -397,7 +371,7 @@ void ExportDialog::onExportDone()
         m_cancel->setDefault(true);
     }
     m_export->setEnabled(true);
-    emit exportFinished(outcome.ok);
+    emit exportFinished(outcome.written);
 }
 
 QString ExportDialog::resultText() const { return m_result->text(); }

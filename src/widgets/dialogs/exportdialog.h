@@ -1,12 +1,11 @@
 #pragma once
 
-#include "export/datasetexporter.h"
+#include "jobs/exportjob.h"
 
 #include <QDialog>
 #include <QFutureWatcher>
 #include <QTimer>
 
-#include <atomic>
 #include <memory>
 
 class QCheckBox;
@@ -22,8 +21,8 @@ class QTableWidget;
 namespace markerlabel {
 
 // Export options with a live preview of what would be written (images and labels per split
-// and class, frames left out and why). Planning and writing run on worker threads through a
-// read-only view of the project; the splits are remembered in the project afterwards.
+// and class, frames left out and why). The preview is planned on a worker from a read-only view
+// of the project; writing is an ExportJob, which remembers the splits in the project afterwards.
 class ExportDialog : public QDialog
 {
     Q_OBJECT
@@ -50,6 +49,7 @@ private:
     void showPreview();
     void onExportDone();
     void writeExport();
+    bool isExporting() const;
     QStringList emptySplits(const ExportPlan &plan) const;
 
     ProjectStore *m_store;
@@ -68,14 +68,7 @@ private:
     bool m_previewAgain = false;
     ExportPlan m_preview;
     QString m_writtenTo; // the folder of the last successful export, until an option changes
-    struct Outcome {
-        bool ok = false;
-        QString error;
-        ExportSummary summary;
-        ExportPlan plan;
-    };
-    QFutureWatcher<Outcome> m_exportWatcher;
-    std::shared_ptr<std::atomic<bool>> m_cancelFlag;
+    std::unique_ptr<ExportJob> m_job;
 };
 
 } // namespace markerlabel
