@@ -43,7 +43,8 @@ double plainLoopSeconds(const QStringList &files, int threads)
     return timer.nsecsElapsed() / 1e9;
 }
 
-double annotateSeconds(const QString &dir, const QStringList &inputs, int threads, int round, const QString &passes)
+double annotateSeconds(const QString &dir, const QStringList &inputs, int threads, int round,
+                       const QString &passes)
 {
     ProjectStore store;
     QString error;
@@ -54,7 +55,8 @@ double annotateSeconds(const QString &dir, const QStringList &inputs, int thread
     DetectorConfig config;
     config.markers = *MarkerSet::preset(QStringLiteral("rcll"));
     config.passes = passes;
-    AnnotateJob job(&store, FrameDetector::create(config, &error), store.framesToAnnotate(false), threads);
+    AnnotateJob job(&store, FrameDetector::create(config, &error), store.framesToAnnotate(false),
+                    threads);
     QEventLoop loop;
     QObject::connect(&job, &AnnotateJob::finished, &loop, &QEventLoop::quit);
     QElapsedTimer timer;
@@ -80,7 +82,8 @@ int main(int argc, char *argv[])
     }
     QTemporaryDir dir;
     QString error;
-    const QList<DemoFrame> demo = DemoGenerator::generate(dir.filePath(QStringLiteral("demo")), {}, &error);
+    const QList<DemoFrame> demo =
+        DemoGenerator::generate(dir.filePath(QStringLiteral("demo")), {}, &error);
     QStringList files, inputs;
     for (int c = 0; c < copies; ++c) {
         const QString copyDir = dir.filePath(QStringLiteral("copy%1").arg(c));
@@ -96,16 +99,19 @@ int main(int argc, char *argv[])
     double bestLoop = 1e9, bestAnnotate = 1e9, bestRobust = 1e9;
     for (int round = 0; round < 3; ++round) {
         bestLoop = std::min(bestLoop, plainLoopSeconds(files, threads));
-        bestAnnotate = std::min(bestAnnotate, annotateSeconds(dir.path(), inputs, threads, round, QStringLiteral("default")));
-        bestRobust = std::min(bestRobust, annotateSeconds(dir.path(), inputs, threads, round, QStringLiteral("robust")));
+        bestAnnotate = std::min(bestAnnotate, annotateSeconds(dir.path(), inputs, threads, round,
+                                                              QStringLiteral("default")));
+        bestRobust = std::min(bestRobust, annotateSeconds(dir.path(), inputs, threads, round,
+                                                          QStringLiteral("robust")));
     }
     const double loopFps = files.size() / bestLoop, annotateFps = files.size() / bestAnnotate;
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
-    std::printf("frames: %lld (1280x720 JPEG), threads: %d, OpenCV %s\n", qlonglong(files.size()), threads,
-                qPrintable(aruco::openCvVersion()));
+    std::printf("frames: %lld (1280x720 JPEG), threads: %d, OpenCV %s\n", qlonglong(files.size()),
+                threads, qPrintable(aruco::openCvVersion()));
     std::printf("plain loop (imread + detectMarkers): %.1f frames/s\n", loopFps);
-    std::printf("markerlabel annotate (single pass, store writes included): %.1f frames/s\n", annotateFps);
+    std::printf("markerlabel annotate (single pass, store writes included): %.1f frames/s\n",
+                annotateFps);
     std::printf("ratio annotate / plain loop: %.2f\n", annotateFps / loopFps);
     std::printf("markerlabel annotate, robust passes: %.1f frames/s (%.2fx the single-pass time)\n",
                 files.size() / bestRobust, bestRobust / bestAnnotate);

@@ -24,17 +24,21 @@ int main(int argc, char *argv[])
             frames = args[i + 1].toInt();
     QTemporaryDir dir;
     QString error;
-    const QList<DemoFrame> demo = DemoGenerator::generate(dir.filePath(QStringLiteral("demo")), {}, &error);
+    const QList<DemoFrame> demo =
+        DemoGenerator::generate(dir.filePath(QStringLiteral("demo")), {}, &error);
     // Real, distinct files (copies of the demo frames), as a project would have.
     QStringList sources;
     QDir().mkpath(dir.filePath(QStringLiteral("frames")));
     for (int i = 0; i < frames; ++i) {
-        const QString target = dir.filePath(QStringLiteral("frames/f%1.jpg").arg(i, 6, 10, QChar(u'0')));
-        QFile::copy(QDir(dir.filePath(QStringLiteral("demo"))).filePath(demo[i % demo.size()].file), target);
+        const QString target =
+            dir.filePath(QStringLiteral("frames/f%1.jpg").arg(i, 6, 10, QChar(u'0')));
+        QFile::copy(QDir(dir.filePath(QStringLiteral("demo"))).filePath(demo[i % demo.size()].file),
+                    target);
         sources << target;
     }
     ProjectStore store;
-    store.open(dir.filePath(QStringLiteral("p.mlproj")), ProjectStore::OpenMode::CreateIfMissing, &error);
+    store.open(dir.filePath(QStringLiteral("p.mlproj")), ProjectStore::OpenMode::CreateIfMissing,
+               &error);
     store.setMarkerSet(*MarkerSet::preset(QStringLiteral("rcll")));
     QList<NewFrame> rows;
     for (const QString &s : sources)
@@ -53,8 +57,8 @@ int main(int argc, char *argv[])
             l.markerId = 101 + k;
             l.classIndex = k;
             l.status = LabelStatus::Accepted;
-            l.corners = {QPointF(100 + 400 * k, 100), QPointF(300 + 400 * k, 100), QPointF(300 + 400 * k, 300),
-                         QPointF(100 + 400 * k, 300)};
+            l.corners = {QPointF(100 + 400 * k, 100), QPointF(300 + 400 * k, 100),
+                         QPointF(300 + 400 * k, 300), QPointF(100 + 400 * k, 300)};
             d.labels << l;
         }
         detections << d;

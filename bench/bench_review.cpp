@@ -30,7 +30,8 @@ double peakRssMb()
 }
 
 // Frames are symbolic links to the demo's files, so 100k frames need 76 images on disk.
-void buildProject(const QString &file, const QString &demoDir, const QList<DemoFrame> &demo, int frames)
+void buildProject(const QString &file, const QString &demoDir, const QList<DemoFrame> &demo,
+                  int frames)
 {
     ProjectStore store;
     QString error;
@@ -40,7 +41,8 @@ void buildProject(const QString &file, const QString &demoDir, const QList<DemoF
     QList<NewFrame> rows;
     for (int i = 0; i < frames; ++i) {
         const DemoFrame &d = demo[i % demo.size()];
-        const QString linkDir = QStringLiteral("%1/links/%2").arg(QFileInfo(file).absolutePath()).arg(i / 1000);
+        const QString linkDir =
+            QStringLiteral("%1/links/%2").arg(QFileInfo(file).absolutePath()).arg(i / 1000);
         if (i % 1000 == 0)
             QDir().mkpath(linkDir);
         const QString path = QStringLiteral("%1/%2.jpg").arg(linkDir).arg(i);
@@ -64,8 +66,8 @@ void buildProject(const QString &file, const QString &demoDir, const QList<DemoF
             Label l;
             l.markerId = 101 + k;
             l.classIndex = k;
-            l.corners = {QPointF(100 + 300 * k, 100), QPointF(250 + 300 * k, 100), QPointF(250 + 300 * k, 250),
-                         QPointF(100 + 300 * k, 250)};
+            l.corners = {QPointF(100 + 300 * k, 100), QPointF(250 + 300 * k, 100),
+                         QPointF(250 + 300 * k, 250), QPointF(100 + 300 * k, 250)};
             l.pass = QStringLiteral("default");
             d.labels.append(l);
         }
@@ -95,7 +97,8 @@ int main(int argc, char *argv[])
     QElapsedTimer timer;
     timer.start();
     buildProject(project, demoDir, demo, frames);
-    std::printf("built %d frames / %d labels in %.1f s\n", frames, frames * 2, timer.elapsed() / 1000.0);
+    std::printf("built %d frames / %d labels in %.1f s\n", frames, frames * 2,
+                timer.elapsed() / 1000.0);
     const double rssBefore = peakRssMb();
 
     MainWindow window;
@@ -121,7 +124,8 @@ int main(int argc, char *argv[])
     std::sort(switches.begin(), switches.end());
     QList<double> filterSwitches;
     for (int i = 0; i < 3; ++i) {
-        for (FrameFilter f : {FrameFilter::NeedsReview, FrameFilter::All, FrameFilter::HardExamples, FrameFilter::All}) {
+        for (FrameFilter f : {FrameFilter::NeedsReview, FrameFilter::All, FrameFilter::HardExamples,
+                              FrameFilter::All}) {
             timer.restart();
             window.setFilter(f);
             window.canvas()->viewport()->repaint();
@@ -134,10 +138,13 @@ int main(int argc, char *argv[])
     const double countsMs = timer.nsecsElapsed() / 1e6;
 
     std::printf("open to first paint: %.0f ms\n", openMs);
-    std::printf("frame switch (key D to repainted frame with labels): median %.1f ms, 95th %.1f ms, max %.1f ms\n",
-                switches[switches.size() / 2], switches[switches.size() * 95 / 100], switches.last());
+    std::printf("frame switch (key D to repainted frame with labels): median %.1f ms, 95th %.1f "
+                "ms, max %.1f ms\n",
+                switches[switches.size() / 2], switches[switches.size() * 95 / 100],
+                switches.last());
     std::printf("filter switch: median %.0f ms, max %.0f ms; filter counts: %.0f ms\n",
                 filterSwitches[filterSwitches.size() / 2], filterSwitches.last(), countsMs);
-    std::printf("peak RSS: %.0f MB (%.0f MB before the window opened the project)\n", peakRssMb(), rssBefore);
+    std::printf("peak RSS: %.0f MB (%.0f MB before the window opened the project)\n", peakRssMb(),
+                rssBefore);
     return 0;
 }

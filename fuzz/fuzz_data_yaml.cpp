@@ -14,7 +14,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         fuzz::require(!error.isEmpty(), "an error message for refused text");
         return 0;
     }
-    const std::optional<YoloFormatIo::DataYaml> again = YoloFormatIo::readDataYaml(YoloFormatIo::writeDataYaml(*yaml, {}), &error);
+    const std::optional<YoloFormatIo::DataYaml> again =
+        YoloFormatIo::readDataYaml(YoloFormatIo::writeDataYaml(*yaml, {}), &error);
     fuzz::require(again.has_value(), "written data.yaml reads back");
     fuzz::require(again->names == yaml->names, "names survive a round trip");
     fuzz::require(again->splits.keys() == yaml->splits.keys(), "splits survive a round trip");

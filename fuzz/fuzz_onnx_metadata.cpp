@@ -11,7 +11,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     const QMap<QString, QString> metadata = OnnxDetector::readMetadata(bytes);
     for (auto it = metadata.cbegin(); it != metadata.cend(); ++it)
         fuzz::require(!it.key().isEmpty(), "metadata keys are never empty");
-    const QMap<int, QString> names = OnnxDetector::parseNames(metadata.value(QStringLiteral("names"), QString::fromUtf8(bytes)));
+    const QMap<int, QString> names =
+        OnnxDetector::parseNames(metadata.value(QStringLiteral("names"), QString::fromUtf8(bytes)));
     for (auto it = names.cbegin(); it != names.cend(); ++it)
         fuzz::require(it.key() >= 0, "class indices are non-negative");
     return 0;

@@ -27,8 +27,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     for (size_t i = 0; i < out.total() && at + 4 <= size; ++i, at += 4)
         std::memcpy(&values[i], data + at, 4);
     QString error;
-    const std::optional<QList<ModelDetection>> detections =
-        OnnxDetector::decodeOutput(out, classCount, OnnxDetector::Letterbox{0.5, 0, 80}, 0.3, 0.45, &error);
+    const std::optional<QList<ModelDetection>> detections = OnnxDetector::decodeOutput(
+        out, classCount, OnnxDetector::Letterbox{0.5, 0, 80}, 0.3, 0.45, &error);
     if (!detections) {
         fuzz::require(!error.isEmpty(), "an error message for a refused tensor");
         return 0;

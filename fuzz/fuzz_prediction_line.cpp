@@ -13,11 +13,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     const QString text = QString::fromUtf8(reinterpret_cast<const char *>(data), qsizetype(size));
     for (const QString &line : text.split(u'\n')) {
         QString error;
-        const std::optional<Detection> d = PredictionReader::parseLine(line, QSize(1280, 720), classes, &error);
+        const std::optional<Detection> d =
+            PredictionReader::parseLine(line, QSize(1280, 720), classes, &error);
         if (d) {
             fuzz::require(fuzz::finite(d->box), "finite box");
             fuzz::require(d->confidence >= 0 && d->confidence <= 1, "confidence in [0, 1]");
-            fuzz::require(d->markerId == 101 || d->markerId == 102 || d->markerId == 302, "known marker");
+            fuzz::require(d->markerId == 101 || d->markerId == 102 || d->markerId == 302,
+                          "known marker");
         } else {
             fuzz::require(!error.isEmpty(), "an error message for a refused line");
         }

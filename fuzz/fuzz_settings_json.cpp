@@ -17,8 +17,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     const QJsonObject json = QJsonDocument::fromJson(bytes).object();
     QString error;
     if (const std::optional<DetectorConfig> config = DetectorConfig::fromJson(json, &error)) {
-        const std::optional<DetectorConfig> again = DetectorConfig::fromJson(config->toJson(), &error);
-        fuzz::require(again && again->toJson() == config->toJson(), "detector configuration round trip");
+        const std::optional<DetectorConfig> again =
+            DetectorConfig::fromJson(config->toJson(), &error);
+        fuzz::require(again && again->toJson() == config->toJson(),
+                      "detector configuration round trip");
     }
     if (const std::optional<MarkerSet> markers = MarkerSet::fromJson(json, &error)) {
         const std::optional<MarkerSet> again = MarkerSet::fromJson(markers->toJson(), &error);
@@ -29,7 +31,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         for (int id : *ids)
             fuzz::require(id >= 0, "IDs are non-negative");
     if (const std::optional<QList<double>> thresholds = Sweep::parseThresholds(text, &error)) {
-        fuzz::require(!thresholds->isEmpty() && thresholds->size() <= 1001, "a bounded threshold list");
+        fuzz::require(!thresholds->isEmpty() && thresholds->size() <= 1001,
+                      "a bounded threshold list");
         for (double t : *thresholds)
             fuzz::require(t >= 0 && t <= 1, "thresholds in [0, 1]");
     }

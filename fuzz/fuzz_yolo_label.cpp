@@ -14,7 +14,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     for (const QString &line : text.split(u'\n')) {
         QString error;
         YoloFormat format = YoloFormat::Detect;
-        const std::optional<YoloLabel> label = YoloFormatIo::parseLine(line, image, &error, &format);
+        const std::optional<YoloLabel> label =
+            YoloFormatIo::parseLine(line, image, &error, &format);
         if (!label) {
             fuzz::require(!error.isEmpty(), "an error message for a refused line");
             continue;
@@ -22,9 +23,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         fuzz::require(label->classIndex >= 0, "non-negative class");
         for (const QPointF &p : label->corners)
             fuzz::require(std::isfinite(p.x()) && std::isfinite(p.y()), "finite corners");
-        const QString again = YoloFormatIo::formatLine(format, label->classIndex, label->corners, image);
-        const std::optional<YoloLabel> reread = YoloFormatIo::parseLine(again, image, &error, &format);
-        fuzz::require(reread && reread->classIndex == label->classIndex, "written labels read back");
+        const QString again =
+            YoloFormatIo::formatLine(format, label->classIndex, label->corners, image);
+        const std::optional<YoloLabel> reread =
+            YoloFormatIo::parseLine(again, image, &error, &format);
+        fuzz::require(reread && reread->classIndex == label->classIndex,
+                      "written labels read back");
     }
     return 0;
 }

@@ -21,7 +21,8 @@ inline void require(bool condition, const char *what)
 
 inline bool finite(const QRectF &r)
 {
-    return std::isfinite(r.x()) && std::isfinite(r.y()) && std::isfinite(r.width()) && std::isfinite(r.height());
+    return std::isfinite(r.x()) && std::isfinite(r.y()) && std::isfinite(r.width()) &&
+           std::isfinite(r.height());
 }
 
 } // namespace markerlabel::fuzz

@@ -7,7 +7,7 @@ packages=(
   libopencv-dev libopencv-contrib-dev
   xvfb xauth
   qt6-tools-dev qt6-l10n-tools
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev clang-format
   dpkg-dev file appstream desktop-file-utils groff-base
   strace libyaml-cpp-dev
 )

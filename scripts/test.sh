@@ -5,6 +5,8 @@ cd "$(dirname "$0")/.."
 phase() { echo "== $(date +%T) $*"; } # so a CI log shows where the time goes
 phase build
 scripts/build.sh
+phase format check
+scripts/check-format.sh
 export QT_QPA_PLATFORM=offscreen
 phase tests
 ctest --test-dir build --output-on-failure -j "$(nproc)" --timeout 600

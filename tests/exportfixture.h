@@ -22,7 +22,8 @@ inline bool makeReviewedProject(const QString &dir, const QString &file, Project
     store.addFrames(Importer({}).collect({dir + QStringLiteral("/demo")}).frames);
     DetectorConfig config;
     config.markers = *MarkerSet::preset(QStringLiteral("rcll"));
-    AnnotateJob job(&store, FrameDetector::create(config, nullptr), store.framesToAnnotate(false), 2);
+    AnnotateJob job(&store, FrameDetector::create(config, nullptr), store.framesToAnnotate(false),
+                    2);
     QSignalSpy finished(&job, &AnnotateJob::finished);
     job.start();
     if (!finished.wait(60000))
@@ -37,7 +38,8 @@ inline bool makeReviewedProject(const QString &dir, const QString &file, Project
                 rejected = true;
             }
             session.acceptFrame(f.id);
-        } else if (f.labelCount == 0 && negatives < 2 && f.displayName.startsWith(QLatin1String("stills/"))) {
+        } else if (f.labelCount == 0 && negatives < 2 &&
+                   f.displayName.startsWith(QLatin1String("stills/"))) {
             session.setFrameState(f.id, ReviewState::Negative);
             ++negatives;
         } else if (f.labelCount > 0 && !excluded) {
@@ -49,8 +51,10 @@ inline bool makeReviewedProject(const QString &dir, const QString &file, Project
     // with fewer markers than its neighbours (the robust passes leave few flagged frames here).
     bool queued = false;
     for (const Frame &f : store.frames())
-        if (!queued && f.labelCount > 0 && f.reviewState == ReviewState::Unreviewed && !f.flags.contains(QLatin1String(flag::NeedsReview)))
-            queued = store.replaceSuggestions({}, {}, {{f.id, {QString::fromLatin1(flag::FewerThanNeighbours)}}});
+        if (!queued && f.labelCount > 0 && f.reviewState == ReviewState::Unreviewed &&
+            !f.flags.contains(QLatin1String(flag::NeedsReview)))
+            queued = store.replaceSuggestions(
+                {}, {}, {{f.id, {QString::fromLatin1(flag::FewerThanNeighbours)}}});
     return rejected && excluded && negatives == 2 && queued;
 }
 
@@ -68,11 +72,16 @@ inline int writePerfectPredictions(const ProjectStore &store, const QString &dir
             if (l.status != LabelStatus::Accepted)
                 continue;
             const QRectF b = boundingBox(l.corners);
-            lines << QStringLiteral("%1 %2 %3 %4 %5 0.87").arg(l.classIndex).arg(b.center().x() / f.width)
-                         .arg(b.center().y() / f.height).arg(b.width() / f.width).arg(b.height() / f.height);
+            lines << QStringLiteral("%1 %2 %3 %4 %5 0.87")
+                         .arg(l.classIndex)
+                         .arg(b.center().x() / f.width)
+                         .arg(b.center().y() / f.height)
+                         .arg(b.width() / f.width)
+                         .arg(b.height() / f.height);
             ++markers;
         }
-        writeBytes(dir + u'/' + QFileInfo(f.displayName).completeBaseName() + QStringLiteral(".txt"),
+        writeBytes(dir + u'/' + QFileInfo(f.displayName).completeBaseName() +
+                       QStringLiteral(".txt"),
                    (lines.join(u'\n') + u'\n').toUtf8());
     }
     return markers;

@@ -26,7 +26,8 @@ int main(int argc, char *argv[])
     MainWindow window;
     window.resize(1000, 700);
     window.show();
-    if (!QTest::qWaitForWindowExposed(&window) || !window.openProject(QString::fromLocal8Bit(argv[1])))
+    if (!QTest::qWaitForWindowExposed(&window) ||
+        !window.openProject(QString::fromLocal8Bit(argv[1])))
         return 1;
     auto *list = window.findChild<QListView *>(QStringLiteral("frameList"));
     list->setFocus();
@@ -42,7 +43,8 @@ int main(int argc, char *argv[])
         if (exclude)
             QTest::keyClick(list, Qt::Key_D);
         if (list->currentIndex().row() + 1 >= window.frameModel()->rowCount())
-            list->setCurrentIndex(window.frameModel()->index(0)); // round again: the same edits again
+            list->setCurrentIndex(
+                window.frameModel()->index(0)); // round again: the same edits again
         QTest::qWait(3);
     }
 }

@@ -8,9 +8,9 @@
 #include <QDir>
 #include <QDirIterator>
 #include <QFile>
+#include <QProcess>
 #include <QSqlDatabase>
 #include <QSqlQuery>
-#include <QProcess>
 #include <QTest>
 #include <QtEndian>
 
@@ -36,7 +36,10 @@ QList<DemoFrame> makeDemo(const QString &dir, bool full, quint64 seed)
     return frames;
 }
 
-QString realDataDir() { return QStringLiteral(MARKERLABEL_TEST_DATA "/realdata"); }
+QString realDataDir()
+{
+    return QStringLiteral(MARKERLABEL_TEST_DATA "/realdata");
+}
 
 QStringList filesUnder(const QString &dir)
 {
@@ -59,7 +62,8 @@ QByteArray fileHash(const QString &path)
 QMap<QString, QByteArray> snapshot(const QString &dir)
 {
     QMap<QString, QByteArray> result;
-    QDirIterator it(dir, QDir::AllEntries | QDir::NoDotAndDotDot | QDir::Hidden | QDir::System, QDirIterator::Subdirectories);
+    QDirIterator it(dir, QDir::AllEntries | QDir::NoDotAndDotDot | QDir::Hidden | QDir::System,
+                    QDirIterator::Subdirectories);
     while (it.hasNext()) {
         const QString path = it.next();
         const QFileInfo info(path);
@@ -83,7 +87,8 @@ CliRun runCli(const QStringList &args, int timeoutMs)
         p.waitForFinished();
         return {-2, QString::fromUtf8(p.readAllStandardOutput()), QStringLiteral("timed out")};
     }
-    return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, QString::fromUtf8(p.readAllStandardOutput()),
+    return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1,
+            QString::fromUtf8(p.readAllStandardOutput()),
             QString::fromUtf8(p.readAllStandardError())};
 }
 
@@ -99,7 +104,9 @@ bool damageTablePage(const QString &project, const QString &table, bool zeroes)
         QSqlQuery q(db);
         if (q.exec(QStringLiteral("PRAGMA page_size")) && q.next())
             pageSize = q.value(0).toInt();
-        if (q.exec(QStringLiteral("SELECT rootpage FROM sqlite_master WHERE name = '%1'").arg(table)) && q.next())
+        if (q.exec(QStringLiteral("SELECT rootpage FROM sqlite_master WHERE name = '%1'")
+                       .arg(table)) &&
+            q.next())
             page = q.value(0).toInt();
         q.finish();
         db.close();
@@ -137,12 +144,12 @@ QByteArray jpegWithExifOrientation(const cv::Mat &image, int orientation)
     // APP1 "Exif": little-endian TIFF header, one IFD with one entry: Orientation (0x0112, SHORT).
     QByteArray tiff;
     tiff.append("II*\0", 4);
-    tiff.append("\x08\x00\x00\x00", 4);           // IFD at offset 8
-    tiff.append("\x01\x00", 2);                   // one entry
+    tiff.append("\x08\x00\x00\x00", 4); // IFD at offset 8
+    tiff.append("\x01\x00", 2);         // one entry
     tiff.append("\x12\x01\x03\x00\x01\x00\x00\x00", 8);
     tiff.append(char(orientation));
     tiff.append("\x00\x00\x00", 3);
-    tiff.append("\x00\x00\x00\x00", 4);           // no next IFD
+    tiff.append("\x00\x00\x00\x00", 4); // no next IFD
     QByteArray app1("Exif\0\0", 6);
     app1.append(tiff);
     QByteArray segment("\xFF\xE1", 2);
@@ -170,11 +177,14 @@ QByteArray pngHeaderClaiming(quint32 width, quint32 height)
     QByteArray png("\x89PNG\r\n\x1a\n", 8);
     QByteArray ihdr("IHDR", 4);
     const quint32 w = qToBigEndian(width), h = qToBigEndian(height);
-    ihdr.append(reinterpret_cast<const char *>(&w), 4).append(reinterpret_cast<const char *>(&h), 4);
+    ihdr.append(reinterpret_cast<const char *>(&w), 4)
+        .append(reinterpret_cast<const char *>(&h), 4);
     ihdr.append("\x08\x02\x00\x00\x00", 5); // 8-bit RGB
     const quint32 length = qToBigEndian(quint32(13));
     const quint32 crc = qToBigEndian(crc32Of(ihdr));
-    png.append(reinterpret_cast<const char *>(&length), 4).append(ihdr).append(reinterpret_cast<const char *>(&crc), 4);
+    png.append(reinterpret_cast<const char *>(&length), 4)
+        .append(ihdr)
+        .append(reinterpret_cast<const char *>(&crc), 4);
     png.append(QByteArray(64, '\0')); // a little garbage where IDAT would be
     return png;
 }
@@ -184,7 +194,8 @@ cv::Mat imageWithMarker(int id, int side, int x, int y, int w, int h)
     cv::Mat image(h, w, CV_8UC1, cv::Scalar(200));
     const int dict = *aruco::dictionaryId(QStringLiteral("DICT_ARUCO_ORIGINAL"));
     const int quiet = side / 4;
-    const cv::Rect paper = cv::Rect(x - quiet, y - quiet, side + 2 * quiet, side + 2 * quiet) & cv::Rect(0, 0, w, h);
+    const cv::Rect paper =
+        cv::Rect(x - quiet, y - quiet, side + 2 * quiet, side + 2 * quiet) & cv::Rect(0, 0, w, h);
     image(paper).setTo(255);
     aruco::renderMarker(dict, id, side).copyTo(image(cv::Rect(x, y, side, side)));
     return image;
@@ -197,7 +208,10 @@ bool runToEnd(Job &job, int timeoutMs)
     return finished.size() > 0 || finished.wait(timeoutMs);
 }
 
-bool runningAsRoot() { return ::geteuid() == 0; }
+bool runningAsRoot()
+{
+    return ::geteuid() == 0;
+}
 
 QList<CorpusFile> writeImageCorpus(const QString &dir)
 {
@@ -238,9 +252,11 @@ QList<CorpusFile> writeImageCorpus(const QString &dir)
     QFile::link(d + QStringLiteral("nowhere.jpg"), d + QStringLiteral("dangling.jpg"));
     QFile::link(dir, d + QStringLiteral("sub dir/loop")); // walking into it leads back here
     writeBytes(d + QStringLiteral("really-png.jpg"), png);
-    writeBytes(d + QStringLiteral("dot.png"), encode(cv::Mat(1, 1, CV_8UC3, cv::Scalar(9, 9, 9)), ".png"));
+    writeBytes(d + QStringLiteral("dot.png"),
+               encode(cv::Mat(1, 1, CV_8UC3, cv::Scalar(9, 9, 9)), ".png"));
     writeBytes(d + QStringLiteral("deep16.png"), encode(deep, ".png"));
-    QFile::copy(QStringLiteral(MARKERLABEL_TEST_DATA "/corpus/cmyk-marker-131.jpg"), d + QStringLiteral("cmyk.jpg"));
+    QFile::copy(QStringLiteral(MARKERLABEL_TEST_DATA "/corpus/cmyk-marker-131.jpg"),
+                d + QStringLiteral("cmyk.jpg"));
     writeBytes(d + QStringLiteral("grey.png"), encode(grey, ".png"));
     writeBytes(d + QStringLiteral("alpha.png"), encode(rgba, ".png"));
     writeBytes(d + QStringLiteral("exif-rotated.jpg"), jpegWithExifOrientation(marked, 6));
@@ -254,4 +270,3 @@ QList<CorpusFile> writeImageCorpus(const QString &dir)
 }
 
 } // namespace markerlabel::test
-

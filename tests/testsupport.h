@@ -19,7 +19,8 @@ QString realDataDir();
 void writeBytes(const QString &path, const QByteArray &bytes);
 // Every file below `dir` (hidden ones too), relative to it, sorted.
 QStringList filesUnder(const QString &dir);
-// Every entry below `dir` (links not followed), relative to it -> its SHA-1, "link:TARGET" or "dir".
+// Every entry below `dir` (links not followed), relative to it -> its SHA-1, "link:TARGET" or
+// "dir".
 QMap<QString, QByteArray> snapshot(const QString &dir);
 QByteArray fileHash(const QString &path);
 // Overwrites the root page of `table` in the SQLite file `project` (after its 8-byte header) with
@@ -46,10 +47,10 @@ CliRun runCli(const QStringList &args, int timeoutMs = 120000);
 
 // One file of the image corpus every input path is tested with (import, annotate, display, export).
 struct CorpusFile {
-    QString name;       // relative to the corpus folder
-    bool readable;      // false: must be reported by name, and the rest processed
-    int markerId;       // marker 131 is in every readable image that has one, else -1
-    QString errorPart;  // for unreadable ones: what the message must say
+    QString name;      // relative to the corpus folder
+    bool readable;     // false: must be reported by name, and the rest processed
+    int markerId;      // marker 131 is in every readable image that has one, else -1
+    QString errorPart; // for unreadable ones: what the message must say
 };
 // Writes the corpus into `dir`: zero-byte, truncated JPEG and PNG, text named .jpg, PNG named .jpg,
 // 1x1, a PNG header claiming 30000x30000, 16-bit, CMYK, grey, RGBA, EXIF-rotated, names with

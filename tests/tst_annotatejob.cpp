@@ -1,6 +1,6 @@
+#include "evaluation/matching.h"
 #include "jobs/annotatejob.h"
 #include "media/importer.h"
-#include "evaluation/matching.h"
 #include "testsupport.h"
 
 #include <QSignalSpy>
@@ -84,7 +84,8 @@ private slots:
         QTemporaryDir dir;
         const QList<DemoFrame> demo = test::makeDemo(dir.filePath("demo"), true, seed);
         ProjectStore store;
-        QVERIFY(store.open(dir.filePath("flags.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
+        QVERIFY(store.open(dir.filePath("flags.mlproj"), ProjectStore::OpenMode::CreateIfMissing,
+                           nullptr));
         store.addFrames(Importer({}).collect({dir.filePath("demo")}).frames);
         AnnotateJob job(&store, rcllDetector(), store.framesToAnnotate(false), 2);
         QSignalSpy finished(&job, &AnnotateJob::finished);
@@ -94,7 +95,8 @@ private slots:
         for (const Frame &f : store.frames())
             byName.insert(f.displayName, f);
         const QHash<qint64, QList<Label>> labels = store.labelsByFrame();
-        int failures = 0, flaggedFailures = 0, clean = 0, flaggedClean = 0, blurredComplete = 0, flaggedBlurredComplete = 0;
+        int failures = 0, flaggedFailures = 0, clean = 0, flaggedClean = 0, blurredComplete = 0,
+            flaggedBlurredComplete = 0;
         QMap<QString, int> cleanReasons;
         for (const DemoFrame &truth : demo) {
             const Frame f = byName.value(truth.file);
@@ -105,7 +107,8 @@ private slots:
                     continue;
                 bool found = false;
                 for (const Label &l : labels.value(f.id))
-                    found |= l.status == LabelStatus::Auto && l.markerId == m.id && iou(l.box, boundingBox(m.corners)) >= 0.5;
+                    found |= l.status == LabelStatus::Auto && l.markerId == m.id &&
+                             iou(l.box, boundingBox(m.corners)) >= 0.5;
                 complete &= found;
             }
             const bool flagged = f.flags.contains(QLatin1String(flag::NeedsReview));
@@ -113,9 +116,10 @@ private slots:
                 ++failures;
                 flaggedFailures += flagged;
                 if (!flagged)
-                    qInfo("unflagged failure %s (%s, sharpness %.0f): %s", qPrintable(truth.file), qPrintable(truth.condition),
-                          f.sharpness, qPrintable(f.flags.join(',')));
-            } else if (truth.condition == QLatin1String("sharp") || truth.condition == QLatin1String("negative")) {
+                    qInfo("unflagged failure %s (%s, sharpness %.0f): %s", qPrintable(truth.file),
+                          qPrintable(truth.condition), f.sharpness, qPrintable(f.flags.join(',')));
+            } else if (truth.condition == QLatin1String("sharp") ||
+                       truth.condition == QLatin1String("negative")) {
                 ++clean;
                 flaggedClean += flagged;
                 if (flagged)
@@ -129,14 +133,17 @@ private slots:
         QStringList reasons;
         for (auto it = cleanReasons.cbegin(); it != cleanReasons.cend(); ++it)
             reasons << QStringLiteral("%1 %2").arg(it.key()).arg(it.value());
-        qInfo("flagged: %d of %d failures; %d of %d clean frames (%s); %d of %d complete blurred frames", flaggedFailures,
-              failures, flaggedClean, clean, qPrintable(reasons.join(", ")), flaggedBlurredComplete, blurredComplete);
+        qInfo("flagged: %d of %d failures; %d of %d clean frames (%s); %d of %d complete blurred "
+              "frames",
+              flaggedFailures, failures, flaggedClean, clean, qPrintable(reasons.join(", ")),
+              flaggedBlurredComplete, blurredComplete);
         QVERIFY(failures >= 1); // the demo keeps frames no pass reads
         QVERIFY2(flaggedFailures >= failures - 1, "every failure but at most one is flagged");
         QVERIFY2(flaggedClean * 10 <= clean, "at most one clean frame in ten is flagged");
         // Blurred frames read in full are hard examples, not review work.
         QVERIFY(blurredComplete >= 20);
-        QVERIFY2(flaggedBlurredComplete * 10 <= blurredComplete, "at most one complete blurred frame in ten is flagged");
+        QVERIFY2(flaggedBlurredComplete * 10 <= blurredComplete,
+                 "at most one complete blurred frame in ten is flagged");
     }
 
     void cancelThenResumeFinishesWithoutRedoing()
@@ -174,8 +181,10 @@ private slots:
         ProjectStore store;
         QDir().mkpath(m_dir.filePath("bad"));
         test::writeBytes(m_dir.filePath("bad/zero.jpg"), QByteArray());
-        test::writeBytes(m_dir.filePath("bad/fine.png"), test::encode(test::imageWithMarker(121, 100, 50, 50), ".png"));
-        QVERIFY(store.open(m_dir.filePath("bad.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
+        test::writeBytes(m_dir.filePath("bad/fine.png"),
+                         test::encode(test::imageWithMarker(121, 100, 50, 50), ".png"));
+        QVERIFY(store.open(m_dir.filePath("bad.mlproj"), ProjectStore::OpenMode::CreateIfMissing,
+                           nullptr));
         store.addFrames(Importer({}).collect({m_dir.filePath("bad")}).frames);
         AnnotateJob job(&store, rcllDetector(), store.framesToAnnotate(false), 2);
         QSignalSpy failed(&job, &AnnotateJob::frameFailed);
@@ -193,7 +202,8 @@ private slots:
     void emptyJobFinishesAtOnce()
     {
         ProjectStore store;
-        QVERIFY(store.open(m_dir.filePath("empty.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
+        QVERIFY(store.open(m_dir.filePath("empty.mlproj"), ProjectStore::OpenMode::CreateIfMissing,
+                           nullptr));
         AnnotateJob job(&store, rcllDetector(), {}, 2);
         QSignalSpy finished(&job, &AnnotateJob::finished);
         job.start();

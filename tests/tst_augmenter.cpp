@@ -78,7 +78,8 @@ private slots:
         QCOMPARE(out->size, QSize(640, 480));
         QCOMPARE(out->labels.size(), labels.size());
         QCOMPARE(labelsConfirmedByDetection(*out, m_dir.filePath("out.jpg")), int(labels.size()));
-        for (const AugmentLabel &l : out->labels) // no flips: corner order keeps the marker's orientation
+        for (const AugmentLabel &l :
+             out->labels) // no flips: corner order keeps the marker's orientation
             QVERIFY(l.corners[1].x() > l.corners[0].x());
     }
 
@@ -110,8 +111,8 @@ private slots:
             DetectorConfig config;
             config.markers = *MarkerSet::preset("rcll");
             auto detector = FrameDetector::create(config, nullptr);
-            QVERIFY(detector->detectFile(1, m_dir.filePath("blurred.jpg")).sharpness
-                    < detector->detectFile(1, m_dir.filePath("d.png")).sharpness);
+            QVERIFY(detector->detectFile(1, m_dir.filePath("blurred.jpg")).sharpness <
+                    detector->detectFile(1, m_dir.filePath("d.png")).sharpness);
         }
     }
 

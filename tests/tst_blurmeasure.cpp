@@ -15,7 +15,9 @@ namespace {
 // A real outdoor photograph (grass, trees, a tripod), at half size as the detector measures it.
 cv::Mat photo()
 {
-    return cv::imread(QDir(test::realDataDir()).filePath(QStringLiteral("aruco_test_img_01.jpg")).toStdString(), cv::IMREAD_GRAYSCALE);
+    return cv::imread(
+        QDir(test::realDataDir()).filePath(QStringLiteral("aruco_test_img_01.jpg")).toStdString(),
+        cv::IMREAD_GRAYSCALE);
 }
 
 cv::Mat halved(const cv::Mat &image)
@@ -42,7 +44,8 @@ private slots:
         QTest::newRow("motion 4 px") << 4.0 << 0.0 << 0.0 << false;
         for (int angle : {0, 60, 120})
             for (double length : {12.0, 20.0, 30.0})
-                QTest::addRow("motion %d px at %d°", int(length), angle) << length << double(angle) << 0.0 << true;
+                QTest::addRow("motion %d px at %d°", int(length), angle)
+                    << length << double(angle) << 0.0 << true;
         QTest::newRow("defocus 2: still sharp enough") << 0.0 << 0.0 << 2.0 << false;
         QTest::newRow("defocus 6") << 0.0 << 0.0 << 6.0 << true;
         QTest::newRow("defocus 8") << 0.0 << 0.0 << 8.0 << true;
@@ -69,7 +72,8 @@ private slots:
         noisy += noise;
         noisy.convertTo(image, CV_8U);
         const double value = blurmeasure::directionalBlur(halved(image));
-        QVERIFY2((value > blurmeasure::kBlurredAbove) == blurred, qPrintable(QString::number(value)));
+        QVERIFY2((value > blurmeasure::kBlurredAbove) == blurred,
+                 qPrintable(QString::number(value)));
     }
 
     void flatImageIsUnreadable()

@@ -12,12 +12,14 @@
 #include <QTemporaryDir>
 #include <QTest>
 
-
 using namespace markerlabel;
 
 namespace {
 using Run = test::CliRun;
-Run cli(const QStringList &args, int timeoutMs = 120000) { return test::runCli(args, timeoutMs); }
+Run cli(const QStringList &args, int timeoutMs = 120000)
+{
+    return test::runCli(args, timeoutMs);
+}
 
 QJsonObject readJson(const QString &path)
 {
@@ -50,21 +52,34 @@ private slots:
         QTest::addColumn<QString>("messagePart");
         QTest::newRow("no command") << QStringList{} << "Usage";
         QTest::newRow("unknown command") << QStringList{"frobnicate"} << "unknown command";
-        QTest::newRow("unknown option") << QStringList{"annotate", "x", "--project", "p", "--bogus"} << "bogus";
+        QTest::newRow("unknown option")
+            << QStringList{"annotate", "x", "--project", "p", "--bogus"} << "bogus";
         QTest::newRow("no project") << QStringList{"annotate", "x"} << "--project";
         QTest::newRow("no input") << QStringList{"annotate", "--project", "p.mlproj"} << "INPUT";
-        QTest::newRow("bad ids") << QStringList{"annotate", "x", "--project", "p", "--ids", "5-1"} << "backwards";
-        QTest::newRow("bad preset") << QStringList{"annotate", "x", "--project", "p", "--preset", "nope"} << "unknown preset";
-        QTest::newRow("preset and ids") << QStringList{"annotate", "x", "--project", "p", "--preset", "rcll", "--ids", "1"} << "exclude";
-        QTest::newRow("bad dictionary") << QStringList{"annotate", "x", "--project", "p", "--dictionary", "DICT_1X1"} << "DICT_1X1";
-        QTest::newRow("bad jobs") << QStringList{"annotate", "x", "--project", "p", "--jobs", "0"} << "--jobs";
+        QTest::newRow("bad ids") << QStringList{"annotate", "x", "--project", "p", "--ids", "5-1"}
+                                 << "backwards";
+        QTest::newRow("bad preset")
+            << QStringList{"annotate", "x", "--project", "p", "--preset", "nope"}
+            << "unknown preset";
+        QTest::newRow("preset and ids")
+            << QStringList{"annotate", "x", "--project", "p", "--preset", "rcll", "--ids", "1"}
+            << "exclude";
+        QTest::newRow("bad dictionary")
+            << QStringList{"annotate", "x", "--project", "p", "--dictionary", "DICT_1X1"}
+            << "DICT_1X1";
+        QTest::newRow("bad jobs") << QStringList{"annotate", "x", "--project", "p", "--jobs", "0"}
+                                  << "--jobs";
         QTest::newRow("report without out") << QStringList{"report", "--project", "p"} << "--out";
         QTest::newRow("demo without dir") << QStringList{"demo"} << "DIR";
-        QTest::newRow("shard zero") << QStringList{"annotate", "x", "--project", "p", "--shard", "0/4"} << "1 <= i <= n";
-        QTest::newRow("shard past count") << QStringList{"annotate", "x", "--project", "p", "--shard", "5/4"} << "1 <= i <= n";
-        QTest::newRow("shard not a fraction") << QStringList{"annotate", "x", "--project", "p", "--shard", "2"} << "not a shard";
+        QTest::newRow("shard zero")
+            << QStringList{"annotate", "x", "--project", "p", "--shard", "0/4"} << "1 <= i <= n";
+        QTest::newRow("shard past count")
+            << QStringList{"annotate", "x", "--project", "p", "--shard", "5/4"} << "1 <= i <= n";
+        QTest::newRow("shard not a fraction")
+            << QStringList{"annotate", "x", "--project", "p", "--shard", "2"} << "not a shard";
         QTest::newRow("merge without project") << QStringList{"merge", "a.mlproj"} << "--project";
-        QTest::newRow("merge without parts") << QStringList{"merge", "--project", "p.mlproj"} << "PART";
+        QTest::newRow("merge without parts")
+            << QStringList{"merge", "--project", "p.mlproj"} << "PART";
     }
     void usageErrorsExitWithTwo()
     {
@@ -83,7 +98,8 @@ private slots:
             QVERIFY(help.out.contains(command));
         const Run annotateHelp = cli({"annotate", "--help"});
         QCOMPARE(annotateHelp.code, 0);
-        for (const char *option : {"--project", "--dictionary", "--preset", "--ids", "--jobs", "--report", "--resume"})
+        for (const char *option :
+             {"--project", "--dictionary", "--preset", "--ids", "--jobs", "--report", "--resume"})
             QVERIFY2(annotateHelp.out.contains(option), option);
         const Run version = cli({"--version"});
         QCOMPARE(version.code, 0);
@@ -95,7 +111,8 @@ private slots:
     void commandHelpAndManPage_data()
     {
         QTest::addColumn<QString>("command");
-        for (const char *c : {"annotate", "report", "summary", "merge", "export", "import-yolo", "sweep", "demo"})
+        for (const char *c :
+             {"annotate", "report", "summary", "merge", "export", "import-yolo", "sweep", "demo"})
             QTest::newRow(c) << QString::fromLatin1(c);
     }
     void commandHelpAndManPage()
@@ -103,26 +120,31 @@ private slots:
         QFETCH(QString, command);
         const Run help = cli({command, "--help"});
         QCOMPARE(help.code, 0);
-        QVERIFY2(help.out.startsWith(QStringLiteral("Usage: markerlabel-cli %1 [options]").arg(command)), qPrintable(help.out));
+        QVERIFY2(
+            help.out.startsWith(QStringLiteral("Usage: markerlabel-cli %1 [options]").arg(command)),
+            qPrintable(help.out));
         QVERIFY(cli({"--help"}).out.contains(QStringLiteral("  %1 ").arg(command)));
         QCOMPARE(cli({"help", command}).out, help.out);
         const Run man = cli({"man"});
         QCOMPARE(man.code, 0);
         QVERIFY(man.out.startsWith(".TH MARKERLABEL\\-CLI 1"));
-        QVERIFY(man.out.contains(QStringLiteral(".SS %1\n").arg(QString(command).replace('-', "\\-"))));
-        const QRegularExpression option(QStringLiteral("^  (?:-\\w, )?(--[\\w-]+)"), QRegularExpression::MultilineOption);
+        QVERIFY(
+            man.out.contains(QStringLiteral(".SS %1\n").arg(QString(command).replace('-', "\\-"))));
+        const QRegularExpression option(QStringLiteral("^  (?:-\\w, )?(--[\\w-]+)"),
+                                        QRegularExpression::MultilineOption);
         int options = 0;
         for (auto it = option.globalMatch(help.out); it.hasNext(); ++options) {
             const QString name = it.next().captured(1);
-            QVERIFY2(man.out.contains(QString(name).replace('-', "\\-")), qPrintable(command + ' ' + name));
+            QVERIFY2(man.out.contains(QString(name).replace('-', "\\-")),
+                     qPrintable(command + ' ' + name));
         }
         QVERIFY(options >= 2);
     }
 
     void annotateDemoWritesReport()
     {
-        const Run r = cli({"annotate", path("demo"), "--project", path("demo.mlproj"), "--preset", "rcll", "--jobs", "2",
-                           "--report", path("report.json")});
+        const Run r = cli({"annotate", path("demo"), "--project", path("demo.mlproj"), "--preset",
+                           "rcll", "--jobs", "2", "--report", path("report.json")});
         QVERIFY2(r.code == 0, qPrintable(r.err));
         QVERIFY(r.err.contains("annotate:")); // plain progress lines when stderr is not a terminal
         const QJsonObject report = readJson(path("report.json"));
@@ -141,25 +163,33 @@ private slots:
                 ++labels;
             }
             // An empty frame is flagged only with a reason (then no_marker_found says it is empty).
-            if (image.value("labels").toArray().isEmpty() && image.value("flags").toArray().contains("needs_review"))
+            if (image.value("labels").toArray().isEmpty() &&
+                image.value("flags").toArray().contains("needs_review"))
                 QVERIFY(image.value("flags").toArray().contains("no_marker_found"));
             flagged += image.value("flags").toArray().contains("needs_review") ? 1 : 0;
         }
         QVERIFY(labels > 50);
         QVERIFY(flagged > 0 && flagged < images.size());
         QCOMPARE(report.value("summary").toObject().value("labels").toInt(), labels);
-        QCOMPARE(report.value("detector").toObject().value("markers").toObject().value("dictionary").toString(),
+        QCOMPARE(report.value("detector")
+                     .toObject()
+                     .value("markers")
+                     .toObject()
+                     .value("dictionary")
+                     .toString(),
                  QStringLiteral("DICT_ARUCO_ORIGINAL"));
 
         // `report` reproduces the same content from the project.
-        QCOMPARE(cli({"report", "--project", path("demo.mlproj"), "--out", path("again.json")}).code, 0);
+        QCOMPARE(
+            cli({"report", "--project", path("demo.mlproj"), "--out", path("again.json")}).code, 0);
         QCOMPARE(readJson(path("again.json")).value("images"), report.value("images"));
         const Run summary = cli({"summary", "--project", path("demo.mlproj")});
         QCOMPARE(summary.code, 0);
         QVERIFY(summary.out.contains(QStringLiteral("labels:        %1").arg(labels)));
 
         // Annotating again adds nothing and keeps the labels.
-        const Run again = cli({"annotate", path("demo"), "--project", path("demo.mlproj"), "--resume"});
+        const Run again =
+            cli({"annotate", path("demo"), "--project", path("demo.mlproj"), "--resume"});
         QCOMPARE(again.code, 0);
         QVERIFY2(again.out.contains("annotated 0 frames"), qPrintable(again.out));
     }
@@ -170,8 +200,9 @@ private slots:
         const Run refused = cli({"export", "--project", path("demo.mlproj"), "--out", path("ds")});
         QCOMPARE(refused.code, 1); // nothing reviewed yet: nothing qualifies
         QVERIFY2(refused.err.contains("nothing to export"), qPrintable(refused.err));
-        const Run ok = cli({"export", "--project", path("demo.mlproj"), "--out", path("ds"), "--include", "all",
-                            "--format", "obb", "--split", "0.6,0.2,0.2", "--seed", "4"});
+        const Run ok =
+            cli({"export", "--project", path("demo.mlproj"), "--out", path("ds"), "--include",
+                 "all", "--format", "obb", "--split", "0.6,0.2,0.2", "--seed", "4"});
         QVERIFY2(ok.code == 0, qPrintable(ok.err));
         QVERIFY(ok.out.contains("left out"));
         QVERIFY(QFile::exists(path("ds/data.yaml")));
@@ -185,53 +216,76 @@ private slots:
         // Into a foreign non-empty folder only with --force.
         QDir().mkpath(path("foreign"));
         test::writeBytes(path("foreign/keep.txt"), "x");
-        QCOMPARE(cli({"export", "--project", path("demo.mlproj"), "--out", path("foreign"), "--include", "all"}).code, 1);
-        QCOMPARE(cli({"export", "--project", path("demo.mlproj"), "--out", path("foreign"), "--include", "all", "--force"}).code, 0);
+        QCOMPARE(cli({"export", "--project", path("demo.mlproj"), "--out", path("foreign"),
+                      "--include", "all"})
+                     .code,
+                 1);
+        QCOMPARE(cli({"export", "--project", path("demo.mlproj"), "--out", path("foreign"),
+                      "--include", "all", "--force"})
+                     .code,
+                 0);
         QVERIFY(QFile::exists(path("foreign/keep.txt")));
     }
 
     void sweepWithTheTinyModel()
     {
-        // ds (from exportAndImportYolo) has a test split; fromyolo.mlproj holds it as reviewed frames.
+        // ds (from exportAndImportYolo) has a test split; fromyolo.mlproj holds it as reviewed
+        // frames.
         const Run r = cli({"sweep", "--project", path("fromyolo.mlproj"), "--model",
-                           QStringLiteral(MARKERLABEL_TEST_DATA "/onnx/tiny_yolo.onnx"), "--out", path("sweep")});
+                           QStringLiteral(MARKERLABEL_TEST_DATA "/onnx/tiny_yolo.onnx"), "--out",
+                           path("sweep")});
         QVERIFY2(r.code == 0, qPrintable(r.err + r.out));
         QFile csv(path("sweep/sweep.csv"));
         QVERIFY(csv.open(QIODevice::ReadOnly));
         const QList<QByteArray> lines = csv.readAll().trimmed().split('\n');
-        QCOMPARE(lines[0], QByteArray("method,threshold,recognition_rate,misidentification_rate,correct,wrong_id,"
-                                      "false_detections,missed,ground_truth,detections"));
+        QCOMPARE(
+            lines[0],
+            QByteArray("method,threshold,recognition_rate,misidentification_rate,correct,wrong_id,"
+                       "false_detections,missed,ground_truth,detections"));
         QCOMPARE(lines.size(), 1 + 6 + 2);
         QVERIFY(lines[1].startsWith("model,0.30,"));
         QVERIFY(lines[7].startsWith("opencv_default,,"));
         QVERIFY(lines[8].startsWith("opencv_robust,,"));
-        for (const char *f : {"sweep.json", "recognition.png", "recognition.svg", "misidentification.png", "misidentification.svg"})
+        for (const char *f : {"sweep.json", "recognition.png", "recognition.svg",
+                              "misidentification.png", "misidentification.svg"})
             QVERIFY2(QFile::exists(path("sweep/") + f), f);
         // Bad inputs: clear errors naming the file.
-        const Run missing = cli({"sweep", "--project", path("fromyolo.mlproj"), "--model", path("nope.onnx"), "--out", path("s2")});
+        const Run missing = cli({"sweep", "--project", path("fromyolo.mlproj"), "--model",
+                                 path("nope.onnx"), "--out", path("s2")});
         QCOMPARE(missing.code, 1);
         QVERIFY(missing.err.contains("nope.onnx"));
         const Run shape = cli({"sweep", "--project", path("fromyolo.mlproj"), "--model",
-                               QStringLiteral(MARKERLABEL_TEST_DATA "/onnx/tiny_bad_shape.onnx"), "--out", path("s3")});
+                               QStringLiteral(MARKERLABEL_TEST_DATA "/onnx/tiny_bad_shape.onnx"),
+                               "--out", path("s3")});
         QCOMPARE(shape.code, 1);
         QVERIFY2(shape.err.contains("unexpected output shape"), qPrintable(shape.err));
         QCOMPARE(cli({"sweep", "--project", path("fromyolo.mlproj"), "--out", path("s4")}).code, 2);
-        QCOMPARE(cli({"sweep", "--project", path("fromyolo.mlproj"), "--predictions", path("x"), "--thresholds", "0.9:0.1:0.1",
-                      "--out", path("s5")}).code, 2);
+        QCOMPARE(cli({"sweep", "--project", path("fromyolo.mlproj"), "--predictions", path("x"),
+                      "--thresholds", "0.9:0.1:0.1", "--out", path("s5")})
+                     .code,
+                 2);
     }
 
     void exportUsageErrors_data()
     {
         QTest::addColumn<QStringList>("args");
-        QTest::newRow("bad format") << QStringList{"export", "--project", "p", "--out", "o", "--format", "seg"};
-        QTest::newRow("bad split") << QStringList{"export", "--project", "p", "--out", "o", "--split", "1,0"};
-        QTest::newRow("zero val") << QStringList{"export", "--project", "p", "--out", "o", "--split", "1,0,1"};
-        QTest::newRow("split and per-class") << QStringList{"export", "--project", "p", "--out", "o", "--split", "1,1,1", "--per-class", "paper"};
-        QTest::newRow("bad include") << QStringList{"export", "--project", "p", "--out", "o", "--include", "some"};
-        QTest::newRow("bad link") << QStringList{"export", "--project", "p", "--out", "o", "--link", "move"};
-        QTest::newRow("bad negatives") << QStringList{"export", "--project", "p", "--out", "o", "--negatives", "2"};
+        QTest::newRow("bad format")
+            << QStringList{"export", "--project", "p", "--out", "o", "--format", "seg"};
+        QTest::newRow("bad split")
+            << QStringList{"export", "--project", "p", "--out", "o", "--split", "1,0"};
+        QTest::newRow("zero val") << QStringList{"export", "--project", "p",    "--out",
+                                                 "o",      "--split",   "1,0,1"};
+        QTest::newRow("split and per-class") << QStringList{
+            "export", "--project", "p", "--out", "o", "--split", "1,1,1", "--per-class", "paper"};
+        QTest::newRow("bad include")
+            << QStringList{"export", "--project", "p", "--out", "o", "--include", "some"};
+        QTest::newRow("bad link") << QStringList{"export", "--project", "p",   "--out",
+                                                 "o",      "--link",    "move"};
+        QTest::newRow("bad negatives")
+            << QStringList{"export", "--project", "p", "--out", "o", "--negatives", "2"};
         QTest::newRow("no out") << QStringList{"export", "--project", "p"};
-        QTest::newRow("bad range") << QStringList{"export", "--project", "p", "--out", "o", "--augment-ranges", "glow=2"};
+        QTest::newRow("bad range")
+            << QStringList{"export", "--project", "p", "--out", "o", "--augment-ranges", "glow=2"};
         QTest::newRow("import without project") << QStringList{"import-yolo", "dir"};
     }
     void exportUsageErrors()
@@ -249,8 +303,8 @@ private slots:
         const QByteArray jpeg = test::encode(test::imageWithMarker(131, 120, 100, 100), ".jpg");
         test::writeBytes(path("mixed/cut.jpg"), jpeg.left(jpeg.size() / 2));
         test::writeBytes(path("mixed/sub dir/Ärger mit Marker.jpg"), jpeg);
-        const Run r = cli({"annotate", path("mixed"), path("nowhere.png"), "--project", path("mixed.mlproj"),
-                           "--report", path("mixed.json")});
+        const Run r = cli({"annotate", path("mixed"), path("nowhere.png"), "--project",
+                           path("mixed.mlproj"), "--report", path("mixed.json")});
         QCOMPARE(r.code, 1);
         for (const char *name : {"zero.jpg", "text.jpg", "bomb.png", "cut.jpg", "nowhere.png"})
             QVERIFY2(r.err.contains(name), name);
@@ -258,8 +312,10 @@ private slots:
         QCOMPARE(report.value("errors").toArray().size(), 5);
         const QJsonArray images = report.value("images").toArray();
         QCOMPARE(images.size(), 1);
-        QCOMPARE(images[0].toObject().value("file").toString(), QStringLiteral("sub dir/Ärger mit Marker.jpg"));
-        QCOMPARE(images[0].toObject().value("labels").toArray()[0].toObject().value("id").toInt(), 131);
+        QCOMPARE(images[0].toObject().value("file").toString(),
+                 QStringLiteral("sub dir/Ärger mit Marker.jpg"));
+        QCOMPARE(images[0].toObject().value("labels").toArray()[0].toObject().value("id").toInt(),
+                 131);
     }
 
     // The whole image corpus through import, annotate and export on the command line: every bad
@@ -267,7 +323,8 @@ private slots:
     void imageCorpusThroughAnnotateAndExport()
     {
         const QList<test::CorpusFile> corpus = test::writeImageCorpus(path("corpus"));
-        const Run r = cli({"annotate", path("corpus"), "--project", path("corpus.mlproj"), "--report", path("corpus.json")});
+        const Run r = cli({"annotate", path("corpus"), "--project", path("corpus.mlproj"),
+                           "--report", path("corpus.json")});
         QCOMPARE(r.code, 1);
         const QJsonObject report = readJson(path("corpus.json"));
         QMap<QString, QJsonObject> images;
@@ -275,11 +332,13 @@ private slots:
             images.insert(v.toObject().value("file").toString(), v.toObject());
         QStringList errors;
         for (const QJsonValue &v : report.value("errors").toArray())
-            errors << v.toObject().value("file").toString() + ": " + v.toObject().value("error").toString();
+            errors << v.toObject().value("file").toString() + ": " +
+                          v.toObject().value("error").toString();
         int readable = 0;
         for (const test::CorpusFile &f : corpus) {
             if (!f.readable) {
-                QVERIFY2(r.err.contains(QFileInfo(f.name).fileName()), qPrintable(f.name + "\n" + r.err + "\nout: " + r.out));
+                QVERIFY2(r.err.contains(QFileInfo(f.name).fileName()),
+                         qPrintable(f.name + "\n" + r.err + "\nout: " + r.out));
                 const QStringList mine = errors.filter(QFileInfo(f.name).fileName());
                 QCOMPARE(mine.size(), 1);
                 QVERIFY2(mine[0].contains(f.errorPart), qPrintable(mine[0]));
@@ -298,12 +357,14 @@ private slots:
         QCOMPARE(images.size(), readable);
 
         // Every labelled readable frame goes into a valid dataset; the failed ones stay out.
-        const Run exported = cli({"export", "--project", path("corpus.mlproj"), "--out", path("corpus-set"), "--include", "all",
-                                  "--include-flagged", "--split", "0.5,0.5,0"});
+        const Run exported =
+            cli({"export", "--project", path("corpus.mlproj"), "--out", path("corpus-set"),
+                 "--include", "all", "--include-flagged", "--split", "0.5,0.5,0"});
         QVERIFY2(exported.code == 0, qPrintable(exported.err + exported.out));
         int exportedImages = 0;
         for (const char *split : {"train", "val"})
-            exportedImages += QDir(path("corpus-set/images/") + split).entryList(QDir::Files).size();
+            exportedImages +=
+                QDir(path("corpus-set/images/") + split).entryList(QDir::Files).size();
         int withMarker = 0;
         for (const test::CorpusFile &f : corpus)
             withMarker += f.readable && f.markerId >= 0 ? 1 : 0;
@@ -320,7 +381,8 @@ private slots:
         // Readers need no write lock: summary and report work while the holder (the window) writes.
         const Run summary = cli({"summary", "--project", path("held.mlproj")});
         QVERIFY2(summary.code == 0, qPrintable(summary.err));
-        const Run report = cli({"report", "--project", path("held.mlproj"), "--out", path("held.json")});
+        const Run report =
+            cli({"report", "--project", path("held.mlproj"), "--out", path("held.json")});
         QVERIFY2(report.code == 0, qPrintable(report.err));
         holder.close();
         ProjectStore check;
@@ -336,7 +398,8 @@ private slots:
         const QString project = path("killed.mlproj");
         for (int round = 0; round < 3; ++round) {
             QProcess p;
-            p.start(QStringLiteral(MARKERLABEL_CLI), {"annotate", path("demo"), "--project", project, "--resume", "--jobs", "2"});
+            p.start(QStringLiteral(MARKERLABEL_CLI),
+                    {"annotate", path("demo"), "--project", project, "--resume", "--jobs", "2"});
             QVERIFY(p.waitForStarted());
             QTest::qWait(int(rng.bounded(50, 600)));
             p.kill(); // SIGKILL; a no-op if it already exited (never kill(0, ...): the whole group)
@@ -345,7 +408,8 @@ private slots:
                 continue; // killed before it created the project: nothing was committed
             ProjectStore store;
             QString error;
-            QVERIFY2(store.open(project, ProjectStore::OpenMode::OpenExisting, &error), qPrintable(error));
+            QVERIFY2(store.open(project, ProjectStore::OpenMode::OpenExisting, &error),
+                     qPrintable(error));
             QVERIFY(store.integrityCheck(&error));
         }
         const Run finish = cli({"annotate", path("demo"), "--project", project, "--resume"});
@@ -363,8 +427,10 @@ private slots:
     // valid dataset with exactly the files an uninterrupted export writes.
     void killedExportsLeaveAValidReexport()
     {
-        const QStringList args{"export", "--project", path("demo.mlproj"), "--out", path("killed-set"), "--include", "all",
-                               "--include-flagged", "--augment", "2", "--seed", "4"};
+        const QStringList args{
+            "export",    "--project", path("demo.mlproj"), "--out",     path("killed-set"),
+            "--include", "all",       "--include-flagged", "--augment", "2",
+            "--seed",    "4"};
         QRandomGenerator rng(11);
         for (int round = 0; round < 4; ++round) {
             QProcess p;
@@ -375,15 +441,17 @@ private slots:
             p.waitForFinished();
             ProjectStore store;
             QString error;
-            QVERIFY2(store.open(path("demo.mlproj"), ProjectStore::OpenMode::OpenExisting, &error), qPrintable(error));
+            QVERIFY2(store.open(path("demo.mlproj"), ProjectStore::OpenMode::OpenExisting, &error),
+                     qPrintable(error));
             QVERIFY2(store.integrityCheck(&error), qPrintable(error));
         }
         const Run finished = cli(args);
         QVERIFY2(finished.code == 0, qPrintable(finished.err + finished.out));
         QVERIFY(finished.out.contains("dataset:"));
-        QStringList clean = cli(QStringList(args).replaceInStrings(path("killed-set"), path("clean-set"))).code == 0
-                                ? QDir(path("clean-set/images/train")).entryList(QDir::Files)
-                                : QStringList{"clean export failed"};
+        QStringList clean =
+            cli(QStringList(args).replaceInStrings(path("killed-set"), path("clean-set"))).code == 0
+                ? QDir(path("clean-set/images/train")).entryList(QDir::Files)
+                : QStringList{"clean export failed"};
         QCOMPARE(QDir(path("killed-set/images/train")).entryList(QDir::Files), clean);
         QCOMPARE(QDir(path("killed-set/labels/train")).entryList(QDir::Files).size(), clean.size());
     }
@@ -399,17 +467,23 @@ private slots:
         QTest::addColumn<int>("n");
         // The export writes through directory descriptors: mkdirat, copy_file_range (an image),
         // unlinkat (files and empty folders), renameat (manifest, data.yaml, classes.txt).
-        const QList<std::pair<const char *, QList<int>>> fresh{
-            {"mkdirat", {1, 4, 8}}, {"copy_file_range", {1, 3, 30}}, {"renameat", {1, 3}}, {"fdatasync", {2}}};
-        const QList<std::pair<const char *, QList<int>>> over{
-            {"unlinkat", {1, 100, 200}}, {"mkdirat", {6}}, {"copy_file_range", {1, 2, 40}},
-            {"renameat", {1, 2, 4}},     {"fdatasync", {3}}};
+        const QList<std::pair<const char *, QList<int>>> fresh{{"mkdirat", {1, 4, 8}},
+                                                               {"copy_file_range", {1, 3, 30}},
+                                                               {"renameat", {1, 3}},
+                                                               {"fdatasync", {2}}};
+        const QList<std::pair<const char *, QList<int>>> over{{"unlinkat", {1, 100, 200}},
+                                                              {"mkdirat", {6}},
+                                                              {"copy_file_range", {1, 2, 40}},
+                                                              {"renameat", {1, 2, 4}},
+                                                              {"fdatasync", {3}}};
         for (const auto &[syscall, steps] : fresh)
             for (int n : steps)
-                QTest::addRow("empty folder, %s #%d", syscall, n) << false << QString::fromLatin1(syscall) << n;
+                QTest::addRow("empty folder, %s #%d", syscall, n)
+                    << false << QString::fromLatin1(syscall) << n;
         for (const auto &[syscall, steps] : over)
             for (int n : steps)
-                QTest::addRow("over an earlier export, %s #%d", syscall, n) << true << QString::fromLatin1(syscall) << n;
+                QTest::addRow("over an earlier export, %s #%d", syscall, n)
+                    << true << QString::fromLatin1(syscall) << n;
     }
     void exportKilledAtEachFileSystemStep()
     {
@@ -418,20 +492,26 @@ private slots:
         QFETCH(int, n);
         QProcess probe;
         probe.start(QStringLiteral("strace"), {"-f", "-qq", "-o", "/dev/null", "true"});
-        if (!probe.waitForFinished(30000) || probe.exitStatus() != QProcess::NormalExit || probe.exitCode() != 0)
+        if (!probe.waitForFinished(30000) || probe.exitStatus() != QProcess::NormalExit ||
+            probe.exitCode() != 0)
             QSKIP("strace cannot trace here (not installed, or ptrace is not allowed)");
 
-        const QStringList args{"export", "--project", path("demo.mlproj"), "--out", path("step-set"), "--include", "all",
-                               "--include-flagged", "--seed", "4"};
+        const QStringList args{
+            "export",    "--project", path("demo.mlproj"), "--out",  path("step-set"),
+            "--include", "all",       "--include-flagged", "--seed", "4"};
         // Made once: an uninterrupted export's files, and an earlier export with augmented images
         // (files the next export does not write) that each row starts from.
         QStringList &cleanFiles = m_uninterruptedExportFiles;
         if (cleanFiles.isEmpty()) {
-            const Run clean = cli(QStringList(args).replaceInStrings(path("step-set"), path("step-clean")));
+            const Run clean =
+                cli(QStringList(args).replaceInStrings(path("step-set"), path("step-clean")));
             QVERIFY2(clean.code == 0, qPrintable(clean.err));
             cleanFiles = test::filesUnder(path("step-clean"));
             QVERIFY(cleanFiles.size() > 50);
-            const Run earlier = cli(QStringList(args).replaceInStrings(path("step-set"), path("step-earlier")) << "--augment" << "1");
+            const Run earlier =
+                cli(QStringList(args).replaceInStrings(path("step-set"), path("step-earlier"))
+                    << "--augment"
+                    << "1");
             QVERIFY2(earlier.code == 0, qPrintable(earlier.err));
             QVERIFY(test::filesUnder(path("step-earlier")).filter("_aug").size() > 10);
         }
@@ -440,16 +520,20 @@ private slots:
             QCOMPARE(QProcess::execute("cp", {"-a", path("step-earlier"), path("step-set")}), 0);
 
         QProcess killed;
-        killed.start(QStringLiteral("strace"), QStringList{"-f", "-qq", "-o", "/dev/null", "-e", "trace=" + syscall, "-e",
-                                                           QStringLiteral("inject=%1:signal=KILL:when=%2").arg(syscall).arg(n),
-                                                           QStringLiteral(MARKERLABEL_CLI)}
-                                                   << args);
+        killed.start(
+            QStringLiteral("strace"),
+            QStringList{"-f", "-qq", "-o", "/dev/null", "-e", "trace=" + syscall, "-e",
+                        QStringLiteral("inject=%1:signal=KILL:when=%2").arg(syscall).arg(n),
+                        QStringLiteral(MARKERLABEL_CLI)}
+                << args);
         QVERIFY(killed.waitForFinished(120000));
-        QVERIFY2(killed.exitStatus() == QProcess::CrashExit, "the export ended before the step it was to be killed at");
+        QVERIFY2(killed.exitStatus() == QProcess::CrashExit,
+                 "the export ended before the step it was to be killed at");
 
         ProjectStore store;
         QString error;
-        QVERIFY2(store.open(path("demo.mlproj"), ProjectStore::OpenMode::OpenExisting, &error), qPrintable(error));
+        QVERIFY2(store.open(path("demo.mlproj"), ProjectStore::OpenMode::OpenExisting, &error),
+                 qPrintable(error));
         QVERIFY2(store.integrityCheck(&error), qPrintable(error));
         store.close();
         const Run again = cli(args);
@@ -466,8 +550,8 @@ private slots:
         for (int i = 1; i <= 3; ++i) {
             const QString part = path(QStringLiteral("shards/part%1.mlproj").arg(i));
             QVERIFY(QDir().mkpath(path("shards")));
-            const Run r = cli({"annotate", path("demo"), "--project", part, "--preset", "rcll", "--shard",
-                               QStringLiteral("%1/3").arg(i)});
+            const Run r = cli({"annotate", path("demo"), "--project", part, "--preset", "rcll",
+                               "--shard", QStringLiteral("%1/3").arg(i)});
             QVERIFY2(r.code == 0, qPrintable(r.err));
             ProjectStore store;
             QVERIFY(store.open(part, ProjectStore::OpenMode::ReadOnly, nullptr));
@@ -477,7 +561,8 @@ private slots:
         }
         QVERIFY(QDir().mkpath(path("merged")));
         const QString merged = path("merged/all.mlproj");
-        const Run missing = cli(QStringList{"merge", "--project", path("merged/partial.mlproj")} << parts.mid(0, 2));
+        const Run missing = cli(QStringList{"merge", "--project", path("merged/partial.mlproj")}
+                                << parts.mid(0, 2));
         QCOMPARE(missing.code, 1);
         QVERIFY2(missing.err.contains("shards missing: 3/3"), qPrintable(missing.err));
 
@@ -498,8 +583,11 @@ private slots:
                     missingImages << f.path;
                 QStringList items;
                 for (const Label &l : labels.value(f.id))
-                    items << QStringLiteral("%1 %2 %3 %4,%5").arg(l.markerId).arg(keyword(l.status), keyword(l.source))
-                                 .arg(qRound(l.corners[0].x())).arg(qRound(l.corners[0].y()));
+                    items << QStringLiteral("%1 %2 %3 %4,%5")
+                                 .arg(l.markerId)
+                                 .arg(keyword(l.status), keyword(l.source))
+                                 .arg(qRound(l.corners[0].x()))
+                                 .arg(qRound(l.corners[0].y()));
                 items.sort();
                 out.insert(f.displayName, items);
             }
@@ -512,11 +600,16 @@ private slots:
         // Merging a shard again adds nothing; a project of another detector setup is refused.
         all.close();
         const Run again = cli({"merge", "--project", merged, parts[0]});
-        QVERIFY2(again.out.contains("0 frames") && again.out.contains("already there"), qPrintable(again.out));
-        QCOMPARE(cli({"annotate", path("demo/stills"), "--project", path("other.mlproj"), "--passes", "default"}).code, 0);
+        QVERIFY2(again.out.contains("0 frames") && again.out.contains("already there"),
+                 qPrintable(again.out));
+        QCOMPARE(cli({"annotate", path("demo/stills"), "--project", path("other.mlproj"),
+                      "--passes", "default"})
+                     .code,
+                 0);
         const Run foreign = cli({"merge", "--project", merged, path("other.mlproj")});
         QCOMPARE(foreign.code, 1);
-        QVERIFY2(foreign.err.contains("other.mlproj") && foreign.err.contains("different detector"), qPrintable(foreign.err));
+        QVERIFY2(foreign.err.contains("other.mlproj") && foreign.err.contains("different detector"),
+                 qPrintable(foreign.err));
         QCOMPARE(ProjectStore::filterCountsOf(merged).value(0), whole.frameCount());
 
         // A shard still being written is not merged.

@@ -10,7 +10,10 @@
 using namespace markerlabel;
 
 namespace {
-int originalDictionary() { return *aruco::dictionaryId(QStringLiteral("DICT_ARUCO_ORIGINAL")); }
+int originalDictionary()
+{
+    return *aruco::dictionaryId(QStringLiteral("DICT_ARUCO_ORIGINAL"));
+}
 
 // Marker `id` on white paper, pasted in perspective onto a mid-grey image; `quad` gets its
 // corners in OpenCV's order (top-left of the printed marker first).
@@ -23,12 +26,15 @@ cv::Mat scene(int id, double side, aruco::Quad &quad)
     marker.copyTo(paper(cv::Rect(quiet, quiet, markerSide, markerSide)));
     const cv::Point2f c(320, 240);
     const float h = float(side / 2);
-    quad = {c + cv::Point2f(-h, -h * 0.9f), c + cv::Point2f(h, -h), c + cv::Point2f(h * 0.95f, h), c + cv::Point2f(-h, h * 1.05f)};
-    const std::array<cv::Point2f, 4> src{cv::Point2f(quiet, quiet), cv::Point2f(quiet + markerSide, quiet),
-                                         cv::Point2f(quiet + markerSide, quiet + markerSide), cv::Point2f(quiet, quiet + markerSide)};
+    quad = {c + cv::Point2f(-h, -h * 0.9f), c + cv::Point2f(h, -h), c + cv::Point2f(h * 0.95f, h),
+            c + cv::Point2f(-h, h * 1.05f)};
+    const std::array<cv::Point2f, 4> src{cv::Point2f(quiet, quiet),
+                                         cv::Point2f(quiet + markerSide, quiet),
+                                         cv::Point2f(quiet + markerSide, quiet + markerSide),
+                                         cv::Point2f(quiet, quiet + markerSide)};
     cv::Mat image(480, 640, CV_8U, cv::Scalar(110));
-    cv::warpPerspective(paper, image, cv::getPerspectiveTransform(src.data(), quad.data()), image.size(), cv::INTER_AREA,
-                        cv::BORDER_TRANSPARENT);
+    cv::warpPerspective(paper, image, cv::getPerspectiveTransform(src.data(), quad.data()),
+                        image.size(), cv::INTER_AREA, cv::BORDER_TRANSPARENT);
     return image;
 }
 
@@ -123,7 +129,8 @@ private slots:
         cv::Mat image = scene(id, 110, truth);
         blur::motion(image, 10, 30);
         std::vector<double> fits;
-        const aruco::CodeScore s = aruco::CodeScorer(originalDictionary()).score(image, truth, &fits);
+        const aruco::CodeScore s =
+            aruco::CodeScorer(originalDictionary()).score(image, truth, &fits);
         QCOMPARE(s.id, id);
         const QList<int> rcll = MarkerSet::preset("rcll")->whitelist();
         double bestWhitelisted = -2;

@@ -35,7 +35,10 @@ using test::fileHash;
 using test::snapshot;
 
 using Run = test::CliRun;
-Run cli(const QStringList &args, int timeoutMs = 120000) { return test::runCli(args, timeoutMs); }
+Run cli(const QStringList &args, int timeoutMs = 120000)
+{
+    return test::runCli(args, timeoutMs);
+}
 
 QString mustLink(const QString &target, const QString &link)
 {
@@ -48,9 +51,11 @@ QString mustLink(const QString &target, const QString &link)
 void writeVideo(const QString &path, int frames, int seed)
 {
     QDir().mkpath(QFileInfo(path).absolutePath());
-    cv::VideoWriter writer(path.toStdString(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, cv::Size(160, 120));
+    cv::VideoWriter writer(path.toStdString(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10,
+                           cv::Size(160, 120));
     for (int i = 0; i < frames; ++i)
-        writer.write(cv::Mat(120, 160, CV_8UC3, cv::Scalar((seed * 80 + i * 5) % 256, seed * 60 % 256, 40)));
+        writer.write(
+            cv::Mat(120, 160, CV_8UC3, cv::Scalar((seed * 80 + i * 5) % 256, seed * 60 % 256, 40)));
 }
 } // namespace
 
@@ -62,7 +67,8 @@ private:
     QString path(const QString &name) const { return m_dir.filePath(name); }
     QStringList exportArgs(const QString &project, const QString &out) const
     {
-        return {"export", "--project", project, "--out", out, "--include", "all", "--include-flagged", "--seed", "4"};
+        return {"export", "--project",         project,  "--out", out, "--include",
+                "all",    "--include-flagged", "--seed", "4"};
     }
 
 private slots:
@@ -70,7 +76,8 @@ private slots:
     {
         QVERIFY(m_dir.isValid());
         QCOMPARE(cli({"demo", path("demo"), "--seed", "1"}).code, 0);
-        const Run annotated = cli({"annotate", path("demo"), "--project", path("a.mlproj"), "--preset", "rcll"});
+        const Run annotated =
+            cli({"annotate", path("demo"), "--project", path("a.mlproj"), "--preset", "rcll"});
         QVERIFY2(annotated.code == 0, qPrintable(annotated.err));
         const Run exported = cli(exportArgs(path("a.mlproj"), path("clean")));
         QVERIFY2(exported.code == 0, qPrintable(exported.err));
@@ -116,13 +123,15 @@ private slots:
     {
         QFETCH(bool, withFixedNames);
         QFETCH(bool, killFirst);
-        const QString foreign = path(QStringLiteral("foreign-%1-%2").arg(withFixedNames).arg(killFirst));
+        const QString foreign =
+            path(QStringLiteral("foreign-%1-%2").arg(withFixedNames).arg(killFirst));
         // A foreign dataset with the names the export will use: a copy of a clean export with
         // different bytes in every file, and no manifest.
         for (const QString &rel : test::filesUnder(path("clean"))) {
             if (rel == QLatin1String("markerlabel-manifest.json"))
                 continue;
-            if (!withFixedNames && (rel == QLatin1String("data.yaml") || rel == QLatin1String("classes.txt")))
+            if (!withFixedNames &&
+                (rel == QLatin1String("data.yaml") || rel == QLatin1String("classes.txt")))
                 continue;
             QDir().mkpath(QFileInfo(foreign + u'/' + rel).absolutePath());
             test::writeBytes(foreign + u'/' + rel, "foreign " + rel.toUtf8());
@@ -131,9 +140,11 @@ private slots:
         QStringList args = exportArgs(path("a.mlproj"), foreign) << "--force";
         if (killFirst) {
             QProcess killed;
-            killed.start("strace", QStringList{"-f", "-qq", "-o", "/dev/null", "-e", "trace=copy_file_range", "-e",
-                                               "inject=copy_file_range:signal=KILL:when=5", MARKERLABEL_CLI}
-                                       << args);
+            killed.start("strace",
+                         QStringList{"-f", "-qq", "-o", "/dev/null", "-e", "trace=copy_file_range",
+                                     "-e", "inject=copy_file_range:signal=KILL:when=5",
+                                     MARKERLABEL_CLI}
+                             << args);
             QVERIFY(killed.waitForFinished(120000));
             if (killed.exitStatus() != QProcess::CrashExit)
                 QSKIP("strace cannot inject a kill here");
@@ -141,7 +152,8 @@ private slots:
         const Run forced = cli(args);
         if (withFixedNames) {
             QCOMPARE(forced.code, 1);
-            QVERIFY2(forced.err.contains("data.yaml was not written by MarkerLabel"), qPrintable(forced.err));
+            QVERIFY2(forced.err.contains("data.yaml was not written by MarkerLabel"),
+                     qPrintable(forced.err));
         } else {
             QVERIFY2(forced.code == 0, qPrintable(forced.err + forced.out));
             QVERIFY(forced.out.contains("renamed:"));
@@ -154,11 +166,13 @@ private slots:
                                          }())
                                              .object();
             for (const QJsonValue &v : manifest.value("files").toArray())
-                QVERIFY2(!before.contains(v.toString()), qPrintable("a foreign file is listed: " + v.toString()));
+                QVERIFY2(!before.contains(v.toString()),
+                         qPrintable("a foreign file is listed: " + v.toString()));
         }
         const auto after = snapshot(foreign);
         for (auto it = before.cbegin(); it != before.cend(); ++it)
-            QVERIFY2(after.value(it.key()) == it.value(), qPrintable("foreign file changed or gone: " + it.key()));
+            QVERIFY2(after.value(it.key()) == it.value(),
+                     qPrintable("foreign file changed or gone: " + it.key()));
     }
 
     // 3. Links inside --out (or --out itself a link) never lead a write outside it.
@@ -183,7 +197,8 @@ private slots:
         test::writeBytes(outside + "/precious.txt", "precious");
         const QString target = linkToFolder ? outside : outside + "/precious.txt";
         QString out = path("linked-" + tag);
-        for (bool ours : {false, true}) { // into a folder with an earlier export of ours, and a foreign one
+        for (bool ours :
+             {false, true}) { // into a folder with an earlier export of ours, and a foreign one
             QDir(out).removeRecursively();
             QFile::remove(out);
             if (ours)
@@ -196,15 +211,17 @@ private slots:
                 runOut = mustLink(target, out);
             } else {
                 QDir().mkpath(QFileInfo(out + u'/' + linkName).absolutePath());
-                QFileInfo(out + u'/' + linkName).isDir() ? (void)QDir(out + u'/' + linkName).removeRecursively()
-                                                         : (void)QFile::remove(out + u'/' + linkName);
+                QFileInfo(out + u'/' + linkName).isDir()
+                    ? (void)QDir(out + u'/' + linkName).removeRecursively()
+                    : (void)QFile::remove(out + u'/' + linkName);
                 mustLink(target, out + u'/' + linkName);
             }
             const auto before = snapshot(outside);
             const Run r = cli(exportArgs(path("a.mlproj"), runOut) << "--force");
             QCOMPARE(snapshot(outside), before);
             QVERIFY2(r.code == 1, qPrintable(r.out));
-            QVERIFY2(r.err.contains("link") || r.err.contains("not written by MarkerLabel"), qPrintable(r.err));
+            QVERIFY2(r.err.contains("link") || r.err.contains("not written by MarkerLabel"),
+                     qPrintable(r.err));
         }
     }
 
@@ -212,10 +229,12 @@ private slots:
     void outputsNeverOverwriteTheProject_data()
     {
         QTest::addColumn<QString>("command");
-        QTest::addColumn<QString>("output"); // "project", "wal", "symlink", "hardlink", "input", "frame"
+        QTest::addColumn<QString>(
+            "output"); // "project", "wal", "symlink", "hardlink", "input", "frame"
         for (const char *command : {"report", "annotate"})
             for (const char *output : {"project", "wal", "symlink", "hardlink", "input", "frame"})
-                QTest::addRow("%s --%s %s", command, command == QByteArray("report") ? "out" : "report", output)
+                QTest::addRow("%s --%s %s", command,
+                              command == QByteArray("report") ? "out" : "report", output)
                     << command << output;
     }
     void outputsNeverOverwriteTheProject()
@@ -235,15 +254,18 @@ private slots:
         else if (output == "hardlink") {
             target = path("hard-" + command + ".json");
             QFile::remove(target);
-            QCOMPARE(::link(QFile::encodeName(project).constData(), QFile::encodeName(target).constData()), 0);
+            QCOMPARE(::link(QFile::encodeName(project).constData(),
+                            QFile::encodeName(target).constData()),
+                     0);
         } else if (output == "input")
             target = input;
         else if (output == "frame")
             target = frame;
         const QByteArray projectBytes = fileHash(project);
         const QByteArray frameBytes = fileHash(frame);
-        const Run r = command == "report" ? cli({"report", "--project", project, "--out", target})
-                                          : cli({"annotate", input, "--project", project, "--report", target});
+        const Run r = command == "report"
+                          ? cli({"report", "--project", project, "--out", target})
+                          : cli({"annotate", input, "--project", project, "--report", target});
         QVERIFY2(r.code != 0, qPrintable(r.out));
         QVERIFY2(r.err.contains("refusing to write"), qPrintable(r.err));
         QCOMPARE(fileHash(frame), frameBytes);
@@ -251,7 +273,8 @@ private slots:
             QCOMPARE(fileHash(project), projectBytes);
         ProjectStore store;
         QString error;
-        QVERIFY2(store.open(project, ProjectStore::OpenMode::OpenExisting, &error), qPrintable(error));
+        QVERIFY2(store.open(project, ProjectStore::OpenMode::OpenExisting, &error),
+                 qPrintable(error));
         QVERIFY(store.frameCount() > 0);
     }
 
@@ -313,7 +336,8 @@ private slots:
         const QList<QStringList> commands{
             {"summary", "--project", project},
             {"report", "--project", project, "--out", path("damaged.json")},
-            exportArgs(project, path("damaged-out")) << "--negatives" << "1",
+            exportArgs(project, path("damaged-out")) << "--negatives"
+                                                     << "1",
             {"annotate", path("demo/stills"), "--project", project},
         };
         for (const QStringList &args : commands) {
@@ -344,29 +368,38 @@ private slots:
         if (spelling == "hardlink") {
             other = path("writer-hard-other.mlproj");
             QFile::remove(other);
-            QCOMPARE(::link(QFile::encodeName(project).constData(), QFile::encodeName(other).constData()), 0);
+            QCOMPARE(::link(QFile::encodeName(project).constData(),
+                            QFile::encodeName(other).constData()),
+                     0);
         } else if (spelling == "symlink") {
             other = mustLink(project, path("writer-sym-other.mlproj"));
         }
         {
             ProjectStore holder;
             QString error;
-            QVERIFY2(holder.open(project, ProjectStore::OpenMode::OpenExisting, &error), qPrintable(error));
+            QVERIFY2(holder.open(project, ProjectStore::OpenMode::OpenExisting, &error),
+                     qPrintable(error));
             const Run r = cli({"annotate", path("demo/stills"), "--project", other});
             QCOMPARE(r.code, 1);
             QVERIFY2(r.err.contains("open in another process"), qPrintable(r.err));
         }
         // Two annotates at once, one per name: at most one writes; the file stays sound.
         QProcess first, second;
-        first.start(MARKERLABEL_CLI, {"annotate", path("demo"), "--project", project, "--passes", "default"});
-        second.start(MARKERLABEL_CLI, {"annotate", path("demo"), "--project", other, "--passes", "default"});
+        first.start(MARKERLABEL_CLI,
+                    {"annotate", path("demo"), "--project", project, "--passes", "default"});
+        second.start(MARKERLABEL_CLI,
+                     {"annotate", path("demo"), "--project", other, "--passes", "default"});
         QVERIFY(first.waitForFinished(120000) && second.waitForFinished(120000));
-        for (QProcess *p : {&first, &second}) // a refused one says why; both may succeed one after the other
+        for (QProcess *p :
+             {&first, &second}) // a refused one says why; both may succeed one after the other
             if (p->exitCode() != 0)
-                QVERIFY2(QString::fromUtf8(p->readAllStandardError()).contains("open in another process"), "wrong refusal");
+                QVERIFY2(QString::fromUtf8(p->readAllStandardError())
+                             .contains("open in another process"),
+                         "wrong refusal");
         ProjectStore check;
         QString error;
-        QVERIFY2(check.open(project, ProjectStore::OpenMode::OpenExisting, &error), qPrintable(error));
+        QVERIFY2(check.open(project, ProjectStore::OpenMode::OpenExisting, &error),
+                 qPrintable(error));
         QVERIFY2(check.integrityCheck(&error), qPrintable(error));
         const QList<Frame> frames = check.frames();
         QSet<QString> paths;
@@ -381,7 +414,8 @@ private slots:
         int referenceLabels = 0;
         for (const auto &list : reference.labelsByFrame())
             referenceLabels += int(list.size());
-        QVERIFY2(labels <= referenceLabels + referenceLabels / 2, "labels were duplicated by two writers");
+        QVERIFY2(labels <= referenceLabels + referenceLabels / 2,
+                 "labels were duplicated by two writers");
     }
 
     // 8. Two exports into one folder at once: the second is refused while the first runs.
@@ -398,7 +432,8 @@ private slots:
         }
         QProcess detect, obb;
         detect.start(MARKERLABEL_CLI, exportArgs(path("a.mlproj"), out));
-        obb.start(MARKERLABEL_CLI, exportArgs(path("a.mlproj"), out) << "--format" << "obb");
+        obb.start(MARKERLABEL_CLI, exportArgs(path("a.mlproj"), out) << "--format"
+                                                                     << "obb");
         QVERIFY(detect.waitForFinished(120000) && obb.waitForFinished(120000));
         QVERIFY(detect.exitCode() == 0 || obb.exitCode() == 0);
         // Whatever the interleaving, the folder is one export's and the next export is clean.
@@ -431,10 +466,12 @@ private slots:
         test::writeBytes(project + ".lock", ""); // an empty lock file of an old version
         const Run r = cli({"annotate", path("demo/stills"), "--project", project});
         QVERIFY2(r.code == 0, qPrintable(r.err));
-        const Run failedImport = cli({"import-yolo", path("no-such-dataset"), "--project", path("new-import.mlproj")});
+        const Run failedImport =
+            cli({"import-yolo", path("no-such-dataset"), "--project", path("new-import.mlproj")});
         QCOMPARE(failedImport.code, 1);
         QVERIFY(!QFileInfo::exists(path("new-import.mlproj")));
-        const Run failedMerge = cli({"merge", path("no-such-part.mlproj"), "--project", path("new-merge.mlproj")});
+        const Run failedMerge =
+            cli({"merge", path("no-such-part.mlproj"), "--project", path("new-merge.mlproj")});
         QCOMPARE(failedMerge.code, 1);
         QVERIFY(!QFileInfo::exists(path("new-merge.mlproj")));
     }
@@ -447,15 +484,20 @@ private slots:
         // The test split is one 1280x9 image, as in the report.
         for (const char *sub : {"images/test", "labels/test", "images/train", "labels/train"})
             QDir().mkpath(ds + "/" + sub);
-        test::writeBytes(ds + "/data.yaml", "test: images/test\nval: images/train\ntrain: images/train\nnames: {0: 'C-CS1-O', 1: '102'}\n");
-        QVERIFY(cv::imwrite((ds + "/images/test/wide.png").toStdString(), cv::Mat(9, 1280, CV_8UC3, cv::Scalar(200, 200, 200))));
-        QVERIFY(cv::imwrite((ds + "/images/train/marker.png").toStdString(), test::imageWithMarker(101, 120, 200, 150)));
-        test::writeBytes(ds + "/labels/train/marker.txt", "0 0.406250 0.437500 0.187500 0.250000\n");
+        test::writeBytes(ds + "/data.yaml", "test: images/test\nval: images/train\ntrain: "
+                                            "images/train\nnames: {0: 'C-CS1-O', 1: '102'}\n");
+        QVERIFY(cv::imwrite((ds + "/images/test/wide.png").toStdString(),
+                            cv::Mat(9, 1280, CV_8UC3, cv::Scalar(200, 200, 200))));
+        QVERIFY(cv::imwrite((ds + "/images/train/marker.png").toStdString(),
+                            test::imageWithMarker(101, 120, 200, 150)));
+        test::writeBytes(ds + "/labels/train/marker.txt",
+                         "0 0.406250 0.437500 0.187500 0.250000\n");
         test::writeBytes(ds + "/labels/test/wide.txt", "");
         const Run imported = cli({"import-yolo", ds, "--project", path("thin.mlproj")});
         QVERIFY2(imported.code == 0, qPrintable(imported.err));
-        const Run r = cli({"sweep", "--project", path("thin.mlproj"), "--model", MARKERLABEL_TEST_DATA "/onnx/tiny_yolo.onnx",
-                           "--out", path("thin-sweep")});
+        const Run r =
+            cli({"sweep", "--project", path("thin.mlproj"), "--model",
+                 MARKERLABEL_TEST_DATA "/onnx/tiny_yolo.onnx", "--out", path("thin-sweep")});
         QVERIFY2(r.code == 0 || r.code == 1, qPrintable(r.err));
         QFile csv(path("thin-sweep/sweep.csv"));
         QVERIFY2(csv.open(QIODevice::ReadOnly), qPrintable(r.err));
@@ -468,15 +510,18 @@ private slots:
         QVERIFY(bytes.contains("[64, 64]"));
         bytes.replace("[64, 64]", "[99999 ]"); // the same length, so the protobuf stays sound
         test::writeBytes(path("huge.onnx"), bytes);
-        const Run huge = cli({"sweep", "--project", path("thin.mlproj"), "--model", path("huge.onnx"), "--out", path("huge-sweep")});
+        const Run huge = cli({"sweep", "--project", path("thin.mlproj"), "--model",
+                              path("huge.onnx"), "--out", path("huge-sweep")});
         QCOMPARE(huge.code, 1);
-        QVERIFY2(huge.err.contains("99999") && huge.err.contains("huge.onnx"), qPrintable(huge.err));
+        QVERIFY2(huge.err.contains("99999") && huge.err.contains("huge.onnx"),
+                 qPrintable(huge.err));
     }
 
     // 10. A label file or image that is a FIFO, a device or huge is refused by name; nothing hangs.
     void unboundedReadsAreRefused_data()
     {
-        QTest::addColumn<QString>("what"); // "fifo-label", "zero-label", "big-label", "fifo-image", "zero-image"
+        QTest::addColumn<QString>(
+            "what"); // "fifo-label", "zero-label", "big-label", "fifo-image", "zero-image"
         for (const char *w : {"fifo-label", "zero-label", "big-label", "fifo-image", "zero-image"})
             QTest::newRow(w) << w;
     }
@@ -487,11 +532,13 @@ private slots:
         QDir().mkpath(ds + "/images/train");
         QDir().mkpath(ds + "/labels/train");
         test::writeBytes(ds + "/classes.txt", "C-CS1-O\n");
-        QVERIFY(cv::imwrite((ds + "/images/train/good.png").toStdString(), test::imageWithMarker(101, 120, 200, 150)));
+        QVERIFY(cv::imwrite((ds + "/images/train/good.png").toStdString(),
+                            test::imageWithMarker(101, 120, 200, 150)));
         test::writeBytes(ds + "/labels/train/good.txt", "0 0.406250 0.437500 0.187500 0.250000\n");
         QString victim;
         if (what.endsWith("label")) {
-            QVERIFY(cv::imwrite((ds + "/images/train/bad.png").toStdString(), test::imageWithMarker(101, 120, 200, 150)));
+            QVERIFY(cv::imwrite((ds + "/images/train/bad.png").toStdString(),
+                                test::imageWithMarker(101, 120, 200, 150)));
             victim = ds + "/labels/train/bad.txt";
         } else {
             victim = ds + "/images/train/bad.png";
@@ -505,20 +552,25 @@ private slots:
             QVERIFY(big.open(QIODevice::WriteOnly));
             QVERIFY(big.resize(40LL << 20)); // sparse: 40 MB of label file
         }
-        const Run r = cli({"import-yolo", ds, "--project", path("unbounded-" + what + ".mlproj")}, 60000);
+        const Run r =
+            cli({"import-yolo", ds, "--project", path("unbounded-" + what + ".mlproj")}, 60000);
         QVERIFY2(r.code == 1, qPrintable(r.err));
         QVERIFY2(r.err.contains(QFileInfo(victim).fileName()), qPrintable(r.err));
         if (what == "big-label") // refused for its size, not read and found wanting
             QVERIFY2(r.err.contains("more than a label file may have"), qPrintable(r.err));
         QVERIFY2(r.out.contains("imported 1 frames"), qPrintable(r.out));
         if (what.endsWith("image")) { // the same file through annotate
-            const Run a = cli({"annotate", ds + "/images/train", "--project", path("unbounded-a-" + what + ".mlproj")}, 60000);
+            const Run a = cli({"annotate", ds + "/images/train", "--project",
+                               path("unbounded-a-" + what + ".mlproj")},
+                              60000);
             QVERIFY2(a.code == 1, qPrintable(a.err));
-            QVERIFY2(a.err.contains("bad.png") && a.err.contains("not a regular file"), qPrintable(a.err));
+            QVERIFY2(a.err.contains("bad.png") && a.err.contains("not a regular file"),
+                     qPrintable(a.err));
         }
     }
 
-    // 13. Degenerate labels: a zero-size box is refused with its line; identical lines are read once
+    // 13. Degenerate labels: a zero-size box is refused with its line; identical lines are read
+    // once
     //     and the export counts what it writes.
     void degenerateLabels()
     {
@@ -527,19 +579,23 @@ private slots:
         QDir().mkpath(ds + "/labels/train");
         test::writeBytes(ds + "/classes.txt", "C-CS1-O\n");
         for (const char *name : {"zero", "repeated", "other"})
-            QVERIFY(cv::imwrite(QStringLiteral("%1/images/train/%2.png").arg(ds, name).toStdString(),
-                                test::imageWithMarker(101, 120, 200, 150)));
+            QVERIFY(
+                cv::imwrite(QStringLiteral("%1/images/train/%2.png").arg(ds, name).toStdString(),
+                            test::imageWithMarker(101, 120, 200, 150)));
         test::writeBytes(ds + "/labels/train/zero.txt", "0 0.5 0.5 0 0\n");
         QByteArray repeated;
         for (int i = 0; i < 1000; ++i)
             repeated += "0 0.406250 0.437500 0.187500 0.250000\n";
         test::writeBytes(ds + "/labels/train/repeated.txt", repeated);
-        test::writeBytes(ds + "/labels/train/other.txt", "0 0.406250 0.437500 0.187500 0.250000\n0 0.1 0.1 0.05 0.05\n");
+        test::writeBytes(ds + "/labels/train/other.txt",
+                         "0 0.406250 0.437500 0.187500 0.250000\n0 0.1 0.1 0.05 0.05\n");
         const Run r = cli({"import-yolo", ds, "--project", path("degenerate.mlproj")});
         QCOMPARE(r.code, 1);
-        QVERIFY2(r.err.contains("zero.txt line 1") && r.err.contains("zero width or height"), qPrintable(r.err));
+        QVERIFY2(r.err.contains("zero.txt line 1") && r.err.contains("zero width or height"),
+                 qPrintable(r.err));
         QVERIFY2(r.out.contains("imported 2 frames (3 labels"), qPrintable(r.out));
-        const Run e = cli({"export", "--project", path("degenerate.mlproj"), "--out", path("degenerate-out"), "--resplit", "--split", "1,1,0"});
+        const Run e = cli({"export", "--project", path("degenerate.mlproj"), "--out",
+                           path("degenerate-out"), "--resplit", "--split", "1,1,0"});
         QVERIFY2(e.code == 0, qPrintable(e.err));
         QVERIFY2(e.out.contains("included: 2 images (3 labels"), qPrintable(e.out));
         int lines = 0;
@@ -562,19 +618,24 @@ private slots:
             QDir().mkpath(QStringLiteral("%1/%2/labels").arg(ds, split));
             QVERIFY(cv::imwrite(QStringLiteral("%1/%2/images/a.jpg").arg(ds, split).toStdString(),
                                 test::imageWithMarker(101, 120, 200, 150)));
-            test::writeBytes(QStringLiteral("%1/%2/labels/a.txt").arg(ds, split), "0 0.406250 0.437500 0.187500 0.250000\n");
+            test::writeBytes(QStringLiteral("%1/%2/labels/a.txt").arg(ds, split),
+                             "0 0.406250 0.437500 0.187500 0.250000\n");
         }
-        test::writeBytes(ds + "/data.yaml", "train: ../train/images\nval: ../valid/images\ntest: ../test/images\n\n"
-                                            "nc: 1\nnames: ['C-CS1-O']\n\nroboflow:\n  workspace: rcll\n  project: markers\n"
-                                            "  version: 3\n  license: CC BY 4.0\n  url: https://universe.roboflow.com/x\n");
+        test::writeBytes(
+            ds + "/data.yaml",
+            "train: ../train/images\nval: ../valid/images\ntest: ../test/images\n\n"
+            "nc: 1\nnames: ['C-CS1-O']\n\nroboflow:\n  workspace: rcll\n  project: markers\n"
+            "  version: 3\n  license: CC BY 4.0\n  url: https://universe.roboflow.com/x\n");
         const Run r = cli({"import-yolo", ds, "--project", path("roboflow.mlproj")});
         QVERIFY2(r.code == 0, qPrintable(r.err));
         QVERIFY2(r.out.contains("imported 3 frames (3 labels"), qPrintable(r.out));
 
-        test::writeBytes(ds + "/data.yaml", "train: ../train/images\nval: ../missing/images\nnames: ['C-CS1-O']\n");
+        test::writeBytes(ds + "/data.yaml",
+                         "train: ../train/images\nval: ../missing/images\nnames: ['C-CS1-O']\n");
         const Run missing = cli({"import-yolo", ds, "--project", path("roboflow2.mlproj")});
         QCOMPARE(missing.code, 1);
-        QVERIFY2(missing.err.contains("missing/images") && missing.err.contains("does not exist"), qPrintable(missing.err));
+        QVERIFY2(missing.err.contains("missing/images") && missing.err.contains("does not exist"),
+                 qPrintable(missing.err));
         QVERIFY2(missing.out.contains("imported 1 frames"), qPrintable(missing.out));
     }
 
@@ -589,29 +650,36 @@ private slots:
         std::vector<uchar> png;
         cv::imencode(".png", image, png);
         for (int i = 0; i < 3000; ++i) {
-            test::writeBytes(QStringLiteral("%1/images/train/f%2.png").arg(ds).arg(i, 5, 10, QChar('0')),
-                             QByteArray(reinterpret_cast<const char *>(png.data()), qsizetype(png.size())));
-            test::writeBytes(QStringLiteral("%1/labels/train/f%2.txt").arg(ds).arg(i, 5, 10, QChar('0')),
-                             "0 0.406250 0.437500 0.187500 0.250000\n");
+            test::writeBytes(
+                QStringLiteral("%1/images/train/f%2.png").arg(ds).arg(i, 5, 10, QChar('0')),
+                QByteArray(reinterpret_cast<const char *>(png.data()), qsizetype(png.size())));
+            test::writeBytes(
+                QStringLiteral("%1/labels/train/f%2.txt").arg(ds).arg(i, 5, 10, QChar('0')),
+                "0 0.406250 0.437500 0.187500 0.250000\n");
         }
         QProcess p;
         p.start(MARKERLABEL_CLI, {"import-yolo", ds, "--project", path("many.mlproj")});
         QVERIFY(p.waitForStarted());
         // Once some frames are in (a reader may look while the importer writes).
-        QTRY_VERIFY_WITH_TIMEOUT(QFileInfo::exists(path("many.mlproj")) && ProjectStore::filterCountsOf(path("many.mlproj")).value(0) > 0, 30000);
+        QTRY_VERIFY_WITH_TIMEOUT(QFileInfo::exists(path("many.mlproj")) &&
+                                     ProjectStore::filterCountsOf(path("many.mlproj")).value(0) > 0,
+                                 30000);
         ::kill(pid_t(p.processId()), SIGINT);
         QVERIFY(p.waitForFinished(60000));
         QCOMPARE(p.exitStatus(), QProcess::NormalExit);
         QCOMPARE(p.exitCode(), 1);
-        QVERIFY2(QString::fromUtf8(p.readAllStandardError()).contains("interrupted"), "no word of the interruption");
+        QVERIFY2(QString::fromUtf8(p.readAllStandardError()).contains("interrupted"),
+                 "no word of the interruption");
         ProjectStore store;
         QString error;
-        QVERIFY2(store.open(path("many.mlproj"), ProjectStore::OpenMode::OpenExisting, &error), qPrintable(error));
+        QVERIFY2(store.open(path("many.mlproj"), ProjectStore::OpenMode::OpenExisting, &error),
+                 qPrintable(error));
         QVERIFY(store.integrityCheck(&error));
         QVERIFY(store.frameCount() < 3000);
     }
 
-    // 12. On a full disk or a read-only folder, messages say so (not "damaged", not "open in another
+    // 12. On a full disk or a read-only folder, messages say so (not "damaged", not "open in
+    // another
     //     process"), nothing is left half-made, and commands that only read still work.
     void fullDiskAndReadOnlyFolderSayWhatIsWrong()
     {
@@ -635,14 +703,16 @@ private slots:
         const Run full = cli({"annotate", path("demo/sequence_a"), "--project", project});
         QCOMPARE(full.code, 1);
         QVERIFY2(full.err.contains("full") && !full.err.contains("damaged"), qPrintable(full.err));
-        const Run fresh = cli({"annotate", path("demo/stills"), "--project", small + "/new.mlproj"});
+        const Run fresh =
+            cli({"annotate", path("demo/stills"), "--project", small + "/new.mlproj"});
         QCOMPARE(fresh.code, 1);
         QVERIFY2(fresh.err.contains("full"), qPrintable(fresh.err));
         QVERIFY(!QFileInfo::exists(small + "/new.mlproj"));
         QFile::remove(small + "/filler");
         ProjectStore check;
         QString error;
-        QVERIFY2(check.open(project, ProjectStore::OpenMode::OpenExisting, &error), qPrintable(error));
+        QVERIFY2(check.open(project, ProjectStore::OpenMode::OpenExisting, &error),
+                 qPrintable(error));
         QVERIFY2(check.integrityCheck(&error), qPrintable(error));
         check.close();
 
@@ -654,7 +724,8 @@ private slots:
         QVERIFY2(report.code == 0, qPrintable(report.err));
         const Run write = cli({"annotate", path("demo/stills"), "--project", project});
         QCOMPARE(write.code, 1);
-        QVERIFY2(write.err.contains("read-only") && !write.err.contains("another process"), qPrintable(write.err));
+        QVERIFY2(write.err.contains("read-only") && !write.err.contains("another process"),
+                 qPrintable(write.err));
         const Run merged = cli({"merge", project, "--project", path("from-ro.mlproj")});
         QVERIFY2(merged.code == 0, qPrintable(merged.err));
         QVERIFY2(!merged.err.contains("still open"), qPrintable(merged.err));

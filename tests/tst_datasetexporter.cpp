@@ -32,13 +32,17 @@ private:
     ProjectStore m_store;
     int m_outs = 0;
     QString newOut() { return m_dir.filePath(QStringLiteral("out%1").arg(m_outs++)); }
-    bool run(ExportOptions options, ExportPlan *plan = nullptr, ExportSummary *summary = nullptr, QString *error = nullptr)
+    bool run(ExportOptions options, ExportPlan *plan = nullptr, ExportSummary *summary = nullptr,
+             QString *error = nullptr)
     {
         return DatasetExporter::exportProject(&m_store, options, plan, summary, error);
     }
 
 private slots:
-    void initTestCase() { QVERIFY(test::makeReviewedProject(m_dir.path(), m_dir.filePath("p.mlproj"), m_store)); }
+    void initTestCase()
+    {
+        QVERIFY(test::makeReviewedProject(m_dir.path(), m_dir.filePath("p.mlproj"), m_store));
+    }
 
     void writesAnUltralyticsLayout()
     {
@@ -47,15 +51,17 @@ private slots:
         ExportPlan plan;
         ExportSummary summary;
         QString error;
-        QVERIFY2(run(options, &plan, &summary, &error), qPrintable(error + summary.problems.join('\n')));
+        QVERIFY2(run(options, &plan, &summary, &error),
+                 qPrintable(error + summary.problems.join('\n')));
         const QDir out(options.outDir);
-        for (const char *path : {"data.yaml", "classes.txt", "markerlabel-manifest.json", "images/train", "images/val",
-                                 "labels/train", "labels/val"})
+        for (const char *path : {"data.yaml", "classes.txt", "markerlabel-manifest.json",
+                                 "images/train", "images/val", "labels/train", "labels/val"})
             QVERIFY2(out.exists(QString::fromLatin1(path)), path);
         QFile yaml(out.filePath("data.yaml"));
         yaml.open(QIODevice::ReadOnly);
         const QString text = QString::fromUtf8(yaml.readAll());
-        QVERIFY(text.contains("yolo detect train data=" + out.absoluteFilePath("data.yaml") + " fliplr=0"));
+        QVERIFY(text.contains("yolo detect train data=" + out.absoluteFilePath("data.yaml") +
+                              " fliplr=0"));
         QVERIFY(text.contains("nc: 28"));
         QVERIFY(text.contains("0: 'C-CS1-O'"));
         QFile classes(out.filePath("classes.txt"));
@@ -73,11 +79,13 @@ private slots:
         QCOMPARE(labels.size(), images.size());
         QFile manifestFile(out.filePath("markerlabel-manifest.json"));
         manifestFile.open(QIODevice::ReadOnly);
-        const QJsonArray listed = QJsonDocument::fromJson(manifestFile.readAll()).object().value("files").toArray();
+        const QJsonArray listed =
+            QJsonDocument::fromJson(manifestFile.readAll()).object().value("files").toArray();
         QCOMPARE(listed.size(), images.size() + labels.size() + 2);
         // Copies keep the original bytes.
         const ExportItem &first = plan.items.first();
-        QCOMPARE(hashOf(out.filePath(QStringLiteral("images/%1/%2.jpg").arg(keyword(first.split), first.name))),
+        QCOMPARE(hashOf(out.filePath(
+                     QStringLiteral("images/%1/%2.jpg").arg(keyword(first.split), first.name))),
                  hashOf(first.source));
         QCOMPARE(DatasetValidator::validate(options.outDir, YoloFormat::Detect), QStringList());
         QVERIFY(summary.backgrounds >= 1); // the negatives, within the 10 % share
@@ -103,16 +111,20 @@ private slots:
         plan.items[garbage].source = m_dir.filePath("overwritten.jpg");
         ExportSummary summary;
         QString error;
-        QVERIFY2(DatasetExporter::write(options, plan, &summary, &error), qPrintable(error + summary.problems.join('\n')));
+        QVERIFY2(DatasetExporter::write(options, plan, &summary, &error),
+                 qPrintable(error + summary.problems.join('\n')));
         QCOMPARE(summary.skipped.size(), 2);
         QVERIFY(summary.skipped[0].contains("vanished.jpg") && summary.skipped[0].contains("gone"));
         QVERIFY(summary.skipped[1].contains("overwritten.jpg"));
         QCOMPARE(summary.images, plan.items.size() - 2);
-        QVERIFY(!QFile::exists(QStringLiteral("%1/images/train/%2.jpg").arg(options.outDir, plan.items[gone].name)));
-        QVERIFY(!QFile::exists(QStringLiteral("%1/images/train/%2_aug1.jpg").arg(options.outDir, plan.items[gone].name)));
+        QVERIFY(!QFile::exists(
+            QStringLiteral("%1/images/train/%2.jpg").arg(options.outDir, plan.items[gone].name)));
+        QVERIFY(!QFile::exists(QStringLiteral("%1/images/train/%2_aug1.jpg")
+                                   .arg(options.outDir, plan.items[gone].name)));
         QVERIFY(!summary.newSplits.contains(plan.items[gone].frame.id));
         QCOMPARE(DatasetValidator::validate(options.outDir, YoloFormat::Detect), QStringList());
-        QVERIFY(DatasetExporter::summaryText(plan, &summary).contains("skipped: " + m_dir.filePath("vanished.jpg")));
+        QVERIFY(DatasetExporter::summaryText(plan, &summary)
+                    .contains("skipped: " + m_dir.filePath("vanished.jpg")));
     }
 
     void whatGoesIn()
@@ -134,10 +146,12 @@ private slots:
         const ExportPlan reviewed = planFor(IncludeMode::Reviewed, false);
         QVERIFY(accepted.items.size() < everything.items.size());
         QVERIFY(everything.items.size() < flagged.items.size());
-        QCOMPARE(reviewed.items.size(), accepted.items.size()); // only reviewed frames carry accepted labels here
+        QCOMPARE(reviewed.items.size(),
+                 accepted.items.size()); // only reviewed frames carry accepted labels here
         for (const ExportItem &item : accepted.items) {
             const Frame &f = frames.value(item.frame.id);
-            QVERIFY(f.reviewState == ReviewState::Reviewed || f.reviewState == ReviewState::Negative);
+            QVERIFY(f.reviewState == ReviewState::Reviewed ||
+                    f.reviewState == ReviewState::Negative);
             for (const Label &l : item.labels)
                 QCOMPARE(l.status, LabelStatus::Accepted); // rejected labels never
         }
@@ -145,7 +159,8 @@ private slots:
             const Frame &f = frames.value(item.frame.id);
             QVERIFY(f.reviewState != ReviewState::Excluded);
             QVERIFY(f.reviewState != ReviewState::Unreviewed || !f.flags.contains("needs_review"));
-            QVERIFY(!item.labels.isEmpty() || f.reviewState == ReviewState::Negative); // no unconfirmed backgrounds
+            QVERIFY(!item.labels.isEmpty() ||
+                    f.reviewState == ReviewState::Negative); // no unconfirmed backgrounds
         }
         QVERIFY(accepted.leftOut.contains("excluded by a person"));
         QVERIFY(accepted.leftOut.contains("unreviewed automatic labels (see --include all)"));
@@ -155,8 +170,12 @@ private slots:
             for (const Label &l : labels)
                 rejectedSeen += l.status == LabelStatus::Rejected;
         QCOMPARE(rejectedSeen, 1);
-        QCOMPARE(flagged.labels + rejectedSeen,
-                 [&] { int n = 0; for (const ExportItem &i : flagged.items) n += int(all.value(i.frame.id).size()); return n; }());
+        QCOMPARE(flagged.labels + rejectedSeen, [&] {
+            int n = 0;
+            for (const ExportItem &i : flagged.items)
+                n += int(all.value(i.frame.id).size());
+            return n;
+        }());
     }
 
     void negativesShare_data()
@@ -173,7 +192,8 @@ private slots:
         ExportOptions options;
         options.negatives = share;
         const ExportPlan plan = DatasetExporter(&m_store, options).plan();
-        QCOMPARE(plan.split.backgrounds[0] + plan.split.backgrounds[1] + plan.split.backgrounds[2], maxBackgrounds);
+        QCOMPARE(plan.split.backgrounds[0] + plan.split.backgrounds[1] + plan.split.backgrounds[2],
+                 maxBackgrounds);
     }
 
     void formats_data()
@@ -206,7 +226,8 @@ private slots:
         QVERIFY(lines > 0);
         QFile yaml(options.outDir + "/data.yaml");
         yaml.open(QIODevice::ReadOnly);
-        QCOMPARE(yaml.readAll().contains("kpt_shape: [4, 3]"), YoloFormat(format) == YoloFormat::Pose);
+        QCOMPARE(yaml.readAll().contains("kpt_shape: [4, 3]"),
+                 YoloFormat(format) == YoloFormat::Pose);
     }
 
     void reexportReplacesOnlyItsOwnFiles()
@@ -229,7 +250,8 @@ private slots:
         QVERIFY(second.contains("notes.txt"));
         QVERIFY(second.contains("images/train/mine.md"));
         QVERIFY(!second.contains("labels/train.cache"));
-        const QString goneImage = QStringLiteral("images/%1/%2.jpg").arg(keyword(gone.split), gone.name);
+        const QString goneImage =
+            QStringLiteral("images/%1/%2.jpg").arg(keyword(gone.split), gone.name);
         QVERIFY(first.contains(goneImage));
         QVERIFY(!second.contains(goneImage));
         session.undoStack()->undo();
@@ -273,7 +295,8 @@ private slots:
                 return true;
             }
             QStringList listed;
-            for (const QJsonValue &v : QJsonDocument::fromJson(file.readAll()).object().value("files").toArray())
+            for (const QJsonValue &v :
+                 QJsonDocument::fromJson(file.readAll()).object().value("files").toArray())
                 listed << v.toString();
             for (const QString &f : test::filesUnder(options.outDir))
                 if (f != QLatin1String(DatasetExporter::kManifest) && !listed.contains(f))
@@ -283,7 +306,8 @@ private slots:
             return true;
         };
         QString error;
-        QVERIFY2(DatasetExporter::exportProject(&m_store, options, nullptr, nullptr, &error, check), qPrintable(error));
+        QVERIFY2(DatasetExporter::exportProject(&m_store, options, nullptr, nullptr, &error, check),
+                 qPrintable(error));
         QVERIFY(ticks > 10);
         QVERIFY2(uncovered.isEmpty(), qPrintable(uncovered.join(", ")));
         QVERIFY(!oldFilesLeft); // gone before the first new file is written
@@ -296,7 +320,8 @@ private slots:
     {
         QTest::addColumn<QString>("entry");
         QTest::addColumn<bool>("ours");
-        QTest::newRow("manifest temporary") << QStringLiteral("%1.Ab12Cd").arg(DatasetExporter::kManifest) << true;
+        QTest::newRow("manifest temporary")
+            << QStringLiteral("%1.Ab12Cd").arg(DatasetExporter::kManifest) << true;
         QTest::newRow("data.yaml temporary") << QStringLiteral("data.yaml.x9Y8z7") << true;
         QTest::newRow("foreign file") << QStringLiteral("notes.txt.Ab12Cd") << false;
         QTest::newRow("longer suffix") << QStringLiteral("data.yaml.backup1") << false;
@@ -320,13 +345,20 @@ private slots:
     {
         QTest::addColumn<QString>("name");
         QTest::addColumn<QString>("stem");
-        QTest::newRow("plain") << "IMG_0001.jpg" << "IMG_0001";
-        QTest::newRow("folders") << "run 3/cam/f_01.png" << "run_3__cam__f_01";
-        QTest::newRow("dot dot") << "../../etc/passwd.jpg" << "etc__passwd";
-        QTest::newRow("absolute") << "/root/.ssh/id.jpg" << "root__ssh__id";
-        QTest::newRow("hidden") << ".x.jpg" << "x";
-        QTest::newRow("umlaut") << "Ärger.jpg" << "_rger";
-        QTest::newRow("only dots") << "../...jpg" << "frame";
+        QTest::newRow("plain") << "IMG_0001.jpg"
+                               << "IMG_0001";
+        QTest::newRow("folders") << "run 3/cam/f_01.png"
+                                 << "run_3__cam__f_01";
+        QTest::newRow("dot dot") << "../../etc/passwd.jpg"
+                                 << "etc__passwd";
+        QTest::newRow("absolute") << "/root/.ssh/id.jpg"
+                                  << "root__ssh__id";
+        QTest::newRow("hidden") << ".x.jpg"
+                                << "x";
+        QTest::newRow("umlaut") << "Ärger.jpg"
+                                << "_rger";
+        QTest::newRow("only dots") << "../...jpg"
+                                   << "frame";
     }
     void safeStems()
     {
@@ -339,13 +371,15 @@ private slots:
     {
         QTemporaryDir dir;
         ProjectStore store;
-        QVERIFY(store.open(dir.filePath("h.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
+        QVERIFY(
+            store.open(dir.filePath("h.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
         store.setMarkerSet(*MarkerSet::preset("rcll"));
         QStringList names{"../../escape.png", "/tmp/abs.png", "a/../../../b.png", "ok.png"};
         QList<NewFrame> frames;
         for (int i = 0; i < names.size(); ++i) {
             const QString file = dir.filePath(QStringLiteral("img%1.png").arg(i));
-            test::writeBytes(file, test::encode(test::imageWithMarker(101 + i % 2, 100, 50, 50), ".png"));
+            test::writeBytes(file,
+                             test::encode(test::imageWithMarker(101 + i % 2, 100, 50, 50), ".png"));
             frames.append({file, names[i], "", -1});
         }
         store.addFrames(frames);
@@ -369,7 +403,8 @@ private slots:
         options.split.ratios = {0.5, 0.5, 0};
         const QStringList before = test::filesUnder(dir.path());
         QString error;
-        QVERIFY2(DatasetExporter::exportProject(&store, options, nullptr, nullptr, &error), qPrintable(error));
+        QVERIFY2(DatasetExporter::exportProject(&store, options, nullptr, nullptr, &error),
+                 qPrintable(error));
         // Everything new is inside the dataset folder.
         for (const QString &f : test::filesUnder(dir.path()))
             QVERIFY2(before.contains(f) || f.startsWith("out/ds/"), qPrintable(f));
@@ -391,12 +426,15 @@ private slots:
         ExportPlan plan;
         QVERIFY(run(options, &plan));
         const ExportItem &item = plan.items.first();
-        const QString written = QStringLiteral("%1/images/%2/%3.jpg").arg(options.outDir, keyword(item.split), item.name);
+        const QString written = QStringLiteral("%1/images/%2/%3.jpg")
+                                    .arg(options.outDir, keyword(item.split), item.name);
         if (LinkMode(mode) == LinkMode::Symlink) {
             QVERIFY(QFileInfo(written).isSymLink());
-            QCOMPARE(QFileInfo(written).canonicalFilePath(), QFileInfo(item.source).canonicalFilePath());
+            QCOMPARE(QFileInfo(written).canonicalFilePath(),
+                     QFileInfo(item.source).canonicalFilePath());
         } else {
-            struct stat a{}, b{};
+            struct stat a {
+            }, b{};
             QCOMPARE(::stat(QFile::encodeName(written).constData(), &a), 0);
             QCOMPARE(::stat(QFile::encodeName(item.source).constData(), &b), 0);
             QCOMPARE(a.st_ino, b.st_ino);
@@ -452,7 +490,9 @@ private slots:
         const QStringList files = test::filesUnder(options.outDir + "/images/train");
         QCOMPARE(int(files.filter("_aug").size()), 2 * labelledTrain);
         QCOMPARE(int(files.filter("_blur").size()), labelledTrain);
-        QVERIFY(test::filesUnder(options.outDir + "/images/val").filter("_aug").isEmpty()); // only training images
+        QVERIFY(test::filesUnder(options.outDir + "/images/val")
+                    .filter("_aug")
+                    .isEmpty()); // only training images
         QCOMPARE(DatasetValidator::validate(options.outDir, YoloFormat::Detect), QStringList());
     }
 
@@ -460,7 +500,8 @@ private slots:
     {
         QTemporaryDir dir;
         ProjectStore empty;
-        QVERIFY(empty.open(dir.filePath("e.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
+        QVERIFY(
+            empty.open(dir.filePath("e.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
         ExportOptions options;
         options.outDir = dir.filePath("out");
         QString error;

@@ -77,8 +77,9 @@ private slots:
                 total += r.labelsPerClass[s].value(cls);
             for (int s = 0; s < kSplitCount; ++s) {
                 const double share = double(r.labelsPerClass[s].value(cls)) / total;
-                QVERIFY2(std::abs(share - options.ratios[s]) < 0.12,
-                         qPrintable(QStringLiteral("class %1 split %2: %3").arg(cls).arg(s).arg(share)));
+                QVERIFY2(
+                    std::abs(share - options.ratios[s]) < 0.12,
+                    qPrintable(QStringLiteral("class %1 split %2: %3").arg(cls).arg(s).arg(share)));
             }
         }
         if (test == 0)
@@ -104,7 +105,8 @@ private slots:
         const SplitResult r = DatasetSplitter::split(corpus(), options);
         QVERIFY(!r.leftOut.isEmpty()); // every class has more than 35 labels
         for (int cls = 0; cls < 6; ++cls) {
-            QVERIFY(r.labelsPerClass[0].value(cls) <= 20 + 8); // a sequence may overshoot by its size
+            QVERIFY(r.labelsPerClass[0].value(cls) <=
+                    20 + 8); // a sequence may overshoot by its size
             QVERIFY(r.labelsPerClass[1].value(cls) >= 5);
             QVERIFY(r.labelsPerClass[2].value(cls) >= 10);
         }

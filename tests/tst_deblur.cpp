@@ -58,9 +58,11 @@ private slots:
         QFETCH(double, angle);
         cv::Mat image = scene(cv::Size(640, 360), 7);
         blur::motion(image, length, angle);
-        const std::optional<deblur::MotionEstimate> estimate = deblur::estimateMotion(image, 2.5, 30.0);
+        const std::optional<deblur::MotionEstimate> estimate =
+            deblur::estimateMotion(image, 2.5, 30.0);
         QVERIFY(estimate);
-        QVERIFY2(std::abs(estimate->length - length) <= 2.0, qPrintable(QString::number(estimate->length)));
+        QVERIFY2(std::abs(estimate->length - length) <= 2.0,
+                 qPrintable(QString::number(estimate->length)));
         QVERIFY2(angleDistance(estimate->angleDegrees, angle) <= std::max(6.0, 90.0 / length),
                  qPrintable(QString::number(estimate->angleDegrees)));
     }
@@ -68,7 +70,8 @@ private slots:
     void saysNothingAboutImagesItCannotRead()
     {
         QVERIFY(!deblur::estimateMotion(cv::Mat(), 2.5, 30.0));
-        QVERIFY(!deblur::estimateMotion(cv::Mat(60, 60, CV_8U, cv::Scalar(0)), 2.5, 30.0)); // too small for 30 px
+        QVERIFY(!deblur::estimateMotion(cv::Mat(60, 60, CV_8U, cv::Scalar(0)), 2.5,
+                                        30.0)); // too small for 30 px
         // A flat image has no spectrum to speak of: no deepest peak below zero.
         QVERIFY(!deblur::estimateMotion(cv::Mat(360, 640, CV_8U, cv::Scalar(90)), 2.5, 30.0));
     }
@@ -91,13 +94,15 @@ private slots:
         const cv::Mat sharp = scene(cv::Size(320, 240), 3);
         cv::Mat blurred = sharp.clone();
         blur::motion(blurred, length, angle);
-        const cv::Mat restored = deblur::wienerDeconvolve(blurred, blur::motionKernel(length, angle), 0.01);
+        const cv::Mat restored =
+            deblur::wienerDeconvolve(blurred, blur::motionKernel(length, angle), 0.01);
         QCOMPARE(restored.size(), sharp.size());
         QCOMPARE(restored.type(), CV_8U);
         QVERIFY(std::abs(cv::mean(restored)[0] - cv::mean(sharp)[0]) < 3.0);
         const double before = rms(blurred, sharp, 20), after = rms(restored, sharp, 20);
         qInfo("rms %.1f -> %.1f", before, after);
-        QVERIFY2(after < 0.7 * before, qPrintable(QStringLiteral("rms %1 -> %2").arg(before).arg(after)));
+        QVERIFY2(after < 0.7 * before,
+                 qPrintable(QStringLiteral("rms %1 -> %2").arg(before).arg(after)));
     }
 };
 

@@ -61,7 +61,8 @@ private slots:
             QImageReader reader(QDir(m_dir.filePath("a")).filePath(f.file));
             QCOMPARE(reader.size(), QSize(1280, 720));
         }
-        QVERIFY(conditions.contains("sharp") && conditions.contains("motion") && conditions.contains("defocus"));
+        QVERIFY(conditions.contains("sharp") && conditions.contains("motion") &&
+                conditions.contains("defocus"));
         QVERIFY(sequences.size() >= 2);
         QVERIFY(negatives >= 3);
         QVERIFY(foreign >= 1);
@@ -79,7 +80,8 @@ private slots:
             QCOMPARE(read[i].markers.size(), m_frames[i].markers.size());
             for (int m = 0; m < read[i].markers.size(); ++m) {
                 QCOMPARE(read[i].markers[m].id, m_frames[i].markers[m].id);
-                QVERIFY((read[i].markers[m].corners[2] - m_frames[i].markers[m].corners[2]).manhattanLength() < 1e-3);
+                QVERIFY((read[i].markers[m].corners[2] - m_frames[i].markers[m].corners[2])
+                            .manhattanLength() < 1e-3);
             }
         }
     }
@@ -119,7 +121,8 @@ private slots:
         options.backgrounds = {QDir(test::realDataDir()).filePath("aruco_test_img_01.jpg"),
                                QDir(test::realDataDir()).filePath("chocclusion_original.jpg")};
         QString error;
-        const QList<DemoFrame> frames = DemoGenerator::generateCameraSet(m_dir.filePath("cam1"), options, &error);
+        const QList<DemoFrame> frames =
+            DemoGenerator::generateCameraSet(m_dir.filePath("cam1"), options, &error);
         QVERIFY2(!frames.isEmpty(), qPrintable(error));
         QCOMPARE(frames.size(), 40 + 2 * 4);
         QMap<QString, int> conditions;
@@ -132,26 +135,32 @@ private slots:
                 foreign += !m.whitelisted;
                 if (m.cut) { // really across the border
                     const QRectF box = boundingBox(m.corners);
-                    QVERIFY(box.left() < 0 || box.top() < 0 || box.right() > 1280 || box.bottom() > 720);
+                    QVERIFY(box.left() < 0 || box.top() < 0 || box.right() > 1280 ||
+                            box.bottom() > 720);
                 }
             }
-            QCOMPARE(QImageReader(QDir(m_dir.filePath("cam1")).filePath(f.file)).size(), QSize(1280, 720));
+            QCOMPARE(QImageReader(QDir(m_dir.filePath("cam1")).filePath(f.file)).size(),
+                     QSize(1280, 720));
         }
         for (const char *c : {"sharp", "motion", "defocus", "negative"})
             QVERIFY2(conditions.value(QLatin1String(c)) > 0, c);
         QVERIFY(cut > 0);
         QVERIFY(occluded > 0);
         QVERIFY(foreign > 0);
-        QCOMPARE(DemoGenerator::readGroundTruth(m_dir.filePath("cam1"), &error).size(), frames.size());
-        QVERIFY(!DemoGenerator::generateCameraSet(m_dir.filePath("cam2"), options, &error).isEmpty());
+        QCOMPARE(DemoGenerator::readGroundTruth(m_dir.filePath("cam1"), &error).size(),
+                 frames.size());
+        QVERIFY(
+            !DemoGenerator::generateCameraSet(m_dir.filePath("cam2"), options, &error).isEmpty());
         QCOMPARE(treeHash(m_dir.filePath("cam1")), treeHash(m_dir.filePath("cam2")));
         // A folder with someone's files is refused; a photo that cannot be read is named.
         QDir().mkpath(m_dir.filePath("theirs"));
         test::writeBytes(m_dir.filePath("theirs/notes.txt"), "mine");
-        QVERIFY(DemoGenerator::generateCameraSet(m_dir.filePath("theirs"), options, &error).isEmpty());
+        QVERIFY(
+            DemoGenerator::generateCameraSet(m_dir.filePath("theirs"), options, &error).isEmpty());
         QVERIFY(error.contains("not empty"));
         options.backgrounds << m_dir.filePath("theirs/notes.txt");
-        QVERIFY(DemoGenerator::generateCameraSet(m_dir.filePath("cam3"), options, &error).isEmpty());
+        QVERIFY(
+            DemoGenerator::generateCameraSet(m_dir.filePath("cam3"), options, &error).isEmpty());
         QVERIFY(error.contains("notes.txt"));
     }
 

@@ -16,12 +16,16 @@ private slots:
         QTest::addColumn<QStringList>("existing");   // "name=bytes"
         QTest::addColumn<QStringList>("candidates"); // "name=bytes"
         QTest::addColumn<QStringList>("duplicates"); // "copy>original"
-        QTest::newRow("nothing repeats") << QStringList{"a=aaaa"} << QStringList{"b=bbbb", "c=cc"} << QStringList{};
-        QTest::newRow("a copy of a project image") << QStringList{"a=aaaa"} << QStringList{"b=aaaa"} << QStringList{"b>a"};
-        QTest::newRow("same size, other bytes") << QStringList{"a=aaaa"} << QStringList{"b=aaab"} << QStringList{};
-        QTest::newRow("twice in one import") << QStringList{} << QStringList{"a=xyz", "b=xyz", "c=xyz"}
-                                              << QStringList{"b>a", "c>a"};
-        QTest::newRow("empty files are no images") << QStringList{"a="} << QStringList{"b="} << QStringList{};
+        QTest::newRow("nothing repeats")
+            << QStringList{"a=aaaa"} << QStringList{"b=bbbb", "c=cc"} << QStringList{};
+        QTest::newRow("a copy of a project image")
+            << QStringList{"a=aaaa"} << QStringList{"b=aaaa"} << QStringList{"b>a"};
+        QTest::newRow("same size, other bytes")
+            << QStringList{"a=aaaa"} << QStringList{"b=aaab"} << QStringList{};
+        QTest::newRow("twice in one import")
+            << QStringList{} << QStringList{"a=xyz", "b=xyz", "c=xyz"} << QStringList{"b>a", "c>a"};
+        QTest::newRow("empty files are no images")
+            << QStringList{"a="} << QStringList{"b="} << QStringList{};
     }
     void find()
     {
@@ -42,7 +46,8 @@ private slots:
         const QStringList candidatePaths = write(candidates);
         QStringList found;
         for (const DuplicateFrame &d : DuplicateFinder::find(existingPaths, candidatePaths))
-            found << QFileInfo(d.path).completeBaseName() + ">" + QFileInfo(d.original).completeBaseName();
+            found << QFileInfo(d.path).completeBaseName() + ">" +
+                         QFileInfo(d.original).completeBaseName();
         QCOMPARE(found, duplicates);
     }
 
@@ -51,17 +56,20 @@ private slots:
     void videoFramesAndKnownPathsAreKept()
     {
         QTemporaryDir dir;
-        const QString a = dir.filePath("a.jpg"), b = dir.filePath("b.jpg"), c = dir.filePath("c.jpg");
+        const QString a = dir.filePath("a.jpg"), b = dir.filePath("b.jpg"),
+                      c = dir.filePath("c.jpg");
         for (const QString &p : {a, b, c})
             test::writeBytes(p, "same bytes");
         NewFrame still{a, "a.jpg", {}, -1};
         NewFrame video1{b, "v/b.jpg", "video:/v.mp4", 0};
         NewFrame video2{c, "v/c.jpg", "video:/v.mp4", 1};
         QStringList notes;
-        const QList<NewFrame> kept = DuplicateFinder::withoutDuplicates({a}, {still, video1, video2}, &notes);
+        const QList<NewFrame> kept =
+            DuplicateFinder::withoutDuplicates({a}, {still, video1, video2}, &notes);
         QCOMPARE(kept.size(), 3);
         QVERIFY(notes.isEmpty());
-        const QList<NewFrame> copies = DuplicateFinder::withoutDuplicates({c}, {NewFrame{a, "a.jpg", {}, -1}}, &notes);
+        const QList<NewFrame> copies =
+            DuplicateFinder::withoutDuplicates({c}, {NewFrame{a, "a.jpg", {}, -1}}, &notes);
         QVERIFY(copies.isEmpty());
         QCOMPARE(notes.size(), 1);
         QVERIFY(notes.first().contains("the same image as"));

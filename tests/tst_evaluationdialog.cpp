@@ -65,12 +65,14 @@ private slots:
     void noTestSplitNamesTheGroundTruthChoice()
     {
         ProjectStore fresh;
-        QVERIFY(test::makeReviewedProject(m_dir.filePath("fresh"), m_dir.filePath("fresh.mlproj"), fresh));
+        QVERIFY(test::makeReviewedProject(m_dir.filePath("fresh"), m_dir.filePath("fresh.mlproj"),
+                                          fresh));
         EvaluationDialog dialog(&fresh);
         dialog.show();
         dialog.setSource(m_dir.filePath("preds"));
         QVERIFY(!dialog.runSweep());
-        QVERIFY2(dialog.statusText().contains("All reviewed frames"), qPrintable(dialog.statusText()));
+        QVERIFY2(dialog.statusText().contains("All reviewed frames"),
+                 qPrintable(dialog.statusText()));
         QVERIFY2(!dialog.statusText().contains("--"), qPrintable(dialog.statusText()));
     }
 
@@ -114,7 +116,10 @@ private slots:
             for (const Label &l : m_store.labels(f.id))
                 if (l.status == LabelStatus::Accepted) {
                     ++labels;
-                    expected += l.source == LabelSource::Aruco && !l.pass.split('+').contains("default") ? 1 : 0;
+                    expected +=
+                        l.source == LabelSource::Aruco && !l.pass.split('+').contains("default")
+                            ? 1
+                            : 0;
                 }
         }
         QVERIFY2(expected > 0, "the fixture accepts frames the robust passes read");
@@ -122,8 +127,9 @@ private slots:
         QCOMPARE(dialog.chart()->result().truthLabels, labels);
         auto *warning = dialog.findChild<QLabel *>("sweepWarning");
         QVERIFY(warning->isVisible());
-        QVERIFY2(warning->text().contains(QString("%1 of %2 ground-truth labels").arg(expected).arg(labels))
-                     && warning->text().contains("upper bound"),
+        QVERIFY2(warning->text().contains(
+                     QString("%1 of %2 ground-truth labels").arg(expected).arg(labels)) &&
+                     warning->text().contains("upper bound"),
                  qPrintable(warning->text()));
     }
 
@@ -154,9 +160,12 @@ private slots:
         QVERIFY(dialog.isRunning()); // returned while the work goes on
         QVERIFY(!runButton(dialog)->isEnabled());
         auto *bar = dialog.findChild<QProgressBar *>();
-        connect(bar, &QProgressBar::valueChanged, this, [&](int value) { progressSeen = std::max(progressSeen, value); });
+        connect(bar, &QProgressBar::valueChanged, this,
+                [&](int value) { progressSeen = std::max(progressSeen, value); });
         QTRY_VERIFY_WITH_TIMEOUT(progressSeen >= 1 || !dialog.isRunning(), 60000);
-        QVERIFY2(dialog.isRunning(), "a sweep of every frame through three detectors finished before its first progress");
+        QVERIFY2(
+            dialog.isRunning(),
+            "a sweep of every frame through three detectors finished before its first progress");
         QVERIFY(ticks > 0);
         QVERIFY(bar->isVisible());
         QTest::mouseClick(cancel, Qt::LeftButton);

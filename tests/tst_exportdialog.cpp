@@ -21,7 +21,10 @@ private:
     ProjectStore m_store;
 
 private slots:
-    void initTestCase() { QVERIFY(test::makeReviewedProject(m_dir.path(), m_dir.filePath("p.mlproj"), m_store)); }
+    void initTestCase()
+    {
+        QVERIFY(test::makeReviewedProject(m_dir.path(), m_dir.filePath("p.mlproj"), m_store));
+    }
 
     void previewFollowsTheOptions()
     {
@@ -32,7 +35,8 @@ private slots:
         auto *table = dialog.findChild<QTableWidget *>("exportPreview");
         const ExportPlan expected = DatasetExporter(&m_store, dialog.options()).plan();
         QCOMPARE(dialog.previewPlan().items.size(), expected.items.size());
-        QCOMPARE(table->item(table->rowCount() - 2, 0)->text().toInt(), expected.split.images[0]); // "images" row
+        QCOMPARE(table->item(table->rowCount() - 2, 0)->text().toInt(),
+                 expected.split.images[0]); // "images" row
         const int before = int(dialog.previewPlan().items.size());
         // Including unreviewed automatic labels grows the dataset.
         auto *include = dialog.findChild<QComboBox *>("exportInclude");
@@ -54,7 +58,8 @@ private slots:
         QVERIFY2(finished[0][0].toBool(), qPrintable(dialog.resultText()));
         QVERIFY(dialog.resultText().contains("fliplr=0"));
         // Done says what was written where, and offers Close and the folder instead of Export.
-        QVERIFY2(dialog.resultText().contains(QDir(m_dir.filePath("dataset")).absolutePath()), qPrintable(dialog.resultText()));
+        QVERIFY2(dialog.resultText().contains(QDir(m_dir.filePath("dataset")).absolutePath()),
+                 qPrintable(dialog.resultText()));
         QVERIFY2(dialog.summaryText().contains("were written"), qPrintable(dialog.summaryText()));
         QVERIFY(!dialog.summaryText().contains("would be"));
         QVERIFY(!dialog.resultText().contains("--"));
@@ -62,7 +67,8 @@ private slots:
         QVERIFY(dialog.findChild<QPushButton *>("openFolderButton")->isVisible());
         auto *close = dialog.findChild<QPushButton *>("cancelButton");
         QCOMPARE(close->text(), QStringLiteral("Close"));
-        QCOMPARE(DatasetValidator::validate(m_dir.filePath("dataset"), YoloFormat::Detect), QStringList());
+        QCOMPARE(DatasetValidator::validate(m_dir.filePath("dataset"), YoloFormat::Detect),
+                 QStringList());
         int withSplit = 0;
         for (const Frame &f : m_store.frames())
             withSplit += !f.split.isEmpty();
@@ -86,20 +92,24 @@ private slots:
         auto *split = dialog.findChild<QLineEdit *>("exportSplitValues");
         split->selectAll();
         QTest::keyClicks(split, "0.8,0.2,0");
-        dialog.findChild<QCheckBox *>("exportResplit")->setChecked(true); // the earlier test's splits stay otherwise
+        dialog.findChild<QCheckBox *>("exportResplit")
+            ->setChecked(true); // the earlier test's splits stay otherwise
         QVERIFY(updated.wait(10000));
         QCOMPARE(dialog.previewPlan().split.images[int(Split::Test)], 0);
-        QVERIFY2(dialog.summaryText().contains("No image goes to test"), qPrintable(dialog.summaryText()));
+        QVERIFY2(dialog.summaryText().contains("No image goes to test"),
+                 qPrintable(dialog.summaryText()));
         auto *exportButton = dialog.findChild<QPushButton *>("exportButton");
         QVERIFY(exportButton->isEnabled());
         QTest::mouseClick(exportButton, Qt::LeftButton);
         QMessageBox *ask = nullptr;
-        QTRY_VERIFY((ask = dialog.findChild<QMessageBox *>("emptySplitWarning")) && ask->isVisible());
+        QTRY_VERIFY((ask = dialog.findChild<QMessageBox *>("emptySplitWarning")) &&
+                    ask->isVisible());
         QTest::keyClick(ask, Qt::Key_Escape); // the default: do not write
         QTRY_VERIFY(!dialog.findChild<QMessageBox *>("emptySplitWarning"));
         QVERIFY(!QFileInfo::exists(out));
         QTest::mouseClick(exportButton, Qt::LeftButton);
-        QTRY_VERIFY((ask = dialog.findChild<QMessageBox *>("emptySplitWarning")) && ask->isVisible());
+        QTRY_VERIFY((ask = dialog.findChild<QMessageBox *>("emptySplitWarning")) &&
+                    ask->isVisible());
         QSignalSpy finished(&dialog, &ExportDialog::exportFinished);
         QTest::mouseClick(ask->findChild<QPushButton *>("exportAnywayButton"), Qt::LeftButton);
         QVERIFY(finished.wait(60000));
@@ -121,7 +131,8 @@ private slots:
         dialog.show();
         QSignalSpy updated(&dialog, &ExportDialog::previewUpdated);
         QVERIFY(updated.wait(10000));
-        dialog.findChild<QCheckBox *>("exportResplit")->setChecked(true); // no empty split from the last test
+        dialog.findChild<QCheckBox *>("exportResplit")
+            ->setChecked(true); // no empty split from the last test
         QVERIFY(updated.wait(10000));
         QVERIFY2(!dialog.summaryText().contains("--"), qPrintable(dialog.summaryText()));
         dialog.setOutputDir(foreign);
@@ -129,10 +140,13 @@ private slots:
         QTest::mouseClick(dialog.findChild<QPushButton *>("exportButton"), Qt::LeftButton);
         QVERIFY(finished.wait(60000));
         QVERIFY(!finished[0][0].toBool());
-        QVERIFY2(dialog.resultText().contains("Write into a non-empty folder"), qPrintable(dialog.resultText()));
+        QVERIFY2(dialog.resultText().contains("Write into a non-empty folder"),
+                 qPrintable(dialog.resultText()));
         QVERIFY2(!dialog.resultText().contains("--"), qPrintable(dialog.resultText()));
-        QVERIFY(dialog.findChild<QPushButton *>("exportButton")->isVisible()); // nothing written: try again
-        QCOMPARE(QDir(foreign).entryList(QDir::NoDotAndDotDot | QDir::AllEntries), QStringList{"notes.txt"});
+        QVERIFY(dialog.findChild<QPushButton *>("exportButton")
+                    ->isVisible()); // nothing written: try again
+        QCOMPARE(QDir(foreign).entryList(QDir::NoDotAndDotDot | QDir::AllEntries),
+                 QStringList{"notes.txt"});
     }
 };
 

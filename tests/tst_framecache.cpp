@@ -16,7 +16,9 @@ private slots:
         QStringList paths;
         for (int i = 0; i < 4; ++i) {
             paths << dir.filePath(QStringLiteral("f%1.png").arg(i));
-            test::writeBytes(paths.last(), test::encode(cv::Mat(20 + i, 30, CV_8UC3, cv::Scalar::all(i * 40)), ".png"));
+            test::writeBytes(
+                paths.last(),
+                test::encode(cv::Mat(20 + i, 30, CV_8UC3, cv::Scalar::all(i * 40)), ".png"));
         }
         FrameCache cache(3);
         cache.prefetch(paths.mid(0, 2));

@@ -12,7 +12,8 @@ Label square(qint64 id, int markerId, QPointF topLeft, double side)
     Label l;
     l.id = id;
     l.markerId = markerId;
-    l.corners = {topLeft, topLeft + QPointF(side, 0), topLeft + QPointF(side, side), topLeft + QPointF(0, side)};
+    l.corners = {topLeft, topLeft + QPointF(side, 0), topLeft + QPointF(side, side),
+                 topLeft + QPointF(0, side)};
     l.box = boundingBox(l.corners);
     return l;
 }
@@ -34,7 +35,8 @@ private slots:
         QVERIFY(QTest::qWaitForWindowExposed(m_canvas.get()));
         QImage image(1280, 720, QImage::Format_RGB32);
         image.fill(Qt::gray);
-        m_canvas->showFrame(image, {square(1, 101, {100, 100}, 200), square(2, 102, {700, 300}, 150)},
+        m_canvas->showFrame(image,
+                            {square(1, 101, {100, 100}, 200), square(2, 102, {700, 300}, 150)},
                             *MarkerSet::preset("rcll"));
     }
 
@@ -53,7 +55,8 @@ private slots:
         QApplication::sendEvent(m_canvas->viewport(), &help);
         QTRY_VERIFY(QToolTip::isVisible());
         const QString text = QToolTip::text();
-        QVERIFY2(text.contains("203") && text.contains("suggested") && text.contains("deblurred_half, deblurred_quarter"),
+        QVERIFY2(text.contains("203") && text.contains("suggested") &&
+                     text.contains("deblurred_half, deblurred_quarter"),
                  qPrintable(text));
         QToolTip::hideText();
     }
@@ -63,8 +66,8 @@ private slots:
         QVERIFY(std::abs(m_canvas->zoom() - 0.5) < 0.05);
         const QPointF under(700, 300);
         const QPoint at = viewPoint(under);
-        QWheelEvent wheel(at, m_canvas->viewport()->mapToGlobal(at), QPoint(), QPoint(0, 240), Qt::NoButton,
-                          Qt::NoModifier, Qt::NoScrollPhase, false);
+        QWheelEvent wheel(at, m_canvas->viewport()->mapToGlobal(at), QPoint(), QPoint(0, 240),
+                          Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
         QApplication::sendEvent(m_canvas->viewport(), &wheel);
         QVERIFY(m_canvas->zoom() > 0.6);
         // The point under the cursor stays under the cursor.
@@ -84,7 +87,8 @@ private slots:
         QCOMPARE(m_canvas->selectedLabelId(), 2);
         m_canvas->selectNextLabel();
         QCOMPARE(m_canvas->selectedLabelId(), 1);
-        QTest::mouseClick(m_canvas->viewport(), Qt::LeftButton, {}, viewPoint({1100, 100})); // background
+        QTest::mouseClick(m_canvas->viewport(), Qt::LeftButton, {},
+                          viewPoint({1100, 100})); // background
         QCOMPARE(m_canvas->selectedLabelId(), 0);
         QVERIFY(selected.size() >= 3);
     }
@@ -110,7 +114,8 @@ private slots:
         const QPointF corner(850, 450); // bottom-right of label 2
         QTest::mousePress(m_canvas->viewport(), Qt::LeftButton, {}, viewPoint(corner));
         QTest::mouseMove(m_canvas->viewport(), viewPoint(corner + QPointF(40, 20)));
-        QTest::mouseRelease(m_canvas->viewport(), Qt::LeftButton, {}, viewPoint(corner + QPointF(40, 20)));
+        QTest::mouseRelease(m_canvas->viewport(), Qt::LeftButton, {},
+                            viewPoint(corner + QPointF(40, 20)));
         QCOMPARE(moved.size(), 1);
         const Corners corners = moved[0][1].value<Corners>();
         QVERIFY(QLineF(corners[2], corner + QPointF(40, 20)).length() < 3);

@@ -18,7 +18,8 @@
 using namespace markerlabel;
 
 namespace {
-std::unique_ptr<FrameDetector> detectorFor(const MarkerSet &markers, const QString &passes = QStringLiteral("default"))
+std::unique_ptr<FrameDetector> detectorFor(const MarkerSet &markers,
+                                           const QString &passes = QStringLiteral("default"))
 {
     DetectorConfig config;
     config.markers = markers;
@@ -51,7 +52,8 @@ private slots:
         QHash<QString, int> truth, found;
         int wrong = 0, ignoredForeign = 0, foreign = 0;
         for (const DemoFrame &frame : m_demo) {
-            const FrameDetection d = detector->detectFile(1, QDir(m_dir.filePath("demo")).filePath(frame.file));
+            const FrameDetection d =
+                detector->detectFile(1, QDir(m_dir.filePath("demo")).filePath(frame.file));
             QVERIFY2(d.ok, qPrintable(d.error));
             QCOMPARE(QSize(d.width, d.height), QSize(1280, 720));
             for (const DemoMarker &m : frame.markers) {
@@ -89,8 +91,8 @@ private slots:
         QVERIFY(ignoredForeign > 0);
         const double sharpRecall = double(found["sharp"]) / truth["sharp"];
         const double motionRecall = double(found["motion"]) / truth["motion"];
-        qInfo("plain OpenCV recall on demo: sharp %.2f, motion %.2f, defocus %.2f", sharpRecall, motionRecall,
-              double(found["defocus"]) / truth["defocus"]);
+        qInfo("plain OpenCV recall on demo: sharp %.2f, motion %.2f, defocus %.2f", sharpRecall,
+              motionRecall, double(found["defocus"]) / truth["defocus"]);
         QVERIFY(sharpRecall >= 0.9);
         QVERIFY(motionRecall < sharpRecall); // the demo has frames plain OpenCV cannot read
     }
@@ -102,15 +104,15 @@ private slots:
     {
         auto plain = detectorFor(*MarkerSet::preset("rcll"), "default");
         auto robust = detectorFor(*MarkerSet::preset("rcll"), "robust");
-        int blurred = 0, plainFound = 0, robustFound = 0, sharp = 0, plainSharp = 0, robustSharp = 0;
+        int blurred = 0, plainFound = 0, robustFound = 0, sharp = 0, plainSharp = 0,
+            robustSharp = 0;
         int wrong = 0, deblurred = 0, suggested = 0;
         // The images behind each pass: a label needs passes from two of them.
         // (soft_*: the cells' means compared with the whitelisted codes on that image.)
-        const QHash<QString, int> imageOf{{"soft_full", 0},          {"half", 1},
-                                          {"tuned_half", 1},         {"soft_half", 1},
-                                          {"deblurred_half", 2},
-                                          {"soft_deblurred_half", 2}, {"deblurred_quarter", 3},
-                                          {"soft_deblurred_quarter", 3}};
+        const QHash<QString, int> imageOf{{"soft_full", 0},         {"half", 1},
+                                          {"tuned_half", 1},        {"soft_half", 1},
+                                          {"deblurred_half", 2},    {"soft_deblurred_half", 2},
+                                          {"deblurred_quarter", 3}, {"soft_deblurred_quarter", 3}};
         for (const DemoFrame &frame : m_demo) {
             const QString file = QDir(m_dir.filePath("demo")).filePath(frame.file);
             const FrameDetection p = plain->detectFile(1, file), r = robust->detectFile(1, file);
@@ -118,10 +120,12 @@ private slots:
                 int n = 0;
                 for (const DemoMarker &m : frame.markers)
                     for (const Label &l : d.labels)
-                        n += l.status == LabelStatus::Auto && l.markerId == m.id && iou(l.box, boundingBox(m.corners)) >= 0.5;
+                        n += l.status == LabelStatus::Auto && l.markerId == m.id &&
+                             iou(l.box, boundingBox(m.corners)) >= 0.5;
                 return n;
             };
-            const bool isBlurred = frame.condition == QLatin1String("motion") || frame.condition == QLatin1String("defocus");
+            const bool isBlurred = frame.condition == QLatin1String("motion") ||
+                                   frame.condition == QLatin1String("defocus");
             int whitelisted = 0;
             for (const DemoMarker &m : frame.markers)
                 whitelisted += m.whitelisted;
@@ -135,7 +139,8 @@ private slots:
                 wrong += !matched;
                 suggested += l.status == LabelStatus::Suggested;
                 deblurred += l.status == LabelStatus::Auto && l.pass.contains("deblurred");
-                if (l.pass == QLatin1String("default") || l.pass == QLatin1String("default+checked_small")) {
+                if (l.pass == QLatin1String("default") ||
+                    l.pass == QLatin1String("default+checked_small")) {
                     QCOMPARE(l.status, LabelStatus::Auto);
                     continue;
                 }
@@ -147,9 +152,12 @@ private slots:
                 QCOMPARE(l.status, images.size() >= 2 ? LabelStatus::Auto : LabelStatus::Suggested);
             }
         }
-        const double plainRecall = double(plainFound) / blurred, robustRecall = double(robustFound) / blurred;
-        qInfo("blurred frames: plain %d, robust %d of %d (recall %.2f -> %.2f; %d deblurred); sharp: %d, %d of %d; %d suggestions",
-              plainFound, robustFound, blurred, plainRecall, robustRecall, deblurred, plainSharp, robustSharp, sharp, suggested);
+        const double plainRecall = double(plainFound) / blurred,
+                     robustRecall = double(robustFound) / blurred;
+        qInfo("blurred frames: plain %d, robust %d of %d (recall %.2f -> %.2f; %d deblurred); "
+              "sharp: %d, %d of %d; %d suggestions",
+              plainFound, robustFound, blurred, plainRecall, robustRecall, deblurred, plainSharp,
+              robustSharp, sharp, suggested);
         QVERIFY(robustRecall >= plainRecall + 0.15);
         QVERIFY(robustSharp >= plainSharp);
         QVERIFY(deblurred > 0);
@@ -163,14 +171,18 @@ private slots:
         auto robust = detectorFor(*MarkerSet::preset("rcll"), "robust");
         int complete = 0, queued = 0, markedBlurred = 0;
         for (const DemoFrame &frame : m_demo) {
-            if (frame.condition != QLatin1String("motion") && frame.condition != QLatin1String("defocus"))
+            if (frame.condition != QLatin1String("motion") &&
+                frame.condition != QLatin1String("defocus"))
                 continue;
-            const FrameDetection d = robust->detectFile(1, QDir(m_dir.filePath("demo")).filePath(frame.file));
+            const FrameDetection d =
+                robust->detectFile(1, QDir(m_dir.filePath("demo")).filePath(frame.file));
             bool all = true;
             for (const DemoMarker &m : frame.markers)
-                all &= !m.whitelisted || std::any_of(d.labels.cbegin(), d.labels.cend(), [&](const Label &l) {
-                    return l.status == LabelStatus::Auto && l.markerId == m.id && iou(l.box, boundingBox(m.corners)) >= 0.5;
-                });
+                all &= !m.whitelisted ||
+                       std::any_of(d.labels.cbegin(), d.labels.cend(), [&](const Label &l) {
+                           return l.status == LabelStatus::Auto && l.markerId == m.id &&
+                                  iou(l.box, boundingBox(m.corners)) >= 0.5;
+                       });
             if (!all || frame.markers.isEmpty())
                 continue;
             ++complete;
@@ -178,7 +190,8 @@ private slots:
             markedBlurred += d.flags.contains(QLatin1String(flag::Blurred));
             QVERIFY2(!d.flags.contains(QLatin1String(flag::LowSharpness)), qPrintable(frame.file));
         }
-        qInfo("%d blurred frames read in full: %d in the review queue, %d marked blurred", complete, queued, markedBlurred);
+        qInfo("%d blurred frames read in full: %d in the review queue, %d marked blurred", complete,
+              queued, markedBlurred);
         QVERIFY(complete >= 10);
         QVERIFY2(queued * 10 <= complete, "at most one in ten (for another reason than blur)");
         QVERIFY2(markedBlurred * 10 >= complete * 9, "nine in ten are marked blurred");
@@ -205,7 +218,9 @@ private slots:
         QFETCH(double, angle);
         QFETCH(double, defocus);
         QFETCH(bool, queued);
-        cv::Mat image = cv::imread(QDir(test::realDataDir()).filePath("aruco_test_img_01.jpg").toStdString(), cv::IMREAD_COLOR);
+        cv::Mat image =
+            cv::imread(QDir(test::realDataDir()).filePath("aruco_test_img_01.jpg").toStdString(),
+                       cv::IMREAD_COLOR);
         QVERIFY(!image.empty());
         if (motion > 0)
             blur::motion(image, motion, angle);
@@ -213,7 +228,8 @@ private slots:
             blur::defocus(image, defocus);
         const QString file = m_dir.filePath("outdoor.png");
         QVERIFY(cv::imwrite(file.toStdString(), image));
-        const FrameDetection d = detectorFor(*MarkerSet::preset("rcll"), "robust")->detectFile(1, file);
+        const FrameDetection d =
+            detectorFor(*MarkerSet::preset("rcll"), "robust")->detectFile(1, file);
         QVERIFY(d.ok);
         QCOMPARE(d.flags.contains(QLatin1String(flag::NeedsReview)), queued);
         QCOMPARE(d.flags.contains(QLatin1String(flag::UnreadableBlur)), queued);
@@ -227,17 +243,24 @@ private slots:
     {
         QFile file(QDir(test::realDataDir()).filePath("ground_truth.json"));
         QVERIFY(file.open(QIODevice::ReadOnly));
-        const QJsonArray markers =
-            QJsonDocument::fromJson(file.readAll()).object().value("chocclusion_original.jpg").toObject().value("markers").toArray();
+        const QJsonArray markers = QJsonDocument::fromJson(file.readAll())
+                                       .object()
+                                       .value("chocclusion_original.jpg")
+                                       .toObject()
+                                       .value("markers")
+                                       .toArray();
         QCOMPARE(markers.size(), 13);
         for (const QString &passes : {QStringLiteral("default"), QStringLiteral("robust")}) {
-            const FrameDetection d = detectorFor(MarkerSet::fromIds("DICT_6X6_250", allMarkerIds("DICT_6X6_250")), passes)
-                                         ->detectFile(1, QDir(test::realDataDir()).filePath("chocclusion_original.jpg"));
+            const FrameDetection d =
+                detectorFor(MarkerSet::fromIds("DICT_6X6_250", allMarkerIds("DICT_6X6_250")),
+                            passes)
+                    ->detectFile(1, QDir(test::realDataDir()).filePath("chocclusion_original.jpg"));
             QCOMPARE(d.labels.size(), markers.size());
             int small = 0;
             for (const QJsonValue &v : markers) {
                 const int id = v.toObject().value("id").toInt();
-                const auto it = std::find_if(d.labels.cbegin(), d.labels.cend(), [&](const Label &l) { return l.markerId == id; });
+                const auto it = std::find_if(d.labels.cbegin(), d.labels.cend(),
+                                             [&](const Label &l) { return l.markerId == id; });
                 QVERIFY2(it != d.labels.cend(), qPrintable(QString::number(id)));
                 QCOMPARE(it->status, LabelStatus::Auto);
                 small += it->pass.contains("checked_small");
@@ -260,13 +283,15 @@ private slots:
     {
         QFETCH(int, side);
         QFETCH(int, labels);
-        const cv::Mat pattern = aruco::renderMarker(*aruco::dictionaryId("DICT_ARUCO_ORIGINAL"), 101, 7);
+        const cv::Mat pattern =
+            aruco::renderMarker(*aruco::dictionaryId("DICT_ARUCO_ORIGINAL"), 101, 7);
         cv::Mat image(120, 160, CV_8U, cv::Scalar(220)), big;
         cv::resize(pattern, big, cv::Size(side, side), 0, 0, cv::INTER_NEAREST);
         big.copyTo(image(cv::Rect(70, 50, side, side)));
         const QString file = m_dir.filePath("small.png");
         QVERIFY(cv::imwrite(file.toStdString(), image));
-        const FrameDetection d = detectorFor(*MarkerSet::preset("rcll"), "default")->detectFile(1, file);
+        const FrameDetection d =
+            detectorFor(*MarkerSet::preset("rcll"), "default")->detectFile(1, file);
         QCOMPARE(int(d.labels.size()), labels);
         QCOMPARE(d.labels.first().markerId, 101);
         QCOMPARE(d.labels.first().pass.contains("checked_small"), side < 20);
@@ -274,7 +299,8 @@ private slots:
 
     // Markers of the same dictionary outside the whitelist, motion-blurred: whatever pass reads
     // them (OpenCV's, or soft decoding against every code of the dictionary, see
-    // tst_codescorer), no whitelisted ID is made up; a whitelisted marker under the same blur is read.
+    // tst_codescorer), no whitelisted ID is made up; a whitelisted marker under the same blur is
+    // read.
     void blurredForeignMarkersAreNotReadAsWhitelisted_data()
     {
         QTest::addColumn<int>("id");
@@ -291,9 +317,11 @@ private slots:
         for (double angle : {0.0, 35.0, 80.0, 125.0}) {
             cv::Mat image = test::imageWithMarker(id, 110, 260, 150);
             blur::motion(image, 13, angle);
-            const QString file = m_dir.filePath(QStringLiteral("foreign-%1-%2.png").arg(id).arg(angle));
+            const QString file =
+                m_dir.filePath(QStringLiteral("foreign-%1-%2.png").arg(id).arg(angle));
             QVERIFY(cv::imwrite(file.toStdString(), image));
-            const FrameDetection d = detectorFor(*MarkerSet::preset("rcll"), "robust")->detectFile(1, file);
+            const FrameDetection d =
+                detectorFor(*MarkerSet::preset("rcll"), "robust")->detectFile(1, file);
             for (const Label &l : d.labels) {
                 ++labelled;
                 right += l.markerId == id;
@@ -309,19 +337,26 @@ private slots:
     {
         QFile file(QDir(test::realDataDir()).filePath("ground_truth.json"));
         QVERIFY(file.open(QIODevice::ReadOnly));
-        const QJsonObject truth = QJsonDocument::fromJson(file.readAll()).object().value("singlemarkersoriginal.jpg").toObject();
-        auto detector = detectorFor(MarkerSet::fromIds("DICT_6X6_250", allMarkerIds("DICT_6X6_250")));
-        const FrameDetection d = detector->detectFile(1, QDir(test::realDataDir()).filePath("singlemarkersoriginal.jpg"));
+        const QJsonObject truth = QJsonDocument::fromJson(file.readAll())
+                                      .object()
+                                      .value("singlemarkersoriginal.jpg")
+                                      .toObject();
+        auto detector =
+            detectorFor(MarkerSet::fromIds("DICT_6X6_250", allMarkerIds("DICT_6X6_250")));
+        const FrameDetection d = detector->detectFile(
+            1, QDir(test::realDataDir()).filePath("singlemarkersoriginal.jpg"));
         QVERIFY(d.ok);
         const QJsonArray markers = truth.value("markers").toArray();
         QCOMPARE(d.labels.size(), markers.size());
         for (const QJsonValue &v : markers) {
             const int id = v.toObject().value("id").toInt();
-            const auto it = std::find_if(d.labels.cbegin(), d.labels.cend(), [&](const Label &l) { return l.markerId == id; });
+            const auto it = std::find_if(d.labels.cbegin(), d.labels.cend(),
+                                         [&](const Label &l) { return l.markerId == id; });
             QVERIFY2(it != d.labels.cend(), qPrintable(QString::number(id)));
             const QJsonArray corners = v.toObject().value("corners").toArray();
             for (int i = 0; i < 4; ++i) {
-                const QPointF expected(corners[i].toArray()[0].toDouble(), corners[i].toArray()[1].toDouble());
+                const QPointF expected(corners[i].toArray()[0].toDouble(),
+                                       corners[i].toArray()[1].toDouble());
                 QVERIFY((it->corners[i] - expected).manhattanLength() < 4);
             }
         }
@@ -341,8 +376,10 @@ private slots:
         QFETCH(QString, ids);
         QFETCH(int, labels);
         QFETCH(int, ignored);
-        auto detector = detectorFor(MarkerSet::fromIds("DICT_ARUCO_ORIGINAL", *MarkerSet::parseIdList(ids)));
-        const FrameDetection d = detector->detectFile(7, QDir(test::realDataDir()).filePath("aruco_test_img_01.jpg"));
+        auto detector =
+            detectorFor(MarkerSet::fromIds("DICT_ARUCO_ORIGINAL", *MarkerSet::parseIdList(ids)));
+        const FrameDetection d =
+            detector->detectFile(7, QDir(test::realDataDir()).filePath("aruco_test_img_01.jpg"));
         QVERIFY(d.ok);
         QCOMPARE(d.labels.size(), labels);
         QCOMPARE(d.ignored.size(), ignored);
@@ -399,7 +436,8 @@ private slots:
     void unreadableFileIsAFailedFrame()
     {
         test::writeBytes(m_dir.filePath("broken.jpg"), "garbage");
-        const FrameDetection d = detectorFor(*MarkerSet::preset("rcll"))->detectFile(3, m_dir.filePath("broken.jpg"));
+        const FrameDetection d =
+            detectorFor(*MarkerSet::preset("rcll"))->detectFile(3, m_dir.filePath("broken.jpg"));
         QVERIFY(!d.ok);
         QCOMPARE(d.frameId, 3);
         QVERIFY(!d.error.isEmpty());
@@ -412,16 +450,22 @@ private slots:
         QTest::addColumn<QSize>("size");
         QTest::addColumn<QString>("passes");
         for (const char *passes : {"default", "robust"})
-            for (const QSize size : {QSize(1, 1), QSize(2, 2), QSize(1, 300), QSize(300, 3), QSize(39, 39)})
-                QTest::addRow("%s %dx%d", passes, size.width(), size.height()) << size << QString::fromLatin1(passes);
+            for (const QSize size :
+                 {QSize(1, 1), QSize(2, 2), QSize(1, 300), QSize(300, 3), QSize(39, 39)})
+                QTest::addRow("%s %dx%d", passes, size.width(), size.height())
+                    << size << QString::fromLatin1(passes);
     }
     void tinyImagesAreFramesWithoutMarkers()
     {
         QFETCH(QSize, size);
         QFETCH(QString, passes);
-        const QString file = m_dir.filePath(QStringLiteral("tiny-%1x%2.png").arg(size.width()).arg(size.height()));
-        test::writeBytes(file, test::encode(cv::Mat(size.height(), size.width(), CV_8UC3, cv::Scalar(30, 200, 90)), ".png"));
-        const FrameDetection d = detectorFor(*MarkerSet::preset("rcll"), passes)->detectFile(5, file);
+        const QString file =
+            m_dir.filePath(QStringLiteral("tiny-%1x%2.png").arg(size.width()).arg(size.height()));
+        test::writeBytes(file, test::encode(cv::Mat(size.height(), size.width(), CV_8UC3,
+                                                    cv::Scalar(30, 200, 90)),
+                                            ".png"));
+        const FrameDetection d =
+            detectorFor(*MarkerSet::preset("rcll"), passes)->detectFile(5, file);
         QVERIFY2(d.ok, qPrintable(d.error));
         QCOMPARE(d.width, size.width());
         QVERIFY(d.labels.isEmpty());

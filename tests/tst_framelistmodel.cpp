@@ -18,11 +18,13 @@ private:
 private slots:
     void initTestCase()
     {
-        QVERIFY(m_store.open(m_dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
+        QVERIFY(m_store.open(m_dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing,
+                             nullptr));
         QList<NewFrame> frames;
         for (int i = 0; i < kFrames; ++i)
-            frames.append({m_dir.filePath(QStringLiteral("f%1.jpg").arg(kFrames - i, 4, 10, QChar('0'))),
-                           QStringLiteral("f%1.jpg").arg(kFrames - i, 4, 10, QChar('0')), "", -1});
+            frames.append(
+                {m_dir.filePath(QStringLiteral("f%1.jpg").arg(kFrames - i, 4, 10, QChar('0'))),
+                 QStringLiteral("f%1.jpg").arg(kFrames - i, 4, 10, QChar('0')), "", -1});
         QCOMPARE(m_store.addFrames(frames), kFrames);
         QList<FrameDetection> detections;
         const QList<Frame> all = m_store.frames();
@@ -43,8 +45,8 @@ private slots:
             detections << d;
         }
         QVERIFY(m_store.saveDetections(detections));
-        QVERIFY(m_store.setReviewState(all[0].id, ReviewState::Reviewed));  // flagged, reviewed
-        QVERIFY(m_store.setReviewState(all[8].id, ReviewState::Excluded));  // flagged, excluded
+        QVERIFY(m_store.setReviewState(all[0].id, ReviewState::Reviewed)); // flagged, reviewed
+        QVERIFY(m_store.setReviewState(all[8].id, ReviewState::Excluded)); // flagged, excluded
         QVERIFY(m_store.setReviewState(all[3].id, ReviewState::Negative));
         Label manual;
         manual.frameId = all[5].id;
@@ -79,7 +81,8 @@ private slots:
         QFETCH(int, filter);
         QFETCH(int, expected);
         FrameListModel model;
-        QAbstractItemModelTester tester(&model, QAbstractItemModelTester::FailureReportingMode::QtTest);
+        QAbstractItemModelTester tester(&model,
+                                        QAbstractItemModelTester::FailureReportingMode::QtTest);
         model.setStore(&m_store);
         model.setFilter(FrameFilter(filter));
         QCOMPARE(model.rowCount(), expected);
@@ -113,12 +116,15 @@ private slots:
         QCOMPARE(model.rowOf(model.idAt(0)), 0);
         // Frame 0 is flagged but reviewed: out of the review queue, its flags kept as history.
         QVERIFY(!model.data(first, FrameListModel::NeedsReviewRole).toBool());
-        QVERIFY(model.data(model.index(4), FrameListModel::NeedsReviewRole).toBool()); // flagged, unreviewed
+        QVERIFY(model.data(model.index(4), FrameListModel::NeedsReviewRole)
+                    .toBool()); // flagged, unreviewed
         QCOMPARE(model.data(model.index(1), FrameListModel::LabelCountRole).toInt(), 1);
         QVERIFY(model.data(first, Qt::DisplayRole).toString().contains("f1000.jpg"));
         // The tooltip says the flags in words, why each is set, and where the file is.
         const QString tip = model.data(first, Qt::ToolTipRole).toString();
-        QVERIFY2(tip.contains("no marker found: Nothing was read") && !tip.contains("no_marker_found"), qPrintable(tip));
+        QVERIFY2(tip.contains("no marker found: Nothing was read") &&
+                     !tip.contains("no_marker_found"),
+                 qPrintable(tip));
         QVERIFY2(tip.contains(m_store.absolutePath(model.frameAt(0).path)), qPrintable(tip));
     }
 

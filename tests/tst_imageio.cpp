@@ -33,10 +33,13 @@ private slots:
         const QByteArray jpeg = test::encode(sample(), ".jpg");
         const QByteArray png = test::encode(sample(), ".png");
         QTest::newRow("zero bytes") << "empty.jpg" << QByteArray() << "empty file";
-        QTest::newRow("truncated jpeg") << "cut.jpg" << jpeg.left(jpeg.size() / 2) << "truncated JPEG";
+        QTest::newRow("truncated jpeg")
+            << "cut.jpg" << jpeg.left(jpeg.size() / 2) << "truncated JPEG";
         QTest::newRow("truncated png") << "cut.png" << png.left(png.size() / 2) << "cannot decode";
-        QTest::newRow("text named jpg") << "notes.jpg" << QByteArray("just some text\n") << "not an image";
-        QTest::newRow("decompression bomb") << "bomb.png" << test::pngHeaderClaiming(30000, 30000) << "over the 100 MP limit";
+        QTest::newRow("text named jpg")
+            << "notes.jpg" << QByteArray("just some text\n") << "not an image";
+        QTest::newRow("decompression bomb")
+            << "bomb.png" << test::pngHeaderClaiming(30000, 30000) << "over the 100 MP limit";
     }
     void badFiles()
     {
@@ -48,7 +51,8 @@ private slots:
         QVERIFY(decoded.pixels.empty());
         // A truncated PNG may fail in the decoder or be reported as not decodable: both are clear.
         if (!decoded.error.contains(messagePart))
-            QVERIFY2(messagePart == QLatin1String("cannot decode") && decoded.error.contains(QLatin1String("not an image")),
+            QVERIFY2(messagePart == QLatin1String("cannot decode") &&
+                         decoded.error.contains(QLatin1String("not an image")),
                      qPrintable(decoded.error));
         QString displayError;
         QVERIFY(loadDisplayImage(path(name), &displayError).isNull());
@@ -57,7 +61,8 @@ private slots:
 
     void missingAndUnreadable()
     {
-        QVERIFY(decodeImage(path("nothing-here.jpg"), true).error.contains(QLatin1String("does not exist")));
+        QVERIFY(decodeImage(path("nothing-here.jpg"), true)
+                    .error.contains(QLatin1String("does not exist")));
         QVERIFY(decodeImage(m_dir.path(), true).error.contains(QLatin1String("folder")));
         if (test::runningAsRoot())
             QSKIP("root reads files without read permission");
@@ -75,11 +80,13 @@ private slots:
         cv::Mat rgba;
         cv::cvtColor(sample(), rgba, cv::COLOR_BGR2BGRA);
         QTest::newRow("png named jpg") << "really-png.jpg" << test::encode(sample(), ".png");
-        QTest::newRow("one pixel") << "dot.png" << test::encode(cv::Mat(1, 1, CV_8UC3, cv::Scalar(9, 9, 9)), ".png");
+        QTest::newRow("one pixel")
+            << "dot.png" << test::encode(cv::Mat(1, 1, CV_8UC3, cv::Scalar(9, 9, 9)), ".png");
         QTest::newRow("16-bit png") << "deep.png" << test::encode(deep, ".png");
         QTest::newRow("grayscale") << "grey.png" << test::encode(sample(CV_8UC1), ".png");
         QTest::newRow("rgba") << "alpha.png" << test::encode(rgba, ".png");
-        QTest::newRow("space and non-ascii name") << "Bild mit Ümlaut ü.jpg" << test::encode(sample(), ".jpg");
+        QTest::newRow("space and non-ascii name")
+            << "Bild mit Ümlaut ü.jpg" << test::encode(sample(), ".jpg");
     }
     void goodFiles()
     {
@@ -120,9 +127,11 @@ private slots:
         int mismatches = 0;
         for (int y = 0; y < size.height(); ++y)
             for (int x = 0; x < size.width(); ++x)
-                if (std::abs(int(decoded.pixels.at<uchar>(y, x)) - int(qGray(shown.pixel(x, y)))) > 60)
+                if (std::abs(int(decoded.pixels.at<uchar>(y, x)) - int(qGray(shown.pixel(x, y)))) >
+                    60)
                     ++mismatches;
-        QVERIFY2(mismatches < size.width() * size.height() / 50, qPrintable(QString::number(mismatches)));
+        QVERIFY2(mismatches < size.width() * size.height() / 50,
+                 qPrintable(QString::number(mismatches)));
     }
 
     void conversionBoundary()

@@ -31,11 +31,13 @@ private slots:
         QDir().mkpath(dir.filePath("run/a10"));
         QDir().mkpath(dir.filePath("run/a9"));
         const QByteArray png = test::encode(cv::Mat(8, 8, CV_8UC3, cv::Scalar::all(0)), ".png");
-        for (const char *name : {"run/img10.png", "run/img2.png", "run/b/x.JPG", "run/a10/1.png", "run/a9/1.png"})
+        for (const char *name :
+             {"run/img10.png", "run/img2.png", "run/b/x.JPG", "run/a10/1.png", "run/a9/1.png"})
             test::writeBytes(dir.filePath(name), png);
         test::writeBytes(dir.filePath("run/notes.txt"), "not an image");
         const ImportResult r = Importer({}).collect({dir.filePath("run")});
-        QCOMPARE(names(r), (QStringList{"a9/1.png", "a10/1.png", "b/x.JPG", "img2.png", "img10.png"}));
+        QCOMPARE(names(r),
+                 (QStringList{"a9/1.png", "a10/1.png", "b/x.JPG", "img2.png", "img10.png"}));
         QCOMPARE(r.skippedFiles, 1);
         QVERIFY(r.problems.isEmpty());
         // A numbered series shares a group key; the number is the order within it.
@@ -47,7 +49,8 @@ private slots:
     {
         QTemporaryDir dir;
         QDir().mkpath(dir.filePath("in/loop"));
-        test::writeBytes(dir.filePath("in/good.png"), test::encode(cv::Mat(8, 8, CV_8UC1, cv::Scalar(1)), ".png"));
+        test::writeBytes(dir.filePath("in/good.png"),
+                         test::encode(cv::Mat(8, 8, CV_8UC1, cv::Scalar(1)), ".png"));
         QVERIFY(QFile::link(dir.filePath("in"), dir.filePath("in/loop/back"))); // a symlink loop
         QVERIFY(QFile::link(dir.filePath("gone.png"), dir.filePath("in/dangling.png")));
         test::writeBytes(dir.filePath("doc.pdf"), "%PDF");
@@ -90,8 +93,8 @@ private slots:
         QTemporaryDir dir;
         const QString video = dir.filePath("robot run.avi");
         {
-            cv::VideoWriter writer(video.toStdString(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10,
-                                   cv::Size(160, 120));
+            cv::VideoWriter writer(video.toStdString(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
+                                   10, cv::Size(160, 120));
             QVERIFY(writer.isOpened());
             for (int i = 0; i < 10; ++i)
                 writer.write(cv::Mat(120, 160, CV_8UC3, cv::Scalar(i * 20, 100, 50)));
@@ -108,7 +111,8 @@ private slots:
         QCOMPARE(r.frames.size(), expected);
         QVERIFY(progressCalls > 0);
         QCOMPARE(r.frames[1].groupOrder, every);
-        QCOMPARE(r.frames[1].displayName, QStringLiteral("robot run.avi/frame_%1.jpg").arg(every, 6, 10, QChar('0')));
+        QCOMPARE(r.frames[1].displayName,
+                 QStringLiteral("robot run.avi/frame_%1.jpg").arg(every, 6, 10, QChar('0')));
         for (const NewFrame &f : r.frames)
             QVERIFY(QFile::exists(f.absolutePath));
         // A second import reuses the extracted files.
@@ -134,7 +138,8 @@ private slots:
             test::writeBytes(dir.filePath(QStringLiteral("run/img%1.png").arg(i)), png);
         const QString video = dir.filePath("clip.avi");
         {
-            cv::VideoWriter writer(video.toStdString(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, cv::Size(64, 48));
+            cv::VideoWriter writer(video.toStdString(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
+                                   10, cv::Size(64, 48));
             QVERIFY(writer.isOpened());
             for (int i = 0; i < 4; ++i)
                 writer.write(cv::Mat(48, 64, CV_8UC3, cv::Scalar(i * 40, 90, 30)));

@@ -20,7 +20,8 @@ private slots:
         QTemporaryDir dir;
         test::makeDemo(dir.filePath("demo"));
         ProjectStore store;
-        QVERIFY(store.open(dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
+        QVERIFY(
+            store.open(dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
         ImportJob job(&store, {dir.filePath("demo")});
         QSignalSpy progress(&job, &Job::progress);
         QCOMPARE(job.title(), QStringLiteral("Importing"));
@@ -41,7 +42,8 @@ private slots:
     {
         QTemporaryDir dir;
         ProjectStore store;
-        QVERIFY(store.open(dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
+        QVERIFY(
+            store.open(dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
         ImportJob job(&store, {dir.filePath("missing-folder")});
         QVERIFY(test::runToEnd(job));
         QCOMPARE(job.outcome().added, 0);

@@ -7,7 +7,8 @@
 using namespace markerlabel;
 
 namespace {
-Label label(qint64 id, int markerId, LabelStatus status, LabelSource source, const QString &pass = {})
+Label label(qint64 id, int markerId, LabelStatus status, LabelSource source,
+            const QString &pass = {})
 {
     Label l;
     l.id = id;
@@ -29,7 +30,8 @@ private slots:
         LabelPanel panel;
         panel.show();
         panel.setLabels({label(5, 101, LabelStatus::Auto, LabelSource::Aruco, "default+soft_half"),
-                         label(6, 999, LabelStatus::Accepted, LabelSource::Manual, "corrected from 213 (aruco default)")},
+                         label(6, 999, LabelStatus::Accepted, LabelSource::Manual,
+                               "corrected from 213 (aruco default)")},
                         *MarkerSet::preset("rcll"), 1);
         QTableWidget *table = panel.table();
         QCOMPARE(table->rowCount(), 2);
@@ -48,7 +50,8 @@ private slots:
     {
         LabelPanel panel;
         panel.show();
-        panel.setLabels({label(5, 101, LabelStatus::Auto, LabelSource::Aruco), label(6, 102, LabelStatus::Auto, LabelSource::Aruco)},
+        panel.setLabels({label(5, 101, LabelStatus::Auto, LabelSource::Aruco),
+                         label(6, 102, LabelStatus::Auto, LabelSource::Aruco)},
                         *MarkerSet::preset("rcll"), 0);
         QSignalSpy selected(&panel, &LabelPanel::labelSelected);
         QSignalSpy activated(&panel, &LabelPanel::labelActivated);
@@ -69,7 +72,8 @@ private slots:
         QCOMPARE(panel.selectedLabelId(), 0);
         // New labels for the same frame keep the selection.
         panel.selectLabel(6);
-        panel.setLabels({label(5, 101, LabelStatus::Accepted, LabelSource::Aruco), label(6, 102, LabelStatus::Auto, LabelSource::Aruco)},
+        panel.setLabels({label(5, 101, LabelStatus::Accepted, LabelSource::Aruco),
+                         label(6, 102, LabelStatus::Auto, LabelSource::Aruco)},
                         *MarkerSet::preset("rcll"), 0);
         QCOMPARE(panel.selectedLabelId(), 6);
         QCOMPARE(selected.size(), 0);

@@ -24,9 +24,13 @@ std::array<double, 3> seenAs(const QColor &c, Vision vision)
 {
     const std::array<double, 3> rgb{linear(c.red()), linear(c.green()), linear(c.blue())};
     static const double normal[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-    static const double protan[3][3] = {{0.11238, 0.88762, 0}, {0.11238, 0.88762, 0}, {0.00401, -0.00401, 1}};
-    static const double deutan[3][3] = {{0.29275, 0.70725, 0}, {0.29275, 0.70725, 0}, {-0.02234, 0.02234, 1}};
-    const double (*m)[3] = vision == Vision::Normal ? normal : vision == Vision::Protanopia ? protan : deutan;
+    static const double protan[3][3] = {
+        {0.11238, 0.88762, 0}, {0.11238, 0.88762, 0}, {0.00401, -0.00401, 1}};
+    static const double deutan[3][3] = {
+        {0.29275, 0.70725, 0}, {0.29275, 0.70725, 0}, {-0.02234, 0.02234, 1}};
+    const double(*m)[3] = vision == Vision::Normal       ? normal
+                          : vision == Vision::Protanopia ? protan
+                                                         : deutan;
     std::array<double, 3> out{};
     for (int i = 0; i < 3; ++i)
         out[i] = std::clamp(m[i][0] * rgb[0] + m[i][1] * rgb[1] + m[i][2] * rgb[2], 0.0, 1.0);
@@ -42,17 +46,26 @@ Lab toLab(const std::array<double, 3> &rgb)
     return {116 * f(y) - 16, 500 * (f(x) - f(y)), 200 * (f(y) - f(z))};
 }
 
-double degrees(double radians) { return radians * 180.0 / M_PI; }
-double radians(double degrees) { return degrees * M_PI / 180.0; }
+double degrees(double radians)
+{
+    return radians * 180.0 / M_PI;
+}
+double radians(double degrees)
+{
+    return degrees * M_PI / 180.0;
+}
 
 // CIEDE2000 colour difference (Sharma, Wu, Dalal 2005): about 2 is just noticeable, 20 is plain.
 double deltaE2000(const Lab &a, const Lab &b)
 {
     const double c1 = std::hypot(a[1], a[2]), c2 = std::hypot(b[1], b[2]), cMean = (c1 + c2) / 2;
-    const double g = 0.5 * (1 - std::sqrt(std::pow(cMean, 7) / (std::pow(cMean, 7) + std::pow(25.0, 7))));
+    const double g =
+        0.5 * (1 - std::sqrt(std::pow(cMean, 7) / (std::pow(cMean, 7) + std::pow(25.0, 7))));
     const double a1 = (1 + g) * a[1], a2 = (1 + g) * b[1];
     const double c1p = std::hypot(a1, a[2]), c2p = std::hypot(a2, b[2]);
-    auto hue = [](double y, double x) { return x == 0 && y == 0 ? 0.0 : std::fmod(degrees(std::atan2(y, x)) + 360, 360); };
+    auto hue = [](double y, double x) {
+        return x == 0 && y == 0 ? 0.0 : std::fmod(degrees(std::atan2(y, x)) + 360, 360);
+    };
     const double h1 = hue(a[2], a1), h2 = hue(b[2], a2);
     const double dL = b[0] - a[0], dC = c2p - c1p;
     double dh = 0;
@@ -62,15 +75,20 @@ double deltaE2000(const Lab &a, const Lab &b)
     const double lMean = (a[0] + b[0]) / 2, cpMean = (c1p + c2p) / 2;
     double hMean = h1 + h2;
     if (c1p * c2p != 0)
-        hMean = std::abs(h1 - h2) <= 180 ? (h1 + h2) / 2 : (h1 + h2 < 360 ? (h1 + h2 + 360) / 2 : (h1 + h2 - 360) / 2);
-    const double t = 1 - 0.17 * std::cos(radians(hMean - 30)) + 0.24 * std::cos(radians(2 * hMean))
-                     + 0.32 * std::cos(radians(3 * hMean + 6)) - 0.20 * std::cos(radians(4 * hMean - 63));
+        hMean = std::abs(h1 - h2) <= 180
+                    ? (h1 + h2) / 2
+                    : (h1 + h2 < 360 ? (h1 + h2 + 360) / 2 : (h1 + h2 - 360) / 2);
+    const double t = 1 - 0.17 * std::cos(radians(hMean - 30)) +
+                     0.24 * std::cos(radians(2 * hMean)) + 0.32 * std::cos(radians(3 * hMean + 6)) -
+                     0.20 * std::cos(radians(4 * hMean - 63));
     const double dTheta = 30 * std::exp(-std::pow((hMean - 275) / 25, 2));
-    const double rc = 2 * std::sqrt(std::pow(cpMean, 7) / (std::pow(cpMean, 7) + std::pow(25.0, 7)));
+    const double rc =
+        2 * std::sqrt(std::pow(cpMean, 7) / (std::pow(cpMean, 7) + std::pow(25.0, 7)));
     const double sl = 1 + 0.015 * std::pow(lMean - 50, 2) / std::sqrt(20 + std::pow(lMean - 50, 2));
     const double sc = 1 + 0.045 * cpMean, sh = 1 + 0.015 * cpMean * t;
     const double rt = -std::sin(radians(2 * dTheta)) * rc;
-    return std::sqrt(std::pow(dL / sl, 2) + std::pow(dC / sc, 2) + std::pow(dH / sh, 2) + rt * (dC / sc) * (dH / sh));
+    return std::sqrt(std::pow(dL / sl, 2) + std::pow(dC / sc, 2) + std::pow(dH / sh, 2) +
+                     rt * (dC / sc) * (dH / sh));
 }
 
 double difference(const QColor &a, const QColor &b, Vision vision)
@@ -78,8 +96,9 @@ double difference(const QColor &a, const QColor &b, Vision vision)
     return deltaE2000(toLab(seenAs(a, vision)), toLab(seenAs(b, vision)));
 }
 
-const LabelStyle::Kind labelKinds[] = {LabelStyle::Kind::Automatic, LabelStyle::Kind::Suggested, LabelStyle::Kind::Accepted,
-                                       LabelStyle::Kind::Manual, LabelStyle::Kind::Rejected};
+const LabelStyle::Kind labelKinds[] = {LabelStyle::Kind::Automatic, LabelStyle::Kind::Suggested,
+                                       LabelStyle::Kind::Accepted, LabelStyle::Kind::Manual,
+                                       LabelStyle::Kind::Rejected};
 } // namespace
 
 class TestLabelStyle : public QObject
@@ -91,7 +110,8 @@ private slots:
     {
         QVERIFY(std::abs(deltaE2000({50, 2.6772, -79.7751}, {50, 0, -82.7485}) - 2.0425) < 1e-3);
         QVERIFY(std::abs(deltaE2000({50, 2.5, 0}, {73, 25, -18}) - 27.1492) < 1e-3);
-        QVERIFY(std::abs(deltaE2000({60.2574, -34.0099, 36.2677}, {60.4626, -34.1751, 39.4387}) - 1.2644) < 1e-3);
+        QVERIFY(std::abs(deltaE2000({60.2574, -34.0099, 36.2677}, {60.4626, -34.1751, 39.4387}) -
+                         1.2644) < 1e-3);
     }
 
     // Automatic and accepted (and every other pair of label states) differ plainly for readers with
@@ -110,11 +130,16 @@ private slots:
             for (LabelStyle::Kind b : labelKinds) {
                 if (a >= b)
                     continue;
-                const double d = difference(LabelStyle::look(a).colour, LabelStyle::look(b).colour, Vision(vision));
-                QVERIFY2(d >= 20, qPrintable(QStringLiteral("%1 vs %2: ΔE2000 %3").arg(LabelStyle::look(a).name, LabelStyle::look(b).name).arg(d)));
+                const double d = difference(LabelStyle::look(a).colour, LabelStyle::look(b).colour,
+                                            Vision(vision));
+                QVERIFY2(d >= 20,
+                         qPrintable(QStringLiteral("%1 vs %2: ΔE2000 %3")
+                                        .arg(LabelStyle::look(a).name, LabelStyle::look(b).name)
+                                        .arg(d)));
             }
         // The old pair, as a check that the measure sees the problem.
-        QVERIFY(difference(QColor(0x2e, 0xcc, 0x71), QColor(0x1a, 0xbc, 0x9c), Vision::Normal) < 20);
+        QVERIFY(difference(QColor(0x2e, 0xcc, 0x71), QColor(0x1a, 0xbc, 0x9c), Vision::Normal) <
+                20);
     }
 
     // The line says it again without colour: solid for what a person confirmed or drew, broken
@@ -124,7 +149,8 @@ private slots:
         QCOMPARE(LabelStyle::look(LabelStyle::Kind::Accepted).line, Qt::SolidLine);
         QCOMPARE(LabelStyle::look(LabelStyle::Kind::Manual).line, Qt::SolidLine);
         QSet<int> open;
-        for (LabelStyle::Kind k : {LabelStyle::Kind::Automatic, LabelStyle::Kind::Suggested, LabelStyle::Kind::Rejected}) {
+        for (LabelStyle::Kind k : {LabelStyle::Kind::Automatic, LabelStyle::Kind::Suggested,
+                                   LabelStyle::Kind::Rejected}) {
             QVERIFY(LabelStyle::look(k).line != Qt::SolidLine);
             open.insert(int(LabelStyle::look(k).line));
         }
@@ -138,11 +164,16 @@ private slots:
         QTest::addColumn<int>("status");
         QTest::addColumn<int>("source");
         QTest::addColumn<int>("kind");
-        QTest::newRow("auto") << int(LabelStatus::Auto) << int(LabelSource::Aruco) << int(LabelStyle::Kind::Automatic);
-        QTest::newRow("suggested") << int(LabelStatus::Suggested) << int(LabelSource::Propagated) << int(LabelStyle::Kind::Suggested);
-        QTest::newRow("accepted") << int(LabelStatus::Accepted) << int(LabelSource::Aruco) << int(LabelStyle::Kind::Accepted);
-        QTest::newRow("manual") << int(LabelStatus::Accepted) << int(LabelSource::Manual) << int(LabelStyle::Kind::Manual);
-        QTest::newRow("rejected manual") << int(LabelStatus::Rejected) << int(LabelSource::Manual) << int(LabelStyle::Kind::Rejected);
+        QTest::newRow("auto") << int(LabelStatus::Auto) << int(LabelSource::Aruco)
+                              << int(LabelStyle::Kind::Automatic);
+        QTest::newRow("suggested") << int(LabelStatus::Suggested) << int(LabelSource::Propagated)
+                                   << int(LabelStyle::Kind::Suggested);
+        QTest::newRow("accepted") << int(LabelStatus::Accepted) << int(LabelSource::Aruco)
+                                  << int(LabelStyle::Kind::Accepted);
+        QTest::newRow("manual") << int(LabelStatus::Accepted) << int(LabelSource::Manual)
+                                << int(LabelStyle::Kind::Manual);
+        QTest::newRow("rejected manual") << int(LabelStatus::Rejected) << int(LabelSource::Manual)
+                                         << int(LabelStyle::Kind::Rejected);
     }
     void kindFollowsStatusAndSource()
     {
@@ -167,7 +198,8 @@ private slots:
         }
         for (LabelStyle::Kind k : LabelStyle::legendKinds())
             QVERIFY(lines.contains(LabelStyle::look(k).colour.rgb()));
-        for (ReviewState s : {ReviewState::Unreviewed, ReviewState::Reviewed, ReviewState::Negative, ReviewState::Excluded})
+        for (ReviewState s : {ReviewState::Unreviewed, ReviewState::Reviewed, ReviewState::Negative,
+                              ReviewState::Excluded})
             QVERIFY(squares.contains(FrameListModel::stateColour(s, false).rgb()));
         QVERIFY(squares.contains(FrameListModel::stateColour(ReviewState::Unreviewed, true).rgb()));
     }

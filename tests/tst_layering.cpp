@@ -12,9 +12,9 @@ const QString kSource = QStringLiteral(MARKERLABEL_TEST_DATA "/../..");
 
 const QHash<QString, int> &floors()
 {
-    static const QHash<QString, int> f{{"domain", 0},     {"files", 0},  {"media", 1},      {"detection", 2},
-                                       {"project", 3},    {"review", 4}, {"export", 5},     {"evaluation", 6},
-                                       {"jobs", 7},       {"demo", 8}};
+    static const QHash<QString, int> f{
+        {"domain", 0}, {"files", 0},  {"media", 1},      {"detection", 2}, {"project", 3},
+        {"review", 4}, {"export", 5}, {"evaluation", 6}, {"jobs", 7},      {"demo", 8}};
     return f;
 }
 
@@ -27,7 +27,8 @@ struct Include {
 QList<Include> includesUnder(const QString &dir)
 {
     QList<Include> out;
-    static const QRegularExpression include(QStringLiteral("^\\s*#\\s*include\\s*[\"<]([^\">]+)[\">]"));
+    static const QRegularExpression include(
+        QStringLiteral("^\\s*#\\s*include\\s*[\"<]([^\">]+)[\">]"));
     QDirIterator it(dir, {"*.h", "*.cpp"}, QDir::Files, QDirIterator::Subdirectories);
     while (it.hasNext()) {
         const QString path = it.next();
@@ -52,10 +53,12 @@ class TestLayering : public QObject
 private slots:
     void everyFolderHasAFloor()
     {
-        const QStringList folders = QDir(kSource + "/src/core").entryList(QDir::Dirs | QDir::NoDotAndDotDot);
+        const QStringList folders =
+            QDir(kSource + "/src/core").entryList(QDir::Dirs | QDir::NoDotAndDotDot);
         QVERIFY(folders.size() >= floors().size() - 1);
         for (const QString &folder : folders)
-            QVERIFY2(floors().contains(folder), qPrintable(QString("src/core/%1 has no floor in tst_layering").arg(folder)));
+            QVERIFY2(floors().contains(folder),
+                     qPrintable(QString("src/core/%1 has no floor in tst_layering").arg(folder)));
     }
 
     // No include runs from a lower floor to a higher one (a value type in the wrong header does).
@@ -69,7 +72,11 @@ private slots:
                 continue; // Qt, OpenCV, the standard library
             if (floors().value(to) > floors().value(from))
                 wrong << QString("src/core/%1:%2 includes %3 (floor %4 above %5)")
-                             .arg(inc.file).arg(inc.line).arg(inc.target).arg(floors().value(to)).arg(floors().value(from));
+                             .arg(inc.file)
+                             .arg(inc.line)
+                             .arg(inc.target)
+                             .arg(floors().value(to))
+                             .arg(floors().value(from));
         }
         QVERIFY2(wrong.isEmpty(), qPrintable(wrong.join(u'\n')));
     }
@@ -77,14 +84,18 @@ private slots:
     // The library knows no widgets: the window and the CLI sit on top of it.
     void coreHasNoWidgets()
     {
-        static const QRegularExpression widgets(
-            QStringLiteral("^(QtWidgets|QWidget|QApplication|QDialog|QMainWindow|QLabel|QPushButton|QMessageBox|"
-                           "QGraphics\\w+|QAbstractItemView|QListView|QTableWidget|QFileDialog)$"));
+        static const QRegularExpression widgets(QStringLiteral(
+            "^(QtWidgets|QWidget|QApplication|QDialog|QMainWindow|QLabel|QPushButton|QMessageBox|"
+            "QGraphics\\w+|QAbstractItemView|QListView|QTableWidget|QFileDialog)$"));
         QStringList wrong;
         for (const Include &inc : includesUnder(kSource + "/src/core"))
-            if (widgets.match(inc.target.section(u'/', 0, 0)).hasMatch() || inc.target.startsWith("QtWidgets/")
-                || inc.target.startsWith("canvas/") || inc.target.startsWith("dialogs/") || inc.target == "mainwindow.h")
-                wrong << QString("src/core/%1:%2 includes %3").arg(inc.file).arg(inc.line).arg(inc.target);
+            if (widgets.match(inc.target.section(u'/', 0, 0)).hasMatch() ||
+                inc.target.startsWith("QtWidgets/") || inc.target.startsWith("canvas/") ||
+                inc.target.startsWith("dialogs/") || inc.target == "mainwindow.h")
+                wrong << QString("src/core/%1:%2 includes %3")
+                             .arg(inc.file)
+                             .arg(inc.line)
+                             .arg(inc.target);
         QVERIFY2(wrong.isEmpty(), qPrintable(wrong.join(u'\n')));
         QFile cmake(kSource + "/src/core/CMakeLists.txt");
         QVERIFY(cmake.open(QIODevice::ReadOnly));
@@ -95,7 +106,8 @@ private slots:
     void appHoldsOnlyTheMains()
     {
         QStringList sources;
-        QDirIterator it(kSource + "/app", {"*.h", "*.cpp"}, QDir::Files, QDirIterator::Subdirectories);
+        QDirIterator it(kSource + "/app", {"*.h", "*.cpp"}, QDir::Files,
+                        QDirIterator::Subdirectories);
         while (it.hasNext())
             sources << QDir(kSource + "/app").relativeFilePath(it.next());
         sources.sort();

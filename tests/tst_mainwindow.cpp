@@ -14,27 +14,26 @@
 #include <QApplication>
 #include <QComboBox>
 #include <QFile>
-#include <QLineEdit>
 #include <QLabel>
+#include <QLineEdit>
 #include <QListView>
 #include <QListWidget>
-#include <QTableWidget>
-#include <QToolBar>
 #include <QMenu>
-#include <QProgressBar>
-#include <QSettings>
 #include <QProcess>
+#include <QProgressBar>
 #include <QRandomGenerator>
 #include <QRegularExpression>
+#include <QSettings>
 #include <QSignalSpy>
 #include <QSplitter>
-#include <QStatusBar>
-#include <QStandardPaths>
-#include <QTemporaryDir>
 #include <QSqlDatabase>
 #include <QSqlQuery>
+#include <QStandardPaths>
+#include <QStatusBar>
+#include <QTableWidget>
+#include <QTemporaryDir>
 #include <QTest>
-
+#include <QToolBar>
 
 using namespace markerlabel;
 
@@ -54,7 +53,10 @@ private:
     // Reads the project through a second connection while the window keeps its lock: SQLite
     // readers do not need the lock file, so open the file directly.
     QList<Label> storedLabels(qint64 frameId) const { return m_window->store()->labels(frameId); }
-    std::optional<Frame> storedFrame(qint64 frameId) const { return m_window->store()->frame(frameId); }
+    std::optional<Frame> storedFrame(qint64 frameId) const
+    {
+        return m_window->store()->frame(frameId);
+    }
 
     int firstRowWithoutLabels(int from = 0) const
     {
@@ -96,7 +98,8 @@ private slots:
         config.markers = *MarkerSet::preset("rcll");
         // OpenCV's defaults alone leave failures behind: frames in the review queue to work with.
         config.passes = QStringLiteral("default");
-        AnnotateJob job(&store, FrameDetector::create(config, nullptr), store.framesToAnnotate(false), 2);
+        AnnotateJob job(&store, FrameDetector::create(config, nullptr),
+                        store.framesToAnnotate(false), 2);
         QSignalSpy finished(&job, &AnnotateJob::finished);
         job.start();
         QVERIFY(finished.wait(60000));
@@ -120,7 +123,8 @@ private slots:
 
     void opensProjectAndListsFrames()
     {
-        QAbstractItemModelTester tester(m_window->frameModel(), QAbstractItemModelTester::FailureReportingMode::QtTest);
+        QAbstractItemModelTester tester(m_window->frameModel(),
+                                        QAbstractItemModelTester::FailureReportingMode::QtTest);
         QCOMPARE(m_window->frameModel()->rowCount(), 32);
         QVERIFY(m_window->windowTitle().contains(QFileInfo(m_project).fileName()));
         QCOMPARE(m_window->currentFrameId(), m_window->frameModel()->idAt(0));
@@ -196,7 +200,8 @@ private slots:
         QString error;
         QVERIFY2(m_window->openPath(renamed, &error), qPrintable(error));
         QCOMPARE(m_window->frameModel()->rowCount(), 32);
-        QVERIFY(!QFileInfo::exists(QFileInfo(renamed).absolutePath() + "/" + QFileInfo(renamed).completeBaseName() + ".mlproj"));
+        QVERIFY(!QFileInfo::exists(QFileInfo(renamed).absolutePath() + "/" +
+                                   QFileInfo(renamed).completeBaseName() + ".mlproj"));
         QVERIFY(!m_window->isBusy()); // nothing imported
 
         const QString notes = m_dir.filePath("notes.txt");
@@ -263,15 +268,21 @@ private slots:
         QTest::keyClick(list(), Qt::Key_Space);
         QCOMPARE(m_window->store()->counts().needsReview, before - 1);
         QCOMPARE(m_window->store()->filterCounts()[int(FrameFilter::NeedsReview)], before - 1);
-        QVERIFY(!m_window->frameModel()->index(m_window->frameModel()->rowOf(frameId)).data(FrameListModel::NeedsReviewRole).toBool());
+        QVERIFY(!m_window->frameModel()
+                     ->index(m_window->frameModel()->rowOf(frameId))
+                     .data(FrameListModel::NeedsReviewRole)
+                     .toBool());
         goToRow(m_window->frameModel()->rowOf(frameId));
         auto *info = m_window->findChild<QLabel *>("frameInfo");
         // In words, needs_review left out (the reasons say it), and explained in the tooltip.
-        QVERIFY2(info->text().contains("was flagged: ") && !info->text().contains("needs_review")
-                     && !info->text().contains("needs review"), qPrintable(info->text()));
-        const QString firstReason = storedFrame(frameId)->flags.filter(QRegularExpression("^(?!needs_review$)")).value(0);
+        QVERIFY2(info->text().contains("was flagged: ") && !info->text().contains("needs_review") &&
+                     !info->text().contains("needs review"),
+                 qPrintable(info->text()));
+        const QString firstReason =
+            storedFrame(frameId)->flags.filter(QRegularExpression("^(?!needs_review$)")).value(0);
         QVERIFY(info->text().contains(FlagWords::name(firstReason)));
-        QVERIFY2(info->toolTip().contains(FlagWords::explanation(firstReason)), qPrintable(info->toolTip()));
+        QVERIFY2(info->toolTip().contains(FlagWords::explanation(firstReason)),
+                 qPrintable(info->toolTip()));
     }
 
     void spaceAcceptsAndMovesOn()
@@ -285,7 +296,8 @@ private slots:
             QCOMPARE(l.status, LabelStatus::Accepted);
         QCOMPARE(list()->currentIndex().row(), row + 1);
         QTest::keyClick(list(), Qt::Key_Return);
-        QCOMPARE(storedFrame(m_window->frameModel()->idAt(row + 1))->reviewState, ReviewState::Reviewed);
+        QCOMPARE(storedFrame(m_window->frameModel()->idAt(row + 1))->reviewState,
+                 ReviewState::Reviewed);
         QCOMPARE(list()->currentIndex().row(), row + 2);
     }
 
@@ -310,9 +322,11 @@ private slots:
     {
         goToRow(firstRowWithLabels());
         const Label label = m_window->currentLabels().first();
-        QTest::mouseClick(m_window->canvas()->viewport(), Qt::LeftButton, {}, onCanvas(centreOf(label)));
+        QTest::mouseClick(m_window->canvas()->viewport(), Qt::LeftButton, {},
+                          onCanvas(centreOf(label)));
         QCOMPARE(m_window->canvas()->selectedLabelId(), label.id);
-        QTest::keyClicks(m_window->canvas()->viewport(), "142"); // no longer RCLL ID starts with 142
+        QTest::keyClicks(m_window->canvas()->viewport(),
+                         "142"); // no longer RCLL ID starts with 142
         const Label changed = *m_window->store()->label(label.id);
         QCOMPARE(changed.markerId, 142);
         QCOMPARE(changed.classIndex, MarkerSet::preset("rcll")->classFor(142)->classIndex);
@@ -322,7 +336,8 @@ private slots:
         QCOMPARE(m_window->typedId(), QStringLiteral("10"));
         QTest::keyClick(m_window->canvas()->viewport(), Qt::Key_Return);
         QCOMPARE(m_window->store()->label(label.id)->markerId, 142);
-        QCOMPARE(storedFrame(m_window->currentFrameId())->reviewState, ReviewState::Unreviewed); // Enter did not accept
+        QCOMPARE(storedFrame(m_window->currentFrameId())->reviewState,
+                 ReviewState::Unreviewed); // Enter did not accept
         QTest::keyClicks(m_window->canvas()->viewport(), "2");
         QTest::keyClick(m_window->canvas()->viewport(), Qt::Key_Escape);
         QVERIFY(m_window->typedId().isEmpty());
@@ -343,7 +358,8 @@ private slots:
         QCOMPARE(m_window->store()->label(label.id)->markerId, 242);
     }
 
-    // The picker opens beside the label, not over it, with the label's ID highlighted (issue 14, item 16).
+    // The picker opens beside the label, not over it, with the label's ID highlighted (issue 14,
+    // item 16).
     void idPickerOpensBesideTheLabelOnItsId()
     {
         goToRow(firstRowWithLabels());
@@ -353,15 +369,24 @@ private slots:
         auto *picker = m_window->findChild<IdPicker *>();
         QVERIFY(picker);
         QTRY_VERIFY(picker->isVisible());
-        const QRect onView = m_window->canvas()->mapFromScene(boundingBox(label.corners)).boundingRect();
-        const QRect box(m_window->canvas()->viewport()->mapToGlobal(onView.topLeft()), onView.size());
+        const QRect onView =
+            m_window->canvas()->mapFromScene(boundingBox(label.corners)).boundingRect();
+        const QRect box(m_window->canvas()->viewport()->mapToGlobal(onView.topLeft()),
+                        onView.size());
         QVERIFY2(!picker->frameGeometry().intersects(box),
                  qPrintable(QString("picker %1,%2 %3x%4 over the box %5,%6 %7x%8")
-                                .arg(picker->x()).arg(picker->y()).arg(picker->width()).arg(picker->height())
-                                .arg(box.x()).arg(box.y()).arg(box.width()).arg(box.height())));
+                                .arg(picker->x())
+                                .arg(picker->y())
+                                .arg(picker->width())
+                                .arg(picker->height())
+                                .arg(box.x())
+                                .arg(box.y())
+                                .arg(box.width())
+                                .arg(box.height())));
         auto *ids = picker->findChild<QListWidget *>("idPickerList");
         QCOMPARE(ids->currentItem()->data(Qt::UserRole).toInt(), label.markerId);
-        QTest::keyClick(picker->findChild<QLineEdit *>("idPickerInput"), Qt::Key_Return); // Enter keeps it
+        QTest::keyClick(picker->findChild<QLineEdit *>("idPickerInput"),
+                        Qt::Key_Return); // Enter keeps it
         QCOMPARE(m_window->store()->label(label.id)->markerId, label.markerId);
     }
 
@@ -376,11 +401,13 @@ private slots:
         const Label label = m_window->currentLabels().last();
         const int panelRow = m_window->labelPanel()->rowOf(label.id);
         QCOMPARE(table->item(panelRow, 0)->text(), QString::number(label.markerId));
-        QTest::mouseClick(table->viewport(), Qt::LeftButton, {}, table->visualItemRect(table->item(panelRow, 1)).center());
+        QTest::mouseClick(table->viewport(), Qt::LeftButton, {},
+                          table->visualItemRect(table->item(panelRow, 1)).center());
         QCOMPARE(m_window->canvas()->selectedLabelId(), label.id);
         QTest::keyClick(table, Qt::Key_R); // reject, with the focus in the panel
         QCOMPARE(m_window->store()->label(label.id)->status, LabelStatus::Rejected);
-        QCOMPARE(table->item(m_window->labelPanel()->rowOf(label.id), 2)->text(), QStringLiteral("rejected"));
+        QCOMPARE(table->item(m_window->labelPanel()->rowOf(label.id), 2)->text(),
+                 QStringLiteral("rejected"));
         // Tab on the canvas moves the selection; the panel's row follows.
         m_window->canvas()->setFocus();
         QTest::keyClick(m_window->canvas(), Qt::Key_Tab);
@@ -398,10 +425,14 @@ private slots:
         QTRY_COMPARE(progress->text(), QStringLiteral("Reviewed 1 of %1").arg(total));
         m_window->setFilter(FrameFilter::NeedsReview);
         const int queued = m_window->frameModel()->rowCount();
-        QTRY_VERIFY2(progress->text() == QStringLiteral("Needs review: 0 of %1 reviewed · all frames: 1 of %2").arg(queued).arg(total),
+        QTRY_VERIFY2(progress->text() ==
+                         QStringLiteral("Needs review: 0 of %1 reviewed · all frames: 1 of %2")
+                             .arg(queued)
+                             .arg(total),
                      qPrintable(progress->text()));
         auto *zoom = m_window->findChild<QLabel *>("zoomLabel");
-        QVERIFY2(zoom->text().startsWith("Zoom ") && zoom->text().endsWith(" %"), qPrintable(zoom->text()));
+        QVERIFY2(zoom->text().startsWith("Zoom ") && zoom->text().endsWith(" %"),
+                 qPrintable(zoom->text()));
         QTest::keyClick(list(), Qt::Key_1, Qt::ControlModifier);
         QCOMPARE(zoom->text(), QStringLiteral("Zoom 100 %"));
     }
@@ -418,7 +449,8 @@ private slots:
         QTest::keyClick(list(), Qt::Key_Space);
         QCOMPARE(storedFrame(frameId)->reviewState, ReviewState::Unreviewed);
         QCOMPARE(m_window->currentFrameId(), frameId);
-        QVERIFY2(m_window->statusBar()->currentMessage().contains("hidden"), qPrintable(m_window->statusBar()->currentMessage()));
+        QVERIFY2(m_window->statusBar()->currentMessage().contains("hidden"),
+                 qPrintable(m_window->statusBar()->currentMessage()));
         QTest::keyClick(list(), Qt::Key_H);
         QVERIFY(!hidden->isVisible());
         QTest::keyClick(list(), Qt::Key_Space);
@@ -434,7 +466,8 @@ private slots:
                 row = r;
         QVERIFY2(row >= 0, "the demo set has foreign markers");
         goToRow(row);
-        QCOMPARE(m_window->canvas()->ignoredMarkerCount(), int(m_window->store()->ignoredMarkers(m_window->currentFrameId()).size()));
+        QCOMPARE(m_window->canvas()->ignoredMarkerCount(),
+                 int(m_window->store()->ignoredMarkers(m_window->currentFrameId()).size()));
         auto *info = m_window->findChild<QLabel *>("frameInfo");
         QVERIFY2(info->text().contains("marker outside the set"), qPrintable(info->text()));
     }
@@ -550,8 +583,10 @@ private slots:
         Label snapped = newest();
         QCOMPARE(snapped.markerId, read.markerId);
         QCOMPARE(snapped.source, LabelSource::Manual);
-        QVERIFY2(worstError(snapped.corners, read.corners) < 2.5, qPrintable(QString::number(worstError(snapped.corners, read.corners))));
-        QVERIFY2(m_window->statusBar()->currentMessage().contains("snapped"), qPrintable(m_window->statusBar()->currentMessage()));
+        QVERIFY2(worstError(snapped.corners, read.corners) < 2.5,
+                 qPrintable(QString::number(worstError(snapped.corners, read.corners))));
+        QVERIFY2(m_window->statusBar()->currentMessage().contains("snapped"),
+                 qPrintable(m_window->statusBar()->currentMessage()));
         // Four rough clicks in the printed order, 4 px off each corner, after undoing the box.
         QTest::keyClick(list(), Qt::Key_Z, Qt::ControlModifier);
         QTest::keyClick(list(), Qt::Key_Q);
@@ -561,7 +596,8 @@ private slots:
         QVERIFY(!m_window->canvas()->cornerMode());
         pickId(read.markerId);
         snapped = newest();
-        QVERIFY2(worstError(snapped.corners, read.corners) < 2.5, qPrintable(QString::number(worstError(snapped.corners, read.corners))));
+        QVERIFY2(worstError(snapped.corners, read.corners) < 2.5,
+                 qPrintable(QString::number(worstError(snapped.corners, read.corners))));
         // Four clicks on the background: kept as clicked, in the order clicked.
         const Corners clicked{QPointF(30, 30), QPointF(90, 34), QPointF(88, 92), QPointF(28, 88)};
         QTest::keyClick(list(), Qt::Key_Q);
@@ -570,8 +606,10 @@ private slots:
         pickId(101);
         const Label kept = newest();
         QCOMPARE(kept.markerId, 101);
-        QVERIFY2(worstError(kept.corners, clicked) < 2, qPrintable(QString::number(worstError(kept.corners, clicked))));
-        QVERIFY2(m_window->statusBar()->currentMessage().contains("your corners"), qPrintable(m_window->statusBar()->currentMessage()));
+        QVERIFY2(worstError(kept.corners, clicked) < 2,
+                 qPrintable(QString::number(worstError(kept.corners, clicked))));
+        QVERIFY2(m_window->statusBar()->currentMessage().contains("your corners"),
+                 qPrintable(m_window->statusBar()->currentMessage()));
         // Esc leaves the corner mode with nothing added.
         const int before = int(storedLabels(frameId).size());
         QTest::keyClick(list(), Qt::Key_Q);
@@ -596,7 +634,8 @@ private slots:
         QVERIFY(QLineF(moved.box.topLeft(), label.box.topLeft() + QPointF(40, 20)).length() < 4);
         QCOMPARE(moved.status, LabelStatus::Accepted);
         QTest::keyClick(list(), Qt::Key_Z, Qt::ControlModifier);
-        QVERIFY(QLineF(m_window->store()->label(label.id)->corners[0], label.corners[0]).length() < 0.01);
+        QVERIFY(QLineF(m_window->store()->label(label.id)->corners[0], label.corners[0]).length() <
+                0.01);
     }
 
     void deleteRejectAndUndo()
@@ -607,8 +646,9 @@ private slots:
         QTest::keyClick(list(), Qt::Key_Tab);
         QTest::keyClick(list(), Qt::Key_Delete);
         QCOMPARE(storedLabels(frameId).size(), labels.size() - 1);
-        QVERIFY2(m_window->statusBar()->currentMessage().startsWith("Deleted label"), // issue 14, bug 10
-                 qPrintable(m_window->statusBar()->currentMessage()));
+        QVERIFY2(
+            m_window->statusBar()->currentMessage().startsWith("Deleted label"), // issue 14, bug 10
+            qPrintable(m_window->statusBar()->currentMessage()));
         QTest::keyClick(list(), Qt::Key_Z, Qt::ControlModifier);
         QCOMPARE(storedLabels(frameId).size(), labels.size());
         QVERIFY(m_window->statusBar()->currentMessage().startsWith("Undone:"));
@@ -616,7 +656,8 @@ private slots:
         QTest::keyClick(list(), Qt::Key_Tab);
         QTest::keyClick(list(), Qt::Key_R);
         QCOMPARE(m_window->store()->label(labels.first().id)->status, LabelStatus::Rejected);
-        QTest::keyClick(list(), Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier); // nothing to redo
+        QTest::keyClick(list(), Qt::Key_Z,
+                        Qt::ControlModifier | Qt::ShiftModifier); // nothing to redo
         QTest::keyClick(list(), Qt::Key_Z, Qt::ControlModifier);
         QCOMPARE(m_window->store()->label(labels.first().id)->status, LabelStatus::Auto);
         QTest::keyClick(list(), Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
@@ -672,7 +713,9 @@ private slots:
         auto *filter = m_window->findChild<QComboBox *>("filterCombo");
         const QList<int> counts = m_window->store()->filterCounts();
         const int needsReview = filter->findData(int(FrameFilter::NeedsReview));
-        QTRY_VERIFY(filter->itemText(needsReview).contains(QStringLiteral("(%1)").arg(counts[int(FrameFilter::NeedsReview)])));
+        QTRY_VERIFY(
+            filter->itemText(needsReview)
+                .contains(QStringLiteral("(%1)").arg(counts[int(FrameFilter::NeedsReview)])));
         // Choose "Needs review" with the keyboard, as a person would.
         filter->setFocus();
         filter->setCurrentIndex(0);
@@ -682,12 +725,15 @@ private slots:
         // Accepting a flagged frame updates the count shown (after a short coalescing delay).
         list()->setFocus();
         QTest::keyClick(list(), Qt::Key_Space);
-        QTRY_VERIFY(filter->itemText(needsReview).contains(QStringLiteral("(%1)").arg(counts[int(FrameFilter::NeedsReview)] - 1)));
+        QTRY_VERIFY(
+            filter->itemText(needsReview)
+                .contains(QStringLiteral("(%1)").arg(counts[int(FrameFilter::NeedsReview)] - 1)));
         QTest::keyClick(list(), Qt::Key_E);
         QCOMPARE(m_window->frameModel()->filter(), FrameFilter::HardExamples);
         QCOMPARE(m_window->frameModel()->frameSort(), FrameSort::Sharpness);
         for (int row = 1; row < m_window->frameModel()->rowCount(); ++row)
-            QVERIFY(m_window->frameModel()->frameAt(row).sharpness >= m_window->frameModel()->frameAt(row - 1).sharpness);
+            QVERIFY(m_window->frameModel()->frameAt(row).sharpness >=
+                    m_window->frameModel()->frameAt(row - 1).sharpness);
     }
 
     void helpOverlayListsTheKeys()
@@ -721,8 +767,10 @@ private slots:
         m_window->show();
         QSignalSpy done(m_window.get(), &MainWindow::backgroundWorkFinished);
         QDir().mkpath(m_dir.filePath("fresh"));
-        for (const char *name : {"stills/IMG_0001.jpg", "stills/IMG_0002.jpg", "stills/IMG_0003.jpg"})
-            QFile::copy(QDir(m_dir.filePath("demo")).filePath(name), m_dir.filePath("fresh/") + QFileInfo(name).fileName());
+        for (const char *name :
+             {"stills/IMG_0001.jpg", "stills/IMG_0002.jpg", "stills/IMG_0003.jpg"})
+            QFile::copy(QDir(m_dir.filePath("demo")).filePath(name),
+                        m_dir.filePath("fresh/") + QFileInfo(name).fileName());
         QVERIFY(m_window->openPath(m_dir.filePath("fresh")));
         QVERIFY(m_window->isBusy());
         QVERIFY(m_window->findChild<QProgressBar *>("progress")->isVisible());
@@ -760,7 +808,9 @@ private slots:
             if (first->detectState == DetectState::Pending)
                 return;
             annotatedRow = model->index(0).data().toString();
-            expectedRow = QStringLiteral("%1  (%2)").arg(first->displayName).arg(m_window->store()->labels(first->id).size());
+            expectedRow = QStringLiteral("%1  (%2)")
+                              .arg(first->displayName)
+                              .arg(m_window->store()->labels(first->id).size());
         });
         QVERIFY(m_window->openPath(m_dir.filePath("demo")));
         QVERIFY(done.wait(120000));
@@ -769,8 +819,11 @@ private slots:
         QVERIFY2(headerAtStart.contains("not annotated yet"), qPrintable(headerAtStart));
         QVERIFY2(!annotatedRow.isEmpty(), "no batch before the last one annotated the first frame");
         QCOMPARE(annotatedRow, expectedRow);
-        QVERIFY2(statusDuring.contains(QStringLiteral("of %1 frames").arg(model->rowCount())), qPrintable(statusDuring));
-        QTRY_VERIFY(m_window->findChild<QComboBox *>("filterCombo")->itemText(0).endsWith(QStringLiteral("(%1)").arg(model->rowCount())));
+        QVERIFY2(statusDuring.contains(QStringLiteral("of %1 frames").arg(model->rowCount())),
+                 qPrintable(statusDuring));
+        QTRY_VERIFY(m_window->findChild<QComboBox *>("filterCombo")
+                        ->itemText(0)
+                        .endsWith(QStringLiteral("(%1)").arg(model->rowCount())));
         QVERIFY(!m_window->findChild<QLabel *>("frameInfo")->text().contains("not annotated yet"));
     }
 
@@ -788,7 +841,8 @@ private slots:
         QVERIFY(done.wait(60000));
         int expectedFrames = 0;
         for (const test::CorpusFile &f : corpus)
-            expectedFrames += f.name != QLatin1String("dangling.jpg") ? 1 : 0; // a broken link is no frame
+            expectedFrames +=
+                f.name != QLatin1String("dangling.jpg") ? 1 : 0; // a broken link is no frame
         QCOMPARE(m_window->frameModel()->rowCount(), expectedFrames);
         auto *info = m_window->findChild<QLabel *>("frameInfo");
         list()->setFocus();
@@ -799,7 +853,10 @@ private slots:
                 QTest::keyClick(list(), Qt::Key_D);
             QCOMPARE(list()->currentIndex().row(), row);
             const Frame frame = m_window->frameModel()->frameAt(row);
-            const auto f = std::find_if(corpus.begin(), corpus.end(), [&](const test::CorpusFile &c) { return c.name == frame.displayName; });
+            const auto f =
+                std::find_if(corpus.begin(), corpus.end(), [&](const test::CorpusFile &c) {
+                    return c.name == frame.displayName;
+                });
             QVERIFY2(f != corpus.end(), qPrintable(frame.displayName));
             seen.insert(f->name);
             if (f->readable) {
@@ -808,7 +865,8 @@ private slots:
                     QCOMPARE(m_window->currentLabels()[0].markerId, f->markerId);
             } else {
                 QVERIFY(m_window->currentLabels().isEmpty());
-                QVERIFY2(info->text().contains(frame.displayName) && info->text().size() > frame.displayName.size() + 4,
+                QVERIFY2(info->text().contains(frame.displayName) &&
+                             info->text().size() > frame.displayName.size() + 4,
                          qPrintable(info->text()));
             }
         }
@@ -835,11 +893,13 @@ private slots:
             while (!out.contains("ready\n") && worker.waitForReadyRead(20000))
                 out += worker.readAllStandardOutput();
             QVERIFY2(out.contains("ready\n"), worker.readAllStandardError().constData());
-            // At least a few edits, then a random moment (the sanitizer build is several times slower).
+            // At least a few edits, then a random moment (the sanitizer build is several times
+            // slower).
             while (out.count('\n') < 4 && worker.waitForReadyRead(20000))
                 out += worker.readAllStandardOutput();
             QTest::qWait(int(rng.bounded(0, 400)));
-            worker.kill(); // SIGKILL; a no-op if it already exited (never kill(0, ...): the whole group)
+            worker.kill(); // SIGKILL; a no-op if it already exited (never kill(0, ...): the whole
+                           // group)
             worker.waitForFinished();
             out += worker.readAllStandardOutput();
 
@@ -849,10 +909,14 @@ private slots:
                 if (parts.size() == 2)
                     reported.insert(parts[0].toLongLong(), QString::fromLatin1(parts[1]));
             }
-            QVERIFY2(reported.size() >= 3, qPrintable(QStringLiteral("round %1: only %2 edits before the kill").arg(round).arg(reported.size())));
+            QVERIFY2(reported.size() >= 3,
+                     qPrintable(QStringLiteral("round %1: only %2 edits before the kill")
+                                    .arg(round)
+                                    .arg(reported.size())));
             ProjectStore store;
             QString error;
-            QVERIFY2(store.open(project, ProjectStore::OpenMode::OpenExisting, &error), qPrintable(error));
+            QVERIFY2(store.open(project, ProjectStore::OpenMode::OpenExisting, &error),
+                     qPrintable(error));
             QVERIFY2(store.integrityCheck(&error), qPrintable(error));
             for (auto it = reported.cbegin(); it != reported.cend(); ++it) {
                 const std::optional<Frame> frame = store.frame(it.key());
@@ -869,7 +933,8 @@ private slots:
         auto *splitter = m_window->findChild<QSplitter *>("splitter");
         QVERIFY(splitter);
         QTRY_COMPARE(m_window->width(), 1000);
-        QTest::qWait(20); // laid out at the new size, beside the docks, as a person drags the splitter
+        QTest::qWait(
+            20); // laid out at the new size, beside the docks, as a person drags the splitter
         splitter->setSizes({320, 400});
         const QList<int> sizes = splitter->sizes();
         m_window->close();
@@ -889,7 +954,9 @@ private slots:
         {
             MainWindow german;
             QCOMPARE(german.findChild<QMenu *>("menuFile")->title(), QStringLiteral("&Datei"));
-            QVERIFY(german.findChild<QComboBox *>("filterCombo")->itemText(0).startsWith(QStringLiteral("Alle Bilder")));
+            QVERIFY(german.findChild<QComboBox *>("filterCombo")
+                        ->itemText(0)
+                        .startsWith(QStringLiteral("Alle Bilder")));
             QCOMPARE(german.reviewAction("next")->text(), QStringLiteral("Nächstes Bild"));
         }
         QVERIFY(!installTranslations(QLocale(QLocale::English, QLocale::UnitedStates)));
@@ -910,7 +977,8 @@ private slots:
         const QTransform toView = canvas->viewportTransform();
         QList<QRectF> labelAreas;
         for (const Label &l : m_window->currentLabels())
-            labelAreas << toView.mapRect(l.box).adjusted(-8, -40, 60, 8); // the ID tag starts above the box
+            labelAreas << toView.mapRect(l.box).adjusted(-8, -40, 60,
+                                                         8); // the ID tag starts above the box
         QVERIFY(!labelAreas.isEmpty());
         const QColor autoColour = FrameCanvas::colourFor(Label{});
         int changedNear = 0, changedElsewhere = 0, autoColoured = 0;
@@ -923,13 +991,16 @@ private slots:
                     near |= r.contains(QPointF(x, y));
                 (near ? changedNear : changedElsewhere)++;
                 const QColor c = withLabels.pixelColor(x, y);
-                if (std::abs(c.red() - autoColour.red()) + std::abs(c.green() - autoColour.green())
-                        + std::abs(c.blue() - autoColour.blue()) < 30)
+                if (std::abs(c.red() - autoColour.red()) +
+                        std::abs(c.green() - autoColour.green()) +
+                        std::abs(c.blue() - autoColour.blue()) <
+                    30)
                     ++autoColoured;
             }
         }
         QVERIFY2(changedNear > 200, qPrintable(QString::number(changedNear)));
-        QVERIFY2(changedElsewhere < changedNear / 20, qPrintable(QStringLiteral("%1 vs %2").arg(changedElsewhere).arg(changedNear)));
+        QVERIFY2(changedElsewhere < changedNear / 20,
+                 qPrintable(QStringLiteral("%1 vs %2").arg(changedElsewhere).arg(changedNear)));
         QVERIFY2(autoColoured > 100, qPrintable(QString::number(autoColoured)));
     }
 };

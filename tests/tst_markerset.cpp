@@ -85,14 +85,20 @@ private slots:
         QTest::addColumn<QByteArray>("json");
         QTest::addColumn<QString>("errorPart");
         QTest::newRow("empty") << QByteArray("{}") << "without a dictionary";
-        QTest::newRow("no id") << QByteArray(R"({"dictionary":"D","classes":[{"class":0,"name":"a"}]})") << "without id";
+        QTest::newRow("no id") << QByteArray(
+                                      R"({"dictionary":"D","classes":[{"class":0,"name":"a"}]})")
+                               << "without id";
         QTest::newRow("negative class")
-            << QByteArray(R"({"dictionary":"D","classes":[{"id":3,"class":-2,"name":"a"}]})") << "without id";
-        QTest::newRow("ID twice") // found by fuzz_settings_json: the order of equal IDs decided the class
-            << QByteArray(R"({"dictionary":"D","classes":[{"id":3,"class":0,"name":"a"},{"id":3,"class":1,"name":"b"}]})")
+            << QByteArray(R"({"dictionary":"D","classes":[{"id":3,"class":-2,"name":"a"}]})")
+            << "without id";
+        QTest::newRow(
+            "ID twice") // found by fuzz_settings_json: the order of equal IDs decided the class
+            << QByteArray(
+                   R"({"dictionary":"D","classes":[{"id":3,"class":0,"name":"a"},{"id":3,"class":1,"name":"b"}]})")
             << "marker ID 3 twice";
         QTest::newRow("class index twice")
-            << QByteArray(R"({"dictionary":"D","classes":[{"id":3,"class":0,"name":"a"},{"id":4,"class":0,"name":"b"}]})")
+            << QByteArray(
+                   R"({"dictionary":"D","classes":[{"id":3,"class":0,"name":"a"},{"id":4,"class":0,"name":"b"}]})")
             << "class index 0 to two markers";
     }
     void badJsonIsRefused()

@@ -40,12 +40,14 @@ private slots:
     void snapsToTheMarkersCorners_data()
     {
         QTest::addColumn<QString>("condition");
-        QTest::addColumn<double>("grow"); // px added on each side of the true box (negative: drawn inside)
+        QTest::addColumn<double>(
+            "grow"); // px added on each side of the true box (negative: drawn inside)
         QTest::addColumn<double>("shift");
         for (const char *condition : {"sharp", "motion", "defocus"}) {
             QTest::addRow("%s, drawn loose", condition) << QString(condition) << 12.0 << 0.0;
             QTest::addRow("%s, drawn tight inside", condition) << QString(condition) << -6.0 << 0.0;
-            QTest::addRow("%s, drawn off to one side", condition) << QString(condition) << 4.0 << 9.0;
+            QTest::addRow("%s, drawn off to one side", condition)
+                << QString(condition) << 4.0 << 9.0;
         }
     }
     void snapsToTheMarkersCorners()
@@ -61,22 +63,31 @@ private slots:
                 if (!m.whitelisted || m.cut || m.occluded)
                     continue;
                 ++tried;
-                const QRectF drawn = boundingBox(m.corners).adjusted(-grow + shift, -grow, grow + shift, grow);
+                const QRectF drawn =
+                    boundingBox(m.corners).adjusted(-grow + shift, -grow, grow + shift, grow);
                 QString error;
-                const std::optional<Corners> corners = MarkerSnap::find(m_config, path(f), drawn, m.id, &error);
+                const std::optional<Corners> corners =
+                    MarkerSnap::find(m_config, path(f), drawn, m.id, &error);
                 QVERIFY2(error.isEmpty(), qPrintable(error));
                 if (!corners)
                     continue;
                 ++snapped;
                 const QRectF truth = boundingBox(m.corners);
                 if (qEnvironmentVariableIsSet("SNAP_DEBUG"))
-                    qInfo("%s %d side %.0f err %.1f", qPrintable(f.file), m.id, std::min(truth.width(), truth.height()), worstCornerError(*corners, m.corners));
+                    qInfo("%s %d side %.0f err %.1f", qPrintable(f.file), m.id,
+                          std::min(truth.width(), truth.height()),
+                          worstCornerError(*corners, m.corners));
                 // A streak of up to 30 px smears the corner itself: sharp corners within 3 % of the
-                // side, blurred ones within 11 % (measured: up to 10.8 % on the demo's strongest streaks).
+                // side, blurred ones within 11 % (measured: up to 10.8 % on the demo's strongest
+                // streaks).
                 const double side = std::min(truth.width(), truth.height());
-                const double tolerance = condition == "sharp" ? std::max(2.0, 0.03 * side) : std::max(3.0, 0.11 * side);
+                const double tolerance =
+                    condition == "sharp" ? std::max(2.0, 0.03 * side) : std::max(3.0, 0.11 * side);
                 QVERIFY2(worstCornerError(*corners, m.corners) < tolerance,
-                         qPrintable(QString("%1 marker %2: corners %3 px off").arg(f.file).arg(m.id).arg(worstCornerError(*corners, m.corners))));
+                         qPrintable(QString("%1 marker %2: corners %3 px off")
+                                        .arg(f.file)
+                                        .arg(m.id)
+                                        .arg(worstCornerError(*corners, m.corners))));
             }
         }
         if (qEnvironmentVariableIsSet("SNAP_DEBUG"))
@@ -106,7 +117,8 @@ private slots:
     void aMissingImageIsAnError()
     {
         QString error;
-        QVERIFY(!MarkerSnap::find(m_config, m_dir.filePath("gone.jpg"), QRectF(0, 0, 50, 50), 101, &error));
+        QVERIFY(!MarkerSnap::find(m_config, m_dir.filePath("gone.jpg"), QRectF(0, 0, 50, 50), 101,
+                                  &error));
         QVERIFY2(error.contains("gone.jpg"), qPrintable(error));
     }
 };

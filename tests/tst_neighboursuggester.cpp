@@ -35,7 +35,8 @@ private slots:
     void initTestCase()
     {
         m_demo = test::makeDemo(m_dir.filePath("demo"), true);
-        QVERIFY(m_store.open(m_dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
+        QVERIFY(m_store.open(m_dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing,
+                             nullptr));
         m_store.setMarkerSet(*MarkerSet::preset("rcll"));
         m_store.addFrames(Importer({}).collect({m_dir.filePath("demo")}).frames);
         DetectorConfig config;
@@ -43,7 +44,8 @@ private slots:
         // OpenCV's defaults leave gaps in both demo sequences to fill; the robust passes close
         // most of them (tst_annotatejob measures suggestions after those).
         config.passes = QStringLiteral("default");
-        AnnotateJob job(&m_store, FrameDetector::create(config, nullptr), m_store.framesToAnnotate(false), 2);
+        AnnotateJob job(&m_store, FrameDetector::create(config, nullptr),
+                        m_store.framesToAnnotate(false), 2);
         QSignalSpy finished(&job, &AnnotateJob::finished);
         job.start(); // runs the suggester at the end
         QVERIFY(finished.wait(60000));
@@ -68,7 +70,10 @@ private slots:
             bool right = false;
             for (const DemoMarker &m : truth.value(f.displayName).markers)
                 right |= m.id == s.markerId && iou(s.box, boundingBox(m.corners)) >= 0.5;
-            QVERIFY2(right, qPrintable(QStringLiteral("%1: %2 (%3)").arg(f.displayName).arg(s.markerId).arg(s.pass)));
+            QVERIFY2(
+                right,
+                qPrintable(
+                    QStringLiteral("%1: %2 (%3)").arg(f.displayName).arg(s.markerId).arg(s.pass)));
         }
     }
 

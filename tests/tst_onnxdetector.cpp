@@ -14,7 +14,10 @@
 using namespace markerlabel;
 
 namespace {
-QString model(const char *name) { return QStringLiteral(MARKERLABEL_TEST_DATA "/onnx/") + QString::fromLatin1(name); }
+QString model(const char *name)
+{
+    return QStringLiteral(MARKERLABEL_TEST_DATA "/onnx/") + QString::fromLatin1(name);
+}
 } // namespace
 
 class TestOnnxDetector : public QObject
@@ -29,7 +32,8 @@ private slots:
     {
         // 128 x 64: letterboxed into 64 x 64 at scale 0.5 with 16 px of padding above and below.
         m_image = m_dir.filePath("wide.png");
-        test::writeBytes(m_image, test::encode(cv::Mat(64, 128, CV_8UC3, cv::Scalar::all(80)), ".png"));
+        test::writeBytes(m_image,
+                         test::encode(cv::Mat(64, 128, CV_8UC3, cv::Scalar::all(80)), ".png"));
     }
 
     void readsMetadata()
@@ -78,8 +82,10 @@ private slots:
     {
         QTest::addColumn<QString>("file");
         QTest::addColumn<QString>("messagePart");
-        QTest::newRow("output shape") << model("tiny_bad_shape.onnx") << "unexpected output shape [1, 12]";
-        QTest::newRow("class count") << model("tiny_yolo_wrong_nc.onnx") << "2 classes but the model's names list 3";
+        QTest::newRow("output shape")
+            << model("tiny_bad_shape.onnx") << "unexpected output shape [1, 12]";
+        QTest::newRow("class count")
+            << model("tiny_yolo_wrong_nc.onnx") << "2 classes but the model's names list 3";
     }
     void badModelsAreClearErrors()
     {
@@ -97,7 +103,8 @@ private slots:
         QString error;
         QVERIFY(!OnnxDetector::load(m_dir.filePath("none.onnx"), &error));
         QVERIFY(error.contains("none.onnx"));
-        test::writeBytes(m_dir.filePath("junk.onnx"), QByteArray("not a protobuf at all").repeated(10));
+        test::writeBytes(m_dir.filePath("junk.onnx"),
+                         QByteArray("not a protobuf at all").repeated(10));
         QVERIFY(!OnnxDetector::load(m_dir.filePath("junk.onnx"), &error));
         QVERIFY(error.contains("junk.onnx"));
     }
@@ -113,17 +120,21 @@ private slots:
     void brokenOutputValuesAreSkipped()
     {
         QFETCH(bool, endToEnd);
-        const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+        const float nan = std::numeric_limits<float>::quiet_NaN(),
+                    inf = std::numeric_limits<float>::infinity();
         // Four candidates: one good, then NaN box, NaN score, infinite box.
-        const std::vector<std::array<float, 6>> rows{{100, 100, 40, 40, 0.9f, 1}, {nan, 100, 40, 40, 0.9f, 1},
-                                                    {200, 200, 40, 40, nan, 1}, {300, 300, inf, 40, 0.9f, 1}};
+        const std::vector<std::array<float, 6>> rows{{100, 100, 40, 40, 0.9f, 1},
+                                                     {nan, 100, 40, 40, 0.9f, 1},
+                                                     {200, 200, 40, 40, nan, 1},
+                                                     {300, 300, inf, 40, 0.9f, 1}};
         cv::Mat out;
         if (endToEnd) {
             const int shape[] = {1, 4, 6};
             out = cv::Mat(3, shape, CV_32F);
             for (int i = 0; i < 4; ++i)
                 for (int k = 0; k < 6; ++k)
-                    out.ptr<float>()[i * 6 + k] = k < 4 ? (k < 2 ? rows[i][k] : rows[i][k - 2] + rows[i][k]) : rows[i][k];
+                    out.ptr<float>()[i * 6 + k] =
+                        k < 4 ? (k < 2 ? rows[i][k] : rows[i][k - 2] + rows[i][k]) : rows[i][k];
             out.ptr<float>()[0 * 6 + 5] = 1; // the good one's class
         } else {
             const int shape[] = {1, 6, 4}; // 4 + 2 classes, 4 candidates
@@ -135,8 +146,8 @@ private slots:
             }
         }
         QString error;
-        const std::optional<QList<ModelDetection>> detections =
-            OnnxDetector::decodeOutput(out, endToEnd ? 0 : 2, OnnxDetector::Letterbox{1.0, 0, 0}, 0.3, 0.45, &error);
+        const std::optional<QList<ModelDetection>> detections = OnnxDetector::decodeOutput(
+            out, endToEnd ? 0 : 2, OnnxDetector::Letterbox{1.0, 0, 0}, 0.3, 0.45, &error);
         QVERIFY2(detections, qPrintable(error));
         QCOMPARE(detections->size(), 1);
         QCOMPARE(detections->first().classIndex, 1);

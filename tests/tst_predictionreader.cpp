@@ -19,10 +19,13 @@ private slots:
                                                 "0 0.5 0.5 0.1 0.2 0.91\n"
                                                 "1 0.1 0.1 0.2 0.1 0.2 0.2 0.1 0.2 7e-01\n"
                                                 "0 0.5 0.5 0.1\n");
-        const QList<PredictionFrame> frames{{1, "stills/a.jpg", QSize(200, 100)}, {2, "b.png", QSize(10, 10)}};
-        const PredictionReadResult r = PredictionReader::read(dir.path(), frames, {{0, 101}, {1, 102}});
+        const QList<PredictionFrame> frames{{1, "stills/a.jpg", QSize(200, 100)},
+                                            {2, "b.png", QSize(10, 10)}};
+        const PredictionReadResult r =
+            PredictionReader::read(dir.path(), frames, {{0, 101}, {1, 102}});
         QVERIFY(r.error.isEmpty());
-        QCOMPARE(r.detections.value(1).size(), 4); // duplicates are dropped by the matching, not here
+        QCOMPARE(r.detections.value(1).size(),
+                 4); // duplicates are dropped by the matching, not here
         QCOMPARE(r.detections.value(1)[0].markerId, 101);
         QCOMPARE(r.detections.value(1)[0].box, QRectF(90, 40, 20, 20));
         QCOMPARE(r.detections.value(1)[0].confidence, 0.91);
@@ -37,7 +40,8 @@ private slots:
     void sharedStemIsAnErrorNamingBoth()
     {
         QTemporaryDir dir;
-        const QList<PredictionFrame> frames{{1, "cam1/img.jpg", QSize(10, 10)}, {2, "cam2/img.png", QSize(10, 10)}};
+        const QList<PredictionFrame> frames{{1, "cam1/img.jpg", QSize(10, 10)},
+                                            {2, "cam2/img.png", QSize(10, 10)}};
         const PredictionReadResult r = PredictionReader::read(dir.path(), frames, {{0, 101}});
         QVERIFY(r.error.contains("cam1/img.jpg") && r.error.contains("cam2/img.png"));
     }
@@ -46,11 +50,16 @@ private slots:
     {
         QTest::addColumn<QString>("line");
         QTest::addColumn<QString>("messagePart");
-        QTest::newRow("no confidence") << "0 0.5 0.5 0.1 0.1" << "5 columns";
-        QTest::newRow("unknown class") << "7 0.5 0.5 0.1 0.1 0.9" << "class 7";
-        QTest::newRow("confidence > 1") << "0 0.5 0.5 0.1 0.1 1.5" << "confidence";
-        QTest::newRow("pixels, not normalised") << "0 50 50 10 10 0.9" << "normalised";
-        QTest::newRow("word") << "0 0.5 abc 0.1 0.1 0.9" << "not a number";
+        QTest::newRow("no confidence") << "0 0.5 0.5 0.1 0.1"
+                                       << "5 columns";
+        QTest::newRow("unknown class") << "7 0.5 0.5 0.1 0.1 0.9"
+                                       << "class 7";
+        QTest::newRow("confidence > 1") << "0 0.5 0.5 0.1 0.1 1.5"
+                                        << "confidence";
+        QTest::newRow("pixels, not normalised") << "0 50 50 10 10 0.9"
+                                                << "normalised";
+        QTest::newRow("word") << "0 0.5 abc 0.1 0.1 0.9"
+                              << "not a number";
     }
     void badLines()
     {

@@ -51,7 +51,8 @@ private slots:
             ProjectStore store;
             QVERIFY(store.open(file, ProjectStore::OpenMode::CreateIfMissing, nullptr));
             QVERIFY(!store.markerSet());
-            QCOMPARE(store.markerSetOrDefault().whitelist(), MarkerSet::preset("rcll")->whitelist());
+            QCOMPARE(store.markerSetOrDefault().whitelist(),
+                     MarkerSet::preset("rcll")->whitelist());
             QVERIFY(!store.detectorConfig());
             QVERIFY(!store.detectorRecord());
             DetectorConfig config;
@@ -69,7 +70,8 @@ private slots:
         QCOMPARE(config->minMarkerSide, 14);
         QCOMPARE(config->passes, QStringLiteral("default"));
         QCOMPARE(config->markers.dictionary(), QStringLiteral("DICT_6X6_250"));
-        QVERIFY(store.detectorRecord()->value("opencv").toString().startsWith("4.")); // the run's OpenCV
+        QVERIFY(store.detectorRecord()->value("opencv").toString().startsWith(
+            "4.")); // the run's OpenCV
         // A damaged setting reads as none, not as a half configuration.
         QVERIFY(store.setSetting("detector", "{not json"));
         QVERIFY(!store.detectorConfig());
@@ -83,12 +85,14 @@ private slots:
         {
             ProjectStore store;
             QString error;
-            QVERIFY2(store.open(file, ProjectStore::OpenMode::CreateIfMissing, &error), qPrintable(error));
+            QVERIFY2(store.open(file, ProjectStore::OpenMode::CreateIfMissing, &error),
+                     qPrintable(error));
             QVERIFY(store.setMarkerSet(*MarkerSet::preset("rcll")));
             QCOMPARE(store.addFrames({{dir.filePath("images/a.jpg"), "a.jpg", "", -1},
                                       {dir.filePath("images/b.jpg"), "b.jpg", "", -1}}),
                      2);
-            QCOMPARE(store.addFrames({{dir.filePath("images/a.jpg"), "a.jpg", "", -1}}), 0); // no duplicates
+            QCOMPARE(store.addFrames({{dir.filePath("images/a.jpg"), "a.jpg", "", -1}}),
+                     0); // no duplicates
             frameId = store.frames().first().id;
             QVERIFY(store.saveDetection(detectionWithLabel(frameId, 101)));
         }
@@ -119,12 +123,14 @@ private slots:
         QDir().mkpath(dir.filePath("old/images"));
         {
             ProjectStore store;
-            QVERIFY(store.open(dir.filePath("old/p.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
+            QVERIFY(store.open(dir.filePath("old/p.mlproj"),
+                               ProjectStore::OpenMode::CreateIfMissing, nullptr));
             store.addFrames({{dir.filePath("old/images/x.jpg"), "x.jpg", "", -1}});
         }
         QVERIFY(QDir().rename(dir.filePath("old"), dir.filePath("new")));
         ProjectStore store;
-        QVERIFY(store.open(dir.filePath("new/p.mlproj"), ProjectStore::OpenMode::OpenExisting, nullptr));
+        QVERIFY(store.open(dir.filePath("new/p.mlproj"), ProjectStore::OpenMode::OpenExisting,
+                           nullptr));
         QCOMPARE(store.absolutePath(store.frames().first().path), dir.filePath("new/images/x.jpg"));
     }
 
@@ -132,13 +138,16 @@ private slots:
     {
         QTemporaryDir dir;
         ProjectStore store;
-        QVERIFY(store.open(dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
-        store.addFrames({{dir.filePath("a.jpg"), "a.jpg", "", -1}, {dir.filePath("b.jpg"), "b.jpg", "", -1}});
+        QVERIFY(
+            store.open(dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
+        store.addFrames(
+            {{dir.filePath("a.jpg"), "a.jpg", "", -1}, {dir.filePath("b.jpg"), "b.jpg", "", -1}});
         const QList<Frame> frames = store.frames();
         QVERIFY(store.saveDetection(detectionWithLabel(frames[0].id, 101)));
         QVERIFY(store.saveDetection(detectionWithLabel(frames[1].id, 102)));
         QVERIFY(store.setReviewState(frames[1].id, ReviewState::Reviewed));
-        // Only untouched frames are offered for re-annotation, and a second save replaces, not adds.
+        // Only untouched frames are offered for re-annotation, and a second save replaces, not
+        // adds.
         const QList<Frame> again = store.framesToAnnotate(true);
         QCOMPARE(again.size(), 1);
         QCOMPARE(again[0].id, frames[0].id);
@@ -152,12 +161,15 @@ private slots:
     {
         QTemporaryDir dir;
         ProjectStore store;
-        QVERIFY(store.open(dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
+        QVERIFY(
+            store.open(dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
         store.addFrames({{dir.filePath("a.jpg"), "a.jpg", "", -1}});
         const qint64 id = store.frames().first().id;
         QVERIFY(store.saveDetection(detectionWithLabel(id, 101)));
-        // The second detection in the batch names a frame that does not exist: all of it rolls back.
-        QVERIFY(!store.saveDetections({detectionWithLabel(id, 104), detectionWithLabel(id + 99, 105)}));
+        // The second detection in the batch names a frame that does not exist: all of it rolls
+        // back.
+        QVERIFY(
+            !store.saveDetections({detectionWithLabel(id, 104), detectionWithLabel(id + 99, 105)}));
         QVERIFY(!store.lastError().isEmpty());
         QCOMPARE(store.labels(id).size(), 1);
         QCOMPARE(store.labels(id)[0].markerId, 101);
@@ -181,10 +193,11 @@ private slots:
     {
         QTest::addColumn<QByteArray>("bytes");
         QTest::addColumn<QString>("messagePart");
-        QTest::newRow("garbage") << QByteArray("this is not a database at all, just text\n").repeated(50)
-                                 << "not an SQLite file";
-        QTest::newRow("truncated sqlite") << QByteArray("SQLite format 3\0", 16) + QByteArray(100, '\x01')
-                                          << "damaged";
+        QTest::newRow("garbage")
+            << QByteArray("this is not a database at all, just text\n").repeated(50)
+            << "not an SQLite file";
+        QTest::newRow("truncated sqlite")
+            << QByteArray("SQLite format 3\0", 16) + QByteArray(100, '\x01') << "damaged";
     }
     void badFilesAreRefusedAndLeftUnchanged()
     {
@@ -200,8 +213,8 @@ private slots:
         QCOMPARE(readAll(file), bytes);
     }
 
-    // A real project cut short (a full disk, a copy interrupted), at several lengths: refused with a
-    // message naming it, or, where SQLite still reads it whole, opened sound; never overwritten.
+    // A real project cut short (a full disk, a copy interrupted), at several lengths: refused with
+    // a message naming it, or, where SQLite still reads it whole, opened sound; never overwritten.
     void realProjectCutShort_data()
     {
         QTest::addColumn<double>("keep");
@@ -218,7 +231,8 @@ private slots:
             QVERIFY(store.open(file, ProjectStore::OpenMode::CreateIfMissing, nullptr));
             QList<NewFrame> frames;
             for (int i = 0; i < 3000; ++i)
-                frames.append({dir.filePath(QStringLiteral("f%1.jpg").arg(i)), QStringLiteral("f%1.jpg").arg(i), QStringLiteral("g"), i});
+                frames.append({dir.filePath(QStringLiteral("f%1.jpg").arg(i)),
+                               QStringLiteral("f%1.jpg").arg(i), QStringLiteral("g"), i});
             QCOMPARE(store.addFrames(frames), 3000);
         }
         QByteArray bytes = readAll(file);
@@ -268,7 +282,8 @@ private slots:
             QSqlDatabase db = QSqlDatabase::addDatabase("QSQLITE", "future");
             db.setDatabaseName(file);
             QVERIFY(db.open());
-            QSqlQuery(db).exec(QStringLiteral("PRAGMA user_version=%1").arg(ProjectStore::kSchemaVersion + 1));
+            QSqlQuery(db).exec(
+                QStringLiteral("PRAGMA user_version=%1").arg(ProjectStore::kSchemaVersion + 1));
             db.close();
         }
         QSqlDatabase::removeDatabase("future");
@@ -290,7 +305,8 @@ private slots:
             QSqlDatabase db = QSqlDatabase::addDatabase("QSQLITE", "v1");
             db.setDatabaseName(file);
             QVERIFY(db.open());
-            QVERIFY(QSqlQuery(db).exec("INSERT INTO frames(path, display_name) VALUES('a.jpg', 'a.jpg')"));
+            QVERIFY(QSqlQuery(db).exec(
+                "INSERT INTO frames(path, display_name) VALUES('a.jpg', 'a.jpg')"));
             db.close();
         }
         QSqlDatabase::removeDatabase("v1");
@@ -308,9 +324,12 @@ private slots:
     {
         QTest::addColumn<QString>("relative");
         QTest::addColumn<QString>("messagePart");
-        QTest::newRow("missing folder") << "no/such/folder/p.mlproj" << "does not exist";
-        QTest::newRow("file as folder") << "plain.txt/p.mlproj" << "does not exist";
-        QTest::newRow("folder as project") << "." << "not a file";
+        QTest::newRow("missing folder") << "no/such/folder/p.mlproj"
+                                        << "does not exist";
+        QTest::newRow("file as folder") << "plain.txt/p.mlproj"
+                                        << "does not exist";
+        QTest::newRow("folder as project") << "."
+                                           << "not a file";
     }
     void unusableLocations()
     {
@@ -320,7 +339,8 @@ private slots:
         test::writeBytes(dir.filePath("plain.txt"), "x");
         ProjectStore store;
         QString error;
-        QVERIFY(!store.open(dir.filePath(relative), ProjectStore::OpenMode::CreateIfMissing, &error));
+        QVERIFY(
+            !store.open(dir.filePath(relative), ProjectStore::OpenMode::CreateIfMissing, &error));
         QVERIFY2(error.contains(messagePart), qPrintable(error));
     }
 
@@ -329,7 +349,8 @@ private slots:
         // /proc refuses new files even to root.
         ProjectStore store;
         QString error;
-        QVERIFY(!store.open("/proc/markerlabel-test.mlproj", ProjectStore::OpenMode::CreateIfMissing, &error));
+        QVERIFY(!store.open("/proc/markerlabel-test.mlproj",
+                            ProjectStore::OpenMode::CreateIfMissing, &error));
         QVERIFY2(error.contains(QLatin1String("/proc")), qPrintable(error));
     }
 
@@ -338,7 +359,8 @@ private slots:
         QTemporaryDir dir;
         ProjectStore store;
         QString error;
-        QVERIFY(!store.open(dir.filePath("missing.mlproj"), ProjectStore::OpenMode::OpenExisting, &error));
+        QVERIFY(!store.open(dir.filePath("missing.mlproj"), ProjectStore::OpenMode::OpenExisting,
+                            &error));
         QVERIFY(error.contains(QLatin1String("does not exist")));
         QVERIFY(!QFile::exists(dir.filePath("missing.mlproj")));
     }

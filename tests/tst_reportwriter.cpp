@@ -17,7 +17,8 @@ private slots:
     {
         QTemporaryDir dir;
         ProjectStore store;
-        QVERIFY(store.open(dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
+        QVERIFY(
+            store.open(dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
         QVERIFY(store.setMarkerSet(*MarkerSet::preset("rcll")));
         store.addFrames({{dir.filePath("in/a.jpg"), "in/a.jpg", "", -1},
                          {dir.filePath("in/b.jpg"), "in/b.jpg", "", -1},
@@ -43,9 +44,11 @@ private slots:
         bad.error = "empty file (0 bytes)";
         QVERIFY(store.saveDetections({good, bad}));
 
-        const QJsonObject report = ReportWriter::build(store, {{"/x/missing.jpg", "does not exist"}});
+        const QJsonObject report =
+            ReportWriter::build(store, {{"/x/missing.jpg", "does not exist"}});
         const QJsonArray images = report.value("images").toArray();
-        QCOMPARE(images.size(), 1); // the failed frame is an error, the pending one is not annotated
+        QCOMPARE(images.size(),
+                 1); // the failed frame is an error, the pending one is not annotated
         const QJsonObject image = images[0].toObject();
         QCOMPARE(image.value("file").toString(), QStringLiteral("in/a.jpg"));
         QCOMPARE(image.value("width").toInt(), 1280);
@@ -66,7 +69,8 @@ private slots:
         QCOMPARE(errors.size(), 2);
         QCOMPARE(errors[0].toObject().value("file").toString(), QStringLiteral("/x/missing.jpg"));
         QCOMPARE(errors[1].toObject().value("file").toString(), QStringLiteral("in/b.jpg"));
-        QCOMPARE(errors[1].toObject().value("error").toString(), QStringLiteral("empty file (0 bytes)"));
+        QCOMPARE(errors[1].toObject().value("error").toString(),
+                 QStringLiteral("empty file (0 bytes)"));
 
         const QJsonObject summary = report.value("summary").toObject();
         QCOMPARE(summary.value("frames").toInt(), 3);

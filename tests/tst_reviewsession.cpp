@@ -36,7 +36,8 @@ private:
         QVERIFY(m_store->open(m_dir.filePath(QStringLiteral("p%1.mlproj").arg(m_projects++)),
                               ProjectStore::OpenMode::CreateIfMissing, nullptr));
         QVERIFY(m_store->setMarkerSet(*MarkerSet::preset("rcll")));
-        m_store->addFrames({{m_dir.filePath("a.jpg"), "a.jpg", "", -1}, {m_dir.filePath("b.jpg"), "b.jpg", "", -1},
+        m_store->addFrames({{m_dir.filePath("a.jpg"), "a.jpg", "", -1},
+                            {m_dir.filePath("b.jpg"), "b.jpg", "", -1},
                             {m_dir.filePath("c.jpg"), "c.jpg", "", -1}});
         m_frames.clear();
         for (const Frame &f : m_store->frames())
@@ -110,7 +111,10 @@ private slots:
                 rows << keyword(m_store->frame(f)->reviewState);
                 for (const Label &l : m_store->labels(f))
                     rows << QStringLiteral("%1 %2 %3 %4 %5 %6")
-                                .arg(l.id).arg(l.markerId).arg(l.classIndex).arg(keyword(l.status), keyword(l.source))
+                                .arg(l.id)
+                                .arg(l.markerId)
+                                .arg(l.classIndex)
+                                .arg(keyword(l.status), keyword(l.source))
                                 .arg(l.corners[2].x());
             }
             return rows;
@@ -143,7 +147,9 @@ private slots:
             QCOMPARE(changed.status, LabelStatus::Accepted);
             // The person's label now, and the original read is kept (issue 14, bug 4).
             QCOMPARE(changed.source, LabelSource::Manual);
-            QVERIFY2(changed.pass.startsWith(QStringLiteral("corrected from %1 (").arg(target.markerId)), qPrintable(changed.pass));
+            QVERIFY2(
+                changed.pass.startsWith(QStringLiteral("corrected from %1 (").arg(target.markerId)),
+                qPrintable(changed.pass));
         } else if (edit == "reject") {
             QCOMPARE(m_store->label(target.id)->status, LabelStatus::Rejected);
         } else if (edit == "delete") {

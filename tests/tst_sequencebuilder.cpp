@@ -16,8 +16,9 @@ QByteArray view(quint32 seed, int shift)
     QByteArray bytes(32 * 18, '\0');
     for (int y = 0; y < 18; ++y)
         for (int x = 0; x < 32; ++x)
-            bytes[y * 32 + x] = char(std::lround(128 + 60 * std::sin((x + shift) * 0.25 + phase[0]) * std::cos(y * 0.3 + phase[1])
-                                                 + 40 * std::sin((x + shift) * 0.11 + y * 0.17 + phase[2])));
+            bytes[y * 32 + x] = char(std::lround(
+                128 + 60 * std::sin((x + shift) * 0.25 + phase[0]) * std::cos(y * 0.3 + phase[1]) +
+                40 * std::sin((x + shift) * 0.11 + y * 0.17 + phase[2])));
     return bytes;
 }
 } // namespace
@@ -44,7 +45,10 @@ private slots:
         QCOMPARE(SequenceBuilder::similarity(a, b) >= SequenceBuilder::kMinSimilarity, continuous);
     }
 
-    void missingSignatureCannotBeCompared() { QCOMPARE(SequenceBuilder::similarity({}, view(1, 0)), -1.0); }
+    void missingSignatureCannotBeCompared()
+    {
+        QCOMPARE(SequenceBuilder::similarity({}, view(1, 0)), -1.0);
+    }
 
     void runsOfContinuousFramesBecomeSequences()
     {

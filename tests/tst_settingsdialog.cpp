@@ -93,13 +93,16 @@ private slots:
         clickOk(dialog);
         QCOMPARE(dialog.result(), int(QDialog::Accepted));
         QCOMPARE(int(AppSettings::theme()), theme);
-        QCOMPARE(QSettings().value("appearance/theme").toString(), AppSettings::themeKeyword(Theme(theme)));
+        QCOMPARE(QSettings().value("appearance/theme").toString(),
+                 AppSettings::themeKeyword(Theme(theme)));
         if (theme != int(Theme::System)) // "system" was stored already at start, so nothing changes
             QCOMPARE(ThemeManager::isDark(QApplication::palette()), dark);
         // Text stays readable: strong contrast between text and its background.
         const QPalette p = ThemeManager::palette(dark);
-        QVERIFY(std::abs(p.color(QPalette::Text).lightness() - p.color(QPalette::Base).lightness()) > 150);
-        QVERIFY(std::abs(p.color(QPalette::WindowText).lightness() - p.color(QPalette::Window).lightness()) > 150);
+        QVERIFY(std::abs(p.color(QPalette::Text).lightness() -
+                         p.color(QPalette::Base).lightness()) > 150);
+        QVERIFY(std::abs(p.color(QPalette::WindowText).lightness() -
+                         p.color(QPalette::Window).lightness()) > 150);
     }
 
     void cancelChangesNothing()
@@ -132,20 +135,27 @@ private slots:
         test::makeDemo(m_dir.filePath("demo"));
         QDir().mkpath(m_dir.filePath("fresh"));
         for (const char *name : {"IMG_0001.jpg", "IMG_0002.jpg"})
-            QVERIFY(QFile::copy(m_dir.filePath(QStringLiteral("demo/stills/%1").arg(name)), m_dir.filePath(QStringLiteral("fresh/%1").arg(name))));
+            QVERIFY(QFile::copy(m_dir.filePath(QStringLiteral("demo/stills/%1").arg(name)),
+                                m_dir.filePath(QStringLiteral("fresh/%1").arg(name))));
         MainWindow window;
         window.show();
         QSignalSpy done(&window, &MainWindow::backgroundWorkFinished);
         QVERIFY(window.openPath(m_dir.filePath("fresh")));
         QVERIFY(done.wait(60000));
-        const QJsonObject stored = QJsonDocument::fromJson(window.store()->setting("detector").value_or(QString()).toUtf8()).object();
+        const QJsonObject stored =
+            QJsonDocument::fromJson(
+                window.store()->setting("detector").value_or(QString()).toUtf8())
+                .object();
         QCOMPARE(stored.value("passes").toString(), QStringLiteral("default"));
         QCOMPARE(stored.value("min_marker_side").toInt(), 31);
 
         // The project keeps its own settings when the defaults change later.
         AppSettings::setDetectorDefaults(DetectorConfig{});
         window.annotatePending();
-        const QJsonObject again = QJsonDocument::fromJson(window.store()->setting("detector").value_or(QString()).toUtf8()).object();
+        const QJsonObject again =
+            QJsonDocument::fromJson(
+                window.store()->setting("detector").value_or(QString()).toUtf8())
+                .object();
         QCOMPARE(again.value("min_marker_side").toInt(), 31);
     }
 
@@ -157,18 +167,25 @@ private slots:
             auto *edit = dialog.findChild<QKeySequenceEdit *>("next");
             QVERIFY(edit);
             edit->setFocus();
+            QSignalSpy finished(edit, &QKeySequenceEdit::editingFinished);
             QTest::keyClick(edit, Qt::Key_K);
-            QTest::qWait(1100); // QKeySequenceEdit finishes a sequence after a second without keys
+            // QKeySequenceEdit finishes a sequence after a second without keys.
+            QVERIFY(finished.size() == 1 || finished.wait(5000));
             clickOk(dialog);
         }
         QCOMPARE(Shortcuts::keys("next").value(0), QKeySequence("K"));
         {
             SettingsDialog dialog;
             openShown(dialog);
-            QCOMPARE(dialog.findChild<QKeySequenceEdit *>("next")->keySequence(), QKeySequence("K"));
-            QTest::mouseClick(dialog.findChild<QDialogButtonBox *>()->button(QDialogButtonBox::RestoreDefaults), Qt::LeftButton);
-            QCOMPARE(dialog.findChild<QKeySequenceEdit *>("next")->keySequence(), QKeySequence("D"));
-            QCOMPARE(dialog.findChild<QComboBox *>("themeCombo")->currentData().toInt(), int(Theme::System));
+            QCOMPARE(dialog.findChild<QKeySequenceEdit *>("next")->keySequence(),
+                     QKeySequence("K"));
+            QTest::mouseClick(
+                dialog.findChild<QDialogButtonBox *>()->button(QDialogButtonBox::RestoreDefaults),
+                Qt::LeftButton);
+            QCOMPARE(dialog.findChild<QKeySequenceEdit *>("next")->keySequence(),
+                     QKeySequence("D"));
+            QCOMPARE(dialog.findChild<QComboBox *>("themeCombo")->currentData().toInt(),
+                     int(Theme::System));
             clickOk(dialog);
         }
         QCOMPARE(Shortcuts::keys("next").value(0), QKeySequence("D"));

@@ -1,8 +1,8 @@
 #include "evaluation/sweep.h"
 #include "evaluation/sweepplot.h"
-#include "jobs/sweepjob.h"
 #include "export/datasetexporter.h"
 #include "exportfixture.h"
+#include "jobs/sweepjob.h"
 
 #include <QFile>
 #include <QImage>
@@ -12,21 +12,32 @@
 using namespace markerlabel;
 
 namespace {
-QRectF at(double x) { return QRectF(x, 0, 10, 10); }
+QRectF at(double x)
+{
+    return QRectF(x, 0, 10, 10);
+}
 
 // Four frames, one marker each. The model is right with falling confidence, and once wrong:
 //   f1: 101 found at 0.9    f2: 101 found at 0.65   f3: 102 read as 103 at 0.45   f4: nothing
 // plus a false detection at 0.35 on f4. OpenCV finds f1 only.
 QList<SweepFrame> frames()
 {
-    return {{1, "f1.jpg", 200, {{101, at(0)}}}, {2, "f2.jpg", 20, {{101, at(0)}}},
-            {3, "f3.jpg", 20, {{102, at(0)}}}, {4, "f4.jpg", 80, {{104, at(0)}}}};
+    return {{1, "f1.jpg", 200, {{101, at(0)}}},
+            {2, "f2.jpg", 20, {{101, at(0)}}},
+            {3, "f3.jpg", 20, {{102, at(0)}}},
+            {4, "f4.jpg", 80, {{104, at(0)}}}};
 }
 QHash<qint64, QList<Detection>> model()
 {
-    return {{1, {{101, at(0), 0.9}}}, {2, {{101, at(1), 0.65}}}, {3, {{103, at(0), 0.45}}}, {4, {{104, at(50), 0.35}}}};
+    return {{1, {{101, at(0), 0.9}}},
+            {2, {{101, at(1), 0.65}}},
+            {3, {{103, at(0), 0.45}}},
+            {4, {{104, at(50), 0.35}}}};
 }
-QHash<QString, QHash<qint64, QList<Detection>>> openCv() { return {{"opencv_default", {{1, {{101, at(0), 1.0}}}}}}; }
+QHash<QString, QHash<qint64, QList<Detection>>> openCv()
+{
+    return {{"opencv_default", {{1, {{101, at(0), 1.0}}}}}};
+}
 } // namespace
 
 class TestSweep : public QObject
@@ -73,11 +84,13 @@ private slots:
         QCOMPARE(base.method, QStringLiteral("opencv_default"));
         QVERIFY(!base.threshold);
         QCOMPARE(base.counts.recognitionRate(), 0.25);
-        // recognition - misidentification: 0.3: 0.5-0.5, 0.4: 0.5-0.33, 0.5: 0.5-0 (best, first), 0.6: same.
+        // recognition - misidentification: 0.3: 0.5-0.5, 0.4: 0.5-0.33, 0.5: 0.5-0 (best, first),
+        // 0.6: same.
         QCOMPARE(*r.recommended, 0.5);
         SweepOptions ceiling;
         ceiling.maxMisidentification = 0.4;
-        QCOMPARE(*Sweep::run(frames(), model(), openCv(), ceiling).recommended, 0.4); // 0.5 recognition at 0.33
+        QCOMPARE(*Sweep::run(frames(), model(), openCv(), ceiling).recommended,
+                 0.4); // 0.5 recognition at 0.33
         ceiling.maxMisidentification = -1;
         QVERIFY(!Sweep::run(frames(), model(), openCv(), ceiling).recommended);
         QCOMPARE(r.modelRightOpencvMissed, QStringList{"f2.jpg"});
@@ -92,8 +105,10 @@ private slots:
     {
         const QString csv = Sweep::toCsv(Sweep::run(frames(), model(), openCv(), {}));
         const QStringList lines = csv.trimmed().split('\n');
-        QCOMPARE(lines[0], QStringLiteral("method,threshold,recognition_rate,misidentification_rate,correct,wrong_id,"
-                                          "false_detections,missed,ground_truth,detections"));
+        QCOMPARE(lines[0],
+                 QStringLiteral(
+                     "method,threshold,recognition_rate,misidentification_rate,correct,wrong_id,"
+                     "false_detections,missed,ground_truth,detections"));
         QCOMPARE(lines[1], QStringLiteral("model,0.30,0.500000,0.500000,2,1,1,1,4,4"));
         QCOMPARE(lines.last(), QStringLiteral("opencv_default,,0.250000,0.000000,1,0,0,3,4,1"));
     }
@@ -129,8 +144,8 @@ private slots:
         QString error;
         QVERIFY(Sweep::write(r, dir.path(), &error));
         QVERIFY(SweepPlot::writeAll(r, dir.path(), &error));
-        for (const char *f : {"sweep.csv", "sweep.json", "recognition.png", "recognition.svg", "misidentification.png",
-                              "misidentification.svg"})
+        for (const char *f : {"sweep.csv", "sweep.json", "recognition.png", "recognition.svg",
+                              "misidentification.png", "misidentification.svg"})
             QVERIFY2(QFile::exists(dir.filePath(f)), f);
         const QImage png(dir.filePath("recognition.png"));
         QCOMPARE(png.size(), QSize(900, 600));
@@ -142,7 +157,8 @@ private slots:
                 red += c.red() > 180 && c.green() < 80;
                 dark += c.lightness() < 60; // axes and text
             }
-        QVERIFY2(blue > 100 && red > 50 && dark > 500, qPrintable(QStringLiteral("%1 %2 %3").arg(blue).arg(red).arg(dark)));
+        QVERIFY2(blue > 100 && red > 50 && dark > 500,
+                 qPrintable(QStringLiteral("%1 %2 %3").arg(blue).arg(red).arg(dark)));
         QFile svg(dir.filePath("misidentification.svg"));
         QVERIFY(svg.open(QIODevice::ReadOnly));
         const QByteArray text = svg.readAll();
@@ -154,8 +170,8 @@ private slots:
     }
 
 private:
-    static bool runSweep(ProjectStore &store, const SweepRequest &request, SweepResult *result, QStringList *problems,
-                         QString *error)
+    static bool runSweep(ProjectStore &store, const SweepRequest &request, SweepResult *result,
+                         QStringList *problems, QString *error)
     {
         SweepJob job(&store, request);
         if (!test::runToEnd(job)) {
@@ -180,7 +196,8 @@ private slots:
         exportOptions.outDir = dir.filePath("ds");
         exportOptions.split.ratios = {0.4, 0.3, 0.3};
         QString error;
-        QVERIFY2(DatasetExporter::exportProject(&store, exportOptions, nullptr, nullptr, &error), qPrintable(error));
+        QVERIFY2(DatasetExporter::exportProject(&store, exportOptions, nullptr, nullptr, &error),
+                 qPrintable(error));
         // Perfect predictions for every test frame, written as `yolo predict` would.
         const int truthMarkers = test::writePerfectPredictions(store, dir.filePath("preds"));
         QVERIFY(truthMarkers > 0);
@@ -204,7 +221,10 @@ private slots:
         // Inference ran once per frame and is cached: a second sweep reads the cache.
         const qint64 cached = store.predictionSet("model", [&] {
             const QFileInfo i(request.model);
-            return QStringLiteral("%1|%2|%3|floor=0.3").arg(i.absoluteFilePath()).arg(i.size()).arg(i.lastModified().toMSecsSinceEpoch());
+            return QStringLiteral("%1|%2|%3|floor=0.3")
+                .arg(i.absoluteFilePath())
+                .arg(i.size())
+                .arg(i.lastModified().toMSecsSinceEpoch());
         }());
         QCOMPARE(int(store.framesWithPredictions(cached).size()), result.frames);
         request.frames = SweepFrames::Reviewed;

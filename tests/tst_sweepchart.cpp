@@ -5,27 +5,30 @@
 #include <QChartView>
 #include <QFile>
 #include <QFileDialog>
+#include <QImage>
 #include <QLabel>
 #include <QLineEdit>
-#include <QPushButton>
-#include <QRegularExpression>
-#include <QTimer>
-#include <QValueAxis>
-#include <QImage>
 #include <QLineSeries>
 #include <QListWidget>
+#include <QPushButton>
+#include <QRegularExpression>
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QTimer>
+#include <QValueAxis>
 
 using namespace markerlabel;
 
 namespace {
 SweepResult sample()
 {
-    const QList<SweepFrame> frames{{1, "a.jpg", 20, {{101, QRectF(0, 0, 10, 10)}}}, {2, "b.jpg", 200, {{102, QRectF(0, 0, 10, 10)}}}};
-    const QHash<qint64, QList<Detection>> model{{1, {{101, QRectF(0, 0, 10, 10), 0.75}}}, {2, {{102, QRectF(0, 0, 10, 10), 0.45}}}};
-    const QHash<QString, QHash<qint64, QList<Detection>>> base{{"opencv_default", {{2, {{102, QRectF(0, 0, 10, 10), 1.0}}}}}};
+    const QList<SweepFrame> frames{{1, "a.jpg", 20, {{101, QRectF(0, 0, 10, 10)}}},
+                                   {2, "b.jpg", 200, {{102, QRectF(0, 0, 10, 10)}}}};
+    const QHash<qint64, QList<Detection>> model{{1, {{101, QRectF(0, 0, 10, 10), 0.75}}},
+                                                {2, {{102, QRectF(0, 0, 10, 10), 0.45}}}};
+    const QHash<QString, QHash<qint64, QList<Detection>>> base{
+        {"opencv_default", {{2, {{102, QRectF(0, 0, 10, 10), 1.0}}}}}};
     return Sweep::run(frames, model, base, {});
 }
 } // namespace
@@ -52,26 +55,31 @@ private slots:
             auto *x = qobject_cast<QValueAxis *>(view->chart()->axes(Qt::Horizontal).value(0));
             auto *y = qobject_cast<QValueAxis *>(view->chart()->axes(Qt::Vertical).value(0));
             QVERIFY(x && y);
-            QVERIFY2(x->min() < 0.3 - 0.01 && x->max() > 0.8 + 0.01, qPrintable(QString("%1..%2").arg(x->min()).arg(x->max())));
+            QVERIFY2(x->min() < 0.3 - 0.01 && x->max() > 0.8 + 0.01,
+                     qPrintable(QString("%1..%2").arg(x->min()).arg(x->max())));
             QVERIFY(y->min() < 0 && y->max() > 100);
             QVERIFY(!view->chart()->legend()->isVisible()); // one legend for both, below
         }
         // The shared legend names every line in full, wrapped rather than cut in a narrow window.
-        QVERIFY2(chart.legendText().contains("YOLO model")
-                     && chart.legendText().contains("OpenCV, default parameters: recognition 50.0 %, misidentification 0.0 %"),
+        QVERIFY2(chart.legendText().contains("YOLO model") &&
+                     chart.legendText().contains(
+                         "OpenCV, default parameters: recognition 50.0 %, misidentification 0.0 %"),
                  qPrintable(chart.legendText()));
-        chart.resize(500, 700);
-        QTest::qWait(20);
         auto *legend = chart.findChild<QLabel *>("sweepLegend");
         QVERIFY(legend->wordWrap());
+        QTRY_VERIFY(legend->width() > 0); // laid out at the first size
+        const int wide = legend->width();
+        chart.resize(500, 700);
+        QTRY_VERIFY(legend->width() < wide); // and again at the narrow one
         QVERIFY(legend->height() >= legend->heightForWidth(legend->width()));
         auto *recognition = qobject_cast<QLineSeries *>(chart.views()[0]->chart()->series()[0]);
         QCOMPARE(recognition->at(0), QPointF(0.3, 100.0));
         QCOMPARE(recognition->at(2), QPointF(0.5, 50.0));
         // Hovering a point shows its rate and the counts behind it.
         emit recognition->hovered(recognition->at(2), true);
-        QVERIFY2(chart.hoverText().contains("threshold 0.50") && chart.hoverText().contains("50.0 %")
-                     && chart.hoverText().contains("correct 1"),
+        QVERIFY2(chart.hoverText().contains("threshold 0.50") &&
+                     chart.hoverText().contains("50.0 %") &&
+                     chart.hoverText().contains("correct 1"),
                  qPrintable(chart.hoverText()));
     }
 
@@ -81,7 +89,7 @@ private slots:
         chart.resize(1000, 700);
         chart.show();
         chart.setResult(sample());
-        QTest::qWait(50);
+        QTRY_VERIFY(chart.views()[0]->chart()->plotArea().width() > 0); // laid out
         QTemporaryDir dir;
         QString error;
         // Saved through the button and its file dialog, as a person does; the chart says so.
@@ -104,7 +112,8 @@ private slots:
         });
         QTest::mouseClick(save, Qt::LeftButton);
         QVERIFY(answered);
-        QVERIFY2(chart.hoverText().startsWith("Saved plot-recognition.png/.svg and plot-misidentification.png/.svg"),
+        QVERIFY2(chart.hoverText().startsWith(
+                     "Saved plot-recognition.png/.svg and plot-misidentification.png/.svg"),
                  qPrintable(chart.hoverText()));
         const QImage saved(dir.filePath("plot-recognition.png"));
         QCOMPARE(saved.size(), QSize(1000, 680)); // the same picture whatever the window's size
@@ -124,14 +133,15 @@ private slots:
         emit better->itemActivated(better->item(0));
         QCOMPARE(activated.size(), 1);
         QCOMPARE(activated[0][0].toString(), QStringLiteral("a.jpg"));
-        QTest::qWait(50); // the chart lays out its axes and titles in the event loop
-        if (qEnvironmentVariableIsSet("MARKERLABEL_SCREENSHOT_SWEEP"))
-        {
+        // The chart lays out its axes and titles in the event loop.
+        QTRY_VERIFY(chart.views()[0]->chart()->plotArea().width() > 0);
+        if (qEnvironmentVariableIsSet("MARKERLABEL_SCREENSHOT_SWEEP")) {
             chart.grab().save(qEnvironmentVariable("MARKERLABEL_SCREENSHOT_SWEEP"));
-            QString saved = qEnvironmentVariable("MARKERLABEL_SCREENSHOT_SWEEP"); // sweep.png -> sweep-plot.png
-            saved.replace(QRegularExpression("\\.png$"), "-plot.png");
-            QFile::remove(saved);
-            QFile::copy(dir.filePath("plot-recognition.png"), saved);
+            // sweep.png -> sweep-plot.png
+            QString plot = qEnvironmentVariable("MARKERLABEL_SCREENSHOT_SWEEP");
+            plot.replace(QRegularExpression("\\.png$"), "-plot.png");
+            QFile::remove(plot);
+            QFile::copy(dir.filePath("plot-recognition.png"), plot);
         }
     }
 };

@@ -44,7 +44,10 @@ private:
     ProjectStore m_store;
 
 private slots:
-    void initTestCase() { QVERIFY(test::makeReviewedProject(m_dir.path(), m_dir.filePath("p.mlproj"), m_store)); }
+    void initTestCase()
+    {
+        QVERIFY(test::makeReviewedProject(m_dir.path(), m_dir.filePath("p.mlproj"), m_store));
+    }
 
     void roundTripGivesTheSameFiles_data()
     {
@@ -62,23 +65,28 @@ private slots:
         options.negatives = 1.0;
         options.outDir = m_dir.filePath("a" + tag);
         QString error;
-        QVERIFY2(DatasetExporter::exportProject(&m_store, options, nullptr, nullptr, &error), qPrintable(error));
+        QVERIFY2(DatasetExporter::exportProject(&m_store, options, nullptr, nullptr, &error),
+                 qPrintable(error));
 
         ProjectStore imported;
-        QVERIFY(imported.open(m_dir.filePath("imported" + tag + ".mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
+        QVERIFY(imported.open(m_dir.filePath("imported" + tag + ".mlproj"),
+                              ProjectStore::OpenMode::CreateIfMissing, nullptr));
         YoloImportSummary summary;
-        QVERIFY2(YoloImporter::import(&imported, options.outDir, &summary, &error), qPrintable(error));
+        QVERIFY2(YoloImporter::import(&imported, options.outDir, &summary, &error),
+                 qPrintable(error));
         QVERIFY(summary.problems.isEmpty());
         QVERIFY(summary.frames > 0);
         QVERIFY(summary.backgrounds > 0);
         for (const Frame &f : imported.frames()) {
             QVERIFY(!f.split.isEmpty());
-            QVERIFY(f.reviewState == ReviewState::Reviewed || f.reviewState == ReviewState::Negative);
+            QVERIFY(f.reviewState == ReviewState::Reviewed ||
+                    f.reviewState == ReviewState::Negative);
         }
 
         ExportOptions again = options;
         again.outDir = m_dir.filePath("b" + tag);
-        QVERIFY2(DatasetExporter::exportProject(&imported, again, nullptr, nullptr, &error), qPrintable(error));
+        QVERIFY2(DatasetExporter::exportProject(&imported, again, nullptr, nullptr, &error),
+                 qPrintable(error));
         const QMap<QString, QByteArray> a = contents(options.outDir), b = contents(again.outDir);
         QCOMPARE(b.keys(), a.keys());
         for (auto it = a.cbegin(); it != a.cend(); ++it)
@@ -97,12 +105,16 @@ private slots:
         QDir().mkpath(dir.filePath("images/train"));
         QDir().mkpath(dir.filePath("labels/train"));
         test::writeBytes(dir.filePath("classes.txt"), "101\nM-SS-I\n");
-        test::writeBytes(dir.filePath("images/train/x.png"), test::encode(cv::Mat(100, 200, CV_8UC3, cv::Scalar::all(5)), ".png"));
-        test::writeBytes(dir.filePath("labels/train/x.txt"), "0 0.5 0.5 0.1 0.2\n1 0.25 0.25 0.1 0.1\n");
-        test::writeBytes(dir.filePath("images/train/y.png"), test::encode(cv::Mat(100, 200, CV_8UC3, cv::Scalar::all(5)), ".png"));
+        test::writeBytes(dir.filePath("images/train/x.png"),
+                         test::encode(cv::Mat(100, 200, CV_8UC3, cv::Scalar::all(5)), ".png"));
+        test::writeBytes(dir.filePath("labels/train/x.txt"),
+                         "0 0.5 0.5 0.1 0.2\n1 0.25 0.25 0.1 0.1\n");
+        test::writeBytes(dir.filePath("images/train/y.png"),
+                         test::encode(cv::Mat(100, 200, CV_8UC3, cv::Scalar::all(5)), ".png"));
         test::writeBytes(dir.filePath("labels/train/y.txt"), "0 0.5 0.5 0.1\n"); // a broken line
         ProjectStore store;
-        QVERIFY(store.open(dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
+        QVERIFY(
+            store.open(dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
         YoloImportSummary summary;
         QString error;
         QVERIFY2(YoloImporter::import(&store, dir.path(), &summary, &error), qPrintable(error));
@@ -122,10 +134,13 @@ private slots:
     {
         QTemporaryDir dir;
         QDir().mkpath(dir.filePath("images/train"));
-        test::writeBytes(dir.filePath("data.yaml"), "train: images/train\nval: images/train\nnames:\n  0: person\n");
-        test::writeBytes(dir.filePath("images/train/x.png"), test::encode(cv::Mat(20, 20, CV_8UC3, cv::Scalar::all(5)), ".png"));
+        test::writeBytes(dir.filePath("data.yaml"),
+                         "train: images/train\nval: images/train\nnames:\n  0: person\n");
+        test::writeBytes(dir.filePath("images/train/x.png"),
+                         test::encode(cv::Mat(20, 20, CV_8UC3, cv::Scalar::all(5)), ".png"));
         ProjectStore store;
-        QVERIFY(store.open(dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
+        QVERIFY(
+            store.open(dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
         QString error;
         QVERIFY(!YoloImporter::import(&store, dir.path(), nullptr, &error));
         QVERIFY2(error.contains("'person'"), qPrintable(error));

@@ -34,9 +34,11 @@ namespace {
 struct TruthMarker {
     int id = 0;
     QRectF box;
-    bool counted = true; // false: outside the marker set, cut by the border or occluded: neither found nor missed
-    bool hasBox = true;  // false: ground truth names the ID only
-    bool wantsLook = false; // a whitelisted marker cut by the border or occluded: its frame should be flagged unless labelled
+    bool counted = true;    // false: outside the marker set, cut by the border or occluded: neither
+                            // found nor missed
+    bool hasBox = true;     // false: ground truth names the ID only
+    bool wantsLook = false; // a whitelisted marker cut by the border or occluded: its frame should
+                            // be flagged unless labelled
     QString kind;           // "cut" or "occluded" for those
 };
 
@@ -53,9 +55,12 @@ struct Tally {
     int blurredFlag = 0; // frames carrying the informational `blurred` flag
     void add(const Tally &o)
     {
-        markers += o.markers, found += o.found, wrong += o.wrong, suggestedRight += o.suggestedRight;
-        suggestedWrong += o.suggestedWrong, frames += o.frames, missedFrames += o.missedFrames, flagged += o.flagged;
-        flaggedMissed += o.flaggedMissed, foreignLabelled += o.foreignLabelled, blurredFlag += o.blurredFlag;
+        markers += o.markers, found += o.found, wrong += o.wrong,
+            suggestedRight += o.suggestedRight;
+        suggestedWrong += o.suggestedWrong, frames += o.frames, missedFrames += o.missedFrames,
+            flagged += o.flagged;
+        flaggedMissed += o.flaggedMissed, foreignLabelled += o.foreignLabelled,
+            blurredFlag += o.blurredFlag;
     }
     QMap<QString, int> byPass; // right automatic labels by the pass that made them
 };
@@ -74,29 +79,43 @@ QList<TruthFrame> readTruth(const QString &dir, QString *error)
         for (const DemoFrame &f : demo) {
             TruthFrame t{QDir(dir).filePath(f.file), f.condition, QStringLiteral("rcll"), {}};
             for (const DemoMarker &m : f.markers)
-                t.markers.append({m.id, boundingBox(m.corners), m.whitelisted && !m.cut && !m.occluded, true,
+                t.markers.append({m.id, boundingBox(m.corners),
+                                  m.whitelisted && !m.cut && !m.occluded, true,
                                   m.whitelisted && (m.cut || m.occluded),
-                                  m.cut ? QStringLiteral("cut") : m.occluded ? QStringLiteral("occluded") : QString()});
+                                  m.cut        ? QStringLiteral("cut")
+                                  : m.occluded ? QStringLiteral("occluded")
+                                               : QString()});
             frames.append(t);
         }
         return frames;
     }
     for (auto it = root.begin(); it != root.end(); ++it) { // ../shared/realdata's
         const QJsonObject o = it.value().toObject();
-        if (!o.value(QLatin1String("markers")).isArray() || !QFile::exists(QDir(dir).filePath(it.key())))
+        if (!o.value(QLatin1String("markers")).isArray() ||
+            !QFile::exists(QDir(dir).filePath(it.key())))
             continue;
         if (!isKnownDictionary(o.value(QLatin1String("dictionary")).toString())) {
-            std::fprintf(stderr, "skipped %s: dictionary %s is not one of OpenCV's\n", qPrintable(it.key()),
+            std::fprintf(stderr, "skipped %s: dictionary %s is not one of OpenCV's\n",
+                         qPrintable(it.key()),
                          qPrintable(o.value(QLatin1String("dictionary")).toString()));
             continue;
         }
-        TruthFrame t{QDir(dir).filePath(it.key()), QStringLiteral("real"), o.value(QLatin1String("dictionary")).toString(), {}};
+        TruthFrame t{QDir(dir).filePath(it.key()),
+                     QStringLiteral("real"),
+                     o.value(QLatin1String("dictionary")).toString(),
+                     {}};
         for (const QJsonValue &v : o.value(QLatin1String("markers")).toArray()) {
             Corners c;
             const QJsonArray corners = v.toObject().value(QLatin1String("corners")).toArray();
             for (int i = 0; i < 4 && i < corners.size(); ++i)
-                c[i] = QPointF(corners[i].toArray()[0].toDouble(), corners[i].toArray()[1].toDouble());
-            t.markers.append({v.toObject().value(QLatin1String("id")).toInt(), boundingBox(c), true, corners.size() == 4, false, {}});
+                c[i] =
+                    QPointF(corners[i].toArray()[0].toDouble(), corners[i].toArray()[1].toDouble());
+            t.markers.append({v.toObject().value(QLatin1String("id")).toInt(),
+                              boundingBox(c),
+                              true,
+                              corners.size() == 4,
+                              false,
+                              {}});
         }
         frames.append(t);
     }
@@ -128,7 +147,8 @@ QList<TruthFrame> blurLadders(const QList<TruthFrame> &real, const QString &dir)
         auto add = [&](const QString &condition, const QString &suffix, const cv::Mat &blurred) {
             TruthFrame f = truth;
             f.condition = condition;
-            f.path = QDir(dir).filePath(QFileInfo(photo.path).completeBaseName() + suffix + QStringLiteral(".png"));
+            f.path = QDir(dir).filePath(QFileInfo(photo.path).completeBaseName() + suffix +
+                                        QStringLiteral(".png"));
             cv::imwrite(f.path.toStdString(), blurred);
             ladder.append(f);
         };
@@ -136,7 +156,8 @@ QList<TruthFrame> blurLadders(const QList<TruthFrame> &real, const QString &dir)
             for (int length : {6, 12, 18, 24, 30}) {
                 cv::Mat b = image.clone();
                 blur::motion(b, length, angle);
-                add(QStringLiteral("ladder_motion"), QStringLiteral("_m%1_%2").arg(length).arg(angle), b);
+                add(QStringLiteral("ladder_motion"),
+                    QStringLiteral("_m%1_%2").arg(length).arg(angle), b);
             }
         for (int radius : {2, 4, 6, 8}) {
             cv::Mat b = image.clone();
@@ -149,7 +170,8 @@ QList<TruthFrame> blurLadders(const QList<TruthFrame> &real, const QString &dir)
 
 bool isBlurredCondition(const QString &c)
 {
-    return c == QLatin1String("motion") || c == QLatin1String("defocus") || c.startsWith(QLatin1String("ladder_"));
+    return c == QLatin1String("motion") || c == QLatin1String("defocus") ||
+           c.startsWith(QLatin1String("ladder_"));
 }
 } // namespace
 
@@ -158,12 +180,15 @@ int main(int argc, char **argv)
     QCoreApplication app(argc, argv);
     QCommandLineParser parser;
     parser.addHelpOption();
-    parser.addOption({QStringLiteral("passes"), QStringLiteral("Comma-separated detector settings."), QStringLiteral("LIST"),
+    parser.addOption({QStringLiteral("passes"),
+                      QStringLiteral("Comma-separated detector settings."), QStringLiteral("LIST"),
                       QStringLiteral("default,robust")});
     parser.addOption({QStringLiteral("verbose"), QStringLiteral("One line per frame.")});
-    parser.addOption({QStringLiteral("ladders"), QStringLiteral("Add blur ladders of the real photos, written to DIR."),
+    parser.addOption({QStringLiteral("ladders"),
+                      QStringLiteral("Add blur ladders of the real photos, written to DIR."),
                       QStringLiteral("DIR")});
-    parser.addPositionalArgument(QStringLiteral("DIR"), QStringLiteral("Folders with a ground_truth.json."));
+    parser.addPositionalArgument(QStringLiteral("DIR"),
+                                 QStringLiteral("Folders with a ground_truth.json."));
     parser.process(app);
 
     QList<TruthFrame> frames;
@@ -171,12 +196,15 @@ int main(int argc, char **argv)
         QString error;
         const QList<TruthFrame> read = readTruth(dir, &error);
         if (read.isEmpty()) {
-            std::fprintf(stderr, "%s: %s\n", qPrintable(dir), qPrintable(error.isEmpty() ? QStringLiteral("no frames") : error));
+            std::fprintf(stderr, "%s: %s\n", qPrintable(dir),
+                         qPrintable(error.isEmpty() ? QStringLiteral("no frames") : error));
             return 1;
         }
         for (const TruthFrame &f : read) // the same photo in two folders counts once
-            if (f.condition != QLatin1String("real") || std::none_of(frames.cbegin(), frames.cend(),
-                             [&](const TruthFrame &g) { return QFileInfo(g.path).fileName() == QFileInfo(f.path).fileName(); }))
+            if (f.condition != QLatin1String("real") ||
+                std::none_of(frames.cbegin(), frames.cend(), [&](const TruthFrame &g) {
+                    return QFileInfo(g.path).fileName() == QFileInfo(f.path).fileName();
+                }))
                 frames.append(f);
     }
     if (frames.isEmpty()) {
@@ -194,13 +222,17 @@ int main(int argc, char **argv)
     for (const QString &passes : parser.value(QStringLiteral("passes")).split(u',')) {
         QMap<QString, Tally> tallies;
         // One detector per marker set: the demo's RCLL set, or a real photo's whole dictionary.
-        auto setOf = [](const TruthFrame &f) { return f.dictionary == QLatin1String("rcll") ? f.dictionary : f.dictionary + QStringLiteral("/all"); };
+        auto setOf = [](const TruthFrame &f) {
+            return f.dictionary == QLatin1String("rcll") ? f.dictionary
+                                                         : f.dictionary + QStringLiteral("/all");
+        };
         QMap<QString, std::shared_ptr<FrameDetector>> detectors;
         for (const TruthFrame &f : frames) {
             if (detectors.contains(setOf(f)))
                 continue;
             DetectorConfig config;
-            config.markers = f.dictionary == QLatin1String("rcll") ? *MarkerSet::preset(QStringLiteral("rcll"))
+            config.markers = f.dictionary == QLatin1String("rcll")
+                                 ? *MarkerSet::preset(QStringLiteral("rcll"))
                                  : MarkerSet::fromIds(f.dictionary, allMarkerIds(f.dictionary));
             config.passes = passes;
             QString error;
@@ -211,7 +243,8 @@ int main(int argc, char **argv)
             }
         }
         QList<FrameDetection> detections;
-        if (qEnvironmentVariableIsSet("ML_DEBUG_CAND")) { // one by one: candidates printed with the frame's index
+        if (qEnvironmentVariableIsSet(
+                "ML_DEBUG_CAND")) { // one by one: candidates printed with the frame's index
             for (qsizetype i = 0; i < frames.size(); ++i) {
                 std::printf("FRAME %lld %s\n", qint64(i), qPrintable(frames[i].path));
                 detections.append(detectors.value(setOf(frames[i]))->detectFile(i, frames[i].path));
@@ -232,24 +265,29 @@ int main(int argc, char **argv)
                 return m.id == l.markerId && (!m.hasBox || iou(l.box, m.box) >= 0.5);
             };
             for (const Label &l : d.labels) {
-                const auto match = std::find_if(f.markers.cbegin(), f.markers.cend(), [&](const TruthMarker &m) { return matches(l, m); });
+                const auto match =
+                    std::find_if(f.markers.cbegin(), f.markers.cend(),
+                                 [&](const TruthMarker &m) { return matches(l, m); });
                 const bool right = match != f.markers.cend();
-                const bool foreign = std::any_of(f.markers.cbegin(), f.markers.cend(), [&](const TruthMarker &m) {
-                    return !m.counted && !m.wantsLook && m.hasBox && iou(l.box, m.box) >= 0.5;
-                });
+                const bool foreign =
+                    std::any_of(f.markers.cbegin(), f.markers.cend(), [&](const TruthMarker &m) {
+                        return !m.counted && !m.wantsLook && m.hasBox && iou(l.box, m.box) >= 0.5;
+                    });
                 if (l.status == LabelStatus::Auto) {
                     if (!right)
                         ++t.wrong;
                     else if (match->counted)
-                        ++t.found; // a right read of a cut or occluded marker is neither found nor wrong
+                        ++t.found; // a right read of a cut or occluded marker is neither found nor
+                                   // wrong
                     t.foreignLabelled += !right && foreign;
                     if (right)
                         ++t.byPass[l.pass];
                 } else {
                     (right ? t.suggestedRight : t.suggestedWrong)++;
                 }
-                line += QStringLiteral(" %1%2:%3").arg(l.status == LabelStatus::Auto ? QString() : QStringLiteral("?"),
-                                                        right ? QStringLiteral("ok") : QStringLiteral("WRONG"), l.pass);
+                line += QStringLiteral(" %1%2:%3")
+                            .arg(l.status == LabelStatus::Auto ? QString() : QStringLiteral("?"),
+                                 right ? QStringLiteral("ok") : QStringLiteral("WRONG"), l.pass);
             }
             // A frame with a missed marker: a marker of the set with no right automatic label, or
             // a cut or occluded one with no label at all.
@@ -257,13 +295,18 @@ int main(int argc, char **argv)
             for (const TruthMarker &m : f.markers) {
                 if (!m.counted && !m.wantsLook)
                     continue;
-                const bool labelled = std::any_of(d.labels.cbegin(), d.labels.cend(), [&](const Label &l) {
-                    return (m.wantsLook || l.status == LabelStatus::Auto) && (m.wantsLook ? iou(l.box, m.box) >= 0.3 : matches(l, m));
-                });
+                const bool labelled =
+                    std::any_of(d.labels.cbegin(), d.labels.cend(), [&](const Label &l) {
+                        return (m.wantsLook || l.status == LabelStatus::Auto) &&
+                               (m.wantsLook ? iou(l.box, m.box) >= 0.3 : matches(l, m));
+                    });
                 missed |= !labelled;
                 if (!labelled)
-                    line += QStringLiteral(" miss:%1%2:%3px").arg(m.id).arg(m.kind.isEmpty() ? QString() : QStringLiteral("(%1)").arg(m.kind))
-                                .arg(std::min(m.box.width(), m.box.height()), 0, 'f', 0);
+                    line +=
+                        QStringLiteral(" miss:%1%2:%3px")
+                            .arg(m.id)
+                            .arg(m.kind.isEmpty() ? QString() : QStringLiteral("(%1)").arg(m.kind))
+                            .arg(std::min(m.box.width(), m.box.height()), 0, 'f', 0);
             }
             const bool flagged = d.flags.contains(QLatin1String(flag::NeedsReview));
             ++t.frames;
@@ -272,16 +315,20 @@ int main(int argc, char **argv)
             t.flaggedMissed += missed && flagged;
             t.blurredFlag += d.flags.contains(QLatin1String(flag::Blurred));
             if (parser.isSet(QStringLiteral("verbose")))
-                std::printf("%-14s %-34s %d markers:%s%s [%s]\n", qPrintable(f.condition), qPrintable(QFileInfo(f.path).fileName()),
-                            int(f.markers.size()), qPrintable(line), missed ? " MISSED" : "", qPrintable(d.flags.join(u',')));
+                std::printf("%-14s %-34s %d markers:%s%s [%s]\n", qPrintable(f.condition),
+                            qPrintable(QFileInfo(f.path).fileName()), int(f.markers.size()),
+                            qPrintable(line), missed ? " MISSED" : "",
+                            qPrintable(d.flags.join(u',')));
         }
         std::printf("passes %s\n", qPrintable(passes));
-        std::printf("  %-14s %7s %6s %7s %6s %7s %6s %7s  %6s %7s %7s %7s  by pass\n", "condition", "markers", "found",
-                    "recall", "wrong", "foreign", "sugg.", "s.wrong", "frames", "missed", "flagged", "f.miss");
+        std::printf("  %-14s %7s %6s %7s %6s %7s %6s %7s  %6s %7s %7s %7s  by pass\n", "condition",
+                    "markers", "found", "recall", "wrong", "foreign", "sugg.", "s.wrong", "frames",
+                    "missed", "flagged", "f.miss");
         auto print = [](const char *name, const Tally &t, const QString &byPass) {
-            std::printf("  %-14s %7d %6d %7.3f %6d %7d %6d %7d  %6d %7d %7d %7d  %s\n", name, t.markers, t.found,
-                        t.markers ? double(t.found) / t.markers : 0.0, t.wrong, t.foreignLabelled, t.suggestedRight,
-                        t.suggestedWrong, t.frames, t.missedFrames, t.flagged, t.flaggedMissed, qPrintable(byPass));
+            std::printf("  %-14s %7d %6d %7.3f %6d %7d %6d %7d  %6d %7d %7d %7d  %s\n", name,
+                        t.markers, t.found, t.markers ? double(t.found) / t.markers : 0.0, t.wrong,
+                        t.foreignLabelled, t.suggestedRight, t.suggestedWrong, t.frames,
+                        t.missedFrames, t.flagged, t.flaggedMissed, qPrintable(byPass));
         };
         Tally blurred, all;
         for (auto it = tallies.cbegin(); it != tallies.cend(); ++it) {
@@ -299,11 +346,15 @@ int main(int argc, char **argv)
         print("all", all, {});
         // Flag recall: flagged frames with a missed marker / frames with a missed marker;
         // precision: flagged frames with a missed marker / flagged frames.
-        std::printf("  flags: recall %.3f (%d of %d frames with a missed marker), precision %.3f (%d flagged), "
+        std::printf("  flags: recall %.3f (%d of %d frames with a missed marker), precision %.3f "
+                    "(%d flagged), "
                     "flagged without a miss %d = %.1f%% of all frames; blurred flag on %d frames\n",
-                    all.missedFrames ? double(all.flaggedMissed) / all.missedFrames : 1.0, all.flaggedMissed, all.missedFrames,
-                    all.flagged ? double(all.flaggedMissed) / all.flagged : 1.0, all.flagged, all.flagged - all.flaggedMissed,
-                    all.frames ? 100.0 * (all.flagged - all.flaggedMissed) / all.frames : 0.0, all.blurredFlag);
+                    all.missedFrames ? double(all.flaggedMissed) / all.missedFrames : 1.0,
+                    all.flaggedMissed, all.missedFrames,
+                    all.flagged ? double(all.flaggedMissed) / all.flagged : 1.0, all.flagged,
+                    all.flagged - all.flaggedMissed,
+                    all.frames ? 100.0 * (all.flagged - all.flaggedMissed) / all.frames : 0.0,
+                    all.blurredFlag);
     }
     return 0;
 }

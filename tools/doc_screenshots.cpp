@@ -61,7 +61,9 @@ int main(int argc, char *argv[])
     QApplication::setOrganizationName(QStringLiteral("MarkerLabelScreenshots"));
     ThemeManager::apply(Theme::Light);
 
-    QSettings().setValue(QStringLiteral("recentProjects"), QStringList{QFileInfo(QString::fromLocal8Bit(argv[1])).absoluteFilePath()});
+    QSettings().setValue(
+        QStringLiteral("recentProjects"),
+        QStringList{QFileInfo(QString::fromLocal8Bit(argv[1])).absoluteFilePath()});
     MainWindow window;
     window.resize(1500, 900);
     window.show();
@@ -83,7 +85,8 @@ int main(int argc, char *argv[])
     save(&window, "needs-review.png");
     press(list, Qt::Key_I);
     if (auto *picker = window.findChild<IdPicker *>()) {
-        QTest::keyClicks(picker->focusWidget() ? picker->focusWidget() : picker, QStringLiteral("CS"));
+        QTest::keyClicks(picker->focusWidget() ? picker->focusWidget() : picker,
+                         QStringLiteral("CS"));
         save(picker, "id-picker.png");
         press(picker->focusWidget() ? picker->focusWidget() : picker, Qt::Key_Escape);
     }

@@ -14,8 +14,14 @@ namespace markerlabel::cli {
 std::atomic<bool> interrupted{false};
 QString *helpCapture = nullptr;
 
-void printErr(const QString &text) { std::fprintf(stderr, "%s\n", qPrintable(text)); }
-void printOut(const QString &text) { std::fprintf(stdout, "%s\n", qPrintable(text)); }
+void printErr(const QString &text)
+{
+    std::fprintf(stderr, "%s\n", qPrintable(text));
+}
+void printOut(const QString &text)
+{
+    std::fprintf(stdout, "%s\n", qPrintable(text));
+}
 
 int usageError(const QString &command, const QString &message)
 {
@@ -25,7 +31,8 @@ int usageError(const QString &command, const QString &message)
 }
 
 // Parses `args` (starting with the subcommand). Returns -1 to go on, or an exit code.
-int parse(QCommandLineParser &parser, const QString &command, const QString &description, const QStringList &args)
+int parse(QCommandLineParser &parser, const QString &command, const QString &description,
+          const QStringList &args)
 {
     parser.setApplicationDescription(description);
     const QCommandLineOption help(QStringList{QStringLiteral("h"), QStringLiteral("help")},
@@ -86,7 +93,8 @@ bool openForReading(ProjectStore &store, const QString &file, QString *error)
     }
     QString problem;
     if (!store.quickCheck(&problem)) {
-        *error = QStringLiteral("project %1 is damaged (SQLite reports: %2); it was not changed. Restore a backup, or "
+        *error = QStringLiteral("project %1 is damaged (SQLite reports: %2); it was not changed. "
+                                "Restore a backup, or "
                                 "recover what is readable with: sqlite3 %1 .recover")
                      .arg(store.filePath(), problem);
         store.close();
@@ -100,9 +108,13 @@ void printSummary(const ProjectStore &store)
     const ProjectCounts c = store.counts();
     printOut(QStringLiteral("project:       %1").arg(store.filePath()));
     printOut(QStringLiteral("frames:        %1 (%2 annotated, %3 failed, %4 pending)")
-                 .arg(c.frames).arg(c.done).arg(c.failed).arg(c.pending));
+                 .arg(c.frames)
+                 .arg(c.done)
+                 .arg(c.failed)
+                 .arg(c.pending));
     printOut(QStringLiteral("labels:        %1").arg(c.labels));
-    printOut(QStringLiteral("ignored:       %1 markers outside the whitelist").arg(c.ignoredMarkers));
+    printOut(
+        QStringLiteral("ignored:       %1 markers outside the whitelist").arg(c.ignoredMarkers));
     printOut(QStringLiteral("needs review:  %1 frames").arg(c.needsReview));
     printOut(QStringLiteral("sequences:     %1").arg(c.sequences));
 }
@@ -111,10 +123,12 @@ void runJob(Job &job, const QString &label)
 {
     auto progress = std::make_unique<ProgressPrinter>(label);
     QEventLoop loop;
-    QObject::connect(&job, &Job::progress, &loop, [&](int done, int total) { progress->update(done, total); });
+    QObject::connect(&job, &Job::progress, &loop,
+                     [&](int done, int total) { progress->update(done, total); });
     QObject::connect(&job, &Job::titleChanged, &loop, [&](const QString &title) {
         progress->finish();
-        progress = std::make_unique<ProgressPrinter>(QStringLiteral("%1: %2").arg(label, title.toLower()));
+        progress =
+            std::make_unique<ProgressPrinter>(QStringLiteral("%1: %2").arg(label, title.toLower()));
     });
     QObject::connect(&job, &Job::finished, &loop, &QEventLoop::quit);
     QTimer interruptPoll;

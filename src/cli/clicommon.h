@@ -25,7 +25,8 @@ void printErr(const QString &text);
 void printOut(const QString &text);
 int usageError(const QString &command, const QString &message);
 // Parses `args` (starting with the subcommand). Returns -1 to go on, or an exit code.
-int parse(QCommandLineParser &parser, const QString &command, const QString &description, const QStringList &args);
+int parse(QCommandLineParser &parser, const QString &command, const QString &description,
+          const QStringList &args);
 // What a command must never write over: the project, its inputs, its frames.
 ProtectedFiles protectedFilesOf(const ProjectStore &store, const QStringList &inputs = {});
 // A project this command created and then put nothing into is removed again.

@@ -8,8 +8,7 @@ namespace markerlabel {
 ProgressPrinter::ProgressPrinter(QString label)
     : m_label(std::move(label))
     , m_tty(isatty(STDERR_FILENO) == 1)
-{
-}
+{}
 
 void ProgressPrinter::update(int done, int total)
 {
@@ -20,7 +19,8 @@ void ProgressPrinter::update(int done, int total)
             return;
         constexpr int width = 30;
         const int filled = int(qint64(width) * done / total);
-        std::fprintf(stderr, "\r%s [%s%s] %d/%d", qPrintable(m_label), QByteArray(filled, '#').constData(),
+        std::fprintf(stderr, "\r%s [%s%s] %d/%d", qPrintable(m_label),
+                     QByteArray(filled, '#').constData(),
                      QByteArray(width - filled, ' ').constData(), done, total);
         std::fflush(stderr);
         m_drawn = true;

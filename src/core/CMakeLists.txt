@@ -15,6 +15,7 @@ qt_add_library(markerlabel_core STATIC
     domain/markerset.h domain/markerset.cpp
     detection/detectorconfig.h detection/detectorconfig.cpp
     detection/framedetector.h detection/framedetector.cpp
+    detection/detectionrun.h detection/detectionrun.cpp
     detection/markersnap.h detection/markersnap.cpp
     detection/deblur.h detection/deblur.cpp
     detection/blurmeasure.h detection/blurmeasure.cpp
@@ -43,7 +44,8 @@ qt_add_library(markerlabel_core STATIC
     files/filelock.h files/filelock.cpp
     files/outputguard.h files/outputguard.cpp
     export/exportmanifest.h export/exportmanifest.cpp
-    export/datasetexporter.h export/datasetexporter.cpp
+    export/datasetexporter.h export/datasetexporter.cpp export/datasetwriter.cpp
+    export/exportfolder.h export/exportfolder.cpp
     export/yoloimporter.h export/yoloimporter.cpp
     evaluation/matching.h evaluation/matching.cpp
     evaluation/predictionreader.h evaluation/predictionreader.cpp

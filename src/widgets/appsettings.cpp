@@ -8,7 +8,10 @@ namespace {
 const char *const themeKeywords[] = {"system", "light", "dark"};
 }
 
-QString themeKeyword(Theme theme) { return QString::fromLatin1(themeKeywords[int(theme)]); }
+QString themeKeyword(Theme theme)
+{
+    return QString::fromLatin1(themeKeywords[int(theme)]);
+}
 
 Theme theme()
 {
@@ -19,7 +22,10 @@ Theme theme()
     return Theme::System;
 }
 
-void setTheme(Theme theme) { QSettings().setValue(QStringLiteral("appearance/theme"), themeKeyword(theme)); }
+void setTheme(Theme theme)
+{
+    QSettings().setValue(QStringLiteral("appearance/theme"), themeKeyword(theme));
+}
 
 DetectorConfig detectorDefaults()
 {
@@ -30,9 +36,11 @@ DetectorConfig detectorDefaults()
     if (passes == QLatin1String("robust") || passes == QLatin1String("default"))
         config.passes = passes;
     bool ok = false;
-    if (const int side = settings.value(QStringLiteral("minMarkerSide")).toInt(&ok); ok && side >= 1)
+    if (const int side = settings.value(QStringLiteral("minMarkerSide")).toInt(&ok);
+        ok && side >= 1)
         config.minMarkerSide = side;
-    if (const double sharpness = settings.value(QStringLiteral("lowSharpness")).toDouble(&ok); ok && sharpness >= 0)
+    if (const double sharpness = settings.value(QStringLiteral("lowSharpness")).toDouble(&ok);
+        ok && sharpness >= 0)
         config.lowSharpness = sharpness;
     return config;
 }

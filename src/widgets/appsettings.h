@@ -16,7 +16,8 @@ Theme theme();
 void setTheme(Theme theme);
 QString themeKeyword(Theme theme);
 
-// Detector settings for projects that have none yet; a project keeps the ones it was annotated with.
+// Detector settings for projects that have none yet; a project keeps the ones it was annotated
+// with.
 DetectorConfig detectorDefaults();
 void setDetectorDefaults(const DetectorConfig &config);
 } // namespace AppSettings

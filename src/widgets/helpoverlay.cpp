@@ -27,7 +27,8 @@ QString HelpOverlay::text() const
         lines << QStringLiteral("%1\t%2").arg(keys.join(QStringLiteral(", ")), spec.text());
     }
     lines << tr("0–9\tType a new ID for the selected label (Enter applies, Esc cancels)");
-    lines << tr("Mouse\tClick selects, drag moves, corner handles reshape, wheel zooms, drag the image to pan");
+    lines << tr("Mouse\tClick selects, drag moves, corner handles reshape, wheel zooms, drag the "
+                "image to pan");
     return lines.join(u'\n');
 }
 
@@ -67,11 +68,18 @@ void HelpOverlay::paintEvent(QPaintEvent *)
         y += metrics.height() + 4;
     }
     p.setPen(QColor(180, 180, 180));
-    p.drawText(left, y + metrics.height(), tr("Keys can be changed in Settings. Press any key to close."));
+    p.drawText(left, y + metrics.height(),
+               tr("Keys can be changed in Settings. Press any key to close."));
 }
 
-void HelpOverlay::keyPressEvent(QKeyEvent *) { hide(); }
-void HelpOverlay::mousePressEvent(QMouseEvent *) { hide(); }
+void HelpOverlay::keyPressEvent(QKeyEvent *)
+{
+    hide();
+}
+void HelpOverlay::mousePressEvent(QMouseEvent *)
+{
+    hide();
+}
 
 bool HelpOverlay::eventFilter(QObject *watched, QEvent *event)
 {

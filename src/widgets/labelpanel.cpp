@@ -12,7 +12,15 @@
 namespace markerlabel {
 
 namespace {
-enum Column { IdColumn, NameColumn, StatusColumn, SourceColumn, PassColumn, SizeColumn, ColumnCount };
+enum Column {
+    IdColumn,
+    NameColumn,
+    StatusColumn,
+    SourceColumn,
+    PassColumn,
+    SizeColumn,
+    ColumnCount
+};
 
 // A small sample of the label's line, as the canvas draws it.
 QIcon lineIcon(const Label &label)
@@ -35,14 +43,16 @@ LabelPanel::LabelPanel(QWidget *parent)
 {
     setObjectName(QStringLiteral("labelPanel"));
     m_table->setObjectName(QStringLiteral("labelTable"));
-    m_table->setHorizontalHeaderLabels({tr("ID"), tr("Name"), tr("Status"), tr("Source"), tr("Pass"), tr("Side")});
+    m_table->setHorizontalHeaderLabels(
+        {tr("ID"), tr("Name"), tr("Status"), tr("Source"), tr("Pass"), tr("Side")});
     m_table->verticalHeader()->hide();
     m_table->setSelectionBehavior(QAbstractItemView::SelectRows);
     m_table->setSelectionMode(QAbstractItemView::SingleSelection);
     m_table->setEditTriggers(QAbstractItemView::NoEditTriggers);
     m_table->setTabKeyNavigation(false);
     m_table->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
-    m_table->horizontalHeader()->setSectionResizeMode(PassColumn, QHeaderView::Stretch); // the long one gives way
+    m_table->horizontalHeader()->setSectionResizeMode(
+        PassColumn, QHeaderView::Stretch); // the long one gives way
     m_table->setMinimumWidth(360);
     m_table->setWordWrap(false);
     auto *layout = new QVBoxLayout(this);
@@ -52,7 +62,8 @@ LabelPanel::LabelPanel(QWidget *parent)
         if (!m_updating)
             emit labelSelected(m_ids.value(row, 0));
     });
-    connect(m_table, &QTableWidget::cellDoubleClicked, this, [this](int row) { emit labelActivated(m_ids.value(row, 0)); });
+    connect(m_table, &QTableWidget::cellDoubleClicked, this,
+            [this](int row) { emit labelActivated(m_ids.value(row, 0)); });
 }
 
 void LabelPanel::setLabels(const QList<Label> &labels, const MarkerSet &markers, int ignoredMarkers)
@@ -71,7 +82,10 @@ void LabelPanel::setLabels(const QList<Label> &labels, const MarkerSet &markers,
         if (l.source == LabelSource::Aruco)
             origin = tr("ArUco");
         const QRectF box = boundingBox(l.corners);
-        const QStringList cells{QString::number(l.markerId), cls ? cls->name : tr("(not in the set)"), look.name, origin,
+        const QStringList cells{QString::number(l.markerId),
+                                cls ? cls->name : tr("(not in the set)"),
+                                look.name,
+                                origin,
                                 QString(l.pass).replace(u'+', QStringLiteral(", ")),
                                 QString::number(std::min(box.width(), box.height()), 'f', 0)};
         for (int c = 0; c < ColumnCount; ++c) {
@@ -83,7 +97,8 @@ void LabelPanel::setLabels(const QList<Label> &labels, const MarkerSet &markers,
         }
     }
     if (ignoredMarkers > 0)
-        m_table->setToolTip(tr("%n marker(s) outside the marker set, drawn grey on the frame", nullptr, ignoredMarkers));
+        m_table->setToolTip(tr("%n marker(s) outside the marker set, drawn grey on the frame",
+                               nullptr, ignoredMarkers));
     else
         m_table->setToolTip(QString());
     m_updating = false;
@@ -103,8 +118,14 @@ void LabelPanel::selectLabel(qint64 labelId)
     m_updating = false;
 }
 
-qint64 LabelPanel::selectedLabelId() const { return m_ids.value(m_table->currentRow(), 0); }
+qint64 LabelPanel::selectedLabelId() const
+{
+    return m_ids.value(m_table->currentRow(), 0);
+}
 
-int LabelPanel::rowOf(qint64 labelId) const { return labelId ? int(m_ids.indexOf(labelId)) : -1; }
+int LabelPanel::rowOf(qint64 labelId) const
+{
+    return labelId ? int(m_ids.indexOf(labelId)) : -1;
+}
 
 } // namespace markerlabel

@@ -1,5 +1,6 @@
 #include "mainwindow.h"
 
+#include "appsettings.h"
 #include "canvas/framecanvas.h"
 #include "canvas/legendwidget.h"
 #include "detection/framedetector.h"
@@ -9,15 +10,14 @@
 #include "dialogs/idpicker.h"
 #include "dialogs/settingsdialog.h"
 #include "helpoverlay.h"
-#include "labelpanel.h"
-#include "startpage.h"
 #include "jobs/annotatepipeline.h"
+#include "labelpanel.h"
 #include "media/duplicatefinder.h"
 #include "media/imageio.h"
 #include "review/flagwords.h"
 #include "review/reviewsession.h"
-#include "appsettings.h"
 #include "shortcuts.h"
+#include "startpage.h"
 #include "ui_mainwindow.h"
 
 #include <QCloseEvent>
@@ -98,7 +98,8 @@ MainWindow::MainWindow(QWidget *parent)
     m_ui->frameList->setModel(&m_frames);
     m_ui->frameList->setTextElideMode(Qt::ElideMiddle); // long video frame names keep their ends
     connect(m_canvas, &FrameCanvas::zoomChanged, this, [this](double zoom) {
-        m_zoomLabel->setText(m_currentFrameId ? tr("Zoom %1 %").arg(qRound(zoom * 100)) : QString());
+        m_zoomLabel->setText(m_currentFrameId ? tr("Zoom %1 %").arg(qRound(zoom * 100))
+                                              : QString());
     });
 
     // The frame's labels and the legend, beside the canvas; View toggles them, the layout is kept.
@@ -115,7 +116,8 @@ MainWindow::MainWindow(QWidget *parent)
     m_ui->menuView->addAction(labelsDock->toggleViewAction());
     m_ui->menuView->addAction(legendDock->toggleViewAction());
     m_ui->menuView->addSeparator();
-    connect(m_labelPanel, &LabelPanel::labelSelected, this, [this](qint64 id) { m_canvas->selectLabel(id); });
+    connect(m_labelPanel, &LabelPanel::labelSelected, this,
+            [this](qint64 id) { m_canvas->selectLabel(id); });
     connect(m_canvas, &FrameCanvas::selectionChanged, m_labelPanel, &LabelPanel::selectLabel);
     connect(m_labelPanel, &LabelPanel::labelActivated, this, [this](qint64 id) {
         m_canvas->selectLabel(id);
@@ -135,7 +137,8 @@ MainWindow::MainWindow(QWidget *parent)
     m_reviewProgress->setObjectName(QStringLiteral("reviewProgress"));
     m_zoomLabel = new QLabel(this);
     m_zoomLabel->setObjectName(QStringLiteral("zoomLabel"));
-    m_zoomLabel->setToolTip(tr("Zoom: F fits the frame, Ctrl+1 shows it 1:1, the wheel zooms at the cursor"));
+    m_zoomLabel->setToolTip(
+        tr("Zoom: F fits the frame, Ctrl+1 shows it 1:1, the wheel zooms at the cursor"));
     statusBar()->addPermanentWidget(m_hiddenLabel);
     statusBar()->addPermanentWidget(m_reviewProgress);
     statusBar()->addPermanentWidget(m_zoomLabel);
@@ -145,7 +148,8 @@ MainWindow::MainWindow(QWidget *parent)
     connect(m_cancel, &QPushButton::clicked, this, &MainWindow::cancelBackgroundWork);
 
     for (const FilterEntry &e : filterEntries)
-        m_ui->filterCombo->addItem(QCoreApplication::translate("MainWindow", e.text), int(e.filter));
+        m_ui->filterCombo->addItem(QCoreApplication::translate("MainWindow", e.text),
+                                   int(e.filter));
     m_ui->sortCombo->addItem(tr("Import order"), int(FrameSort::ImportOrder));
     m_ui->sortCombo->addItem(tr("Name"), int(FrameSort::Name));
     m_ui->sortCombo->addItem(tr("Sequence"), int(FrameSort::Sequence));
@@ -163,16 +167,19 @@ MainWindow::MainWindow(QWidget *parent)
         m_frames.setFrameSort(FrameSort(m_ui->sortCombo->itemData(index).toInt()));
         goToFrame(keep);
     });
-    connect(m_ui->frameList->selectionModel(), &QItemSelectionModel::currentChanged, this,
-            [this](const QModelIndex &current) { showRow(current.isValid() ? current.row() : -1); });
+    connect(
+        m_ui->frameList->selectionModel(), &QItemSelectionModel::currentChanged, this,
+        [this](const QModelIndex &current) { showRow(current.isValid() ? current.row() : -1); });
 
     connect(m_canvas, &FrameCanvas::labelMoved, this, [this](qint64 id, const Corners &corners) {
         if (m_session)
             m_session->moveLabel(id, corners);
     });
     connect(m_canvas, &FrameCanvas::boxDrawn, this, &MainWindow::onBoxDrawn);
-    connect(m_canvas, &FrameCanvas::quadDrawn, this, [this](const Corners &corners) { addDrawnLabel(corners, boundingBox(corners)); });
-    connect(m_canvas, &FrameCanvas::drawingCancelled, this, [this] { showMessage(tr("Drawing cancelled.")); });
+    connect(m_canvas, &FrameCanvas::quadDrawn, this,
+            [this](const Corners &corners) { addDrawnLabel(corners, boundingBox(corners)); });
+    connect(m_canvas, &FrameCanvas::drawingCancelled, this,
+            [this] { showMessage(tr("Drawing cancelled.")); });
     connect(m_canvas, &FrameCanvas::labelActivated, this, &MainWindow::pickIdForSelected);
     connect(m_canvas, &FrameCanvas::selectionChanged, this, [this] { m_typedId.clear(); });
 
@@ -248,9 +255,11 @@ void MainWindow::restoreLayout()
 {
     QSettings settings;
     settings.beginGroup(QStringLiteral("window"));
-    if (const QByteArray geometry = settings.value(QStringLiteral("geometry")).toByteArray(); !geometry.isEmpty())
+    if (const QByteArray geometry = settings.value(QStringLiteral("geometry")).toByteArray();
+        !geometry.isEmpty())
         restoreGeometry(geometry);
-    if (const QByteArray state = settings.value(QStringLiteral("state")).toByteArray(); !state.isEmpty())
+    if (const QByteArray state = settings.value(QStringLiteral("state")).toByteArray();
+        !state.isEmpty())
         restoreState(state);
 }
 
@@ -260,7 +269,9 @@ void MainWindow::showEvent(QShowEvent *event)
     // The splitter's sizes only hold once the docks beside it have their restored widths.
     if (std::exchange(m_splitterRestored, true))
         return;
-    if (const QByteArray splitter = QSettings().value(QStringLiteral("window/splitter")).toByteArray(); !splitter.isEmpty())
+    if (const QByteArray splitter =
+            QSettings().value(QStringLiteral("window/splitter")).toByteArray();
+        !splitter.isEmpty())
         m_ui->splitter->restoreState(splitter);
 }
 
@@ -280,7 +291,10 @@ MainWindow::~MainWindow()
     m_verifyWatcher.waitForFinished();
 }
 
-QAction *MainWindow::reviewAction(const QString &name) const { return m_actions.value(name); }
+QAction *MainWindow::reviewAction(const QString &name) const
+{
+    return m_actions.value(name);
+}
 
 void MainWindow::buildActions()
 {
@@ -292,46 +306,57 @@ void MainWindow::buildActions()
         {"next_label", [this] { m_canvas->selectNextLabel(1); }},
         {"previous_label", [this] { m_canvas->selectNextLabel(-1); }},
         {"pick_id", [this] { pickIdForSelected(); }},
-        {"delete_label", [this] {
+        {"delete_label",
+         [this] {
              const std::optional<Label> label = m_store.label(m_canvas->selectedLabelId());
              if (!m_session || !label)
                  return showMessage(tr("Select a label first (Tab, or click it)."));
              if (m_session->deleteLabel(label->id))
                  showMessage(tr("Deleted label %1 (Ctrl+Z brings it back).").arg(label->markerId));
          }},
-        {"reject_label", [this] {
+        {"reject_label",
+         [this] {
              const std::optional<Label> label = m_store.label(m_canvas->selectedLabelId());
              if (!m_session || !label)
                  return showMessage(tr("Select a label first (Tab, or click it)."));
              if (m_session->rejectLabel(label->id))
                  showMessage(tr("Rejected label %1.").arg(label->markerId));
          }},
-        {"draw_box", [this] {
+        {"draw_box",
+         [this] {
              if (m_currentFrameId) {
                  m_canvas->setDrawMode(true);
                  showMessage(tr("Drag a box around the marker; then pick its ID."));
              }
          }},
-        {"draw_corners", [this] {
+        {"draw_corners",
+         [this] {
              if (m_currentFrameId) {
                  m_canvas->setCornerMode(true);
-                 showMessage(tr("Click the marker's four corners: the printed top-left first, then clockwise. Esc cancels."));
+                 showMessage(tr("Click the marker's four corners: the printed top-left first, then "
+                                "clockwise. Esc cancels."));
              }
          }},
-        {"accept_suggestions", [this] {
+        {"accept_suggestions",
+         [this] {
              if (m_session && m_currentFrameId && !m_session->acceptSuggestions(m_currentFrameId))
                  showMessage(tr("No suggestions in this frame."));
          }},
         // Like Space, a verdict on the frame moves on to the next one.
-        {"mark_negative", [this] {
-             if (m_session && m_currentFrameId && m_session->setFrameState(m_currentFrameId, ReviewState::Negative))
+        {"mark_negative",
+         [this] {
+             if (m_session && m_currentFrameId &&
+                 m_session->setFrameState(m_currentFrameId, ReviewState::Negative))
                  step(1);
          }},
-        {"mark_excluded", [this] {
-             if (m_session && m_currentFrameId && m_session->setFrameState(m_currentFrameId, ReviewState::Excluded))
+        {"mark_excluded",
+         [this] {
+             if (m_session && m_currentFrameId &&
+                 m_session->setFrameState(m_currentFrameId, ReviewState::Excluded))
                  step(1);
          }},
-        {"undo", [this] {
+        {"undo",
+         [this] {
              if (!m_session)
                  return;
              const QString what = m_session->undoStack()->undoText();
@@ -340,7 +365,8 @@ void MainWindow::buildActions()
              withUndoNavigation([this] { m_session->undoStack()->undo(); });
              showMessage(tr("Undone: %1").arg(what));
          }},
-        {"redo", [this] {
+        {"redo",
+         [this] {
              if (!m_session)
                  return;
              const QString what = m_session->undoStack()->redoText();
@@ -352,7 +378,8 @@ void MainWindow::buildActions()
         {"toggle_labels", [this] { setLabelsShown(!m_canvas->labelsVisible()); }},
         {"fit", [this] { m_canvas->fitToWindow(); }},
         {"actual_size", [this] { m_canvas->zoomActualSize(); }},
-        {"hard_examples", [this] {
+        {"hard_examples",
+         [this] {
              m_ui->sortCombo->setCurrentIndex(m_ui->sortCombo->findData(int(FrameSort::Sharpness)));
              m_frames.setFrameSort(FrameSort::Sharpness);
              setFilter(FrameFilter::HardExamples);
@@ -385,11 +412,11 @@ void MainWindow::buildToolBar()
     m_toolBar->addSeparator();
     // Short names on the buttons; the tooltip has the whole text and the keys.
     const std::pair<const char *, const char *> review[] = {
-        {"previous", QT_TR_NOOP("Previous")},   {"accept_next", QT_TR_NOOP("Accept")},
-        {"next", QT_TR_NOOP("Next")},           {"next_flagged", QT_TR_NOOP("Next flagged")},
-        {"draw_box", QT_TR_NOOP("Draw")},       {"mark_negative", QT_TR_NOOP("Negative")},
-        {"undo", QT_TR_NOOP("Undo")},           {"toggle_labels", QT_TR_NOOP("Labels")},
-        {"fit", QT_TR_NOOP("Fit")},             {"help", QT_TR_NOOP("Keys")},
+        {"previous", QT_TR_NOOP("Previous")}, {"accept_next", QT_TR_NOOP("Accept")},
+        {"next", QT_TR_NOOP("Next")},         {"next_flagged", QT_TR_NOOP("Next flagged")},
+        {"draw_box", QT_TR_NOOP("Draw")},     {"mark_negative", QT_TR_NOOP("Negative")},
+        {"undo", QT_TR_NOOP("Undo")},         {"toggle_labels", QT_TR_NOOP("Labels")},
+        {"fit", QT_TR_NOOP("Fit")},           {"help", QT_TR_NOOP("Keys")},
     };
     for (const auto &[name, text] : review) {
         QAction *action = m_actions.value(QString::fromLatin1(name));
@@ -429,7 +456,9 @@ void MainWindow::applyShortcuts()
         QStringList keys;
         for (const QKeySequence &k : action->shortcuts())
             keys << k.toString(QKeySequence::NativeText);
-        action->setToolTip(keys.isEmpty() ? spec.text() : tr("%1 (%2)").arg(spec.text(), keys.join(QStringLiteral(", "))));
+        action->setToolTip(keys.isEmpty()
+                               ? spec.text()
+                               : tr("%1 (%2)").arg(spec.text(), keys.join(QStringLiteral(", "))));
     }
 }
 
@@ -437,7 +466,9 @@ void MainWindow::setLabelsShown(bool shown)
 {
     m_canvas->setLabelsVisible(shown);
     m_hiddenLabel->setVisible(!shown);
-    showMessage(shown ? tr("Labels shown.") : tr("Labels hidden: H shows them again; Space accepts only what you can see."));
+    showMessage(
+        shown ? tr("Labels shown.")
+              : tr("Labels hidden: H shows them again; Space accepts only what you can see."));
 }
 
 void MainWindow::withUndoNavigation(const std::function<void()> &work)
@@ -469,14 +500,18 @@ bool MainWindow::openProject(const QString &file, QString *error)
     m_verifyWatcher.setFuture(QtConcurrent::run(&ProjectStore::verifyFile, m_verifying));
     m_session = std::make_unique<ReviewSession>(&m_store);
     connect(m_session.get(), &ReviewSession::frameChanged, this, &MainWindow::onFrameChanged);
-    connect(m_session.get(), &ReviewSession::editFailed, this, [this](const QString &m) { showMessage(m, true); });
+    connect(m_session.get(), &ReviewSession::editFailed, this,
+            [this](const QString &m) { showMessage(m, true); });
     m_frames.setStore(&m_store);
     fillFilterCombo();
     updateFilterCountsLater();
     setWindowTitle(tr("%1 — MarkerLabel").arg(QFileInfo(file).fileName()));
     addRecent(m_store.filePath());
     const ProjectCounts counts = m_store.counts();
-    showMessage(tr("%1 frames, %2 labels, %3 need review").arg(counts.frames).arg(counts.labels).arg(counts.needsReview));
+    showMessage(tr("%1 frames, %2 labels, %3 need review")
+                    .arg(counts.frames)
+                    .arg(counts.labels)
+                    .arg(counts.needsReview));
     if (m_frames.rowCount() > 0)
         m_ui->frameList->setCurrentIndex(m_frames.index(0));
     else
@@ -494,24 +529,28 @@ bool MainWindow::openPath(const QString &path, QString *error)
         return false;
     };
     // A project is told by its content, not its name (x.db made by the CLI is one).
-    if (ProjectStore::isProjectFile(path) || info.suffix().compare(QLatin1String("mlproj"), Qt::CaseInsensitive) == 0)
+    if (ProjectStore::isProjectFile(path) ||
+        info.suffix().compare(QLatin1String("mlproj"), Qt::CaseInsensitive) == 0)
         return openProject(path, error);
     if (!info.exists())
         return refuse(tr("%1 does not exist").arg(path));
     if (info.isFile() && !hasImageSuffix(path) && !hasVideoSuffix(path)) {
         QFile file(path);
-        const bool sqlite = file.open(QIODevice::ReadOnly) && file.read(16) == QByteArray("SQLite format 3\0", 16);
+        const bool sqlite =
+            file.open(QIODevice::ReadOnly) && file.read(16) == QByteArray("SQLite format 3\0", 16);
         return refuse(sqlite ? tr("%1 is an SQLite file but not a MarkerLabel project").arg(path)
                              : tr("%1: unsupported file type '.%2' (images: %3; videos: %4)")
-                                   .arg(path, info.suffix(), imageSuffixes().join(u' '), videoSuffixes().join(u' ')));
+                                   .arg(path, info.suffix(), imageSuffixes().join(u' '),
+                                        videoSuffixes().join(u' ')));
     }
-    const QString base = info.isDir() ? info.absoluteFilePath() : QDir(info.absolutePath()).filePath(info.completeBaseName());
+    const QString base = info.isDir() ? info.absoluteFilePath()
+                                      : QDir(info.absolutePath()).filePath(info.completeBaseName());
     const QString project = base + QStringLiteral(".mlproj");
     if (!QFileInfo::exists(project)) {
         ProjectStore fresh;
         QString message;
-        if (!fresh.open(project, ProjectStore::OpenMode::CreateIfMissing, &message)
-            || !fresh.setMarkerSet(*MarkerSet::preset(QStringLiteral("rcll")))) {
+        if (!fresh.open(project, ProjectStore::OpenMode::CreateIfMissing, &message) ||
+            !fresh.setMarkerSet(*MarkerSet::preset(QStringLiteral("rcll")))) {
             if (error)
                 *error = message;
             showMessage(message, true);
@@ -524,7 +563,10 @@ bool MainWindow::openPath(const QString &path, QString *error)
     return true;
 }
 
-bool MainWindow::isBusy() const { return m_pipeline && m_pipeline->isRunning(); }
+bool MainWindow::isBusy() const
+{
+    return m_pipeline && m_pipeline->isRunning();
+}
 
 void MainWindow::cancelBackgroundWork()
 {
@@ -535,7 +577,9 @@ void MainWindow::cancelBackgroundWork()
 void MainWindow::importAndAnnotate(const QStringList &inputs)
 {
     if (!m_store.isOpen() || isBusy()) {
-        showMessage(isBusy() ? tr("Still working; wait or cancel first.") : tr("Open a project first."), true);
+        showMessage(isBusy() ? tr("Still working; wait or cancel first.")
+                             : tr("Open a project first."),
+                    true);
         return;
     }
     startPipeline(inputs);
@@ -551,7 +595,8 @@ void MainWindow::annotatePending()
 void MainWindow::startPipeline(const QStringList &inputs)
 {
     QString error;
-    std::shared_ptr<const FrameDetector> detector = FrameDetector::create(detectorConfigOf(m_store), &error);
+    std::shared_ptr<const FrameDetector> detector =
+        FrameDetector::create(detectorConfigOf(m_store), &error);
     if (!detector) {
         showMessage(error, true);
         emit backgroundWorkFinished();
@@ -577,9 +622,11 @@ void MainWindow::startPipeline(const QStringList &inputs)
                         .arg(sofar.needsReview));
         emit framesAnnotated(done, total);
     });
-    connect(m_pipeline.get(), &AnnotatePipeline::framesImported, this, &MainWindow::onFramesImported);
+    connect(m_pipeline.get(), &AnnotatePipeline::framesImported, this,
+            &MainWindow::onFramesImported);
     connect(m_pipeline.get(), &AnnotatePipeline::framesSaved, this, &MainWindow::onFramesAnnotated);
-    connect(m_pipeline.get(), &Job::finished, this, &MainWindow::onPipelineFinished, Qt::QueuedConnection);
+    connect(m_pipeline.get(), &Job::finished, this, &MainWindow::onPipelineFinished,
+            Qt::QueuedConnection);
     setBusy(m_pipeline->title(), 0, 0);
     m_pipeline->start();
 }
@@ -594,11 +641,16 @@ void MainWindow::onFramesImported()
         QStringList lines;
         for (const ImportProblem &p : result.problems)
             lines << QStringLiteral("%1: %2").arg(p.file, p.message);
-        showMessage(tr("%1 inputs could not be imported: %2").arg(result.problems.size()).arg(lines.join(QStringLiteral("; "))), true);
+        showMessage(tr("%1 inputs could not be imported: %2")
+                        .arg(result.problems.size())
+                        .arg(lines.join(QStringLiteral("; "))),
+                    true);
     }
     if (!result.notes.isEmpty() && result.problems.isEmpty())
         showMessage(result.notes.size() == 1 ? result.notes.first()
-                                             : tr("%1 images were left out: %2").arg(result.notes.size()).arg(result.notes.join(QStringLiteral("; "))));
+                                             : tr("%1 images were left out: %2")
+                                                   .arg(result.notes.size())
+                                                   .arg(result.notes.join(QStringLiteral("; "))));
     m_frames.refresh();
     updateFilterCountsLater();
     // The first frame is there to look at while the rest is annotated.
@@ -613,7 +665,8 @@ void MainWindow::onPipelineFinished()
         if (m_pipeline->hasFailed())
             showMessage(m_pipeline->errorString(), true);
         else
-            showMessage(tr("Import cancelled after %1 new frames.").arg(m_pipeline->imported().added));
+            showMessage(
+                tr("Import cancelled after %1 new frames.").arg(m_pipeline->imported().added));
         emit backgroundWorkFinished();
         return;
     }
@@ -632,7 +685,8 @@ void MainWindow::onPipelineFinished()
                         .arg(summary.processed)
                         .arg(summary.labels)
                         .arg(summary.failed)
-                        .arg(summary.cancelled ? tr("; cancelled, run Annotate again to finish") : QString()));
+                        .arg(summary.cancelled ? tr("; cancelled, run Annotate again to finish")
+                                               : QString()));
     emit backgroundWorkFinished();
 }
 
@@ -677,7 +731,8 @@ void MainWindow::setFilter(FrameFilter filter)
 void MainWindow::fillFilterCombo()
 {
     for (int i = 0; i < m_ui->filterCombo->count(); ++i)
-        m_ui->filterCombo->setItemText(i, QCoreApplication::translate("MainWindow", filterEntries[i].text));
+        m_ui->filterCombo->setItemText(
+            i, QCoreApplication::translate("MainWindow", filterEntries[i].text));
 }
 
 void MainWindow::updateFilterCountsLater()
@@ -699,8 +754,10 @@ void MainWindow::showReviewProgress()
     }
     const int filter = int(m_frames.filter());
     const int all = int(FrameFilter::All);
-    const QString view = m_ui->filterCombo->itemText(m_ui->filterCombo->findData(filter)).section(QStringLiteral(" ("), 0, 0);
-    QString text = tr("Reviewed %1 of %2").arg(m_counts[kFrameFilterCount + all]).arg(m_counts[all]);
+    const QString view = m_ui->filterCombo->itemText(m_ui->filterCombo->findData(filter))
+                             .section(QStringLiteral(" ("), 0, 0);
+    QString text =
+        tr("Reviewed %1 of %2").arg(m_counts[kFrameFilterCount + all]).arg(m_counts[all]);
     if (m_frames.filter() != FrameFilter::All)
         text = tr("%1: %2 of %3 reviewed · all frames: %4 of %5")
                    .arg(view)
@@ -716,7 +773,10 @@ void MainWindow::showFilterCounts(const QList<int> &counts)
     m_counts = counts;
     for (int i = 0; i < m_ui->filterCombo->count(); ++i) {
         const int filter = m_ui->filterCombo->itemData(i).toInt();
-        m_ui->filterCombo->setItemText(i, QStringLiteral("%1 (%2)").arg(QCoreApplication::translate("MainWindow", filterEntries[i].text)).arg(counts.value(filter)));
+        m_ui->filterCombo->setItemText(
+            i, QStringLiteral("%1 (%2)")
+                   .arg(QCoreApplication::translate("MainWindow", filterEntries[i].text))
+                   .arg(counts.value(filter)));
     }
     showReviewProgress();
 }
@@ -730,7 +790,8 @@ void MainWindow::showRow(int row)
         m_currentLabels.clear();
         m_labelPanel->setLabels({}, {}, 0);
         m_zoomLabel->clear();
-        m_ui->frameInfo->setText(m_store.isOpen() ? tr("No frame in this view.") : tr("No project open."));
+        m_ui->frameInfo->setText(m_store.isOpen() ? tr("No frame in this view.")
+                                                  : tr("No project open."));
         return;
     }
     const Frame frame = m_frames.frameAt(row);
@@ -740,7 +801,8 @@ void MainWindow::showRow(int row)
     m_currentLabels = m_store.labels(frame.id);
     if (image.isNull()) {
         m_canvas->clear();
-        m_ui->frameInfo->setText(tr("%1: %2").arg(frame.displayName, error.isEmpty() ? frame.error : error));
+        m_ui->frameInfo->setText(
+            tr("%1: %2").arg(frame.displayName, error.isEmpty() ? frame.error : error));
     } else {
         m_canvas->showFrame(image, m_currentLabels, m_session->markers());
         m_canvas->setIgnoredMarkers(m_store.ignoredMarkers(frame.id));
@@ -775,7 +837,8 @@ void MainWindow::refreshCurrentLabels()
         text = tr("<b>%1</b> — not annotated yet").arg(frame->displayName.toHtmlEscaped());
     if (frame->sequenceId > 0)
         text += tr(" — sequence %1, frame %2").arg(frame->sequenceId).arg(frame->sequenceIndex + 1);
-    // A reviewed frame is out of the review queue; its flags stay visible as what the detector said.
+    // A reviewed frame is out of the review queue; its flags stay visible as what the detector
+    // said.
     const QString flags = FlagWords::names(frame->flags).join(QStringLiteral(", ")).toHtmlEscaped();
     if (!frame->flags.isEmpty())
         text += frame->reviewState == ReviewState::Unreviewed
@@ -785,9 +848,13 @@ void MainWindow::refreshCurrentLabels()
     // One line that does not push the image down; all of it, and why each flag is set, here.
     QString tip = text;
     if (!frame->flags.isEmpty())
-        tip += QStringLiteral("<br><br>") + FlagWords::explained(*frame, detectorConfigOf(m_store).lowSharpness).toHtmlEscaped().replace(u'\n', QStringLiteral("<br>"));
+        tip += QStringLiteral("<br><br>") +
+               FlagWords::explained(*frame, detectorConfigOf(m_store).lowSharpness)
+                   .toHtmlEscaped()
+                   .replace(u'\n', QStringLiteral("<br>"));
     m_ui->frameInfo->setToolTip(tip);
-    m_labelPanel->setLabels(m_currentLabels, m_session ? m_session->markers() : MarkerSet(), m_canvas->ignoredMarkerCount());
+    m_labelPanel->setLabels(m_currentLabels, m_session ? m_session->markers() : MarkerSet(),
+                            m_canvas->ignoredMarkerCount());
 }
 
 void MainWindow::step(int delta)
@@ -826,7 +893,9 @@ void MainWindow::acceptAndNext()
     if (!m_session || !m_currentFrameId)
         return;
     if (!m_canvas->labelsVisible() && !m_currentLabels.isEmpty())
-        return showMessage(tr("The labels are hidden: H shows them; Space accepts only labels you can see."), true);
+        return showMessage(
+            tr("The labels are hidden: H shows them; Space accepts only labels you can see."),
+            true);
     m_session->acceptFrame(m_currentFrameId);
     step(1);
 }
@@ -847,7 +916,10 @@ void MainWindow::onFrameChanged(qint64 frameId)
     }
 }
 
-void MainWindow::onBoxDrawn(const QRectF &box) { addDrawnLabel(cornersOf(box), box); }
+void MainWindow::onBoxDrawn(const QRectF &box)
+{
+    addDrawnLabel(cornersOf(box), box);
+}
 
 void MainWindow::addDrawnLabel(const Corners &drawn, const QRectF &region)
 {
@@ -865,15 +937,20 @@ void MainWindow::addDrawnLabel(const Corners &drawn, const QRectF &region)
         // exports right. A crop of the frame: fast enough to wait for.
         QString problem;
         const std::optional<Corners> snapped =
-            MarkerSnap::find(detectorConfigOf(m_store), m_store.absolutePath(frame->path), region, markerId, &problem);
+            MarkerSnap::find(detectorConfigOf(m_store), m_store.absolutePath(frame->path), region,
+                             markerId, &problem);
         const qint64 id = m_session->addManualLabel(frameId, snapped.value_or(drawn), markerId);
         if (!id)
             return;
         m_canvas->selectLabel(id);
-        showMessage(snapped ? tr("Added label %1, snapped to the marker's corners (Ctrl+Z and draw again to keep yours).").arg(markerId)
-                            : tr("Added label %1 with your corners: no marker %1 was read inside%2. Drag a corner to adjust.")
+        showMessage(snapped ? tr("Added label %1, snapped to the marker's corners (Ctrl+Z and draw "
+                                 "again to keep yours).")
                                   .arg(markerId)
-                                  .arg(problem.isEmpty() ? QString() : QStringLiteral(" (%1)").arg(problem)));
+                            : tr("Added label %1 with your corners: no marker %1 was read "
+                                 "inside%2. Drag a corner to adjust.")
+                                  .arg(markerId)
+                                  .arg(problem.isEmpty() ? QString()
+                                                         : QStringLiteral(" (%1)").arg(problem)));
     });
     picker->open();
     picker->setInitialText(QString());
@@ -924,17 +1001,18 @@ bool MainWindow::eventFilter(QObject *watched, QEvent *event)
         return QMainWindow::eventFilter(watched, event);
     auto *key = static_cast<QKeyEvent *>(event);
     // Esc ends drawing wherever the focus is.
-    if (event->type() == QEvent::KeyPress && key->key() == Qt::Key_Escape && (m_canvas->drawMode() || m_canvas->cornerMode())) {
+    if (event->type() == QEvent::KeyPress && key->key() == Qt::Key_Escape &&
+        (m_canvas->drawMode() || m_canvas->cornerMode())) {
         m_canvas->setDrawMode(false);
         m_canvas->setCornerMode(false);
         showMessage(tr("Drawing cancelled."));
         return true;
     }
     const bool typing = !m_typedId.isEmpty();
-    const bool editKey = key->key() == Qt::Key_Return || key->key() == Qt::Key_Enter || key->key() == Qt::Key_Escape
-                         || key->key() == Qt::Key_Backspace;
-    const bool digit = key->text().size() == 1 && key->text()[0].isDigit()
-                       && !(key->modifiers() & (Qt::ControlModifier | Qt::AltModifier));
+    const bool editKey = key->key() == Qt::Key_Return || key->key() == Qt::Key_Enter ||
+                         key->key() == Qt::Key_Escape || key->key() == Qt::Key_Backspace;
+    const bool digit = key->text().size() == 1 && key->text()[0].isDigit() &&
+                       !(key->modifiers() & (Qt::ControlModifier | Qt::AltModifier));
     if (event->type() == QEvent::ShortcutOverride) {
         // While an ID is being typed, Enter/Esc/Backspace belong to it, not to their shortcuts.
         if (typing && editKey) {
@@ -943,9 +1021,11 @@ bool MainWindow::eventFilter(QObject *watched, QEvent *event)
         }
         // In a dropdown (or its open list) every plain key belongs to it: Enter picks an entry
         // and never also accepts the frame; Space opens the list.
-        const bool dropdown = watched == m_ui->filterCombo || watched == m_ui->sortCombo
-                              || watched == m_ui->filterCombo->view() || watched == m_ui->sortCombo->view();
-        if (dropdown && !(key->modifiers() & (Qt::ControlModifier | Qt::AltModifier | Qt::MetaModifier))) {
+        const bool dropdown = watched == m_ui->filterCombo || watched == m_ui->sortCombo ||
+                              watched == m_ui->filterCombo->view() ||
+                              watched == m_ui->sortCombo->view();
+        if (dropdown &&
+            !(key->modifiers() & (Qt::ControlModifier | Qt::AltModifier | Qt::MetaModifier))) {
             event->accept(); // no shortcut; the open list still sees the event and picks its entry
             return false;
         }
@@ -959,7 +1039,8 @@ bool MainWindow::eventFilter(QObject *watched, QEvent *event)
         // Apply at once when no longer ID in the whitelist starts with what was typed.
         bool longerExists = false;
         for (int id : markers.whitelist())
-            longerExists |= QString::number(id).startsWith(m_typedId) && QString::number(id) != m_typedId;
+            longerExists |=
+                QString::number(id).startsWith(m_typedId) && QString::number(id) != m_typedId;
         if (ok && markers.allows(value) && !longerExists)
             applyTypedId();
         else
@@ -1002,8 +1083,9 @@ void MainWindow::rebuildRecentMenu()
     m_recentMenu->clear();
     const QStringList recent = QSettings().value(QStringLiteral("recentProjects")).toStringList();
     for (const QString &file : recent)
-        m_recentMenu->addAction(QStringLiteral("%1 — %2").arg(QFileInfo(file).fileName(), file), this,
-                                [this, file] { openProject(file); })
+        m_recentMenu
+            ->addAction(QStringLiteral("%1 — %2").arg(QFileInfo(file).fileName(), file), this,
+                        [this, file] { openProject(file); })
             ->setToolTip(file);
     m_recentMenu->setEnabled(!recent.isEmpty());
     if (m_start)
@@ -1051,8 +1133,8 @@ void MainWindow::goToFrameNamed(const QString &displayName)
 
 void MainWindow::chooseProject()
 {
-    const QString file = QFileDialog::getOpenFileName(this, tr("Open Project"), QString(),
-                                                      tr("MarkerLabel projects (*.mlproj);;All files (*)"));
+    const QString file = QFileDialog::getOpenFileName(
+        this, tr("Open Project"), QString(), tr("MarkerLabel projects (*.mlproj);;All files (*)"));
     QString error;
     if (!file.isEmpty() && !openProject(file, &error))
         QMessageBox::warning(this, tr("Cannot open project"), error);
@@ -1060,9 +1142,11 @@ void MainWindow::chooseProject()
 
 void MainWindow::chooseImport(bool video)
 {
-    const QString path = video ? QFileDialog::getOpenFileName(this, tr("Import Video"), QString(),
-                                                              tr("Videos (*.%1)").arg(videoSuffixes().join(QStringLiteral(" *."))))
-                               : QFileDialog::getExistingDirectory(this, tr("Import Folder"));
+    const QString path =
+        video ? QFileDialog::getOpenFileName(
+                    this, tr("Import Video"), QString(),
+                    tr("Videos (*.%1)").arg(videoSuffixes().join(QStringLiteral(" *."))))
+              : QFileDialog::getExistingDirectory(this, tr("Import Folder"));
     if (path.isEmpty())
         return;
     if (m_store.isOpen())

@@ -68,7 +68,7 @@ public:
 signals:
     void frameShown(qint64 frameId);
     void backgroundWorkFinished();
-    void framesAnnotated(int done, int total); // after the rows of a batch show its results
+    void framesAnnotated(int done, int total);   // after the rows of a batch show its results
     void projectDamaged(const QString &message); // the open project failed its check and was closed
 
 protected:
@@ -82,7 +82,7 @@ private:
     void buildActions();
     void applyShortcuts();
     void fillFilterCombo();
-    void updateFilterCountsLater();  // in the background, coalescing bursts of edits
+    void updateFilterCountsLater(); // in the background, coalescing bursts of edits
     void showFilterCounts(const QList<int> &counts);
     void showReviewProgress();
     void buildToolBar();
@@ -131,9 +131,9 @@ private:
     QToolBar *m_toolBar = nullptr;
     QLabel *m_reviewProgress = nullptr; // "n of N reviewed" in this view and in the project
     QLabel *m_zoomLabel = nullptr;
-    QLabel *m_hiddenLabel = nullptr;    // says that H has hidden the labels
+    QLabel *m_hiddenLabel = nullptr; // says that H has hidden the labels
     bool m_splitterRestored = false;
-    QList<int> m_counts;                // the last filter counts (see ProjectStore::filterCounts)
+    QList<int> m_counts; // the last filter counts (see ProjectStore::filterCounts)
 
     ProjectStore m_store;
     std::unique_ptr<ReviewSession> m_session;

@@ -11,10 +11,10 @@ namespace markerlabel {
 // person chose are kept in QSettings (group "shortcuts"); the help overlay and the settings
 // dialog read the same list.
 struct ShortcutSpec {
-    QString name;             // stable settings key
-    const char *sourceText;   // what it does, untranslated
+    QString name;           // stable settings key
+    const char *sourceText; // what it does, untranslated
     QList<QKeySequence> defaults;
-    QString text() const;     // what it does, for menus and help, in the current language
+    QString text() const; // what it does, for menus and help, in the current language
 };
 
 class Shortcuts

@@ -16,9 +16,10 @@ StartPage::StartPage(QWidget *parent)
     setObjectName(QStringLiteral("startPage"));
     m_recent->setObjectName(QStringLiteral("startRecent"));
     m_recent->setTextElideMode(Qt::ElideMiddle);
-    auto *title = new QLabel(tr("<h2>MarkerLabel</h2>Label ArUco markers for YOLO: open a project, or start one from "
-                                "a folder of frames or a video. You can also drop any of them here."),
-                             this);
+    auto *title = new QLabel(
+        tr("<h2>MarkerLabel</h2>Label ArUco markers for YOLO: open a project, or start one from "
+           "a folder of frames or a video. You can also drop any of them here."),
+        this);
     title->setWordWrap(true);
     auto button = [this](const QString &text, const char *name, QStyle::StandardPixmap icon) {
         auto *b = new QPushButton(style()->standardIcon(icon), text, this);
@@ -27,13 +28,15 @@ StartPage::StartPage(QWidget *parent)
         return b;
     };
     QPushButton *open = button(tr("Open project…"), "startOpen", QStyle::SP_DialogOpenButton);
-    QPushButton *folder = button(tr("Open a folder of frames…"), "startFolder", QStyle::SP_DirOpenIcon);
+    QPushButton *folder =
+        button(tr("Open a folder of frames…"), "startFolder", QStyle::SP_DirOpenIcon);
     QPushButton *video = button(tr("Open a video…"), "startVideo", QStyle::SP_MediaPlay);
     connect(open, &QPushButton::clicked, this, &StartPage::openProjectClicked);
     connect(folder, &QPushButton::clicked, this, &StartPage::openFolderClicked);
     connect(video, &QPushButton::clicked, this, &StartPage::openVideoClicked);
-    connect(m_recent, &QListWidget::itemActivated, this,
-            [this](QListWidgetItem *item) { emit recentChosen(item->data(Qt::UserRole).toString()); });
+    connect(m_recent, &QListWidget::itemActivated, this, [this](QListWidgetItem *item) {
+        emit recentChosen(item->data(Qt::UserRole).toString());
+    });
     auto *column = new QVBoxLayout;
     column->addWidget(title);
     column->addSpacing(12);
@@ -53,7 +56,8 @@ void StartPage::setRecent(const QStringList &projects)
 {
     m_recent->clear();
     for (const QString &file : projects) {
-        auto *item = new QListWidgetItem(QStringLiteral("%1 — %2").arg(QFileInfo(file).fileName(), file), m_recent);
+        auto *item = new QListWidgetItem(
+            QStringLiteral("%1 — %2").arg(QFileInfo(file).fileName(), file), m_recent);
         item->setData(Qt::UserRole, file);
         item->setToolTip(file);
     }

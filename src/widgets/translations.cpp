@@ -13,9 +13,11 @@ bool installTranslations(const QLocale &locale)
     static QTranslator ours;
     QCoreApplication::removeTranslator(&qt);
     QCoreApplication::removeTranslator(&ours);
-    if (qt.load(locale, QStringLiteral("qtbase"), QStringLiteral("_"), QLibraryInfo::path(QLibraryInfo::TranslationsPath)))
+    if (qt.load(locale, QStringLiteral("qtbase"), QStringLiteral("_"),
+                QLibraryInfo::path(QLibraryInfo::TranslationsPath)))
         QCoreApplication::installTranslator(&qt);
-    if (!ours.load(locale, QStringLiteral("markerlabel"), QStringLiteral("_"), QStringLiteral(":/i18n")))
+    if (!ours.load(locale, QStringLiteral("markerlabel"), QStringLiteral("_"),
+                   QStringLiteral(":/i18n")))
         return false;
     QCoreApplication::installTranslator(&ours);
     return true;

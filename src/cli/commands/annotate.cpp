@@ -14,42 +14,57 @@ int runAnnotate(const QStringList &args)
 {
     const QString cmd = QStringLiteral("annotate");
     QCommandLineParser parser;
-    parser.addPositionalArgument(QStringLiteral("INPUT"), QStringLiteral("Folders, images or videos to import."),
+    parser.addPositionalArgument(QStringLiteral("INPUT"),
+                                 QStringLiteral("Folders, images or videos to import."),
                                  QStringLiteral("INPUT..."));
-    const QCommandLineOption project(QStringLiteral("project"), QStringLiteral("Project file (created if missing)."),
+    const QCommandLineOption project(QStringLiteral("project"),
+                                     QStringLiteral("Project file (created if missing)."),
                                      QStringLiteral("FILE"));
-    const QCommandLineOption dictionary(QStringLiteral("dictionary"),
-                                        QStringLiteral("OpenCV dictionary name (default DICT_ARUCO_ORIGINAL)."),
-                                        QStringLiteral("NAME"));
-    const QCommandLineOption preset(QStringLiteral("preset"), QStringLiteral("Marker preset: rcll."),
-                                    QStringLiteral("NAME"));
-    const QCommandLineOption ids(QStringLiteral("ids"), QStringLiteral("Whitelist of IDs, e.g. 0-249,1000."),
+    const QCommandLineOption dictionary(
+        QStringLiteral("dictionary"),
+        QStringLiteral("OpenCV dictionary name (default DICT_ARUCO_ORIGINAL)."),
+        QStringLiteral("NAME"));
+    const QCommandLineOption preset(QStringLiteral("preset"),
+                                    QStringLiteral("Marker preset: rcll."), QStringLiteral("NAME"));
+    const QCommandLineOption ids(QStringLiteral("ids"),
+                                 QStringLiteral("Whitelist of IDs, e.g. 0-249,1000."),
                                  QStringLiteral("LIST"));
-    const QCommandLineOption jobs(QStringLiteral("jobs"), QStringLiteral("Worker threads (default: all cores)."),
+    const QCommandLineOption jobs(QStringLiteral("jobs"),
+                                  QStringLiteral("Worker threads (default: all cores)."),
                                   QStringLiteral("N"));
-    const QCommandLineOption report(QStringLiteral("report"), QStringLiteral("Write the JSON report here."),
+    const QCommandLineOption report(QStringLiteral("report"),
+                                    QStringLiteral("Write the JSON report here."),
                                     QStringLiteral("FILE"));
-    const QCommandLineOption resume(QStringLiteral("resume"),
-                                    QStringLiteral("Only annotate frames not finished by an earlier run."));
-    const QCommandLineOption every(QStringLiteral("every"), QStringLiteral("Keep every N-th video frame (default 1)."),
+    const QCommandLineOption resume(
+        QStringLiteral("resume"),
+        QStringLiteral("Only annotate frames not finished by an earlier run."));
+    const QCommandLineOption every(QStringLiteral("every"),
+                                   QStringLiteral("Keep every N-th video frame (default 1)."),
                                    QStringLiteral("N"), QStringLiteral("1"));
-    const QCommandLineOption minSide(QStringLiteral("min-side"),
-                                     QStringLiteral("Below this marker side in pixels (default 20), a read is labelled only where its code fits "
-                                                    "the cells clearly."),
-                                     QStringLiteral("PX"));
-    const QCommandLineOption passes(QStringLiteral("passes"),
-                                    QStringLiteral("robust (default): extra passes where markers look missed; "
-                                                   "default: plain OpenCV, for comparison."),
-                                    QStringLiteral("WHICH"));
-    const QCommandLineOption shard(QStringLiteral("shard"),
-                                   QStringLiteral("Import only the i-th of n equal slices of the inputs (1-based), for "
-                                                  "parallel runs with one project each; combine them with 'merge'."),
-                                   QStringLiteral("i/n"));
-    for (const auto &o : {project, dictionary, preset, ids, jobs, report, resume, every, minSide, passes, shard})
+    const QCommandLineOption minSide(
+        QStringLiteral("min-side"),
+        QStringLiteral("Below this marker side in pixels (default 20), a read is labelled only "
+                       "where its code fits "
+                       "the cells clearly."),
+        QStringLiteral("PX"));
+    const QCommandLineOption passes(
+        QStringLiteral("passes"),
+        QStringLiteral("robust (default): extra passes where markers look missed; "
+                       "default: plain OpenCV, for comparison."),
+        QStringLiteral("WHICH"));
+    const QCommandLineOption shard(
+        QStringLiteral("shard"),
+        QStringLiteral("Import only the i-th of n equal slices of the inputs (1-based), for "
+                       "parallel runs with one project each; combine them with 'merge'."),
+        QStringLiteral("i/n"));
+    for (const auto &o :
+         {project, dictionary, preset, ids, jobs, report, resume, every, minSide, passes, shard})
         parser.addOption(o);
-    if (int code = parse(parser, cmd,
-                         QStringLiteral("Import frames into a project and label every marker ArUco detection finds."),
-                         args);
+    if (int code =
+            parse(parser, cmd,
+                  QStringLiteral(
+                      "Import frames into a project and label every marker ArUco detection finds."),
+                  args);
         code >= 0)
         return code;
     if (!parser.isSet(project))
@@ -87,7 +102,8 @@ int runAnnotate(const QStringList &args)
         markers = MarkerSet::preset(parser.value(preset));
         if (!markers)
             return usageError(cmd, QStringLiteral("unknown preset '%1' (known: %2)")
-                                       .arg(parser.value(preset), MarkerSet::presetNames().join(QStringLiteral(", "))));
+                                       .arg(parser.value(preset),
+                                            MarkerSet::presetNames().join(QStringLiteral(", "))));
         if (!dictionaryName.isEmpty())
             markers = MarkerSet(dictionaryName, markers->classes());
     } else if (parser.isSet(ids)) {
@@ -95,7 +111,9 @@ int runAnnotate(const QStringList &args)
         const std::optional<QList<int>> list = MarkerSet::parseIdList(parser.value(ids), &error);
         if (!list)
             return usageError(cmd, QStringLiteral("--ids: %1").arg(error));
-        markers = MarkerSet::fromIds(dictionaryName.isEmpty() ? QStringLiteral("DICT_ARUCO_ORIGINAL") : dictionaryName, *list);
+        markers = MarkerSet::fromIds(
+            dictionaryName.isEmpty() ? QStringLiteral("DICT_ARUCO_ORIGINAL") : dictionaryName,
+            *list);
     } else if (!dictionaryName.isEmpty()) {
         markers = MarkerSet::fromIds(dictionaryName, allMarkerIds(dictionaryName));
     }
@@ -107,8 +125,9 @@ int runAnnotate(const QStringList &args)
         return kInputsFailed;
     }
     // Before any work: a report over the project or an input would destroy what it reports on.
-    if (parser.isSet(report)
-        && !OutputGuard::checkFile(parser.value(report), {store.filePath(), parser.positionalArguments(), {}}, &error)) {
+    if (parser.isSet(report) &&
+        !OutputGuard::checkFile(parser.value(report),
+                                {store.filePath(), parser.positionalArguments(), {}}, &error)) {
         printErr(QStringLiteral("markerlabel-cli annotate: %1").arg(error));
         return kUsage;
     }
@@ -127,14 +146,17 @@ int runAnnotate(const QStringList &args)
     if (!detector)
         return usageError(cmd, error);
     if (!store.setMarkerSet(*markers) || !store.setDetectorConfig(config)) {
-        printErr(QStringLiteral("markerlabel-cli annotate: cannot write %1: %2").arg(store.filePath(), store.lastError()));
+        printErr(QStringLiteral("markerlabel-cli annotate: cannot write %1: %2")
+                     .arg(store.filePath(), store.lastError()));
         return kInputsFailed;
     }
 
     QList<ReportProblem> problems;
-    if (parser.isSet(shard)
-        && !store.setSetting(QStringLiteral("shard"), QStringLiteral("%1/%2").arg(slice.index).arg(slice.count))) {
-        printErr(QStringLiteral("markerlabel-cli annotate: cannot write %1: %2").arg(store.filePath(), store.lastError()));
+    if (parser.isSet(shard) &&
+        !store.setSetting(QStringLiteral("shard"),
+                          QStringLiteral("%1/%2").arg(slice.index).arg(slice.count))) {
+        printErr(QStringLiteral("markerlabel-cli annotate: cannot write %1: %2")
+                     .arg(store.filePath(), store.lastError()));
         return kInputsFailed;
     }
     AnnotatePipelineOptions steps;
@@ -155,10 +177,11 @@ int runAnnotate(const QStringList &args)
         for (const QString &note : imported.notes)
             printErr(note);
     });
-    QObject::connect(&job, &AnnotatePipeline::frameFailed, &job, [&](const QString &name, const QString &message) {
-        printErr(QStringLiteral("%1: %2").arg(name, message));
-        ++failedThisRun;
-    });
+    QObject::connect(&job, &AnnotatePipeline::frameFailed, &job,
+                     [&](const QString &name, const QString &message) {
+                         printErr(QStringLiteral("%1: %2").arg(name, message));
+                         ++failedThisRun;
+                     });
     runJob(job, cmd);
     if (job.hasFailed() && job.summary().storeError.isEmpty()) {
         printErr(QStringLiteral("markerlabel-cli annotate: %1").arg(job.errorString()));
@@ -166,12 +189,15 @@ int runAnnotate(const QStringList &args)
     }
     const AnnotateSummary summary = job.summary();
     if (!summary.storeError.isEmpty()) {
-        printErr(QStringLiteral("markerlabel-cli annotate: writing %1 failed: %2").arg(store.filePath(), summary.storeError));
+        printErr(QStringLiteral("markerlabel-cli annotate: writing %1 failed: %2")
+                     .arg(store.filePath(), summary.storeError));
         return kInputsFailed;
     }
-    if (parser.isSet(report)
-        && (!OutputGuard::checkFile(parser.value(report), protectedFilesOf(store, parser.positionalArguments()), &error)
-            || !ReportWriter::write(ReportWriter::build(store, problems), parser.value(report), &error))) {
+    if (parser.isSet(report) &&
+        (!OutputGuard::checkFile(parser.value(report),
+                                 protectedFilesOf(store, parser.positionalArguments()), &error) ||
+         !ReportWriter::write(ReportWriter::build(store, problems), parser.value(report),
+                              &error))) {
         printErr(QStringLiteral("markerlabel-cli annotate: %1").arg(error));
         return kInputsFailed;
     }
@@ -179,9 +205,12 @@ int runAnnotate(const QStringList &args)
                  .arg(summary.processed)
                  .arg(summary.labels)
                  .arg(summary.failed)
-                 .arg(problems.isEmpty() ? QString()
-                                         : QStringLiteral("; %1 inputs could not be imported (named above)").arg(problems.size()))
-                 .arg(job.isCancelled() ? QStringLiteral("; interrupted: run again with --resume") : QString()));
+                 .arg(problems.isEmpty()
+                          ? QString()
+                          : QStringLiteral("; %1 inputs could not be imported (named above)")
+                                .arg(problems.size()))
+                 .arg(job.isCancelled() ? QStringLiteral("; interrupted: run again with --resume")
+                                        : QString()));
     if (job.isCancelled())
         return kInputsFailed;
     return problems.isEmpty() && failedThisRun == 0 ? kOk : kInputsFailed;

@@ -11,11 +11,16 @@ int runImportYolo(const QStringList &args)
 {
     const QString cmd = QStringLiteral("import-yolo");
     QCommandLineParser parser;
-    parser.addPositionalArgument(QStringLiteral("DIR"), QStringLiteral("YOLO dataset folder (data.yaml or classes.txt)."));
-    const QCommandLineOption project(QStringLiteral("project"), QStringLiteral("Project file (created if missing)."),
+    parser.addPositionalArgument(QStringLiteral("DIR"),
+                                 QStringLiteral("YOLO dataset folder (data.yaml or classes.txt)."));
+    const QCommandLineOption project(QStringLiteral("project"),
+                                     QStringLiteral("Project file (created if missing)."),
                                      QStringLiteral("FILE"));
     parser.addOption(project);
-    if (int code = parse(parser, cmd, QStringLiteral("Read a YOLO dataset into a project as accepted labels."), args); code >= 0)
+    if (int code =
+            parse(parser, cmd,
+                  QStringLiteral("Read a YOLO dataset into a project as accepted labels."), args);
+        code >= 0)
         return code;
     if (parser.positionalArguments().size() != 1 || !parser.isSet(project))
         return usageError(cmd, QStringLiteral("give one DIR and --project FILE"));
@@ -27,7 +32,8 @@ int runImportYolo(const QStringList &args)
         return kInputsFailed;
     }
     YoloImportSummary summary;
-    if (!YoloImporter::import(&store, parser.positionalArguments().first(), &summary, &error, [] { return !interrupted.load(); })) {
+    if (!YoloImporter::import(&store, parser.positionalArguments().first(), &summary, &error,
+                              [] { return !interrupted.load(); })) {
         printErr(QStringLiteral("markerlabel-cli import-yolo: %1").arg(error));
         discardIfEmptyAndNew(store, existed);
         return kInputsFailed;
@@ -37,7 +43,8 @@ int runImportYolo(const QStringList &args)
         printErr(p);
     for (const QString &note : summary.notes)
         printErr(note);
-    printOut(QStringLiteral("imported %1 frames (%2 labels, %3 backgrounds); %4 were already in the project; %5 skipped")
+    printOut(QStringLiteral("imported %1 frames (%2 labels, %3 backgrounds); %4 were already in "
+                            "the project; %5 skipped")
                  .arg(summary.frames)
                  .arg(summary.labels)
                  .arg(summary.backgrounds)

@@ -1,7 +1,7 @@
 #include "clicommon.h"
 
-#include "media/importer.h"
 #include "jobs/annotatejob.h"
+#include "media/importer.h"
 
 #include <QFileInfo>
 #include <QSet>
@@ -12,13 +12,17 @@ int runMerge(const QStringList &args)
 {
     const QString cmd = QStringLiteral("merge");
     QCommandLineParser parser;
-    parser.addPositionalArgument(QStringLiteral("PART"), QStringLiteral("Projects to merge, e.g. the shards of a parallel run."),
-                                 QStringLiteral("PART..."));
+    parser.addPositionalArgument(
+        QStringLiteral("PART"),
+        QStringLiteral("Projects to merge, e.g. the shards of a parallel run."),
+        QStringLiteral("PART..."));
     const QCommandLineOption project(QStringLiteral("project"),
-                                     QStringLiteral("Project to merge into (created if missing)."), QStringLiteral("FILE"));
+                                     QStringLiteral("Project to merge into (created if missing)."),
+                                     QStringLiteral("FILE"));
     parser.addOption(project);
     if (int code = parse(parser, cmd,
-                         QStringLiteral("Merge projects (the shards of 'annotate --shard i/n') into one, then find sequences "
+                         QStringLiteral("Merge projects (the shards of 'annotate --shard i/n') "
+                                        "into one, then find sequences "
                                         "and neighbour suggestions across them."),
                          args);
         code >= 0)
@@ -48,18 +52,22 @@ int runMerge(const QStringList &args)
             shardsSeen.insert(shard->index);
             shardCount = std::max(shardCount, shard->count);
         }
-        printOut(QStringLiteral("%1: %2 frames, %3 labels%4")
-                     .arg(part)
-                     .arg(merged.frames)
-                     .arg(merged.labels)
-                     .arg(merged.duplicates ? QStringLiteral(" (%1 frames were already there)").arg(merged.duplicates) : QString()));
+        printOut(
+            QStringLiteral("%1: %2 frames, %3 labels%4")
+                .arg(part)
+                .arg(merged.frames)
+                .arg(merged.labels)
+                .arg(merged.duplicates
+                         ? QStringLiteral(" (%1 frames were already there)").arg(merged.duplicates)
+                         : QString()));
     }
     QStringList missing;
     for (int i = 1; i <= shardCount; ++i)
         if (!shardsSeen.contains(i))
             missing << QStringLiteral("%1/%2").arg(i).arg(shardCount);
     if (!missing.isEmpty()) {
-        printErr(QStringLiteral("markerlabel-cli merge: shards missing: %1").arg(missing.join(QStringLiteral(", "))));
+        printErr(QStringLiteral("markerlabel-cli merge: shards missing: %1")
+                     .arg(missing.join(QStringLiteral(", "))));
         ++failures;
     }
     if (failures == parser.positionalArguments().size()) {
@@ -69,7 +77,8 @@ int runMerge(const QStringList &args)
     // Sequences and suggestions may cross shard boundaries: found once over the whole project.
     const int suggestions = AnnotateJob::linkFrames(&store, &error);
     if (!error.isEmpty()) {
-        printErr(QStringLiteral("markerlabel-cli merge: cannot write %1: %2").arg(store.filePath(), error));
+        printErr(QStringLiteral("markerlabel-cli merge: cannot write %1: %2")
+                     .arg(store.filePath(), error));
         return kInputsFailed;
     }
     printSummary(store);

@@ -9,19 +9,22 @@ int runReport(const QStringList &args)
 {
     const QString cmd = QStringLiteral("report");
     QCommandLineParser parser;
-    const QCommandLineOption project(QStringLiteral("project"), QStringLiteral("Project file."), QStringLiteral("FILE"));
-    const QCommandLineOption out(QStringLiteral("out"), QStringLiteral("JSON file to write."), QStringLiteral("FILE"));
+    const QCommandLineOption project(QStringLiteral("project"), QStringLiteral("Project file."),
+                                     QStringLiteral("FILE"));
+    const QCommandLineOption out(QStringLiteral("out"), QStringLiteral("JSON file to write."),
+                                 QStringLiteral("FILE"));
     parser.addOption(project);
     parser.addOption(out);
-    if (int code = parse(parser, cmd, QStringLiteral("Write the JSON report of a project."), args); code >= 0)
+    if (int code = parse(parser, cmd, QStringLiteral("Write the JSON report of a project."), args);
+        code >= 0)
         return code;
     if (!parser.isSet(project) || !parser.isSet(out))
         return usageError(cmd, QStringLiteral("--project FILE and --out FILE are required"));
     ProjectStore store;
     QString error;
-    if (!openForReading(store, parser.value(project), &error)
-        || !OutputGuard::checkFile(parser.value(out), protectedFilesOf(store), &error)
-        || !ReportWriter::write(ReportWriter::build(store), parser.value(out), &error)) {
+    if (!openForReading(store, parser.value(project), &error) ||
+        !OutputGuard::checkFile(parser.value(out), protectedFilesOf(store), &error) ||
+        !ReportWriter::write(ReportWriter::build(store), parser.value(out), &error)) {
         printErr(QStringLiteral("markerlabel-cli report: %1").arg(error));
         return kInputsFailed;
     }
@@ -32,9 +35,11 @@ int runSummary(const QStringList &args)
 {
     const QString cmd = QStringLiteral("summary");
     QCommandLineParser parser;
-    const QCommandLineOption project(QStringLiteral("project"), QStringLiteral("Project file."), QStringLiteral("FILE"));
+    const QCommandLineOption project(QStringLiteral("project"), QStringLiteral("Project file."),
+                                     QStringLiteral("FILE"));
     parser.addOption(project);
-    if (int code = parse(parser, cmd, QStringLiteral("Print what a project holds."), args); code >= 0)
+    if (int code = parse(parser, cmd, QStringLiteral("Print what a project holds."), args);
+        code >= 0)
         return code;
     if (!parser.isSet(project))
         return usageError(cmd, QStringLiteral("--project FILE is required"));

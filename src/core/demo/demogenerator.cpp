@@ -10,12 +10,12 @@
 #include <QImageReader>
 #include <QRegularExpression>
 
-#include <algorithm>
 #include <QFile>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QSaveFile>
+#include <algorithm>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -26,9 +26,9 @@ namespace markerlabel {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kCell = 24;                 // marker texture resolution per cell
-constexpr int kMarkerSide = 7 * kCell;    // outer black square: 7 x 7 cells
-constexpr int kQuiet = kCell * 3 / 2;     // white paper around it
+constexpr int kCell = 24;              // marker texture resolution per cell
+constexpr int kMarkerSide = 7 * kCell; // outer black square: 7 x 7 cells
+constexpr int kQuiet = kCell * 3 / 2;  // white paper around it
 constexpr int kCanvas = kMarkerSide + 2 * kQuiet;
 
 using Quad = std::array<cv::Point2f, 4>;
@@ -59,12 +59,13 @@ cv::Rect2f quadBounds(const Quad &q, float pad)
 // its marker square lands on `quad`.
 void pasteTexture(cv::Mat &frame, const cv::Mat &texture, const Quad &quad)
 {
-    const std::array<cv::Point2f, 4> src{cv::Point2f(kQuiet, kQuiet), cv::Point2f(kQuiet + kMarkerSide, kQuiet),
+    const std::array<cv::Point2f, 4> src{cv::Point2f(kQuiet, kQuiet),
+                                         cv::Point2f(kQuiet + kMarkerSide, kQuiet),
                                          cv::Point2f(kQuiet + kMarkerSide, kQuiet + kMarkerSide),
                                          cv::Point2f(kQuiet, kQuiet + kMarkerSide)};
     cv::Mat H = cv::getPerspectiveTransform(src.data(), quad.data());
-    std::vector<cv::Point2f> outer{cv::Point2f(0, 0), cv::Point2f(kCanvas, 0), cv::Point2f(kCanvas, kCanvas),
-                                   cv::Point2f(0, kCanvas)};
+    std::vector<cv::Point2f> outer{cv::Point2f(0, 0), cv::Point2f(kCanvas, 0),
+                                   cv::Point2f(kCanvas, kCanvas), cv::Point2f(0, kCanvas)};
     std::vector<cv::Point2f> mapped;
     cv::perspectiveTransform(outer, mapped, H);
     cv::Rect roi = cv::boundingRect(mapped) & cv::Rect(0, 0, frame.cols, frame.rows);
@@ -74,8 +75,8 @@ void pasteTexture(cv::Mat &frame, const cv::Mat &texture, const Quad &quad)
     H = shift * H;
     cv::Mat warped, mask;
     cv::warpPerspective(texture, warped, H, roi.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
-    cv::warpPerspective(cv::Mat(texture.size(), CV_32F, cv::Scalar(1)), mask, H, roi.size(), cv::INTER_LINEAR,
-                        cv::BORDER_CONSTANT, cv::Scalar(0));
+    cv::warpPerspective(cv::Mat(texture.size(), CV_32F, cv::Scalar(1)), mask, H, roi.size(),
+                        cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
     cv::Mat target = frame(roi);
     for (int y = 0; y < roi.height; ++y) {
         auto *t = target.ptr<cv::Vec3f>(y);
@@ -101,7 +102,8 @@ cv::Mat paperTexture(const cv::Mat &pattern255, cv::RNG &rng)
 cv::Mat markerTexture(int dictionaryId, int id, cv::RNG &rng)
 {
     cv::Mat pattern(kCanvas, kCanvas, CV_8U, cv::Scalar(255));
-    aruco::renderMarker(dictionaryId, id, kMarkerSide).copyTo(pattern(cv::Rect(kQuiet, kQuiet, kMarkerSide, kMarkerSide)));
+    aruco::renderMarker(dictionaryId, id, kMarkerSide)
+        .copyTo(pattern(cv::Rect(kQuiet, kQuiet, kMarkerSide, kMarkerSide)));
     return paperTexture(pattern, rng);
 }
 
@@ -167,7 +169,8 @@ cv::Mat background(cv::RNG &rng, cv::Size size)
         if (rng.uniform(0, 3) == 0)
             cv::line(bg, a, b, colour, rng.uniform(2, 12), cv::LINE_AA);
         else
-            cv::rectangle(bg, a, b, colour, rng.uniform(0, 2) ? cv::FILLED : rng.uniform(2, 8), cv::LINE_AA);
+            cv::rectangle(bg, a, b, colour, rng.uniform(0, 2) ? cv::FILLED : rng.uniform(2, 8),
+                          cv::LINE_AA);
     }
     cv::Mat grain(size.height / 8, size.width / 8, CV_32FC3), grainBig;
     rng.fill(grain, cv::RNG::NORMAL, cv::Scalar::all(0), cv::Scalar::all(10));
@@ -178,20 +181,23 @@ cv::Mat background(cv::RNG &rng, cv::Size size)
 
 void applyLighting(cv::Mat &frame, cv::RNG &rng)
 {
-    const double base = rng.uniform(0.55, 1.2), gx = rng.uniform(-0.5, 0.5), gy = rng.uniform(-0.4, 0.4);
+    const double base = rng.uniform(0.55, 1.2), gx = rng.uniform(-0.5, 0.5),
+                 gy = rng.uniform(-0.4, 0.4);
     const double vignette = rng.uniform(0.0, 0.6);
     for (int y = 0; y < frame.rows; ++y) {
         const double ny = double(y) / frame.rows - 0.5;
         auto *row = frame.ptr<cv::Vec3f>(y);
         for (int x = 0; x < frame.cols; ++x) {
             const double nx = double(x) / frame.cols - 0.5;
-            const double gain = std::clamp(base + gx * nx + gy * ny - vignette * (nx * nx + ny * ny), 0.25, 1.5);
+            const double gain =
+                std::clamp(base + gx * nx + gy * ny - vignette * (nx * nx + ny * ny), 0.25, 1.5);
             row[x] *= float(gain);
         }
     }
 }
 
-bool writeJpeg(const cv::Mat &frameF, const QString &path, int quality, cv::RNG &rng, double noiseSigma, QString *error)
+bool writeJpeg(const cv::Mat &frameF, const QString &path, int quality, cv::RNG &rng,
+               double noiseSigma, QString *error)
 {
     cv::Mat noisy = frameF.clone();
     cv::Mat noise(frameF.size(), CV_32FC3);
@@ -202,8 +208,9 @@ bool writeJpeg(const cv::Mat &frameF, const QString &path, int quality, cv::RNG 
     std::vector<uchar> encoded;
     cv::imencode(".jpg", bytes8, encoded, {cv::IMWRITE_JPEG_QUALITY, quality});
     QSaveFile file(path);
-    if (!file.open(QIODevice::WriteOnly)
-        || file.write(reinterpret_cast<const char *>(encoded.data()), qint64(encoded.size())) < 0 || !file.commit()) {
+    if (!file.open(QIODevice::WriteOnly) ||
+        file.write(reinterpret_cast<const char *>(encoded.data()), qint64(encoded.size())) < 0 ||
+        !file.commit()) {
         *error = QStringLiteral("cannot write %1: %2").arg(path, file.errorString());
         return false;
     }
@@ -268,8 +275,9 @@ struct PassStyle {
 // Pass `s` (even: motion blur strongest in the middle, odd: defocus): a camera moving past two
 // markers of one machine; the scene is a wide canvas, each frame a moving crop of it. A pan of
 // about 60 px per frame on average: fast enough to blur, slow enough to overlap.
-bool renderPass(const QDir &root, int s, int length, cv::Size size, const PassStyle &style, cv::RNG &rng, int dictionaryId,
-                const QList<int> &ids, const std::function<cv::Mat(cv::Size)> &makeScene, QList<DemoFrame> &frames,
+bool renderPass(const QDir &root, int s, int length, cv::Size size, const PassStyle &style,
+                cv::RNG &rng, int dictionaryId, const QList<int> &ids,
+                const std::function<cv::Mat(cv::Size)> &makeScene, QList<DemoFrame> &frames,
                 QString *error, const std::function<void()> &onFrame)
 {
     const int travel = std::min(700, 60 * std::max(1, length - 1));
@@ -310,7 +318,8 @@ bool renderPass(const QDir &root, int s, int length, cv::Size size, const PassSt
             blur::motion(image, frame.motionLength, frame.motionAngle);
         } else {
             frame.defocusRadius = 0.5 + style.defocusPeak * std::sin(kPi * t);
-            frame.condition = frame.defocusRadius >= 0.8 ? QStringLiteral("defocus") : QStringLiteral("sharp");
+            frame.condition =
+                frame.defocusRadius >= 0.8 ? QStringLiteral("defocus") : QStringLiteral("sharp");
             blur::defocus(image, frame.defocusRadius);
         }
         for (const Placement &p : placed) {
@@ -331,20 +340,24 @@ bool renderPass(const QDir &root, int s, int length, cv::Size size, const PassSt
 // (IMG_0001.jpg, ground_truth.json) are common enough to be a user's own files.
 bool writableDemoFolder(const QString &dir, QStringList ours, QString *error)
 {
-    const QStringList entries = QDir(dir).entryList(QDir::AllEntries | QDir::NoDotAndDotDot | QDir::Hidden | QDir::System);
+    const QStringList entries =
+        QDir(dir).entryList(QDir::AllEntries | QDir::NoDotAndDotDot | QDir::Hidden | QDir::System);
     if (entries.isEmpty())
         return true;
     ours << QStringLiteral("ground_truth.json");
     QString why;
-    if (std::all_of(entries.cbegin(), entries.cend(), [&](const QString &e) { return ours.contains(e); })
-        && !DemoGenerator::readGroundTruth(dir, &why).isEmpty())
+    if (std::all_of(entries.cbegin(), entries.cend(),
+                    [&](const QString &e) { return ours.contains(e); }) &&
+        !DemoGenerator::readGroundTruth(dir, &why).isEmpty())
         return true;
-    *error = QStringLiteral("%1 is not empty and holds no earlier demo set; choose an empty or new folder").arg(dir);
+    *error = QStringLiteral(
+                 "%1 is not empty and holds no earlier demo set; choose an empty or new folder")
+                 .arg(dir);
     return false;
 }
 
-bool writeGroundTruth(const QDir &root, quint64 seed, cv::Size size, const QString &style, const QList<DemoFrame> &frames,
-                      QString *error)
+bool writeGroundTruth(const QDir &root, quint64 seed, cv::Size size, const QString &style,
+                      const QList<DemoFrame> &frames, QString *error)
 {
     QJsonArray framesJson;
     for (const DemoFrame &f : frames)
@@ -356,8 +369,8 @@ bool writeGroundTruth(const QDir &root, quint64 seed, cv::Size size, const QStri
                             {"height", size.height},
                             {"frames", framesJson}};
     QSaveFile file(root.filePath(QStringLiteral("ground_truth.json")));
-    if (!file.open(QIODevice::WriteOnly) || file.write(QJsonDocument(truth).toJson(QJsonDocument::Indented)) < 0
-        || !file.commit()) {
+    if (!file.open(QIODevice::WriteOnly) ||
+        file.write(QJsonDocument(truth).toJson(QJsonDocument::Indented)) < 0 || !file.commit()) {
         *error = QStringLiteral("cannot write %1: %2").arg(file.fileName(), file.errorString());
         return false;
     }
@@ -365,8 +378,8 @@ bool writeGroundTruth(const QDir &root, quint64 seed, cv::Size size, const QStri
 }
 } // namespace
 
-QList<DemoFrame> DemoGenerator::generate(const QString &dir, const DemoOptions &options, QString *error,
-                                         const Progress &progress)
+QList<DemoFrame> DemoGenerator::generate(const QString &dir, const DemoOptions &options,
+                                         QString *error, const Progress &progress)
 {
     QString message;
     auto failed = [&](const QString &text) {
@@ -375,12 +388,15 @@ QList<DemoFrame> DemoGenerator::generate(const QString &dir, const DemoOptions &
         return QList<DemoFrame>();
     };
     const QDir root(dir);
-    if (!writableDemoFolder(dir, {QStringLiteral("stills"), QStringLiteral("sequence_a"), QStringLiteral("sequence_b")},
-                            &message))
+    if (!writableDemoFolder(
+            dir,
+            {QStringLiteral("stills"), QStringLiteral("sequence_a"), QStringLiteral("sequence_b")},
+            &message))
         return failed(message);
     for (const char *sub : {"stills", "sequence_a", "sequence_b"})
         if (!QDir().mkpath(root.filePath(QString::fromLatin1(sub))))
-            return failed(QStringLiteral("cannot create %1").arg(root.filePath(QString::fromLatin1(sub))));
+            return failed(
+                QStringLiteral("cannot create %1").arg(root.filePath(QString::fromLatin1(sub))));
 
     const int dictionaryId = *aruco::dictionaryId(QStringLiteral("DICT_ARUCO_ORIGINAL"));
     const QList<int> ids = MarkerSet::preset(QStringLiteral("rcll"))->whitelist();
@@ -394,7 +410,7 @@ QList<DemoFrame> DemoGenerator::generate(const QString &dir, const DemoOptions &
         DemoFrame frame;
         frame.file = QStringLiteral("stills/IMG_%1.jpg").arg(i + 1, 4, 10, QChar(u'0'));
         const int kind = i % 8;
-        frame.condition = kind <= 2 ? QStringLiteral("sharp")
+        frame.condition = kind <= 2   ? QStringLiteral("sharp")
                           : kind <= 4 ? QStringLiteral("motion")
                           : kind == 5 ? QStringLiteral("defocus")
                           : kind == 6 ? QStringLiteral("negative")
@@ -402,9 +418,11 @@ QList<DemoFrame> DemoGenerator::generate(const QString &dir, const DemoOptions &
         cv::Mat image = background(rng, size);
         std::vector<cv::Rect2f> taken;
         std::vector<Placement> placed;
-        const int markerCount = frame.condition == QLatin1String("negative") ? 0 : rng.uniform(1, 4);
+        const int markerCount =
+            frame.condition == QLatin1String("negative") ? 0 : rng.uniform(1, 4);
         const bool foreign = i % 20 == 9;
-        for (int m = 0, attempts = 0; m < markerCount + (foreign ? 1 : 0) && attempts < 200; ++attempts) {
+        for (int m = 0, attempts = 0; m < markerCount + (foreign ? 1 : 0) && attempts < 200;
+             ++attempts) {
             const double side = rng.uniform(60.0, 240.0);
             const float cy = float(rng.uniform(0.0, double(size.height)));
             const float cx = float(rng.uniform(0.0, double(size.width)));
@@ -415,7 +433,9 @@ QList<DemoFrame> DemoGenerator::generate(const QString &dir, const DemoOptions &
                 continue;
             taken.push_back(bounds);
             const bool isForeign = m == markerCount;
-            placed.push_back({q, isForeign ? foreignIds[(i / 20) % 3] : ids[rng.uniform(0, int(ids.size()))], !isForeign});
+            placed.push_back(
+                {q, isForeign ? foreignIds[(i / 20) % 3] : ids[rng.uniform(0, int(ids.size()))],
+                 !isForeign});
             ++m;
         }
         const int distractors = kind >= 6 ? rng.uniform(1, 4) : rng.uniform(0, 2);
@@ -459,9 +479,13 @@ QList<DemoFrame> DemoGenerator::generate(const QString &dir, const DemoOptions &
     PassStyle style;
     style.folders = {QStringLiteral("sequence_a"), QStringLiteral("sequence_b")};
     for (int s = 0; s < options.sequences; ++s)
-        if (!renderPass(root, s, options.sequenceLength, size, style, rng, dictionaryId, ids,
-                        [&](cv::Size canvas) { return background(rng, canvas); }, frames, &message,
-                        [&] { if (progress) progress(int(frames.size()), total); }))
+        if (!renderPass(
+                root, s, options.sequenceLength, size, style, rng, dictionaryId, ids,
+                [&](cv::Size canvas) { return background(rng, canvas); }, frames, &message,
+                [&] {
+                    if (progress)
+                        progress(int(frames.size()), total);
+                }))
             return failed(message);
 
     if (!writeGroundTruth(root, options.seed, size, QStringLiteral("demo"), frames, &message))
@@ -473,7 +497,8 @@ namespace {
 // A crop of `photo` covering `size`, zoomed in up to 1.6 times and maybe mirrored.
 cv::Mat photoBackground(const cv::Mat &photo, cv::RNG &rng, cv::Size size)
 {
-    const double cover = std::max(double(size.width) / photo.cols, double(size.height) / photo.rows);
+    const double cover =
+        std::max(double(size.width) / photo.cols, double(size.height) / photo.rows);
     const double scale = cover * rng.uniform(1.0, 1.6);
     const cv::Size scaledSize(std::max(size.width, int(std::ceil(photo.cols * scale))),
                               std::max(size.height, int(std::ceil(photo.rows * scale))));
@@ -497,31 +522,38 @@ void occludeCorner(cv::Mat &image, const Quad &q, cv::RNG &rng)
     const double t = rng.uniform(0.35, 0.6);
     const cv::Point2f a = q[size_t(k)], b = q[size_t((k + 1) % 4)], d = q[size_t((k + 3) % 4)];
     const cv::Point2f centre = (q[0] + q[1] + q[2] + q[3]) * 0.25f;
-    const std::array<cv::Point2f, 4> outward{a + (a - centre) * 0.3f, a + (b - a) * float(t) + (a - centre) * 0.15f,
-                                             a + (centre - a) * float(t * 0.9), a + (d - a) * float(t) + (a - centre) * 0.15f};
+    const std::array<cv::Point2f, 4> outward{
+        a + (a - centre) * 0.3f, a + (b - a) * float(t) + (a - centre) * 0.15f,
+        a + (centre - a) * float(t * 0.9), a + (d - a) * float(t) + (a - centre) * 0.15f};
     std::vector<cv::Point> poly;
     for (const cv::Point2f &p : outward)
         poly.emplace_back(int(std::round(p.x)), int(std::round(p.y)));
     const cv::Point2f sample = a + (a - centre) * 0.6f;
-    const int sx = std::clamp(int(sample.x), 0, image.cols - 1), sy = std::clamp(int(sample.y), 0, image.rows - 1);
+    const int sx = std::clamp(int(sample.x), 0, image.cols - 1),
+              sy = std::clamp(int(sample.y), 0, image.rows - 1);
     const cv::Vec3f colour = image.at<cv::Vec3f>(sy, sx) * float(rng.uniform(0.5, 1.0));
     cv::fillConvexPoly(image, poly, cv::Scalar(colour[0], colour[1], colour[2]), cv::LINE_AA);
 }
 
 // Marker sides from 40 to 200 px, small ones as often as large ones (log-uniform): a robot sees
 // most machines from afar.
-double cameraMarkerSide(cv::RNG &rng) { return 40.0 * std::pow(5.0, rng.uniform(0.0, 1.0)); }
+double cameraMarkerSide(cv::RNG &rng)
+{
+    return 40.0 * std::pow(5.0, rng.uniform(0.0, 1.0));
+}
 } // namespace
 
 QStringList DemoGenerator::backgroundPhotos(const QString &folder)
 {
     QStringList photos;
-    QDirIterator it(folder, {QStringLiteral("*.jpg"), QStringLiteral("*.jpeg"), QStringLiteral("*.png")}, QDir::Files,
-                    QDirIterator::Subdirectories);
+    QDirIterator it(folder,
+                    {QStringLiteral("*.jpg"), QStringLiteral("*.jpeg"), QStringLiteral("*.png")},
+                    QDir::Files, QDirIterator::Subdirectories);
     // Names of images that show markers, boards or calibration patterns: they would add
     // markers the ground truth does not know.
     static const QRegularExpression markerLike(
-        QStringLiteral("aruco|charuco|board|chess|calib|marker|^left|^right|pattern|qr|apriltag|text|digits|letter|sudoku|"
+        QStringLiteral("aruco|charuco|board|chess|calib|marker|^left|^right|pattern|qr|apriltag|"
+                       "text|digits|letter|sudoku|"
                        "logo|cards|notes|gradient|mask|ellipses|blob|^pic\\d|^ml\\.|^box"),
         QRegularExpression::CaseInsensitiveOption);
     while (it.hasNext()) {
@@ -537,7 +569,8 @@ QStringList DemoGenerator::backgroundPhotos(const QString &folder)
     return photos;
 }
 
-QList<DemoFrame> DemoGenerator::generateCameraSet(const QString &dir, const CameraSetOptions &options, QString *error,
+QList<DemoFrame> DemoGenerator::generateCameraSet(const QString &dir,
+                                                  const CameraSetOptions &options, QString *error,
                                                   const Progress &progress)
 {
     QString message;
@@ -556,12 +589,15 @@ QList<DemoFrame> DemoGenerator::generateCameraSet(const QString &dir, const Came
     if (photos.empty())
         return failed(QStringLiteral("no background photos given"));
     const QDir root(dir);
-    if (!writableDemoFolder(dir, {QStringLiteral("camera"), QStringLiteral("camera_pass_a"), QStringLiteral("camera_pass_b")},
+    if (!writableDemoFolder(dir,
+                            {QStringLiteral("camera"), QStringLiteral("camera_pass_a"),
+                             QStringLiteral("camera_pass_b")},
                             &message))
         return failed(message);
     for (const char *sub : {"camera", "camera_pass_a", "camera_pass_b"})
         if (!QDir().mkpath(root.filePath(QString::fromLatin1(sub))))
-            return failed(QStringLiteral("cannot create %1").arg(root.filePath(QString::fromLatin1(sub))));
+            return failed(
+                QStringLiteral("cannot create %1").arg(root.filePath(QString::fromLatin1(sub))));
 
     const int dictionaryId = *aruco::dictionaryId(QStringLiteral("DICT_ARUCO_ORIGINAL"));
     const QList<int> ids = MarkerSet::preset(QStringLiteral("rcll"))->whitelist();
@@ -569,7 +605,9 @@ QList<DemoFrame> DemoGenerator::generateCameraSet(const QString &dir, const Came
     cv::RNG rng(options.seed * 0xD1B54A32D192ED03ULL + 7);
     QList<DemoFrame> frames;
     const int total = options.frames + options.sequences * options.sequenceLength;
-    auto photo = [&]() -> const cv::Mat & { return photos[size_t(rng.uniform(0, int(photos.size())))]; };
+    auto photo = [&]() -> const cv::Mat & {
+        return photos[size_t(rng.uniform(0, int(photos.size())))];
+    };
 
     for (int i = 0; i < options.frames; ++i) {
         DemoFrame frame;
@@ -590,22 +628,34 @@ QList<DemoFrame> DemoGenerator::generateCameraSet(const QString &dir, const Came
         const int markerCount = negative ? 0 : rng.uniform(1, 4);
         const bool foreign = rng.uniform(0, 5) == 0;
         const bool cut = rng.uniform(0, 6) == 0;
-        for (int m = 0, attempts = 0; m < markerCount + int(foreign) + int(cut) && attempts < 300; ++attempts) {
+        for (int m = 0, attempts = 0; m < markerCount + int(foreign) + int(cut) && attempts < 300;
+             ++attempts) {
             const double side = cameraMarkerSide(rng);
             const bool isCut = m == markerCount + int(foreign);
-            cv::Point2f centre(float(rng.uniform(0.0, double(size.width))), float(rng.uniform(0.0, double(size.height))));
+            cv::Point2f centre(float(rng.uniform(0.0, double(size.width))),
+                               float(rng.uniform(0.0, double(size.height))));
             if (isCut) { // across one edge, a quarter to two thirds of it outside
                 const double inside = side * rng.uniform(-0.15, 0.25);
                 switch (rng.uniform(0, 4)) {
-                case 0: centre.x = float(inside); break;
-                case 1: centre.x = float(size.width - inside); break;
-                case 2: centre.y = float(inside); break;
-                default: centre.y = float(size.height - inside); break;
+                case 0:
+                    centre.x = float(inside);
+                    break;
+                case 1:
+                    centre.x = float(size.width - inside);
+                    break;
+                case 2:
+                    centre.y = float(inside);
+                    break;
+                default:
+                    centre.y = float(size.height - inside);
+                    break;
                 }
             }
             const Quad q = makeQuad(rng, centre, side, 55, 30);
             const cv::Rect2f bounds = quadBounds(q, float(side * 0.3));
-            const bool free = std::none_of(taken.cbegin(), taken.cend(), [&](const cv::Rect2f &t) { return (bounds & t).area() > 0; });
+            const bool free = std::none_of(taken.cbegin(), taken.cend(), [&](const cv::Rect2f &t) {
+                return (bounds & t).area() > 0;
+            });
             if (!free || (!isCut && !fits(bounds, taken, size)))
                 continue;
             taken.push_back(bounds);
@@ -620,7 +670,8 @@ QList<DemoFrame> DemoGenerator::generateCameraSet(const QString &dir, const Came
         const int distractors = rng.uniform(0, 3);
         for (int d = 0, attempts = 0; d < distractors && attempts < 200; ++attempts) {
             const double side = rng.uniform(40.0, 180.0);
-            const cv::Point2f centre(float(rng.uniform(0.0, double(size.width))), float(rng.uniform(0.0, double(size.height))));
+            const cv::Point2f centre(float(rng.uniform(0.0, double(size.width))),
+                                     float(rng.uniform(0.0, double(size.height))));
             const Quad q = makeQuad(rng, centre, side, 45, 40);
             const cv::Rect2f bounds = quadBounds(q, float(side * 0.3));
             if (!fits(bounds, taken, size))
@@ -660,12 +711,18 @@ QList<DemoFrame> DemoGenerator::generateCameraSet(const QString &dir, const Came
     // going in and out of focus.
     PassStyle style;
     style.folders = {QStringLiteral("camera_pass_a"), QStringLiteral("camera_pass_b")};
-    style.sideMin = 70, style.maxYaw = 35, style.maxRoll = 12, style.qualityMin = 65, style.noiseMin = 2, style.noiseMax = 6;
+    style.sideMin = 70, style.maxYaw = 35, style.maxRoll = 12, style.qualityMin = 65,
+    style.noiseMin = 2, style.noiseMax = 6;
     style.maxTilt = 10, style.maxMotion = 30, style.defocusPeak = 7.5;
     for (int s = 0; s < options.sequences; ++s)
-        if (!renderPass(root, s, options.sequenceLength, size, style, rng, dictionaryId, ids,
-                        [&](cv::Size canvas) { return photoBackground(photo(), rng, canvas); }, frames, &message,
-                        [&] { if (progress) progress(int(frames.size()), total); }))
+        if (!renderPass(
+                root, s, options.sequenceLength, size, style, rng, dictionaryId, ids,
+                [&](cv::Size canvas) { return photoBackground(photo(), rng, canvas); }, frames,
+                &message,
+                [&] {
+                    if (progress)
+                        progress(int(frames.size()), total);
+                }))
             return failed(message);
     if (!writeGroundTruth(root, options.seed, size, QStringLiteral("camera"), frames, &message))
         return failed(message);
@@ -706,7 +763,8 @@ QList<DemoFrame> DemoGenerator::readGroundTruth(const QString &dir, QString *err
             m.occluded = mo.value(QLatin1String("occluded")).toBool(false);
             const QJsonArray corners = mo.value(QLatin1String("corners")).toArray();
             for (int i = 0; i < 4 && i < corners.size(); ++i)
-                m.corners[i] = QPointF(corners[i].toArray()[0].toDouble(), corners[i].toArray()[1].toDouble());
+                m.corners[i] =
+                    QPointF(corners[i].toArray()[0].toDouble(), corners[i].toArray()[1].toDouble());
             f.markers.append(m);
         }
         frames.append(f);

@@ -11,8 +11,8 @@ namespace markerlabel {
 
 struct DemoOptions {
     quint64 seed = 1;
-    int stills = 52;         // unrelated photos, named as a numbered series (IMG_0001.jpg, ...)
-    int sequences = 2;       // a camera moving past markers, blur strongest in the middle
+    int stills = 52;   // unrelated photos, named as a numbered series (IMG_0001.jpg, ...)
+    int sequences = 2; // a camera moving past markers, blur strongest in the middle
     int sequenceLength = 12;
     QSize size{1280, 720};
 };
@@ -26,7 +26,7 @@ struct DemoMarker {
 };
 
 struct DemoFrame {
-    QString file; // relative to the demo folder
+    QString file;      // relative to the demo folder
     QString condition; // sharp | motion | defocus | negative
     double motionLength = 0;
     double motionAngle = 0;
@@ -41,11 +41,11 @@ struct DemoFrame {
 // same dictionary. For measuring the detector on data it was not tuned on (see README).
 struct CameraSetOptions {
     quint64 seed = 1;
-    int frames = 120;         // stills
-    int sequences = 2;        // camera passes, as in the demo set, over a photograph
+    int frames = 120;  // stills
+    int sequences = 2; // camera passes, as in the demo set, over a photograph
     int sequenceLength = 12;
     QSize size{1280, 720};
-    QStringList backgrounds;  // photographs (files); at least one
+    QStringList backgrounds; // photographs (files); at least one
 };
 
 // Renders a deterministic synthetic RCLL data set (DICT_ARUCO_ORIGINAL) with exact ground truth
@@ -58,8 +58,8 @@ public:
     static QList<DemoFrame> generate(const QString &dir, const DemoOptions &options, QString *error,
                                      const Progress &progress = {});
     // The camera-like evaluation set into DIR (stills in camera/, passes in camera_pass_a|b/).
-    static QList<DemoFrame> generateCameraSet(const QString &dir, const CameraSetOptions &options, QString *error,
-                                              const Progress &progress = {});
+    static QList<DemoFrame> generateCameraSet(const QString &dir, const CameraSetOptions &options,
+                                              QString *error, const Progress &progress = {});
     // Photographs usable as backgrounds under `folder` (JPEG/PNG, at least 320 px each way, and
     // not an image of markers or calibration patterns by its name), sorted for determinism.
     static QStringList backgroundPhotos(const QString &folder);

@@ -20,15 +20,19 @@ struct NamedDictionary {
     const char *name;
     int id;
 };
-#define ML_DICT(n) NamedDictionary{#n, cv::aruco::n}
+#define ML_DICT(n)                                                                                 \
+    NamedDictionary                                                                                \
+    {                                                                                              \
+#n, cv::aruco::n                                                                           \
+    }
 const std::array knownDictionaries{
-    ML_DICT(DICT_4X4_50),         ML_DICT(DICT_4X4_100),        ML_DICT(DICT_4X4_250),
-    ML_DICT(DICT_4X4_1000),       ML_DICT(DICT_5X5_50),         ML_DICT(DICT_5X5_100),
-    ML_DICT(DICT_5X5_250),        ML_DICT(DICT_5X5_1000),       ML_DICT(DICT_6X6_50),
-    ML_DICT(DICT_6X6_100),        ML_DICT(DICT_6X6_250),        ML_DICT(DICT_6X6_1000),
-    ML_DICT(DICT_7X7_50),         ML_DICT(DICT_7X7_100),        ML_DICT(DICT_7X7_250),
-    ML_DICT(DICT_7X7_1000),       ML_DICT(DICT_ARUCO_ORIGINAL), ML_DICT(DICT_APRILTAG_16h5),
-    ML_DICT(DICT_APRILTAG_25h9),  ML_DICT(DICT_APRILTAG_36h10), ML_DICT(DICT_APRILTAG_36h11),
+    ML_DICT(DICT_4X4_50),        ML_DICT(DICT_4X4_100),        ML_DICT(DICT_4X4_250),
+    ML_DICT(DICT_4X4_1000),      ML_DICT(DICT_5X5_50),         ML_DICT(DICT_5X5_100),
+    ML_DICT(DICT_5X5_250),       ML_DICT(DICT_5X5_1000),       ML_DICT(DICT_6X6_50),
+    ML_DICT(DICT_6X6_100),       ML_DICT(DICT_6X6_250),        ML_DICT(DICT_6X6_1000),
+    ML_DICT(DICT_7X7_50),        ML_DICT(DICT_7X7_100),        ML_DICT(DICT_7X7_250),
+    ML_DICT(DICT_7X7_1000),      ML_DICT(DICT_ARUCO_ORIGINAL), ML_DICT(DICT_APRILTAG_16h5),
+    ML_DICT(DICT_APRILTAG_25h9), ML_DICT(DICT_APRILTAG_36h10), ML_DICT(DICT_APRILTAG_36h11),
 };
 #undef ML_DICT
 
@@ -38,14 +42,20 @@ DictionaryHandle dictionary(int id)
 {
     return cv::aruco::getPredefinedDictionary(id);
 }
-const cv::aruco::Dictionary &deref(const DictionaryHandle &d) { return d; }
+const cv::aruco::Dictionary &deref(const DictionaryHandle &d)
+{
+    return d;
+}
 #else
 using DictionaryHandle = cv::Ptr<cv::aruco::Dictionary>;
 DictionaryHandle dictionary(int id)
 {
     return cv::aruco::getPredefinedDictionary(cv::aruco::PREDEFINED_DICTIONARY_NAME(id));
 }
-const cv::aruco::Dictionary &deref(const DictionaryHandle &d) { return *d; }
+const cv::aruco::Dictionary &deref(const DictionaryHandle &d)
+{
+    return *d;
+}
 #endif
 
 void applyTuning(cv::aruco::DetectorParameters &p, const DetectorTuning &t)
@@ -77,9 +87,15 @@ std::optional<int> dictionaryId(const QString &name)
     return std::nullopt;
 }
 
-int dictionarySize(int dictionaryId) { return deref(dictionary(dictionaryId)).bytesList.rows; }
+int dictionarySize(int dictionaryId)
+{
+    return deref(dictionary(dictionaryId)).bytesList.rows;
+}
 
-int markerBits(int dictionaryId) { return deref(dictionary(dictionaryId)).markerSize; }
+int markerBits(int dictionaryId)
+{
+    return deref(dictionary(dictionaryId)).markerSize;
+}
 
 cv::Mat renderMarker(int dictionaryId, int id, int side)
 {
@@ -92,14 +108,16 @@ cv::Mat renderMarker(int dictionaryId, int id, int side)
     return image;
 }
 
-QString openCvVersion() { return QString::fromLatin1(CV_VERSION); }
+QString openCvVersion()
+{
+    return QString::fromLatin1(CV_VERSION);
+}
 
 struct Detector::Impl {
 #if MARKERLABEL_ARUCO_DETECTOR
     Impl(int dictionaryId, const DetectorTuning &tuning)
         : detector(dictionary(dictionaryId), makeParams(tuning))
-    {
-    }
+    {}
     static cv::aruco::DetectorParameters makeParams(const DetectorTuning &tuning)
     {
         cv::aruco::DetectorParameters p;
@@ -121,8 +139,7 @@ struct Detector::Impl {
 
 Detector::Detector(int dictionaryId, const DetectorTuning &tuning)
     : m_impl(std::make_unique<Impl>(dictionaryId, tuning))
-{
-}
+{}
 
 Detector::~Detector() = default;
 

@@ -36,7 +36,8 @@ double directionalBlur(const cv::Mat &gray)
     double worst = 0;
     for (const Direction &d : directions) {
         cv::Mat reblurred;
-        cv::filter2D(image, reblurred, -1, blur::motionKernel(9, d.degrees), cv::Point(-1, -1), 0, cv::BORDER_REFLECT);
+        cv::filter2D(image, reblurred, -1, blur::motionKernel(9, d.degrees), cv::Point(-1, -1), 0,
+                     cv::BORDER_REFLECT);
         const cv::Mat variation = stepDifference(image, d.dx, d.dy);
         const cv::Mat left = stepDifference(reblurred, d.dx, d.dy);
         cv::Mat lost;

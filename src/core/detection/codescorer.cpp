@@ -44,7 +44,8 @@ CodeScorer::CodeScorer(int dictionaryId)
     }
 }
 
-CodeScore CodeScorer::score(const cv::Mat &gray, const Quad &quad, std::vector<double> *fitPerId, double minBorder) const
+CodeScore CodeScorer::score(const cv::Mat &gray, const Quad &quad, std::vector<double> *fitPerId,
+                            double minBorder) const
 {
     CodeScore result;
     if (quad.size() != 4 || m_bits == 0)
@@ -52,10 +53,12 @@ CodeScore CodeScorer::score(const cv::Mat &gray, const Quad &quad, std::vector<d
     // The candidate with a one-cell light margin around it, rectified.
     const int cells = m_bits + 2, canvasCells = cells + 2, side = canvasCells * kCellPixels;
     const float lo = float(kCellPixels), hi = float((cells + 1) * kCellPixels);
-    const std::array<cv::Point2f, 4> square{cv::Point2f(lo, lo), cv::Point2f(hi, lo), cv::Point2f(hi, hi), cv::Point2f(lo, hi)};
+    const std::array<cv::Point2f, 4> square{cv::Point2f(lo, lo), cv::Point2f(hi, lo),
+                                            cv::Point2f(hi, hi), cv::Point2f(lo, hi)};
     const cv::Mat toSquare = cv::getPerspectiveTransform(quad.data(), square.data());
     cv::Mat patch;
-    cv::warpPerspective(gray, patch, toSquare, cv::Size(side, side), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    cv::warpPerspective(gray, patch, toSquare, cv::Size(side, side), cv::INTER_LINEAR,
+                        cv::BORDER_REPLICATE);
     // Which cells' centres lie inside the image (a pixel in from its edge).
     std::vector<cv::Point2f> centres, inImage;
     for (int y = 0; y < canvasCells; ++y)
@@ -65,7 +68,8 @@ CodeScore CodeScorer::score(const cv::Mat &gray, const Quad &quad, std::vector<d
     std::vector<bool> visible(centres.size());
     bool allVisible = true;
     for (size_t i = 0; i < inImage.size(); ++i) {
-        visible[i] = inImage[i].x >= 1 && inImage[i].y >= 1 && inImage[i].x <= gray.cols - 2 && inImage[i].y <= gray.rows - 2;
+        visible[i] = inImage[i].x >= 1 && inImage[i].y >= 1 && inImage[i].x <= gray.cols - 2 &&
+                     inImage[i].y <= gray.rows - 2;
         allVisible &= visible[i];
     }
     auto isVisible = [&](int x, int y) { return visible[size_t(y * canvasCells + x)]; };
@@ -73,8 +77,9 @@ CodeScore CodeScorer::score(const cv::Mat &gray, const Quad &quad, std::vector<d
     cv::Mat means(canvasCells, canvasCells, CV_32F);
     for (int y = 0; y < canvasCells; ++y)
         for (int x = 0; x < canvasCells; ++x)
-            means.at<float>(y, x) = float(cv::mean(patch(cv::Rect(x * kCellPixels + kCellPixels / 4, y * kCellPixels + kCellPixels / 4,
-                                                                  kCellPixels / 2, kCellPixels / 2)))[0]);
+            means.at<float>(y, x) = float(cv::mean(
+                patch(cv::Rect(x * kCellPixels + kCellPixels / 4, y * kCellPixels + kCellPixels / 4,
+                               kCellPixels / 2, kCellPixels / 2)))[0]);
     double border = 0, margin = 0;
     int borderCount = 0, marginCount = 0;
     for (int y = 0; y < canvasCells; ++y)
@@ -106,7 +111,8 @@ CodeScore CodeScorer::score(const cv::Mat &gray, const Quad &quad, std::vector<d
     if (result.visibleBits < 4)
         return result;
     const double light = std::max(margin, double(innerMax));
-    result.borderDark = light > border ? std::clamp((light - border) / std::max(1.0, light), 0.0, 1.0) : 0.0;
+    result.borderDark =
+        light > border ? std::clamp((light - border) / std::max(1.0, light), 0.0, 1.0) : 0.0;
     if (result.borderDark < minBorder)
         return result;
 

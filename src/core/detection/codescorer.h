@@ -17,12 +17,12 @@
 namespace markerlabel::aruco {
 
 struct CodeScore {
-    int id = -1;            // best code of the dictionary; -1 if the candidate has no contrast
-    double fit = 0;         // correlation of the cell means with the best code, up to 1
-    double margin = 0;      // fit of the best code minus that of the best other ID
-    double borderDark = 0;  // darkness of the marker's border cells against its light margin, 0..1
-    int visibleBits = 0;    // inner cells inside the image
-    Quad corners;           // the candidate's corners in OpenCV's order for the best code
+    int id = -1;           // best code of the dictionary; -1 if the candidate has no contrast
+    double fit = 0;        // correlation of the cell means with the best code, up to 1
+    double margin = 0;     // fit of the best code minus that of the best other ID
+    double borderDark = 0; // darkness of the marker's border cells against its light margin, 0..1
+    int visibleBits = 0;   // inner cells inside the image
+    Quad corners;          // the candidate's corners in OpenCV's order for the best code
 };
 
 class CodeScorer
@@ -35,12 +35,13 @@ public:
     // cells more codes fit alike, so the margin shrinks as it should.
     // `fitPerId`, if given, receives every ID's best fit (over the rotations). Below `minBorder`
     // (borderDark) the codes are not compared at all (id stays -1): nothing marker-like to read.
-    CodeScore score(const cv::Mat &gray, const Quad &quad, std::vector<double> *fitPerId = nullptr, double minBorder = 0) const;
+    CodeScore score(const cv::Mat &gray, const Quad &quad, std::vector<double> *fitPerId = nullptr,
+                    double minBorder = 0) const;
     int cellsPerSide() const { return m_bits + 2; }
     int bitsPerMarker() const { return m_bits * m_bits; }
 
 private:
-    int m_bits = 0;                         // inner bits per side (5 for DICT_ARUCO_ORIGINAL)
+    int m_bits = 0;                              // inner bits per side (5 for DICT_ARUCO_ORIGINAL)
     std::vector<std::vector<float>> m_bitsPerId; // per ID: bits as -1/+1, row by row
 };
 

@@ -9,14 +9,19 @@ namespace markerlabel::cutmarkers {
 namespace {
 bool onBorder(const cv::Point &p, cv::Size size, int tolerance)
 {
-    return p.x <= tolerance || p.y <= tolerance || p.x >= size.width - 1 - tolerance || p.y >= size.height - 1 - tolerance;
+    return p.x <= tolerance || p.y <= tolerance || p.x >= size.width - 1 - tolerance ||
+           p.y >= size.height - 1 - tolerance;
 }
 
-double length(cv::Point2f v) { return std::hypot(double(v.x), double(v.y)); }
+double length(cv::Point2f v)
+{
+    return std::hypot(double(v.x), double(v.y));
+}
 
 // The square's remaining corners from its visible ones, in order around it: two (one side
 // inside the image, the square extends away from the image's inside) or three (one corner cut).
-std::optional<aruco::Quad> completeSquare(const std::vector<cv::Point2f> &inside, cv::Point2f towardsBorder)
+std::optional<aruco::Quad> completeSquare(const std::vector<cv::Point2f> &inside,
+                                          cv::Point2f towardsBorder)
 {
     if (inside.size() == 3) {
         const cv::Point2f a = inside[0], b = inside[1], c = inside[2];
@@ -41,21 +46,25 @@ std::vector<aruco::Quad> findCutSquares(const cv::Mat &gray, double minSide)
     // Dark against the local mean, as OpenCV's candidates are found, with a window of its tuned
     // pass (at half size: markers of 40 to 200 px have cells of 3 to 14 px there).
     cv::Mat dark;
-    cv::adaptiveThreshold(gray, dark, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY_INV, 23, 7);
+    cv::adaptiveThreshold(gray, dark, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY_INV, 23,
+                          7);
     // Only a band along the border can hold the visible part of a cut square; tracing the
     // texture of the whole frame's inside cost as much as OpenCV's detection.
     const int band = std::max(int(4 * minSide), int(0.25 * std::min(gray.cols, gray.rows)));
     if (gray.cols > 2 * band + 2 && gray.rows > 2 * band + 2)
         dark(cv::Rect(band, band, gray.cols - 2 * band, gray.rows - 2 * band)).setTo(0);
     std::vector<std::vector<cv::Point>> contours;
-    cv::findContours(dark, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE); // a cut marker's frame is outermost
+    cv::findContours(dark, contours, cv::RETR_EXTERNAL,
+                     cv::CHAIN_APPROX_SIMPLE); // a cut marker's frame is outermost
     const cv::Point2f centre(float(gray.cols) / 2, float(gray.rows) / 2);
     const double largest = 0.6 * std::min(gray.cols, gray.rows);
     for (const std::vector<cv::Point> &contour : contours) {
         const cv::Rect bounds = cv::boundingRect(contour);
-        if (std::max(bounds.width, bounds.height) < minSide || std::max(bounds.width, bounds.height) > largest)
+        if (std::max(bounds.width, bounds.height) < minSide ||
+            std::max(bounds.width, bounds.height) > largest)
             continue;
-        if (!onBorder(bounds.tl(), gray.size(), 1) && !onBorder(bounds.br() - cv::Point(1, 1), gray.size(), 1))
+        if (!onBorder(bounds.tl(), gray.size(), 1) &&
+            !onBorder(bounds.br() - cv::Point(1, 1), gray.size(), 1))
             continue;
         // The hull, not the contour: where the border cuts the marker's black frame, its light
         // cells open to the outside and the dark region is no longer a filled square.

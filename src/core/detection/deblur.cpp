@@ -7,7 +7,8 @@
 
 namespace markerlabel::deblur {
 
-std::optional<MotionEstimate> estimateMotion(const cv::Mat &gray, double minLength, double maxLength)
+std::optional<MotionEstimate> estimateMotion(const cv::Mat &gray, double minLength,
+                                             double maxLength)
 {
     const int reach = int(std::ceil(maxLength));
     if (gray.empty() || gray.cols < 4 * reach || gray.rows < 4 * reach)
@@ -20,7 +21,8 @@ std::optional<MotionEstimate> estimateMotion(const cv::Mat &gray, double minLeng
     image = image.mul(window);
     const cv::Size size(cv::getOptimalDFTSize(image.cols), cv::getOptimalDFTSize(image.rows));
     cv::Mat padded, spectrum;
-    cv::copyMakeBorder(image, padded, 0, size.height - image.rows, 0, size.width - image.cols, cv::BORDER_CONSTANT, 0);
+    cv::copyMakeBorder(image, padded, 0, size.height - image.rows, 0, size.width - image.cols,
+                       cv::BORDER_CONSTANT, 0);
     cv::dft(padded, spectrum, cv::DFT_COMPLEX_OUTPUT);
     cv::Mat planes[2];
     cv::split(spectrum, planes);
@@ -79,15 +81,16 @@ cv::Mat wienerDeconvolve(const cv::Mat &gray, const cv::Mat &kernel, double nois
     const int pad = std::max(kernel.cols, kernel.rows);
     cv::Mat image, padded;
     gray.convertTo(image, CV_32F, 1.0 / 255.0);
-    const cv::Size size(cv::getOptimalDFTSize(image.cols + 2 * pad), cv::getOptimalDFTSize(image.rows + 2 * pad));
-    cv::copyMakeBorder(image, padded, pad, size.height - image.rows - pad, pad, size.width - image.cols - pad,
-                       cv::BORDER_REFLECT);
+    const cv::Size size(cv::getOptimalDFTSize(image.cols + 2 * pad),
+                        cv::getOptimalDFTSize(image.rows + 2 * pad));
+    cv::copyMakeBorder(image, padded, pad, size.height - image.rows - pad, pad,
+                       size.width - image.cols - pad, cv::BORDER_REFLECT);
     // The kernel, centred on the origin of a periodic plane of the padded image's size.
     cv::Mat psf = cv::Mat::zeros(size, CV_32F);
     for (int y = 0; y < kernel.rows; ++y)
         for (int x = 0; x < kernel.cols; ++x)
-            psf.at<float>((y - kernel.rows / 2 + size.height) % size.height, (x - kernel.cols / 2 + size.width) % size.width) =
-                kernel.at<float>(y, x);
+            psf.at<float>((y - kernel.rows / 2 + size.height) % size.height,
+                          (x - kernel.cols / 2 + size.width) % size.width) = kernel.at<float>(y, x);
     cv::Mat imageSpectrum, psfSpectrum;
     cv::dft(padded, imageSpectrum, cv::DFT_COMPLEX_OUTPUT);
     cv::dft(psf, psfSpectrum, cv::DFT_COMPLEX_OUTPUT);

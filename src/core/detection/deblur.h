@@ -19,7 +19,8 @@ struct MotionEstimate {
 // zeros in the spectrum, which show up in the cepstrum as its deepest negative peak at the
 // offset (L cos a, L sin a). Looks for streaks of minLength..maxLength pixels; nullopt for an
 // image too small or flat to say.
-std::optional<MotionEstimate> estimateMotion(const cv::Mat &gray, double minLength, double maxLength);
+std::optional<MotionEstimate> estimateMotion(const cv::Mat &gray, double minLength,
+                                             double maxLength);
 
 // Wiener deconvolution of an 8-bit grey image by `kernel` (normalised, centred) with the given
 // noise-to-signal ratio; the result is 8-bit again, the image's size. Edges are reflected so they

@@ -17,7 +17,8 @@ QJsonObject DetectorConfig::toJson() const
 std::optional<DetectorConfig> DetectorConfig::fromJson(const QJsonObject &json, QString *error)
 {
     DetectorConfig c;
-    const std::optional<MarkerSet> markers = MarkerSet::fromJson(json.value(QLatin1String("markers")).toObject(), error);
+    const std::optional<MarkerSet> markers =
+        MarkerSet::fromJson(json.value(QLatin1String("markers")).toObject(), error);
     if (!markers)
         return std::nullopt;
     c.markers = *markers;

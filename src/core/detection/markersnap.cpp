@@ -2,8 +2,8 @@
 
 namespace markerlabel::MarkerSnap {
 
-std::optional<Corners> find(const DetectorConfig &project, const QString &imagePath, const QRectF &region, int markerId,
-                            QString *error)
+std::optional<Corners> find(const DetectorConfig &project, const QString &imagePath,
+                            const QRectF &region, int markerId, QString *error)
 {
     DetectorConfig config = project;
     config.markers = MarkerSet::fromIds(project.markers.dictionary(), {markerId});
@@ -18,7 +18,8 @@ std::optional<Corners> find(const DetectorConfig &project, const QString &imageP
             *error = found.error;
         return std::nullopt;
     }
-    // The read that overlaps the drawn region most; one whose centre lies outside it is another marker.
+    // The read that overlaps the drawn region most; one whose centre lies outside it is another
+    // marker.
     std::optional<Corners> best;
     double bestOverlap = 0;
     for (const Label &l : found.labels) {
@@ -28,7 +29,8 @@ std::optional<Corners> find(const DetectorConfig &project, const QString &imageP
         if (!region.contains(box.center()))
             continue;
         const QRectF common = box.intersected(region);
-        const double overlap = common.width() * common.height() / std::max(1.0, box.width() * box.height());
+        const double overlap =
+            common.width() * common.height() / std::max(1.0, box.width() * box.height());
         if (overlap > bestOverlap) {
             bestOverlap = overlap;
             best = l.corners;

@@ -8,7 +8,7 @@ namespace markerlabel::MarkerSnap {
 // corners, as the project's detector reads them inside that region when it may read only that
 // one ID — so its whitelist-constrained soft decoding also reads blurred markers — or nothing.
 // Orientation comes with the read: corner 0 is the printed top-left.
-std::optional<Corners> find(const DetectorConfig &project, const QString &imagePath, const QRectF &region, int markerId,
-                            QString *error = nullptr);
+std::optional<Corners> find(const DetectorConfig &project, const QString &imagePath,
+                            const QRectF &region, int markerId, QString *error = nullptr);
 
 } // namespace markerlabel::MarkerSnap

@@ -11,8 +11,7 @@ namespace markerlabel {
 // The words a user types for an enum's values (CLI options, report fields), defined once next
 // to the enum as a `keywordTable(E{})` overload returning pairs of {value, word}. The CLI parses
 // with fromKeyword, prints with keywordOf and lists the choices in its messages with keywordList.
-template<typename Enum>
-QString keywordOf(Enum value)
+template<typename Enum> QString keywordOf(Enum value)
 {
     for (const auto &[v, word] : keywordTable(Enum{}))
         if (v == value)
@@ -20,8 +19,7 @@ QString keywordOf(Enum value)
     return {};
 }
 
-template<typename Enum>
-std::optional<Enum> fromKeyword(const QString &text)
+template<typename Enum> std::optional<Enum> fromKeyword(const QString &text)
 {
     for (const auto &[v, word] : keywordTable(Enum{}))
         if (text == QLatin1String(word))
@@ -30,14 +28,14 @@ std::optional<Enum> fromKeyword(const QString &text)
 }
 
 // "copy, hardlink or symlink"
-template<typename Enum>
-QString keywordList()
+template<typename Enum> QString keywordList()
 {
     QStringList words;
     for (const auto &[v, word] : keywordTable(Enum{}))
         words << QString::fromLatin1(word);
     const QString last = words.takeLast();
-    return words.isEmpty() ? last : words.join(QStringLiteral(", ")) + QStringLiteral(" or ") + last;
+    return words.isEmpty() ? last
+                           : words.join(QStringLiteral(", ")) + QStringLiteral(" or ") + last;
 }
 
 } // namespace markerlabel

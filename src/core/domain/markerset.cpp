@@ -10,11 +10,15 @@ namespace markerlabel {
 namespace {
 constexpr int maxListedIds = 1 << 20; // a typo like 0-99999999 must not allocate gigabytes
 
-// RCLL machine markers (rulebook numbering since 2022): team digit, machine digit, side (1 = output).
+// RCLL machine markers (rulebook numbering since 2022): team digit, machine digit, side (1 =
+// output).
 QList<MarkerClass> rcllClasses()
 {
-    struct Machine { const char *name; int base; };
-    constexpr Machine machines[] = {{"CS1", 1}, {"CS2", 3},  {"RS1", 11}, {"RS2", 13},
+    struct Machine {
+        const char *name;
+        int base;
+    };
+    constexpr Machine machines[] = {{"CS1", 1}, {"CS2", 3}, {"RS1", 11}, {"RS2", 13},
                                     {"BS", 21}, {"DS", 31}, {"SS", 41}};
     QList<MarkerClass> classes;
     for (int team = 1; team <= 2; ++team) {
@@ -38,11 +42,15 @@ MarkerSet::MarkerSet(QString dictionary, QList<MarkerClass> classes)
     , m_classes(std::move(classes))
 {
     // Stable, so a set built from a list keeps its order among equal IDs (fromJson refuses those).
-    std::stable_sort(m_classes.begin(), m_classes.end(),
-                     [](const MarkerClass &a, const MarkerClass &b) { return a.markerId < b.markerId; });
+    std::stable_sort(
+        m_classes.begin(), m_classes.end(),
+        [](const MarkerClass &a, const MarkerClass &b) { return a.markerId < b.markerId; });
 }
 
-QStringList MarkerSet::presetNames() { return {QStringLiteral("rcll")}; }
+QStringList MarkerSet::presetNames()
+{
+    return {QStringLiteral("rcll")};
+}
 
 std::optional<MarkerSet> MarkerSet::preset(const QString &name)
 {
@@ -155,7 +163,8 @@ std::optional<MarkerSet> MarkerSet::fromJson(const QJsonObject &json, QString *e
     QSet<int> markerIds, classIndices;
     for (const QJsonValue &v : json.value(QLatin1String("classes")).toArray()) {
         const QJsonObject o = v.toObject();
-        const MarkerClass c{o.value(QLatin1String("id")).toInt(-1), o.value(QLatin1String("class")).toInt(-1),
+        const MarkerClass c{o.value(QLatin1String("id")).toInt(-1),
+                            o.value(QLatin1String("class")).toInt(-1),
                             o.value(QLatin1String("name")).toString()};
         if (c.markerId < 0 || c.classIndex < 0)
             return fail(QStringLiteral("class map entry without id or class index"));
@@ -163,7 +172,8 @@ std::optional<MarkerSet> MarkerSet::fromJson(const QJsonObject &json, QString *e
         if (markerIds.contains(c.markerId))
             return fail(QStringLiteral("class map lists marker ID %1 twice").arg(c.markerId));
         if (classIndices.contains(c.classIndex))
-            return fail(QStringLiteral("class map gives class index %1 to two markers").arg(c.classIndex));
+            return fail(
+                QStringLiteral("class map gives class index %1 to two markers").arg(c.classIndex));
         markerIds.insert(c.markerId);
         classIndices.insert(c.classIndex);
         classes.append(c);

@@ -5,11 +5,15 @@
 namespace markerlabel {
 
 namespace {
-const char *const filterKeywords[] = {"all",      "needs_review", "unreviewed", "has_suggestions", "accepted",
-                                      "manual",   "negatives",    "excluded",   "hard_examples"};
+const char *const filterKeywords[] = {
+    "all",    "needs_review", "unreviewed", "has_suggestions", "accepted",
+    "manual", "negatives",    "excluded",   "hard_examples"};
 static_assert(std::size(filterKeywords) == kFrameFilterCount);
 } // namespace
 
-QString keyword(FrameFilter filter) { return QString::fromLatin1(filterKeywords[int(filter)]); }
+QString keyword(FrameFilter filter)
+{
+    return QString::fromLatin1(filterKeywords[int(filter)]);
+}
 
 } // namespace markerlabel

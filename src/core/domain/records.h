@@ -51,14 +51,15 @@ struct FrameSignature {
 // Which frames a review list shows. Counts for each come from ProjectStore::filterCounts().
 enum class FrameFilter {
     All,
-    NeedsReview,    // flagged and not yet reviewed
+    NeedsReview, // flagged and not yet reviewed
     Unreviewed,
     HasSuggestions,
-    Accepted,       // reviewed
-    Manual,         // has a label drawn by a person
+    Accepted, // reviewed
+    Manual,   // has a label drawn by a person
     Negatives,
     Excluded,
-    HardExamples,   // flagged for review at any time, or blurred, and not excluded; best sorted by sharpness
+    HardExamples, // flagged for review at any time, or blurred, and not excluded; best sorted by
+                  // sharpness
 };
 inline constexpr int kFrameFilterCount = 9;
 QString keyword(FrameFilter filter);

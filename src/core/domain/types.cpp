@@ -5,7 +5,7 @@
 namespace markerlabel {
 
 namespace {
-template <typename Enum, std::size_t N>
+template<typename Enum, std::size_t N>
 std::optional<Enum> lookup(const std::array<const char *, N> &names, const QString &text)
 {
     for (std::size_t i = 0; i < N; ++i)
@@ -20,10 +20,22 @@ constexpr std::array<const char *, 4> reviewNames{"unreviewed", "reviewed", "neg
 constexpr std::array<const char *, 3> detectNames{"pending", "done", "failed"};
 } // namespace
 
-QString keyword(LabelSource source) { return QString::fromLatin1(sourceNames[int(source)]); }
-QString keyword(LabelStatus status) { return QString::fromLatin1(statusNames[int(status)]); }
-QString keyword(ReviewState state) { return QString::fromLatin1(reviewNames[int(state)]); }
-QString keyword(DetectState state) { return QString::fromLatin1(detectNames[int(state)]); }
+QString keyword(LabelSource source)
+{
+    return QString::fromLatin1(sourceNames[int(source)]);
+}
+QString keyword(LabelStatus status)
+{
+    return QString::fromLatin1(statusNames[int(status)]);
+}
+QString keyword(ReviewState state)
+{
+    return QString::fromLatin1(reviewNames[int(state)]);
+}
+QString keyword(DetectState state)
+{
+    return QString::fromLatin1(detectNames[int(state)]);
+}
 
 std::optional<LabelSource> labelSourceFromString(const QString &text)
 {
@@ -52,8 +64,10 @@ double iou(const QRectF &a, const QRectF &b)
 
 QRectF boundingBox(const Corners &corners)
 {
-    auto [minX, maxX] = std::minmax({corners[0].x(), corners[1].x(), corners[2].x(), corners[3].x()});
-    auto [minY, maxY] = std::minmax({corners[0].y(), corners[1].y(), corners[2].y(), corners[3].y()});
+    auto [minX, maxX] =
+        std::minmax({corners[0].x(), corners[1].x(), corners[2].x(), corners[3].x()});
+    auto [minY, maxY] =
+        std::minmax({corners[0].y(), corners[1].y(), corners[2].y(), corners[3].y()});
     return QRectF(QPointF(minX, minY), QPointF(maxX, maxY));
 }
 

@@ -60,15 +60,19 @@ namespace flag {
 inline constexpr auto NeedsReview = "needs_review";
 inline constexpr auto NoMarkerFound = "no_marker_found";
 inline constexpr auto RejectedCandidates = "rejected_candidates";
-inline constexpr auto LowSharpness = "low_sharpness"; // projects annotated before 0.6: blur was a review reason
+inline constexpr auto LowSharpness =
+    "low_sharpness"; // projects annotated before 0.6: blur was a review reason
 inline constexpr auto MarkerAtBorder = "marker_at_border";
 inline constexpr auto IgnoredMarker = "ignored_marker";
 inline constexpr auto FewerThanNeighbours = "fewer_than_neighbours";
-inline constexpr auto UncertainMarker = "uncertain_marker"; // a marker only one weak pass read: a suggestion
-inline constexpr auto SmallMarker = "small_marker";         // read, but below the smallest side to label
-inline constexpr auto MarkerVanished = "marker_vanished";   // labelled before and after in its sequence, not here
-inline constexpr auto UnreadableBlur = "unreadable_blur";   // nothing read in a frame blurred past reading
-inline constexpr auto MarkerCut = "marker_cut";             // a marker-like square cut by the image border
+inline constexpr auto UncertainMarker =
+    "uncertain_marker"; // a marker only one weak pass read: a suggestion
+inline constexpr auto SmallMarker = "small_marker"; // read, but below the smallest side to label
+inline constexpr auto MarkerVanished =
+    "marker_vanished"; // labelled before and after in its sequence, not here
+inline constexpr auto UnreadableBlur =
+    "unreadable_blur";                          // nothing read in a frame blurred past reading
+inline constexpr auto MarkerCut = "marker_cut"; // a marker-like square cut by the image border
 // Information, never a reason for review by itself: the frame is blurred (motion or defocus).
 // A blurred frame whose markers were all read is a hard example with exact labels.
 inline constexpr auto Blurred = "blurred";
@@ -87,7 +91,7 @@ struct Frame {
     DetectState detectState = DetectState::Pending;
     QStringList flags;
     QString error;
-    QString split; // dataset split it was exported to or imported from, empty if none
+    QString split;      // dataset split it was exported to or imported from, empty if none
     int labelCount = 0; // filled by queries that count labels
 };
 

@@ -23,12 +23,14 @@ namespace {
 // The bytes of a detection, to find exact duplicates in one pass.
 QByteArray keyOf(const Detection &d)
 {
-    const double values[] = {double(d.markerId), d.box.x(), d.box.y(), d.box.width(), d.box.height(), d.confidence};
+    const double values[] = {double(d.markerId), d.box.x(),      d.box.y(),
+                             d.box.width(),      d.box.height(), d.confidence};
     return QByteArray(reinterpret_cast<const char *>(values), sizeof values);
 }
 } // namespace
 
-MatchCounts matchFrame(const QList<GroundTruthMarker> &truth, QList<Detection> detections, double threshold)
+MatchCounts matchFrame(const QList<GroundTruthMarker> &truth, QList<Detection> detections,
+                       double threshold)
 {
     detections.erase(std::remove_if(detections.begin(), detections.end(),
                                     [&](const Detection &d) { return d.confidence < threshold; }),
@@ -44,7 +46,9 @@ MatchCounts matchFrame(const QList<GroundTruthMarker> &truth, QList<Detection> d
             unique.append(d);
         }
     }
-    std::stable_sort(unique.begin(), unique.end(), [](const Detection &a, const Detection &b) { return a.confidence > b.confidence; });
+    std::stable_sort(unique.begin(), unique.end(), [](const Detection &a, const Detection &b) {
+        return a.confidence > b.confidence;
+    });
     MatchCounts counts;
     counts.groundTruth = int(truth.size());
     counts.detections = int(unique.size());
@@ -53,14 +57,16 @@ MatchCounts matchFrame(const QList<GroundTruthMarker> &truth, QList<Detection> d
     // each detection looks at its neighbours only, not at every marker.
     QList<qsizetype> byLeft(truth.size());
     std::iota(byLeft.begin(), byLeft.end(), 0);
-    std::sort(byLeft.begin(), byLeft.end(), [&](qsizetype a, qsizetype b) { return truth[a].box.left() < truth[b].box.left(); });
+    std::sort(byLeft.begin(), byLeft.end(),
+              [&](qsizetype a, qsizetype b) { return truth[a].box.left() < truth[b].box.left(); });
     QList<double> lefts;
     for (qsizetype i : byLeft)
         lefts << truth[i].box.left();
     QList<bool> taken(truth.size(), false);
     for (const Detection &d : std::as_const(unique)) {
         const double w = std::abs(d.box.width()), margin = 1e-9 * (1 + std::abs(d.box.left()));
-        const auto from = std::lower_bound(lefts.cbegin(), lefts.cend(), d.box.left() - 2 * w - margin);
+        const auto from =
+            std::lower_bound(lefts.cbegin(), lefts.cend(), d.box.left() - 2 * w - margin);
         qsizetype best = -1;
         double bestIou = -1;
         for (auto it = from; it != lefts.cend() && *it <= d.box.left() + w + margin; ++it) {

@@ -25,7 +25,10 @@ struct MatchCounts {
     // correct / ground truth, 0 when there is no ground truth
     double recognitionRate() const { return groundTruth ? double(correct) / groundTruth : 0.0; }
     // (wrong ID + false detections) / detections, 0 when there is no detection
-    double misidentificationRate() const { return detections ? double(wrongId + falseDetections) / detections : 0.0; }
+    double misidentificationRate() const
+    {
+        return detections ? double(wrongId + falseDetections) / detections : 0.0;
+    }
     friend bool operator==(const MatchCounts &, const MatchCounts &) = default;
 };
 
@@ -33,6 +36,7 @@ struct MatchCounts {
 // falling confidence, each take the still-unmatched ground-truth marker with the highest
 // IoU >= 0.5, whatever its ID; same ID is correct, another ID a wrong ID; an unmatched detection
 // is a false detection, an unmatched marker is missed. Exact duplicates count once.
-MatchCounts matchFrame(const QList<GroundTruthMarker> &truth, QList<Detection> detections, double threshold);
+MatchCounts matchFrame(const QList<GroundTruthMarker> &truth, QList<Detection> detections,
+                       double threshold);
 
 } // namespace markerlabel

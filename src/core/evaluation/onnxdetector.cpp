@@ -96,7 +96,8 @@ QMap<QString, QString> OnnxDetector::readMetadata(const QByteArray &onnx)
 QMap<int, QString> OnnxDetector::parseNames(const QString &pythonDict)
 {
     QMap<int, QString> names;
-    static const QRegularExpression entry(QStringLiteral(R"re((\d+)\s*:\s*(?:'((?:[^'\\]|\\.)*)'|"((?:[^"\\]|\\.)*)"))re"));
+    static const QRegularExpression entry(
+        QStringLiteral(R"re((\d+)\s*:\s*(?:'((?:[^'\\]|\\.)*)'|"((?:[^"\\]|\\.)*)"))re"));
     for (auto it = entry.globalMatch(pythonDict); it.hasNext();) {
         const QRegularExpressionMatch m = it.next();
         names.insert(m.captured(1).toInt(), m.captured(2).isNull() ? m.captured(3) : m.captured(2));
@@ -125,10 +126,12 @@ std::unique_ptr<OnnxDetector> OnnxDetector::load(const QString &path, QString *e
     detector->m_impl = std::make_unique<Impl>();
     detector->m_path = path;
     try {
-        detector->m_impl->net = cv::dnn::readNetFromONNX(reinterpret_cast<const char *>(bytes.constData()), size_t(bytes.size()));
+        detector->m_impl->net = cv::dnn::readNetFromONNX(
+            reinterpret_cast<const char *>(bytes.constData()), size_t(bytes.size()));
     } catch (const cv::Exception &e) {
         return fail(QStringLiteral("%1 is not an ONNX model OpenCV %2 can load: %3")
-                        .arg(path, QString::fromLatin1(CV_VERSION), QString::fromStdString(e.msg).trimmed()));
+                        .arg(path, QString::fromLatin1(CV_VERSION),
+                             QString::fromStdString(e.msg).trimmed()));
     }
     if (detector->m_impl->net.empty())
         return fail(QStringLiteral("%1: OpenCV loaded an empty network").arg(path));
@@ -142,7 +145,8 @@ std::unique_ptr<OnnxDetector> OnnxDetector::load(const QString &path, QString *e
     constexpr int kLargestInput = 8192;
     for (int side : std::as_const(size))
         if (side > kLargestInput)
-            return fail(QStringLiteral("%1: its metadata asks for an input of %2 pixels a side (imgsz); at most %3 is supported")
+            return fail(QStringLiteral("%1: its metadata asks for an input of %2 pixels a side "
+                                       "(imgsz); at most %3 is supported")
                             .arg(path)
                             .arg(side)
                             .arg(kLargestInput));
@@ -153,7 +157,8 @@ std::unique_ptr<OnnxDetector> OnnxDetector::load(const QString &path, QString *e
     return detector;
 }
 
-QList<ModelDetection> OnnxDetector::detect(const QString &imagePath, double minConfidence, double nmsIou, QString *error)
+QList<ModelDetection> OnnxDetector::detect(const QString &imagePath, double minConfidence,
+                                           double nmsIou, QString *error)
 {
     auto fail = [&](const QString &message) {
         if (error)
@@ -168,23 +173,27 @@ QList<ModelDetection> OnnxDetector::detect(const QString &imagePath, double minC
     const int S = m_input.width(), T = m_input.height();
     const double r = std::min(double(S) / image.cols, double(T) / image.rows);
     // A very thin image scales to less than a pixel on its short side: keep at least one.
-    const int nw = std::clamp(int(std::round(image.cols * r)), 1, S), nh = std::clamp(int(std::round(image.rows * r)), 1, T);
-    const int left = int(std::round((S - nw) / 2.0 - 0.1)), top = int(std::round((T - nh) / 2.0 - 0.1));
+    const int nw = std::clamp(int(std::round(image.cols * r)), 1, S),
+              nh = std::clamp(int(std::round(image.rows * r)), 1, T);
+    const int left = int(std::round((S - nw) / 2.0 - 0.1)),
+              top = int(std::round((T - nh) / 2.0 - 0.1));
     cv::Mat resized, boxed(T, S, CV_8UC3, cv::Scalar(114, 114, 114));
     cv::resize(image, resized, cv::Size(nw, nh), 0, 0, cv::INTER_LINEAR);
     resized.copyTo(boxed(cv::Rect(left, top, nw, nh)));
-    cv::Mat blob = cv::dnn::blobFromImage(boxed, 1.0 / 255.0, cv::Size(S, T), cv::Scalar(), true, false, CV_32F);
+    cv::Mat blob = cv::dnn::blobFromImage(boxed, 1.0 / 255.0, cv::Size(S, T), cv::Scalar(), true,
+                                          false, CV_32F);
     cv::Mat out;
     try {
         m_impl->net.setInput(blob);
         out = m_impl->net.forward();
-    } catch (const cv::Exception &e) { // this image; the next may work (the runner stops if none does)
+    } catch (
+        const cv::Exception &e) { // this image; the next may work (the runner stops if none does)
         return fail(QStringLiteral("%1: inference failed with %2: %3")
                         .arg(imagePath, m_path, QString::fromStdString(e.msg).trimmed()));
     }
     QString decodeError;
-    std::optional<QList<ModelDetection>> detections =
-        decodeOutput(out, int(m_names.size()), Letterbox{r, left, top}, minConfidence, nmsIou, &decodeError);
+    std::optional<QList<ModelDetection>> detections = decodeOutput(
+        out, int(m_names.size()), Letterbox{r, left, top}, minConfidence, nmsIou, &decodeError);
     if (!detections)
         return fail(QStringLiteral("%1: %2").arg(m_path, decodeError));
     return *detections;
@@ -197,8 +206,10 @@ bool finite(const float *values, int count)
 }
 } // namespace
 
-std::optional<QList<ModelDetection>> OnnxDetector::decodeOutput(const cv::Mat &out, int nc, const Letterbox &letterbox,
-                                                                double minConfidence, double nmsIou, QString *error)
+std::optional<QList<ModelDetection>> OnnxDetector::decodeOutput(const cv::Mat &out, int nc,
+                                                                const Letterbox &letterbox,
+                                                                double minConfidence, double nmsIou,
+                                                                QString *error)
 {
     auto fail = [&](const QString &message) -> std::optional<QList<ModelDetection>> {
         if (error)
@@ -216,10 +227,13 @@ std::optional<QList<ModelDetection>> OnnxDetector::decodeOutput(const cv::Mat &o
         return u'[' + dims.join(QStringLiteral(", ")) + u']';
     };
     if (out.dims != 3 || out.size[0] != 1)
-        return fail(QStringLiteral("unexpected output shape %1; expected [1, 4 + nc, N] or [1, N, 6]").arg(shape()));
+        return fail(
+            QStringLiteral("unexpected output shape %1; expected [1, 4 + nc, N] or [1, N, 6]")
+                .arg(shape()));
     const int a = out.size[1], b = out.size[2];
     auto toImage = [&](double x1, double y1, double x2, double y2) {
-        return QRectF(QPointF((x1 - left) / r, (y1 - top) / r), QPointF((x2 - left) / r, (y2 - top) / r));
+        return QRectF(QPointF((x1 - left) / r, (y1 - top) / r),
+                      QPointF((x2 - left) / r, (y2 - top) / r));
     };
     QList<ModelDetection> result;
     const float *data = out.ptr<float>();
@@ -227,18 +241,24 @@ std::optional<QList<ModelDetection>> OnnxDetector::decodeOutput(const cv::Mat &o
     if (endToEnd) {
         for (int i = 0; i < a; ++i) {
             const float *row = data + i * 6;
-            // NaN fails every comparison: written so that it is skipped, like scores below the floor.
-            if (!(row[4] >= minConfidence) || !std::isfinite(row[4]) || !finite(row, 4) || !(row[5] >= 0)
-                || !(row[5] < 1e6f))
+            // NaN fails every comparison: written so that it is skipped, like scores below the
+            // floor.
+            if (!(row[4] >= minConfidence) || !std::isfinite(row[4]) || !finite(row, 4) ||
+                !(row[5] >= 0) || !(row[5] < 1e6f))
                 continue;
-            result.append({int(std::lround(row[5])), toImage(row[0], row[1], row[2], row[3]), row[4]});
+            result.append(
+                {int(std::lround(row[5])), toImage(row[0], row[1], row[2], row[3]), row[4]});
         }
         return result;
     }
     if (a <= 4)
-        return fail(QStringLiteral("unexpected output shape %1; expected [1, 4 + nc, N] or [1, N, 6]").arg(shape()));
+        return fail(
+            QStringLiteral("unexpected output shape %1; expected [1, 4 + nc, N] or [1, N, 6]")
+                .arg(shape()));
     if (nc > 0 && a - 4 != nc)
-        return fail(QStringLiteral("the output has %1 classes but the model's names list %2").arg(a - 4).arg(nc));
+        return fail(QStringLiteral("the output has %1 classes but the model's names list %2")
+                        .arg(a - 4)
+                        .arg(nc));
     // Per-class NMS over candidates (columns) at or above the confidence floor.
     QHash<int, std::vector<cv::Rect2d>> boxes;
     QHash<int, std::vector<float>> scores;
@@ -255,7 +275,8 @@ std::optional<QList<ModelDetection>> OnnxDetector::decodeOutput(const cv::Mat &o
         }
         if (best < 0 || bestScore < minConfidence || !std::isfinite(bestScore))
             continue;
-        const double cx = data[0 * b + j], cy = data[1 * b + j], w = data[2 * b + j], h = data[3 * b + j];
+        const double cx = data[0 * b + j], cy = data[1 * b + j], w = data[2 * b + j],
+                     h = data[3 * b + j];
         if (!std::isfinite(cx) || !std::isfinite(cy) || !std::isfinite(w) || !std::isfinite(h))
             continue; // a broken model output is no detection
         boxes[best].push_back(cv::Rect2d(cx - w / 2, cy - h / 2, w, h));
@@ -264,11 +285,15 @@ std::optional<QList<ModelDetection>> OnnxDetector::decodeOutput(const cv::Mat &o
     }
     for (auto it = boxes.cbegin(); it != boxes.cend(); ++it) {
         std::vector<int> keep;
-        cv::dnn::NMSBoxes(it.value(), scores.value(it.key()), float(minConfidence), float(nmsIou), keep);
+        cv::dnn::NMSBoxes(it.value(), scores.value(it.key()), float(minConfidence), float(nmsIou),
+                          keep);
         for (int k : keep)
-            result.append({it.key(), imageBoxes.value(it.key())[k], scores.value(it.key())[size_t(k)]});
+            result.append(
+                {it.key(), imageBoxes.value(it.key())[k], scores.value(it.key())[size_t(k)]});
     }
-    std::sort(result.begin(), result.end(), [](const ModelDetection &x, const ModelDetection &y) { return x.confidence > y.confidence; });
+    std::sort(result.begin(), result.end(), [](const ModelDetection &x, const ModelDetection &y) {
+        return x.confidence > y.confidence;
+    });
     return result;
 }
 

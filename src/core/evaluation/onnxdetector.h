@@ -35,8 +35,10 @@ public:
     QSize inputSize() const { return m_input; }
     QString path() const { return m_path; }
 
-    // Detections at or above `minConfidence` after NMS at `nmsIou`; on error an empty list and *error.
-    QList<ModelDetection> detect(const QString &imagePath, double minConfidence, double nmsIou, QString *error);
+    // Detections at or above `minConfidence` after NMS at `nmsIou`; on error an empty list and
+    // *error.
+    QList<ModelDetection> detect(const QString &imagePath, double minConfidence, double nmsIou,
+                                 QString *error);
 
     // Reads the metadata_props of an ONNX file (a protobuf) without a protobuf library.
     static QMap<QString, QString> readMetadata(const QByteArray &onnx);
@@ -50,8 +52,10 @@ public:
     };
     // Decodes one output tensor of `classCount` classes (0: unknown) into image detections; a
     // shape it does not know is nullopt with *error. Any tensor content is safe.
-    static std::optional<QList<ModelDetection>> decodeOutput(const cv::Mat &output, int classCount, const Letterbox &letterbox,
-                                                             double minConfidence, double nmsIou, QString *error);
+    static std::optional<QList<ModelDetection>> decodeOutput(const cv::Mat &output, int classCount,
+                                                             const Letterbox &letterbox,
+                                                             double minConfidence, double nmsIou,
+                                                             QString *error);
 
 private:
     OnnxDetector() = default;

@@ -10,21 +10,26 @@
 
 namespace markerlabel {
 
-std::optional<Detection> PredictionReader::parseLine(const QString &line, QSize size, const QHash<int, int> &classToMarker,
+std::optional<Detection> PredictionReader::parseLine(const QString &line, QSize size,
+                                                     const QHash<int, int> &classToMarker,
                                                      QString *error)
 {
-    const std::optional<YoloLabel> parsed = YoloFormatIo::parseLine(line, size, error, nullptr, YoloLine::Prediction);
+    const std::optional<YoloLabel> parsed =
+        YoloFormatIo::parseLine(line, size, error, nullptr, YoloLine::Prediction);
     if (!parsed)
         return std::nullopt;
     if (!classToMarker.contains(parsed->classIndex)) {
         if (error)
-            *error = QStringLiteral("class %1 is not in the model's class names").arg(parsed->classIndex);
+            *error = QStringLiteral("class %1 is not in the model's class names")
+                         .arg(parsed->classIndex);
         return std::nullopt;
     }
-    return Detection{classToMarker.value(parsed->classIndex), boundingBox(parsed->corners), parsed->confidence};
+    return Detection{classToMarker.value(parsed->classIndex), boundingBox(parsed->corners),
+                     parsed->confidence};
 }
 
-PredictionReadResult PredictionReader::read(const QString &dir, const QList<PredictionFrame> &frames,
+PredictionReadResult PredictionReader::read(const QString &dir,
+                                            const QList<PredictionFrame> &frames,
                                             const QHash<int, int> &classToMarker)
 {
     PredictionReadResult result;
@@ -36,7 +41,8 @@ PredictionReadResult PredictionReader::read(const QString &dir, const QList<Pred
     for (const PredictionFrame &f : frames) {
         const QString stem = QFileInfo(f.displayName).completeBaseName();
         if (const PredictionFrame *other = byStem.value(stem)) {
-            result.error = QStringLiteral("frames %1 and %2 share the stem '%3', so their prediction files cannot be told apart")
+            result.error = QStringLiteral("frames %1 and %2 share the stem '%3', so their "
+                                          "prediction files cannot be told apart")
                                .arg(other->displayName, f.displayName, stem);
             return result;
         }
@@ -44,7 +50,8 @@ PredictionReadResult PredictionReader::read(const QString &dir, const QList<Pred
     }
     for (const PredictionFrame &f : frames) {
         QList<Detection> &list = result.detections[f.frameId];
-        const QString path = QDir(dir).filePath(QFileInfo(f.displayName).completeBaseName() + QStringLiteral(".txt"));
+        const QString path = QDir(dir).filePath(QFileInfo(f.displayName).completeBaseName() +
+                                                QStringLiteral(".txt"));
         if (!QFileInfo::exists(path))
             continue; // Ultralytics writes no file for an image without detections
         QString why;
@@ -55,11 +62,13 @@ PredictionReadResult PredictionReader::read(const QString &dir, const QList<Pred
         }
         for (const YoloFormatIo::TextLine &line : *lines) {
             QString message;
-            const std::optional<Detection> d = parseLine(line.text, f.size, classToMarker, &message);
+            const std::optional<Detection> d =
+                parseLine(line.text, f.size, classToMarker, &message);
             if (d)
                 list.append(*d);
             else
-                result.problems << QStringLiteral("%1 line %2: %3").arg(path).arg(line.number).arg(message);
+                result.problems
+                    << QStringLiteral("%1 line %2: %3").arg(path).arg(line.number).arg(message);
         }
     }
     return result;

@@ -18,8 +18,8 @@ struct PredictionFrame {
 
 struct PredictionReadResult {
     QHash<qint64, QList<Detection>> detections; // every frame asked for; none = no detection
-    QStringList problems;                        // "file line N: what", skipped lines
-    QString error;                               // fatal: e.g. a stem shared by two frames
+    QStringList problems;                       // "file line N: what", skipped lines
+    QString error;                              // fatal: e.g. a stem shared by two frames
 };
 
 // Reads `yolo predict save_txt=True save_conf=True` output: one DIR/<stem>.txt per image with

@@ -12,7 +12,10 @@
 namespace markerlabel {
 
 namespace {
-QString rate(double v) { return QString::number(v, 'f', 6); }
+QString rate(double v)
+{
+    return QString::number(v, 'f', 6);
+}
 
 QJsonObject countsJson(const MatchCounts &c)
 {
@@ -36,12 +39,15 @@ std::optional<QList<double>> Sweep::parseThresholds(const QString &text, QString
     };
     const QStringList parts = text.split(u':');
     if (parts.size() != 3)
-        return fail(QStringLiteral("thresholds '%1' are not FROM:TO:STEP (e.g. 0.3:0.8:0.1)").arg(text));
+        return fail(
+            QStringLiteral("thresholds '%1' are not FROM:TO:STEP (e.g. 0.3:0.8:0.1)").arg(text));
     bool a = false, b = false, c = false;
-    const double from = parts[0].toDouble(&a), to = parts[1].toDouble(&b), step = parts[2].toDouble(&c);
-    if (!a || !b || !c || !std::isfinite(from) || !std::isfinite(to) || !std::isfinite(step) || from < 0 || to > 1
-        || from > to || step <= 0)
-        return fail(QStringLiteral("thresholds '%1' need 0 <= FROM <= TO <= 1 and STEP > 0").arg(text));
+    const double from = parts[0].toDouble(&a), to = parts[1].toDouble(&b),
+                 step = parts[2].toDouble(&c);
+    if (!a || !b || !c || !std::isfinite(from) || !std::isfinite(to) || !std::isfinite(step) ||
+        from < 0 || to > 1 || from > to || step <= 0)
+        return fail(
+            QStringLiteral("thresholds '%1' need 0 <= FROM <= TO <= 1 and STEP > 0").arg(text));
     QList<double> values;
     for (int i = 0;; ++i) {
         const double t = from + i * step;
@@ -52,16 +58,19 @@ std::optional<QList<double>> Sweep::parseThresholds(const QString &text, QString
     return values;
 }
 
-SweepResult Sweep::run(const QList<SweepFrame> &frames, const QHash<qint64, QList<Detection>> &model,
-                       const QHash<QString, QHash<qint64, QList<Detection>>> &baselines, const SweepOptions &options)
+SweepResult Sweep::run(const QList<SweepFrame> &frames,
+                       const QHash<qint64, QList<Detection>> &model,
+                       const QHash<QString, QHash<qint64, QList<Detection>>> &baselines,
+                       const SweepOptions &options)
 {
     SweepResult result;
     result.frames = int(frames.size());
-    auto evaluate = [&](const QHash<qint64, QList<Detection>> &detections, double threshold, const SweepFrame &f) {
+    auto evaluate = [&](const QHash<qint64, QList<Detection>> &detections, double threshold,
+                        const SweepFrame &f) {
         return matchFrame(f.truth, detections.value(f.frameId), threshold);
     };
     auto bucketOf = [&](const SweepFrame &f) {
-        return f.sharpness < options.lowSharpness ? QStringLiteral("low sharpness")
+        return f.sharpness < options.lowSharpness    ? QStringLiteral("low sharpness")
                : f.sharpness < options.highSharpness ? QStringLiteral("medium sharpness")
                                                      : QStringLiteral("high sharpness");
     };
@@ -74,7 +83,8 @@ SweepResult Sweep::run(const QList<SweepFrame> &frames, const QHash<qint64, QLis
             result.rows << row;
         }
     }
-    for (const QString &method : {QStringLiteral("opencv_default"), QStringLiteral("opencv_robust")}) {
+    for (const QString &method :
+         {QStringLiteral("opencv_default"), QStringLiteral("opencv_robust")}) {
         if (!baselines.contains(method))
             continue;
         SweepRow row{method, std::nullopt, {}};
@@ -89,29 +99,38 @@ SweepResult Sweep::run(const QList<SweepFrame> &frames, const QHash<qint64, QLis
         if (row.method != QLatin1String("model"))
             continue;
         const double r = row.counts.recognitionRate(), m = row.counts.misidentificationRate();
-        const double score = options.maxMisidentification ? (m <= *options.maxMisidentification ? r : -1e9) : r - m;
+        const double score =
+            options.maxMisidentification ? (m <= *options.maxMisidentification ? r : -1e9) : r - m;
         if (score > best + 1e-12) {
             best = score;
             result.recommended = row.threshold;
         }
     }
-    const bool anyModelRow = std::any_of(result.rows.cbegin(), result.rows.cend(),
-                                         [](const SweepRow &row) { return row.method == QLatin1String("model"); });
+    const bool anyModelRow =
+        std::any_of(result.rows.cbegin(), result.rows.cend(),
+                    [](const SweepRow &row) { return row.method == QLatin1String("model"); });
     if (!anyModelRow) {
         result.recommended.reset();
         result.recommendation = QStringLiteral("the model gave no results for any frame");
     } else if (options.maxMisidentification && best <= -1e9) {
         result.recommended.reset();
-        result.recommendation = QStringLiteral("no threshold keeps misidentification at or below %1").arg(*options.maxMisidentification);
+        result.recommendation =
+            QStringLiteral("no threshold keeps misidentification at or below %1")
+                .arg(*options.maxMisidentification);
     } else if (result.recommended) {
-        result.recommendation = options.maxMisidentification
-                                    ? QStringLiteral("highest recognition with misidentification <= %1").arg(*options.maxMisidentification)
-                                    : QStringLiteral("highest recognition rate minus misidentification rate");
+        result.recommendation =
+            options.maxMisidentification
+                ? QStringLiteral("highest recognition with misidentification <= %1")
+                      .arg(*options.maxMisidentification)
+                : QStringLiteral("highest recognition rate minus misidentification rate");
     }
 
     // Per condition, and which frames one method got right where the other did not.
-    const double at = result.recommended.value_or(options.thresholds.isEmpty() ? 0.5 : options.thresholds.first());
-    for (const QString &bucket : {QStringLiteral("low sharpness"), QStringLiteral("medium sharpness"), QStringLiteral("high sharpness")}) {
+    const double at = result.recommended.value_or(
+        options.thresholds.isEmpty() ? 0.5 : options.thresholds.first());
+    for (const QString &bucket :
+         {QStringLiteral("low sharpness"), QStringLiteral("medium sharpness"),
+          QStringLiteral("high sharpness")}) {
         MatchCounts modelCounts, openCvCounts;
         bool any = false;
         for (const SweepFrame &f : frames) {
@@ -128,12 +147,14 @@ SweepResult Sweep::run(const QList<SweepFrame> &frames, const QHash<qint64, QLis
         if (haveModel)
             result.conditions.append({bucket, QStringLiteral("model"), at, modelCounts});
         if (baselines.contains(QStringLiteral("opencv_default")))
-            result.conditions.append({bucket, QStringLiteral("opencv_default"), std::nullopt, openCvCounts});
+            result.conditions.append(
+                {bucket, QStringLiteral("opencv_default"), std::nullopt, openCvCounts});
     }
     if (haveModel && baselines.contains(QStringLiteral("opencv_default"))) {
         for (const SweepFrame &f : frames) {
             const MatchCounts m = evaluate(model, at, f);
-            const MatchCounts o = evaluate(baselines.value(QStringLiteral("opencv_default")), 0.0, f);
+            const MatchCounts o =
+                evaluate(baselines.value(QStringLiteral("opencv_default")), 0.0, f);
             if (m.correct > o.correct)
                 result.modelRightOpencvMissed << f.displayName;
             else if (o.correct > m.correct)
@@ -145,7 +166,8 @@ SweepResult Sweep::run(const QList<SweepFrame> &frames, const QHash<qint64, QLis
 
 QString Sweep::csvHeader()
 {
-    return QStringLiteral("method,threshold,recognition_rate,misidentification_rate,correct,wrong_id,false_detections,"
+    return QStringLiteral("method,threshold,recognition_rate,misidentification_rate,correct,wrong_"
+                          "id,false_detections,"
                           "missed,ground_truth,detections");
 }
 
@@ -171,33 +193,38 @@ QJsonObject SweepResult::toJson() const
     for (const SweepRow &r : rows) {
         QJsonObject o = countsJson(r.counts);
         o.insert(QStringLiteral("method"), r.method);
-        o.insert(QStringLiteral("threshold"), r.threshold ? QJsonValue(*r.threshold) : QJsonValue());
+        o.insert(QStringLiteral("threshold"),
+                 r.threshold ? QJsonValue(*r.threshold) : QJsonValue());
         rowsJson.append(o);
     }
     for (const Condition &c : conditions) {
         QJsonObject o = countsJson(c.counts);
         o.insert(QStringLiteral("condition"), c.bucket);
         o.insert(QStringLiteral("method"), c.method);
-        o.insert(QStringLiteral("threshold"), c.threshold ? QJsonValue(*c.threshold) : QJsonValue());
+        o.insert(QStringLiteral("threshold"),
+                 c.threshold ? QJsonValue(*c.threshold) : QJsonValue());
         conditionsJson.append(o);
     }
-    return QJsonObject{{"frames", frames},
-                       {"truth_labels", truthLabels},
-                       {"truth_from_robust_passes", truthFromRobustPasses},
-                       {"rows", rowsJson},
-                       {"recommended_threshold", recommended ? QJsonValue(*recommended) : QJsonValue()},
-                       {"recommendation", recommendation},
-                       {"conditions", conditionsJson},
-                       {"model_right_opencv_missed", QJsonArray::fromStringList(modelRightOpencvMissed)},
-                       {"opencv_right_model_missed", QJsonArray::fromStringList(opencvRightModelMissed)}};
+    return QJsonObject{
+        {"frames", frames},
+        {"truth_labels", truthLabels},
+        {"truth_from_robust_passes", truthFromRobustPasses},
+        {"rows", rowsJson},
+        {"recommended_threshold", recommended ? QJsonValue(*recommended) : QJsonValue()},
+        {"recommendation", recommendation},
+        {"conditions", conditionsJson},
+        {"model_right_opencv_missed", QJsonArray::fromStringList(modelRightOpencvMissed)},
+        {"opencv_right_model_missed", QJsonArray::fromStringList(opencvRightModelMissed)}};
 }
 
 QString SweepResult::truthWarning() const
 {
     if (truthFromRobustPasses == 0)
         return {};
-    return QStringLiteral("%1 of %2 ground-truth labels are reads of the robust passes that a person accepted (OpenCV's "
-                          "defaults missed them): the robust baseline is measured partly against its own output, so its "
+    return QStringLiteral("%1 of %2 ground-truth labels are reads of the robust passes that a "
+                          "person accepted (OpenCV's "
+                          "defaults missed them): the robust baseline is measured partly against "
+                          "its own output, so its "
                           "recognition rate is an upper bound")
         .arg(truthFromRobustPasses)
         .arg(truthLabels);
@@ -215,9 +242,11 @@ bool Sweep::write(const SweepResult &result, const QString &dir, QString *error)
         {QStringLiteral("sweep.json"), QJsonDocument(result.toJson()).toJson()}};
     for (const auto &[name, bytes] : files) {
         QSaveFile file(QDir(dir).filePath(name));
-        if (!file.open(QIODevice::WriteOnly) || file.write(bytes) != bytes.size() || !file.commit()) {
+        if (!file.open(QIODevice::WriteOnly) || file.write(bytes) != bytes.size() ||
+            !file.commit()) {
             if (error)
-                *error = QStringLiteral("cannot write %1: %2").arg(file.fileName(), file.errorString());
+                *error =
+                    QStringLiteral("cannot write %1: %2").arg(file.fileName(), file.errorString());
             return false;
         }
     }

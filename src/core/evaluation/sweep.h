@@ -18,15 +18,16 @@ struct SweepFrame {
 };
 
 struct SweepRow {
-    QString method; // "model", "opencv_default", "opencv_robust"
+    QString method;                  // "model", "opencv_default", "opencv_robust"
     std::optional<double> threshold; // none for the OpenCV baselines (no confidence)
     MatchCounts counts;
 };
 
 struct SweepOptions {
     QList<double> thresholds{0.3, 0.4, 0.5, 0.6, 0.7, 0.8};
-    std::optional<double> maxMisidentification; // recommend under this ceiling, else best recognition - misidentification
-    double lowSharpness = 40;   // sharpness buckets for the per-condition rates
+    std::optional<double> maxMisidentification; // recommend under this ceiling, else best
+                                                // recognition - misidentification
+    double lowSharpness = 40;                   // sharpness buckets for the per-condition rates
     double highSharpness = 150;
     // A model was evaluated even if it detected nothing at all: its rows are then all misses.
     bool modelEvaluated = false;
@@ -53,7 +54,8 @@ struct SweepResult {
     int truthFromRobustPasses = 0;
 
     QJsonObject toJson() const;
-    QString truthWarning() const; // empty when the ground truth does not come from the robust passes
+    QString
+    truthWarning() const; // empty when the ground truth does not come from the robust passes
 };
 
 // The threshold sweep: recognition and misidentification rates of a model's detections at each
@@ -64,12 +66,15 @@ public:
     // "0.3:0.8:0.1" -> 0.3, 0.4, ..., 0.8 (inclusive); nullopt with *error otherwise.
     static std::optional<QList<double>> parseThresholds(const QString &text, QString *error);
 
-    static SweepResult run(const QList<SweepFrame> &frames, const QHash<qint64, QList<Detection>> &model,
-                           const QHash<QString, QHash<qint64, QList<Detection>>> &baselines, const SweepOptions &options);
+    static SweepResult run(const QList<SweepFrame> &frames,
+                           const QHash<qint64, QList<Detection>> &model,
+                           const QHash<QString, QHash<qint64, QList<Detection>>> &baselines,
+                           const SweepOptions &options);
 
     static QString csvHeader();
     static QString toCsv(const SweepResult &result);
-    static bool write(const SweepResult &result, const QString &dir, QString *error); // sweep.csv, sweep.json
+    static bool write(const SweepResult &result, const QString &dir,
+                      QString *error); // sweep.csv, sweep.json
 };
 
 } // namespace markerlabel

@@ -15,9 +15,12 @@ class SweepPlot
 {
 public:
     enum class Metric { Recognition, Misidentification };
-    static void render(QPainter &painter, const QRectF &area, const SweepResult &result, Metric metric);
-    static bool savePng(const SweepResult &result, Metric metric, const QString &path, QSize size = {900, 600});
-    static bool saveSvg(const SweepResult &result, Metric metric, const QString &path, QSize size = {900, 600});
+    static void render(QPainter &painter, const QRectF &area, const SweepResult &result,
+                       Metric metric);
+    static bool savePng(const SweepResult &result, Metric metric, const QString &path,
+                        QSize size = {900, 600});
+    static bool saveSvg(const SweepResult &result, Metric metric, const QString &path,
+                        QSize size = {900, 600});
     // recognition.png/.svg and misidentification.png/.svg in `dir`.
     static bool writeAll(const SweepResult &result, const QString &dir, QString *error);
 };

@@ -40,7 +40,8 @@ void photometric(cv::Mat &bgr, const AugmentOptions &o, cv::RNG &rng)
     cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
 }
 
-std::optional<AugmentedImage> encode(const cv::Mat &bgr, QList<AugmentLabel> labels, QString description, QString *error)
+std::optional<AugmentedImage> encode(const cv::Mat &bgr, QList<AugmentLabel> labels,
+                                     QString description, QString *error)
 {
     std::vector<uchar> buffer;
     if (!cv::imencode(".jpg", bgr, buffer, {cv::IMWRITE_JPEG_QUALITY, 95})) {
@@ -70,12 +71,11 @@ std::optional<cv::Mat> load(const QString &path, QString *error)
 
 Augmenter::Augmenter(AugmentOptions options)
     : m_options(options)
-{
-}
+{}
 
-std::optional<AugmentedImage> Augmenter::augment(const QString &path, const QList<AugmentLabel> &labels,
-                                                 const QString &otherPath, const QList<AugmentLabel> &otherLabels,
-                                                 quint64 key, QString *error) const
+std::optional<AugmentedImage>
+Augmenter::augment(const QString &path, const QList<AugmentLabel> &labels, const QString &otherPath,
+                   const QList<AugmentLabel> &otherLabels, quint64 key, QString *error) const
 {
     cv::RNG rng(key * 0x9E3779B97F4A7C15ULL + 7);
     std::optional<cv::Mat> source = load(path, error);
@@ -85,10 +85,12 @@ std::optional<AugmentedImage> Augmenter::augment(const QString &path, const QLis
     QList<AugmentLabel> outLabels;
     QString description;
 
-    const bool relocate = m_options.randomLocation && !otherPath.isEmpty() && !labels.isEmpty() && rng.uniform(0, 2) == 1;
+    const bool relocate = m_options.randomLocation && !otherPath.isEmpty() && !labels.isEmpty() &&
+                          rng.uniform(0, 2) == 1;
     std::optional<cv::Mat> other = relocate ? load(otherPath, nullptr) : std::nullopt;
     if (other) {
-        // Paste each marker (with some of its surroundings) at a random free place on the other frame.
+        // Paste each marker (with some of its surroundings) at a random free place on the other
+        // frame.
         image = *other;
         outLabels = otherLabels;
         std::vector<cv::Rect2d> taken;
@@ -98,19 +100,23 @@ std::optional<AugmentedImage> Augmenter::augment(const QString &path, const QLis
         for (const AugmentLabel &l : labels) {
             const cv::Rect2d box = boxOf(l.corners);
             const double margin = 0.25 * std::max(box.width, box.height);
-            const cv::Rect patchRect = cv::Rect(cv::Rect2d(box.x - margin, box.y - margin, box.width + 2 * margin,
-                                                           box.height + 2 * margin))
-                                       & cv::Rect(0, 0, source->cols, source->rows);
+            const cv::Rect patchRect =
+                cv::Rect(cv::Rect2d(box.x - margin, box.y - margin, box.width + 2 * margin,
+                                    box.height + 2 * margin)) &
+                cv::Rect(0, 0, source->cols, source->rows);
             const double s = 1.0 + rng.uniform(0.0, m_options.scale);
             const cv::Size scaled(int(patchRect.width * s), int(patchRect.height * s));
             if (scaled.width >= image.cols || scaled.height >= image.rows)
                 continue;
             for (int attempt = 0; attempt < 30; ++attempt) {
-                const int y = rng.uniform(0, image.rows - scaled.height); // one draw per line: the same
-                const int x = rng.uniform(0, image.cols - scaled.width);  // seed, the same image with any compiler
+                const int y =
+                    rng.uniform(0, image.rows - scaled.height); // one draw per line: the same
+                const int x = rng.uniform(
+                    0, image.cols - scaled.width); // seed, the same image with any compiler
                 const cv::Point at(x, y);
                 const cv::Rect2d place(at.x, at.y, scaled.width, scaled.height);
-                if (std::any_of(taken.begin(), taken.end(), [&](const cv::Rect2d &t) { return (t & place).area() > 0; }))
+                if (std::any_of(taken.begin(), taken.end(),
+                                [&](const cv::Rect2d &t) { return (t & place).area() > 0; }))
                     continue;
                 cv::Mat patch;
                 cv::resize((*source)(patchRect), patch, scaled, 0, 0, cv::INTER_LINEAR);
@@ -144,11 +150,15 @@ std::optional<AugmentedImage> Augmenter::augment(const QString &path, const QLis
         s = std::max(1.0, s);
         const double cw = image.cols / s, ch = image.rows / s;
         const double minX = labels.isEmpty() ? 0 : std::max(0.0, all.br().x + 1 - cw);
-        const double maxX = labels.isEmpty() ? image.cols - cw : std::min(image.cols - cw, all.x - 1);
+        const double maxX =
+            labels.isEmpty() ? image.cols - cw : std::min(image.cols - cw, all.x - 1);
         const double minY = labels.isEmpty() ? 0 : std::max(0.0, all.br().y + 1 - ch);
-        const double maxY = labels.isEmpty() ? image.rows - ch : std::min(image.rows - ch, all.y - 1);
-        const double x0 = maxX > minX ? rng.uniform(minX, maxX) : std::clamp(minX, 0.0, image.cols - cw);
-        const double y0 = maxY > minY ? rng.uniform(minY, maxY) : std::clamp(minY, 0.0, image.rows - ch);
+        const double maxY =
+            labels.isEmpty() ? image.rows - ch : std::min(image.rows - ch, all.y - 1);
+        const double x0 =
+            maxX > minX ? rng.uniform(minX, maxX) : std::clamp(minX, 0.0, image.cols - cw);
+        const double y0 =
+            maxY > minY ? rng.uniform(minY, maxY) : std::clamp(minY, 0.0, image.rows - ch);
         const cv::Mat affine = (cv::Mat_<double>(2, 3) << s, 0, -x0 * s, 0, s, -y0 * s);
         cv::Mat out;
         cv::warpAffine(image, out, affine, image.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
@@ -162,8 +172,9 @@ std::optional<AugmentedImage> Augmenter::augment(const QString &path, const QLis
     return encode(image, outLabels, description + QStringLiteral(", photometric"), error);
 }
 
-std::optional<AugmentedImage> Augmenter::blurSynthesis(const QString &path, const QList<AugmentLabel> &labels, quint64 key,
-                                                       QString *error) const
+std::optional<AugmentedImage> Augmenter::blurSynthesis(const QString &path,
+                                                       const QList<AugmentLabel> &labels,
+                                                       quint64 key, QString *error) const
 {
     cv::RNG rng(key * 0xD1B54A32D192ED03ULL + 11);
     std::optional<cv::Mat> image = load(path, error);
@@ -174,7 +185,9 @@ std::optional<AugmentedImage> Augmenter::blurSynthesis(const QString &path, cons
         const double length = rng.uniform(5.0, std::max(5.5, m_options.maxMotionBlur));
         const double angle = rng.uniform(0.0, 180.0);
         blur::motion(*image, length, angle);
-        description = QStringLiteral("motion blur %1 px at %2 deg").arg(length, 0, 'f', 1).arg(angle, 0, 'f', 0);
+        description = QStringLiteral("motion blur %1 px at %2 deg")
+                          .arg(length, 0, 'f', 1)
+                          .arg(angle, 0, 'f', 0);
     } else {
         const double radius = rng.uniform(2.0, std::max(2.5, m_options.maxDefocus));
         blur::defocus(*image, radius);

@@ -43,10 +43,12 @@ public:
     // Photometric changes plus either a scale-up or "random location" (the markers pasted at
     // random places onto `otherPath`'s image, whose own labels stay).
     std::optional<AugmentedImage> augment(const QString &path, const QList<AugmentLabel> &labels,
-                                          const QString &otherPath, const QList<AugmentLabel> &otherLabels,
-                                          quint64 key, QString *error) const;
+                                          const QString &otherPath,
+                                          const QList<AugmentLabel> &otherLabels, quint64 key,
+                                          QString *error) const;
     // Motion blur or defocus applied to a sharp frame: a hard example whose labels are exact.
-    std::optional<AugmentedImage> blurSynthesis(const QString &path, const QList<AugmentLabel> &labels, quint64 key,
+    std::optional<AugmentedImage> blurSynthesis(const QString &path,
+                                                const QList<AugmentLabel> &labels, quint64 key,
                                                 QString *error) const;
 
 private:

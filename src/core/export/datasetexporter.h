@@ -1,10 +1,10 @@
 #pragma once
 
+#include "domain/keywords.h"
 #include "export/augmenter.h"
 #include "export/datasetsplitter.h"
 #include "export/exportmanifest.h"
 #include "export/yoloformat.h"
-#include "domain/keywords.h"
 #include "project/projectstore.h"
 
 #include <QMap>
@@ -24,18 +24,22 @@ enum class LinkMode { Copy, Hardlink, Symlink };
 
 constexpr std::array<std::pair<IncludeMode, const char *>, 3> keywordTable(IncludeMode)
 {
-    return {{{IncludeMode::Accepted, "accepted"}, {IncludeMode::Reviewed, "reviewed"}, {IncludeMode::All, "all"}}};
+    return {{{IncludeMode::Accepted, "accepted"},
+             {IncludeMode::Reviewed, "reviewed"},
+             {IncludeMode::All, "all"}}};
 }
 constexpr std::array<std::pair<LinkMode, const char *>, 3> keywordTable(LinkMode)
 {
-    return {{{LinkMode::Copy, "copy"}, {LinkMode::Hardlink, "hardlink"}, {LinkMode::Symlink, "symlink"}}};
+    return {{{LinkMode::Copy, "copy"},
+             {LinkMode::Hardlink, "hardlink"},
+             {LinkMode::Symlink, "symlink"}}};
 }
 
 struct ExportOptions {
     QString outDir;
     YoloFormat format = YoloFormat::Detect;
     SplitOptions split;
-    bool resplit = false;        // ignore the splits frames got in earlier exports
+    bool resplit = false; // ignore the splits frames got in earlier exports
     IncludeMode include = IncludeMode::Accepted;
     bool includeFlagged = false; // export frames still flagged needs_review
     double negatives = 0.1;      // at most this share of images are backgrounds
@@ -44,7 +48,7 @@ struct ExportOptions {
     double sharpFrame = 100;     // sharpness at or above which a frame counts as sharp
     AugmentOptions augmentOptions;
     LinkMode link = LinkMode::Copy;
-    bool force = false;          // write into a non-empty folder that is not an earlier export
+    bool force = false; // write into a non-empty folder that is not an earlier export
 };
 
 struct ExportItem {
@@ -83,10 +87,10 @@ struct ExportSummary {
     QHash<qint64, QString> newSplits; // frames whose split the project should remember
 };
 
-// Writes an Ultralytics YOLO dataset from a project: images/{train,val,test}, labels/..., data.yaml,
-// classes.txt and a manifest of every file written, so a re-export replaces exactly its own files
-// and nothing else. plan() reads the store (on the store's thread) and writes nothing; write()
-// needs only the plan, so it can run on a worker thread; the caller then stores
+// Writes an Ultralytics YOLO dataset from a project: images/{train,val,test}, labels/...,
+// data.yaml, classes.txt and a manifest of every file written, so a re-export replaces exactly its
+// own files and nothing else. plan() reads the store (on the store's thread) and writes nothing;
+// write() needs only the plan, so it can run on a worker thread; the caller then stores
 // summary.newSplits with ProjectStore::setSplits (exportProject() does all three).
 class DatasetExporter
 {
@@ -97,15 +101,18 @@ public:
 
     DatasetExporter(const ProjectStore *store, ExportOptions options);
     ExportPlan plan() const;
-    static bool write(const ExportOptions &options, const ExportPlan &plan, ExportSummary *summary, QString *error,
-                      const Progress &progress = {});
+    static bool write(const ExportOptions &options, const ExportPlan &plan, ExportSummary *summary,
+                      QString *error, const Progress &progress = {});
     // plan, write, remember the splits.
     static bool exportProject(ProjectStore *store, const ExportOptions &options, ExportPlan *plan,
-                              ExportSummary *summary, QString *error, const Progress &progress = {});
+                              ExportSummary *summary, QString *error,
+                              const Progress &progress = {});
 
     // Every file name a frame can have becomes a safe stem: no folders, no "..", no odd characters.
     static QString safeStem(const QString &displayName);
     static QString summaryText(const ExportPlan &plan, const ExportSummary *summary = nullptr);
+    // Deterministic per frame and seed: the order frames are split in, the augmentation choices.
+    static quint64 seededKey(quint64 seed, qint64 id);
 
 private:
     const ProjectStore *m_store;

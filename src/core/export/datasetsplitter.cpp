@@ -8,14 +8,21 @@
 
 namespace markerlabel {
 
-QString keyword(Split split) { return keywordOf(split); }
+QString keyword(Split split)
+{
+    return keywordOf(split);
+}
 
-std::optional<Split> splitFromString(const QString &text) { return fromKeyword<Split>(text); }
+std::optional<Split> splitFromString(const QString &text)
+{
+    return fromKeyword<Split>(text);
+}
 
 namespace {
 // The split with the highest score; `score` returns nullopt for a split that must not be chosen.
 // -1 when none may be chosen. Ties go to the earlier split (train, then val, then test).
-int bestSplit(const std::array<double, kSplitCount> &share, const std::function<std::optional<double>(int)> &score)
+int bestSplit(const std::array<double, kSplitCount> &share,
+              const std::function<std::optional<double>(int)> &score)
 {
     int best = -1;
     double bestScore = -1e18;
@@ -59,7 +66,8 @@ SplitResult DatasetSplitter::split(const QList<SplitItem> &items, const SplitOpt
     std::mt19937_64 rng(options.seed);
     for (qsizetype i = groups.size() - 1; i > 0; --i)
         std::swap(groups[i], groups[qsizetype(rng() % quint64(i + 1))]);
-    std::stable_sort(groups.begin(), groups.end(), [](const Group &a, const Group &b) { return a.labels > b.labels; });
+    std::stable_sort(groups.begin(), groups.end(),
+                     [](const Group &a, const Group &b) { return a.labels > b.labels; });
 
     QMap<int, int> totals;
     int backgroundTotal = 0;
@@ -78,7 +86,8 @@ SplitResult DatasetSplitter::split(const QList<SplitItem> &items, const SplitOpt
     auto target = [&](int s, int cls) {
         const int n = totals.value(cls);
         if (options.perClass) {
-            const int wanted = (*options.perClass)[0] + (*options.perClass)[1] + (*options.perClass)[2];
+            const int wanted =
+                (*options.perClass)[0] + (*options.perClass)[1] + (*options.perClass)[2];
             return n >= wanted ? double((*options.perClass)[s]) : share[s] * n;
         }
         return share[s] * n;
@@ -110,24 +119,26 @@ SplitResult DatasetSplitter::split(const QList<SplitItem> &items, const SplitOpt
                 labelledIn[int(*g.fixed)].append(&g);
             continue;
         }
-        const int best = g.labels == 0
-                             ? bestSplit(share, [&](int s) -> std::optional<double> {
-                                   return share[s] * backgroundTotal - backgroundHave[s];
-                               })
-                             : bestSplit(share, [&](int s) -> std::optional<double> {
-                                   // Relative deficit: the split furthest from its share of these classes wins.
-                                   double score = 0;
-                                   bool wanted = false;
-                                   for (auto it = g.classes.cbegin(); it != g.classes.cend(); ++it) {
-                                       const double want = target(s, it.key());
-                                       const double deficit = want - have[s].value(it.key());
-                                       wanted |= deficit > 0;
-                                       score += want > 0 ? deficit / want : -1.0;
-                                   }
-                                   if (options.perClass && !wanted)
-                                       return std::nullopt; // this split already has its count of these classes
-                                   return score;
-                               });
+        const int best =
+            g.labels == 0
+                ? bestSplit(share,
+                            [&](int s) -> std::optional<double> {
+                                return share[s] * backgroundTotal - backgroundHave[s];
+                            })
+                : bestSplit(share, [&](int s) -> std::optional<double> {
+                      // Relative deficit: the split furthest from its share of these classes wins.
+                      double score = 0;
+                      bool wanted = false;
+                      for (auto it = g.classes.cbegin(); it != g.classes.cend(); ++it) {
+                          const double want = target(s, it.key());
+                          const double deficit = want - have[s].value(it.key());
+                          wanted |= deficit > 0;
+                          score += want > 0 ? deficit / want : -1.0;
+                      }
+                      if (options.perClass && !wanted)
+                          return std::nullopt; // this split already has its count of these classes
+                      return score;
+                  });
         if (best < 0) {
             for (const SplitItem *item : g.items)
                 result.leftOut.append(item->frameId);
@@ -148,8 +159,9 @@ SplitResult DatasetSplitter::split(const QList<SplitItem> &items, const SplitOpt
         for (int from : {int(Split::Train), int(Split::Test)}) {
             if (labelledIn[from].size() < 2)
                 continue;
-            auto smallest = std::min_element(labelledIn[from].begin(), labelledIn[from].end(),
-                                             [](const Group *a, const Group *b) { return a->labels < b->labels; });
+            auto smallest = std::min_element(
+                labelledIn[from].begin(), labelledIn[from].end(),
+                [](const Group *a, const Group *b) { return a->labels < b->labels; });
             const Group *g = *smallest;
             if (g->fixed)
                 continue;

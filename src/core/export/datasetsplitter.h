@@ -22,8 +22,8 @@ std::optional<Split> splitFromString(const QString &text);
 
 struct SplitItem {
     qint64 frameId = 0;
-    qint64 sequenceId = 0;     // frames of one sequence always land in the same split
-    QList<int> classes;        // class index of each label; empty for a background image
+    qint64 sequenceId = 0;      // frames of one sequence always land in the same split
+    QList<int> classes;         // class index of each label; empty for a background image
     std::optional<Split> fixed; // a split the frame already has (kept unless re-splitting)
 };
 

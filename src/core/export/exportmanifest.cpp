@@ -61,8 +61,8 @@ std::optional<ExportManifest> ExportManifest::fromJson(const QByteArray &bytes, 
     QJsonParseError parseError;
     const QJsonDocument doc = QJsonDocument::fromJson(bytes, &parseError);
     const QJsonObject root = doc.object();
-    if (parseError.error != QJsonParseError::NoError || !doc.isObject()
-        || root.value(QLatin1String("tool")).toString() != QLatin1String("MarkerLabel")) {
+    if (parseError.error != QJsonParseError::NoError || !doc.isObject() ||
+        root.value(QLatin1String("tool")).toString() != QLatin1String("MarkerLabel")) {
         if (error)
             *error = QStringLiteral("not a MarkerLabel export manifest");
         return std::nullopt;
@@ -94,8 +94,10 @@ std::optional<ExportManifest> ExportManifest::fromJson(const QByteArray &bytes, 
     }
     for (const QJsonValue &v : root.value(QLatin1String("images")).toArray()) {
         const QJsonObject o = v.toObject();
-        m.images.append({o.value(QLatin1String("image")).toString(), o.value(QLatin1String("frame")).toString(),
-                         o.value(QLatin1String("split")).toString(), o.value(QLatin1String("augmentation")).toString()});
+        m.images.append({o.value(QLatin1String("image")).toString(),
+                         o.value(QLatin1String("frame")).toString(),
+                         o.value(QLatin1String("split")).toString(),
+                         o.value(QLatin1String("augmentation")).toString()});
     }
     return m;
 }
@@ -112,7 +114,8 @@ std::optional<ExportManifest> ExportManifest::read(const QString &folder, QStrin
     }
     if (!file.open(QIODevice::ReadOnly) || file.size() > kMaxBytes) {
         if (error)
-            *error = QStringLiteral("%1 is not a MarkerLabel export (no readable %2)").arg(folder, QLatin1String(kFileName));
+            *error = QStringLiteral("%1 is not a MarkerLabel export (no readable %2)")
+                         .arg(folder, QLatin1String(kFileName));
         return std::nullopt;
     }
     std::optional<ExportManifest> m = fromJson(file.readAll(), error);
@@ -146,7 +149,8 @@ QMap<int, QString> ExportManifest::classNamesOf(const QString &folder)
     QFile yaml(QDir(folder).filePath(QStringLiteral("data.yaml")));
     if (!yaml.open(QIODevice::ReadOnly))
         return {};
-    const std::optional<YoloFormatIo::DataYaml> parsed = YoloFormatIo::readDataYaml(QString::fromUtf8(yaml.readAll()), nullptr);
+    const std::optional<YoloFormatIo::DataYaml> parsed =
+        YoloFormatIo::readDataYaml(QString::fromUtf8(yaml.readAll()), nullptr);
     return parsed ? parsed->names : QMap<int, QString>();
 }
 

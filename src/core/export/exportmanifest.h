@@ -14,11 +14,12 @@ namespace markerlabel {
 
 // One file an export lists as its own. A written file carries its size and modification time (to
 // the nanosecond) as they were when the export wrote it, so it stays the export's only while it
-// holds what the export wrote (a copy made with cp -a or rsync -a still does); a file only planned (listed before the
-// export writes it, so a kill at any moment leaves a folder the next export can clean) carries
-// none, and counts as the export's only if it changed status after the export started.
+// holds what the export wrote (a copy made with cp -a or rsync -a still does); a file only planned
+// (listed before the export writes it, so a kill at any moment leaves a folder the next export can
+// clean) carries none, and counts as the export's only if it changed status after the export
+// started.
 struct ManifestFile {
-    QString path; // relative to the dataset folder
+    QString path;         // relative to the dataset folder
     bool written = false; // size and mtimeNs are the file as the export wrote it
     bool planned = false; // the export may (re)create it after startedNs
     qint64 size = 0;

@@ -10,9 +10,15 @@
 
 namespace markerlabel {
 
-QString keyword(YoloFormat format) { return keywordOf(format); }
+QString keyword(YoloFormat format)
+{
+    return keywordOf(format);
+}
 
-std::optional<YoloFormat> yoloFormatFromString(const QString &text) { return fromKeyword<YoloFormat>(text); }
+std::optional<YoloFormat> yoloFormatFromString(const QString &text)
+{
+    return fromKeyword<YoloFormat>(text);
+}
 
 int YoloFormatIo::columns(YoloFormat format)
 {
@@ -28,10 +34,14 @@ int YoloFormatIo::columns(YoloFormat format)
 }
 
 namespace {
-QString number(double v) { return QString::number(std::clamp(v, 0.0, 1.0), 'f', 6); }
+QString number(double v)
+{
+    return QString::number(std::clamp(v, 0.0, 1.0), 'f', 6);
+}
 } // namespace
 
-QString YoloFormatIo::formatLine(YoloFormat format, int classIndex, const Corners &corners, QSize size)
+QString YoloFormatIo::formatLine(YoloFormat format, int classIndex, const Corners &corners,
+                                 QSize size)
 {
     const double w = size.width(), h = size.height();
     QStringList parts{QString::number(classIndex)};
@@ -47,12 +57,14 @@ QString YoloFormatIo::formatLine(YoloFormat format, int classIndex, const Corner
     // reading the line back and writing it again gives the same text.
     std::array<QPointF, 4> n;
     for (int i = 0; i < 4; ++i)
-        n[i] = QPointF(number(corners[i].x() / w).toDouble(), number(corners[i].y() / h).toDouble());
+        n[i] =
+            QPointF(number(corners[i].x() / w).toDouble(), number(corners[i].y() / h).toDouble());
     // Corners closer than the resolution would round onto one line: keep them 1e-6 apart.
     auto keepApart = [&](auto coordinate, auto set, double scale) {
-        const auto [lo, hi] = std::minmax_element(n.cbegin(), n.cend(), [&](const QPointF &a, const QPointF &b) {
-            return coordinate(a) < coordinate(b);
-        });
+        const auto [lo, hi] =
+            std::minmax_element(n.cbegin(), n.cend(), [&](const QPointF &a, const QPointF &b) {
+                return coordinate(a) < coordinate(b);
+            });
         double rawLo = 1e300, rawHi = -1e300;
         int hiIndex = 0, loIndex = 0;
         for (int i = 0; i < 4; ++i) {
@@ -77,7 +89,8 @@ QString YoloFormatIo::formatLine(YoloFormat format, int classIndex, const Corner
     keepApart([](const QPointF &p) { return p.y(); }, [](QPointF &p, double v) { p.setY(v); }, h);
     if (format == YoloFormat::Pose) {
         const QRectF box = boundingBox(n);
-        parts << number(box.center().x()) << number(box.center().y()) << number(box.width()) << number(box.height());
+        parts << number(box.center().x()) << number(box.center().y()) << number(box.width())
+              << number(box.height());
     }
     for (const QPointF &p : n) {
         parts << number(p.x()) << number(p.y());
@@ -97,11 +110,14 @@ std::optional<YoloFormat> formatOfColumns(qsizetype columns)
 }
 
 // The value at column `i` (1-based after the class) is a pose keypoint's third value.
-bool isKeypointThird(YoloFormat format, qsizetype i) { return format == YoloFormat::Pose && i >= 5 && (i - 5) % 3 == 2; }
+bool isKeypointThird(YoloFormat format, qsizetype i)
+{
+    return format == YoloFormat::Pose && i >= 5 && (i - 5) % 3 == 2;
+}
 } // namespace
 
-std::optional<YoloLabel> YoloFormatIo::parseLine(const QString &line, QSize size, QString *error, YoloFormat *format,
-                                                 YoloLine kind)
+std::optional<YoloLabel> YoloFormatIo::parseLine(const QString &line, QSize size, QString *error,
+                                                 YoloFormat *format, YoloLine kind)
 {
     auto fail = [&](const QString &message) -> std::optional<YoloLabel> {
         if (error)
@@ -112,9 +128,12 @@ std::optional<YoloLabel> YoloFormatIo::parseLine(const QString &line, QSize size
     QStringList parts = line.simplified().split(u' ', Qt::SkipEmptyParts);
     const std::optional<YoloFormat> shape = formatOfColumns(parts.size() - (prediction ? 1 : 0));
     if (!shape)
-        return fail(prediction ? QStringLiteral("%1 columns; expected 'cls cx cy w h conf' (6), OBB (10) or pose (18) with conf")
-                                     .arg(parts.size())
-                               : QStringLiteral("%1 columns (detect has 5, obb 9, pose 17)").arg(parts.size()));
+        return fail(
+            prediction
+                ? QStringLiteral("%1 columns; expected 'cls cx cy w h conf' (6), OBB (10) or pose "
+                                 "(18) with conf")
+                      .arg(parts.size())
+                : QStringLiteral("%1 columns (detect has 5, obb 9, pose 17)").arg(parts.size()));
     bool ok = false;
     YoloLabel label;
     label.classIndex = parts[0].toInt(&ok);
@@ -141,8 +160,10 @@ std::optional<YoloLabel> YoloFormatIo::parseLine(const QString &line, QSize size
             if (!prediction && (x < -0.01 || x > 1.01))
                 return fail(QStringLiteral("value %1 is outside [0, 1]").arg(parts[i + 1]));
         } else if (prediction ? (x < 0 || x > 1) : (x != 0 && x != 1 && x != 2)) {
-            return fail(prediction ? QStringLiteral("keypoint confidence %1 is outside [0, 1]").arg(parts[i + 1])
-                                   : QStringLiteral("keypoint visibility %1 is not 0, 1 or 2").arg(parts[i + 1]));
+            return fail(
+                prediction
+                    ? QStringLiteral("keypoint confidence %1 is outside [0, 1]").arg(parts[i + 1])
+                    : QStringLiteral("keypoint visibility %1 is not 0, 1 or 2").arg(parts[i + 1]));
         }
     }
     const double w = size.width(), h = size.height();
@@ -153,7 +174,8 @@ std::optional<YoloLabel> YoloFormatIo::parseLine(const QString &line, QSize size
         for (int i = 0; i < 4; ++i)
             label.corners[i] = QPointF(v[4 + i * 3] * w, v[4 + i * 3 + 1] * h);
     } else { // detect, and a predicted pose's box (its keypoints are the model's guess)
-        const QRectF box(QPointF((v[0] - v[2] / 2) * w, (v[1] - v[3] / 2) * h), QSizeF(v[2] * w, v[3] * h));
+        const QRectF box(QPointF((v[0] - v[2] / 2) * w, (v[1] - v[3] / 2) * h),
+                         QSizeF(v[2] * w, v[3] * h));
         label.corners = {box.topLeft(), box.topRight(), box.bottomRight(), box.bottomLeft()};
     }
     // A box without area inside the image labels nothing; written back it would be "0 0 0 0 0".
@@ -165,7 +187,8 @@ std::optional<YoloLabel> YoloFormatIo::parseLine(const QString &line, QSize size
     return label;
 }
 
-std::optional<QList<YoloFormatIo::TextLine>> YoloFormatIo::readTextLines(const QString &path, QString *error)
+std::optional<QList<YoloFormatIo::TextLine>> YoloFormatIo::readTextLines(const QString &path,
+                                                                         QString *error)
 {
     QFile file(path);
     if (!file.open(QIODevice::ReadOnly)) {
@@ -192,7 +215,9 @@ QString YoloFormatIo::writeDataYaml(const DataYaml &yaml, const QStringList &hea
     // Plain ASCII in single quotes; anything else double-quoted with escapes, so a YAML reader
     // gives back exactly this text (YAML folds line breaks, also U+0085 and U+2028, in quotes).
     auto quoted = [](QString s) {
-        const bool plain = std::all_of(s.cbegin(), s.cend(), [](QChar c) { return c.unicode() >= 0x20 && c.unicode() < 0x7f; });
+        const bool plain = std::all_of(s.cbegin(), s.cend(), [](QChar c) {
+            return c.unicode() >= 0x20 && c.unicode() < 0x7f;
+        });
         if (plain)
             return u'\'' + s.replace(u'\'', QStringLiteral("''")) + u'\'';
         QString out = QStringLiteral("\"");
@@ -231,7 +256,8 @@ QString YoloFormatIo::writeDataYaml(const DataYaml &yaml, const QStringList &hea
         lines << QStringLiteral("  %1: %2").arg(it.key()).arg(quoted(it.value()));
     if (!yaml.kptShape.isEmpty()) {
         lines << QStringLiteral("kpt_shape: %1").arg(yaml.kptShape);
-        lines << QStringLiteral("flip_idx: [1, 0, 3, 2]"); // a mirrored marker swaps TL/TR and BR/BL
+        lines << QStringLiteral(
+            "flip_idx: [1, 0, 3, 2]"); // a mirrored marker swaps TL/TR and BR/BL
     }
     return lines.join(u'\n') + u'\n';
 }
@@ -239,11 +265,18 @@ QString YoloFormatIo::writeDataYaml(const DataYaml &yaml, const QStringList &hea
 namespace {
 bool isSplitKey(const QString &key)
 {
-    return key == QLatin1String("train") || key == QLatin1String("val") || key == QLatin1String("test");
+    return key == QLatin1String("train") || key == QLatin1String("val") ||
+           key == QLatin1String("test");
 }
 
-QString text(const YAML::Node &node) { return QString::fromStdString(node.Scalar()); }
-int lineOf(const YAML::Node &node) { return node.Mark().line + 1; }
+QString text(const YAML::Node &node)
+{
+    return QString::fromStdString(node.Scalar());
+}
+int lineOf(const YAML::Node &node)
+{
+    return node.Mark().line + 1;
+}
 
 // yaml-cpp parses nested collections recursively: refuse nesting no data.yaml needs before it
 // could exhaust the stack.
@@ -284,7 +317,8 @@ bool tooDeep(const QString &input)
 }
 } // namespace
 
-std::optional<YoloFormatIo::DataYaml> YoloFormatIo::readDataYaml(const QString &input, QString *error)
+std::optional<YoloFormatIo::DataYaml> YoloFormatIo::readDataYaml(const QString &input,
+                                                                 QString *error)
 {
     DataYaml yaml;
     auto fail = [&](int line, const QString &message) -> std::optional<DataYaml> {
@@ -303,7 +337,8 @@ std::optional<YoloFormatIo::DataYaml> YoloFormatIo::readDataYaml(const QString &
     const int lastLine = int(input.count(u'\n')) + 1;
     if (!root.IsMap())
         return fail(1, QStringLiteral("expected 'key: value' lines (a map), not %1")
-                           .arg(root.IsNull() ? QStringLiteral("an empty file") : QStringLiteral("a single value or a list")));
+                           .arg(root.IsNull() ? QStringLiteral("an empty file")
+                                              : QStringLiteral("a single value or a list")));
     try {
         for (auto it = root.begin(); it != root.end(); ++it) {
             if (!it->first.IsScalar())
@@ -315,7 +350,8 @@ std::optional<YoloFormatIo::DataYaml> YoloFormatIo::readDataYaml(const QString &
                     int index = 0;
                     for (const YAML::Node &name : value) {
                         if (!name.IsScalar())
-                            return fail(lineOf(name), QStringLiteral("a class name must be a plain value"));
+                            return fail(lineOf(name),
+                                        QStringLiteral("a class name must be a plain value"));
                         yaml.names.insert(index++, text(name));
                     }
                 } else if (value.IsMap()) {
@@ -323,10 +359,13 @@ std::optional<YoloFormatIo::DataYaml> YoloFormatIo::readDataYaml(const QString &
                         bool ok = false;
                         const int index = n->first.IsScalar() ? text(n->first).toInt(&ok) : 0;
                         if (!ok)
-                            return fail(lineOf(n->first), QStringLiteral("class index '%1' is not an integer")
-                                                              .arg(n->first.IsScalar() ? text(n->first) : QStringLiteral("?")));
+                            return fail(lineOf(n->first),
+                                        QStringLiteral("class index '%1' is not an integer")
+                                            .arg(n->first.IsScalar() ? text(n->first)
+                                                                     : QStringLiteral("?")));
                         if (!n->second.IsScalar())
-                            return fail(lineOf(n->second), QStringLiteral("a class name must be a plain value"));
+                            return fail(lineOf(n->second),
+                                        QStringLiteral("a class name must be a plain value"));
                         yaml.names.insert(index, text(n->second));
                     }
                 } else {
@@ -336,7 +375,9 @@ std::optional<YoloFormatIo::DataYaml> YoloFormatIo::readDataYaml(const QString &
                 bool ok = false;
                 yaml.nc = value.IsScalar() ? text(value).toInt(&ok) : -1;
                 if (!ok)
-                    return fail(lineOf(value), QStringLiteral("nc '%1' is not an integer").arg(value.IsScalar() ? text(value) : QString()));
+                    return fail(lineOf(value),
+                                QStringLiteral("nc '%1' is not an integer")
+                                    .arg(value.IsScalar() ? text(value) : QString()));
             } else if (key == QLatin1String("path")) {
                 if (value.IsScalar())
                     yaml.path = text(value);
@@ -349,7 +390,9 @@ std::optional<YoloFormatIo::DataYaml> YoloFormatIo::readDataYaml(const QString &
                         if (entry.IsScalar())
                             folders << text(entry);
                 } else if (!value.IsNull()) {
-                    return fail(lineOf(value), QStringLiteral("%1 must be a folder, a list file or a list of them").arg(key));
+                    return fail(lineOf(value),
+                                QStringLiteral("%1 must be a folder, a list file or a list of them")
+                                    .arg(key));
                 }
                 if (!value.IsNull())
                     yaml.splits[key] = folders;
@@ -372,7 +415,9 @@ std::optional<YoloFormatIo::DataYaml> YoloFormatIo::readDataYaml(const QString &
     if (yaml.names.isEmpty())
         return fail(lastLine, QStringLiteral("no class names"));
     if (yaml.nc >= 0 && yaml.nc != yaml.names.size())
-        return fail(lastLine, QStringLiteral("nc is %1 but %2 names are given").arg(yaml.nc).arg(yaml.names.size()));
+        return fail(
+            lastLine,
+            QStringLiteral("nc is %1 but %2 names are given").arg(yaml.nc).arg(yaml.names.size()));
     return yaml;
 }
 

@@ -24,7 +24,7 @@ std::optional<YoloFormat> yoloFormatFromString(const QString &text);
 // One label line as Ultralytics reads it: class, then normalised coordinates.
 struct YoloLabel {
     int classIndex = 0;
-    Corners corners{}; // image pixels; for detect lines the box corners
+    Corners corners{};      // image pixels; for detect lines the box corners
     double confidence = -1; // a prediction line's last column; -1 on a label line
 };
 
@@ -40,11 +40,13 @@ class YoloFormatIo
 public:
     // detect: "cls cx cy w h"; obb: "cls x1 y1 .. x4 y4"; pose: "cls cx cy w h x1 y1 2 .. x4 y4 2".
     // Normalised by the image size, clamped to [0, 1], 6 decimals.
-    static QString formatLine(YoloFormat format, int classIndex, const Corners &corners, QSize imageSize);
+    static QString formatLine(YoloFormat format, int classIndex, const Corners &corners,
+                              QSize imageSize);
     // Parses one line of any of the three formats (told apart by the column count).
     // Returns nullopt and sets *error.
     static std::optional<YoloLabel> parseLine(const QString &line, QSize imageSize, QString *error,
-                                              YoloFormat *format = nullptr, YoloLine kind = YoloLine::Label);
+                                              YoloFormat *format = nullptr,
+                                              YoloLine kind = YoloLine::Label);
     static int columns(YoloFormat format);
 
     // The non-empty lines of a label or prediction file, whitespace simplified, with their

@@ -70,25 +70,29 @@ QString labelPathOf(const QString &image)
     const qsizetype at = image.lastIndexOf(QLatin1String("/images/"));
     if (at < 0)
         return {};
-    return QDir::cleanPath(image.left(at) + QStringLiteral("/labels/") + image.mid(at + 8)).section(u'.', 0, -2)
-           + QStringLiteral(".txt");
+    return QDir::cleanPath(image.left(at) + QStringLiteral("/labels/") + image.mid(at + 8))
+               .section(u'.', 0, -2) +
+           QStringLiteral(".txt");
 }
 
 enum class LabelRead { Ok, Missing, Bad };
 
 // Reads one label file into labels; a bad line names the file and line.
-LabelRead readLabels(const QString &labelPath, QSize size, const QHash<int, MarkerClass> &classes, QList<Label> *labels,
-                     YoloImportSummary &s)
+LabelRead readLabels(const QString &labelPath, QSize size, const QHash<int, MarkerClass> &classes,
+                     QList<Label> *labels, YoloImportSummary &s)
 {
     const QFileInfo info(labelPath);
     if (labelPath.isEmpty() || (!info.exists() && !info.isSymLink()))
         return LabelRead::Missing;
     if (!info.isFile()) {
-        s.problems << QStringLiteral("%1: not a regular file (a FIFO, device or broken link); frame skipped").arg(labelPath);
+        s.problems << QStringLiteral(
+                          "%1: not a regular file (a FIFO, device or broken link); frame skipped")
+                          .arg(labelPath);
         return LabelRead::Bad;
     }
     if (info.size() > YoloImporter::kMaxLabelFileBytes) {
-        s.problems << QStringLiteral("%1: %2 MB, more than a label file may have (%3 MB); frame skipped")
+        s.problems << QStringLiteral(
+                          "%1: %2 MB, more than a label file may have (%3 MB); frame skipped")
                           .arg(labelPath)
                           .arg(info.size() >> 20)
                           .arg(YoloImporter::kMaxLabelFileBytes >> 20);
@@ -113,7 +117,9 @@ LabelRead readLabels(const QString &labelPath, QSize size, const QHash<int, Mark
             s.problems << QStringLiteral("%1 line %2: %3; frame skipped")
                               .arg(labelPath)
                               .arg(lineNumber)
-                              .arg(parsed ? QStringLiteral("class %1 is not in the class names").arg(parsed->classIndex) : message);
+                              .arg(parsed ? QStringLiteral("class %1 is not in the class names")
+                                                .arg(parsed->classIndex)
+                                          : message);
             return LabelRead::Bad; // the frame is skipped whole, so no marker in it goes unlabelled
         }
         Label l;
@@ -129,21 +135,24 @@ LabelRead readLabels(const QString &labelPath, QSize size, const QHash<int, Mark
     return LabelRead::Ok;
 }
 
-std::optional<YoloFormatIo::DataYaml> readDatasetDescription(const QDir &root, QDir *base, YoloImportSummary &s,
-                                                             QString *error)
+std::optional<YoloFormatIo::DataYaml> readDatasetDescription(const QDir &root, QDir *base,
+                                                             YoloImportSummary &s, QString *error)
 {
     YoloFormatIo::DataYaml yaml;
     const QString yamlPath = root.filePath(QStringLiteral("data.yaml"));
     *base = root;
     if (QFileInfo::exists(yamlPath)) {
         QFile file(yamlPath);
-        if (!QFileInfo(yamlPath).isFile() || QFileInfo(yamlPath).size() > YoloImporter::kMaxLabelFileBytes
-            || !file.open(QIODevice::ReadOnly)) {
-            *error = QStringLiteral("cannot read %1 (not a regular file of at most 16 MB)").arg(yamlPath);
+        if (!QFileInfo(yamlPath).isFile() ||
+            QFileInfo(yamlPath).size() > YoloImporter::kMaxLabelFileBytes ||
+            !file.open(QIODevice::ReadOnly)) {
+            *error = QStringLiteral("cannot read %1 (not a regular file of at most 16 MB)")
+                         .arg(yamlPath);
             return std::nullopt;
         }
         QString message;
-        const std::optional<YoloFormatIo::DataYaml> parsed = YoloFormatIo::readDataYaml(QString::fromUtf8(file.readAll()), &message);
+        const std::optional<YoloFormatIo::DataYaml> parsed =
+            YoloFormatIo::readDataYaml(QString::fromUtf8(file.readAll()), &message);
         if (!parsed) {
             *error = QStringLiteral("%1: %2").arg(yamlPath, message);
             return std::nullopt;
@@ -162,7 +171,8 @@ std::optional<YoloFormatIo::DataYaml> readDatasetDescription(const QDir &root, Q
             const QDir named(root.absoluteFilePath(yaml.path));
             if (named.exists() && splitsThere(named)) {
                 *base = named;
-                s.notes << QStringLiteral("%1: the splits were read from %2, the folder its 'path:' names")
+                s.notes << QStringLiteral(
+                               "%1: the splits were read from %2, the folder its 'path:' names")
                                .arg(yamlPath, named.absolutePath());
             }
         }
@@ -178,13 +188,15 @@ std::optional<YoloFormatIo::DataYaml> readDatasetDescription(const QDir &root, Q
                 yaml.names.insert(index++, QString::fromUtf8(line.trimmed()));
         for (const char *split : {"train", "val", "test"})
             if (root.exists(QStringLiteral("images/") + QString::fromLatin1(split)))
-                yaml.splits.insert(QString::fromLatin1(split), {QStringLiteral("images/") + QString::fromLatin1(split)});
+                yaml.splits.insert(QString::fromLatin1(split),
+                                   {QStringLiteral("images/") + QString::fromLatin1(split)});
     }
     return yaml;
 }
 } // namespace
 
-bool YoloImporter::import(ProjectStore *store, const QString &datasetDir, YoloImportSummary *summary, QString *error,
+bool YoloImporter::import(ProjectStore *store, const QString &datasetDir,
+                          YoloImportSummary *summary, QString *error,
                           const std::function<bool()> &keepGoing)
 {
     YoloImportSummary local;
@@ -199,12 +211,14 @@ bool YoloImporter::import(ProjectStore *store, const QString &datasetDir, YoloIm
         return fail(QStringLiteral("%1 does not exist").arg(datasetDir));
     QDir base;
     QString message;
-    const std::optional<YoloFormatIo::DataYaml> description = readDatasetDescription(root, &base, s, &message);
+    const std::optional<YoloFormatIo::DataYaml> description =
+        readDatasetDescription(root, &base, s, &message);
     if (!description)
         return fail(message);
     const YoloFormatIo::DataYaml &yaml = *description;
     if (yaml.splits.isEmpty())
-        return fail(QStringLiteral("%1 names no split (train, val or test) and has no images/train, images/val or images/test")
+        return fail(QStringLiteral("%1 names no split (train, val or test) and has no "
+                                   "images/train, images/val or images/test")
                         .arg(datasetDir));
 
     const MarkerSet markers = store->markerSetOrDefault();
@@ -212,11 +226,14 @@ bool YoloImporter::import(ProjectStore *store, const QString &datasetDir, YoloIm
     for (auto it = yaml.names.cbegin(); it != yaml.names.cend(); ++it) {
         bool isNumber = false;
         const int id = it.value().toInt(&isNumber);
-        const std::optional<MarkerClass> cls = isNumber ? markers.classFor(id) : markers.classForName(it.value());
+        const std::optional<MarkerClass> cls =
+            isNumber ? markers.classFor(id) : markers.classForName(it.value());
         if (!cls)
-            return fail(QStringLiteral("class %1 '%2' of %3 is not a marker of this project (an ID in its whitelist or a name such as C-CS1-O); nothing was imported")
-                            .arg(it.key())
-                            .arg(it.value(), datasetDir));
+            return fail(
+                QStringLiteral("class %1 '%2' of %3 is not a marker of this project (an ID in its "
+                               "whitelist or a name such as C-CS1-O); nothing was imported")
+                    .arg(it.key())
+                    .arg(it.value(), datasetDir));
         classes.insert(it.key(), *cls);
     }
     if (!store->markerSet())
@@ -230,7 +247,8 @@ bool YoloImporter::import(ProjectStore *store, const QString &datasetDir, YoloIm
         for (const QString &entry : split.value()) {
             const QString imagesDir = resolveSplit(base, entry);
             if (!QFileInfo::exists(imagesDir)) {
-                s.problems << QStringLiteral("%1: the %2 split's folder does not exist (from '%3' in %4)")
+                s.problems << QStringLiteral(
+                                  "%1: the %2 split's folder does not exist (from '%3' in %4)")
                                   .arg(imagesDir, split.key(), entry, datasetDir);
                 continue;
             }
@@ -238,14 +256,19 @@ bool YoloImporter::import(ProjectStore *store, const QString &datasetDir, YoloIm
             int withLabels = 0, images = 0;
             for (const QString &image : imagesOf(imagesDir, &s.problems)) {
                 if (keepGoing && !keepGoing())
-                    return fail(QStringLiteral("interrupted after %1 frames; run again to import the rest").arg(s.frames));
+                    return fail(
+                        QStringLiteral("interrupted after %1 frames; run again to import the rest")
+                            .arg(s.frames));
                 if (known.contains(QDir::cleanPath(image))) {
                     ++s.alreadyInProject;
                     continue;
                 }
                 ++images;
                 if (!QFileInfo(image).isFile()) {
-                    s.problems << QStringLiteral("%1: not a regular file (a FIFO, device or broken link); not read").arg(image);
+                    s.problems
+                        << QStringLiteral(
+                               "%1: not a regular file (a FIFO, device or broken link); not read")
+                               .arg(image);
                     continue;
                 }
                 const QSize size = orientedSize(image);
@@ -260,12 +283,15 @@ bool YoloImporter::import(ProjectStore *store, const QString &datasetDir, YoloIm
                 withLabels += read == LabelRead::Ok ? 1 : 0;
                 NewFrame frame;
                 frame.absolutePath = image;
-                frame.displayName = QFileInfo(imagesDir).isDir() ? QDir(imagesDir).relativeFilePath(image)
-                                                                  : QFileInfo(image).fileName();
-                if (!store->addImportedFrame(frame, size.width(), size.height(),
-                                             labels.isEmpty() ? ReviewState::Negative : ReviewState::Reviewed,
-                                             splitFromString(split.key()) ? split.key() : QString(), labels)) {
-                    return fail(QStringLiteral("cannot add %1 to %2: %3").arg(image, store->filePath(), store->lastError()));
+                frame.displayName = QFileInfo(imagesDir).isDir()
+                                        ? QDir(imagesDir).relativeFilePath(image)
+                                        : QFileInfo(image).fileName();
+                if (!store->addImportedFrame(
+                        frame, size.width(), size.height(),
+                        labels.isEmpty() ? ReviewState::Negative : ReviewState::Reviewed,
+                        splitFromString(split.key()) ? split.key() : QString(), labels)) {
+                    return fail(QStringLiteral("cannot add %1 to %2: %3")
+                                    .arg(image, store->filePath(), store->lastError()));
                 }
                 known.insert(QDir::cleanPath(image));
                 ++s.frames;
@@ -273,7 +299,8 @@ bool YoloImporter::import(ProjectStore *store, const QString &datasetDir, YoloIm
                 s.backgrounds += labels.isEmpty() ? 1 : 0;
             }
             if (images > 0 && withLabels == 0)
-                s.notes << QStringLiteral("%1: no label file for any of its %2 images (no labels/ folder beside images/?); "
+                s.notes << QStringLiteral("%1: no label file for any of its %2 images (no labels/ "
+                                          "folder beside images/?); "
                                           "they were imported as reviewed backgrounds")
                                .arg(imagesDir)
                                .arg(images);
@@ -282,8 +309,9 @@ bool YoloImporter::import(ProjectStore *store, const QString &datasetDir, YoloIm
     if (s.duplicateLines > 0)
         s.notes << QStringLiteral("%1 duplicate label lines were read once").arg(s.duplicateLines);
     if (foundFolders == 0)
-        return fail(QStringLiteral("none of the split folders of %1 exists; nothing was imported (%2)")
-                        .arg(datasetDir, s.problems.join(QStringLiteral("; "))));
+        return fail(
+            QStringLiteral("none of the split folders of %1 exists; nothing was imported (%2)")
+                .arg(datasetDir, s.problems.join(QStringLiteral("; "))));
     return true;
 }
 

@@ -14,7 +14,7 @@ struct YoloImportSummary {
     int backgrounds = 0;
     int alreadyInProject = 0;
     QStringList problems; // files skipped, each named with the line
-    QStringList notes;    // what the user should know but is no failure (which folder was read, ...)
+    QStringList notes; // what the user should know but is no failure (which folder was read, ...)
     int duplicateLines = 0; // identical label lines, read once
 };
 
@@ -30,8 +30,8 @@ class YoloImporter
 public:
     static constexpr qint64 kMaxLabelFileBytes = 16LL << 20;
     // `keepGoing` is asked before each image; false stops (what was imported stays).
-    static bool import(ProjectStore *store, const QString &datasetDir, YoloImportSummary *summary, QString *error,
-                       const std::function<bool()> &keepGoing = {});
+    static bool import(ProjectStore *store, const QString &datasetDir, YoloImportSummary *summary,
+                       QString *error, const std::function<bool()> &keepGoing = {});
 };
 
 } // namespace markerlabel

@@ -11,7 +11,10 @@
 
 namespace markerlabel {
 
-FileLock::~FileLock() { unlock(); }
+FileLock::~FileLock()
+{
+    unlock();
+}
 
 void FileLock::unlock()
 {
@@ -52,6 +55,9 @@ FileLock::Result FileLock::lockExclusive(const QString &path, bool create)
     return lock(path, O_RDWR | (create ? O_CREAT : 0), LOCK_EX);
 }
 
-FileLock::Result FileLock::lockShared(const QString &path) { return lock(path, O_RDONLY, LOCK_SH); }
+FileLock::Result FileLock::lockShared(const QString &path)
+{
+    return lock(path, O_RDONLY, LOCK_SH);
+}
 
 } // namespace markerlabel

@@ -5,8 +5,8 @@
 namespace markerlabel {
 
 // An advisory lock on a file's identity (its inode), not on its name: the same file reached through
-// a hard link or a symbolic link is the same lock. flock() locks are released by the kernel when the
-// process dies, so no stale lock file is ever left behind. They do not interact with the POSIX
+// a hard link or a symbolic link is the same lock. flock() locks are released by the kernel when
+// the process dies, so no stale lock file is ever left behind. They do not interact with the POSIX
 // locks SQLite takes on the same file. Keep the object alive for as long as the lock is needed,
 // and (as for every descriptor on an SQLite file) until the SQLite connection is closed.
 // Threading: any thread; one owner.
@@ -25,7 +25,7 @@ public:
     Result lockShared(const QString &path);
     void unlock();
     bool created() const { return m_created; } // the file did not exist before lockExclusive
-    int errorCode() const { return m_errno; }   // errno of the failed open
+    int errorCode() const { return m_errno; }  // errno of the failed open
 
 private:
     Result lock(const QString &path, int openFlags, int operation);

@@ -17,9 +17,15 @@
 namespace markerlabel {
 
 namespace {
-QString systemError(int code) { return QString::fromLocal8Bit(std::strerror(code)); }
+QString systemError(int code)
+{
+    return QString::fromLocal8Bit(std::strerror(code));
+}
 
-QByteArray encoded(const QString &name) { return QFile::encodeName(name); }
+QByteArray encoded(const QString &name)
+{
+    return QFile::encodeName(name);
+}
 
 bool writeAll(int fd, const char *data, qint64 size)
 {
@@ -35,7 +41,10 @@ bool writeAll(int fd, const char *data, qint64 size)
     return true;
 }
 
-qint64 nanoseconds(const timespec &t) { return qint64(t.tv_sec) * 1000000000LL + t.tv_nsec; }
+qint64 nanoseconds(const timespec &t)
+{
+    return qint64(t.tv_sec) * 1000000000LL + t.tv_nsec;
+}
 
 EntryStat fromStat(const struct stat &st)
 {
@@ -53,7 +62,10 @@ EntryStat fromStat(const struct stat &st)
 }
 } // namespace
 
-OutputFolder::~OutputFolder() { closeAll(); }
+OutputFolder::~OutputFolder()
+{
+    closeAll();
+}
 
 void OutputFolder::closeAll()
 {
@@ -67,7 +79,8 @@ void OutputFolder::closeAll()
 
 bool OutputFolder::isCleanRelative(const QString &relative)
 {
-    if (relative.isEmpty() || relative.startsWith(u'/') || relative.contains(u'\\') || relative.contains(QChar(0)))
+    if (relative.isEmpty() || relative.startsWith(u'/') || relative.contains(u'\\') ||
+        relative.contains(QChar(0)))
         return false;
     for (const QString &part : relative.split(u'/'))
         if (part.isEmpty() || part == QLatin1String(".") || part == QLatin1String(".."))
@@ -81,7 +94,8 @@ bool OutputFolder::open(const QString &path, QString *error)
     m_path = QDir::cleanPath(QFileInfo(path).absoluteFilePath());
     const QFileInfo info(m_path);
     if (info.isSymLink()) {
-        *error = QStringLiteral("%1 is a symbolic link; give the folder it points to (MarkerLabel never writes through links)")
+        *error = QStringLiteral("%1 is a symbolic link; give the folder it points to (MarkerLabel "
+                                "never writes through links)")
                      .arg(m_path);
         return false;
     }
@@ -101,9 +115,12 @@ bool OutputFolder::open(const QString &path, QString *error)
     if (::flock(m_root, LOCK_EX | LOCK_NB) != 0) {
         const int code = errno;
         closeAll();
-        *error = code == EWOULDBLOCK
-                     ? QStringLiteral("another MarkerLabel export is writing into %1; wait until it has finished").arg(m_path)
-                     : QStringLiteral("cannot lock folder %1: %2").arg(m_path, systemError(code));
+        *error =
+            code == EWOULDBLOCK
+                ? QStringLiteral(
+                      "another MarkerLabel export is writing into %1; wait until it has finished")
+                      .arg(m_path)
+                : QStringLiteral("cannot lock folder %1: %2").arg(m_path, systemError(code));
         return false;
     }
     m_canonical = QFileInfo(m_path).canonicalFilePath();
@@ -130,7 +147,8 @@ int OutputFolder::openFolder(const QString &relativeDir, bool create, QString *e
     if (fd < 0 && errno == ENOENT && create) {
         if (::mkdirat(parent, name.constData(), 0777) != 0 && errno != EEXIST) {
             if (error)
-                *error = QStringLiteral("cannot create folder %1: %2").arg(filePath(relativeDir), systemError(errno));
+                *error = QStringLiteral("cannot create folder %1: %2")
+                             .arg(filePath(relativeDir), systemError(errno));
             return -1;
         }
         fd = ::openat(parent, name.constData(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
@@ -138,16 +156,19 @@ int OutputFolder::openFolder(const QString &relativeDir, bool create, QString *e
     if (fd < 0) {
         if (error)
             *error = errno == ELOOP || errno == ENOTDIR
-                         ? QStringLiteral("%1 is a symbolic link or not a folder; MarkerLabel never writes through links")
+                         ? QStringLiteral("%1 is a symbolic link or not a folder; MarkerLabel "
+                                          "never writes through links")
                                .arg(filePath(relativeDir))
-                         : QStringLiteral("cannot open folder %1: %2").arg(filePath(relativeDir), systemError(errno));
+                         : QStringLiteral("cannot open folder %1: %2")
+                               .arg(filePath(relativeDir), systemError(errno));
         return -1;
     }
     m_folders.insert(relativeDir, fd);
     return fd;
 }
 
-int OutputFolder::parentOf(const QString &relative, bool create, QString *name, QString *error) const
+int OutputFolder::parentOf(const QString &relative, bool create, QString *name,
+                           QString *error) const
 {
     if (!isCleanRelative(relative)) {
         if (error)
@@ -174,7 +195,8 @@ QStringList OutputFolder::entries(const QString &relativeDir) const
     const int dir = openFolder(relativeDir, false, nullptr);
     if (dir < 0)
         return {};
-    const int copy = ::openat(dir, ".", O_RDONLY | O_DIRECTORY | O_CLOEXEC); // fdopendir takes the descriptor
+    const int copy =
+        ::openat(dir, ".", O_RDONLY | O_DIRECTORY | O_CLOEXEC); // fdopendir takes the descriptor
     DIR *listing = copy >= 0 ? ::fdopendir(copy) : nullptr;
     if (!listing) {
         if (copy >= 0)
@@ -192,23 +214,30 @@ QStringList OutputFolder::entries(const QString &relativeDir) const
     return names;
 }
 
-std::optional<QByteArray> OutputFolder::readFile(const QString &relative, qint64 maxBytes, QString *error) const
+std::optional<QByteArray> OutputFolder::readFile(const QString &relative, qint64 maxBytes,
+                                                 QString *error) const
 {
     QString name;
     const int dir = parentOf(relative, false, &name, error);
     if (dir < 0)
         return std::nullopt;
-    const int fd = ::openat(dir, encoded(name).constData(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+    const int fd =
+        ::openat(dir, encoded(name).constData(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
     if (fd < 0) {
-        *error = errno == ELOOP ? QStringLiteral("%1 is a symbolic link; MarkerLabel does not follow it").arg(filePath(relative))
-                                : QStringLiteral("cannot read %1: %2").arg(filePath(relative), systemError(errno));
+        *error =
+            errno == ELOOP
+                ? QStringLiteral("%1 is a symbolic link; MarkerLabel does not follow it")
+                      .arg(filePath(relative))
+                : QStringLiteral("cannot read %1: %2").arg(filePath(relative), systemError(errno));
         return std::nullopt;
     }
     struct stat st {};
     if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || st.st_size > maxBytes) {
         ::close(fd);
-        *error = S_ISREG(st.st_mode) ? QStringLiteral("%1 is larger than %2 bytes").arg(filePath(relative)).arg(maxBytes)
-                                     : QStringLiteral("%1 is not a regular file").arg(filePath(relative));
+        *error =
+            S_ISREG(st.st_mode)
+                ? QStringLiteral("%1 is larger than %2 bytes").arg(filePath(relative)).arg(maxBytes)
+                : QStringLiteral("%1 is not a regular file").arg(filePath(relative));
         return std::nullopt;
     }
     QByteArray bytes(qsizetype(st.st_size), Qt::Uninitialized);
@@ -233,17 +262,22 @@ bool OutputFolder::createFile(const QString &relative, const QByteArray &bytes, 
     if (dir < 0)
         return false;
     const QByteArray leaf = encoded(name);
-    const int fd = ::openat(dir, leaf.constData(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+    const int fd =
+        ::openat(dir, leaf.constData(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
     if (fd < 0) {
-        *error = errno == EEXIST ? QStringLiteral("%1 already exists; an export never overwrites a file").arg(filePath(relative))
-                                 : QStringLiteral("cannot write %1: %2").arg(filePath(relative), systemError(errno));
+        *error =
+            errno == EEXIST
+                ? QStringLiteral("%1 already exists; an export never overwrites a file")
+                      .arg(filePath(relative))
+                : QStringLiteral("cannot write %1: %2").arg(filePath(relative), systemError(errno));
         return false;
     }
     const bool ok = writeAll(fd, bytes.constData(), bytes.size());
     const int code = errno;
     if (::close(fd) != 0 || !ok) {
         ::unlinkat(dir, leaf.constData(), 0); // ours, just made: no half file stays
-        *error = QStringLiteral("cannot write %1: %2").arg(filePath(relative), systemError(ok ? errno : code));
+        *error = QStringLiteral("cannot write %1: %2")
+                     .arg(filePath(relative), systemError(ok ? errno : code));
         return false;
     }
     return true;
@@ -264,12 +298,16 @@ bool OutputFolder::copyFile(const QString &source, const QString &relative, QStr
     QString name;
     const int dir = parentOf(relative, true, &name, error);
     const QByteArray leaf = encoded(name);
-    const int out = dir < 0 ? -1 : ::openat(dir, leaf.constData(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+    const int out = dir < 0 ? -1
+                            : ::openat(dir, leaf.constData(),
+                                       O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
     if (out < 0) {
         if (dir >= 0)
             *error = errno == EEXIST
-                         ? QStringLiteral("%1 already exists; an export never overwrites a file").arg(filePath(relative))
-                         : QStringLiteral("cannot write %1: %2").arg(filePath(relative), systemError(errno));
+                         ? QStringLiteral("%1 already exists; an export never overwrites a file")
+                               .arg(filePath(relative))
+                         : QStringLiteral("cannot write %1: %2")
+                               .arg(filePath(relative), systemError(errno));
         ::close(in);
         return false;
     }
@@ -279,7 +317,8 @@ bool OutputFolder::copyFile(const QString &source, const QString &relative, QStr
     bool kernelCopy = true;
     while (ok && left > 0) {
         ssize_t n = kernelCopy ? ::copy_file_range(in, nullptr, out, nullptr, size_t(left), 0) : -1;
-        if (n < 0 && kernelCopy && (errno == EXDEV || errno == ENOSYS || errno == EINVAL || errno == EOPNOTSUPP)) {
+        if (n < 0 && kernelCopy &&
+            (errno == EXDEV || errno == ENOSYS || errno == EINVAL || errno == EOPNOTSUPP)) {
             kernelCopy = false; // another file system or an old kernel: plain reads and writes
             continue;
         }
@@ -304,7 +343,9 @@ bool OutputFolder::copyFile(const QString &source, const QString &relative, QStr
     if (::close(out) != 0 || !ok) {
         ::unlinkat(dir, leaf.constData(), 0);
         *error = QStringLiteral("cannot copy %1 to %2: %3")
-                     .arg(source, filePath(relative), shrank ? QStringLiteral("the file shrank while it was copied") : systemError(code));
+                     .arg(source, filePath(relative),
+                          shrank ? QStringLiteral("the file shrank while it was copied")
+                                 : systemError(code));
         return false;
     }
     return true;
@@ -317,7 +358,8 @@ bool OutputFolder::hardlinkFile(const QString &source, const QString &relative, 
     if (dir < 0)
         return false;
     if (::linkat(AT_FDCWD, encoded(source).constData(), dir, encoded(name).constData(), 0) != 0) {
-        *error = QStringLiteral("cannot link %1 to %2: %3").arg(source, filePath(relative), systemError(errno));
+        *error = QStringLiteral("cannot link %1 to %2: %3")
+                     .arg(source, filePath(relative), systemError(errno));
         return false;
     }
     return true;
@@ -330,7 +372,8 @@ bool OutputFolder::symlinkFile(const QString &target, const QString &relative, Q
     if (dir < 0)
         return false;
     if (::symlinkat(encoded(target).constData(), dir, encoded(name).constData()) != 0) {
-        *error = QStringLiteral("cannot make the link %1: %2").arg(filePath(relative), systemError(errno));
+        *error = QStringLiteral("cannot make the link %1: %2")
+                     .arg(filePath(relative), systemError(errno));
         return false;
     }
     return true;
@@ -350,7 +393,8 @@ bool OutputFolder::replaceFile(const QString &relative, const QByteArray &bytes,
         temporary = encoded(name) + '.';
         for (int i = 0; i < 6; ++i)
             temporary += alphabet[QRandomGenerator::global()->bounded(int(sizeof alphabet - 1))];
-        fd = ::openat(dir, temporary.constData(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+        fd = ::openat(dir, temporary.constData(),
+                      O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
         if (fd < 0 && errno != EEXIST)
             break;
     }

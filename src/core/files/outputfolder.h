@@ -42,7 +42,7 @@ public:
     // symbolic link, is not a folder, or is locked by another OutputFolder.
     bool open(const QString &path, QString *error);
     bool isOpen() const { return m_root >= 0; }
-    QString path() const { return m_path; }            // absolute, cleaned
+    QString path() const { return m_path; }               // absolute, cleaned
     QString canonicalPath() const { return m_canonical; } // with the parents' links resolved
     QString filePath(const QString &relative) const { return m_path + u'/' + relative; }
 
@@ -50,14 +50,16 @@ public:
     // Names in a sub-folder ("" = the folder itself); empty if it is missing or a link.
     QStringList entries(const QString &relativeDir = {}) const;
     // Reads a regular file of at most maxBytes; a link, a FIFO or a device is refused.
-    std::optional<QByteArray> readFile(const QString &relative, qint64 maxBytes, QString *error) const;
+    std::optional<QByteArray> readFile(const QString &relative, qint64 maxBytes,
+                                       QString *error) const;
 
     // Create a new entry; fail if anything is in its place. Missing folders are made.
     bool createFile(const QString &relative, const QByteArray &bytes, QString *error);
     bool copyFile(const QString &source, const QString &relative, QString *error);
     bool hardlinkFile(const QString &source, const QString &relative, QString *error);
     bool symlinkFile(const QString &target, const QString &relative, QString *error);
-    // Writes a temporary beside `relative`, syncs it and renames it into place: whole or not at all.
+    // Writes a temporary beside `relative`, syncs it and renames it into place: whole or not at
+    // all.
     bool replaceFile(const QString &relative, const QByteArray &bytes, QString *error);
     // Removes a file or link (never a folder, never what a link points to).
     bool removeFile(const QString &relative, QString *error);

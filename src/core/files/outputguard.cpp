@@ -17,14 +17,17 @@ QString resolved(const QString &path)
     if (info.exists())
         return info.canonicalFilePath();
     const QString folder = QFileInfo(info.absolutePath()).canonicalFilePath();
-    return folder.isEmpty() ? QDir::cleanPath(info.absoluteFilePath()) : folder + u'/' + info.fileName();
+    return folder.isEmpty() ? QDir::cleanPath(info.absoluteFilePath())
+                            : folder + u'/' + info.fileName();
 }
 
 bool sameInode(const QString &a, const QString &b)
 {
-    struct stat sa {}, sb {};
-    return ::stat(QFile::encodeName(a).constData(), &sa) == 0 && ::stat(QFile::encodeName(b).constData(), &sb) == 0
-           && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+    struct stat sa {
+    }, sb{};
+    return ::stat(QFile::encodeName(a).constData(), &sa) == 0 &&
+           ::stat(QFile::encodeName(b).constData(), &sb) == 0 && sa.st_dev == sb.st_dev &&
+           sa.st_ino == sb.st_ino;
 }
 } // namespace
 
@@ -44,9 +47,11 @@ bool OutputGuard::checkFile(const QString &output, const ProtectedFiles &files, 
         if (target == project || (exists && sameInode(output, files.project)))
             return refuse(QStringLiteral("the project %1 itself").arg(files.project));
         for (const char *suffix : {"-wal", "-shm", "-journal", ".lock"})
-            if (target == project + QLatin1String(suffix)
-                || target == QDir::cleanPath(QFileInfo(files.project).absoluteFilePath()) + QLatin1String(suffix))
-                return refuse(QStringLiteral("a file SQLite keeps beside the project %1").arg(files.project));
+            if (target == project + QLatin1String(suffix) ||
+                target == QDir::cleanPath(QFileInfo(files.project).absoluteFilePath()) +
+                              QLatin1String(suffix))
+                return refuse(
+                    QStringLiteral("a file SQLite keeps beside the project %1").arg(files.project));
     }
     for (const QString &input : files.inputs)
         if (target == resolved(input) || (exists && sameInode(output, input)))

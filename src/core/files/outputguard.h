@@ -19,7 +19,8 @@ struct ProtectedFiles {
 class OutputGuard
 {
 public:
-    static bool checkFile(const QString &output, const ProtectedFiles &protectedFiles, QString *error);
+    static bool checkFile(const QString &output, const ProtectedFiles &protectedFiles,
+                          QString *error);
 };
 
 } // namespace markerlabel

@@ -67,17 +67,18 @@ void AnnotateJob::startNextChunk()
             [this, watcher] { onChunkFinished(watcher); });
     m_active.append(watcher);
     std::shared_ptr<const FrameDetector> detector = m_detector;
-    watcher->setFuture(QtConcurrent::mapped(&m_pool, std::move(tasks), [detector](const Task &task) {
-        // An exception leaving a mapped function would drop the rest of the chunk unreported.
-        try {
-            return detector->detectFile(task.id, task.path);
-        } catch (...) {
-            FrameDetection failed;
-            failed.frameId = task.id;
-            failed.error = QStringLiteral("detection failed with an unexpected error");
-            return failed;
-        }
-    }));
+    watcher->setFuture(
+        QtConcurrent::mapped(&m_pool, std::move(tasks), [detector](const Task &task) {
+            // An exception leaving a mapped function would drop the rest of the chunk unreported.
+            try {
+                return detector->detectFile(task.id, task.path);
+            } catch (...) {
+                FrameDetection failed;
+                failed.frameId = task.id;
+                failed.error = QStringLiteral("detection failed with an unexpected error");
+                return failed;
+            }
+        }));
 }
 
 void AnnotateJob::onResults(QFutureWatcher<FrameDetection> *watcher, int begin, int end)

@@ -31,8 +31,8 @@ class AnnotateJob : public Job
 {
     Q_OBJECT
 public:
-    AnnotateJob(ProjectStore *store, std::shared_ptr<const FrameDetector> detector, QList<Frame> frames,
-                int threads, QObject *parent = nullptr);
+    AnnotateJob(ProjectStore *store, std::shared_ptr<const FrameDetector> detector,
+                QList<Frame> frames, int threads, QObject *parent = nullptr);
     ~AnnotateJob() override;
 
     const AnnotateSummary &summary() const { return m_summary; }

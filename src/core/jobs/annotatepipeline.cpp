@@ -2,14 +2,14 @@
 
 namespace markerlabel {
 
-AnnotatePipeline::AnnotatePipeline(ProjectStore *store, std::shared_ptr<const FrameDetector> detector,
+AnnotatePipeline::AnnotatePipeline(ProjectStore *store,
+                                   std::shared_ptr<const FrameDetector> detector,
                                    AnnotatePipelineOptions options, QObject *parent)
     : Job(tr("Annotating"), parent)
     , m_store(store)
     , m_detector(std::move(detector))
     , m_options(std::move(options))
-{
-}
+{}
 
 AnnotatePipeline::~AnnotatePipeline() = default;
 
@@ -38,30 +38,37 @@ void AnnotatePipeline::run()
         return annotate();
     m_import = std::make_unique<ImportJob>(m_store, m_options.inputs, m_options.import);
     follow(m_import.get());
-    connect(m_import.get(), &Job::finished, this, [this] {
-        if (m_import->hasFailed())
-            return fail(m_import->errorString());
-        emit framesImported(m_import->outcome().added);
-        if (isCancelled())
-            return complete();
-        annotate();
-    }, Qt::QueuedConnection); // the step's own finished() handlers run first
+    connect(
+        m_import.get(), &Job::finished, this,
+        [this] {
+            if (m_import->hasFailed())
+                return fail(m_import->errorString());
+            emit framesImported(m_import->outcome().added);
+            if (isCancelled())
+                return complete();
+            annotate();
+        },
+        Qt::QueuedConnection); // the step's own finished() handlers run first
     m_import->start();
 }
 
 void AnnotatePipeline::annotate()
 {
-    m_annotate = std::make_unique<AnnotateJob>(m_store, m_detector, m_store->framesToAnnotate(m_options.includeAnnotated),
-                                               m_options.threads);
+    m_annotate = std::make_unique<AnnotateJob>(
+        m_store, m_detector, m_store->framesToAnnotate(m_options.includeAnnotated),
+        m_options.threads);
     follow(m_annotate.get());
     connect(m_annotate.get(), &AnnotateJob::framesSaved, this, &AnnotatePipeline::framesSaved);
     connect(m_annotate.get(), &AnnotateJob::frameFailed, this, &AnnotatePipeline::frameFailed);
-    connect(m_annotate.get(), &Job::finished, this, [this] {
-        if (m_annotate->hasFailed())
-            fail(m_annotate->errorString());
-        else
-            complete();
-    }, Qt::QueuedConnection);
+    connect(
+        m_annotate.get(), &Job::finished, this,
+        [this] {
+            if (m_annotate->hasFailed())
+                fail(m_annotate->errorString());
+            else
+                complete();
+        },
+        Qt::QueuedConnection);
     m_annotate->start();
 }
 

@@ -6,9 +6,10 @@
 namespace markerlabel {
 
 struct AnnotatePipelineOptions {
-    QStringList inputs;         // folders, images, videos to import first; none: annotate what is there
-    ImportOptions import;       // folder options default to the store's
-    bool includeAnnotated = false; // detect again on frames annotated before (the CLI without --resume)
+    QStringList inputs;   // folders, images, videos to import first; none: annotate what is there
+    ImportOptions import; // folder options default to the store's
+    bool includeAnnotated =
+        false; // detect again on frames annotated before (the CLI without --resume)
     int threads = 1;
 };
 

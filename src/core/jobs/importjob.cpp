@@ -4,13 +4,13 @@
 
 namespace markerlabel {
 
-ImportJob::ImportJob(ProjectStore *store, QStringList inputs, ImportOptions options, QObject *parent)
+ImportJob::ImportJob(ProjectStore *store, QStringList inputs, ImportOptions options,
+                     QObject *parent)
     : Job(tr("Importing"), parent)
     , m_store(store)
     , m_inputs(std::move(inputs))
     , m_options(std::move(options))
-{
-}
+{}
 
 void ImportJob::run()
 {
@@ -27,16 +27,21 @@ void ImportJob::run()
     const QStringList inputs = m_inputs;
     runOnWorker<ImportResult>(
         [options, inputs, existing](const JobContext &context) {
-            ImportResult result = Importer(options).collect(
-                inputs, [&context](int done, int total, const QString &) { return context.report(done, total); });
-            result.frames = DuplicateFinder::withoutDuplicates(existing, result.frames, &result.notes);
+            ImportResult result =
+                Importer(options).collect(inputs, [&context](int done, int total, const QString &) {
+                    return context.report(done, total);
+                });
+            result.frames =
+                DuplicateFinder::withoutDuplicates(existing, result.frames, &result.notes);
             return result;
         },
         [this](ImportResult result) {
             m_outcome.result = std::move(result);
             m_outcome.added = m_store->addFrames(m_outcome.result.frames, &m_outcome.storeError);
-            if (m_outcome.added == 0 && !m_outcome.result.frames.isEmpty() && !m_outcome.storeError.isEmpty())
-                fail(tr("cannot add frames to %1: %2").arg(m_store->filePath(), m_outcome.storeError));
+            if (m_outcome.added == 0 && !m_outcome.result.frames.isEmpty() &&
+                !m_outcome.storeError.isEmpty())
+                fail(tr("cannot add frames to %1: %2")
+                         .arg(m_store->filePath(), m_outcome.storeError));
             else
                 complete();
         });

@@ -19,7 +19,8 @@ class ImportJob : public Job
 {
     Q_OBJECT
 public:
-    ImportJob(ProjectStore *store, QStringList inputs, ImportOptions options = {}, QObject *parent = nullptr);
+    ImportJob(ProjectStore *store, QStringList inputs, ImportOptions options = {},
+              QObject *parent = nullptr);
     const ImportOutcome &outcome() const { return m_outcome; }
 
 protected:

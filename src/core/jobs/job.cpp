@@ -5,25 +5,26 @@ namespace markerlabel {
 JobContext::JobContext(std::shared_ptr<std::atomic<bool>> cancelled, QPointer<Job> job)
     : m_cancelled(std::move(cancelled))
     , m_job(std::move(job))
-{
-}
+{}
 
 bool JobContext::report(int done, int total) const
 {
     QPointer<Job> job = m_job;
     if (job)
-        QMetaObject::invokeMethod(job.data(), [job, done, total] {
-            if (job)
-                emit job->progress(done, total);
-        }, Qt::QueuedConnection);
+        QMetaObject::invokeMethod(
+            job.data(),
+            [job, done, total] {
+                if (job)
+                    emit job->progress(done, total);
+            },
+            Qt::QueuedConnection);
     return !m_cancelled->load();
 }
 
 Job::Job(QString title, QObject *parent)
     : QObject(parent)
     , m_title(std::move(title))
-{
-}
+{}
 
 Job::~Job()
 {

@@ -64,7 +64,8 @@ protected:
 
     // Runs `work` on the global thread pool; `done` gets its value on this job's thread.
     template<typename Result>
-    void runOnWorker(std::function<Result(const JobContext &)> work, std::function<void(Result)> done)
+    void runOnWorker(std::function<Result(const JobContext &)> work,
+                     std::function<void(Result)> done)
     {
         auto *watcher = new QFutureWatcher<Result>(this);
         connect(watcher, &QFutureWatcherBase::finished, this, [this, watcher, done] {

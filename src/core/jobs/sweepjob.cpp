@@ -18,7 +18,10 @@ namespace {
 QString fingerprintOfFile(const QString &path)
 {
     const QFileInfo info(path);
-    return QStringLiteral("%1|%2|%3").arg(info.absoluteFilePath()).arg(info.size()).arg(info.lastModified().toMSecsSinceEpoch());
+    return QStringLiteral("%1|%2|%3")
+        .arg(info.absoluteFilePath())
+        .arg(info.size())
+        .arg(info.lastModified().toMSecsSinceEpoch());
 }
 
 QString fingerprintOfFolder(const QString &dir)
@@ -28,7 +31,10 @@ QString fingerprintOfFolder(const QString &dir)
     QDirIterator it(dir, {QStringLiteral("*.txt")}, QDir::Files);
     while (it.hasNext()) {
         const QFileInfo f(it.next());
-        entries << QStringLiteral("%1|%2|%3").arg(f.fileName()).arg(f.size()).arg(f.lastModified().toMSecsSinceEpoch());
+        entries << QStringLiteral("%1|%2|%3")
+                       .arg(f.fileName())
+                       .arg(f.size())
+                       .arg(f.lastModified().toMSecsSinceEpoch());
     }
     entries.sort();
     hash.addData(entries.join(u'\n').toUtf8());
@@ -48,9 +54,12 @@ QHash<int, int> classMap(const QMap<int, QString> &names, const MarkerSet &marke
     for (auto it = names.cbegin(); it != names.cend(); ++it) {
         bool isNumber = false;
         const int id = it.value().toInt(&isNumber);
-        const std::optional<MarkerClass> cls = isNumber ? markers.classFor(id) : markers.classForName(it.value());
+        const std::optional<MarkerClass> cls =
+            isNumber ? markers.classFor(id) : markers.classForName(it.value());
         if (!cls) {
-            *error = QStringLiteral("class %1 '%2' is not a marker of this project").arg(it.key()).arg(it.value());
+            *error = QStringLiteral("class %1 '%2' is not a marker of this project")
+                         .arg(it.key())
+                         .arg(it.value());
             return {};
         }
         map.insert(it.key(), cls->markerId);
@@ -59,7 +68,8 @@ QHash<int, int> classMap(const QMap<int, QString> &names, const MarkerSet &marke
 }
 
 // Runs on the worker: detections of one frame, or a problem with it (`fatal`: stop everything).
-using DetectFn = std::function<QList<Detection>(const SweepFrame &, QString *frameError, bool *fatal)>;
+using DetectFn =
+    std::function<QList<Detection>(const SweepFrame &, QString *frameError, bool *fatal)>;
 
 constexpr int kFlushMs = 40; // how often detections reach the cache and progress the view
 } // namespace
@@ -164,7 +174,8 @@ bool SweepJob::prepare(QString *error)
     plan.markers = m_store->markerSetOrDefault();
     QSet<QString> exportTest;
     if (request.frames == SweepFrames::Export) {
-        const std::optional<ExportManifest> manifest = ExportManifest::read(request.exportDir, error);
+        const std::optional<ExportManifest> manifest =
+            ExportManifest::read(request.exportDir, error);
         if (!manifest)
             return false;
         exportTest = manifest->framesIn(QStringLiteral("test"));
@@ -172,10 +183,12 @@ bool SweepJob::prepare(QString *error)
     }
     const QHash<qint64, QList<Label>> allLabels = m_store->labelsByFrame();
     for (const Frame &f : m_store->frames()) {
-        const bool reviewed = f.reviewState == ReviewState::Reviewed || f.reviewState == ReviewState::Negative;
+        const bool reviewed =
+            f.reviewState == ReviewState::Reviewed || f.reviewState == ReviewState::Negative;
         const bool wanted = request.frames == SweepFrames::Reviewed ? reviewed
-                            : request.frames == SweepFrames::Test   ? reviewed && f.split == QLatin1String("test")
-                                                                    : exportTest.contains(f.displayName);
+                            : request.frames == SweepFrames::Test
+                                ? reviewed && f.split == QLatin1String("test")
+                                : exportTest.contains(f.displayName);
         if (!wanted)
             continue;
         SweepFrame frame{f.id, f.displayName, f.sharpness, {}};
@@ -187,7 +200,9 @@ bool SweepJob::prepare(QString *error)
             // Pass lists name every pass that read it ("default+soft_half"); without "default",
             // only the robust passes did.
             const QStringList passes = l.pass.split(u'+');
-            plan.truthFromRobust += l.source == LabelSource::Aruco && !passes.contains(QLatin1String("default")) ? 1 : 0;
+            plan.truthFromRobust +=
+                l.source == LabelSource::Aruco && !passes.contains(QLatin1String("default")) ? 1
+                                                                                             : 0;
         }
         plan.frames << frame;
         plan.predictionFrames.append({f.id, f.displayName, QSize(f.width, f.height)});
@@ -195,16 +210,19 @@ bool SweepJob::prepare(QString *error)
     }
     if (plan.frames.isEmpty()) {
         *error = request.frames == SweepFrames::Test
-                     ? tr("no reviewed frames in a test split: export the project first, or use --frames reviewed")
+                     ? tr("no reviewed frames in a test split: export the project first, or use "
+                          "--frames reviewed")
                      : tr("no frames with reviewed ground truth to evaluate on");
         return false;
     }
     if (!request.options.thresholds.isEmpty())
-        plan.floor = *std::min_element(request.options.thresholds.cbegin(), request.options.thresholds.cend());
+        plan.floor = *std::min_element(request.options.thresholds.cbegin(),
+                                       request.options.thresholds.cend());
     return true;
 }
 
-// The model's detections: inference on the frames the cache lacks, or a predictions folder read now.
+// The model's detections: inference on the frames the cache lacks, or a predictions folder read
+// now.
 bool SweepJob::addModelStage(QString *error)
 {
     Plan &plan = *m_plan;
@@ -213,13 +231,15 @@ bool SweepJob::addModelStage(QString *error)
         const QHash<int, int> classes = classMap(plan.exportNames, plan.markers, error);
         if (classes.isEmpty())
             return false;
-        const PredictionReadResult read = PredictionReader::read(m_request.predictionsDir, plan.predictionFrames, classes);
+        const PredictionReadResult read =
+            PredictionReader::read(m_request.predictionsDir, plan.predictionFrames, classes);
         if (!read.error.isEmpty()) {
             *error = read.error;
             return false;
         }
         m_problems << read.problems;
-        const qint64 set = m_store->predictionSet(QStringLiteral("predictions"), fingerprintOfFolder(m_request.predictionsDir));
+        const qint64 set = m_store->predictionSet(QStringLiteral("predictions"),
+                                                  fingerprintOfFolder(m_request.predictionsDir));
         m_store->savePredictions(set, read.detections);
         plan.folderDetections = read.detections;
         return true;
@@ -229,7 +249,8 @@ bool SweepJob::addModelStage(QString *error)
         *error = message;
         return false;
     }
-    const QHash<int, int> classes = classMap(net->names().isEmpty() ? plan.exportNames : net->names(), plan.markers, &message);
+    const QHash<int, int> classes =
+        classMap(net->names().isEmpty() ? plan.exportNames : net->names(), plan.markers, &message);
     if (classes.isEmpty()) {
         *error = QStringLiteral("%1: %2").arg(m_request.model, message);
         return false;
@@ -238,7 +259,8 @@ bool SweepJob::addModelStage(QString *error)
     stage.title = tr("Model inference");
     stage.isModel = true;
     stage.setId = plan.modelSet = m_store->predictionSet(
-        QStringLiteral("model"), fingerprintOfFile(m_request.model) + QStringLiteral("|floor=%1").arg(plan.floor));
+        QStringLiteral("model"),
+        fingerprintOfFile(m_request.model) + QStringLiteral("|floor=%1").arg(plan.floor));
     const QSet<qint64> cached = m_store->framesWithPredictions(stage.setId);
     for (const SweepFrame &f : plan.frames)
         if (!cached.contains(f.frameId))
@@ -247,11 +269,15 @@ bool SweepJob::addModelStage(QString *error)
     const QString modelPath = m_request.model;
     const double floor = plan.floor, nms = m_request.nmsIou;
     // The detector is used by the worker alone while the job runs.
-    stage.detect = [net, classes, paths, modelPath, floor, nms](const SweepFrame &f, QString *frameError, bool *fatal) {
+    stage.detect = [net, classes, paths, modelPath, floor, nms](const SweepFrame &f,
+                                                                QString *frameError, bool *fatal) {
         QList<Detection> list;
-        for (const ModelDetection &d : net->detect(paths.value(f.frameId), floor, nms, frameError)) {
+        for (const ModelDetection &d :
+             net->detect(paths.value(f.frameId), floor, nms, frameError)) {
             if (!classes.contains(d.classIndex)) {
-                *frameError = QStringLiteral("%1: the model output class %2, which has no name").arg(modelPath).arg(d.classIndex);
+                *frameError = QStringLiteral("%1: the model output class %2, which has no name")
+                                  .arg(modelPath)
+                                  .arg(d.classIndex);
                 *fatal = true;
                 return list;
             }
@@ -269,17 +295,22 @@ bool SweepJob::addModelStage(QString *error)
 bool SweepJob::addBaselineStages(QString *error)
 {
     Plan &plan = *m_plan;
-    for (const QString &method : {QStringLiteral("opencv_default"), QStringLiteral("opencv_robust")}) {
+    for (const QString &method :
+         {QStringLiteral("opencv_default"), QStringLiteral("opencv_robust")}) {
         const bool robust = method == QLatin1String("opencv_robust");
         DetectorConfig config;
-        config.markers = robust ? plan.markers : MarkerSet::fromIds(plan.markers.dictionary(), allMarkerIds(plan.markers.dictionary()));
+        config.markers = robust ? plan.markers
+                                : MarkerSet::fromIds(plan.markers.dictionary(),
+                                                     allMarkerIds(plan.markers.dictionary()));
         config.passes = robust ? QStringLiteral("robust") : QStringLiteral("default");
         std::shared_ptr<const FrameDetector> openCv = FrameDetector::create(config, error);
         if (!openCv)
             return false;
         Stage stage;
         stage.title = robust ? tr("Robust OpenCV baseline") : tr("OpenCV baseline");
-        stage.setId = m_store->predictionSet(method, QString::fromUtf8(QJsonDocument(config.toJson()).toJson(QJsonDocument::Compact)));
+        stage.setId = m_store->predictionSet(
+            method,
+            QString::fromUtf8(QJsonDocument(config.toJson()).toJson(QJsonDocument::Compact)));
         plan.baselineSets.append({method, stage.setId});
         const QSet<qint64> cached = m_store->framesWithPredictions(stage.setId);
         for (const SweepFrame &f : plan.frames)
@@ -354,7 +385,8 @@ void SweepJob::onWorkerDone()
     for (const auto &[method, set] : plan.baselineSets)
         baselines.insert(method, m_store->predictions(set));
     SweepOptions options = m_request.options;
-    options.modelEvaluated = true; // by the model or from the predictions folder, perhaps with no detection at all
+    options.modelEvaluated =
+        true; // by the model or from the predictions folder, perhaps with no detection at all
     m_result = Sweep::run(plan.frames, model, baselines, options);
     m_result.truthLabels = plan.truthLabels;
     m_result.truthFromRobustPasses = plan.truthFromRobust;

@@ -22,9 +22,10 @@ struct SweepRequest {
     QString model;          // an Ultralytics ONNX export, or
     QString predictionsDir; // a folder of `yolo predict save_txt=True save_conf=True` files
     SweepFrames frames = SweepFrames::Test;
-    QString exportDir;      // with SweepFrames::Export: that export's test split; its data.yaml names classes
+    QString exportDir; // with SweepFrames::Export: that export's test split; its data.yaml names
+                       // classes
     SweepOptions options;
-    double nmsIou = 0.7;    // Ultralytics' default
+    double nmsIou = 0.7; // Ultralytics' default
 };
 
 // A sweep on a project: picks the frames and their reviewed labels as ground truth (on the

@@ -14,7 +14,8 @@ cv::Mat motionKernel(double length, double angleDegrees)
     const cv::Point2d c(size / 2.0, size / 2.0);
     const cv::Point2d d(std::cos(angle) * length / 2, std::sin(angle) * length / 2);
     cv::line(kernel, cv::Point(cvRound(c.x - d.x - 0.5), cvRound(c.y - d.y - 0.5)),
-             cv::Point(cvRound(c.x + d.x - 0.5), cvRound(c.y + d.y - 0.5)), cv::Scalar(1), 1, cv::LINE_AA);
+             cv::Point(cvRound(c.x + d.x - 0.5), cvRound(c.y + d.y - 0.5)), cv::Scalar(1), 1,
+             cv::LINE_AA);
     kernel /= cv::sum(kernel)[0];
     return kernel;
 }
@@ -23,7 +24,8 @@ cv::Mat defocusKernel(double radius)
 {
     const int r = int(std::ceil(radius));
     cv::Mat kernel(2 * r + 1, 2 * r + 1, CV_32F, cv::Scalar(0));
-    cv::circle(kernel, cv::Point(r, r), int(std::round(radius)), cv::Scalar(1), cv::FILLED, cv::LINE_AA);
+    cv::circle(kernel, cv::Point(r, r), int(std::round(radius)), cv::Scalar(1), cv::FILLED,
+               cv::LINE_AA);
     kernel /= cv::sum(kernel)[0];
     return kernel;
 }
@@ -32,7 +34,8 @@ void motion(cv::Mat &image, double length, double angleDegrees)
 {
     if (length < 1.5)
         return;
-    cv::filter2D(image, image, -1, motionKernel(length, angleDegrees), cv::Point(-1, -1), 0, cv::BORDER_REFLECT);
+    cv::filter2D(image, image, -1, motionKernel(length, angleDegrees), cv::Point(-1, -1), 0,
+                 cv::BORDER_REFLECT);
 }
 
 void defocus(cv::Mat &image, double radius)

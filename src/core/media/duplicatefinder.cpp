@@ -21,7 +21,8 @@ QByteArray contentHash(const QString &path)
 }
 } // namespace
 
-QList<DuplicateFrame> DuplicateFinder::find(const QStringList &existing, const QStringList &candidates)
+QList<DuplicateFrame> DuplicateFinder::find(const QStringList &existing,
+                                            const QStringList &candidates)
 {
     QHash<qint64, QStringList> bySize; // size -> files seen so far
     auto sizeOf = [](const QString &path) {
@@ -59,7 +60,8 @@ QList<DuplicateFrame> DuplicateFinder::find(const QStringList &existing, const Q
     return duplicates;
 }
 
-QList<NewFrame> DuplicateFinder::withoutDuplicates(const QStringList &existing, const QList<NewFrame> &frames,
+QList<NewFrame> DuplicateFinder::withoutDuplicates(const QStringList &existing,
+                                                   const QList<NewFrame> &frames,
                                                    QStringList *notes)
 {
     const QSet<QString> known(existing.cbegin(), existing.cend());
@@ -71,7 +73,8 @@ QList<NewFrame> DuplicateFinder::withoutDuplicates(const QStringList &existing, 
     for (const DuplicateFrame &d : find(existing, stills)) {
         dropped.insert(d.path);
         if (notes)
-            *notes << QStringLiteral("%1: the same image as %2; not imported again").arg(d.path, d.original);
+            *notes << QStringLiteral("%1: the same image as %2; not imported again")
+                          .arg(d.path, d.original);
     }
     if (dropped.isEmpty())
         return frames;

@@ -19,12 +19,14 @@ struct DuplicateFrame {
 class DuplicateFinder
 {
 public:
-    // Returns, in the order of `candidates`, those that duplicate a file before them or in `existing`.
+    // Returns, in the order of `candidates`, those that duplicate a file before them or in
+    // `existing`.
     static QList<DuplicateFrame> find(const QStringList &existing, const QStringList &candidates);
     // `frames` without the still images that repeat one of `existing` (or an earlier one of
     // `frames`); each dropped one is named in `notes`. Video frames are kept: a robot standing
     // still records identical frames, and a sequence needs them all.
-    static QList<NewFrame> withoutDuplicates(const QStringList &existing, const QList<NewFrame> &frames, QStringList *notes);
+    static QList<NewFrame> withoutDuplicates(const QStringList &existing,
+                                             const QList<NewFrame> &frames, QStringList *notes);
 };
 
 } // namespace markerlabel

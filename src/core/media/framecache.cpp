@@ -18,7 +18,10 @@ FrameCache::~FrameCache()
     m_pool.waitForDone();
 }
 
-bool FrameCache::contains(const QString &path) const { return m_entries.contains(path); }
+bool FrameCache::contains(const QString &path) const
+{
+    return m_entries.contains(path);
+}
 
 void FrameCache::clear()
 {

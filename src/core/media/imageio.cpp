@@ -12,16 +12,17 @@ namespace markerlabel {
 
 QStringList imageSuffixes()
 {
-    return {QStringLiteral("jpg"), QStringLiteral("jpeg"), QStringLiteral("png"),
-            QStringLiteral("bmp"), QStringLiteral("tif"),  QStringLiteral("tiff"),
-            QStringLiteral("webp"), QStringLiteral("pgm"), QStringLiteral("ppm"),
-            QStringLiteral("pnm"), QStringLiteral("jp2")};
+    return {QStringLiteral("jpg"),  QStringLiteral("jpeg"), QStringLiteral("png"),
+            QStringLiteral("bmp"),  QStringLiteral("tif"),  QStringLiteral("tiff"),
+            QStringLiteral("webp"), QStringLiteral("pgm"),  QStringLiteral("ppm"),
+            QStringLiteral("pnm"),  QStringLiteral("jp2")};
 }
 
 QStringList videoSuffixes()
 {
-    return {QStringLiteral("mp4"), QStringLiteral("avi"), QStringLiteral("mkv"), QStringLiteral("mov"),
-            QStringLiteral("webm"), QStringLiteral("m4v"), QStringLiteral("mpg"), QStringLiteral("mpeg")};
+    return {QStringLiteral("mp4"), QStringLiteral("avi"),  QStringLiteral("mkv"),
+            QStringLiteral("mov"), QStringLiteral("webm"), QStringLiteral("m4v"),
+            QStringLiteral("mpg"), QStringLiteral("mpeg")};
 }
 
 bool hasImageSuffix(const QString &path)
@@ -37,7 +38,8 @@ bool hasVideoSuffix(const QString &path)
 namespace {
 bool isJpeg(const QByteArray &bytes)
 {
-    return bytes.size() >= 3 && uchar(bytes[0]) == 0xFF && uchar(bytes[1]) == 0xD8 && uchar(bytes[2]) == 0xFF;
+    return bytes.size() >= 3 && uchar(bytes[0]) == 0xFF && uchar(bytes[1]) == 0xD8 &&
+           uchar(bytes[2]) == 0xFF;
 }
 
 // A JPEG cut short has no end-of-image marker near its end (cameras may pad after it).
@@ -54,11 +56,12 @@ bool jpegHasEndMarker(const QByteArray &bytes)
 // claiming a huge size is still measured.
 QSize pngSize(const QByteArray &bytes)
 {
-    if (bytes.size() < 24 || !bytes.startsWith(QByteArray("\x89PNG\r\n\x1a\n", 8)) || bytes.mid(12, 4) != "IHDR")
+    if (bytes.size() < 24 || !bytes.startsWith(QByteArray("\x89PNG\r\n\x1a\n", 8)) ||
+        bytes.mid(12, 4) != "IHDR")
         return {};
     auto be32 = [&](int at) {
-        return (quint32(uchar(bytes[at])) << 24) | (quint32(uchar(bytes[at + 1])) << 16)
-               | (quint32(uchar(bytes[at + 2])) << 8) | quint32(uchar(bytes[at + 3]));
+        return (quint32(uchar(bytes[at])) << 24) | (quint32(uchar(bytes[at + 1])) << 16) |
+               (quint32(uchar(bytes[at + 2])) << 8) | quint32(uchar(bytes[at + 3]));
     };
     const quint32 w = be32(16), h = be32(20);
     if (w == 0 || h == 0 || w > 0x7FFFFFFF || h > 0x7FFFFFFF)
@@ -144,11 +147,13 @@ DecodedImage decodeImage(const QString &path, bool grayscale, qint64 maxPixels)
         const cv::Mat raw(1, int(bytes.size()), CV_8UC1, bytes.data());
         result.pixels = cv::imdecode(raw, grayscale ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
     } catch (const cv::Exception &e) {
-        result.error = QStringLiteral("cannot decode: %1").arg(QString::fromStdString(e.msg).trimmed());
+        result.error =
+            QStringLiteral("cannot decode: %1").arg(QString::fromStdString(e.msg).trimmed());
         return result;
     }
     if (result.pixels.empty()) {
-        result.error = QStringLiteral("not an image OpenCV can decode (corrupt or unsupported format)");
+        result.error =
+            QStringLiteral("not an image OpenCV can decode (corrupt or unsupported format)");
     } else if (qint64(result.pixels.cols) * result.pixels.rows > maxPixels) {
         result.pixels.release();
         result.error = QStringLiteral("image over the %1 MP limit").arg(maxPixels / 1'000'000);
@@ -190,13 +195,15 @@ QImage toQImage(const cv::Mat &mat)
 {
     switch (mat.type()) {
     case CV_8UC1:
-        return QImage(mat.data, mat.cols, mat.rows, int(mat.step), QImage::Format_Grayscale8).copy();
+        return QImage(mat.data, mat.cols, mat.rows, int(mat.step), QImage::Format_Grayscale8)
+            .copy();
     case CV_8UC3:
         return QImage(mat.data, mat.cols, mat.rows, int(mat.step), QImage::Format_BGR888).copy();
     case CV_8UC4: {
         cv::Mat rgba;
         cv::cvtColor(mat, rgba, cv::COLOR_BGRA2RGBA);
-        return QImage(rgba.data, rgba.cols, rgba.rows, int(rgba.step), QImage::Format_RGBA8888).copy();
+        return QImage(rgba.data, rgba.cols, rgba.rows, int(rgba.step), QImage::Format_RGBA8888)
+            .copy();
     }
     default:
         return {};

@@ -50,9 +50,11 @@ std::optional<Shard> parseShard(const QString &text, QString *error)
     bool okIndex = false;
     bool okCount = false;
     const Shard shard{parts.value(0).toInt(&okIndex), parts.value(1).toInt(&okCount)};
-    if (parts.size() != 2 || !okIndex || !okCount || shard.count < 1 || shard.index < 1 || shard.index > shard.count) {
+    if (parts.size() != 2 || !okIndex || !okCount || shard.count < 1 || shard.index < 1 ||
+        shard.index > shard.count) {
         if (error)
-            *error = QStringLiteral("'%1' is not a shard: give i/n with 1 <= i <= n, e.g. 1/4").arg(text);
+            *error = QStringLiteral("'%1' is not a shard: give i/n with 1 <= i <= n, e.g. 1/4")
+                         .arg(text);
         return std::nullopt;
     }
     return shard;
@@ -83,13 +85,15 @@ ImportResult Importer::collect(const QStringList &inputs, const Progress &progre
         } else if (hasVideoSuffix(input)) {
             units.append({info.absoluteFilePath(), {}});
         } else if (hasImageSuffix(input) && !info.isFile()) {
-            result.problems.append({input, QStringLiteral("not a regular file (a FIFO, device or socket); not read")});
+            result.problems.append(
+                {input, QStringLiteral("not a regular file (a FIFO, device or socket); not read")});
         } else if (hasImageSuffix(input)) {
             units.append({{}, stillFrame(info, info.fileName())});
         } else {
-            result.problems.append({input, QStringLiteral("unsupported file type '.%1' (images: %2; videos: %3)")
-                                               .arg(info.suffix(), imageSuffixes().join(u' '),
-                                                    videoSuffixes().join(u' '))});
+            result.problems.append(
+                {input,
+                 QStringLiteral("unsupported file type '.%1' (images: %2; videos: %3)")
+                     .arg(info.suffix(), imageSuffixes().join(u' '), videoSuffixes().join(u' '))});
         }
     }
     const int count = std::max(1, m_options.shardCount);
@@ -103,7 +107,8 @@ ImportResult Importer::collect(const QStringList &inputs, const Progress &progre
         }
         result.frames.append(units[i].still);
         const bool last = i + 1 == end;
-        if (progress && ((i - begin) % 256 == 0 || last) && !progress(int(i - begin + 1), int(end - begin), QString()))
+        if (progress && ((i - begin) % 256 == 0 || last) &&
+            !progress(int(i - begin + 1), int(end - begin), QString()))
             result.cancelled = !last;
     }
     return result;
@@ -115,20 +120,24 @@ void Importer::addFolder(const QString &root, ImportResult &result) const
     QSet<QString> visited; // canonical paths, so a symlink loop is walked once
     QStringList pending{root};
     QStringList images;
-    const QString skip = m_options.skipDir.isEmpty() ? QString() : QFileInfo(m_options.skipDir).canonicalFilePath();
+    const QString skip =
+        m_options.skipDir.isEmpty() ? QString() : QFileInfo(m_options.skipDir).canonicalFilePath();
     while (!pending.isEmpty()) {
         const QString dirPath = pending.takeFirst();
         const QString canonical = QFileInfo(dirPath).canonicalFilePath();
-        if (canonical.isEmpty() || visited.contains(canonical) || (!skip.isEmpty() && canonical == skip))
+        if (canonical.isEmpty() || visited.contains(canonical) ||
+            (!skip.isEmpty() && canonical == skip))
             continue;
         visited.insert(canonical);
         QDir dir(dirPath);
         // A dataset MarkerLabel exported (perhaps into this very input folder): its images are
         // copies of frames, and importing them would add every frame twice.
         if (QFileInfo::exists(dir.filePath(QStringLiteral("markerlabel-manifest.json")))) {
-            result.notes << QStringLiteral("%1: a MarkerLabel export (markerlabel-manifest.json); not imported again "
-                                           "(read a dataset with import-yolo)")
-                                .arg(dirPath);
+            result.notes
+                << QStringLiteral(
+                       "%1: a MarkerLabel export (markerlabel-manifest.json); not imported again "
+                       "(read a dataset with import-yolo)")
+                       .arg(dirPath);
             continue;
         }
         if (!dir.isReadable()) {
@@ -141,15 +150,18 @@ void Importer::addFolder(const QString &root, ImportResult &result) const
             if (entry.isDir()) {
                 pending.append(entry.absoluteFilePath());
             } else if (!entry.exists()) {
-                result.problems.append({entry.absoluteFilePath(), QStringLiteral("broken symbolic link")});
+                result.problems.append(
+                    {entry.absoluteFilePath(), QStringLiteral("broken symbolic link")});
             } else if (hasImageSuffix(entry.fileName()) && !entry.isFile()) {
-                result.problems.append({entry.absoluteFilePath(),
-                                        QStringLiteral("not a regular file (a FIFO, device or socket); not read")});
+                result.problems.append(
+                    {entry.absoluteFilePath(),
+                     QStringLiteral("not a regular file (a FIFO, device or socket); not read")});
             } else if (hasImageSuffix(entry.fileName())) {
                 images.append(entry.absoluteFilePath());
             } else if (hasVideoSuffix(entry.fileName())) {
-                result.problems.append({entry.absoluteFilePath(),
-                                        QStringLiteral("video inside a folder is not imported; pass it on its own")});
+                result.problems.append(
+                    {entry.absoluteFilePath(),
+                     QStringLiteral("video inside a folder is not imported; pass it on its own")});
             } else {
                 ++result.skippedFiles;
             }
@@ -165,10 +177,15 @@ void Importer::addFolder(const QString &root, ImportResult &result) const
 QString Importer::framesFolderFor(const QFileInfo &video) const
 {
     const QString source = video.absoluteFilePath();
-    if (const auto known = m_options.videoFolders.constFind(source); known != m_options.videoFolders.cend())
+    if (const auto known = m_options.videoFolders.constFind(source);
+        known != m_options.videoFolders.cend())
         return *known;
-    const QByteArray digest = QCryptographicHash::hash(QFile::encodeName(source), QCryptographicHash::Sha1).toHex().left(10);
-    return QDir(m_options.framesDir).filePath(QStringLiteral("%1-%2").arg(video.fileName(), QString::fromLatin1(digest)));
+    const QByteArray digest =
+        QCryptographicHash::hash(QFile::encodeName(source), QCryptographicHash::Sha1)
+            .toHex()
+            .left(10);
+    return QDir(m_options.framesDir)
+        .filePath(QStringLiteral("%1-%2").arg(video.fileName(), QString::fromLatin1(digest)));
 }
 
 void Importer::addVideo(const QString &path, ImportResult &result, const Progress &progress) const
@@ -179,13 +196,15 @@ void Importer::addVideo(const QString &path, ImportResult &result, const Progres
     } catch (const cv::Exception &) {
     }
     if (!capture.isOpened()) {
-        result.problems.append({path, QStringLiteral("cannot open video (corrupt, or no decoder for it)")});
+        result.problems.append(
+            {path, QStringLiteral("cannot open video (corrupt, or no decoder for it)")});
         return;
     }
     const QFileInfo info(path);
     const QString outDir = framesFolderFor(info);
     if (!QDir().mkpath(outDir)) {
-        result.problems.append({path, QStringLiteral("cannot create %1 for its frames").arg(outDir)});
+        result.problems.append(
+            {path, QStringLiteral("cannot create %1 for its frames").arg(outDir)});
         return;
     }
     const int total = int(capture.get(cv::CAP_PROP_FRAME_COUNT));
@@ -207,10 +226,13 @@ void Importer::addVideo(const QString &path, ImportResult &result, const Progres
         if (!QFileInfo::exists(file)) { // an earlier, interrupted import may have written it
             cv::imencode(".jpg", image, encoded, {cv::IMWRITE_JPEG_QUALITY, 95});
             QSaveFile out(file); // written whole or not at all
-            if (!out.open(QIODevice::WriteOnly)
-                || out.write(reinterpret_cast<const char *>(encoded.data()), qint64(encoded.size())) < 0
-                || !out.commit()) {
-                result.problems.append({path, QStringLiteral("cannot write frame %1: %2").arg(file, out.errorString())});
+            if (!out.open(QIODevice::WriteOnly) ||
+                out.write(reinterpret_cast<const char *>(encoded.data()), qint64(encoded.size())) <
+                    0 ||
+                !out.commit()) {
+                result.problems.append(
+                    {path,
+                     QStringLiteral("cannot write frame %1: %2").arg(file, out.errorString())});
                 return;
             }
         }

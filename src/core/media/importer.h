@@ -42,7 +42,7 @@ struct ImportResult {
     QList<NewFrame> frames;
     QList<ImportProblem> problems;
     int skippedFiles = 0; // files in folders that are neither images nor videos
-    QStringList notes;    // what was left out on purpose (e.g. an export folder), said but no failure
+    QStringList notes; // what was left out on purpose (e.g. an export folder), said but no failure
     bool cancelled = false;
 };
 

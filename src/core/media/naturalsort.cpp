@@ -50,7 +50,10 @@ bool naturalLess(const QString &a, const QString &b)
     return c != 0 ? c < 0 : a < b; // total order: ties broken by exact text
 }
 
-void naturalSort(QStringList &paths) { std::sort(paths.begin(), paths.end(), naturalLess); }
+void naturalSort(QStringList &paths)
+{
+    std::sort(paths.begin(), paths.end(), naturalLess);
+}
 
 NumberedName splitNumberedName(const QString &fileName)
 {

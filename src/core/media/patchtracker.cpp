@@ -6,8 +6,9 @@
 
 namespace markerlabel {
 
-std::optional<QPointF> trackPatch(const QString &fromImage, const QRectF &fromBox, const QString &toImage,
-                                  const QPointF &expectedTopLeft, double searchRadius, double minScore)
+std::optional<QPointF> trackPatch(const QString &fromImage, const QRectF &fromBox,
+                                  const QString &toImage, const QPointF &expectedTopLeft,
+                                  double searchRadius, double minScore)
 {
     const DecodedImage from = decodeImage(fromImage, true), to = decodeImage(toImage, true);
     if (from.pixels.empty() || to.pixels.empty())
@@ -16,15 +17,16 @@ std::optional<QPointF> trackPatch(const QString &fromImage, const QRectF &fromBo
     cv::Mat a, b;
     cv::resize(from.pixels, a, cv::Size(), s, s, cv::INTER_AREA);
     cv::resize(to.pixels, b, cv::Size(), s, s, cv::INTER_AREA);
-    const cv::Rect patch = cv::Rect(int(fromBox.x() * s), int(fromBox.y() * s), int(fromBox.width() * s),
-                                    int(fromBox.height() * s))
-                           & cv::Rect(0, 0, a.cols, a.rows);
+    const cv::Rect patch = cv::Rect(int(fromBox.x() * s), int(fromBox.y() * s),
+                                    int(fromBox.width() * s), int(fromBox.height() * s)) &
+                           cv::Rect(0, 0, a.cols, a.rows);
     if (patch.width < 8 || patch.height < 8)
         return std::nullopt;
     const int r = int(searchRadius * s);
-    const cv::Rect window = cv::Rect(int(expectedTopLeft.x() * s) - r, int(expectedTopLeft.y() * s) - r,
-                                     patch.width + 2 * r, patch.height + 2 * r)
-                            & cv::Rect(0, 0, b.cols, b.rows);
+    const cv::Rect window =
+        cv::Rect(int(expectedTopLeft.x() * s) - r, int(expectedTopLeft.y() * s) - r,
+                 patch.width + 2 * r, patch.height + 2 * r) &
+        cv::Rect(0, 0, b.cols, b.rows);
     if (window.width <= patch.width || window.height <= patch.height)
         return std::nullopt;
     cv::Mat score;

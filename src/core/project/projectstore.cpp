@@ -4,14 +4,14 @@
 #include "project/storesql.h"
 
 #include <QAtomicInteger>
-#include <QHash>
 #include <QFile>
 #include <QFileInfo>
+#include <QHash>
 #include <QJsonDocument>
 #include <QSqlError>
+#include <QSqlQuery>
 #include <QStorageInfo>
 #include <QUrl>
-#include <QSqlQuery>
 #include <QVariant>
 
 #include <cerrno>
@@ -24,15 +24,19 @@ namespace markerlabel {
 using namespace storesql;
 
 ProjectStore::ProjectStore()
-    : m_connectionName(QStringLiteral("markerlabel-%1").arg(connectionCounter.fetchAndAddRelaxed(1)))
-{
-}
+    : m_connectionName(
+          QStringLiteral("markerlabel-%1").arg(connectionCounter.fetchAndAddRelaxed(1)))
+{}
 
-ProjectStore::~ProjectStore() { close(); }
+ProjectStore::~ProjectStore()
+{
+    close();
+}
 
 bool ProjectStore::isOpen() const
 {
-    return QSqlDatabase::contains(m_connectionName) && QSqlDatabase::database(m_connectionName, false).isOpen();
+    return QSqlDatabase::contains(m_connectionName) &&
+           QSqlDatabase::database(m_connectionName, false).isOpen();
 }
 
 void ProjectStore::close()
@@ -66,7 +70,10 @@ constexpr int kSqliteFull = 13;
 constexpr int kSqliteCantOpen = 14;
 constexpr int kSqliteNotADatabase = 26;
 
-int primaryCode(const QSqlError &e) { return e.nativeErrorCode().toInt() & 0xff; }
+int primaryCode(const QSqlError &e)
+{
+    return e.nativeErrorCode().toInt() & 0xff;
+}
 
 // SQLite says "unable to open" or "disk I/O error" when it cannot make its -shm or -wal file on a
 // full disk: ask the file system.
@@ -81,22 +88,28 @@ QString openFailure(const QString &path, const QSqlError &e)
 {
     const QString dir = QFileInfo(path).absolutePath();
     if (diskFull(dir) && primaryCode(e) != kSqliteCorrupt && primaryCode(e) != kSqliteNotADatabase)
-        return QStringLiteral("cannot open project %1: the disk is full (%2); the project itself was not changed")
+        return QStringLiteral("cannot open project %1: the disk is full (%2); the project itself "
+                              "was not changed")
             .arg(path, e.text());
     switch (primaryCode(e)) {
     case kSqliteFull:
-        return QStringLiteral("cannot open project %1: the disk is full (%2); the project itself was not changed")
+        return QStringLiteral("cannot open project %1: the disk is full (%2); the project itself "
+                              "was not changed")
             .arg(path, e.text());
     case kSqliteReadOnly:
     case kSqliteCantOpen:
-        return QStringLiteral("cannot open project %1 for writing: %2 or the file is read-only or not accessible (%3)")
+        return QStringLiteral("cannot open project %1 for writing: %2 or the file is read-only or "
+                              "not accessible (%3)")
             .arg(path, dir, e.text());
     case kSqliteIoError:
-        return QStringLiteral("cannot open project %1: input/output error (%2); the disk may be full or failing")
+        return QStringLiteral("cannot open project %1: input/output error (%2); the disk may be "
+                              "full or failing")
             .arg(path, e.text());
     case kSqliteCorrupt:
     case kSqliteNotADatabase:
-        return QStringLiteral("project %1 is damaged or not an SQLite file (%2); it was not changed").arg(path, e.text());
+        return QStringLiteral(
+                   "project %1 is damaged or not an SQLite file (%2); it was not changed")
+            .arg(path, e.text());
     default:
         return QStringLiteral("cannot open project %1: %2").arg(path, e.text());
     }
@@ -108,7 +121,8 @@ QString lockFailure(const QString &path, const FileLock &lock, FileLock::Result 
     if (result != FileLock::Result::Busy && diskFull(dir))
         return QStringLiteral("cannot create project %1: the disk is full").arg(path);
     if (result == FileLock::Result::Busy)
-        return QStringLiteral("project %1 is open in another process (a MarkerLabel writing to it, perhaps under "
+        return QStringLiteral("project %1 is open in another process (a MarkerLabel writing to it, "
+                              "perhaps under "
                               "another name or link); close it first")
             .arg(path);
     switch (lock.errorCode()) {
@@ -116,15 +130,18 @@ QString lockFailure(const QString &path, const FileLock &lock, FileLock::Result 
     case EPERM:
     case EROFS:
         return QFileInfo::exists(path)
-                   ? QStringLiteral("project %1 is read-only (no write permission on the file or its folder %2): it can "
+                   ? QStringLiteral("project %1 is read-only (no write permission on the file or "
+                                    "its folder %2): it can "
                                     "be read (summary, report) but not changed")
                          .arg(path, dir)
-                   : QStringLiteral("cannot create project %1: no write permission in %2").arg(path, dir);
+                   : QStringLiteral("cannot create project %1: no write permission in %2")
+                         .arg(path, dir);
     case ENOSPC:
     case EDQUOT:
         return QStringLiteral("cannot create project %1: the disk is full").arg(path);
     default:
-        return QStringLiteral("cannot open project %1: %2").arg(path, QString::fromLocal8Bit(std::strerror(lock.errorCode())));
+        return QStringLiteral("cannot open project %1: %2")
+            .arg(path, QString::fromLocal8Bit(std::strerror(lock.errorCode())));
     }
 }
 } // namespace
@@ -172,30 +189,37 @@ bool ProjectStore::open(const QString &file, OpenMode mode, QString *error)
             db.setDatabaseName(database);
             db.setConnectOptions(QStringLiteral("QSQLITE_OPEN_READONLY;QSQLITE_BUSY_TIMEOUT=5000"));
         } else {
-            db.setDatabaseName(QStringLiteral("file:%1?immutable=1").arg(QString::fromUtf8(QUrl::toPercentEncoding(database, "/"))));
-            db.setConnectOptions(QStringLiteral("QSQLITE_OPEN_READONLY;QSQLITE_OPEN_URI;QSQLITE_BUSY_TIMEOUT=5000"));
+            db.setDatabaseName(QStringLiteral("file:%1?immutable=1")
+                                   .arg(QString::fromUtf8(QUrl::toPercentEncoding(database, "/"))));
+            db.setConnectOptions(
+                QStringLiteral("QSQLITE_OPEN_READONLY;QSQLITE_OPEN_URI;QSQLITE_BUSY_TIMEOUT=5000"));
         }
         if (!db.open())
-            return failed(QStringLiteral("cannot read project %1: %2").arg(m_filePath, db.lastError().text()));
+            return failed(QStringLiteral("cannot read project %1: %2")
+                              .arg(m_filePath, db.lastError().text()));
         QSqlQuery q(db);
         if (!q.exec(QStringLiteral("PRAGMA user_version")) || !q.next())
             return failed(openFailure(m_filePath, q.lastError()));
         if (q.value(0).toInt() != kSchemaVersion)
-            return failed(QStringLiteral("project %1 is not at schema version %2; open it for writing once first")
-                              .arg(m_filePath)
-                              .arg(kSchemaVersion));
+            return failed(
+                QStringLiteral(
+                    "project %1 is not at schema version %2; open it for writing once first")
+                    .arg(m_filePath)
+                    .arg(kSchemaVersion));
         return true;
     }
     // One writer per file, whatever name or link it is reached by.
     m_lock = std::make_unique<FileLock>();
-    const FileLock::Result locked = m_lock->lockExclusive(database, mode == OpenMode::CreateIfMissing);
+    const FileLock::Result locked =
+        m_lock->lockExclusive(database, mode == OpenMode::CreateIfMissing);
     if (locked != FileLock::Result::Locked)
         return failed(lockFailure(m_filePath, *m_lock, locked));
     removeOnFailure = m_lock->created();
 
     QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), m_connectionName);
     db.setDatabaseName(database);
-    db.setConnectOptions(QStringLiteral("QSQLITE_BUSY_TIMEOUT=5000;QSQLITE_OPEN_URI")); // URIs for ATTACH (merge)
+    db.setConnectOptions(
+        QStringLiteral("QSQLITE_BUSY_TIMEOUT=5000;QSQLITE_OPEN_URI")); // URIs for ATTACH (merge)
     if (!db.open())
         return failed(openFailure(m_filePath, db.lastError()));
 
@@ -207,46 +231,58 @@ bool ProjectStore::open(const QString &file, OpenMode mode, QString *error)
     const qint32 appId = q.next() ? q.value(0).toInt() : 0;
     q.finish();
     if (version > kSchemaVersion)
-        return failed(QStringLiteral("project %1 has schema version %2, newer than this MarkerLabel reads (%3);"
-                                     " update MarkerLabel. The file was not changed.")
-                          .arg(m_filePath)
-                          .arg(version)
-                          .arg(kSchemaVersion));
+        return failed(
+            QStringLiteral(
+                "project %1 has schema version %2, newer than this MarkerLabel reads (%3);"
+                " update MarkerLabel. The file was not changed.")
+                .arg(m_filePath)
+                .arg(version)
+                .arg(kSchemaVersion));
     if (version > 0 && appId != kApplicationId)
-        return failed(QStringLiteral("%1 is an SQLite file but not a MarkerLabel project; left unchanged").arg(m_filePath));
+        return failed(
+            QStringLiteral("%1 is an SQLite file but not a MarkerLabel project; left unchanged")
+                .arg(m_filePath));
     if (version == 0) {
         q.exec(QStringLiteral("SELECT count(*) FROM sqlite_master"));
         if (q.next() && q.value(0).toInt() > 0)
-            return failed(QStringLiteral("%1 is an SQLite file but not a MarkerLabel project; left unchanged").arg(m_filePath));
+            return failed(
+                QStringLiteral("%1 is an SQLite file but not a MarkerLabel project; left unchanged")
+                    .arg(m_filePath));
         q.finish();
     }
     // A damaged page would be read as if sound (rows missing, labels lost on export) and written
     // over: check before anything is written.
     if (version > 0 && m_verifyOnOpen && !quickCheck(&message))
-        return failed(QStringLiteral("project %1 is damaged (SQLite reports: %2); it was not changed. Restore a "
-                                     "backup, or recover what is readable with: sqlite3 %1 .recover")
-                          .arg(m_filePath, message));
+        return failed(
+            QStringLiteral(
+                "project %1 is damaged (SQLite reports: %2); it was not changed. Restore a "
+                "backup, or recover what is readable with: sqlite3 %1 .recover")
+                .arg(m_filePath, message));
 
     if (version > 0 && version < kSchemaVersion) {
         // Keep the old file as it was, in case the user needs an older MarkerLabel again.
         m_migrationBackup = QStringLiteral("%1.v%2.bak").arg(m_filePath).arg(version);
         QSqlQuery backup(db);
         QFile::remove(m_migrationBackup);
-        if (!backup.exec(QStringLiteral("VACUUM INTO '%1'").arg(QString(m_migrationBackup).replace(u'\'', QStringLiteral("''")))))
+        if (!backup.exec(QStringLiteral("VACUUM INTO '%1'")
+                             .arg(QString(m_migrationBackup).replace(u'\'', QStringLiteral("''")))))
             return failed(QStringLiteral("cannot back up %1 before migrating it: %2")
                               .arg(m_filePath, backup.lastError().text()));
     }
 
-    for (const char *pragma : {"PRAGMA journal_mode=WAL", "PRAGMA synchronous=NORMAL", "PRAGMA foreign_keys=ON"}) {
+    for (const char *pragma :
+         {"PRAGMA journal_mode=WAL", "PRAGMA synchronous=NORMAL", "PRAGMA foreign_keys=ON"}) {
         if (!q.exec(QString::fromLatin1(pragma)))
             return failed(openFailure(m_filePath, q.lastError()));
         q.finish();
     }
     if (!createOrMigrate(version, &message))
-        return failed(primaryCode(db.lastError()) == kSqliteFull || message.contains(QLatin1String("full"))
-                              || diskFull(dirInfo.absoluteFilePath())
-                          ? QStringLiteral("cannot set up project %1: the disk is full (%2)").arg(m_filePath, message)
-                          : QStringLiteral("cannot set up project %1: %2").arg(m_filePath, message));
+        return failed(
+            primaryCode(db.lastError()) == kSqliteFull || message.contains(QLatin1String("full")) ||
+                    diskFull(dirInfo.absoluteFilePath())
+                ? QStringLiteral("cannot set up project %1: the disk is full (%2)")
+                      .arg(m_filePath, message)
+                : QStringLiteral("cannot set up project %1: %2").arg(m_filePath, message));
     return true;
 }
 
@@ -263,8 +299,8 @@ bool ProjectStore::isProjectFile(const QString &file)
     const QByteArray head = f.read(100);
     if (head.size() < 72 || !head.startsWith(QByteArray("SQLite format 3\0", 16)))
         return false;
-    const quint32 id = (quint32(uchar(head[68])) << 24) | (quint32(uchar(head[69])) << 16) | (quint32(uchar(head[70])) << 8)
-                       | quint32(uchar(head[71]));
+    const quint32 id = (quint32(uchar(head[68])) << 24) | (quint32(uchar(head[69])) << 16) |
+                       (quint32(uchar(head[70])) << 8) | quint32(uchar(head[71]));
     return id == quint32(kApplicationId);
 }
 
@@ -275,7 +311,8 @@ QString ProjectStore::verifyFile(const QString &file)
     if (!reader.open(file, OpenMode::ReadOnly, &error))
         return error;
     if (!reader.quickCheck(&error))
-        return QStringLiteral("project %1 is damaged (SQLite reports: %2). It was closed; restore a backup, or recover "
+        return QStringLiteral("project %1 is damaged (SQLite reports: %2). It was closed; restore "
+                              "a backup, or recover "
                               "what is readable with: sqlite3 %1 .recover")
             .arg(file, error);
     return {};
@@ -293,10 +330,10 @@ bool ProjectStore::quickCheck(QString *error) const
         problems << q.value(0).toString();
     if (problems == QStringList{QStringLiteral("ok")})
         return true;
-    *error = problems.isEmpty() ? QStringLiteral("no answer from quick_check") : problems.join(QStringLiteral("; "));
+    *error = problems.isEmpty() ? QStringLiteral("no answer from quick_check")
+                                : problems.join(QStringLiteral("; "));
     return false;
 }
-
 
 bool ProjectStore::inTransaction(const std::function<bool()> &work)
 {
@@ -317,9 +354,15 @@ bool ProjectStore::inTransaction(const std::function<bool()> &work)
     return true;
 }
 
-QDir ProjectStore::projectDir() const { return QFileInfo(m_filePath).absoluteDir(); }
+QDir ProjectStore::projectDir() const
+{
+    return QFileInfo(m_filePath).absoluteDir();
+}
 
-QString ProjectStore::framesDir() const { return m_filePath + QStringLiteral(".frames"); }
+QString ProjectStore::framesDir() const
+{
+    return m_filePath + QStringLiteral(".frames");
+}
 
 QString ProjectStore::absolutePath(const QString &storedPath) const
 {
@@ -382,15 +425,17 @@ std::optional<DetectorConfig> ProjectStore::detectorConfig() const
 
 bool ProjectStore::setDetectorConfig(const DetectorConfig &config)
 {
-    return setSetting(QStringLiteral("detector"), QString::fromUtf8(QJsonDocument(config.toJson()).toJson(QJsonDocument::Compact)));
+    return setSetting(
+        QStringLiteral("detector"),
+        QString::fromUtf8(QJsonDocument(config.toJson()).toJson(QJsonDocument::Compact)));
 }
 
 bool ProjectStore::setMarkerSet(const MarkerSet &markers)
 {
-    return setSetting(QStringLiteral("marker_set"),
-                      QString::fromUtf8(QJsonDocument(markers.toJson()).toJson(QJsonDocument::Compact)));
+    return setSetting(
+        QStringLiteral("marker_set"),
+        QString::fromUtf8(QJsonDocument(markers.toJson()).toJson(QJsonDocument::Compact)));
 }
-
 
 ProjectCounts ProjectStore::counts() const
 {
@@ -398,7 +443,8 @@ ProjectCounts ProjectStore::counts() const
     QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
     q.exec(QStringLiteral(
         "SELECT count(*), sum(detect_state = 'pending'), sum(detect_state = 'done'),"
-        " sum(detect_state = 'failed'), sum(instr(',' || flags || ',', ',needs_review,') > 0 AND review_state = 'unreviewed'),"
+        " sum(detect_state = 'failed'), sum(instr(',' || flags || ',', ',needs_review,') > 0 AND "
+        "review_state = 'unreviewed'),"
         " count(DISTINCT nullif(sequence_id, 0)),"
         " (SELECT count(*) FROM labels), (SELECT count(*) FROM ignored_markers) FROM frames"));
     if (q.next()) {

@@ -8,8 +8,8 @@
 #include "files/filelock.h"
 
 #include <QDir>
-#include <QJsonObject>
 #include <QHash>
+#include <QJsonObject>
 #include <QSet>
 #include <QSqlDatabase>
 #include <QString>
@@ -79,17 +79,20 @@ public:
     QList<FrameSignature> signatures() const;
     // Videos imported so far: absolute video path -> the folder its frames were extracted to.
     QHash<QString, QString> videoFrameFolders() const;
-    bool setSplits(const QHash<qint64, QString> &splits); // frame id -> "train" | "val" | "test" | ""
+    bool
+    setSplits(const QHash<qint64, QString> &splits); // frame id -> "train" | "val" | "test" | ""
     // A frame that arrives already labelled (an imported dataset), in one transaction.
-    bool addImportedFrame(const NewFrame &frame, int width, int height, ReviewState state, const QString &split,
-                          const QList<Label> &labels, qint64 *frameId = nullptr);
+    bool addImportedFrame(const NewFrame &frame, int width, int height, ReviewState state,
+                          const QString &split, const QList<Label> &labels,
+                          qint64 *frameId = nullptr);
     bool setSequences(const QList<SequenceAssignment> &assignments);
 
     bool setReviewState(qint64 frameId, ReviewState state);
 
     // Lazy access for review lists: ids first (cheap even for 100k frames), rows on demand.
     QList<qint64> frameIds(FrameFilter filter, FrameSort sort) const;
-    QList<Frame> framesByIds(const QList<qint64> &ids) const; // same order as ids, missing ones skipped
+    QList<Frame>
+    framesByIds(const QList<qint64> &ids) const; // same order as ids, missing ones skipped
     // Indexed by FrameFilter; then, at kFrameFilterCount + filter, how many of those frames a
     // person has decided on (reviewed, negative or excluded): "n of N reviewed" per view.
     QList<int> filterCounts() const;
@@ -113,7 +116,8 @@ public:
     QHash<qint64, QList<Detection>> predictions(qint64 setId) const;
 
     // One transaction: delete `stale` labels, insert `fresh` ones, add flags (and needs_review).
-    bool replaceSuggestions(const QList<qint64> &stale, const QList<Label> &fresh, const QHash<qint64, QStringList> &addFlags);
+    bool replaceSuggestions(const QList<qint64> &stale, const QList<Label> &fresh,
+                            const QHash<qint64, QStringList> &addFlags);
 
     QList<Label> labels(qint64 frameId) const;
     QHash<qint64, QList<Label>> labelsByFrame() const; // every label in one query

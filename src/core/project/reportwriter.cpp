@@ -19,7 +19,8 @@ QJsonArray cornersJson(const Corners &corners)
 }
 } // namespace
 
-QJsonObject ReportWriter::build(const ProjectStore &store, const QList<ReportProblem> &importProblems)
+QJsonObject ReportWriter::build(const ProjectStore &store,
+                                const QList<ReportProblem> &importProblems)
 {
     const MarkerSet markers = store.markerSet().value_or(MarkerSet());
     QJsonArray images, errors;
@@ -40,14 +41,15 @@ QJsonObject ReportWriter::build(const ProjectStore &store, const QList<ReportPro
         QJsonArray labels;
         for (const Label &l : store.labels(f.id)) {
             const std::optional<MarkerClass> cls = markers.classFor(l.markerId);
-            labels.append(QJsonObject{{"id", l.markerId},
-                                      {"class", l.classIndex},
-                                      {"name", cls ? cls->name : QString::number(l.markerId)},
-                                      {"corners", cornersJson(l.corners)},
-                                      {"box", QJsonArray{l.box.x(), l.box.y(), l.box.width(), l.box.height()}},
-                                      {"source", keyword(l.source)},
-                                      {"status", keyword(l.status)},
-                                      {"pass", l.pass}});
+            labels.append(QJsonObject{
+                {"id", l.markerId},
+                {"class", l.classIndex},
+                {"name", cls ? cls->name : QString::number(l.markerId)},
+                {"corners", cornersJson(l.corners)},
+                {"box", QJsonArray{l.box.x(), l.box.y(), l.box.width(), l.box.height()}},
+                {"source", keyword(l.source)},
+                {"status", keyword(l.status)},
+                {"pass", l.pass}});
             ++perId[l.markerId];
             ++labelCount;
         }
@@ -56,18 +58,18 @@ QJsonObject ReportWriter::build(const ProjectStore &store, const QList<ReportPro
             ignored.append(QJsonObject{{"id", m.markerId}, {"corners", cornersJson(m.corners)}});
             ++ignoredCount;
         }
-        QJsonObject image{{"file", f.displayName},
-                          {"width", f.width},
-                          {"height", f.height},
-                          {"flags", QJsonArray::fromStringList(f.flags)},
-                          {"sharpness", f.sharpness},
-                          {"review", keyword(f.reviewState)},
-                          {"labels", labels}};
+        QJsonObject image{
+            {"file", f.displayName},    {"width", f.width},
+            {"height", f.height},       {"flags", QJsonArray::fromStringList(f.flags)},
+            {"sharpness", f.sharpness}, {"review", keyword(f.reviewState)},
+            {"labels", labels}};
         if (!ignored.isEmpty())
             image.insert(QStringLiteral("ignored"), ignored);
         if (f.sequenceId > 0)
-            image.insert(QStringLiteral("sequence"), QJsonObject{{"id", f.sequenceId}, {"index", f.sequenceIndex}});
-        if (f.flags.contains(QLatin1String(flag::NeedsReview)) && f.reviewState == ReviewState::Unreviewed)
+            image.insert(QStringLiteral("sequence"),
+                         QJsonObject{{"id", f.sequenceId}, {"index", f.sequenceIndex}});
+        if (f.flags.contains(QLatin1String(flag::NeedsReview)) &&
+            f.reviewState == ReviewState::Unreviewed)
             ++needsReview; // the review queue, as the window counts it; flags stay as history
         for (const QString &fl : f.flags)
             ++perFlag[fl];

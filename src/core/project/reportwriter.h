@@ -16,7 +16,8 @@ struct ReportProblem {
 class ReportWriter
 {
 public:
-    static QJsonObject build(const ProjectStore &store, const QList<ReportProblem> &importProblems = {});
+    static QJsonObject build(const ProjectStore &store,
+                             const QList<ReportProblem> &importProblems = {});
     static bool write(const QJsonObject &report, const QString &path, QString *error);
 };
 

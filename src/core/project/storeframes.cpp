@@ -7,7 +7,8 @@
 #include <QSqlQuery>
 #include <QVariant>
 
-// Frames: adding, reading, detection results, sequences, filters and their counts, review state, splits.
+// Frames: adding, reading, detection results, sequences, filters and their counts, review state,
+// splits.
 
 namespace markerlabel {
 
@@ -18,8 +19,9 @@ int ProjectStore::addFrames(const QList<NewFrame> &frames, QString *error)
     int added = 0;
     const bool ok = inTransaction([&] {
         QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
-        q.prepare(QStringLiteral("INSERT OR IGNORE INTO frames(path, display_name, group_key, group_order)"
-                                 " VALUES(?, ?, ?, ?)"));
+        q.prepare(QStringLiteral(
+            "INSERT OR IGNORE INTO frames(path, display_name, group_key, group_order)"
+            " VALUES(?, ?, ?, ?)"));
         for (const NewFrame &f : frames) {
             q.addBindValue(storedPath(f.absolutePath));
             q.addBindValue(notNull(f.displayName));
@@ -42,14 +44,16 @@ int ProjectStore::addFrames(const QList<NewFrame> &frames, QString *error)
 int ProjectStore::frameCount() const
 {
     QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
-    return q.exec(QStringLiteral("SELECT count(*) FROM frames")) && q.next() ? q.value(0).toInt() : 0;
+    return q.exec(QStringLiteral("SELECT count(*) FROM frames")) && q.next() ? q.value(0).toInt()
+                                                                             : 0;
 }
 
 std::optional<Frame> ProjectStore::frame(qint64 id) const
 {
     QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
     q.prepare(QStringLiteral("SELECT %1, (SELECT count(*) FROM labels l WHERE l.frame_id = f.id)"
-                             " FROM frames f WHERE f.id = ?").arg(frameColumns()));
+                             " FROM frames f WHERE f.id = ?")
+                  .arg(frameColumns()));
     q.addBindValue(id);
     if (!q.exec() || !q.next())
         return std::nullopt;
@@ -63,9 +67,11 @@ QList<Frame> ProjectStore::frames() const
     QList<Frame> result;
     QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
     q.setForwardOnly(true);
-    q.exec(QStringLiteral("SELECT %1, coalesce(c.n, 0) FROM frames f"
-                          " LEFT JOIN (SELECT frame_id, count(*) AS n FROM labels GROUP BY frame_id) c"
-                          " ON c.frame_id = f.id ORDER BY f.id").arg(frameColumns()));
+    q.exec(
+        QStringLiteral("SELECT %1, coalesce(c.n, 0) FROM frames f"
+                       " LEFT JOIN (SELECT frame_id, count(*) AS n FROM labels GROUP BY frame_id) c"
+                       " ON c.frame_id = f.id ORDER BY f.id")
+            .arg(frameColumns()));
     while (q.next()) {
         result.append(frameFromQuery(q));
         result.last().labelCount = q.value(13).toInt();
@@ -77,15 +83,18 @@ QList<Frame> ProjectStore::framesToAnnotate(bool includeDone) const
 {
     // A frame a person has touched (reviewed, or any label not straight from the detector) is
     // never re-annotated: auto-annotation must not undo human work.
-    const QString untouched = QStringLiteral(
-        "(f.review_state = 'unreviewed' AND NOT EXISTS (SELECT 1 FROM labels l WHERE l.frame_id = f.id"
-        " AND NOT (l.source = 'aruco' AND l.status = 'auto')))");
-    const QString where = includeDone ? QStringLiteral("f.detect_state <> 'done' OR %1").arg(untouched)
-                                      : QStringLiteral("f.detect_state <> 'done'");
+    const QString untouched =
+        QStringLiteral("(f.review_state = 'unreviewed' AND NOT EXISTS (SELECT 1 FROM labels l "
+                       "WHERE l.frame_id = f.id"
+                       " AND NOT (l.source = 'aruco' AND l.status = 'auto')))");
+    const QString where = includeDone
+                              ? QStringLiteral("f.detect_state <> 'done' OR %1").arg(untouched)
+                              : QStringLiteral("f.detect_state <> 'done'");
     QList<Frame> result;
     QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
     q.setForwardOnly(true);
-    q.exec(QStringLiteral("SELECT %1 FROM frames f WHERE %2 ORDER BY f.id").arg(frameColumns(), where));
+    q.exec(QStringLiteral("SELECT %1 FROM frames f WHERE %2 ORDER BY f.id")
+               .arg(frameColumns(), where));
     while (q.next())
         result.append(frameFromQuery(q));
     return result;
@@ -114,8 +123,9 @@ bool ProjectStore::writeDetection(const FrameDetection &d)
         return fail(QStringLiteral("frame %1 is not in the project").arg(d.frameId));
 
     // Replace only what the detector itself wrote before; people's labels stay.
-    for (const char *sql : {"DELETE FROM labels WHERE frame_id = ? AND source = 'aruco' AND status = 'auto'",
-                            "DELETE FROM ignored_markers WHERE frame_id = ?"}) {
+    for (const char *sql :
+         {"DELETE FROM labels WHERE frame_id = ? AND source = 'aruco' AND status = 'auto'",
+          "DELETE FROM ignored_markers WHERE frame_id = ?"}) {
         QSqlQuery del(db);
         del.prepare(QString::fromLatin1(sql));
         del.addBindValue(d.frameId);
@@ -130,8 +140,9 @@ bool ProjectStore::writeDetection(const FrameDetection &d)
             return fail(ins.lastError().text());
     }
     QSqlQuery ign(db);
-    ign.prepare(QStringLiteral("INSERT INTO ignored_markers(frame_id, marker_id, x1, y1, x2, y2, x3, y3, x4, y4)"
-                               " VALUES(?,?,?,?,?,?,?,?,?,?)"));
+    ign.prepare(QStringLiteral(
+        "INSERT INTO ignored_markers(frame_id, marker_id, x1, y1, x2, y2, x3, y3, x4, y4)"
+        " VALUES(?,?,?,?,?,?,?,?,?,?)"));
     for (const IgnoredMarker &m : d.ignored) {
         ign.addBindValue(d.frameId);
         ign.addBindValue(m.markerId);
@@ -162,10 +173,12 @@ QHash<QString, QString> ProjectStore::videoFrameFolders() const
     QHash<QString, QString> folders;
     QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
     q.setForwardOnly(true);
-    if (!q.exec(QStringLiteral("SELECT group_key, min(path) FROM frames WHERE group_key LIKE 'video:%' GROUP BY group_key")))
+    if (!q.exec(QStringLiteral("SELECT group_key, min(path) FROM frames WHERE group_key LIKE "
+                               "'video:%' GROUP BY group_key")))
         return folders;
     while (q.next())
-        folders.insert(q.value(0).toString().mid(6), QFileInfo(absolutePath(q.value(1).toString())).absolutePath());
+        folders.insert(q.value(0).toString().mid(6),
+                       QFileInfo(absolutePath(q.value(1).toString())).absolutePath());
     return folders;
 }
 
@@ -185,7 +198,8 @@ bool ProjectStore::setSequences(const QList<SequenceAssignment> &assignments)
 {
     return inTransaction([&] {
         QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
-        q.prepare(QStringLiteral("UPDATE frames SET sequence_id = ?, sequence_index = ? WHERE id = ?"));
+        q.prepare(
+            QStringLiteral("UPDATE frames SET sequence_id = ?, sequence_index = ? WHERE id = ?"));
         for (const SequenceAssignment &a : assignments) {
             q.addBindValue(a.sequenceId);
             q.addBindValue(a.index);
@@ -202,7 +216,8 @@ QList<qint64> ProjectStore::frameIds(FrameFilter filter, FrameSort sort) const
     QList<qint64> ids;
     QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
     q.setForwardOnly(true);
-    q.exec(QStringLiteral("SELECT f.id FROM frames f WHERE %1 ORDER BY %2").arg(filterCondition(filter), sortClause(sort)));
+    q.exec(QStringLiteral("SELECT f.id FROM frames f WHERE %1 ORDER BY %2")
+               .arg(filterCondition(filter), sortClause(sort)));
     while (q.next())
         ids.append(q.value(0).toLongLong());
     return ids;
@@ -219,7 +234,8 @@ QList<Frame> ProjectStore::framesByIds(const QList<qint64> &ids) const
     QHash<qint64, Frame> found;
     QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
     q.setForwardOnly(true);
-    q.exec(QStringLiteral("SELECT %1, (SELECT count(*) FROM labels l WHERE l.frame_id = f.id AND l.status <> 'rejected')"
+    q.exec(QStringLiteral("SELECT %1, (SELECT count(*) FROM labels l WHERE l.frame_id = f.id AND "
+                          "l.status <> 'rejected')"
                           " FROM frames f WHERE f.id IN (%2)")
                .arg(frameColumns(), idTexts.join(u',')));
     while (q.next()) {
@@ -242,7 +258,8 @@ QList<int> countFilters(const QSqlDatabase &db)
     for (int i = 0; i < kFrameFilterCount; ++i)
         sums << QStringLiteral("coalesce(sum(%1), 0)").arg(filterCondition(FrameFilter(i)));
     for (int i = 0; i < kFrameFilterCount; ++i)
-        sums << QStringLiteral("coalesce(sum((%1) AND f.review_state <> 'unreviewed'), 0)").arg(filterCondition(FrameFilter(i)));
+        sums << QStringLiteral("coalesce(sum((%1) AND f.review_state <> 'unreviewed'), 0)")
+                    .arg(filterCondition(FrameFilter(i)));
     QList<int> counts(2 * kFrameFilterCount, 0);
     QSqlQuery q(db);
     if (q.exec(QStringLiteral("SELECT %1 FROM frames f").arg(sums.join(u','))) && q.next())
@@ -252,11 +269,15 @@ QList<int> countFilters(const QSqlDatabase &db)
 }
 } // namespace
 
-QList<int> ProjectStore::filterCounts() const { return countFilters(QSqlDatabase::database(m_connectionName, false)); }
+QList<int> ProjectStore::filterCounts() const
+{
+    return countFilters(QSqlDatabase::database(m_connectionName, false));
+}
 
 QList<int> ProjectStore::filterCountsOf(const QString &file)
 {
-    const QString name = QStringLiteral("markerlabel-counts-%1").arg(connectionCounter.fetchAndAddRelaxed(1));
+    const QString name =
+        QStringLiteral("markerlabel-counts-%1").arg(connectionCounter.fetchAndAddRelaxed(1));
     QList<int> counts(kFrameFilterCount, 0);
     {
         QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), name);
@@ -270,21 +291,21 @@ QList<int> ProjectStore::filterCountsOf(const QString &file)
     return counts;
 }
 
-
 bool ProjectStore::setReviewState(qint64 frameId, ReviewState state)
 {
     return inTransaction([&] {
         QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
-        q.prepare(QStringLiteral("UPDATE frames SET review_state = ?, updated_at = strftime('%Y-%m-%dT%H:%M:%fZ','now')"
-                                 " WHERE id = ?"));
+        q.prepare(QStringLiteral(
+            "UPDATE frames SET review_state = ?, updated_at = strftime('%Y-%m-%dT%H:%M:%fZ','now')"
+            " WHERE id = ?"));
         q.addBindValue(keyword(state));
         q.addBindValue(frameId);
         if (!q.exec())
             return fail(q.lastError().text());
-        return q.numRowsAffected() == 1 || fail(QStringLiteral("frame %1 is not in the project").arg(frameId));
+        return q.numRowsAffected() == 1 ||
+               fail(QStringLiteral("frame %1 is not in the project").arg(frameId));
     });
 }
-
 
 bool ProjectStore::setSplits(const QHash<qint64, QString> &splits)
 {
@@ -302,13 +323,15 @@ bool ProjectStore::setSplits(const QHash<qint64, QString> &splits)
 }
 
 bool ProjectStore::addImportedFrame(const NewFrame &frame, int width, int height, ReviewState state,
-                                    const QString &split, const QList<Label> &labels, qint64 *frameId)
+                                    const QString &split, const QList<Label> &labels,
+                                    qint64 *frameId)
 {
     return inTransaction([&] {
         QSqlDatabase db = QSqlDatabase::database(m_connectionName, false);
         QSqlQuery q(db);
-        q.prepare(QStringLiteral("INSERT INTO frames(path, display_name, group_key, group_order, width, height,"
-                                 " review_state, detect_state, split) VALUES(?, ?, ?, ?, ?, ?, ?, 'done', ?)"));
+        q.prepare(QStringLiteral(
+            "INSERT INTO frames(path, display_name, group_key, group_order, width, height,"
+            " review_state, detect_state, split) VALUES(?, ?, ?, ?, ?, ?, ?, 'done', ?)"));
         q.addBindValue(storedPath(frame.absolutePath));
         q.addBindValue(notNull(frame.displayName));
         q.addBindValue(notNull(frame.groupKey));

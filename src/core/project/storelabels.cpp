@@ -32,7 +32,8 @@ qint64 ProjectStore::insertLabel(const Label &label)
         q.prepare(QStringLiteral(
             "INSERT INTO labels(frame_id, marker_id, class_index, x1, y1, x2, y2, x3, y3, x4, y4,"
             " box_x, box_y, box_w, box_h, source, status, pass, id, created_at)"
-            " VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?, coalesce(?, strftime('%Y-%m-%dT%H:%M:%fZ','now')))"));
+            " VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?, coalesce(?, "
+            "strftime('%Y-%m-%dT%H:%M:%fZ','now')))"));
         bindLabel(q, label.frameId, label);
         q.addBindValue(label.id > 0 ? QVariant(label.id) : QVariant());
         q.addBindValue(label.createdAt.isEmpty() ? QVariant() : QVariant(label.createdAt));
@@ -48,10 +49,12 @@ bool ProjectStore::updateLabel(const Label &label)
 {
     return inTransaction([&] {
         QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
-        q.prepare(QStringLiteral(
-            "UPDATE labels SET marker_id = ?, class_index = ?, x1 = ?, y1 = ?, x2 = ?, y2 = ?, x3 = ?, y3 = ?,"
-            " x4 = ?, y4 = ?, box_x = ?, box_y = ?, box_w = ?, box_h = ?, source = ?, status = ?, pass = ?,"
-            " updated_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') WHERE id = ?"));
+        q.prepare(
+            QStringLiteral("UPDATE labels SET marker_id = ?, class_index = ?, x1 = ?, y1 = ?, x2 = "
+                           "?, y2 = ?, x3 = ?, y3 = ?,"
+                           " x4 = ?, y4 = ?, box_x = ?, box_y = ?, box_w = ?, box_h = ?, source = "
+                           "?, status = ?, pass = ?,"
+                           " updated_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') WHERE id = ?"));
         q.addBindValue(label.markerId);
         q.addBindValue(label.classIndex);
         bindCorners(q, label.corners);
@@ -66,7 +69,8 @@ bool ProjectStore::updateLabel(const Label &label)
         q.addBindValue(label.id);
         if (!q.exec())
             return fail(q.lastError().text());
-        return q.numRowsAffected() == 1 || fail(QStringLiteral("label %1 is not in the project").arg(label.id));
+        return q.numRowsAffected() == 1 ||
+               fail(QStringLiteral("label %1 is not in the project").arg(label.id));
     });
 }
 
@@ -78,10 +82,10 @@ bool ProjectStore::deleteLabel(qint64 id)
         q.addBindValue(id);
         if (!q.exec())
             return fail(q.lastError().text());
-        return q.numRowsAffected() == 1 || fail(QStringLiteral("label %1 is not in the project").arg(id));
+        return q.numRowsAffected() == 1 ||
+               fail(QStringLiteral("label %1 is not in the project").arg(id));
     });
 }
-
 
 bool ProjectStore::replaceSuggestions(const QList<qint64> &stale, const QList<Label> &fresh,
                                       const QHash<qint64, QStringList> &addFlags)
@@ -127,7 +131,8 @@ QList<Label> ProjectStore::labels(qint64 frameId) const
 {
     QList<Label> result;
     QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
-    q.prepare(QStringLiteral("SELECT %1 FROM labels WHERE frame_id = ? ORDER BY id").arg(labelColumns));
+    q.prepare(
+        QStringLiteral("SELECT %1 FROM labels WHERE frame_id = ? ORDER BY id").arg(labelColumns));
     q.addBindValue(frameId);
     q.exec();
     while (q.next())

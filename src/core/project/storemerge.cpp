@@ -26,14 +26,18 @@ bool ProjectStore::mergeFrom(const QString &file, MergeSummary *summary, QString
     const QString partPath = QFileInfo(file).absoluteFilePath();
     if (partPath == m_filePath)
         return failed(QStringLiteral("%1 cannot be merged into itself").arg(partPath));
-    // A shard still being written would be copied half-way. A shared lock, so a read-only shard is fine.
+    // A shard still being written would be copied half-way. A shared lock, so a read-only shard is
+    // fine.
     FileLock partLock;
     const FileLock::Result partLocked = partLock.lockShared(partPath);
     if (partLocked == FileLock::Result::Busy)
-        return failed(QStringLiteral("%1 is still open for writing in another MarkerLabel process; merge it when that has finished")
+        return failed(QStringLiteral("%1 is still open for writing in another MarkerLabel process; "
+                                     "merge it when that has finished")
                           .arg(partPath));
     if (partLocked == FileLock::Result::CannotOpen)
-        return failed(QStringLiteral("cannot read %1: %2").arg(partPath, QString::fromLocal8Bit(std::strerror(partLock.errorCode()))));
+        return failed(
+            QStringLiteral("cannot read %1: %2")
+                .arg(partPath, QString::fromLocal8Bit(std::strerror(partLock.errorCode()))));
 
     // Opening it checks that it is a project of this schema version.
     MergeSummary merged;
@@ -52,10 +56,14 @@ bool ProjectStore::mergeFrom(const QString &file, MergeSummary *summary, QString
             if (!ours) {
                 if (!setSetting(key, *theirs))
                     return failed(m_lastError);
-            } else if (QJsonDocument::fromJson(ours->toUtf8()) != QJsonDocument::fromJson(theirs->toUtf8())) {
-                return failed(QStringLiteral("%1 was annotated with a different %2 than %3; merge only shards of one run")
-                                  .arg(partPath, key == QLatin1String("detector") ? QStringLiteral("detector configuration")
-                                                                                  : QStringLiteral("marker set"),
+            } else if (QJsonDocument::fromJson(ours->toUtf8()) !=
+                       QJsonDocument::fromJson(theirs->toUtf8())) {
+                return failed(QStringLiteral("%1 was annotated with a different %2 than %3; merge "
+                                             "only shards of one run")
+                                  .arg(partPath,
+                                       key == QLatin1String("detector")
+                                           ? QStringLiteral("detector configuration")
+                                           : QStringLiteral("marker set"),
                                        m_filePath));
             }
         }
@@ -63,7 +71,8 @@ bool ProjectStore::mergeFrom(const QString &file, MergeSummary *summary, QString
         if (!q.exec(QStringLiteral("SELECT id, path FROM frames")))
             return failed(QStringLiteral("%1: %2").arg(partPath, q.lastError().text()));
         while (q.next())
-            rebased.insert(q.value(0).toLongLong(), storedPath(part.absolutePath(q.value(1).toString())));
+            rebased.insert(q.value(0).toLongLong(),
+                           storedPath(part.absolutePath(q.value(1).toString())));
     }
 
     QSqlDatabase db = QSqlDatabase::database(m_connectionName, false);
@@ -74,13 +83,18 @@ bool ProjectStore::mergeFrom(const QString &file, MergeSummary *summary, QString
     if (QFileInfo(QFileInfo(partPath).absolutePath()).isWritable())
         q.addBindValue(partPath);
     else
-        q.addBindValue(QStringLiteral("file:%1?immutable=1").arg(QString::fromUtf8(QUrl::toPercentEncoding(partPath, "/"))));
+        q.addBindValue(QStringLiteral("file:%1?immutable=1")
+                           .arg(QString::fromUtf8(QUrl::toPercentEncoding(partPath, "/"))));
     if (!q.exec())
         return failed(QStringLiteral("cannot read %1: %2").arg(partPath, q.lastError().text()));
     const bool ok = inTransaction([&] {
         QSqlQuery w(db);
-        auto run = [&](const QString &sql) { return w.exec(sql) || fail(QStringLiteral("%1: %2").arg(partPath, w.lastError().text())); };
-        if (!run(QStringLiteral("CREATE TEMP TABLE merge_map (old_id INTEGER PRIMARY KEY, path TEXT NOT NULL, new_id INTEGER)")))
+        auto run = [&](const QString &sql) {
+            return w.exec(sql) ||
+                   fail(QStringLiteral("%1: %2").arg(partPath, w.lastError().text()));
+        };
+        if (!run(QStringLiteral("CREATE TEMP TABLE merge_map (old_id INTEGER PRIMARY KEY, path "
+                                "TEXT NOT NULL, new_id INTEGER)")))
             return false;
         w.prepare(QStringLiteral("INSERT INTO merge_map(old_id, path) VALUES(?, ?)"));
         for (auto it = rebased.cbegin(); it != rebased.cend(); ++it) {
@@ -89,34 +103,45 @@ bool ProjectStore::mergeFrom(const QString &file, MergeSummary *summary, QString
             if (!w.exec())
                 return fail(w.lastError().text());
         }
-        if (!run(QStringLiteral("DELETE FROM merge_map WHERE path IN (SELECT path FROM main.frames)")))
+        if (!run(QStringLiteral(
+                "DELETE FROM merge_map WHERE path IN (SELECT path FROM main.frames)")))
             return false;
         merged.duplicates = int(rebased.size());
         // Sequences are rebuilt over all shards afterwards, so none are copied.
         if (!run(QStringLiteral(
-                "INSERT INTO main.frames(path, display_name, group_key, group_order, width, height, sharpness, signature,"
-                " review_state, detect_state, flags, error, rejected_candidates, split, created_at, updated_at)"
-                " SELECT m.path, f.display_name, f.group_key, f.group_order, f.width, f.height, f.sharpness, f.signature,"
-                " f.review_state, f.detect_state, f.flags, f.error, f.rejected_candidates, f.split, f.created_at, f.updated_at"
+                "INSERT INTO main.frames(path, display_name, group_key, group_order, width, "
+                "height, sharpness, signature,"
+                " review_state, detect_state, flags, error, rejected_candidates, split, "
+                "created_at, updated_at)"
+                " SELECT m.path, f.display_name, f.group_key, f.group_order, f.width, f.height, "
+                "f.sharpness, f.signature,"
+                " f.review_state, f.detect_state, f.flags, f.error, f.rejected_candidates, "
+                "f.split, f.created_at, f.updated_at"
                 " FROM part.frames f JOIN merge_map m ON m.old_id = f.id ORDER BY f.id")))
             return false;
         merged.frames = w.numRowsAffected();
         merged.duplicates -= merged.frames;
-        if (!run(QStringLiteral("UPDATE merge_map SET new_id = (SELECT id FROM main.frames f WHERE f.path = merge_map.path)")))
+        if (!run(QStringLiteral("UPDATE merge_map SET new_id = (SELECT id FROM main.frames f WHERE "
+                                "f.path = merge_map.path)")))
             return false;
         if (!run(QStringLiteral(
-                "INSERT INTO main.labels(frame_id, marker_id, class_index, x1, y1, x2, y2, x3, y3, x4, y4,"
+                "INSERT INTO main.labels(frame_id, marker_id, class_index, x1, y1, x2, y2, x3, y3, "
+                "x4, y4,"
                 " box_x, box_y, box_w, box_h, source, status, pass, created_at, updated_at)"
-                " SELECT m.new_id, l.marker_id, l.class_index, l.x1, l.y1, l.x2, l.y2, l.x3, l.y3, l.x4, l.y4,"
-                " l.box_x, l.box_y, l.box_w, l.box_h, l.source, l.status, l.pass, l.created_at, l.updated_at"
+                " SELECT m.new_id, l.marker_id, l.class_index, l.x1, l.y1, l.x2, l.y2, l.x3, l.y3, "
+                "l.x4, l.y4,"
+                " l.box_x, l.box_y, l.box_w, l.box_h, l.source, l.status, l.pass, l.created_at, "
+                "l.updated_at"
                 " FROM part.labels l JOIN merge_map m ON m.old_id = l.frame_id ORDER BY l.id")))
             return false;
         merged.labels = w.numRowsAffected();
         return run(QStringLiteral(
-                   "INSERT INTO main.ignored_markers(frame_id, marker_id, x1, y1, x2, y2, x3, y3, x4, y4)"
+                   "INSERT INTO main.ignored_markers(frame_id, marker_id, x1, y1, x2, y2, x3, y3, "
+                   "x4, y4)"
                    " SELECT m.new_id, i.marker_id, i.x1, i.y1, i.x2, i.y2, i.x3, i.y3, i.x4, i.y4"
-                   " FROM part.ignored_markers i JOIN merge_map m ON m.old_id = i.frame_id ORDER BY i.id"))
-            && run(QStringLiteral("DROP TABLE merge_map"));
+                   " FROM part.ignored_markers i JOIN merge_map m ON m.old_id = i.frame_id ORDER "
+                   "BY i.id")) &&
+               run(QStringLiteral("DROP TABLE merge_map"));
     });
     QSqlQuery(db).exec(QStringLiteral("DROP TABLE IF EXISTS temp.merge_map"));
     QSqlQuery(db).exec(QStringLiteral("DETACH DATABASE part"));

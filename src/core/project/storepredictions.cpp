@@ -18,12 +18,14 @@ qint64 ProjectStore::predictionSet(const QString &method, const QString &fingerp
     qint64 id = 0;
     inTransaction([&] {
         QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
-        q.prepare(QStringLiteral("INSERT OR IGNORE INTO prediction_sets(method, fingerprint) VALUES(?, ?)"));
+        q.prepare(QStringLiteral(
+            "INSERT OR IGNORE INTO prediction_sets(method, fingerprint) VALUES(?, ?)"));
         q.addBindValue(method);
         q.addBindValue(fingerprint);
         if (!q.exec())
             return fail(q.lastError().text());
-        q.prepare(QStringLiteral("SELECT id FROM prediction_sets WHERE method = ? AND fingerprint = ?"));
+        q.prepare(
+            QStringLiteral("SELECT id FROM prediction_sets WHERE method = ? AND fingerprint = ?"));
         q.addBindValue(method);
         q.addBindValue(fingerprint);
         if (!q.exec() || !q.next())
@@ -51,9 +53,11 @@ bool ProjectStore::savePredictions(qint64 setId, const QHash<qint64, QList<Detec
     return inTransaction([&] {
         QSqlDatabase db = QSqlDatabase::database(m_connectionName, false);
         QSqlQuery mark(db), del(db), ins(db);
-        mark.prepare(QStringLiteral("INSERT OR IGNORE INTO prediction_frames(set_id, frame_id) VALUES(?, ?)"));
+        mark.prepare(QStringLiteral(
+            "INSERT OR IGNORE INTO prediction_frames(set_id, frame_id) VALUES(?, ?)"));
         del.prepare(QStringLiteral("DELETE FROM predictions WHERE set_id = ? AND frame_id = ?"));
-        ins.prepare(QStringLiteral("INSERT INTO predictions(set_id, frame_id, marker_id, x, y, w, h, confidence) VALUES(?,?,?,?,?,?,?,?)"));
+        ins.prepare(QStringLiteral("INSERT INTO predictions(set_id, frame_id, marker_id, x, y, w, "
+                                   "h, confidence) VALUES(?,?,?,?,?,?,?,?)"));
         for (auto it = detections.cbegin(); it != detections.cend(); ++it) {
             for (QSqlQuery *q : {&mark, &del}) {
                 q->addBindValue(setId);
@@ -88,12 +92,15 @@ QHash<qint64, QList<Detection>> ProjectStore::predictions(qint64 setId) const
     q.exec();
     while (q.next())
         result.insert(q.value(0).toLongLong(), {});
-    q.prepare(QStringLiteral("SELECT frame_id, marker_id, x, y, w, h, confidence FROM predictions WHERE set_id = ?"));
+    q.prepare(QStringLiteral(
+        "SELECT frame_id, marker_id, x, y, w, h, confidence FROM predictions WHERE set_id = ?"));
     q.addBindValue(setId);
     q.exec();
     while (q.next())
         result[q.value(0).toLongLong()].append(
-            {q.value(1).toInt(), QRectF(q.value(2).toDouble(), q.value(3).toDouble(), q.value(4).toDouble(), q.value(5).toDouble()),
+            {q.value(1).toInt(),
+             QRectF(q.value(2).toDouble(), q.value(3).toDouble(), q.value(4).toDouble(),
+                    q.value(5).toDouble()),
              q.value(6).toDouble()});
     return result;
 }

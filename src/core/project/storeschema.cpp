@@ -19,28 +19,27 @@ const QStringList migrations[] = {
     // v1: frames, labels, settings.
     {
         QStringLiteral("CREATE TABLE settings (key TEXT PRIMARY KEY, value TEXT NOT NULL)"),
-        QStringLiteral(
-            "CREATE TABLE frames ("
-            " id INTEGER PRIMARY KEY,"
-            " path TEXT NOT NULL UNIQUE,"
-            " display_name TEXT NOT NULL,"
-            " group_key TEXT NOT NULL DEFAULT '',"
-            " group_order INTEGER NOT NULL DEFAULT -1,"
-            " width INTEGER NOT NULL DEFAULT 0,"
-            " height INTEGER NOT NULL DEFAULT 0,"
-            " sharpness REAL NOT NULL DEFAULT -1,"
-            " signature BLOB,"
-            " sequence_id INTEGER NOT NULL DEFAULT 0,"
-            " sequence_index INTEGER NOT NULL DEFAULT -1,"
-            " review_state TEXT NOT NULL DEFAULT 'unreviewed'"
-            "   CHECK (review_state IN ('unreviewed','reviewed','negative','excluded')),"
-            " detect_state TEXT NOT NULL DEFAULT 'pending'"
-            "   CHECK (detect_state IN ('pending','done','failed')),"
-            " flags TEXT NOT NULL DEFAULT '',"
-            " error TEXT NOT NULL DEFAULT '',"
-            " rejected_candidates INTEGER NOT NULL DEFAULT 0,"
-            " created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ','now')),"
-            " updated_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ','now')))"),
+        QStringLiteral("CREATE TABLE frames ("
+                       " id INTEGER PRIMARY KEY,"
+                       " path TEXT NOT NULL UNIQUE,"
+                       " display_name TEXT NOT NULL,"
+                       " group_key TEXT NOT NULL DEFAULT '',"
+                       " group_order INTEGER NOT NULL DEFAULT -1,"
+                       " width INTEGER NOT NULL DEFAULT 0,"
+                       " height INTEGER NOT NULL DEFAULT 0,"
+                       " sharpness REAL NOT NULL DEFAULT -1,"
+                       " signature BLOB,"
+                       " sequence_id INTEGER NOT NULL DEFAULT 0,"
+                       " sequence_index INTEGER NOT NULL DEFAULT -1,"
+                       " review_state TEXT NOT NULL DEFAULT 'unreviewed'"
+                       "   CHECK (review_state IN ('unreviewed','reviewed','negative','excluded')),"
+                       " detect_state TEXT NOT NULL DEFAULT 'pending'"
+                       "   CHECK (detect_state IN ('pending','done','failed')),"
+                       " flags TEXT NOT NULL DEFAULT '',"
+                       " error TEXT NOT NULL DEFAULT '',"
+                       " rejected_candidates INTEGER NOT NULL DEFAULT 0,"
+                       " created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ','now')),"
+                       " updated_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ','now')))"),
         QStringLiteral(
             "CREATE TABLE labels ("
             " id INTEGER PRIMARY KEY,"
@@ -59,13 +58,12 @@ const QStringList migrations[] = {
     },
     // v2: markers outside the whitelist are recorded, and frames are found by review state.
     {
-        QStringLiteral(
-            "CREATE TABLE ignored_markers ("
-            " id INTEGER PRIMARY KEY,"
-            " frame_id INTEGER NOT NULL REFERENCES frames(id) ON DELETE CASCADE,"
-            " marker_id INTEGER NOT NULL,"
-            " x1 REAL NOT NULL, y1 REAL NOT NULL, x2 REAL NOT NULL, y2 REAL NOT NULL,"
-            " x3 REAL NOT NULL, y3 REAL NOT NULL, x4 REAL NOT NULL, y4 REAL NOT NULL)"),
+        QStringLiteral("CREATE TABLE ignored_markers ("
+                       " id INTEGER PRIMARY KEY,"
+                       " frame_id INTEGER NOT NULL REFERENCES frames(id) ON DELETE CASCADE,"
+                       " marker_id INTEGER NOT NULL,"
+                       " x1 REAL NOT NULL, y1 REAL NOT NULL, x2 REAL NOT NULL, y2 REAL NOT NULL,"
+                       " x3 REAL NOT NULL, y3 REAL NOT NULL, x4 REAL NOT NULL, y4 REAL NOT NULL)"),
         QStringLiteral("CREATE INDEX ignored_markers_frame ON ignored_markers(frame_id)"),
         QStringLiteral("CREATE INDEX frames_review ON frames(review_state, detect_state)"),
     },
@@ -82,13 +80,19 @@ const QStringList migrations[] = {
     // threshold sweep never runs inference twice.
     {
         QStringLiteral("CREATE TABLE prediction_sets (id INTEGER PRIMARY KEY, method TEXT NOT NULL,"
-                       " fingerprint TEXT NOT NULL, created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ','now')),"
+                       " fingerprint TEXT NOT NULL, created_at TEXT NOT NULL DEFAULT "
+                       "(strftime('%Y-%m-%dT%H:%M:%fZ','now')),"
                        " UNIQUE(method, fingerprint))"),
-        QStringLiteral("CREATE TABLE prediction_frames (set_id INTEGER NOT NULL REFERENCES prediction_sets(id) ON DELETE CASCADE,"
-                       " frame_id INTEGER NOT NULL REFERENCES frames(id) ON DELETE CASCADE, PRIMARY KEY(set_id, frame_id))"),
-        QStringLiteral("CREATE TABLE predictions (set_id INTEGER NOT NULL REFERENCES prediction_sets(id) ON DELETE CASCADE,"
-                       " frame_id INTEGER NOT NULL REFERENCES frames(id) ON DELETE CASCADE, marker_id INTEGER NOT NULL,"
-                       " x REAL NOT NULL, y REAL NOT NULL, w REAL NOT NULL, h REAL NOT NULL, confidence REAL NOT NULL)"),
+        QStringLiteral("CREATE TABLE prediction_frames (set_id INTEGER NOT NULL REFERENCES "
+                       "prediction_sets(id) ON DELETE CASCADE,"
+                       " frame_id INTEGER NOT NULL REFERENCES frames(id) ON DELETE CASCADE, "
+                       "PRIMARY KEY(set_id, frame_id))"),
+        QStringLiteral("CREATE TABLE predictions (set_id INTEGER NOT NULL REFERENCES "
+                       "prediction_sets(id) ON DELETE CASCADE,"
+                       " frame_id INTEGER NOT NULL REFERENCES frames(id) ON DELETE CASCADE, "
+                       "marker_id INTEGER NOT NULL,"
+                       " x REAL NOT NULL, y REAL NOT NULL, w REAL NOT NULL, h REAL NOT NULL, "
+                       "confidence REAL NOT NULL)"),
         QStringLiteral("CREATE INDEX predictions_set ON predictions(set_id, frame_id)"),
     },
 };
@@ -108,21 +112,21 @@ bool ProjectStore::createOrMigrate(int fromVersion, QString *error)
     for (int v = fromVersion; v < kSchemaVersion; ++v) {
         for (const QString &statement : migrations[v]) {
             if (!q.exec(statement)) {
-                *error = QStringLiteral("migration to v%1: %2").arg(v + 1).arg(q.lastError().text());
+                *error =
+                    QStringLiteral("migration to v%1: %2").arg(v + 1).arg(q.lastError().text());
                 db.rollback();
                 return false;
             }
         }
     }
-    if (!q.exec(QStringLiteral("PRAGMA application_id=%1").arg(kApplicationId))
-        || !q.exec(QStringLiteral("PRAGMA user_version=%1").arg(kSchemaVersion)) || !db.commit()) {
+    if (!q.exec(QStringLiteral("PRAGMA application_id=%1").arg(kApplicationId)) ||
+        !q.exec(QStringLiteral("PRAGMA user_version=%1").arg(kSchemaVersion)) || !db.commit()) {
         *error = q.lastError().text();
         db.rollback();
         return false;
     }
     return true;
 }
-
 
 bool ProjectStore::createAtVersion(const QString &file, int version, QString *error)
 {
@@ -131,7 +135,8 @@ bool ProjectStore::createAtVersion(const QString &file, int version, QString *er
             *error = QStringLiteral("cannot create %1 at schema version %2").arg(file).arg(version);
         return false;
     }
-    const QString name = QStringLiteral("markerlabel-create-%1").arg(connectionCounter.fetchAndAddRelaxed(1));
+    const QString name =
+        QStringLiteral("markerlabel-create-%1").arg(connectionCounter.fetchAndAddRelaxed(1));
     bool ok = true;
     {
         QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), name);
@@ -141,8 +146,8 @@ bool ProjectStore::createAtVersion(const QString &file, int version, QString *er
         for (int v = 0; ok && v < version; ++v)
             for (const QString &statement : migrations[v])
                 ok = ok && q.exec(statement);
-        ok = ok && q.exec(QStringLiteral("PRAGMA application_id=%1").arg(kApplicationId))
-             && q.exec(QStringLiteral("PRAGMA user_version=%1").arg(version));
+        ok = ok && q.exec(QStringLiteral("PRAGMA application_id=%1").arg(kApplicationId)) &&
+             q.exec(QStringLiteral("PRAGMA user_version=%1").arg(version));
         if (!ok && error)
             *error = q.lastError().text();
         db.close();

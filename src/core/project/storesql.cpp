@@ -28,8 +28,9 @@ QString filterCondition(FrameFilter filter)
     case FrameFilter::Excluded:
         return QStringLiteral("f.review_state = 'excluded'");
     case FrameFilter::HardExamples: // failures and blurred frames, labelled or not
-        return QStringLiteral("(") + flagged + QStringLiteral(" OR instr(',' || f.flags || ',', ',blurred,') > 0)"
-                                                             " AND f.review_state <> 'excluded'");
+        return QStringLiteral("(") + flagged +
+               QStringLiteral(" OR instr(',' || f.flags || ',', ',blurred,') > 0)"
+                              " AND f.review_state <> 'excluded'");
     }
     return QStringLiteral("1");
 }
@@ -51,8 +52,9 @@ QString sortClause(FrameSort sort)
 
 QString frameColumns()
 {
-    return QStringLiteral("f.id, f.path, f.display_name, f.width, f.height, f.sharpness, f.sequence_id,"
-                          " f.sequence_index, f.review_state, f.detect_state, f.flags, f.error, f.split");
+    return QStringLiteral(
+        "f.id, f.path, f.display_name, f.width, f.height, f.sharpness, f.sequence_id,"
+        " f.sequence_index, f.review_state, f.detect_state, f.flags, f.error, f.split");
 }
 
 Frame frameFromQuery(const QSqlQuery &q)
@@ -90,11 +92,15 @@ Corners cornersFromQuery(const QSqlQuery &q, int first)
     return c;
 }
 
-QString notNull(const QString &text) { return text.isNull() ? QStringLiteral("") : text; }
+QString notNull(const QString &text)
+{
+    return text.isNull() ? QStringLiteral("") : text;
+}
 
 const QString insertLabelSql = QStringLiteral(
     "INSERT INTO labels(frame_id, marker_id, class_index, x1, y1, x2, y2, x3, y3, x4, y4,"
-    " box_x, box_y, box_w, box_h, source, status, pass) VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+    " box_x, box_y, box_w, box_h, source, status, pass) "
+    "VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
 
 void bindLabel(QSqlQuery &q, qint64 frameId, const Label &l)
 {
@@ -123,8 +129,9 @@ bool looksLikeSqlite(const QString &path, QString *error)
     if (head.isEmpty())
         return true; // an empty file is a project not yet written
     if (head != QByteArray("SQLite format 3\0", 16)) {
-        *error = QStringLiteral("%1 is not a MarkerLabel project (not an SQLite file); left unchanged")
-                     .arg(path);
+        *error =
+            QStringLiteral("%1 is not a MarkerLabel project (not an SQLite file); left unchanged")
+                .arg(path);
         return false;
     }
     return true;
@@ -138,7 +145,8 @@ Label labelFromQuery(const QSqlQuery &q)
     l.markerId = q.value(2).toInt();
     l.classIndex = q.value(3).toInt();
     l.corners = cornersFromQuery(q, 4);
-    l.box = QRectF(q.value(12).toDouble(), q.value(13).toDouble(), q.value(14).toDouble(), q.value(15).toDouble());
+    l.box = QRectF(q.value(12).toDouble(), q.value(13).toDouble(), q.value(14).toDouble(),
+                   q.value(15).toDouble());
     l.source = labelSourceFromString(q.value(16).toString()).value_or(LabelSource::Aruco);
     l.status = labelStatusFromString(q.value(17).toString()).value_or(LabelStatus::Auto);
     l.pass = q.value(18).toString();
@@ -147,8 +155,8 @@ Label labelFromQuery(const QSqlQuery &q)
     return l;
 }
 
-const QString labelColumns = QStringLiteral(
-    "id, frame_id, marker_id, class_index, x1, y1, x2, y2, x3, y3, x4, y4,"
-    " box_x, box_y, box_w, box_h, source, status, pass, created_at, updated_at");
+const QString labelColumns =
+    QStringLiteral("id, frame_id, marker_id, class_index, x1, y1, x2, y2, x3, y3, x4, y4,"
+                   " box_x, box_y, box_w, box_h, source, status, pass, created_at, updated_at");
 
 } // namespace markerlabel::storesql

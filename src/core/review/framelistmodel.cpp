@@ -7,8 +7,8 @@
 namespace markerlabel {
 
 namespace {
-constexpr int kPage = 128;          // rows fetched around a miss
-constexpr int kMaxCached = 4096;    // rows kept; past that the cache starts over
+constexpr int kPage = 128;       // rows fetched around a miss
+constexpr int kMaxCached = 4096; // rows kept; past that the cache starts over
 } // namespace
 
 QColor FrameListModel::stateColour(ReviewState state, bool needsReview)
@@ -30,19 +30,22 @@ QColor FrameListModel::stateColour(ReviewState state, bool needsReview)
 QList<FrameListModel::StateLook> FrameListModel::stateLooks()
 {
     return {
-        {tr("needs review"), tr("The detector found evidence of a missed or uncertain marker (J goes to the next)"),
+        {tr("needs review"),
+         tr("The detector found evidence of a missed or uncertain marker (J goes to the next)"),
          stateColour(ReviewState::Unreviewed, true)},
-        {tr("unreviewed"), tr("Not looked at by a person yet"), stateColour(ReviewState::Unreviewed, false)},
-        {tr("reviewed"), tr("A person accepted the frame's labels"), stateColour(ReviewState::Reviewed, false)},
-        {tr("negative"), tr("A person said the frame holds no marker: a background image"), stateColour(ReviewState::Negative, false)},
+        {tr("unreviewed"), tr("Not looked at by a person yet"),
+         stateColour(ReviewState::Unreviewed, false)},
+        {tr("reviewed"), tr("A person accepted the frame's labels"),
+         stateColour(ReviewState::Reviewed, false)},
+        {tr("negative"), tr("A person said the frame holds no marker: a background image"),
+         stateColour(ReviewState::Negative, false)},
         {tr("excluded"), tr("Left out of every export"), stateColour(ReviewState::Excluded, false)},
     };
 }
 
 FrameListModel::FrameListModel(QObject *parent)
     : QAbstractListModel(parent)
-{
-}
+{}
 
 void FrameListModel::setStore(const ProjectStore *store)
 {
@@ -88,7 +91,10 @@ int FrameListModel::rowCount(const QModelIndex &parent) const
     return parent.isValid() ? 0 : int(m_ids.size());
 }
 
-int FrameListModel::rowOf(qint64 frameId) const { return int(m_ids.indexOf(frameId)); }
+int FrameListModel::rowOf(qint64 frameId) const
+{
+    return int(m_ids.indexOf(frameId));
+}
 
 const Frame *FrameListModel::cached(int row) const
 {
@@ -122,15 +128,18 @@ QVariant FrameListModel::data(const QModelIndex &index, int role) const
     if (!f)
         return {};
     // One meaning everywhere (filter, counts, summary): flagged and not yet reviewed.
-    const bool needsReview = f->flags.contains(QLatin1String(flag::NeedsReview)) && f->reviewState == ReviewState::Unreviewed;
+    const bool needsReview = f->flags.contains(QLatin1String(flag::NeedsReview)) &&
+                             f->reviewState == ReviewState::Unreviewed;
     switch (role) {
     case Qt::DisplayRole:
         // A frame not annotated yet has no count: "(0)" would say the detector found nothing.
-        return f->detectState == DetectState::Pending ? QStringLiteral("%1  (…)").arg(f->displayName)
-                                                      : QStringLiteral("%1  (%2)").arg(f->displayName).arg(f->labelCount);
+        return f->detectState == DetectState::Pending
+                   ? QStringLiteral("%1  (…)").arg(f->displayName)
+                   : QStringLiteral("%1  (%2)").arg(f->displayName).arg(f->labelCount);
     case Qt::ToolTipRole:
         if (f->detectState == DetectState::Pending)
-            return tr("%1\n%2\nnot annotated yet").arg(f->displayName, m_store->absolutePath(f->path));
+            return tr("%1\n%2\nnot annotated yet")
+                .arg(f->displayName, m_store->absolutePath(f->path));
         if (!f->error.isEmpty())
             return tr("%1\n%2").arg(m_store->absolutePath(f->path), f->error);
         return tr("%1\n%2\nreview: %3 — sharpness %4\n%5")

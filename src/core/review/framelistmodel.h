@@ -17,7 +17,13 @@ class FrameListModel : public QAbstractListModel
 {
     Q_OBJECT
 public:
-    enum Role { FrameIdRole = Qt::UserRole + 1, FlagsRole, LabelCountRole, NeedsReviewRole, ReviewStateRole };
+    enum Role {
+        FrameIdRole = Qt::UserRole + 1,
+        FlagsRole,
+        LabelCountRole,
+        NeedsReviewRole,
+        ReviewStateRole
+    };
 
     explicit FrameListModel(QObject *parent = nullptr);
 
@@ -35,7 +41,7 @@ public:
     void setFrameSort(FrameSort sort);
     FrameFilter filter() const { return m_filter; }
     FrameSort frameSort() const { return m_sort; }
-    void refresh();                  // re-runs the filter
+    void refresh();                    // re-runs the filter
     void refreshFrame(qint64 frameId); // re-reads one row after an edit
     QList<int> filterCounts() const;
 

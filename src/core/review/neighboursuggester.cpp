@@ -61,8 +61,9 @@ SuggestionSummary NeighbourSuggester::run(ProjectStore *store, QString *error)
                     const int nearer = (i - a) <= (b - i) ? a : b;
                     const QRectF knownBox = boundingBox(nearer == a ? ca : cb);
                     if (const std::optional<QPointF> found =
-                            trackPatch(store->absolutePath(frames[nearer].path), knownBox, store->absolutePath(f.path),
-                                       s.box.topLeft(), std::max(knownBox.width(), knownBox.height()) * 1.5)) {
+                            trackPatch(store->absolutePath(frames[nearer].path), knownBox,
+                                       store->absolutePath(f.path), s.box.topLeft(),
+                                       std::max(knownBox.width(), knownBox.height()) * 1.5)) {
                         const QPointF shift = *found - knownBox.topLeft();
                         for (int c = 0; c < 4; ++c)
                             s.corners[c] = (nearer == a ? ca : cb)[c] + shift;
@@ -75,26 +76,27 @@ SuggestionSummary NeighbourSuggester::run(ProjectStore *store, QString *error)
                         s.pass = QStringLiteral("interpolated");
                     bool overlaps = false;
                     for (const Label &l : labels.value(f.id))
-                        overlaps |= l.status != LabelStatus::Rejected && l.source != LabelSource::Propagated
-                                    && iou(l.box, s.box) >= 0.3;
+                        overlaps |= l.status != LabelStatus::Rejected &&
+                                    l.source != LabelSource::Propagated && iou(l.box, s.box) >= 0.3;
                     if (!overlaps) {
                         fresh << s;
-                        if (!f.flags.contains(QLatin1String(flag::MarkerVanished))
-                            && !newFlags.value(f.id).contains(QLatin1String(flag::MarkerVanished)))
+                        if (!f.flags.contains(QLatin1String(flag::MarkerVanished)) &&
+                            !newFlags.value(f.id).contains(QLatin1String(flag::MarkerVanished)))
                             newFlags[f.id] << QLatin1String(flag::MarkerVanished);
                     }
                 }
             }
         }
         for (int i = 1; i + 1 < frames.size(); ++i)
-            if (counts[i] < counts[i - 1] && counts[i] < counts[i + 1]
-                && !frames[i].flags.contains(QLatin1String(flag::FewerThanNeighbours))
-                && !newFlags.value(frames[i].id).contains(QLatin1String(flag::FewerThanNeighbours)))
+            if (counts[i] < counts[i - 1] && counts[i] < counts[i + 1] &&
+                !frames[i].flags.contains(QLatin1String(flag::FewerThanNeighbours)) &&
+                !newFlags.value(frames[i].id).contains(QLatin1String(flag::FewerThanNeighbours)))
                 newFlags[frames[i].id] << QLatin1String(flag::FewerThanNeighbours);
     }
     const MarkerSet markers = store->markerSet().value_or(MarkerSet());
     for (Label &s : fresh)
-        s.classIndex = markers.classFor(s.markerId).value_or(MarkerClass{s.markerId, 0, QString()}).classIndex;
+        s.classIndex =
+            markers.classFor(s.markerId).value_or(MarkerClass{s.markerId, 0, QString()}).classIndex;
     if (!store->replaceSuggestions(stale, fresh, newFlags)) {
         if (error)
             *error = store->lastError();

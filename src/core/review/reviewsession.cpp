@@ -11,15 +11,14 @@ enum CommandId { MoveLabelId = 1 };
 class ChangeLabelCommand : public QUndoCommand
 {
 public:
-    ChangeLabelCommand(ReviewSession *session, Label before, Label after, const QString &text, bool isMove,
-                       QUndoCommand *parent = nullptr)
+    ChangeLabelCommand(ReviewSession *session, Label before, Label after, const QString &text,
+                       bool isMove, QUndoCommand *parent = nullptr)
         : QUndoCommand(text, parent)
         , m_session(session)
         , m_before(std::move(before))
         , m_after(std::move(after))
         , m_isMove(isMove)
-    {
-    }
+    {}
     void redo() override { m_session->applyLabel(m_after); }
     void undo() override { m_session->applyLabel(m_before); }
     int id() const override { return m_isMove ? MoveLabelId : -1; }
@@ -48,8 +47,7 @@ public:
         , m_session(session)
         , m_label(std::move(label))
         , m_remove(remove)
-    {
-    }
+    {}
     void redo() override { m_remove ? remove() : insert(); }
     void undo() override { m_remove ? insert() : remove(); }
     qint64 labelId() const { return m_label.id; }
@@ -75,8 +73,7 @@ public:
         , m_frameId(frameId)
         , m_before(before)
         , m_after(after)
-    {
-    }
+    {}
     void redo() override { m_session->applyFrameState(m_frameId, m_after); }
     void undo() override { m_session->applyFrameState(m_frameId, m_before); }
 
@@ -92,8 +89,7 @@ ReviewSession::ReviewSession(ProjectStore *store, QObject *parent)
     : QObject(parent)
     , m_store(store)
     , m_markers(store->markerSet().value_or(MarkerSet()))
-{
-}
+{}
 
 bool ReviewSession::fail(const QString &message)
 {
@@ -152,7 +148,8 @@ bool ReviewSession::setFrameState(qint64 frameId, ReviewState state)
         for (const Label &l : m_store->labels(frameId))
             active += l.status != LabelStatus::Rejected ? 1 : 0;
         if (active > 0)
-            return fail(tr("%1 has %n label(s): delete or reject them before marking it negative (X excludes the frame)",
+            return fail(tr("%1 has %n label(s): delete or reject them before marking it negative "
+                           "(X excludes the frame)",
                            nullptr, active)
                             .arg(frame->displayName));
     }
@@ -175,12 +172,16 @@ bool ReviewSession::setLabelMarker(qint64 labelId, int markerId)
     changed.classIndex = cls->classIndex;
     changed.status = LabelStatus::Accepted; // a person decided this ID
     // A corrected ID is the person's label; the original read stays in `pass` for the report.
-    const bool personsOwn = label->source == LabelSource::Manual && label->status != LabelStatus::Auto;
+    const bool personsOwn =
+        label->source == LabelSource::Manual && label->status != LabelStatus::Auto;
     if (markerId != label->markerId && !personsOwn) {
         changed.source = LabelSource::Manual;
-        changed.pass = QStringLiteral("corrected from %1 (%2 %3)").arg(label->markerId).arg(keyword(label->source), label->pass);
+        changed.pass = QStringLiteral("corrected from %1 (%2 %3)")
+                           .arg(label->markerId)
+                           .arg(keyword(label->source), label->pass);
     }
-    m_undo.push(new ChangeLabelCommand(this, *label, changed, tr("Set ID %1").arg(markerId), false));
+    m_undo.push(
+        new ChangeLabelCommand(this, *label, changed, tr("Set ID %1").arg(markerId), false));
     return true;
 }
 

@@ -66,13 +66,16 @@ QList<SequenceAssignment> SequenceBuilder::build(const QList<FrameSignature> &fr
     for (const QString &key : groupOrder) {
         QList<const FrameSignature *> members = groups.value(key);
         std::stable_sort(members.begin(), members.end(),
-                         [](const FrameSignature *a, const FrameSignature *b) { return a->groupOrder < b->groupOrder; });
+                         [](const FrameSignature *a, const FrameSignature *b) {
+                             return a->groupOrder < b->groupOrder;
+                         });
         const bool isVideo = key.startsWith(QLatin1String("video:"));
         qsizetype runStart = 0;
         auto closeRun = [&](qsizetype end) {
             if (end - runStart >= kMinLength) {
                 for (qsizetype i = runStart; i < end; ++i)
-                    assigned.insert(members[i]->frameId, {members[i]->frameId, nextSequence, int(i - runStart)});
+                    assigned.insert(members[i]->frameId,
+                                    {members[i]->frameId, nextSequence, int(i - runStart)});
                 ++nextSequence;
             }
         };
@@ -80,8 +83,9 @@ QList<SequenceAssignment> SequenceBuilder::build(const QList<FrameSignature> &fr
             bool continuous = false;
             if (i < members.size()) {
                 const qint64 gap = members[i]->groupOrder - members[i - 1]->groupOrder;
-                continuous = (isVideo || gap <= kMaxSeriesGap)
-                             && similarity(members[i - 1]->signature, members[i]->signature) >= kMinSimilarity;
+                continuous =
+                    (isVideo || gap <= kMaxSeriesGap) &&
+                    similarity(members[i - 1]->signature, members[i]->signature) >= kMinSimilarity;
             }
             if (!continuous) {
                 closeRun(i);

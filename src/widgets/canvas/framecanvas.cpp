@@ -3,10 +3,10 @@
 
 #include "canvas/labelitem.h"
 
+#include <QGraphicsPathItem>
 #include <QGraphicsPixmapItem>
 #include <QGraphicsRectItem>
 #include <QGraphicsSimpleTextItem>
-#include <QGraphicsPathItem>
 #include <QKeyEvent>
 #include <QMouseEvent>
 #include <QScrollBar>
@@ -26,7 +26,10 @@ FrameCanvas::FrameCanvas(QWidget *parent)
     setFocusPolicy(Qt::StrongFocus);
 }
 
-QColor FrameCanvas::colourFor(const Label &label) { return LabelStyle::lookFor(label).colour; }
+QColor FrameCanvas::colourFor(const Label &label)
+{
+    return LabelStyle::lookFor(label).colour;
+}
 
 void FrameCanvas::clear()
 {
@@ -76,7 +79,8 @@ void FrameCanvas::setIgnoredMarkers(const QList<IgnoredMarker> &markers)
         tag->setFont(font);
         tag->setBrush(look.colour);
         tag->setPos(boundingBox(marker.corners).bottomLeft() + QPointF(0, unit));
-        auto *tagBack = new QGraphicsRectItem(tag->mapRectToParent(tag->boundingRect()).adjusted(-unit, 0, unit, 0));
+        auto *tagBack = new QGraphicsRectItem(
+            tag->mapRectToParent(tag->boundingRect()).adjusted(-unit, 0, unit, 0));
         tagBack->setPen(Qt::NoPen);
         tagBack->setBrush(QColor(0, 0, 0, 150));
         for (QGraphicsItem *item : std::initializer_list<QGraphicsItem *>{halo, line, tagBack, tag})
@@ -89,7 +93,8 @@ void FrameCanvas::setIgnoredMarkers(const QList<IgnoredMarker> &markers)
     }
 }
 
-void FrameCanvas::showFrame(const QImage &image, const QList<Label> &labels, const MarkerSet &markers)
+void FrameCanvas::showFrame(const QImage &image, const QList<Label> &labels,
+                            const MarkerSet &markers)
 {
     clear();
     m_markers = markers;
@@ -179,7 +184,10 @@ void FrameCanvas::zoomActualSize()
     emit zoomChanged(zoom());
 }
 
-double FrameCanvas::zoom() const { return transform().m11(); }
+double FrameCanvas::zoom() const
+{
+    return transform().m11();
+}
 
 void FrameCanvas::resizeEvent(QResizeEvent *event)
 {
@@ -230,7 +238,8 @@ void FrameCanvas::showCornerClicks()
         return;
     }
     if (!m_cornerPath) {
-        m_cornerPath = m_scene.addPath(QPainterPath(), QPen(QColor(0x00, 0x72, 0xb2), 2, Qt::DashLine));
+        m_cornerPath =
+            m_scene.addPath(QPainterPath(), QPen(QColor(0x00, 0x72, 0xb2), 2, Qt::DashLine));
         m_cornerPath->setZValue(10);
     }
     const double unit = std::max(1.5, m_scene.sceneRect().width() / 640.0);
@@ -261,20 +270,23 @@ void FrameCanvas::mousePressEvent(QMouseEvent *event)
     if (m_cornerMode && event->button() == Qt::LeftButton) {
         const QRectF bounds = m_scene.sceneRect();
         const QPointF p = mapToScene(event->pos());
-        m_cornerClicks << QPointF(std::clamp(p.x(), bounds.left(), bounds.right()), std::clamp(p.y(), bounds.top(), bounds.bottom()));
+        m_cornerClicks << QPointF(std::clamp(p.x(), bounds.left(), bounds.right()),
+                                  std::clamp(p.y(), bounds.top(), bounds.bottom()));
         event->accept();
         if (m_cornerClicks.size() < 4) {
             showCornerClicks();
             return;
         }
-        const Corners corners{m_cornerClicks[0], m_cornerClicks[1], m_cornerClicks[2], m_cornerClicks[3]};
+        const Corners corners{m_cornerClicks[0], m_cornerClicks[1], m_cornerClicks[2],
+                              m_cornerClicks[3]};
         setCornerMode(false);
         emit quadDrawn(corners);
         return;
     }
     if (m_drawMode && event->button() == Qt::LeftButton) {
         m_drawStart = mapToScene(event->pos());
-        m_rubberBand = m_scene.addRect(QRectF(m_drawStart, m_drawStart), QPen(QColor(52, 152, 219), 2, Qt::DashLine));
+        m_rubberBand = m_scene.addRect(QRectF(m_drawStart, m_drawStart),
+                                       QPen(QColor(52, 152, 219), 2, Qt::DashLine));
         m_rubberBand->setZValue(10);
         event->accept();
         return;
@@ -296,7 +308,9 @@ void FrameCanvas::mouseMoveEvent(QMouseEvent *event)
 void FrameCanvas::mouseReleaseEvent(QMouseEvent *event)
 {
     if (m_rubberBand) {
-        const QRectF box = QRectF(m_drawStart, mapToScene(event->pos())).normalized().intersected(m_scene.sceneRect());
+        const QRectF box = QRectF(m_drawStart, mapToScene(event->pos()))
+                               .normalized()
+                               .intersected(m_scene.sceneRect());
         m_scene.removeItem(m_rubberBand);
         delete m_rubberBand;
         m_rubberBand = nullptr;

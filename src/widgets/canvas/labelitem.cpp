@@ -31,7 +31,8 @@ LabelItem::LabelItem(FrameCanvas *canvas, const Label &label, const QString &tag
     // Hovering tells where a label came from: a person, a neighbour, or which detector passes.
     QString origin = keyword(label.source);
     if (label.source == LabelSource::Aruco && !label.pass.isEmpty())
-        origin = FrameCanvas::tr("ArUco, read by %1").arg(QString(label.pass).replace(u'+', QStringLiteral(", ")));
+        origin = FrameCanvas::tr("ArUco, read by %1")
+                     .arg(QString(label.pass).replace(u'+', QStringLiteral(", ")));
     QString state = keyword(label.status);
     if (label.source == LabelSource::Manual && label.pass.startsWith(QLatin1String("corrected")))
         state += QStringLiteral(", ") + label.pass; // "corrected from 213 (aruco default)"
@@ -113,7 +114,8 @@ void LabelItem::paint(QPainter *painter, const QStyleOptionGraphicsItem *, QWidg
         painter->setPen(QPen(Qt::white, m_unit * 0.5));
         painter->setBrush(colour);
         for (const QPointF &c : m_label.corners)
-            painter->drawRect(QRectF(c - QPointF(3 * m_unit, 3 * m_unit), QSizeF(6 * m_unit, 6 * m_unit)));
+            painter->drawRect(
+                QRectF(c - QPointF(3 * m_unit, 3 * m_unit), QSizeF(6 * m_unit, 6 * m_unit)));
     }
 }
 

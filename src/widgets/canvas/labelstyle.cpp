@@ -27,20 +27,26 @@ Look look(Kind kind)
     auto tr = [](const char *text) { return QCoreApplication::translate("LabelStyle", text); };
     switch (kind) {
     case Kind::Automatic:
-        return {tr("automatic"), tr("Read by the detector, not yet reviewed (Space accepts the frame)"),
+        return {tr("automatic"),
+                tr("Read by the detector, not yet reviewed (Space accepts the frame)"),
                 QColor(0x66, 0xcc, 0xee), Qt::DashLine};
     case Kind::Suggested:
-        return {tr("suggested"), tr("Proposed from neighbouring frames or a weak read; A accepts, R rejects"),
+        return {tr("suggested"),
+                tr("Proposed from neighbouring frames or a weak read; A accepts, R rejects"),
                 QColor(0xf0, 0xe4, 0x42), Qt::DotLine};
     case Kind::Accepted:
-        return {tr("accepted"), tr("A detector read a person accepted"), QColor(0x00, 0x99, 0x88), Qt::SolidLine};
+        return {tr("accepted"), tr("A detector read a person accepted"), QColor(0x00, 0x99, 0x88),
+                Qt::SolidLine};
     case Kind::Manual:
-        return {tr("manual"), tr("Drawn or corrected by a person"), QColor(0x00, 0x72, 0xb2), Qt::SolidLine};
+        return {tr("manual"), tr("Drawn or corrected by a person"), QColor(0x00, 0x72, 0xb2),
+                Qt::SolidLine};
     case Kind::Rejected:
-        return {tr("rejected"), tr("Rejected by a person: never exported"), QColor(0xd5, 0x5e, 0x00), Qt::DashDotLine};
+        return {tr("rejected"), tr("Rejected by a person: never exported"),
+                QColor(0xd5, 0x5e, 0x00), Qt::DashDotLine};
     case Kind::Ignored:
         return {tr("not in the marker set"),
-                tr("A marker the detector read whose ID is outside the project's marker set: ignored, not missed"),
+                tr("A marker the detector read whose ID is outside the project's marker set: "
+                   "ignored, not missed"),
                 QColor(0xa0, 0xa0, 0xa0), Qt::DotLine};
     }
     return {};
@@ -48,7 +54,8 @@ Look look(Kind kind)
 
 QList<Kind> legendKinds()
 {
-    return {Kind::Automatic, Kind::Suggested, Kind::Accepted, Kind::Manual, Kind::Rejected, Kind::Ignored};
+    return {Kind::Automatic, Kind::Suggested, Kind::Accepted,
+            Kind::Manual,    Kind::Rejected,  Kind::Ignored};
 }
 
 QPen pen(Kind kind, double width)

@@ -24,7 +24,10 @@ enum class Kind { Automatic, Suggested, Accepted, Manual, Rejected, Ignored };
 
 Kind kindOf(const Label &label);
 Look look(Kind kind);
-inline Look lookFor(const Label &label) { return look(kindOf(label)); }
+inline Look lookFor(const Label &label)
+{
+    return look(kindOf(label));
+}
 QList<Kind> legendKinds();
 QPen pen(Kind kind, double width);
 QColor haloFor(const QColor &colour); // the outline under a line that keeps it visible on any image

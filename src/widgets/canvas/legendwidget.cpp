@@ -25,7 +25,10 @@ LegendWidget::LegendWidget(QWidget *parent)
         m_entries.append({state.name, state.meaning, state.colour, true, Qt::SolidLine});
 }
 
-int LegendWidget::rowHeight() const { return fontMetrics().height() + 4; }
+int LegendWidget::rowHeight() const
+{
+    return fontMetrics().height() + 4;
+}
 
 QRect LegendWidget::rowRect(int index) const
 {
@@ -42,7 +45,9 @@ QSize LegendWidget::sizeHint() const
     int widest = 0;
     for (const Entry &e : m_entries)
         widest = std::max(widest, fontMetrics().horizontalAdvance(e.name));
-    const int rows = 1 + int(std::max<qsizetype>(LabelStyle::legendKinds().size(), m_entries.size() - LabelStyle::legendKinds().size()));
+    const int rows =
+        1 + int(std::max<qsizetype>(LabelStyle::legendKinds().size(),
+                                    m_entries.size() - LabelStyle::legendKinds().size()));
     return QSize(kColumns * (kSample + 12 + widest), rows * rowHeight() + 4);
 }
 
@@ -56,7 +61,8 @@ void LegendWidget::paintEvent(QPaintEvent *)
     painter.setPen(palette().color(QPalette::WindowText));
     const int columnWidth = width() / kColumns;
     painter.drawText(QRect(0, 0, columnWidth, rowHeight()), Qt::AlignVCenter, tr("Labels"));
-    painter.drawText(QRect(columnWidth, 0, columnWidth, rowHeight()), Qt::AlignVCenter, tr("Frames in the list"));
+    painter.drawText(QRect(columnWidth, 0, columnWidth, rowHeight()), Qt::AlignVCenter,
+                     tr("Frames in the list"));
     painter.setFont(font());
     for (int i = 0; i < m_entries.size(); ++i) {
         const Entry &e = m_entries[i];
@@ -66,9 +72,11 @@ void LegendWidget::paintEvent(QPaintEvent *)
             const int side = sample.height() - 2;
             painter.setPen(Qt::NoPen);
             painter.setBrush(e.colour);
-            painter.drawRect(QRect(sample.left() + (sample.width() - side) / 2, sample.top() + 1, side, side));
+            painter.drawRect(
+                QRect(sample.left() + (sample.width() - side) / 2, sample.top() + 1, side, side));
         } else {
-            const QLineF line(sample.left(), sample.center().y(), sample.right(), sample.center().y());
+            const QLineF line(sample.left(), sample.center().y(), sample.right(),
+                              sample.center().y());
             painter.setPen(QPen(LabelStyle::haloFor(e.colour), 4.5, Qt::SolidLine, Qt::FlatCap));
             painter.drawLine(line);
             QPen pen(e.colour, 2.5, e.line, Qt::FlatCap);

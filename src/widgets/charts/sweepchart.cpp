@@ -15,8 +15,8 @@
 #include <QScatterSeries>
 #include <QSvgGenerator>
 #include <QToolTip>
-#include <QValueAxis>
 #include <QVBoxLayout>
+#include <QValueAxis>
 
 namespace markerlabel {
 
@@ -56,26 +56,30 @@ SweepChart::SweepChart(QWidget *parent)
     auto *png = new QPushButton(tr("Save PNG and SVG…"), this);
     auto *csv = new QPushButton(tr("Save CSV…"), this);
     connect(png, &QPushButton::clicked, this, [this] {
-        const QString base = QFileDialog::getSaveFileName(this, tr("Save Plots"), QStringLiteral("sweep"));
+        const QString base =
+            QFileDialog::getSaveFileName(this, tr("Save Plots"), QStringLiteral("sweep"));
         QString error;
         if (!base.isEmpty() && !saveImages(base, &error))
             m_hover->setText(error);
     });
     connect(csv, &QPushButton::clicked, this, [this] {
-        const QString path = QFileDialog::getSaveFileName(this, tr("Save CSV"), QStringLiteral("sweep.csv"), tr("CSV (*.csv)"));
+        const QString path = QFileDialog::getSaveFileName(
+            this, tr("Save CSV"), QStringLiteral("sweep.csv"), tr("CSV (*.csv)"));
         QString error;
         if (!path.isEmpty() && !saveCsv(path, &error))
             m_hover->setText(error);
     });
     for (QListWidget *list : {m_modelBetter, m_openCvBetter})
-        connect(list, &QListWidget::itemActivated, this, [this](QListWidgetItem *item) { emit frameActivated(item->text()); });
+        connect(list, &QListWidget::itemActivated, this,
+                [this](QListWidgetItem *item) { emit frameActivated(item->text()); });
     auto *buttons = new QHBoxLayout;
     buttons->addWidget(m_hover, 1);
     buttons->addWidget(png);
     buttons->addWidget(csv);
     auto *lists = new QHBoxLayout;
     auto *left = new QVBoxLayout;
-    left->addWidget(new QLabel(tr("Model right, OpenCV missed (double-click opens the frame):"), this));
+    left->addWidget(
+        new QLabel(tr("Model right, OpenCV missed (double-click opens the frame):"), this));
     left->addWidget(m_modelBetter);
     auto *right = new QVBoxLayout;
     right->addWidget(new QLabel(tr("OpenCV right, model missed:"), this));
@@ -96,9 +100,15 @@ void SweepChart::setResult(const SweepResult &result)
     rebuild();
 }
 
-QString SweepChart::hoverText() const { return m_hover->text(); }
+QString SweepChart::hoverText() const
+{
+    return m_hover->text();
+}
 
-QString SweepChart::legendText() const { return m_legend->text(); }
+QString SweepChart::legendText() const
+{
+    return m_legend->text();
+}
 
 namespace {
 constexpr int kSavedWidth = 1000; // saved plots have one size, whatever the window's
@@ -115,8 +125,10 @@ QChart *SweepChart::makeChart(int metric, bool withLegend) const
     for (const SweepRow &r : m_result.rows)
         if (r.threshold)
             thresholds << *r.threshold;
-    const double xMin = thresholds.isEmpty() ? 0.3 : thresholds.first(), xMax = thresholds.isEmpty() ? 0.8 : thresholds.last();
-    const double step = thresholds.size() >= 2 ? (xMax - xMin) / double(thresholds.size() - 1) : 0.1;
+    const double xMin = thresholds.isEmpty() ? 0.3 : thresholds.first(),
+                 xMax = thresholds.isEmpty() ? 0.8 : thresholds.last();
+    const double step =
+        thresholds.size() >= 2 ? (xMax - xMin) / double(thresholds.size() - 1) : 0.1;
     auto *chart = new QChart;
     chart->setTitle(tr("<b>%1</b> vs confidence threshold").arg(titles[metric]));
     auto *x = new QValueAxis;
@@ -137,7 +149,9 @@ QChart *SweepChart::makeChart(int metric, bool withLegend) const
     y->setLabelFormat(QStringLiteral("%d"));
     chart->addAxis(x, Qt::AlignBottom);
     chart->addAxis(y, Qt::AlignLeft);
-    auto value = [&](const MatchCounts &c) { return 100.0 * (metric == 0 ? c.recognitionRate() : c.misidentificationRate()); };
+    auto value = [&](const MatchCounts &c) {
+        return 100.0 * (metric == 0 ? c.recognitionRate() : c.misidentificationRate());
+    };
     auto *curve = new QLineSeries;
     curve->setName(methodLabel(QStringLiteral("model")));
     curve->setPointsVisible(true);
@@ -153,7 +167,9 @@ QChart *SweepChart::makeChart(int metric, bool withLegend) const
             continue;
         auto *line = new QLineSeries;
         line->setName(tr("%1 (%2 %)").arg(methodLabel(r.method)).arg(value(r.counts), 0, 'f', 1));
-        line->setPen(QPen(r.method == QLatin1String("opencv_default") ? kDefaultColour : kRobustColour, 2.5, Qt::DashLine));
+        line->setPen(
+            QPen(r.method == QLatin1String("opencv_default") ? kDefaultColour : kRobustColour, 2.5,
+                 Qt::DashLine));
         line->append(xMin - step / 2, value(r.counts));
         line->append(xMax + step / 2, value(r.counts));
         chart->addSeries(line);
@@ -175,42 +191,55 @@ void SweepChart::rebuild()
     for (int metric = 0; metric < 2; ++metric) {
         QChart *chart = makeChart(metric, false);
         QChart *old = m_views[metric]->chart();
-        m_views[metric]->setChart(chart); // the view releases the chart it showed, without deleting it
+        m_views[metric]->setChart(
+            chart); // the view releases the chart it showed, without deleting it
         delete old;
         auto *curve = qobject_cast<QLineSeries *>(chart->series().value(0));
         const QString title = titles[metric];
-        connect(curve, &QLineSeries::hovered, this, [this, title](const QPointF &point, bool state) {
-            if (!state)
-                return;
-            // The row under the cursor: its counts say how the rate came about.
-            for (const SweepRow &r : m_result.rows) {
-                if (r.threshold && std::abs(*r.threshold - point.x()) < 0.026) {
-                    m_hover->setText(tr("threshold %1: %2 %3 % (correct %4, wrong ID %5, false %6, missed %7, of %8 markers, %9 detections)")
-                                         .arg(*r.threshold, 0, 'f', 2).arg(title.toLower())
-                                         .arg(point.y(), 0, 'f', 1)
-                                         .arg(r.counts.correct).arg(r.counts.wrongId).arg(r.counts.falseDetections)
-                                         .arg(r.counts.missed).arg(r.counts.groundTruth).arg(r.counts.detections));
-                    QToolTip::showText(QCursor::pos(), m_hover->text());
+        connect(
+            curve, &QLineSeries::hovered, this, [this, title](const QPointF &point, bool state) {
+                if (!state)
                     return;
+                // The row under the cursor: its counts say how the rate came about.
+                for (const SweepRow &r : m_result.rows) {
+                    if (r.threshold && std::abs(*r.threshold - point.x()) < 0.026) {
+                        m_hover->setText(tr("threshold %1: %2 %3 % (correct %4, wrong ID %5, false "
+                                            "%6, missed %7, of %8 markers, %9 detections)")
+                                             .arg(*r.threshold, 0, 'f', 2)
+                                             .arg(title.toLower())
+                                             .arg(point.y(), 0, 'f', 1)
+                                             .arg(r.counts.correct)
+                                             .arg(r.counts.wrongId)
+                                             .arg(r.counts.falseDetections)
+                                             .arg(r.counts.missed)
+                                             .arg(r.counts.groundTruth)
+                                             .arg(r.counts.detections));
+                        QToolTip::showText(QCursor::pos(), m_hover->text());
+                        return;
+                    }
                 }
-            }
-        });
+            });
     }
-    QStringList entries{tr("<span style='color:%1'>━━●━━</span> %2").arg(kModelColour.name(), methodLabel(QStringLiteral("model")))};
+    QStringList entries{tr("<span style='color:%1'>━━●━━</span> %2")
+                            .arg(kModelColour.name(), methodLabel(QStringLiteral("model")))};
     for (const SweepRow &r : m_result.rows) {
         if (r.threshold)
             continue;
-        const QColor colour = r.method == QLatin1String("opencv_default") ? kDefaultColour : kRobustColour;
-        entries << tr("<span style='color:%1'>╍╍╍╍</span> %2: recognition %3 %, misidentification %4 %")
-                       .arg(colour.name(), methodLabel(r.method))
-                       .arg(100.0 * r.counts.recognitionRate(), 0, 'f', 1)
-                       .arg(100.0 * r.counts.misidentificationRate(), 0, 'f', 1);
+        const QColor colour =
+            r.method == QLatin1String("opencv_default") ? kDefaultColour : kRobustColour;
+        entries
+            << tr("<span style='color:%1'>╍╍╍╍</span> %2: recognition %3 %, misidentification %4 %")
+                   .arg(colour.name(), methodLabel(r.method))
+                   .arg(100.0 * r.counts.recognitionRate(), 0, 'f', 1)
+                   .arg(100.0 * r.counts.misidentificationRate(), 0, 'f', 1);
     }
     m_legend->setText(entries.join(QStringLiteral("&nbsp;&nbsp;&nbsp; ")));
-    m_recommendation->setText(m_result.recommended
-                                  ? tr("<b>Recommended threshold: %1</b> (%2), on %3 frames.")
-                                        .arg(*m_result.recommended, 0, 'f', 2).arg(m_result.recommendation).arg(m_result.frames)
-                                  : tr("No threshold recommended: %1.").arg(m_result.recommendation));
+    m_recommendation->setText(
+        m_result.recommended ? tr("<b>Recommended threshold: %1</b> (%2), on %3 frames.")
+                                   .arg(*m_result.recommended, 0, 'f', 2)
+                                   .arg(m_result.recommendation)
+                                   .arg(m_result.frames)
+                             : tr("No threshold recommended: %1.").arg(m_result.recommendation));
     m_modelBetter->clear();
     m_modelBetter->addItems(m_result.modelRightOpencvMissed);
     m_openCvBetter->clear();
@@ -235,7 +264,8 @@ bool SweepChart::saveImages(const QString &basePath, QString *error) const
         {
             QPainter painter(&image);
             painter.setRenderHint(QPainter::Antialiasing);
-            scene.render(&painter, QRectF(0, 0, kSavedWidth, kSavedHeight), QRectF(0, 0, kSavedWidth, kSavedHeight));
+            scene.render(&painter, QRectF(0, 0, kSavedWidth, kSavedHeight),
+                         QRectF(0, 0, kSavedWidth, kSavedHeight));
         }
         if (!image.save(base + QStringLiteral(".png"))) {
             if (error)
@@ -247,7 +277,8 @@ bool SweepChart::saveImages(const QString &basePath, QString *error) const
         svg.setSize(QSize(kSavedWidth, kSavedHeight));
         svg.setViewBox(QRect(0, 0, kSavedWidth, kSavedHeight));
         QPainter painter(&svg);
-        scene.render(&painter, QRectF(0, 0, kSavedWidth, kSavedHeight), QRectF(0, 0, kSavedWidth, kSavedHeight));
+        scene.render(&painter, QRectF(0, 0, kSavedWidth, kSavedHeight),
+                     QRectF(0, 0, kSavedWidth, kSavedHeight));
         painter.end();
         if (!QFileInfo::exists(base + QStringLiteral(".svg"))) {
             if (error)
@@ -256,7 +287,8 @@ bool SweepChart::saveImages(const QString &basePath, QString *error) const
         }
         written << QFileInfo(base).fileName() + QStringLiteral(".png/.svg");
     }
-    m_hover->setText(tr("Saved %1 in %2.").arg(written.join(tr(" and ")), QFileInfo(basePath).absolutePath()));
+    m_hover->setText(
+        tr("Saved %1 in %2.").arg(written.join(tr(" and ")), QFileInfo(basePath).absolutePath()));
     return true;
 }
 

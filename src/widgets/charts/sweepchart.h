@@ -25,7 +25,8 @@ public:
     const SweepResult &result() const { return m_result; }
     QString hoverText() const; // also what saving said
     QString legendText() const;
-    bool saveImages(const QString &basePath, QString *error) const; // BASE-recognition.png/.svg, ...
+    bool saveImages(const QString &basePath,
+                    QString *error) const; // BASE-recognition.png/.svg, ...
     bool saveCsv(const QString &path, QString *error) const;
     QList<QChartView *> views() const { return m_views; }
 

@@ -43,7 +43,8 @@ EvaluationDialog::EvaluationDialog(ProjectStore *store, QWidget *parent)
     m_exportDir->setPlaceholderText(tr("a dataset folder MarkerLabel exported"));
     auto *exportBrowse = new QPushButton(tr("Folder…"), this);
     connect(exportBrowse, &QPushButton::clicked, this, [this] {
-        const QString d = QFileDialog::getExistingDirectory(this, tr("Exported Dataset"), m_exportDir->text());
+        const QString d =
+            QFileDialog::getExistingDirectory(this, tr("Exported Dataset"), m_exportDir->text());
         if (!d.isEmpty())
             m_exportDir->setText(d);
     });
@@ -53,8 +54,10 @@ EvaluationDialog::EvaluationDialog(ProjectStore *store, QWidget *parent)
     exportLayout->addWidget(m_exportDir, 1);
     exportLayout->addWidget(exportBrowse);
     m_exportRow->setVisible(false);
-    connect(m_frames, &QComboBox::currentIndexChanged, this,
-            [this] { m_exportRow->setVisible(SweepFrames(m_frames->currentData().toInt()) == SweepFrames::Export); });
+    connect(m_frames, &QComboBox::currentIndexChanged, this, [this] {
+        m_exportRow->setVisible(SweepFrames(m_frames->currentData().toInt()) ==
+                                SweepFrames::Export);
+    });
     m_warning = new QLabel(this);
     m_warning->setObjectName(QStringLiteral("sweepWarning"));
     m_warning->setWordWrap(true);
@@ -62,7 +65,8 @@ EvaluationDialog::EvaluationDialog(ProjectStore *store, QWidget *parent)
     auto *model = new QPushButton(tr("Model…"), this);
     auto *folder = new QPushButton(tr("Predictions…"), this);
     connect(model, &QPushButton::clicked, this, [this] {
-        const QString f = QFileDialog::getOpenFileName(this, tr("ONNX Model"), QString(), tr("ONNX (*.onnx)"));
+        const QString f =
+            QFileDialog::getOpenFileName(this, tr("ONNX Model"), QString(), tr("ONNX (*.onnx)"));
         if (!f.isEmpty())
             m_source->setText(f);
     });
@@ -103,7 +107,10 @@ EvaluationDialog::EvaluationDialog(ProjectStore *store, QWidget *parent)
     resize(1100, 800);
 }
 
-void EvaluationDialog::setSource(const QString &modelOrPredictions) { m_source->setText(modelOrPredictions); }
+void EvaluationDialog::setSource(const QString &modelOrPredictions)
+{
+    m_source->setText(modelOrPredictions);
+}
 
 void EvaluationDialog::setGroundTruthExport(const QString &exportDir)
 {
@@ -111,9 +118,15 @@ void EvaluationDialog::setGroundTruthExport(const QString &exportDir)
     m_exportDir->setText(exportDir);
 }
 
-QString EvaluationDialog::statusText() const { return m_status->text(); }
+QString EvaluationDialog::statusText() const
+{
+    return m_status->text();
+}
 
-bool EvaluationDialog::isRunning() const { return m_job && m_job->isRunning(); }
+bool EvaluationDialog::isRunning() const
+{
+    return m_job && m_job->isRunning();
+}
 
 bool EvaluationDialog::runSweep()
 {
@@ -130,11 +143,13 @@ bool EvaluationDialog::runSweep()
     if (request.frames == SweepFrames::Export) {
         request.exportDir = m_exportDir->text().trimmed();
         if (request.exportDir.isEmpty()) {
-            m_status->setText(tr("Choose the exported dataset whose test split is the ground truth."));
+            m_status->setText(
+                tr("Choose the exported dataset whose test split is the ground truth."));
             return false;
         }
     }
-    const std::optional<QList<double>> thresholds = Sweep::parseThresholds(m_thresholds->text(), &error);
+    const std::optional<QList<double>> thresholds =
+        Sweep::parseThresholds(m_thresholds->text(), &error);
     if (source.isEmpty() || !thresholds) {
         m_status->setText(source.isEmpty() ? tr("Choose a model or a predictions folder.") : error);
         return false;
@@ -164,7 +179,8 @@ void EvaluationDialog::onSweepFinished()
     if (m_job->hasFailed()) {
         // The job speaks to the CLI too; here its flag is the ground-truth choice above.
         QString error = m_job->errorString();
-        error.replace(QLatin1String("use --frames reviewed"), tr("choose “All reviewed frames” as ground truth"));
+        error.replace(QLatin1String("use --frames reviewed"),
+                      tr("choose “All reviewed frames” as ground truth"));
         m_status->setText(tr("<span style='color:#c0392b'>%1</span>").arg(error.toHtmlEscaped()));
         emit sweepFinished(false);
         return;
@@ -173,10 +189,13 @@ void EvaluationDialog::onSweepFinished()
     const QStringList &problems = m_job->problems();
     m_chart->setResult(result);
     const QString warning = result.truthWarning();
-    m_warning->setText(tr("<span style='color:#b35900'><b>Ground truth:</b> %1.</span>").arg(warning.toHtmlEscaped()));
+    m_warning->setText(tr("<span style='color:#b35900'><b>Ground truth:</b> %1.</span>")
+                           .arg(warning.toHtmlEscaped()));
     m_warning->setVisible(!warning.isEmpty());
     m_status->setText(problems.isEmpty() ? tr("Done: %1 frames.").arg(result.frames)
-                                         : tr("Done, %1 lines skipped: %2").arg(problems.size()).arg(problems.first().toHtmlEscaped()));
+                                         : tr("Done, %1 lines skipped: %2")
+                                               .arg(problems.size())
+                                               .arg(problems.first().toHtmlEscaped()));
     emit sweepFinished(true);
 }
 

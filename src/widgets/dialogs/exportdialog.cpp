@@ -33,7 +33,8 @@ ExportDialog::ExportDialog(ProjectStore *store, QWidget *parent)
     m_out->setText(QFileInfo(store->filePath()).absolutePath() + QStringLiteral("/dataset"));
     auto *browse = new QPushButton(tr("Browse…"), this);
     connect(browse, &QPushButton::clicked, this, [this] {
-        const QString dir = QFileDialog::getExistingDirectory(this, tr("Dataset Folder"), m_out->text());
+        const QString dir =
+            QFileDialog::getExistingDirectory(this, tr("Dataset Folder"), m_out->text());
         if (!dir.isEmpty())
             m_out->setText(dir);
     });
@@ -74,7 +75,8 @@ ExportDialog::ExportDialog(ProjectStore *store, QWidget *parent)
     m_link->addItem(tr("Symlink images"), int(LinkMode::Symlink));
     m_resplit = new QCheckBox(tr("Split anew (ignore the splits of earlier exports)"), this);
     m_resplit->setObjectName(QStringLiteral("exportResplit"));
-    m_force = new QCheckBox(tr("Write into a non-empty folder that is not an earlier export"), this);
+    m_force =
+        new QCheckBox(tr("Write into a non-empty folder that is not an earlier export"), this);
     m_force->setObjectName(QStringLiteral("exportForce"));
 
     auto *form = new QFormLayout;
@@ -156,7 +158,8 @@ ExportDialog::ExportDialog(ProjectStore *store, QWidget *parent)
     });
     connect(m_splitMode, &QComboBox::currentIndexChanged, this, [this](int mode) {
         m_splitValues->setEnabled(mode != 2);
-        m_splitValues->setText(mode == 0 ? QStringLiteral("0.7,0.15,0.15") : QStringLiteral("130,25,200"));
+        m_splitValues->setText(mode == 0 ? QStringLiteral("0.7,0.15,0.15")
+                                         : QStringLiteral("130,25,200"));
     });
     for (QComboBox *c : {m_format, m_splitMode, m_include, m_link})
         connect(c, &QComboBox::currentIndexChanged, this, &ExportDialog::schedulePreview);
@@ -175,7 +178,10 @@ ExportDialog::~ExportDialog()
     m_previewWatcher.waitForFinished();
 }
 
-void ExportDialog::setOutputDir(const QString &dir) { m_out->setText(dir); }
+void ExportDialog::setOutputDir(const QString &dir)
+{
+    m_out->setText(dir);
+}
 
 ExportOptions ExportDialog::options() const
 {
@@ -214,7 +220,8 @@ void ExportDialog::schedulePreview()
         m_export->setDefault(true); // Enter exports again, not closes
         m_cancel->setText(tr("Cancel"));
     }
-    m_export->setEnabled(false); // until the preview (and its empty-split check) matches the options
+    m_export->setEnabled(
+        false); // until the preview (and its empty-split check) matches the options
     m_previewTimer.start();
 }
 
@@ -222,9 +229,12 @@ QString ExportDialog::inDialogWords(QString text)
 {
     static const std::pair<const char *, const char *> words[] = {
         {"use --force", QT_TRANSLATE_NOOP("ExportDialog", "tick “Write into a non-empty folder”")},
-        {"even with --force", QT_TRANSLATE_NOOP("ExportDialog", "even when writing into a non-empty folder")},
-        {"(see --include all)", QT_TRANSLATE_NOOP("ExportDialog", "(“Also unreviewed automatic labels” adds them)")},
-        {"(--include reviewed)", QT_TRANSLATE_NOOP("ExportDialog", "(“Only frames a person reviewed”)")},
+        {"even with --force",
+         QT_TRANSLATE_NOOP("ExportDialog", "even when writing into a non-empty folder")},
+        {"(see --include all)",
+         QT_TRANSLATE_NOOP("ExportDialog", "(“Also unreviewed automatic labels” adds them)")},
+        {"(--include reviewed)",
+         QT_TRANSLATE_NOOP("ExportDialog", "(“Only frames a person reviewed”)")},
         {"the --negatives share", QT_TRANSLATE_NOOP("ExportDialog", "the background share")},
     };
     for (const auto &[cli, dialog] : words)
@@ -249,7 +259,8 @@ void ExportDialog::runPreview()
         m_previewAgain = true;
         return;
     }
-    m_previewWatcher.setFuture(QtConcurrent::run(&ExportJob::planOf, m_store->filePath(), options()));
+    m_previewWatcher.setFuture(
+        QtConcurrent::run(&ExportJob::planOf, m_store->filePath(), options()));
 }
 
 void ExportDialog::showPreview()
@@ -263,7 +274,9 @@ void ExportDialog::showPreview()
         for (int s = 0; s < kSplitCount; ++s)
             sum += v[s] = plan.split.labelsPerClass[s].value(c.classIndex);
         if (sum > 0) {
-            rows << (c.name == QString::number(c.markerId) ? c.name : QStringLiteral("%1 (%2)").arg(c.name).arg(c.markerId));
+            rows << (c.name == QString::number(c.markerId)
+                         ? c.name
+                         : QStringLiteral("%1 (%2)").arg(c.name).arg(c.markerId));
             values << v;
         }
     }
@@ -274,12 +287,18 @@ void ExportDialog::showPreview()
     for (int r = 0; r < rows.size(); ++r)
         for (int s = 0; s < kSplitCount; ++s)
             m_table->setItem(r, s, new QTableWidgetItem(QString::number(values[r][s])));
-    QStringList lines{tr("<b>%1 images</b> with %2 labels would be written.").arg(plan.items.size()).arg(plan.labels)};
+    QStringList lines{tr("<b>%1 images</b> with %2 labels would be written.")
+                          .arg(plan.items.size())
+                          .arg(plan.labels)};
     for (auto it = plan.leftOut.cbegin(); it != plan.leftOut.cend(); ++it)
-        lines << tr("Left out: %1 frames, %2.").arg(it.value()).arg(inDialogWords(it.key()).toHtmlEscaped());
+        lines << tr("Left out: %1 frames, %2.")
+                     .arg(it.value())
+                     .arg(inDialogWords(it.key()).toHtmlEscaped());
     if (const QStringList empty = emptySplits(plan); !empty.isEmpty())
-        lines << tr("<span style='color:#b35900'>No image goes to %1: training needs train and val images, and an "
-                    "evaluation on the test split has nothing to use. Change the split or review more frames.</span>")
+        lines << tr("<span style='color:#b35900'>No image goes to %1: training needs train and val "
+                    "images, and an "
+                    "evaluation on the test split has nothing to use. Change the split or review "
+                    "more frames.</span>")
                      .arg(empty.join(tr(" and ")));
     m_summary->setText(lines.join(QStringLiteral("<br>")));
     m_export->setEnabled(!plan.items.isEmpty() && !isExporting());
@@ -295,9 +314,10 @@ void ExportDialog::startExport()
         return writeExport();
     // Asked before anything is written: an empty split is a dataset that cannot be trained on
     // or evaluated, and is easy to miss in the table.
-    auto *ask = new QMessageBox(QMessageBox::Warning, tr("Empty split"),
-                                tr("No image goes to %1. Export anyway?").arg(empty.join(tr(" and "))),
-                                QMessageBox::NoButton, this);
+    auto *ask =
+        new QMessageBox(QMessageBox::Warning, tr("Empty split"),
+                        tr("No image goes to %1. Export anyway?").arg(empty.join(tr(" and "))),
+                        QMessageBox::NoButton, this);
     ask->setObjectName(QStringLiteral("emptySplitWarning"));
     ask->setAttribute(Qt::WA_DeleteOnClose);
     QPushButton *anyway = ask->addButton(tr("Export anyway"), QMessageBox::AcceptRole);
@@ -324,18 +344,23 @@ void ExportDialog::writeExport()
     m_job->start();
 }
 
-bool ExportDialog::isExporting() const { return m_job && m_job->isRunning(); }
+bool ExportDialog::isExporting() const
+{
+    return m_job && m_job->isRunning();
+}
 
 void ExportDialog::onExportDone()
 {
     const ExportOutcome &outcome = m_job->outcome();
     m_progress->hide();
     const ExportSummary &s = outcome.summary;
-    const QString folder = QDir(outcome.plan.items.isEmpty() ? m_out->text() : options().outDir).absolutePath();
+    const QString folder =
+        QDir(outcome.plan.items.isEmpty() ? m_out->text() : options().outDir).absolutePath();
     QStringList lines;
     if (outcome.written) {
         const auto &images = outcome.plan.split.images;
-        lines << tr("<b>Written:</b> %1 images (train %2, val %3, test %4) with %5 labels to <b>%6</b>.")
+        lines << tr("<b>Written:</b> %1 images (train %2, val %3, test %4) with %5 labels to "
+                    "<b>%6</b>.")
                      .arg(s.images)
                      .arg(images[0])
                      .arg(images[1])
@@ -343,19 +368,26 @@ void ExportDialog::onExportDone()
                      .arg(s.labels)
                      .arg(folder.toHtmlEscaped());
         if (s.augmented + s.blurred > 0)
-            lines << tr("Also %1 augmented and %2 blur-synthesised training images.").arg(s.augmented).arg(s.blurred);
+            lines << tr("Also %1 augmented and %2 blur-synthesised training images.")
+                         .arg(s.augmented)
+                         .arg(s.blurred);
         lines << tr("Train with: <code>yolo %1 train data=%2/data.yaml fliplr=0</code>")
                      .arg(keyword(options().format), folder.toHtmlEscaped());
     } else if (s.cancelled) {
-        lines << tr("Export cancelled; %1 images were written to %2 and are listed there, so the next export "
-                    "replaces them.").arg(s.images).arg(folder.toHtmlEscaped());
+        lines << tr("Export cancelled; %1 images were written to %2 and are listed there, so the "
+                    "next export "
+                    "replaces them.")
+                     .arg(s.images)
+                     .arg(folder.toHtmlEscaped());
     } else {
-        lines << tr("<span style='color:#c0392b'>Export failed: %1</span>").arg(inDialogWords(m_job->errorString()).toHtmlEscaped());
+        lines << tr("<span style='color:#c0392b'>Export failed: %1</span>")
+                     .arg(inDialogWords(m_job->errorString()).toHtmlEscaped());
     }
     auto list = [&](const QString &title, const QStringList &items) {
         if (!items.isEmpty())
-            lines << tr("%1: %2").arg(title, items.mid(0, 5).join(QStringLiteral("; ")).toHtmlEscaped())
-                         + (items.size() > 5 ? tr(" and %1 more").arg(items.size() - 5) : QString());
+            lines << tr("%1: %2").arg(title,
+                                      items.mid(0, 5).join(QStringLiteral("; ")).toHtmlEscaped()) +
+                         (items.size() > 5 ? tr(" and %1 more").arg(items.size() - 5) : QString());
     };
     list(tr("Left out while writing"), s.skipped);
     list(tr("Written under another name"), s.renamed);
@@ -364,7 +396,8 @@ void ExportDialog::onExportDone()
     m_result->setText(lines.join(QStringLiteral("<br>")));
     if (outcome.written) {
         m_writtenTo = folder;
-        m_summary->setText(tr("<b>%1 images</b> with %2 labels were written.").arg(s.images).arg(s.labels));
+        m_summary->setText(
+            tr("<b>%1 images</b> with %2 labels were written.").arg(s.images).arg(s.labels));
         m_export->hide();
         m_openFolder->show();
         m_cancel->setText(tr("Close"));
@@ -374,8 +407,14 @@ void ExportDialog::onExportDone()
     emit exportFinished(outcome.written);
 }
 
-QString ExportDialog::resultText() const { return m_result->text(); }
+QString ExportDialog::resultText() const
+{
+    return m_result->text();
+}
 
-QString ExportDialog::summaryText() const { return m_summary->text(); }
+QString ExportDialog::summaryText() const
+{
+    return m_summary->text();
+}
 
 } // namespace markerlabel

@@ -2,10 +2,10 @@
 
 #include <QGuiApplication>
 #include <QKeyEvent>
-#include <QScreen>
 #include <QLabel>
 #include <QLineEdit>
 #include <QListWidget>
+#include <QScreen>
 #include <QVBoxLayout>
 
 namespace markerlabel {
@@ -59,7 +59,8 @@ void IdPicker::setCurrentId(int markerId)
 void IdPicker::placeBeside(const QRect &global)
 {
     const QScreen *screen = QGuiApplication::screenAt(global.center());
-    const QRect area = screen ? screen->availableGeometry() : QRect(QPoint(0, 0), QSize(1 << 20, 1 << 20));
+    const QRect area =
+        screen ? screen->availableGeometry() : QRect(QPoint(0, 0), QSize(1 << 20, 1 << 20));
     const QSize size = frameGeometry().size().expandedTo(sizeHint());
     const int gap = 12;
     QPoint at(global.right() + gap, global.top());
@@ -82,7 +83,8 @@ void IdPicker::filter(const QString &text)
     for (int i = 0; i < m_list->count(); ++i) {
         QListWidgetItem *item = m_list->item(i);
         const QString id = QString::number(item->data(Qt::UserRole).toInt());
-        const bool match = needle.isEmpty() || id.startsWith(needle) || item->text().contains(needle, Qt::CaseInsensitive);
+        const bool match = needle.isEmpty() || id.startsWith(needle) ||
+                           item->text().contains(needle, Qt::CaseInsensitive);
         item->setHidden(!match);
         if (match && first < 0)
             first = i;

@@ -30,13 +30,15 @@ SettingsDialog::SettingsDialog(QWidget *parent)
     tabs->addTab(buildDetectionPage(), tr("Detection"));
     tabs->addTab(buildAppearancePage(), tr("Appearance"));
 
-    auto *buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel | QDialogButtonBox::RestoreDefaults, this);
+    auto *buttons = new QDialogButtonBox(
+        QDialogButtonBox::Ok | QDialogButtonBox::Cancel | QDialogButtonBox::RestoreDefaults, this);
     connect(buttons, &QDialogButtonBox::accepted, this, [this] {
         save();
         accept();
     });
     connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
-    connect(buttons->button(QDialogButtonBox::RestoreDefaults), &QPushButton::clicked, this, &SettingsDialog::restoreDefaults);
+    connect(buttons->button(QDialogButtonBox::RestoreDefaults), &QPushButton::clicked, this,
+            &SettingsDialog::restoreDefaults);
     auto *layout = new QVBoxLayout(this);
     layout->addWidget(tabs);
     layout->addWidget(buttons);
@@ -62,7 +64,9 @@ QWidget *SettingsDialog::buildKeysPage()
         m_table->setCellWidget(row, 1, edit);
     }
     auto *layout = new QVBoxLayout(page);
-    layout->addWidget(new QLabel(tr("Click a key field and press the new key. The first key of each command is shown."), page));
+    layout->addWidget(new QLabel(
+        tr("Click a key field and press the new key. The first key of each command is shown."),
+        page));
     layout->addWidget(m_table);
     return page;
 }
@@ -73,7 +77,8 @@ QWidget *SettingsDialog::buildDetectionPage()
     const DetectorConfig config = AppSettings::detectorDefaults();
     m_passes = new QComboBox(page);
     m_passes->setObjectName(QStringLiteral("passesCombo"));
-    m_passes->addItem(tr("Robust: extra passes where markers look missed"), QStringLiteral("robust"));
+    m_passes->addItem(tr("Robust: extra passes where markers look missed"),
+                      QStringLiteral("robust"));
     m_passes->addItem(tr("Default: plain OpenCV, for comparison"), QStringLiteral("default"));
     m_passes->setCurrentIndex(std::max(0, m_passes->findData(config.passes)));
     m_minSide = new QSpinBox(page);
@@ -87,15 +92,18 @@ QWidget *SettingsDialog::buildDetectionPage()
     m_lowSharpness->setDecimals(1);
     m_lowSharpness->setValue(config.lowSharpness);
     auto *form = new QFormLayout(page);
-    auto *note = new QLabel(tr("Used for projects that are annotated for the first time; a project keeps the settings "
-                               "it was annotated with."),
-                            page);
+    auto *note = new QLabel(
+        tr("Used for projects that are annotated for the first time; a project keeps the settings "
+           "it was annotated with."),
+        page);
     note->setWordWrap(true);
     form->addRow(note);
     form->addRow(tr("Detection passes:"), m_passes);
-    m_minSide->setToolTip(tr("Below this side a marker is labelled only where its code fits the cells clearly."));
-    m_lowSharpness->setToolTip(tr("Frames less sharp than this get the extra passes; blur alone never puts a frame "
-                                  "in the review queue."));
+    m_minSide->setToolTip(
+        tr("Below this side a marker is labelled only where its code fits the cells clearly."));
+    m_lowSharpness->setToolTip(
+        tr("Frames less sharp than this get the extra passes; blur alone never puts a frame "
+           "in the review queue."));
     form->addRow(tr("Smallest marker side:"), m_minSide);
     form->addRow(tr("Search harder in frames less sharp than:"), m_lowSharpness);
     return page;
@@ -118,7 +126,8 @@ QWidget *SettingsDialog::buildAppearancePage()
 void SettingsDialog::restoreDefaults()
 {
     for (int row = 0; row < Shortcuts::specs().size(); ++row)
-        static_cast<QKeySequenceEdit *>(m_table->cellWidget(row, 1))->setKeySequence(Shortcuts::specs()[row].defaults.value(0));
+        static_cast<QKeySequenceEdit *>(m_table->cellWidget(row, 1))
+            ->setKeySequence(Shortcuts::specs()[row].defaults.value(0));
     const DetectorConfig defaults;
     m_passes->setCurrentIndex(m_passes->findData(defaults.passes));
     m_minSide->setValue(defaults.minMarkerSide);
@@ -130,11 +139,13 @@ void SettingsDialog::save()
 {
     for (int row = 0; row < Shortcuts::specs().size(); ++row) {
         const ShortcutSpec &spec = Shortcuts::specs()[row];
-        const QKeySequence chosen = static_cast<QKeySequenceEdit *>(m_table->cellWidget(row, 1))->keySequence();
+        const QKeySequence chosen =
+            static_cast<QKeySequenceEdit *>(m_table->cellWidget(row, 1))->keySequence();
         QList<QKeySequence> keys = Shortcuts::keys(spec.name);
         if (!keys.isEmpty() && keys.first() == chosen)
             continue; // unchanged: keep the alternates too
-        Shortcuts::setKeys(spec.name, chosen.isEmpty() ? QList<QKeySequence>{} : QList<QKeySequence>{chosen});
+        Shortcuts::setKeys(spec.name,
+                           chosen.isEmpty() ? QList<QKeySequence>{} : QList<QKeySequence>{chosen});
     }
     DetectorConfig detector = AppSettings::detectorDefaults();
     detector.passes = m_passes->currentData().toString();

@@ -1,0 +1,558 @@
+#include "detection/detectionrun.h"
+
+#include "detection/blurmeasure.h"
+#include "detection/cutmarkers.h"
+#include "detection/deblur.h"
+#include "media/blur.h"
+
+#include <QSet>
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace markerlabel {
+
+namespace {
+constexpr QSize signatureSize(32, 18);
+
+double shortestSide(const aruco::Quad &q)
+{
+    double side = std::numeric_limits<double>::max();
+    for (int i = 0; i < 4; ++i)
+        side = std::min(side, double(cv::norm(q[i] - q[(i + 1) % 4])));
+    return side;
+}
+
+Corners toCorners(const aruco::Quad &q)
+{
+    Corners c;
+    for (int i = 0; i < 4; ++i)
+        c[i] = QPointF(q[i].x, q[i].y);
+    return c;
+}
+
+// Variance of the Laplacian of the half-size image: halving averages sensor noise away (at full
+// size noise made heavily blurred frames look sharp) and keeps the edges of anything in focus.
+double sharpnessOf(const cv::Mat &half)
+{
+    cv::Mat laplacian;
+    cv::Laplacian(half, laplacian, CV_16S); // 16-bit holds any 3x3 Laplacian of 8-bit input
+    cv::Scalar mean, stddev;
+    cv::meanStdDev(laplacian, mean, stddev);
+    return stddev[0] * stddev[0];
+}
+
+QByteArray signatureOf(const cv::Mat &gray)
+{
+    cv::Mat small;
+    cv::resize(gray, small, cv::Size(signatureSize.width(), signatureSize.height()), 0, 0,
+               cv::INTER_AREA);
+    return QByteArray(reinterpret_cast<const char *>(small.data), int(small.total()));
+}
+
+// A rejected quad may be a marker OpenCV could not read: large enough, convex, roughly square,
+// and with a marker's layout once rectified: a dark border around a mix of dark and light cells.
+// Edge width, as a share of the marker's side, past which a marker counts as blurred: sharp demo
+// and real markers measure up to 0.043 (0.30 of a DICT_ARUCO_ORIGINAL cell), blurred readable ones
+// mostly more.
+constexpr double kBlurredLabelEdge = 0.047;
+// Wiener's noise-to-signal ratio for the demo's and real cameras' noise: 0.003 rings, 0.03
+// leaves too much blur (measured on the demo's motion-blurred frames).
+constexpr double kNoiseToSignal = 0.01;
+
+// How wide, in image pixels, the black-white edges of the quad's square are: a sharp marker's
+// edges are one or two pixels, blur widens them. Measured along both sides of the rectified square
+// and the wider taken, because motion blur leaves edges parallel to the motion sharp.
+double edgeWidth(const cv::Mat &gray, const aruco::Quad &q)
+{
+    constexpr int side = 64;
+    const std::array<cv::Point2f, 4> square{cv::Point2f(0, 0), cv::Point2f(side, 0),
+                                            cv::Point2f(side, side), cv::Point2f(0, side)};
+    cv::Mat patch, gx, gy;
+    cv::warpPerspective(gray, patch, cv::getPerspectiveTransform(q.data(), square.data()),
+                        cv::Size(side, side), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    cv::Sobel(patch, gx, CV_32F, 1, 0);
+    cv::Sobel(patch, gy, CV_32F, 0, 1);
+    auto percentile = [](const cv::Mat &m, double p) {
+        std::vector<float> v(m.begin<float>(), m.end<float>());
+        for (float &x : v)
+            x = std::abs(x);
+        std::nth_element(v.begin(), v.begin() + qsizetype(p * double(v.size() - 1)), v.end());
+        return double(v[size_t(p * double(v.size() - 1))]);
+    };
+    cv::Mat values;
+    patch.convertTo(values, CV_32F);
+    const double range = percentile(values, 0.95) - percentile(values, 0.05);
+    const double steepest =
+        std::min(percentile(gx, 0.98), percentile(gy, 0.98)) / 8.0; // Sobel gains 8
+    if (range < 10 || steepest <= 0)
+        return 1e9; // no contrast: as blurred as it gets
+    return range / steepest * shortestSide(q) / side;
+}
+
+// Worth decoding at all: four corners, convex, the longest side at most three times the shortest.
+bool plausibleSquare(const aruco::Quad &q, double minSide)
+{
+    if (q.size() != 4 || shortestSide(q) < minSide ||
+        !cv::isContourConvex(std::vector<cv::Point2f>(q.begin(), q.end())))
+        return false;
+    double longest = 0;
+    for (int i = 0; i < 4; ++i)
+        longest = std::max(longest, double(cv::norm(q[size_t(i)] - q[size_t((i + 1) % 4)])));
+    return longest <= 3.0 * shortestSide(q);
+}
+
+bool isMarkerLike(const cv::Mat &gray, const aruco::Quad &q, int minSide)
+{
+    if (!plausibleSquare(q, minSide))
+        return false;
+    constexpr int cell = 4, cells = 7, side = cell * cells;
+    const std::array<cv::Point2f, 4> square{cv::Point2f(0, 0), cv::Point2f(side, 0),
+                                            cv::Point2f(side, side), cv::Point2f(0, side)};
+    cv::Mat rectified, binary;
+    cv::warpPerspective(gray, rectified, cv::getPerspectiveTransform(q.data(), square.data()),
+                        cv::Size(side, side));
+    cv::threshold(rectified, binary, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+    int borderDark = 0, innerDark = 0, borderCells = 0, innerCells = 0;
+    for (int y = 0; y < cells; ++y) {
+        for (int x = 0; x < cells; ++x) {
+            const bool dark = cv::mean(binary(cv::Rect(x * cell, y * cell, cell, cell)))[0] < 128;
+            const bool border = x == 0 || y == 0 || x == cells - 1 || y == cells - 1;
+            (border ? borderCells : innerCells)++;
+            if (dark)
+                (border ? borderDark : innerDark)++;
+        }
+    }
+    return borderDark >= 0.75 * borderCells && innerDark >= 0.15 * innerCells &&
+           innerDark <= 0.85 * innerCells;
+}
+
+bool overlapsAny(const aruco::Quad &q, const std::vector<aruco::Quad> &found)
+{
+    const cv::Rect2f box = cv::boundingRect(q);
+    for (const aruco::Quad &f : found)
+        if ((box & cv::Rect2f(cv::boundingRect(f))).area() > 0)
+            return true;
+    return false;
+}
+
+cv::Rect2f boxOf(const aruco::Quad &q)
+{
+    return cv::boundingRect(q);
+}
+
+double quadIou(const aruco::Quad &a, const aruco::Quad &b)
+{
+    const cv::Rect2f ra = boxOf(a), rb = boxOf(b);
+    const double inter = (ra & rb).area();
+    return inter / (ra.area() + rb.area() - inter);
+}
+
+// Soft decoding (CodeScorer): the best code's correlation with the cell means, its lead over the
+// best other ID of the whole dictionary, and the border's darkness against the light margin.
+// (On camera-set seeds 1-3, squares on the photographs' textures fit some code of the 1024 with
+// a median of 0.71, blurred markers 0.90; what tells them apart is that the best code is one of
+// the 28 whitelisted ones: at fit 0.7 and margin 0.03, 82 frames with a missed marker against 5
+// others.)
+constexpr double kSoftFit = 0.80;
+constexpr double kSoftMargin = 0.10;
+constexpr double kSoftBorder = 0.45;
+// Weaker, as evidence of a missed marker only (flag, no label).
+constexpr double kHintFit = 0.70;
+constexpr double kHintMargin = 0.03;
+// Below the smallest side, a plain read is kept only with a clear fit of its own code.
+constexpr double kSmallFit = 0.85;
+constexpr double kSmallMargin = 0.15; // DICT_ARUCO_ORIGINAL: a perfect read leads by about 0.2
+constexpr int kSmallestReadable = 10;
+// A square cut by the border (camera-set seeds 1-3: about 36 frames with a cut marker, 3 without).
+constexpr int kCutVisibleBits = 6;
+constexpr double kCutFit = 0.85;
+constexpr double kCutBorder = 0.6;
+constexpr double kCutClearBorder = 0.7; // px: 7 cells of under 1.5 px cannot be told apart
+
+aruco::Quad scaled(const aruco::Quad &q, double factor)
+{
+    aruco::Quad out = q;
+    for (cv::Point2f &p : out)
+        p *= float(factor);
+    return out;
+}
+
+bool softRead(const aruco::CodeScore &s)
+{
+    return s.id >= 0 && s.fit >= kSoftFit && s.margin >= kSoftMargin && s.borderDark >= kSoftBorder;
+}
+
+bool hint(const aruco::CodeScore &s)
+{
+    return s.id >= 0 && s.fit >= kHintFit && s.margin >= kHintMargin && s.borderDark >= kSoftBorder;
+}
+} // namespace
+
+DetectionRun::DetectionRun(const DetectorConfig &config, const DetectorParts &parts,
+                           const cv::Mat &gray, FrameDetection &result)
+    : m_config(config)
+    , m_parts(parts)
+    , m_gray(gray)
+    , m_result(result)
+{}
+
+void DetectionRun::run()
+{
+    measure();
+    plainPass();
+    // Extra passes only where they can help: nothing found, marker-like squares left unread, or
+    // a blurred frame. (A frame too small to hold a marker at half size has nothing to gain.)
+    m_robust = m_config.passes == QLatin1String("robust") &&
+               std::min(m_gray.cols, m_gray.rows) >= 2 * kSmallestReadable * 2;
+    if (m_robust && (m_plainQuads.empty() || m_markerLike > 0 ||
+                     m_result.sharpness < m_config.lowSharpness || m_frameBlurred))
+        robustPasses();
+    labelCandidates();
+    if (m_robust) {
+        softDecodeUnread();
+        findCutMarker();
+    }
+    setFlags();
+    m_result.ok = true;
+}
+
+void DetectionRun::measure()
+{
+    m_result.width = m_gray.cols;
+    m_result.height = m_gray.rows;
+    // Half size serves the sharpness score and the robust passes.
+    if (m_gray.cols >= 4 && m_gray.rows >= 4)
+        cv::resize(m_gray, m_half, cv::Size(), 0.5, 0.5,
+                   cv::INTER_AREA); // downscaling shortens blur
+    else
+        m_half = m_gray;
+    m_result.sharpness = sharpnessOf(m_half);
+    m_result.signature = signatureOf(m_gray);
+}
+
+void DetectionRun::plainPass()
+{
+    std::vector<aruco::Quad> rejected;
+    std::vector<int> ids;
+    m_parts.plain.detect(m_gray, m_plainQuads, ids, rejected);
+    // Blur: where OpenCV read markers, their own edges tell (cheap, and about the markers, not
+    // the background); where it read none, the whole frame's directional blur.
+    // (Only markers of the set count: a foreign marker says nothing about the frame's labels.)
+    bool plainBlurred = false, anyAllowed = false;
+    for (size_t i = 0; i < ids.size(); ++i)
+        if (m_config.markers.allows(ids[i])) {
+            anyAllowed = true;
+            plainBlurred |= edgeWidth(m_gray, m_plainQuads[i]) >
+                            kBlurredLabelEdge * shortestSide(m_plainQuads[i]);
+        }
+    m_frameBlurred = anyAllowed ? plainBlurred
+                                : blurmeasure::directionalBlur(m_half) > blurmeasure::kBlurredAbove;
+    for (size_t i = 0; i < ids.size(); ++i)
+        m_candidates.push_back({ids[i], m_plainQuads[i], QStringLiteral("default"), true});
+    for (const aruco::Quad &q : rejected)
+        if (isMarkerLike(m_gray, q, kSmallestReadable) && !overlapsAny(q, m_plainQuads))
+            ++m_markerLike;
+    // Squares no pass could decode, in full-size coordinates: soft decoding's candidates.
+    m_unread = rejected;
+    m_views = {{&m_gray, 1.0, "soft_full"}};
+}
+
+void DetectionRun::runPass(const aruco::Detector &detector, const cv::Mat &image, double scale,
+                           const QString &name, int view)
+{
+    std::vector<aruco::Quad> c, r;
+    std::vector<int> found;
+    try {
+        detector.detect(image, c, found, r);
+    } catch (const cv::Exception &) {
+        return;
+    }
+    for (size_t i = 0; i < found.size(); ++i)
+        m_candidates.push_back({found[i], scaled(c[i], 1.0 / scale), name, false, view});
+    for (const aruco::Quad &q : r)
+        m_unread.push_back(scaled(q, 1.0 / scale));
+}
+
+void DetectionRun::robustPasses()
+{
+    m_views.push_back({&m_half, 0.5, "soft_half"});
+    runPass(m_parts.plain, m_half, 0.5, QStringLiteral("half"), 1);
+    runPass(m_parts.tuned, m_half, 0.5, QStringLiteral("tuned_half"), 1);
+    // Motion blur longer than a cell defeats thresholding at any scale; undo it instead: the
+    // streak estimated from the cepstrum, removed by Wiener deconvolution at half and at
+    // quarter size. The two restorations differ in sampling, noise and ringing, so a marker
+    // both read is no artefact of one of them. (The tuned detector on the restored half read
+    // 1 marker more of 569 blurred ones at a third of the robust passes' time: dropped.) (The
+    // lengths a little under the estimate read best: the cepstrum's peak sits about a pixel
+    // beyond the streak.)
+    try { // a failed restoration costs its passes, never the frame's other labels
+        const std::optional<deblur::MotionEstimate> motion =
+            deblur::estimateMotion(m_half, 2.5, 30.0);
+        if (!motion)
+            return;
+        m_restored = deblur::wienerDeconvolve(
+            m_half, blur::motionKernel(std::max(1.0, motion->length - 1.0), motion->angleDegrees),
+            kNoiseToSignal);
+        m_views.push_back({&m_restored, 0.5, "soft_deblurred_half"});
+        runPass(m_parts.plain, m_restored, 0.5, QStringLiteral("deblurred_half"), 2);
+        cv::resize(m_half, m_quarter, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+        m_restoredQuarter = deblur::wienerDeconvolve(
+            m_quarter,
+            blur::motionKernel(std::max(1.0, motion->length / 2 - 1.5), motion->angleDegrees),
+            kNoiseToSignal);
+        m_views.push_back({&m_restoredQuarter, 0.25, "soft_deblurred_quarter"});
+        runPass(m_parts.plain, m_restoredQuarter, 0.25, QStringLiteral("deblurred_quarter"), 3);
+    } catch (const cv::Exception &) {
+    }
+}
+
+void DetectionRun::addLabel(int id, const aruco::Quad &quad, LabelStatus status,
+                            const QString &pass)
+{
+    const std::optional<MarkerClass> cls = m_config.markers.classFor(id);
+    Label label;
+    label.frameId = m_result.frameId;
+    label.markerId = id;
+    label.classIndex = cls->classIndex;
+    label.corners = toCorners(quad);
+    label.box = boundingBox(label.corners);
+    label.source = LabelSource::Aruco;
+    label.status = status;
+    label.pass = pass;
+    m_result.labels.append(label);
+    m_blurredMarker |= edgeWidth(m_gray, quad) > kBlurredLabelEdge * shortestSide(quad);
+    const double margin = m_config.borderMargin;
+    if (label.box.left() < margin || label.box.top() < margin ||
+        label.box.right() > m_gray.cols - 1 - margin ||
+        label.box.bottom() > m_gray.rows - 1 - margin)
+        m_atBorder = true;
+}
+
+// For a place no plain read covers: the weaker passes must read the same ID on at least two
+// different images (half size, restored half, restored quarter) to make an automatic label; one
+// image alone makes a suggestion; passes that disagree make nothing (Rejected: no wrong IDs).
+LabelStatus DetectionRun::agreement(const std::vector<size_t> &cluster, const Candidate &best,
+                                    QString *pass) const
+{
+    QSet<int> idsSeen;
+    QSet<QString> passes;
+    QSet<int> viewsSeen;
+    for (size_t k : cluster) {
+        idsSeen.insert(m_candidates[k].id);
+        passes.insert(m_candidates[k].pass);
+        viewsSeen.insert(m_candidates[k].view);
+    }
+    if (idsSeen.size() > 1)
+        return LabelStatus::Rejected; // the passes disagree: not safe to label
+    QStringList names(passes.cbegin(), passes.cend());
+    names.sort();
+    *pass = names.join(u'+');
+    if (viewsSeen.size() >= 2)
+        return LabelStatus::Auto;
+    // A second image agreeing by soft decoding (a different decoder on a different image)
+    // makes the two the rule asks for.
+    for (size_t v = 0; v < m_views.size(); ++v) {
+        if (viewsSeen.contains(int(v)) || (v == 0 && best.view == 0))
+            continue;
+        const aruco::CodeScore check =
+            m_parts.scorer.score(*m_views[v].image, scaled(best.quad, m_views[v].scale));
+        if (softRead(check) && check.id == best.id) {
+            *pass += u'+' + QLatin1String(m_views[v].soft);
+            return LabelStatus::Auto;
+        }
+    }
+    return LabelStatus::Suggested;
+}
+
+// One marker per place. A place OpenCV's defaults read keeps that reading; elsewhere the passes
+// must agree (agreement()).
+void DetectionRun::labelCandidates()
+{
+    std::vector<bool> used(m_candidates.size(), false);
+    for (size_t i = 0; i < m_candidates.size(); ++i) {
+        if (used[i])
+            continue;
+        std::vector<size_t> cluster{i};
+        used[i] = true;
+        for (size_t j = i + 1; j < m_candidates.size(); ++j)
+            if (!used[j] && quadIou(m_candidates[i].quad, m_candidates[j].quad) >= 0.5) {
+                cluster.push_back(j);
+                used[j] = true;
+            }
+        const auto plainIt = std::find_if(cluster.begin(), cluster.end(),
+                                          [&](size_t k) { return m_candidates[k].plain; });
+        const Candidate &best = m_candidates[plainIt != cluster.end() ? *plainIt : cluster.front()];
+        QString pass = best.pass;
+        const LabelStatus status =
+            plainIt != cluster.end() ? LabelStatus::Auto : agreement(cluster, best, &pass);
+        if (status == LabelStatus::Rejected)
+            continue;
+        m_labelled.push_back(best.quad); // a place some pass decoded is no unread square
+        // Small reads: OpenCV reads spurious IDs off small blobs; below the smallest side a
+        // read is kept only where its own code fits the cells clearly (and no other code does).
+        if (shortestSide(best.quad) < m_config.minMarkerSide) {
+            const aruco::CodeScore check = m_parts.scorer.score(m_gray, best.quad);
+            const bool clear = shortestSide(best.quad) >= kSmallestReadable &&
+                               check.id == best.id && check.fit >= kSmallFit &&
+                               check.margin >= kSmallMargin && check.borderDark >= kSoftBorder;
+            if (!clear) {
+                m_smallMarker |= best.plain && m_config.markers.allows(
+                                                   best.id); // there, but for a person to label
+                continue;
+            }
+            pass += QStringLiteral("+checked_small"); // its own code fits clearly: see above
+        }
+        if (!m_config.markers.allows(best.id)) {
+            if (best.plain)
+                m_result.ignored.append({best.id, toCorners(best.quad)});
+            continue; // a weak pass reading an ID outside the whitelist is a misread
+        }
+        addLabel(best.id, best.quad, status, pass);
+    }
+}
+
+// Soft decoding of the squares no pass decoded, on every image the passes looked at; the same
+// rule as above: the same whitelisted ID on two images labels, one image suggests. A weaker fit
+// of a whitelisted code is evidence of a marker the blur made unreadable.
+void DetectionRun::softDecodeUnread()
+{
+    // Constraining to the whitelist is what makes soft reads safe: a square of texture fits some
+    // code of the dictionary about as well as a blurred marker, but rarely one of a few
+    // whitelisted ones. With most of the dictionary allowed there is nothing to constrain to
+    // (on a real outdoor photo with all 1024 IDs allowed, textures soft-read as IDs 0 and 1023).
+    const bool constrained =
+        m_config.markers.whitelist().size() * 8 <= aruco::dictionarySize(m_parts.dictionaryId);
+    struct Place {
+        aruco::Quad quad;
+        QSet<int> ids;
+        QSet<int> viewsRead;
+        QStringList passes;
+        bool foreign = false; // a clear read of a code outside the whitelist
+        bool hinted = false;
+    };
+    std::vector<Place> places;
+    for (const aruco::Quad &q : m_unread) {
+        if (!plausibleSquare(q, kSmallestReadable) || overlapsAny(q, m_labelled))
+            continue;
+        if (std::any_of(places.cbegin(), places.cend(),
+                        [&](const Place &p) { return quadIou(p.quad, q) >= 0.5; }))
+            continue;
+        Place place{q, {}, {}, {}};
+        for (size_t v = 0; v < m_views.size(); ++v) {
+            const aruco::Quad inView = scaled(q, m_views[v].scale);
+            if (shortestSide(inView) < kSmallestReadable / 2.0)
+                continue;
+            const aruco::CodeScore read =
+                m_parts.scorer.score(*m_views[v].image, inView, nullptr, kSoftBorder);
+            const bool whitelisted = m_config.markers.allows(read.id);
+            // Unconstrained, a read is a hint only where it would have been a clear soft read.
+            place.hinted |= whitelisted && (constrained ? hint(read) : softRead(read));
+            if (!softRead(read))
+                continue;
+            if (!whitelisted) {
+                place.foreign = true;
+                continue;
+            }
+            place.ids.insert(read.id);
+            place.viewsRead.insert(int(v));
+            place.passes << QLatin1String(m_views[v].soft);
+            place.quad = scaled(read.corners, 1.0 / m_views[v].scale);
+        }
+        places.push_back(place);
+    }
+    int hints = 0;
+    for (const Place &p : places) {
+        if (constrained && p.ids.size() == 1 && !p.foreign) {
+            addLabel(*p.ids.cbegin(), p.quad,
+                     p.viewsRead.size() >= 2 ? LabelStatus::Auto : LabelStatus::Suggested,
+                     p.passes.join(u'+'));
+            m_labelled.push_back(p.quad);
+        } else if (p.hinted && !overlapsAny(p.quad, m_labelled)) {
+            ++hints;
+        }
+    }
+    m_result.rejectedCandidates = hints;
+}
+
+// A marker cut by the image border: OpenCV never sees it. A square of dark border, light margin
+// and a whitelisted code in its visible cells flags the frame: a person may label the part or
+// exclude the frame. (Searching the restored image too found 2 more cut markers in 432 frames at
+// twice the cost.)
+void DetectionRun::findCutMarker()
+{
+    const std::vector<aruco::Quad> cutSquares =
+        cutmarkers::findCutSquares(m_half, kSmallestReadable / 2.0);
+    for (const aruco::Quad &halfSquare : cutSquares) {
+        const aruco::Quad found = scaled(halfSquare, 2.0);
+        if (overlapsAny(found, m_labelled))
+            continue;
+        // The completed square is a guess past the border: a few sizes around it.
+        const cv::Point2f centre = (found[0] + found[1] + found[2] + found[3]) * 0.25f;
+        for (const float grow : {1.0f, 0.92f, 1.08f}) {
+            aruco::Quad square = found;
+            for (cv::Point2f &p : square)
+                p = centre + (p - centre) * grow;
+            std::vector<double> fits;
+            const aruco::CodeScore read = m_parts.scorer.score(m_gray, square, &fits);
+            double whitelistedFit = -2;
+            for (size_t id = 0; id < fits.size(); ++id)
+                if (m_config.markers.allows(int(id)))
+                    whitelistedFit = std::max(whitelistedFit, fits[id]);
+            // Few cells are visible, so several codes may fit alike: enough that a whitelisted
+            // code is among the best, on a square with a dark frame and a light margin; or, with
+            // a clearly dark frame, that some code fits the visible cells well (a cut marker of
+            // any ID is worth a look, to label or exclude).
+            const bool cut = read.visibleBits >= kCutVisibleBits &&
+                             read.visibleBits < m_parts.scorer.bitsPerMarker();
+            if (cut && read.fit >= kCutFit &&
+                ((whitelistedFit >= read.fit - 0.02 && read.borderDark >= kCutBorder) ||
+                 read.borderDark >= kCutClearBorder)) {
+                m_cutMarker = true;
+                return;
+            }
+        }
+    }
+}
+
+// A frame is flagged where there is evidence of a marker present and not labelled, or of an
+// uncertain label. Blur alone is no such evidence: a blurred frame whose markers were all read
+// is a hard example, the most valuable training image, and carries `blurred` only. A frame too
+// blurred to read anything proves nothing either way, so it is flagged.
+void DetectionRun::setFlags()
+{
+    const QList<Label> &labels = m_result.labels;
+    const bool suggestions = std::any_of(labels.cbegin(), labels.cend(), [](const Label &l) {
+        return l.status == LabelStatus::Suggested;
+    });
+    const bool automatic = std::any_of(labels.cbegin(), labels.cend(), [](const Label &l) {
+        return l.status == LabelStatus::Auto;
+    });
+    QStringList reasons;
+    if (suggestions)
+        reasons << QLatin1String(flag::UncertainMarker);
+    if (m_result.rejectedCandidates > 0)
+        reasons << QLatin1String(flag::RejectedCandidates);
+    if (!automatic && m_frameBlurred)
+        reasons << QLatin1String(flag::UnreadableBlur);
+    if (m_atBorder)
+        reasons << QLatin1String(flag::MarkerAtBorder);
+    if (m_cutMarker)
+        reasons << QLatin1String(flag::MarkerCut);
+    if (m_smallMarker)
+        reasons << QLatin1String(flag::SmallMarker);
+    if (!automatic && !reasons.isEmpty())
+        reasons.prepend(QLatin1String(flag::NoMarkerFound));
+    if (!reasons.isEmpty())
+        m_result.flags << QLatin1String(flag::NeedsReview) << reasons;
+    if (m_frameBlurred || m_blurredMarker)
+        m_result.flags << QLatin1String(flag::Blurred);
+    if (!m_result.ignored.isEmpty())
+        m_result.flags << QLatin1String(flag::IgnoredMarker);
+}
+
+} // namespace markerlabel

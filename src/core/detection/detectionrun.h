@@ -1,0 +1,80 @@
+#pragma once
+
+#include "detection/arucoadapter.h"
+#include "detection/codescorer.h"
+#include "detection/detectorconfig.h"
+#include "domain/records.h"
+
+#include <opencv2/core.hpp>
+
+#include <vector>
+
+namespace markerlabel {
+
+// The detectors a FrameDetector owns, lent to one run. All are used read-only, so one set
+// serves many threads.
+struct DetectorParts {
+    const aruco::Detector &plain; // OpenCV's defaults: the paper's conventional method
+    const aruco::Detector &tuned; // wider thresholding windows for blurred squares
+    const aruco::CodeScorer &scorer;
+    int dictionaryId = 0;
+};
+
+// One frame through the detector, step by step: OpenCV's defaults, the robust passes where they
+// can help, one marker per place, soft decoding of the squares no pass read, markers cut by the
+// border, and the flags. Fills `result`; may throw cv::Exception.
+class DetectionRun
+{
+public:
+    DetectionRun(const DetectorConfig &config, const DetectorParts &parts, const cv::Mat &gray,
+                 FrameDetection &result);
+    void run();
+
+    struct Candidate {
+        int id = 0;
+        aruco::Quad quad;
+        QString pass;
+        bool plain = false; // found by OpenCV's defaults on the full image
+        int view = 0; // the image the pass read: two detectors on one image are one view of it
+    };
+    // One image a pass looked at: full size, half size, restored half, restored quarter.
+    struct View {
+        const cv::Mat *image = nullptr;
+        double scale = 1;
+        const char *soft = ""; // the pass name of soft decoding on it
+    };
+
+private:
+    void measure();
+    void plainPass();
+    void robustPasses();
+    void runPass(const aruco::Detector &detector, const cv::Mat &image, double scale,
+                 const QString &name, int view);
+    void labelCandidates();
+    LabelStatus agreement(const std::vector<size_t> &cluster, const Candidate &best,
+                          QString *pass) const;
+    void addLabel(int id, const aruco::Quad &quad, LabelStatus status, const QString &pass);
+    void softDecodeUnread();
+    void findCutMarker();
+    void setFlags();
+
+    const DetectorConfig &m_config;
+    const DetectorParts &m_parts;
+    const cv::Mat &m_gray;
+    FrameDetection &m_result;
+    cv::Mat m_half, m_restored, m_quarter, m_restoredQuarter;
+    std::vector<aruco::Quad> m_plainQuads;
+    std::vector<Candidate> m_candidates;
+    std::vector<aruco::Quad> m_unread;   // squares no pass decoded, full-size coordinates
+    std::vector<aruco::Quad> m_labelled; // places some pass decoded
+    std::vector<View> m_views;
+    bool m_robust = false;
+    bool m_frameBlurred = false;
+    int m_markerLike = 0;
+    bool m_atBorder = false;
+    bool m_blurredMarker = false; // a label whose edges blur widened: others may have been missed
+    bool m_smallMarker = false;   // a whitelisted marker read too small to trust
+    bool m_cutMarker = false;
+};
+
+} // namespace markerlabel
