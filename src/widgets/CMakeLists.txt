@@ -1,6 +1,6 @@
 # markerlabel_widgets: thin views over the core models.
 qt_add_library(markerlabel_widgets STATIC
-    mainwindow.h mainwindow.cpp
+    mainwindow.h mainwindow.cpp mainwindowcommands.cpp mainwindowproject.cpp
     canvas/framecanvas.h canvas/framecanvas.cpp
     canvas/labelitem.h canvas/labelitem.cpp
     canvas/labelstyle.h canvas/labelstyle.cpp

@@ -110,6 +110,15 @@ private:
     void rebuildRecentMenu();
     void chooseProject();
     void chooseImport(bool video);
+    void buildCentralArea();
+    void buildDocks();
+    void buildStatusBar();
+    void buildFrameListControls();
+    void connectCanvas();
+    void connectMenus();
+    void watchBackgroundWork();
+    // The project's own detector settings; the person's defaults for a project not annotated yet.
+    static DetectorConfig detectorConfigOf(const ProjectStore &store);
     void startPipeline(const QStringList &inputs);
     void onFramesImported();
     void onPipelineFinished();
