@@ -10,163 +10,188 @@
 
 namespace markerlabel::cli {
 
-int runAnnotate(const QStringList &args)
-{
-    const QString cmd = QStringLiteral("annotate");
-    QCommandLineParser parser;
-    parser.addPositionalArgument(QStringLiteral("INPUT"),
-                                 QStringLiteral("Folders, images or videos to import."),
-                                 QStringLiteral("INPUT..."));
-    const QCommandLineOption project(QStringLiteral("project"),
-                                     QStringLiteral("Project file (created if missing)."),
-                                     QStringLiteral("FILE"));
-    const QCommandLineOption dictionary(
+namespace {
+// The options, as --help lists them.
+struct AnnotateFlags {
+    QCommandLineOption project{QStringLiteral("project"),
+                               QStringLiteral("Project file (created if missing)."),
+                               QStringLiteral("FILE")};
+    QCommandLineOption dictionary{
         QStringLiteral("dictionary"),
         QStringLiteral("OpenCV dictionary name (default DICT_ARUCO_ORIGINAL)."),
-        QStringLiteral("NAME"));
-    const QCommandLineOption preset(QStringLiteral("preset"),
-                                    QStringLiteral("Marker preset: rcll."), QStringLiteral("NAME"));
-    const QCommandLineOption ids(QStringLiteral("ids"),
-                                 QStringLiteral("Whitelist of IDs, e.g. 0-249,1000."),
-                                 QStringLiteral("LIST"));
-    const QCommandLineOption jobs(QStringLiteral("jobs"),
-                                  QStringLiteral("Worker threads (default: all cores)."),
-                                  QStringLiteral("N"));
-    const QCommandLineOption report(QStringLiteral("report"),
-                                    QStringLiteral("Write the JSON report here."),
-                                    QStringLiteral("FILE"));
-    const QCommandLineOption resume(
+        QStringLiteral("NAME")};
+    QCommandLineOption preset{QStringLiteral("preset"), QStringLiteral("Marker preset: rcll."),
+                              QStringLiteral("NAME")};
+    QCommandLineOption ids{QStringLiteral("ids"),
+                           QStringLiteral("Whitelist of IDs, e.g. 0-249,1000."),
+                           QStringLiteral("LIST")};
+    QCommandLineOption jobs{QStringLiteral("jobs"),
+                            QStringLiteral("Worker threads (default: all cores)."),
+                            QStringLiteral("N")};
+    QCommandLineOption report{QStringLiteral("report"),
+                              QStringLiteral("Write the JSON report here."),
+                              QStringLiteral("FILE")};
+    QCommandLineOption resume{
         QStringLiteral("resume"),
-        QStringLiteral("Only annotate frames not finished by an earlier run."));
-    const QCommandLineOption every(QStringLiteral("every"),
-                                   QStringLiteral("Keep every N-th video frame (default 1)."),
-                                   QStringLiteral("N"), QStringLiteral("1"));
-    const QCommandLineOption minSide(
+        QStringLiteral("Only annotate frames not finished by an earlier run.")};
+    QCommandLineOption every{QStringLiteral("every"),
+                             QStringLiteral("Keep every N-th video frame (default 1)."),
+                             QStringLiteral("N"), QStringLiteral("1")};
+    QCommandLineOption minSide{
         QStringLiteral("min-side"),
         QStringLiteral("Below this marker side in pixels (default 20), a read is labelled only "
                        "where its code fits "
                        "the cells clearly."),
-        QStringLiteral("PX"));
-    const QCommandLineOption passes(
+        QStringLiteral("PX")};
+    QCommandLineOption passes{
         QStringLiteral("passes"),
         QStringLiteral("robust (default): extra passes where markers look missed; "
                        "default: plain OpenCV, for comparison."),
-        QStringLiteral("WHICH"));
-    const QCommandLineOption shard(
+        QStringLiteral("WHICH")};
+    QCommandLineOption shard{
         QStringLiteral("shard"),
         QStringLiteral("Import only the i-th of n equal slices of the inputs (1-based), for "
                        "parallel runs with one project each; combine them with 'merge'."),
-        QStringLiteral("i/n"));
-    for (const auto &o :
-         {project, dictionary, preset, ids, jobs, report, resume, every, minSide, passes, shard})
-        parser.addOption(o);
-    if (int code =
-            parse(parser, cmd,
-                  QStringLiteral(
-                      "Import frames into a project and label every marker ArUco detection finds."),
-                  args);
-        code >= 0)
-        return code;
-    if (!parser.isSet(project))
-        return usageError(cmd, QStringLiteral("--project FILE is required"));
-    if (parser.positionalArguments().isEmpty() && !parser.isSet(resume))
-        return usageError(cmd, QStringLiteral("give at least one INPUT (or --resume)"));
-    if (parser.isSet(preset) && parser.isSet(ids))
-        return usageError(cmd, QStringLiteral("--preset and --ids exclude each other"));
-    int threads = QThread::idealThreadCount();
-    if (parser.isSet(jobs)) {
-        bool ok = false;
-        threads = parser.value(jobs).toInt(&ok);
-        if (!ok || threads < 1)
-            return usageError(cmd, QStringLiteral("--jobs takes a positive integer"));
-    }
-    bool ok = false;
-    const int everyN = parser.value(every).toInt(&ok);
-    if (!ok || everyN < 1)
-        return usageError(cmd, QStringLiteral("--every takes a positive integer"));
-    Shard slice;
-    if (parser.isSet(shard)) {
-        QString shardError;
-        const std::optional<Shard> parsed = parseShard(parser.value(shard), &shardError);
-        if (!parsed)
-            return usageError(cmd, QStringLiteral("--shard: %1").arg(shardError));
-        slice = *parsed;
-    }
+        QStringLiteral("i/n")};
 
-    // The marker set: explicit options win; otherwise what the project has; otherwise RCLL.
-    std::optional<MarkerSet> markers;
-    const QString dictionaryName = parser.value(dictionary);
-    if (!dictionaryName.isEmpty() && !isKnownDictionary(dictionaryName))
-        return usageError(cmd, QStringLiteral("unknown dictionary '%1'").arg(dictionaryName));
-    if (parser.isSet(preset)) {
-        markers = MarkerSet::preset(parser.value(preset));
-        if (!markers)
-            return usageError(cmd, QStringLiteral("unknown preset '%1' (known: %2)")
-                                       .arg(parser.value(preset),
-                                            MarkerSet::presetNames().join(QStringLiteral(", "))));
-        if (!dictionaryName.isEmpty())
-            markers = MarkerSet(dictionaryName, markers->classes());
-    } else if (parser.isSet(ids)) {
-        QString error;
-        const std::optional<QList<int>> list = MarkerSet::parseIdList(parser.value(ids), &error);
-        if (!list)
-            return usageError(cmd, QStringLiteral("--ids: %1").arg(error));
-        markers = MarkerSet::fromIds(
-            dictionaryName.isEmpty() ? QStringLiteral("DICT_ARUCO_ORIGINAL") : dictionaryName,
-            *list);
-    } else if (!dictionaryName.isEmpty()) {
-        markers = MarkerSet::fromIds(dictionaryName, allMarkerIds(dictionaryName));
+    QList<QCommandLineOption> all() const
+    {
+        return {project, dictionary, preset,  ids,    jobs, report,
+                resume,  every,      minSide, passes, shard};
     }
+};
 
-    ProjectStore store;
-    QString error;
-    if (!store.open(parser.value(project), ProjectStore::OpenMode::CreateIfMissing, &error)) {
-        printErr(QStringLiteral("markerlabel-cli annotate: %1").arg(error));
-        return kInputsFailed;
+// What the command line asks for, read before any project is opened.
+struct AnnotateRequest {
+    QStringList inputs;
+    int threads = 1;
+    int every = 1;
+    std::optional<Shard> shard;
+    std::optional<MarkerSet> markers; // given explicitly; else the project's, else RCLL
+    std::optional<int> minSide;
+    QString passes;
+    bool resume = false;
+};
+
+// The marker set the options name, or nullopt for none given (problem set on a bad one).
+std::optional<MarkerSet> readMarkers(const QCommandLineParser &parser, const AnnotateFlags &f,
+                                     QString *problem)
+{
+    const QString dictionaryName = parser.value(f.dictionary);
+    if (!dictionaryName.isEmpty() && !isKnownDictionary(dictionaryName)) {
+        *problem = QStringLiteral("unknown dictionary '%1'").arg(dictionaryName);
+        return std::nullopt;
     }
-    // Before any work: a report over the project or an input would destroy what it reports on.
-    if (parser.isSet(report) &&
-        !OutputGuard::checkFile(parser.value(report),
-                                {store.filePath(), parser.positionalArguments(), {}}, &error)) {
-        printErr(QStringLiteral("markerlabel-cli annotate: %1").arg(error));
-        return kUsage;
+    if (parser.isSet(f.preset)) {
+        const std::optional<MarkerSet> markers = MarkerSet::preset(parser.value(f.preset));
+        if (!markers) {
+            *problem = QStringLiteral("unknown preset '%1' (known: %2)")
+                           .arg(parser.value(f.preset),
+                                MarkerSet::presetNames().join(QStringLiteral(", ")));
+            return std::nullopt;
+        }
+        return dictionaryName.isEmpty() ? markers : MarkerSet(dictionaryName, markers->classes());
     }
-    if (!markers)
-        markers = store.markerSetOrDefault();
+    if (parser.isSet(f.ids)) {
+        const std::optional<QList<int>> list = MarkerSet::parseIdList(parser.value(f.ids), problem);
+        if (!list) {
+            *problem = QStringLiteral("--ids: %1").arg(*problem);
+            return std::nullopt;
+        }
+        return MarkerSet::fromIds(dictionaryName.isEmpty() ? QStringLiteral("DICT_ARUCO_ORIGINAL")
+                                                           : dictionaryName,
+                                  *list);
+    }
+    if (!dictionaryName.isEmpty())
+        return MarkerSet::fromIds(dictionaryName, allMarkerIds(dictionaryName));
+    return std::nullopt;
+}
+
+// nullopt with the usage problem.
+std::optional<AnnotateRequest> readRequest(const QCommandLineParser &parser, const AnnotateFlags &f,
+                                           QString *problem)
+{
+    AnnotateRequest r;
+    r.inputs = parser.positionalArguments();
+    r.resume = parser.isSet(f.resume);
+    if (!parser.isSet(f.project))
+        *problem = QStringLiteral("--project FILE is required");
+    else if (r.inputs.isEmpty() && !r.resume)
+        *problem = QStringLiteral("give at least one INPUT (or --resume)");
+    else if (parser.isSet(f.preset) && parser.isSet(f.ids))
+        *problem = QStringLiteral("--preset and --ids exclude each other");
+    if (!problem->isEmpty())
+        return std::nullopt;
+    bool ok = true;
+    r.threads =
+        parser.isSet(f.jobs) ? parser.value(f.jobs).toInt(&ok) : QThread::idealThreadCount();
+    if (!ok || r.threads < 1)
+        *problem = QStringLiteral("--jobs takes a positive integer");
+    else if (r.every = parser.value(f.every).toInt(&ok); !ok || r.every < 1)
+        *problem = QStringLiteral("--every takes a positive integer");
+    else if (parser.isSet(f.shard) && !(r.shard = parseShard(parser.value(f.shard), problem)))
+        *problem = QStringLiteral("--shard: %1").arg(*problem);
+    if (!problem->isEmpty())
+        return std::nullopt;
+    if (parser.isSet(f.minSide)) {
+        r.minSide = parser.value(f.minSide).toInt(&ok);
+        if (!ok || *r.minSide < 1) {
+            *problem = QStringLiteral("--min-side takes a positive integer");
+            return std::nullopt;
+        }
+    }
+    r.passes = parser.value(f.passes);
+    r.markers = readMarkers(parser, f, problem);
+    if (!problem->isEmpty())
+        return std::nullopt;
+    return r;
+}
+
+// The detector the request and the project ask for, recorded in the project; null on failure
+// (said). `usage` tells a bad request from a project that cannot be written.
+std::shared_ptr<const FrameDetector> detectorFor(ProjectStore &store, const AnnotateRequest &r,
+                                                 bool *usage)
+{
+    const MarkerSet markers = r.markers.value_or(store.markerSetOrDefault());
     DetectorConfig config = store.detectorConfig().value_or(DetectorConfig());
-    config.markers = *markers;
-    if (parser.isSet(minSide)) {
-        config.minMarkerSide = parser.value(minSide).toInt(&ok);
-        if (!ok || config.minMarkerSide < 1)
-            return usageError(cmd, QStringLiteral("--min-side takes a positive integer"));
-    }
-    if (parser.isSet(passes))
-        config.passes = parser.value(passes);
+    config.markers = markers;
+    if (r.minSide)
+        config.minMarkerSide = *r.minSide;
+    if (!r.passes.isEmpty())
+        config.passes = r.passes;
+    QString error;
     std::shared_ptr<const FrameDetector> detector = FrameDetector::create(config, &error);
-    if (!detector)
-        return usageError(cmd, error);
-    if (!store.setMarkerSet(*markers) || !store.setDetectorConfig(config)) {
+    *usage = !detector;
+    if (!detector) {
+        usageError(QStringLiteral("annotate"), error);
+        return nullptr;
+    }
+    const bool shardRecorded =
+        !r.shard ||
+        store.setSetting(QStringLiteral("shard"),
+                         QStringLiteral("%1/%2").arg(r.shard->index).arg(r.shard->count));
+    if (!store.setMarkerSet(markers) || !store.setDetectorConfig(config) || !shardRecorded) {
         printErr(QStringLiteral("markerlabel-cli annotate: cannot write %1: %2")
                      .arg(store.filePath(), store.lastError()));
-        return kInputsFailed;
+        return nullptr;
     }
+    return detector;
+}
 
-    QList<ReportProblem> problems;
-    if (parser.isSet(shard) &&
-        !store.setSetting(QStringLiteral("shard"),
-                          QStringLiteral("%1/%2").arg(slice.index).arg(slice.count))) {
-        printErr(QStringLiteral("markerlabel-cli annotate: cannot write %1: %2")
-                     .arg(store.filePath(), store.lastError()));
-        return kInputsFailed;
-    }
+// Import → detect → sequences → suggestions, with the problems said as they come; then the
+// report. Returns the exit code.
+int annotate(ProjectStore &store, std::shared_ptr<const FrameDetector> detector,
+             const AnnotateRequest &r, const QString &reportFile)
+{
     AnnotatePipelineOptions steps;
-    steps.inputs = parser.positionalArguments();
-    steps.import.every = everyN;
-    steps.import.shardIndex = slice.index;
-    steps.import.shardCount = slice.count;
-    steps.includeAnnotated = !parser.isSet(resume);
-    steps.threads = threads;
-    AnnotatePipeline job(&store, detector, steps);
+    steps.inputs = r.inputs;
+    steps.import.every = r.every;
+    steps.import.shardIndex = r.shard ? r.shard->index : 1;
+    steps.import.shardCount = r.shard ? r.shard->count : 1;
+    steps.includeAnnotated = !r.resume;
+    steps.threads = r.threads;
+    AnnotatePipeline job(&store, std::move(detector), steps);
+    QList<ReportProblem> problems;
     int failedThisRun = 0;
     QObject::connect(&job, &AnnotatePipeline::framesImported, &job, [&] {
         const ImportResult &imported = job.imported().result;
@@ -182,22 +207,19 @@ int runAnnotate(const QStringList &args)
                          printErr(QStringLiteral("%1: %2").arg(name, message));
                          ++failedThisRun;
                      });
-    runJob(job, cmd);
-    if (job.hasFailed() && job.summary().storeError.isEmpty()) {
-        printErr(QStringLiteral("markerlabel-cli annotate: %1").arg(job.errorString()));
-        return kInputsFailed;
-    }
+    runJob(job, QStringLiteral("annotate"));
     const AnnotateSummary summary = job.summary();
-    if (!summary.storeError.isEmpty()) {
-        printErr(QStringLiteral("markerlabel-cli annotate: writing %1 failed: %2")
-                     .arg(store.filePath(), summary.storeError));
+    if (job.hasFailed()) {
+        printErr(summary.storeError.isEmpty()
+                     ? QStringLiteral("markerlabel-cli annotate: %1").arg(job.errorString())
+                     : QStringLiteral("markerlabel-cli annotate: writing %1 failed: %2")
+                           .arg(store.filePath(), summary.storeError));
         return kInputsFailed;
     }
-    if (parser.isSet(report) &&
-        (!OutputGuard::checkFile(parser.value(report),
-                                 protectedFilesOf(store, parser.positionalArguments()), &error) ||
-         !ReportWriter::write(ReportWriter::build(store, problems), parser.value(report),
-                              &error))) {
+    QString error;
+    if (!reportFile.isEmpty() &&
+        (!OutputGuard::checkFile(reportFile, protectedFilesOf(store, r.inputs), &error) ||
+         !ReportWriter::write(ReportWriter::build(store, problems), reportFile, &error))) {
         printErr(QStringLiteral("markerlabel-cli annotate: %1").arg(error));
         return kInputsFailed;
     }
@@ -214,6 +236,48 @@ int runAnnotate(const QStringList &args)
     if (job.isCancelled())
         return kInputsFailed;
     return problems.isEmpty() && failedThisRun == 0 ? kOk : kInputsFailed;
+}
+} // namespace
+
+int runAnnotate(const QStringList &args)
+{
+    const QString cmd = QStringLiteral("annotate");
+    const AnnotateFlags flags;
+    QCommandLineParser parser;
+    parser.addPositionalArgument(QStringLiteral("INPUT"),
+                                 QStringLiteral("Folders, images or videos to import."),
+                                 QStringLiteral("INPUT..."));
+    for (const QCommandLineOption &o : flags.all())
+        parser.addOption(o);
+    if (int code =
+            parse(parser, cmd,
+                  QStringLiteral(
+                      "Import frames into a project and label every marker ArUco detection finds."),
+                  args);
+        code >= 0)
+        return code;
+    QString problem;
+    const std::optional<AnnotateRequest> request = readRequest(parser, flags, &problem);
+    if (!request)
+        return usageError(cmd, problem);
+    ProjectStore store;
+    QString error;
+    if (!store.open(parser.value(flags.project), ProjectStore::OpenMode::CreateIfMissing, &error)) {
+        printErr(QStringLiteral("markerlabel-cli annotate: %1").arg(error));
+        return kInputsFailed;
+    }
+    // Before any work: a report over the project or an input would destroy what it reports on.
+    const QString reportFile = parser.value(flags.report);
+    if (!reportFile.isEmpty() &&
+        !OutputGuard::checkFile(reportFile, {store.filePath(), request->inputs, {}}, &error)) {
+        printErr(QStringLiteral("markerlabel-cli annotate: %1").arg(error));
+        return kUsage;
+    }
+    bool usage = false;
+    std::shared_ptr<const FrameDetector> detector = detectorFor(store, *request, &usage);
+    if (!detector)
+        return usage ? kUsage : kInputsFailed;
+    return annotate(store, std::move(detector), *request, reportFile);
 }
 
 } // namespace markerlabel::cli

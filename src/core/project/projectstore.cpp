@@ -180,34 +180,8 @@ bool ProjectStore::open(const QString &file, OpenMode mode, QString *error)
     if (exists && !looksLikeSqlite(m_filePath, &message))
         return failed(message);
 
-    if (mode == OpenMode::ReadOnly) {
-        QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), m_connectionName);
-        // In a folder nobody can write in, no writer can exist, and SQLite could not make the
-        // -shm file a WAL reader needs: read the file as immutable.
-        const bool folderWritable = QFileInfo(dirInfo.absoluteFilePath()).isWritable();
-        if (folderWritable) {
-            db.setDatabaseName(database);
-            db.setConnectOptions(QStringLiteral("QSQLITE_OPEN_READONLY;QSQLITE_BUSY_TIMEOUT=5000"));
-        } else {
-            db.setDatabaseName(QStringLiteral("file:%1?immutable=1")
-                                   .arg(QString::fromUtf8(QUrl::toPercentEncoding(database, "/"))));
-            db.setConnectOptions(
-                QStringLiteral("QSQLITE_OPEN_READONLY;QSQLITE_OPEN_URI;QSQLITE_BUSY_TIMEOUT=5000"));
-        }
-        if (!db.open())
-            return failed(QStringLiteral("cannot read project %1: %2")
-                              .arg(m_filePath, db.lastError().text()));
-        QSqlQuery q(db);
-        if (!q.exec(QStringLiteral("PRAGMA user_version")) || !q.next())
-            return failed(openFailure(m_filePath, q.lastError()));
-        if (q.value(0).toInt() != kSchemaVersion)
-            return failed(
-                QStringLiteral(
-                    "project %1 is not at schema version %2; open it for writing once first")
-                    .arg(m_filePath)
-                    .arg(kSchemaVersion));
-        return true;
-    }
+    if (mode == OpenMode::ReadOnly)
+        return openReadOnly(database, dirInfo.absoluteFilePath(), &message) || failed(message);
     // One writer per file, whatever name or link it is reached by.
     m_lock = std::make_unique<FileLock>();
     const FileLock::Result locked =
@@ -216,48 +190,73 @@ bool ProjectStore::open(const QString &file, OpenMode mode, QString *error)
         return failed(lockFailure(m_filePath, *m_lock, locked));
     removeOnFailure = m_lock->created();
 
+    if (!openForWriting(database, dirInfo.absoluteFilePath(), &message))
+        return failed(message);
+    return true;
+}
+
+namespace {
+bool failWith(QString *message, const QString &text)
+{
+    *message = text;
+    return false;
+}
+} // namespace
+
+// A second, read-only connection: no lock, nothing written, the current schema only.
+bool ProjectStore::openReadOnly(const QString &database, const QString &folder, QString *message)
+{
+    QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), m_connectionName);
+    // In a folder nobody can write in, no writer can exist, and SQLite could not make the
+    // -shm file a WAL reader needs: read the file as immutable.
+    const bool folderWritable = QFileInfo(folder).isWritable();
+    if (folderWritable) {
+        db.setDatabaseName(database);
+        db.setConnectOptions(QStringLiteral("QSQLITE_OPEN_READONLY;QSQLITE_BUSY_TIMEOUT=5000"));
+    } else {
+        db.setDatabaseName(QStringLiteral("file:%1?immutable=1")
+                               .arg(QString::fromUtf8(QUrl::toPercentEncoding(database, "/"))));
+        db.setConnectOptions(
+            QStringLiteral("QSQLITE_OPEN_READONLY;QSQLITE_OPEN_URI;QSQLITE_BUSY_TIMEOUT=5000"));
+    }
+    if (!db.open())
+        return failWith(
+            message,
+            QStringLiteral("cannot read project %1: %2").arg(m_filePath, db.lastError().text()));
+    QSqlQuery q(db);
+    if (!q.exec(QStringLiteral("PRAGMA user_version")) || !q.next())
+        return failWith(message, openFailure(m_filePath, q.lastError()));
+    if (q.value(0).toInt() != kSchemaVersion)
+        return failWith(
+            message,
+            QStringLiteral("project %1 is not at schema version %2; open it for writing once first")
+                .arg(m_filePath)
+                .arg(kSchemaVersion));
+    return true;
+}
+
+// The writer's connection: the file's header checked, an older schema backed up and migrated.
+bool ProjectStore::openForWriting(const QString &database, const QString &folder, QString *message)
+{
     QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), m_connectionName);
     db.setDatabaseName(database);
     db.setConnectOptions(
         QStringLiteral("QSQLITE_BUSY_TIMEOUT=5000;QSQLITE_OPEN_URI")); // URIs for ATTACH (merge)
     if (!db.open())
-        return failed(openFailure(m_filePath, db.lastError()));
+        return failWith(message, openFailure(m_filePath, db.lastError()));
 
-    QSqlQuery q(db);
-    if (!q.exec(QStringLiteral("PRAGMA user_version")) || !q.next())
-        return failed(openFailure(m_filePath, q.lastError()));
-    const int version = q.value(0).toInt();
-    q.exec(QStringLiteral("PRAGMA application_id"));
-    const qint32 appId = q.next() ? q.value(0).toInt() : 0;
-    q.finish();
-    if (version > kSchemaVersion)
-        return failed(
-            QStringLiteral(
-                "project %1 has schema version %2, newer than this MarkerLabel reads (%3);"
-                " update MarkerLabel. The file was not changed.")
-                .arg(m_filePath)
-                .arg(version)
-                .arg(kSchemaVersion));
-    if (version > 0 && appId != kApplicationId)
-        return failed(
-            QStringLiteral("%1 is an SQLite file but not a MarkerLabel project; left unchanged")
-                .arg(m_filePath));
-    if (version == 0) {
-        q.exec(QStringLiteral("SELECT count(*) FROM sqlite_master"));
-        if (q.next() && q.value(0).toInt() > 0)
-            return failed(
-                QStringLiteral("%1 is an SQLite file but not a MarkerLabel project; left unchanged")
-                    .arg(m_filePath));
-        q.finish();
-    }
+    int version = 0;
+    if (!checkHeader(db, &version, message))
+        return false;
     // A damaged page would be read as if sound (rows missing, labels lost on export) and written
     // over: check before anything is written.
-    if (version > 0 && m_verifyOnOpen && !quickCheck(&message))
-        return failed(
+    if (version > 0 && m_verifyOnOpen && !quickCheck(message))
+        return failWith(
+            message,
             QStringLiteral(
                 "project %1 is damaged (SQLite reports: %2); it was not changed. Restore a "
                 "backup, or recover what is readable with: sqlite3 %1 .recover")
-                .arg(m_filePath, message));
+                .arg(m_filePath, *message));
 
     if (version > 0 && version < kSchemaVersion) {
         // Keep the old file as it was, in case the user needs an older MarkerLabel again.
@@ -266,23 +265,61 @@ bool ProjectStore::open(const QString &file, OpenMode mode, QString *error)
         QFile::remove(m_migrationBackup);
         if (!backup.exec(QStringLiteral("VACUUM INTO '%1'")
                              .arg(QString(m_migrationBackup).replace(u'\'', QStringLiteral("''")))))
-            return failed(QStringLiteral("cannot back up %1 before migrating it: %2")
-                              .arg(m_filePath, backup.lastError().text()));
+            return failWith(message, QStringLiteral("cannot back up %1 before migrating it: %2")
+                                         .arg(m_filePath, backup.lastError().text()));
     }
 
+    QSqlQuery q(db);
     for (const char *pragma :
          {"PRAGMA journal_mode=WAL", "PRAGMA synchronous=NORMAL", "PRAGMA foreign_keys=ON"}) {
         if (!q.exec(QString::fromLatin1(pragma)))
-            return failed(openFailure(m_filePath, q.lastError()));
+            return failWith(message, openFailure(m_filePath, q.lastError()));
         q.finish();
     }
-    if (!createOrMigrate(version, &message))
-        return failed(
-            primaryCode(db.lastError()) == kSqliteFull || message.contains(QLatin1String("full")) ||
-                    diskFull(dirInfo.absoluteFilePath())
+    if (!createOrMigrate(version, message))
+        return failWith(
+            message,
+            primaryCode(db.lastError()) == kSqliteFull ||
+                    message->contains(QLatin1String("full")) || diskFull(folder)
                 ? QStringLiteral("cannot set up project %1: the disk is full (%2)")
-                      .arg(m_filePath, message)
-                : QStringLiteral("cannot set up project %1: %2").arg(m_filePath, message));
+                      .arg(m_filePath, *message)
+                : QStringLiteral("cannot set up project %1: %2").arg(m_filePath, *message));
+    return true;
+}
+
+// The schema version and application id say whether the file is a MarkerLabel project this
+// build can open; an empty file becomes one.
+bool ProjectStore::checkHeader(QSqlDatabase &db, int *schemaVersion, QString *message)
+{
+    QSqlQuery q(db);
+    if (!q.exec(QStringLiteral("PRAGMA user_version")) || !q.next())
+        return failWith(message, openFailure(m_filePath, q.lastError()));
+    const int version = *schemaVersion = q.value(0).toInt();
+    q.exec(QStringLiteral("PRAGMA application_id"));
+    const qint32 appId = q.next() ? q.value(0).toInt() : 0;
+    q.finish();
+    if (version > kSchemaVersion)
+        return failWith(
+            message, QStringLiteral(
+                         "project %1 has schema version %2, newer than this MarkerLabel reads (%3);"
+                         " update MarkerLabel. The file was not changed.")
+                         .arg(m_filePath)
+                         .arg(version)
+                         .arg(kSchemaVersion));
+    if (version > 0 && appId != kApplicationId)
+        return failWith(
+            message,
+            QStringLiteral("%1 is an SQLite file but not a MarkerLabel project; left unchanged")
+                .arg(m_filePath));
+    if (version == 0) {
+        q.exec(QStringLiteral("SELECT count(*) FROM sqlite_master"));
+        if (q.next() && q.value(0).toInt() > 0)
+            return failWith(
+                message,
+                QStringLiteral("%1 is an SQLite file but not a MarkerLabel project; left unchanged")
+                    .arg(m_filePath));
+        q.finish();
+    }
     return true;
 }
 

@@ -18,6 +18,8 @@
 #include <memory>
 #include <optional>
 
+class QSqlDatabase;
+
 namespace markerlabel {
 
 // The project: one SQLite file (WAL) through Qt Sql, image paths relative to it.
@@ -147,6 +149,9 @@ public:
     static bool createAtVersion(const QString &file, int version, QString *error);
 
 private:
+    bool openReadOnly(const QString &database, const QString &folder, QString *message);
+    bool openForWriting(const QString &database, const QString &folder, QString *message);
+    bool checkHeader(QSqlDatabase &db, int *schemaVersion, QString *message);
     bool createOrMigrate(int fromVersion, QString *error);
     bool inTransaction(const std::function<bool()> &work);
     bool writeDetection(const FrameDetection &detection);

@@ -28,9 +28,31 @@ ExportDialog::ExportDialog(ProjectStore *store, QWidget *parent)
 {
     setWindowTitle(tr("Export YOLO Dataset"));
     setObjectName(QStringLiteral("exportDialog"));
+    QFormLayout *form = buildOptions();
+    buildPreview();
+    QHBoxLayout *buttons = buildButtons();
+    auto *preview = new QVBoxLayout;
+    preview->addWidget(new QLabel(tr("<b>Preview</b>: labels per class and split"), this));
+    preview->addWidget(m_table, 1);
+    preview->addWidget(m_summary);
+    auto *columns = new QHBoxLayout;
+    columns->addLayout(form);
+    columns->addLayout(preview, 1);
+    auto *layout = new QVBoxLayout(this);
+    layout->addLayout(columns, 1);
+    layout->addWidget(m_result);
+    layout->addLayout(buttons);
+    resize(980, 640);
+
+    connectPreview();
+}
+
+// The export's options, each a control with the CLI option's meaning.
+QFormLayout *ExportDialog::buildOptions()
+{
     m_out = new QLineEdit(this);
     m_out->setObjectName(QStringLiteral("exportOut"));
-    m_out->setText(QFileInfo(store->filePath()).absolutePath() + QStringLiteral("/dataset"));
+    m_out->setText(QFileInfo(m_store->filePath()).absolutePath() + QStringLiteral("/dataset"));
     auto *browse = new QPushButton(tr("Browse…"), this);
     connect(browse, &QPushButton::clicked, this, [this] {
         const QString dir =
@@ -93,7 +115,11 @@ ExportDialog::ExportDialog(ProjectStore *store, QWidget *parent)
     form->addRow(tr("Images"), m_link);
     form->addRow(QString(), m_resplit);
     form->addRow(QString(), m_force);
+    return form;
+}
 
+void ExportDialog::buildPreview()
+{
     m_table = new QTableWidget(0, 3, this);
     m_table->setObjectName(QStringLiteral("exportPreview"));
     m_table->setHorizontalHeaderLabels({tr("train"), tr("val"), tr("test")});
@@ -106,6 +132,10 @@ ExportDialog::ExportDialog(ProjectStore *store, QWidget *parent)
     m_result->setObjectName(QStringLiteral("exportResult"));
     m_result->setWordWrap(true);
     m_result->setTextInteractionFlags(Qt::TextSelectableByMouse);
+}
+
+QHBoxLayout *ExportDialog::buildButtons()
+{
     m_progress = new QProgressBar(this);
     m_progress->hide();
     m_export = new QPushButton(tr("Export"), this);
@@ -133,20 +163,12 @@ ExportDialog::ExportDialog(ProjectStore *store, QWidget *parent)
     buttons->addWidget(m_openFolder);
     buttons->addWidget(m_export);
     buttons->addWidget(m_cancel);
+    return buttons;
+}
 
-    auto *preview = new QVBoxLayout;
-    preview->addWidget(new QLabel(tr("<b>Preview</b>: labels per class and split"), this));
-    preview->addWidget(m_table, 1);
-    preview->addWidget(m_summary);
-    auto *columns = new QHBoxLayout;
-    columns->addLayout(form);
-    columns->addLayout(preview, 1);
-    auto *layout = new QVBoxLayout(this);
-    layout->addLayout(columns, 1);
-    layout->addWidget(m_result);
-    layout->addLayout(buttons);
-    resize(980, 640);
-
+// A change of any option plans the export again, a moment later, on a worker.
+void ExportDialog::connectPreview()
+{
     m_previewTimer.setSingleShot(true);
     m_previewTimer.setInterval(250);
     connect(&m_previewTimer, &QTimer::timeout, this, &ExportDialog::runPreview);

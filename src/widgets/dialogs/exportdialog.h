@@ -11,6 +11,8 @@
 class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
+class QFormLayout;
+class QHBoxLayout;
 class QLabel;
 class QLineEdit;
 class QProgressBar;
@@ -44,6 +46,10 @@ signals:
     void exportFinished(bool ok);
 
 private:
+    QFormLayout *buildOptions();
+    void buildPreview();
+    QHBoxLayout *buildButtons();
+    void connectPreview();
     void schedulePreview();
     void runPreview();
     void showPreview();
