@@ -153,6 +153,10 @@ private:
     bool openForWriting(const QString &database, const QString &folder, QString *message);
     bool checkHeader(QSqlDatabase &db, int *schemaVersion, QString *message);
     bool createOrMigrate(int fromVersion, QString *error);
+    bool readPart(const QString &partPath, MergeSummary *merged, QHash<qint64, QString> *rebased);
+    bool attachPart(QSqlDatabase &db, const QString &partPath);
+    bool copyPart(QSqlDatabase &db, const QString &partPath, const QHash<qint64, QString> &rebased,
+                  MergeSummary *merged);
     bool inTransaction(const std::function<bool()> &work);
     bool writeDetection(const FrameDetection &detection);
     bool fail(const QString &message) const;

@@ -39,43 +39,61 @@ bool ProjectStore::mergeFrom(const QString &file, MergeSummary *summary, QString
             QStringLiteral("cannot read %1: %2")
                 .arg(partPath, QString::fromLocal8Bit(std::strerror(partLock.errorCode()))));
 
-    // Opening it checks that it is a project of this schema version.
     MergeSummary merged;
     QHash<qint64, QString> rebased; // part frame id -> path stored in this project
-    {
-        ProjectStore part;
-        QString openError;
-        if (!part.open(partPath, OpenMode::ReadOnly, &openError))
-            return failed(openError);
-        merged.shard = part.setting(QStringLiteral("shard")).value_or(QString());
-        for (const QString &key : {QStringLiteral("marker_set"), QStringLiteral("detector")}) {
-            const std::optional<QString> theirs = part.setting(key);
-            const std::optional<QString> ours = setting(key);
-            if (!theirs)
-                continue;
-            if (!ours) {
-                if (!setSetting(key, *theirs))
-                    return failed(m_lastError);
-            } else if (QJsonDocument::fromJson(ours->toUtf8()) !=
-                       QJsonDocument::fromJson(theirs->toUtf8())) {
-                return failed(QStringLiteral("%1 was annotated with a different %2 than %3; merge "
-                                             "only shards of one run")
-                                  .arg(partPath,
-                                       key == QLatin1String("detector")
-                                           ? QStringLiteral("detector configuration")
-                                           : QStringLiteral("marker set"),
-                                       m_filePath));
-            }
-        }
-        QSqlQuery q(QSqlDatabase::database(part.m_connectionName, false));
-        if (!q.exec(QStringLiteral("SELECT id, path FROM frames")))
-            return failed(QStringLiteral("%1: %2").arg(partPath, q.lastError().text()));
-        while (q.next())
-            rebased.insert(q.value(0).toLongLong(),
-                           storedPath(part.absolutePath(q.value(1).toString())));
-    }
-
+    if (!readPart(partPath, &merged, &rebased))
+        return failed(m_lastError);
     QSqlDatabase db = QSqlDatabase::database(m_connectionName, false);
+    const bool ok = attachPart(db, partPath) && copyPart(db, partPath, rebased, &merged);
+    QSqlQuery(db).exec(QStringLiteral("DROP TABLE IF EXISTS temp.merge_map"));
+    QSqlQuery(db).exec(QStringLiteral("DETACH DATABASE part"));
+    if (!ok)
+        return failed(m_lastError);
+    if (summary)
+        *summary = merged;
+    return true;
+}
+
+// Opening the part checks that it is a project of this schema version; its marker set and
+// detector must be ours (or become ours in an empty project).
+bool ProjectStore::readPart(const QString &partPath, MergeSummary *merged,
+                            QHash<qint64, QString> *rebased)
+{
+    ProjectStore part;
+    QString openError;
+    if (!part.open(partPath, OpenMode::ReadOnly, &openError))
+        return fail(openError);
+    merged->shard = part.setting(QStringLiteral("shard")).value_or(QString());
+    for (const QString &key : {QStringLiteral("marker_set"), QStringLiteral("detector")}) {
+        const std::optional<QString> theirs = part.setting(key);
+        const std::optional<QString> ours = setting(key);
+        if (!theirs)
+            continue;
+        if (!ours) {
+            if (!setSetting(key, *theirs))
+                return false;
+        } else if (QJsonDocument::fromJson(ours->toUtf8()) !=
+                   QJsonDocument::fromJson(theirs->toUtf8())) {
+            return fail(QStringLiteral("%1 was annotated with a different %2 than %3; merge "
+                                       "only shards of one run")
+                            .arg(partPath,
+                                 key == QLatin1String("detector")
+                                     ? QStringLiteral("detector configuration")
+                                     : QStringLiteral("marker set"),
+                                 m_filePath));
+        }
+    }
+    QSqlQuery q(QSqlDatabase::database(part.m_connectionName, false));
+    if (!q.exec(QStringLiteral("SELECT id, path FROM frames")))
+        return fail(QStringLiteral("%1: %2").arg(partPath, q.lastError().text()));
+    while (q.next())
+        rebased->insert(q.value(0).toLongLong(),
+                        storedPath(part.absolutePath(q.value(1).toString())));
+    return true;
+}
+
+bool ProjectStore::attachPart(QSqlDatabase &db, const QString &partPath)
+{
     QSqlQuery q(db);
     q.prepare(QStringLiteral("ATTACH DATABASE ? AS part"));
     // A shard in a folder nobody can write in (an archive, a read-only mount) has no writer and
@@ -86,8 +104,15 @@ bool ProjectStore::mergeFrom(const QString &file, MergeSummary *summary, QString
         q.addBindValue(QStringLiteral("file:%1?immutable=1")
                            .arg(QString::fromUtf8(QUrl::toPercentEncoding(partPath, "/"))));
     if (!q.exec())
-        return failed(QStringLiteral("cannot read %1: %2").arg(partPath, q.lastError().text()));
-    const bool ok = inTransaction([&] {
+        return fail(QStringLiteral("cannot read %1: %2").arg(partPath, q.lastError().text()));
+    return true;
+}
+
+// The part's frames not already here, with their labels and ignored markers, in one transaction.
+bool ProjectStore::copyPart(QSqlDatabase &db, const QString &partPath,
+                            const QHash<qint64, QString> &rebased, MergeSummary *merged)
+{
+    return inTransaction([&] {
         QSqlQuery w(db);
         auto run = [&](const QString &sql) {
             return w.exec(sql) ||
@@ -106,7 +131,7 @@ bool ProjectStore::mergeFrom(const QString &file, MergeSummary *summary, QString
         if (!run(QStringLiteral(
                 "DELETE FROM merge_map WHERE path IN (SELECT path FROM main.frames)")))
             return false;
-        merged.duplicates = int(rebased.size());
+        merged->duplicates = int(rebased.size());
         // Sequences are rebuilt over all shards afterwards, so none are copied.
         if (!run(QStringLiteral(
                 "INSERT INTO main.frames(path, display_name, group_key, group_order, width, "
@@ -119,8 +144,8 @@ bool ProjectStore::mergeFrom(const QString &file, MergeSummary *summary, QString
                 "f.split, f.created_at, f.updated_at"
                 " FROM part.frames f JOIN merge_map m ON m.old_id = f.id ORDER BY f.id")))
             return false;
-        merged.frames = w.numRowsAffected();
-        merged.duplicates -= merged.frames;
+        merged->frames = w.numRowsAffected();
+        merged->duplicates -= merged->frames;
         if (!run(QStringLiteral("UPDATE merge_map SET new_id = (SELECT id FROM main.frames f WHERE "
                                 "f.path = merge_map.path)")))
             return false;
@@ -134,7 +159,7 @@ bool ProjectStore::mergeFrom(const QString &file, MergeSummary *summary, QString
                 "l.updated_at"
                 " FROM part.labels l JOIN merge_map m ON m.old_id = l.frame_id ORDER BY l.id")))
             return false;
-        merged.labels = w.numRowsAffected();
+        merged->labels = w.numRowsAffected();
         return run(QStringLiteral(
                    "INSERT INTO main.ignored_markers(frame_id, marker_id, x1, y1, x2, y2, x3, y3, "
                    "x4, y4)"
@@ -143,13 +168,6 @@ bool ProjectStore::mergeFrom(const QString &file, MergeSummary *summary, QString
                    "BY i.id")) &&
                run(QStringLiteral("DROP TABLE merge_map"));
     });
-    QSqlQuery(db).exec(QStringLiteral("DROP TABLE IF EXISTS temp.merge_map"));
-    QSqlQuery(db).exec(QStringLiteral("DETACH DATABASE part"));
-    if (!ok)
-        return failed(m_lastError);
-    if (summary)
-        *summary = merged;
-    return true;
 }
 
 } // namespace markerlabel
