@@ -71,92 +71,100 @@ ExportPlan DatasetExporter::plan() const
     for (const Frame &frame : frames)
         plan.protectedPaths << m_store->absolutePath(frame.path);
     for (const Frame &frame : frames) {
-        auto leave = [&](const QString &reason) { ++plan.leftOut[reason]; };
-        if (frame.reviewState == ReviewState::Excluded) {
-            leave(QStringLiteral("excluded by a person"));
-            continue;
-        }
-        if (frame.detectState == DetectState::Failed) {
-            leave(QStringLiteral("image could not be read"));
-            continue;
-        }
-        if (frame.detectState == DetectState::Pending &&
-            frame.reviewState == ReviewState::Unreviewed) {
-            leave(QStringLiteral("not annotated yet"));
-            continue;
-        }
-        const bool reviewed = frame.reviewState == ReviewState::Reviewed ||
-                              frame.reviewState == ReviewState::Negative;
-        if (m_options.include == IncludeMode::Reviewed && !reviewed) {
-            leave(QStringLiteral("not reviewed (--include reviewed)"));
-            continue;
-        }
-        if (!m_options.includeFlagged && !reviewed &&
-            frame.flags.contains(QLatin1String(flag::NeedsReview))) {
-            leave(QStringLiteral("flagged needs_review and not reviewed"));
-            continue;
-        }
         ExportItem item;
         item.frame = frame;
         item.source = m_store->absolutePath(frame.path);
-        if (frame.reviewState != ReviewState::Negative) {
-            bool blocked = false;
-            for (const Label &l : allLabels.value(frame.id)) {
-                if (l.status == LabelStatus::Rejected)
-                    continue;
-                if (l.status == LabelStatus::Suggested) {
-                    leave(QStringLiteral("unresolved suggestions"));
-                    blocked = true;
-                    break;
-                }
-                if (l.status == LabelStatus::Auto && m_options.include == IncludeMode::Accepted &&
-                    !reviewed) {
-                    leave(QStringLiteral("unreviewed automatic labels (see --include all)"));
-                    blocked = true;
-                    break;
-                }
-                const std::optional<MarkerClass> cls = plan.markers.classFor(l.markerId);
-                if (!cls) {
-                    leave(QStringLiteral("a label outside the class map"));
-                    blocked = true;
-                    break;
-                }
-                Label mapped = l;
-                mapped.classIndex = cls->classIndex;
-                item.labels.append(mapped);
-            }
-            if (blocked)
-                continue;
-        }
-        if (!item.labels.isEmpty()) {
-            labelled.append(item);
-        } else if (reviewed) {
-            backgrounds.append(item); // a person confirmed there is no marker
-        } else {
+        QString why = leftOutBecause(frame);
+        if (why.isEmpty())
+            why = takeLabels(allLabels.value(frame.id), plan.markers, &item);
+        const bool reviewed = frame.reviewState == ReviewState::Reviewed ||
+                              frame.reviewState == ReviewState::Negative;
+        if (why.isEmpty() && item.labels.isEmpty() && !reviewed)
             // Without a person's word an empty frame may hold a marker nobody labelled; as a
             // background image it would teach the model that markers are background.
-            leave(QStringLiteral("no labels and not confirmed negative"));
-        }
+            why = QStringLiteral("no labels and not confirmed negative");
+        if (!why.isEmpty())
+            ++plan.leftOut[why];
+        else if (!item.labels.isEmpty())
+            labelled.append(item);
+        else
+            backgrounds.append(item); // a person confirmed there is no marker
     }
+    limitBackgrounds(&backgrounds, labelled.size(), &plan);
+    splitAndName(labelled + backgrounds, &plan);
+    return plan;
+}
 
-    // Backgrounds up to the chosen share, picked reproducibly.
+// Why a frame cannot be exported whatever its labels, or empty.
+QString DatasetExporter::leftOutBecause(const Frame &frame) const
+{
+    const bool reviewed =
+        frame.reviewState == ReviewState::Reviewed || frame.reviewState == ReviewState::Negative;
+    if (frame.reviewState == ReviewState::Excluded)
+        return QStringLiteral("excluded by a person");
+    if (frame.detectState == DetectState::Failed)
+        return QStringLiteral("image could not be read");
+    if (frame.detectState == DetectState::Pending && frame.reviewState == ReviewState::Unreviewed)
+        return QStringLiteral("not annotated yet");
+    if (m_options.include == IncludeMode::Reviewed && !reviewed)
+        return QStringLiteral("not reviewed (--include reviewed)");
+    if (!m_options.includeFlagged && !reviewed &&
+        frame.flags.contains(QLatin1String(flag::NeedsReview)))
+        return QStringLiteral("flagged needs_review and not reviewed");
+    return {};
+}
+
+// The labels a frame exports, mapped to the project's classes; or why its labels keep it out.
+// A negative frame exports none.
+QString DatasetExporter::takeLabels(const QList<Label> &labels, const MarkerSet &markers,
+                                    ExportItem *item) const
+{
+    const Frame &frame = item->frame;
+    if (frame.reviewState == ReviewState::Negative)
+        return {};
+    const bool reviewed = frame.reviewState == ReviewState::Reviewed;
+    for (const Label &l : labels) {
+        if (l.status == LabelStatus::Rejected)
+            continue;
+        if (l.status == LabelStatus::Suggested)
+            return QStringLiteral("unresolved suggestions");
+        if (l.status == LabelStatus::Auto && m_options.include == IncludeMode::Accepted &&
+            !reviewed)
+            return QStringLiteral("unreviewed automatic labels (see --include all)");
+        const std::optional<MarkerClass> cls = markers.classFor(l.markerId);
+        if (!cls)
+            return QStringLiteral("a label outside the class map");
+        Label mapped = l;
+        mapped.classIndex = cls->classIndex;
+        item->labels.append(mapped);
+    }
+    return {};
+}
+
+// Backgrounds up to the chosen share, picked reproducibly.
+void DatasetExporter::limitBackgrounds(QList<ExportItem> *backgrounds, qsizetype labelled,
+                                       ExportPlan *plan) const
+{
     const double share = std::clamp(m_options.negatives, 0.0, 1.0);
     const qsizetype allowed =
-        share >= 1.0
-            ? backgrounds.size()
-            : qsizetype(std::floor(share / (1.0 - share) * double(labelled.size()) + 1e-9));
-    std::sort(backgrounds.begin(), backgrounds.end(),
+        share >= 1.0 ? backgrounds->size()
+                     : qsizetype(std::floor(share / (1.0 - share) * double(labelled) + 1e-9));
+    std::sort(backgrounds->begin(), backgrounds->end(),
               [&](const ExportItem &a, const ExportItem &b) {
                   return seededKey(m_options.split.seed, a.frame.id) <
                          seededKey(m_options.split.seed, b.frame.id);
               });
-    if (backgrounds.size() > allowed) {
-        plan.leftOut[QStringLiteral("background images over the --negatives share")] +=
-            int(backgrounds.size() - allowed);
-        backgrounds.resize(allowed);
+    if (backgrounds->size() > allowed) {
+        plan->leftOut[QStringLiteral("background images over the --negatives share")] +=
+            int(backgrounds->size() - allowed);
+        backgrounds->resize(allowed);
     }
+}
 
-    QList<ExportItem> chosen = labelled + backgrounds;
+// The chosen frames split (keeping the splits of earlier exports unless told to split anew) and
+// given file names unique in their split.
+void DatasetExporter::splitAndName(QList<ExportItem> chosen, ExportPlan *plan) const
+{
     QList<SplitItem> splitItems;
     for (const ExportItem &item : chosen) {
         SplitItem s;
@@ -168,17 +176,17 @@ ExportPlan DatasetExporter::plan() const
             s.fixed = splitFromString(item.frame.split);
         splitItems << s;
     }
-    plan.split = DatasetSplitter::split(splitItems, m_options.split);
-    if (!plan.split.leftOut.isEmpty())
-        plan.leftOut[QStringLiteral("per-class counts already reached")] +=
-            int(plan.split.leftOut.size());
+    plan->split = DatasetSplitter::split(splitItems, m_options.split);
+    if (!plan->split.leftOut.isEmpty())
+        plan->leftOut[QStringLiteral("per-class counts already reached")] +=
+            int(plan->split.leftOut.size());
 
     std::array<QSet<QString>, kSplitCount> used;
     std::sort(chosen.begin(), chosen.end(),
               [](const ExportItem &a, const ExportItem &b) { return a.frame.id < b.frame.id; });
     for (ExportItem &item : chosen) {
-        const auto it = plan.split.assignment.constFind(item.frame.id);
-        if (it == plan.split.assignment.cend())
+        const auto it = plan->split.assignment.constFind(item.frame.id);
+        if (it == plan->split.assignment.cend())
             continue;
         item.split = *it;
         const QString stem = safeStem(item.frame.displayName);
@@ -187,10 +195,9 @@ ExportPlan DatasetExporter::plan() const
             name = QStringLiteral("%1_%2").arg(stem).arg(n);
         used[int(item.split)].insert(name.toLower());
         item.name = name;
-        plan.labels += int(item.labels.size());
-        plan.items.append(item);
+        plan->labels += int(item.labels.size());
+        plan->items.append(item);
     }
-    return plan;
 }
 
 bool DatasetExporter::exportProject(ProjectStore *store, const ExportOptions &options,

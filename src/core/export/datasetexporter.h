@@ -115,6 +115,13 @@ public:
     static quint64 seededKey(quint64 seed, qint64 id);
 
 private:
+    QString leftOutBecause(const Frame &frame) const;
+    QString takeLabels(const QList<Label> &labels, const MarkerSet &markers,
+                       ExportItem *item) const;
+    void limitBackgrounds(QList<ExportItem> *backgrounds, qsizetype labelled,
+                          ExportPlan *plan) const;
+    void splitAndName(QList<ExportItem> chosen, ExportPlan *plan) const;
+
     const ProjectStore *m_store;
     ExportOptions m_options;
 };

@@ -44,11 +44,11 @@ struct Group {
     int labels = 0;
     std::optional<Split> fixed;
 };
-} // namespace
 
-SplitResult DatasetSplitter::split(const QList<SplitItem> &items, const SplitOptions &options)
+// Groups by sequence; a frame outside any sequence is its own group. Shuffled by the seed with a
+// fixed engine (the same seed gives the same split everywhere), then the most labelled first.
+QList<Group> groupsOf(const QList<SplitItem> &items, quint64 seed)
 {
-    // Group by sequence; a frame outside any sequence is its own group.
     QMap<QString, Group> byKey;
     for (const SplitItem &item : items) {
         const QString key = item.sequenceId > 0 ? QStringLiteral("s%1").arg(item.sequenceId)
@@ -62,122 +62,154 @@ SplitResult DatasetSplitter::split(const QList<SplitItem> &items, const SplitOpt
             g.fixed = item.fixed;
     }
     QList<Group> groups = byKey.values();
-    // Seeded Fisher-Yates with a fixed engine: the same seed gives the same split everywhere.
-    std::mt19937_64 rng(options.seed);
+    std::mt19937_64 rng(seed);
     for (qsizetype i = groups.size() - 1; i > 0; --i)
         std::swap(groups[i], groups[qsizetype(rng() % quint64(i + 1))]);
     std::stable_sort(groups.begin(), groups.end(),
                      [](const Group &a, const Group &b) { return a.labels > b.labels; });
+    return groups;
+}
 
-    QMap<int, int> totals;
-    int backgroundTotal = 0;
-    for (const Group &g : groups) {
-        for (auto it = g.classes.cbegin(); it != g.classes.cend(); ++it)
-            totals[it.key()] += it.value();
-        if (g.labels == 0)
-            backgroundTotal += int(g.items.size());
-    }
-    std::array<double, kSplitCount> share = options.ratios;
-    if (options.perClass) {
-        const double sum = (*options.perClass)[0] + (*options.perClass)[1] + (*options.perClass)[2];
-        for (int s = 0; s < kSplitCount; ++s)
-            share[s] = sum > 0 ? (*options.perClass)[s] / sum : 0;
-    }
-    auto target = [&](int s, int cls) {
-        const int n = totals.value(cls);
-        if (options.perClass) {
-            const int wanted =
-                (*options.perClass)[0] + (*options.perClass)[1] + (*options.perClass)[2];
-            return n >= wanted ? double((*options.perClass)[s]) : share[s] * n;
+// One split of the groups: each goes where its classes (or, for backgrounds, the backgrounds)
+// are furthest below their share.
+class SplitRun
+{
+public:
+    SplitRun(const QList<Group> &groups, const SplitOptions &options)
+        : m_groups(groups)
+        , m_options(options)
+    {
+        for (const Group &g : groups) {
+            for (auto it = g.classes.cbegin(); it != g.classes.cend(); ++it)
+                m_totals[it.key()] += it.value();
+            if (g.labels == 0)
+                m_backgroundTotal += int(g.items.size());
         }
-        return share[s] * n;
-    };
+        m_share = options.ratios;
+        if (const auto &counts = options.perClass) {
+            const double sum = (*counts)[0] + (*counts)[1] + (*counts)[2];
+            for (int s = 0; s < kSplitCount; ++s)
+                m_share[s] = sum > 0 ? (*counts)[s] / sum : 0;
+        }
+    }
 
-    SplitResult result;
-    std::array<QMap<int, int>, kSplitCount> have;
-    auto assign = [&](const Group &g, Split s) {
+    SplitResult run()
+    {
+        for (const Group &g : m_groups)
+            place(g);
+        ensureValidation();
+        return m_result;
+    }
+
+private:
+    // How many labels of `cls` split `s` should get.
+    double target(int s, int cls) const
+    {
+        const int n = m_totals.value(cls);
+        if (const auto &counts = m_options.perClass) {
+            const int wanted = (*counts)[0] + (*counts)[1] + (*counts)[2];
+            return n >= wanted ? double((*counts)[s]) : m_share[s] * n;
+        }
+        return m_share[s] * n;
+    }
+
+    // Relative deficit: the split furthest from its share of these classes wins.
+    std::optional<double> labelledScore(const Group &g, int s) const
+    {
+        double score = 0;
+        bool wanted = false;
+        for (auto it = g.classes.cbegin(); it != g.classes.cend(); ++it) {
+            const double want = target(s, it.key());
+            const double deficit = want - m_have[s].value(it.key());
+            wanted |= deficit > 0;
+            score += want > 0 ? deficit / want : -1.0;
+        }
+        if (m_options.perClass && !wanted)
+            return std::nullopt; // this split already has its count of these classes
+        return score;
+    }
+
+    void assign(const Group &g, Split s)
+    {
         for (const SplitItem *item : g.items) {
-            result.assignment.insert(item->frameId, s);
-            ++result.images[int(s)];
+            m_result.assignment.insert(item->frameId, s);
+            ++m_result.images[int(s)];
             if (item->classes.isEmpty())
-                ++result.backgrounds[int(s)];
+                ++m_result.backgrounds[int(s)];
         }
         for (auto it = g.classes.cbegin(); it != g.classes.cend(); ++it) {
-            have[int(s)][it.key()] += it.value();
-            result.labelsPerClass[int(s)][it.key()] += it.value();
+            m_have[int(s)][it.key()] += it.value();
+            m_result.labelsPerClass[int(s)][it.key()] += it.value();
         }
-    };
+        if (g.labels == 0)
+            m_backgroundHave[int(s)] += int(g.items.size());
+        else
+            m_labelledIn[int(s)].append(&g);
+    }
 
-    std::array<int, kSplitCount> backgroundHave{0, 0, 0};
-    QList<const Group *> labelledIn[kSplitCount];
-    for (const Group &g : groups) {
-        if (g.fixed) {
-            assign(g, *g.fixed);
-            if (g.labels == 0)
-                backgroundHave[int(*g.fixed)] += int(g.items.size());
-            else
-                labelledIn[int(*g.fixed)].append(&g);
-            continue;
-        }
+    void place(const Group &g)
+    {
+        if (g.fixed)
+            return assign(g, *g.fixed);
         const int best =
             g.labels == 0
-                ? bestSplit(share,
+                ? bestSplit(m_share,
                             [&](int s) -> std::optional<double> {
-                                return share[s] * backgroundTotal - backgroundHave[s];
+                                return m_share[s] * m_backgroundTotal - m_backgroundHave[s];
                             })
-                : bestSplit(share, [&](int s) -> std::optional<double> {
-                      // Relative deficit: the split furthest from its share of these classes wins.
-                      double score = 0;
-                      bool wanted = false;
-                      for (auto it = g.classes.cbegin(); it != g.classes.cend(); ++it) {
-                          const double want = target(s, it.key());
-                          const double deficit = want - have[s].value(it.key());
-                          wanted |= deficit > 0;
-                          score += want > 0 ? deficit / want : -1.0;
-                      }
-                      if (options.perClass && !wanted)
-                          return std::nullopt; // this split already has its count of these classes
-                      return score;
-                  });
+                : bestSplit(m_share, [&](int s) { return labelledScore(g, s); });
         if (best < 0) {
             for (const SplitItem *item : g.items)
-                result.leftOut.append(item->frameId);
-            continue;
-        }
-        if (g.labels == 0) {
-            assign(g, Split(best));
-            backgroundHave[best] += int(g.items.size());
-            continue;
+                m_result.leftOut.append(item->frameId);
+            return;
         }
         assign(g, Split(best));
-        labelledIn[best].append(&g);
     }
 
     // Never an empty val split: training would stop at the first epoch's validation.
-    const int val = int(Split::Val);
-    if (labelledIn[val].isEmpty() && share[val] > 0) {
+    void ensureValidation()
+    {
+        const int val = int(Split::Val);
+        if (!m_labelledIn[val].isEmpty() || m_share[val] <= 0)
+            return;
         for (int from : {int(Split::Train), int(Split::Test)}) {
-            if (labelledIn[from].size() < 2)
+            if (m_labelledIn[from].size() < 2)
                 continue;
             auto smallest = std::min_element(
-                labelledIn[from].begin(), labelledIn[from].end(),
+                m_labelledIn[from].begin(), m_labelledIn[from].end(),
                 [](const Group *a, const Group *b) { return a->labels < b->labels; });
             const Group *g = *smallest;
             if (g->fixed)
                 continue;
-            labelledIn[from].erase(smallest);
+            m_labelledIn[from].erase(smallest);
             for (const SplitItem *item : g->items) {
-                --result.images[from];
+                --m_result.images[from];
                 if (item->classes.isEmpty())
-                    --result.backgrounds[from];
+                    --m_result.backgrounds[from];
             }
             for (auto it = g->classes.cbegin(); it != g->classes.cend(); ++it)
-                result.labelsPerClass[from][it.key()] -= it.value();
+                m_result.labelsPerClass[from][it.key()] -= it.value();
             assign(*g, Split::Val);
-            break;
+            return;
         }
     }
-    return result;
+
+    const QList<Group> &m_groups;
+    const SplitOptions &m_options;
+    QMap<int, int> m_totals;
+    int m_backgroundTotal = 0;
+    std::array<double, kSplitCount> m_share{};
+    std::array<QMap<int, int>, kSplitCount> m_have;
+    std::array<int, kSplitCount> m_backgroundHave{0, 0, 0};
+    QList<const Group *> m_labelledIn[kSplitCount];
+    SplitResult m_result;
+};
+} // namespace
+
+SplitResult DatasetSplitter::split(const QList<SplitItem> &items, const SplitOptions &options)
+{
+    const QList<Group> groups = groupsOf(items, options.seed);
+    return SplitRun(groups, options).run();
 }
 
 } // namespace markerlabel
