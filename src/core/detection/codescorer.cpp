@@ -44,70 +44,117 @@ CodeScorer::CodeScorer(int dictionaryId)
     }
 }
 
-CodeScore CodeScorer::score(const cv::Mat &gray, const Quad &quad, std::vector<double> *fitPerId,
-                            double minBorder) const
+namespace {
+// The candidate with a one-cell light margin around it, rectified: the mean of each cell's
+// central half (a cell's edges carry its neighbours' blur), and which cells' centres lie inside
+// the image (a pixel in from its edge).
+struct Cells {
+    int perSide = 0; // the marker's cells plus the margin ring
+    cv::Mat means;
+    std::vector<bool> visible;
+    bool isVisible(int x, int y) const { return visible[size_t(y * perSide + x)]; }
+    float mean(int x, int y) const { return means.at<float>(y, x); }
+};
+
+Cells rectify(const cv::Mat &gray, const Quad &quad, int markerCells)
 {
-    CodeScore result;
-    if (quad.size() != 4 || m_bits == 0)
-        return result;
-    // The candidate with a one-cell light margin around it, rectified.
-    const int cells = m_bits + 2, canvasCells = cells + 2, side = canvasCells * kCellPixels;
-    const float lo = float(kCellPixels), hi = float((cells + 1) * kCellPixels);
+    Cells cells;
+    cells.perSide = markerCells + 2;
+    const int side = cells.perSide * kCellPixels;
+    const float lo = float(kCellPixels), hi = float((markerCells + 1) * kCellPixels);
     const std::array<cv::Point2f, 4> square{cv::Point2f(lo, lo), cv::Point2f(hi, lo),
                                             cv::Point2f(hi, hi), cv::Point2f(lo, hi)};
     const cv::Mat toSquare = cv::getPerspectiveTransform(quad.data(), square.data());
     cv::Mat patch;
     cv::warpPerspective(gray, patch, toSquare, cv::Size(side, side), cv::INTER_LINEAR,
                         cv::BORDER_REPLICATE);
-    // Which cells' centres lie inside the image (a pixel in from its edge).
     std::vector<cv::Point2f> centres, inImage;
-    for (int y = 0; y < canvasCells; ++y)
-        for (int x = 0; x < canvasCells; ++x)
+    for (int y = 0; y < cells.perSide; ++y)
+        for (int x = 0; x < cells.perSide; ++x)
             centres.emplace_back(float((x + 0.5) * kCellPixels), float((y + 0.5) * kCellPixels));
     cv::perspectiveTransform(centres, inImage, toSquare.inv());
-    std::vector<bool> visible(centres.size());
-    bool allVisible = true;
-    for (size_t i = 0; i < inImage.size(); ++i) {
-        visible[i] = inImage[i].x >= 1 && inImage[i].y >= 1 && inImage[i].x <= gray.cols - 2 &&
-                     inImage[i].y <= gray.rows - 2;
-        allVisible &= visible[i];
-    }
-    auto isVisible = [&](int x, int y) { return visible[size_t(y * canvasCells + x)]; };
-    // Mean of each cell's central half: the edges of a cell carry its neighbours' blur.
-    cv::Mat means(canvasCells, canvasCells, CV_32F);
-    for (int y = 0; y < canvasCells; ++y)
-        for (int x = 0; x < canvasCells; ++x)
-            means.at<float>(y, x) = float(cv::mean(
+    for (const cv::Point2f &p : inImage)
+        cells.visible.push_back(p.x >= 1 && p.y >= 1 && p.x <= gray.cols - 2 &&
+                                p.y <= gray.rows - 2);
+    cells.means = cv::Mat(cells.perSide, cells.perSide, CV_32F);
+    for (int y = 0; y < cells.perSide; ++y)
+        for (int x = 0; x < cells.perSide; ++x)
+            cells.means.at<float>(y, x) = float(cv::mean(
                 patch(cv::Rect(x * kCellPixels + kCellPixels / 4, y * kCellPixels + kCellPixels / 4,
                                kCellPixels / 2, kCellPixels / 2)))[0]);
-    double border = 0, margin = 0;
+    return cells;
+}
+
+// The mean of the visible margin ring and of the border ring; false if either is not seen.
+bool ringMeans(const Cells &cells, double *border, double *margin)
+{
     int borderCount = 0, marginCount = 0;
-    for (int y = 0; y < canvasCells; ++y)
-        for (int x = 0; x < canvasCells; ++x) {
-            const int ring = std::min({x, y, canvasCells - 1 - x, canvasCells - 1 - y});
-            if (!isVisible(x, y))
+    *border = *margin = 0;
+    const int n = cells.perSide;
+    for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+            const int ring = std::min({x, y, n - 1 - x, n - 1 - y});
+            if (!cells.isVisible(x, y))
                 continue;
             if (ring == 0)
-                margin += means.at<float>(y, x), ++marginCount;
+                *margin += cells.mean(x, y), ++marginCount;
             else if (ring == 1)
-                border += means.at<float>(y, x), ++borderCount;
+                *border += cells.mean(x, y), ++borderCount;
         }
     if (borderCount == 0 || marginCount == 0)
-        return result;
-    border /= borderCount;
-    margin /= marginCount;
-    // The inner cells span from the border's darkness to at most the margin's light. A cell
-    // outside the image gets NaN and stays out of the comparison.
+        return false;
+    *border /= borderCount;
+    *margin /= marginCount;
+    return true;
+}
+
+// The inner cells, row by row; a cell outside the image is NaN and stays out of the comparison.
+std::vector<float> innerCells(const Cells &cells, int *visibleCount, float *brightest)
+{
     std::vector<float> inner;
-    float innerMax = 0;
-    for (int y = 2; y < cells; ++y)
-        for (int x = 2; x < cells; ++x) {
-            const bool seen = isVisible(x, y);
-            inner.push_back(seen ? means.at<float>(y, x) : std::numeric_limits<float>::quiet_NaN());
+    *brightest = 0;
+    for (int y = 2; y < cells.perSide - 2; ++y)
+        for (int x = 2; x < cells.perSide - 2; ++x) {
+            const bool seen = cells.isVisible(x, y);
+            inner.push_back(seen ? cells.mean(x, y) : std::numeric_limits<float>::quiet_NaN());
             if (seen)
-                innerMax = std::max(innerMax, means.at<float>(y, x));
-            result.visibleBits += seen;
+                *brightest = std::max(*brightest, cells.mean(x, y));
+            *visibleCount += seen;
         }
+    return inner;
+}
+
+// Starting the corners at q[shift] turns the rectified patch by `shift` quarter turns
+// counter-clockwise: the cell at (x, y) of that view is the cell at (y, n-1-x) here.
+std::vector<float> rotated(const std::vector<float> &inner, int bits, int shift)
+{
+    std::vector<float> out(inner.size());
+    for (int y = 0; y < bits; ++y)
+        for (int x = 0; x < bits; ++x) {
+            int sx = x, sy = y;
+            for (int k = 0; k < shift; ++k) {
+                const int nx = bits - 1 - sy, ny = sx;
+                sx = nx, sy = ny;
+            }
+            out[size_t(y * bits + x)] = inner[size_t(sy * bits + sx)];
+        }
+    return out;
+}
+} // namespace
+
+CodeScore CodeScorer::score(const cv::Mat &gray, const Quad &quad, std::vector<double> *fitPerId,
+                            double minBorder) const
+{
+    CodeScore result;
+    if (quad.size() != 4 || m_bits == 0)
+        return result;
+    const Cells cells = rectify(gray, quad, m_bits + 2);
+    double border = 0, margin = 0;
+    if (!ringMeans(cells, &border, &margin))
+        return result;
+    // The inner cells span from the border's darkness to at most the margin's light.
+    float innerMax = 0;
+    const std::vector<float> inner = innerCells(cells, &result.visibleBits, &innerMax);
     if (result.visibleBits < 4)
         return result;
     const double light = std::max(margin, double(innerMax));
@@ -120,48 +167,10 @@ CodeScore CodeScorer::score(const cv::Mat &gray, const Quad &quad, std::vector<d
     int bestId = -1, bestShift = 0;
     double best = -2;
     std::vector<double> bestPerId(m_bitsPerId.size(), -2);
-    for (int shift = 0; shift < 4; ++shift) {
-        std::vector<float> rotated(inner.size());
-        // Starting the corners at q[shift] turns the rectified patch by `shift` quarter turns
-        // counter-clockwise: the cell at (x, y) of that view is the cell at (y, n-1-x) here.
-        for (int y = 0; y < m_bits; ++y)
-            for (int x = 0; x < m_bits; ++x) {
-                int sx = x, sy = y;
-                for (int k = 0; k < shift; ++k) {
-                    const int nx = m_bits - 1 - sy, ny = sx;
-                    sx = nx, sy = ny;
-                }
-                rotated[size_t(y * m_bits + x)] = inner[size_t(sy * m_bits + sx)];
-            }
-        // Only the cells inside the image: the candidate's values and each code restricted to them.
-        std::vector<size_t> seen;
-        std::vector<float> values;
-        for (size_t i = 0; i < rotated.size(); ++i)
-            if (!std::isnan(rotated[i]))
-                seen.push_back(i), values.push_back(rotated[i]);
-        const std::vector<float> v = normalised(values);
-        if (v.empty())
+    for (int shift = 0; shift < 4; ++shift)
+        if (!compareCodes(rotated(inner, m_bits, shift), shift, &bestPerId, &best, &bestId,
+                          &bestShift))
             return result;
-        // Each code restricted to those cells, centred and scaled, without building it: for
-        // bits c of +-1 over n cells, |c - mean| = sqrt(n - (sum c)^2 / n), and the candidate's
-        // values are centred already, so the mean drops out of the product.
-        const double n = double(seen.size());
-        for (size_t id = 0; id < m_bitsPerId.size(); ++id) {
-            const std::vector<float> &bits = m_bitsPerId[id];
-            double dot = 0, sum = 0;
-            for (size_t k = 0; k < seen.size(); ++k) {
-                dot += double(v[k]) * bits[seen[k]];
-                sum += bits[seen[k]];
-            }
-            const double norm2 = n - sum * sum / n;
-            if (norm2 < 1e-9)
-                continue; // the code is uniform on these cells: nothing to compare
-            const double fit = dot / std::sqrt(norm2);
-            bestPerId[id] = std::max(bestPerId[id], fit);
-            if (fit > best)
-                best = fit, bestId = int(id), bestShift = shift;
-        }
-    }
     double second = -2;
     for (size_t id = 0; id < bestPerId.size(); ++id)
         if (int(id) != bestId)
@@ -174,6 +183,42 @@ CodeScore CodeScorer::score(const cv::Mat &gray, const Quad &quad, std::vector<d
     for (int i = 0; i < 4; ++i)
         result.corners.push_back(quad[size_t((i + bestShift) % 4)]);
     return result;
+}
+
+// One rotation's cells against every code, on the cells inside the image only; false when the
+// visible cells are all alike (no pattern to compare).
+bool CodeScorer::compareCodes(const std::vector<float> &cellsOfView, int shift,
+                              std::vector<double> *bestPerId, double *best, int *bestId,
+                              int *bestShift) const
+{
+    std::vector<size_t> seen;
+    std::vector<float> values;
+    for (size_t i = 0; i < cellsOfView.size(); ++i)
+        if (!std::isnan(cellsOfView[i]))
+            seen.push_back(i), values.push_back(cellsOfView[i]);
+    const std::vector<float> v = normalised(values);
+    if (v.empty())
+        return false;
+    // Each code restricted to those cells, centred and scaled, without building it: for bits c
+    // of +-1 over n cells, |c - mean| = sqrt(n - (sum c)^2 / n), and the candidate's values are
+    // centred already, so the mean drops out of the product.
+    const double n = double(seen.size());
+    for (size_t id = 0; id < m_bitsPerId.size(); ++id) {
+        const std::vector<float> &bits = m_bitsPerId[id];
+        double dot = 0, sum = 0;
+        for (size_t k = 0; k < seen.size(); ++k) {
+            dot += double(v[k]) * bits[seen[k]];
+            sum += bits[seen[k]];
+        }
+        const double norm2 = n - sum * sum / n;
+        if (norm2 < 1e-9)
+            continue; // the code is uniform on these cells: nothing to compare
+        const double fit = dot / std::sqrt(norm2);
+        (*bestPerId)[id] = std::max((*bestPerId)[id], fit);
+        if (fit > *best)
+            *best = fit, *bestId = int(id), *bestShift = shift;
+    }
+    return true;
 }
 
 } // namespace markerlabel::aruco

@@ -41,6 +41,10 @@ public:
     int bitsPerMarker() const { return m_bits * m_bits; }
 
 private:
+    bool compareCodes(const std::vector<float> &cellsOfView, int shift,
+                      std::vector<double> *bestPerId, double *best, int *bestId,
+                      int *bestShift) const;
+
     int m_bits = 0;                              // inner bits per side (5 for DICT_ARUCO_ORIGINAL)
     std::vector<std::vector<float>> m_bitsPerId; // per ID: bits as -1/+1, row by row
 };
