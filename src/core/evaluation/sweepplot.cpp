@@ -34,6 +34,152 @@ QString labelOf(const QString &method)
 }
 } // namespace
 
+namespace {
+// One chart drawn into `area`: the coordinate mapping and the parts, each a method.
+class PlotPainter
+{
+public:
+    PlotPainter(QPainter &p, const QRectF &area, const QFont &font, const QList<double> &thresholds)
+        : m_p(p)
+        , m_area(area)
+        , m_fm(font)
+        , m_plot(area.adjusted(m_fm.height() * 4.5, m_fm.height() * 3.2, -m_fm.height() * 1.5,
+                               -m_fm.height() * 3.5))
+        , m_thresholds(thresholds)
+    {
+        m_xMin = thresholds.isEmpty() ? 0.3 : thresholds.first();
+        m_xMax =
+            thresholds.isEmpty() || thresholds.last() <= m_xMin ? m_xMin + 0.5 : thresholds.last();
+        m_pad = (m_xMax - m_xMin) * 0.04;
+    }
+
+    double x(double t) const
+    {
+        return m_plot.left() +
+               (t - (m_xMin - m_pad)) / (m_xMax - m_xMin + 2 * m_pad) * m_plot.width();
+    }
+    double y(double v) const { return m_plot.bottom() - v / 100.0 * m_plot.height(); }
+
+    void drawTitle(const QString &title, const QFont &titleFont)
+    {
+        const double h = m_fm.height();
+        m_p.setFont(titleFont);
+        m_p.setPen(Qt::black);
+        m_p.drawText(QRectF(m_area.left(), m_area.top() + h * 0.5, m_area.width(), h * 2),
+                     Qt::AlignCenter, title);
+    }
+
+    void drawAxes(const QString &yLabel)
+    {
+        const double h = m_fm.height();
+        for (int v = 0; v <= 100; v += 10) {
+            m_p.setPen(QPen(QColor(225, 225, 225), 1));
+            m_p.drawLine(QPointF(m_plot.left(), y(v)), QPointF(m_plot.right(), y(v)));
+            m_p.setPen(Qt::black);
+            m_p.drawText(QRectF(m_plot.left() - h * 3, y(v) - h / 2, h * 2.6, h),
+                         Qt::AlignRight | Qt::AlignVCenter, QString::number(v));
+        }
+        for (double t : m_thresholds) {
+            m_p.setPen(QPen(QColor(235, 235, 235), 1));
+            m_p.drawLine(QPointF(x(t), m_plot.top()), QPointF(x(t), m_plot.bottom()));
+            m_p.setPen(Qt::black);
+            m_p.drawText(QRectF(x(t) - h * 2, m_plot.bottom() + 4, h * 4, h), Qt::AlignCenter,
+                         QString::number(t, 'f', 2));
+        }
+        m_p.setPen(QPen(Qt::black, 1.5));
+        m_p.drawRect(m_plot);
+        m_p.drawText(QRectF(m_plot.left(), m_plot.bottom() + h * 1.6, m_plot.width(), h * 1.4),
+                     Qt::AlignCenter, QStringLiteral("confidence threshold"));
+        m_p.save();
+        m_p.translate(m_area.left() + h * 1.1, m_plot.center().y());
+        m_p.rotate(-90);
+        m_p.drawText(QRectF(-m_plot.height() / 2, -h, m_plot.height(), h * 1.6), Qt::AlignCenter,
+                     yLabel);
+        m_p.restore();
+    }
+
+    // Baselines as dashed lines across, the model as a curve with points; returns the methods
+    // drawn, model first.
+    QStringList drawLines(const SweepResult &result, SweepPlot::Metric metric)
+    {
+        QStringList drawn;
+        for (const SweepRow &r : result.rows) {
+            if (r.threshold)
+                continue;
+            m_p.setPen(QPen(colourOf(r.method), 2.5, Qt::DashLine));
+            m_p.drawLine(QPointF(m_plot.left(), y(valueOf(r.counts, metric))),
+                         QPointF(m_plot.right(), y(valueOf(r.counts, metric))));
+            drawn << r.method;
+        }
+        QPainterPath curve;
+        bool first = true;
+        for (const SweepRow &r : result.rows) {
+            if (!r.threshold)
+                continue;
+            const QPointF pt(x(*r.threshold), y(valueOf(r.counts, metric)));
+            first ? curve.moveTo(pt) : curve.lineTo(pt);
+            first = false;
+        }
+        if (first)
+            return drawn;
+        m_p.setPen(QPen(colourOf(QStringLiteral("model")), 3));
+        m_p.setBrush(Qt::NoBrush);
+        m_p.drawPath(curve);
+        m_p.setBrush(colourOf(QStringLiteral("model")));
+        for (const SweepRow &r : result.rows)
+            if (r.threshold)
+                m_p.drawEllipse(QPointF(x(*r.threshold), y(valueOf(r.counts, metric))), 5, 5);
+        drawn.prepend(QStringLiteral("model"));
+        return drawn;
+    }
+
+    // In the corner where the curves are least likely to be (top right for misidentification,
+    // bottom right for recognition).
+    void drawLegend(const QStringList &methods, SweepPlot::Metric metric)
+    {
+        const double h = m_fm.height(), lineH = h * 1.3;
+        double widest = 0;
+        for (const QString &m : methods)
+            widest = std::max(widest, m_fm.horizontalAdvance(labelOf(m)));
+        const QSizeF box(widest + h * 3.5, lineH * methods.size() + h * 0.6);
+        const QPointF at =
+            metric == SweepPlot::Metric::Recognition
+                ? QPointF(m_plot.right() - box.width() - 10, m_plot.bottom() - box.height() - 10)
+                : QPointF(m_plot.right() - box.width() - 10, m_plot.top() + 10);
+        m_p.setPen(QPen(QColor(160, 160, 160), 1));
+        m_p.setBrush(QColor(255, 255, 255, 230));
+        m_p.drawRect(QRectF(at, box));
+        for (int i = 0; i < methods.size(); ++i) {
+            const double rowY = at.y() + h * 0.3 + lineH * i + lineH / 2;
+            const bool model = methods[i] == QLatin1String("model");
+            m_p.setPen(
+                QPen(colourOf(methods[i]), model ? 3 : 2.5, model ? Qt::SolidLine : Qt::DashLine));
+            m_p.drawLine(QPointF(at.x() + 8, rowY), QPointF(at.x() + h * 2.5, rowY));
+            m_p.setPen(Qt::black);
+            m_p.drawText(QPointF(at.x() + h * 3, rowY + m_fm.ascent() / 2 - 1),
+                         labelOf(methods[i]));
+        }
+    }
+
+    void drawRecommended(double threshold)
+    {
+        m_p.setPen(QPen(QColor(120, 120, 120), 1, Qt::DotLine));
+        m_p.drawLine(QPointF(x(threshold), m_plot.top()), QPointF(x(threshold), m_plot.bottom()));
+        m_p.setPen(QColor(80, 80, 80));
+        m_p.drawText(QPointF(x(threshold) + 4, m_plot.top() + m_fm.height()),
+                     QStringLiteral("recommended %1").arg(threshold, 0, 'f', 2));
+    }
+
+private:
+    QPainter &m_p;
+    const QRectF m_area;
+    const QFontMetricsF m_fm;
+    const QRectF m_plot;
+    const QList<double> m_thresholds;
+    double m_xMin = 0, m_xMax = 1, m_pad = 0;
+};
+} // namespace
+
 void SweepPlot::render(QPainter &p, const QRectF &area, const SweepResult &result, Metric metric)
 {
     p.save();
@@ -44,121 +190,21 @@ void SweepPlot::render(QPainter &p, const QRectF &area, const SweepResult &resul
     QFont titleFont = font;
     titleFont.setPixelSize(int(font.pixelSize() * 1.4));
     titleFont.setBold(true);
-    const QFontMetricsF fm(font);
-    const QString title = metric == Metric::Recognition
-                              ? QStringLiteral("Recognition rate vs confidence threshold")
-                              : QStringLiteral("Misidentification rate vs confidence threshold");
-    const QString yLabel = metric == Metric::Recognition
-                               ? QStringLiteral("recognition rate (%)")
-                               : QStringLiteral("misidentification rate (%)");
-    const QRectF plot =
-        area.adjusted(fm.height() * 4.5, fm.height() * 3.2, -fm.height() * 1.5, -fm.height() * 3.5);
-
+    const bool recognition = metric == Metric::Recognition;
     QList<double> thresholds;
     for (const SweepRow &r : result.rows)
         if (r.threshold)
             thresholds << *r.threshold;
-    const double xMin = thresholds.isEmpty() ? 0.3 : thresholds.first();
-    const double xMax =
-        thresholds.isEmpty() || thresholds.last() <= xMin ? xMin + 0.5 : thresholds.last();
-    const double pad = (xMax - xMin) * 0.04;
-    auto X = [&](double t) {
-        return plot.left() + (t - (xMin - pad)) / (xMax - xMin + 2 * pad) * plot.width();
-    };
-    auto Y = [&](double v) { return plot.bottom() - v / 100.0 * plot.height(); };
-
-    p.setFont(titleFont);
-    p.setPen(Qt::black);
-    p.drawText(QRectF(area.left(), area.top() + fm.height() * 0.5, area.width(), fm.height() * 2),
-               Qt::AlignCenter, title);
+    PlotPainter plot(p, area, font, thresholds);
+    plot.drawTitle(recognition ? QStringLiteral("Recognition rate vs confidence threshold")
+                               : QStringLiteral("Misidentification rate vs confidence threshold"),
+                   titleFont);
     p.setFont(font);
-    // Grid and axes.
-    for (int v = 0; v <= 100; v += 10) {
-        p.setPen(QPen(QColor(225, 225, 225), 1));
-        p.drawLine(QPointF(plot.left(), Y(v)), QPointF(plot.right(), Y(v)));
-        p.setPen(Qt::black);
-        p.drawText(QRectF(plot.left() - fm.height() * 3, Y(v) - fm.height() / 2, fm.height() * 2.6,
-                          fm.height()),
-                   Qt::AlignRight | Qt::AlignVCenter, QString::number(v));
-    }
-    for (double t : thresholds) {
-        p.setPen(QPen(QColor(235, 235, 235), 1));
-        p.drawLine(QPointF(X(t), plot.top()), QPointF(X(t), plot.bottom()));
-        p.setPen(Qt::black);
-        p.drawText(QRectF(X(t) - fm.height() * 2, plot.bottom() + 4, fm.height() * 4, fm.height()),
-                   Qt::AlignCenter, QString::number(t, 'f', 2));
-    }
-    p.setPen(QPen(Qt::black, 1.5));
-    p.drawRect(plot);
-    p.drawText(
-        QRectF(plot.left(), plot.bottom() + fm.height() * 1.6, plot.width(), fm.height() * 1.4),
-        Qt::AlignCenter, QStringLiteral("confidence threshold"));
-    p.save();
-    p.translate(area.left() + fm.height() * 1.1, plot.center().y());
-    p.rotate(-90);
-    p.drawText(QRectF(-plot.height() / 2, -fm.height(), plot.height(), fm.height() * 1.6),
-               Qt::AlignCenter, yLabel);
-    p.restore();
-
-    // Baselines as dashed lines across, the model as a curve with points.
-    QStringList legend;
-    for (const SweepRow &r : result.rows) {
-        if (r.threshold)
-            continue;
-        p.setPen(QPen(colourOf(r.method), 2.5, Qt::DashLine));
-        p.drawLine(QPointF(plot.left(), Y(valueOf(r.counts, metric))),
-                   QPointF(plot.right(), Y(valueOf(r.counts, metric))));
-        legend << r.method;
-    }
-    QPainterPath curve;
-    bool first = true;
-    for (const SweepRow &r : result.rows) {
-        if (!r.threshold)
-            continue;
-        const QPointF pt(X(*r.threshold), Y(valueOf(r.counts, metric)));
-        first ? curve.moveTo(pt) : curve.lineTo(pt);
-        first = false;
-    }
-    if (!first) {
-        p.setPen(QPen(colourOf(QStringLiteral("model")), 3));
-        p.setBrush(Qt::NoBrush);
-        p.drawPath(curve);
-        p.setBrush(colourOf(QStringLiteral("model")));
-        for (const SweepRow &r : result.rows)
-            if (r.threshold)
-                p.drawEllipse(QPointF(X(*r.threshold), Y(valueOf(r.counts, metric))), 5, 5);
-        legend.prepend(QStringLiteral("model"));
-    }
-    // Legend box in the corner where the curves are least likely to be (top right for
-    // misidentification, bottom right for recognition).
-    const double lineH = fm.height() * 1.3;
-    double widest = 0;
-    for (const QString &m : legend)
-        widest = std::max(widest, fm.horizontalAdvance(labelOf(m)));
-    const QSizeF box(widest + fm.height() * 3.5, lineH * legend.size() + fm.height() * 0.6);
-    const QPointF at =
-        metric == Metric::Recognition
-            ? QPointF(plot.right() - box.width() - 10, plot.bottom() - box.height() - 10)
-            : QPointF(plot.right() - box.width() - 10, plot.top() + 10);
-    p.setPen(QPen(QColor(160, 160, 160), 1));
-    p.setBrush(QColor(255, 255, 255, 230));
-    p.drawRect(QRectF(at, box));
-    for (int i = 0; i < legend.size(); ++i) {
-        const double y = at.y() + fm.height() * 0.3 + lineH * i + lineH / 2;
-        p.setPen(QPen(colourOf(legend[i]), legend[i] == QLatin1String("model") ? 3 : 2.5,
-                      legend[i] == QLatin1String("model") ? Qt::SolidLine : Qt::DashLine));
-        p.drawLine(QPointF(at.x() + 8, y), QPointF(at.x() + fm.height() * 2.5, y));
-        p.setPen(Qt::black);
-        p.drawText(QPointF(at.x() + fm.height() * 3, y + fm.ascent() / 2 - 1), labelOf(legend[i]));
-    }
-    if (result.recommended && metric == Metric::Recognition) {
-        p.setPen(QPen(QColor(120, 120, 120), 1, Qt::DotLine));
-        p.drawLine(QPointF(X(*result.recommended), plot.top()),
-                   QPointF(X(*result.recommended), plot.bottom()));
-        p.setPen(QColor(80, 80, 80));
-        p.drawText(QPointF(X(*result.recommended) + 4, plot.top() + fm.height()),
-                   QStringLiteral("recommended %1").arg(*result.recommended, 0, 'f', 2));
-    }
+    plot.drawAxes(recognition ? QStringLiteral("recognition rate (%)")
+                              : QStringLiteral("misidentification rate (%)"));
+    plot.drawLegend(plot.drawLines(result, metric), metric);
+    if (result.recommended && recognition)
+        plot.drawRecommended(*result.recommended);
     p.restore();
 }
 
