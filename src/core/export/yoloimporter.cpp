@@ -195,6 +195,111 @@ std::optional<YoloFormatIo::DataYaml> readDatasetDescription(const QDir &root, Q
 }
 } // namespace
 
+namespace {
+// Dataset class index -> project class: an integer name is the marker ID, any other a class
+// name of the project. nullopt (with the reason) when a class is not a marker of the project.
+std::optional<QHash<int, MarkerClass>> classMapOf(const QMap<int, QString> &names,
+                                                  const MarkerSet &markers,
+                                                  const QString &datasetDir, QString *error)
+{
+    QHash<int, MarkerClass> classes;
+    for (auto it = names.cbegin(); it != names.cend(); ++it) {
+        bool isNumber = false;
+        const int id = it.value().toInt(&isNumber);
+        const std::optional<MarkerClass> cls =
+            isNumber ? markers.classFor(id) : markers.classForName(it.value());
+        if (!cls) {
+            *error =
+                QStringLiteral("class %1 '%2' of %3 is not a marker of this project (an ID in its "
+                               "whitelist or a name such as C-CS1-O); nothing was imported")
+                    .arg(it.key())
+                    .arg(it.value(), datasetDir);
+            return std::nullopt;
+        }
+        classes.insert(it.key(), *cls);
+    }
+    return classes;
+}
+
+// One import: the project, the dataset's classes, what is known, what was done.
+struct ImportRun {
+    ProjectStore *store;
+    QHash<int, MarkerClass> classes;
+    YoloImportSummary &s;
+    const std::function<bool()> &keepGoing;
+    QSet<QString> known; // images already in the project
+    QString error;       // set: stop, nothing more is imported
+
+    enum class Added { No, Background, Labelled };
+
+    // One image with its labels as a reviewed frame.
+    Added addImage(const QString &image, const QString &imagesDir, const QString &split)
+    {
+        if (!QFileInfo(image).isFile()) {
+            s.problems << QStringLiteral(
+                              "%1: not a regular file (a FIFO, device or broken link); not read")
+                              .arg(image);
+            return Added::No;
+        }
+        const QSize size = orientedSize(image);
+        if (!size.isValid()) {
+            s.problems << QStringLiteral("%1: image cannot be read").arg(image);
+            return Added::No;
+        }
+        QList<Label> labels;
+        const LabelRead read = readLabels(labelPathOf(image), size, classes, &labels, s);
+        if (read == LabelRead::Bad)
+            return Added::No;
+        NewFrame frame;
+        frame.absolutePath = image;
+        frame.displayName = QFileInfo(imagesDir).isDir() ? QDir(imagesDir).relativeFilePath(image)
+                                                         : QFileInfo(image).fileName();
+        if (!store->addImportedFrame(frame, size.width(), size.height(),
+                                     labels.isEmpty() ? ReviewState::Negative
+                                                      : ReviewState::Reviewed,
+                                     splitFromString(split) ? split : QString(), labels)) {
+            error = QStringLiteral("cannot add %1 to %2: %3")
+                        .arg(image, store->filePath(), store->lastError());
+            return Added::No;
+        }
+        known.insert(QDir::cleanPath(image));
+        ++s.frames;
+        s.labels += int(labels.size());
+        s.backgrounds += labels.isEmpty() ? 1 : 0;
+        return read == LabelRead::Ok ? Added::Labelled : Added::Background;
+    }
+
+    // Every image of one split folder (or list file); false when the import must stop.
+    bool addFolder(const QString &imagesDir, const QString &split)
+    {
+        int withLabels = 0, images = 0;
+        for (const QString &image : imagesOf(imagesDir, &s.problems)) {
+            if (keepGoing && !keepGoing()) {
+                error = QStringLiteral("interrupted after %1 frames; run again to import the rest")
+                            .arg(s.frames);
+                return false;
+            }
+            if (known.contains(QDir::cleanPath(image))) {
+                ++s.alreadyInProject;
+                continue;
+            }
+            ++images;
+            const Added added = addImage(image, imagesDir, split);
+            if (!error.isEmpty())
+                return false;
+            withLabels += added == Added::Labelled ? 1 : 0;
+        }
+        if (images > 0 && withLabels == 0)
+            s.notes << QStringLiteral("%1: no label file for any of its %2 images (no labels/ "
+                                      "folder beside images/?); "
+                                      "they were imported as reviewed backgrounds")
+                           .arg(imagesDir)
+                           .arg(images);
+        return true;
+    }
+};
+} // namespace
+
 bool YoloImporter::import(ProjectStore *store, const QString &datasetDir,
                           YoloImportSummary *summary, QString *error,
                           const std::function<bool()> &keepGoing)
@@ -211,39 +316,27 @@ bool YoloImporter::import(ProjectStore *store, const QString &datasetDir,
         return fail(QStringLiteral("%1 does not exist").arg(datasetDir));
     QDir base;
     QString message;
-    const std::optional<YoloFormatIo::DataYaml> description =
+    const std::optional<YoloFormatIo::DataYaml> yaml =
         readDatasetDescription(root, &base, s, &message);
-    if (!description)
+    if (!yaml)
         return fail(message);
-    const YoloFormatIo::DataYaml &yaml = *description;
-    if (yaml.splits.isEmpty())
+    if (yaml->splits.isEmpty())
         return fail(QStringLiteral("%1 names no split (train, val or test) and has no "
                                    "images/train, images/val or images/test")
                         .arg(datasetDir));
-
     const MarkerSet markers = store->markerSetOrDefault();
-    QHash<int, MarkerClass> classes; // dataset class index -> project class
-    for (auto it = yaml.names.cbegin(); it != yaml.names.cend(); ++it) {
-        bool isNumber = false;
-        const int id = it.value().toInt(&isNumber);
-        const std::optional<MarkerClass> cls =
-            isNumber ? markers.classFor(id) : markers.classForName(it.value());
-        if (!cls)
-            return fail(
-                QStringLiteral("class %1 '%2' of %3 is not a marker of this project (an ID in its "
-                               "whitelist or a name such as C-CS1-O); nothing was imported")
-                    .arg(it.key())
-                    .arg(it.value(), datasetDir));
-        classes.insert(it.key(), *cls);
-    }
+    const std::optional<QHash<int, MarkerClass>> classes =
+        classMapOf(yaml->names, markers, datasetDir, &message);
+    if (!classes)
+        return fail(message);
     if (!store->markerSet())
         store->setMarkerSet(markers);
 
-    QSet<QString> known;
+    ImportRun run{store, *classes, s, keepGoing, {}, {}};
     for (const Frame &f : store->frames())
-        known.insert(store->absolutePath(f.path));
+        run.known.insert(store->absolutePath(f.path));
     int foundFolders = 0;
-    for (auto split = yaml.splits.cbegin(); split != yaml.splits.cend(); ++split) {
+    for (auto split = yaml->splits.cbegin(); split != yaml->splits.cend(); ++split) {
         for (const QString &entry : split.value()) {
             const QString imagesDir = resolveSplit(base, entry);
             if (!QFileInfo::exists(imagesDir)) {
@@ -253,57 +346,8 @@ bool YoloImporter::import(ProjectStore *store, const QString &datasetDir,
                 continue;
             }
             ++foundFolders;
-            int withLabels = 0, images = 0;
-            for (const QString &image : imagesOf(imagesDir, &s.problems)) {
-                if (keepGoing && !keepGoing())
-                    return fail(
-                        QStringLiteral("interrupted after %1 frames; run again to import the rest")
-                            .arg(s.frames));
-                if (known.contains(QDir::cleanPath(image))) {
-                    ++s.alreadyInProject;
-                    continue;
-                }
-                ++images;
-                if (!QFileInfo(image).isFile()) {
-                    s.problems
-                        << QStringLiteral(
-                               "%1: not a regular file (a FIFO, device or broken link); not read")
-                               .arg(image);
-                    continue;
-                }
-                const QSize size = orientedSize(image);
-                if (!size.isValid()) {
-                    s.problems << QStringLiteral("%1: image cannot be read").arg(image);
-                    continue;
-                }
-                QList<Label> labels;
-                const LabelRead read = readLabels(labelPathOf(image), size, classes, &labels, s);
-                if (read == LabelRead::Bad)
-                    continue;
-                withLabels += read == LabelRead::Ok ? 1 : 0;
-                NewFrame frame;
-                frame.absolutePath = image;
-                frame.displayName = QFileInfo(imagesDir).isDir()
-                                        ? QDir(imagesDir).relativeFilePath(image)
-                                        : QFileInfo(image).fileName();
-                if (!store->addImportedFrame(
-                        frame, size.width(), size.height(),
-                        labels.isEmpty() ? ReviewState::Negative : ReviewState::Reviewed,
-                        splitFromString(split.key()) ? split.key() : QString(), labels)) {
-                    return fail(QStringLiteral("cannot add %1 to %2: %3")
-                                    .arg(image, store->filePath(), store->lastError()));
-                }
-                known.insert(QDir::cleanPath(image));
-                ++s.frames;
-                s.labels += int(labels.size());
-                s.backgrounds += labels.isEmpty() ? 1 : 0;
-            }
-            if (images > 0 && withLabels == 0)
-                s.notes << QStringLiteral("%1: no label file for any of its %2 images (no labels/ "
-                                          "folder beside images/?); "
-                                          "they were imported as reviewed backgrounds")
-                               .arg(imagesDir)
-                               .arg(images);
+            if (!run.addFolder(imagesDir, split.key()))
+                return fail(run.error);
         }
     }
     if (s.duplicateLines > 0)
