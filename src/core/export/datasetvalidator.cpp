@@ -10,31 +10,111 @@
 
 namespace markerlabel {
 
+namespace {
+// Problems, at most `limit` of them (a broken dataset would list every file).
+struct Problems {
+    QStringList list;
+    int limit;
+    void add(const QString &text)
+    {
+        if (list.size() < limit)
+            list << text;
+    }
+};
+
+// Ultralytics' label path: the last "/images/" of the image's path becomes "/labels/".
+std::optional<QString> labelPathOf(const QString &image)
+{
+    const qsizetype at = image.lastIndexOf(QLatin1String("/images/"));
+    if (at < 0)
+        return std::nullopt;
+    return QDir::cleanPath(image.left(at) + QStringLiteral("/labels/") +
+                           QFileInfo(image.mid(at + 8)).path() + u'/' +
+                           QFileInfo(image).completeBaseName() + QStringLiteral(".txt"));
+}
+
+// Every line: the format's column count, numbers Ultralytics accepts, a class under nc, no
+// duplicate row.
+void checkLabelFile(const QString &labelFile, YoloFormat format, int nc, Problems &problems)
+{
+    QString why;
+    const auto lines = YoloFormatIo::readTextLines(labelFile, &why);
+    if (!lines) {
+        problems.add(QStringLiteral("%1: cannot read (%2)").arg(labelFile, why));
+        return;
+    }
+    QSet<QString> seen;
+    for (const auto &[lineNumber, line] : *lines) {
+        const QString at = QStringLiteral("%1 line %2").arg(labelFile).arg(lineNumber);
+        const qsizetype columns = line.count(u' ') + 1;
+        if (columns != YoloFormatIo::columns(format)) {
+            problems.add(QStringLiteral("%1: %2 columns, %3 needs %4")
+                             .arg(at)
+                             .arg(columns)
+                             .arg(keyword(format))
+                             .arg(YoloFormatIo::columns(format)));
+            continue;
+        }
+        QString parseError;
+        const std::optional<YoloLabel> parsed =
+            YoloFormatIo::parseLine(line, QSize(1, 1), &parseError);
+        if (!parsed)
+            problems.add(QStringLiteral("%1: %2").arg(at, parseError));
+        else if (parsed->classIndex >= nc)
+            problems.add(QStringLiteral("%1: class %2 but nc is %3")
+                             .arg(at)
+                             .arg(parsed->classIndex)
+                             .arg(nc));
+        if (seen.contains(line))
+            problems.add(QStringLiteral("%1: duplicate row").arg(at));
+        seen.insert(line);
+    }
+}
+
+// One image: readable, over 9 px, with a derivable label path; its label file, if any.
+void checkImage(const QString &image, YoloFormat format, int nc, Problems &problems)
+{
+    QImageReader reader(image);
+    reader.setAutoTransform(true);
+    const QSize size = reader.size();
+    if (!size.isValid())
+        problems.add(QStringLiteral("%1: image cannot be read").arg(image));
+    else if (size.width() <= 9 || size.height() <= 9)
+        problems.add(QStringLiteral("%1: image is %2x%3, not over 9 px")
+                         .arg(image)
+                         .arg(size.width())
+                         .arg(size.height()));
+    const std::optional<QString> labelFile = labelPathOf(image);
+    if (!labelFile)
+        problems.add(
+            QStringLiteral("%1: no '/images/' in the path, so no label path can be derived")
+                .arg(image));
+    else if (QFileInfo::exists(*labelFile)) // none: a background image
+        checkLabelFile(*labelFile, format, nc, problems);
+}
+} // namespace
+
 QStringList DatasetValidator::validate(const QString &datasetDir, YoloFormat format, int limit)
 {
-    QStringList problems;
-    auto problem = [&](const QString &text) {
-        if (problems.size() < limit)
-            problems << text;
-    };
+    Problems problems{{}, limit};
     const QDir root(datasetDir);
     QFile yamlFile(root.filePath(QStringLiteral("data.yaml")));
     if (!yamlFile.open(QIODevice::ReadOnly)) {
-        problem(QStringLiteral("%1: cannot read").arg(yamlFile.fileName()));
-        return problems;
+        problems.add(QStringLiteral("%1: cannot read").arg(yamlFile.fileName()));
+        return problems.list;
     }
     QString error;
     const std::optional<YoloFormatIo::DataYaml> yaml =
         YoloFormatIo::readDataYaml(QString::fromUtf8(yamlFile.readAll()), &error);
     if (!yaml) {
-        problem(QStringLiteral("%1: %2").arg(yamlFile.fileName(), error));
-        return problems;
+        problems.add(QStringLiteral("%1: %2").arg(yamlFile.fileName(), error));
+        return problems.list;
     }
     const int nc = int(yaml->names.size());
     for (const char *required : {"train", "val"})
         if (!yaml->splits.contains(QString::fromLatin1(required)))
-            problem(QStringLiteral("%1: no '%2' entry")
-                        .arg(yamlFile.fileName(), QString::fromLatin1(required)));
+            problems.add(QStringLiteral("%1: no '%2' entry")
+                             .arg(yamlFile.fileName(), QString::fromLatin1(required)));
     const QDir base(yaml->path.isEmpty() ? root.path()
                                          : QDir(root.path()).absoluteFilePath(yaml->path));
     for (auto it = yaml->splits.cbegin(); it != yaml->splits.cend(); ++it) {
@@ -47,74 +127,14 @@ QStringList DatasetValidator::validate(const QString &datasetDir, YoloFormat for
                 if (!hasImageSuffix(image))
                     continue;
                 ++images;
-                QImageReader reader(image);
-                reader.setAutoTransform(true);
-                const QSize size = reader.size();
-                if (!size.isValid())
-                    problem(QStringLiteral("%1: image cannot be read").arg(image));
-                else if (size.width() <= 9 || size.height() <= 9)
-                    problem(QStringLiteral("%1: image is %2x%3, not over 9 px")
-                                .arg(image)
-                                .arg(size.width())
-                                .arg(size.height()));
-                const qsizetype at = image.lastIndexOf(QLatin1String("/images/"));
-                if (at < 0) {
-                    problem(QStringLiteral(
-                                "%1: no '/images/' in the path, so no label path can be derived")
-                                .arg(image));
-                    continue;
-                }
-                const QString labelPath = image.left(at) + QStringLiteral("/labels/") +
-                                          QFileInfo(image.mid(at + 8)).path() + u'/' +
-                                          QFileInfo(image).completeBaseName() +
-                                          QStringLiteral(".txt");
-                const QString labelFile = QDir::cleanPath(labelPath);
-                if (!QFileInfo::exists(labelFile))
-                    continue; // a background image
-                QString why;
-                const auto lines = YoloFormatIo::readTextLines(labelFile, &why);
-                if (!lines) {
-                    problem(QStringLiteral("%1: cannot read (%2)").arg(labelFile, why));
-                    continue;
-                }
-                QSet<QString> seen;
-                for (const auto &[lineNumber, line] : *lines) {
-                    const qsizetype columns = line.count(u' ') + 1;
-                    if (columns != YoloFormatIo::columns(format)) {
-                        problem(QStringLiteral("%1 line %2: %3 columns, %4 needs %5")
-                                    .arg(labelFile)
-                                    .arg(lineNumber)
-                                    .arg(columns)
-                                    .arg(keyword(format))
-                                    .arg(YoloFormatIo::columns(format)));
-                        continue;
-                    }
-                    QString parseError;
-                    const std::optional<YoloLabel> parsed =
-                        YoloFormatIo::parseLine(line, QSize(1, 1), &parseError);
-                    if (!parsed)
-                        problem(QStringLiteral("%1 line %2: %3")
-                                    .arg(labelFile)
-                                    .arg(lineNumber)
-                                    .arg(parseError));
-                    else if (parsed->classIndex >= nc)
-                        problem(QStringLiteral("%1 line %2: class %3 but nc is %4")
-                                    .arg(labelFile)
-                                    .arg(lineNumber)
-                                    .arg(parsed->classIndex)
-                                    .arg(nc));
-                    if (seen.contains(line))
-                        problem(QStringLiteral("%1 line %2: duplicate row")
-                                    .arg(labelFile)
-                                    .arg(lineNumber));
-                    seen.insert(line);
-                }
+                checkImage(image, format, nc, problems);
             }
             if (images == 0)
-                problem(QStringLiteral("%1: split '%2' has no images").arg(imagesDir, it.key()));
+                problems.add(
+                    QStringLiteral("%1: split '%2' has no images").arg(imagesDir, it.key()));
         }
     }
-    return problems;
+    return problems.list;
 }
 
 } // namespace markerlabel
