@@ -317,6 +317,102 @@ bool tooDeep(const QString &input)
 }
 } // namespace
 
+namespace {
+// Where a data.yaml is wrong, and how.
+struct YamlProblem {
+    int line = 1;
+    QString message;
+};
+
+// `names:` as a list or as a map of index to name.
+std::optional<YamlProblem> readNames(const YAML::Node &value, QMap<int, QString> *names)
+{
+    if (value.IsSequence()) {
+        int index = 0;
+        for (const YAML::Node &name : value) {
+            if (!name.IsScalar())
+                return YamlProblem{lineOf(name),
+                                   QStringLiteral("a class name must be a plain value")};
+            names->insert(index++, text(name));
+        }
+        return std::nullopt;
+    }
+    if (!value.IsMap())
+        return YamlProblem{lineOf(value), QStringLiteral("names must be a map or a list")};
+    for (auto n = value.begin(); n != value.end(); ++n) {
+        bool ok = false;
+        const int index = n->first.IsScalar() ? text(n->first).toInt(&ok) : 0;
+        if (!ok)
+            return YamlProblem{
+                lineOf(n->first),
+                QStringLiteral("class index '%1' is not an integer")
+                    .arg(n->first.IsScalar() ? text(n->first) : QStringLiteral("?"))};
+        if (!n->second.IsScalar())
+            return YamlProblem{lineOf(n->second),
+                               QStringLiteral("a class name must be a plain value")};
+        names->insert(index, text(n->second));
+    }
+    return std::nullopt;
+}
+
+// A split: a folder, a list file, or a list of them; empty means no such split.
+std::optional<YamlProblem> readSplit(const QString &key, const YAML::Node &value,
+                                     QMap<QString, QStringList> *splits)
+{
+    QStringList folders;
+    if (value.IsScalar()) {
+        folders << text(value);
+    } else if (value.IsSequence()) {
+        for (const YAML::Node &entry : value)
+            if (entry.IsScalar())
+                folders << text(entry);
+    } else if (!value.IsNull()) {
+        return YamlProblem{
+            lineOf(value),
+            QStringLiteral("%1 must be a folder, a list file or a list of them").arg(key)};
+    }
+    if (!value.IsNull())
+        (*splits)[key] = folders;
+    return std::nullopt;
+}
+
+// Kept only as whole numbers: it is written back as it is.
+QString kptShapeOf(const YAML::Node &value)
+{
+    QStringList numbers;
+    for (const YAML::Node &n : value) {
+        bool isInt = false;
+        numbers << QString::number(n.IsScalar() ? text(n).toInt(&isInt) : 0);
+        if (!isInt)
+            return {};
+    }
+    return u'[' + numbers.join(QStringLiteral(", ")) + u']';
+}
+
+// One top-level key of a data.yaml into `yaml`. Other keys (download:, roboflow:, flip_idx, ...)
+// are not ours to read.
+std::optional<YamlProblem> readKey(const QString &key, const YAML::Node &value,
+                                   YoloFormatIo::DataYaml *yaml)
+{
+    if (key == QLatin1String("names"))
+        return readNames(value, &yaml->names);
+    if (isSplitKey(key))
+        return readSplit(key, value, &yaml->splits);
+    if (key == QLatin1String("nc")) {
+        bool ok = false;
+        yaml->nc = value.IsScalar() ? text(value).toInt(&ok) : -1;
+        if (!ok)
+            return YamlProblem{lineOf(value), QStringLiteral("nc '%1' is not an integer")
+                                                  .arg(value.IsScalar() ? text(value) : QString())};
+    } else if (key == QLatin1String("path") && value.IsScalar()) {
+        yaml->path = text(value);
+    } else if (key == QLatin1String("kpt_shape") && value.IsSequence()) {
+        yaml->kptShape = kptShapeOf(value);
+    }
+    return std::nullopt;
+}
+} // namespace
+
 std::optional<YoloFormatIo::DataYaml> YoloFormatIo::readDataYaml(const QString &input,
                                                                  QString *error)
 {
@@ -340,75 +436,10 @@ std::optional<YoloFormatIo::DataYaml> YoloFormatIo::readDataYaml(const QString &
                            .arg(root.IsNull() ? QStringLiteral("an empty file")
                                               : QStringLiteral("a single value or a list")));
     try {
-        for (auto it = root.begin(); it != root.end(); ++it) {
-            if (!it->first.IsScalar())
-                continue;
-            const QString key = text(it->first);
-            const YAML::Node value = it->second;
-            if (key == QLatin1String("names")) {
-                if (value.IsSequence()) {
-                    int index = 0;
-                    for (const YAML::Node &name : value) {
-                        if (!name.IsScalar())
-                            return fail(lineOf(name),
-                                        QStringLiteral("a class name must be a plain value"));
-                        yaml.names.insert(index++, text(name));
-                    }
-                } else if (value.IsMap()) {
-                    for (auto n = value.begin(); n != value.end(); ++n) {
-                        bool ok = false;
-                        const int index = n->first.IsScalar() ? text(n->first).toInt(&ok) : 0;
-                        if (!ok)
-                            return fail(lineOf(n->first),
-                                        QStringLiteral("class index '%1' is not an integer")
-                                            .arg(n->first.IsScalar() ? text(n->first)
-                                                                     : QStringLiteral("?")));
-                        if (!n->second.IsScalar())
-                            return fail(lineOf(n->second),
-                                        QStringLiteral("a class name must be a plain value"));
-                        yaml.names.insert(index, text(n->second));
-                    }
-                } else {
-                    return fail(lineOf(value), QStringLiteral("names must be a map or a list"));
-                }
-            } else if (key == QLatin1String("nc")) {
-                bool ok = false;
-                yaml.nc = value.IsScalar() ? text(value).toInt(&ok) : -1;
-                if (!ok)
-                    return fail(lineOf(value),
-                                QStringLiteral("nc '%1' is not an integer")
-                                    .arg(value.IsScalar() ? text(value) : QString()));
-            } else if (key == QLatin1String("path")) {
-                if (value.IsScalar())
-                    yaml.path = text(value);
-            } else if (isSplitKey(key)) {
-                QStringList folders;
-                if (value.IsScalar()) {
-                    folders << text(value);
-                } else if (value.IsSequence()) {
-                    for (const YAML::Node &entry : value)
-                        if (entry.IsScalar())
-                            folders << text(entry);
-                } else if (!value.IsNull()) {
-                    return fail(lineOf(value),
-                                QStringLiteral("%1 must be a folder, a list file or a list of them")
-                                    .arg(key));
-                }
-                if (!value.IsNull())
-                    yaml.splits[key] = folders;
-            } else if (key == QLatin1String("kpt_shape") && value.IsSequence()) {
-                QStringList numbers; // kept only as whole numbers: it is written back as it is
-                bool ok = true;
-                for (const YAML::Node &n : value) {
-                    bool isInt = false;
-                    numbers << QString::number(n.IsScalar() ? text(n).toInt(&isInt) : 0);
-                    ok = ok && isInt;
-                }
-                if (ok)
-                    yaml.kptShape = u'[' + numbers.join(QStringLiteral(", ")) + u']';
-            }
-            // Other keys (download:, roboflow:, flip_idx, ...) are not ours to read.
-        }
+        for (auto it = root.begin(); it != root.end(); ++it)
+            if (it->first.IsScalar())
+                if (const auto problem = readKey(text(it->first), it->second, &yaml))
+                    return fail(problem->line, problem->message);
     } catch (const YAML::Exception &e) {
         return fail(e.mark.line + 1, QString::fromStdString(e.msg));
     }
