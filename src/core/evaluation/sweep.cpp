@@ -58,46 +58,27 @@ std::optional<QList<double>> Sweep::parseThresholds(const QString &text, QString
     return values;
 }
 
-SweepResult Sweep::run(const QList<SweepFrame> &frames,
-                       const QHash<qint64, QList<Detection>> &model,
-                       const QHash<QString, QHash<qint64, QList<Detection>>> &baselines,
-                       const SweepOptions &options)
-{
-    SweepResult result;
-    result.frames = int(frames.size());
-    auto evaluate = [&](const QHash<qint64, QList<Detection>> &detections, double threshold,
-                        const SweepFrame &f) {
-        return matchFrame(f.truth, detections.value(f.frameId), threshold);
-    };
-    auto bucketOf = [&](const SweepFrame &f) {
-        return f.sharpness < options.lowSharpness    ? QStringLiteral("low sharpness")
-               : f.sharpness < options.highSharpness ? QStringLiteral("medium sharpness")
-                                                     : QStringLiteral("high sharpness");
-    };
-    const bool haveModel = !model.isEmpty() || options.modelEvaluated;
-    if (haveModel) {
-        for (double t : options.thresholds) {
-            SweepRow row{QStringLiteral("model"), t, {}};
-            for (const SweepFrame &f : frames)
-                row.counts += evaluate(model, t, f);
-            result.rows << row;
-        }
-    }
-    for (const QString &method :
-         {QStringLiteral("opencv_default"), QStringLiteral("opencv_robust")}) {
-        if (!baselines.contains(method))
-            continue;
-        SweepRow row{method, std::nullopt, {}};
-        for (const SweepFrame &f : frames)
-            row.counts += evaluate(baselines.value(method), 0.0, f);
-        result.rows << row;
-    }
+namespace {
+using Detections = QHash<qint64, QList<Detection>>;
 
-    // Recommended threshold: the highest recognition under the ceiling, else the best difference.
+MatchCounts countsOver(const QList<SweepFrame> &frames, const Detections &detections,
+                       double threshold)
+{
+    MatchCounts counts;
+    for (const SweepFrame &f : frames)
+        counts += matchFrame(f.truth, detections.value(f.frameId), threshold);
+    return counts;
+}
+
+// The highest recognition under the ceiling, else the best difference; with the reason.
+void recommend(SweepResult &result, const SweepOptions &options)
+{
     double best = -1e9;
+    bool anyModelRow = false;
     for (const SweepRow &row : result.rows) {
         if (row.method != QLatin1String("model"))
             continue;
+        anyModelRow = true;
         const double r = row.counts.recognitionRate(), m = row.counts.misidentificationRate();
         const double score =
             options.maxMisidentification ? (m <= *options.maxMisidentification ? r : -1e9) : r - m;
@@ -106,9 +87,6 @@ SweepResult Sweep::run(const QList<SweepFrame> &frames,
             result.recommended = row.threshold;
         }
     }
-    const bool anyModelRow =
-        std::any_of(result.rows.cbegin(), result.rows.cend(),
-                    [](const SweepRow &row) { return row.method == QLatin1String("model"); });
     if (!anyModelRow) {
         result.recommended.reset();
         result.recommendation = QStringLiteral("the model gave no results for any frame");
@@ -124,43 +102,68 @@ SweepResult Sweep::run(const QList<SweepFrame> &frames,
                       .arg(*options.maxMisidentification)
                 : QStringLiteral("highest recognition rate minus misidentification rate");
     }
+}
 
-    // Per condition, and which frames one method got right where the other did not.
-    const double at = result.recommended.value_or(
-        options.thresholds.isEmpty() ? 0.5 : options.thresholds.first());
+// Per sharpness bucket at threshold `at`, and which frames one method got right where the
+// other did not.
+void compareByCondition(SweepResult &result, const QList<SweepFrame> &frames,
+                        const Detections *model, const Detections *openCv, double at,
+                        const SweepOptions &options)
+{
+    auto bucketOf = [&](const SweepFrame &f) {
+        return f.sharpness < options.lowSharpness    ? QStringLiteral("low sharpness")
+               : f.sharpness < options.highSharpness ? QStringLiteral("medium sharpness")
+                                                     : QStringLiteral("high sharpness");
+    };
     for (const QString &bucket :
          {QStringLiteral("low sharpness"), QStringLiteral("medium sharpness"),
           QStringLiteral("high sharpness")}) {
-        MatchCounts modelCounts, openCvCounts;
-        bool any = false;
-        for (const SweepFrame &f : frames) {
-            if (bucketOf(f) != bucket)
-                continue;
-            any = true;
-            if (haveModel)
-                modelCounts += evaluate(model, at, f);
-            if (baselines.contains(QStringLiteral("opencv_default")))
-                openCvCounts += evaluate(baselines.value(QStringLiteral("opencv_default")), 0.0, f);
-        }
-        if (!any)
+        QList<SweepFrame> inBucket;
+        for (const SweepFrame &f : frames)
+            if (bucketOf(f) == bucket)
+                inBucket << f;
+        if (inBucket.isEmpty())
             continue;
-        if (haveModel)
-            result.conditions.append({bucket, QStringLiteral("model"), at, modelCounts});
-        if (baselines.contains(QStringLiteral("opencv_default")))
+        if (model)
             result.conditions.append(
-                {bucket, QStringLiteral("opencv_default"), std::nullopt, openCvCounts});
+                {bucket, QStringLiteral("model"), at, countsOver(inBucket, *model, at)});
+        if (openCv)
+            result.conditions.append({bucket, QStringLiteral("opencv_default"), std::nullopt,
+                                      countsOver(inBucket, *openCv, 0.0)});
     }
-    if (haveModel && baselines.contains(QStringLiteral("opencv_default"))) {
-        for (const SweepFrame &f : frames) {
-            const MatchCounts m = evaluate(model, at, f);
-            const MatchCounts o =
-                evaluate(baselines.value(QStringLiteral("opencv_default")), 0.0, f);
-            if (m.correct > o.correct)
-                result.modelRightOpencvMissed << f.displayName;
-            else if (o.correct > m.correct)
-                result.opencvRightModelMissed << f.displayName;
-        }
+    if (!model || !openCv)
+        return;
+    for (const SweepFrame &f : frames) {
+        const MatchCounts m = matchFrame(f.truth, model->value(f.frameId), at);
+        const MatchCounts o = matchFrame(f.truth, openCv->value(f.frameId), 0.0);
+        if (m.correct > o.correct)
+            result.modelRightOpencvMissed << f.displayName;
+        else if (o.correct > m.correct)
+            result.opencvRightModelMissed << f.displayName;
     }
+}
+} // namespace
+
+SweepResult Sweep::run(const QList<SweepFrame> &frames, const Detections &model,
+                       const QHash<QString, Detections> &baselines, const SweepOptions &options)
+{
+    SweepResult result;
+    result.frames = int(frames.size());
+    const bool haveModel = !model.isEmpty() || options.modelEvaluated;
+    if (haveModel)
+        for (double t : options.thresholds)
+            result.rows << SweepRow{QStringLiteral("model"), t, countsOver(frames, model, t)};
+    for (const QString &method :
+         {QStringLiteral("opencv_default"), QStringLiteral("opencv_robust")})
+        if (baselines.contains(method))
+            result.rows << SweepRow{method, std::nullopt,
+                                    countsOver(frames, baselines.value(method), 0.0)};
+    recommend(result, options);
+    const double at = result.recommended.value_or(
+        options.thresholds.isEmpty() ? 0.5 : options.thresholds.first());
+    const auto openCv = baselines.constFind(QStringLiteral("opencv_default"));
+    compareByCondition(result, frames, haveModel ? &model : nullptr,
+                       openCv != baselines.cend() ? &*openCv : nullptr, at, options);
     return result;
 }
 
