@@ -6,23 +6,28 @@
 
 namespace markerlabel {
 
-SuggestionSummary NeighbourSuggester::run(ProjectStore *store, QString *error)
-{
-    SuggestionSummary summary;
-    const QHash<qint64, QList<Label>> labels = store->labelsByFrame();
-    QMap<qint64, QMap<int, Frame>> sequences; // sequence -> index -> frame
-    for (const Frame &f : store->frames())
-        if (f.sequenceId > 0)
-            sequences[f.sequenceId].insert(f.sequenceIndex, f);
-
+namespace {
+// One pass over the project's sequences: the stale suggestions to drop, the fresh ones and the
+// flags to add, written in one go at the end.
+struct SuggestionRun {
+    ProjectStore *store;
+    QHash<qint64, QList<Label>> labels;
     QList<qint64> stale;
     QList<Label> fresh;
     QHash<qint64, QStringList> newFlags;
-    for (const QMap<int, Frame> &sequence : std::as_const(sequences)) {
-        const QList<Frame> frames = sequence.values();
-        // Known positions per marker ID: labels a detector or a person made (not suggestions).
+
+    void addFlag(const Frame &f, const char *name)
+    {
+        const QLatin1String flagName(name);
+        if (!f.flags.contains(flagName) && !newFlags.value(f.id).contains(flagName))
+            newFlags[f.id] << flagName;
+    }
+
+    // Known positions per marker ID: labels a detector or a person made (not suggestions);
+    // earlier propagated suggestions are stale. `counts` gets the labels per frame.
+    QMap<int, QMap<int, Corners>> knownPositions(const QList<Frame> &frames, QList<int> *counts)
+    {
         QMap<int, QMap<int, Corners>> known; // marker -> position in sequence -> corners
-        QList<int> counts;
         for (int i = 0; i < frames.size(); ++i) {
             int count = 0;
             for (const Label &l : labels.value(frames[i].id)) {
@@ -35,75 +40,104 @@ SuggestionSummary NeighbourSuggester::run(ProjectStore *store, QString *error)
                 known[l.markerId].insert(i, l.corners);
                 ++count;
             }
-            counts << count;
+            *counts << count;
         }
-        for (auto m = known.cbegin(); m != known.cend(); ++m) {
-            const QList<int> at = m.value().keys();
-            for (qsizetype k = 0; k + 1 < at.size(); ++k) {
-                const int a = at[k], b = at[k + 1];
-                if (b - a < 2 || b - a > kMaxGap + 1)
-                    continue;
-                const Corners &ca = m.value().value(a), &cb = m.value().value(b);
-                for (int i = a + 1; i < b; ++i) {
-                    const Frame &f = frames[i];
-                    if (f.reviewState != ReviewState::Unreviewed)
-                        continue; // a person already decided about this frame
-                    const double t = double(i - a) / (b - a);
-                    Label s;
-                    s.frameId = f.id;
-                    s.markerId = m.key();
-                    s.classIndex = -1; // filled below from the project's class map
-                    for (int c = 0; c < 4; ++c)
-                        s.corners[c] = ca[c] * (1 - t) + cb[c] * t;
-                    s.box = boundingBox(s.corners);
-                    // Linear interpolation misses where the camera sped up: look for the marker
-                    // itself (as it looked in the nearer known frame) around the estimate.
-                    const int nearer = (i - a) <= (b - i) ? a : b;
-                    const QRectF knownBox = boundingBox(nearer == a ? ca : cb);
-                    if (const std::optional<QPointF> found =
-                            trackPatch(store->absolutePath(frames[nearer].path), knownBox,
-                                       store->absolutePath(f.path), s.box.topLeft(),
-                                       std::max(knownBox.width(), knownBox.height()) * 1.5)) {
-                        const QPointF shift = *found - knownBox.topLeft();
-                        for (int c = 0; c < 4; ++c)
-                            s.corners[c] = (nearer == a ? ca : cb)[c] + shift;
-                        s.box = boundingBox(s.corners);
-                        s.pass = QStringLiteral("interpolated+tracked");
-                    }
-                    s.source = LabelSource::Propagated;
-                    s.status = LabelStatus::Suggested;
-                    if (s.pass.isEmpty())
-                        s.pass = QStringLiteral("interpolated");
-                    bool overlaps = false;
-                    for (const Label &l : labels.value(f.id))
-                        overlaps |= l.status != LabelStatus::Rejected &&
-                                    l.source != LabelSource::Propagated && iou(l.box, s.box) >= 0.3;
-                    if (!overlaps) {
-                        fresh << s;
-                        if (!f.flags.contains(QLatin1String(flag::MarkerVanished)) &&
-                            !newFlags.value(f.id).contains(QLatin1String(flag::MarkerVanished)))
-                            newFlags[f.id] << QLatin1String(flag::MarkerVanished);
-                    }
+        return known;
+    }
+
+    // The marker between its known corners `ca` (frame a) and `cb` (frame b), in frame i.
+    Label suggestionAt(const QList<Frame> &frames, int markerId, int i, int a, const Corners &ca,
+                       int b, const Corners &cb) const
+    {
+        const Frame &f = frames[i];
+        const double t = double(i - a) / (b - a);
+        Label s;
+        s.frameId = f.id;
+        s.markerId = markerId;
+        s.classIndex = -1; // filled from the project's class map at the end
+        for (int c = 0; c < 4; ++c)
+            s.corners[c] = ca[c] * (1 - t) + cb[c] * t;
+        s.box = boundingBox(s.corners);
+        s.source = LabelSource::Propagated;
+        s.status = LabelStatus::Suggested;
+        s.pass = QStringLiteral("interpolated");
+        // Linear interpolation misses where the camera sped up: look for the marker itself (as
+        // it looked in the nearer known frame) around the estimate.
+        const int nearer = (i - a) <= (b - i) ? a : b;
+        const Corners &from = nearer == a ? ca : cb;
+        const QRectF knownBox = boundingBox(from);
+        if (const std::optional<QPointF> found = trackPatch(
+                store->absolutePath(frames[nearer].path), knownBox, store->absolutePath(f.path),
+                s.box.topLeft(), std::max(knownBox.width(), knownBox.height()) * 1.5)) {
+            const QPointF shift = *found - knownBox.topLeft();
+            for (int c = 0; c < 4; ++c)
+                s.corners[c] = from[c] + shift;
+            s.box = boundingBox(s.corners);
+            s.pass = QStringLiteral("interpolated+tracked");
+        }
+        return s;
+    }
+
+    // Suggestions in the unreviewed frames of a gap of at most kMaxGap frames.
+    void fillGaps(const QList<Frame> &frames, int markerId, const QMap<int, Corners> &positions)
+    {
+        const QList<int> at = positions.keys();
+        for (qsizetype k = 0; k + 1 < at.size(); ++k) {
+            const int a = at[k], b = at[k + 1];
+            if (b - a < 2 || b - a > NeighbourSuggester::kMaxGap + 1)
+                continue;
+            for (int i = a + 1; i < b; ++i) {
+                const Frame &f = frames[i];
+                if (f.reviewState != ReviewState::Unreviewed)
+                    continue; // a person already decided about this frame
+                const Label s =
+                    suggestionAt(frames, markerId, i, a, positions.value(a), b, positions.value(b));
+                bool overlaps = false;
+                for (const Label &l : labels.value(f.id))
+                    overlaps |= l.status != LabelStatus::Rejected &&
+                                l.source != LabelSource::Propagated && iou(l.box, s.box) >= 0.3;
+                if (!overlaps) {
+                    fresh << s;
+                    addFlag(f, flag::MarkerVanished);
                 }
             }
         }
-        for (int i = 1; i + 1 < frames.size(); ++i)
-            if (counts[i] < counts[i - 1] && counts[i] < counts[i + 1] &&
-                !frames[i].flags.contains(QLatin1String(flag::FewerThanNeighbours)) &&
-                !newFlags.value(frames[i].id).contains(QLatin1String(flag::FewerThanNeighbours)))
-                newFlags[frames[i].id] << QLatin1String(flag::FewerThanNeighbours);
     }
+
+    void sequence(const QList<Frame> &frames)
+    {
+        QList<int> counts;
+        const QMap<int, QMap<int, Corners>> known = knownPositions(frames, &counts);
+        for (auto m = known.cbegin(); m != known.cend(); ++m)
+            fillGaps(frames, m.key(), m.value());
+        for (int i = 1; i + 1 < frames.size(); ++i)
+            if (counts[i] < counts[i - 1] && counts[i] < counts[i + 1])
+                addFlag(frames[i], flag::FewerThanNeighbours);
+    }
+};
+} // namespace
+
+SuggestionSummary NeighbourSuggester::run(ProjectStore *store, QString *error)
+{
+    SuggestionSummary summary;
+    SuggestionRun run{store, store->labelsByFrame(), {}, {}, {}};
+    QMap<qint64, QMap<int, Frame>> sequences; // sequence -> index -> frame
+    for (const Frame &f : store->frames())
+        if (f.sequenceId > 0)
+            sequences[f.sequenceId].insert(f.sequenceIndex, f);
+    for (const QMap<int, Frame> &frames : std::as_const(sequences))
+        run.sequence(frames.values());
     const MarkerSet markers = store->markerSet().value_or(MarkerSet());
-    for (Label &s : fresh)
+    for (Label &s : run.fresh)
         s.classIndex =
             markers.classFor(s.markerId).value_or(MarkerClass{s.markerId, 0, QString()}).classIndex;
-    if (!store->replaceSuggestions(stale, fresh, newFlags)) {
+    if (!store->replaceSuggestions(run.stale, run.fresh, run.newFlags)) {
         if (error)
             *error = store->lastError();
         return summary;
     }
-    summary.suggestions = int(fresh.size());
-    summary.flaggedFrames = int(newFlags.size());
+    summary.suggestions = int(run.fresh.size());
+    summary.flaggedFrames = int(run.newFlags.size());
     return summary;
 }
 
