@@ -73,6 +73,85 @@ Augmenter::Augmenter(AugmentOptions options)
     : m_options(options)
 {}
 
+namespace {
+// Each marker (with some of its surroundings) pasted at a random free place on the other frame
+// `image`; returns how many found a place.
+int pasteMarkers(const cv::Mat &source, const QList<AugmentLabel> &labels, double scale,
+                 cv::RNG &rng, cv::Mat &image, QList<AugmentLabel> &outLabels)
+{
+    std::vector<cv::Rect2d> taken;
+    for (const AugmentLabel &l : outLabels) // the other frame's own markers
+        taken.push_back(boxOf(l.corners));
+    int pasted = 0;
+    for (const AugmentLabel &l : labels) {
+        const cv::Rect2d box = boxOf(l.corners);
+        const double margin = 0.25 * std::max(box.width, box.height);
+        const cv::Rect patchRect =
+            cv::Rect(cv::Rect2d(box.x - margin, box.y - margin, box.width + 2 * margin,
+                                box.height + 2 * margin)) &
+            cv::Rect(0, 0, source.cols, source.rows);
+        const double s = 1.0 + rng.uniform(0.0, scale);
+        const cv::Size scaled(int(patchRect.width * s), int(patchRect.height * s));
+        if (scaled.width >= image.cols || scaled.height >= image.rows)
+            continue;
+        for (int attempt = 0; attempt < 30; ++attempt) {
+            const int y = rng.uniform(0, image.rows - scaled.height); // one draw per line: the same
+            const int x =
+                rng.uniform(0, image.cols - scaled.width); // seed, the same image with any compiler
+            const cv::Point at(x, y);
+            const cv::Rect2d place(at.x, at.y, scaled.width, scaled.height);
+            if (std::any_of(taken.begin(), taken.end(),
+                            [&](const cv::Rect2d &t) { return (t & place).area() > 0; }))
+                continue;
+            cv::Mat patch;
+            cv::resize(source(patchRect), patch, scaled, 0, 0, cv::INTER_LINEAR);
+            patch.copyTo(image(cv::Rect(at, scaled)));
+            AugmentLabel moved = l;
+            for (QPointF &p : moved.corners)
+                p = QPointF(at.x + (p.x() - patchRect.x) * s, at.y + (p.y() - patchRect.y) * s);
+            outLabels.append(moved);
+            taken.push_back(place);
+            ++pasted;
+            break;
+        }
+    }
+    return pasted;
+}
+
+// Scaled up and cropped back to the frame size, keeping every marker inside.
+QString scaleAndCrop(cv::Mat &image, QList<AugmentLabel> &labels, double scale, cv::RNG &rng)
+{
+    // Scale up and crop back to the frame size, keeping every marker inside.
+    double s = 1.0 + rng.uniform(0.0, scale);
+    cv::Rect2d all;
+    for (const AugmentLabel &l : labels)
+        all = all.area() > 0 ? (all | boxOf(l.corners)) : boxOf(l.corners);
+    for (; s > 1.0; s -= 0.05) {
+        const double cw = image.cols / s, ch = image.rows / s; // crop size in source pixels
+        if (labels.isEmpty() || (all.width < cw - 2 && all.height < ch - 2))
+            break;
+    }
+    s = std::max(1.0, s);
+    const double cw = image.cols / s, ch = image.rows / s;
+    const double minX = labels.isEmpty() ? 0 : std::max(0.0, all.br().x + 1 - cw);
+    const double maxX = labels.isEmpty() ? image.cols - cw : std::min(image.cols - cw, all.x - 1);
+    const double minY = labels.isEmpty() ? 0 : std::max(0.0, all.br().y + 1 - ch);
+    const double maxY = labels.isEmpty() ? image.rows - ch : std::min(image.rows - ch, all.y - 1);
+    const double x0 =
+        maxX > minX ? rng.uniform(minX, maxX) : std::clamp(minX, 0.0, image.cols - cw);
+    const double y0 =
+        maxY > minY ? rng.uniform(minY, maxY) : std::clamp(minY, 0.0, image.rows - ch);
+    const cv::Mat affine = (cv::Mat_<double>(2, 3) << s, 0, -x0 * s, 0, s, -y0 * s);
+    cv::Mat out;
+    cv::warpAffine(image, out, affine, image.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
+    image = out;
+    for (AugmentLabel &l : labels)
+        for (QPointF &p : l.corners)
+            p = QPointF((p.x() - x0) * s, (p.y() - y0) * s);
+    return QStringLiteral("scale x%1").arg(s, 0, 'f', 2);
+}
+} // namespace
+
 std::optional<AugmentedImage>
 Augmenter::augment(const QString &path, const QList<AugmentLabel> &labels, const QString &otherPath,
                    const QList<AugmentLabel> &otherLabels, quint64 key, QString *error) const
@@ -84,89 +163,21 @@ Augmenter::augment(const QString &path, const QList<AugmentLabel> &labels, const
     cv::Mat image;
     QList<AugmentLabel> outLabels;
     QString description;
-
     const bool relocate = m_options.randomLocation && !otherPath.isEmpty() && !labels.isEmpty() &&
                           rng.uniform(0, 2) == 1;
     std::optional<cv::Mat> other = relocate ? load(otherPath, nullptr) : std::nullopt;
     if (other) {
-        // Paste each marker (with some of its surroundings) at a random free place on the other
-        // frame.
         image = *other;
         outLabels = otherLabels;
-        std::vector<cv::Rect2d> taken;
-        for (const AugmentLabel &l : otherLabels)
-            taken.push_back(boxOf(l.corners));
-        int pasted = 0;
-        for (const AugmentLabel &l : labels) {
-            const cv::Rect2d box = boxOf(l.corners);
-            const double margin = 0.25 * std::max(box.width, box.height);
-            const cv::Rect patchRect =
-                cv::Rect(cv::Rect2d(box.x - margin, box.y - margin, box.width + 2 * margin,
-                                    box.height + 2 * margin)) &
-                cv::Rect(0, 0, source->cols, source->rows);
-            const double s = 1.0 + rng.uniform(0.0, m_options.scale);
-            const cv::Size scaled(int(patchRect.width * s), int(patchRect.height * s));
-            if (scaled.width >= image.cols || scaled.height >= image.rows)
-                continue;
-            for (int attempt = 0; attempt < 30; ++attempt) {
-                const int y =
-                    rng.uniform(0, image.rows - scaled.height); // one draw per line: the same
-                const int x = rng.uniform(
-                    0, image.cols - scaled.width); // seed, the same image with any compiler
-                const cv::Point at(x, y);
-                const cv::Rect2d place(at.x, at.y, scaled.width, scaled.height);
-                if (std::any_of(taken.begin(), taken.end(),
-                                [&](const cv::Rect2d &t) { return (t & place).area() > 0; }))
-                    continue;
-                cv::Mat patch;
-                cv::resize((*source)(patchRect), patch, scaled, 0, 0, cv::INTER_LINEAR);
-                patch.copyTo(image(cv::Rect(at, scaled)));
-                AugmentLabel moved = l;
-                for (QPointF &p : moved.corners)
-                    p = QPointF(at.x + (p.x() - patchRect.x) * s, at.y + (p.y() - patchRect.y) * s);
-                outLabels.append(moved);
-                taken.push_back(place);
-                ++pasted;
-                break;
-            }
-        }
+        const int pasted = pasteMarkers(*source, labels, m_options.scale, rng, image, outLabels);
         description = QStringLiteral("random location (%1 markers)").arg(pasted);
         if (pasted == 0)
             other.reset(); // fall through to a scale-up of the source instead
     }
     if (!other) {
-        // Scale up and crop back to the frame size, keeping every marker inside.
         image = *source;
         outLabels = labels;
-        double s = 1.0 + rng.uniform(0.0, m_options.scale);
-        cv::Rect2d all;
-        for (const AugmentLabel &l : labels)
-            all = all.area() > 0 ? (all | boxOf(l.corners)) : boxOf(l.corners);
-        for (; s > 1.0; s -= 0.05) {
-            const double cw = image.cols / s, ch = image.rows / s; // crop size in source pixels
-            if (labels.isEmpty() || (all.width < cw - 2 && all.height < ch - 2))
-                break;
-        }
-        s = std::max(1.0, s);
-        const double cw = image.cols / s, ch = image.rows / s;
-        const double minX = labels.isEmpty() ? 0 : std::max(0.0, all.br().x + 1 - cw);
-        const double maxX =
-            labels.isEmpty() ? image.cols - cw : std::min(image.cols - cw, all.x - 1);
-        const double minY = labels.isEmpty() ? 0 : std::max(0.0, all.br().y + 1 - ch);
-        const double maxY =
-            labels.isEmpty() ? image.rows - ch : std::min(image.rows - ch, all.y - 1);
-        const double x0 =
-            maxX > minX ? rng.uniform(minX, maxX) : std::clamp(minX, 0.0, image.cols - cw);
-        const double y0 =
-            maxY > minY ? rng.uniform(minY, maxY) : std::clamp(minY, 0.0, image.rows - ch);
-        const cv::Mat affine = (cv::Mat_<double>(2, 3) << s, 0, -x0 * s, 0, s, -y0 * s);
-        cv::Mat out;
-        cv::warpAffine(image, out, affine, image.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
-        image = out;
-        for (AugmentLabel &l : outLabels)
-            for (QPointF &p : l.corners)
-                p = QPointF((p.x() - x0) * s, (p.y() - y0) * s);
-        description = QStringLiteral("scale x%1").arg(s, 0, 'f', 2);
+        description = scaleAndCrop(image, outLabels, m_options.scale, rng);
     }
     photometric(image, m_options, rng);
     return encode(image, outLabels, description + QStringLiteral(", photometric"), error);
