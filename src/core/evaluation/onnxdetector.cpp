@@ -204,69 +204,47 @@ bool finite(const float *values, int count)
 {
     return std::all_of(values, values + count, [](float v) { return std::isfinite(v); });
 }
-} // namespace
 
-std::optional<QList<ModelDetection>> OnnxDetector::decodeOutput(const cv::Mat &out, int nc,
-                                                                const Letterbox &letterbox,
-                                                                double minConfidence, double nmsIou,
-                                                                QString *error)
-{
-    auto fail = [&](const QString &message) -> std::optional<QList<ModelDetection>> {
-        if (error)
-            *error = message;
-        return std::nullopt;
-    };
-    if (out.type() != CV_32F)
-        return fail(QStringLiteral("output is not float32"));
-    const double r = letterbox.scale > 0 ? letterbox.scale : 1.0;
-    const int left = letterbox.left, top = letterbox.top;
-    auto shape = [&] {
-        QStringList dims;
-        for (int i = 0; i < out.dims; ++i)
-            dims << QString::number(out.size[i]);
-        return u'[' + dims.join(QStringLiteral(", ")) + u']';
-    };
-    if (out.dims != 3 || out.size[0] != 1)
-        return fail(
-            QStringLiteral("unexpected output shape %1; expected [1, 4 + nc, N] or [1, N, 6]")
-                .arg(shape()));
-    const int a = out.size[1], b = out.size[2];
-    auto toImage = [&](double x1, double y1, double x2, double y2) {
-        return QRectF(QPointF((x1 - left) / r, (y1 - top) / r),
-                      QPointF((x2 - left) / r, (y2 - top) / r));
-    };
-    QList<ModelDetection> result;
-    const float *data = out.ptr<float>();
-    const bool endToEnd = b == 6 && (nc == 0 || a != 4 + nc);
-    if (endToEnd) {
-        for (int i = 0; i < a; ++i) {
-            const float *row = data + i * 6;
-            // NaN fails every comparison: written so that it is skipped, like scores below the
-            // floor.
-            if (!(row[4] >= minConfidence) || !std::isfinite(row[4]) || !finite(row, 4) ||
-                !(row[5] >= 0) || !(row[5] < 1e6f))
-                continue;
-            result.append(
-                {int(std::lround(row[5])), toImage(row[0], row[1], row[2], row[3]), row[4]});
-        }
-        return result;
+// Network input coordinates back to the image's, through the letterbox.
+struct ToImage {
+    double scale = 1;
+    int left = 0, top = 0;
+    QRectF operator()(double x1, double y1, double x2, double y2) const
+    {
+        return QRectF(QPointF((x1 - left) / scale, (y1 - top) / scale),
+                      QPointF((x2 - left) / scale, (y2 - top) / scale));
     }
-    if (a <= 4)
-        return fail(
-            QStringLiteral("unexpected output shape %1; expected [1, 4 + nc, N] or [1, N, 6]")
-                .arg(shape()));
-    if (nc > 0 && a - 4 != nc)
-        return fail(QStringLiteral("the output has %1 classes but the model's names list %2")
-                        .arg(a - 4)
-                        .arg(nc));
-    // Per-class NMS over candidates (columns) at or above the confidence floor.
+};
+
+// End-to-end exports ([1, N, 6]: x1 y1 x2 y2 score class, NMS done by the model).
+QList<ModelDetection> decodeEndToEnd(const float *data, int rows, const ToImage &toImage,
+                                     double minConfidence)
+{
+    QList<ModelDetection> result;
+    for (int i = 0; i < rows; ++i) {
+        const float *row = data + i * 6;
+        // NaN fails every comparison: written so that it is skipped, like scores below the floor.
+        if (!(row[4] >= minConfidence) || !std::isfinite(row[4]) || !finite(row, 4) ||
+            !(row[5] >= 0) || !(row[5] < 1e6f))
+            continue;
+        result.append({int(std::lround(row[5])), toImage(row[0], row[1], row[2], row[3]), row[4]});
+    }
+    return result;
+}
+
+// Detect exports ([1, 4 + nc, N]: cx cy w h, then one score per class, per column): the best
+// class per candidate at or above the floor, then per-class NMS.
+QList<ModelDetection> decodeDetect(const float *data, int rows, int columns, const ToImage &toImage,
+                                   double minConfidence, double nmsIou)
+{
     QHash<int, std::vector<cv::Rect2d>> boxes;
     QHash<int, std::vector<float>> scores;
     QHash<int, QList<QRectF>> imageBoxes;
+    const int b = columns;
     for (int j = 0; j < b; ++j) {
         int best = -1;
         float bestScore = 0;
-        for (int c = 0; c < a - 4; ++c) {
+        for (int c = 0; c < rows - 4; ++c) {
             const float score = data[(4 + c) * b + j];
             if (score > bestScore) {
                 bestScore = score;
@@ -283,6 +261,7 @@ std::optional<QList<ModelDetection>> OnnxDetector::decodeOutput(const cv::Mat &o
         scores[best].push_back(bestScore);
         imageBoxes[best].append(toImage(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2));
     }
+    QList<ModelDetection> result;
     for (auto it = boxes.cbegin(); it != boxes.cend(); ++it) {
         std::vector<int> keep;
         cv::dnn::NMSBoxes(it.value(), scores.value(it.key()), float(minConfidence), float(nmsIou),
@@ -295,6 +274,46 @@ std::optional<QList<ModelDetection>> OnnxDetector::decodeOutput(const cv::Mat &o
         return x.confidence > y.confidence;
     });
     return result;
+}
+} // namespace
+
+std::optional<QList<ModelDetection>> OnnxDetector::decodeOutput(const cv::Mat &out, int nc,
+                                                                const Letterbox &letterbox,
+                                                                double minConfidence, double nmsIou,
+                                                                QString *error)
+{
+    auto fail = [&](const QString &message) -> std::optional<QList<ModelDetection>> {
+        if (error)
+            *error = message;
+        return std::nullopt;
+    };
+    if (out.type() != CV_32F)
+        return fail(QStringLiteral("output is not float32"));
+    auto shape = [&] {
+        QStringList dims;
+        for (int i = 0; i < out.dims; ++i)
+            dims << QString::number(out.size[i]);
+        return u'[' + dims.join(QStringLiteral(", ")) + u']';
+    };
+    if (out.dims != 3 || out.size[0] != 1)
+        return fail(
+            QStringLiteral("unexpected output shape %1; expected [1, 4 + nc, N] or [1, N, 6]")
+                .arg(shape()));
+    const int a = out.size[1], b = out.size[2];
+    const ToImage toImage{letterbox.scale > 0 ? letterbox.scale : 1.0, letterbox.left,
+                          letterbox.top};
+    const float *data = out.ptr<float>();
+    if (b == 6 && (nc == 0 || a != 4 + nc))
+        return decodeEndToEnd(data, a, toImage, minConfidence);
+    if (a <= 4)
+        return fail(
+            QStringLiteral("unexpected output shape %1; expected [1, 4 + nc, N] or [1, N, 6]")
+                .arg(shape()));
+    if (nc > 0 && a - 4 != nc)
+        return fail(QStringLiteral("the output has %1 classes but the model's names list %2")
+                        .arg(a - 4)
+                        .arg(nc));
+    return decodeDetect(data, a, b, toImage, minConfidence, nmsIou);
 }
 
 } // namespace markerlabel
