@@ -15,6 +15,7 @@
 #include <QComboBox>
 #include <QFile>
 #include <QLabel>
+#include <QLayout>
 #include <QLineEdit>
 #include <QListView>
 #include <QListWidget>
@@ -933,8 +934,8 @@ private slots:
         auto *splitter = m_window->findChild<QSplitter *>("splitter");
         QVERIFY(splitter);
         QTRY_COMPARE(m_window->width(), 1000);
-        QTest::qWait(
-            20); // laid out at the new size, beside the docks, as a person drags the splitter
+        // Laid out at the new size, beside the docks, as a person drags the splitter.
+        m_window->layout()->activate();
         splitter->setSizes({320, 400});
         const QList<int> sizes = splitter->sizes();
         m_window->close();

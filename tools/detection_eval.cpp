@@ -173,6 +173,167 @@ bool isBlurredCondition(const QString &c)
     return c == QLatin1String("motion") || c == QLatin1String("defocus") ||
            c.startsWith(QLatin1String("ladder_"));
 }
+
+// One detector per marker set: the demo's RCLL set, or a real photo's whole dictionary.
+QString setOf(const TruthFrame &f)
+{
+    return f.dictionary == QLatin1String("rcll") ? f.dictionary
+                                                 : f.dictionary + QStringLiteral("/all");
+}
+
+// Every frame's marker set with `passes`; empty (said on stderr) when one cannot be made.
+QMap<QString, std::shared_ptr<FrameDetector>> detectorsFor(const QList<TruthFrame> &frames,
+                                                           const QString &passes)
+{
+    QMap<QString, std::shared_ptr<FrameDetector>> detectors;
+    for (const TruthFrame &f : frames) {
+        if (detectors.contains(setOf(f)))
+            continue;
+        DetectorConfig config;
+        config.markers = f.dictionary == QLatin1String("rcll")
+                             ? *MarkerSet::preset(QStringLiteral("rcll"))
+                             : MarkerSet::fromIds(f.dictionary, allMarkerIds(f.dictionary));
+        config.passes = passes;
+        QString error;
+        detectors.insert(setOf(f), FrameDetector::create(config, &error));
+        if (!detectors.value(setOf(f))) {
+            std::fprintf(stderr, "%s\n", qPrintable(error));
+            return {};
+        }
+    }
+    return detectors;
+}
+
+// One frame's labels and flags against its ground truth, into `t`.
+void scoreFrame(const TruthFrame &f, const FrameDetection &d, Tally &t, bool verbose)
+{
+    QString line;
+    for (const TruthMarker &m : f.markers)
+        t.markers += m.counted;
+    auto matches = [](const Label &l, const TruthMarker &m) {
+        return m.id == l.markerId && (!m.hasBox || iou(l.box, m.box) >= 0.5);
+    };
+    for (const Label &l : d.labels) {
+        const auto match = std::find_if(f.markers.cbegin(), f.markers.cend(),
+                                        [&](const TruthMarker &m) { return matches(l, m); });
+        const bool right = match != f.markers.cend();
+        const bool foreign =
+            std::any_of(f.markers.cbegin(), f.markers.cend(), [&](const TruthMarker &m) {
+                return !m.counted && !m.wantsLook && m.hasBox && iou(l.box, m.box) >= 0.5;
+            });
+        if (l.status == LabelStatus::Auto) {
+            if (!right)
+                ++t.wrong;
+            else if (match->counted)
+                ++t.found; // a right read of a cut or occluded marker is neither found nor
+                           // wrong
+            t.foreignLabelled += !right && foreign;
+            if (right)
+                ++t.byPass[l.pass];
+        } else {
+            (right ? t.suggestedRight : t.suggestedWrong)++;
+        }
+        line += QStringLiteral(" %1%2:%3")
+                    .arg(l.status == LabelStatus::Auto ? QString() : QStringLiteral("?"),
+                         right ? QStringLiteral("ok") : QStringLiteral("WRONG"), l.pass);
+    }
+    // A frame with a missed marker: a marker of the set with no right automatic label, or
+    // a cut or occluded one with no label at all.
+    bool missed = false;
+    for (const TruthMarker &m : f.markers) {
+        if (!m.counted && !m.wantsLook)
+            continue;
+        const bool labelled = std::any_of(d.labels.cbegin(), d.labels.cend(), [&](const Label &l) {
+            return (m.wantsLook || l.status == LabelStatus::Auto) &&
+                   (m.wantsLook ? iou(l.box, m.box) >= 0.3 : matches(l, m));
+        });
+        missed |= !labelled;
+        if (!labelled)
+            line += QStringLiteral(" miss:%1%2:%3px")
+                        .arg(m.id)
+                        .arg(m.kind.isEmpty() ? QString() : QStringLiteral("(%1)").arg(m.kind))
+                        .arg(std::min(m.box.width(), m.box.height()), 0, 'f', 0);
+    }
+    const bool flagged = d.flags.contains(QLatin1String(flag::NeedsReview));
+    ++t.frames;
+    t.missedFrames += missed;
+    t.flagged += flagged;
+    t.flaggedMissed += missed && flagged;
+    t.blurredFlag += d.flags.contains(QLatin1String(flag::Blurred));
+    if (verbose)
+        std::printf("%-14s %-34s %d markers:%s%s [%s]\n", qPrintable(f.condition),
+                    qPrintable(QFileInfo(f.path).fileName()), int(f.markers.size()),
+                    qPrintable(line), missed ? " MISSED" : "", qPrintable(d.flags.join(u',')));
+}
+
+void printTable(const QString &passes, const QMap<QString, Tally> &tallies)
+{
+    std::printf("passes %s\n", qPrintable(passes));
+    std::printf("  %-14s %7s %6s %7s %6s %7s %6s %7s  %6s %7s %7s %7s  by pass\n", "condition",
+                "markers", "found", "recall", "wrong", "foreign", "sugg.", "s.wrong", "frames",
+                "missed", "flagged", "f.miss");
+    auto print = [](const char *name, const Tally &t, const QString &byPass) {
+        std::printf("  %-14s %7d %6d %7.3f %6d %7d %6d %7d  %6d %7d %7d %7d  %s\n", name, t.markers,
+                    t.found, t.markers ? double(t.found) / t.markers : 0.0, t.wrong,
+                    t.foreignLabelled, t.suggestedRight, t.suggestedWrong, t.frames, t.missedFrames,
+                    t.flagged, t.flaggedMissed, qPrintable(byPass));
+    };
+    Tally blurred, all;
+    for (auto it = tallies.cbegin(); it != tallies.cend(); ++it) {
+        const Tally &t = it.value();
+        QStringList byPass;
+        for (auto p = t.byPass.cbegin(); p != t.byPass.cend(); ++p)
+            byPass << QStringLiteral("%1=%2").arg(p.key()).arg(p.value());
+        print(qPrintable(it.key()), t, byPass.join(u' '));
+        if (isBlurredCondition(it.key()) && !it.key().startsWith(QLatin1String("ladder_")))
+            blurred.add(t);
+        all.add(t);
+    }
+    if (blurred.markers)
+        print("blurred", blurred, {});
+    print("all", all, {});
+    // Flag recall: flagged frames with a missed marker / frames with a missed marker;
+    // precision: flagged frames with a missed marker / flagged frames.
+    std::printf(
+        "  flags: recall %.3f (%d of %d frames with a missed marker), precision %.3f "
+        "(%d flagged), "
+        "flagged without a miss %d = %.1f%% of all frames; blurred flag on %d frames\n",
+        all.missedFrames ? double(all.flaggedMissed) / all.missedFrames : 1.0, all.flaggedMissed,
+        all.missedFrames, all.flagged ? double(all.flaggedMissed) / all.flagged : 1.0, all.flagged,
+        all.flagged - all.flaggedMissed,
+        all.frames ? 100.0 * (all.flagged - all.flaggedMissed) / all.frames : 0.0, all.blurredFlag);
+}
+
+// The frames of every folder given (a real photo in two folders counts once), and the blur
+// ladders when asked for; empty when a folder cannot be read (said on stderr).
+std::optional<QList<TruthFrame>> readInputs(const QCommandLineParser &parser)
+{
+    QList<TruthFrame> frames;
+    for (const QString &dir : parser.positionalArguments()) {
+        QString error;
+        const QList<TruthFrame> read = readTruth(dir, &error);
+        if (read.isEmpty()) {
+            std::fprintf(stderr, "%s: %s\n", qPrintable(dir),
+                         qPrintable(error.isEmpty() ? QStringLiteral("no frames") : error));
+            return std::nullopt;
+        }
+        for (const TruthFrame &f : read) // the same photo in two folders counts once
+            if (f.condition != QLatin1String("real") ||
+                std::none_of(frames.cbegin(), frames.cend(), [&](const TruthFrame &g) {
+                    return QFileInfo(g.path).fileName() == QFileInfo(f.path).fileName();
+                }))
+                frames.append(f);
+    }
+    if (parser.isSet(QStringLiteral("ladders"))) {
+        QList<TruthFrame> real;
+        for (const TruthFrame &f : frames)
+            if (f.condition == QLatin1String("real"))
+                real.append(f);
+        QDir().mkpath(parser.value(QStringLiteral("ladders")));
+        frames << blurLadders(real, parser.value(QStringLiteral("ladders")));
+    }
+    return frames;
+}
 } // namespace
 
 int main(int argc, char **argv)
@@ -190,171 +351,33 @@ int main(int argc, char **argv)
     parser.addPositionalArgument(QStringLiteral("DIR"),
                                  QStringLiteral("Folders with a ground_truth.json."));
     parser.process(app);
-
-    QList<TruthFrame> frames;
-    for (const QString &dir : parser.positionalArguments()) {
-        QString error;
-        const QList<TruthFrame> read = readTruth(dir, &error);
-        if (read.isEmpty()) {
-            std::fprintf(stderr, "%s: %s\n", qPrintable(dir),
-                         qPrintable(error.isEmpty() ? QStringLiteral("no frames") : error));
-            return 1;
-        }
-        for (const TruthFrame &f : read) // the same photo in two folders counts once
-            if (f.condition != QLatin1String("real") ||
-                std::none_of(frames.cbegin(), frames.cend(), [&](const TruthFrame &g) {
-                    return QFileInfo(g.path).fileName() == QFileInfo(f.path).fileName();
-                }))
-                frames.append(f);
-    }
-    if (frames.isEmpty()) {
+    const std::optional<QList<TruthFrame>> frames = readInputs(parser);
+    if (!frames)
+        return 1;
+    if (frames->isEmpty())
         parser.showHelp(2);
-    }
-    if (parser.isSet(QStringLiteral("ladders"))) {
-        QList<TruthFrame> real;
-        for (const TruthFrame &f : frames)
-            if (f.condition == QLatin1String("real"))
-                real.append(f);
-        QDir().mkpath(parser.value(QStringLiteral("ladders")));
-        frames << blurLadders(real, parser.value(QStringLiteral("ladders")));
-    }
-
     for (const QString &passes : parser.value(QStringLiteral("passes")).split(u',')) {
-        QMap<QString, Tally> tallies;
-        // One detector per marker set: the demo's RCLL set, or a real photo's whole dictionary.
-        auto setOf = [](const TruthFrame &f) {
-            return f.dictionary == QLatin1String("rcll") ? f.dictionary
-                                                         : f.dictionary + QStringLiteral("/all");
-        };
-        QMap<QString, std::shared_ptr<FrameDetector>> detectors;
-        for (const TruthFrame &f : frames) {
-            if (detectors.contains(setOf(f)))
-                continue;
-            DetectorConfig config;
-            config.markers = f.dictionary == QLatin1String("rcll")
-                                 ? *MarkerSet::preset(QStringLiteral("rcll"))
-                                 : MarkerSet::fromIds(f.dictionary, allMarkerIds(f.dictionary));
-            config.passes = passes;
-            QString error;
-            detectors.insert(setOf(f), FrameDetector::create(config, &error));
-            if (!detectors.value(setOf(f))) {
-                std::fprintf(stderr, "%s\n", qPrintable(error));
-                return 1;
-            }
-        }
+        const QMap<QString, std::shared_ptr<FrameDetector>> detectors =
+            detectorsFor(*frames, passes);
+        if (detectors.isEmpty())
+            return 1;
         QList<FrameDetection> detections;
-        if (qEnvironmentVariableIsSet(
-                "ML_DEBUG_CAND")) { // one by one: candidates printed with the frame's index
-            for (qsizetype i = 0; i < frames.size(); ++i) {
-                std::printf("FRAME %lld %s\n", qint64(i), qPrintable(frames[i].path));
-                detections.append(detectors.value(setOf(frames[i]))->detectFile(i, frames[i].path));
+        if (qEnvironmentVariableIsSet("ML_DEBUG_CAND")) { // one by one, with the frame's index
+            for (qsizetype i = 0; i < frames->size(); ++i) {
+                std::printf("FRAME %lld %s\n", qint64(i), qPrintable((*frames)[i].path));
+                detections.append(
+                    detectors.value(setOf((*frames)[i]))->detectFile(i, (*frames)[i].path));
             }
         } else {
-            detections = QtConcurrent::blockingMapped(frames, [&](const TruthFrame &f) {
+            detections = QtConcurrent::blockingMapped(*frames, [&](const TruthFrame &f) {
                 return detectors.value(setOf(f))->detectFile(0, f.path);
             });
         }
-        for (qsizetype i = 0; i < frames.size(); ++i) {
-            const TruthFrame &f = frames[i];
-            const FrameDetection &d = detections[i];
-            Tally &t = tallies[f.condition];
-            QString line;
-            for (const TruthMarker &m : f.markers)
-                t.markers += m.counted;
-            auto matches = [](const Label &l, const TruthMarker &m) {
-                return m.id == l.markerId && (!m.hasBox || iou(l.box, m.box) >= 0.5);
-            };
-            for (const Label &l : d.labels) {
-                const auto match =
-                    std::find_if(f.markers.cbegin(), f.markers.cend(),
-                                 [&](const TruthMarker &m) { return matches(l, m); });
-                const bool right = match != f.markers.cend();
-                const bool foreign =
-                    std::any_of(f.markers.cbegin(), f.markers.cend(), [&](const TruthMarker &m) {
-                        return !m.counted && !m.wantsLook && m.hasBox && iou(l.box, m.box) >= 0.5;
-                    });
-                if (l.status == LabelStatus::Auto) {
-                    if (!right)
-                        ++t.wrong;
-                    else if (match->counted)
-                        ++t.found; // a right read of a cut or occluded marker is neither found nor
-                                   // wrong
-                    t.foreignLabelled += !right && foreign;
-                    if (right)
-                        ++t.byPass[l.pass];
-                } else {
-                    (right ? t.suggestedRight : t.suggestedWrong)++;
-                }
-                line += QStringLiteral(" %1%2:%3")
-                            .arg(l.status == LabelStatus::Auto ? QString() : QStringLiteral("?"),
-                                 right ? QStringLiteral("ok") : QStringLiteral("WRONG"), l.pass);
-            }
-            // A frame with a missed marker: a marker of the set with no right automatic label, or
-            // a cut or occluded one with no label at all.
-            bool missed = false;
-            for (const TruthMarker &m : f.markers) {
-                if (!m.counted && !m.wantsLook)
-                    continue;
-                const bool labelled =
-                    std::any_of(d.labels.cbegin(), d.labels.cend(), [&](const Label &l) {
-                        return (m.wantsLook || l.status == LabelStatus::Auto) &&
-                               (m.wantsLook ? iou(l.box, m.box) >= 0.3 : matches(l, m));
-                    });
-                missed |= !labelled;
-                if (!labelled)
-                    line +=
-                        QStringLiteral(" miss:%1%2:%3px")
-                            .arg(m.id)
-                            .arg(m.kind.isEmpty() ? QString() : QStringLiteral("(%1)").arg(m.kind))
-                            .arg(std::min(m.box.width(), m.box.height()), 0, 'f', 0);
-            }
-            const bool flagged = d.flags.contains(QLatin1String(flag::NeedsReview));
-            ++t.frames;
-            t.missedFrames += missed;
-            t.flagged += flagged;
-            t.flaggedMissed += missed && flagged;
-            t.blurredFlag += d.flags.contains(QLatin1String(flag::Blurred));
-            if (parser.isSet(QStringLiteral("verbose")))
-                std::printf("%-14s %-34s %d markers:%s%s [%s]\n", qPrintable(f.condition),
-                            qPrintable(QFileInfo(f.path).fileName()), int(f.markers.size()),
-                            qPrintable(line), missed ? " MISSED" : "",
-                            qPrintable(d.flags.join(u',')));
-        }
-        std::printf("passes %s\n", qPrintable(passes));
-        std::printf("  %-14s %7s %6s %7s %6s %7s %6s %7s  %6s %7s %7s %7s  by pass\n", "condition",
-                    "markers", "found", "recall", "wrong", "foreign", "sugg.", "s.wrong", "frames",
-                    "missed", "flagged", "f.miss");
-        auto print = [](const char *name, const Tally &t, const QString &byPass) {
-            std::printf("  %-14s %7d %6d %7.3f %6d %7d %6d %7d  %6d %7d %7d %7d  %s\n", name,
-                        t.markers, t.found, t.markers ? double(t.found) / t.markers : 0.0, t.wrong,
-                        t.foreignLabelled, t.suggestedRight, t.suggestedWrong, t.frames,
-                        t.missedFrames, t.flagged, t.flaggedMissed, qPrintable(byPass));
-        };
-        Tally blurred, all;
-        for (auto it = tallies.cbegin(); it != tallies.cend(); ++it) {
-            const Tally &t = it.value();
-            QStringList byPass;
-            for (auto p = t.byPass.cbegin(); p != t.byPass.cend(); ++p)
-                byPass << QStringLiteral("%1=%2").arg(p.key()).arg(p.value());
-            print(qPrintable(it.key()), t, byPass.join(u' '));
-            if (isBlurredCondition(it.key()) && !it.key().startsWith(QLatin1String("ladder_")))
-                blurred.add(t);
-            all.add(t);
-        }
-        if (blurred.markers)
-            print("blurred", blurred, {});
-        print("all", all, {});
-        // Flag recall: flagged frames with a missed marker / frames with a missed marker;
-        // precision: flagged frames with a missed marker / flagged frames.
-        std::printf("  flags: recall %.3f (%d of %d frames with a missed marker), precision %.3f "
-                    "(%d flagged), "
-                    "flagged without a miss %d = %.1f%% of all frames; blurred flag on %d frames\n",
-                    all.missedFrames ? double(all.flaggedMissed) / all.missedFrames : 1.0,
-                    all.flaggedMissed, all.missedFrames,
-                    all.flagged ? double(all.flaggedMissed) / all.flagged : 1.0, all.flagged,
-                    all.flagged - all.flaggedMissed,
-                    all.frames ? 100.0 * (all.flagged - all.flaggedMissed) / all.frames : 0.0,
-                    all.blurredFlag);
+        QMap<QString, Tally> tallies;
+        for (qsizetype i = 0; i < frames->size(); ++i)
+            scoreFrame((*frames)[i], detections[i], tallies[(*frames)[i].condition],
+                       parser.isSet(QStringLiteral("verbose")));
+        printTable(passes, tallies);
     }
     return 0;
 }
