@@ -2,6 +2,7 @@
 #include "testsupport.h"
 
 #include <QFile>
+#include <QLineF>
 #include <QTemporaryDir>
 #include <QTest>
 
@@ -152,6 +153,162 @@ private slots:
         QCOMPARE(detections->size(), 1);
         QCOMPARE(detections->first().classIndex, 1);
         QVERIFY(std::isfinite(detections->first().box.width()));
+    }
+
+    // Every Ultralytics layout, as a tensor: two candidates (one under the floor) of class 1 of 2,
+    // a box at input (40, 20)–(80, 60) with a letterbox of scale 0.5 and 8 px on top, so the
+    // image box is (80, 24)–(160, 104).
+    void decodesEveryLayout_data()
+    {
+        QTest::addColumn<int>("task");
+        QTest::addColumn<bool>("endToEnd");
+        QTest::newRow("detect") << int(ModelTask::Detect) << false;
+        QTest::newRow("detect end-to-end") << int(ModelTask::Detect) << true;
+        QTest::newRow("pose") << int(ModelTask::Pose) << false;
+        QTest::newRow("pose end-to-end") << int(ModelTask::Pose) << true;
+        QTest::newRow("obb") << int(ModelTask::Obb) << false;
+        QTest::newRow("obb end-to-end") << int(ModelTask::Obb) << true;
+    }
+    void decodesEveryLayout()
+    {
+        QFETCH(int, task);
+        QFETCH(bool, endToEnd);
+        OutputLayout layout;
+        layout.task = ModelTask(task);
+        layout.keypoints = layout.task == ModelTask::Pose ? 4 : 0;
+        const int extra = layout.extraRows();
+        const double angle = layout.task == ModelTask::Obb ? std::acos(-1.0) / 2 : 0; // 90°
+        // Keypoints at the box's corners, clockwise from the top left, each seen (score 0.9).
+        const std::vector<float> keypoints{40, 20, 0.9f, 80, 20, 0.9f, 80, 60, 0.9f, 40, 60, 0.9f};
+        const std::vector<float> scores{0.85f, 0.2f};
+        cv::Mat out;
+        if (endToEnd) {
+            const int width = layout.task == ModelTask::Obb ? 7 : 6 + extra;
+            const int shape[] = {1, 2, width};
+            out = cv::Mat(3, shape, CV_32F, cv::Scalar(0));
+            for (int i = 0; i < 2; ++i) {
+                float *row = out.ptr<float>() + i * width;
+                const std::array<float, 4> box = layout.task == ModelTask::Obb
+                                                     ? std::array<float, 4>{60, 40, 40, 40}
+                                                     : std::array<float, 4>{40, 20, 80, 60};
+                std::copy(box.begin(), box.end(), row);
+                row[4] = scores[size_t(i)];
+                row[5] = 1;
+                if (layout.task == ModelTask::Obb)
+                    row[6] = float(angle);
+                for (int k = 0; k < extra && layout.task == ModelTask::Pose; ++k)
+                    row[6 + k] = keypoints[size_t(k)];
+            }
+        } else {
+            const int rows = 4 + 2 + extra;
+            const int shape[] = {1, rows, 2};
+            out = cv::Mat(3, shape, CV_32F, cv::Scalar(0));
+            auto set = [&](int row, int j, float v) { out.ptr<float>()[row * 2 + j] = v; };
+            for (int j = 0; j < 2; ++j) {
+                set(0, j, 60), set(1, j, 40), set(2, j, 40), set(3, j, 40);
+                set(4 + 1, j, scores[size_t(j)]);
+                if (layout.task == ModelTask::Obb)
+                    set(6, j, float(angle));
+                for (int k = 0; k < extra && layout.task == ModelTask::Pose; ++k)
+                    set(6 + k, j, keypoints[size_t(k)]);
+            }
+        }
+        QString error;
+        const std::optional<QList<ModelDetection>> detections = OnnxDetector::decodeOutput(
+            out, 2, OnnxDetector::Letterbox{0.5, 0, 8}, 0.3, 0.45, &error, layout);
+        QVERIFY2(detections, qPrintable(error));
+        QCOMPARE(detections->size(), 1);
+        const ModelDetection &d = detections->first();
+        QCOMPARE(d.classIndex, 1);
+        QCOMPARE(d.confidence, double(0.85f));
+        auto near = [](QPointF a, QPointF b) { return QLineF(a, b).length() < 1e-3; };
+        QVERIFY2(near(d.box.topLeft(), QPointF(80, 24)) &&
+                     near(d.box.bottomRight(), QPointF(160, 104)),
+                 qPrintable(QStringLiteral("%1,%2 %3x%4")
+                                .arg(d.box.x())
+                                .arg(d.box.y())
+                                .arg(d.box.width())
+                                .arg(d.box.height())));
+        QCOMPARE(d.keypoints.size(), layout.task == ModelTask::Pose ? 4 : 0);
+        if (layout.task == ModelTask::Pose) {
+            QVERIFY(near(d.keypoints[0], QPointF(80, 24)));
+            QVERIFY(near(d.keypoints[2], QPointF(160, 104)));
+        }
+        QCOMPARE(d.corners.has_value(), layout.task == ModelTask::Obb);
+        if (d.corners) // a square turned by 90°: the same corners, starting one further on
+            QVERIFY(near((*d.corners)[0], QPointF(160, 24)) &&
+                    near((*d.corners)[2], QPointF(80, 104)));
+    }
+
+    // Overlapping candidates of one class are one detection, for every layout with NMS.
+    void suppressesDuplicates_data()
+    {
+        QTest::addColumn<int>("task");
+        QTest::newRow("detect") << int(ModelTask::Detect);
+        QTest::newRow("pose") << int(ModelTask::Pose);
+        QTest::newRow("obb") << int(ModelTask::Obb);
+    }
+    void suppressesDuplicates()
+    {
+        QFETCH(int, task);
+        OutputLayout layout;
+        layout.task = ModelTask(task);
+        layout.keypoints = layout.task == ModelTask::Pose ? 4 : 0;
+        const int rows = 4 + 1 + layout.extraRows();
+        const int shape[] = {1, rows, 3};
+        cv::Mat out(3, shape, CV_32F, cv::Scalar(0));
+        auto set = [&](int row, int j, float v) { out.ptr<float>()[row * 3 + j] = v; };
+        const float boxes[3][4] = {{60, 40, 40, 40}, {61, 41, 40, 40}, {200, 200, 30, 30}};
+        for (int j = 0; j < 3; ++j) {
+            for (int k = 0; k < 4; ++k)
+                set(k, j, boxes[j][k]);
+            set(4, j, 0.9f - 0.1f * j);
+        }
+        QString error;
+        const auto detections = OnnxDetector::decodeOutput(out, 1, OnnxDetector::Letterbox{}, 0.3,
+                                                           0.45, &error, layout);
+        QVERIFY2(detections, qPrintable(error));
+        QCOMPARE(detections->size(), 2);
+        QCOMPARE(detections->first().confidence, double(0.9f));
+    }
+
+    void layoutFromMetadata_data()
+    {
+        QTest::addColumn<QString>("task");
+        QTest::addColumn<QString>("kptShape");
+        QTest::addColumn<int>("expected"); // -1: refused
+        QTest::addColumn<int>("keypoints");
+        QTest::newRow("none (older exports)")
+            << QString() << QString() << int(ModelTask::Detect) << 0;
+        QTest::newRow("detect") << "detect" << QString() << int(ModelTask::Detect) << 0;
+        QTest::newRow("obb") << "obb" << QString() << int(ModelTask::Obb) << 0;
+        QTest::newRow("pose") << "pose"
+                              << "[4, 3]" << int(ModelTask::Pose) << 4;
+        QTest::newRow("pose, x and y only") << "pose"
+                                            << "[17, 2]" << int(ModelTask::Pose) << 17;
+        QTest::newRow("pose without kpt_shape") << "pose" << QString() << -1 << 0;
+        QTest::newRow("segment") << "segment" << QString() << -1 << 0;
+    }
+    void layoutFromMetadata()
+    {
+        QFETCH(QString, task);
+        QFETCH(QString, kptShape);
+        QFETCH(int, expected);
+        QFETCH(int, keypoints);
+        QMap<QString, QString> metadata;
+        if (!task.isNull())
+            metadata.insert("task", task);
+        if (!kptShape.isNull())
+            metadata.insert("kpt_shape", kptShape);
+        QString error;
+        const std::optional<OutputLayout> layout = OnnxDetector::layoutFrom(metadata, &error);
+        QCOMPARE(layout.has_value(), expected >= 0);
+        if (!layout) {
+            QVERIFY2(error.contains(task == "pose" ? "kpt_shape" : task), qPrintable(error));
+            return;
+        }
+        QCOMPARE(int(layout->task), expected);
+        QCOMPARE(layout->keypoints, keypoints);
     }
 
     void namesFromPythonDicts()

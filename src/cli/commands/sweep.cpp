@@ -18,7 +18,7 @@ struct SweepFlags {
     QCommandLineOption project{QStringLiteral("project"), QStringLiteral("Project file."),
                                QStringLiteral("FILE")};
     QCommandLineOption model{QStringLiteral("model"),
-                             QStringLiteral("Ultralytics ONNX export (YOLOv8/YOLO11 detect)."),
+                             QStringLiteral("Ultralytics ONNX export (detect, pose or OBB)."),
                              QStringLiteral("M.onnx")};
     QCommandLineOption predictions{
         QStringLiteral("predictions"),

@@ -137,6 +137,11 @@ std::unique_ptr<OnnxDetector> OnnxDetector::load(const QString &path, QString *e
         return fail(QStringLiteral("%1: OpenCV loaded an empty network").arg(path));
     const QMap<QString, QString> metadata = readMetadata(bytes);
     detector->m_names = parseNames(metadata.value(QStringLiteral("names")));
+    QString layoutError;
+    const std::optional<OutputLayout> layout = layoutFrom(metadata, &layoutError);
+    if (!layout)
+        return fail(QStringLiteral("%1: %2").arg(path, layoutError));
+    detector->m_layout = *layout;
     static const QRegularExpression digits(QStringLiteral("\\d+"));
     QList<int> size;
     for (auto it = digits.globalMatch(metadata.value(QStringLiteral("imgsz"))); it.hasNext();)
@@ -192,8 +197,9 @@ QList<ModelDetection> OnnxDetector::detect(const QString &imagePath, double minC
                         .arg(imagePath, m_path, QString::fromStdString(e.msg).trimmed()));
     }
     QString decodeError;
-    std::optional<QList<ModelDetection>> detections = decodeOutput(
-        out, int(m_names.size()), Letterbox{r, left, top}, minConfidence, nmsIou, &decodeError);
+    std::optional<QList<ModelDetection>> detections =
+        decodeOutput(out, int(m_names.size()), Letterbox{r, left, top}, minConfidence, nmsIou,
+                     &decodeError, m_layout);
     if (!detections)
         return fail(QStringLiteral("%1: %2").arg(m_path, decodeError));
     return *detections;
@@ -209,57 +215,118 @@ bool finite(const float *values, int count)
 struct ToImage {
     double scale = 1;
     int left = 0, top = 0;
+    QPointF point(double x, double y) const
+    {
+        return QPointF((x - left) / scale, (y - top) / scale);
+    }
     QRectF operator()(double x1, double y1, double x2, double y2) const
     {
-        return QRectF(QPointF((x1 - left) / scale, (y1 - top) / scale),
-                      QPointF((x2 - left) / scale, (y2 - top) / scale));
+        return QRectF(point(x1, y1), point(x2, y2));
     }
 };
 
-// End-to-end exports ([1, N, 6]: x1 y1 x2 y2 score class, NMS done by the model).
-QList<ModelDetection> decodeEndToEnd(const float *data, int rows, const ToImage &toImage,
+// One candidate as the model gave it, in network input coordinates.
+struct Candidate {
+    int classIndex = 0;
+    float score = 0;
+    double cx = 0, cy = 0, w = 0, h = 0; // the box (for OBB the unrotated one)
+    double angle = 0;                    // OBB, radians
+    std::vector<float> keypoints;        // pose: K × D values
+};
+
+// Candidate → detection in image coordinates; nullopt for non-finite geometry (a broken model
+// output is no detection).
+std::optional<ModelDetection> toDetection(const Candidate &c, const OutputLayout &layout,
+                                          const ToImage &toImage)
+{
+    if (!std::isfinite(c.cx) || !std::isfinite(c.cy) || !std::isfinite(c.w) ||
+        !std::isfinite(c.h) || !std::isfinite(c.angle) ||
+        !finite(c.keypoints.data(), int(c.keypoints.size())))
+        return std::nullopt;
+    ModelDetection d{c.classIndex,
+                     toImage(c.cx - c.w / 2, c.cy - c.h / 2, c.cx + c.w / 2, c.cy + c.h / 2),
+                     c.score,
+                     {},
+                     {}};
+    if (layout.task == ModelTask::Obb) {
+        const double ca = std::cos(c.angle) / 2, sa = std::sin(c.angle) / 2;
+        const double dx[2] = {c.w * ca, -c.h * sa}, dy[2] = {c.w * sa, c.h * ca};
+        Corners corners;
+        const int signs[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+        for (int k = 0; k < 4; ++k)
+            corners[k] = toImage.point(c.cx + signs[k][0] * dx[0] + signs[k][1] * dx[1],
+                                       c.cy + signs[k][0] * dy[0] + signs[k][1] * dy[1]);
+        d.corners = corners;
+        d.box = boundingBox(corners);
+    }
+    for (int k = 0; k + 1 < int(c.keypoints.size()); k += layout.keypointDims)
+        d.keypoints << toImage.point(c.keypoints[size_t(k)], c.keypoints[size_t(k + 1)]);
+    return d;
+}
+
+// End-to-end exports ([1, N, 6 + extra], NMS done by the model): detect and pose rows are
+// x1 y1 x2 y2 score class [keypoints], OBB rows cx cy w h score class angle.
+QList<ModelDetection> decodeEndToEnd(const float *data, int rows, int width,
+                                     const OutputLayout &layout, const ToImage &toImage,
                                      double minConfidence)
 {
     QList<ModelDetection> result;
     for (int i = 0; i < rows; ++i) {
-        const float *row = data + i * 6;
+        const float *row = data + i * width;
         // NaN fails every comparison: written so that it is skipped, like scores below the floor.
         if (!(row[4] >= minConfidence) || !std::isfinite(row[4]) || !finite(row, 4) ||
             !(row[5] >= 0) || !(row[5] < 1e6f))
             continue;
-        result.append({int(std::lround(row[5])), toImage(row[0], row[1], row[2], row[3]), row[4]});
+        Candidate c;
+        c.classIndex = int(std::lround(row[5]));
+        c.score = row[4];
+        if (layout.task == ModelTask::Obb) {
+            c.cx = row[0], c.cy = row[1], c.w = row[2], c.h = row[3], c.angle = row[6];
+        } else {
+            c.cx = (row[0] + row[2]) / 2.0, c.cy = (row[1] + row[3]) / 2.0;
+            c.w = row[2] - row[0], c.h = row[3] - row[1];
+            c.keypoints.assign(row + 6, row + width);
+        }
+        if (const std::optional<ModelDetection> d = toDetection(c, layout, toImage))
+            result.append(*d);
     }
     return result;
 }
 
-// Detect exports ([1, 4 + nc, N]: cx cy w h, then one score per class, per column): the best
-// class per candidate at or above the floor, then per-class NMS.
-QList<ModelDetection> decodeDetect(const float *data, int rows, int columns, const ToImage &toImage,
-                                   double minConfidence, double nmsIou)
+// Channel-first exports ([1, 4 + nc + extra, N]: per column cx cy w h, one score per class, then
+// the angle or the keypoints): the best class per candidate at or above the floor, then
+// per-class NMS on the boxes (for OBB the boxes around the rotated ones: markers do not overlap).
+QList<ModelDetection> decodeChannels(const float *data, int rows, int columns, int nc,
+                                     const OutputLayout &layout, const ToImage &toImage,
+                                     double minConfidence, double nmsIou)
 {
     QHash<int, std::vector<cv::Rect2d>> boxes;
     QHash<int, std::vector<float>> scores;
-    QHash<int, QList<QRectF>> imageBoxes;
+    QHash<int, QList<ModelDetection>> found;
     const int b = columns;
+    auto at = [&](int row, int j) { return data[row * b + j]; };
     for (int j = 0; j < b; ++j) {
-        int best = -1;
-        float bestScore = 0;
-        for (int c = 0; c < rows - 4; ++c) {
-            const float score = data[(4 + c) * b + j];
-            if (score > bestScore) {
-                bestScore = score;
-                best = c;
+        Candidate c;
+        c.classIndex = -1;
+        for (int k = 0; k < nc; ++k)
+            if (const float score = at(4 + k, j); score > c.score) {
+                c.score = score;
+                c.classIndex = k;
             }
-        }
-        if (best < 0 || bestScore < minConfidence || !std::isfinite(bestScore))
+        if (c.classIndex < 0 || c.score < minConfidence || !std::isfinite(c.score))
             continue;
-        const double cx = data[0 * b + j], cy = data[1 * b + j], w = data[2 * b + j],
-                     h = data[3 * b + j];
-        if (!std::isfinite(cx) || !std::isfinite(cy) || !std::isfinite(w) || !std::isfinite(h))
-            continue; // a broken model output is no detection
-        boxes[best].push_back(cv::Rect2d(cx - w / 2, cy - h / 2, w, h));
-        scores[best].push_back(bestScore);
-        imageBoxes[best].append(toImage(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2));
+        c.cx = at(0, j), c.cy = at(1, j), c.w = at(2, j), c.h = at(3, j);
+        if (layout.task == ModelTask::Obb)
+            c.angle = at(4 + nc, j);
+        for (int k = 4 + nc; layout.task == ModelTask::Pose && k < rows; ++k)
+            c.keypoints.push_back(at(k, j));
+        const std::optional<ModelDetection> d = toDetection(c, layout, toImage);
+        if (!d)
+            continue;
+        boxes[c.classIndex].push_back(
+            cv::Rect2d(d->box.x(), d->box.y(), d->box.width(), d->box.height()));
+        scores[c.classIndex].push_back(c.score);
+        found[c.classIndex].append(*d);
     }
     QList<ModelDetection> result;
     for (auto it = boxes.cbegin(); it != boxes.cend(); ++it) {
@@ -267,20 +334,76 @@ QList<ModelDetection> decodeDetect(const float *data, int rows, int columns, con
         cv::dnn::NMSBoxes(it.value(), scores.value(it.key()), float(minConfidence), float(nmsIou),
                           keep);
         for (int k : keep)
-            result.append(
-                {it.key(), imageBoxes.value(it.key())[k], scores.value(it.key())[size_t(k)]});
+            result.append(found.value(it.key())[k]);
     }
     std::sort(result.begin(), result.end(), [](const ModelDetection &x, const ModelDetection &y) {
         return x.confidence > y.confidence;
     });
     return result;
 }
+
+QString shapeOf(const cv::Mat &out)
+{
+    QStringList dims;
+    for (int i = 0; i < out.dims; ++i)
+        dims << QString::number(out.size[i]);
+    return u'[' + dims.join(QStringLiteral(", ")) + u']';
+}
+
+QString expectedShapes(const OutputLayout &layout)
+{
+    switch (layout.task) {
+    case ModelTask::Obb:
+        return QStringLiteral("[1, 4 + nc + 1, N] or [1, N, 7] for an OBB model");
+    case ModelTask::Pose:
+        return QStringLiteral("[1, 4 + nc + %1, N] or [1, N, 6 + %1] for a pose model with "
+                              "kpt_shape [%2, %3]")
+            .arg(layout.extraRows())
+            .arg(layout.keypoints)
+            .arg(layout.keypointDims);
+    case ModelTask::Detect:
+        break;
+    }
+    return QStringLiteral("[1, 4 + nc, N] or [1, N, 6]");
+}
 } // namespace
+
+std::optional<OutputLayout> OnnxDetector::layoutFrom(const QMap<QString, QString> &metadata,
+                                                     QString *error)
+{
+    OutputLayout layout;
+    const QString task = metadata.value(QStringLiteral("task"), QStringLiteral("detect")).trimmed();
+    if (task == QLatin1String("pose")) {
+        layout.task = ModelTask::Pose;
+        static const QRegularExpression shape(
+            QStringLiteral("^\\[\\s*(\\d+)\\s*,\\s*([23])\\s*\\]$"));
+        const QRegularExpressionMatch m =
+            shape.match(metadata.value(QStringLiteral("kpt_shape")).trimmed());
+        if (!m.hasMatch() || m.captured(1).toInt() < 1 || m.captured(1).toInt() > 64) {
+            if (error)
+                *error = QStringLiteral("a pose model needs kpt_shape [K, 2 or 3] in its metadata, "
+                                        "not '%1'")
+                             .arg(metadata.value(QStringLiteral("kpt_shape")));
+            return std::nullopt;
+        }
+        layout.keypoints = m.captured(1).toInt();
+        layout.keypointDims = m.captured(2).toInt();
+    } else if (task == QLatin1String("obb")) {
+        layout.task = ModelTask::Obb;
+    } else if (task != QLatin1String("detect")) {
+        if (error)
+            *error = QStringLiteral("task '%1' is not one MarkerLabel reads (detect, pose, obb)")
+                         .arg(task);
+        return std::nullopt;
+    }
+    return layout;
+}
 
 std::optional<QList<ModelDetection>> OnnxDetector::decodeOutput(const cv::Mat &out, int nc,
                                                                 const Letterbox &letterbox,
                                                                 double minConfidence, double nmsIou,
-                                                                QString *error)
+                                                                QString *error,
+                                                                const OutputLayout &layout)
 {
     auto fail = [&](const QString &message) -> std::optional<QList<ModelDetection>> {
         if (error)
@@ -289,31 +412,27 @@ std::optional<QList<ModelDetection>> OnnxDetector::decodeOutput(const cv::Mat &o
     };
     if (out.type() != CV_32F)
         return fail(QStringLiteral("output is not float32"));
-    auto shape = [&] {
-        QStringList dims;
-        for (int i = 0; i < out.dims; ++i)
-            dims << QString::number(out.size[i]);
-        return u'[' + dims.join(QStringLiteral(", ")) + u']';
+    auto badShape = [&] {
+        return fail(QStringLiteral("unexpected output shape %1; expected %2")
+                        .arg(shapeOf(out), expectedShapes(layout)));
     };
     if (out.dims != 3 || out.size[0] != 1)
-        return fail(
-            QStringLiteral("unexpected output shape %1; expected [1, 4 + nc, N] or [1, N, 6]")
-                .arg(shape()));
+        return badShape();
     const int a = out.size[1], b = out.size[2];
     const ToImage toImage{letterbox.scale > 0 ? letterbox.scale : 1.0, letterbox.left,
                           letterbox.top};
     const float *data = out.ptr<float>();
-    if (b == 6 && (nc == 0 || a != 4 + nc))
-        return decodeEndToEnd(data, a, toImage, minConfidence);
-    if (a <= 4)
-        return fail(
-            QStringLiteral("unexpected output shape %1; expected [1, 4 + nc, N] or [1, N, 6]")
-                .arg(shape()));
-    if (nc > 0 && a - 4 != nc)
+    const int extra = layout.extraRows();
+    const int endToEndWidth = layout.task == ModelTask::Obb ? 7 : 6 + extra;
+    if (b == endToEndWidth && (nc == 0 || a != 4 + nc + extra))
+        return decodeEndToEnd(data, a, b, layout, toImage, minConfidence);
+    if (a <= 4 + extra)
+        return badShape();
+    if (nc > 0 && a - 4 - extra != nc)
         return fail(QStringLiteral("the output has %1 classes but the model's names list %2")
-                        .arg(a - 4)
+                        .arg(a - 4 - extra)
                         .arg(nc));
-    return decodeDetect(data, a, b, toImage, minConfidence, nmsIou);
+    return decodeChannels(data, a, b, a - 4 - extra, layout, toImage, minConfidence, nmsIou);
 }
 
 } // namespace markerlabel
