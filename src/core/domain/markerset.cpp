@@ -130,6 +130,13 @@ std::optional<MarkerClass> MarkerSet::classFor(int markerId) const
     return std::nullopt;
 }
 
+std::optional<MarkerClass> MarkerSet::classForDatasetName(const QString &name) const
+{
+    bool isNumber = false;
+    const int id = name.toInt(&isNumber);
+    return isNumber ? classFor(id) : classForName(name);
+}
+
 std::optional<MarkerClass> MarkerSet::classForName(const QString &name) const
 {
     for (const MarkerClass &c : m_classes)

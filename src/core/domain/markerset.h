@@ -40,6 +40,9 @@ public:
     bool allows(int markerId) const { return classFor(markerId).has_value(); }
     std::optional<MarkerClass> classFor(int markerId) const;
     std::optional<MarkerClass> classForName(const QString &name) const;
+    // A dataset's or a model's class name: an integer is the marker ID, anything else a class
+    // name of this set.
+    std::optional<MarkerClass> classForDatasetName(const QString &name) const;
 
     QJsonObject toJson() const;
     static std::optional<MarkerSet> fromJson(const QJsonObject &json, QString *error = nullptr);

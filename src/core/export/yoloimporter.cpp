@@ -204,10 +204,7 @@ std::optional<QHash<int, MarkerClass>> classMapOf(const QMap<int, QString> &name
 {
     QHash<int, MarkerClass> classes;
     for (auto it = names.cbegin(); it != names.cend(); ++it) {
-        bool isNumber = false;
-        const int id = it.value().toInt(&isNumber);
-        const std::optional<MarkerClass> cls =
-            isNumber ? markers.classFor(id) : markers.classForName(it.value());
+        const std::optional<MarkerClass> cls = markers.classForDatasetName(it.value());
         if (!cls) {
             *error =
                 QStringLiteral("class %1 '%2' of %3 is not a marker of this project (an ID in its "

@@ -52,10 +52,7 @@ QHash<int, int> classMap(const QMap<int, QString> &names, const MarkerSet &marke
         return map;
     }
     for (auto it = names.cbegin(); it != names.cend(); ++it) {
-        bool isNumber = false;
-        const int id = it.value().toInt(&isNumber);
-        const std::optional<MarkerClass> cls =
-            isNumber ? markers.classFor(id) : markers.classForName(it.value());
+        const std::optional<MarkerClass> cls = markers.classForDatasetName(it.value());
         if (!cls) {
             *error = QStringLiteral("class %1 '%2' is not a marker of this project")
                          .arg(it.key())
