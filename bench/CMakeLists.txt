@@ -10,3 +10,7 @@ target_link_libraries(bench_export PRIVATE markerlabel_core)
 
 qt_add_executable(bench_sweep bench_sweep.cpp)
 target_link_libraries(bench_sweep PRIVATE markerlabel_core)
+
+qt_add_executable(bench_assist bench_assist.cpp)
+target_link_libraries(bench_assist PRIVATE markerlabel_core Qt6::Test)
+target_compile_definitions(bench_assist PRIVATE MARKERLABEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

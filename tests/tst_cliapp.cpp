@@ -80,6 +80,14 @@ private slots:
         QTest::newRow("merge without project") << QStringList{"merge", "a.mlproj"} << "--project";
         QTest::newRow("merge without parts")
             << QStringList{"merge", "--project", "p.mlproj"} << "PART";
+        QTest::newRow("assist without model")
+            << QStringList{"assist", "--project", "p.mlproj"} << "--model";
+        QTest::newRow("assist bad frames")
+            << QStringList{"assist", "--project", "p", "--model", "m.onnx", "--frames", "some"}
+            << "flagged, unlabelled or all";
+        QTest::newRow("assist bad confidence")
+            << QStringList{"assist", "--project", "p", "--model", "m.onnx", "--conf", "1.5"}
+            << "--conf";
     }
     void usageErrorsExitWithTwo()
     {
@@ -111,8 +119,8 @@ private slots:
     void commandHelpAndManPage_data()
     {
         QTest::addColumn<QString>("command");
-        for (const char *c :
-             {"annotate", "report", "summary", "merge", "export", "import-yolo", "sweep", "demo"})
+        for (const char *c : {"annotate", "report", "summary", "merge", "export", "import-yolo",
+                              "sweep", "assist", "demo"})
             QTest::newRow(c) << QString::fromLatin1(c);
     }
     void commandHelpAndManPage()
@@ -264,6 +272,37 @@ private slots:
                       "--thresholds", "0.9:0.1:0.1", "--out", path("s5")})
                      .code,
                  2);
+    }
+
+    // assist on the annotated demo: suggestions made and counted, the second run infers
+    // nothing, a model with foreign class names is refused with them listed.
+    void assistWithTheTinyModel()
+    {
+        const QString model = QStringLiteral(MARKERLABEL_TEST_DATA "/onnx/tiny_yolo.onnx");
+        // A copy: later tests compare against demo.mlproj as annotate left it.
+        QVERIFY(QFile::copy(path("demo.mlproj"), path("assist.mlproj")));
+        const Run first = cli(
+            {"assist", "--project", path("assist.mlproj"), "--model", model, "--frames", "all"});
+        QVERIFY2(first.code == 0, qPrintable(first.err + first.out));
+        QVERIFY2(first.out.contains("(") && first.out.contains(" inferred, 0 from the cache)"),
+                 qPrintable(first.out));
+        const Run second = cli(
+            {"assist", "--project", path("assist.mlproj"), "--model", model, "--frames", "all"});
+        QVERIFY2(second.out.contains("(0 inferred,"), qPrintable(second.out));
+        const QString suggestions =
+            first.out.section(QStringLiteral("suggestions: "), 1).section(u' ', 0, 0);
+        QVERIFY(suggestions.toInt() > 0);
+        QVERIFY(second.out.contains(QStringLiteral("suggestions: %1 ").arg(suggestions)));
+        const Run foreign =
+            cli({"assist", "--project", path("assist.mlproj"), "--model",
+                 QStringLiteral(MARKERLABEL_TEST_DATA "/onnx/tiny_foreign_names.onnx")});
+        QCOMPARE(foreign.code, 1);
+        QVERIFY2(foreign.err.contains("'person'") && foreign.err.contains("'bicycle'"),
+                 qPrintable(foreign.err));
+        const Run missing =
+            cli({"assist", "--project", path("assist.mlproj"), "--model", path("nope.onnx")});
+        QCOMPARE(missing.code, 1);
+        QVERIFY(missing.err.contains("nope.onnx"));
     }
 
     void exportUsageErrors_data()

@@ -295,6 +295,55 @@ private slots:
         QCOMPARE(readAll(file), before);
     }
 
+    // v5 -> v6 rebuilds the labels table (a CHECK that allows source 'model'): every label keeps
+    // its id, fields and times; a model's proposal can be stored after it, with its fields.
+    void labelsSurviveTheRebuildForModelProposals()
+    {
+        QTemporaryDir dir;
+        const QString file = dir.filePath("v5.mlproj");
+        QString error;
+        QVERIFY2(ProjectStore::createAtVersion(file, 5, &error), qPrintable(error));
+        {
+            QSqlDatabase db = QSqlDatabase::addDatabase("QSQLITE", "v5");
+            db.setDatabaseName(file);
+            QVERIFY(db.open());
+            QSqlQuery q(db);
+            QVERIFY(
+                q.exec("INSERT INTO frames(id, path, display_name) VALUES(3, 'a.jpg', 'a.jpg')"));
+            QVERIFY(
+                q.exec("INSERT INTO labels(id, frame_id, marker_id, class_index, x1, y1, x2, y2,"
+                       " x3, y3, x4, y4, box_x, box_y, box_w, box_h, source, status, pass,"
+                       " created_at) VALUES(41, 3, 101, 0, 1, 2, 11, 2, 11, 12, 1, 12, 1, 2,"
+                       " 10, 10, 'aruco', 'accepted', 'default', '2026-01-01T00:00:00.000Z')"));
+            db.close();
+        }
+        QSqlDatabase::removeDatabase("v5");
+        ProjectStore store;
+        QVERIFY2(store.open(file, ProjectStore::OpenMode::OpenExisting, &error), qPrintable(error));
+        const std::optional<Label> kept = store.label(41);
+        QVERIFY(kept);
+        QCOMPARE(kept->markerId, 101);
+        QCOMPARE(kept->status, LabelStatus::Accepted);
+        QCOMPARE(kept->pass, QStringLiteral("default"));
+        QCOMPARE(kept->createdAt, QStringLiteral("2026-01-01T00:00:00.000Z"));
+        QCOMPARE(kept->check, ModelCheck::None);
+        Label proposal = *kept;
+        proposal.id = 0;
+        proposal.source = LabelSource::Model;
+        proposal.status = LabelStatus::Suggested;
+        proposal.model = QStringLiteral("yolo.onnx");
+        proposal.confidence = 0.625;
+        proposal.check = ModelCheck::Unverified;
+        const qint64 id = store.insertLabel(proposal);
+        QVERIFY2(id > 0, qPrintable(store.lastError()));
+        const std::optional<Label> back = store.label(id);
+        QCOMPARE(back->source, LabelSource::Model);
+        QCOMPARE(back->model, QStringLiteral("yolo.onnx"));
+        QCOMPARE(back->confidence, 0.625);
+        QCOMPARE(back->check, ModelCheck::Unverified);
+        QVERIFY(store.integrityCheck());
+    }
+
     void olderSchemaMigratesWithBackup()
     {
         QTemporaryDir dir;

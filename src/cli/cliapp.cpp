@@ -31,6 +31,8 @@ const Command commands[] = {
     {"import-yolo", "DIR --project FILE", "read a YOLO dataset as accepted labels", runImportYolo},
     {"sweep", "--project FILE (--model M.onnx | --predictions DIR) --out DIR",
      "recognition and misidentification vs confidence threshold, next to OpenCV", runSweep},
+    {"assist", "--project FILE --model M.onnx [--frames flagged|unlabelled|all] [--conf T]",
+     "let a trained model propose labels where ArUco failed (suggestions only)", runAssist},
     {"demo", "DIR [--seed N] [--backgrounds FOLDER [--frames N]]",
      "render the synthetic demo set with ground truth", runDemo},
     {"man", "", "print the manual page (roff): man -l <(markerlabel-cli man)", nullptr},

@@ -47,5 +47,6 @@ int runSummary(const QStringList &args);
 int runExport(const QStringList &args);
 int runImportYolo(const QStringList &args);
 int runSweep(const QStringList &args);
+int runAssist(const QStringList &args);
 
 } // namespace markerlabel::cli

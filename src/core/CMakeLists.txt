@@ -33,6 +33,8 @@ qt_add_library(markerlabel_core STATIC
     jobs/annotatepipeline.h jobs/annotatepipeline.cpp
     jobs/exportjob.h jobs/exportjob.cpp
     jobs/sweepjob.h jobs/sweepjob.cpp
+    jobs/assistjob.h jobs/assistjob.cpp
+    assist/modelproposer.h assist/modelproposer.cpp
     demo/demogenerator.h demo/demogenerator.cpp demo/cameraset.cpp
     demo/demorender.h demo/demorender.cpp
     media/blur.h media/blur.cpp

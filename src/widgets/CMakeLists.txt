@@ -8,6 +8,7 @@ qt_add_library(markerlabel_widgets STATIC
     dialogs/idpicker.h dialogs/idpicker.cpp
     dialogs/exportdialog.h dialogs/exportdialog.cpp
     dialogs/evaluationdialog.h dialogs/evaluationdialog.cpp
+    dialogs/assistdialog.h dialogs/assistdialog.cpp
     charts/sweepchart.h charts/sweepchart.cpp
     dialogs/settingsdialog.h dialogs/settingsdialog.cpp
     helpoverlay.h helpoverlay.cpp

@@ -81,12 +81,16 @@ void LabelPanel::setLabels(const QList<Label> &labels, const MarkerSet &markers,
         QString origin = keyword(l.source);
         if (l.source == LabelSource::Aruco)
             origin = tr("ArUco");
+        if (l.source == LabelSource::Model)
+            origin = tr("model %1").arg(l.confidence, 0, 'f', 2);
         const QRectF box = boundingBox(l.corners);
         const QStringList cells{QString::number(l.markerId),
                                 cls ? cls->name : tr("(not in the set)"),
                                 look.name,
                                 origin,
-                                QString(l.pass).replace(u'+', QStringLiteral(", ")),
+                                l.source == LabelSource::Model
+                                    ? QStringLiteral("%1, %2").arg(l.model, keyword(l.check))
+                                    : QString(l.pass).replace(u'+', QStringLiteral(", ")),
                                 QString::number(std::min(box.width(), box.height()), 'f', 0)};
         for (int c = 0; c < ColumnCount; ++c) {
             auto *item = new QTableWidgetItem(cells[c]);

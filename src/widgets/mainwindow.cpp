@@ -6,6 +6,7 @@
 #include "dialogs/settingsdialog.h"
 #include "helpoverlay.h"
 #include "jobs/annotatepipeline.h"
+#include "jobs/assistjob.h"
 #include "labelpanel.h"
 #include "review/flagwords.h"
 #include "review/reviewsession.h"
@@ -42,6 +43,7 @@ const FilterEntry filterEntries[] = {
     {FrameFilter::Negatives, QT_TRANSLATE_NOOP("MainWindow", "Negatives")},
     {FrameFilter::Excluded, QT_TRANSLATE_NOOP("MainWindow", "Excluded")},
     {FrameFilter::HardExamples, QT_TRANSLATE_NOOP("MainWindow", "Hard examples")},
+    {FrameFilter::ModelSuggestions, QT_TRANSLATE_NOOP("MainWindow", "Model suggestions")},
 };
 
 } // namespace
@@ -212,6 +214,7 @@ void MainWindow::connectMenus()
     connect(m_ui->actionAnnotate, &QAction::triggered, this, &MainWindow::annotatePending);
     connect(m_ui->actionExport, &QAction::triggered, this, &MainWindow::openExportDialog);
     connect(m_ui->actionEvaluate, &QAction::triggered, this, &MainWindow::openEvaluationDialog);
+    connect(m_ui->actionAssist, &QAction::triggered, this, &MainWindow::openAssistDialog);
     connect(m_ui->actionSettings, &QAction::triggered, this, [this] {
         auto *dialog = new SettingsDialog(this);
         dialog->setAttribute(Qt::WA_DeleteOnClose);

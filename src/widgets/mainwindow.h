@@ -21,6 +21,9 @@ class QToolBar;
 namespace markerlabel {
 
 class AnnotatePipeline;
+class AssistDialog;
+class AssistJob;
+struct AssistRequest;
 class EvaluationDialog;
 class ExportDialog;
 class FrameCanvas;
@@ -62,6 +65,9 @@ public:
     void setFilter(FrameFilter filter);
     ExportDialog *openExportDialog();
     EvaluationDialog *openEvaluationDialog();
+    AssistDialog *openAssistDialog();
+    // A trained model proposes suggestions on the project's frames, in the background.
+    void startAssist(const AssistRequest &request);
     void goToFrameNamed(const QString &displayName);
     LabelPanel *labelPanel() const { return m_labelPanel; }
 
@@ -106,6 +112,7 @@ private:
     void showMessage(const QString &text, bool error = false);
     void setBusy(const QString &what, int done, int total);
     void clearBusy();
+    void onAssistFinished();
     void addRecent(const QString &file);
     void rebuildRecentMenu();
     void chooseProject();
@@ -159,6 +166,7 @@ private:
     QString m_verifying;                     // the project it checks
     bool m_countsAgain = false;
     std::unique_ptr<AnnotatePipeline> m_pipeline; // import and annotation, one at a time
+    std::unique_ptr<AssistJob> m_assist;          // never beside the pipeline
 };
 
 } // namespace markerlabel

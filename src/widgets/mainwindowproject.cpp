@@ -4,9 +4,11 @@
 // time), the recent list, drag and drop, the export and evaluation dialogs.
 #include "canvas/framecanvas.h"
 #include "detection/framedetector.h"
+#include "dialogs/assistdialog.h"
 #include "dialogs/evaluationdialog.h"
 #include "dialogs/exportdialog.h"
 #include "jobs/annotatepipeline.h"
+#include "jobs/assistjob.h"
 #include "media/imageio.h"
 #include "review/reviewsession.h"
 #include "startpage.h"
@@ -31,6 +33,7 @@ constexpr int kMaxRecent = 8;
 bool MainWindow::openProject(const QString &file, QString *error)
 {
     m_pipeline.reset(); // its frames belong to the project being closed
+    m_assist.reset();
     m_session.reset();
     m_frames.setStore(nullptr);
     m_images.clear();
@@ -115,13 +118,15 @@ bool MainWindow::openPath(const QString &path, QString *error)
 
 bool MainWindow::isBusy() const
 {
-    return m_pipeline && m_pipeline->isRunning();
+    return (m_pipeline && m_pipeline->isRunning()) || (m_assist && m_assist->isRunning());
 }
 
 void MainWindow::cancelBackgroundWork()
 {
-    if (isBusy())
+    if (m_pipeline && m_pipeline->isRunning())
         m_pipeline->cancel();
+    if (m_assist && m_assist->isRunning())
+        m_assist->cancel();
 }
 
 void MainWindow::importAndAnnotate(const QStringList &inputs)
@@ -315,6 +320,62 @@ EvaluationDialog *MainWindow::openEvaluationDialog()
     connect(dialog, &EvaluationDialog::frameActivated, this, &MainWindow::goToFrameNamed);
     dialog->show();
     return dialog;
+}
+
+AssistDialog *MainWindow::openAssistDialog()
+{
+    if (!m_store.isOpen() || isBusy()) {
+        showMessage(isBusy() ? tr("Still working; wait or cancel first.")
+                             : tr("Open a project first."),
+                    true);
+        return nullptr;
+    }
+    auto *dialog = new AssistDialog(this);
+    dialog->setAttribute(Qt::WA_DeleteOnClose);
+    connect(dialog, &QDialog::accepted, this, [this, dialog] { startAssist(dialog->request()); });
+    dialog->open();
+    return dialog;
+}
+
+void MainWindow::startAssist(const AssistRequest &request)
+{
+    if (!m_store.isOpen() || isBusy())
+        return;
+    m_assist = std::make_unique<AssistJob>(&m_store, request);
+    connect(m_assist.get(), &Job::progress, this,
+            [this](int done, int total) { setBusy(m_assist->title(), done, total); });
+    connect(m_assist.get(), &AssistJob::framesSaved, this, &MainWindow::onFramesAnnotated);
+    connect(m_assist.get(), &AssistJob::frameFailed, this,
+            [this](const QString &name, const QString &message) {
+                showMessage(QStringLiteral("%1: %2").arg(name, message), true);
+            });
+    connect(m_assist.get(), &Job::finished, this, &MainWindow::onAssistFinished,
+            Qt::QueuedConnection);
+    setBusy(m_assist->title(), 0, 0);
+    m_assist->start();
+}
+
+void MainWindow::onAssistFinished()
+{
+    clearBusy();
+    const AssistSummary s = m_assist->summary();
+    m_frames.refresh();
+    updateFilterCountsLater();
+    if (m_currentFrameId)
+        onFrameChanged(m_currentFrameId);
+    if (m_assist->hasFailed())
+        showMessage(m_assist->errorString(), true);
+    else
+        showMessage(tr("%1 proposed %2 suggestions on %3 frames (%4 verified, %5 with the "
+                       "detector's ID, %6 unverified)%7; see the view \"Model suggestions\"")
+                        .arg(s.modelName)
+                        .arg(s.suggestions)
+                        .arg(s.frames)
+                        .arg(s.verified)
+                        .arg(s.corrected)
+                        .arg(s.unverified)
+                        .arg(s.cancelled ? tr("; cancelled") : QString()));
+    emit backgroundWorkFinished();
 }
 
 void MainWindow::goToFrameNamed(const QString &displayName)

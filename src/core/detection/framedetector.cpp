@@ -116,23 +116,29 @@ FrameDetection FrameDetector::detectFile(qint64 frameId, const QString &path) co
 
 FrameDetection FrameDetector::detectRegion(const QString &path, const QRectF &region) const
 {
-    FrameDetection result;
     DecodedImage decoded = decodeImage(path, true);
     if (decoded.pixels.empty()) {
+        FrameDetection result;
         result.error = QStringLiteral("%1: %2").arg(path, decoded.error);
         return result;
     }
+    return detectRegion(decoded.pixels, region);
+}
+
+FrameDetection FrameDetector::detectRegion(const cv::Mat &gray, const QRectF &region) const
+{
+    FrameDetection result;
     const double pad = std::max(
         32.0, 0.5 * std::max(region.width(), region.height())); // streaks reach past a marker
     const cv::Rect wanted(cvFloor(region.left() - pad), cvFloor(region.top() - pad),
                           cvCeil(region.width() + 2 * pad), cvCeil(region.height() + 2 * pad));
-    const cv::Rect crop = wanted & cv::Rect(0, 0, decoded.pixels.cols, decoded.pixels.rows);
+    const cv::Rect crop = wanted & cv::Rect(0, 0, gray.cols, gray.rows);
     if (crop.width < 8 || crop.height < 8) {
         result.error = QStringLiteral("the region lies outside the image");
         return result;
     }
     try {
-        detectImage(decoded.pixels(crop).clone(), result);
+        detectImage(gray(crop).clone(), result);
     } catch (const cv::Exception &e) {
         result = FrameDetection{};
         result.error =
@@ -148,8 +154,8 @@ FrameDetection FrameDetector::detectRegion(const QString &path, const QRectF &re
     for (IgnoredMarker &m : result.ignored)
         for (QPointF &c : m.corners)
             c += offset;
-    result.width = decoded.pixels.cols;
-    result.height = decoded.pixels.rows;
+    result.width = gray.cols;
+    result.height = gray.rows;
     return result;
 }
 

@@ -30,6 +30,8 @@ public:
     // The same inside `region` of the image only (image coordinates, padded a little so a
     // marker's light margin is in); labels come back in the whole image's coordinates.
     FrameDetection detectRegion(const QString &path, const QRectF &region) const;
+    // The same on an image already decoded to 8-bit grey (several regions of one frame).
+    FrameDetection detectRegion(const cv::Mat &gray, const QRectF &region) const;
 
 private:
     explicit FrameDetector(const DetectorConfig &config, int dictionaryId);

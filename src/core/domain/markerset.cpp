@@ -137,6 +137,32 @@ std::optional<MarkerClass> MarkerSet::classForDatasetName(const QString &name) c
     return isNumber ? classFor(id) : classForName(name);
 }
 
+QHash<int, int> MarkerSet::markerIdsOfClassNames(const QMap<int, QString> &names,
+                                                 QString *error) const
+{
+    QHash<int, int> ids;
+    QStringList foreign;
+    for (auto it = names.cbegin(); it != names.cend(); ++it) {
+        if (const std::optional<MarkerClass> cls = classForDatasetName(it.value()))
+            ids.insert(it.key(), cls->markerId);
+        else
+            foreign << QStringLiteral("%1 '%2'").arg(it.key()).arg(it.value());
+    }
+    if (foreign.isEmpty())
+        return ids;
+    const int shown = 8; // a COCO model has 80 names; the first few say enough
+    QString listed = QStringList(foreign.mid(0, shown)).join(QStringLiteral(", "));
+    if (foreign.size() > shown)
+        listed += QStringLiteral(" and %1 more").arg(foreign.size() - shown);
+    *error =
+        QStringLiteral("%1 %2 no marker of this project: %3 (a class name must be a marker "
+                       "ID or one of the project's class names, such as '%4')")
+            .arg(foreign.size())
+            .arg(foreign.size() == 1 ? QStringLiteral("class is") : QStringLiteral("classes are"),
+                 listed, m_classes.isEmpty() ? QString() : m_classes.first().name);
+    return {};
+}
+
 std::optional<MarkerClass> MarkerSet::classForName(const QString &name) const
 {
     for (const MarkerClass &c : m_classes)

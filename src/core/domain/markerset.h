@@ -1,7 +1,9 @@
 #pragma once
 
+#include <QHash>
 #include <QJsonObject>
 #include <QList>
+#include <QMap>
 #include <QString>
 
 #include <optional>
@@ -43,6 +45,9 @@ public:
     // A dataset's or a model's class name: an integer is the marker ID, anything else a class
     // name of this set.
     std::optional<MarkerClass> classForDatasetName(const QString &name) const;
+    // A model's or dataset's class index -> marker ID, through classForDatasetName; empty with
+    // *error naming every class that is no marker of this set.
+    QHash<int, int> markerIdsOfClassNames(const QMap<int, QString> &names, QString *error) const;
 
     QJsonObject toJson() const;
     static std::optional<MarkerSet> fromJson(const QJsonObject &json, QString *error = nullptr);

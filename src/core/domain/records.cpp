@@ -7,7 +7,7 @@ namespace markerlabel {
 namespace {
 const char *const filterKeywords[] = {
     "all",    "needs_review", "unreviewed", "has_suggestions", "accepted",
-    "manual", "negatives",    "excluded",   "hard_examples"};
+    "manual", "negatives",    "excluded",   "hard_examples",   "model_suggestions"};
 static_assert(std::size(filterKeywords) == kFrameFilterCount);
 } // namespace
 

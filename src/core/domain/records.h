@@ -35,6 +35,19 @@ struct FrameDetection {
     QStringList flags;
 };
 
+// What a model's detections on one frame become: suggestions (never labels), the model flags
+// of the frame, and the earlier model suggestions they replace.
+struct FrameProposals {
+    qint64 frameId = 0;
+    QList<Label> suggestions; // verified first, then by confidence
+    QStringList flags;        // model_sees_marker, model_disagrees
+    QList<qint64> stale;      // earlier model suggestions of the frame, still waiting
+    int verified = 0;
+    int corrected = 0;
+    int unverified = 0;
+    QString error; // the frame could not be read for verification: nothing proposed
+};
+
 struct SequenceAssignment {
     qint64 frameId = 0;
     qint64 sequenceId = 0; // 0: none
@@ -60,8 +73,9 @@ enum class FrameFilter {
     Excluded,
     HardExamples, // flagged for review at any time, or blurred, and not excluded; best sorted by
                   // sharpness
+    ModelSuggestions, // a model's proposals wait for a person
 };
-inline constexpr int kFrameFilterCount = 9;
+inline constexpr int kFrameFilterCount = 10;
 QString keyword(FrameFilter filter);
 
 enum class FrameSort { ImportOrder, Name, Sequence, Sharpness };

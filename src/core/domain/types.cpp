@@ -14,7 +14,8 @@ std::optional<Enum> lookup(const std::array<const char *, N> &names, const QStri
     return std::nullopt;
 }
 
-constexpr std::array<const char *, 3> sourceNames{"aruco", "propagated", "manual"};
+constexpr std::array<const char *, 4> sourceNames{"aruco", "propagated", "manual", "model"};
+constexpr std::array<const char *, 4> checkNames{"", "verified", "corrected", "unverified"};
 constexpr std::array<const char *, 4> statusNames{"auto", "suggested", "accepted", "rejected"};
 constexpr std::array<const char *, 4> reviewNames{"unreviewed", "reviewed", "negative", "excluded"};
 constexpr std::array<const char *, 3> detectNames{"pending", "done", "failed"};
@@ -27,6 +28,10 @@ QString keyword(LabelSource source)
 QString keyword(LabelStatus status)
 {
     return QString::fromLatin1(statusNames[int(status)]);
+}
+QString keyword(ModelCheck check)
+{
+    return QString::fromLatin1(checkNames[int(check)]);
 }
 QString keyword(ReviewState state)
 {
@@ -44,6 +49,10 @@ std::optional<LabelSource> labelSourceFromString(const QString &text)
 std::optional<LabelStatus> labelStatusFromString(const QString &text)
 {
     return lookup<LabelStatus>(statusNames, text);
+}
+std::optional<ModelCheck> modelCheckFromString(const QString &text)
+{
+    return lookup<ModelCheck>(checkNames, text);
 }
 std::optional<ReviewState> reviewStateFromString(const QString &text)
 {

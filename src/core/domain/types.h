@@ -13,9 +13,13 @@
 namespace markerlabel {
 
 // Where a label came from.
-enum class LabelSource { Aruco, Propagated, Manual };
+enum class LabelSource { Aruco, Propagated, Manual, Model };
 // Where a label stands in review. Suggestions count as labels only once accepted.
 enum class LabelStatus { Auto, Suggested, Accepted, Rejected };
+// How the project's detector judged a model's proposal inside its box: it read the same ID
+// (exact corners), read another ID (the proposal carries the detector's), or read nothing (the
+// model's own geometry). None for labels that are no model proposal.
+enum class ModelCheck { None, Verified, Corrected, Unverified };
 // A person's verdict on a whole frame.
 enum class ReviewState { Unreviewed, Reviewed, Negative, Excluded };
 // Whether auto-annotation has run on a frame.
@@ -23,10 +27,12 @@ enum class DetectState { Pending, Done, Failed };
 
 QString keyword(LabelSource source);
 QString keyword(LabelStatus status);
+QString keyword(ModelCheck check); // empty for None
 QString keyword(ReviewState state);
 QString keyword(DetectState state);
 std::optional<LabelSource> labelSourceFromString(const QString &text);
 std::optional<LabelStatus> labelStatusFromString(const QString &text);
+std::optional<ModelCheck> modelCheckFromString(const QString &text);
 std::optional<ReviewState> reviewStateFromString(const QString &text);
 std::optional<DetectState> detectStateFromString(const QString &text);
 
@@ -45,6 +51,10 @@ struct Label {
     LabelSource source = LabelSource::Aruco;
     LabelStatus status = LabelStatus::Auto;
     QString pass; // detector pass that found it, empty for manual labels
+    // Model proposals: the model's name, its confidence and how the detector judged it.
+    QString model;
+    double confidence = -1; // < 0: not a model's
+    ModelCheck check = ModelCheck::None;
     QString createdAt;
     QString updatedAt;
 };
@@ -73,6 +83,10 @@ inline constexpr auto MarkerVanished =
 inline constexpr auto UnreadableBlur =
     "unreadable_blur";                          // nothing read in a frame blurred past reading
 inline constexpr auto MarkerCut = "marker_cut"; // a marker-like square cut by the image border
+// A model (markerlabel-cli assist) sees a marker where nothing is labelled, or sees another ID
+// than the label at the same place (perhaps a wrong read).
+inline constexpr auto ModelSeesMarker = "model_sees_marker";
+inline constexpr auto ModelDisagrees = "model_disagrees";
 // Information, never a reason for review by itself: the frame is blurred (motion or defocus).
 // A blurred frame whose markers were all read is a hard example with exact labels.
 inline constexpr auto Blurred = "blurred";

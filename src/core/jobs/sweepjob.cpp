@@ -45,22 +45,11 @@ QString fingerprintOfFolder(const QString &dir)
 // class name of the project); without names, the project's own class indices.
 QHash<int, int> classMap(const QMap<int, QString> &names, const MarkerSet &markers, QString *error)
 {
+    if (!names.isEmpty())
+        return markers.markerIdsOfClassNames(names, error);
     QHash<int, int> map;
-    if (names.isEmpty()) {
-        for (const MarkerClass &c : markers.classes())
-            map.insert(c.classIndex, c.markerId);
-        return map;
-    }
-    for (auto it = names.cbegin(); it != names.cend(); ++it) {
-        const std::optional<MarkerClass> cls = markers.classForDatasetName(it.value());
-        if (!cls) {
-            *error = QStringLiteral("class %1 '%2' is not a marker of this project")
-                         .arg(it.key())
-                         .arg(it.value());
-            return {};
-        }
-        map.insert(it.key(), cls->markerId);
-    }
+    for (const MarkerClass &c : markers.classes())
+        map.insert(c.classIndex, c.markerId);
     return map;
 }
 
@@ -278,7 +267,7 @@ bool SweepJob::addModelStage(QString *error)
                 *fatal = true;
                 return list;
             }
-            list.append({classes.value(d.classIndex), d.box, d.confidence});
+            list.append({classes.value(d.classIndex), d.box, d.confidence, std::nullopt});
         }
         *fatal = frameError->startsWith(modelPath); // the model itself is unusable
         return list;
@@ -318,7 +307,7 @@ bool SweepJob::addBaselineStages(QString *error)
             QList<Detection> list;
             for (const Label &l : openCv->detectFile(f.frameId, paths.value(f.frameId)).labels)
                 if (l.status == LabelStatus::Auto)
-                    list.append({l.markerId, boundingBox(l.corners), 1.0});
+                    list.append({l.markerId, boundingBox(l.corners), 1.0, std::nullopt});
             return list;
         };
         plan.stages << stage;

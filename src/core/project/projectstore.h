@@ -29,7 +29,7 @@ namespace markerlabel {
 class ProjectStore
 {
 public:
-    static constexpr int kSchemaVersion = 5;
+    static constexpr int kSchemaVersion = 6;
     static constexpr qint32 kApplicationId = 0x4D4C4250; // "MLBP"
 
     // ReadOnly: a second, read-only view of a project someone else (this process included) has
@@ -120,6 +120,11 @@ public:
     // One transaction: delete `stale` labels, insert `fresh` ones, add flags (and needs_review).
     bool replaceSuggestions(const QList<qint64> &stale, const QList<Label> &fresh,
                             const QHash<qint64, QStringList> &addFlags);
+
+    // One transaction for a batch of a model's proposals: each frame's stale model suggestions
+    // deleted, the new ones inserted, its model flags replaced (needs_review kept while any
+    // reason for review remains).
+    bool saveProposals(const QList<FrameProposals> &batch);
 
     QList<Label> labels(qint64 frameId) const;
     QHash<qint64, QList<Label>> labelsByFrame() const; // every label in one query

@@ -7,6 +7,8 @@
 #include <QSqlQuery>
 #include <QVariant>
 
+#include <algorithm>
+
 // Labels: one at a time for review edits, suggestions replaced in bulk, reading per frame.
 
 namespace markerlabel {
@@ -31,8 +33,8 @@ qint64 ProjectStore::insertLabel(const Label &label)
         // The common row, plus the id and creation time an undone delete brings back.
         q.prepare(QStringLiteral(
             "INSERT INTO labels(frame_id, marker_id, class_index, x1, y1, x2, y2, x3, y3, x4, y4,"
-            " box_x, box_y, box_w, box_h, source, status, pass, id, created_at)"
-            " VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?, coalesce(?, "
+            " box_x, box_y, box_w, box_h, source, status, pass, model, confidence, model_check, id,"
+            " created_at) VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?, coalesce(?, "
             "strftime('%Y-%m-%dT%H:%M:%fZ','now')))"));
         bindLabel(q, label.frameId, label);
         q.addBindValue(label.id > 0 ? QVariant(label.id) : QVariant());
@@ -120,6 +122,49 @@ bool ProjectStore::replaceSuggestions(const QList<qint64> &stale, const QList<La
             flags.prepare(QStringLiteral("UPDATE frames SET flags = ? WHERE id = ?"));
             flags.addBindValue(all.join(u','));
             flags.addBindValue(it.key());
+            if (!flags.exec())
+                return fail(flags.lastError().text());
+        }
+        return true;
+    });
+}
+
+bool ProjectStore::saveProposals(const QList<FrameProposals> &batch)
+{
+    return inTransaction([&] {
+        QSqlDatabase db = QSqlDatabase::database(m_connectionName, false);
+        QSqlQuery del(db), ins(db), flags(db);
+        del.prepare(QStringLiteral("DELETE FROM labels WHERE id = ? AND source = 'model' AND "
+                                   "status = 'suggested'"));
+        ins.prepare(insertLabelSql);
+        flags.prepare(QStringLiteral("UPDATE frames SET flags = ? WHERE id = ?"));
+        for (const FrameProposals &p : batch) {
+            for (qint64 id : p.stale) {
+                del.addBindValue(id);
+                if (!del.exec())
+                    return fail(del.lastError().text());
+            }
+            for (const Label &l : p.suggestions) {
+                bindLabel(ins, p.frameId, l);
+                if (!ins.exec())
+                    return fail(ins.lastError().text());
+            }
+            const std::optional<Frame> f = frame(p.frameId);
+            if (!f)
+                continue;
+            QStringList all = f->flags;
+            all.removeAll(QLatin1String(flag::ModelSeesMarker));
+            all.removeAll(QLatin1String(flag::ModelDisagrees));
+            all.removeAll(QLatin1String(flag::NeedsReview));
+            all << p.flags;
+            // Blurred is information, not a reason: needs_review stays while a reason does.
+            const bool reason = std::any_of(all.cbegin(), all.cend(), [](const QString &fl) {
+                return fl != QLatin1String(flag::Blurred);
+            });
+            if (reason)
+                all.prepend(QLatin1String(flag::NeedsReview));
+            flags.addBindValue(notNull(all.join(u',')));
+            flags.addBindValue(p.frameId);
             if (!flags.exec())
                 return fail(flags.lastError().text());
         }

@@ -152,11 +152,12 @@ bool ProjectStore::copyPart(QSqlDatabase &db, const QString &partPath,
         if (!run(QStringLiteral(
                 "INSERT INTO main.labels(frame_id, marker_id, class_index, x1, y1, x2, y2, x3, y3, "
                 "x4, y4,"
-                " box_x, box_y, box_w, box_h, source, status, pass, created_at, updated_at)"
+                " box_x, box_y, box_w, box_h, source, status, pass, created_at, updated_at, model,"
+                " confidence, model_check)"
                 " SELECT m.new_id, l.marker_id, l.class_index, l.x1, l.y1, l.x2, l.y2, l.x3, l.y3, "
                 "l.x4, l.y4,"
                 " l.box_x, l.box_y, l.box_w, l.box_h, l.source, l.status, l.pass, l.created_at, "
-                "l.updated_at"
+                "l.updated_at, l.model, l.confidence, l.model_check"
                 " FROM part.labels l JOIN merge_map m ON m.old_id = l.frame_id ORDER BY l.id")))
             return false;
         merged->labels = w.numRowsAffected();

@@ -13,6 +13,30 @@ namespace markerlabel {
 
 using namespace storesql;
 
+namespace {
+// "x1 y1 x2 y2 x3 y3 x4 y4", or empty for none.
+QString cornersText(const std::optional<Corners> &corners)
+{
+    if (!corners)
+        return QStringLiteral("");
+    QStringList values;
+    for (const QPointF &p : *corners)
+        values << QString::number(p.x(), 'g', 9) << QString::number(p.y(), 'g', 9);
+    return values.join(u' ');
+}
+
+std::optional<Corners> cornersFromText(const QString &text)
+{
+    const QStringList values = text.split(u' ', Qt::SkipEmptyParts);
+    if (values.size() != 8)
+        return std::nullopt;
+    Corners c;
+    for (int i = 0; i < 4; ++i)
+        c[i] = QPointF(values[2 * i].toDouble(), values[2 * i + 1].toDouble());
+    return c;
+}
+} // namespace
+
 qint64 ProjectStore::predictionSet(const QString &method, const QString &fingerprint)
 {
     qint64 id = 0;
@@ -57,7 +81,7 @@ bool ProjectStore::savePredictions(qint64 setId, const QHash<qint64, QList<Detec
             "INSERT OR IGNORE INTO prediction_frames(set_id, frame_id) VALUES(?, ?)"));
         del.prepare(QStringLiteral("DELETE FROM predictions WHERE set_id = ? AND frame_id = ?"));
         ins.prepare(QStringLiteral("INSERT INTO predictions(set_id, frame_id, marker_id, x, y, w, "
-                                   "h, confidence) VALUES(?,?,?,?,?,?,?,?)"));
+                                   "h, confidence, corners) VALUES(?,?,?,?,?,?,?,?,?)"));
         for (auto it = detections.cbegin(); it != detections.cend(); ++it) {
             for (QSqlQuery *q : {&mark, &del}) {
                 q->addBindValue(setId);
@@ -74,6 +98,7 @@ bool ProjectStore::savePredictions(qint64 setId, const QHash<qint64, QList<Detec
                 ins.addBindValue(d.box.width());
                 ins.addBindValue(d.box.height());
                 ins.addBindValue(d.confidence);
+                ins.addBindValue(cornersText(d.corners));
                 if (!ins.exec())
                     return fail(ins.lastError().text());
             }
@@ -93,7 +118,8 @@ QHash<qint64, QList<Detection>> ProjectStore::predictions(qint64 setId) const
     while (q.next())
         result.insert(q.value(0).toLongLong(), {});
     q.prepare(QStringLiteral(
-        "SELECT frame_id, marker_id, x, y, w, h, confidence FROM predictions WHERE set_id = ?"));
+        "SELECT frame_id, marker_id, x, y, w, h, confidence, corners FROM predictions WHERE "
+        "set_id = ? ORDER BY rowid"));
     q.addBindValue(setId);
     q.exec();
     while (q.next())
@@ -101,7 +127,7 @@ QHash<qint64, QList<Detection>> ProjectStore::predictions(qint64 setId) const
             {q.value(1).toInt(),
              QRectF(q.value(2).toDouble(), q.value(3).toDouble(), q.value(4).toDouble(),
                     q.value(5).toDouble()),
-             q.value(6).toDouble()});
+             q.value(6).toDouble(), cornersFromText(q.value(7).toString())});
     return result;
 }
 

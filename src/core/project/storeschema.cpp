@@ -95,6 +95,40 @@ const QStringList migrations[] = {
                        "confidence REAL NOT NULL)"),
         QStringLiteral("CREATE INDEX predictions_set ON predictions(set_id, frame_id)"),
     },
+    // v6: a model's proposals are labels of source 'model' with the model's name, confidence and
+    // the detector's check (SQLite changes a CHECK only by rebuilding the table); cached
+    // predictions keep a pose or OBB model's corners.
+    {
+        QStringLiteral(
+            "CREATE TABLE labels_v6 ("
+            " id INTEGER PRIMARY KEY,"
+            " frame_id INTEGER NOT NULL REFERENCES frames(id) ON DELETE CASCADE,"
+            " marker_id INTEGER NOT NULL,"
+            " class_index INTEGER NOT NULL,"
+            " x1 REAL NOT NULL, y1 REAL NOT NULL, x2 REAL NOT NULL, y2 REAL NOT NULL,"
+            " x3 REAL NOT NULL, y3 REAL NOT NULL, x4 REAL NOT NULL, y4 REAL NOT NULL,"
+            " box_x REAL NOT NULL, box_y REAL NOT NULL, box_w REAL NOT NULL, box_h REAL NOT NULL,"
+            " source TEXT NOT NULL CHECK (source IN ('aruco','propagated','manual','model')),"
+            " status TEXT NOT NULL CHECK (status IN ('auto','suggested','accepted','rejected')),"
+            " pass TEXT NOT NULL DEFAULT '',"
+            " created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ','now')),"
+            " updated_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ','now')),"
+            " model TEXT NOT NULL DEFAULT '',"
+            " confidence REAL NOT NULL DEFAULT -1,"
+            " model_check TEXT NOT NULL DEFAULT ''"
+            "   CHECK (model_check IN ('','verified','corrected','unverified')))"),
+        QStringLiteral("INSERT INTO labels_v6(id, frame_id, marker_id, class_index, x1, y1, x2, y2,"
+                       " x3, y3, x4, y4, box_x, box_y, box_w, box_h, source, status, pass,"
+                       " created_at, updated_at) SELECT id, frame_id, marker_id, class_index, x1,"
+                       " y1, x2, y2, x3, y3, x4, y4, box_x, box_y, box_w, box_h, source, status,"
+                       " pass, created_at, updated_at FROM labels"),
+        QStringLiteral("DROP TABLE labels"),
+        QStringLiteral("ALTER TABLE labels_v6 RENAME TO labels"),
+        QStringLiteral("CREATE INDEX labels_frame ON labels(frame_id)"),
+        QStringLiteral("CREATE INDEX labels_status ON labels(status, frame_id)"),
+        QStringLiteral("CREATE INDEX labels_source ON labels(source, frame_id)"),
+        QStringLiteral("ALTER TABLE predictions ADD COLUMN corners TEXT NOT NULL DEFAULT ''"),
+    },
 };
 static_assert(std::size(migrations) == ProjectStore::kSchemaVersion);
 } // namespace

@@ -27,6 +27,9 @@ QString filterCondition(FrameFilter filter)
         return QStringLiteral("f.review_state = 'negative'");
     case FrameFilter::Excluded:
         return QStringLiteral("f.review_state = 'excluded'");
+    case FrameFilter::ModelSuggestions:
+        return QStringLiteral("f.id IN (SELECT frame_id FROM labels WHERE status = 'suggested' AND "
+                              "source = 'model')");
     case FrameFilter::HardExamples: // failures and blurred frames, labelled or not
         return QStringLiteral("(") + flagged +
                QStringLiteral(" OR instr(',' || f.flags || ',', ',blurred,') > 0)"
@@ -99,8 +102,8 @@ QString notNull(const QString &text)
 
 const QString insertLabelSql = QStringLiteral(
     "INSERT INTO labels(frame_id, marker_id, class_index, x1, y1, x2, y2, x3, y3, x4, y4,"
-    " box_x, box_y, box_w, box_h, source, status, pass) "
-    "VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+    " box_x, box_y, box_w, box_h, source, status, pass, model, confidence, model_check) "
+    "VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
 
 void bindLabel(QSqlQuery &q, qint64 frameId, const Label &l)
 {
@@ -116,6 +119,9 @@ void bindLabel(QSqlQuery &q, qint64 frameId, const Label &l)
     q.addBindValue(keyword(l.source));
     q.addBindValue(keyword(l.status));
     q.addBindValue(notNull(l.pass));
+    q.addBindValue(notNull(l.model));
+    q.addBindValue(l.confidence);
+    q.addBindValue(keyword(l.check));
 }
 
 bool looksLikeSqlite(const QString &path, QString *error)
@@ -152,11 +158,15 @@ Label labelFromQuery(const QSqlQuery &q)
     l.pass = q.value(18).toString();
     l.createdAt = q.value(19).toString();
     l.updatedAt = q.value(20).toString();
+    l.model = q.value(21).toString();
+    l.confidence = q.value(22).toDouble();
+    l.check = modelCheckFromString(q.value(23).toString()).value_or(ModelCheck::None);
     return l;
 }
 
 const QString labelColumns =
     QStringLiteral("id, frame_id, marker_id, class_index, x1, y1, x2, y2, x3, y3, x4, y4,"
-                   " box_x, box_y, box_w, box_h, source, status, pass, created_at, updated_at");
+                   " box_x, box_y, box_w, box_h, source, status, pass, created_at, updated_at,"
+                   " model, confidence, model_check");
 
 } // namespace markerlabel::storesql

@@ -124,9 +124,14 @@ void FrameCanvas::rebuildLabels(const QList<Label> &labels)
     const double unit = std::max(1.5, m_scene.sceneRect().width() / 640.0);
     for (const Label &label : labels) {
         const std::optional<MarkerClass> cls = m_markers.classFor(label.markerId);
-        const QString tag = cls && cls->name != QString::number(label.markerId)
-                                ? QStringLiteral("%1 %2").arg(label.markerId).arg(cls->name)
-                                : QString::number(label.markerId);
+        QString tag = cls && cls->name != QString::number(label.markerId)
+                          ? QStringLiteral("%1 %2").arg(label.markerId).arg(cls->name)
+                          : QString::number(label.markerId);
+        if (label.source == LabelSource::Model && label.status == LabelStatus::Suggested)
+            tag += QStringLiteral(" · %1 %2")
+                       .arg(label.confidence, 0, 'f', 2)
+                       .arg(label.check == ModelCheck::Unverified ? QStringLiteral("?")
+                                                                  : QStringLiteral("✓"));
         auto *item = new LabelItem(this, label, tag, unit);
         item->setVisible(m_labelsVisible);
         m_scene.addItem(item);

@@ -19,6 +19,28 @@ QFont tagFont(double unit)
 }
 } // namespace
 
+QString LabelItem::modelOrigin(const Label &label)
+{
+    QString check;
+    switch (label.check) {
+    case ModelCheck::Verified:
+        check = FrameCanvas::tr("verified: the detector reads this ID here");
+        break;
+    case ModelCheck::Corrected:
+        check = FrameCanvas::tr("the model saw another ID; the detector reads this one");
+        break;
+    case ModelCheck::Unverified:
+        check = FrameCanvas::tr("unverified: the detector reads nothing here, the model's box");
+        break;
+    case ModelCheck::None:
+        break;
+    }
+    return FrameCanvas::tr("model %1, confidence %2; %3")
+        .arg(label.model)
+        .arg(label.confidence, 0, 'f', 2)
+        .arg(check);
+}
+
 LabelItem::LabelItem(FrameCanvas *canvas, const Label &label, const QString &tag, double unit)
     : m_canvas(canvas)
     , m_label(label)
@@ -33,6 +55,8 @@ LabelItem::LabelItem(FrameCanvas *canvas, const Label &label, const QString &tag
     if (label.source == LabelSource::Aruco && !label.pass.isEmpty())
         origin = FrameCanvas::tr("ArUco, read by %1")
                      .arg(QString(label.pass).replace(u'+', QStringLiteral(", ")));
+    if (label.source == LabelSource::Model)
+        origin = modelOrigin(label);
     QString state = keyword(label.status);
     if (label.source == LabelSource::Manual && label.pass.startsWith(QLatin1String("corrected")))
         state += QStringLiteral(", ") + label.pass; // "corrected from 213 (aruco default)"

@@ -14,6 +14,8 @@ class FrameCanvas;
 class LabelItem : public QGraphicsItem
 {
 public:
+    // "model m.onnx, confidence 0.83; verified: …" for a model's proposal.
+    static QString modelOrigin(const Label &label);
     LabelItem(FrameCanvas *canvas, const Label &label, const QString &tag, double unit);
 
     const Label &label() const { return m_label; }

@@ -66,6 +66,8 @@ def main(out):
     names = "{0: 'C-CS1-O', 1: '102'}"
     model(out + "/tiny_yolo.onnx", values, shape, names)
     model(out + "/tiny_yolo_wrong_nc.onnx", values, shape, "{0: 'a', 1: 'b', 2: 'c'}")
+    # Names no marker set knows (a COCO model): assist refuses it, naming them.
+    model(out + "/tiny_foreign_names.onnx", values, shape, "{0: 'person', 1: 'bicycle'}")
     # End-to-end layout [1, N, 6]: x1, y1, x2, y2, score, class in input pixels.
     e2e = [24, 24, 40, 40, 0.9, 0, 0, 0, 8, 8, 0.1, 1, 40, 16, 56, 32, 0.6, 1]
     model(out + "/tiny_yolo_e2e.onnx", e2e, [1, 3, 6], names)
