@@ -8,12 +8,19 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(MARKERLABEL_BUILD_TESTS "Build the Qt Test suite" ON)
 option(MARKERLABEL_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(MARKERLABEL_BUILD_TOOLS "Build the developer tools in tools/" ON)
 option(MARKERLABEL_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MARKERLABEL_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Sql Concurrent Charts Svg Test)
 # data.yaml files come from Ultralytics, Roboflow, CVAT...: read them with a real YAML parser.
 find_package(yaml-cpp 0.7 REQUIRED)
+# ROS bags: zstd and LZ4-frame chunks (MCAP, rosbag2, ROS 1), bzip2 (ROS 1), CRC-32 (MCAP).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(zstd REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(lz4 REQUIRED IMPORTED_TARGET liblz4)
+find_package(BZip2 REQUIRED)
+find_package(ZLIB REQUIRED)
 qt_standard_project_setup()
 
 # Name every OpenCV module: ${OpenCV_LIBS} without COMPONENTS would pull in highgui, which Debian
@@ -58,5 +65,7 @@ endif()
 if(MARKERLABEL_FUZZ)
     add_subdirectory(fuzz)
 endif()
-add_subdirectory(tools)
+if(MARKERLABEL_BUILD_TOOLS)
+    add_subdirectory(tools)
+endif()
 add_subdirectory(packaging)

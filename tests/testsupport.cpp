@@ -8,6 +8,7 @@
 #include <QDir>
 #include <QDirIterator>
 #include <QFile>
+#include <QFileInfo>
 #include <QProcess>
 #include <QSqlDatabase>
 #include <QSqlQuery>
@@ -39,6 +40,13 @@ QList<DemoFrame> makeDemo(const QString &dir, bool full, quint64 seed)
 QString realDataDir()
 {
     return QStringLiteral(MARKERLABEL_TEST_DATA "/realdata");
+}
+
+QString rosbagsDir()
+{
+    const QString dir =
+        QDir::cleanPath(QStringLiteral(MARKERLABEL_TEST_DATA "/../../../shared/rosbags"));
+    return QFileInfo::exists(dir + QStringLiteral("/ground_truth.json")) ? dir : QString();
 }
 
 QStringList filesUnder(const QString &dir)

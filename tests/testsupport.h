@@ -16,6 +16,9 @@ namespace markerlabel::test {
 QList<DemoFrame> makeDemo(const QString &dir, bool full = false, quint64 seed = 1);
 
 QString realDataDir();
+// ../shared/rosbags beside the clone: bags written by the ROS ecosystem's libraries, with
+// ground_truth.json. Empty if it is not there.
+QString rosbagsDir();
 void writeBytes(const QString &path, const QByteArray &bytes);
 // Every file below `dir` (hidden ones too), relative to it, sorted.
 QStringList filesUnder(const QString &dir);

@@ -12,10 +12,10 @@ const QString kSource = QStringLiteral(MARKERLABEL_TEST_DATA "/../..");
 
 const QHash<QString, int> &floors()
 {
-    static const QHash<QString, int> f{{"domain", 0},    {"files", 0},      {"media", 1},
-                                       {"detection", 2}, {"project", 3},    {"review", 4},
-                                       {"export", 5},    {"evaluation", 6}, {"assist", 7},
-                                       {"jobs", 8},      {"demo", 9}};
+    static const QHash<QString, int> f{{"domain", 0}, {"files", 0},     {"bag", 1},
+                                       {"media", 1},  {"detection", 2}, {"project", 3},
+                                       {"review", 4}, {"export", 5},    {"evaluation", 6},
+                                       {"assist", 7}, {"jobs", 8},      {"demo", 9}};
     return f;
 }
 

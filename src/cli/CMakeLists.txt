@@ -4,7 +4,7 @@ qt_add_library(markerlabel_cli STATIC
     clicommon.h clicommon.cpp
     commands/annotate.cpp commands/merge.cpp commands/report.cpp commands/export.cpp
     commands/importyolo.cpp commands/sweep.cpp commands/demo.cpp
-    commands/assist.cpp
+    commands/assist.cpp commands/baginfo.cpp
     manpage.h manpage.cpp
     progressprinter.h progressprinter.cpp
 )

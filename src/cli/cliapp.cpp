@@ -24,6 +24,8 @@ struct Command {
 const Command commands[] = {
     {"annotate", "INPUT... --project FILE",
      "import frames and label the markers ArUco detection finds", runAnnotate},
+    {"bag-info", "BAG...", "list a ROS bag's image topics (encoding, count, size, time span)",
+     runBagInfo},
     {"report", "--project FILE --out FILE", "write the project's JSON report", runReport},
     {"summary", "--project FILE", "print what a project holds", runSummary},
     {"merge", "PART... --project FILE", "merge shard projects into one", runMerge},

@@ -48,5 +48,6 @@ int runExport(const QStringList &args);
 int runImportYolo(const QStringList &args);
 int runSweep(const QStringList &args);
 int runAssist(const QStringList &args);
+int runBagInfo(const QStringList &args);
 
 } // namespace markerlabel::cli

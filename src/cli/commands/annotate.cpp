@@ -35,8 +35,21 @@ struct AnnotateFlags {
         QStringLiteral("resume"),
         QStringLiteral("Only annotate frames not finished by an earlier run.")};
     QCommandLineOption every{QStringLiteral("every"),
-                             QStringLiteral("Keep every N-th video frame (default 1)."),
+                             QStringLiteral("Keep every N-th video frame or bag message of a "
+                                            "topic (default 1)."),
                              QStringLiteral("N"), QStringLiteral("1")};
+    QCommandLineOption topic{QStringLiteral("topic"),
+                             QStringLiteral("ROS bags: import this image topic (repeat for "
+                                            "several; default: every image topic)."),
+                             QStringLiteral("NAME")};
+    QCommandLineOption start{QStringLiteral("start"),
+                             QStringLiteral("ROS bags: skip messages before T seconds from the "
+                                            "bag's start."),
+                             QStringLiteral("T")};
+    QCommandLineOption end{QStringLiteral("end"),
+                           QStringLiteral("ROS bags: skip messages after T seconds from the "
+                                          "bag's start."),
+                           QStringLiteral("T")};
     QCommandLineOption minSide{
         QStringLiteral("min-side"),
         QStringLiteral("Below this marker side in pixels (default 20), a read is labelled only "
@@ -50,14 +63,15 @@ struct AnnotateFlags {
         QStringLiteral("WHICH")};
     QCommandLineOption shard{
         QStringLiteral("shard"),
-        QStringLiteral("Import only the i-th of n equal slices of the inputs (1-based), for "
-                       "parallel runs with one project each; combine them with 'merge'."),
+        QStringLiteral("Import only the i-th of n equal slices of the inputs (1-based; of a ROS "
+                       "bag, a slice of its time), for parallel runs with one project each; "
+                       "combine them with 'merge'."),
         QStringLiteral("i/n")};
 
     QList<QCommandLineOption> all() const
     {
-        return {project, dictionary, preset,  ids,    jobs, report,
-                resume,  every,      minSide, passes, shard};
+        return {project, dictionary, preset, ids, jobs,    report, resume,
+                every,   topic,      start,  end, minSide, passes, shard};
     }
 };
 
@@ -67,6 +81,9 @@ struct AnnotateRequest {
     int threads = 1;
     int every = 1;
     std::optional<Shard> shard;
+    QStringList topics;
+    std::optional<double> start;
+    std::optional<double> end;
     std::optional<MarkerSet> markers; // given explicitly; else the project's, else RCLL
     std::optional<int> minSide;
     QString passes;
@@ -133,6 +150,21 @@ std::optional<AnnotateRequest> readRequest(const QCommandLineParser &parser, con
         *problem = QStringLiteral("--shard: %1").arg(*problem);
     if (!problem->isEmpty())
         return std::nullopt;
+    r.topics = parser.values(f.topic);
+    for (const auto &[option, value] : {std::pair{&f.start, &r.start}, std::pair{&f.end, &r.end}}) {
+        if (!parser.isSet(*option))
+            continue;
+        *value = parser.value(*option).toDouble(&ok);
+        if (!ok || **value < 0) {
+            *problem = QStringLiteral("--%1 takes seconds from the bag's start, e.g. 12.5")
+                           .arg(option->names().constFirst());
+            return std::nullopt;
+        }
+    }
+    if (r.start && r.end && *r.end < *r.start) {
+        *problem = QStringLiteral("--end must not be before --start");
+        return std::nullopt;
+    }
     if (parser.isSet(f.minSide)) {
         r.minSide = parser.value(f.minSide).toInt(&ok);
         if (!ok || *r.minSide < 1) {
@@ -188,6 +220,9 @@ int annotate(ProjectStore &store, std::shared_ptr<const FrameDetector> detector,
     steps.import.every = r.every;
     steps.import.shardIndex = r.shard ? r.shard->index : 1;
     steps.import.shardCount = r.shard ? r.shard->count : 1;
+    steps.import.bagTopics = r.topics;
+    steps.import.bagStartSeconds = r.start;
+    steps.import.bagEndSeconds = r.end;
     steps.includeAnnotated = !r.resume;
     steps.threads = r.threads;
     AnnotatePipeline job(&store, std::move(detector), steps);
@@ -245,7 +280,8 @@ int runAnnotate(const QStringList &args)
     const AnnotateFlags flags;
     QCommandLineParser parser;
     parser.addPositionalArgument(QStringLiteral("INPUT"),
-                                 QStringLiteral("Folders, images or videos to import."),
+                                 QStringLiteral("Folders, images, videos or ROS bags (a rosbag2 "
+                                                "folder, .mcap, .db3, .bag) to import."),
                                  QStringLiteral("INPUT..."));
     for (const QCommandLineOption &o : flags.all())
         parser.addOption(o);

@@ -18,6 +18,7 @@ struct NewFrame {
     QString displayName; // relative to the input root
     QString groupKey;    // frames that may form a sequence share it (a video, a numbered series)
     qint64 groupOrder = -1;
+    std::optional<BagOrigin> bag = std::nullopt; // frames read from a ROS bag
 };
 
 // What auto-annotation found on one frame; written in one transaction.

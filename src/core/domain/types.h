@@ -92,6 +92,17 @@ inline constexpr auto ModelDisagrees = "model_disagrees";
 inline constexpr auto Blurred = "blurred";
 } // namespace flag
 
+// Where a frame read from a ROS bag came from. `timestampNs` is the bag's record time (MCAP
+// log_time, rosbag2 SQLite timestamp, ROS 1 record time), `stampNs` the image header's stamp.
+struct BagOrigin {
+    QString bagPath; // the bag as given: a rosbag2 folder, or one .mcap/.db3/.bag file
+    QString topic;
+    qint64 timestampNs = 0;
+    qint64 stampNs = 0;
+    QString frameId;
+    bool operator==(const BagOrigin &) const = default;
+};
+
 struct Frame {
     qint64 id = 0;
     QString path;        // relative to the project file's folder
@@ -107,6 +118,7 @@ struct Frame {
     QString error;
     QString split;      // dataset split it was exported to or imported from, empty if none
     int labelCount = 0; // filled by queries that count labels
+    std::optional<BagOrigin> bag; // set for frames imported from a ROS bag
 };
 
 } // namespace markerlabel

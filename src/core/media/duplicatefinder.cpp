@@ -67,7 +67,8 @@ QList<NewFrame> DuplicateFinder::withoutDuplicates(const QStringList &existing,
     const QSet<QString> known(existing.cbegin(), existing.cend());
     QStringList stills;
     for (const NewFrame &f : frames)
-        if (!f.groupKey.startsWith(QLatin1String("video:")) && !known.contains(f.absolutePath))
+        if (!f.groupKey.startsWith(QLatin1String("video:")) &&
+            !f.groupKey.startsWith(QLatin1String("bag:")) && !known.contains(f.absolutePath))
             stills << f.absolutePath; // a path already in the project is that frame, not a copy
     QSet<QString> dropped;
     for (const DuplicateFrame &d : find(existing, stills)) {

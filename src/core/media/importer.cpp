@@ -1,5 +1,7 @@
 #include "media/importer.h"
 
+#include "bag/rosbag.h"
+#include "media/bagimporter.h"
 #include "media/imageio.h"
 #include "media/naturalsort.h"
 
@@ -68,10 +70,13 @@ ImportResult Importer::collect(const QStringList &inputs, const Progress &progre
         NewFrame still;
     };
     QList<Unit> units;
+    QStringList bags; // every shard reads each bag, for its slice of time
     ImportResult result;
     for (const QString &input : inputs) {
         const QFileInfo info(input);
-        if (!info.exists()) {
+        if (info.exists() && RosBag::isBagPath(input)) {
+            bags << info.absoluteFilePath();
+        } else if (!info.exists()) {
             result.problems.append({input, info.isSymLink() ? QStringLiteral("broken symbolic link")
                                                             : QStringLiteral("does not exist")});
         } else if (info.isDir()) {
@@ -92,9 +97,16 @@ ImportResult Importer::collect(const QStringList &inputs, const Progress &progre
         } else {
             result.problems.append(
                 {input,
-                 QStringLiteral("unsupported file type '.%1' (images: %2; videos: %3)")
-                     .arg(info.suffix(), imageSuffixes().join(u' '), videoSuffixes().join(u' '))});
+                 QStringLiteral("unsupported file type '.%1' (images: %2; videos: %3; ROS bags: %4 "
+                                "or a rosbag2 folder)")
+                     .arg(info.suffix(), imageSuffixes().join(u' '), videoSuffixes().join(u' '),
+                          RosBag::fileSuffixes().join(u' '))});
         }
+    }
+    for (const QString &bag : std::as_const(bags)) {
+        if (result.cancelled)
+            break;
+        addBag(bag, result, progress);
     }
     const int count = std::max(1, m_options.shardCount);
     const int index = std::clamp(m_options.shardIndex, 1, count);
@@ -147,7 +159,12 @@ void Importer::addFolder(const QString &root, ImportResult &result) const
         const QFileInfoList entries =
             dir.entryInfoList(QDir::Files | QDir::Dirs | QDir::NoDotAndDotDot | QDir::System);
         for (const QFileInfo &entry : entries) {
-            if (entry.isDir()) {
+            if (RosBag::isBagPath(entry.absoluteFilePath())) {
+                result.problems.append(
+                    {entry.absoluteFilePath(),
+                     QStringLiteral(
+                         "ROS bag inside a folder is not imported; pass it on its own")});
+            } else if (entry.isDir()) {
                 pending.append(entry.absoluteFilePath());
             } else if (!entry.exists()) {
                 result.problems.append(
@@ -170,6 +187,19 @@ void Importer::addFolder(const QString &root, ImportResult &result) const
     naturalSort(images);
     for (const QString &path : images)
         result.frames.append(stillFrame(QFileInfo(path), rootDir.relativeFilePath(path)));
+}
+
+void Importer::addBag(const QString &path, ImportResult &result, const Progress &progress) const
+{
+    BagImportOptions options;
+    options.topics = m_options.bagTopics;
+    options.every = m_options.every;
+    options.startSeconds = m_options.bagStartSeconds;
+    options.endSeconds = m_options.bagEndSeconds;
+    options.shardIndex = m_options.shardIndex;
+    options.shardCount = m_options.shardCount;
+    options.framesDir = m_options.framesDir;
+    BagImporter(options).import(path, result, progress);
 }
 
 // One folder per video file, named after it and its absolute path: two videos of the same name

@@ -24,6 +24,11 @@ struct ImportOptions {
     // Videos already extracted by earlier runs: absolute video path -> its frames folder, so a
     // re-run finds them (ProjectStore::videoFrameFolders()).
     QHash<QString, QString> videoFolders;
+    // ROS bags: the topics to read (empty: every image topic) and a time window in seconds from
+    // the bag's start; `every` and the shard apply to bags too (a shard is a slice of time).
+    QStringList bagTopics;
+    std::optional<double> bagStartSeconds;
+    std::optional<double> bagEndSeconds;
 };
 
 struct Shard {
@@ -46,8 +51,9 @@ struct ImportResult {
     bool cancelled = false;
 };
 
-// Turns command-line or dropped inputs (folders, images, videos) into frames to add.
-// Folders are walked recursively in natural order; videos are extracted to JPEG frames.
+// Turns command-line or dropped inputs (folders, images, videos, ROS bags) into frames to add.
+// Folders are walked recursively in natural order; videos are extracted to JPEG frames; a bag's
+// image topics are written beside the project (BagImporter).
 // Runs on any thread; `progress(done, total, what)` returning false cancels.
 class Importer
 {
@@ -59,6 +65,7 @@ public:
 private:
     void addFolder(const QString &root, ImportResult &result) const;
     void addVideo(const QString &path, ImportResult &result, const Progress &progress) const;
+    void addBag(const QString &path, ImportResult &result, const Progress &progress) const;
     QString framesFolderFor(const QFileInfo &video) const;
     ImportOptions m_options;
 };

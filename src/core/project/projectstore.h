@@ -29,7 +29,7 @@ namespace markerlabel {
 class ProjectStore
 {
 public:
-    static constexpr int kSchemaVersion = 6;
+    static constexpr int kSchemaVersion = 7;
     static constexpr qint32 kApplicationId = 0x4D4C4250; // "MLBP"
 
     // ReadOnly: a second, read-only view of a project someone else (this process included) has

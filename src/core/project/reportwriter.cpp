@@ -65,6 +65,13 @@ QJsonObject ReportWriter::build(const ProjectStore &store,
             {"labels", labels}};
         if (!ignored.isEmpty())
             image.insert(QStringLiteral("ignored"), ignored);
+        if (f.bag) // record time and header stamp as exact 64-bit integers
+            image.insert(QStringLiteral("bag"),
+                         QJsonObject{{"path", f.bag->bagPath},
+                                     {"topic", f.bag->topic},
+                                     {"timestamp_ns", QJsonValue(f.bag->timestampNs)},
+                                     {"stamp_ns", QJsonValue(f.bag->stampNs)},
+                                     {"frame_id", f.bag->frameId}});
         if (f.sequenceId > 0)
             image.insert(QStringLiteral("sequence"),
                          QJsonObject{{"id", f.sequenceId}, {"index", f.sequenceIndex}});

@@ -20,13 +20,20 @@ int ProjectStore::addFrames(const QList<NewFrame> &frames, QString *error)
     const bool ok = inTransaction([&] {
         QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
         q.prepare(QStringLiteral(
-            "INSERT OR IGNORE INTO frames(path, display_name, group_key, group_order)"
-            " VALUES(?, ?, ?, ?)"));
+            "INSERT OR IGNORE INTO frames(path, display_name, group_key, group_order, bag,"
+            " bag_topic, bag_time_ns, bag_stamp_ns, bag_frame_id) VALUES(?, ?, ?, ?, ?, ?, ?, ?, "
+            "?)"));
         for (const NewFrame &f : frames) {
             q.addBindValue(storedPath(f.absolutePath));
             q.addBindValue(notNull(f.displayName));
             q.addBindValue(notNull(f.groupKey));
             q.addBindValue(f.groupOrder);
+            const BagOrigin bag = f.bag.value_or(BagOrigin{});
+            q.addBindValue(notNull(bag.bagPath));
+            q.addBindValue(notNull(bag.topic));
+            q.addBindValue(f.bag ? QVariant(bag.timestampNs) : QVariant());
+            q.addBindValue(f.bag ? QVariant(bag.stampNs) : QVariant());
+            q.addBindValue(notNull(bag.frameId));
             if (!q.exec())
                 return fail(q.lastError().text());
             added += q.numRowsAffected();
@@ -58,7 +65,7 @@ std::optional<Frame> ProjectStore::frame(qint64 id) const
     if (!q.exec() || !q.next())
         return std::nullopt;
     Frame f = frameFromQuery(q);
-    f.labelCount = q.value(13).toInt();
+    f.labelCount = q.value(kFrameColumnCount).toInt();
     return f;
 }
 
@@ -74,7 +81,7 @@ QList<Frame> ProjectStore::frames() const
             .arg(frameColumns()));
     while (q.next()) {
         result.append(frameFromQuery(q));
-        result.last().labelCount = q.value(13).toInt();
+        result.last().labelCount = q.value(kFrameColumnCount).toInt();
     }
     return result;
 }
@@ -240,7 +247,7 @@ QList<Frame> ProjectStore::framesByIds(const QList<qint64> &ids) const
                .arg(frameColumns(), idTexts.join(u',')));
     while (q.next()) {
         Frame f = frameFromQuery(q);
-        f.labelCount = q.value(13).toInt();
+        f.labelCount = q.value(kFrameColumnCount).toInt();
         found.insert(f.id, f);
     }
     QList<Frame> result;

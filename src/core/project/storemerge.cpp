@@ -137,11 +137,12 @@ bool ProjectStore::copyPart(QSqlDatabase &db, const QString &partPath,
                 "INSERT INTO main.frames(path, display_name, group_key, group_order, width, "
                 "height, sharpness, signature,"
                 " review_state, detect_state, flags, error, rejected_candidates, split, "
-                "created_at, updated_at)"
+                "created_at, updated_at, bag, bag_topic, bag_time_ns, bag_stamp_ns, bag_frame_id)"
                 " SELECT m.path, f.display_name, f.group_key, f.group_order, f.width, f.height, "
                 "f.sharpness, f.signature,"
                 " f.review_state, f.detect_state, f.flags, f.error, f.rejected_candidates, "
-                "f.split, f.created_at, f.updated_at"
+                "f.split, f.created_at, f.updated_at, f.bag, f.bag_topic, f.bag_time_ns,"
+                " f.bag_stamp_ns, f.bag_frame_id"
                 " FROM part.frames f JOIN merge_map m ON m.old_id = f.id ORDER BY f.id")))
             return false;
         merged->frames = w.numRowsAffected();

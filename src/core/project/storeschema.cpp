@@ -129,6 +129,15 @@ const QStringList migrations[] = {
         QStringLiteral("CREATE INDEX labels_source ON labels(source, frame_id)"),
         QStringLiteral("ALTER TABLE predictions ADD COLUMN corners TEXT NOT NULL DEFAULT ''"),
     },
+    // v7: frames read from a ROS bag keep where they came from (bag, topic, record time, header
+    // stamp and frame_id); '' / NULL for frames from folders and videos.
+    {
+        QStringLiteral("ALTER TABLE frames ADD COLUMN bag TEXT NOT NULL DEFAULT ''"),
+        QStringLiteral("ALTER TABLE frames ADD COLUMN bag_topic TEXT NOT NULL DEFAULT ''"),
+        QStringLiteral("ALTER TABLE frames ADD COLUMN bag_time_ns INTEGER"),
+        QStringLiteral("ALTER TABLE frames ADD COLUMN bag_stamp_ns INTEGER"),
+        QStringLiteral("ALTER TABLE frames ADD COLUMN bag_frame_id TEXT NOT NULL DEFAULT ''"),
+    },
 };
 static_assert(std::size(migrations) == ProjectStore::kSchemaVersion);
 } // namespace

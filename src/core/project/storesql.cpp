@@ -57,7 +57,8 @@ QString frameColumns()
 {
     return QStringLiteral(
         "f.id, f.path, f.display_name, f.width, f.height, f.sharpness, f.sequence_id,"
-        " f.sequence_index, f.review_state, f.detect_state, f.flags, f.error, f.split");
+        " f.sequence_index, f.review_state, f.detect_state, f.flags, f.error, f.split, f.bag,"
+        " f.bag_topic, f.bag_time_ns, f.bag_stamp_ns, f.bag_frame_id");
 }
 
 Frame frameFromQuery(const QSqlQuery &q)
@@ -76,6 +77,9 @@ Frame frameFromQuery(const QSqlQuery &q)
     f.flags = q.value(10).toString().split(u',', Qt::SkipEmptyParts);
     f.error = q.value(11).toString();
     f.split = q.value(12).toString();
+    if (!q.value(13).toString().isEmpty())
+        f.bag = BagOrigin{q.value(13).toString(), q.value(14).toString(), q.value(15).toLongLong(),
+                          q.value(16).toLongLong(), q.value(17).toString()};
     return f;
 }
 

@@ -39,6 +39,18 @@ double correlationAt(const QByteArray &a, const QByteArray &b, int dx, int dy)
 }
 } // namespace
 
+// The median gap between neighbouring members (already in order), at least 1.
+static qint64 typicalGap(const QList<const FrameSignature *> &members)
+{
+    std::vector<qint64> gaps;
+    for (qsizetype i = 1; i < members.size(); ++i)
+        gaps.push_back(members[i]->groupOrder - members[i - 1]->groupOrder);
+    if (gaps.empty())
+        return 1;
+    std::nth_element(gaps.begin(), gaps.begin() + qsizetype(gaps.size() / 2), gaps.end());
+    return std::max<qint64>(1, gaps[gaps.size() / 2]);
+}
+
 double SequenceBuilder::similarity(const QByteArray &a, const QByteArray &b)
 {
     if (a.size() != kWidth * kHeight || b.size() != a.size())
@@ -70,6 +82,10 @@ QList<SequenceAssignment> SequenceBuilder::build(const QList<FrameSignature> &fr
                              return a->groupOrder < b->groupOrder;
                          });
         const bool isVideo = key.startsWith(QLatin1String("video:"));
+        // A bag's frames are ordered by record time (ns): a gap of more than three typical
+        // intervals (the robot stopped recording, or --every/--start cut) ends a sequence.
+        const bool isBag = key.startsWith(QLatin1String("bag:"));
+        const qint64 maxBagGap = isBag ? 3 * typicalGap(members) : 0;
         qsizetype runStart = 0;
         auto closeRun = [&](qsizetype end) {
             if (end - runStart >= kMinLength) {
@@ -84,7 +100,7 @@ QList<SequenceAssignment> SequenceBuilder::build(const QList<FrameSignature> &fr
             if (i < members.size()) {
                 const qint64 gap = members[i]->groupOrder - members[i - 1]->groupOrder;
                 continuous =
-                    (isVideo || gap <= kMaxSeriesGap) &&
+                    (isVideo || (isBag ? gap <= maxBagGap : gap <= kMaxSeriesGap)) &&
                     similarity(members[i - 1]->signature, members[i]->signature) >= kMinSimilarity;
             }
             if (!continuous) {

@@ -1,0 +1,336 @@
+#include "media/bagimporter.h"
+
+#include "bag/rosbag.h"
+#include "media/importer.h"
+
+#include <QCryptographicHash>
+#include <QDir>
+#include <QFile>
+#include <QHash>
+#include <QSaveFile>
+
+#include <algorithm>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+namespace markerlabel {
+
+namespace {
+QString shortHash(const QString &text, int length)
+{
+    return QString::fromLatin1(
+        QCryptographicHash::hash(text.toUtf8(), QCryptographicHash::Sha1).toHex().left(length));
+}
+
+// "/camera/image_raw" -> "camera_image_raw-<hash>": one folder per topic, and two topics that
+// differ only in '/' against '_' never share one.
+QString topicFolderName(const QString &topic)
+{
+    QString slug;
+    for (const QChar c : topic)
+        slug += c.isLetterOrNumber() || c == u'-' ? c : QChar(u'_');
+    while (slug.startsWith(u'_'))
+        slug.remove(0, 1);
+    return QStringLiteral("%1-%2").arg(slug.left(80), shortHash(topic, 6));
+}
+
+struct TopicState {
+    bool refused = false;
+    qint64 messages = 0; // of this topic in the time window
+    int frames = 0;
+    int failed = 0;
+    QString firstFailure;
+    QString folder;
+    qint64 lastTimestamp = -1;
+    int sameTimestamp = 0;
+    int order = 0; // first seen
+    QString type;
+};
+
+// One bag's import as steps: window, then every message, then the summary.
+class BagImportRun
+{
+public:
+    BagImportRun(const BagImportOptions &options, const RosBag &bag, ImportResult &result,
+                 const BagImporter::Progress &progress)
+        : m_options(options)
+        , m_bag(bag)
+        , m_result(result)
+        , m_progress(progress)
+        , m_firstFrame(result.frames.size())
+    {}
+
+    void run()
+    {
+        if (!chooseWindow())
+            return;
+        m_folder =
+            QDir(m_options.framesDir)
+                .filePath(QStringLiteral("%1-%2").arg(m_bag.name(), shortHash(m_bag.path(), 10)));
+        QString error;
+        const bool ok = m_bag.read([this](const RosBag::Message &m) { return visit(m); }, &error,
+                                   [this](qint64 done, qint64 total) {
+                                       m_bytesDone = done;
+                                       m_bytesTotal = total;
+                                   });
+        if (!ok)
+            problem(QStringLiteral("%1; the %2 frames before it are kept")
+                        .arg(error)
+                        .arg(m_result.frames.size() - m_firstFrame));
+        finish();
+    }
+
+private:
+    void problem(const QString &message) { m_result.problems.append({m_bag.path(), message}); }
+
+    bool chooseWindow()
+    {
+        const bool needsSpan = m_options.shardCount > 1;
+        const bool needsStart = needsSpan || m_options.startSeconds || m_options.endSeconds;
+        if (!needsStart)
+            return true;
+        qint64 start = m_bag.startNs().value_or(0);
+        qint64 duration = m_bag.durationNs().value_or(0);
+        if (!m_bag.startNs() || (needsSpan && !m_bag.durationNs())) {
+            // No metadata.yaml: one pass over the record times first.
+            qint64 first = std::numeric_limits<qint64>::max(), last = 0;
+            QString error;
+            m_bag.read(
+                [&](const RosBag::Message &m) {
+                    first = std::min(first, m.timestampNs);
+                    last = std::max(last, m.timestampNs);
+                    return true;
+                },
+                &error);
+            if (first > last) {
+                problem(error.isEmpty() ? QStringLiteral("has no messages") : error);
+                return false;
+            }
+            start = first;
+            duration = last - first;
+        }
+        m_base = start;
+        const auto ns = [](double seconds) { return qint64(seconds * 1e9); };
+        m_windowStart = start + (m_options.startSeconds ? ns(*m_options.startSeconds) : 0);
+        m_windowEnd = m_options.endSeconds ? start + ns(*m_options.endSeconds)
+                                           : std::numeric_limits<qint64>::max();
+        if (needsSpan) {
+            const int n = m_options.shardCount, i = m_options.shardIndex;
+            const qint64 sliceStart = start + qint64(double(duration) * (i - 1) / n);
+            const qint64 sliceEnd =
+                i == n ? std::numeric_limits<qint64>::max()
+                       : start + qint64(double(duration) * i / n) - 1; // halves never overlap
+            m_windowStart = std::max(m_windowStart, sliceStart);
+            m_windowEnd = std::min(m_windowEnd, sliceEnd);
+        }
+        return true;
+    }
+
+    bool wanted(const RosBag::Message &m) const
+    {
+        if (!m_options.topics.isEmpty())
+            return m_options.topics.contains(m.connection.topic);
+        return rosImageTypeOf(m.connection.type).has_value();
+    }
+
+    bool visit(const RosBag::Message &m)
+    {
+        if (!m_base)
+            m_base = m_bag.startNs().value_or(m.timestampNs);
+        auto it = m_topics.find(m.connection.topic);
+        if (it == m_topics.end()) {
+            TopicState state;
+            state.order = int(m_topics.size());
+            state.type = m.connection.type;
+            it = m_topics.insert(m.connection.topic, state);
+            if (wanted(m))
+                admitTopic(m, *it);
+        }
+        TopicState &topic = *it;
+        if (!wanted(m) || topic.refused || m.timestampNs < m_windowStart ||
+            m.timestampNs > m_windowEnd)
+            return keepGoing();
+        if (topic.messages++ % m_options.every == 0)
+            addFrame(m, topic);
+        return keepGoing();
+    }
+
+    void admitTopic(const RosBag::Message &m, TopicState &topic)
+    {
+        topic.folder = QDir(m_folder).filePath(topicFolderName(m.connection.topic));
+        if (!rosImageTypeOf(m.connection.type)) {
+            topic.refused = true;
+            problem(QStringLiteral("topic %1 is %2, not sensor_msgs/Image or CompressedImage; not "
+                                   "imported")
+                        .arg(m.connection.topic, m.connection.type));
+            return;
+        }
+        const QString refusal =
+            m.connection.serializationKnown
+                ? checkImageDefinition(m.connection.definition, *rosImageTypeOf(m.connection.type),
+                                       m.connection.serialization)
+                : QStringLiteral("its messages are not in CDR or ROS 1 serialization");
+        if (!refusal.isEmpty()) {
+            topic.refused = true;
+            problem(QStringLiteral("topic %1 (%2): %3; not imported")
+                        .arg(m.connection.topic, m.connection.type, refusal));
+        }
+    }
+
+    void addFrame(const RosBag::Message &m, TopicState &topic)
+    {
+        const RosImageType type = *rosImageTypeOf(m.connection.type);
+        QString error;
+        const std::optional<RosImageMessage> image =
+            decodeRosImage(m.data, type, m.connection.serialization, &error);
+        QByteArray bytes;
+        QString suffix;
+        if (image && type == RosImageType::Compressed) {
+            suffix = compressedImageSuffix(*image);
+            bytes = image->data.toByteArray(); // byte for byte as recorded
+            if (suffix.isEmpty())
+                error = QStringLiteral("format '%1': its data is no JPEG, PNG or TIFF file")
+                            .arg(image->format);
+        } else if (image) {
+            const cv::Mat pixels = rawImageToMat(*image, &error);
+            std::vector<uchar> png;
+            if (!pixels.empty() &&
+                cv::imencode(".png", pixels, png, {cv::IMWRITE_PNG_COMPRESSION, 1})) {
+                bytes =
+                    QByteArray(reinterpret_cast<const char *>(png.data()), qsizetype(png.size()));
+                suffix = QStringLiteral("png");
+            }
+            if (error.startsWith(
+                    QLatin1String("image encoding"))) { // the whole topic is unreadable
+                topic.refused = true;
+                problem(
+                    QStringLiteral("topic %1: %2; not imported").arg(m.connection.topic, error));
+                return;
+            }
+        }
+        if (suffix.isEmpty()) {
+            if (topic.failed++ == 0)
+                topic.firstFailure = QStringLiteral("%1: %2").arg(m.where, error);
+            return;
+        }
+        writeFrame(m, topic, *image, bytes, suffix);
+    }
+
+    void writeFrame(const RosBag::Message &m, TopicState &topic, const RosImageMessage &image,
+                    const QByteArray &bytes, const QString &suffix)
+    {
+        topic.sameTimestamp = m.timestampNs == topic.lastTimestamp ? topic.sameTimestamp + 1 : 0;
+        topic.lastTimestamp = m.timestampNs;
+        const QString stem =
+            topic.sameTimestamp == 0
+                ? QString::number(m.timestampNs)
+                : QStringLiteral("%1_%2").arg(m.timestampNs).arg(topic.sameTimestamp);
+        const QString file = QDir(topic.folder).filePath(stem + u'.' + suffix);
+        if (!QFileInfo::exists(file)) { // an earlier import of this bag wrote it
+            QSaveFile out(file);
+            if (!QDir().mkpath(topic.folder) || !out.open(QIODevice::WriteOnly) ||
+                out.write(bytes) != bytes.size() || !out.commit()) {
+                if (topic.failed++ == 0)
+                    topic.firstFailure =
+                        QStringLiteral("cannot write %1: %2").arg(file, out.errorString());
+                return;
+            }
+        }
+        NewFrame f;
+        f.absolutePath = file;
+        f.displayName = QStringLiteral("%1%2 @ %3 s")
+                            .arg(m_bag.name(), m.connection.topic)
+                            .arg(double(m.timestampNs - *m_base) / 1e9, 0, 'f', 3);
+        f.groupKey = QStringLiteral("bag:%1|%2").arg(m_bag.path(), m.connection.topic);
+        f.groupOrder = m.timestampNs;
+        f.bag = BagOrigin{m_bag.path(), m.connection.topic, m.timestampNs, image.stampNs,
+                          image.frameId};
+        m_result.frames.append(f);
+        ++topic.frames;
+    }
+
+    bool keepGoing()
+    {
+        const int total = int(std::max<qint64>(1, m_bytesTotal / 1024));
+        if (m_progress &&
+            !m_progress(int(std::min<qint64>(m_bytesDone / 1024, total)), total, m_bag.name())) {
+            m_result.cancelled = true;
+            return false;
+        }
+        return true;
+    }
+
+    void finish()
+    {
+        QStringList imported, skipped;
+        for (auto it = m_topics.cbegin(); it != m_topics.cend(); ++it) {
+            if (it->failed > 0)
+                problem(QStringLiteral("topic %1: %2 of its messages could not be read (the first: "
+                                       "%3)")
+                            .arg(it.key())
+                            .arg(it->failed)
+                            .arg(it->firstFailure));
+            if (it->frames > 0)
+                imported
+                    << QStringLiteral("%1 (%2, %3 frames)").arg(it.key(), it->type).arg(it->frames);
+            else if (m_options.topics.isEmpty() && !rosImageTypeOf(it->type))
+                skipped << it.key();
+        }
+        for (const QString &topic : m_options.topics)
+            if (!m_topics.contains(topic))
+                problem(QStringLiteral("has no topic %1 (its topics: %2)")
+                            .arg(topic, QStringList(m_topics.keys()).join(QLatin1String(", "))));
+        std::sort(imported.begin(), imported.end());
+        m_result.notes << QStringLiteral("%1: imported %2%3")
+                              .arg(m_bag.path(),
+                                   imported.isEmpty() ? QStringLiteral("no image topic")
+                                                      : imported.join(QLatin1String(", ")),
+                                   skipped.isEmpty() ? QString()
+                                                     : QStringLiteral("; not images: %1")
+                                                           .arg(skipped.join(QLatin1String(", "))));
+        // Time order per topic (a bag may store messages slightly out of order).
+        std::stable_sort(m_result.frames.begin() + m_firstFrame, m_result.frames.end(),
+                         [this](const NewFrame &a, const NewFrame &b) {
+                             const int ta = m_topics.value(a.bag->topic).order;
+                             const int tb = m_topics.value(b.bag->topic).order;
+                             return ta != tb ? ta < tb : a.groupOrder < b.groupOrder;
+                         });
+    }
+
+    const BagImportOptions &m_options;
+    const RosBag &m_bag;
+    ImportResult &m_result;
+    const BagImporter::Progress &m_progress;
+    qsizetype m_firstFrame;
+    QString m_folder;
+    QHash<QString, TopicState> m_topics;
+    std::optional<qint64> m_base;
+    qint64 m_windowStart = std::numeric_limits<qint64>::min();
+    qint64 m_windowEnd = std::numeric_limits<qint64>::max();
+    qint64 m_bytesDone = 0;
+    qint64 m_bytesTotal = 0;
+};
+} // namespace
+
+BagImporter::BagImporter(BagImportOptions options)
+    : m_options(std::move(options))
+{
+    m_options.every = std::max(1, m_options.every);
+    m_options.shardCount = std::max(1, m_options.shardCount);
+    m_options.shardIndex = std::clamp(m_options.shardIndex, 1, m_options.shardCount);
+}
+
+void BagImporter::import(const QString &bagPath, ImportResult &result,
+                         const Progress &progress) const
+{
+    QString error;
+    const std::optional<RosBag> bag = RosBag::open(bagPath, &error);
+    if (!bag) {
+        result.problems.append({bagPath, error});
+        return;
+    }
+    BagImportRun(m_options, *bag, result, progress).run();
+}
+
+} // namespace markerlabel
