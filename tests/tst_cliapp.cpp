@@ -88,6 +88,12 @@ private slots:
         QTest::newRow("assist bad confidence")
             << QStringList{"assist", "--project", "p", "--model", "m.onnx", "--conf", "1.5"}
             << "--conf";
+        QTest::newRow("bag start not seconds")
+            << QStringList{"annotate", "b.mcap", "--project", "p", "--start", "soon"} << "--start";
+        QTest::newRow("bag end before start")
+            << QStringList{"annotate", "b.mcap", "--project", "p", "--start", "5", "--end", "2"}
+            << "--end";
+        QTest::newRow("bag-info without bag") << QStringList{"bag-info"} << "BAG";
     }
     void usageErrorsExitWithTwo()
     {
@@ -119,8 +125,8 @@ private slots:
     void commandHelpAndManPage_data()
     {
         QTest::addColumn<QString>("command");
-        for (const char *c : {"annotate", "report", "summary", "merge", "export", "import-yolo",
-                              "sweep", "assist", "demo"})
+        for (const char *c : {"annotate", "bag-info", "report", "summary", "merge", "export",
+                              "import-yolo", "sweep", "assist", "demo"})
             QTest::newRow(c) << QString::fromLatin1(c);
     }
     void commandHelpAndManPage()
@@ -146,7 +152,57 @@ private slots:
             QVERIFY2(man.out.contains(QString(name).replace('-', "\\-")),
                      qPrintable(command + ' ' + name));
         }
-        QVERIFY(options >= 2);
+        QVERIFY(options >= (command == "bag-info" ? 1 : 2)); // bag-info has only --help
+    }
+
+    // bag-info lists what a user chooses --topic from; annotate reads bags among other inputs:
+    // a damaged one is named with its position and exit code 1, the rest imported.
+    void bagsFromTheCommandLine()
+    {
+        const QString bags = test::rosbagsDir();
+        if (bags.isEmpty())
+            QSKIP("../shared/rosbags is not beside this clone");
+        const Run info = cli({"bag-info", bags + "/r2_mcap_multitopic_zstd"});
+        QCOMPARE(info.code, 0);
+        for (const char *part :
+             {"rosbag2 MCAP", "/camera/left/image_raw", "sensor_msgs/msg/Image", "mono8",
+              "6 messages", "320x240", "bgr8; png compressed bgr8", "not images: ", "/chatter"})
+            QVERIFY2(info.out.contains(part), qPrintable(part + (": " + info.out)));
+        QCOMPARE(cli({"bag-info", path("no-such.mcap")}).code, 1);
+
+        QByteArray cut;
+        {
+            QFile whole(bags + "/r2_mcap_rgb8_uncompressed/r2_mcap_rgb8_uncompressed_0.mcap");
+            QVERIFY(whole.open(QIODevice::ReadOnly));
+            cut = whole.read(whole.size() * 6 / 10);
+        }
+        test::writeBytes(path("cut.mcap"), cut);
+        const Run run = cli({"annotate", path("cut.mcap"), bags + "/r2_db3_jazzy_bgr8_png",
+                             "--topic", "/camera/image_raw", "--project", path("bags.mlproj"),
+                             "--dictionary", "DICT_6X6_250", "--report", path("bags.json")});
+        QCOMPARE(run.code, 1);
+        QVERIFY2(run.err.contains(path("cut.mcap") + ": ") && run.err.contains("cut off at byte"),
+                 qPrintable(run.err));
+        QVERIFY2(run.err.contains("imported /camera/image_raw (sensor_msgs/msg/Image, 6 frames)"),
+                 qPrintable(run.err));
+        QFile report(path("bags.json"));
+        QVERIFY(report.open(QIODevice::ReadOnly));
+        const QJsonArray images =
+            QJsonDocument::fromJson(report.readAll()).object().value("images").toArray();
+        QVERIFY(images.size() > 6); // the db3 bag's topic and the frames before the cut
+        int labels = 0;
+        for (const QJsonValue &image : images) {
+            QCOMPARE(image.toObject().value("bag").toObject().value("topic").toString(),
+                     QString("/camera/image_raw"));
+            labels += int(image.toObject().value("labels").toArray().size());
+        }
+        QCOMPARE(labels, 6 * int(images.size())); // six markers in every frame
+
+        const Run missing = cli({"annotate", bags + "/r2_mono8_lz4.mcap", "--topic", "/nope",
+                                 "--project", path("bags2.mlproj")});
+        QCOMPARE(missing.code, 1);
+        QVERIFY2(missing.err.contains("has no topic /nope (its topics: /camera/image_raw)"),
+                 qPrintable(missing.err));
     }
 
     void annotateDemoWritesReport()

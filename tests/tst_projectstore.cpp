@@ -344,6 +344,49 @@ private slots:
         QVERIFY(store.integrityCheck());
     }
 
+    // v6 -> v7 adds where a bag's frame came from: older frames have none, a bag's frame keeps
+    // bag, topic, exact 64-bit times and frame_id, also through a merge.
+    void framesKeepTheirBagOrigin()
+    {
+        QTemporaryDir dir;
+        const QString file = dir.filePath("v6.mlproj");
+        QString error;
+        QVERIFY2(ProjectStore::createAtVersion(file, 6, &error), qPrintable(error));
+        {
+            QSqlDatabase db = QSqlDatabase::addDatabase("QSQLITE", "v6");
+            db.setDatabaseName(file);
+            QVERIFY(db.open());
+            QSqlQuery q(db);
+            QVERIFY(
+                q.exec("INSERT INTO frames(id, path, display_name) VALUES(3, 'a.jpg', 'a.jpg')"));
+            db.close();
+        }
+        QSqlDatabase::removeDatabase("v6");
+        ProjectStore store;
+        QVERIFY2(store.open(file, ProjectStore::OpenMode::OpenExisting, &error), qPrintable(error));
+        QVERIFY(!store.frames().first().bag);
+        NewFrame f;
+        f.absolutePath = dir.filePath("b.png");
+        f.displayName = "b.png";
+        f.bag = BagOrigin{"/bags/run1", "/camera/image_raw", 1700000000123456789,
+                          1700000000000000001, "camera_optical_frame"};
+        QCOMPARE(store.addFrames({f}), 1);
+        const QList<Frame> frames = store.frames();
+        QCOMPARE(frames.size(), 2);
+        QCOMPARE(frames.last().bag, f.bag);
+
+        const QString merged = dir.filePath("merged.mlproj");
+        ProjectStore whole;
+        QVERIFY(whole.open(merged, ProjectStore::OpenMode::CreateIfMissing, nullptr));
+        store.close();
+        MergeSummary summary;
+        QVERIFY2(whole.mergeFrom(file, &summary, &error), qPrintable(error));
+        bool found = false;
+        for (const Frame &m : whole.frames())
+            found = found || m.bag == f.bag;
+        QVERIFY(found);
+    }
+
     void olderSchemaMigratesWithBackup()
     {
         QTemporaryDir dir;

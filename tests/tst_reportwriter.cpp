@@ -4,6 +4,7 @@
 #include <QFile>
 #include <QJsonArray>
 #include <QJsonDocument>
+#include <QJsonObject>
 #include <QTemporaryDir>
 #include <QTest>
 
@@ -13,6 +14,45 @@ class TestReportWriter : public QObject
 {
     Q_OBJECT
 private slots:
+    // A bag's frame names its bag, topic, record time and header stamp (exact 64-bit integers)
+    // and frame_id; a frame from a folder has no "bag".
+    void namesTheBagAFrameCameFrom()
+    {
+        QTemporaryDir dir;
+        ProjectStore store;
+        QVERIFY(
+            store.open(dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
+        NewFrame fromBag{dir.filePath("f/1.png"), "run/camera @ 0.000 s", "bag:/b|/camera", 1};
+        fromBag.bag = BagOrigin{"/b", "/camera", 1700000000123456789, 1700000000123456001, "cam"};
+        const NewFrame still{dir.filePath("a.jpg"), "a.jpg", "", -1};
+        QCOMPARE(store.addFrames({fromBag, still}), 2);
+        QList<FrameDetection> done;
+        for (const Frame &f : store.frames()) {
+            FrameDetection d;
+            d.frameId = f.id;
+            d.ok = true;
+            d.width = 320;
+            d.height = 240;
+            done << d;
+        }
+        QVERIFY(store.saveDetections(done));
+        const QString file = dir.filePath("r.json");
+        QString error;
+        QVERIFY2(ReportWriter::write(ReportWriter::build(store), file, &error), qPrintable(error));
+        QFile json(file);
+        QVERIFY(json.open(QIODevice::ReadOnly));
+        const QByteArray text = json.readAll();
+        QVERIFY2(text.contains("\"timestamp_ns\": 1700000000123456789"), text.constData());
+        QVERIFY(text.contains("\"stamp_ns\": 1700000000123456001"));
+        const QJsonArray images = QJsonDocument::fromJson(text).object().value("images").toArray();
+        QCOMPARE(images.size(), 2);
+        const QJsonObject bag = images[0].toObject().value("bag").toObject();
+        QCOMPARE(bag.value("path").toString(), QString("/b"));
+        QCOMPARE(bag.value("topic").toString(), QString("/camera"));
+        QCOMPARE(bag.value("frame_id").toString(), QString("cam"));
+        QVERIFY(!images[1].toObject().contains("bag"));
+    }
+
     void followsTheCliContract()
     {
         QTemporaryDir dir;

@@ -50,6 +50,27 @@ private slots:
         QCOMPARE(SequenceBuilder::similarity({}, view(1, 0)), -1.0);
     }
 
+    // A bag topic's frames are ordered by record time; a pause of more than three typical
+    // intervals ends a sequence even where the picture continues.
+    void aTimeGapEndsABagSequence()
+    {
+        QList<FrameSignature> frames;
+        qint64 id = 1;
+        const QString key = "bag:/bags/run|/camera/image_raw";
+        const qint64 start = 1700000000000000000, interval = 33'333'333; // 30 Hz
+        for (int i = 0; i < 5; ++i)
+            frames.append({id++, key, start + i * interval, view(7, i)});
+        for (int i = 5; i < 9; ++i) // the robot stopped recording for 2 s
+            frames.append({id++, key, start + 2'000'000'000 + i * interval, view(7, i)});
+        frames.append({id++, key, start + 2'000'000'000 + 9 * interval + interval / 2, view(7, 9)});
+        const QList<SequenceAssignment> result = SequenceBuilder::build(frames);
+        QCOMPARE(result[0].sequenceId, result[4].sequenceId);
+        QVERIFY(result[0].sequenceId > 0);
+        QVERIFY(result[5].sequenceId != result[4].sequenceId);
+        QCOMPARE(result[5].sequenceId, result[9].sequenceId); // a slightly late frame stays in
+        QCOMPARE(result[9].index, 4);
+    }
+
     void runsOfContinuousFramesBecomeSequences()
     {
         QList<FrameSignature> frames;

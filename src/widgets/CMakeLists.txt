@@ -9,6 +9,7 @@ qt_add_library(markerlabel_widgets STATIC
     dialogs/exportdialog.h dialogs/exportdialog.cpp
     dialogs/evaluationdialog.h dialogs/evaluationdialog.cpp
     dialogs/assistdialog.h dialogs/assistdialog.cpp
+    dialogs/bagtopicdialog.h dialogs/bagtopicdialog.cpp
     charts/sweepchart.h charts/sweepchart.cpp
     dialogs/settingsdialog.h dialogs/settingsdialog.cpp
     helpoverlay.h helpoverlay.cpp

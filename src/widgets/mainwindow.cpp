@@ -15,6 +15,7 @@
 #include "ui_mainwindow.h"
 
 #include <QCloseEvent>
+#include <QDateTime>
 #include <QDockWidget>
 #include <QLabel>
 #include <QMessageBox>
@@ -96,8 +97,10 @@ void MainWindow::buildCentralArea()
     m_start = new StartPage(m_ui->canvasHost);
     m_ui->canvasLayout->addWidget(m_start, 1);
     connect(m_start, &StartPage::openProjectClicked, this, &MainWindow::chooseProject);
-    connect(m_start, &StartPage::openFolderClicked, this, [this] { chooseImport(false); });
-    connect(m_start, &StartPage::openVideoClicked, this, [this] { chooseImport(true); });
+    connect(m_start, &StartPage::openFolderClicked, this,
+            [this] { chooseImport(ImportKind::Folder); });
+    connect(m_start, &StartPage::openVideoClicked, this,
+            [this] { chooseImport(ImportKind::Video); });
     connect(m_start, &StartPage::recentChosen, this, [this](const QString &file) {
         QString error;
         if (!openProject(file, &error))
@@ -209,8 +212,12 @@ void MainWindow::connectCanvas()
 void MainWindow::connectMenus()
 {
     connect(m_ui->actionOpen, &QAction::triggered, this, &MainWindow::chooseProject);
-    connect(m_ui->actionImportFolder, &QAction::triggered, this, [this] { chooseImport(false); });
-    connect(m_ui->actionImportVideo, &QAction::triggered, this, [this] { chooseImport(true); });
+    connect(m_ui->actionImportFolder, &QAction::triggered, this,
+            [this] { chooseImport(ImportKind::Folder); });
+    connect(m_ui->actionImportVideo, &QAction::triggered, this,
+            [this] { chooseImport(ImportKind::Video); });
+    connect(m_ui->actionImportBag, &QAction::triggered, this,
+            [this] { chooseImport(ImportKind::Bag); });
     connect(m_ui->actionAnnotate, &QAction::triggered, this, &MainWindow::annotatePending);
     connect(m_ui->actionExport, &QAction::triggered, this, &MainWindow::openExportDialog);
     connect(m_ui->actionEvaluate, &QAction::triggered, this, &MainWindow::openEvaluationDialog);
@@ -425,6 +432,15 @@ void MainWindow::refreshCurrentLabels()
         text = tr("<b>%1</b> — not annotated yet").arg(frame->displayName.toHtmlEscaped());
     if (frame->sequenceId > 0)
         text += tr(" — sequence %1, frame %2").arg(frame->sequenceId).arg(frame->sequenceIndex + 1);
+    QString origin; // a bag's frame: where and when it was recorded
+    if (frame->bag)
+        origin =
+            tr("<br>%1, topic %2, recorded %3 (header stamp %4 ns, frame_id %5)")
+                .arg(frame->bag->bagPath.toHtmlEscaped(), frame->bag->topic.toHtmlEscaped(),
+                     QDateTime::fromMSecsSinceEpoch(frame->bag->timestampNs / 1'000'000, Qt::UTC)
+                         .toString(Qt::ISODateWithMs))
+                .arg(frame->bag->stampNs)
+                .arg(frame->bag->frameId.toHtmlEscaped());
     // A reviewed frame is out of the review queue; its flags stay visible as what the detector
     // said.
     const QString flags = FlagWords::names(frame->flags).join(QStringLiteral(", ")).toHtmlEscaped();
@@ -434,7 +450,7 @@ void MainWindow::refreshCurrentLabels()
                     : tr(" — was flagged: %1").arg(flags);
     m_ui->frameInfo->setText(text);
     // One line that does not push the image down; all of it, and why each flag is set, here.
-    QString tip = text;
+    QString tip = text + origin;
     if (!frame->flags.isEmpty())
         tip += QStringLiteral("<br><br>") +
                FlagWords::explained(*frame, detectorConfigOf(m_store).lowSharpness)

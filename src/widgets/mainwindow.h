@@ -1,5 +1,6 @@
 #pragma once
 
+#include "bag/rosbag.h"
 #include "media/framecache.h"
 #include "project/projectstore.h"
 #include "review/framelistmodel.h"
@@ -116,7 +117,11 @@ private:
     void addRecent(const QString &file);
     void rebuildRecentMenu();
     void chooseProject();
-    void chooseImport(bool video);
+    enum class ImportKind { Folder, Video, Bag };
+    void chooseImport(ImportKind kind);
+    // Bags among `inputs` are listed off the GUI thread; where one has several image topics, a
+    // dialog asks which; then the pipeline starts.
+    void askBagTopicsThenImport(const QStringList &inputs);
     void buildCentralArea();
     void buildDocks();
     void buildStatusBar();
@@ -126,7 +131,8 @@ private:
     void watchBackgroundWork();
     // The project's own detector settings; the person's defaults for a project not annotated yet.
     static DetectorConfig detectorConfigOf(const ProjectStore &store);
-    void startPipeline(const QStringList &inputs);
+    void startPipeline(const QStringList &inputs,
+                       const QHash<QString, QStringList> &bagTopics = {});
     void onFramesImported();
     void onPipelineFinished();
     void onFramesAnnotated(const QList<qint64> &frameIds);
@@ -167,6 +173,8 @@ private:
     bool m_countsAgain = false;
     std::unique_ptr<AnnotatePipeline> m_pipeline; // import and annotation, one at a time
     std::unique_ptr<AssistJob> m_assist;          // never beside the pipeline
+    QFutureWatcher<QList<BagListing>> m_bagScan;  // the bags' topics, before an import
+    QStringList m_bagScanInputs;
 };
 
 } // namespace markerlabel

@@ -1,5 +1,7 @@
 #include "mainwindow.h"
 
+#include "dialogs/bagtopicdialog.h"
+
 // The window's project: opening it, importing and annotating it (one AnnotatePipeline job at a
 // time), the recent list, drag and drop, the export and evaluation dialogs.
 #include "canvas/framecanvas.h"
@@ -87,7 +89,8 @@ bool MainWindow::openPath(const QString &path, QString *error)
         return openProject(path, error);
     if (!info.exists())
         return refuse(tr("%1 does not exist").arg(path));
-    if (info.isFile() && !hasImageSuffix(path) && !hasVideoSuffix(path)) {
+    if (info.isFile() && !hasImageSuffix(path) && !hasVideoSuffix(path) &&
+        !RosBag::isBagPath(path)) {
         QFile file(path);
         const bool sqlite =
             file.open(QIODevice::ReadOnly) && file.read(16) == QByteArray("SQLite format 3\0", 16);
@@ -118,11 +121,17 @@ bool MainWindow::openPath(const QString &path, QString *error)
 
 bool MainWindow::isBusy() const
 {
-    return (m_pipeline && m_pipeline->isRunning()) || (m_assist && m_assist->isRunning());
+    return (m_pipeline && m_pipeline->isRunning()) || (m_assist && m_assist->isRunning()) ||
+           m_bagScan.isRunning();
 }
 
 void MainWindow::cancelBackgroundWork()
 {
+    if (m_bagScan.isRunning()) { // its listing is dropped when it ends
+        m_bagScanInputs.clear();
+        clearBusy();
+        showMessage(tr("Import cancelled."));
+    }
     if (m_pipeline && m_pipeline->isRunning())
         m_pipeline->cancel();
     if (m_assist && m_assist->isRunning())
@@ -137,7 +146,49 @@ void MainWindow::importAndAnnotate(const QStringList &inputs)
                     true);
         return;
     }
-    startPipeline(inputs);
+    if (std::any_of(inputs.cbegin(), inputs.cend(),
+                    [](const QString &p) { return RosBag::isBagPath(p); }))
+        askBagTopicsThenImport(inputs);
+    else
+        startPipeline(inputs);
+}
+
+void MainWindow::askBagTopicsThenImport(const QStringList &inputs)
+{
+    QStringList bags;
+    for (const QString &p : inputs)
+        if (RosBag::isBagPath(p))
+            bags << p;
+    m_bagScanInputs = inputs;
+    setBusy(tr("Reading the bags' topics"), 0, 0);
+    m_bagScan.disconnect(this);
+    connect(&m_bagScan, &QFutureWatcher<QList<BagListing>>::finished, this, [this] {
+        const QStringList inputs = std::exchange(m_bagScanInputs, {});
+        if (inputs.isEmpty())
+            return; // cancelled
+        clearBusy();
+        const QList<BagListing> listings = m_bagScan.result();
+        const bool choice =
+            std::any_of(listings.cbegin(), listings.cend(),
+                        [](const BagListing &l) { return l.imageTopicCount() > 1; });
+        if (!choice) { // one topic each (or none: the import says so)
+            startPipeline(inputs);
+            return;
+        }
+        auto *dialog = new BagTopicDialog(listings, this);
+        dialog->setAttribute(Qt::WA_DeleteOnClose);
+        connect(dialog, &QDialog::accepted, this, [this, dialog, inputs] {
+            if (!isBusy())
+                startPipeline(inputs, dialog->chosenTopics());
+        });
+        dialog->open();
+    });
+    m_bagScan.setFuture(QtConcurrent::run([bags] {
+        QList<BagListing> listings;
+        for (const QString &bag : bags)
+            listings << RosBag::list(bag);
+        return listings;
+    }));
 }
 
 void MainWindow::annotatePending()
@@ -147,7 +198,8 @@ void MainWindow::annotatePending()
 }
 
 // Import (when there are inputs) → detect → sequences → suggestions, the CLI's path too.
-void MainWindow::startPipeline(const QStringList &inputs)
+void MainWindow::startPipeline(const QStringList &inputs,
+                               const QHash<QString, QStringList> &bagTopics)
 {
     QString error;
     std::shared_ptr<const FrameDetector> detector =
@@ -162,6 +214,7 @@ void MainWindow::startPipeline(const QStringList &inputs)
         showMessage(tr("Cannot write %1: %2").arg(m_store.filePath(), m_store.lastError()), true);
     AnnotatePipelineOptions options;
     options.inputs = inputs;
+    options.import.bagTopicsByBag = bagTopics;
     options.threads = QThread::idealThreadCount();
     m_pipeline.reset(); // the last run's results were shown when it finished
     m_pipeline = std::make_unique<AnnotatePipeline>(&m_store, detector, options);
@@ -400,15 +453,23 @@ void MainWindow::chooseProject()
         QMessageBox::warning(this, tr("Cannot open project"), error);
 }
 
-void MainWindow::chooseImport(bool video)
+void MainWindow::chooseImport(ImportKind kind)
 {
-    const QString path =
-        video ? QFileDialog::getOpenFileName(
-                    this, tr("Import Video"), QString(),
-                    tr("Videos (*.%1)").arg(videoSuffixes().join(QStringLiteral(" *."))))
-              : QFileDialog::getExistingDirectory(this, tr("Import Folder"));
+    QString path;
+    if (kind == ImportKind::Video)
+        path = QFileDialog::getOpenFileName(
+            this, tr("Import Video"), QString(),
+            tr("Videos (*.%1)").arg(videoSuffixes().join(QStringLiteral(" *."))));
+    else if (kind == ImportKind::Bag) // a rosbag2 folder is picked by its metadata.yaml
+        path = QFileDialog::getOpenFileName(
+            this, tr("Import ROS Bag"), QString(),
+            tr("ROS bags (*.mcap *.db3 *.bag metadata.yaml);;All files (*)"));
+    else
+        path = QFileDialog::getExistingDirectory(this, tr("Import Folder"));
     if (path.isEmpty())
         return;
+    if (QFileInfo(path).fileName() == u"metadata.yaml")
+        path = QFileInfo(path).absolutePath();
     if (m_store.isOpen())
         importAndAnnotate({path});
     else

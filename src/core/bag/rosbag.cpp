@@ -292,4 +292,19 @@ QList<BagTopicInfo> RosBag::topics(QString *error) const
     return topics;
 }
 
+int BagListing::imageTopicCount() const
+{
+    return int(std::count_if(topics.cbegin(), topics.cend(),
+                             [](const BagTopicInfo &t) { return t.image.has_value(); }));
+}
+
+BagListing RosBag::list(const QString &path)
+{
+    BagListing listing;
+    listing.bagPath = QFileInfo(path).absoluteFilePath();
+    if (const std::optional<RosBag> bag = open(path, &listing.error))
+        listing.topics = bag->topics(&listing.error);
+    return listing;
+}
+
 } // namespace markerlabel

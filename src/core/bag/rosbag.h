@@ -24,6 +24,14 @@ struct BagTopicInfo {
     QString problem; // why its frames cannot be read (definition, serialization, first message)
 };
 
+// A bag's topics as the window lists them before an import.
+struct BagListing {
+    QString bagPath; // absolute
+    QList<BagTopicInfo> topics;
+    QString error; // the bag could not be opened or read to its end
+    int imageTopicCount() const;
+};
+
 // A ROS bag as a user names it: a rosbag2 folder (metadata.yaml and one or several storage
 // files, MCAP or SQLite, perhaps zstd-compressed per file or per message), a single .mcap or
 // .db3 file, or a ROS 1 .bag file. Reads stream every storage file in order.
@@ -60,6 +68,7 @@ public:
     // Every topic with counts, time span and, for image topics, the first message's encoding
     // and size. Reads the whole bag.
     QList<BagTopicInfo> topics(QString *error) const;
+    static BagListing list(const QString &path); // open + topics
 
 private:
     bool readFile(const QString &file, const Visitor &visit, qint64 doneBefore, qint64 total,

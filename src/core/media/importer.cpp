@@ -192,7 +192,7 @@ void Importer::addFolder(const QString &root, ImportResult &result) const
 void Importer::addBag(const QString &path, ImportResult &result, const Progress &progress) const
 {
     BagImportOptions options;
-    options.topics = m_options.bagTopics;
+    options.topics = m_options.bagTopicsByBag.value(path, m_options.bagTopics);
     options.every = m_options.every;
     options.startSeconds = m_options.bagStartSeconds;
     options.endSeconds = m_options.bagEndSeconds;

@@ -27,6 +27,8 @@ struct ImportOptions {
     // ROS bags: the topics to read (empty: every image topic) and a time window in seconds from
     // the bag's start; `every` and the shard apply to bags too (a shard is a slice of time).
     QStringList bagTopics;
+    QHash<QString, QStringList>
+        bagTopicsByBag; // absolute bag path -> its topics (the window's choice)
     std::optional<double> bagStartSeconds;
     std::optional<double> bagEndSeconds;
 };
