@@ -19,6 +19,8 @@ find_package(yaml-cpp 0.7 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(zstd REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(lz4 REQUIRED IMPORTED_TARGET liblz4)
+# Frames from raw bag images are stored as PNG through libdeflate (3x OpenCV's PNG speed).
+pkg_check_modules(deflate REQUIRED IMPORTED_TARGET libdeflate)
 find_package(BZip2 REQUIRED)
 find_package(ZLIB REQUIRED)
 qt_standard_project_setup()

@@ -14,3 +14,7 @@ target_link_libraries(bench_sweep PRIVATE markerlabel_core)
 qt_add_executable(bench_assist bench_assist.cpp)
 target_link_libraries(bench_assist PRIVATE markerlabel_core Qt6::Test)
 target_compile_definitions(bench_assist PRIVATE MARKERLABEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+qt_add_executable(bench_bagimport bench_bagimport.cpp)
+target_link_libraries(bench_bagimport PRIVATE markerlabel_core PkgConfig::zstd ZLIB::ZLIB ${OpenCV_LIBS})
+target_include_directories(bench_bagimport SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

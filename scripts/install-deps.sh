@@ -10,10 +10,11 @@ packages=(
   clang libclang-rt-14-dev clang-format
   dpkg-dev file appstream desktop-file-utils groff-base
   strace libyaml-cpp-dev
-  libzstd-dev liblz4-dev libbz2-dev zlib1g-dev
+  libzstd-dev liblz4-dev libbz2-dev zlib1g-dev libdeflate-dev
   opencv-doc
 )
-# libzstd/liblz4/libbz2/zlib: the ROS bag readers' chunk compressions and MCAP's CRC.
+# libzstd/liblz4/libbz2/zlib: the ROS bag readers' chunk compressions and MCAP's CRC;
+# libdeflate: the PNG frames written from raw bag images.
 # strace: the export kill test stops the CLI at chosen file-system steps.
 # opencv-doc: its example photos are the camera-like frames' backgrounds (tst_markermodel, README).
 # The tiny ONNX models in tests/data/onnx are committed; regenerating them needs python3-onnx

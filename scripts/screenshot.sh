@@ -11,6 +11,7 @@ trap 'rm -rf "$out"' EXIT
 # Plain OpenCV passes: the demo set then has frames in the review queue for the pictures to show.
 "$cli" annotate "$out/frames" --project "$out/demo.mlproj" --preset rcll --passes default >/dev/null 2>&1 || true
 export QT_QPA_PLATFORM=offscreen
-build/tools/doc_screenshots "$out/demo.mlproj" docs/images
+# ../shared/rosbags (beside the clone), when there, gives the bag import's topic dialog.
+build/tools/doc_screenshots "$out/demo.mlproj" docs/images "$(test -d ../shared/rosbags && realpath ../shared/rosbags)"
 MARKERLABEL_SCREENSHOT_SWEEP=docs/images/sweep.png build/tests/tst_sweepchart >/dev/null
 echo "wrote docs/images/sweep.png"

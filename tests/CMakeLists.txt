@@ -32,6 +32,7 @@ markerlabel_add_test(tst_projectstore)
 markerlabel_add_test(tst_importer)
 markerlabel_add_test(tst_rosbag)
 markerlabel_add_test(tst_bagimporter)
+markerlabel_add_test(tst_pngencoder)
 target_link_libraries(tst_bagimporter PRIVATE PkgConfig::zstd) # to write compressed bags
 markerlabel_add_test(tst_duplicatefinder)
 markerlabel_add_test(tst_sequencebuilder)

@@ -481,6 +481,33 @@ private slots:
         QVERIFY2(all.contains("topic /chatter is std_msgs/msg/String"), qPrintable(all));
     }
 
+    // Cancel (the window's button, Ctrl+C in the CLI) while a bag is read: the job ends, what
+    // was imported is in the project and whole, and a second run completes the rest.
+    void cancelKeepsWhatWasImported()
+    {
+        ProjectStore store;
+        QVERIFY(store.open(newProjectPath(), ProjectStore::OpenMode::CreateIfMissing, nullptr));
+        const QString bag = bagPath("r2_mcap_rgb8_uncompressed");
+        {
+            ImportJob job(&store, {bag});
+            int reports = 0;
+            connect(&job, &Job::progress, &job, [&] {
+                if (++reports == 1)
+                    job.cancel();
+            });
+            QVERIFY(test::runToEnd(job));
+            QVERIFY(job.isCancelled());
+            QVERIFY(reports >= 1);
+        }
+        const int kept = store.frameCount();
+        QVERIFY2(kept < 8, qPrintable(QString::number(kept)));
+        for (const Frame &f : store.frames())
+            QVERIFY(!cv::imread(store.absolutePath(f.path).toStdString()).empty());
+        const ImportOutcome rest = importInto(store, {bag});
+        QCOMPARE(rest.added, 8 - kept);
+        QCOMPARE(store.frameCount(), 8);
+    }
+
     void aBagInsideAFolderIsNamedNotWalked()
     {
         const QString folder = m_dir.filePath("with_bag");

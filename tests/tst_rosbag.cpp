@@ -179,6 +179,40 @@ private slots:
         QCOMPARE(byName.value("/chatter").messageCount, 12);
     }
 
+    // The window's quick listing (MCAP summary, then one message per image topic) says what a
+    // full read says, except the per-topic time span.
+    void quickListingAgreesWithAFullRead_data()
+    {
+        QTest::addColumn<QString>("name");
+        const QJsonObject bags = groundTruth().value("bags").toObject();
+        for (auto it = bags.begin(); it != bags.end(); ++it)
+            QTest::newRow(qPrintable(it.key())) << it.key();
+    }
+    void quickListingAgreesWithAFullRead()
+    {
+        QFETCH(QString, name);
+        const QString path =
+            test::rosbagsDir() + u'/' +
+            groundTruth().value("bags").toObject().value(name).toObject().value("path").toString();
+        const BagListing full = RosBag::list(path);
+        const BagListing quick = RosBag::list(path, true);
+        QVERIFY2(full.error.isEmpty() && quick.error.isEmpty(),
+                 qPrintable(full.error + quick.error));
+        QCOMPARE(quick.topics.size(), full.topics.size());
+        for (const BagTopicInfo &f : full.topics) {
+            const auto q = std::find_if(quick.topics.cbegin(), quick.topics.cend(),
+                                        [&](const BagTopicInfo &t) { return t.name == f.name; });
+            QVERIFY(q != quick.topics.cend());
+            QCOMPARE(q->type, f.type);
+            QCOMPARE(q->messageCount, f.messageCount);
+            QCOMPARE(q->encoding, f.encoding);
+            QCOMPARE(q->width, f.width);
+            QCOMPARE(q->height, f.height);
+            QCOMPARE(q->problem, f.problem);
+            QVERIFY(q->firstNs <= f.firstNs && q->lastNs >= f.lastNs);
+        }
+    }
+
     void checksTheDefinitionItDecodes_data()
     {
         QTest::addColumn<QString>("definition");

@@ -1,6 +1,7 @@
 // Renders the pictures of the user guide from a real project on the offscreen platform, by
 // driving the real window with the keys a person would press. Used by scripts/screenshot.sh.
 #include "appsettings.h"
+#include "dialogs/bagtopicdialog.h"
 #include "dialogs/exportdialog.h"
 #include "dialogs/idpicker.h"
 #include "dialogs/settingsdialog.h"
@@ -48,8 +49,8 @@ int main(int argc, char *argv[])
     if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM"))
         qputenv("QT_QPA_PLATFORM", "offscreen");
     QApplication app(argc, argv);
-    if (argc != 3) {
-        std::fprintf(stderr, "usage: doc_screenshots PROJECT OUTDIR\n");
+    if (argc != 3 && argc != 4) {
+        std::fprintf(stderr, "usage: doc_screenshots PROJECT OUTDIR [ROSBAGS]\n");
         return 2;
     }
     outDir = QString::fromLocal8Bit(argv[2]);
@@ -113,6 +114,16 @@ int main(int argc, char *argv[])
     if (ExportDialog *dialog = window.openExportDialog()) {
         save(dialog, "export.png");
         dialog->close();
+    }
+    // The topic choice of a bag import, over two of ../shared/rosbags (when given).
+    if (const QString bags = QCoreApplication::arguments().value(3); !bags.isEmpty()) {
+        BagTopicDialog topics({RosBag::list(QDir(bags).filePath("r2_mcap_multitopic_zstd")),
+                               RosBag::list(QDir(bags).filePath("r1_mono8_bayer_bz2.bag"))},
+                              &window);
+        topics.show();
+        topics.setChecked(QDir(bags).absoluteFilePath("r1_mono8_bayer_bz2.bag"),
+                          "/camera/image_mono", false);
+        save(&topics, "bag-topics.png");
     }
     window.setFilter(FrameFilter::All);
     ThemeManager::apply(Theme::Dark);

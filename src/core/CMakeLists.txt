@@ -9,7 +9,7 @@ qt_add_library(markerlabel_core STATIC
     project/reportwriter.h project/reportwriter.cpp
     media/imageio.h media/imageio.cpp
     media/importer.h media/importer.cpp
-    media/bagimporter.h media/bagimporter.cpp
+    media/bagimporter.h media/bagimporter.cpp media/pngencoder.h media/pngencoder.cpp
     bag/bytecursor.h bag/decompress.h bag/decompress.cpp bag/rosimage.h bag/rosimage.cpp
     bag/bagstorage.h bag/mcapreader.cpp bag/ros1reader.cpp bag/sqlitereader.cpp
     bag/rosbag.h bag/rosbag.cpp
@@ -64,6 +64,6 @@ target_include_directories(markerlabel_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(markerlabel_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(markerlabel_core
     PUBLIC Qt6::Core Qt6::Gui Qt6::Sql Qt6::Concurrent Qt6::Svg
-    PRIVATE ${OpenCV_LIBS} yaml-cpp PkgConfig::zstd PkgConfig::lz4 BZip2::BZip2 ZLIB::ZLIB)
+    PRIVATE ${OpenCV_LIBS} yaml-cpp PkgConfig::zstd PkgConfig::lz4 PkgConfig::deflate BZip2::BZip2 ZLIB::ZLIB)
 target_compile_definitions(markerlabel_core PUBLIC
     MARKERLABEL_VERSION="${PROJECT_VERSION}")

@@ -101,6 +101,7 @@ void MainWindow::buildCentralArea()
             [this] { chooseImport(ImportKind::Folder); });
     connect(m_start, &StartPage::openVideoClicked, this,
             [this] { chooseImport(ImportKind::Video); });
+    connect(m_start, &StartPage::openBagClicked, this, [this] { chooseImport(ImportKind::Bag); });
     connect(m_start, &StartPage::recentChosen, this, [this](const QString &file) {
         QString error;
         if (!openProject(file, &error))

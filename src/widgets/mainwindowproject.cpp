@@ -186,7 +186,7 @@ void MainWindow::askBagTopicsThenImport(const QStringList &inputs)
     m_bagScan.setFuture(QtConcurrent::run([bags] {
         QList<BagListing> listings;
         for (const QString &bag : bags)
-            listings << RosBag::list(bag);
+            listings << RosBag::list(bag, true); // an MCAP summary spares reading it all
         return listings;
     }));
 }

@@ -18,7 +18,7 @@ StartPage::StartPage(QWidget *parent)
     m_recent->setTextElideMode(Qt::ElideMiddle);
     auto *title = new QLabel(
         tr("<h2>MarkerLabel</h2>Label ArUco markers for YOLO: open a project, or start one from "
-           "a folder of frames or a video. You can also drop any of them here."),
+           "a folder of frames, a video or a ROS bag. You can also drop any of them here."),
         this);
     title->setWordWrap(true);
     auto button = [this](const QString &text, const char *name, QStyle::StandardPixmap icon) {
@@ -31,9 +31,11 @@ StartPage::StartPage(QWidget *parent)
     QPushButton *folder =
         button(tr("Open a folder of frames…"), "startFolder", QStyle::SP_DirOpenIcon);
     QPushButton *video = button(tr("Open a video…"), "startVideo", QStyle::SP_MediaPlay);
+    QPushButton *bag = button(tr("Open a ROS bag…"), "startBag", QStyle::SP_DriveHDIcon);
     connect(open, &QPushButton::clicked, this, &StartPage::openProjectClicked);
     connect(folder, &QPushButton::clicked, this, &StartPage::openFolderClicked);
     connect(video, &QPushButton::clicked, this, &StartPage::openVideoClicked);
+    connect(bag, &QPushButton::clicked, this, &StartPage::openBagClicked);
     connect(m_recent, &QListWidget::itemActivated, this, [this](QListWidgetItem *item) {
         emit recentChosen(item->data(Qt::UserRole).toString());
     });
@@ -43,6 +45,7 @@ StartPage::StartPage(QWidget *parent)
     column->addWidget(open);
     column->addWidget(folder);
     column->addWidget(video);
+    column->addWidget(bag);
     column->addSpacing(12);
     column->addWidget(new QLabel(tr("<b>Recent projects</b> (double-click or Enter opens)"), this));
     column->addWidget(m_recent, 1);

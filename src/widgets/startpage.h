@@ -7,7 +7,7 @@ class QListWidget;
 namespace markerlabel {
 
 // What the window shows while no project is open: the ways in (open a project, a folder of
-// frames, a video; drop one here) and the recent projects with their full paths.
+// frames, a video, a ROS bag; drop one here) and the recent projects with their full paths.
 class StartPage : public QWidget
 {
     Q_OBJECT
@@ -20,6 +20,7 @@ signals:
     void openProjectClicked();
     void openFolderClicked();
     void openVideoClicked();
+    void openBagClicked();
     void recentChosen(const QString &project);
 
 private:

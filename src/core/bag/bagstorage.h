@@ -8,6 +8,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 
 class QIODevice;
 
@@ -63,6 +64,16 @@ protected:
 // MCAP (https://mcap.dev/spec): a linear scan of the data section, chunks uncompressed, zstd or
 // lz4, their CRC checked when set. Reads a file cut off by a crash up to its last whole record.
 std::unique_ptr<BagStorageReader> makeMcapReader(std::unique_ptr<QIODevice> device);
+// What an MCAP file's summary section says without reading its data: every channel and its
+// message count, and the time span of all messages. Nothing for a file without a summary (one
+// a crash cut off, or written without one).
+struct McapSummary {
+    QList<BagConnection> connections;
+    QList<qint64> messageCounts; // per connection
+    qint64 startNs = 0;
+    qint64 endNs = 0;
+};
+std::optional<McapSummary> readMcapSummary(QIODevice &device);
 // ROS 1 bag format 2.0: connections and message data, chunks none, bz2 or lz4.
 std::unique_ptr<BagStorageReader> makeRos1Reader(std::unique_ptr<QIODevice> device);
 // rosbag2 SQLite (.db3), schemas of Foxy, Humble and Iron+, opened read-only and immutable.

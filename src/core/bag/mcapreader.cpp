@@ -239,6 +239,69 @@ private:
 };
 } // namespace
 
+std::optional<McapSummary> readMcapSummary(QIODevice &device)
+{
+    // The footer: <0x02><length 20><summary start u64><summary offset start u64><crc u32>, magic.
+    const qint64 size = device.size();
+    if (size < 8 + 37 || !device.seek(size - 37))
+        return std::nullopt;
+    const QByteArray tail = device.read(37);
+    ByteCursor footer(tail);
+    const quint8 opcode = footer.u8();
+    const quint64 length = footer.u64();
+    const quint64 summaryStart = footer.u64();
+    if (opcode != kFooter || length != 20 || tail.right(8) != kMagic || summaryStart == 0 ||
+        summaryStart >= quint64(size - 37) || !device.seek(qint64(summaryStart)))
+        return std::nullopt;
+    const QByteArray summary = device.read(size - 37 - qint64(summaryStart));
+    ByteCursor c(summary);
+    QHash<quint16, std::pair<QString, QString>> schemas; // id -> name, definition (ros2msg)
+    QHash<quint16, int> channels;
+    McapSummary result;
+    QHash<quint16, qint64> counts;
+    while (!c.atEnd()) {
+        const quint8 op = c.u8();
+        ByteCursor r(c.bytes(c.u64()));
+        if (c.failed())
+            return std::nullopt;
+        if (op == kSchema) {
+            const quint16 id = r.u16();
+            const QString name = text(r);
+            const QString encoding = text(r);
+            const QString data = QString::fromUtf8(r.bytes(r.u32()));
+            schemas.insert(
+                id, {name, encoding == u"ros2msg" || encoding == u"ros1msg" ? data : QString()});
+        } else if (op == kChannel) {
+            const quint16 id = r.u16();
+            const auto [type, definition] = schemas.value(r.u16());
+            BagConnection connection{text(r), type, definition, RosSerialization::Cdr, true};
+            const QString encoding = text(r);
+            connection.serialization =
+                encoding == u"ros1" ? RosSerialization::Ros1 : RosSerialization::Cdr;
+            connection.serializationKnown = encoding == u"cdr" || encoding == u"ros1";
+            channels.insert(id, int(result.connections.size()));
+            result.connections << connection;
+        } else if (op == 0x0B) { // Statistics
+            r.skip(8 + 2 + 4 + 4 + 4 + 4);
+            result.startNs = qint64(r.u64());
+            result.endNs = qint64(r.u64());
+            ByteCursor map(r.bytes(r.u32()));
+            while (!map.atEnd() && !map.failed()) {
+                const quint16 channel = map.u16();
+                counts.insert(channel, qint64(map.u64()));
+            }
+        }
+        if (r.failed())
+            return std::nullopt;
+    }
+    if (counts.isEmpty() && !result.connections.isEmpty())
+        return std::nullopt; // no statistics: counting needs the data
+    result.messageCounts.fill(0, result.connections.size());
+    for (auto it = channels.cbegin(); it != channels.cend(); ++it)
+        result.messageCounts[it.value()] = counts.value(it.key());
+    return result;
+}
+
 std::unique_ptr<BagStorageReader> makeMcapReader(std::unique_ptr<QIODevice> device)
 {
     return std::make_unique<McapReader>(std::move(device));

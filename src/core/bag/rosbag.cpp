@@ -5,6 +5,7 @@
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
+#include <QSet>
 #include <QTemporaryDir>
 
 #include <opencv2/core.hpp>
@@ -298,13 +299,75 @@ int BagListing::imageTopicCount() const
                              [](const BagTopicInfo &t) { return t.image.has_value(); }));
 }
 
-BagListing RosBag::list(const QString &path)
+BagListing RosBag::list(const QString &path, bool quick)
 {
     BagListing listing;
     listing.bagPath = QFileInfo(path).absoluteFilePath();
-    if (const std::optional<RosBag> bag = open(path, &listing.error))
-        listing.topics = bag->topics(&listing.error);
+    const std::optional<RosBag> bag = open(path, &listing.error);
+    if (!bag)
+        return listing;
+    const std::optional<QList<BagTopicInfo>> fast =
+        quick ? bag->topicsFromSummaries(&listing.error) : std::nullopt;
+    listing.topics = fast ? *fast : bag->topics(&listing.error);
     return listing;
+}
+
+std::optional<QList<BagTopicInfo>> RosBag::topicsFromSummaries(QString *error) const
+{
+    if (m_storage != Storage::Mcap || m_messageCompression)
+        return std::nullopt;
+    QList<BagTopicInfo> topics;
+    QHash<QString, qsizetype> index;
+    for (const QString &file : m_files) {
+        QFile device(file);
+        const std::optional<McapSummary> summary =
+            file.endsWith(QLatin1String(".zstd"), Qt::CaseInsensitive) ||
+                    !device.open(QIODevice::ReadOnly)
+                ? std::nullopt
+                : readMcapSummary(device);
+        if (!summary)
+            return std::nullopt;
+        for (qsizetype i = 0; i < summary->connections.size(); ++i) {
+            const BagConnection &c = summary->connections[i];
+            auto it = index.find(c.topic);
+            if (it == index.end()) {
+                BagTopicInfo info;
+                info.name = c.topic;
+                info.type = c.type;
+                info.image = rosImageTypeOf(c.type);
+                info.firstNs = summary->startNs;
+                info.lastNs = summary->endNs;
+                it = index.insert(c.topic, topics.size());
+                topics << info;
+            }
+            BagTopicInfo &info = topics[*it];
+            info.messageCount += summary->messageCounts.value(i);
+            info.firstNs = std::min(info.firstNs, summary->startNs);
+            info.lastNs = std::max(info.lastNs, summary->endNs);
+        }
+    }
+    // The first message of each image topic tells its encoding and size.
+    qsizetype unprobed = std::count_if(topics.cbegin(), topics.cend(), [](const BagTopicInfo &t) {
+        return t.image && t.messageCount > 0;
+    });
+    QSet<QString> probed;
+    if (unprobed > 0)
+        read(
+            [&](const Message &m) {
+                const auto it = index.constFind(m.connection.topic);
+                if (it == index.cend() || !topics[*it].image || probed.contains(m.connection.topic))
+                    return true;
+                const ImageProbe probe = probeImage(m.connection, m.data);
+                BagTopicInfo &info = topics[*it];
+                info.encoding = probe.encoding;
+                info.width = probe.width;
+                info.height = probe.height;
+                info.problem = probe.problem;
+                probed.insert(m.connection.topic);
+                return --unprobed > 0;
+            },
+            error);
+    return topics;
 }
 
 } // namespace markerlabel

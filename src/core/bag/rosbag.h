@@ -68,9 +68,13 @@ public:
     // Every topic with counts, time span and, for image topics, the first message's encoding
     // and size. Reads the whole bag.
     QList<BagTopicInfo> topics(QString *error) const;
-    static BagListing list(const QString &path); // open + topics
+    // open + topics. `quick`: an MCAP bag whose files all have a summary is listed from it,
+    // reading messages only until every image topic has shown one (counts exact, each topic's
+    // time span the whole bag's); the window's topic choice uses it.
+    static BagListing list(const QString &path, bool quick = false);
 
 private:
+    std::optional<QList<BagTopicInfo>> topicsFromSummaries(QString *error) const;
     bool readFile(const QString &file, const Visitor &visit, qint64 doneBefore, qint64 total,
                   const Progress &progress, QString *error) const;
     QString m_path;

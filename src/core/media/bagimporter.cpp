@@ -2,14 +2,19 @@
 
 #include "bag/rosbag.h"
 #include "media/importer.h"
+#include "media/pngencoder.h"
 
 #include <QCryptographicHash>
 #include <QDir>
 #include <QFile>
 #include <QHash>
 #include <QSaveFile>
+#include <QThread>
+#include <QThreadPool>
+#include <QtConcurrent/QtConcurrentRun>
 
 #include <algorithm>
+#include <deque>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -34,6 +39,63 @@ QString topicFolderName(const QString &topic)
         slug.remove(0, 1);
     return QStringLiteral("%1-%2").arg(slug.left(80), shortHash(topic, 6));
 }
+
+// Encodes and writes a bag's frames on every core while the bag is read on one, with at most
+// two frames per thread in flight (memory stays bounded); each frame's result comes back on
+// the reader's thread, in the order the frames were given.
+class FrameWriter
+{
+public:
+    struct Frame {
+        QString file;
+        cv::Mat pixels;   // a raw image: written as PNG
+        QByteArray bytes; // else these bytes as they are
+    };
+    using Done = std::function<void(const QString &error)>;
+
+    FrameWriter() { m_pool.setMaxThreadCount(std::max(1, QThread::idealThreadCount())); }
+    ~FrameWriter() { drain(); }
+
+    void submit(Frame frame, Done done)
+    {
+        while (m_pending.size() >= size_t(2 * m_pool.maxThreadCount()))
+            finishOldest();
+        m_pending.emplace_back(QtConcurrent::run(&m_pool, &FrameWriter::write, std::move(frame)),
+                               std::move(done));
+    }
+    void drain()
+    {
+        while (!m_pending.empty())
+            finishOldest();
+    }
+
+private:
+    static QString write(const Frame &frame)
+    {
+        if (QFileInfo::exists(frame.file)) // an earlier import of this bag wrote it
+            return {};
+        QByteArray bytes = frame.bytes;
+        if (!frame.pixels.empty()) {
+            bytes = encodePngFast(frame.pixels);
+            if (bytes.isEmpty())
+                return QStringLiteral("cannot encode %1 as PNG").arg(frame.file);
+        }
+        QSaveFile out(frame.file); // whole or not at all
+        if (!QDir().mkpath(QFileInfo(frame.file).absolutePath()) ||
+            !out.open(QIODevice::WriteOnly) || out.write(bytes) != bytes.size() || !out.commit())
+            return QStringLiteral("cannot write %1: %2").arg(frame.file, out.errorString());
+        return {};
+    }
+    void finishOldest()
+    {
+        auto [future, done] = std::move(m_pending.front());
+        m_pending.pop_front();
+        done(future.result());
+    }
+
+    QThreadPool m_pool;
+    std::deque<std::pair<QFuture<QString>, Done>> m_pending;
+};
 
 struct TopicState {
     bool refused = false;
@@ -74,6 +136,7 @@ public:
                                        m_bytesDone = done;
                                        m_bytesTotal = total;
                                    });
+        m_writer.drain();
         if (!ok)
             problem(QStringLiteral("%1; the %2 frames before it are kept")
                         .arg(error)
@@ -184,23 +247,18 @@ private:
         QString error;
         const std::optional<RosImageMessage> image =
             decodeRosImage(m.data, type, m.connection.serialization, &error);
-        QByteArray bytes;
+        FrameWriter::Frame frame;
         QString suffix;
         if (image && type == RosImageType::Compressed) {
             suffix = compressedImageSuffix(*image);
-            bytes = image->data.toByteArray(); // byte for byte as recorded
+            frame.bytes = image->data.toByteArray(); // byte for byte as recorded
             if (suffix.isEmpty())
                 error = QStringLiteral("format '%1': its data is no JPEG, PNG or TIFF file")
                             .arg(image->format);
         } else if (image) {
-            const cv::Mat pixels = rawImageToMat(*image, &error);
-            std::vector<uchar> png;
-            if (!pixels.empty() &&
-                cv::imencode(".png", pixels, png, {cv::IMWRITE_PNG_COMPRESSION, 1})) {
-                bytes =
-                    QByteArray(reinterpret_cast<const char *>(png.data()), qsizetype(png.size()));
+            frame.pixels = rawImageToMat(*image, &error); // PNG: lossless, also 16-bit
+            if (!frame.pixels.empty())
                 suffix = QStringLiteral("png");
-            }
             if (error.startsWith(
                     QLatin1String("image encoding"))) { // the whole topic is unreadable
                 topic.refused = true;
@@ -214,11 +272,11 @@ private:
                 topic.firstFailure = QStringLiteral("%1: %2").arg(m.where, error);
             return;
         }
-        writeFrame(m, topic, *image, bytes, suffix);
+        writeFrame(m, topic, *image, std::move(frame), suffix);
     }
 
     void writeFrame(const RosBag::Message &m, TopicState &topic, const RosImageMessage &image,
-                    const QByteArray &bytes, const QString &suffix)
+                    FrameWriter::Frame frame, const QString &suffix)
     {
         topic.sameTimestamp = m.timestampNs == topic.lastTimestamp ? topic.sameTimestamp + 1 : 0;
         topic.lastTimestamp = m.timestampNs;
@@ -226,19 +284,9 @@ private:
             topic.sameTimestamp == 0
                 ? QString::number(m.timestampNs)
                 : QStringLiteral("%1_%2").arg(m.timestampNs).arg(topic.sameTimestamp);
-        const QString file = QDir(topic.folder).filePath(stem + u'.' + suffix);
-        if (!QFileInfo::exists(file)) { // an earlier import of this bag wrote it
-            QSaveFile out(file);
-            if (!QDir().mkpath(topic.folder) || !out.open(QIODevice::WriteOnly) ||
-                out.write(bytes) != bytes.size() || !out.commit()) {
-                if (topic.failed++ == 0)
-                    topic.firstFailure =
-                        QStringLiteral("cannot write %1: %2").arg(file, out.errorString());
-                return;
-            }
-        }
+        frame.file = QDir(topic.folder).filePath(stem + u'.' + suffix);
         NewFrame f;
-        f.absolutePath = file;
+        f.absolutePath = frame.file;
         f.displayName = QStringLiteral("%1%2 @ %3 s")
                             .arg(m_bag.name(), m.connection.topic)
                             .arg(double(m.timestampNs - *m_base) / 1e9, 0, 'f', 3);
@@ -246,8 +294,16 @@ private:
         f.groupOrder = m.timestampNs;
         f.bag = BagOrigin{m_bag.path(), m.connection.topic, m.timestampNs, image.stampNs,
                           image.frameId};
-        m_result.frames.append(f);
-        ++topic.frames;
+        m_writer.submit(std::move(frame), [this, f](const QString &error) {
+            TopicState &state = m_topics[f.bag->topic]; // looked up: the hash may have grown
+            if (!error.isEmpty()) {
+                if (state.failed++ == 0)
+                    state.firstFailure = error;
+                return;
+            }
+            m_result.frames.append(f);
+            ++state.frames;
+        });
     }
 
     bool keepGoing()
@@ -263,6 +319,7 @@ private:
 
     void finish()
     {
+        m_writer.drain();
         QStringList imported, skipped;
         for (auto it = m_topics.cbegin(); it != m_topics.cend(); ++it) {
             if (it->failed > 0)
@@ -305,6 +362,7 @@ private:
     qsizetype m_firstFrame;
     QString m_folder;
     QHash<QString, TopicState> m_topics;
+    FrameWriter m_writer;
     std::optional<qint64> m_base;
     qint64 m_windowStart = std::numeric_limits<qint64>::min();
     qint64 m_windowEnd = std::numeric_limits<qint64>::max();
