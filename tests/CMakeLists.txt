@@ -33,7 +33,7 @@ markerlabel_add_test(tst_importer)
 markerlabel_add_test(tst_rosbag)
 markerlabel_add_test(tst_bagimporter)
 markerlabel_add_test(tst_pngencoder)
-target_link_libraries(tst_bagimporter PRIVATE PkgConfig::zstd) # to write compressed bags
+target_link_libraries(tst_bagimporter PRIVATE PkgConfig::zstd PkgConfig::lz4) # to write compressed bags
 markerlabel_add_test(tst_duplicatefinder)
 markerlabel_add_test(tst_sequencebuilder)
 markerlabel_add_test(tst_framedetector)

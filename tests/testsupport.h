@@ -19,6 +19,15 @@ QString realDataDir();
 // ../shared/rosbags beside the clone: bags written by the ROS ecosystem's libraries, with
 // ground_truth.json. Empty if it is not there.
 QString rosbagsDir();
+// In a test's initTestCase: skips without ../shared/rosbags, fails without it on CI.
+#define MARKERLABEL_REQUIRE_ROSBAGS()                                                              \
+    do {                                                                                           \
+        if (markerlabel::test::rosbagsDir().isEmpty()) {                                           \
+            if (qEnvironmentVariableIsSet("CI"))                                                   \
+                QFAIL("../shared/rosbags is missing");                                             \
+            QSKIP("../shared/rosbags is not beside this clone");                                   \
+        }                                                                                          \
+    } while (false)
 void writeBytes(const QString &path, const QByteArray &bytes);
 // Every file below `dir` (hidden ones too), relative to it, sorted.
 QStringList filesUnder(const QString &dir);

@@ -25,6 +25,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <lz4frame.h>
 #include <zstd.h>
 
 using namespace markerlabel;
@@ -140,11 +141,7 @@ private slots:
     void initTestCase()
     {
         QVERIFY(m_dir.isValid());
-        if (test::rosbagsDir().isEmpty()) {
-            if (qEnvironmentVariableIsSet("CI"))
-                QFAIL("../shared/rosbags is missing");
-            QSKIP("../shared/rosbags is not beside this clone");
-        }
+        MARKERLABEL_REQUIRE_ROSBAGS();
     }
 
     void importsEveryBagWithItsOrigin_data()
@@ -372,6 +369,94 @@ private slots:
                      .value("sha1_data")
                      .toString()
                      .toLatin1());
+    }
+
+    // Formats ../shared has no bag of: a Foxy SQLite bag (no schema table, no definitions) and a
+    // ROS 1 bag with lz4 chunks, each made here from a shared bag's own messages.
+    void readsFoxySqliteAndRos1Lz4()
+    {
+        const QString foxy = m_dir.filePath("foxy.db3");
+        {
+            QSqlDatabase from = QSqlDatabase::addDatabase("QSQLITE", "from");
+            from.setDatabaseName(bagPath("r2_jpeg_single"));
+            from.setConnectOptions("QSQLITE_OPEN_READONLY");
+            QSqlDatabase to = QSqlDatabase::addDatabase("QSQLITE", "to");
+            to.setDatabaseName(foxy);
+            QVERIFY(from.open() && to.open());
+            QSqlQuery w(to), r(from);
+            // The Foxy schema (rosbag2 foxy branch, sqlite_storage.cpp).
+            QVERIFY(
+                w.exec("CREATE TABLE topics(id INTEGER PRIMARY KEY, name TEXT NOT NULL, type "
+                       "TEXT NOT NULL, serialization_format TEXT NOT NULL, offered_qos_profiles "
+                       "TEXT NOT NULL)"));
+            QVERIFY(w.exec("CREATE TABLE messages(id INTEGER PRIMARY KEY, topic_id INTEGER NOT "
+                           "NULL, timestamp INTEGER NOT NULL, data BLOB NOT NULL)"));
+            QVERIFY(r.exec("SELECT id, name, type, serialization_format FROM topics"));
+            while (r.next()) {
+                w.prepare("INSERT INTO topics VALUES(?, ?, ?, ?, '')");
+                for (int i = 0; i < 4; ++i)
+                    w.addBindValue(r.value(i));
+                QVERIFY(w.exec());
+            }
+            QVERIFY(r.exec("SELECT id, topic_id, timestamp, data FROM messages"));
+            while (r.next()) {
+                w.prepare("INSERT INTO messages VALUES(?, ?, ?, ?)");
+                for (int i = 0; i < 4; ++i)
+                    w.addBindValue(r.value(i));
+                QVERIFY(w.exec());
+            }
+            from.close();
+            to.close();
+        }
+        QSqlDatabase::removeDatabase("from");
+        QSqlDatabase::removeDatabase("to");
+        ImportResult result = importOnly({foxy});
+        QVERIFY2(result.problems.isEmpty(), qPrintable(result.problems.value(0).message));
+        QCOMPARE(result.frames.size(), 6);
+
+        // ROS 1 with lz4 chunks: the uncompressed bag's chunks, LZ4-framed (as roslz4 writes).
+        const QByteArray plain = readAll(bagPath("r1_rgb8_jpeg_uncompressed"));
+        QByteArray lz4 = plain.left(13); // "#ROSBAG V2.0\n"
+        qsizetype pos = 13;
+        int chunks = 0;
+        const auto u32At = [&](qsizetype at) {
+            quint32 v;
+            memcpy(&v, plain.constData() + at, 4);
+            return v;
+        };
+        while (pos + 8 <= plain.size()) {
+            const quint32 headerLength = u32At(pos);
+            const QByteArray header = plain.mid(pos + 4, headerLength);
+            const quint32 dataLength = u32At(pos + 4 + headerLength);
+            const QByteArray data = plain.mid(pos + 8 + headerLength, dataLength);
+            pos += 8 + headerLength + dataLength;
+            if (!header.contains(QByteArray("op=\x05", 4))) {
+                if (!header.contains(QByteArray("op=\x03", 4)))
+                    continue; // the index section is not needed to read
+                lz4 +=
+                    plain.mid(pos - 8 - headerLength - dataLength, 8 + headerLength + dataLength);
+                continue;
+            }
+            QByteArray packed(qsizetype(LZ4F_compressFrameBound(size_t(data.size()), nullptr)),
+                              '\0');
+            packed.resize(
+                qsizetype(LZ4F_compressFrame(packed.data(), size_t(packed.size()), data.constData(),
+                                             size_t(data.size()), nullptr)));
+            QByteArray newHeader = header;
+            newHeader.replace(QByteArray("\x10\0\0\0compression=none", 20),
+                              QByteArray("\x0f\0\0\0compression=lz4", 19));
+            QVERIFY(newHeader.size() == header.size() - 1);
+            const auto le = [](quint32 v) {
+                return QByteArray(reinterpret_cast<const char *>(&v), 4);
+            };
+            lz4 += le(quint32(newHeader.size())) + newHeader + le(quint32(packed.size())) + packed;
+            ++chunks;
+        }
+        QVERIFY(chunks >= 1);
+        test::writeBytes(m_dir.filePath("lz4.bag"), lz4);
+        result = importOnly({m_dir.filePath("lz4.bag")});
+        QVERIFY2(result.problems.isEmpty(), qPrintable(result.problems.value(0).message));
+        QCOMPARE(result.frames.size(), 12);
     }
 
     void namesTheDamageAndKeepsWhatCameBefore_data()

@@ -10,6 +10,7 @@
 #include <QDir>
 #include <QFile>
 #include <QLabel>
+#include <QListView>
 #include <QPointer>
 #include <QPushButton>
 #include <QSettings>
@@ -76,11 +77,7 @@ private slots:
         QCoreApplication::setOrganizationName("MarkerLabelTests");
         QSettings::setDefaultFormat(QSettings::IniFormat);
         QSettings::setPath(QSettings::IniFormat, QSettings::UserScope, m_dir.filePath("settings"));
-        if (test::rosbagsDir().isEmpty()) {
-            if (qEnvironmentVariableIsSet("CI"))
-                QFAIL("../shared/rosbags is missing");
-            QSKIP("../shared/rosbags is not beside this clone");
-        }
+        MARKERLABEL_REQUIRE_ROSBAGS();
     }
 
     void listsImageTopicsAndReturnsTheTickedOnes()
@@ -150,6 +147,15 @@ private slots:
         if (const QString shot = qEnvironmentVariable("MARKERLABEL_SCREENSHOT_BAG");
             !shot.isEmpty())
             QVERIFY(window.grab().save(shot));
+        // Reviewed like any frame: Space accepts the frame shown, at once in the project.
+        auto *list = window.findChild<QListView *>("frameList");
+        QVERIFY(list);
+        list->setCurrentIndex(window.frameModel()->index(0));
+        list->setFocus();
+        const qint64 shown = window.currentFrameId();
+        QVERIFY(shown > 0);
+        QTest::keyClick(list, Qt::Key_Space);
+        QCOMPARE(window.store()->frame(shown)->reviewState, ReviewState::Reviewed);
     }
 
     void aBagWithOneCameraImportsAtOnce()

@@ -67,14 +67,7 @@ class TestRosBag : public QObject
 {
     Q_OBJECT
 private slots:
-    void initTestCase()
-    {
-        if (test::rosbagsDir().isEmpty()) {
-            if (qEnvironmentVariableIsSet("CI"))
-                QFAIL("../shared/rosbags is missing");
-            QSKIP("../shared/rosbags is not beside this clone");
-        }
-    }
+    void initTestCase() { MARKERLABEL_REQUIRE_ROSBAGS(); }
 
     void readsEveryBagAsItsGroundTruthSays_data()
     {

@@ -308,9 +308,10 @@ private:
 
     bool keepGoing()
     {
-        const int total = int(std::max<qint64>(1, m_bytesTotal / 1024));
+        // In MiB of the bag: what the CLI's bar counts for a bag.
+        const int total = int(std::max<qint64>(1, m_bytesTotal >> 20));
         if (m_progress &&
-            !m_progress(int(std::min<qint64>(m_bytesDone / 1024, total)), total, m_bag.name())) {
+            !m_progress(int(std::min<qint64>(m_bytesDone >> 20, total)), total, m_bag.name())) {
             m_result.cancelled = true;
             return false;
         }

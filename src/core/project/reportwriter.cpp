@@ -17,6 +17,16 @@ QJsonArray cornersJson(const Corners &corners)
         array.append(QJsonArray{p.x(), p.y()});
     return array;
 }
+
+// Record time and header stamp as exact 64-bit integers.
+QJsonObject bagJson(const BagOrigin &bag)
+{
+    return QJsonObject{{"path", bag.bagPath},
+                       {"topic", bag.topic},
+                       {"timestamp_ns", QJsonValue(bag.timestampNs)},
+                       {"stamp_ns", QJsonValue(bag.stampNs)},
+                       {"frame_id", bag.frameId}};
+}
 } // namespace
 
 QJsonObject ReportWriter::build(const ProjectStore &store,
@@ -65,13 +75,8 @@ QJsonObject ReportWriter::build(const ProjectStore &store,
             {"labels", labels}};
         if (!ignored.isEmpty())
             image.insert(QStringLiteral("ignored"), ignored);
-        if (f.bag) // record time and header stamp as exact 64-bit integers
-            image.insert(QStringLiteral("bag"),
-                         QJsonObject{{"path", f.bag->bagPath},
-                                     {"topic", f.bag->topic},
-                                     {"timestamp_ns", QJsonValue(f.bag->timestampNs)},
-                                     {"stamp_ns", QJsonValue(f.bag->stampNs)},
-                                     {"frame_id", f.bag->frameId}});
+        if (f.bag)
+            image.insert(QStringLiteral("bag"), bagJson(*f.bag));
         if (f.sequenceId > 0)
             image.insert(QStringLiteral("sequence"),
                          QJsonObject{{"id", f.sequenceId}, {"index", f.sequenceIndex}});
