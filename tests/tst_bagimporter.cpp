@@ -200,10 +200,7 @@ private slots:
 
     void labelsTheMarkersOfTheGroundTruth_data()
     {
-        QTest::addColumn<QString>("name");
-        QTest::newRow("mcap bayer") << "r2_mcap_bayer_rggb8_lz4";
-        QTest::newRow("db3 mono16 big-endian") << "r2_db3_humble_mono16be";
-        QTest::newRow("ros1 jpeg and rgb8") << "r1_rgb8_jpeg_uncompressed";
+        importsEveryBagWithItsOrigin_data(); // every bag with images
     }
     void labelsTheMarkersOfTheGroundTruth()
     {
