@@ -446,11 +446,16 @@ void MainWindow::goToFrameNamed(const QString &displayName)
 
 void MainWindow::chooseProject()
 {
-    const QString file = QFileDialog::getOpenFileName(
-        this, tr("Open Project"), QString(), tr("MarkerLabel projects (*.mlproj);;All files (*)"));
+    QString file = QFileDialog::getOpenFileName(
+        this, tr("Open Project"), QString(),
+        tr("MarkerLabel projects (*.mlproj);;ROS bags (*.mcap *.db3 *.bag metadata.yaml);;All "
+           "files (*)"));
+    if (QFileInfo(file).fileName() == u"metadata.yaml") // a rosbag2 folder, picked by its metadata
+        file = QFileInfo(file).absolutePath();
     QString error;
-    if (!file.isEmpty() && !openProject(file, &error))
-        QMessageBox::warning(this, tr("Cannot open project"), error);
+    // A project opens; a bag (or an image, a video) becomes the project beside it.
+    if (!file.isEmpty() && !openPath(file, &error))
+        QMessageBox::warning(this, tr("Cannot open"), error);
 }
 
 void MainWindow::chooseImport(ImportKind kind)
