@@ -163,8 +163,8 @@ void MainWindow::askBagTopicsThenImport(const QStringList &inputs)
     setBusy(tr("Reading the bags' topics"), 0, 0);
     m_bagScan.disconnect(this);
     connect(&m_bagScan, &QFutureWatcher<QList<BagListing>>::finished, this, [this] {
-        const QStringList inputs = std::exchange(m_bagScanInputs, {});
-        if (inputs.isEmpty())
+        const QStringList scanned = std::exchange(m_bagScanInputs, {});
+        if (scanned.isEmpty())
             return; // cancelled
         clearBusy();
         const QList<BagListing> listings = m_bagScan.result();
@@ -172,14 +172,14 @@ void MainWindow::askBagTopicsThenImport(const QStringList &inputs)
             std::any_of(listings.cbegin(), listings.cend(),
                         [](const BagListing &l) { return l.imageTopicCount() > 1; });
         if (!choice) { // one topic each (or none: the import says so)
-            startPipeline(inputs);
+            startPipeline(scanned);
             return;
         }
         auto *dialog = new BagTopicDialog(listings, this);
         dialog->setAttribute(Qt::WA_DeleteOnClose);
-        connect(dialog, &QDialog::accepted, this, [this, dialog, inputs] {
+        connect(dialog, &QDialog::accepted, this, [this, dialog, scanned] {
             if (!isBusy())
-                startPipeline(inputs, dialog->chosenTopics());
+                startPipeline(scanned, dialog->chosenTopics());
         });
         dialog->open();
     });

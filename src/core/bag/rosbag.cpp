@@ -193,7 +193,8 @@ bool RosBag::readFile(const QString &file, const Visitor &visit, qint64 doneBefo
     }
     QByteArray plain;
     QString problem;
-    qint64 visited = 0;
+    const QString fileName = QFileInfo(file).fileName();
+    const QString positionWord = reader->positionWord();
     const bool ok = reader->read([&](const BagRecord &record) {
         QByteArrayView data = record.data;
         if (m_messageCompression) {
@@ -206,12 +207,10 @@ bool RosBag::readFile(const QString &file, const Visitor &visit, qint64 doneBefo
             }
             data = plain;
         }
-        if (progress && ++visited % 64 == 0)
+        if (progress) // cheap: callers throttle what they do with it
             progress(doneBefore + reader->bytesRead(), total);
         return visit(Message{reader->connections().at(record.connection), record.timestampNs, data,
-                             QStringLiteral("%1 at %2 %3")
-                                 .arg(QFileInfo(file).fileName(), reader->positionWord())
-                                 .arg(record.position)});
+                             fileName, positionWord, record.position});
     });
     if (!problem.isEmpty()) {
         *error = problem;
@@ -226,17 +225,30 @@ bool RosBag::readFile(const QString &file, const Visitor &visit, qint64 doneBefo
     return true;
 }
 
+QString imageTopicRefusal(const BagConnection &connection, RosImageType type)
+{
+    if (!connection.serializationKnown)
+        return QStringLiteral("its messages are not in CDR or ROS 1 serialization");
+    return checkImageDefinition(connection.definition, type, connection.serialization);
+}
+
+namespace {
+void takeProbe(BagTopicInfo &info, const ImageProbe &probe)
+{
+    info.encoding = probe.encoding;
+    info.width = probe.width;
+    info.height = probe.height;
+    info.problem = probe.problem;
+}
+} // namespace
+
 ImageProbe probeImage(const BagConnection &connection, QByteArrayView data)
 {
     ImageProbe probe;
     const std::optional<RosImageType> type = rosImageTypeOf(connection.type);
     if (!type)
         return probe;
-    if (!connection.serializationKnown) {
-        probe.problem = QStringLiteral("its messages are not in CDR or ROS 1 serialization");
-        return probe;
-    }
-    probe.problem = checkImageDefinition(connection.definition, *type, connection.serialization);
+    probe.problem = imageTopicRefusal(connection, *type);
     if (!probe.problem.isEmpty())
         return probe;
     const std::optional<RosImageMessage> image =
@@ -275,11 +287,7 @@ QList<BagTopicInfo> RosBag::topics(QString *error) const
                 info.type = m.connection.type;
                 info.image = rosImageTypeOf(info.type);
                 info.firstNs = info.lastNs = m.timestampNs;
-                const ImageProbe probe = probeImage(m.connection, m.data);
-                info.encoding = probe.encoding;
-                info.width = probe.width;
-                info.height = probe.height;
-                info.problem = probe.problem;
+                takeProbe(info, probeImage(m.connection, m.data));
                 it = index.insert(info.name, topics.size());
                 topics.append(info);
             }
@@ -357,12 +365,7 @@ std::optional<QList<BagTopicInfo>> RosBag::topicsFromSummaries(QString *error) c
                 const auto it = index.constFind(m.connection.topic);
                 if (it == index.cend() || !topics[*it].image || probed.contains(m.connection.topic))
                     return true;
-                const ImageProbe probe = probeImage(m.connection, m.data);
-                BagTopicInfo &info = topics[*it];
-                info.encoding = probe.encoding;
-                info.width = probe.width;
-                info.height = probe.height;
-                info.problem = probe.problem;
+                takeProbe(topics[*it], probeImage(m.connection, m.data));
                 probed.insert(m.connection.topic);
                 return --unprobed > 0;
             },

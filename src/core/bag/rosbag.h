@@ -57,8 +57,15 @@ public:
     struct Message {
         const BagConnection &connection;
         qint64 timestampNs;
-        QByteArrayView data; // the serialized message, decompressed; valid during the visit
-        QString where;       // "<file> at byte N", for messages that name their place
+        QByteArrayView data;         // the serialized message, decompressed; valid during the visit
+        const QString &fileName;     // of its storage file
+        const QString &positionWord; // "byte" or "message id"
+        qint64 position;
+        // "<file> at byte N", made only when a message must be named (not for every message).
+        QString where() const
+        {
+            return QStringLiteral("%1 at %2 %3").arg(fileName, positionWord).arg(position);
+        }
     };
     using Visitor = std::function<bool(const Message &)>; // false stops
     using Progress = std::function<void(qint64 bytesDone, qint64 bytesTotal)>;
@@ -93,5 +100,8 @@ struct ImageProbe {
     QString problem;
 };
 ImageProbe probeImage(const BagConnection &connection, QByteArrayView data);
+// Why an image topic's messages cannot be read at all (its serialization, or a carried message
+// definition other than the fields decoded); empty when they can.
+QString imageTopicRefusal(const BagConnection &connection, RosImageType type);
 
 } // namespace markerlabel

@@ -229,11 +229,7 @@ private:
                         .arg(m.connection.topic, m.connection.type));
             return;
         }
-        const QString refusal =
-            m.connection.serializationKnown
-                ? checkImageDefinition(m.connection.definition, *rosImageTypeOf(m.connection.type),
-                                       m.connection.serialization)
-                : QStringLiteral("its messages are not in CDR or ROS 1 serialization");
+        const QString refusal = imageTopicRefusal(m.connection, *rosImageTypeOf(m.connection.type));
         if (!refusal.isEmpty()) {
             topic.refused = true;
             problem(QStringLiteral("topic %1 (%2): %3; not imported")
@@ -269,7 +265,7 @@ private:
         }
         if (suffix.isEmpty()) {
             if (topic.failed++ == 0)
-                topic.firstFailure = QStringLiteral("%1: %2").arg(m.where, error);
+                topic.firstFailure = QStringLiteral("%1: %2").arg(m.where(), error);
             return;
         }
         writeFrame(m, topic, *image, std::move(frame), suffix);
