@@ -209,6 +209,45 @@ cv::Mat imageWithMarker(int id, int side, int x, int y, int w, int h)
     return image;
 }
 
+cv::Mat markerInScene(int id, const std::vector<cv::Point2f> &corners, cv::Size size)
+{
+    const int dict = *aruco::dictionaryId(QStringLiteral("DICT_ARUCO_ORIGINAL"));
+    constexpr int cell = 20, side = 7 * cell;
+    cv::Mat plate(side + 2 * cell, side + 2 * cell, CV_8U, cv::Scalar(230));
+    cv::Mat marker = aruco::renderMarker(dict, id, side);
+    marker = marker * (205.0 / 255.0) + 25; // ink is never black, the plate never white
+    marker.copyTo(plate(cv::Rect(cell, cell, side, side)));
+    cv::Mat image(size, CV_8U);
+    for (int y = 0; y < size.height; ++y)
+        image.row(y).setTo(70 + 60 * y / std::max(1, size.height - 1));
+    const std::array<cv::Point2f, 4> printed{
+        cv::Point2f(cell, cell), cv::Point2f(cell + side, cell),
+        cv::Point2f(cell + side, cell + side), cv::Point2f(cell, cell + side)};
+    cv::warpPerspective(plate, image, cv::getPerspectiveTransform(printed.data(), corners.data()),
+                        size, cv::INTER_AREA, cv::BORDER_TRANSPARENT);
+    cv::Mat noise(size, CV_16S);
+    cv::RNG rng(7);
+    rng.fill(noise, cv::RNG::NORMAL, 0, 4);
+    cv::Mat noisy;
+    cv::add(image, noise, noisy, cv::noArray(), CV_8U);
+    return noisy;
+}
+
+double cornerError(const std::vector<cv::Point2f> &found, const std::vector<cv::Point2f> &truth)
+{
+    double best = 1e9;
+    for (size_t shift = 0; shift < 4 && found.size() == 4 && truth.size() == 4; ++shift)
+        for (const bool reversed : {false, true}) {
+            double worst = 0;
+            for (size_t i = 0; i < 4; ++i) {
+                const size_t j = reversed ? (shift + 4 - i) % 4 : (shift + i) % 4;
+                worst = std::max(worst, double(cv::norm(found[j] - truth[i])));
+            }
+            best = std::min(best, worst);
+        }
+    return best;
+}
+
 bool runToEnd(Job &job, int timeoutMs)
 {
     QSignalSpy finished(&job, &Job::finished);

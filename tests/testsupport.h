@@ -45,6 +45,14 @@ QByteArray jpegWithExifOrientation(const cv::Mat &image, int orientation);
 QByteArray pngHeaderClaiming(quint32 width, quint32 height);
 // Renders DICT_ARUCO_ORIGINAL marker `id`, `side` px, on white, in a (w x h) grey image at (x, y).
 cv::Mat imageWithMarker(int id, int side, int x, int y, int w = 640, int h = 480);
+// Marker `id` of DICT_ARUCO_ORIGINAL printed on a light plate (a cell of margin), its corners at
+// `corners` in OpenCV's order (any may lie outside the image: a marker cut by the border), over
+// a background like a camera's: a lighting gradient and sensor noise (fixed seed).
+cv::Mat markerInScene(int id, const std::vector<cv::Point2f> &corners,
+                      cv::Size size = cv::Size(640, 480));
+// The largest distance of a corner of `found` to the matching corner of `truth`, over the four
+// ways round (`found` may start at any corner).
+double cornerError(const std::vector<cv::Point2f> &found, const std::vector<cv::Point2f> &truth);
 bool runningAsRoot();
 // Starts `job` and waits (handling events) until it has finished; false on timeout.
 bool runToEnd(markerlabel::Job &job, int timeoutMs = 120000);

@@ -17,6 +17,8 @@
 
 using namespace markerlabel;
 
+Q_DECLARE_METATYPE(std::vector<cv::Point2f>)
+
 namespace {
 std::unique_ptr<FrameDetector> detectorFor(const MarkerSet &markers,
                                            const QString &passes = QStringLiteral("default"))
@@ -109,10 +111,13 @@ private slots:
         int wrong = 0, deblurred = 0, suggested = 0;
         // The images behind each pass: a label needs passes from two of them.
         // (soft_*: the cells' means compared with the whitelisted codes on that image.)
-        const QHash<QString, int> imageOf{{"soft_full", 0},         {"half", 1},
-                                          {"tuned_half", 1},        {"soft_half", 1},
-                                          {"deblurred_half", 2},    {"soft_deblurred_half", 2},
-                                          {"deblurred_quarter", 3}, {"soft_deblurred_quarter", 3}};
+        const QHash<QString, int> imageOf{{"soft_full", 0},
+                                          {"half", 1},
+                                          {"soft_half", 1},
+                                          {"deblurred_half", 2},
+                                          {"soft_deblurred_half", 2},
+                                          {"deblurred_quarter", 3},
+                                          {"soft_deblurred_quarter", 3}};
         for (const DemoFrame &frame : m_demo) {
             const QString file = QDir(m_dir.filePath("demo")).filePath(frame.file);
             const FrameDetection p = plain->detectFile(1, file), r = robust->detectFile(1, file);
@@ -420,6 +425,55 @@ private slots:
         QCOMPARE(d.flags.contains("small_marker"), labels == 0); // read, but too small to label
         QVERIFY(d.sharpness > 0);
         QCOMPARE(d.signature.size(), 32 * 18);
+    }
+
+    // Markers OpenCV cannot see at all: one with a corner covered (its outline has five sides)
+    // and one cut by the border, turned away from the camera. The first is labelled (a soft
+    // read of its completed square, on two images automatic, on one a suggestion) or at least
+    // flagged; the second flags its frame. Neither gives a wrong label.
+    void markersOpenCvDropsAreFoundOrFlagged_data()
+    {
+        QTest::addColumn<std::vector<cv::Point2f>>("corners");
+        QTest::addColumn<bool>("covered");
+        QTest::addColumn<QString>("flag");
+        QTest::newRow("a corner covered")
+            << std::vector<cv::Point2f>{{250, 170}, {362, 178}, {355, 290}, {246, 284}} << true
+            << QString();
+        QTest::newRow("cut by the border, turned away")
+            << std::vector<cv::Point2f>{{580, 150}, {664, 158}, {662, 300}, {578, 296}} << false
+            << QStringLiteral("marker_cut");
+    }
+    void markersOpenCvDropsAreFoundOrFlagged()
+    {
+        QFETCH(std::vector<cv::Point2f>, corners);
+        QFETCH(bool, covered);
+        QFETCH(QString, flag);
+        cv::Mat image = test::markerInScene(113, corners);
+        if (covered) { // a light wedge over the top-left corner
+            const cv::Point2f a = corners[0], centre = (corners[0] + corners[2]) * 0.5f;
+            const std::vector<cv::Point> wedge{
+                cv::Point(a + (a - centre) * 0.3f), cv::Point(a + (corners[1] - a) * 0.45f),
+                cv::Point(a + (centre - a) * 0.4f), cv::Point(a + (corners[3] - a) * 0.45f)};
+            cv::fillConvexPoly(image, wedge, cv::Scalar(190), cv::LINE_AA);
+        }
+        const QString file = m_dir.filePath(QStringLiteral("dropped-%1.png").arg(covered));
+        test::writeBytes(file, test::encode(image, ".png"));
+        const FrameDetection plain =
+            detectorFor(*MarkerSet::preset("rcll"), "default")->detectFile(1, file);
+        QVERIFY2(plain.labels.isEmpty(), "OpenCV reads the marker: the case is not tested");
+        const FrameDetection d =
+            detectorFor(*MarkerSet::preset("rcll"), "robust")->detectFile(1, file);
+        for (const Label &l : d.labels)
+            QCOMPARE(l.markerId, 113);
+        if (covered) {
+            QVERIFY2(!d.labels.isEmpty() || d.flags.contains("rejected_candidates"),
+                     qPrintable(d.flags.join(u',')));
+            QCOMPARE(d.flags.contains("needs_review"),
+                     d.labels.isEmpty() || d.labels.first().status != LabelStatus::Auto);
+        } else {
+            QVERIFY2(d.flags.contains(flag), qPrintable(d.flags.join(u',')));
+            QVERIFY(d.flags.contains("needs_review"));
+        }
     }
 
     void unknownDictionaryIsAnError()

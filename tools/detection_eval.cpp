@@ -237,14 +237,14 @@ void scoreFrame(const TruthFrame &f, const FrameDetection &d, Tally &t, bool ver
                     .arg(l.status == LabelStatus::Auto ? QString() : QStringLiteral("?"),
                          right ? QStringLiteral("ok") : QStringLiteral("WRONG"), l.pass);
     }
-    // A frame with a missed marker: a marker of the set with no right automatic label, or
-    // a cut or occluded one with no label at all.
+    // A frame with a missed marker: a marker of the set, cut and occluded ones too, with no
+    // right automatic label (a suggestion waits for a person: its frame needs review).
     bool missed = false;
     for (const TruthMarker &m : f.markers) {
         if (!m.counted && !m.wantsLook)
             continue;
         const bool labelled = std::any_of(d.labels.cbegin(), d.labels.cend(), [&](const Label &l) {
-            return (m.wantsLook || l.status == LabelStatus::Auto) &&
+            return l.status == LabelStatus::Auto &&
                    (m.wantsLook ? iou(l.box, m.box) >= 0.3 : matches(l, m));
         });
         missed |= !labelled;
@@ -365,6 +365,7 @@ int main(int argc, char **argv)
         if (qEnvironmentVariableIsSet("ML_DEBUG_CAND")) { // one by one, with the frame's index
             for (qsizetype i = 0; i < frames->size(); ++i) {
                 std::printf("FRAME %lld %s\n", qint64(i), qPrintable((*frames)[i].path));
+                std::fflush(stdout);
                 detections.append(
                     detectors.value(setOf((*frames)[i]))->detectFile(i, (*frames)[i].path));
             }

@@ -25,6 +25,7 @@ qt_add_library(markerlabel_core STATIC
     detection/blurmeasure.h detection/blurmeasure.cpp
     detection/codescorer.h detection/codescorer.cpp
     detection/cutmarkers.h detection/cutmarkers.cpp
+    detection/quadrefine.h detection/quadrefine.cpp
     review/sequencebuilder.h review/sequencebuilder.cpp
     review/framelistmodel.h review/framelistmodel.cpp
     review/flagwords.h review/flagwords.cpp

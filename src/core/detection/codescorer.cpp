@@ -86,20 +86,27 @@ Cells rectify(const cv::Mat &gray, const Quad &quad, int markerCells)
 }
 
 // The mean of the visible margin ring and of the border ring; false if either is not seen.
-bool ringMeans(const Cells &cells, double *border, double *margin)
+// `lightestBorder` and `darkestMargin` receive the extremes of the two rings' cells.
+bool ringMeans(const Cells &cells, double *border, double *margin, double *lightestBorder,
+               double *darkestMargin)
 {
     int borderCount = 0, marginCount = 0;
     *border = *margin = 0;
+    *lightestBorder = 0;
+    *darkestMargin = 255;
     const int n = cells.perSide;
     for (int y = 0; y < n; ++y)
         for (int x = 0; x < n; ++x) {
             const int ring = std::min({x, y, n - 1 - x, n - 1 - y});
             if (!cells.isVisible(x, y))
                 continue;
-            if (ring == 0)
+            if (ring == 0) {
                 *margin += cells.mean(x, y), ++marginCount;
-            else if (ring == 1)
+                *darkestMargin = std::min(*darkestMargin, double(cells.mean(x, y)));
+            } else if (ring == 1) {
                 *border += cells.mean(x, y), ++borderCount;
+                *lightestBorder = std::max(*lightestBorder, double(cells.mean(x, y)));
+            }
         }
     if (borderCount == 0 || marginCount == 0)
         return false;
@@ -149,14 +156,20 @@ CodeScore CodeScorer::score(const cv::Mat &gray, const Quad &quad, std::vector<d
     if (quad.size() != 4 || m_bits == 0)
         return result;
     const Cells cells = rectify(gray, quad, m_bits + 2);
-    double border = 0, margin = 0;
-    if (!ringMeans(cells, &border, &margin))
+    double border = 0, margin = 0, lightestBorder = 0, darkestMargin = 0;
+    if (!ringMeans(cells, &border, &margin, &lightestBorder, &darkestMargin))
         return result;
+    result.ringSeparation = (darkestMargin - lightestBorder) / std::max(1.0, margin - border);
     // The inner cells span from the border's darkness to at most the margin's light.
     float innerMax = 0;
     const std::vector<float> inner = innerCells(cells, &result.visibleBits, &innerMax);
     if (result.visibleBits < 4)
         return result;
+    float innerMin = 255;
+    for (float v : inner)
+        if (!std::isnan(v))
+            innerMin = std::min(innerMin, v);
+    result.innerSpread = (innerMax - innerMin) / std::max(1.0, margin - border);
     const double light = std::max(margin, double(innerMax));
     result.borderDark =
         light > border ? std::clamp((light - border) / std::max(1.0, light), 0.0, 1.0) : 0.0;

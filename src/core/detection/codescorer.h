@@ -22,7 +22,14 @@ struct CodeScore {
     double margin = 0;     // fit of the best code minus that of the best other ID
     double borderDark = 0; // darkness of the marker's border cells against its light margin, 0..1
     int visibleBits = 0;   // inner cells inside the image
-    Quad corners;          // the candidate's corners in OpenCV's order for the best code
+    // How cleanly the visible border cells are all darker than every visible margin cell: the
+    // lightest border cell's gap to the darkest margin cell, as a share of their means' gap
+    // (1: two flat levels; below 0: some border cell is lighter than some margin cell).
+    double ringSeparation = 0;
+    // The spread of the visible inner cells (lightest minus darkest) as a share of the margin's
+    // lead over the border: a marker's code mixes dark and light cells, a plain dark square not.
+    double innerSpread = 0;
+    Quad corners; // the candidate's corners in OpenCV's order for the best code
 };
 
 class CodeScorer

@@ -1,5 +1,7 @@
 #include "detection/cutmarkers.h"
 
+#include "detection/quadrefine.h"
+
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
@@ -18,53 +20,65 @@ double length(cv::Point2f v)
     return std::hypot(double(v.x), double(v.y));
 }
 
-// The square's remaining corners from its visible ones, in order around it: two (one side
-// inside the image, the square extends away from the image's inside) or three (one corner cut).
-std::optional<aruco::Quad> completeSquare(const std::vector<cv::Point2f> &inside,
-                                          cv::Point2f towardsBorder)
+// Squares that fit the visible corners, in order around each: three (one corner cut: the fourth
+// opposite the middle one), two (one whole side inside the image: the square extends from it
+// towards the border, as deep as the side or foreshortened) or one (only a corner inside: two sides
+// run from it to the border, the side's length unknown, so a few lengths from the longer visible
+// part up).
+std::vector<aruco::Quad> completeSquares(const std::vector<cv::Point2f> &inside,
+                                         const cv::Point2f &firstBorder,
+                                         const cv::Point2f &lastBorder, cv::Point2f towardsBorder)
 {
     if (inside.size() == 3) {
         const cv::Point2f a = inside[0], b = inside[1], c = inside[2];
-        return aruco::Quad{a, b, c, a + c - b};
+        return {aruco::Quad{a, b, c, a + c - b}};
     }
     if (inside.size() == 2) {
+        // The side across the cut is foreshortened when the marker is turned away: a few depths.
         const cv::Point2f a = inside[0], b = inside[1], side = b - a;
         cv::Point2f normal(-side.y, side.x);
         if (normal.dot(towardsBorder) < 0)
             normal = -normal;
-        return aruco::Quad{a, b, b + normal, a + normal};
+        std::vector<aruco::Quad> squares;
+        for (const float depth : {1.0f, 0.8f, 0.6f})
+            squares.push_back({a, b, b + normal * depth, a + normal * depth});
+        return squares;
     }
-    return std::nullopt;
+    if (inside.size() == 1) {
+        const cv::Point2f c = inside[0], toLast = lastBorder - c, toFirst = firstBorder - c;
+        const double visible = std::max(length(toLast), length(toFirst));
+        if (length(toLast) < 1 || length(toFirst) < 1)
+            return {};
+        const cv::Point2f u = toLast * float(1.0 / length(toLast)),
+                          v = toFirst * float(1.0 / length(toFirst));
+        std::vector<aruco::Quad> squares;
+        for (const double grow : {1.05, 1.3, 1.6, 2.0}) {
+            const float side = float(visible * grow);
+            squares.push_back({c, c + u * side, c + (u + v) * side, c + v * side});
+        }
+        return squares;
+    }
+    return {};
 }
 } // namespace
 
 std::vector<aruco::Quad> findCutSquares(const cv::Mat &gray, double minSide)
 {
+    return findCutSquares(quadrefine::darkOutlines(gray), gray.size(), minSide);
+}
+
+std::vector<aruco::Quad> findCutSquares(const std::vector<std::vector<cv::Point>> &outlines,
+                                        cv::Size size, double minSide)
+{
     std::vector<aruco::Quad> squares;
-    if (gray.cols < 16 || gray.rows < 16)
-        return squares;
-    // Dark against the local mean, as OpenCV's candidates are found, with a window of its tuned
-    // pass (at half size: markers of 40 to 200 px have cells of 3 to 14 px there).
-    cv::Mat dark;
-    cv::adaptiveThreshold(gray, dark, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY_INV, 23,
-                          7);
-    // Only a band along the border can hold the visible part of a cut square; tracing the
-    // texture of the whole frame's inside cost as much as OpenCV's detection.
-    const int band = std::max(int(4 * minSide), int(0.25 * std::min(gray.cols, gray.rows)));
-    if (gray.cols > 2 * band + 2 && gray.rows > 2 * band + 2)
-        dark(cv::Rect(band, band, gray.cols - 2 * band, gray.rows - 2 * band)).setTo(0);
-    std::vector<std::vector<cv::Point>> contours;
-    cv::findContours(dark, contours, cv::RETR_EXTERNAL,
-                     cv::CHAIN_APPROX_SIMPLE); // a cut marker's frame is outermost
-    const cv::Point2f centre(float(gray.cols) / 2, float(gray.rows) / 2);
-    const double largest = 0.6 * std::min(gray.cols, gray.rows);
-    for (const std::vector<cv::Point> &contour : contours) {
+    const cv::Point2f centre(float(size.width) / 2, float(size.height) / 2);
+    const double largest = 0.6 * std::min(size.width, size.height);
+    for (const std::vector<cv::Point> &contour : outlines) {
         const cv::Rect bounds = cv::boundingRect(contour);
         if (std::max(bounds.width, bounds.height) < minSide ||
             std::max(bounds.width, bounds.height) > largest)
             continue;
-        if (!onBorder(bounds.tl(), gray.size(), 1) &&
-            !onBorder(bounds.br() - cv::Point(1, 1), gray.size(), 1))
+        if (!onBorder(bounds.tl(), size, 1) && !onBorder(bounds.br() - cv::Point(1, 1), size, 1))
             continue;
         // The hull, not the contour: where the border cuts the marker's black frame, its light
         // cells open to the outside and the dark region is no longer a filled square.
@@ -77,20 +91,26 @@ std::vector<aruco::Quad> findCutSquares(const cv::Mat &gray, double minSide)
             continue;
         // The corners away from the border, in the polygon's order starting after a border run.
         size_t start = 0;
-        while (start < polygon.size() && !onBorder(polygon[start], gray.size(), 2))
+        while (start < polygon.size() && !onBorder(polygon[start], size, 2))
             ++start;
         if (start == polygon.size())
             continue; // touches the border with no vertex on it: not cut
         std::vector<cv::Point2f> inside;
         cv::Point2f borderMean(0, 0);
         int borderCount = 0;
+        // The first run of inside corners, and the border vertices before and after it.
+        cv::Point2f before(polygon[start]), after(polygon[start]);
         for (size_t k = 1; k <= polygon.size(); ++k) {
             const cv::Point &p = polygon[(start + k) % polygon.size()];
-            if (onBorder(p, gray.size(), 2)) {
+            if (onBorder(p, size, 2)) {
                 borderMean += cv::Point2f(p), ++borderCount;
-                if (!inside.empty() && k < polygon.size())
-                    break; // a second border run: not one square cut once
+                if (!inside.empty()) {
+                    after = cv::Point2f(p);
+                    break;
+                }
             } else {
+                if (inside.empty())
+                    before = cv::Point2f(polygon[(start + k - 1) % polygon.size()]);
                 inside.emplace_back(p);
             }
         }
@@ -98,17 +118,15 @@ std::vector<aruco::Quad> findCutSquares(const cv::Mat &gray, double minSide)
             continue;
         borderMean *= 1.0f / float(borderCount);
         const cv::Point2f towards = borderMean - (inside.empty() ? centre : inside[0]);
-        const std::optional<aruco::Quad> square = completeSquare(inside, towards);
-        if (!square)
-            continue;
-        double shortest = 1e9, longest = 0;
-        for (int i = 0; i < 4; ++i) {
-            const double l = length((*square)[size_t(i)] - (*square)[size_t((i + 1) % 4)]);
-            shortest = std::min(shortest, l), longest = std::max(longest, l);
+        for (const aruco::Quad &square : completeSquares(inside, after, before, towards)) {
+            double shortest = 1e9, longest = 0;
+            for (int i = 0; i < 4; ++i) {
+                const double l = length(square[size_t(i)] - square[size_t((i + 1) % 4)]);
+                shortest = std::min(shortest, l), longest = std::max(longest, l);
+            }
+            if (shortest >= minSide && longest <= 2.0 * shortest)
+                squares.push_back(square);
         }
-        if (shortest < minSide || longest > 2.0 * shortest)
-            continue;
-        squares.push_back(*square);
     }
     return squares;
 }

@@ -13,5 +13,8 @@ namespace markerlabel::cutmarkers {
 // returned as the whole square, extended past the border where it is cut, in `gray`'s pixel
 // coordinates. `minSide`: the shortest visible side kept.
 std::vector<aruco::Quad> findCutSquares(const cv::Mat &gray, double minSide);
+// The same among `outlines` (quadrefine::darkOutlines) of an image of `size`.
+std::vector<aruco::Quad> findCutSquares(const std::vector<std::vector<cv::Point>> &outlines,
+                                        cv::Size size, double minSide);
 
 } // namespace markerlabel::cutmarkers

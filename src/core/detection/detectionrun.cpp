@@ -3,6 +3,7 @@
 #include "detection/blurmeasure.h"
 #include "detection/cutmarkers.h"
 #include "detection/deblur.h"
+#include "detection/quadrefine.h"
 #include "media/blur.h"
 
 #include <QSet>
@@ -172,7 +173,15 @@ constexpr int kSmallestReadable = 10;
 constexpr int kCutVisibleBits = 6;
 constexpr double kCutFit = 0.85;
 constexpr double kCutBorder = 0.6;
-constexpr double kCutClearBorder = 0.7; // px: 7 cells of under 1.5 px cannot be told apart
+constexpr double kCutClearBorder = 0.7;
+// The square's outline against its margin, in grey levels (quadrefine::edgeContrast), and the
+// rings' separation (CodeScore::ringSeparation). Camera-set seeds 1-3: cut markers found 51 and
+// up, squares of texture 0-145 (half of them under 40); separation 0.53 and up on all but two
+// cut markers, under 0.3 on 8 of 12 texture squares.
+constexpr double kCutEdgeContrast = 40;
+constexpr double kCutRingSeparation = 0.45;
+// A completed square with a covered corner is fitted only where its outline has some contrast.
+constexpr double kClippedEdgeContrast = 10;
 
 aruco::Quad scaled(const aruco::Quad &q, double factor)
 {
@@ -214,6 +223,9 @@ void DetectionRun::run()
         robustPasses();
     labelCandidates();
     if (m_robust) {
+        m_halfOutlines = quadrefine::darkOutlines(m_half);
+        if (constrainedToWhitelist()) // completed squares on texture fit some code of 1024
+            findClippedSquares();
         softDecodeUnread();
         findCutMarker();
     }
@@ -281,15 +293,15 @@ void DetectionRun::runPass(const aruco::Detector &detector, const cv::Mat &image
 void DetectionRun::robustPasses()
 {
     m_views.push_back({&m_half, 0.5, "soft_half"});
+    // (A second detector with wider thresholding windows on the half image, once here, read
+    // one marker less of 720 on the camera set's seeds 1-3 than without it, and one more of 292
+    // on demo seeds 1-2, at a tenth of the robust passes' time: dropped.)
     runPass(m_parts.plain, m_half, 0.5, QStringLiteral("half"), 1);
-    runPass(m_parts.tuned, m_half, 0.5, QStringLiteral("tuned_half"), 1);
     // Motion blur longer than a cell defeats thresholding at any scale; undo it instead: the
     // streak estimated from the cepstrum, removed by Wiener deconvolution at half and at
     // quarter size. The two restorations differ in sampling, noise and ringing, so a marker
-    // both read is no artefact of one of them. (The tuned detector on the restored half read
-    // 1 marker more of 569 blurred ones at a third of the robust passes' time: dropped.) (The
-    // lengths a little under the estimate read best: the cepstrum's peak sits about a pixel
-    // beyond the streak.)
+    // both read is no artefact of one of them. (The lengths a little under the estimate read
+    // best: the cepstrum's peak sits about a pixel beyond the streak.)
     try { // a failed restoration costs its passes, never the frame's other labels
         const std::optional<deblur::MotionEstimate> motion =
             deblur::estimateMotion(m_half, 2.5, 30.0);
@@ -416,17 +428,39 @@ void DetectionRun::labelCandidates()
     }
 }
 
+// Constraining to the whitelist is what makes soft reads safe: a square of texture fits some
+// code of the dictionary about as well as a blurred marker, but rarely one of a few whitelisted
+// ones. With most of the dictionary allowed there is nothing to constrain to (on a real outdoor
+// photo with all 1024 IDs allowed, textures soft-read as IDs 0 and 1023).
+bool DetectionRun::constrainedToWhitelist() const
+{
+    return m_config.markers.whitelist().size() * 8 <= aruco::dictionarySize(m_parts.dictionaryId);
+}
+
+// Squares with a covered corner, which no detector pass returns: completed, fitted to the
+// marker's edge on the full image and handed to soft decoding like OpenCV's rejected squares.
+void DetectionRun::findClippedSquares()
+{
+    m_firstClipped = m_unread.size();
+    const std::vector<aruco::Quad> clipped =
+        quadrefine::findClippedSquares(m_halfOutlines, m_half.size(), kSmallestReadable / 2.0);
+    for (const aruco::Quad &q : clipped) {
+        const aruco::Quad rough = scaled(q, 2.0);
+        if (overlapsAny(rough, m_labelled) ||
+            quadrefine::edgeContrast(m_gray, rough) < kClippedEdgeContrast)
+            continue; // read already, or no dark square in a light margin: not worth fitting
+        const aruco::Quad square = quadrefine::refine(m_gray, rough);
+        if (!overlapsAny(square, m_labelled))
+            m_unread.push_back(square);
+    }
+}
+
 // Soft decoding of the squares no pass decoded, on every image the passes looked at; the same
 // rule as above: the same whitelisted ID on two images labels, one image suggests. A weaker fit
 // of a whitelisted code is evidence of a marker the blur made unreadable.
 void DetectionRun::softDecodeUnread()
 {
-    // Constraining to the whitelist is what makes soft reads safe: a square of texture fits some
-    // code of the dictionary about as well as a blurred marker, but rarely one of a few
-    // whitelisted ones. With most of the dictionary allowed there is nothing to constrain to
-    // (on a real outdoor photo with all 1024 IDs allowed, textures soft-read as IDs 0 and 1023).
-    const bool constrained =
-        m_config.markers.whitelist().size() * 8 <= aruco::dictionarySize(m_parts.dictionaryId);
+    const bool constrained = constrainedToWhitelist();
     struct Place {
         aruco::Quad quad;
         QSet<int> ids;
@@ -435,13 +469,8 @@ void DetectionRun::softDecodeUnread()
         bool foreign = false; // a clear read of a code outside the whitelist
         bool hinted = false;
     };
-    std::vector<Place> places;
-    for (const aruco::Quad &q : m_unread) {
-        if (!plausibleSquare(q, kSmallestReadable) || overlapsAny(q, m_labelled))
-            continue;
-        if (std::any_of(places.cbegin(), places.cend(),
-                        [&](const Place &p) { return quadIou(p.quad, q) >= 0.5; }))
-            continue;
+    // Every image's reading of one square.
+    const auto readPlace = [&](const aruco::Quad &q) {
         Place place{q, {}, {}, {}};
         for (size_t v = 0; v < m_views.size(); ++v) {
             const aruco::Quad inView = scaled(q, m_views[v].scale);
@@ -463,7 +492,25 @@ void DetectionRun::softDecodeUnread()
             place.passes << QLatin1String(m_views[v].soft);
             place.quad = scaled(read.corners, 1.0 / m_views[v].scale);
         }
-        places.push_back(place);
+        return place;
+    };
+    std::vector<Place> places;
+    for (size_t u = 0; u < m_unread.size(); ++u) {
+        const aruco::Quad &q = m_unread[u];
+        if (!plausibleSquare(q, kSmallestReadable) || overlapsAny(q, m_labelled))
+            continue;
+        // A place is scored once; only a completed square with a covered corner may take over a
+        // place whose rejected squares read nothing (they are the marker's inner parts).
+        const auto same = std::find_if(places.begin(), places.end(),
+                                       [&](const Place &p) { return quadIou(p.quad, q) >= 0.5; });
+        if (same != places.end() &&
+            (u < m_firstClipped || !same->ids.isEmpty() || same->hinted || same->foreign))
+            continue;
+        Place place = readPlace(q);
+        if (same == places.end())
+            places.push_back(place);
+        else if (!place.ids.isEmpty() || place.hinted || place.foreign)
+            *same = place;
     }
     int hints = 0;
     for (const Place &p : places) {
@@ -485,38 +532,56 @@ void DetectionRun::softDecodeUnread()
 // twice the cost.)
 void DetectionRun::findCutMarker()
 {
-    const std::vector<aruco::Quad> cutSquares =
-        cutmarkers::findCutSquares(m_half, kSmallestReadable / 2.0);
-    for (const aruco::Quad &halfSquare : cutSquares) {
-        const aruco::Quad found = scaled(halfSquare, 2.0);
+    if (m_quarter.empty())
+        cv::resize(m_half, m_quarter, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+    // At half size, and at quarter size for large markers (their black cells are wider than
+    // the thresholding window at half size, which leaves them hollow).
+    std::vector<aruco::Quad> cutSquares;
+    for (const aruco::Quad &q :
+         cutmarkers::findCutSquares(m_halfOutlines, m_half.size(), kSmallestReadable / 2.0))
+        cutSquares.push_back(scaled(q, 2.0));
+    for (const aruco::Quad &q : cutmarkers::findCutSquares(m_quarter, kSmallestReadable / 2.0))
+        cutSquares.push_back(scaled(q, 4.0));
+    for (const aruco::Quad &found : cutSquares) {
         if (overlapsAny(found, m_labelled))
             continue;
-        // The completed square is a guess past the border: a few sizes around it.
-        const cv::Point2f centre = (found[0] + found[1] + found[2] + found[3]) * 0.25f;
+        // The completed square is a guess past the border: fitted to its visible edges, then a
+        // few sizes around it.
+        const aruco::Quad fitted = quadrefine::refine(m_gray, found);
+        const cv::Point2f centre = (fitted[0] + fitted[1] + fitted[2] + fitted[3]) * 0.25f;
         for (const float grow : {1.0f, 0.92f, 1.08f}) {
-            aruco::Quad square = found;
+            aruco::Quad square = fitted;
             for (cv::Point2f &p : square)
                 p = centre + (p - centre) * grow;
-            std::vector<double> fits;
-            const aruco::CodeScore read = m_parts.scorer.score(m_gray, square, &fits);
-            double whitelistedFit = -2;
-            for (size_t id = 0; id < fits.size(); ++id)
-                if (m_config.markers.allows(int(id)))
-                    whitelistedFit = std::max(whitelistedFit, fits[id]);
-            // Few cells are visible, so several codes may fit alike: enough that a whitelisted
-            // code is among the best, on a square with a dark frame and a light margin; or, with
-            // a clearly dark frame, that some code fits the visible cells well (a cut marker of
-            // any ID is worth a look, to label or exclude).
-            const bool cut = read.visibleBits >= kCutVisibleBits &&
-                             read.visibleBits < m_parts.scorer.bitsPerMarker();
-            if (cut && read.fit >= kCutFit &&
-                ((whitelistedFit >= read.fit - 0.02 && read.borderDark >= kCutBorder) ||
-                 read.borderDark >= kCutClearBorder)) {
+            if (looksCut(m_gray, square)) {
                 m_cutMarker = true;
                 return;
             }
         }
     }
+}
+
+// Few cells of a cut square are visible, so several codes may fit alike: enough that a
+// whitelisted code is among the best, on a square with a dark frame and a light margin; or,
+// with a clearly dark frame, that some code fits the visible cells well (a cut marker of any ID
+// is worth a look, to label or exclude). Either way on the marker's edge (its outline's
+// contrast), with every visible border cell darker than every visible margin cell: textures of
+// real photos fit some code too, but rarely with two clean levels and a sharp outline.
+bool DetectionRun::looksCut(const cv::Mat &image, const aruco::Quad &square) const
+{
+    std::vector<double> fits;
+    const aruco::CodeScore read = m_parts.scorer.score(image, square, &fits);
+    const bool cut =
+        read.visibleBits >= kCutVisibleBits && read.visibleBits < m_parts.scorer.bitsPerMarker();
+    if (!cut || read.fit < kCutFit || read.ringSeparation < kCutRingSeparation ||
+        quadrefine::edgeContrast(image, square) < kCutEdgeContrast)
+        return false;
+    double whitelistedFit = -2;
+    for (size_t id = 0; id < fits.size(); ++id)
+        if (m_config.markers.allows(int(id)))
+            whitelistedFit = std::max(whitelistedFit, fits[id]);
+    return (whitelistedFit >= read.fit - 0.02 && read.borderDark >= kCutBorder) ||
+           read.borderDark >= kCutClearBorder;
 }
 
 // A frame is flagged where there is evidence of a marker present and not labelled, or of an

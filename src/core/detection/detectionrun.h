@@ -7,6 +7,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <limits>
 #include <vector>
 
 namespace markerlabel {
@@ -15,7 +16,6 @@ namespace markerlabel {
 // serves many threads.
 struct DetectorParts {
     const aruco::Detector &plain; // OpenCV's defaults: the paper's conventional method
-    const aruco::Detector &tuned; // wider thresholding windows for blurred squares
     const aruco::CodeScorer &scorer;
     int dictionaryId = 0;
 };
@@ -54,8 +54,11 @@ private:
     LabelStatus agreement(const std::vector<size_t> &cluster, const Candidate &best,
                           QString *pass) const;
     void addLabel(int id, const aruco::Quad &quad, LabelStatus status, const QString &pass);
+    bool constrainedToWhitelist() const;
+    void findClippedSquares();
     void softDecodeUnread();
     void findCutMarker();
+    bool looksCut(const cv::Mat &image, const aruco::Quad &square) const;
     void setFlags();
 
     const DetectorConfig &m_config;
@@ -64,9 +67,11 @@ private:
     FrameDetection &m_result;
     cv::Mat m_half, m_restored, m_quarter, m_restoredQuarter;
     std::vector<aruco::Quad> m_plainQuads;
+    std::vector<std::vector<cv::Point>> m_halfOutlines; // dark regions of m_half (robust only)
     std::vector<Candidate> m_candidates;
-    std::vector<aruco::Quad> m_unread;   // squares no pass decoded, full-size coordinates
-    std::vector<aruco::Quad> m_labelled; // places some pass decoded
+    std::vector<aruco::Quad> m_unread; // squares no pass decoded, full-size coordinates
+    size_t m_firstClipped = std::numeric_limits<size_t>::max(); // m_unread's first clipped square
+    std::vector<aruco::Quad> m_labelled;                        // places some pass decoded
     std::vector<View> m_views;
     bool m_robust = false;
     bool m_frameBlurred = false;

@@ -33,32 +33,13 @@ QList<int> allMarkerIds(const QString &dictionary)
     return ids;
 }
 
-namespace {
-// Wider adaptive-threshold windows and a looser polygon fit find the blurred squares the defaults
-// miss; the bit reading (and so the error correction) stays OpenCV's default.
-aruco::DetectorTuning blurTuning()
-{
-    aruco::DetectorTuning t;
-    // Three windows, as many as the defaults (3..23): eight (3..73 in steps of 10) read one
-    // marker more of 236 blurred ones at nearly three times the cost.
-    t.adaptiveThreshWinSizeMin = 23;
-    t.adaptiveThreshWinSizeMax = 63;
-    t.adaptiveThreshWinSizeStep = 20;
-    t.polygonalApproxAccuracyRate = 0.05;
-    t.minMarkerPerimeterRate = 0.02;
-    return t;
-}
-} // namespace
-
 struct FrameDetector::Impl {
     explicit Impl(int dictionary)
         : plain(dictionary, aruco::DetectorTuning{})
-        , tuned(dictionary, blurTuning())
         , scorer(dictionary)
         , dictionaryId(dictionary)
     {}
     aruco::Detector plain; // OpenCV's defaults: the paper's conventional method
-    aruco::Detector tuned;
     aruco::CodeScorer scorer;
     int dictionaryId = 0;
 };
@@ -161,7 +142,7 @@ FrameDetection FrameDetector::detectRegion(const cv::Mat &gray, const QRectF &re
 
 void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) const
 {
-    const DetectorParts parts{m_impl->plain, m_impl->tuned, m_impl->scorer, m_impl->dictionaryId};
+    const DetectorParts parts{m_impl->plain, m_impl->scorer, m_impl->dictionaryId};
     DetectionRun(m_config, parts, gray, result).run();
 }
 

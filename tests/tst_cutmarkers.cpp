@@ -1,0 +1,100 @@
+#include "detection/arucoadapter.h"
+#include "detection/cutmarkers.h"
+#include "detection/quadrefine.h"
+#include "testsupport.h"
+
+#include <QTest>
+
+#include <opencv2/imgproc.hpp>
+
+using namespace markerlabel;
+
+Q_DECLARE_METATYPE(std::vector<cv::Point2f>)
+
+namespace {
+// How far `found` is from `truth` (matched corner to corner, any way round): at the corners
+// inside `size` and at all four.
+std::pair<double, double> cutError(const aruco::Quad &found, const aruco::Quad &truth,
+                                   cv::Size size)
+{
+    std::pair<double, double> best{1e9, 1e9};
+    for (size_t shift = 0; shift < 4; ++shift)
+        for (const bool reversed : {false, true}) {
+            double inside = 0, all = 0;
+            for (size_t i = 0; i < 4; ++i) {
+                const size_t j = reversed ? (shift + 4 - i) % 4 : (shift + i) % 4;
+                const double e = cv::norm(found[j] - truth[i]);
+                all = std::max(all, e);
+                if (cv::Rect(0, 0, size.width, size.height).contains(cv::Point(truth[i])))
+                    inside = std::max(inside, e);
+            }
+            if (all < best.second)
+                best = {inside, all};
+        }
+    return best;
+}
+} // namespace
+
+class TestCutMarkers : public QObject
+{
+    Q_OBJECT
+private slots:
+    // A marker cut by the border gives a square that, fitted to its visible edges, lies on the
+    // marker: with one whole side inside, a corner cut off, or only a corner inside; facing the
+    // camera or turned away (the side across the cut foreshortened).
+    void theCutSquareIsCompleted_data()
+    {
+        QTest::addColumn<std::vector<cv::Point2f>>("corners");
+        // Right border at x = 639.
+        QTest::newRow("a side inside, facing the camera")
+            << std::vector<cv::Point2f>{{560, 160}, {700, 165}, {695, 300}, {558, 298}};
+        QTest::newRow("a side inside, turned away (0.6 deep)")
+            << std::vector<cv::Point2f>{{580, 150}, {664, 158}, {662, 300}, {578, 296}};
+        QTest::newRow("a corner cut off")
+            << std::vector<cv::Point2f>{{520, 140}, {640, 110}, {670, 230}, {550, 260}};
+        QTest::newRow("bottom border, a side inside")
+            << std::vector<cv::Point2f>{{300, 400}, {420, 405}, {418, 525}, {298, 522}};
+    }
+    void theCutSquareIsCompleted()
+    {
+        QFETCH(std::vector<cv::Point2f>, corners);
+        const cv::Mat image = test::markerInScene(121, corners);
+        cv::Mat half;
+        cv::resize(image, half, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+        // The corners inside the image on the marker's; those past the border, which only the
+        // visible parts of the sides place, within half a cell (the cells still read).
+        std::pair<double, double> best{1e9, 1e9};
+        for (const aruco::Quad &q : cutmarkers::findCutSquares(half, 5)) {
+            aruco::Quad full = q;
+            for (cv::Point2f &p : full)
+                p *= 2.0f;
+            const auto error = cutError(quadrefine::refine(image, full), corners, image.size());
+            if (error.second < best.second)
+                best = error;
+        }
+        const double cell = cv::norm(corners[1] - corners[0]) / 7;
+        QVERIFY2(best.first <= 3.0 && best.second <= cell / 2,
+                 qPrintable(QStringLiteral("nearest square %1 px off inside, %2 px at most")
+                                .arg(best.first)
+                                .arg(best.second)));
+    }
+
+    // Nothing touching the border, or dark things there that are no square: no cut square.
+    void noSquareWithoutACutMarker()
+    {
+        const cv::Mat whole =
+            test::markerInScene(121, {{300, 160}, {420, 165}, {418, 285}, {298, 282}});
+        cv::Mat half;
+        cv::resize(whole, half, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+        QVERIFY(cutmarkers::findCutSquares(half, 5).empty());
+        cv::Mat streaks = whole.clone();
+        cv::line(streaks, {0, 400}, {200, 470}, cv::Scalar(20), 5);
+        cv::circle(streaks, {640, 60}, 50, cv::Scalar(25), cv::FILLED, cv::LINE_AA);
+        cv::resize(streaks, half, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+        for (const aruco::Quad &q : cutmarkers::findCutSquares(half, 5))
+            QVERIFY2(std::abs(q[0].y * 2 - 60) > 70, "a square completed from a disc");
+    }
+};
+
+QTEST_GUILESS_MAIN(TestCutMarkers)
+#include "tst_cutmarkers.moc"
