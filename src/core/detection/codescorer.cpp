@@ -165,11 +165,6 @@ CodeScore CodeScorer::score(const cv::Mat &gray, const Quad &quad, std::vector<d
     const std::vector<float> inner = innerCells(cells, &result.visibleBits, &innerMax);
     if (result.visibleBits < 4)
         return result;
-    float innerMin = 255;
-    for (float v : inner)
-        if (!std::isnan(v))
-            innerMin = std::min(innerMin, v);
-    result.innerSpread = (innerMax - innerMin) / std::max(1.0, margin - border);
     const double light = std::max(margin, double(innerMax));
     result.borderDark =
         light > border ? std::clamp((light - border) / std::max(1.0, light), 0.0, 1.0) : 0.0;

@@ -26,9 +26,6 @@ struct CodeScore {
     // lightest border cell's gap to the darkest margin cell, as a share of their means' gap
     // (1: two flat levels; below 0: some border cell is lighter than some margin cell).
     double ringSeparation = 0;
-    // The spread of the visible inner cells (lightest minus darkest) as a share of the margin's
-    // lead over the border: a marker's code mixes dark and light cells, a plain dark square not.
-    double innerSpread = 0;
     Quad corners; // the candidate's corners in OpenCV's order for the best code
 };
 

@@ -40,9 +40,7 @@ bool insideImage(const cv::Mat &gray, cv::Point2f p)
 {
     return p.x >= 0 && p.y >= 0 && p.x <= float(gray.cols - 1) && p.y <= float(gray.rows - 1);
 }
-} // namespace
 
-namespace {
 // edgeContrast with the samples `offset` px (0: a third of a cell) in and out of each side.
 double contrastAcross(const cv::Mat &gray, const aruco::Quad &quad, double offset)
 {
