@@ -12,10 +12,20 @@
 #include <QTemporaryDir>
 #include <QTest>
 
+#include <sys/resource.h>
+
 using namespace markerlabel;
 
 namespace {
 using Run = test::CliRun;
+
+// Minor page faults of the child processes reaped so far.
+long childPageFaults()
+{
+    rusage usage{};
+    getrusage(RUSAGE_CHILDREN, &usage);
+    return usage.ru_minflt;
+}
 Run cli(const QStringList &args, int timeoutMs = 120000)
 {
     return test::runCli(args, timeoutMs);
@@ -203,6 +213,37 @@ private slots:
         QCOMPARE(missing.code, 1);
         QVERIFY2(missing.err.contains("has no topic /nope (its topics: /camera/image_raw)"),
                  qPrintable(missing.err));
+    }
+
+    // A worker's buffers for one frame (the decoded image, thresholded copies, spectra: several
+    // MB) come back from the process's heap for the next frame, not from the kernel page by page:
+    // in a fresh process glibc handed them back each time, a quarter of annotate's time. Counted
+    // as the annotate run's page faults over those of a run that starts, opens and stops.
+    void framesReuseTheirBuffers()
+    {
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+        const QString project = path("faults.mlproj");
+        long before = childPageFaults();
+        const Run annotate = cli(
+            {"annotate", path("demo"), "--project", project, "--passes", "default", "--jobs", "2"});
+        QVERIFY2(annotate.code == 0, qPrintable(annotate.err));
+        const long annotateFaults = childPageFaults() - before;
+        before = childPageFaults();
+        QCOMPARE(cli({"summary", "--project", project}).code, 0);
+        const long startFaults = childPageFaults() - before;
+        ProjectStore store;
+        QVERIFY(store.open(project, ProjectStore::OpenMode::ReadOnly, nullptr));
+        const int frames = store.frameCount();
+        store.close();
+        const double perFrame = double(annotateFaults - startFaults) / std::max(1, frames);
+        qInfo("%ld page faults annotating %d frames, %ld starting: %.0f per frame", annotateFaults,
+              frames, startFaults, perFrame);
+        QVERIFY(frames >= 60);
+        // A decoded 1280x720 grey frame alone is 225 pages.
+        QVERIFY2(perFrame < 225, qPrintable(QString::number(perFrame)));
+#else
+        QSKIP("the allocator setting is glibc's (and AddressSanitizer has its own allocator)");
+#endif
     }
 
     void annotateDemoWritesReport()

@@ -40,6 +40,7 @@ CodeScorer::CodeScorer(int dictionaryId)
         for (int y = 1; y <= m_bits; ++y)
             for (int x = 1; x <= m_bits; ++x)
                 bits.push_back(m.at<uchar>(y, x) > 127 ? 1.0f : -1.0f);
+        m_bitSumPerId.push_back(std::accumulate(bits.begin(), bits.end(), 0.0));
         m_bitsPerId[size_t(id)] = bits;
     }
 }
@@ -211,12 +212,19 @@ bool CodeScorer::compareCodes(const std::vector<float> &cellsOfView, int shift,
     // of +-1 over n cells, |c - mean| = sqrt(n - (sum c)^2 / n), and the candidate's values are
     // centred already, so the mean drops out of the product.
     const double n = double(seen.size());
+    const bool allSeen = seen.size() == cellsOfView.size(); // the common case: no gathering
     for (size_t id = 0; id < m_bitsPerId.size(); ++id) {
         const std::vector<float> &bits = m_bitsPerId[id];
         double dot = 0, sum = 0;
-        for (size_t k = 0; k < seen.size(); ++k) {
-            dot += double(v[k]) * bits[seen[k]];
-            sum += bits[seen[k]];
+        if (allSeen) {
+            for (size_t k = 0; k < bits.size(); ++k)
+                dot += double(v[k]) * bits[k];
+            sum = m_bitSumPerId[id];
+        } else {
+            for (size_t k = 0; k < seen.size(); ++k) {
+                dot += double(v[k]) * bits[seen[k]];
+                sum += bits[seen[k]];
+            }
         }
         const double norm2 = n - sum * sum / n;
         if (norm2 < 1e-9)

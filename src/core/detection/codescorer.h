@@ -51,6 +51,7 @@ private:
 
     int m_bits = 0;                              // inner bits per side (5 for DICT_ARUCO_ORIGINAL)
     std::vector<std::vector<float>> m_bitsPerId; // per ID: bits as -1/+1, row by row
+    std::vector<double> m_bitSumPerId;           // per ID: the sum of those bits
 };
 
 } // namespace markerlabel::aruco

@@ -85,15 +85,18 @@ cv::Mat wienerDeconvolve(const cv::Mat &gray, const cv::Mat &kernel, double nois
                         cv::getOptimalDFTSize(image.rows + 2 * pad));
     cv::copyMakeBorder(image, padded, pad, size.height - image.rows - pad, pad,
                        size.width - image.cols - pad, cv::BORDER_REFLECT);
-    // The kernel, centred on the origin of a periodic plane of the padded image's size.
+    // The kernel on a periodic plane of the padded image's size, centred on the origin across
+    // and in its first rows down, so that the transform skips the empty rows (half its time).
+    // That puts its centre `below` rows down, and the restored image as many rows up.
+    const int below = kernel.rows / 2;
     cv::Mat psf = cv::Mat::zeros(size, CV_32F);
     for (int y = 0; y < kernel.rows; ++y)
         for (int x = 0; x < kernel.cols; ++x)
-            psf.at<float>((y - kernel.rows / 2 + size.height) % size.height,
-                          (x - kernel.cols / 2 + size.width) % size.width) = kernel.at<float>(y, x);
+            psf.at<float>(y, (x - kernel.cols / 2 + size.width) % size.width) =
+                kernel.at<float>(y, x);
     cv::Mat imageSpectrum, psfSpectrum;
     cv::dft(padded, imageSpectrum, cv::DFT_COMPLEX_OUTPUT);
-    cv::dft(psf, psfSpectrum, cv::DFT_COMPLEX_OUTPUT);
+    cv::dft(psf, psfSpectrum, cv::DFT_COMPLEX_OUTPUT, kernel.rows);
     // F = G conj(H) / (|H|^2 + NSR)
     const float nsr = float(noiseToSignal);
     for (int y = 0; y < size.height; ++y) {
@@ -109,7 +112,7 @@ cv::Mat wienerDeconvolve(const cv::Mat &gray, const cv::Mat &kernel, double nois
     cv::Mat restored;
     cv::dft(imageSpectrum, restored, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_REAL_OUTPUT);
     cv::Mat result;
-    restored(cv::Rect(pad, pad, image.cols, image.rows)).convertTo(result, CV_8U, 255.0);
+    restored(cv::Rect(pad, pad - below, image.cols, image.rows)).convertTo(result, CV_8U, 255.0);
     return result;
 }
 

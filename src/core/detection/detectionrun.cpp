@@ -569,12 +569,13 @@ void DetectionRun::findCutMarker()
 // real photos fit some code too, but rarely with two clean levels and a sharp outline.
 bool DetectionRun::looksCut(const cv::Mat &image, const aruco::Quad &square) const
 {
+    if (quadrefine::edgeContrast(image, square) < kCutEdgeContrast)
+        return false; // the cheap test first: most squares off a marker's edge end here
     std::vector<double> fits;
     const aruco::CodeScore read = m_parts.scorer.score(image, square, &fits);
     const bool cut =
         read.visibleBits >= kCutVisibleBits && read.visibleBits < m_parts.scorer.bitsPerMarker();
-    if (!cut || read.fit < kCutFit || read.ringSeparation < kCutRingSeparation ||
-        quadrefine::edgeContrast(image, square) < kCutEdgeContrast)
+    if (!cut || read.fit < kCutFit || read.ringSeparation < kCutRingSeparation)
         return false;
     double whitelistedFit = -2;
     for (size_t id = 0; id < fits.size(); ++id)

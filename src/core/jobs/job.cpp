@@ -1,6 +1,29 @@
 #include "jobs/job.h"
 
+#include <mutex>
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 namespace markerlabel {
+
+namespace {
+// Jobs allocate and free a frame's buffers (decoded image, thresholded copies, spectra) once per
+// frame on each worker. By default glibc gives blocks that large back to the kernel at once (its
+// own mapping, or a trim of the thread's heap), so the next frame faults every page in again: a
+// quarter of a fresh CLI's annotate time went there. Kept in the process, they are reused.
+void keepFrameBuffersInProcess()
+{
+    static std::once_flag once;
+    std::call_once(once, [] {
+#if defined(__GLIBC__)
+        mallopt(M_MMAP_THRESHOLD, 16 << 20); // blocks up to 16 MB (a 4K colour frame) from the heap
+        mallopt(M_TRIM_THRESHOLD, 64 << 20); // and up to 64 MB free per heap kept for the next
+#endif
+    });
+}
+} // namespace
 
 JobContext::JobContext(std::shared_ptr<std::atomic<bool>> cancelled, QPointer<Job> job)
     : m_cancelled(std::move(cancelled))
@@ -24,7 +47,9 @@ bool JobContext::report(int done, int total) const
 Job::Job(QString title, QObject *parent)
     : QObject(parent)
     , m_title(std::move(title))
-{}
+{
+    keepFrameBuffersInProcess();
+}
 
 Job::~Job()
 {
