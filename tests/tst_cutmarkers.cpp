@@ -54,6 +54,10 @@ private slots:
             << std::vector<cv::Point2f>{{520, 140}, {640, 110}, {670, 230}, {550, 260}};
         QTest::newRow("bottom border, a side inside")
             << std::vector<cv::Point2f>{{300, 400}, {420, 405}, {418, 525}, {298, 522}};
+        // Bottom border at y = 479: the sides cut by it run at a slant and are longer than the
+        // side inside (seen from below and to the side).
+        QTest::newRow("bottom border, slanted and deeper than wide")
+            << std::vector<cv::Point2f>{{300, 390}, {380, 400}, {345, 494}, {265, 484}};
     }
     void theCutSquareIsCompleted()
     {

@@ -262,8 +262,9 @@ void scoreFrame(const TruthFrame &f, const FrameDetection &d, Tally &t, bool ver
     t.blurredFlag += d.flags.contains(QLatin1String(flag::Blurred));
     if (verbose)
         std::printf("%-14s %-34s %d markers:%s%s [%s]\n", qPrintable(f.condition),
-                    qPrintable(QFileInfo(f.path).fileName()), int(f.markers.size()),
-                    qPrintable(line), missed ? " MISSED" : "", qPrintable(d.flags.join(u',')));
+                    qPrintable(f.path.section(u'/', -3)), // set, folder and file
+                    int(f.markers.size()), qPrintable(line), missed ? " MISSED" : "",
+                    qPrintable(d.flags.join(u',')));
 }
 
 void printTable(const QString &passes, const QMap<QString, Tally> &tallies)

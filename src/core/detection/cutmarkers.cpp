@@ -22,7 +22,8 @@ double length(cv::Point2f v)
 
 // Squares that fit the visible corners, in order around each: three (one corner cut: the fourth
 // opposite the middle one), two (one whole side inside the image: the square extends from it
-// towards the border, as deep as the side or foreshortened) or one (only a corner inside: two sides
+// towards the border, as deep as the side or foreshortened, square to it or along the slanted
+// sides the outline shows) or one (only a corner inside: two sides
 // run from it to the border, the side's length unknown, so a few lengths from the longer visible
 // part up).
 std::vector<aruco::Quad> completeSquares(const std::vector<cv::Point2f> &inside,
@@ -42,6 +43,19 @@ std::vector<aruco::Quad> completeSquares(const std::vector<cv::Point2f> &inside,
         std::vector<aruco::Quad> squares;
         for (const float depth : {1.0f, 0.8f, 0.6f})
             squares.push_back({a, b, b + normal * depth, a + normal * depth});
+        // Along the sides the outline shows running to the border, which a marker in perspective
+        // holds at a slant, as deep as the side or deeper: its hidden corners lie past the border.
+        const cv::Point2f toA = lastBorder - a, toB = firstBorder - b;
+        const double seenA = length(toA), seenB = length(toB), across = length(side);
+        if (seenA >= 1 && seenB >= 1) {
+            const cv::Point2f ua = toA * float(1.0 / seenA), ub = toB * float(1.0 / seenB);
+            if (ua.dot(ub) > 0.7f && ua.dot(normal) > 0 && ub.dot(normal) > 0)
+                for (const double depth : {0.8, 1.0, 1.25, 1.5}) {
+                    const float l = float(depth * across);
+                    if (l > seenA && l > seenB)
+                        squares.push_back({a, b, b + ub * l, a + ua * l});
+                }
+        }
         return squares;
     }
     if (inside.size() == 1) {

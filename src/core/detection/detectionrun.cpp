@@ -177,9 +177,11 @@ constexpr double kCutClearBorder = 0.7;
 // The square's outline against its margin, in grey levels (quadrefine::edgeContrast), and the
 // rings' separation (CodeScore::ringSeparation). Camera-set seeds 1-3: cut markers found 51 and
 // up, squares of texture 0-145 (half of them under 40); separation 0.53 and up on all but two
-// cut markers, under 0.3 on 8 of 12 texture squares.
+// cut markers, under 0.3 on 8 of 12 texture squares. Once squares were also completed along the
+// slanted sides, windows in a brick wall passed at 0.51-0.59; at 0.6 every frame 0.45 flagged
+// for a cut marker stays flagged (two for another reason).
 constexpr double kCutEdgeContrast = 40;
-constexpr double kCutRingSeparation = 0.45;
+constexpr double kCutRingSeparation = 0.6;
 // A completed square with a covered corner is fitted only where its outline has some contrast.
 constexpr double kClippedEdgeContrast = 10;
 
