@@ -15,9 +15,10 @@ function(markerlabel_add_test name)
         target_link_libraries(${name} PRIVATE markerlabel_widgets)
     endif()
     add_test(NAME ${name} COMMAND ${name})
-    # The sanitizer build runs everything several times slower.
+    # The sanitizer build runs everything several times slower, with its own allocator.
     if(MARKERLABEL_SANITIZE)
         set(timeout 1200)
+        target_compile_definitions(${name} PRIVATE MARKERLABEL_SANITIZED)
     else()
         set(timeout 300)
     endif()

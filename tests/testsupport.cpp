@@ -233,19 +233,29 @@ cv::Mat markerInScene(int id, const std::vector<cv::Point2f> &corners, cv::Size 
     return noisy;
 }
 
-double cornerError(const std::vector<cv::Point2f> &found, const std::vector<cv::Point2f> &truth)
+CornerErrors cornerErrors(const std::vector<cv::Point2f> &found,
+                          const std::vector<cv::Point2f> &truth, const cv::Rect &visible)
 {
-    double best = 1e9;
+    CornerErrors best;
     for (size_t shift = 0; shift < 4 && found.size() == 4 && truth.size() == 4; ++shift)
         for (const bool reversed : {false, true}) {
-            double worst = 0;
+            CornerErrors errors{0, 0};
             for (size_t i = 0; i < 4; ++i) {
                 const size_t j = reversed ? (shift + 4 - i) % 4 : (shift + i) % 4;
-                worst = std::max(worst, double(cv::norm(found[j] - truth[i])));
+                const double e = cv::norm(found[j] - truth[i]);
+                errors.all = std::max(errors.all, e);
+                if (visible.contains(cv::Point(truth[i])))
+                    errors.inside = std::max(errors.inside, e);
             }
-            best = std::min(best, worst);
+            if (errors.all < best.all)
+                best = errors;
         }
     return best;
+}
+
+double cornerError(const std::vector<cv::Point2f> &found, const std::vector<cv::Point2f> &truth)
+{
+    return cornerErrors(found, truth, cv::Rect()).all;
 }
 
 bool runToEnd(Job &job, int timeoutMs)

@@ -53,6 +53,14 @@ cv::Mat markerInScene(int id, const std::vector<cv::Point2f> &corners,
 // The largest distance of a corner of `found` to the matching corner of `truth`, over the four
 // ways round (`found` may start at any corner).
 double cornerError(const std::vector<cv::Point2f> &found, const std::vector<cv::Point2f> &truth);
+// The same (`all`), and for that matching the largest distance at the corners of `truth` inside
+// `visible` (a marker cut by the image border).
+struct CornerErrors {
+    double all = 1e9;
+    double inside = 1e9;
+};
+CornerErrors cornerErrors(const std::vector<cv::Point2f> &found,
+                          const std::vector<cv::Point2f> &truth, const cv::Rect &visible);
 bool runningAsRoot();
 // Starts `job` and waits (handling events) until it has finished; false on timeout.
 bool runToEnd(markerlabel::Job &job, int timeoutMs = 120000);

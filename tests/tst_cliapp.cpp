@@ -19,13 +19,6 @@ using namespace markerlabel;
 namespace {
 using Run = test::CliRun;
 
-// Minor page faults of the child processes reaped so far.
-long childPageFaults()
-{
-    rusage usage{};
-    getrusage(RUSAGE_CHILDREN, &usage);
-    return usage.ru_minflt;
-}
 Run cli(const QStringList &args, int timeoutMs = 120000)
 {
     return test::runCli(args, timeoutMs);
@@ -221,7 +214,12 @@ private slots:
     // as the annotate run's page faults over those of a run that starts, opens and stops.
     void framesReuseTheirBuffers()
     {
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+#if defined(__GLIBC__) && !defined(MARKERLABEL_SANITIZED)
+        const auto childPageFaults = [] { // of the child processes reaped so far
+            rusage usage{};
+            getrusage(RUSAGE_CHILDREN, &usage);
+            return usage.ru_minflt;
+        };
         const QString project = path("faults.mlproj");
         long before = childPageFaults();
         const Run annotate = cli(

@@ -11,30 +11,6 @@ using namespace markerlabel;
 
 Q_DECLARE_METATYPE(std::vector<cv::Point2f>)
 
-namespace {
-// How far `found` is from `truth` (matched corner to corner, any way round): at the corners
-// inside `size` and at all four.
-std::pair<double, double> cutError(const aruco::Quad &found, const aruco::Quad &truth,
-                                   cv::Size size)
-{
-    std::pair<double, double> best{1e9, 1e9};
-    for (size_t shift = 0; shift < 4; ++shift)
-        for (const bool reversed : {false, true}) {
-            double inside = 0, all = 0;
-            for (size_t i = 0; i < 4; ++i) {
-                const size_t j = reversed ? (shift + 4 - i) % 4 : (shift + i) % 4;
-                const double e = cv::norm(found[j] - truth[i]);
-                all = std::max(all, e);
-                if (cv::Rect(0, 0, size.width, size.height).contains(cv::Point(truth[i])))
-                    inside = std::max(inside, e);
-            }
-            if (all < best.second)
-                best = {inside, all};
-        }
-    return best;
-}
-} // namespace
-
 class TestCutMarkers : public QObject
 {
     Q_OBJECT
@@ -67,20 +43,21 @@ private slots:
         cv::resize(image, half, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
         // The corners inside the image on the marker's; those past the border, which only the
         // visible parts of the sides place, within half a cell (the cells still read).
-        std::pair<double, double> best{1e9, 1e9};
+        test::CornerErrors best;
         for (const aruco::Quad &q : cutmarkers::findCutSquares(half, 5)) {
             aruco::Quad full = q;
             for (cv::Point2f &p : full)
                 p *= 2.0f;
-            const auto error = cutError(quadrefine::refine(image, full), corners, image.size());
-            if (error.second < best.second)
-                best = error;
+            const test::CornerErrors errors = test::cornerErrors(
+                quadrefine::refine(image, full), corners, cv::Rect(cv::Point(), image.size()));
+            if (errors.all < best.all)
+                best = errors;
         }
         const double cell = cv::norm(corners[1] - corners[0]) / 7;
-        QVERIFY2(best.first <= 3.0 && best.second <= cell / 2,
+        QVERIFY2(best.inside <= 3.0 && best.all <= cell / 2,
                  qPrintable(QStringLiteral("nearest square %1 px off inside, %2 px at most")
-                                .arg(best.first)
-                                .arg(best.second)));
+                                .arg(best.inside)
+                                .arg(best.all)));
     }
 
     // Nothing touching the border, or dark things there that are no square: no cut square.

@@ -428,27 +428,37 @@ private slots:
     }
 
     // Markers OpenCV cannot see at all: one with a corner covered (its outline has five sides)
-    // and one cut by the border, turned away from the camera. The first is labelled (a soft
-    // read of its completed square, on two images automatic, on one a suggestion) or at least
-    // flagged; the second flags its frame. Neither gives a wrong label.
+    // and two cut by the border. The first is labelled (a soft read of its completed square, on
+    // two images automatic, on one a suggestion) or at least flagged; the cut ones flag their
+    // frame. None gives a wrong label.
     void markersOpenCvDropsAreFoundOrFlagged_data()
     {
         QTest::addColumn<std::vector<cv::Point2f>>("corners");
         QTest::addColumn<bool>("covered");
+        QTest::addColumn<double>("motion"); // px, at 30 degrees
         QTest::addColumn<QString>("flag");
         QTest::newRow("a corner covered")
             << std::vector<cv::Point2f>{{250, 170}, {362, 178}, {355, 290}, {246, 284}} << true
-            << QString();
+            << 0.0 << QString();
         QTest::newRow("cut by the border, turned away")
             << std::vector<cv::Point2f>{{580, 150}, {664, 158}, {662, 300}, {578, 296}} << false
-            << QStringLiteral("marker_cut");
+            << 0.0 << QStringLiteral("marker_cut");
+        // In the top right corner, every cell of the code inside the image, the black frame past
+        // both borders, slightly blurred (camera-set seed 4, CAM_0088, at half the frame's width):
+        // a square with some cells outside fits no code there, the whole code reads clearly.
+        QTest::newRow("only its black frame cut by two borders")
+            << std::vector<cv::Point2f>{{568, 14}, {662, -2}, {671, 105}, {575, 103}} << false
+            << 4.0 << QStringLiteral("marker_cut");
     }
     void markersOpenCvDropsAreFoundOrFlagged()
     {
         QFETCH(std::vector<cv::Point2f>, corners);
         QFETCH(bool, covered);
+        QFETCH(double, motion);
         QFETCH(QString, flag);
         cv::Mat image = test::markerInScene(113, corners);
+        if (motion > 0)
+            blur::motion(image, motion, 30);
         if (covered) { // a light wedge over the top-left corner
             const cv::Point2f a = corners[0], centre = (corners[0] + corners[2]) * 0.5f;
             const std::vector<cv::Point> wedge{
@@ -456,7 +466,9 @@ private slots:
                 cv::Point(a + (centre - a) * 0.4f), cv::Point(a + (corners[3] - a) * 0.45f)};
             cv::fillConvexPoly(image, wedge, cv::Scalar(190), cv::LINE_AA);
         }
-        const QString file = m_dir.filePath(QStringLiteral("dropped-%1.png").arg(covered));
+        const QString file =
+            m_dir.filePath(QStringLiteral("dropped-%1.png")
+                               .arg(QString(QTest::currentDataTag()).replace(' ', '-')));
         test::writeBytes(file, test::encode(image, ".png"));
         const FrameDetection plain =
             detectorFor(*MarkerSet::preset("rcll"), "default")->detectFile(1, file);

@@ -132,15 +132,9 @@ std::vector<aruco::Quad> findCutSquares(const std::vector<std::vector<cv::Point>
             continue;
         borderMean *= 1.0f / float(borderCount);
         const cv::Point2f towards = borderMean - (inside.empty() ? centre : inside[0]);
-        for (const aruco::Quad &square : completeSquares(inside, after, before, towards)) {
-            double shortest = 1e9, longest = 0;
-            for (int i = 0; i < 4; ++i) {
-                const double l = length(square[size_t(i)] - square[size_t((i + 1) % 4)]);
-                shortest = std::min(shortest, l), longest = std::max(longest, l);
-            }
-            if (shortest >= minSide && longest <= 2.0 * shortest)
+        for (const aruco::Quad &square : completeSquares(inside, after, before, towards))
+            if (quadrefine::plausibleSquare(square, minSide, 2.0))
                 squares.push_back(square);
-        }
     }
     return squares;
 }

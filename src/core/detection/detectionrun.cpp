@@ -96,15 +96,10 @@ double edgeWidth(const cv::Mat &gray, const aruco::Quad &q)
 }
 
 // Worth decoding at all: four corners, convex, the longest side at most three times the shortest.
+// OpenCV's rejected squares may be foreshortened further than completed ones (3:1).
 bool plausibleSquare(const aruco::Quad &q, double minSide)
 {
-    if (q.size() != 4 || shortestSide(q) < minSide ||
-        !cv::isContourConvex(std::vector<cv::Point2f>(q.begin(), q.end())))
-        return false;
-    double longest = 0;
-    for (int i = 0; i < 4; ++i)
-        longest = std::max(longest, double(cv::norm(q[size_t(i)] - q[size_t((i + 1) % 4)])));
-    return longest <= 3.0 * shortestSide(q);
+    return quadrefine::plausibleSquare(q, minSide, 3.0);
 }
 
 bool isMarkerLike(const cv::Mat &gray, const aruco::Quad &q, int minSide)
@@ -575,9 +570,12 @@ bool DetectionRun::looksCut(const cv::Mat &image, const aruco::Quad &square) con
         return false; // the cheap test first: most squares off a marker's edge end here
     std::vector<double> fits;
     const aruco::CodeScore read = m_parts.scorer.score(image, square, &fits);
-    const bool cut =
-        read.visibleBits >= kCutVisibleBits && read.visibleBits < m_parts.scorer.bitsPerMarker();
-    if (!cut || read.fit < kCutFit || read.ringSeparation < kCutRingSeparation)
+    // Only the black frame cut off (OpenCV keeps its squares off the border): the whole code is
+    // inside and must read clearly as one of the set.
+    if (read.visibleBits == m_parts.scorer.bitsPerMarker())
+        return softRead(read) && m_config.markers.allows(read.id);
+    if (read.visibleBits < kCutVisibleBits || read.fit < kCutFit ||
+        read.ringSeparation < kCutRingSeparation)
         return false;
     double whitelistedFit = -2;
     for (size_t id = 0; id < fits.size(); ++id)

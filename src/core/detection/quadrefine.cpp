@@ -143,16 +143,19 @@ std::optional<cv::Point2f> lineIntersection(cv::Point2f a, cv::Point2f b, cv::Po
     return a + r * t;
 }
 
-bool plausible(const aruco::Quad &q, double minSide)
+} // namespace
+
+bool plausibleSquare(const aruco::Quad &quad, double minSide, double maxRatio)
 {
+    if (quad.size() != 4)
+        return false;
     double shortest = 1e9, longest = 0;
     for (int i = 0; i < 4; ++i)
-        shortest = std::min(shortest, sideLength(q, i)),
-        longest = std::max(longest, sideLength(q, i));
-    return shortest >= minSide && longest <= 2.0 * shortest &&
-           cv::isContourConvex(std::vector<cv::Point2f>(q.begin(), q.end()));
+        shortest = std::min(shortest, sideLength(quad, i)),
+        longest = std::max(longest, sideLength(quad, i));
+    return shortest >= minSide && longest <= maxRatio * shortest &&
+           cv::isContourConvex(std::vector<cv::Point2f>(quad.begin(), quad.end()));
 }
-} // namespace
 
 std::vector<std::vector<cv::Point>> darkOutlines(const cv::Mat &gray)
 {
@@ -195,7 +198,7 @@ std::vector<aruco::Quad> findClippedSquares(const std::vector<std::vector<cv::Po
             // Something dark in front of a corner pulls the hull out there; the fit to the
             // marker's edges (refine) brings the corner back.
             const aruco::Quad square(polygon.begin(), polygon.end());
-            if (plausible(square, minSide))
+            if (plausibleSquare(square, minSide, 2.0))
                 squares.push_back(square);
             continue;
         }
@@ -210,7 +213,7 @@ std::vector<aruco::Quad> findClippedSquares(const std::vector<std::vector<cv::Po
             if (!corner)
                 continue;
             const aruco::Quad square{p4, p0, *corner, p3};
-            if (plausible(square, minSide) &&
+            if (plausibleSquare(square, minSide, 2.0) &&
                 cv::norm(*corner - (p1 + p2) * 0.5f) < 0.7 * cv::norm(p3 - p0))
                 squares.push_back(square);
         }

@@ -16,6 +16,10 @@ namespace markerlabel::quadrefine {
 // too little of it is inside the image.
 double edgeContrast(const cv::Mat &gray, const aruco::Quad &quad);
 
+// Whether `quad` can be a marker seen in perspective: four corners, convex, its shortest side at
+// least `minSide` and its longest at most `maxRatio` times that.
+bool plausibleSquare(const aruco::Quad &quad, double minSide, double maxRatio);
+
 // `quad` moved to the nearest maximum of edgeContrast: first as an affine square (centre, the
 // two side vectors), then, when all four corners lie inside the image, corner by corner (the
 // perspective). A cut marker's corners past the border move with its visible sides.
