@@ -571,9 +571,10 @@ bool DetectionRun::looksCut(const cv::Mat &image, const aruco::Quad &square) con
     std::vector<double> fits;
     const aruco::CodeScore read = m_parts.scorer.score(image, square, &fits);
     // Only the black frame cut off (OpenCV keeps its squares off the border): the whole code is
-    // inside and must read clearly as one of the set.
+    // inside and must read clearly as one of the set; with all codes allowed, squares on texture
+    // at the border read as some code (an outdoor photo's paving did).
     if (read.visibleBits == m_parts.scorer.bitsPerMarker())
-        return softRead(read) && m_config.markers.allows(read.id);
+        return constrainedToWhitelist() && softRead(read) && m_config.markers.allows(read.id);
     if (read.visibleBits < kCutVisibleBits || read.fit < kCutFit ||
         read.ringSeparation < kCutRingSeparation)
         return false;
