@@ -23,9 +23,8 @@ double length(cv::Point2f v)
 // Squares that fit the visible corners, in order around each: three (one corner cut: the fourth
 // opposite the middle one), two (one whole side inside the image: the square extends from it
 // towards the border, as deep as the side or foreshortened, square to it or along the slanted
-// sides the outline shows) or one (only a corner inside: two sides
-// run from it to the border, the side's length unknown, so a few lengths from the longer visible
-// part up).
+// sides the outline shows) or one (only a corner inside: two sides run from it to the border,
+// the side's length unknown, so a few lengths from the longer visible part up).
 std::vector<aruco::Quad> completeSquares(const std::vector<cv::Point2f> &inside,
                                          const cv::Point2f &firstBorder,
                                          const cv::Point2f &lastBorder, cv::Point2f towardsBorder)
