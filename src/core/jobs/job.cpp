@@ -18,7 +18,7 @@ void keepFrameBuffersInProcess()
     static std::once_flag once;
     std::call_once(once, [] {
 #if defined(__GLIBC__)
-        mallopt(M_MMAP_THRESHOLD, 16 << 20); // blocks up to 16 MB (a 4K colour frame) from the heap
+        mallopt(M_MMAP_THRESHOLD, 16 << 20); // blocks up to 16 MB (4K grey: 8 MB) from the heap
         mallopt(M_TRIM_THRESHOLD, 64 << 20); // and up to 64 MB free per heap kept for the next
 #endif
     });
