@@ -41,6 +41,13 @@ message(STATUS "OpenCV ${OpenCV_VERSION}: ${OpenCV_LIBS}")
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
 endif()
+# lld where it is installed: about 60 test and tool programs link against the same libraries,
+# and lld links each in a fifth of ld.bfd's time.
+include(CheckLinkerFlag)
+check_linker_flag(CXX "-fuse-ld=lld" MARKERLABEL_HAVE_LLD)
+if(MARKERLABEL_HAVE_LLD)
+    add_link_options(-fuse-ld=lld)
+endif()
 
 if(MARKERLABEL_SANITIZE)
     # Any report fails the run: UB does not recover, ASan stops at the first error.

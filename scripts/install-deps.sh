@@ -7,7 +7,7 @@ packages=(
   libopencv-dev libopencv-contrib-dev
   xvfb xauth
   qt6-tools-dev qt6-l10n-tools
-  clang libclang-rt-14-dev clang-format
+  clang libclang-rt-14-dev clang-format lld
   dpkg-dev file appstream desktop-file-utils groff-base
   strace libyaml-cpp-dev
   libzstd-dev liblz4-dev libbz2-dev zlib1g-dev libdeflate-dev
@@ -15,6 +15,7 @@ packages=(
 )
 # libzstd/liblz4/libbz2/zlib: the ROS bag readers' chunk compressions and MCAP's CRC;
 # libdeflate: the PNG frames written from raw bag images.
+# lld: links the tests five times faster than ld.bfd.
 # strace: the export kill test stops the CLI at chosen file-system steps.
 # opencv-doc: its example photos are the camera-like frames' backgrounds (tst_markermodel, README).
 # The tiny ONNX models in tests/data/onnx are committed; regenerating them needs python3-onnx

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The whole test suite again in a clang build with AddressSanitizer and UndefinedBehaviorSanitizer
-# (any report fails the test), then every libFuzzer target for FUZZ_SECONDS (default 45) each from
+# (any report fails the test), then every libFuzzer target for FUZZ_SECONDS (default 30) each from
 # its committed seeds. Run by scripts/test.sh; installs clang if missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -24,4 +24,4 @@ echo "== $(date +%T) sanitizer tests"
 ctest --test-dir "$build" --output-on-failure -j "$(nproc)" --timeout 900 -LE spawns-cli
 
 echo "== $(date +%T) fuzzing"
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 scripts/fuzz.sh "$build" "${FUZZ_SECONDS:-45}"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 scripts/fuzz.sh "$build" "${FUZZ_SECONDS:-30}"

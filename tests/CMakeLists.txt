@@ -15,6 +15,11 @@ function(markerlabel_add_test name)
         target_link_libraries(${name} PRIVATE markerlabel_widgets)
     endif()
     add_test(NAME ${name} COMMAND ${name})
+    # The tests' own code is not what they measure: -O1 and line tables compile and link it in
+    # two thirds of the time (the code under test keeps the build's flags).
+    if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_BUILD_TYPE STREQUAL "RelWithDebInfo")
+        target_compile_options(${name} PRIVATE -O1 -g1)
+    endif()
     # The sanitizer build runs everything several times slower, with its own allocator.
     if(MARKERLABEL_SANITIZE)
         set(timeout 1200)

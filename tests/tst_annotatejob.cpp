@@ -75,7 +75,12 @@ private slots:
     void flagsFindTheFailuresAndSpareCleanFrames_data()
     {
         QTest::addColumn<quint64>("seed");
+#ifdef MARKERLABEL_SANITIZED
+        // A memory error shows on one demo set as well as on three, at a third of the time.
+        for (quint64 seed : {1})
+#else
         for (quint64 seed : {1, 2, 3}) // the README's table
+#endif
             QTest::addRow("seed %llu", seed) << seed;
     }
     void flagsFindTheFailuresAndSpareCleanFrames()

@@ -128,6 +128,49 @@ private slots:
             QVERIFY(!f.flags.contains(QLatin1String(flag::ModelSeesMarker)));
     }
 
+    // Inference on two threads (each its own network) proposes exactly what one thread does, on
+    // the same frames, and the summary counts them alike.
+    void twoThreadsProposeWhatOneDoes()
+    {
+        QTemporaryDir dir;
+        const QString one = dir.filePath("one.mlproj"), two = dir.filePath("two.mlproj");
+        {
+            ProjectStore store;
+            QVERIFY(test::makeReviewedProject(dir.path(), one, store));
+        }
+        QVERIFY(QFile::copy(one, two));
+        QList<std::tuple<QString, int, QString, float, int>> proposed[2];
+        AssistSummary summaries[2];
+        for (int jobs : {1, 2}) {
+            ProjectStore store;
+            QVERIFY(
+                store.open(jobs == 1 ? one : two, ProjectStore::OpenMode::OpenExisting, nullptr));
+            AssistRequest request;
+            request.model = kTinyModel;
+            request.frames = AssistFrames::All;
+            request.jobs = jobs;
+            AssistJob job(&store, request);
+            QVERIFY(test::runToEnd(job));
+            QVERIFY2(!job.hasFailed(), qPrintable(job.errorString()));
+            summaries[jobs - 1] = job.summary();
+            for (const Label &l : modelSuggestions(store)) {
+                QString corners;
+                for (const QPointF &c : l.corners)
+                    corners += QStringLiteral("%1,%2 ").arg(c.x(), 0, 'f', 2).arg(c.y(), 0, 'f', 2);
+                proposed[jobs - 1] << std::tuple{store.frame(l.frameId)->displayName, l.markerId,
+                                                 corners, float(l.confidence), int(l.check)};
+            }
+            std::sort(proposed[jobs - 1].begin(), proposed[jobs - 1].end());
+        }
+        QVERIFY(!proposed[0].isEmpty());
+        QCOMPARE(proposed[1], proposed[0]);
+        QCOMPARE(summaries[1].frames, summaries[0].frames);
+        QCOMPARE(summaries[1].inferred, summaries[0].inferred);
+        QCOMPARE(summaries[1].suggestions, summaries[0].suggestions);
+        QCOMPARE(summaries[1].verified, summaries[0].verified);
+        QCOMPARE(summaries[1].corrected, summaries[0].corrected);
+    }
+
     // A frame with a model's suggestion stays out of an export (its other labels would teach
     // that the proposed marker is background) and the other frames export as before; once a
     // person accepts the suggestion, the frame exports with it.

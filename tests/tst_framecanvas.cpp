@@ -1,4 +1,7 @@
 #include "canvas/framecanvas.h"
+#include "review/flagwords.h"
+
+#include <QGraphicsSimpleTextItem>
 
 #include <QSignalSpy>
 #include <QTest>
@@ -144,6 +147,45 @@ private slots:
         QCOMPARE(m_canvas->selectedLabelId(), 2);
         m_canvas->setLabels({square(1, 101, {100, 100}, 200)});
         QCOMPARE(m_canvas->selectedLabelId(), 0);
+    }
+
+    // Where a flag's evidence lies is outlined and named, the name inside the image even where
+    // the square runs past the border; the outline is no label (a click selects nothing) and
+    // hides with the labels.
+    void reviewHintsShowWhereToLook()
+    {
+        const ReviewHint cut{
+            "marker_cut",
+            {QPointF(1150, 600), QPointF(1330, 600), QPointF(1330, 770), QPointF(1150, 770)}};
+        m_canvas->setReviewHints({cut});
+        QCOMPARE(m_canvas->reviewHintCount(), 1);
+        const QString name = FlagWords::name("marker_cut");
+        QGraphicsSimpleTextItem *tag = nullptr;
+        for (QGraphicsItem *item : m_canvas->scene()->items())
+            if (auto *text = dynamic_cast<QGraphicsSimpleTextItem *>(item);
+                text && text->text().contains(name))
+                tag = text;
+        QVERIFY(tag);
+        QVERIFY2(m_canvas->sceneRect().contains(tag->sceneBoundingRect()),
+                 qPrintable(QStringLiteral("%1,%2")
+                                .arg(tag->sceneBoundingRect().x())
+                                .arg(tag->sceneBoundingRect().y())));
+        const QPoint inside = viewPoint({1200, 680});
+        QHelpEvent help(QEvent::ToolTip, inside, m_canvas->viewport()->mapToGlobal(inside));
+        QApplication::sendEvent(m_canvas->viewport(), &help);
+        QTRY_VERIFY(QToolTip::isVisible());
+        QVERIFY2(QToolTip::text().contains(name), qPrintable(QToolTip::text()));
+        QToolTip::hideText();
+        QSignalSpy moved(m_canvas.get(), &FrameCanvas::labelMoved);
+        QTest::mouseClick(m_canvas->viewport(), Qt::LeftButton, {}, viewPoint({1150, 680}));
+        QCOMPARE(m_canvas->selectedLabelId(), 0);
+        QCOMPARE(moved.count(), 0);
+        m_canvas->setLabelsVisible(false);
+        QVERIFY(!tag->isVisible());
+        m_canvas->setLabelsVisible(true);
+        QVERIFY(tag->isVisible());
+        m_canvas->setReviewHints({});
+        QCOMPARE(m_canvas->reviewHintCount(), 0);
     }
 
     void coloursFollowStatus_data()

@@ -406,6 +406,8 @@ private slots:
         QTest::addColumn<bool>("atBorder");
         QTest::newRow("large") << 120 << 200 << 1 << false;
         QTest::newRow("below the smallest side, its code clear") << 14 << 200 << 1 << false;
+        // 18 px: cells of 2.6 px blend with their neighbours, so the code does not fit clearly.
+        QTest::newRow("below the smallest side, its code unclear") << 18 << 200 << 0 << false;
         QTest::newRow("touching the edge") << 120 << 1 << 1 << true;
     }
     void smallMarkersAndBorders()
@@ -423,6 +425,11 @@ private slots:
         QCOMPARE(d.flags.contains("marker_at_border"), atBorder);
         QCOMPARE(d.flags.contains("needs_review"), labels == 0 || atBorder);
         QCOMPARE(d.flags.contains("small_marker"), labels == 0); // read, but too small to label
+        QCOMPARE(d.hints.size(), labels == 0 ? 1 : 0);           // and where it is
+        if (labels == 0) {
+            QCOMPARE(d.hints.first().reason, QStringLiteral("small_marker"));
+            QVERIFY(boundingBox(d.hints.first().corners).intersects(QRectF(x, 150, side, side)));
+        }
         QVERIFY(d.sharpness > 0);
         QCOMPARE(d.signature.size(), 32 * 18);
     }
@@ -477,15 +484,30 @@ private slots:
             detectorFor(*MarkerSet::preset("rcll"), "robust")->detectFile(1, file);
         for (const Label &l : d.labels)
             QCOMPARE(l.markerId, 113);
+        // Every reason with a place marks it, on the marker: the person sees where to look.
+        const auto hintOnMarker = [&](const QString &reason) {
+            for (const ReviewHint &h : d.hints) {
+                const QPointF c = (h.corners[0] + h.corners[1] + h.corners[2] + h.corners[3]) / 4;
+                if (h.reason == reason &&
+                    cv::pointPolygonTest(corners, cv::Point2f(float(c.x()), float(c.y())), false) >
+                        0)
+                    return true;
+            }
+            return false;
+        };
         if (covered) {
             QVERIFY2(!d.labels.isEmpty() || d.flags.contains("rejected_candidates"),
                      qPrintable(d.flags.join(u',')));
             QCOMPARE(d.flags.contains("needs_review"),
                      d.labels.isEmpty() || d.labels.first().status != LabelStatus::Auto);
+            QCOMPARE(hintOnMarker("rejected_candidates"), d.flags.contains("rejected_candidates"));
         } else {
             QVERIFY2(d.flags.contains(flag), qPrintable(d.flags.join(u',')));
             QVERIFY(d.flags.contains("needs_review"));
+            QVERIFY(hintOnMarker(flag));
         }
+        for (const ReviewHint &h : d.hints)
+            QVERIFY2(d.flags.contains(h.reason), qPrintable(h.reason)); // no hint without its flag
     }
 
     void unknownDictionaryIsAnError()

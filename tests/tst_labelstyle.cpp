@@ -157,6 +157,12 @@ private slots:
         QCOMPARE(open.size(), 3); // and each open state its own pattern
         // An ignored marker is grey: it must not look like any label.
         QVERIFY(LabelStyle::look(LabelStyle::Kind::Ignored).colour.hsvSaturation() < 20);
+        // Nor may the outline of a place a flag points at (white, with a pattern of its own).
+        const LabelStyle::Look hint = LabelStyle::look(LabelStyle::Kind::Hint);
+        QVERIFY(hint.colour.hsvSaturation() < 20);
+        for (LabelStyle::Kind k : labelKinds)
+            QVERIFY(LabelStyle::look(k).line != hint.line);
+        QVERIFY(LabelStyle::look(LabelStyle::Kind::Ignored).line != hint.line);
     }
 
     void kindFollowsStatusAndSource_data()

@@ -282,6 +282,11 @@ private slots:
         const QString firstReason =
             storedFrame(frameId)->flags.filter(QRegularExpression("^(?!needs_review$)")).value(0);
         QVERIFY(info->text().contains(FlagWords::name(firstReason)));
+        // The flags and labels come before the picture's size and sharpness: a narrow window
+        // cuts the one-line header's end off.
+        QVERIFY2(info->text().indexOf("was flagged: ") < info->text().indexOf("labels: ") &&
+                     info->text().indexOf("labels: ") < info->text().indexOf("sharpness"),
+                 qPrintable(info->text()));
         QVERIFY2(info->toolTip().contains(FlagWords::explanation(firstReason)),
                  qPrintable(info->toolTip()));
     }
@@ -471,6 +476,35 @@ private slots:
                  int(m_window->store()->ignoredMarkers(m_window->currentFrameId()).size()));
         auto *info = m_window->findChild<QLabel *>("frameInfo");
         QVERIFY2(info->text().contains("marker outside the set"), qPrintable(info->text()));
+    }
+
+    // A flagged frame shows where its flags found their evidence, the next frame only its own.
+    // (This project was annotated with OpenCV's defaults alone, which find no such places: the
+    // detection of one frame is written again with one, as the robust passes would.)
+    void reviewHintsAreDrawn()
+    {
+        ProjectStore *store = m_window->store();
+        const qint64 frameId = m_window->frameModel()->idAt(3);
+        const Frame frame = *storedFrame(frameId);
+        FrameDetection d;
+        d.frameId = frameId;
+        d.ok = true;
+        d.width = frame.width;
+        d.height = frame.height;
+        d.sharpness = frame.sharpness;
+        for (const Label &l : store->labels(frameId))
+            if (l.source == LabelSource::Aruco && l.status == LabelStatus::Auto)
+                d.labels.append(l);
+        d.flags = {"needs_review", "marker_cut"};
+        d.hints = {{"marker_cut",
+                    {QPointF(600, 400), QPointF(660, 400), QPointF(660, 470), QPointF(600, 470)}}};
+        QVERIFY(store->saveDetection(d));
+        goToRow(4);
+        QCOMPARE(m_window->canvas()->reviewHintCount(), 0);
+        goToRow(3);
+        QCOMPARE(m_window->canvas()->reviewHintCount(), 1);
+        goToRow(4);
+        QCOMPARE(m_window->canvas()->reviewHintCount(), 0);
     }
 
     // The toolbar's buttons are the same actions as the keys.

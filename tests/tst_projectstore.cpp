@@ -4,6 +4,7 @@
 #include <QDir>
 #include <QFile>
 #include <QSqlDatabase>
+#include <QSqlError>
 #include <QSqlQuery>
 #include <QTemporaryDir>
 #include <QTest>
@@ -35,6 +36,41 @@ FrameDetection detectionWithLabel(qint64 frameId, int markerId)
     d.labels.append(l);
     d.flags = {QStringLiteral("needs_review"), QStringLiteral("low_sharpness")};
     return d;
+}
+// A project file at an older schema `version`, with `statements` run on it, as an older
+// MarkerLabel left it. False (and a message) if any step fails.
+bool writeOldProject(const QString &file, int version, const QStringList &statements,
+                     QString *error)
+{
+    if (!ProjectStore::createAtVersion(file, version, error))
+        return false;
+    const QString connection = QStringLiteral("old-v%1").arg(version);
+    bool ok = true;
+    {
+        QSqlDatabase db = QSqlDatabase::addDatabase("QSQLITE", connection);
+        db.setDatabaseName(file);
+        ok = db.open();
+        QSqlQuery q(db);
+        for (const QString &sql : statements)
+            if (ok && !q.exec(sql)) {
+                *error = q.lastError().text();
+                ok = false;
+            }
+        db.close();
+    }
+    QSqlDatabase::removeDatabase(connection);
+    return ok;
+}
+
+// `part`, closed, merged into a new project `merged` that `whole` opens.
+bool mergeIntoNewProject(ProjectStore &part, const QString &merged, ProjectStore &whole,
+                         QString *error)
+{
+    const QString partFile = part.filePath();
+    part.close();
+    MergeSummary summary;
+    return whole.open(merged, ProjectStore::OpenMode::CreateIfMissing, error) &&
+           whole.mergeFrom(partFile, &summary, error);
 }
 } // namespace
 
@@ -155,6 +191,42 @@ private slots:
         QVERIFY(store.saveDetection(detectionWithLabel(frames[0].id, 103)));
         QCOMPARE(store.labels(frames[0].id).size(), 1);
         QCOMPARE(store.labels(frames[0].id)[0].markerId, 103);
+    }
+
+    // v7 -> v8: where a flag's evidence lies is stored with the detection, replaced by the next
+    // one, kept through a merge of shards; a project of v7 opens with none.
+    void reviewHintsAreStoredAndReplaced()
+    {
+        QTemporaryDir dir;
+        const QString file = dir.filePath("v7.mlproj");
+        QString error;
+        QVERIFY2(writeOldProject(
+                     file, 7,
+                     {"INSERT INTO frames(id, path, display_name) VALUES(4, 'a.jpg', 'a.jpg')"},
+                     &error),
+                 qPrintable(error));
+        ProjectStore store;
+        QVERIFY2(store.open(file, ProjectStore::OpenMode::OpenExisting, &error), qPrintable(error));
+        QVERIFY(store.reviewHints(4).isEmpty());
+        FrameDetection d = detectionWithLabel(4, 101);
+        const ReviewHint cut{
+            "marker_cut",
+            {QPointF(600, 100), QPointF(700, 98), QPointF(702, 200), QPointF(601, 203)}};
+        const ReviewHint unread{
+            "rejected_candidates",
+            {QPointF(1.5, 2.25), QPointF(20, 2), QPointF(21, 22), QPointF(1, 21.75)}};
+        d.hints = {cut, unread};
+        QVERIFY(store.saveDetection(d));
+        QCOMPARE(store.reviewHints(4), d.hints);
+        d.hints = {unread};
+        QVERIFY(store.saveDetection(d));
+        QCOMPARE(store.reviewHints(4), QList<ReviewHint>{unread});
+
+        ProjectStore whole;
+        QVERIFY2(mergeIntoNewProject(store, dir.filePath("merged.mlproj"), whole, &error),
+                 qPrintable(error));
+        QCOMPARE(whole.frames().size(), 1);
+        QCOMPARE(whole.reviewHints(whole.frames().first().id), QList<ReviewHint>{unread});
     }
 
     void failedWriteLeavesNothingHalfDone()
@@ -302,22 +374,15 @@ private slots:
         QTemporaryDir dir;
         const QString file = dir.filePath("v5.mlproj");
         QString error;
-        QVERIFY2(ProjectStore::createAtVersion(file, 5, &error), qPrintable(error));
-        {
-            QSqlDatabase db = QSqlDatabase::addDatabase("QSQLITE", "v5");
-            db.setDatabaseName(file);
-            QVERIFY(db.open());
-            QSqlQuery q(db);
-            QVERIFY(
-                q.exec("INSERT INTO frames(id, path, display_name) VALUES(3, 'a.jpg', 'a.jpg')"));
-            QVERIFY(
-                q.exec("INSERT INTO labels(id, frame_id, marker_id, class_index, x1, y1, x2, y2,"
-                       " x3, y3, x4, y4, box_x, box_y, box_w, box_h, source, status, pass,"
-                       " created_at) VALUES(41, 3, 101, 0, 1, 2, 11, 2, 11, 12, 1, 12, 1, 2,"
-                       " 10, 10, 'aruco', 'accepted', 'default', '2026-01-01T00:00:00.000Z')"));
-            db.close();
-        }
-        QSqlDatabase::removeDatabase("v5");
+        QVERIFY2(writeOldProject(
+                     file, 5,
+                     {"INSERT INTO frames(id, path, display_name) VALUES(3, 'a.jpg', 'a.jpg')",
+                      "INSERT INTO labels(id, frame_id, marker_id, class_index, x1, y1, x2, y2,"
+                      " x3, y3, x4, y4, box_x, box_y, box_w, box_h, source, status, pass,"
+                      " created_at) VALUES(41, 3, 101, 0, 1, 2, 11, 2, 11, 12, 1, 12, 1, 2,"
+                      " 10, 10, 'aruco', 'accepted', 'default', '2026-01-01T00:00:00.000Z')"},
+                     &error),
+                 qPrintable(error));
         ProjectStore store;
         QVERIFY2(store.open(file, ProjectStore::OpenMode::OpenExisting, &error), qPrintable(error));
         const std::optional<Label> kept = store.label(41);
@@ -351,17 +416,11 @@ private slots:
         QTemporaryDir dir;
         const QString file = dir.filePath("v6.mlproj");
         QString error;
-        QVERIFY2(ProjectStore::createAtVersion(file, 6, &error), qPrintable(error));
-        {
-            QSqlDatabase db = QSqlDatabase::addDatabase("QSQLITE", "v6");
-            db.setDatabaseName(file);
-            QVERIFY(db.open());
-            QSqlQuery q(db);
-            QVERIFY(
-                q.exec("INSERT INTO frames(id, path, display_name) VALUES(3, 'a.jpg', 'a.jpg')"));
-            db.close();
-        }
-        QSqlDatabase::removeDatabase("v6");
+        QVERIFY2(writeOldProject(
+                     file, 6,
+                     {"INSERT INTO frames(id, path, display_name) VALUES(3, 'a.jpg', 'a.jpg')"},
+                     &error),
+                 qPrintable(error));
         ProjectStore store;
         QVERIFY2(store.open(file, ProjectStore::OpenMode::OpenExisting, &error), qPrintable(error));
         QVERIFY(!store.frames().first().bag);
@@ -375,12 +434,9 @@ private slots:
         QCOMPARE(frames.size(), 2);
         QCOMPARE(frames.last().bag, f.bag);
 
-        const QString merged = dir.filePath("merged.mlproj");
         ProjectStore whole;
-        QVERIFY(whole.open(merged, ProjectStore::OpenMode::CreateIfMissing, nullptr));
-        store.close();
-        MergeSummary summary;
-        QVERIFY2(whole.mergeFrom(file, &summary, &error), qPrintable(error));
+        QVERIFY2(mergeIntoNewProject(store, dir.filePath("merged.mlproj"), whole, &error),
+                 qPrintable(error));
         bool found = false;
         for (const Frame &m : whole.frames())
             found = found || m.bag == f.bag;
@@ -392,16 +448,10 @@ private slots:
         QTemporaryDir dir;
         const QString file = dir.filePath("old.mlproj");
         QString error;
-        QVERIFY2(ProjectStore::createAtVersion(file, 1, &error), qPrintable(error));
-        {
-            QSqlDatabase db = QSqlDatabase::addDatabase("QSQLITE", "v1");
-            db.setDatabaseName(file);
-            QVERIFY(db.open());
-            QVERIFY(QSqlQuery(db).exec(
-                "INSERT INTO frames(path, display_name) VALUES('a.jpg', 'a.jpg')"));
-            db.close();
-        }
-        QSqlDatabase::removeDatabase("v1");
+        QVERIFY2(writeOldProject(
+                     file, 1, {"INSERT INTO frames(path, display_name) VALUES('a.jpg', 'a.jpg')"},
+                     &error),
+                 qPrintable(error));
         ProjectStore store;
         QVERIFY2(store.open(file, ProjectStore::OpenMode::OpenExisting, &error), qPrintable(error));
         QCOMPARE(store.frameCount(), 1);

@@ -78,6 +78,9 @@ private slots:
         l.pass = "default";
         good.labels = {l};
         good.ignored = {{7, l.corners}};
+        good.hints = {
+            {"marker_cut",
+             {QPointF(1200, 650), QPointF(1300, 650), QPointF(1300, 750), QPointF(1200, 750)}}};
         good.flags = {"ignored_marker"};
         FrameDetection bad;
         bad.frameId = frames[1].id;
@@ -104,6 +107,9 @@ private slots:
         QCOMPARE(label.value("source").toString(), QStringLiteral("aruco"));
         QCOMPARE(label.value("status").toString(), QStringLiteral("auto"));
         QCOMPARE(image.value("ignored").toArray()[0].toObject().value("id").toInt(), 7);
+        const QJsonObject hint = image.value("hints").toArray()[0].toObject();
+        QCOMPARE(hint.value("reason").toString(), QStringLiteral("marker_cut"));
+        QCOMPARE(hint.value("corners").toArray()[3].toArray(), (QJsonArray{1200, 750}));
 
         const QJsonArray errors = report.value("errors").toArray();
         QCOMPARE(errors.size(), 2);

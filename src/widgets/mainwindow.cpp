@@ -402,6 +402,7 @@ void MainWindow::showRow(int row)
     } else {
         m_canvas->showFrame(image, m_currentLabels, m_session->markers());
         m_canvas->setIgnoredMarkers(m_store.ignoredMarkers(frame.id));
+        m_canvas->setReviewHints(m_store.reviewHints(frame.id));
         refreshCurrentLabels();
     }
     // Decode the neighbours while the person looks at this one.
@@ -422,17 +423,31 @@ void MainWindow::refreshCurrentLabels()
     for (const Label &l : m_currentLabels)
         if (l.status != LabelStatus::Rejected)
             ids << QString::number(l.markerId);
-    QString text = tr("<b>%1</b> — %2×%3 — sharpness %4 — <b>%5</b> — labels: %6")
-                       .arg(frame->displayName.toHtmlEscaped())
-                       .arg(frame->width)
-                       .arg(frame->height)
-                       .arg(frame->sharpness, 0, 'f', 0)
-                       .arg(keyword(frame->reviewState))
-                       .arg(ids.isEmpty() ? tr("none") : ids.join(QStringLiteral(", ")));
-    if (frame->detectState == DetectState::Pending)
+    // What the person reviews by first (state, flags, labels), the picture's details last: the
+    // header is one line, and a narrow window cuts its end off.
+    const QString flags = FlagWords::names(frame->flags).join(QStringLiteral(", ")).toHtmlEscaped();
+    QString text;
+    if (frame->detectState == DetectState::Pending) {
         text = tr("<b>%1</b> — not annotated yet").arg(frame->displayName.toHtmlEscaped());
+    } else {
+        text = tr("<b>%1</b> — <b>%2</b>")
+                   .arg(frame->displayName.toHtmlEscaped(), keyword(frame->reviewState));
+        // A reviewed frame is out of the review queue; its flags stay visible as what the
+        // detector said.
+        if (!frame->flags.isEmpty())
+            text += frame->reviewState == ReviewState::Unreviewed
+                        ? tr(" — <span style='color:#d55e00'>%1</span>").arg(flags)
+                        : tr(" — was flagged: %1").arg(flags);
+        text +=
+            tr(" — labels: %1").arg(ids.isEmpty() ? tr("none") : ids.join(QStringLiteral(", ")));
+    }
     if (frame->sequenceId > 0)
         text += tr(" — sequence %1, frame %2").arg(frame->sequenceId).arg(frame->sequenceIndex + 1);
+    if (frame->detectState != DetectState::Pending)
+        text += tr(" — %1×%2 — sharpness %3")
+                    .arg(frame->width)
+                    .arg(frame->height)
+                    .arg(frame->sharpness, 0, 'f', 0);
     QString origin; // a bag's frame: where and when it was recorded
     if (frame->bag)
         origin =
@@ -442,13 +457,6 @@ void MainWindow::refreshCurrentLabels()
                          .toString(Qt::ISODateWithMs))
                 .arg(frame->bag->stampNs)
                 .arg(frame->bag->frameId.toHtmlEscaped());
-    // A reviewed frame is out of the review queue; its flags stay visible as what the detector
-    // said.
-    const QString flags = FlagWords::names(frame->flags).join(QStringLiteral(", ")).toHtmlEscaped();
-    if (!frame->flags.isEmpty())
-        text += frame->reviewState == ReviewState::Unreviewed
-                    ? tr(" — <span style='color:#d55e00'>%1</span>").arg(flags)
-                    : tr(" — was flagged: %1").arg(flags);
     m_ui->frameInfo->setText(text);
     // One line that does not push the image down; all of it, and why each flag is set, here.
     QString tip = text + origin;

@@ -410,8 +410,10 @@ void DetectionRun::labelCandidates()
                                check.id == best.id && check.fit >= kSmallFit &&
                                check.margin >= kSmallMargin && check.borderDark >= kSoftBorder;
             if (!clear) {
-                m_smallMarker |= best.plain && m_config.markers.allows(
-                                                   best.id); // there, but for a person to label
+                if (best.plain && m_config.markers.allows(best.id)) {
+                    m_smallMarker = true; // there, but for a person to label
+                    m_result.hints.append({QLatin1String(flag::SmallMarker), toCorners(best.quad)});
+                }
                 continue;
             }
             pass += QStringLiteral("+checked_small"); // its own code fits clearly: see above
@@ -518,6 +520,7 @@ void DetectionRun::softDecodeUnread()
             m_labelled.push_back(p.quad);
         } else if (p.hinted && !overlapsAny(p.quad, m_labelled)) {
             ++hints;
+            m_result.hints.append({QLatin1String(flag::RejectedCandidates), toCorners(p.quad)});
         }
     }
     m_result.rejectedCandidates = hints;
@@ -552,6 +555,7 @@ void DetectionRun::findCutMarker()
                 p = centre + (p - centre) * grow;
             if (looksCut(m_gray, square)) {
                 m_cutMarker = true;
+                m_result.hints.append({QLatin1String(flag::MarkerCut), toCorners(square)});
                 return;
             }
         }

@@ -135,6 +135,9 @@ FrameDetection FrameDetector::detectRegion(const cv::Mat &gray, const QRectF &re
     for (IgnoredMarker &m : result.ignored)
         for (QPointF &c : m.corners)
             c += offset;
+    for (ReviewHint &h : result.hints)
+        for (QPointF &c : h.corners)
+            c += offset;
     result.width = gray.cols;
     result.height = gray.rows;
     return result;

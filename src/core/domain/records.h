@@ -32,6 +32,7 @@ struct FrameDetection {
     QByteArray signature; // tiny grey thumbnail, to tell continuous frames from unrelated ones
     QList<Label> labels;
     QList<IgnoredMarker> ignored;
+    QList<ReviewHint> hints;
     int rejectedCandidates = 0;
     QStringList flags;
 };

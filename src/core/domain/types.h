@@ -65,6 +65,14 @@ struct IgnoredMarker {
     Corners corners{};
 };
 
+// Where a flag's evidence lies in the frame (a square cut by the border, an unread marker-like
+// square, a marker too small to label), so the person knows where to look. `reason` is the flag.
+struct ReviewHint {
+    QString reason;
+    Corners corners{};
+    bool operator==(const ReviewHint &) const = default;
+};
+
 // Known reasons for a frame to be flagged; `needs_review` is set whenever any reason is.
 namespace flag {
 inline constexpr auto NeedsReview = "needs_review";

@@ -29,7 +29,7 @@ namespace markerlabel {
 class ProjectStore
 {
 public:
-    static constexpr int kSchemaVersion = 7;
+    static constexpr int kSchemaVersion = 8;
     static constexpr qint32 kApplicationId = 0x4D4C4250; // "MLBP"
 
     // ReadOnly: a second, read-only view of a project someone else (this process included) has
@@ -129,6 +129,7 @@ public:
     QList<Label> labels(qint64 frameId) const;
     QHash<qint64, QList<Label>> labelsByFrame() const; // every label in one query
     QList<IgnoredMarker> ignoredMarkers(qint64 frameId) const;
+    QList<ReviewHint> reviewHints(qint64 frameId) const;
 
     // Takes over every frame of the project `file` (one shard of a parallel run) with its
     // detection results, labels, review state and split, in one transaction; image paths are

@@ -75,6 +75,11 @@ QJsonObject ReportWriter::build(const ProjectStore &store,
             {"labels", labels}};
         if (!ignored.isEmpty())
             image.insert(QStringLiteral("ignored"), ignored);
+        QJsonArray hints; // where a flag's evidence lies
+        for (const ReviewHint &h : store.reviewHints(f.id))
+            hints.append(QJsonObject{{"reason", h.reason}, {"corners", cornersJson(h.corners)}});
+        if (!hints.isEmpty())
+            image.insert(QStringLiteral("hints"), hints);
         if (f.bag)
             image.insert(QStringLiteral("bag"), bagJson(*f.bag));
         if (f.sequenceId > 0)

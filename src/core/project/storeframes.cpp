@@ -132,7 +132,8 @@ bool ProjectStore::writeDetection(const FrameDetection &d)
     // Replace only what the detector itself wrote before; people's labels stay.
     for (const char *sql :
          {"DELETE FROM labels WHERE frame_id = ? AND source = 'aruco' AND status = 'auto'",
-          "DELETE FROM ignored_markers WHERE frame_id = ?"}) {
+          "DELETE FROM ignored_markers WHERE frame_id = ?",
+          "DELETE FROM review_hints WHERE frame_id = ?"}) {
         QSqlQuery del(db);
         del.prepare(QString::fromLatin1(sql));
         del.addBindValue(d.frameId);
@@ -156,6 +157,17 @@ bool ProjectStore::writeDetection(const FrameDetection &d)
         bindCorners(ign, m.corners);
         if (!ign.exec())
             return fail(ign.lastError().text());
+    }
+    QSqlQuery hint(db);
+    hint.prepare(
+        QStringLiteral("INSERT INTO review_hints(frame_id, reason, x1, y1, x2, y2, x3, y3, x4, y4)"
+                       " VALUES(?,?,?,?,?,?,?,?,?,?)"));
+    for (const ReviewHint &h : d.hints) {
+        hint.addBindValue(d.frameId);
+        hint.addBindValue(h.reason);
+        bindCorners(hint, h.corners);
+        if (!hint.exec())
+            return fail(hint.lastError().text());
     }
     return true;
 }

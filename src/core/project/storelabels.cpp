@@ -211,4 +211,17 @@ QList<IgnoredMarker> ProjectStore::ignoredMarkers(qint64 frameId) const
     return result;
 }
 
+QList<ReviewHint> ProjectStore::reviewHints(qint64 frameId) const
+{
+    QList<ReviewHint> result;
+    QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+    q.prepare(QStringLiteral("SELECT reason, x1, y1, x2, y2, x3, y3, x4, y4 FROM review_hints"
+                             " WHERE frame_id = ? ORDER BY id"));
+    q.addBindValue(frameId);
+    q.exec();
+    while (q.next())
+        result.append({q.value(0).toString(), cornersFromQuery(q, 1)});
+    return result;
+}
+
 } // namespace markerlabel

@@ -168,6 +168,12 @@ bool ProjectStore::copyPart(QSqlDatabase &db, const QString &partPath,
                    " SELECT m.new_id, i.marker_id, i.x1, i.y1, i.x2, i.y2, i.x3, i.y3, i.x4, i.y4"
                    " FROM part.ignored_markers i JOIN merge_map m ON m.old_id = i.frame_id ORDER "
                    "BY i.id")) &&
+               run(QStringLiteral(
+                   "INSERT INTO main.review_hints(frame_id, reason, x1, y1, x2, y2, x3, y3, x4, "
+                   "y4)"
+                   " SELECT m.new_id, h.reason, h.x1, h.y1, h.x2, h.y2, h.x3, h.y3, h.x4, h.y4"
+                   " FROM part.review_hints h JOIN merge_map m ON m.old_id = h.frame_id ORDER "
+                   "BY h.id")) &&
                run(QStringLiteral("DROP TABLE merge_map"));
     });
 }

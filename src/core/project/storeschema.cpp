@@ -138,6 +138,17 @@ const QStringList migrations[] = {
         QStringLiteral("ALTER TABLE frames ADD COLUMN bag_stamp_ns INTEGER"),
         QStringLiteral("ALTER TABLE frames ADD COLUMN bag_frame_id TEXT NOT NULL DEFAULT ''"),
     },
+    // v8: where a flag's evidence lies (a cut square, an unread marker-like square, a marker too
+    // small to label), drawn in the review window; written and replaced with the detection.
+    {
+        QStringLiteral("CREATE TABLE review_hints ("
+                       " id INTEGER PRIMARY KEY,"
+                       " frame_id INTEGER NOT NULL REFERENCES frames(id) ON DELETE CASCADE,"
+                       " reason TEXT NOT NULL,"
+                       " x1 REAL NOT NULL, y1 REAL NOT NULL, x2 REAL NOT NULL, y2 REAL NOT NULL,"
+                       " x3 REAL NOT NULL, y3 REAL NOT NULL, x4 REAL NOT NULL, y4 REAL NOT NULL)"),
+        QStringLiteral("CREATE INDEX review_hints_frame ON review_hints(frame_id)"),
+    },
 };
 static_assert(std::size(migrations) == ProjectStore::kSchemaVersion);
 } // namespace

@@ -2,6 +2,7 @@
 #include "canvas/labelstyle.h"
 
 #include "canvas/labelitem.h"
+#include "review/flagwords.h"
 
 #include <QGraphicsPathItem>
 #include <QGraphicsPixmapItem>
@@ -35,6 +36,7 @@ void FrameCanvas::clear()
 {
     m_items.clear();
     m_ignored.clear();
+    m_hints.clear();
     m_scene.clear();
     m_pixmap = nullptr;
     m_rubberBand = nullptr;
@@ -51,45 +53,79 @@ void FrameCanvas::setLabelsVisible(bool visible)
     m_labelsVisible = visible;
     for (LabelItem *item : m_items)
         item->setVisible(visible);
-    for (QGraphicsItemGroup *group : m_ignored)
+    for (QGraphicsItemGroup *group : m_ignored + m_hints)
         group->setVisible(visible);
+}
+
+// An outline that is no label: a halo, the kind's line and a tag below it; not editable.
+QGraphicsItemGroup *FrameCanvas::addOutline(const Corners &corners, LabelStyle::Kind kind,
+                                            const QString &tagText, const QString &toolTip)
+{
+    const double unit = std::max(1.5, m_scene.sceneRect().width() / 640.0);
+    const LabelStyle::Look look = LabelStyle::look(kind);
+    QPolygonF outline;
+    for (const QPointF &c : corners)
+        outline << c;
+    auto *group = new QGraphicsItemGroup;
+    auto *halo = new QGraphicsPolygonItem(outline);
+    halo->setPen(QPen(LabelStyle::haloFor(look.colour), 2.2 * unit));
+    auto *line = new QGraphicsPolygonItem(outline);
+    line->setPen(LabelStyle::pen(kind, 0.8 * unit));
+    auto *tag = new QGraphicsSimpleTextItem(tagText);
+    QFont font;
+    font.setPixelSize(int(std::max(12.0, unit * 7)));
+    tag->setFont(font);
+    tag->setBrush(look.colour);
+    // Below the outline, or above it where it reaches the image's bottom (a cut square).
+    const QRectF box = boundingBox(corners);
+    QPointF at = box.bottomLeft() + QPointF(0, unit);
+    if (at.y() + tag->boundingRect().height() > m_scene.sceneRect().bottom())
+        at = box.topLeft() - QPointF(0, unit + tag->boundingRect().height());
+    at.setX(std::clamp(at.x(), m_scene.sceneRect().left(),
+                       std::max(m_scene.sceneRect().left(),
+                                m_scene.sceneRect().right() - tag->boundingRect().width())));
+    at.setY(std::max(at.y(), m_scene.sceneRect().top()));
+    tag->setPos(at);
+    auto *tagBack = new QGraphicsRectItem(
+        tag->mapRectToParent(tag->boundingRect()).adjusted(-unit, 0, unit, 0));
+    tagBack->setPen(Qt::NoPen);
+    tagBack->setBrush(QColor(0, 0, 0, 150));
+    for (QGraphicsItem *item : std::initializer_list<QGraphicsItem *>{halo, line, tagBack, tag})
+        group->addToGroup(item);
+    group->setToolTip(toolTip);
+    group->setZValue(1);
+    group->setVisible(m_labelsVisible);
+    m_scene.addItem(group);
+    return group;
+}
+
+void FrameCanvas::removeOutlines(QList<QGraphicsItemGroup *> &groups)
+{
+    for (QGraphicsItemGroup *group : groups) {
+        m_scene.removeItem(group);
+        delete group;
+    }
+    groups.clear();
 }
 
 void FrameCanvas::setIgnoredMarkers(const QList<IgnoredMarker> &markers)
 {
-    for (QGraphicsItemGroup *group : m_ignored) {
-        m_scene.removeItem(group);
-        delete group;
-    }
-    m_ignored.clear();
-    const double unit = std::max(1.5, m_scene.sceneRect().width() / 640.0);
-    const LabelStyle::Look look = LabelStyle::look(LabelStyle::Kind::Ignored);
-    for (const IgnoredMarker &marker : markers) {
-        QPolygonF outline;
-        for (const QPointF &c : marker.corners)
-            outline << c;
-        auto *group = new QGraphicsItemGroup;
-        auto *halo = new QGraphicsPolygonItem(outline);
-        halo->setPen(QPen(LabelStyle::haloFor(look.colour), 2.2 * unit));
-        auto *line = new QGraphicsPolygonItem(outline);
-        line->setPen(LabelStyle::pen(LabelStyle::Kind::Ignored, 0.8 * unit));
-        auto *tag = new QGraphicsSimpleTextItem(tr("%1 · not in the set").arg(marker.markerId));
-        QFont font;
-        font.setPixelSize(int(std::max(12.0, unit * 7)));
-        tag->setFont(font);
-        tag->setBrush(look.colour);
-        tag->setPos(boundingBox(marker.corners).bottomLeft() + QPointF(0, unit));
-        auto *tagBack = new QGraphicsRectItem(
-            tag->mapRectToParent(tag->boundingRect()).adjusted(-unit, 0, unit, 0));
-        tagBack->setPen(Qt::NoPen);
-        tagBack->setBrush(QColor(0, 0, 0, 150));
-        for (QGraphicsItem *item : std::initializer_list<QGraphicsItem *>{halo, line, tagBack, tag})
-            group->addToGroup(item);
-        group->setToolTip(tr("%1 — %2").arg(marker.markerId).arg(look.meaning));
-        group->setZValue(1);
-        group->setVisible(m_labelsVisible);
-        m_scene.addItem(group);
-        m_ignored.append(group);
+    removeOutlines(m_ignored);
+    const QString meaning = LabelStyle::look(LabelStyle::Kind::Ignored).meaning;
+    for (const IgnoredMarker &marker : markers)
+        m_ignored.append(addOutline(marker.corners, LabelStyle::Kind::Ignored,
+                                    tr("%1 · not in the set").arg(marker.markerId),
+                                    tr("%1 — %2").arg(marker.markerId).arg(meaning)));
+}
+
+void FrameCanvas::setReviewHints(const QList<ReviewHint> &hints)
+{
+    removeOutlines(m_hints);
+    const QString meaning = LabelStyle::look(LabelStyle::Kind::Hint).meaning;
+    for (const ReviewHint &hint : hints) {
+        const QString why = FlagWords::name(hint.reason);
+        m_hints.append(addOutline(hint.corners, LabelStyle::Kind::Hint, tr("%1?").arg(why),
+                                  tr("%1 — %2").arg(why, meaning)));
     }
 }
 

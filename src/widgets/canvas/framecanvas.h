@@ -1,5 +1,6 @@
 #pragma once
 
+#include "canvas/labelstyle.h"
 #include "domain/markerset.h"
 #include "domain/types.h"
 
@@ -25,6 +26,9 @@ public:
     // Markers read outside the marker set: drawn grey, so they do not look like missed ones.
     void setIgnoredMarkers(const QList<IgnoredMarker> &markers);
     int ignoredMarkerCount() const { return int(m_ignored.size()); }
+    // Where the frame's flags found their evidence: outlined with the flag's name, no label.
+    void setReviewHints(const QList<ReviewHint> &hints);
+    int reviewHintCount() const { return int(m_hints.size()); }
     void clear();
 
     void setLabelsVisible(bool visible);
@@ -71,10 +75,14 @@ protected:
 
 private:
     void rebuildLabels(const QList<Label> &labels);
+    QGraphicsItemGroup *addOutline(const Corners &corners, LabelStyle::Kind kind,
+                                   const QString &tagText, const QString &toolTip);
+    void removeOutlines(QList<QGraphicsItemGroup *> &groups);
     QGraphicsScene m_scene;
     QGraphicsPixmapItem *m_pixmap = nullptr;
     QList<LabelItem *> m_items;
     QList<QGraphicsItemGroup *> m_ignored;
+    QList<QGraphicsItemGroup *> m_hints;
     MarkerSet m_markers;
     qint64 m_selected = 0;
     bool m_labelsVisible = true;

@@ -48,14 +48,20 @@ Look look(Kind kind)
                 tr("A marker the detector read whose ID is outside the project's marker set: "
                    "ignored, not missed"),
                 QColor(0xa0, 0xa0, 0xa0), Qt::DotLine};
+    case Kind::Hint:
+        return {tr("where to look"),
+                tr("Why the frame is flagged, at its place: a marker cut by the border, an unread "
+                   "marker-like square, a marker too small to label. No label: draw one if it is "
+                   "a marker"),
+                QColor(0xff, 0xff, 0xff), Qt::DashDotDotLine};
     }
     return {};
 }
 
 QList<Kind> legendKinds()
 {
-    return {Kind::Automatic, Kind::Suggested, Kind::Accepted,
-            Kind::Manual,    Kind::Rejected,  Kind::Ignored};
+    return {Kind::Automatic, Kind::Suggested, Kind::Accepted, Kind::Manual,
+            Kind::Rejected,  Kind::Ignored,   Kind::Hint};
 }
 
 QPen pen(Kind kind, double width)

@@ -20,7 +20,7 @@ struct Look {
     Qt::PenStyle line = Qt::SolidLine;
 };
 
-enum class Kind { Automatic, Suggested, Accepted, Manual, Rejected, Ignored };
+enum class Kind { Automatic, Suggested, Accepted, Manual, Rejected, Ignored, Hint };
 
 Kind kindOf(const Label &label);
 Look look(Kind kind);
