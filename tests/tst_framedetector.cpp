@@ -450,6 +450,10 @@ private slots:
         QTest::newRow("cut by the border, turned away")
             << std::vector<cv::Point2f>{{580, 150}, {664, 158}, {662, 300}, {578, 296}} << false
             << 0.0 << QStringLiteral("marker_cut");
+        // Streaked: its square and cells show only on the restored image.
+        QTest::newRow("cut by the border, turned away, motion-blurred")
+            << std::vector<cv::Point2f>{{580, 150}, {664, 158}, {662, 300}, {578, 296}} << false
+            << 18.0 << QStringLiteral("marker_cut");
         // In the top right corner, every cell of the code inside the image, the black frame past
         // both borders, slightly blurred (camera-set seed 4, CAM_0088, at half the frame's width):
         // a square with some cells outside fits no code there, the whole code reads clearly.

@@ -176,6 +176,9 @@ constexpr double kCutClearBorder = 0.7;
 // slanted sides, windows in a brick wall passed at 0.51-0.59; at 0.6 every frame 0.45 flagged
 // for a cut marker stays flagged (two for another reason).
 constexpr double kCutEdgeContrast = 40;
+// A rough square on the restored image is fitted only from this contrast up (seeds 1-6: every
+// cut marker found there starts above it; fitting them all cost 9 % of the robust passes' time).
+constexpr double kCutRoughContrast = 30;
 constexpr double kCutRingSeparation = 0.6;
 // A completed square with a covered corner is fitted only where its outline has some contrast.
 constexpr double kClippedEdgeContrast = 10;
@@ -528,8 +531,7 @@ void DetectionRun::softDecodeUnread()
 
 // A marker cut by the image border: OpenCV never sees it. A square of dark border, light margin
 // and a whitelisted code in its visible cells flags the frame: a person may label the part or
-// exclude the frame. (Searching the restored image too found 2 more cut markers in 432 frames at
-// twice the cost.)
+// exclude the frame.
 void DetectionRun::findCutMarker()
 {
     if (m_quarter.empty())
@@ -558,6 +560,24 @@ void DetectionRun::findCutMarker()
                 m_result.hints.append({QLatin1String(flag::MarkerCut), toCorners(square)});
                 return;
             }
+        }
+    }
+    // Where motion blur was undone, the restored half image as well, fitted and read there: a
+    // streaked cut marker shows its outline and cells only once restored (camera-set seeds 1-6:
+    // 6 more frames with a cut marker flagged, none without one).
+    if (m_restored.empty())
+        return;
+    for (const aruco::Quad &found :
+         cutmarkers::findCutSquares(m_restored, kSmallestReadable / 2.0)) {
+        if (overlapsAny(scaled(found, 2.0), m_labelled))
+            continue;
+        if (quadrefine::edgeContrast(m_restored, found) < kCutRoughContrast)
+            continue; // the fit is the costly part; restored textures give many rough squares
+        const aruco::Quad fitted = quadrefine::refine(m_restored, found);
+        if (looksCut(m_restored, fitted)) {
+            m_cutMarker = true;
+            m_result.hints.append({QLatin1String(flag::MarkerCut), toCorners(scaled(fitted, 2.0))});
+            return;
         }
     }
 }
