@@ -413,10 +413,8 @@ void DetectionRun::labelCandidates()
                                check.id == best.id && check.fit >= kSmallFit &&
                                check.margin >= kSmallMargin && check.borderDark >= kSoftBorder;
             if (!clear) {
-                if (best.plain && m_config.markers.allows(best.id)) {
-                    m_smallMarker = true; // there, but for a person to label
-                    m_result.hints.append({QLatin1String(flag::SmallMarker), toCorners(best.quad)});
-                }
+                if (best.plain && m_config.markers.allows(best.id)) // there, for a person to label
+                    addHint(flag::SmallMarker, best.quad);
                 continue;
             }
             pass += QStringLiteral("+checked_small"); // its own code fits clearly: see above
@@ -514,7 +512,6 @@ void DetectionRun::softDecodeUnread()
         else if (!place.ids.isEmpty() || place.hinted || place.foreign)
             *same = place;
     }
-    int hints = 0;
     for (const Place &p : places) {
         if (constrained && p.ids.size() == 1 && !p.foreign) {
             addLabel(*p.ids.cbegin(), p.quad,
@@ -522,11 +519,10 @@ void DetectionRun::softDecodeUnread()
                      p.passes.join(u'+'));
             m_labelled.push_back(p.quad);
         } else if (p.hinted && !overlapsAny(p.quad, m_labelled)) {
-            ++hints;
-            m_result.hints.append({QLatin1String(flag::RejectedCandidates), toCorners(p.quad)});
+            addHint(flag::RejectedCandidates, p.quad);
         }
     }
-    m_result.rejectedCandidates = hints;
+    m_result.rejectedCandidates = int(hintCount(flag::RejectedCandidates));
 }
 
 // A marker cut by the image border: OpenCV never sees it. A square of dark border, light margin
@@ -556,8 +552,7 @@ void DetectionRun::findCutMarker()
             for (cv::Point2f &p : square)
                 p = centre + (p - centre) * grow;
             if (looksCut(m_gray, square)) {
-                m_cutMarker = true;
-                m_result.hints.append({QLatin1String(flag::MarkerCut), toCorners(square)});
+                addHint(flag::MarkerCut, square);
                 return;
             }
         }
@@ -575,8 +570,7 @@ void DetectionRun::findCutMarker()
             continue; // the fit is the costly part; restored textures give many rough squares
         const aruco::Quad fitted = quadrefine::refine(m_restored, found);
         if (looksCut(m_restored, fitted)) {
-            m_cutMarker = true;
-            m_result.hints.append({QLatin1String(flag::MarkerCut), toCorners(scaled(fitted, 2.0))});
+            addHint(flag::MarkerCut, scaled(fitted, 2.0));
             return;
         }
     }
@@ -610,6 +604,18 @@ bool DetectionRun::looksCut(const cv::Mat &image, const aruco::Quad &square) con
            read.borderDark >= kCutClearBorder;
 }
 
+// Evidence of a missed marker at a place: the reason to flag the frame, and where to look.
+void DetectionRun::addHint(const char *reason, const aruco::Quad &quad)
+{
+    m_result.hints.append({QLatin1String(reason), toCorners(quad)});
+}
+
+qsizetype DetectionRun::hintCount(const char *reason) const
+{
+    return std::count_if(m_result.hints.cbegin(), m_result.hints.cend(),
+                         [&](const ReviewHint &h) { return h.reason == QLatin1String(reason); });
+}
+
 // A frame is flagged where there is evidence of a marker present and not labelled, or of an
 // uncertain label. Blur alone is no such evidence: a blurred frame whose markers were all read
 // is a hard example, the most valuable training image, and carries `blurred` only. A frame too
@@ -632,10 +638,9 @@ void DetectionRun::setFlags()
         reasons << QLatin1String(flag::UnreadableBlur);
     if (m_atBorder)
         reasons << QLatin1String(flag::MarkerAtBorder);
-    if (m_cutMarker)
-        reasons << QLatin1String(flag::MarkerCut);
-    if (m_smallMarker)
-        reasons << QLatin1String(flag::SmallMarker);
+    for (const char *placed : {flag::MarkerCut, flag::SmallMarker})
+        if (hintCount(placed) > 0)
+            reasons << QLatin1String(placed);
     if (!automatic && !reasons.isEmpty())
         reasons.prepend(QLatin1String(flag::NoMarkerFound));
     if (!reasons.isEmpty())

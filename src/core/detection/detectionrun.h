@@ -59,6 +59,8 @@ private:
     void softDecodeUnread();
     void findCutMarker();
     bool looksCut(const cv::Mat &image, const aruco::Quad &square) const;
+    void addHint(const char *reason, const aruco::Quad &quad);
+    qsizetype hintCount(const char *reason) const;
     void setFlags();
 
     const DetectorConfig &m_config;
@@ -78,8 +80,6 @@ private:
     int m_markerLike = 0;
     bool m_atBorder = false;
     bool m_blurredMarker = false; // a label whose edges blur widened: others may have been missed
-    bool m_smallMarker = false;   // a whitelisted marker read too small to trust
-    bool m_cutMarker = false;
 };
 
 } // namespace markerlabel
