@@ -209,6 +209,19 @@ cv::Mat imageWithMarker(int id, int side, int x, int y, int w, int h)
     return image;
 }
 
+namespace {
+// A camera's sensor noise: Gaussian, 4 grey levels, from a fixed seed.
+cv::Mat withSensorNoise(const cv::Mat &image, int seed)
+{
+    cv::Mat noise(image.size(), CV_16S);
+    cv::RNG rng{uint64(seed)};
+    rng.fill(noise, cv::RNG::NORMAL, 0, 4);
+    cv::Mat noisy;
+    cv::add(image, noise, noisy, cv::noArray(), CV_8U);
+    return noisy;
+}
+} // namespace
+
 cv::Mat markerInScene(int id, const std::vector<cv::Point2f> &corners, cv::Size size)
 {
     const int dict = *aruco::dictionaryId(QStringLiteral("DICT_ARUCO_ORIGINAL"));
@@ -225,12 +238,17 @@ cv::Mat markerInScene(int id, const std::vector<cv::Point2f> &corners, cv::Size 
         cv::Point2f(cell + side, cell + side), cv::Point2f(cell, cell + side)};
     cv::warpPerspective(plate, image, cv::getPerspectiveTransform(printed.data(), corners.data()),
                         size, cv::INTER_AREA, cv::BORDER_TRANSPARENT);
-    cv::Mat noise(size, CV_16S);
-    cv::RNG rng(7);
-    rng.fill(noise, cv::RNG::NORMAL, 0, 4);
-    cv::Mat noisy;
-    cv::add(image, noise, noisy, cv::noArray(), CV_8U);
-    return noisy;
+    return withSensorNoise(image, 7);
+}
+
+cv::Mat flatSquareInScene(const std::vector<cv::Point2f> &corners, cv::Size size)
+{
+    cv::Mat image = markerInScene(101, corners, size);
+    std::vector<cv::Point> square;
+    for (const cv::Point2f &p : corners)
+        square.emplace_back(cvRound(p.x), cvRound(p.y));
+    cv::fillConvexPoly(image, square, cv::Scalar(35), cv::LINE_AA);
+    return withSensorNoise(image, 11); // the square's own noise
 }
 
 CornerErrors cornerErrors(const std::vector<cv::Point2f> &found,

@@ -50,6 +50,10 @@ cv::Mat imageWithMarker(int id, int side, int x, int y, int w = 640, int h = 480
 // a background like a camera's: a lighting gradient and sensor noise (fixed seed).
 cv::Mat markerInScene(int id, const std::vector<cv::Point2f> &corners,
                       cv::Size size = cv::Size(640, 480));
+// The same scene with a flat dark square where the marker would be (its own sensor noise, no
+// cells): dark on a light plate like a marker, but nothing to read.
+cv::Mat flatSquareInScene(const std::vector<cv::Point2f> &corners,
+                          cv::Size size = cv::Size(640, 480));
 // The largest distance of a corner of `found` to the matching corner of `truth`, over the four
 // ways round (`found` may start at any corner).
 double cornerError(const std::vector<cv::Point2f> &found, const std::vector<cv::Point2f> &truth);

@@ -2,6 +2,7 @@
 #include "detection/codescorer.h"
 #include "domain/markerset.h"
 #include "media/blur.h"
+#include "testsupport.h"
 
 #include <QTest>
 
@@ -137,6 +138,23 @@ private slots:
         for (int w : rcll)
             bestWhitelisted = std::max(bestWhitelisted, fits[size_t(w)]);
         QVERIFY(bestWhitelisted < s.fit - 0.05);
+    }
+
+    // Cut by the border, with a few cells inside: a marker shows light and dark cells, a flat
+    // dark square on the same plate none (though its noise may fit some code by chance).
+    void innerSpreadTellsCellsFromAFlatSquare()
+    {
+        const std::vector<cv::Point2f> corners{{580, 150}, {664, 158}, {662, 300}, {578, 296}};
+        const aruco::Quad quad(corners.begin(), corners.end());
+        const aruco::CodeScorer scorer(originalDictionary());
+        cv::Mat image = test::markerInScene(121, corners);
+        const aruco::CodeScore marker = scorer.score(image, quad);
+        QVERIFY(marker.visibleBits > 6 && marker.visibleBits < scorer.bitsPerMarker());
+        QVERIFY2(marker.innerSpread > 0.8, qPrintable(QString::number(marker.innerSpread)));
+        const aruco::CodeScore flat = scorer.score(test::flatSquareInScene(corners), quad);
+        QCOMPARE(flat.visibleBits, marker.visibleBits);
+        QVERIFY(flat.borderDark > 0.5); // dark on a light margin, as a marker is
+        QVERIFY2(flat.innerSpread < 0.2, qPrintable(QString::number(flat.innerSpread)));
     }
 
     // Nothing to read: a plain dark square (no pattern) and an empty patch give no ID.

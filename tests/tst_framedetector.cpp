@@ -460,6 +460,16 @@ private slots:
         QTest::newRow("only its black frame cut by two borders")
             << std::vector<cv::Point2f>{{568, 14}, {662, -2}, {671, 105}, {575, 103}} << false
             << 4.0 << QStringLiteral("marker_cut");
+        // In the bottom-left corner, only one corner inside; one side ends just past the left
+        // border, the other runs far past the bottom (camera-set seed 602, CAM_0004).
+        QTest::newRow("a corner inside, one side far past the border")
+            << std::vector<cv::Point2f>{{-3, 360}, {92, 392}, {45, 537}, {-52, 507}} << false << 0.0
+            << QStringLiteral("marker_cut");
+        // Two corners cut off by the left border, the third on it (seed 601, CAM_0005, twice
+        // the size): the visible outline is a triangle.
+        QTest::newRow("two corners cut off by one border")
+            << std::vector<cv::Point2f>{{-32, 200}, {64, 244}, {4, 352}, {-84, 292}} << false << 0.0
+            << QStringLiteral("marker_cut");
     }
     void markersOpenCvDropsAreFoundOrFlagged()
     {
@@ -512,6 +522,37 @@ private slots:
         }
         for (const ReviewHint &h : d.hints)
             QVERIFY2(d.flags.contains(h.reason), qPrintable(h.reason)); // no hint without its flag
+    }
+
+    // A flat dark square on a light plate, cut by the border where a marker would be (a shadow,
+    // a window, a dark sign), next to a marker that is read: no cell pattern, so no marker_cut,
+    // and the frame stays out of the review queue. (With few cells inside, noise on a flat
+    // region fits some code by chance.)
+    void aFlatDarkSquareAtTheBorderIsNoCutMarker_data()
+    {
+        QTest::addColumn<std::vector<cv::Point2f>>("corners");
+        QTest::newRow("a side inside")
+            << std::vector<cv::Point2f>{{580, 150}, {664, 158}, {662, 300}, {578, 296}};
+        QTest::newRow("a corner inside, one side far past the border")
+            << std::vector<cv::Point2f>{{-3, 360}, {92, 392}, {45, 537}, {-52, 507}};
+        QTest::newRow("two corners cut off by one border")
+            << std::vector<cv::Point2f>{{-32, 200}, {64, 244}, {4, 352}, {-84, 292}};
+    }
+    void aFlatDarkSquareAtTheBorderIsNoCutMarker()
+    {
+        QFETCH(std::vector<cv::Point2f>, corners);
+        cv::Mat image = test::flatSquareInScene(corners);
+        const cv::Mat read = test::imageWithMarker(102, 110, 0, 0, 150, 150);
+        read.copyTo(image(cv::Rect(250, 60, 150, 150)));
+        const QString file = m_dir.filePath(
+            QStringLiteral("flat-%1.png").arg(QString(QTest::currentDataTag()).replace(' ', '-')));
+        test::writeBytes(file, test::encode(image, ".png"));
+        const FrameDetection d =
+            detectorFor(*MarkerSet::preset("rcll"), "robust")->detectFile(1, file);
+        QCOMPARE(d.labels.size(), 1);
+        QCOMPARE(d.labels.first().markerId, 102);
+        QVERIFY2(!d.flags.contains("marker_cut"), qPrintable(d.flags.join(u',')));
+        QVERIFY2(!d.flags.contains("needs_review"), qPrintable(d.flags.join(u',')));
     }
 
     void unknownDictionaryIsAnError()

@@ -260,11 +260,22 @@ void scoreFrame(const TruthFrame &f, const FrameDetection &d, Tally &t, bool ver
     t.flagged += flagged;
     t.flaggedMissed += missed && flagged;
     t.blurredFlag += d.flags.contains(QLatin1String(flag::Blurred));
-    if (verbose)
-        std::printf("%-14s %-34s %d markers:%s%s [%s]\n", qPrintable(f.condition),
+    if (verbose) {
+        QString hints; // where each placed flag points, by the centre of its square
+        for (const ReviewHint &h : d.hints) {
+            QPointF centre;
+            for (const QPointF &p : h.corners)
+                centre += p / qreal(h.corners.size());
+            hints += QStringLiteral(" %1@%2,%3")
+                         .arg(h.reason)
+                         .arg(centre.x(), 0, 'f', 0)
+                         .arg(centre.y(), 0, 'f', 0);
+        }
+        std::printf("%-14s %-34s %d markers:%s%s [%s]%s\n", qPrintable(f.condition),
                     qPrintable(f.path.section(u'/', -3)), // set, folder and file
                     int(f.markers.size()), qPrintable(line), missed ? " MISSED" : "",
-                    qPrintable(d.flags.join(u',')));
+                    qPrintable(d.flags.join(u',')), qPrintable(hints));
+    }
 }
 
 void printTable(const QString &passes, const QMap<QString, Tally> &tallies)

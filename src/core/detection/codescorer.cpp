@@ -117,16 +117,20 @@ bool ringMeans(const Cells &cells, double *border, double *margin, double *light
 }
 
 // The inner cells, row by row; a cell outside the image is NaN and stays out of the comparison.
-std::vector<float> innerCells(const Cells &cells, int *visibleCount, float *brightest)
+std::vector<float> innerCells(const Cells &cells, int *visibleCount, float *brightest,
+                              float *darkest)
 {
     std::vector<float> inner;
     *brightest = 0;
+    *darkest = 255;
     for (int y = 2; y < cells.perSide - 2; ++y)
         for (int x = 2; x < cells.perSide - 2; ++x) {
             const bool seen = cells.isVisible(x, y);
             inner.push_back(seen ? cells.mean(x, y) : std::numeric_limits<float>::quiet_NaN());
-            if (seen)
+            if (seen) {
                 *brightest = std::max(*brightest, cells.mean(x, y));
+                *darkest = std::min(*darkest, cells.mean(x, y));
+            }
             *visibleCount += seen;
         }
     return inner;
@@ -162,10 +166,11 @@ CodeScore CodeScorer::score(const cv::Mat &gray, const Quad &quad, std::vector<d
         return result;
     result.ringSeparation = (darkestMargin - lightestBorder) / std::max(1.0, margin - border);
     // The inner cells span from the border's darkness to at most the margin's light.
-    float innerMax = 0;
-    const std::vector<float> inner = innerCells(cells, &result.visibleBits, &innerMax);
+    float innerMax = 0, innerMin = 0;
+    const std::vector<float> inner = innerCells(cells, &result.visibleBits, &innerMax, &innerMin);
     if (result.visibleBits < 4)
         return result;
+    result.innerSpread = (innerMax - innerMin) / std::max(1.0, margin - border);
     const double light = std::max(margin, double(innerMax));
     result.borderDark =
         light > border ? std::clamp((light - border) / std::max(1.0, light), 0.0, 1.0) : 0.0;

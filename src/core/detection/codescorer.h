@@ -26,6 +26,10 @@ struct CodeScore {
     // lightest border cell's gap to the darkest margin cell, as a share of their means' gap
     // (1: two flat levels; below 0: some border cell is lighter than some margin cell).
     double ringSeparation = 0;
+    // The visible inner cells' range, lightest minus darkest, as a share of the margin's light
+    // over the border's dark (about 1 where light and dark cells are seen; near 0 on a flat
+    // dark region, which correlates with some code by chance when few cells are visible).
+    double innerSpread = 0;
     Quad corners; // the candidate's corners in OpenCV's order for the best code
 };
 

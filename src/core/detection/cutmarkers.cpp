@@ -24,7 +24,7 @@ double length(cv::Point2f v)
 // opposite the middle one), two (one whole side inside the image: the square extends from it
 // towards the border, as deep as the side or foreshortened, square to it or along the slanted
 // sides the outline shows) or one (only a corner inside: two sides run from it to the border,
-// the side's length unknown, so a few lengths from the longer visible part up).
+// their lengths unknown, so a few lengths of each from its visible part up).
 std::vector<aruco::Quad> completeSquares(const std::vector<cv::Point2f> &inside,
                                          const cv::Point2f &firstBorder,
                                          const cv::Point2f &lastBorder, cv::Point2f towardsBorder)
@@ -59,16 +59,19 @@ std::vector<aruco::Quad> completeSquares(const std::vector<cv::Point2f> &inside,
     }
     if (inside.size() == 1) {
         const cv::Point2f c = inside[0], toLast = lastBorder - c, toFirst = firstBorder - c;
-        const double visible = std::max(length(toLast), length(toFirst));
-        if (length(toLast) < 1 || length(toFirst) < 1)
+        const double seenU = length(toLast), seenV = length(toFirst);
+        if (seenU < 1 || seenV < 1)
             return {};
-        const cv::Point2f u = toLast * float(1.0 / length(toLast)),
-                          v = toFirst * float(1.0 / length(toFirst));
+        const cv::Point2f u = toLast * float(1.0 / seenU), v = toFirst * float(1.0 / seenV);
+        // Each side as long as its visible part or longer, independently: in perspective one
+        // side may end just past the border while the other runs far beyond it.
         std::vector<aruco::Quad> squares;
-        for (const double grow : {1.05, 1.3, 1.6, 2.0}) {
-            const float side = float(visible * grow);
-            squares.push_back({c, c + u * side, c + (u + v) * side, c + v * side});
-        }
+        for (const double growU : {1.05, 1.3, 1.6, 2.0})
+            for (const double growV : {1.05, 1.3, 1.6, 2.0}) {
+                const cv::Point2f sideU = u * float(seenU * growU),
+                                  sideV = v * float(seenV * growV);
+                squares.push_back({c, c + sideU, c + sideU + sideV, c + sideV});
+            }
         return squares;
     }
     return {};
@@ -100,7 +103,8 @@ std::vector<aruco::Quad> findCutSquares(const std::vector<std::vector<cv::Point>
         if (cv::contourArea(contour) < 0.4 * cv::contourArea(hull))
             continue; // thin strokes: texture, not a printed square
         cv::approxPolyDP(hull, polygon, 0.04 * cv::arcLength(hull, true), true);
-        if (polygon.size() < 4 || polygon.size() > 6)
+        // Three corners where the border cuts off two of the square's (the third vertex on it).
+        if (polygon.size() < 3 || polygon.size() > 6)
             continue;
         // The corners away from the border, in the polygon's order starting after a border run.
         size_t start = 0;

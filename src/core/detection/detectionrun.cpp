@@ -179,7 +179,16 @@ constexpr double kCutEdgeContrast = 40;
 // A rough square on the restored image is fitted only from this contrast up (seeds 1-6: every
 // cut marker found there starts above it; fitting them all cost 9 % of the robust passes' time).
 constexpr double kCutRoughContrast = 30;
+// The same on the frame itself, where squares are completed in more ways (one corner inside:
+// each hidden side's length guessed apart). Seeds 1-6: one frame with a cut marker lost (of
+// 255), robust passes 2.83-2.94x -> 2.70-2.81x the single pass.
+constexpr double kCutRoughFullContrast = 20;
 constexpr double kCutRingSeparation = 0.6;
+// A cut marker shows light and dark cells among its visible ones; a flat dark region at the
+// border (a shadow, a window) fits some code by chance when only a few cells are inside.
+// (Seeds 1-6, with the border's three-corner outlines searched too: at 0.5, 80 -> 56 frames
+// flagged without a miss, one frame with a cut marker lost; flat from 0.5 to 0.7.)
+constexpr double kCutInnerSpread = 0.5;
 // A completed square with a covered corner is fitted only where its outline has some contrast.
 constexpr double kClippedEdgeContrast = 10;
 
@@ -543,6 +552,8 @@ void DetectionRun::findCutMarker()
     for (const aruco::Quad &found : cutSquares) {
         if (overlapsAny(found, m_labelled))
             continue;
+        if (quadrefine::edgeContrast(m_gray, found) < kCutRoughFullContrast)
+            continue; // the fit is the costly part
         // The completed square is a guess past the border: fitted to its visible edges, then a
         // few sizes around it.
         const aruco::Quad fitted = quadrefine::refine(m_gray, found);
@@ -594,7 +605,7 @@ bool DetectionRun::looksCut(const cv::Mat &image, const aruco::Quad &square) con
     if (read.visibleBits == m_parts.scorer.bitsPerMarker())
         return constrainedToWhitelist() && softRead(read) && m_config.markers.allows(read.id);
     if (read.visibleBits < kCutVisibleBits || read.fit < kCutFit ||
-        read.ringSeparation < kCutRingSeparation)
+        read.ringSeparation < kCutRingSeparation || read.innerSpread < kCutInnerSpread)
         return false;
     double whitelistedFit = -2;
     for (size_t id = 0; id < fits.size(); ++id)
