@@ -117,7 +117,8 @@ private slots:
                                           {"deblurred_half", 2},
                                           {"soft_deblurred_half", 2},
                                           {"deblurred_quarter", 3},
-                                          {"soft_deblurred_quarter", 3}};
+                                          {"soft_deblurred_quarter", 3},
+                                          {"soft_deblurred_full", 4}};
         for (const DemoFrame &frame : m_demo) {
             const QString file = QDir(m_dir.filePath("demo")).filePath(frame.file);
             const FrameDetection p = plain->detectFile(1, file), r = robust->detectFile(1, file);
@@ -553,6 +554,46 @@ private slots:
         QCOMPARE(d.labels.first().markerId, 102);
         QVERIFY2(!d.flags.contains("marker_cut"), qPrintable(d.flags.join(u',')));
         QVERIFY2(!d.flags.contains("needs_review"), qPrintable(d.flags.join(u',')));
+    }
+
+    // A streaked marker OpenCV reads only on the restored half image (too small for the quarter,
+    // too streaked for the frame): the frame itself restored around it, at full size, is the
+    // second image, and its cells must read the same ID clearly. Then the label is automatic and
+    // the frame a hard example; a foreign marker there is read as no marker of the set.
+    void aRestoredReadIsCheckedOnTheFrameRestored_data()
+    {
+        QTest::addColumn<int>("id");
+        QTest::addColumn<int>("side");
+        QTest::addColumn<bool>("automatic");
+        QTest::newRow("44 px, streak 16 px") << 113 << 44 << true;
+        QTest::newRow("60 px, streak 16 px") << 113 << 60 << true;
+        QTest::newRow("a foreign marker, 44 px") << 555 << 44 << false;
+    }
+    void aRestoredReadIsCheckedOnTheFrameRestored()
+    {
+        QFETCH(int, id);
+        QFETCH(int, side);
+        QFETCH(bool, automatic);
+        const float x = 300, y = 200, s = float(side);
+        cv::Mat image = test::markerInScene(
+            id, {{x, y}, {x + s, y + 2}, {x + s - 2, y + s}, {x - 1, y + s - 1}});
+        blur::motion(image, 16, 0);
+        const QString file = m_dir.filePath(QStringLiteral("restored-%1-%2.png").arg(id).arg(side));
+        test::writeBytes(file, test::encode(image, ".png"));
+        const FrameDetection d =
+            detectorFor(*MarkerSet::preset("rcll"), "robust")->detectFile(1, file);
+        if (!automatic) {
+            QVERIFY2(d.labels.isEmpty(), qPrintable(d.labels.value(0).pass));
+            return;
+        }
+        QCOMPARE(d.labels.size(), 1);
+        const Label &l = d.labels.first();
+        QCOMPARE(l.markerId, id);
+        QVERIFY2(l.pass.startsWith("deblurred_half+") && l.pass.contains("soft_deblurred_full"),
+                 qPrintable(l.pass));
+        QCOMPARE(l.status, LabelStatus::Auto);
+        QVERIFY2(!d.flags.contains("needs_review"), qPrintable(d.flags.join(u',')));
+        QVERIFY(d.flags.contains("blurred"));
     }
 
     void unknownDictionaryIsAnError()

@@ -64,6 +64,9 @@ constexpr double kBlurredLabelEdge = 0.047;
 // Wiener's noise-to-signal ratio for the demo's and real cameras' noise: 0.003 rings, 0.03
 // leaves too much blur (measured on the demo's motion-blurred frames).
 constexpr double kNoiseToSignal = 0.01;
+// The images the passes look at, in m_views' order: 0 full, 1 half, 2 restored half, 3 restored
+// quarter.
+constexpr int kRestoredHalfView = 2;
 
 // How wide, in image pixels, the black-white edges of the quad's square are: a sharp marker's
 // edges are one or two pixels, blur widens them. Measured along both sides of the rectified square
@@ -316,11 +319,13 @@ void DetectionRun::robustPasses()
             deblur::estimateMotion(m_half, 2.5, 30.0);
         if (!motion)
             return;
+        m_motion = motion;
         m_restored = deblur::wienerDeconvolve(
             m_half, blur::motionKernel(std::max(1.0, motion->length - 1.0), motion->angleDegrees),
             kNoiseToSignal);
         m_views.push_back({&m_restored, 0.5, "soft_deblurred_half"});
-        runPass(m_parts.plain, m_restored, 0.5, QStringLiteral("deblurred_half"), 2);
+        runPass(m_parts.plain, m_restored, 0.5, QStringLiteral("deblurred_half"),
+                kRestoredHalfView);
         cv::resize(m_half, m_quarter, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
         m_restoredQuarter = deblur::wienerDeconvolve(
             m_quarter,
@@ -387,7 +392,39 @@ LabelStatus DetectionRun::agreement(const std::vector<size_t> &cluster, const Ca
             return LabelStatus::Auto;
         }
     }
+    if (best.view == kRestoredHalfView) { // read there alone: checked on the frame, restored
+        const aruco::CodeScore check = scoreRestoredFull(best.quad);
+        if (softRead(check) && check.id == best.id) {
+            *pass += QStringLiteral("+soft_deblurred_full");
+            return LabelStatus::Auto;
+        }
+    }
     return LabelStatus::Suggested;
+}
+
+// A read of the restored half image checked on the frame itself, restored at full size around
+// the marker only (restoring the whole frame would cost four half images): other sampling,
+// other noise and ringing, so a second image. Camera-set seeds 501-503: blurred recall 0.769 ->
+// 0.877, still 0 wrong.
+aruco::CodeScore DetectionRun::scoreRestoredFull(const aruco::Quad &quad) const
+{
+    if (!m_motion)
+        return {};
+    // Twice the half image's streak, less the cepstrum's overshoot (a pixel there, two here).
+    const double length = std::max(1.0, 2 * m_motion->length - 2.0);
+    const cv::Rect bounds = cv::boundingRect(quad);
+    const int pad = int(std::max(0.5 * std::max(bounds.width, bounds.height), 2 * length));
+    const cv::Rect roi =
+        cv::Rect(bounds.x - pad, bounds.y - pad, bounds.width + 2 * pad, bounds.height + 2 * pad) &
+        cv::Rect(0, 0, m_gray.cols, m_gray.rows);
+    if (roi.width < 16 || roi.height < 16)
+        return {};
+    const cv::Mat restored = deblur::wienerDeconvolve(
+        m_gray(roi), blur::motionKernel(length, m_motion->angleDegrees), kNoiseToSignal);
+    aruco::Quad local = quad;
+    for (cv::Point2f &p : local)
+        p -= cv::Point2f(float(roi.x), float(roi.y));
+    return m_parts.scorer.score(restored, local);
 }
 
 // One marker per place. A place OpenCV's defaults read keeps that reading; elsewhere the passes
@@ -523,9 +560,16 @@ void DetectionRun::softDecodeUnread()
     }
     for (const Place &p : places) {
         if (constrained && p.ids.size() == 1 && !p.foreign) {
+            QString passes = p.passes.join(u'+');
+            bool confirmed = p.viewsRead.size() >= 2;
+            if (!confirmed && p.viewsRead.contains(kRestoredHalfView)) {
+                const aruco::CodeScore check = scoreRestoredFull(p.quad);
+                confirmed = softRead(check) && check.id == *p.ids.cbegin();
+                if (confirmed)
+                    passes += QStringLiteral("+soft_deblurred_full");
+            }
             addLabel(*p.ids.cbegin(), p.quad,
-                     p.viewsRead.size() >= 2 ? LabelStatus::Auto : LabelStatus::Suggested,
-                     p.passes.join(u'+'));
+                     confirmed ? LabelStatus::Auto : LabelStatus::Suggested, passes);
             m_labelled.push_back(p.quad);
         } else if (p.hinted && !overlapsAny(p.quad, m_labelled)) {
             addHint(flag::RejectedCandidates, p.quad);

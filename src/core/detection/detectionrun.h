@@ -2,6 +2,7 @@
 
 #include "detection/arucoadapter.h"
 #include "detection/codescorer.h"
+#include "detection/deblur.h"
 #include "detection/detectorconfig.h"
 #include "domain/records.h"
 
@@ -53,6 +54,7 @@ private:
     void labelCandidates();
     LabelStatus agreement(const std::vector<size_t> &cluster, const Candidate &best,
                           QString *pass) const;
+    aruco::CodeScore scoreRestoredFull(const aruco::Quad &quad) const;
     void addLabel(int id, const aruco::Quad &quad, LabelStatus status, const QString &pass);
     bool constrainedToWhitelist() const;
     void findClippedSquares();
@@ -68,6 +70,7 @@ private:
     const cv::Mat &m_gray;
     FrameDetection &m_result;
     cv::Mat m_half, m_restored, m_quarter, m_restoredQuarter;
+    std::optional<deblur::MotionEstimate> m_motion; // the streak undone at half size, if any
     std::vector<aruco::Quad> m_plainQuads;
     std::vector<std::vector<cv::Point>> m_halfOutlines; // dark regions of m_half (robust only)
     std::vector<Candidate> m_candidates;
