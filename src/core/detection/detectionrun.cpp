@@ -392,24 +392,21 @@ LabelStatus DetectionRun::agreement(const std::vector<size_t> &cluster, const Ca
             return LabelStatus::Auto;
         }
     }
-    if (best.view == kRestoredHalfView) { // read there alone: checked on the frame, restored
-        const aruco::CodeScore check = scoreRestoredFull(best.quad);
-        if (softRead(check) && check.id == best.id) {
-            *pass += QStringLiteral("+soft_deblurred_full");
-            return LabelStatus::Auto;
-        }
+    if (best.view == kRestoredHalfView && readsOnFrameRestored(best.quad, best.id)) {
+        *pass += QStringLiteral("+soft_deblurred_full");
+        return LabelStatus::Auto;
     }
     return LabelStatus::Suggested;
 }
 
 // A read of the restored half image checked on the frame itself, restored at full size around
 // the marker only (restoring the whole frame would cost four half images): other sampling,
-// other noise and ringing, so a second image. Camera-set seeds 501-503: blurred recall 0.769 ->
-// 0.877, still 0 wrong.
-aruco::CodeScore DetectionRun::scoreRestoredFull(const aruco::Quad &quad) const
+// other noise and ringing, so a second image, whose cells must soft-read as `id` clearly.
+// Camera-set seeds 501-503: blurred recall 0.769 -> 0.877, still 0 wrong.
+bool DetectionRun::readsOnFrameRestored(const aruco::Quad &quad, int id) const
 {
     if (!m_motion)
-        return {};
+        return false;
     // Twice the half image's streak, less the cepstrum's overshoot (a pixel there, two here).
     const double length = std::max(1.0, 2 * m_motion->length - 2.0);
     const cv::Rect bounds = cv::boundingRect(quad);
@@ -418,13 +415,14 @@ aruco::CodeScore DetectionRun::scoreRestoredFull(const aruco::Quad &quad) const
         cv::Rect(bounds.x - pad, bounds.y - pad, bounds.width + 2 * pad, bounds.height + 2 * pad) &
         cv::Rect(0, 0, m_gray.cols, m_gray.rows);
     if (roi.width < 16 || roi.height < 16)
-        return {};
+        return false;
     const cv::Mat restored = deblur::wienerDeconvolve(
         m_gray(roi), blur::motionKernel(length, m_motion->angleDegrees), kNoiseToSignal);
     aruco::Quad local = quad;
     for (cv::Point2f &p : local)
         p -= cv::Point2f(float(roi.x), float(roi.y));
-    return m_parts.scorer.score(restored, local);
+    const aruco::CodeScore check = m_parts.scorer.score(restored, local);
+    return softRead(check) && check.id == id;
 }
 
 // One marker per place. A place OpenCV's defaults read keeps that reading; elsewhere the passes
@@ -560,16 +558,15 @@ void DetectionRun::softDecodeUnread()
     }
     for (const Place &p : places) {
         if (constrained && p.ids.size() == 1 && !p.foreign) {
+            const int id = *p.ids.cbegin();
             QString passes = p.passes.join(u'+');
             bool confirmed = p.viewsRead.size() >= 2;
-            if (!confirmed && p.viewsRead.contains(kRestoredHalfView)) {
-                const aruco::CodeScore check = scoreRestoredFull(p.quad);
-                confirmed = softRead(check) && check.id == *p.ids.cbegin();
-                if (confirmed)
-                    passes += QStringLiteral("+soft_deblurred_full");
+            if (!confirmed && p.viewsRead.contains(kRestoredHalfView) &&
+                readsOnFrameRestored(p.quad, id)) {
+                confirmed = true;
+                passes += QStringLiteral("+soft_deblurred_full");
             }
-            addLabel(*p.ids.cbegin(), p.quad,
-                     confirmed ? LabelStatus::Auto : LabelStatus::Suggested, passes);
+            addLabel(id, p.quad, confirmed ? LabelStatus::Auto : LabelStatus::Suggested, passes);
             m_labelled.push_back(p.quad);
         } else if (p.hinted && !overlapsAny(p.quad, m_labelled)) {
             addHint(flag::RejectedCandidates, p.quad);

@@ -54,7 +54,7 @@ private:
     void labelCandidates();
     LabelStatus agreement(const std::vector<size_t> &cluster, const Candidate &best,
                           QString *pass) const;
-    aruco::CodeScore scoreRestoredFull(const aruco::Quad &quad) const;
+    bool readsOnFrameRestored(const aruco::Quad &quad, int id) const;
     void addLabel(int id, const aruco::Quad &quad, LabelStatus status, const QString &pass);
     bool constrainedToWhitelist() const;
     void findClippedSquares();
