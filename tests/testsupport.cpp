@@ -224,20 +224,29 @@ cv::Mat withSensorNoise(const cv::Mat &image, int seed)
 
 cv::Mat markerInScene(int id, const std::vector<cv::Point2f> &corners, cv::Size size)
 {
+    return markersInScene({{id, corners}}, size);
+}
+
+cv::Mat markersInScene(const std::vector<std::pair<int, std::vector<cv::Point2f>>> &markers,
+                       cv::Size size)
+{
     const int dict = *aruco::dictionaryId(QStringLiteral("DICT_ARUCO_ORIGINAL"));
     constexpr int cell = 20, side = 7 * cell;
-    cv::Mat plate(side + 2 * cell, side + 2 * cell, CV_8U, cv::Scalar(230));
-    cv::Mat marker = aruco::renderMarker(dict, id, side);
-    marker = marker * (205.0 / 255.0) + 25; // ink is never black, the plate never white
-    marker.copyTo(plate(cv::Rect(cell, cell, side, side)));
     cv::Mat image(size, CV_8U);
     for (int y = 0; y < size.height; ++y)
         image.row(y).setTo(70 + 60 * y / std::max(1, size.height - 1));
-    const std::array<cv::Point2f, 4> printed{
-        cv::Point2f(cell, cell), cv::Point2f(cell + side, cell),
-        cv::Point2f(cell + side, cell + side), cv::Point2f(cell, cell + side)};
-    cv::warpPerspective(plate, image, cv::getPerspectiveTransform(printed.data(), corners.data()),
-                        size, cv::INTER_AREA, cv::BORDER_TRANSPARENT);
+    for (const auto &[id, corners] : markers) {
+        cv::Mat plate(side + 2 * cell, side + 2 * cell, CV_8U, cv::Scalar(230));
+        cv::Mat marker = aruco::renderMarker(dict, id, side);
+        marker = marker * (205.0 / 255.0) + 25; // ink is never black, the plate never white
+        marker.copyTo(plate(cv::Rect(cell, cell, side, side)));
+        const std::array<cv::Point2f, 4> printed{
+            cv::Point2f(cell, cell), cv::Point2f(cell + side, cell),
+            cv::Point2f(cell + side, cell + side), cv::Point2f(cell, cell + side)};
+        cv::warpPerspective(plate, image,
+                            cv::getPerspectiveTransform(printed.data(), corners.data()), size,
+                            cv::INTER_AREA, cv::BORDER_TRANSPARENT);
+    }
     return withSensorNoise(image, 7);
 }
 

@@ -8,6 +8,9 @@
 #include <QMap>
 #include <QString>
 
+#include <utility>
+#include <vector>
+
 #include <opencv2/core.hpp>
 
 namespace markerlabel::test {
@@ -50,6 +53,9 @@ cv::Mat imageWithMarker(int id, int side, int x, int y, int w = 640, int h = 480
 // a background like a camera's: a lighting gradient and sensor noise (fixed seed).
 cv::Mat markerInScene(int id, const std::vector<cv::Point2f> &corners,
                       cv::Size size = cv::Size(640, 480));
+// Several such markers, each an ID and its corners, in one scene.
+cv::Mat markersInScene(const std::vector<std::pair<int, std::vector<cv::Point2f>>> &markers,
+                       cv::Size size = cv::Size(640, 480));
 // The same scene with a flat dark square where the marker would be (its own sensor noise, no
 // cells): dark on a light plate like a marker, but nothing to read.
 cv::Mat flatSquareInScene(const std::vector<cv::Point2f> &corners,

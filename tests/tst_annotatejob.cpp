@@ -75,17 +75,19 @@ private slots:
     void flagsFindTheFailuresAndSpareCleanFrames_data()
     {
         QTest::addColumn<quint64>("seed");
-#ifdef MARKERLABEL_SANITIZED
-        // A memory error shows on one demo set as well as on three, at a third of the time.
-        for (quint64 seed : {1})
-#else
-        for (quint64 seed : {1, 2, 3}) // the README's table
+        QTest::addColumn<bool>("failuresLeft"); // frames no pass reads, whose flags are tested
+        // (Since the restored squares and the disc's deconvolution, every frame of seed 1 is
+        // read in full.)
+#ifndef MARKERLABEL_SANITIZED // a memory error shows on one demo set as well as on three
+        QTest::addRow("seed 1") << quint64(1) << false; // the README's table: seeds 1-3
+        QTest::addRow("seed 2") << quint64(2) << true;
 #endif
-            QTest::addRow("seed %llu", seed) << seed;
+        QTest::addRow("seed 3") << quint64(3) << true;
     }
     void flagsFindTheFailuresAndSpareCleanFrames()
     {
         QFETCH(quint64, seed);
+        QFETCH(bool, failuresLeft);
         QTemporaryDir dir;
         const QList<DemoFrame> demo = test::makeDemo(dir.filePath("demo"), true, seed);
         ProjectStore store;
@@ -142,7 +144,7 @@ private slots:
               "frames",
               flaggedFailures, failures, flaggedClean, clean, qPrintable(reasons.join(", ")),
               flaggedBlurredComplete, blurredComplete);
-        QVERIFY(failures >= 1); // the demo keeps frames no pass reads
+        QCOMPARE(failures >= 1, failuresLeft);
         QVERIFY2(flaggedFailures >= failures - 1, "every failure but at most one is flagged");
         QVERIFY2(flaggedClean * 10 <= clean, "at most one clean frame in ten is flagged");
         // Blurred frames read in full are hard examples, not review work.

@@ -67,6 +67,44 @@ private slots:
                  qPrintable(QString::number(estimate->angleDegrees)));
     }
 
+    void tellsDefocusFromAStreak_data()
+    {
+        QTest::addColumn<double>("motion");
+        QTest::addColumn<double>("angle");
+        QTest::addColumn<double>("defocus");
+        QTest::addColumn<bool>("isotropic");
+        QTest::newRow("streak 6 px") << 6.0 << 0.0 << 0.0 << false;
+        QTest::newRow("streak 12 px at 35°") << 12.0 << 35.0 << 0.0 << false;
+        QTest::newRow("streak 24 px at 120°") << 24.0 << 120.0 << 0.0 << false;
+        QTest::newRow("defocus radius 3") << 0.0 << 0.0 << 3.0 << true;
+        QTest::newRow("defocus radius 4") << 0.0 << 0.0 << 4.0 << true;
+        QTest::newRow("defocus radius 6") << 0.0 << 0.0 << 6.0 << true;
+    }
+
+    // A disc blurs every direction alike: its cepstrum dips all round the circle of the dip's
+    // radius, which is about the disc's diameter; a streak's dips in one direction only. The
+    // detector deconvolves a disc from isotropy 0.15 up.
+    void tellsDefocusFromAStreak()
+    {
+        QFETCH(double, motion);
+        QFETCH(double, angle);
+        QFETCH(double, defocus);
+        QFETCH(bool, isotropic);
+        cv::Mat image = scene(cv::Size(640, 360), 11);
+        if (motion > 0)
+            blur::motion(image, motion, angle);
+        if (defocus > 0)
+            blur::defocus(image, defocus);
+        const std::optional<deblur::MotionEstimate> estimate =
+            deblur::estimateMotion(image, 2.5, 30.0);
+        QVERIFY(estimate);
+        const QString said =
+            QStringLiteral("isotropy %1, radius %2").arg(estimate->isotropy).arg(estimate->length);
+        QVERIFY2((estimate->isotropy >= 0.15) == isotropic, qPrintable(said));
+        if (isotropic)
+            QVERIFY2(std::abs(estimate->length - 2 * defocus) <= 2.0, qPrintable(said));
+    }
+
     void saysNothingAboutImagesItCannotRead()
     {
         QVERIFY(!deblur::estimateMotion(cv::Mat(), 2.5, 30.0));

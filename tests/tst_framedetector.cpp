@@ -118,7 +118,10 @@ private slots:
                                           {"soft_deblurred_half", 2},
                                           {"deblurred_quarter", 3},
                                           {"soft_deblurred_quarter", 3},
-                                          {"soft_deblurred_full", 4}};
+                                          {"soft_deblurred_full", 4},
+                                          {"refocused_half", 5},
+                                          {"soft_refocused_half", 5},
+                                          {"soft_refocused_full", 6}};
         for (const DemoFrame &frame : m_demo) {
             const QString file = QDir(m_dir.filePath("demo")).filePath(frame.file);
             const FrameDetection p = plain->detectFile(1, file), r = robust->detectFile(1, file);
@@ -594,6 +597,88 @@ private slots:
         QCOMPARE(l.status, LabelStatus::Auto);
         QVERIFY2(!d.flags.contains("needs_review"), qPrintable(d.flags.join(u',')));
         QVERIFY(d.flags.contains("blurred"));
+    }
+
+    // A small marker next to a large one OpenCV reads, blurred alike: nothing says the frame is
+    // unreadable, so only evidence at the small marker can label it or flag the frame.
+    // - Streaked: restored at half size its outline is ragged (ringing, its own light cells) and
+    //   OpenCV's polygon test drops it; a rectangle fitted to the restored dark region is read
+    //   or is evidence.
+    // - Defocused: the streak's deconvolution leaves a disc's blur; the disc's undoes it.
+    // Each row fails without its part: the first three without the restored rectangles, the
+    // next three without the disc, the last two where a one-image read does not wait.
+    void aSmallBlurredMarkerBesideAReadOneIsFoundOrFlagged_data()
+    {
+        QTest::addColumn<int>("side");
+        QTest::addColumn<double>("motion");
+        QTest::addColumn<double>("angle");
+        QTest::addColumn<double>("defocus");
+        QTest::addColumn<bool>("labelled"); // else labelled or flagged at the marker
+        QTest::newRow("32 px, streak 12 px at 35°") << 32 << 12.0 << 35.0 << 0.0 << true;
+        QTest::newRow("36 px, streak 24 px at 120°") << 36 << 24.0 << 120.0 << 0.0 << true;
+        QTest::newRow("28 px, streak 24 px at 0°") << 28 << 24.0 << 0.0 << 0.0 << false;
+        QTest::newRow("44 px, defocus 7") << 44 << 0.0 << 0.0 << 7.0 << true;
+        QTest::newRow("40 px, defocus 6") << 40 << 0.0 << 0.0 << 6.0 << false;
+        QTest::newRow("36 px, defocus 6") << 36 << 0.0 << 0.0 << 6.0 << false;
+        // OpenCV reads it on one restored image only; soft decoding reads it on three (or two):
+        // one image's read waits for soft decoding before it is a suggestion.
+        QTest::newRow("44 px, streak 12 px at 35°, read once") << 44 << 12.0 << 35.0 << 0.0 << true;
+        QTest::newRow("36 px, defocus 4, read once") << 36 << 0.0 << 0.0 << 4.0 << true;
+    }
+    void aSmallBlurredMarkerBesideAReadOneIsFoundOrFlagged()
+    {
+        QFETCH(int, side);
+        QFETCH(double, motion);
+        QFETCH(double, angle);
+        QFETCH(double, defocus);
+        QFETCH(bool, labelled);
+        const auto square = [](float x, float y, float s) {
+            return std::vector<cv::Point2f>{
+                {x, y}, {x + s, y + 3}, {x + s - 3, y + s}, {x - 1, y + s - 1}};
+        };
+        const std::vector<cv::Point2f> small = square(400, 250, float(side));
+        cv::Mat image = test::markersInScene({{113, square(80, 80, 140)}, {201, small}});
+        if (motion > 0)
+            blur::motion(image, motion, angle);
+        if (defocus > 0)
+            blur::defocus(image, defocus);
+        const QString file =
+            m_dir.filePath(QStringLiteral("small-%1-%2-%3.png").arg(side).arg(motion).arg(defocus));
+        test::writeBytes(file, test::encode(image, ".png"));
+        const FrameDetection d =
+            detectorFor(*MarkerSet::preset("rcll"), "robust")->detectFile(1, file);
+        QVERIFY(d.ok);
+        Corners truth;
+        for (int i = 0; i < 4; ++i)
+            truth[i] = QPointF(small[size_t(i)].x, small[size_t(i)].y);
+        const QRectF smallBox = boundingBox(truth);
+        const QString said = d.flags.join(u',') + QStringLiteral("; ") + [&] {
+            QStringList l;
+            for (const Label &label : d.labels)
+                l << QStringLiteral("%1 %2").arg(label.markerId).arg(label.pass);
+            return l.join(u',');
+        }();
+        bool big = false, smallAuto = false, smallSuggested = false;
+        for (const Label &l : d.labels) {
+            const bool atSmall = iou(l.box, smallBox) >= 0.5;
+            QVERIFY2(l.markerId == (atSmall ? 201 : 113), qPrintable(said)); // never a wrong ID
+            big |= !atSmall && l.status == LabelStatus::Auto;
+            smallAuto |= atSmall && l.status == LabelStatus::Auto;
+            smallSuggested |= atSmall && l.status == LabelStatus::Suggested;
+        }
+        QVERIFY2(big, qPrintable(said));
+        if (labelled) {
+            QVERIFY2(smallAuto, qPrintable(said));
+            QVERIFY2(!d.flags.contains(QLatin1String(flag::NeedsReview)), qPrintable(said));
+            return;
+        }
+        if (smallAuto)
+            return; // found: better than flagged
+        bool hinted = smallSuggested;
+        for (const ReviewHint &h : d.hints)
+            hinted |= smallBox.intersects(boundingBox(h.corners));
+        QVERIFY2(d.flags.contains(QLatin1String(flag::NeedsReview)), qPrintable(said));
+        QVERIFY2(hinted, qPrintable(said)); // pointing at the small marker
     }
 
     void unknownDictionaryIsAnError()

@@ -73,7 +73,15 @@ std::optional<MotionEstimate> estimateMotion(const cv::Mat &gray, double minLeng
     double angle = std::atan2(y, x) * 180.0 / CV_PI;
     if (angle < 0)
         angle += 180.0;
-    return MotionEstimate{std::hypot(x, y), angle};
+    const double radius = std::hypot(x, y);
+    double ring = 0;
+    int ringPoints = 0;
+    for (int dy = 0; dy <= reach; ++dy)
+        for (int dx = -reach; dx <= reach; ++dx)
+            if (!(dy == 0 && dx < 0) && std::abs(std::hypot(dx, dy) - radius) < 0.5)
+                ring += value(dx, dy), ++ringPoints;
+    const double isotropy = ringPoints > 0 ? ring / ringPoints / deepest : 0;
+    return MotionEstimate{radius, angle, isotropy};
 }
 
 cv::Mat wienerDeconvolve(const cv::Mat &gray, const cv::Mat &kernel, double noiseToSignal)

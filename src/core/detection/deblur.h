@@ -13,6 +13,10 @@ namespace markerlabel::deblur {
 struct MotionEstimate {
     double length = 0;
     double angleDegrees = 0;
+    // The cepstrum's mean around the whole circle of the peak's radius, as a share of the peak:
+    // near 0 for a streak (one direction), near 1 for defocus (a disc blurs every direction
+    // alike, so its zeros are rings and its cepstrum dips all round).
+    double isotropy = 0;
 };
 
 // Estimates linear motion blur from the cepstrum: a blur streak of length L puts regularly spaced

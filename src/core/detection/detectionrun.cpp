@@ -67,6 +67,13 @@ constexpr double kNoiseToSignal = 0.01;
 // The images the passes look at, in m_views' order: 0 full, 1 half, 2 restored half, 3 restored
 // quarter.
 constexpr int kRestoredHalfView = 2;
+// A frame counts as defocused, and gets a disc's deconvolution as well, from this isotropy of its
+// cepstrum's dip (deblur::MotionEstimate; camera-set seeds 1-3: motion-blurred frames 0.07 and
+// less in 9 of 10, at most 0.27; defocused ones from radius 4.5 up mostly 0.15-0.73), the disc's
+// radius at half size this share of the dip's radius (seeds 1-6, seven markers missed under
+// defocus: 0.45 read all seven, 0.35 and 0.55 fewer).
+constexpr double kDefocusIsotropy = 0.15;
+constexpr double kDefocusRadiusPerLength = 0.45;
 
 // How wide, in image pixels, the black-white edges of the quad's square are: a sharp marker's
 // edges are one or two pixels, blur widens them. Measured along both sides of the rectified square
@@ -192,6 +199,8 @@ constexpr double kCutRingSeparation = 0.6;
 // (Seeds 1-6, with the border's three-corner outlines searched too: at 0.5, 80 -> 56 frames
 // flagged without a miss, one frame with a cut marker lost; flat from 0.5 to 0.7.)
 constexpr double kCutInnerSpread = 0.5;
+// A dark region of the restored half image is fitted only from this outline contrast up.
+constexpr double kRestoredRoughContrast = 30;
 // A completed square with a covered corner is fitted only where its outline has some contrast.
 constexpr double kClippedEdgeContrast = 10;
 
@@ -234,10 +243,21 @@ void DetectionRun::run()
                      m_result.sharpness < m_config.lowSharpness || m_frameBlurred))
         robustPasses();
     labelCandidates();
+    if (!m_robust)
+        addPendingSuggestions();
     if (m_robust) {
         m_halfOutlines = quadrefine::darkOutlines(m_half);
+        if (!m_restored.empty())
+            m_restoredOutlines = quadrefine::darkOutlines(m_restored);
         if (constrainedToWhitelist()) // completed squares on texture fit some code of 1024
             findClippedSquares();
+        // Restoring a sharp frame makes textures ring into squares; only a blurred one's
+        // restored dark regions are worth fitting.
+        if (m_frameBlurred || m_blurredMarker) {
+            findRestoredSquares(m_restored, m_restoredOutlines);
+            if (!m_refocused.empty())
+                findRestoredSquares(m_refocused, quadrefine::darkOutlines(m_refocused));
+        }
         softDecodeUnread();
         findCutMarker();
     }
@@ -324,7 +344,7 @@ void DetectionRun::robustPasses()
             m_half, blur::motionKernel(std::max(1.0, motion->length - 1.0), motion->angleDegrees),
             kNoiseToSignal);
         m_views.push_back({&m_restored, 0.5, "soft_deblurred_half"});
-        runPass(m_parts.plain, m_restored, 0.5, QStringLiteral("deblurred_half"),
+        runPass(m_parts.restored, m_restored, 0.5, QStringLiteral("deblurred_half"),
                 kRestoredHalfView);
         cv::resize(m_half, m_quarter, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
         m_restoredQuarter = deblur::wienerDeconvolve(
@@ -332,7 +352,18 @@ void DetectionRun::robustPasses()
             blur::motionKernel(std::max(1.0, motion->length / 2 - 1.5), motion->angleDegrees),
             kNoiseToSignal);
         m_views.push_back({&m_restoredQuarter, 0.25, "soft_deblurred_quarter"});
-        runPass(m_parts.plain, m_restoredQuarter, 0.25, QStringLiteral("deblurred_quarter"), 3);
+        runPass(m_parts.restored, m_restoredQuarter, 0.25, QStringLiteral("deblurred_quarter"), 3);
+        // Defocus blurs every direction alike: the streak's deconvolution leaves it, a disc's
+        // undoes it (the cepstrum's ring sits at about the disc's diameter).
+        if (motion->isotropy >= kDefocusIsotropy && m_frameBlurred) {
+            m_refocused = deblur::wienerDeconvolve(
+                m_half, blur::defocusKernel(kDefocusRadiusPerLength * motion->length),
+                kNoiseToSignal);
+            m_refocusedView = int(m_views.size());
+            m_views.push_back({&m_refocused, 0.5, "soft_refocused_half"});
+            runPass(m_parts.restored, m_refocused, 0.5, QStringLiteral("refocused_half"),
+                    m_refocusedView);
+        }
     } catch (const cv::Exception &) {
     }
 }
@@ -392,37 +423,46 @@ LabelStatus DetectionRun::agreement(const std::vector<size_t> &cluster, const Ca
             return LabelStatus::Auto;
         }
     }
-    if (best.view == kRestoredHalfView && readsOnFrameRestored(best.quad, best.id)) {
-        *pass += QStringLiteral("+soft_deblurred_full");
+    if (const QString check = readsOnFrameRestored(best.quad, best.id, best.view);
+        !check.isEmpty()) {
+        *pass += u'+' + check;
         return LabelStatus::Auto;
     }
     return LabelStatus::Suggested;
 }
 
-// A read of the restored half image checked on the frame itself, restored at full size around
+// A read of a restored half image checked on the frame itself, restored at full size around
 // the marker only (restoring the whole frame would cost four half images): other sampling,
 // other noise and ringing, so a second image, whose cells must soft-read as `id` clearly.
-// Camera-set seeds 501-503: blurred recall 0.769 -> 0.877, still 0 wrong.
-bool DetectionRun::readsOnFrameRestored(const aruco::Quad &quad, int id) const
+// Camera-set seeds 501-503: blurred recall 0.769 -> 0.877, still 0 wrong. Returns the pass name
+// of that check, empty where `view` is no restored half image or the check fails.
+QString DetectionRun::readsOnFrameRestored(const aruco::Quad &quad, int id, int view) const
 {
-    if (!m_motion)
-        return false;
-    // Twice the half image's streak, less the cepstrum's overshoot (a pixel there, two here).
+    if (!m_motion || (view != kRestoredHalfView && view != m_refocusedView))
+        return {};
+    // The half image's kernel at twice the size: the streak less the cepstrum's overshoot (a
+    // pixel there, two here), or the disc.
+    const bool streak = view == kRestoredHalfView;
     const double length = std::max(1.0, 2 * m_motion->length - 2.0);
+    const cv::Mat kernel =
+        streak ? blur::motionKernel(length, m_motion->angleDegrees)
+               : blur::defocusKernel(2 * kDefocusRadiusPerLength * m_motion->length);
+    const double reach = 2 * (streak ? length : kernel.cols); // twice the kernel, for ringing
     const cv::Rect bounds = cv::boundingRect(quad);
-    const int pad = int(std::max(0.5 * std::max(bounds.width, bounds.height), 2 * length));
+    const int pad = int(std::max(0.5 * std::max(bounds.width, bounds.height), reach));
     const cv::Rect roi =
         cv::Rect(bounds.x - pad, bounds.y - pad, bounds.width + 2 * pad, bounds.height + 2 * pad) &
         cv::Rect(0, 0, m_gray.cols, m_gray.rows);
     if (roi.width < 16 || roi.height < 16)
-        return false;
-    const cv::Mat restored = deblur::wienerDeconvolve(
-        m_gray(roi), blur::motionKernel(length, m_motion->angleDegrees), kNoiseToSignal);
+        return {};
+    const cv::Mat restored = deblur::wienerDeconvolve(m_gray(roi), kernel, kNoiseToSignal);
     aruco::Quad local = quad;
     for (cv::Point2f &p : local)
         p -= cv::Point2f(float(roi.x), float(roi.y));
     const aruco::CodeScore check = m_parts.scorer.score(restored, local);
-    return softRead(check) && check.id == id;
+    if (!softRead(check) || check.id != id)
+        return {};
+    return streak ? QStringLiteral("soft_deblurred_full") : QStringLiteral("soft_refocused_full");
 }
 
 // One marker per place. A place OpenCV's defaults read keeps that reading; elsewhere the passes
@@ -448,7 +488,11 @@ void DetectionRun::labelCandidates()
             plainIt != cluster.end() ? LabelStatus::Auto : agreement(cluster, best, &pass);
         if (status == LabelStatus::Rejected)
             continue;
-        m_labelled.push_back(best.quad); // a place some pass decoded is no unread square
+        // One image's read waits for soft decoding, which may read the place on two images
+        // (from another image's square, better fitted to the cells than this pass's).
+        const bool pending = status == LabelStatus::Suggested;
+        if (!pending)
+            m_labelled.push_back(best.quad); // a place some pass decoded is no unread square
         // Small reads: OpenCV reads spurious IDs off small blobs; below the smallest side a
         // read is kept only where its own code fits the cells clearly (and no other code does).
         if (shortestSide(best.quad) < m_config.minMarkerSide) {
@@ -457,6 +501,8 @@ void DetectionRun::labelCandidates()
                                check.id == best.id && check.fit >= kSmallFit &&
                                check.margin >= kSmallMargin && check.borderDark >= kSoftBorder;
             if (!clear) {
+                if (pending)
+                    m_labelled.push_back(best.quad);
                 if (best.plain && m_config.markers.allows(best.id)) // there, for a person to label
                     addHint(flag::SmallMarker, best.quad);
                 continue;
@@ -464,12 +510,29 @@ void DetectionRun::labelCandidates()
             pass += QStringLiteral("+checked_small"); // its own code fits clearly: see above
         }
         if (!m_config.markers.allows(best.id)) {
+            if (pending)
+                m_labelled.push_back(best.quad);
             if (best.plain)
                 m_result.ignored.append({best.id, toCorners(best.quad)});
             continue; // a weak pass reading an ID outside the whitelist is a misread
         }
-        addLabel(best.id, best.quad, status, pass);
+        if (pending)
+            m_pendingSuggestions.push_back({best.id, best.quad, pass});
+        else
+            addLabel(best.id, best.quad, status, pass);
     }
+}
+
+// The suggestions soft decoding did not confirm, as suggestions.
+void DetectionRun::addPendingSuggestions()
+{
+    for (const PendingSuggestion &s : m_pendingSuggestions) {
+        if (s.confirmed)
+            continue;
+        addLabel(s.id, s.quad, LabelStatus::Suggested, s.pass);
+        m_labelled.push_back(s.quad);
+    }
+    m_pendingSuggestions.clear();
 }
 
 // Constraining to the whitelist is what makes soft reads safe: a square of texture fits some
@@ -494,6 +557,36 @@ void DetectionRun::findClippedSquares()
             quadrefine::edgeContrast(m_gray, rough) < kClippedEdgeContrast)
             continue; // read already, or no dark square in a light margin: not worth fitting
         const aruco::Quad square = quadrefine::refine(m_gray, rough);
+        if (!overlapsAny(square, m_labelled))
+            m_unread.push_back(square);
+    }
+}
+
+// Dark regions of the restored half image, as rectangles fitted to their edges there: a streaked
+// marker, restored, shows its light margin again, but ringing and its own light cells leave its
+// outline ragged, and OpenCV's polygon test drops it (seeds 701-703: 11 of the 12 unflagged
+// frames with a small blurred marker had such an outline). Handed to soft decoding like
+// OpenCV's rejected squares. (Seeds 1-6: the same on the restored quarter as well, 3 more frames
+// with a missed marker flagged and 2 without; on the half image, 2 and 2: left out.)
+void DetectionRun::findRestoredSquares(const cv::Mat &image,
+                                       const std::vector<std::vector<cv::Point>> &outlines)
+{
+    const double largest = 0.6 * std::min(image.cols, image.rows);
+    for (const std::vector<cv::Point> &contour : outlines) {
+        const cv::Rect bounds = cv::boundingRect(contour);
+        if (std::max(bounds.width, bounds.height) < kSmallestReadable / 2.0 ||
+            std::max(bounds.width, bounds.height) > largest || bounds.x <= 1 || bounds.y <= 1 ||
+            bounds.br().x >= image.cols - 1 || bounds.br().y >= image.rows - 1)
+            continue; // too small, too large, or cut by the border (findCutMarker's case)
+        const cv::RotatedRect box = cv::minAreaRect(contour);
+        std::array<cv::Point2f, 4> corners;
+        box.points(corners.data());
+        const aruco::Quad rough(corners.begin(), corners.end());
+        if (!plausibleSquare(rough, kSmallestReadable / 2.0) ||
+            overlapsAny(scaled(rough, 2.0), m_labelled) ||
+            quadrefine::edgeContrast(image, rough) < kRestoredRoughContrast)
+            continue;
+        const aruco::Quad square = scaled(quadrefine::refine(image, rough), 2.0);
         if (!overlapsAny(square, m_labelled))
             m_unread.push_back(square);
     }
@@ -557,21 +650,41 @@ void DetectionRun::softDecodeUnread()
             *same = place;
     }
     for (const Place &p : places) {
-        if (constrained && p.ids.size() == 1 && !p.foreign) {
-            const int id = *p.ids.cbegin();
-            QString passes = p.passes.join(u'+');
-            bool confirmed = p.viewsRead.size() >= 2;
-            if (!confirmed && p.viewsRead.contains(kRestoredHalfView) &&
-                readsOnFrameRestored(p.quad, id)) {
+        const bool read = constrained && p.ids.size() == 1 && !p.foreign;
+        const int id = read ? *p.ids.cbegin() : -1;
+        QString passes = p.passes.join(u'+');
+        bool confirmed = read && p.viewsRead.size() >= 2;
+        for (const int view : {kRestoredHalfView, m_refocusedView}) {
+            if (!read || confirmed || !p.viewsRead.contains(view))
+                continue;
+            if (const QString check = readsOnFrameRestored(p.quad, id, view); !check.isEmpty()) {
                 confirmed = true;
-                passes += QStringLiteral("+soft_deblurred_full");
+                passes += u'+' + check;
             }
+        }
+        // A place a pass read on one image: labelled only where this confirms the same ID;
+        // else its suggestion stands (and flags the frame).
+        const auto suggested =
+            std::find_if(m_pendingSuggestions.begin(), m_pendingSuggestions.end(),
+                         [&](const PendingSuggestion &s) {
+                             return !s.confirmed && overlapsAny(p.quad, {s.quad});
+                         });
+        if (suggested != m_pendingSuggestions.end()) {
+            if (confirmed && suggested->id == id) {
+                addLabel(id, p.quad, LabelStatus::Auto, passes);
+                m_labelled.push_back(p.quad);
+                suggested->confirmed = true;
+            }
+            continue;
+        }
+        if (read) {
             addLabel(id, p.quad, confirmed ? LabelStatus::Auto : LabelStatus::Suggested, passes);
             m_labelled.push_back(p.quad);
         } else if (p.hinted && !overlapsAny(p.quad, m_labelled)) {
             addHint(flag::RejectedCandidates, p.quad);
         }
     }
+    addPendingSuggestions();
     m_result.rejectedCandidates = int(hintCount(flag::RejectedCandidates));
 }
 
@@ -614,8 +727,8 @@ void DetectionRun::findCutMarker()
     // 6 more frames with a cut marker flagged, none without one).
     if (m_restored.empty())
         return;
-    for (const aruco::Quad &found :
-         cutmarkers::findCutSquares(m_restored, kSmallestReadable / 2.0)) {
+    for (const aruco::Quad &found : cutmarkers::findCutSquares(
+             m_restoredOutlines, m_restored.size(), kSmallestReadable / 2.0)) {
         if (overlapsAny(scaled(found, 2.0), m_labelled))
             continue;
         if (quadrefine::edgeContrast(m_restored, found) < kCutRoughContrast)

@@ -16,7 +16,8 @@ namespace markerlabel {
 // The detectors a FrameDetector owns, lent to one run. All are used read-only, so one set
 // serves many threads.
 struct DetectorParts {
-    const aruco::Detector &plain; // OpenCV's defaults: the paper's conventional method
+    const aruco::Detector &plain;    // OpenCV's defaults: the paper's conventional method
+    const aruco::Detector &restored; // the same on restored images, without the smallest window
     const aruco::CodeScorer &scorer;
     int dictionaryId = 0;
 };
@@ -52,12 +53,15 @@ private:
     void runPass(const aruco::Detector &detector, const cv::Mat &image, double scale,
                  const QString &name, int view);
     void labelCandidates();
+    void addPendingSuggestions();
     LabelStatus agreement(const std::vector<size_t> &cluster, const Candidate &best,
                           QString *pass) const;
-    bool readsOnFrameRestored(const aruco::Quad &quad, int id) const;
+    QString readsOnFrameRestored(const aruco::Quad &quad, int id, int view) const;
     void addLabel(int id, const aruco::Quad &quad, LabelStatus status, const QString &pass);
     bool constrainedToWhitelist() const;
     void findClippedSquares();
+    void findRestoredSquares(const cv::Mat &image,
+                             const std::vector<std::vector<cv::Point>> &outlines);
     void softDecodeUnread();
     void findCutMarker();
     bool looksCut(const cv::Mat &image, const aruco::Quad &square) const;
@@ -70,13 +74,23 @@ private:
     const cv::Mat &m_gray;
     FrameDetection &m_result;
     cv::Mat m_half, m_restored, m_quarter, m_restoredQuarter;
+    cv::Mat m_refocused;      // m_half with defocus undone, where the frame looks defocused
+    int m_refocusedView = -1; // its index in m_views
     std::optional<deblur::MotionEstimate> m_motion; // the streak undone at half size, if any
     std::vector<aruco::Quad> m_plainQuads;
-    std::vector<std::vector<cv::Point>> m_halfOutlines; // dark regions of m_half (robust only)
+    std::vector<std::vector<cv::Point>> m_halfOutlines;     // dark regions of m_half (robust only)
+    std::vector<std::vector<cv::Point>> m_restoredOutlines; // and of m_restored, where restored
     std::vector<Candidate> m_candidates;
     std::vector<aruco::Quad> m_unread; // squares no pass decoded, full-size coordinates
     size_t m_firstClipped = std::numeric_limits<size_t>::max(); // m_unread's first clipped square
     std::vector<aruco::Quad> m_labelled;                        // places some pass decoded
+    struct PendingSuggestion {
+        int id = 0;
+        aruco::Quad quad;
+        QString pass;
+        bool confirmed = false; // soft decoding read the place as `id` on two images
+    };
+    std::vector<PendingSuggestion> m_pendingSuggestions; // one image's reads, until soft decoding
     std::vector<View> m_views;
     bool m_robust = false;
     bool m_frameBlurred = false;

@@ -36,10 +36,22 @@ QList<int> allMarkerIds(const QString &dictionary)
 struct FrameDetector::Impl {
     explicit Impl(int dictionary)
         : plain(dictionary, aruco::DetectorTuning{})
+        , restored(dictionary, restoredTuning())
         , scorer(dictionary)
         , dictionaryId(dictionary)
     {}
-    aruco::Detector plain; // OpenCV's defaults: the paper's conventional method
+    // A restored image rings: OpenCV's smallest thresholding window (3 px) traces the ringing
+    // into many small contours, each a candidate to decode. Windows 13 and 23 only: camera-set
+    // seeds 1-6 read the same markers (one less on the disc's image, and that frame flagged),
+    // the restored images' passes a quarter faster.
+    static aruco::DetectorTuning restoredTuning()
+    {
+        aruco::DetectorTuning t;
+        t.adaptiveThreshWinSizeMin = 13;
+        return t;
+    }
+    aruco::Detector plain;    // OpenCV's defaults: the paper's conventional method
+    aruco::Detector restored; // for the restored images
     aruco::CodeScorer scorer;
     int dictionaryId = 0;
 };
@@ -145,7 +157,8 @@ FrameDetection FrameDetector::detectRegion(const cv::Mat &gray, const QRectF &re
 
 void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) const
 {
-    const DetectorParts parts{m_impl->plain, m_impl->scorer, m_impl->dictionaryId};
+    const DetectorParts parts{m_impl->plain, m_impl->restored, m_impl->scorer,
+                              m_impl->dictionaryId};
     DetectionRun(m_config, parts, gray, result).run();
 }
 
