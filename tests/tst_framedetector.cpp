@@ -535,19 +535,24 @@ private slots:
     void aFlatDarkSquareAtTheBorderIsNoCutMarker_data()
     {
         QTest::addColumn<std::vector<cv::Point2f>>("corners");
-        QTest::newRow("a side inside")
-            << std::vector<cv::Point2f>{{580, 150}, {664, 158}, {662, 300}, {578, 296}};
+        QTest::addColumn<double>("motion"); // px, at 30 degrees: searched on the restored image
+        const std::vector<cv::Point2f> sideInside{{580, 150}, {664, 158}, {662, 300}, {578, 296}};
+        QTest::newRow("a side inside") << sideInside << 0.0;
         QTest::newRow("a corner inside, one side far past the border")
-            << std::vector<cv::Point2f>{{-3, 360}, {92, 392}, {45, 537}, {-52, 507}};
+            << std::vector<cv::Point2f>{{-3, 360}, {92, 392}, {45, 537}, {-52, 507}} << 0.0;
         QTest::newRow("two corners cut off by one border")
-            << std::vector<cv::Point2f>{{-32, 200}, {64, 244}, {4, 352}, {-84, 292}};
+            << std::vector<cv::Point2f>{{-32, 200}, {64, 244}, {4, 352}, {-84, 292}} << 0.0;
+        QTest::newRow("a side inside, streaked 24 px") << sideInside << 24.0;
     }
     void aFlatDarkSquareAtTheBorderIsNoCutMarker()
     {
         QFETCH(std::vector<cv::Point2f>, corners);
+        QFETCH(double, motion);
         cv::Mat image = test::flatSquareInScene(corners);
         const cv::Mat read = test::imageWithMarker(102, 110, 0, 0, 150, 150);
         read.copyTo(image(cv::Rect(250, 60, 150, 150)));
+        if (motion > 0)
+            blur::motion(image, motion, 30);
         const QString file = m_dir.filePath(
             QStringLiteral("flat-%1.png").arg(QString(QTest::currentDataTag()).replace(' ', '-')));
         test::writeBytes(file, test::encode(image, ".png"));
@@ -557,6 +562,55 @@ private slots:
         QCOMPARE(d.labels.first().markerId, 102);
         QVERIFY2(!d.flags.contains("marker_cut"), qPrintable(d.flags.join(u',')));
         QVERIFY2(!d.flags.contains("needs_review"), qPrintable(d.flags.join(u',')));
+    }
+
+    // A streaked marker cut by the border next to one that is read: the cut square is found on
+    // the restored half image, where ringing brightens its border cells and darkens its margin,
+    // so its rings separate less than on a sharp frame. Each row fails at the sharp frame's
+    // separation (0.6).
+    void aStreakedCutMarkerBesideAReadOneFlagsItsFrame_data()
+    {
+        QTest::addColumn<float>("left");
+        QTest::addColumn<int>("side");
+        QTest::addColumn<double>("motion");
+        QTest::addColumn<double>("angle");
+        QTest::newRow("84 px, two thirds inside, streak 30 px at 30°")
+            << 580.f << 84 << 30.0 << 30.0;
+        QTest::newRow("60 px, two thirds inside, streak 24 px at 100°")
+            << 600.f << 60 << 24.0 << 100.0;
+        QTest::newRow("110 px, a third inside, streak 30 px at 30°")
+            << 600.f << 110 << 30.0 << 30.0;
+    }
+    void aStreakedCutMarkerBesideAReadOneFlagsItsFrame()
+    {
+        QFETCH(float, left);
+        QFETCH(int, side);
+        QFETCH(double, motion);
+        QFETCH(double, angle);
+        const float s = float(side);
+        const std::vector<cv::Point2f> cut{
+            {left, 150}, {left + s, 158}, {left + s - 2, 152 + s}, {left - 2, 146 + s}};
+        cv::Mat image = test::markersInScene(
+            {{113, cut}, {201, {{100, 100}, {240, 104}, {238, 244}, {98, 240}}}});
+        blur::motion(image, motion, angle);
+        const QString file = m_dir.filePath(
+            QStringLiteral("cut-%1.png").arg(QString(QTest::currentDataTag()).replace(' ', '-')));
+        test::writeBytes(file, test::encode(image, ".png"));
+        const FrameDetection d =
+            detectorFor(*MarkerSet::preset("rcll"), "robust")->detectFile(1, file);
+        QCOMPARE(d.labels.size(), 1);
+        QCOMPARE(d.labels.first().markerId, 201);
+        QCOMPARE(d.labels.first().status, LabelStatus::Auto);
+        bool onMarker = false;
+        for (const ReviewHint &h : d.hints) {
+            const QPointF c = (h.corners[0] + h.corners[1] + h.corners[2] + h.corners[3]) / 4;
+            onMarker |=
+                h.reason == QLatin1String(flag::MarkerCut) &&
+                cv::pointPolygonTest(cut, cv::Point2f(float(c.x()), float(c.y())), false) > 0;
+        }
+        QVERIFY2(d.flags.contains(QLatin1String(flag::NeedsReview)),
+                 qPrintable(d.flags.join(u',')));
+        QVERIFY2(onMarker, qPrintable(d.flags.join(u',')));
     }
 
     // A streaked marker OpenCV reads only on the restored half image (too small for the quarter,

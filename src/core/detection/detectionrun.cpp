@@ -194,6 +194,10 @@ constexpr double kCutRoughContrast = 30;
 // 255), robust passes 2.83-2.94x -> 2.70-2.81x the single pass.
 constexpr double kCutRoughFullContrast = 20;
 constexpr double kCutRingSeparation = 0.6;
+// On the restored half image ringing brightens the border cells next to the margin and darkens
+// the margin: its cut squares separate less (seeds 1-6: at 0.3, 8 more frames with a cut marker
+// flagged, 7 without; 0.45: 5 and 4; held-out 101-803: 20 and 17 in all).
+constexpr double kCutRestoredRingSeparation = 0.3;
 // A cut marker shows light and dark cells among its visible ones; a flat dark region at the
 // border (a shadow, a window) fits some code by chance when only a few cells are inside.
 // (Seeds 1-6, with the border's three-corner outlines searched too: at 0.5, 80 -> 56 frames
@@ -716,7 +720,7 @@ void DetectionRun::findCutMarker()
             aruco::Quad square = fitted;
             for (cv::Point2f &p : square)
                 p = centre + (p - centre) * grow;
-            if (looksCut(m_gray, square)) {
+            if (looksCut(m_gray, square, kCutRingSeparation)) {
                 addHint(flag::MarkerCut, square);
                 return;
             }
@@ -734,7 +738,7 @@ void DetectionRun::findCutMarker()
         if (quadrefine::edgeContrast(m_restored, found) < kCutRoughContrast)
             continue; // the fit is the costly part; restored textures give many rough squares
         const aruco::Quad fitted = quadrefine::refine(m_restored, found);
-        if (looksCut(m_restored, fitted)) {
+        if (looksCut(m_restored, fitted, kCutRestoredRingSeparation)) {
             addHint(flag::MarkerCut, scaled(fitted, 2.0));
             return;
         }
@@ -747,7 +751,8 @@ void DetectionRun::findCutMarker()
 // is worth a look, to label or exclude). Either way on the marker's edge (its outline's
 // contrast), with every visible border cell darker than every visible margin cell: textures of
 // real photos fit some code too, but rarely with two clean levels and a sharp outline.
-bool DetectionRun::looksCut(const cv::Mat &image, const aruco::Quad &square) const
+bool DetectionRun::looksCut(const cv::Mat &image, const aruco::Quad &square,
+                            double ringSeparation) const
 {
     if (quadrefine::edgeContrast(image, square) < kCutEdgeContrast)
         return false; // the cheap test first: most squares off a marker's edge end here
@@ -759,7 +764,7 @@ bool DetectionRun::looksCut(const cv::Mat &image, const aruco::Quad &square) con
     if (read.visibleBits == m_parts.scorer.bitsPerMarker())
         return constrainedToWhitelist() && softRead(read) && m_config.markers.allows(read.id);
     if (read.visibleBits < kCutVisibleBits || read.fit < kCutFit ||
-        read.ringSeparation < kCutRingSeparation || read.innerSpread < kCutInnerSpread)
+        read.ringSeparation < ringSeparation || read.innerSpread < kCutInnerSpread)
         return false;
     double whitelistedFit = -2;
     for (size_t id = 0; id < fits.size(); ++id)

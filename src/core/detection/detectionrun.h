@@ -64,7 +64,7 @@ private:
                              const std::vector<std::vector<cv::Point>> &outlines);
     void softDecodeUnread();
     void findCutMarker();
-    bool looksCut(const cv::Mat &image, const aruco::Quad &square) const;
+    bool looksCut(const cv::Mat &image, const aruco::Quad &square, double ringSeparation) const;
     void addHint(const char *reason, const aruco::Quad &quad);
     qsizetype hintCount(const char *reason) const;
     void setFlags();
