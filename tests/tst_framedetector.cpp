@@ -20,6 +20,20 @@ using namespace markerlabel;
 Q_DECLARE_METATYPE(std::vector<cv::Point2f>)
 
 namespace {
+// Whether `d` has a hint for `reason` whose centre lies on the marker at `corners`: the person
+// is shown where to look.
+bool hasHintOn(const FrameDetection &d, const QString &reason,
+               const std::vector<cv::Point2f> &corners)
+{
+    for (const ReviewHint &h : d.hints) {
+        const QPointF c = (h.corners[0] + h.corners[1] + h.corners[2] + h.corners[3]) / 4;
+        if (h.reason == reason &&
+            cv::pointPolygonTest(corners, cv::Point2f(float(c.x()), float(c.y())), false) > 0)
+            return true;
+    }
+    return false;
+}
+
 std::unique_ptr<FrameDetector> detectorFor(const MarkerSet &markers,
                                            const QString &passes = QStringLiteral("default"))
 {
@@ -504,14 +518,7 @@ private slots:
             QCOMPARE(l.markerId, 113);
         // Every reason with a place marks it, on the marker: the person sees where to look.
         const auto hintOnMarker = [&](const QString &reason) {
-            for (const ReviewHint &h : d.hints) {
-                const QPointF c = (h.corners[0] + h.corners[1] + h.corners[2] + h.corners[3]) / 4;
-                if (h.reason == reason &&
-                    cv::pointPolygonTest(corners, cv::Point2f(float(c.x()), float(c.y())), false) >
-                        0)
-                    return true;
-            }
-            return false;
+            return hasHintOn(d, reason, corners);
         };
         if (covered) {
             QVERIFY2(!d.labels.isEmpty() || d.flags.contains("rejected_candidates"),
@@ -601,16 +608,9 @@ private slots:
         QCOMPARE(d.labels.size(), 1);
         QCOMPARE(d.labels.first().markerId, 201);
         QCOMPARE(d.labels.first().status, LabelStatus::Auto);
-        bool onMarker = false;
-        for (const ReviewHint &h : d.hints) {
-            const QPointF c = (h.corners[0] + h.corners[1] + h.corners[2] + h.corners[3]) / 4;
-            onMarker |=
-                h.reason == QLatin1String(flag::MarkerCut) &&
-                cv::pointPolygonTest(cut, cv::Point2f(float(c.x()), float(c.y())), false) > 0;
-        }
         QVERIFY2(d.flags.contains(QLatin1String(flag::NeedsReview)),
                  qPrintable(d.flags.join(u',')));
-        QVERIFY2(onMarker, qPrintable(d.flags.join(u',')));
+        QVERIFY2(hasHintOn(d, QLatin1String(flag::MarkerCut), cut), qPrintable(d.flags.join(u',')));
     }
 
     // A streaked marker OpenCV reads only on the restored half image (too small for the quarter,

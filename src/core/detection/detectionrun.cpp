@@ -65,8 +65,9 @@ constexpr double kBlurredLabelEdge = 0.047;
 // leaves too much blur (measured on the demo's motion-blurred frames).
 constexpr double kNoiseToSignal = 0.01;
 // The images the passes look at, in m_views' order: 0 full, 1 half, 2 restored half, 3 restored
-// quarter.
+// quarter, and where the frame looks defocused the disc's restoration (m_refocusedView).
 constexpr int kRestoredHalfView = 2;
+constexpr int kRestoredQuarterView = 3;
 // A frame counts as defocused, and gets a disc's deconvolution as well, from this isotropy of its
 // cepstrum's dip (deblur::MotionEstimate; camera-set seeds 1-3: motion-blurred frames 0.07 and
 // less in 9 of 10, at most 0.27; defocused ones from radius 4.5 up mostly 0.15-0.73), the disc's
@@ -247,9 +248,9 @@ void DetectionRun::run()
                      m_result.sharpness < m_config.lowSharpness || m_frameBlurred))
         robustPasses();
     labelCandidates();
-    if (!m_robust)
-        addPendingSuggestions();
-    if (m_robust) {
+    if (!m_robust) {
+        addPendingSuggestions(); // (none: OpenCV's defaults alone make automatic labels)
+    } else {
         m_halfOutlines = quadrefine::darkOutlines(m_half);
         if (!m_restored.empty())
             m_restoredOutlines = quadrefine::darkOutlines(m_restored);
@@ -356,7 +357,8 @@ void DetectionRun::robustPasses()
             blur::motionKernel(std::max(1.0, motion->length / 2 - 1.5), motion->angleDegrees),
             kNoiseToSignal);
         m_views.push_back({&m_restoredQuarter, 0.25, "soft_deblurred_quarter"});
-        runPass(m_parts.restored, m_restoredQuarter, 0.25, QStringLiteral("deblurred_quarter"), 3);
+        runPass(m_parts.restored, m_restoredQuarter, 0.25, QStringLiteral("deblurred_quarter"),
+                kRestoredQuarterView);
         // Defocus blurs every direction alike: the streak's deconvolution leaves it, a disc's
         // undoes it (the cepstrum's ring sits at about the disc's diameter).
         if (motion->isotropy >= kDefocusIsotropy && m_frameBlurred) {
@@ -566,7 +568,7 @@ void DetectionRun::findClippedSquares()
     }
 }
 
-// Dark regions of the restored half image, as rectangles fitted to their edges there: a streaked
+// Dark regions of a restored half image, as rectangles fitted to their edges there: a streaked
 // marker, restored, shows its light margin again, but ringing and its own light cells leave its
 // outline ragged, and OpenCV's polygon test drops it (seeds 701-703: 11 of the 12 unflagged
 // frames with a small blurred marker had such an outline). Handed to soft decoding like
@@ -575,19 +577,9 @@ void DetectionRun::findClippedSquares()
 void DetectionRun::findRestoredSquares(const cv::Mat &image,
                                        const std::vector<std::vector<cv::Point>> &outlines)
 {
-    const double largest = 0.6 * std::min(image.cols, image.rows);
-    for (const std::vector<cv::Point> &contour : outlines) {
-        const cv::Rect bounds = cv::boundingRect(contour);
-        if (std::max(bounds.width, bounds.height) < kSmallestReadable / 2.0 ||
-            std::max(bounds.width, bounds.height) > largest || bounds.x <= 1 || bounds.y <= 1 ||
-            bounds.br().x >= image.cols - 1 || bounds.br().y >= image.rows - 1)
-            continue; // too small, too large, or cut by the border (findCutMarker's case)
-        const cv::RotatedRect box = cv::minAreaRect(contour);
-        std::array<cv::Point2f, 4> corners;
-        box.points(corners.data());
-        const aruco::Quad rough(corners.begin(), corners.end());
-        if (!plausibleSquare(rough, kSmallestReadable / 2.0) ||
-            overlapsAny(scaled(rough, 2.0), m_labelled) ||
+    for (const aruco::Quad &rough :
+         quadrefine::darkRectangles(outlines, image.size(), kSmallestReadable / 2.0)) {
+        if (overlapsAny(scaled(rough, 2.0), m_labelled) ||
             quadrefine::edgeContrast(image, rough) < kRestoredRoughContrast)
             continue;
         const aruco::Quad square = scaled(quadrefine::refine(image, rough), 2.0);

@@ -143,6 +143,15 @@ std::optional<cv::Point2f> lineIntersection(cv::Point2f a, cv::Point2f b, cv::Po
     return a + r * t;
 }
 
+// A dark region worth completing to a square: at least `minSide` across, at most 0.6 of the
+// image, and not touching its border (cutmarkers' case).
+bool sizedAwayFromBorder(const cv::Rect &bounds, cv::Size size, double minSide)
+{
+    const double largest = 0.6 * std::min(size.width, size.height);
+    return std::max(bounds.width, bounds.height) >= minSide &&
+           std::max(bounds.width, bounds.height) <= largest && bounds.x > 1 && bounds.y > 1 &&
+           bounds.br().x < size.width - 1 && bounds.br().y < size.height - 1;
+}
 } // namespace
 
 bool plausibleSquare(const aruco::Quad &quad, double minSide, double maxRatio)
@@ -177,15 +186,9 @@ std::vector<aruco::Quad> findClippedSquares(const std::vector<std::vector<cv::Po
                                             cv::Size size, double minSide)
 {
     std::vector<aruco::Quad> squares;
-    const double largest = 0.6 * std::min(size.width, size.height);
     for (const std::vector<cv::Point> &contour : outlines) {
-        if (contour.size() < 5)
+        if (contour.size() < 5 || !sizedAwayFromBorder(cv::boundingRect(contour), size, minSide))
             continue;
-        const cv::Rect bounds = cv::boundingRect(contour);
-        if (std::max(bounds.width, bounds.height) < minSide ||
-            std::max(bounds.width, bounds.height) > largest || bounds.x <= 1 || bounds.y <= 1 ||
-            bounds.br().x >= size.width - 1 || bounds.br().y >= size.height - 1)
-            continue; // touching the border: cutmarkers' case
         // The hull: whatever covers the corner cuts a notch into the dark shape, and the hull
         // closes it with a straight clip.
         std::vector<cv::Point> hull, polygon;
@@ -219,6 +222,22 @@ std::vector<aruco::Quad> findClippedSquares(const std::vector<std::vector<cv::Po
         }
     }
     return squares;
+}
+
+std::vector<aruco::Quad> darkRectangles(const std::vector<std::vector<cv::Point>> &outlines,
+                                        cv::Size size, double minSide)
+{
+    std::vector<aruco::Quad> rectangles;
+    for (const std::vector<cv::Point> &contour : outlines) {
+        if (!sizedAwayFromBorder(cv::boundingRect(contour), size, minSide))
+            continue;
+        std::array<cv::Point2f, 4> corners;
+        cv::minAreaRect(contour).points(corners.data());
+        aruco::Quad rectangle(corners.begin(), corners.end());
+        if (plausibleSquare(rectangle, minSide, 3.0))
+            rectangles.push_back(std::move(rectangle));
+    }
+    return rectangles;
 }
 
 } // namespace markerlabel::quadrefine

@@ -38,4 +38,12 @@ std::vector<std::vector<cv::Point>> darkOutlines(const cv::Mat &gray);
 std::vector<aruco::Quad> findClippedSquares(const std::vector<std::vector<cv::Point>> &outlines,
                                             cv::Size size, double minSide);
 
+// The least-area rectangles around `outlines` of an image of `size` that may be markers: away
+// from the image border (cutmarkers' case), at least `minSide` and at most 0.6 of the image,
+// a plausible square. A streaked marker restored by deconvolution has a ragged outline (ringing,
+// its own light cells run into it) that OpenCV's polygon test drops; its rectangle is a rough
+// square to refine.
+std::vector<aruco::Quad> darkRectangles(const std::vector<std::vector<cv::Point>> &outlines,
+                                        cv::Size size, double minSide);
+
 } // namespace markerlabel::quadrefine
