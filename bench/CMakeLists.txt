@@ -1,6 +1,7 @@
 qt_add_executable(bench_annotate bench_annotate.cpp)
 target_link_libraries(bench_annotate PRIVATE markerlabel_core ${OpenCV_LIBS})
 target_include_directories(bench_annotate SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(bench_annotate PRIVATE MARKERLABEL_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 qt_add_executable(bench_review bench_review.cpp)
 target_link_libraries(bench_review PRIVATE markerlabel_widgets Qt6::Test)

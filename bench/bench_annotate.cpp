@@ -1,7 +1,9 @@
 // Annotate throughput against a plain loop (imread + one detectMarkers) on the same threads,
-// in the same run. Prints frames per second for both and the ratio. Not a test: no pass/fail.
+// in the same run, and against the two-thread Python loop (bench/python_loop.py) where
+// Debian's /usr/bin/python3 has OpenCV. Prints frames per second and the ratios. Not a test: no
+// pass/fail.
 //
-//   bench_annotate [--threads N] [--copies K]
+//   bench_annotate [--threads N] [--copies K] [--python PATH]
 
 #include "demo/demogenerator.h"
 #include "detection/arucoadapter.h"
@@ -15,6 +17,7 @@
 #include <QElapsedTimer>
 #include <QEventLoop>
 #include <QFile>
+#include <QProcess>
 #include <QTemporaryDir>
 #include <QThreadPool>
 #include <QtConcurrent/QtConcurrentMap>
@@ -22,6 +25,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <sys/resource.h>
+
+#include <optional>
 
 using namespace markerlabel;
 
@@ -41,6 +46,25 @@ double plainLoopSeconds(const QStringList &files, int threads)
         detector.detect(image, corners, ids, rejected);
     });
     return timer.nsecsElapsed() / 1e9;
+}
+
+// The Python loop's best round in seconds, or nothing where that Python lacks OpenCV.
+std::optional<double> pythonLoopSeconds(const QString &python, const QStringList &files,
+                                        const QString &listFile)
+{
+    QFile list(listFile);
+    if (!list.open(QIODevice::WriteOnly | QIODevice::Text))
+        return std::nullopt;
+    list.write(files.join(u'\n').toUtf8());
+    list.close();
+    QProcess process;
+    process.start(python, {QStringLiteral(MARKERLABEL_BENCH_DIR "/python_loop.py"), listFile});
+    if (!process.waitForFinished(600'000) || process.exitCode() != 0)
+        return std::nullopt;
+    bool ok = false;
+    const double seconds =
+        QString::fromUtf8(process.readAllStandardOutput()).split(u' ').value(0).toDouble(&ok);
+    return ok ? std::optional<double>(seconds) : std::nullopt;
 }
 
 double annotateSeconds(const QString &dir, const QStringList &inputs, int threads, int round,
@@ -73,8 +97,11 @@ int main(int argc, char *argv[])
     QCoreApplication app(argc, argv);
     int threads = QThread::idealThreadCount();
     int copies = 4;
+    QString python = QStringLiteral("/usr/bin/python3");
     const QStringList args = app.arguments();
     for (int i = 1; i + 1 < args.size(); ++i) {
+        if (args[i] == QLatin1String("--python"))
+            python = args[i + 1];
         if (args[i] == QLatin1String("--threads"))
             threads = args[i + 1].toInt();
         if (args[i] == QLatin1String("--copies"))
@@ -104,6 +131,8 @@ int main(int argc, char *argv[])
         bestRobust = std::min(bestRobust, annotateSeconds(dir.path(), inputs, threads, round,
                                                           QStringLiteral("robust")));
     }
+    const std::optional<double> pythonLoop =
+        pythonLoopSeconds(python, files, dir.filePath(QStringLiteral("files.txt")));
     const double loopFps = files.size() / bestLoop, annotateFps = files.size() / bestAnnotate;
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
@@ -113,6 +142,14 @@ int main(int argc, char *argv[])
     std::printf("markerlabel annotate (single pass, store writes included): %.1f frames/s\n",
                 annotateFps);
     std::printf("ratio annotate / plain loop: %.2f\n", annotateFps / loopFps);
+    if (pythonLoop) {
+        const double pythonFps = files.size() / *pythonLoop;
+        std::printf("two-thread Python loop (IMREAD_GRAYSCALE + detectMarkers): %.1f frames/s\n",
+                    pythonFps);
+        std::printf("ratio annotate / Python loop: %.2f\n", annotateFps / pythonFps);
+    } else {
+        std::printf("two-thread Python loop: not run (%s has no OpenCV)\n", qPrintable(python));
+    }
     std::printf("markerlabel annotate, robust passes: %.1f frames/s (%.2fx the single-pass time)\n",
                 files.size() / bestRobust, bestRobust / bestAnnotate);
     std::printf("peak RSS: %.0f MB\n", usage.ru_maxrss / 1024.0);

@@ -3,9 +3,12 @@
 #include "media/importer.h"
 #include "testsupport.h"
 
+#include <QSet>
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QTest>
+
+#include <opencv2/core/utility.hpp>
 
 using namespace markerlabel;
 
@@ -50,8 +53,18 @@ private slots:
         AnnotateJob job(&store, rcllDetector(), store.framesToAnnotate(false), threads);
         QSignalSpy progress(&job, &AnnotateJob::progress);
         QSignalSpy finished(&job, &AnnotateJob::finished);
+        // Frames in parallel run OpenCV's own loops serially; one worker keeps them, and the
+        // setting is OpenCV's again afterwards.
+        const int openCvThreads = cv::getNumThreads();
+        QSet<int> openCvThreadsDuring;
+        connect(&job, &AnnotateJob::progress, this, [&](int done, int) {
+            openCvThreadsDuring.insert(done > 0 ? cv::getNumThreads() : 0);
+        });
         job.start();
         QVERIFY(finished.wait(60000));
+        openCvThreadsDuring.remove(0);
+        QCOMPARE(openCvThreadsDuring, QSet<int>{threads >= 2 ? 1 : openCvThreads});
+        QCOMPARE(cv::getNumThreads(), openCvThreads);
         const AnnotateSummary summary = job.summary();
         QCOMPARE(summary.processed, int(m_demo.size()));
         QCOMPARE(summary.failed, 0);
@@ -167,6 +180,8 @@ private slots:
             job.start();
             QVERIFY(finished.wait(60000));
             QVERIFY(job.summary().cancelled);
+            // Every frame detected before the cancel is in the store (written in batches).
+            QCOMPARE(store.counts().done, job.summary().processed);
         }
         const int doneBefore = store.counts().done;
         QVERIFY(doneBefore >= 3);

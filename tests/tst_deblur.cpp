@@ -142,6 +142,45 @@ private slots:
         QVERIFY2(after < 0.7 * before,
                  qPrintable(QStringLiteral("rms %1 -> %2").arg(before).arg(after)));
     }
+
+    void oneRestorerServesSeveralKernels_data()
+    {
+        QTest::addColumn<bool>("defocused");
+        QTest::newRow("streaked scene") << false;
+        QTest::newRow("defocused scene") << true;
+    }
+
+    // One image restored by a streak and by a disc from one transform of it: each restoration is
+    // what a restorer of its own gives (the shared spectrum is not changed by a restoration, so
+    // the order does not matter), and the kernel that matches the blur undoes it.
+    void oneRestorerServesSeveralKernels()
+    {
+        QFETCH(bool, defocused);
+        const cv::Mat sharp = scene(cv::Size(320, 240), 5);
+        cv::Mat blurred = sharp.clone();
+        const cv::Mat streak = blur::motionKernel(13, 60), disc = blur::defocusKernel(4);
+        if (defocused)
+            blur::defocus(blurred, 4);
+        else
+            blur::motion(blurred, 13, 60);
+        const int largest = std::max({streak.cols, streak.rows, disc.cols, disc.rows});
+        const deblur::WienerRestorer shared(blurred, largest);
+        const cv::Mat first = shared.deconvolve(defocused ? disc : streak, 0.01);
+        const cv::Mat other = shared.deconvolve(defocused ? streak : disc, 0.01);
+        const cv::Mat again = shared.deconvolve(defocused ? disc : streak, 0.01);
+        QCOMPARE(cv::norm(first, again, cv::NORM_INF), 0.0);
+        QCOMPARE(cv::norm(other,
+                          deblur::WienerRestorer(blurred, largest)
+                              .deconvolve(defocused ? streak : disc, 0.01),
+                          cv::NORM_INF),
+                 0.0);
+        const double before = rms(blurred, sharp, 20), after = rms(first, sharp, 20);
+        QVERIFY2(after < 0.7 * before,
+                 qPrintable(QStringLiteral("rms %1 -> %2").arg(before).arg(after)));
+        // A kernel wider than the restorer was made for has no room in its padding.
+        QVERIFY_THROWS_EXCEPTION(cv::Exception,
+                                 shared.deconvolve(blur::motionKernel(largest + 4, 0), 0.01));
+    }
 };
 
 QTEST_GUILESS_MAIN(TestDeblur)

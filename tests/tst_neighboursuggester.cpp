@@ -97,6 +97,72 @@ private slots:
             QVERIFY(l.source != LabelSource::Propagated);
         QVERIFY(propagated() < before);
     }
+
+    // Many gaps at once (more suggestions than one block of decoded images holds): each frame
+    // gets its own markers, where the neighbours put them. The images do not exist, so nothing
+    // is tracked and every suggestion is the interpolation; an unreadable image is no error.
+    void manyGapsEachGetTheirOwnSuggestions()
+    {
+        ProjectStore store;
+        QVERIFY(store.open(m_dir.filePath("gaps.mlproj"), ProjectStore::OpenMode::CreateIfMissing,
+                           nullptr));
+        const MarkerSet rcll = *MarkerSet::preset("rcll");
+        store.setMarkerSet(rcll);
+        const QList<int> ids = rcll.whitelist();
+        // Labels on frames 0, 4 and 8, moving 10 px a frame: 6 gap frames, 168 suggestions.
+        constexpr int kFrames = 9, kStep = 4;
+        auto cornerOf = [](int marker, int frame) {
+            return QPointF(40 * marker + 10 * frame, 30 + 5 * marker);
+        };
+        QList<NewFrame> added;
+        for (int i = 0; i < kFrames; ++i)
+            added.append({m_dir.filePath(QStringLiteral("missing/f%1.jpg").arg(i)),
+                          QStringLiteral("f%1.jpg").arg(i), QStringLiteral("missing"), i});
+        QCOMPARE(store.addFrames(added), kFrames);
+        const QList<Frame> frames = store.frames();
+        QList<SequenceAssignment> sequence;
+        QList<FrameDetection> detections;
+        for (int i = 0; i < kFrames; ++i) {
+            sequence.append({frames[i].id, 1, i});
+            FrameDetection d;
+            d.frameId = frames[i].id;
+            d.ok = true;
+            d.width = 1280;
+            d.height = 720;
+            for (int m = 0; i % kStep == 0 && m < ids.size(); ++m) {
+                Label l;
+                l.frameId = d.frameId;
+                l.markerId = ids[m];
+                l.classIndex = rcll.classFor(ids[m])->classIndex;
+                const QPointF at = cornerOf(m, i);
+                l.corners = {at, at + QPointF(12, 0), at + QPointF(12, 12), at + QPointF(0, 12)};
+                l.box = boundingBox(l.corners);
+                l.source = LabelSource::Aruco;
+                l.status = LabelStatus::Auto;
+                d.labels.append(l);
+            }
+            detections.append(d);
+        }
+        QVERIFY(store.saveDetections(detections));
+        QVERIFY(store.setSequences(sequence));
+        QString error;
+        const SuggestionSummary summary = NeighbourSuggester::run(&store, &error);
+        QVERIFY2(error.isEmpty(), qPrintable(error));
+        QCOMPARE(summary.suggestions, 6 * int(ids.size()));
+        for (int i = 0; i < kFrames; ++i) {
+            if (i % kStep == 0)
+                continue;
+            const QList<Label> labels = store.labels(frames[i].id);
+            QCOMPARE(labels.size(), ids.size());
+            for (const Label &l : labels) {
+                QCOMPARE(l.source, LabelSource::Propagated);
+                QCOMPARE(l.pass, QStringLiteral("interpolated"));
+                const int m = int(ids.indexOf(l.markerId));
+                QVERIFY(m >= 0);
+                QCOMPARE(l.corners[0], cornerOf(m, i));
+            }
+        }
+    }
 };
 
 QTEST_GUILESS_MAIN(TestNeighbourSuggester)

@@ -7,19 +7,35 @@
 
 namespace markerlabel::deblur {
 
+namespace {
+// OpenCV transforms a real row of even length as a complex one of half the length; an odd
+// length gets no such halving. getOptimalDFTSize may pick an odd size (the half image's
+// 640 + padding: 675), so take the next even one (720: a third less time for 7 % more plane).
+int fastDftSize(int length)
+{
+    int size = cv::getOptimalDFTSize(length);
+    while (size % 2 != 0)
+        size = cv::getOptimalDFTSize(size + 1);
+    return size;
+}
+} // namespace
+
 std::optional<MotionEstimate> estimateMotion(const cv::Mat &gray, double minLength,
                                              double maxLength)
 {
     const int reach = int(std::ceil(maxLength));
     if (gray.empty() || gray.cols < 4 * reach || gray.rows < 4 * reach)
         return std::nullopt;
-    cv::Mat image, window;
+    cv::Mat image;
     gray.convertTo(image, CV_32F);
     image -= cv::mean(image)[0];
-    // A window keeps the image's borders from adding their own lines to the spectrum.
-    cv::createHanningWindow(window, image.size(), CV_32F);
-    image = image.mul(window);
-    const cv::Size size(cv::getOptimalDFTSize(image.cols), cv::getOptimalDFTSize(image.rows));
+    // A window keeps the image's borders from adding their own lines to the spectrum. (Frames
+    // of a run share their size: one window per worker thread.)
+    thread_local cv::Mat hanning;
+    if (hanning.size() != image.size())
+        cv::createHanningWindow(hanning, image.size(), CV_32F);
+    image = image.mul(hanning);
+    const cv::Size size(fastDftSize(image.cols), fastDftSize(image.rows));
     cv::Mat padded, spectrum;
     cv::copyMakeBorder(image, padded, 0, size.height - image.rows, 0, size.width - image.cols,
                        cv::BORDER_CONSTANT, 0);
@@ -31,9 +47,20 @@ std::optional<MotionEstimate> estimateMotion(const cv::Mat &gray, double minLeng
     logMagnitude += 1.0f;
     cv::log(logMagnitude, logMagnitude);
     // The log spectrum is real and even, so its forward transform is the (scaled) cepstrum.
-    cv::Mat transformed, cepstrum;
-    cv::dft(logMagnitude, transformed, cv::DFT_COMPLEX_OUTPUT);
-    cv::extractChannel(transformed, cepstrum, 0);
+    // Only offsets up to `reach` (and a neighbour) are read: transform the rows, then only the
+    // columns of those offsets (a tenth of them at half size; the whole transform took twice
+    // as long).
+    const int near = std::min(reach + 1, (size.width - 1) / 2);
+    cv::Mat rows;
+    cv::dft(logMagnitude, rows, cv::DFT_ROWS | cv::DFT_COMPLEX_OUTPUT);
+    cv::Mat columns(2 * near + 1, size.height, CV_32FC2); // column x - near, transposed
+    for (int y = 0; y < size.height; ++y) {
+        const cv::Vec2f *row = rows.ptr<cv::Vec2f>(y);
+        for (int dx = -near; dx <= near; ++dx)
+            columns.at<cv::Vec2f>(dx + near, y) = row[(dx + size.width) % size.width];
+    }
+    cv::Mat cepstrum;
+    cv::dft(columns, cepstrum, cv::DFT_ROWS);
 
     // Cepstrum at an offset from the origin; it is symmetric about the origin and periodic.
     auto value = [&](int dx, int dy) {
@@ -41,7 +68,7 @@ std::optional<MotionEstimate> estimateMotion(const cv::Mat &gray, double minLeng
             dx = -dx;
             dy = -dy;
         }
-        return double(cepstrum.at<float>(dy % size.height, (dx + size.width) % size.width));
+        return double(cepstrum.at<cv::Vec2f>(dx + near, dy % size.height)[0]);
     };
     // By that symmetry half the disc around the origin is enough.
     double deepest = 0;
@@ -86,13 +113,26 @@ std::optional<MotionEstimate> estimateMotion(const cv::Mat &gray, double minLeng
 
 cv::Mat wienerDeconvolve(const cv::Mat &gray, const cv::Mat &kernel, double noiseToSignal)
 {
-    const int pad = std::max(kernel.cols, kernel.rows);
+    return WienerRestorer(gray, std::max(kernel.cols, kernel.rows))
+        .deconvolve(kernel, noiseToSignal);
+}
+
+WienerRestorer::WienerRestorer(const cv::Mat &gray, int largestKernel)
+    : m_imageSize(gray.size())
+    , m_pad(largestKernel)
+{
     cv::Mat image, padded;
     gray.convertTo(image, CV_32F, 1.0 / 255.0);
-    const cv::Size size(cv::getOptimalDFTSize(image.cols + 2 * pad),
-                        cv::getOptimalDFTSize(image.rows + 2 * pad));
-    cv::copyMakeBorder(image, padded, pad, size.height - image.rows - pad, pad,
-                       size.width - image.cols - pad, cv::BORDER_REFLECT);
+    const cv::Size size(fastDftSize(image.cols + 2 * m_pad), fastDftSize(image.rows + 2 * m_pad));
+    cv::copyMakeBorder(image, padded, m_pad, size.height - image.rows - m_pad, m_pad,
+                       size.width - image.cols - m_pad, cv::BORDER_REFLECT);
+    cv::dft(padded, m_spectrum, cv::DFT_COMPLEX_OUTPUT);
+}
+
+cv::Mat WienerRestorer::deconvolve(const cv::Mat &kernel, double noiseToSignal) const
+{
+    CV_Assert(kernel.cols <= m_pad && kernel.rows <= m_pad);
+    const cv::Size size = m_spectrum.size();
     // The kernel on a periodic plane of the padded image's size, centred on the origin across
     // and in its first rows down, so that the transform skips the empty rows (half its time).
     // That puts its centre `below` rows down, and the restored image as many rows up.
@@ -102,25 +142,27 @@ cv::Mat wienerDeconvolve(const cv::Mat &gray, const cv::Mat &kernel, double nois
         for (int x = 0; x < kernel.cols; ++x)
             psf.at<float>(y, (x - kernel.cols / 2 + size.width) % size.width) =
                 kernel.at<float>(y, x);
-    cv::Mat imageSpectrum, psfSpectrum;
-    cv::dft(padded, imageSpectrum, cv::DFT_COMPLEX_OUTPUT);
+    cv::Mat psfSpectrum;
     cv::dft(psf, psfSpectrum, cv::DFT_COMPLEX_OUTPUT, kernel.rows);
     // F = G conj(H) / (|H|^2 + NSR)
+    cv::Mat restoredSpectrum(size, CV_32FC2);
     const float nsr = float(noiseToSignal);
     for (int y = 0; y < size.height; ++y) {
-        cv::Vec2f *g = imageSpectrum.ptr<cv::Vec2f>(y);
+        const cv::Vec2f *g = m_spectrum.ptr<cv::Vec2f>(y);
         const cv::Vec2f *h = psfSpectrum.ptr<cv::Vec2f>(y);
+        cv::Vec2f *f = restoredSpectrum.ptr<cv::Vec2f>(y);
         for (int x = 0; x < size.width; ++x) {
             const float hr = h[x][0], hi = h[x][1];
             const float denominator = hr * hr + hi * hi + nsr;
             const float gr = g[x][0], gi = g[x][1];
-            g[x] = cv::Vec2f((gr * hr + gi * hi) / denominator, (gi * hr - gr * hi) / denominator);
+            f[x] = cv::Vec2f((gr * hr + gi * hi) / denominator, (gi * hr - gr * hi) / denominator);
         }
     }
     cv::Mat restored;
-    cv::dft(imageSpectrum, restored, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_REAL_OUTPUT);
+    cv::dft(restoredSpectrum, restored, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_REAL_OUTPUT);
     cv::Mat result;
-    restored(cv::Rect(pad, pad - below, image.cols, image.rows)).convertTo(result, CV_8U, 255.0);
+    restored(cv::Rect(m_pad, m_pad - below, m_imageSize.width, m_imageSize.height))
+        .convertTo(result, CV_8U, 255.0);
     return result;
 }
 

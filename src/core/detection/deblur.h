@@ -31,4 +31,18 @@ std::optional<MotionEstimate> estimateMotion(const cv::Mat &gray, double minLeng
 // ring less.
 cv::Mat wienerDeconvolve(const cv::Mat &gray, const cv::Mat &kernel, double noiseToSignal);
 
+// The same for several kernels on one image: its padded spectrum is transformed once (a third
+// of each further restoration's time). Kernels may be up to `largestKernel` pixels wide and high.
+class WienerRestorer
+{
+public:
+    WienerRestorer(const cv::Mat &gray, int largestKernel);
+    cv::Mat deconvolve(const cv::Mat &kernel, double noiseToSignal) const;
+
+private:
+    cv::Mat m_spectrum;
+    cv::Size m_imageSize;
+    int m_pad = 0;
+};
+
 } // namespace markerlabel::deblur

@@ -42,15 +42,18 @@ double sharpnessOf(const cv::Mat &half)
 {
     cv::Mat laplacian;
     cv::Laplacian(half, laplacian, CV_16S); // 16-bit holds any 3x3 Laplacian of 8-bit input
-    cv::Scalar mean, stddev;
-    cv::meanStdDev(laplacian, mean, stddev);
-    return stddev[0] * stddev[0];
+    // From the sum and the sum of squares: OpenCV's vectorised reductions take a third of
+    // meanStdDev's time on 16-bit data, for the same variance.
+    const double n = double(laplacian.total());
+    const double mean = cv::sum(laplacian)[0] / n;
+    return cv::norm(laplacian, cv::NORM_L2SQR) / n - mean * mean;
 }
 
-QByteArray signatureOf(const cv::Mat &gray)
+// From the half image: the same block means to a grey level, at a quarter of the reads.
+QByteArray signatureOf(const cv::Mat &half)
 {
     cv::Mat small;
-    cv::resize(gray, small, cv::Size(signatureSize.width(), signatureSize.height()), 0, 0,
+    cv::resize(half, small, cv::Size(signatureSize.width(), signatureSize.height()), 0, 0,
                cv::INTER_AREA);
     return QByteArray(reinterpret_cast<const char *>(small.data), int(small.total()));
 }
@@ -87,18 +90,29 @@ double edgeWidth(const cv::Mat &gray, const aruco::Quad &q)
     cv::Mat patch, gx, gy;
     cv::warpPerspective(gray, patch, cv::getPerspectiveTransform(q.data(), square.data()),
                         cv::Size(side, side), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-    cv::Sobel(patch, gx, CV_32F, 1, 0);
-    cv::Sobel(patch, gy, CV_32F, 0, 1);
+    cv::Sobel(patch, gx, CV_16S, 1, 0); // 8-bit in: whole numbers, |value| <= 4 * 255
+    cv::Sobel(patch, gy, CV_16S, 0, 1);
+    // The value nth_element would put at p of the way through |m|, from a histogram: every
+    // value is a whole number below 1024.
     auto percentile = [](const cv::Mat &m, double p) {
-        std::vector<float> v(m.begin<float>(), m.end<float>());
-        for (float &x : v)
-            x = std::abs(x);
-        std::nth_element(v.begin(), v.begin() + qsizetype(p * double(v.size() - 1)), v.end());
-        return double(v[size_t(p * double(v.size() - 1))]);
+        std::array<int, 1024> counts{};
+        for (int y = 0; y < m.rows; ++y) {
+            if (m.depth() == CV_8U) {
+                for (const uchar *v = m.ptr<uchar>(y), *end = v + m.cols; v != end; ++v)
+                    ++counts[*v];
+            } else {
+                for (const short *v = m.ptr<short>(y), *end = v + m.cols; v != end; ++v)
+                    ++counts[std::abs(int(*v))];
+            }
+        }
+        const qsizetype rank = qsizetype(p * double(m.total() - 1));
+        qsizetype seen = 0;
+        for (size_t value = 0; value < counts.size(); ++value)
+            if ((seen += counts[value]) > rank)
+                return double(value);
+        return double(counts.size() - 1);
     };
-    cv::Mat values;
-    patch.convertTo(values, CV_32F);
-    const double range = percentile(values, 0.95) - percentile(values, 0.05);
+    const double range = percentile(patch, 0.95) - percentile(patch, 0.05);
     const double steepest =
         std::min(percentile(gx, 0.98), percentile(gy, 0.98)) / 8.0; // Sobel gains 8
     if (range < 10 || steepest <= 0)
@@ -249,7 +263,7 @@ void DetectionRun::run()
         robustPasses();
     labelCandidates();
     if (!m_robust) {
-        addPendingSuggestions(); // (none: OpenCV's defaults alone make automatic labels)
+        addPendingSuggestions(); // (none: OpenCV's reads of the frame are automatic labels)
     } else {
         m_halfOutlines = quadrefine::darkOutlines(m_half);
         if (!m_restored.empty())
@@ -281,7 +295,7 @@ void DetectionRun::measure()
     else
         m_half = m_gray;
     m_result.sharpness = sharpnessOf(m_half);
-    m_result.signature = signatureOf(m_gray);
+    m_result.signature = signatureOf(m_half);
 }
 
 void DetectionRun::plainPass()
@@ -293,16 +307,19 @@ void DetectionRun::plainPass()
     // the background); where it read none, the whole frame's directional blur.
     // (Only markers of the set count: a foreign marker says nothing about the frame's labels.)
     bool plainBlurred = false, anyAllowed = false;
+    std::vector<bool> blurredRead(ids.size(), false);
     for (size_t i = 0; i < ids.size(); ++i)
         if (m_config.markers.allows(ids[i])) {
             anyAllowed = true;
-            plainBlurred |= edgeWidth(m_gray, m_plainQuads[i]) >
-                            kBlurredLabelEdge * shortestSide(m_plainQuads[i]);
+            blurredRead[i] = edgeWidth(m_gray, m_plainQuads[i]) >
+                             kBlurredLabelEdge * shortestSide(m_plainQuads[i]);
+            plainBlurred |= blurredRead[i];
         }
     m_frameBlurred = anyAllowed ? plainBlurred
                                 : blurmeasure::directionalBlur(m_half) > blurmeasure::kBlurredAbove;
     for (size_t i = 0; i < ids.size(); ++i)
-        m_candidates.push_back({ids[i], m_plainQuads[i], QStringLiteral("default"), true});
+        m_candidates.push_back(
+            {ids[i], m_plainQuads[i], QStringLiteral("default"), true, 0, blurredRead[i]});
     for (const aruco::Quad &q : rejected)
         if (isMarkerLike(m_gray, q, kSmallestReadable) && !overlapsAny(q, m_plainQuads))
             ++m_markerLike;
@@ -345,11 +362,18 @@ void DetectionRun::robustPasses()
         if (!motion)
             return;
         m_motion = motion;
-        m_restored = deblur::wienerDeconvolve(
-            m_half, blur::motionKernel(std::max(1.0, motion->length - 1.0), motion->angleDegrees),
-            kNoiseToSignal);
+        const cv::Mat streak =
+            blur::motionKernel(std::max(1.0, motion->length - 1.0), motion->angleDegrees);
+        // Defocus blurs every direction alike: the streak's deconvolution leaves it, a disc's
+        // undoes it (the cepstrum's ring sits at about the disc's diameter).
+        const bool defocused = motion->isotropy >= kDefocusIsotropy && m_frameBlurred;
+        const cv::Mat disc =
+            defocused ? blur::defocusKernel(kDefocusRadiusPerLength * motion->length) : cv::Mat();
+        const deblur::WienerRestorer halfRestorer(
+            m_half, std::max({streak.cols, streak.rows, disc.cols, disc.rows}));
+        m_restored = halfRestorer.deconvolve(streak, kNoiseToSignal);
         m_views.push_back({&m_restored, 0.5, "soft_deblurred_half"});
-        runPass(m_parts.restored, m_restored, 0.5, QStringLiteral("deblurred_half"),
+        runPass(m_parts.plain, m_restored, 0.5, QStringLiteral("deblurred_half"),
                 kRestoredHalfView);
         cv::resize(m_half, m_quarter, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
         m_restoredQuarter = deblur::wienerDeconvolve(
@@ -357,17 +381,13 @@ void DetectionRun::robustPasses()
             blur::motionKernel(std::max(1.0, motion->length / 2 - 1.5), motion->angleDegrees),
             kNoiseToSignal);
         m_views.push_back({&m_restoredQuarter, 0.25, "soft_deblurred_quarter"});
-        runPass(m_parts.restored, m_restoredQuarter, 0.25, QStringLiteral("deblurred_quarter"),
+        runPass(m_parts.smallImages, m_restoredQuarter, 0.25, QStringLiteral("deblurred_quarter"),
                 kRestoredQuarterView);
-        // Defocus blurs every direction alike: the streak's deconvolution leaves it, a disc's
-        // undoes it (the cepstrum's ring sits at about the disc's diameter).
-        if (motion->isotropy >= kDefocusIsotropy && m_frameBlurred) {
-            m_refocused = deblur::wienerDeconvolve(
-                m_half, blur::defocusKernel(kDefocusRadiusPerLength * motion->length),
-                kNoiseToSignal);
+        if (defocused) {
+            m_refocused = halfRestorer.deconvolve(disc, kNoiseToSignal);
             m_refocusedView = int(m_views.size());
             m_views.push_back({&m_refocused, 0.5, "soft_refocused_half"});
-            runPass(m_parts.restored, m_refocused, 0.5, QStringLiteral("refocused_half"),
+            runPass(m_parts.plain, m_refocused, 0.5, QStringLiteral("refocused_half"),
                     m_refocusedView);
         }
     } catch (const cv::Exception &) {
@@ -375,7 +395,7 @@ void DetectionRun::robustPasses()
 }
 
 void DetectionRun::addLabel(int id, const aruco::Quad &quad, LabelStatus status,
-                            const QString &pass)
+                            const QString &pass, std::optional<bool> blurred)
 {
     const std::optional<MarkerClass> cls = m_config.markers.classFor(id);
     Label label;
@@ -388,7 +408,8 @@ void DetectionRun::addLabel(int id, const aruco::Quad &quad, LabelStatus status,
     label.status = status;
     label.pass = pass;
     m_result.labels.append(label);
-    m_blurredMarker |= edgeWidth(m_gray, quad) > kBlurredLabelEdge * shortestSide(quad);
+    m_blurredMarker |=
+        blurred ? *blurred : edgeWidth(m_gray, quad) > kBlurredLabelEdge * shortestSide(quad);
     const double margin = m_config.borderMargin;
     if (label.box.left() < margin || label.box.top() < margin ||
         label.box.right() > m_gray.cols - 1 - margin ||
@@ -471,7 +492,7 @@ QString DetectionRun::readsOnFrameRestored(const aruco::Quad &quad, int id, int 
     return streak ? QStringLiteral("soft_deblurred_full") : QStringLiteral("soft_refocused_full");
 }
 
-// One marker per place. A place OpenCV's defaults read keeps that reading; elsewhere the passes
+// One marker per place. A place OpenCV read on the frame keeps that reading; elsewhere the passes
 // must agree (agreement()).
 void DetectionRun::labelCandidates()
 {
@@ -525,7 +546,8 @@ void DetectionRun::labelCandidates()
         if (pending)
             m_pendingSuggestions.push_back({best.id, best.quad, pass});
         else
-            addLabel(best.id, best.quad, status, pass);
+            addLabel(best.id, best.quad, status, pass,
+                     best.plain ? std::optional<bool>(best.blurred) : std::nullopt);
     }
 }
 

@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include <limits>
+#include <optional>
 #include <vector>
 
 namespace markerlabel {
@@ -16,13 +17,13 @@ namespace markerlabel {
 // The detectors a FrameDetector owns, lent to one run. All are used read-only, so one set
 // serves many threads.
 struct DetectorParts {
-    const aruco::Detector &plain;    // OpenCV's defaults: the paper's conventional method
-    const aruco::Detector &restored; // the same on restored images, without the smallest window
+    const aruco::Detector &plain;       // the frame: OpenCV's defaults less the 3 px window
+    const aruco::Detector &smallImages; // the half and restored images: one 13 px window
     const aruco::CodeScorer &scorer;
     int dictionaryId = 0;
 };
 
-// One frame through the detector, step by step: OpenCV's defaults, the robust passes where they
+// One frame through the detector, step by step: OpenCV's detector, the robust passes where they
 // can help, one marker per place, soft decoding of the squares no pass read, markers cut by the
 // border, and the flags. Fills `result`; may throw cv::Exception.
 class DetectionRun
@@ -36,8 +37,9 @@ public:
         int id = 0;
         aruco::Quad quad;
         QString pass;
-        bool plain = false; // found by OpenCV's defaults on the full image
+        bool plain = false; // found by OpenCV's detector on the full image
         int view = 0; // the image the pass read: two detectors on one image are one view of it
+        bool blurred = false; // a plain read's edges are blurred (measured once, in plainPass)
     };
     // One image a pass looked at: full size, half size, restored half, restored quarter.
     struct View {
@@ -57,7 +59,9 @@ private:
     LabelStatus agreement(const std::vector<size_t> &cluster, const Candidate &best,
                           QString *pass) const;
     QString readsOnFrameRestored(const aruco::Quad &quad, int id, int view) const;
-    void addLabel(int id, const aruco::Quad &quad, LabelStatus status, const QString &pass);
+    // `blurred`: whether the quad's edges are blurred, where already measured.
+    void addLabel(int id, const aruco::Quad &quad, LabelStatus status, const QString &pass,
+                  std::optional<bool> blurred = std::nullopt);
     bool constrainedToWhitelist() const;
     void findClippedSquares();
     void findRestoredSquares(const cv::Mat &image,

@@ -17,9 +17,9 @@ struct DetectorConfig {
     double lowSharpness =
         60.0; // variance of the Laplacian at half size below which the robust passes run
     int borderMargin = 8; // px; a marker this close to the edge may be cut off
-    // "robust": OpenCV's defaults, then (only where something looks missed) half-size and
+    // "robust": OpenCV's detector, then (only where something looks missed) half-size and
     // deblurred passes and soft decoding that must agree on two images; "default": OpenCV's
-    // defaults alone.
+    // detector alone (its defaults less the 3 px thresholding window: FrameDetector::Impl).
     QString passes = QStringLiteral("robust");
 
     QJsonObject toJson() const;

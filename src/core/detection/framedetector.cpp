@@ -35,23 +35,30 @@ QList<int> allMarkerIds(const QString &dictionary)
 
 struct FrameDetector::Impl {
     explicit Impl(int dictionary)
-        : plain(dictionary, aruco::DetectorTuning{})
-        , restored(dictionary, restoredTuning())
+        : plain(dictionary, windows(13, 23))
+        , smallImages(dictionary, windows(13, 13))
         , scorer(dictionary)
         , dictionaryId(dictionary)
     {}
-    // A restored image rings: OpenCV's smallest thresholding window (3 px) traces the ringing
-    // into many small contours, each a candidate to decode. Windows 13 and 23 only: camera-set
-    // seeds 1-6 read the same markers (one less on the disc's image, and that frame flagged),
-    // the restored images' passes a quarter faster.
-    static aruco::DetectorTuning restoredTuning()
+    // OpenCV's adaptive thresholding windows, from `smallest` to `largest` in steps of 10.
+    static aruco::DetectorTuning windows(int smallest, int largest)
     {
         aruco::DetectorTuning t;
-        t.adaptiveThreshWinSizeMin = 13;
+        t.adaptiveThreshWinSizeMin = smallest;
+        t.adaptiveThreshWinSizeMax = largest;
         return t;
     }
-    aruco::Detector plain;    // OpenCV's defaults: the paper's conventional method
-    aruco::Detector restored; // for the restored images
+    // The frame: OpenCV's defaults less their smallest window (3 px), which traces noise and
+    // texture into a quarter of detection's time. Without it OpenCV reads no marker less and
+    // some more (a 3 px square near a marker's corner can push the marker's own square out as
+    // "too close"): on 4,320 camera-set frames 5,431 markers instead of 5,424 (fewer on 2
+    // frames, more on 9), the same on the real photos and chocclusion_original.jpg.
+    aruco::Detector plain;
+    // The half image and the restored ones: one 13 px window. The restored images ring, and
+    // the 3 px window traces the ringing into many small candidates; the 23 px window added
+    // nothing there (camera-set seeds 1-6: 905 blurred markers of 980 with 13 alone, 903 with
+    // 13 and 23; on the half image 904 and 905) for a third of the robust passes' detection.
+    aruco::Detector smallImages;
     aruco::CodeScorer scorer;
     int dictionaryId = 0;
 };
@@ -157,7 +164,7 @@ FrameDetection FrameDetector::detectRegion(const cv::Mat &gray, const QRectF &re
 
 void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) const
 {
-    const DetectorParts parts{m_impl->plain, m_impl->restored, m_impl->scorer,
+    const DetectorParts parts{m_impl->plain, m_impl->smallImages, m_impl->scorer,
                               m_impl->dictionaryId};
     DetectionRun(m_config, parts, gray, result).run();
 }

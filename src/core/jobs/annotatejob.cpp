@@ -11,6 +11,9 @@ namespace {
 // Small chunks keep memory flat for 100k frames; two in flight keep every thread busy.
 constexpr qsizetype kChunkSize = 32;
 constexpr int kChunksInFlight = 2;
+// Results are written in batches of this many frames (one transaction each, a sixteenth of the
+// main thread's commits), and whenever a chunk ends; a crash loses at most these to --resume.
+constexpr qsizetype kSaveBatch = 16;
 } // namespace
 
 AnnotateJob::AnnotateJob(ProjectStore *store, std::shared_ptr<const FrameDetector> detector,
@@ -42,6 +45,8 @@ void AnnotateJob::run()
         finish();
         return;
     }
+    if (m_pool.maxThreadCount() >= 2)
+        m_serialOpenCv.emplace();
     for (int i = 0; i < kChunksInFlight; ++i)
         startNextChunk();
 }
@@ -85,9 +90,17 @@ void AnnotateJob::onResults(QFutureWatcher<FrameDetection> *watcher, int begin, 
 {
     if (!m_summary.storeError.isEmpty())
         return;
-    QList<FrameDetection> batch;
     for (int i = begin; i < end; ++i)
-        batch.append(watcher->resultAt(i));
+        m_unsaved.append(watcher->resultAt(i));
+    if (m_unsaved.size() >= kSaveBatch)
+        saveUnsaved();
+}
+
+void AnnotateJob::saveUnsaved()
+{
+    if (m_unsaved.isEmpty() || !m_summary.storeError.isEmpty())
+        return;
+    const QList<FrameDetection> batch = std::exchange(m_unsaved, {});
     if (!m_store->saveDetections(batch)) {
         m_summary.storeError = m_store->lastError();
         cancel();
@@ -114,6 +127,7 @@ void AnnotateJob::onChunkFinished(QFutureWatcher<FrameDetection> *watcher)
 {
     m_active.removeOne(watcher);
     watcher->deleteLater();
+    saveUnsaved();
     startNextChunk();
     if (m_active.isEmpty())
         finish();
@@ -130,6 +144,8 @@ int AnnotateJob::linkFrames(ProjectStore *store, QString *error)
 
 void AnnotateJob::finish()
 {
+    saveUnsaved();
+    m_serialOpenCv.reset();
     m_summary.cancelled = isCancelled();
     if (!m_summary.cancelled && m_summary.storeError.isEmpty())
         m_summary.suggestions = linkFrames(m_store, &m_summary.storeError);

@@ -8,6 +8,8 @@
 #include <QFutureWatcher>
 #include <QThreadPool>
 
+#include <optional>
+
 #include <memory>
 
 namespace markerlabel {
@@ -58,6 +60,7 @@ private:
     void startNextChunk();
     void onResults(QFutureWatcher<FrameDetection> *watcher, int begin, int end);
     void onChunkFinished(QFutureWatcher<FrameDetection> *watcher);
+    void saveUnsaved();
     void finish();
 
     ProjectStore *m_store;
@@ -66,6 +69,8 @@ private:
     QHash<qint64, QString> m_names;
     QThreadPool m_pool;
     QList<QFutureWatcher<FrameDetection> *> m_active;
+    QList<FrameDetection> m_unsaved; // results waiting for the next batch write
+    std::optional<SerialOpenCvLoops> m_serialOpenCv;
     qsizetype m_next = 0;
     int m_done = 0;
     AnnotateSummary m_summary;

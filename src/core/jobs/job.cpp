@@ -1,5 +1,7 @@
 #include "jobs/job.h"
 
+#include <opencv2/core/utility.hpp>
+
 #include <mutex>
 
 #if defined(__GLIBC__)
@@ -24,6 +26,28 @@ void keepFrameBuffersInProcess()
     });
 }
 } // namespace
+
+namespace {
+std::mutex g_openCvThreadsMutex;
+int g_serialHolders = 0;
+int g_openCvThreadsBefore = 0;
+} // namespace
+
+SerialOpenCvLoops::SerialOpenCvLoops()
+{
+    const std::lock_guard lock(g_openCvThreadsMutex);
+    if (g_serialHolders++ == 0) {
+        g_openCvThreadsBefore = cv::getNumThreads();
+        cv::setNumThreads(1);
+    }
+}
+
+SerialOpenCvLoops::~SerialOpenCvLoops()
+{
+    const std::lock_guard lock(g_openCvThreadsMutex);
+    if (--g_serialHolders == 0)
+        cv::setNumThreads(g_openCvThreadsBefore);
+}
 
 JobContext::JobContext(std::shared_ptr<std::atomic<bool>> cancelled, QPointer<Job> job)
     : m_cancelled(std::move(cancelled))

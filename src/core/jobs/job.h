@@ -14,6 +14,18 @@ namespace markerlabel {
 
 class Job;
 
+// Held while a job runs frames in parallel on two or more threads of its own: OpenCV's parallel
+// loops inside each frame then only contend with them (bench_annotate, two workers on two cores:
+// 6 % more frames per second with one OpenCV thread). The last holder restores OpenCV's setting.
+class SerialOpenCvLoops
+{
+public:
+    SerialOpenCvLoops();
+    ~SerialOpenCvLoops();
+    SerialOpenCvLoops(const SerialOpenCvLoops &) = delete;
+    SerialOpenCvLoops &operator=(const SerialOpenCvLoops &) = delete;
+};
+
 // What a worker function of a job may touch: its cancel flag and a thread-safe way to report
 // progress. It never sees the job's members or the store, only the values it was given.
 class JobContext

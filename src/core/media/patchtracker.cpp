@@ -10,13 +10,26 @@ std::optional<QPointF> trackPatch(const QString &fromImage, const QRectF &fromBo
                                   const QString &toImage, const QPointF &expectedTopLeft,
                                   double searchRadius, double minScore)
 {
-    const DecodedImage from = decodeImage(fromImage, true), to = decodeImage(toImage, true);
-    if (from.pixels.empty() || to.pixels.empty())
+    return trackPatch(halvedForTracking(fromImage), fromBox, halvedForTracking(toImage),
+                      expectedTopLeft, searchRadius, minScore);
+}
+
+cv::Mat halvedForTracking(const QString &path)
+{
+    const DecodedImage decoded = decodeImage(path, true);
+    cv::Mat halved;
+    if (!decoded.pixels.empty())
+        cv::resize(decoded.pixels, halved, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+    return halved;
+}
+
+std::optional<QPointF> trackPatch(const cv::Mat &a, const QRectF &fromBox, const cv::Mat &b,
+                                  const QPointF &expectedTopLeft, double searchRadius,
+                                  double minScore)
+{
+    if (a.empty() || b.empty())
         return std::nullopt;
     constexpr double s = 0.5;
-    cv::Mat a, b;
-    cv::resize(from.pixels, a, cv::Size(), s, s, cv::INTER_AREA);
-    cv::resize(to.pixels, b, cv::Size(), s, s, cv::INTER_AREA);
     const cv::Rect patch = cv::Rect(int(fromBox.x() * s), int(fromBox.y() * s),
                                     int(fromBox.width() * s), int(fromBox.height() * s)) &
                            cv::Rect(0, 0, a.cols, a.rows);

@@ -4,6 +4,8 @@
 #include <QRectF>
 #include <QString>
 
+#include <opencv2/core.hpp>
+
 #include <optional>
 
 namespace markerlabel {
@@ -14,5 +16,13 @@ namespace markerlabel {
 std::optional<QPointF> trackPatch(const QString &fromImage, const QRectF &fromBox,
                                   const QString &toImage, const QPointF &expectedTopLeft,
                                   double searchRadius, double minScore = 0.55);
+
+// The same on images already prepared by halvedForTracking() (an image several suggestions
+// look at is decoded once).
+std::optional<QPointF> trackPatch(const cv::Mat &fromHalved, const QRectF &fromBox,
+                                  const cv::Mat &toHalved, const QPointF &expectedTopLeft,
+                                  double searchRadius, double minScore = 0.55);
+// `path` decoded to grey at half resolution; empty where it cannot be decoded.
+cv::Mat halvedForTracking(const QString &path);
 
 } // namespace markerlabel

@@ -3,6 +3,7 @@
 #include "media/patchtracker.h"
 
 #include <QMap>
+#include <QtConcurrent/QtConcurrentMap>
 
 namespace markerlabel {
 
@@ -45,9 +46,19 @@ struct SuggestionRun {
         return known;
     }
 
+    // A suggestion waiting for the marker's own patch to be looked for (decoding two frames:
+    // done for all gaps at once, on every core).
+    struct Pending {
+        Label suggestion; // interpolated
+        Frame frame;
+        QString fromImage, toImage;
+        Corners from; // the marker in the nearer known frame
+    };
+    QList<Pending> pending;
+
     // The marker between its known corners `ca` (frame a) and `cb` (frame b), in frame i.
-    Label suggestionAt(const QList<Frame> &frames, int markerId, int i, int a, const Corners &ca,
-                       int b, const Corners &cb) const
+    Pending suggestionAt(const QList<Frame> &frames, int markerId, int i, int a, const Corners &ca,
+                         int b, const Corners &cb) const
     {
         const Frame &f = frames[i];
         const double t = double(i - a) / (b - a);
@@ -61,17 +72,23 @@ struct SuggestionRun {
         s.source = LabelSource::Propagated;
         s.status = LabelStatus::Suggested;
         s.pass = QStringLiteral("interpolated");
-        // Linear interpolation misses where the camera sped up: look for the marker itself (as
-        // it looked in the nearer known frame) around the estimate.
         const int nearer = (i - a) <= (b - i) ? a : b;
-        const Corners &from = nearer == a ? ca : cb;
-        const QRectF knownBox = boundingBox(from);
-        if (const std::optional<QPointF> found = trackPatch(
-                store->absolutePath(frames[nearer].path), knownBox, store->absolutePath(f.path),
-                s.box.topLeft(), std::max(knownBox.width(), knownBox.height()) * 1.5)) {
+        return {s, f, store->absolutePath(frames[nearer].path), store->absolutePath(f.path),
+                nearer == a ? ca : cb};
+    }
+
+    // Linear interpolation misses where the camera sped up: look for the marker itself (as it
+    // looked in the nearer known frame) around the estimate.
+    static Label tracked(const Pending &p, const QHash<QString, cv::Mat> &images)
+    {
+        Label s = p.suggestion;
+        const QRectF knownBox = boundingBox(p.from);
+        if (const std::optional<QPointF> found =
+                trackPatch(images.value(p.fromImage), knownBox, images.value(p.toImage),
+                           s.box.topLeft(), std::max(knownBox.width(), knownBox.height()) * 1.5)) {
             const QPointF shift = *found - knownBox.topLeft();
             for (int c = 0; c < 4; ++c)
-                s.corners[c] = from[c] + shift;
+                s.corners[c] = p.from[c] + shift;
             s.box = boundingBox(s.corners);
             s.pass = QStringLiteral("interpolated+tracked");
         }
@@ -86,22 +103,45 @@ struct SuggestionRun {
             const int a = at[k], b = at[k + 1];
             if (b - a < 2 || b - a > NeighbourSuggester::kMaxGap + 1)
                 continue;
-            for (int i = a + 1; i < b; ++i) {
-                const Frame &f = frames[i];
-                if (f.reviewState != ReviewState::Unreviewed)
-                    continue; // a person already decided about this frame
-                const Label s =
-                    suggestionAt(frames, markerId, i, a, positions.value(a), b, positions.value(b));
-                bool overlaps = false;
-                for (const Label &l : labels.value(f.id))
-                    overlaps |= l.status != LabelStatus::Rejected &&
-                                l.source != LabelSource::Propagated && iou(l.box, s.box) >= 0.3;
-                if (!overlaps) {
-                    fresh << s;
-                    addFlag(f, flag::MarkerVanished);
-                }
+            for (int i = a + 1; i < b; ++i)
+                if (frames[i].reviewState == ReviewState::Unreviewed) // else a person decided
+                    pending << suggestionAt(frames, markerId, i, a, positions.value(a), b,
+                                            positions.value(b));
+        }
+    }
+
+    // Where no label of the frame covers the tracked place, the suggestion stands. In blocks,
+    // each image of a block decoded once (neighbouring gaps share frames); a block's images at
+    // half size stay under 64 MB at 1280x720.
+    void trackPending()
+    {
+        constexpr qsizetype block = 128;
+        QList<Label> found;
+        for (qsizetype first = 0; first < pending.size(); first += block) {
+            const QList<Pending> part = pending.mid(first, block);
+            QStringList paths;
+            for (const Pending &p : part)
+                paths << p.fromImage << p.toImage;
+            paths.removeDuplicates();
+            const QList<cv::Mat> decoded = QtConcurrent::blockingMapped(paths, halvedForTracking);
+            QHash<QString, cv::Mat> images;
+            for (qsizetype k = 0; k < paths.size(); ++k)
+                images.insert(paths[k], decoded[k]);
+            found << QtConcurrent::blockingMapped(
+                part, [&images](const Pending &p) { return tracked(p, images); });
+        }
+        for (qsizetype k = 0; k < pending.size(); ++k) {
+            const Label &s = found[k];
+            bool overlaps = false;
+            for (const Label &l : labels.value(s.frameId))
+                overlaps |= l.status != LabelStatus::Rejected &&
+                            l.source != LabelSource::Propagated && iou(l.box, s.box) >= 0.3;
+            if (!overlaps) {
+                fresh << s;
+                addFlag(pending[k].frame, flag::MarkerVanished);
             }
         }
+        pending.clear();
     }
 
     void sequence(const QList<Frame> &frames)
@@ -120,13 +160,14 @@ struct SuggestionRun {
 SuggestionSummary NeighbourSuggester::run(ProjectStore *store, QString *error)
 {
     SuggestionSummary summary;
-    SuggestionRun run{store, store->labelsByFrame(), {}, {}, {}};
+    SuggestionRun run{store, store->labelsByFrame(), {}, {}, {}, {}};
     QMap<qint64, QMap<int, Frame>> sequences; // sequence -> index -> frame
     for (const Frame &f : store->frames())
         if (f.sequenceId > 0)
             sequences[f.sequenceId].insert(f.sequenceIndex, f);
     for (const QMap<int, Frame> &frames : std::as_const(sequences))
         run.sequence(frames.values());
+    run.trackPending();
     const MarkerSet markers = store->markerSet().value_or(MarkerSet());
     for (Label &s : run.fresh)
         s.classIndex =
