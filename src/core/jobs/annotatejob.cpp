@@ -12,8 +12,10 @@ namespace {
 constexpr qsizetype kChunkSize = 32;
 constexpr int kChunksInFlight = 2;
 // Results are written in batches of this many frames (one transaction each, a sixteenth of the
-// main thread's commits), and whenever a chunk ends; a crash loses at most these to --resume.
+// main thread's commits), or after this long, and whenever a chunk ends; a crash loses at most
+// these to --resume. The time keeps progress moving where frames are slow (large images).
 constexpr qsizetype kSaveBatch = 16;
+constexpr qint64 kSaveAfterMs = 250;
 } // namespace
 
 AnnotateJob::AnnotateJob(ProjectStore *store, std::shared_ptr<const FrameDetector> detector,
@@ -47,6 +49,7 @@ void AnnotateJob::run()
     }
     if (m_pool.maxThreadCount() >= 2)
         m_serialOpenCv.emplace();
+    m_sinceSave.start();
     for (int i = 0; i < kChunksInFlight; ++i)
         startNextChunk();
 }
@@ -92,7 +95,7 @@ void AnnotateJob::onResults(QFutureWatcher<FrameDetection> *watcher, int begin, 
         return;
     for (int i = begin; i < end; ++i)
         m_unsaved.append(watcher->resultAt(i));
-    if (m_unsaved.size() >= kSaveBatch)
+    if (m_unsaved.size() >= kSaveBatch || m_sinceSave.elapsed() >= kSaveAfterMs)
         saveUnsaved();
 }
 
@@ -101,6 +104,7 @@ void AnnotateJob::saveUnsaved()
     if (m_unsaved.isEmpty() || !m_summary.storeError.isEmpty())
         return;
     const QList<FrameDetection> batch = std::exchange(m_unsaved, {});
+    m_sinceSave.restart();
     if (!m_store->saveDetections(batch)) {
         m_summary.storeError = m_store->lastError();
         cancel();

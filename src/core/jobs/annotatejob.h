@@ -5,6 +5,7 @@
 
 #include "jobs/job.h"
 
+#include <QElapsedTimer>
 #include <QFutureWatcher>
 #include <QThreadPool>
 
@@ -70,6 +71,7 @@ private:
     QThreadPool m_pool;
     QList<QFutureWatcher<FrameDetection> *> m_active;
     QList<FrameDetection> m_unsaved; // results waiting for the next batch write
+    QElapsedTimer m_sinceSave;
     std::optional<SerialOpenCvLoops> m_serialOpenCv;
     qsizetype m_next = 0;
     int m_done = 0;
