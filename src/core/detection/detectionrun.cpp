@@ -381,7 +381,7 @@ void DetectionRun::robustPasses()
             blur::motionKernel(std::max(1.0, motion->length / 2 - 1.5), motion->angleDegrees),
             kNoiseToSignal);
         m_views.push_back({&m_restoredQuarter, 0.25, "soft_deblurred_quarter"});
-        runPass(m_parts.smallImages, m_restoredQuarter, 0.25, QStringLiteral("deblurred_quarter"),
+        runPass(m_parts.quarterImage, m_restoredQuarter, 0.25, QStringLiteral("deblurred_quarter"),
                 kRestoredQuarterView);
         if (defocused) {
             m_refocused = halfRestorer.deconvolve(disc, kNoiseToSignal);

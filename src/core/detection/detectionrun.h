@@ -17,8 +17,8 @@ namespace markerlabel {
 // The detectors a FrameDetector owns, lent to one run. All are used read-only, so one set
 // serves many threads.
 struct DetectorParts {
-    const aruco::Detector &plain;       // the frame: OpenCV's defaults less the 3 px window
-    const aruco::Detector &smallImages; // the half and restored images: one 13 px window
+    const aruco::Detector &plain;        // OpenCV's defaults less the 3 px window
+    const aruco::Detector &quarterImage; // the restored quarter: the 13 px window only
     const aruco::CodeScorer &scorer;
     int dictionaryId = 0;
 };

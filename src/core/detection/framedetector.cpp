@@ -36,7 +36,7 @@ QList<int> allMarkerIds(const QString &dictionary)
 struct FrameDetector::Impl {
     explicit Impl(int dictionary)
         : plain(dictionary, windows(13, 23))
-        , smallImages(dictionary, windows(13, 13))
+        , quarterImage(dictionary, windows(13, 13))
         , scorer(dictionary)
         , dictionaryId(dictionary)
     {}
@@ -48,17 +48,17 @@ struct FrameDetector::Impl {
         t.adaptiveThreshWinSizeMax = largest;
         return t;
     }
-    // The frame: OpenCV's defaults less their smallest window (3 px), which traces noise and
-    // texture into a quarter of detection's time. Without it OpenCV reads no marker less and
-    // some more (a 3 px square near a marker's corner can push the marker's own square out as
-    // "too close"): on 4,320 camera-set frames 5,431 markers instead of 5,424 (fewer on 2
-    // frames, more on 9), the same on the real photos and chocclusion_original.jpg.
+    // The frame, the half image and the restored half images: OpenCV's defaults less their
+    // smallest window (3 px), which traces noise, texture and ringing into a quarter of
+    // detection's time. Without it OpenCV reads no marker less and some more (a 3 px square near
+    // a marker's corner can push the marker's own square out as "too close"): on 4,320
+    // camera-set frames 5,431 markers instead of 5,424 (fewer on 2 frames, more on 9), the same
+    // on the real photos and chocclusion_original.jpg.
     aruco::Detector plain;
-    // The half image and the restored ones: one 13 px window. The restored images ring, and
-    // the 3 px window traces the ringing into many small candidates; the 23 px window added
-    // nothing there (camera-set seeds 1-6: 905 blurred markers of 980 with 13 alone, 903 with
-    // 13 and 23; on the half image 904 and 905) for a third of the robust passes' detection.
-    aruco::Detector smallImages;
+    // The restored quarter image: the 13 px window only. (The same on the half images as well
+    // was faster still, but lost large blurred markers, 94-159 px on the demo, whose cells are
+    // wider than 13 px at half size.)
+    aruco::Detector quarterImage;
     aruco::CodeScorer scorer;
     int dictionaryId = 0;
 };
@@ -164,7 +164,7 @@ FrameDetection FrameDetector::detectRegion(const cv::Mat &gray, const QRectF &re
 
 void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) const
 {
-    const DetectorParts parts{m_impl->plain, m_impl->smallImages, m_impl->scorer,
+    const DetectorParts parts{m_impl->plain, m_impl->quarterImage, m_impl->scorer,
                               m_impl->dictionaryId};
     DetectionRun(m_config, parts, gray, result).run();
 }

@@ -6,14 +6,6 @@
 
 namespace markerlabel {
 
-std::optional<QPointF> trackPatch(const QString &fromImage, const QRectF &fromBox,
-                                  const QString &toImage, const QPointF &expectedTopLeft,
-                                  double searchRadius, double minScore)
-{
-    return trackPatch(halvedForTracking(fromImage), fromBox, halvedForTracking(toImage),
-                      expectedTopLeft, searchRadius, minScore);
-}
-
 cv::Mat halvedForTracking(const QString &path)
 {
     const DecodedImage decoded = decodeImage(path, true);

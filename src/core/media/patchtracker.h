@@ -11,14 +11,9 @@
 namespace markerlabel {
 
 // Finds where an image region of one frame went in another frame of the same sequence, by
-// normalised cross-correlation at half resolution around an expected place. Returns the new
-// top-left of the region, or nullopt when the best match is weak.
-std::optional<QPointF> trackPatch(const QString &fromImage, const QRectF &fromBox,
-                                  const QString &toImage, const QPointF &expectedTopLeft,
-                                  double searchRadius, double minScore = 0.55);
-
-// The same on images already prepared by halvedForTracking() (an image several suggestions
-// look at is decoded once).
+// normalised cross-correlation at half resolution around an expected place, on images prepared
+// by halvedForTracking() (an image several suggestions look at is decoded once). Returns the new
+// top-left of the region, or nullopt when the best match is weak or an image is empty.
 std::optional<QPointF> trackPatch(const cv::Mat &fromHalved, const QRectF &fromBox,
                                   const cv::Mat &toHalved, const QPointF &expectedTopLeft,
                                   double searchRadius, double minScore = 0.55);
