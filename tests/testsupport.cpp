@@ -227,14 +227,13 @@ cv::Mat markerInScene(int id, const std::vector<cv::Point2f> &corners, cv::Size 
     return markersInScene({{id, corners}}, size);
 }
 
-cv::Mat markersInScene(const std::vector<std::pair<int, std::vector<cv::Point2f>>> &markers,
-                       cv::Size size)
+namespace {
+cv::Mat withMarkers(cv::Mat image,
+                    const std::vector<std::pair<int, std::vector<cv::Point2f>>> &markers)
 {
+    const cv::Size size = image.size();
     const int dict = *aruco::dictionaryId(QStringLiteral("DICT_ARUCO_ORIGINAL"));
     constexpr int cell = 20, side = 7 * cell;
-    cv::Mat image(size, CV_8U);
-    for (int y = 0; y < size.height; ++y)
-        image.row(y).setTo(70 + 60 * y / std::max(1, size.height - 1));
     for (const auto &[id, corners] : markers) {
         cv::Mat plate(side + 2 * cell, side + 2 * cell, CV_8U, cv::Scalar(230));
         cv::Mat marker = aruco::renderMarker(dict, id, side);
@@ -248,6 +247,27 @@ cv::Mat markersInScene(const std::vector<std::pair<int, std::vector<cv::Point2f>
                             cv::INTER_AREA, cv::BORDER_TRANSPARENT);
     }
     return withSensorNoise(image, 7);
+}
+} // namespace
+
+cv::Mat markersInScene(const std::vector<std::pair<int, std::vector<cv::Point2f>>> &markers,
+                       cv::Size size)
+{
+    cv::Mat image(size, CV_8U);
+    for (int y = 0; y < size.height; ++y)
+        image.row(y).setTo(70 + 60 * y / std::max(1, size.height - 1));
+    return withMarkers(image, markers);
+}
+
+cv::Mat markersOnPhoto(const std::vector<std::pair<int, std::vector<cv::Point2f>>> &markers,
+                       const QString &photo, cv::Size size)
+{
+    const cv::Mat read = cv::imread(photo.toStdString(), cv::IMREAD_GRAYSCALE);
+    if (read.empty())
+        return {};
+    cv::Mat image;
+    cv::resize(read, image, size, 0, 0, cv::INTER_AREA);
+    return withMarkers(image, markers);
 }
 
 cv::Mat flatSquareInScene(const std::vector<cv::Point2f> &corners, cv::Size size)

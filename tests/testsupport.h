@@ -56,6 +56,9 @@ cv::Mat markerInScene(int id, const std::vector<cv::Point2f> &corners,
 // Several such markers, each an ID and its corners, in one scene.
 cv::Mat markersInScene(const std::vector<std::pair<int, std::vector<cv::Point2f>>> &markers,
                        cv::Size size = cv::Size(640, 480));
+// The same over a photograph (grey, resized to `size`) instead of a plain gradient.
+cv::Mat markersOnPhoto(const std::vector<std::pair<int, std::vector<cv::Point2f>>> &markers,
+                       const QString &photo, cv::Size size = cv::Size(640, 480));
 // The same scene with a flat dark square where the marker would be (its own sensor noise, no
 // cells): dark on a light plate like a marker, but nothing to read.
 cv::Mat flatSquareInScene(const std::vector<cv::Point2f> &corners,

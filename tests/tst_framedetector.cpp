@@ -535,6 +535,52 @@ private slots:
             QVERIFY2(d.flags.contains(h.reason), qPrintable(h.reason)); // no hint without its flag
     }
 
+    // A marker with a covered corner beside one OpenCV reads, on a photograph: soft decoding reads
+    // it on the images the frame gives. Only a blurred frame is restored for that (deconvolution),
+    // a sharp one whose reads are sharp is not (its restorations would only ring its textures).
+    void onlyABlurredFrameIsRestored_data()
+    {
+        QTest::addColumn<double>("motion"); // px, at 30 degrees
+        QTest::addColumn<bool>("restored");
+        QTest::newRow("sharp") << 0.0 << false;
+        QTest::newRow("streaked 9 px") << 9.0 << true;
+    }
+    void onlyABlurredFrameIsRestored()
+    {
+        QFETCH(double, motion);
+        QFETCH(bool, restored);
+        const std::vector<cv::Point2f> covered{{250, 170}, {362, 178}, {355, 290}, {246, 284}};
+        cv::Mat image = test::markersOnPhoto(
+            {{113, covered}, {101, {{430, 160}, {590, 165}, {586, 320}, {428, 318}}}},
+            QDir(test::realDataDir()).filePath("aruco_test_img_01.jpg"));
+        QVERIFY(!image.empty());
+        const cv::Point2f a = covered[0], centre = (covered[0] + covered[2]) * 0.5f;
+        const std::vector<cv::Point> wedge{
+            cv::Point(a + (a - centre) * 0.3f), cv::Point(a + (covered[1] - a) * 0.45f),
+            cv::Point(a + (centre - a) * 0.4f), cv::Point(a + (covered[3] - a) * 0.45f)};
+        cv::fillConvexPoly(image, wedge, cv::Scalar(190), cv::LINE_AA);
+        if (motion > 0)
+            blur::motion(image, motion, 30);
+        const QString file = m_dir.filePath(QStringLiteral("restored-or-not-%1.png").arg(motion));
+        test::writeBytes(file, test::encode(image, ".png"));
+        const FrameDetection d =
+            detectorFor(*MarkerSet::preset("rcll"), "robust")->detectFile(1, file);
+        QStringList passes;
+        for (const Label &l : d.labels)
+            passes << QString::number(l.markerId) + u':' + l.pass;
+        const auto labelOf = [&](int id) {
+            return std::find_if(d.labels.cbegin(), d.labels.cend(),
+                                [id](const Label &l) { return l.markerId == id; });
+        };
+        QVERIFY2(labelOf(101) != d.labels.cend() && labelOf(113) != d.labels.cend(),
+                 qPrintable(passes.join(u' ')));
+        QCOMPARE(d.flags.contains("blurred"), restored);
+        // The covered marker is read on every image there is: restored ones only if restored.
+        const QString read = labelOf(113)->pass;
+        QVERIFY2(read.contains("soft_full"), qPrintable(read));
+        QVERIFY2(read.contains("deblurred") == restored, qPrintable(passes.join(u' ')));
+    }
+
     // A flat dark square on a light plate, cut by the border where a marker would be (a shadow,
     // a window, a dark sign), next to a marker that is read: no cell pattern, so no marker_cut,
     // and the frame stays out of the review queue. (With few cells inside, noise on a flat

@@ -98,6 +98,12 @@ private slots:
         QCOMPARE(grey.pixels.type(), CV_8UC1);
         const DecodedImage colour = decodeImage(path(name), false);
         QCOMPARE(colour.pixels.type(), CV_8UC3);
+        // Halved while decoding (JPEG) or after (other formats): the frame at half size.
+        const DecodedImage halved = decodeHalvedGray(path(name));
+        QVERIFY2(!halved.pixels.empty(), qPrintable(halved.error));
+        QCOMPARE(halved.pixels.type(), CV_8UC1);
+        QCOMPARE(halved.pixels.cols, (grey.pixels.cols + 1) / 2);
+        QCOMPARE(halved.pixels.rows, (grey.pixels.rows + 1) / 2);
         const QImage shown = loadDisplayImage(path(name));
         QVERIFY(!shown.isNull());
         QCOMPARE(shown.size(), QSize(grey.pixels.cols, grey.pixels.rows));
@@ -132,6 +138,13 @@ private slots:
                     ++mismatches;
         QVERIFY2(mismatches < size.width() * size.height() / 50,
                  qPrintable(QString::number(mismatches)));
+        // Halved while decoding, oriented alike (what the suggestions track on).
+        const DecodedImage halved = decodeHalvedGray(file);
+        QCOMPARE(QSize(halved.pixels.cols, halved.pixels.rows), size / 2);
+        cv::Mat expected;
+        cv::resize(decoded.pixels, expected, halved.pixels.size(), 0, 0, cv::INTER_AREA);
+        QVERIFY2(cv::norm(expected, halved.pixels, cv::NORM_INF) <= 40,
+                 qPrintable(QString::number(cv::norm(expected, halved.pixels, cv::NORM_INF))));
     }
 
     void conversionBoundary()

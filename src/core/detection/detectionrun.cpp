@@ -252,12 +252,12 @@ DetectionRun::DetectionRun(const DetectorConfig &config, const DetectorParts &pa
 
 void DetectionRun::run()
 {
-    measure();
-    plainPass();
     // Extra passes only where they can help: nothing found, marker-like squares left unread, or
     // a blurred frame. (A frame too small to hold a marker at half size has nothing to gain.)
     m_robust = m_config.passes == QLatin1String("robust") &&
                std::min(m_gray.cols, m_gray.rows) >= 2 * kSmallestReadable * 2;
+    measure();
+    plainPass();
     if (m_robust && (m_plainQuads.empty() || m_markerLike > 0 ||
                      m_result.sharpness < m_config.lowSharpness || m_frameBlurred))
         robustPasses();
@@ -315,14 +315,16 @@ void DetectionRun::plainPass()
                              kBlurredLabelEdge * shortestSide(m_plainQuads[i]);
             plainBlurred |= blurredRead[i];
         }
+    m_readSharp = anyAllowed && !plainBlurred;
     m_frameBlurred = anyAllowed ? plainBlurred
                                 : blurmeasure::directionalBlur(m_half) > blurmeasure::kBlurredAbove;
     for (size_t i = 0; i < ids.size(); ++i)
         m_candidates.push_back(
             {ids[i], m_plainQuads[i], QStringLiteral("default"), true, 0, blurredRead[i]});
-    for (const aruco::Quad &q : rejected)
-        if (isMarkerLike(m_gray, q, kSmallestReadable) && !overlapsAny(q, m_plainQuads))
-            ++m_markerLike;
+    if (m_robust) // (what decides whether the robust passes run)
+        for (const aruco::Quad &q : rejected)
+            if (isMarkerLike(m_gray, q, kSmallestReadable) && !overlapsAny(q, m_plainQuads))
+                ++m_markerLike;
     // Squares no pass could decode, in full-size coordinates: soft decoding's candidates.
     m_unread = rejected;
     m_views = {{&m_gray, 1.0, "soft_full"}};
@@ -351,6 +353,13 @@ void DetectionRun::robustPasses()
     // one marker less of 720 on the camera set's seeds 1-3 than without it, and one more of 292
     // on demo seeds 1-2, at a tenth of the robust passes' time: dropped.)
     runPass(m_parts.plain, m_half, 0.5, QStringLiteral("half"), 1);
+    // A frame whose reads are sharp, and sharp as a whole, has no blur to undo: its restorations
+    // only ring its textures into squares. (Where nothing was read the whole frame's measures may
+    // miss a blurred marker on a plain scene: restored.) Camera-set seeds 1-6: the same blurred
+    // reads, one flag fewer on a frame without a miss; held-out 101-803: 9 such flags fewer,
+    // blurred recall the same but on 201-203 (0.917 -> 0.915); robust passes 10 % faster.
+    if (m_readSharp && m_result.sharpness >= m_config.lowSharpness)
+        return;
     // Motion blur longer than a cell defeats thresholding at any scale; undo it instead: the
     // streak estimated from the cepstrum, removed by Wiener deconvolution at half and at
     // quarter size. The two restorations differ in sampling, noise and ringing, so a marker

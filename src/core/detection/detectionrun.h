@@ -98,6 +98,7 @@ private:
     std::vector<View> m_views;
     bool m_robust = false;
     bool m_frameBlurred = false;
+    bool m_readSharp = false; // OpenCV read markers of the set, none of them blurred
     int m_markerLike = 0;
     bool m_atBorder = false;
     bool m_blurredMarker = false; // a label whose edges blur widened: others may have been missed

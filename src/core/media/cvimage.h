@@ -16,6 +16,10 @@ struct DecodedImage {
 // Reads `path` and decodes it with OpenCV. `grayscale` decodes straight to one channel,
 // which is what detection needs and is faster for JPEG.
 DecodedImage decodeImage(const QString &path, bool grayscale, qint64 maxPixels = kMaxImagePixels);
+// The same, to grey at half the width and height (rounded up). A JPEG is scaled while it is
+// decoded (its transform averages the pixels), several times faster than decoding it whole;
+// other formats are decoded whole and resized.
+DecodedImage decodeHalvedGray(const QString &path, qint64 maxPixels = kMaxImagePixels);
 
 QImage toQImage(const cv::Mat &mat);
 cv::Mat toMat(const QImage &image); // 8-bit BGR copy

@@ -132,7 +132,10 @@ ImageHeader checkImageFile(const QString &path, const QByteArray &bytes, qint64 
     return header;
 }
 
-DecodedImage decodeImage(const QString &path, bool grayscale, qint64 maxPixels)
+namespace {
+enum class Decode { Colour, Grey, GreyHalved };
+
+DecodedImage decodeWith(const QString &path, Decode decode, qint64 maxPixels)
 {
     DecodedImage result;
     QByteArray bytes;
@@ -145,7 +148,16 @@ DecodedImage decodeImage(const QString &path, bool grayscale, qint64 maxPixels)
     }
     try {
         const cv::Mat raw(1, int(bytes.size()), CV_8UC1, bytes.data());
-        result.pixels = cv::imdecode(raw, grayscale ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
+        // A JPEG is scaled by its decoder; OpenCV would resize other formats with a size
+        // rounded down (a 1-pixel image to none), so they are halved here like the frame is.
+        const bool scaledByDecoder = decode == Decode::GreyHalved && isJpeg(bytes);
+        result.pixels = cv::imdecode(raw, decode == Decode::Colour ? cv::IMREAD_COLOR
+                                          : scaledByDecoder        ? cv::IMREAD_REDUCED_GRAYSCALE_2
+                                                                   : cv::IMREAD_GRAYSCALE);
+        if (decode == Decode::GreyHalved && !scaledByDecoder && !result.pixels.empty())
+            cv::resize(result.pixels, result.pixels,
+                       cv::Size((result.pixels.cols + 1) / 2, (result.pixels.rows + 1) / 2), 0, 0,
+                       cv::INTER_AREA);
     } catch (const cv::Exception &e) {
         result.error =
             QStringLiteral("cannot decode: %1").arg(QString::fromStdString(e.msg).trimmed());
@@ -159,6 +171,17 @@ DecodedImage decodeImage(const QString &path, bool grayscale, qint64 maxPixels)
         result.error = QStringLiteral("image over the %1 MP limit").arg(maxPixels / 1'000'000);
     }
     return result;
+}
+} // namespace
+
+DecodedImage decodeImage(const QString &path, bool grayscale, qint64 maxPixels)
+{
+    return decodeWith(path, grayscale ? Decode::Grey : Decode::Colour, maxPixels);
+}
+
+DecodedImage decodeHalvedGray(const QString &path, qint64 maxPixels)
+{
+    return decodeWith(path, Decode::GreyHalved, maxPixels);
 }
 
 QImage loadDisplayImage(const QString &path, QString *error, qint64 maxPixels)

@@ -8,11 +8,7 @@ namespace markerlabel {
 
 cv::Mat halvedForTracking(const QString &path)
 {
-    const DecodedImage decoded = decodeImage(path, true);
-    cv::Mat halved;
-    if (!decoded.pixels.empty())
-        cv::resize(decoded.pixels, halved, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
-    return halved;
+    return decodeHalvedGray(path).pixels;
 }
 
 std::optional<QPointF> trackPatch(const cv::Mat &a, const QRectF &fromBox, const cv::Mat &b,
