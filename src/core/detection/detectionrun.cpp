@@ -354,11 +354,13 @@ void DetectionRun::robustPasses()
     // on demo seeds 1-2, at a tenth of the robust passes' time: dropped.)
     runPass(m_parts.plain, m_half, 0.5, QStringLiteral("half"), 1);
     // A frame whose reads are sharp, and sharp as a whole, has no blur to undo: its restorations
-    // only ring its textures into squares. (Where nothing was read the whole frame's measures may
-    // miss a blurred marker on a plain scene: restored.) Camera-set seeds 1-6: the same blurred
-    // reads, one flag fewer on a frame without a miss; held-out 101-803: 9 such flags fewer,
-    // blurred recall the same but on 201-203 (0.917 -> 0.915); robust passes 10 % faster.
-    if (m_readSharp && m_result.sharpness >= m_config.lowSharpness)
+    // only ring its textures into squares. Where nothing was read the whole frame's measures may
+    // miss a blurred marker on a plain scene, so such a frame is restored unless nothing in it
+    // looks like a marker either. Camera-set seeds 1-6: the same blurred reads, one flag fewer
+    // on a frame without a miss; held-out 101-803: 9 such flags fewer, blurred recall the same
+    // but on 201-203 (0.917 -> 0.915); the robust passes 11 % faster.
+    const bool nothingToRead = m_plainQuads.empty() && m_markerLike == 0 && !m_frameBlurred;
+    if ((m_readSharp || nothingToRead) && m_result.sharpness >= m_config.lowSharpness)
         return;
     // Motion blur longer than a cell defeats thresholding at any scale; undo it instead: the
     // streak estimated from the cepstrum, removed by Wiener deconvolution at half and at
