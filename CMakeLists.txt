@@ -48,6 +48,12 @@ check_linker_flag(CXX "-fuse-ld=lld" MARKERLABEL_HAVE_LLD)
 if(MARKERLABEL_HAVE_LLD)
     add_link_options(-fuse-ld=lld)
 endif()
+# Each of those programs carries the libraries' debug information: 3 GB in build/ uncompressed,
+# under half of that compressed (a CI link once failed where a disk may have run full).
+check_linker_flag(CXX "-Wl,--compress-debug-sections=zlib" MARKERLABEL_HAVE_COMPRESSED_DEBUG)
+if(MARKERLABEL_HAVE_COMPRESSED_DEBUG)
+    add_link_options(-Wl,--compress-debug-sections=zlib)
+endif()
 
 if(MARKERLABEL_SANITIZE)
     # Any report fails the run: UB does not recover, ASan stops at the first error.

@@ -6,8 +6,6 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-if [ $# -gt 0 ]; then
-  cmake --build build -j "$(nproc)" --target "$@"
-else
-  cmake --build build -j "$(nproc)"
-fi
+targets=()
+if [ $# -gt 0 ]; then targets=(--target "$@"); fi
+scripts/ninja-with-summary.sh build cmake --build build -j "$(nproc)" "${targets[@]}"

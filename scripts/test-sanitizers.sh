@@ -11,7 +11,7 @@ if [ ! -f "$build/build.ninja" ]; then
   CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -gline-tables-only" \
     -DMARKERLABEL_SANITIZE=ON -DMARKERLABEL_FUZZ=ON -DMARKERLABEL_BUILD_BENCHMARKS=OFF -DMARKERLABEL_BUILD_TOOLS=OFF >/dev/null
 fi
-cmake --build "$build" -j "$(nproc)"
+scripts/ninja-with-summary.sh "$build" cmake --build "$build" -j "$(nproc)"
 
 export QT_QPA_PLATFORM=offscreen
 # Leaks are checked in the fuzzers (our code alone); in the tests, GStreamer and libusb behind

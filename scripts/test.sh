@@ -4,6 +4,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 phase() { echo "== $(date +%T) $*"; } # so a CI log shows where the time goes
 phase build
+df -h . | tail -n 1 # (free disk: a full disk fails a link with an unclear message)
 scripts/build.sh
 phase format check
 scripts/check-format.sh
