@@ -71,15 +71,19 @@ private slots:
         image.convertTo(noisy, CV_16S);
         noisy += noise;
         noisy.convertTo(image, CV_8U);
-        const double value = blurmeasure::directionalBlur(halved(image));
+        const cv::Mat half = halved(image);
+        const double value = blurmeasure::directionalBlur(half);
         QVERIFY2((value > blurmeasure::kBlurredAbove) == blurred,
                  qPrintable(QString::number(value)));
+        // Stopping at the first blurred direction decides the same.
+        QCOMPARE(blurmeasure::blurredFrame(half), blurred);
     }
 
     void flatImageIsUnreadable()
     {
         const cv::Mat flat(200, 200, CV_8U, cv::Scalar(90));
         QCOMPARE(blurmeasure::directionalBlur(flat), 1.0);
+        QVERIFY(blurmeasure::blurredFrame(flat));
     }
 };
 

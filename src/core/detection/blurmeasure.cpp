@@ -21,7 +21,7 @@ cv::Mat stepDifference(const cv::Mat &image, int dx, int dy)
 }
 } // namespace
 
-double directionalBlur(const cv::Mat &gray)
+double directionalBlur(const cv::Mat &gray, double enough)
 {
     if (gray.cols < 32 || gray.rows < 32)
         return 0;
@@ -34,23 +34,29 @@ double directionalBlur(const cv::Mat &gray)
     };
     constexpr Direction directions[] = {{1, 0, 0}, {1, 1, 45}, {0, 1, 90}, {-1, 1, 135}};
     double worst = 0;
+    cv::Mat reblurred, kept;
     for (const Direction &d : directions) {
-        cv::Mat reblurred;
         cv::filter2D(image, reblurred, -1, blur::motionKernel(9, d.degrees), cv::Point(-1, -1), 0,
                      cv::BORDER_REFLECT);
         const cv::Mat variation = stepDifference(image, d.dx, d.dy);
-        const cv::Mat left = stepDifference(reblurred, d.dx, d.dy);
-        cv::Mat lost;
-        cv::subtract(variation, left, lost);
-        lost = cv::max(lost, 0);
+        // The variation a further streak leaves, capped at what there was: the variation lost
+        // is then the total less this, without a pass for the difference and one for its sign.
+        cv::min(variation, stepDifference(reblurred, d.dx, d.dy), kept);
         // 9 px kernels reach 4 px in: the margin where the border extension decides.
         const cv::Rect inner(8, 8, variation.cols - 16, variation.rows - 16);
         const double total = cv::sum(variation(inner))[0];
         if (total <= 1e-6)
             return 1; // flat: nothing to read
-        worst = std::max(worst, 1.0 - cv::sum(lost(inner))[0] / total);
+        worst = std::max(worst, cv::sum(kept(inner))[0] / total);
+        if (worst > enough)
+            break;
     }
     return worst;
+}
+
+bool blurredFrame(const cv::Mat &gray)
+{
+    return directionalBlur(gray, kBlurredAbove) > kBlurredAbove;
 }
 
 } // namespace markerlabel::blurmeasure

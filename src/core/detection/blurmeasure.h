@@ -11,10 +11,13 @@ namespace markerlabel::blurmeasure {
 // would leave (Crété-Roffet's no-reference blur metric, per direction). Motion blur has a
 // direction: on a textured scene an isotropic sharpness stays high under a long streak, but the
 // variation along the streak is already gone. Defocus raises all four. `gray` is 8-bit, ideally
-// at half size (noise averaged away).
-double directionalBlur(const cv::Mat &gray);
+// at half size (noise averaged away). Stops at the first direction blurred more than `enough`.
+double directionalBlur(const cv::Mat &gray, double enough = 1.0);
 
 // Above this a frame counts as blurred (tuned on demo seed 1 and camera-set seeds 1-3; README).
 inline constexpr double kBlurredAbove = 0.45;
+
+// directionalBlur(gray) > kBlurredAbove, stopping at the first direction that shows it.
+bool blurredFrame(const cv::Mat &gray);
 
 } // namespace markerlabel::blurmeasure

@@ -316,8 +316,7 @@ void DetectionRun::plainPass()
             plainBlurred |= blurredRead[i];
         }
     m_readSharp = anyAllowed && !plainBlurred;
-    m_frameBlurred = anyAllowed ? plainBlurred
-                                : blurmeasure::directionalBlur(m_half) > blurmeasure::kBlurredAbove;
+    m_frameBlurred = anyAllowed ? plainBlurred : blurmeasure::blurredFrame(m_half);
     for (size_t i = 0; i < ids.size(); ++i)
         m_candidates.push_back(
             {ids[i], m_plainQuads[i], QStringLiteral("default"), true, 0, blurredRead[i]});

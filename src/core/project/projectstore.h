@@ -164,7 +164,7 @@ private:
     bool copyPart(QSqlDatabase &db, const QString &partPath, const QHash<qint64, QString> &rebased,
                   MergeSummary *merged);
     bool inTransaction(const std::function<bool()> &work);
-    bool writeDetection(const FrameDetection &detection);
+    bool writeDetections(const QList<FrameDetection> &detections);
     bool fail(const QString &message) const;
 
     QString m_connectionName;

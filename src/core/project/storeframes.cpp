@@ -107,84 +107,104 @@ QList<Frame> ProjectStore::framesToAnnotate(bool includeDone) const
     return result;
 }
 
-bool ProjectStore::writeDetection(const FrameDetection &d)
-{
-    QSqlDatabase db = QSqlDatabase::database(m_connectionName, false);
-    QSqlQuery q(db);
-    q.prepare(QStringLiteral(
-        "UPDATE frames SET width = ?, height = ?, sharpness = ?, signature = ?, detect_state = ?,"
-        " flags = ?, error = ?, rejected_candidates = ?,"
-        " updated_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') WHERE id = ?"));
-    q.addBindValue(d.width);
-    q.addBindValue(d.height);
-    q.addBindValue(d.sharpness);
-    q.addBindValue(d.signature);
-    q.addBindValue(keyword(d.ok ? DetectState::Done : DetectState::Failed));
-    q.addBindValue(notNull(d.flags.join(u',')));
-    q.addBindValue(notNull(d.error));
-    q.addBindValue(d.rejectedCandidates);
-    q.addBindValue(d.frameId);
-    if (!q.exec())
-        return fail(q.lastError().text());
-    if (q.numRowsAffected() != 1)
-        return fail(QStringLiteral("frame %1 is not in the project").arg(d.frameId));
+namespace {
+// The statements that write detections, prepared once per transaction: SQLite compiles each
+// prepare, and seven per frame were most of a batch's time on the main thread.
+struct DetectionStatements {
+    explicit DetectionStatements(const QSqlDatabase &db)
+        : update(db)
+        , deleteLabels(db)
+        , deleteIgnored(db)
+        , deleteHints(db)
+        , insertLabel(db)
+        , insertIgnored(db)
+        , insertHint(db)
+    {
+        update.prepare(
+            QStringLiteral("UPDATE frames SET width = ?, height = ?, sharpness = ?, signature = ?,"
+                           " detect_state = ?, flags = ?, error = ?, rejected_candidates = ?,"
+                           " updated_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') WHERE id = ?"));
+        // Replace only what the detector itself wrote before; people's labels stay.
+        deleteLabels.prepare(QStringLiteral(
+            "DELETE FROM labels WHERE frame_id = ? AND source = 'aruco' AND status = 'auto'"));
+        deleteIgnored.prepare(QStringLiteral("DELETE FROM ignored_markers WHERE frame_id = ?"));
+        deleteHints.prepare(QStringLiteral("DELETE FROM review_hints WHERE frame_id = ?"));
+        insertLabel.prepare(insertLabelSql);
+        insertIgnored.prepare(QStringLiteral(
+            "INSERT INTO ignored_markers(frame_id, marker_id, x1, y1, x2, y2, x3, y3, x4, y4)"
+            " VALUES(?,?,?,?,?,?,?,?,?,?)"));
+        insertHint.prepare(
+            QStringLiteral("INSERT INTO review_hints(frame_id, reason, x1, y1, x2, y2, x3, y3, x4,"
+                           " y4) VALUES(?,?,?,?,?,?,?,?,?,?)"));
+    }
 
-    // Replace only what the detector itself wrote before; people's labels stay.
-    for (const char *sql :
-         {"DELETE FROM labels WHERE frame_id = ? AND source = 'aruco' AND status = 'auto'",
-          "DELETE FROM ignored_markers WHERE frame_id = ?",
-          "DELETE FROM review_hints WHERE frame_id = ?"}) {
-        QSqlQuery del(db);
-        del.prepare(QString::fromLatin1(sql));
-        del.addBindValue(d.frameId);
-        if (!del.exec())
-            return fail(del.lastError().text());
+    // Empty when written, else why not.
+    QString write(const FrameDetection &d)
+    {
+        update.addBindValue(d.width);
+        update.addBindValue(d.height);
+        update.addBindValue(d.sharpness);
+        update.addBindValue(d.signature);
+        update.addBindValue(keyword(d.ok ? DetectState::Done : DetectState::Failed));
+        update.addBindValue(notNull(d.flags.join(u',')));
+        update.addBindValue(notNull(d.error));
+        update.addBindValue(d.rejectedCandidates);
+        update.addBindValue(d.frameId);
+        if (!update.exec())
+            return update.lastError().text();
+        if (update.numRowsAffected() != 1)
+            return QStringLiteral("frame %1 is not in the project").arg(d.frameId);
+        for (QSqlQuery *del : {&deleteLabels, &deleteIgnored, &deleteHints}) {
+            del->addBindValue(d.frameId);
+            if (!del->exec())
+                return del->lastError().text();
+        }
+        for (const Label &l : d.labels) {
+            bindLabel(insertLabel, d.frameId, l);
+            if (!insertLabel.exec())
+                return insertLabel.lastError().text();
+        }
+        for (const IgnoredMarker &m : d.ignored) {
+            insertIgnored.addBindValue(d.frameId);
+            insertIgnored.addBindValue(m.markerId);
+            bindCorners(insertIgnored, m.corners);
+            if (!insertIgnored.exec())
+                return insertIgnored.lastError().text();
+        }
+        for (const ReviewHint &h : d.hints) {
+            insertHint.addBindValue(d.frameId);
+            insertHint.addBindValue(h.reason);
+            bindCorners(insertHint, h.corners);
+            if (!insertHint.exec())
+                return insertHint.lastError().text();
+        }
+        return {};
     }
-    QSqlQuery ins(db);
-    ins.prepare(insertLabelSql);
-    for (const Label &l : d.labels) {
-        bindLabel(ins, d.frameId, l);
-        if (!ins.exec())
-            return fail(ins.lastError().text());
-    }
-    QSqlQuery ign(db);
-    ign.prepare(QStringLiteral(
-        "INSERT INTO ignored_markers(frame_id, marker_id, x1, y1, x2, y2, x3, y3, x4, y4)"
-        " VALUES(?,?,?,?,?,?,?,?,?,?)"));
-    for (const IgnoredMarker &m : d.ignored) {
-        ign.addBindValue(d.frameId);
-        ign.addBindValue(m.markerId);
-        bindCorners(ign, m.corners);
-        if (!ign.exec())
-            return fail(ign.lastError().text());
-    }
-    QSqlQuery hint(db);
-    hint.prepare(
-        QStringLiteral("INSERT INTO review_hints(frame_id, reason, x1, y1, x2, y2, x3, y3, x4, y4)"
-                       " VALUES(?,?,?,?,?,?,?,?,?,?)"));
-    for (const ReviewHint &h : d.hints) {
-        hint.addBindValue(d.frameId);
-        hint.addBindValue(h.reason);
-        bindCorners(hint, h.corners);
-        if (!hint.exec())
-            return fail(hint.lastError().text());
+
+    QSqlQuery update, deleteLabels, deleteIgnored, deleteHints, insertLabel, insertIgnored,
+        insertHint;
+};
+} // namespace
+
+bool ProjectStore::writeDetections(const QList<FrameDetection> &detections)
+{
+    DetectionStatements statements(QSqlDatabase::database(m_connectionName, false));
+    for (const FrameDetection &d : detections) {
+        const QString error = statements.write(d);
+        if (!error.isEmpty())
+            return fail(error);
     }
     return true;
 }
 
 bool ProjectStore::saveDetection(const FrameDetection &detection)
 {
-    return inTransaction([&] { return writeDetection(detection); });
+    return inTransaction([&] { return writeDetections({detection}); });
 }
 
 bool ProjectStore::saveDetections(const QList<FrameDetection> &detections)
 {
-    return inTransaction([&] {
-        for (const FrameDetection &d : detections)
-            if (!writeDetection(d))
-                return false;
-        return true;
-    });
+    return inTransaction([&] { return writeDetections(detections); });
 }
 
 QHash<QString, QString> ProjectStore::videoFrameFolders() const
@@ -370,7 +390,7 @@ bool ProjectStore::addImportedFrame(const NewFrame &frame, int width, int height
         d.width = width;
         d.height = height;
         d.labels = labels;
-        return writeDetection(d); // the same label rows auto-annotation writes
+        return writeDetections({d}); // the same label rows auto-annotation writes
     });
 }
 
