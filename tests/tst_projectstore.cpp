@@ -9,6 +9,8 @@
 #include <QTemporaryDir>
 #include <QTest>
 
+#include <algorithm>
+
 using namespace markerlabel;
 
 namespace {
@@ -227,6 +229,65 @@ private slots:
                  qPrintable(error));
         QCOMPARE(whole.frames().size(), 1);
         QCOMPARE(whole.reviewHints(whole.frames().first().id), QList<ReviewHint>{unread});
+    }
+
+    // A batch is written with statements prepared once and bound again for every frame: each
+    // frame must get its own rows, and a second batch replace exactly the detector's rows.
+    void aBatchWritesEachFrameItsOwnRows()
+    {
+        QTemporaryDir dir;
+        ProjectStore store;
+        QVERIFY(
+            store.open(dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
+        store.addFrames({{dir.filePath("a.jpg"), "a.jpg", "", -1},
+                         {dir.filePath("b.jpg"), "b.jpg", "", -1},
+                         {dir.filePath("c.jpg"), "c.jpg", "", -1}});
+        const QList<Frame> frames = store.frames();
+        QCOMPARE(frames.size(), 3);
+        const Corners square{QPointF(1, 2), QPointF(30, 2), QPointF(30, 31), QPointF(1, 31)};
+        FrameDetection a = detectionWithLabel(frames[0].id, 101);
+        a.labels.append(detectionWithLabel(frames[0].id, 102).labels);
+        a.hints = {{"marker_cut", square}};
+        FrameDetection b = detectionWithLabel(frames[1].id, 0);
+        b.labels.clear();
+        b.flags = {QStringLiteral("blurred")};
+        b.ignored = {{7, square}};
+        FrameDetection c = detectionWithLabel(frames[2].id, 103);
+        c.sharpness = 9.25;
+        c.hints = {{"small_marker", square}, {"rejected_candidates", square}};
+        QVERIFY2(store.saveDetections({a, b, c}), qPrintable(store.lastError()));
+
+        auto ids = [&](qint64 frameId) {
+            QList<int> found;
+            for (const Label &l : store.labels(frameId))
+                found.append(l.markerId);
+            std::sort(found.begin(), found.end());
+            return found;
+        };
+        QCOMPARE(ids(frames[0].id), (QList<int>{101, 102}));
+        QCOMPARE(ids(frames[1].id), QList<int>{});
+        QCOMPARE(ids(frames[2].id), QList<int>{103});
+        QCOMPARE(store.reviewHints(frames[0].id), a.hints);
+        QVERIFY(store.reviewHints(frames[1].id).isEmpty());
+        QCOMPARE(store.reviewHints(frames[2].id), c.hints);
+        QCOMPARE(store.ignoredMarkers(frames[1].id).size(), 1);
+        QCOMPARE(store.ignoredMarkers(frames[1].id)[0].markerId, 7);
+        QVERIFY(store.ignoredMarkers(frames[0].id).isEmpty());
+        QCOMPARE(store.frame(frames[1].id)->flags, b.flags);
+        QCOMPARE(store.frame(frames[2].id)->sharpness, 9.25);
+        QCOMPARE(store.frame(frames[0].id)->sharpness, 123.5);
+
+        // Again, the other way round: the first frame loses its rows, the last gains some.
+        a.labels.clear();
+        a.hints.clear();
+        c.labels.append(detectionWithLabel(frames[2].id, 104).labels);
+        QVERIFY2(store.saveDetections({c, a}), qPrintable(store.lastError()));
+        QCOMPARE(ids(frames[0].id), QList<int>{});
+        QVERIFY(store.reviewHints(frames[0].id).isEmpty());
+        QCOMPARE(ids(frames[1].id), QList<int>{});
+        QCOMPARE(store.ignoredMarkers(frames[1].id).size(), 1);
+        QCOMPARE(ids(frames[2].id), (QList<int>{103, 104}));
+        QCOMPARE(store.reviewHints(frames[2].id), c.hints);
     }
 
     void failedWriteLeavesNothingHalfDone()
