@@ -109,7 +109,7 @@ QList<Frame> ProjectStore::framesToAnnotate(bool includeDone) const
 
 namespace {
 // The statements that write detections, prepared once per transaction: SQLite compiles each
-// prepare, and seven per frame were most of a batch's time on the main thread.
+// prepare, seven per frame before, on the main thread beside the detecting workers.
 struct DetectionStatements {
     explicit DetectionStatements(const QSqlDatabase &db)
         : update(db)
