@@ -157,6 +157,33 @@ private slots:
         QVERIFY2(flat.innerSpread < 0.2, qPrintable(QString::number(flat.innerSpread)));
     }
 
+    // Something light in front of a corner: read whole, the covered cells count as light and
+    // the code fits worse; with the covered area hidden only the cells outside it are compared,
+    // the border ring is clean again and the code fits as on the uncovered marker.
+    void hiddenCellsStayOutOfTheComparison()
+    {
+        aruco::Quad quad;
+        cv::Mat image = scene(131, 140, quad);
+        const cv::Point2f a = quad[1], centre = (quad[0] + quad[2]) * 0.5f;
+        const std::vector<cv::Point2f> cover{a + (a - centre) * 0.4f, a + (quad[2] - a) * 0.6f,
+                                             a + (centre - a) * 0.55f, a + (quad[0] - a) * 0.6f};
+        std::vector<cv::Point> drawn(cover.begin(), cover.end());
+        cv::fillConvexPoly(image, drawn, cv::Scalar(230), cv::LINE_AA);
+        const aruco::CodeScorer scorer(originalDictionary());
+        const aruco::CodeScore whole = scorer.score(image, quad);
+        const aruco::CodeScore seen = scorer.score(image, quad, nullptr, 0, cover);
+        QCOMPARE(whole.visibleBits, scorer.bitsPerMarker());
+        QVERIFY2(seen.visibleBits >= 15 && seen.visibleBits < scorer.bitsPerMarker(),
+                 qPrintable(QString::number(seen.visibleBits)));
+        QCOMPARE(seen.id, 131);
+        QVERIFY2(seen.fit > 0.95 && seen.fit > whole.fit + 0.05,
+                 qPrintable(QStringLiteral("%1 against %2").arg(seen.fit).arg(whole.fit)));
+        QVERIFY2(
+            seen.ringSeparation > 0.6 && whole.ringSeparation < 0.3,
+            qPrintable(
+                QStringLiteral("%1 and %2").arg(seen.ringSeparation).arg(whole.ringSeparation)));
+    }
+
     // Nothing to read: a plain dark square (no pattern) and an empty patch give no ID.
     void aSquareWithoutPatternHasNoCode()
     {

@@ -535,6 +535,76 @@ private slots:
             QVERIFY2(d.flags.contains(h.reason), qPrintable(h.reason)); // no hint without its flag
     }
 
+    // A marker with a corner covered (a cable, a gripper) in a colour of the scene, beside one
+    // OpenCV reads. A dark cover merges with the black frame and a mid-grey one leaves enough
+    // cells: those are read. A light cover reaching far in defeats decoding of the whole square,
+    // but the cells outside the corner read as a whitelisted code and flag the frame where the
+    // marker is. A foreign marker or a printed dark square with a corner covered flags nothing.
+    void aCoveredMarkerIsReadOrFlagged_data()
+    {
+        QTest::addColumn<int>("id"); // -1: a flat dark square
+        QTest::addColumn<int>("grey");
+        QTest::addColumn<float>("reach");      // along the sides, as the camera set's covers
+        QTest::addColumn<QString>("expected"); // "read", "flagged" or "nothing"
+        QTest::newRow("mid-grey cover") << 113 << 110 << 0.5f << QStringLiteral("read");
+        QTest::newRow("light cover reaching far")
+            << 131 << 200 << 0.6f << QStringLiteral("flagged");
+        QTest::newRow("another light cover reaching far")
+            << 242 << 215 << 0.6f << QStringLiteral("flagged");
+        QTest::newRow("foreign marker") << 5 << 200 << 0.6f << QStringLiteral("nothing");
+        QTest::newRow("dark square, no cells") << -1 << 200 << 0.6f << QStringLiteral("nothing");
+    }
+    void aCoveredMarkerIsReadOrFlagged()
+    {
+        QFETCH(int, id);
+        QFETCH(int, grey);
+        QFETCH(float, reach);
+        QFETCH(QString, expected);
+        const std::vector<cv::Point2f> corners{{150, 160}, {262, 170}, {255, 282}, {144, 274}},
+            read{{420, 200}, {540, 205}, {535, 325}, {415, 320}};
+        using Markers = std::vector<std::pair<int, std::vector<cv::Point2f>>>;
+        cv::Mat image = test::markersInScene(id >= 0 ? Markers{{id, corners}, {101, read}}
+                                                     : Markers{{101, read}});
+        if (id < 0) { // a dark square on a light plate, no cells
+            const cv::Point2f c = (corners[0] + corners[2]) * 0.5f;
+            std::vector<cv::Point> plate, square;
+            for (const cv::Point2f &p : corners)
+                plate.emplace_back(c + (p - c) * 1.3f), square.emplace_back(p);
+            cv::fillConvexPoly(image, plate, cv::Scalar(215), cv::LINE_AA);
+            cv::fillConvexPoly(image, square, cv::Scalar(40), cv::LINE_AA);
+        }
+        const cv::Point2f a = corners[1], centre = (corners[0] + corners[2]) * 0.5f;
+        const std::vector<cv::Point> cover{
+            cv::Point(a + (a - centre) * 0.3f),
+            cv::Point(a + (corners[2] - a) * reach + (a - centre) * 0.15f),
+            cv::Point(a + (centre - a) * (reach * 0.9f)),
+            cv::Point(a + (corners[0] - a) * reach + (a - centre) * 0.15f)};
+        cv::fillConvexPoly(image, cover, cv::Scalar(grey), cv::LINE_AA);
+        const QString file =
+            m_dir.filePath(QStringLiteral("covered-%1.png")
+                               .arg(QString(QTest::currentDataTag()).replace(' ', '-')));
+        test::writeBytes(file, test::encode(image, ".png"));
+        const FrameDetection plain =
+            detectorFor(*MarkerSet::preset("rcll"), "default")->detectFile(1, file);
+        QStringList labels;
+        for (const Label &l : plain.labels)
+            labels << QString::number(l.markerId);
+        QVERIFY2(labels == QStringList{"101"}, "OpenCV reads the covered marker: not tested");
+        const FrameDetection d =
+            detectorFor(*MarkerSet::preset("rcll"), "robust")->detectFile(1, file);
+        labels.clear();
+        for (const Label &l : d.labels)
+            labels << QString::number(l.markerId) + u':' + l.pass;
+        const bool covered = std::any_of(d.labels.cbegin(), d.labels.cend(),
+                                         [&](const Label &l) { return l.markerId == id; });
+        QCOMPARE(labels.size(), covered ? 2 : 1); // 101 and, if any, the right ID
+        QCOMPARE(covered, expected == QLatin1String("read"));
+        QCOMPARE(d.flags.contains("marker_covered"), expected == QLatin1String("flagged"));
+        QCOMPARE(hasHintOn(d, "marker_covered", corners), expected == QLatin1String("flagged"));
+        if (expected == QLatin1String("flagged"))
+            QVERIFY(d.flags.contains("needs_review"));
+    }
+
     // A marker with a covered corner beside one OpenCV reads, on a photograph: soft decoding reads
     // it on the images the frame gives. Only a blurred frame is restored for that (deconvolution),
     // a sharp one whose reads are sharp is not (its restorations would only ring its textures).

@@ -48,7 +48,7 @@ CodeScorer::CodeScorer(int dictionaryId)
 namespace {
 // The candidate with a one-cell light margin around it, rectified: the mean of each cell's
 // central half (a cell's edges carry its neighbours' blur), and which cells' centres lie inside
-// the image (a pixel in from its edge).
+// the image (a pixel in from its edge) and outside `hidden`.
 struct Cells {
     int perSide = 0; // the marker's cells plus the margin ring
     cv::Mat means;
@@ -57,7 +57,8 @@ struct Cells {
     float mean(int x, int y) const { return means.at<float>(y, x); }
 };
 
-Cells rectify(const cv::Mat &gray, const Quad &quad, int markerCells)
+Cells rectify(const cv::Mat &gray, const Quad &quad, int markerCells,
+              const std::vector<cv::Point2f> &hidden)
 {
     Cells cells;
     cells.perSide = markerCells + 2;
@@ -76,7 +77,8 @@ Cells rectify(const cv::Mat &gray, const Quad &quad, int markerCells)
     cv::perspectiveTransform(centres, inImage, toSquare.inv());
     for (const cv::Point2f &p : inImage)
         cells.visible.push_back(p.x >= 1 && p.y >= 1 && p.x <= gray.cols - 2 &&
-                                p.y <= gray.rows - 2);
+                                p.y <= gray.rows - 2 &&
+                                (hidden.empty() || cv::pointPolygonTest(hidden, p, false) < 0));
     cells.means = cv::Mat(cells.perSide, cells.perSide, CV_32F);
     for (int y = 0; y < cells.perSide; ++y)
         for (int x = 0; x < cells.perSide; ++x)
@@ -155,12 +157,12 @@ std::vector<float> rotated(const std::vector<float> &inner, int bits, int shift)
 } // namespace
 
 CodeScore CodeScorer::score(const cv::Mat &gray, const Quad &quad, std::vector<double> *fitPerId,
-                            double minBorder) const
+                            double minBorder, const std::vector<cv::Point2f> &hidden) const
 {
     CodeScore result;
     if (quad.size() != 4 || m_bits == 0)
         return result;
-    const Cells cells = rectify(gray, quad, m_bits + 2);
+    const Cells cells = rectify(gray, quad, m_bits + 2, hidden);
     double border = 0, margin = 0, lightestBorder = 0, darkestMargin = 0;
     if (!ringMeans(cells, &border, &margin, &lightestBorder, &darkestMargin))
         return result;

@@ -43,8 +43,10 @@ public:
     // cells more codes fit alike, so the margin shrinks as it should.
     // `fitPerId`, if given, receives every ID's best fit (over the rotations). Below `minBorder`
     // (borderDark) the codes are not compared at all (id stays -1): nothing marker-like to read.
+    // Cells whose centres lie in the polygon `hidden` (something in front of the marker) count
+    // as not visible, like cells outside the image.
     CodeScore score(const cv::Mat &gray, const Quad &quad, std::vector<double> *fitPerId = nullptr,
-                    double minBorder = 0) const;
+                    double minBorder = 0, const std::vector<cv::Point2f> &hidden = {}) const;
     int cellsPerSide() const { return m_bits + 2; }
     int bitsPerMarker() const { return m_bits * m_bits; }
 

@@ -231,6 +231,18 @@ aruco::Quad scaled(const aruco::Quad &q, double factor)
     return out;
 }
 
+// What may cover corner `k` of `square` (the camera set's covers reach 0.35-0.6 along its sides
+// and about half way to its centre; the border cells they cut into count as covered), with the
+// margin past the corner.
+std::vector<cv::Point2f> cornerCover(const aruco::Quad &square, int k)
+{
+    const cv::Point2f a = square[size_t(k)], b = square[size_t((k + 1) % 4)],
+                      d = square[size_t((k + 3) % 4)];
+    const cv::Point2f centre = (square[0] + square[1] + square[2] + square[3]) * 0.25f;
+    return {a + (b - a) * 0.75f, a + (centre - a) * 0.6f, a + (d - a) * 0.75f,
+            a + (a - centre) * 0.5f};
+}
+
 bool softRead(const aruco::CodeScore &s)
 {
     return s.id >= 0 && s.fit >= kSoftFit && s.margin >= kSoftMargin && s.borderDark >= kSoftBorder;
@@ -279,6 +291,7 @@ void DetectionRun::run()
         }
         softDecodeUnread();
         findCutMarker();
+        findCoveredMarker();
     }
     setFlags();
     m_result.ok = true;
@@ -587,16 +600,17 @@ bool DetectionRun::constrainedToWhitelist() const
 void DetectionRun::findClippedSquares()
 {
     m_firstClipped = m_unread.size();
-    const std::vector<aruco::Quad> clipped =
-        quadrefine::findClippedSquares(m_halfOutlines, m_half.size(), kSmallestReadable / 2.0);
-    for (const aruco::Quad &q : clipped) {
+    for (const aruco::Quad &q :
+         quadrefine::findClippedSquares(m_halfOutlines, m_half.size(), kSmallestReadable / 2.0)) {
         const aruco::Quad rough = scaled(q, 2.0);
         if (overlapsAny(rough, m_labelled) ||
             quadrefine::edgeContrast(m_gray, rough) < kClippedEdgeContrast)
             continue; // read already, or no dark square in a light margin: not worth fitting
         const aruco::Quad square = quadrefine::refine(m_gray, rough);
-        if (!overlapsAny(square, m_labelled))
+        if (!overlapsAny(square, m_labelled)) {
             m_unread.push_back(square);
+            m_covered.push_back({square, &m_gray, 1.0});
+        }
     }
 }
 
@@ -769,6 +783,49 @@ void DetectionRun::findCutMarker()
     }
 }
 
+// A marker with a corner covered by something in front (a cable, a gripper): OpenCV drops its
+// five-sided outline, and soft decoding of the completed square reads the cover as cells. Its
+// cells outside the covered corner, read as a cut marker's visible ones, flag the frame.
+void DetectionRun::findCoveredMarker()
+{
+    // A streaked marker's outline shows only once restored.
+    if (!m_restored.empty())
+        for (const aruco::Quad &q : quadrefine::findClippedSquares(
+                 m_restoredOutlines, m_restored.size(), kSmallestReadable / 2.0))
+            if (!overlapsAny(scaled(q, 2.0), m_labelled) &&
+                quadrefine::edgeContrast(m_restored, q) >= kCutRoughContrast)
+                m_covered.push_back({quadrefine::refine(m_restored, q), &m_restored, 0.5});
+    for (const CoveredSquare &covered : m_covered) {
+        const aruco::Quad full = scaled(covered.square, 1.0 / covered.scale);
+        if (overlapsAny(full, m_labelled))
+            continue;
+        const double separation =
+            covered.image == &m_gray ? kCutRingSeparation : kCutRestoredRingSeparation;
+        for (int k = 0; k < 4; ++k) {
+            const std::vector<cv::Point2f> hidden = cornerCover(covered.square, k);
+            if (looksCovered(*covered.image, covered.square, separation, hidden)) {
+                addHint(flag::MarkerCovered, full);
+                return;
+            }
+        }
+    }
+}
+
+// A covered square's visible cells read as a cut marker's, and more strictly: its best code
+// is a whitelisted one with a lead over the others (most cells are visible, so the codes
+// separate; squares of texture and printed shapes with a corner hidden fit some code of the
+// dictionary as well as a marker does).
+bool DetectionRun::looksCovered(const cv::Mat &image, const aruco::Quad &square,
+                                double ringSeparation, const std::vector<cv::Point2f> &hidden) const
+{
+    if (quadrefine::edgeContrast(image, square) < kCutEdgeContrast)
+        return false;
+    const aruco::CodeScore read = m_parts.scorer.score(image, square, nullptr, 0, hidden);
+    return m_config.markers.allows(read.id) && read.fit >= kCutFit && read.margin >= kHintMargin &&
+           read.borderDark >= kCutBorder && read.ringSeparation >= ringSeparation &&
+           read.innerSpread >= kCutInnerSpread;
+}
+
 // Few cells of a cut square are visible, so several codes may fit alike: enough that a
 // whitelisted code is among the best, on a square with a dark frame and a light margin; or,
 // with a clearly dark frame, that some code fits the visible cells well (a cut marker of any ID
@@ -832,7 +889,7 @@ void DetectionRun::setFlags()
         reasons << QLatin1String(flag::UnreadableBlur);
     if (m_atBorder)
         reasons << QLatin1String(flag::MarkerAtBorder);
-    for (const char *placed : {flag::MarkerCut, flag::SmallMarker})
+    for (const char *placed : {flag::MarkerCut, flag::MarkerCovered, flag::SmallMarker})
         if (hintCount(placed) > 0)
             reasons << QLatin1String(placed);
     if (!automatic && !reasons.isEmpty())

@@ -68,7 +68,10 @@ private:
                              const std::vector<std::vector<cv::Point>> &outlines);
     void softDecodeUnread();
     void findCutMarker();
+    void findCoveredMarker();
     bool looksCut(const cv::Mat &image, const aruco::Quad &square, double ringSeparation) const;
+    bool looksCovered(const cv::Mat &image, const aruco::Quad &square, double ringSeparation,
+                      const std::vector<cv::Point2f> &hidden) const;
     void addHint(const char *reason, const aruco::Quad &quad);
     qsizetype hintCount(const char *reason) const;
     void setFlags();
@@ -88,6 +91,12 @@ private:
     std::vector<aruco::Quad> m_unread; // squares no pass decoded, full-size coordinates
     size_t m_firstClipped = std::numeric_limits<size_t>::max(); // m_unread's first clipped square
     std::vector<aruco::Quad> m_labelled;                        // places some pass decoded
+    struct CoveredSquare {
+        aruco::Quad square;   // completed and fitted, in `image`'s coordinates
+        const cv::Mat *image; // m_gray or m_restored
+        double scale;         // `image`'s size over the frame's
+    };
+    std::vector<CoveredSquare> m_covered; // squares that may have a corner covered
     struct PendingSuggestion {
         int id = 0;
         aruco::Quad quad;

@@ -91,6 +91,8 @@ inline constexpr auto MarkerVanished =
 inline constexpr auto UnreadableBlur =
     "unreadable_blur";                          // nothing read in a frame blurred past reading
 inline constexpr auto MarkerCut = "marker_cut"; // a marker-like square cut by the image border
+inline constexpr auto MarkerCovered =
+    "marker_covered"; // a marker-like square with a corner covered by something in front
 // A model (markerlabel-cli assist) sees a marker where nothing is labelled, or sees another ID
 // than the label at the same place (perhaps a wrong read).
 inline constexpr auto ModelSeesMarker = "model_sees_marker";

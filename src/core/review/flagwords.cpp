@@ -44,6 +44,9 @@ const Words words[] = {
                        "Nothing was read and the frame is blurred past reading: label by hand")},
     {flag::MarkerCut, QT_TRANSLATE_NOOP("FlagWords", "marker cut by the border"),
      QT_TRANSLATE_NOOP("FlagWords", "A marker-like square runs off the image")},
+    {flag::MarkerCovered, QT_TRANSLATE_NOOP("FlagWords", "marker partly covered"),
+     QT_TRANSLATE_NOOP("FlagWords",
+                       "A marker-like square has a corner covered by something in front")},
     {flag::Blurred, QT_TRANSLATE_NOOP("FlagWords", "blurred"),
      QT_TRANSLATE_NOOP(
          "FlagWords",
