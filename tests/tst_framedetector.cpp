@@ -536,10 +536,11 @@ private slots:
     }
 
     // A marker with a corner covered (a cable, a gripper) in a colour of the scene, beside one
-    // OpenCV reads. A dark cover merges with the black frame and a mid-grey one leaves enough
-    // cells: those are read. A light cover reaching far in defeats decoding of the whole square,
-    // but the cells outside the corner read as a whitelisted code and flag the frame where the
-    // marker is. A foreign marker or a printed dark square with a corner covered flags nothing.
+    // OpenCV reads. A mid-grey cover leaves enough cells to read it. A light cover reaching far
+    // in defeats decoding of the whole square, but the cells outside the corner read as a
+    // whitelisted code and flag the frame where the marker is (`marker_covered`, unless another
+    // reason already points there). A foreign marker or a printed dark square with a corner
+    // covered flags nothing.
     void aCoveredMarkerIsReadOrFlagged_data()
     {
         QTest::addColumn<int>("id"); // -1: a flat dark square
@@ -599,10 +600,22 @@ private slots:
                                          [&](const Label &l) { return l.markerId == id; });
         QCOMPARE(labels.size(), covered ? 2 : 1); // 101 and, if any, the right ID
         QCOMPARE(covered, expected == QLatin1String("read"));
-        QCOMPARE(d.flags.contains("marker_covered"), expected == QLatin1String("flagged"));
-        QCOMPARE(hasHintOn(d, "marker_covered", corners), expected == QLatin1String("flagged"));
-        if (expected == QLatin1String("flagged"))
-            QVERIFY(d.flags.contains("needs_review"));
+        // Flagged: a reason placed on the marker, `marker_covered` where nothing else flags it.
+        const bool otherReason =
+            std::any_of(d.hints.cbegin(), d.hints.cend(), [&](const ReviewHint &h) {
+                return h.reason != QLatin1String("marker_covered") &&
+                       hasHintOn(d, h.reason, corners);
+            });
+        const bool flagged = expected == QLatin1String("flagged");
+        QVERIFY2((hasHintOn(d, "marker_covered", corners) || otherReason) == flagged,
+                 qPrintable(d.flags.join(u',')));
+        QVERIFY2(d.flags.contains("marker_covered") == (flagged && !otherReason),
+                 qPrintable(d.flags.join(u',')));
+        // A read on one image only is a suggestion, which is a reason for review.
+        const bool suggested = std::any_of(d.labels.cbegin(), d.labels.cend(), [](const Label &l) {
+            return l.status == LabelStatus::Suggested;
+        });
+        QCOMPARE(d.flags.contains("needs_review"), flagged || suggested);
     }
 
     // A marker with a covered corner beside one OpenCV reads, on a photograph: soft decoding reads

@@ -24,6 +24,7 @@
 #include <QProgressBar>
 #include <QRandomGenerator>
 #include <QRegularExpression>
+#include <QSet>
 #include <QSettings>
 #include <QSignalSpy>
 #include <QSplitter>
@@ -939,10 +940,23 @@ private slots:
             out += worker.readAllStandardOutput();
 
             QHash<qint64, QString> reported; // the last state reported for each frame
+            QList<qint64> order;             // the frames in the order their edits were reported
             for (const QByteArray &line : out.split('\n')) {
                 const QList<QByteArray> parts = line.split(' ');
-                if (parts.size() == 2)
+                if (parts.size() == 2) {
                     reported.insert(parts[0].toLongLong(), QString::fromLatin1(parts[1]));
+                    order.append(parts[0].toLongLong());
+                }
+            }
+            // The kill may fall after an edit was saved and before it was reported: in the second
+            // round that edit overwrites an earlier report of its frame, the one the walk reaches
+            // after the last reported frame (or the first, where the walk starts again).
+            QSet<qint64> inFlight;
+            if (!order.isEmpty()) {
+                inFlight.insert(order.first());
+                const qsizetype before = order.lastIndexOf(order.last(), order.size() - 2);
+                if (before >= 0 && before + 1 < order.size())
+                    inFlight.insert(order[before + 1]);
             }
             QVERIFY2(reported.size() >= 3,
                      qPrintable(QStringLiteral("round %1: only %2 edits before the kill")
@@ -953,10 +967,17 @@ private slots:
             QVERIFY2(store.open(project, ProjectStore::OpenMode::OpenExisting, &error),
                      qPrintable(error));
             QVERIFY2(store.integrityCheck(&error), qPrintable(error));
+            int overwritten = 0;
             for (auto it = reported.cbegin(); it != reported.cend(); ++it) {
                 const std::optional<Frame> frame = store.frame(it.key());
                 QVERIFY(frame);
-                QCOMPARE(keyword(frame->reviewState), it.value());
+                if (keyword(frame->reviewState) == it.value())
+                    continue;
+                QVERIFY2(inFlight.contains(it.key()) && ++overwritten == 1,
+                         qPrintable(QStringLiteral("round %1: frame %2 is %3, reported %4")
+                                        .arg(round)
+                                        .arg(it.key())
+                                        .arg(keyword(frame->reviewState), it.value())));
             }
         }
     }

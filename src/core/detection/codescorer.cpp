@@ -45,20 +45,31 @@ CodeScorer::CodeScorer(int dictionaryId)
     }
 }
 
-namespace {
 // The candidate with a one-cell light margin around it, rectified: the mean of each cell's
-// central half (a cell's edges carry its neighbours' blur), and which cells' centres lie inside
-// the image (a pixel in from its edge) and outside `hidden`.
-struct Cells {
+// central half (a cell's edges carry its neighbours' blur), each cell's centre in the image,
+// and which cells are seen: their centres inside the image (a pixel in from its edge) and
+// outside any hidden area.
+struct RectifiedCells {
     int perSide = 0; // the marker's cells plus the margin ring
     cv::Mat means;
+    std::vector<cv::Point2f> centres;
     std::vector<bool> visible;
     bool isVisible(int x, int y) const { return visible[size_t(y * perSide + x)]; }
     float mean(int x, int y) const { return means.at<float>(y, x); }
+    void hide(const std::vector<cv::Point2f> &area)
+    {
+        if (area.empty())
+            return;
+        for (size_t i = 0; i < centres.size(); ++i)
+            if (visible[i] && cv::pointPolygonTest(area, centres[i], false) >= 0)
+                visible[i] = false;
+    }
 };
 
-Cells rectify(const cv::Mat &gray, const Quad &quad, int markerCells,
-              const std::vector<cv::Point2f> &hidden)
+namespace {
+using Cells = RectifiedCells;
+
+Cells rectify(const cv::Mat &gray, const Quad &quad, int markerCells)
 {
     Cells cells;
     cells.perSide = markerCells + 2;
@@ -70,15 +81,14 @@ Cells rectify(const cv::Mat &gray, const Quad &quad, int markerCells,
     cv::Mat patch;
     cv::warpPerspective(gray, patch, toSquare, cv::Size(side, side), cv::INTER_LINEAR,
                         cv::BORDER_REPLICATE);
-    std::vector<cv::Point2f> centres, inImage;
+    std::vector<cv::Point2f> centres;
     for (int y = 0; y < cells.perSide; ++y)
         for (int x = 0; x < cells.perSide; ++x)
             centres.emplace_back(float((x + 0.5) * kCellPixels), float((y + 0.5) * kCellPixels));
-    cv::perspectiveTransform(centres, inImage, toSquare.inv());
-    for (const cv::Point2f &p : inImage)
+    cv::perspectiveTransform(centres, cells.centres, toSquare.inv());
+    for (const cv::Point2f &p : cells.centres)
         cells.visible.push_back(p.x >= 1 && p.y >= 1 && p.x <= gray.cols - 2 &&
-                                p.y <= gray.rows - 2 &&
-                                (hidden.empty() || cv::pointPolygonTest(hidden, p, false) < 0));
+                                p.y <= gray.rows - 2);
     cells.means = cv::Mat(cells.perSide, cells.perSide, CV_32F);
     for (int y = 0; y < cells.perSide; ++y)
         for (int x = 0; x < cells.perSide; ++x)
@@ -157,12 +167,38 @@ std::vector<float> rotated(const std::vector<float> &inner, int bits, int shift)
 } // namespace
 
 CodeScore CodeScorer::score(const cv::Mat &gray, const Quad &quad, std::vector<double> *fitPerId,
-                            double minBorder, const std::vector<cv::Point2f> &hidden) const
+                            double minBorder, const std::vector<cv::Point2f> &hidden,
+                            double minRingSeparation) const
+{
+    if (quad.size() != 4 || m_bits == 0)
+        return {};
+    Cells cells = rectify(gray, quad, m_bits + 2);
+    cells.hide(hidden);
+    return scoreCells(cells, quad, fitPerId, minBorder, minRingSeparation);
+}
+
+std::vector<CodeScore>
+CodeScorer::scoreEachHidden(const cv::Mat &gray, const Quad &quad,
+                            const std::vector<std::vector<cv::Point2f>> &hiddenAreas,
+                            double minBorder, double minRingSeparation) const
+{
+    if (quad.size() != 4 || m_bits == 0)
+        return std::vector<CodeScore>(hiddenAreas.size());
+    const Cells all = rectify(gray, quad, m_bits + 2);
+    std::vector<CodeScore> scores;
+    for (const std::vector<cv::Point2f> &area : hiddenAreas) {
+        Cells cells = all;
+        cells.hide(area);
+        scores.push_back(scoreCells(cells, quad, nullptr, minBorder, minRingSeparation));
+    }
+    return scores;
+}
+
+CodeScore CodeScorer::scoreCells(const RectifiedCells &cells, const Quad &quad,
+                                 std::vector<double> *fitPerId, double minBorder,
+                                 double minRingSeparation) const
 {
     CodeScore result;
-    if (quad.size() != 4 || m_bits == 0)
-        return result;
-    const Cells cells = rectify(gray, quad, m_bits + 2, hidden);
     double border = 0, margin = 0, lightestBorder = 0, darkestMargin = 0;
     if (!ringMeans(cells, &border, &margin, &lightestBorder, &darkestMargin))
         return result;
@@ -176,7 +212,7 @@ CodeScore CodeScorer::score(const cv::Mat &gray, const Quad &quad, std::vector<d
     const double light = std::max(margin, double(innerMax));
     result.borderDark =
         light > border ? std::clamp((light - border) / std::max(1.0, light), 0.0, 1.0) : 0.0;
-    if (result.borderDark < minBorder)
+    if (result.borderDark < minBorder || result.ringSeparation < minRingSeparation)
         return result;
 
     // Four readings, one per corner taken as the first: each is one rotation of the pattern.

@@ -12,6 +12,7 @@
 
 #include "detection/arucoadapter.h"
 
+#include <limits>
 #include <vector>
 
 namespace markerlabel::aruco {
@@ -33,6 +34,8 @@ struct CodeScore {
     Quad corners; // the candidate's corners in OpenCV's order for the best code
 };
 
+struct RectifiedCells; // a candidate's cell means and which of them are seen (codescorer.cpp)
+
 class CodeScorer
 {
 public:
@@ -44,13 +47,24 @@ public:
     // `fitPerId`, if given, receives every ID's best fit (over the rotations). Below `minBorder`
     // (borderDark) the codes are not compared at all (id stays -1): nothing marker-like to read.
     // Cells whose centres lie in the polygon `hidden` (something in front of the marker) count
-    // as not visible, like cells outside the image.
+    // as not visible, like cells outside the image. Below `minRingSeparation` (ringSeparation)
+    // the codes are not compared either.
     CodeScore score(const cv::Mat &gray, const Quad &quad, std::vector<double> *fitPerId = nullptr,
-                    double minBorder = 0, const std::vector<cv::Point2f> &hidden = {}) const;
+                    double minBorder = 0, const std::vector<cv::Point2f> &hidden = {},
+                    double minRingSeparation = -std::numeric_limits<double>::infinity()) const;
+    // The same once per area of `hiddenAreas`, each hidden alone (where something may cover the
+    // marker, tried in turn): the square is rectified once for all.
+    std::vector<CodeScore>
+    scoreEachHidden(const cv::Mat &gray, const Quad &quad,
+                    const std::vector<std::vector<cv::Point2f>> &hiddenAreas, double minBorder = 0,
+                    double minRingSeparation = -std::numeric_limits<double>::infinity()) const;
     int cellsPerSide() const { return m_bits + 2; }
     int bitsPerMarker() const { return m_bits * m_bits; }
 
 private:
+    CodeScore scoreCells(const RectifiedCells &cells, const Quad &quad,
+                         std::vector<double> *fitPerId, double minBorder,
+                         double minRingSeparation) const;
     bool compareCodes(const std::vector<float> &cellsOfView, int shift,
                       std::vector<double> *bestPerId, double *best, int *bestId,
                       int *bestShift) const;

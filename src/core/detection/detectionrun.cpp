@@ -609,7 +609,7 @@ void DetectionRun::findClippedSquares()
         const aruco::Quad square = quadrefine::refine(m_gray, rough);
         if (!overlapsAny(square, m_labelled)) {
             m_unread.push_back(square);
-            m_covered.push_back({square, &m_gray, 1.0});
+            m_clipped.push_back(square);
         }
     }
 }
@@ -767,20 +767,28 @@ void DetectionRun::findCutMarker()
     // Where motion blur was undone, the restored half image as well, fitted and read there: a
     // streaked cut marker shows its outline and cells only once restored (camera-set seeds 1-6:
     // 6 more frames with a cut marker flagged, none without one).
-    if (m_restored.empty())
-        return;
-    for (const aruco::Quad &found : cutmarkers::findCutSquares(
-             m_restoredOutlines, m_restored.size(), kSmallestReadable / 2.0)) {
-        if (overlapsAny(scaled(found, 2.0), m_labelled))
-            continue;
-        if (quadrefine::edgeContrast(m_restored, found) < kCutRoughContrast)
+    if (!m_restored.empty())
+        hintFittedOnRestored(cutmarkers::findCutSquares(m_restoredOutlines, m_restored.size(),
+                                                        kSmallestReadable / 2.0),
+                             flag::MarkerCut, &DetectionRun::looksCut);
+}
+
+// The first of `roughSquares` on the restored half image that, fitted there, `looks` like a
+// marker (with the restored image's ring separation) is hinted for `reason`; false if none.
+bool DetectionRun::hintFittedOnRestored(const std::vector<aruco::Quad> &roughSquares,
+                                        const char *reason, Looks looks)
+{
+    for (const aruco::Quad &rough : roughSquares) {
+        if (overlapsAny(scaled(rough, 2.0), m_labelled) ||
+            quadrefine::edgeContrast(m_restored, rough) < kCutRoughContrast)
             continue; // the fit is the costly part; restored textures give many rough squares
-        const aruco::Quad fitted = quadrefine::refine(m_restored, found);
-        if (looksCut(m_restored, fitted, kCutRestoredRingSeparation)) {
-            addHint(flag::MarkerCut, scaled(fitted, 2.0));
-            return;
+        const aruco::Quad fitted = quadrefine::refine(m_restored, rough);
+        if ((this->*looks)(m_restored, fitted, kCutRestoredRingSeparation)) {
+            addHint(reason, scaled(fitted, 2.0));
+            return true;
         }
     }
+    return false;
 }
 
 // A marker with a corner covered by something in front (a cable, a gripper): OpenCV drops its
@@ -788,42 +796,45 @@ void DetectionRun::findCutMarker()
 // cells outside the covered corner, read as a cut marker's visible ones, flag the frame.
 void DetectionRun::findCoveredMarker()
 {
-    // A streaked marker's outline shows only once restored.
-    if (!m_restored.empty())
-        for (const aruco::Quad &q : quadrefine::findClippedSquares(
-                 m_restoredOutlines, m_restored.size(), kSmallestReadable / 2.0))
-            if (!overlapsAny(scaled(q, 2.0), m_labelled) &&
-                quadrefine::edgeContrast(m_restored, q) >= kCutRoughContrast)
-                m_covered.push_back({quadrefine::refine(m_restored, q), &m_restored, 0.5});
-    for (const CoveredSquare &covered : m_covered) {
-        const aruco::Quad full = scaled(covered.square, 1.0 / covered.scale);
-        if (overlapsAny(full, m_labelled))
-            continue;
-        const double separation =
-            covered.image == &m_gray ? kCutRingSeparation : kCutRestoredRingSeparation;
-        for (int k = 0; k < 4; ++k) {
-            const std::vector<cv::Point2f> hidden = cornerCover(covered.square, k);
-            if (looksCovered(*covered.image, covered.square, separation, hidden)) {
-                addHint(flag::MarkerCovered, full);
-                return;
-            }
+    // Only where nothing else flags the frame: the flag is what this adds, and a person looking
+    // at a flagged frame sees the covered marker too.
+    if (!reviewReasons().isEmpty())
+        return;
+    for (const aruco::Quad &square : m_clipped)
+        if (!overlapsAny(square, m_labelled) && looksCovered(m_gray, square, kCutRingSeparation)) {
+            addHint(flag::MarkerCovered, square);
+            return;
         }
-    }
+    // Where motion blur was undone, the restored half image's squares as well: a streaked
+    // marker's outline and cells show only once restored (tuning seeds 1-12: every frame this
+    // flags on the camera sets is found there).
+    if (!m_restored.empty())
+        hintFittedOnRestored(quadrefine::findClippedSquares(m_restoredOutlines, m_restored.size(),
+                                                            kSmallestReadable / 2.0),
+                             flag::MarkerCovered, &DetectionRun::looksCovered);
 }
 
-// A covered square's visible cells read as a cut marker's, and more strictly: its best code
-// is a whitelisted one with a lead over the others (most cells are visible, so the codes
-// separate; squares of texture and printed shapes with a corner hidden fit some code of the
-// dictionary as well as a marker does).
+// A square with a corner covered, on its marker's edge, whose cells outside one of its corners
+// read as a cut marker's visible ones, and more strictly: the best code is a whitelisted one
+// with a lead over the others (most cells are visible, so the codes separate; squares of texture
+// and printed shapes with a corner hidden fit some code of the dictionary as well as a marker
+// does).
 bool DetectionRun::looksCovered(const cv::Mat &image, const aruco::Quad &square,
-                                double ringSeparation, const std::vector<cv::Point2f> &hidden) const
+                                double ringSeparation) const
 {
     if (quadrefine::edgeContrast(image, square) < kCutEdgeContrast)
         return false;
-    const aruco::CodeScore read = m_parts.scorer.score(image, square, nullptr, 0, hidden);
-    return m_config.markers.allows(read.id) && read.fit >= kCutFit && read.margin >= kHintMargin &&
-           read.borderDark >= kCutBorder && read.ringSeparation >= ringSeparation &&
-           read.innerSpread >= kCutInnerSpread;
+    std::vector<std::vector<cv::Point2f>> covers;
+    for (int k = 0; k < 4; ++k)
+        covers.push_back(cornerCover(square, k));
+    // Below the border's darkness or the rings' separation the codes are not compared at all
+    // (the ID stays -1): most squares end there.
+    for (const aruco::CodeScore &read :
+         m_parts.scorer.scoreEachHidden(image, square, covers, kCutBorder, ringSeparation))
+        if (read.id >= 0 && m_config.markers.allows(read.id) && read.fit >= kCutFit &&
+            read.margin >= kHintMargin && read.innerSpread >= kCutInnerSpread)
+            return true;
+    return false;
 }
 
 // Few cells of a cut square are visible, so several codes may fit alike: enough that a
@@ -871,7 +882,7 @@ qsizetype DetectionRun::hintCount(const char *reason) const
 // uncertain label. Blur alone is no such evidence: a blurred frame whose markers were all read
 // is a hard example, the most valuable training image, and carries `blurred` only. A frame too
 // blurred to read anything proves nothing either way, so it is flagged.
-void DetectionRun::setFlags()
+QStringList DetectionRun::reviewReasons() const
 {
     const QList<Label> &labels = m_result.labels;
     const bool suggestions = std::any_of(labels.cbegin(), labels.cend(), [](const Label &l) {
@@ -894,6 +905,12 @@ void DetectionRun::setFlags()
             reasons << QLatin1String(placed);
     if (!automatic && !reasons.isEmpty())
         reasons.prepend(QLatin1String(flag::NoMarkerFound));
+    return reasons;
+}
+
+void DetectionRun::setFlags()
+{
+    const QStringList reasons = reviewReasons();
     if (!reasons.isEmpty())
         m_result.flags << QLatin1String(flag::NeedsReview) << reasons;
     if (m_frameBlurred || m_blurredMarker)

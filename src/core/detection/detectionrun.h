@@ -69,11 +69,14 @@ private:
     void softDecodeUnread();
     void findCutMarker();
     void findCoveredMarker();
+    using Looks = bool (DetectionRun::*)(const cv::Mat &, const aruco::Quad &, double) const;
+    bool hintFittedOnRestored(const std::vector<aruco::Quad> &roughSquares, const char *reason,
+                              Looks looks);
     bool looksCut(const cv::Mat &image, const aruco::Quad &square, double ringSeparation) const;
-    bool looksCovered(const cv::Mat &image, const aruco::Quad &square, double ringSeparation,
-                      const std::vector<cv::Point2f> &hidden) const;
+    bool looksCovered(const cv::Mat &image, const aruco::Quad &square, double ringSeparation) const;
     void addHint(const char *reason, const aruco::Quad &quad);
     qsizetype hintCount(const char *reason) const;
+    QStringList reviewReasons() const;
     void setFlags();
 
     const DetectorConfig &m_config;
@@ -91,12 +94,7 @@ private:
     std::vector<aruco::Quad> m_unread; // squares no pass decoded, full-size coordinates
     size_t m_firstClipped = std::numeric_limits<size_t>::max(); // m_unread's first clipped square
     std::vector<aruco::Quad> m_labelled;                        // places some pass decoded
-    struct CoveredSquare {
-        aruco::Quad square;   // completed and fitted, in `image`'s coordinates
-        const cv::Mat *image; // m_gray or m_restored
-        double scale;         // `image`'s size over the frame's
-    };
-    std::vector<CoveredSquare> m_covered; // squares that may have a corner covered
+    std::vector<aruco::Quad> m_clipped; // completed squares with a corner covered, fitted
     struct PendingSuggestion {
         int id = 0;
         aruco::Quad quad;

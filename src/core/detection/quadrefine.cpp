@@ -190,11 +190,15 @@ std::vector<aruco::Quad> findClippedSquares(const std::vector<std::vector<cv::Po
         if (contour.size() < 5 || !sizedAwayFromBorder(cv::boundingRect(contour), size, minSide))
             continue;
         // The hull: whatever covers the corner cuts a notch into the dark shape, and the hull
-        // closes it with a straight clip.
+        // closes it with a straight clip. (The area test first: it needs no hull, and below it
+        // the tests on the hull fail too.)
+        const double area = cv::contourArea(contour);
+        if (area < 0.5 * minSide * minSide)
+            continue;
         std::vector<cv::Point> hull, polygon;
         cv::convexHull(contour, hull);
         const double hullArea = cv::contourArea(hull);
-        if (hullArea < minSide * minSide || cv::contourArea(contour) < 0.5 * hullArea)
+        if (hullArea < minSide * minSide || area < 0.5 * hullArea)
             continue; // thin strokes: texture, not a printed square
         cv::approxPolyDP(hull, polygon, 0.04 * cv::arcLength(hull, true), true);
         if (polygon.size() == 4) {
