@@ -171,7 +171,7 @@ private slots:
         cv::fillConvexPoly(image, drawn, cv::Scalar(230), cv::LINE_AA);
         const aruco::CodeScorer scorer(originalDictionary());
         const aruco::CodeScore whole = scorer.score(image, quad);
-        const aruco::CodeScore seen = scorer.score(image, quad, nullptr, 0, cover);
+        const aruco::CodeScore seen = scorer.scoreEachHidden(image, quad, {cover}).at(0);
         QCOMPARE(whole.visibleBits, scorer.bitsPerMarker());
         QVERIFY2(seen.visibleBits >= 15 && seen.visibleBits < scorer.bitsPerMarker(),
                  qPrintable(QString::number(seen.visibleBits)));
@@ -182,6 +182,33 @@ private slots:
             seen.ringSeparation > 0.6 && whole.ringSeparation < 0.3,
             qPrintable(
                 QStringLiteral("%1 and %2").arg(seen.ringSeparation).arg(whole.ringSeparation)));
+    }
+
+    // Several covers tried on one rectification read as each does alone.
+    void eachHiddenAreaReadsAsAlone()
+    {
+        aruco::Quad quad;
+        cv::Mat image = scene(131, 140, quad);
+        const cv::Point2f a = quad[1], centre = (quad[0] + quad[2]) * 0.5f;
+        const std::vector<cv::Point2f> cover{a + (a - centre) * 0.4f, a + (quad[2] - a) * 0.6f,
+                                             a + (centre - a) * 0.55f, a + (quad[0] - a) * 0.6f};
+        std::vector<cv::Point> drawn(cover.begin(), cover.end());
+        cv::fillConvexPoly(image, drawn, cv::Scalar(230), cv::LINE_AA);
+        const aruco::CodeScorer scorer(originalDictionary());
+        const std::vector<aruco::CodeScore> each =
+            scorer.scoreEachHidden(image, quad, {cover, {}, cover});
+        QCOMPARE(each.size(), size_t(3));
+        const aruco::CodeScore alone = scorer.scoreEachHidden(image, quad, {cover}).at(0),
+                               whole = scorer.score(image, quad);
+        for (const auto &[got, want] :
+             {std::pair{each[0], alone}, std::pair{each[1], whole}, std::pair{each[2], alone}}) {
+            QCOMPARE(got.id, want.id);
+            QCOMPARE(got.visibleBits, want.visibleBits);
+            QCOMPARE(got.fit, want.fit);
+            QCOMPARE(got.ringSeparation, want.ringSeparation);
+        }
+        QVERIFY(each[0].visibleBits <
+                each[1].visibleBits); // the areas did not leak into each other
     }
 
     // Nothing to read: a plain dark square (no pattern) and an empty patch give no ID.

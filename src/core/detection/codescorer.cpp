@@ -167,14 +167,12 @@ std::vector<float> rotated(const std::vector<float> &inner, int bits, int shift)
 } // namespace
 
 CodeScore CodeScorer::score(const cv::Mat &gray, const Quad &quad, std::vector<double> *fitPerId,
-                            double minBorder, const std::vector<cv::Point2f> &hidden,
-                            double minRingSeparation) const
+                            double minBorder) const
 {
     if (quad.size() != 4 || m_bits == 0)
         return {};
-    Cells cells = rectify(gray, quad, m_bits + 2);
-    cells.hide(hidden);
-    return scoreCells(cells, quad, fitPerId, minBorder, minRingSeparation);
+    return scoreCells(rectify(gray, quad, m_bits + 2), quad, fitPerId, minBorder,
+                      -std::numeric_limits<double>::infinity());
 }
 
 std::vector<CodeScore>

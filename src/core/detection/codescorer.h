@@ -46,14 +46,12 @@ public:
     // cells more codes fit alike, so the margin shrinks as it should.
     // `fitPerId`, if given, receives every ID's best fit (over the rotations). Below `minBorder`
     // (borderDark) the codes are not compared at all (id stays -1): nothing marker-like to read.
-    // Cells whose centres lie in the polygon `hidden` (something in front of the marker) count
-    // as not visible, like cells outside the image. Below `minRingSeparation` (ringSeparation)
-    // the codes are not compared either.
     CodeScore score(const cv::Mat &gray, const Quad &quad, std::vector<double> *fitPerId = nullptr,
-                    double minBorder = 0, const std::vector<cv::Point2f> &hidden = {},
-                    double minRingSeparation = -std::numeric_limits<double>::infinity()) const;
-    // The same once per area of `hiddenAreas`, each hidden alone (where something may cover the
-    // marker, tried in turn): the square is rectified once for all.
+                    double minBorder = 0) const;
+    // The same once per area of `hiddenAreas` (where something in front may cover the marker,
+    // tried in turn; an empty area hides nothing): the cells whose centres lie in it count as
+    // not visible, like cells outside the image. The square is rectified once for all. Below
+    // `minRingSeparation` (ringSeparation) the codes are not compared either.
     std::vector<CodeScore>
     scoreEachHidden(const cv::Mat &gray, const Quad &quad,
                     const std::vector<std::vector<cv::Point2f>> &hiddenAreas, double minBorder = 0,
