@@ -39,6 +39,19 @@ cv::Mat scene(int id, double side, aruco::Quad &quad)
     return image;
 }
 
+// The same with something light in front of the top-right corner, reaching 0.6 along its sides;
+// `cover` gets its outline.
+cv::Mat coveredScene(int id, aruco::Quad &quad, std::vector<cv::Point2f> &cover)
+{
+    cv::Mat image = scene(id, 140, quad);
+    const cv::Point2f a = quad[1], centre = (quad[0] + quad[2]) * 0.5f;
+    cover = {a + (a - centre) * 0.4f, a + (quad[2] - a) * 0.6f, a + (centre - a) * 0.55f,
+             a + (quad[0] - a) * 0.6f};
+    const std::vector<cv::Point> drawn(cover.begin(), cover.end());
+    cv::fillConvexPoly(image, drawn, cv::Scalar(230), cv::LINE_AA);
+    return image;
+}
+
 aruco::Quad rotatedOrder(const aruco::Quad &q, int shift)
 {
     aruco::Quad out;
@@ -163,12 +176,8 @@ private slots:
     void hiddenCellsStayOutOfTheComparison()
     {
         aruco::Quad quad;
-        cv::Mat image = scene(131, 140, quad);
-        const cv::Point2f a = quad[1], centre = (quad[0] + quad[2]) * 0.5f;
-        const std::vector<cv::Point2f> cover{a + (a - centre) * 0.4f, a + (quad[2] - a) * 0.6f,
-                                             a + (centre - a) * 0.55f, a + (quad[0] - a) * 0.6f};
-        std::vector<cv::Point> drawn(cover.begin(), cover.end());
-        cv::fillConvexPoly(image, drawn, cv::Scalar(230), cv::LINE_AA);
+        std::vector<cv::Point2f> cover;
+        const cv::Mat image = coveredScene(131, quad, cover);
         const aruco::CodeScorer scorer(originalDictionary());
         const aruco::CodeScore whole = scorer.score(image, quad);
         const aruco::CodeScore seen = scorer.scoreEachHidden(image, quad, {cover}).at(0);
@@ -188,12 +197,8 @@ private slots:
     void eachHiddenAreaReadsAsAlone()
     {
         aruco::Quad quad;
-        cv::Mat image = scene(131, 140, quad);
-        const cv::Point2f a = quad[1], centre = (quad[0] + quad[2]) * 0.5f;
-        const std::vector<cv::Point2f> cover{a + (a - centre) * 0.4f, a + (quad[2] - a) * 0.6f,
-                                             a + (centre - a) * 0.55f, a + (quad[0] - a) * 0.6f};
-        std::vector<cv::Point> drawn(cover.begin(), cover.end());
-        cv::fillConvexPoly(image, drawn, cv::Scalar(230), cv::LINE_AA);
+        std::vector<cv::Point2f> cover;
+        const cv::Mat image = coveredScene(131, quad, cover);
         const aruco::CodeScorer scorer(originalDictionary());
         const std::vector<aruco::CodeScore> each =
             scorer.scoreEachHidden(image, quad, {cover, {}, cover});
