@@ -774,8 +774,8 @@ void DetectionRun::findCutMarker()
 }
 
 // The first of `roughSquares` on the restored half image that, fitted there, `looks` like a
-// marker (with the restored image's ring separation) is hinted for `reason`; false if none.
-bool DetectionRun::hintFittedOnRestored(const std::vector<aruco::Quad> &roughSquares,
+// marker (with the restored image's ring separation) is hinted for `reason`.
+void DetectionRun::hintFittedOnRestored(const std::vector<aruco::Quad> &roughSquares,
                                         const char *reason, Looks looks)
 {
     for (const aruco::Quad &rough : roughSquares) {
@@ -785,10 +785,9 @@ bool DetectionRun::hintFittedOnRestored(const std::vector<aruco::Quad> &roughSqu
         const aruco::Quad fitted = quadrefine::refine(m_restored, rough);
         if ((this->*looks)(m_restored, fitted, kCutRestoredRingSeparation)) {
             addHint(reason, scaled(fitted, 2.0));
-            return true;
+            return;
         }
     }
-    return false;
 }
 
 // A marker with a corner covered by something in front (a cable, a gripper): OpenCV drops its

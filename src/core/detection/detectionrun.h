@@ -70,7 +70,7 @@ private:
     void findCutMarker();
     void findCoveredMarker();
     using Looks = bool (DetectionRun::*)(const cv::Mat &, const aruco::Quad &, double) const;
-    bool hintFittedOnRestored(const std::vector<aruco::Quad> &roughSquares, const char *reason,
+    void hintFittedOnRestored(const std::vector<aruco::Quad> &roughSquares, const char *reason,
                               Looks looks);
     bool looksCut(const cv::Mat &image, const aruco::Quad &square, double ringSeparation) const;
     bool looksCovered(const cv::Mat &image, const aruco::Quad &square, double ringSeparation) const;
