@@ -75,6 +75,76 @@ private slots:
                                 .arg(best.all)));
     }
 
+    // A fitted cut square whose hidden side sits at the wrong depth (the fit has no edge of its
+    // own to put it on): the guesses keep the visible side and the two sides' directions, and
+    // move the hidden side from 0.75 to 1.35 times the visible side's length across, in steps
+    // of 0.1 (0.7 of a cell). One of them lies within 0.4 of a cell of the marker. Without exactly
+    // one side wholly past the border there is nothing to guess.
+    void theHiddenSideIsGuessedAtSeveralDepths_data()
+    {
+        QTest::addColumn<std::vector<cv::Point2f>>("marker");
+        QTest::addColumn<std::vector<cv::Point2f>>("fitted"); // the hidden side too shallow
+        QTest::addColumn<int>("guesses");
+        // Image 640x480. Left border: the marker a fifth past it, fitted 80 % as deep (camera-set
+        // seed 9, CAM_0001, at twice its size).
+        QTest::newRow("left border, a fifth past it")
+            << std::vector<cv::Point2f>{{-24, 200}, {60, 202}, {68, 284}, {-16, 302}}
+            << std::vector<cv::Point2f>{{-7, 200}, {60, 202}, {68, 284}, {-1, 298}} << 7;
+        // Bottom border, turned away: the sides to the border slant, the hidden side 1.2 deep.
+        QTest::newRow("bottom border, slanted, deeper than wide")
+            << std::vector<cv::Point2f>{{300, 400}, {380, 410}, {370, 506}, {290, 496}}
+            << std::vector<cv::Point2f>{{300, 400}, {380, 410}, {371.5f, 491.6f}, {291.5f, 481.6f}}
+            << 7;
+        QTest::newRow("all inside")
+            << std::vector<cv::Point2f>{}
+            << std::vector<cv::Point2f>{{300, 160}, {420, 165}, {418, 285}, {298, 282}} << 0;
+        QTest::newRow("one corner past the border")
+            << std::vector<cv::Point2f>{}
+            << std::vector<cv::Point2f>{{580, 150}, {645, 150}, {630, 230}, {580, 230}} << 0;
+        QTest::newRow("two sides past the borders (a corner inside)")
+            << std::vector<cv::Point2f>{}
+            << std::vector<cv::Point2f>{{-40, 400}, {40, 400}, {40, 520}, {-40, 520}} << 0;
+    }
+    void theHiddenSideIsGuessedAtSeveralDepths()
+    {
+        QFETCH(std::vector<cv::Point2f>, marker);
+        QFETCH(std::vector<cv::Point2f>, fitted);
+        QFETCH(int, guesses);
+        const cv::Size size(640, 480);
+        const std::vector<aruco::Quad> found = cutmarkers::depthGuesses(fitted, size);
+        QCOMPARE(int(found.size()), guesses);
+        if (guesses == 0)
+            return;
+        const auto inside = [&](cv::Point2f p) {
+            return p.x >= 0 && p.y >= 0 && p.x <= size.width - 1 && p.y <= size.height - 1;
+        };
+        const auto unit = [](cv::Point2f v) { return v * float(1.0 / cv::norm(v)); };
+        double nearest = 1e9;
+        for (const aruco::Quad &q : found) {
+            for (size_t k = 0; k < 4; ++k) {
+                if (inside(fitted[k])) { // the visible corners stay
+                    QCOMPARE(q[k].x, fitted[k].x);
+                    QCOMPARE(q[k].y, fitted[k].y);
+                } else { // a hidden corner moves along its side's direction
+                    const size_t neighbour =
+                        inside(fitted[(k + 1) % 4]) ? (k + 1) % 4 : (k + 3) % 4;
+                    const cv::Point2f was = unit(fitted[k] - fitted[neighbour]),
+                                      now = unit(q[k] - q[neighbour]);
+                    QVERIFY(was.dot(now) > 0.9999f);
+                }
+            }
+            double worst = 0;
+            for (size_t k = 0; k < 4; ++k)
+                worst = std::max(worst, cv::norm(q[k] - marker[k]));
+            nearest = std::min(nearest, worst);
+        }
+        const double cell = cv::norm(marker[1] - marker[0]) / 7;
+        QVERIFY2(
+            nearest <= cell / 3,
+            qPrintable(
+                QStringLiteral("nearest guess %1 px off, a cell is %2 px").arg(nearest).arg(cell)));
+    }
+
     // Nothing touching the border, or dark things there that are no square: no cut square.
     void noSquareWithoutACutMarker()
     {

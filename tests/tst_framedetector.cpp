@@ -535,6 +535,40 @@ private slots:
             QVERIFY2(d.flags.contains(h.reason), qPrintable(h.reason)); // no hint without its flag
     }
 
+    // A small marker a fifth past the left border, over a photograph (as on camera-set seed 9,
+    // CAM_0001): the fit to its visible edges can put the hidden side on a cell edge inside,
+    // where the visible cells read as no code; the square guessed a few depths across the cut
+    // reads, and flags the frame.
+    void aCutMarkerFlagsItsFrameWhereverTheFitPutsItsHiddenSide_data()
+    {
+        QTest::addColumn<int>("id");
+        QTest::addColumn<QString>("photo"); // empty: the plain scene
+        const std::vector<cv::Point2f> corners{
+            {-11.12f, 222.13f}, {30.47f, 216.28f}, {36.32f, 257.87f}, {-5.27f, 263.72f}};
+        QTest::addColumn<std::vector<cv::Point2f>>("corners");
+        QTest::newRow("121 over a building")
+            << 121 << QStringLiteral("/usr/share/doc/opencv-doc/examples/data/building.jpg")
+            << corners;
+        QTest::newRow("113 in the plain scene") << 113 << QString() << corners;
+    }
+    void aCutMarkerFlagsItsFrameWhereverTheFitPutsItsHiddenSide()
+    {
+        QFETCH(int, id);
+        QFETCH(QString, photo);
+        QFETCH(std::vector<cv::Point2f>, corners);
+        // (opencv-doc, which scripts/install-deps.sh installs, holds the photograph.)
+        const cv::Mat image = photo.isEmpty() ? test::markerInScene(id, corners)
+                                              : test::markersOnPhoto({{id, corners}}, photo);
+        QVERIFY2(!image.empty(), qPrintable(photo));
+        const QString file = m_dir.filePath(QStringLiteral("cut-%1.png").arg(id));
+        test::writeBytes(file, test::encode(image, ".png"));
+        const FrameDetection d =
+            detectorFor(*MarkerSet::preset("rcll"), "robust")->detectFile(1, file);
+        QVERIFY2(d.flags.contains("marker_cut"), qPrintable(d.flags.join(u',')));
+        QVERIFY(hasHintOn(d, "marker_cut", corners));
+        QVERIFY(d.labels.isEmpty());
+    }
+
     // A marker with a corner covered (a cable, a gripper) in a colour of the scene, beside one
     // OpenCV reads. A mid-grey cover leaves enough cells to read it. A light cover reaching far
     // in defeats decoding of the whole square, but the cells outside the corner read as a
@@ -545,21 +579,29 @@ private slots:
     {
         QTest::addColumn<int>("id"); // -1: a flat dark square
         QTest::addColumn<int>("grey");
-        QTest::addColumn<float>("reach");      // along the sides, as the camera set's covers
+        QTest::addColumn<float>("reach"); // along the sides, as the camera set's covers
+        // The side of a small foreign marker printed on the cover (0: none): OpenCV reads it,
+        // too small to keep, inside the covered marker's place (camera-set seed 9, CAM_0067:
+        // the cover and a light cell read as ID 1023), and the place is still searched.
+        QTest::addColumn<int>("blob");
         QTest::addColumn<QString>("expected"); // "read", "flagged" or "nothing"
-        QTest::newRow("mid-grey cover") << 113 << 110 << 0.5f << QStringLiteral("read");
+        QTest::newRow("mid-grey cover") << 113 << 110 << 0.5f << 0 << QStringLiteral("read");
         QTest::newRow("light cover reaching far")
-            << 131 << 200 << 0.6f << QStringLiteral("flagged");
+            << 131 << 200 << 0.6f << 0 << QStringLiteral("flagged");
         QTest::newRow("another light cover reaching far")
-            << 242 << 215 << 0.6f << QStringLiteral("flagged");
-        QTest::newRow("foreign marker") << 5 << 200 << 0.6f << QStringLiteral("nothing");
-        QTest::newRow("dark square, no cells") << -1 << 200 << 0.6f << QStringLiteral("nothing");
+            << 242 << 215 << 0.6f << 0 << QStringLiteral("flagged");
+        QTest::newRow("light cover, a small read on it")
+            << 131 << 200 << 0.6f << 10 << QStringLiteral("flagged");
+        QTest::newRow("foreign marker") << 5 << 200 << 0.6f << 0 << QStringLiteral("nothing");
+        QTest::newRow("dark square, no cells")
+            << -1 << 200 << 0.6f << 0 << QStringLiteral("nothing");
     }
     void aCoveredMarkerIsReadOrFlagged()
     {
         QFETCH(int, id);
         QFETCH(int, grey);
         QFETCH(float, reach);
+        QFETCH(int, blob);
         QFETCH(QString, expected);
         const std::vector<cv::Point2f> corners{{150, 160}, {262, 170}, {255, 282}, {144, 274}},
             read{{420, 200}, {540, 205}, {535, 325}, {415, 320}};
@@ -581,6 +623,13 @@ private slots:
             cv::Point(a + (centre - a) * (reach * 0.9f)),
             cv::Point(a + (corners[0] - a) * reach + (a - centre) * 0.15f)};
         cv::fillConvexPoly(image, cover, cv::Scalar(grey), cv::LINE_AA);
+        if (blob > 0) {
+            const cv::Point2f at = a + (centre - a) * 0.25f;
+            cv::Mat small = aruco::renderMarker(
+                *aruco::dictionaryId(QStringLiteral("DICT_ARUCO_ORIGINAL")), 0, blob);
+            small = small * (205.0 / 255.0) + 25;
+            small.copyTo(image(cv::Rect(int(at.x) - blob / 2, int(at.y) - blob / 2, blob, blob)));
+        }
         const QString file =
             m_dir.filePath(QStringLiteral("covered-%1.png")
                                .arg(QString(QTest::currentDataTag()).replace(' ', '-')));

@@ -142,4 +142,36 @@ std::vector<aruco::Quad> findCutSquares(const std::vector<std::vector<cv::Point>
     return squares;
 }
 
+std::vector<aruco::Quad> depthGuesses(const aruco::Quad &square, cv::Size size)
+{
+    const auto outside = [&](cv::Point2f p) {
+        return p.x < 0 || p.y < 0 || p.x > float(size.width - 1) || p.y > float(size.height - 1);
+    };
+    if (square.size() != 4)
+        return {};
+    int hidden = -1;
+    for (int i = 0; i < 4; ++i)
+        if (outside(square[size_t(i)]) && outside(square[size_t((i + 1) % 4)])) {
+            if (hidden >= 0)
+                return {};
+            hidden = i;
+        }
+    if (hidden < 0)
+        return {};
+    // Side `hidden` runs from corner h0 to h1; the side across, from a1 (next to h1) to a0.
+    const size_t h0 = size_t(hidden), h1 = (h0 + 1) % 4, a1 = (h0 + 2) % 4, a0 = (h0 + 3) % 4;
+    const cv::Point2f toH0 = square[h0] - square[a0], toH1 = square[h1] - square[a1];
+    const double l0 = length(toH0), l1 = length(toH1), across = length(square[a1] - square[a0]);
+    if (l0 < 1 || l1 < 1 || across < 1)
+        return {};
+    std::vector<aruco::Quad> squares;
+    for (const double depth : {0.75, 0.85, 0.95, 1.05, 1.15, 1.25, 1.35}) {
+        aruco::Quad guess = square;
+        guess[h0] = square[a0] + toH0 * float(depth * across / l0);
+        guess[h1] = square[a1] + toH1 * float(depth * across / l1);
+        squares.push_back(guess);
+    }
+    return squares;
+}
+
 } // namespace markerlabel::cutmarkers

@@ -16,5 +16,11 @@ std::vector<aruco::Quad> findCutSquares(const cv::Mat &gray, double minSide);
 // The same among `outlines` (quadrefine::darkOutlines) of an image of `size`.
 std::vector<aruco::Quad> findCutSquares(const std::vector<std::vector<cv::Point>> &outlines,
                                         cv::Size size, double minSide);
+// Where `square`, a cut square fitted to its visible edges in an image of `size`, has one side
+// wholly past the border: the square with that side moved along the two sides running to the
+// border, as deep as 0.75 to 1.35 times the side across from it. (The fit places the hidden side
+// only roughly: it has no edge of its own to fit, and a cell edge inside pulls at it.) Empty
+// where no side or more than one is hidden.
+std::vector<aruco::Quad> depthGuesses(const aruco::Quad &square, cv::Size size);
 
 } // namespace markerlabel::cutmarkers

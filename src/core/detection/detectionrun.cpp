@@ -199,8 +199,10 @@ constexpr double kCutClearBorder = 0.7;
 // up, squares of texture 0-145 (half of them under 40); separation 0.53 and up on all but two
 // cut markers, under 0.3 on 8 of 12 texture squares. Once squares were also completed along the
 // slanted sides, windows in a brick wall passed at 0.51-0.59; at 0.6 every frame 0.45 flagged
-// for a cut marker stays flagged (two for another reason).
-constexpr double kCutEdgeContrast = 40;
+// for a cut marker stays flagged (two for another reason). Seeds 1-12, with the depth guesses
+// across the cut: 30 flags one more frame with a cut marker (defocused, its outline at 35), none
+// without one; 20 and 25 the same as 30.
+constexpr double kCutEdgeContrast = 30;
 // A rough square on the restored image is fitted only from this contrast up (seeds 1-6: every
 // cut marker found there starts above it; fitting them all cost 9 % of the robust passes' time).
 constexpr double kCutRoughContrast = 30;
@@ -541,30 +543,35 @@ void DetectionRun::labelCandidates()
         // One image's read waits for soft decoding, which may read the place on two images
         // (from another image's square, better fitted to the cells than this pass's).
         const bool pending = status == LabelStatus::Suggested;
-        if (!pending)
-            m_labelled.push_back(best.quad); // a place some pass decoded is no unread square
+        // A weak pass reading an ID outside the whitelist misread the place: no unread square
+        // either, but it may still be a covered or cut marker of the set.
+        if (!best.plain && !m_config.markers.allows(best.id)) {
+            m_misread.push_back(best.quad);
+            continue;
+        }
         // Small reads: OpenCV reads spurious IDs off small blobs; below the smallest side a
         // read is kept only where its own code fits the cells clearly (and no other code does).
+        // Such a blob may lie inside a marker the frame's searches still look for (camera-set
+        // seed 9: a covered marker's light cells read as ID 1023), so it only keeps soft
+        // decoding away from it, like a misread.
         if (shortestSide(best.quad) < m_config.minMarkerSide) {
             const aruco::CodeScore check = m_parts.scorer.score(m_gray, best.quad);
             const bool clear = shortestSide(best.quad) >= kSmallestReadable &&
                                check.id == best.id && check.fit >= kSmallFit &&
                                check.margin >= kSmallMargin && check.borderDark >= kSoftBorder;
             if (!clear) {
-                if (pending)
-                    m_labelled.push_back(best.quad);
+                m_misread.push_back(best.quad);
                 if (best.plain && m_config.markers.allows(best.id)) // there, for a person to label
                     addHint(flag::SmallMarker, best.quad);
                 continue;
             }
             pass += QStringLiteral("+checked_small"); // its own code fits clearly: see above
         }
-        if (!m_config.markers.allows(best.id)) {
-            if (pending)
-                m_labelled.push_back(best.quad);
-            if (best.plain)
-                m_result.ignored.append({best.id, toCorners(best.quad)});
-            continue; // a weak pass reading an ID outside the whitelist is a misread
+        if (!pending)
+            m_labelled.push_back(best.quad);     // a place some pass decoded is no unread square
+        if (!m_config.markers.allows(best.id)) { // OpenCV's read of a foreign marker
+            m_result.ignored.append({best.id, toCorners(best.quad)});
+            continue;
         }
         if (pending)
             m_pendingSuggestions.push_back({best.id, best.quad, pass});
@@ -595,6 +602,12 @@ bool DetectionRun::constrainedToWhitelist() const
     return m_config.markers.whitelist().size() * 8 <= aruco::dictionarySize(m_parts.dictionaryId);
 }
 
+// Whether some pass read `quad`'s place, as a marker of the set or as a misread.
+bool DetectionRun::decodedAt(const aruco::Quad &quad) const
+{
+    return overlapsAny(quad, m_labelled) || overlapsAny(quad, m_misread);
+}
+
 // Squares with a covered corner, which no detector pass returns: completed, fitted to the
 // marker's edge on the full image and handed to soft decoding like OpenCV's rejected squares.
 void DetectionRun::findClippedSquares()
@@ -607,10 +620,13 @@ void DetectionRun::findClippedSquares()
             quadrefine::edgeContrast(m_gray, rough) < kClippedEdgeContrast)
             continue; // read already, or no dark square in a light margin: not worth fitting
         const aruco::Quad square = quadrefine::refine(m_gray, rough);
-        if (!overlapsAny(square, m_labelled)) {
+        if (overlapsAny(square, m_labelled))
+            continue;
+        // Where a pass misread the place, the cover may be what it read: the covered test
+        // (flag only) looks again, soft decoding (labels) does not.
+        if (!overlapsAny(square, m_misread))
             m_unread.push_back(square);
-            m_clipped.push_back(square);
-        }
+        m_clipped.push_back(square);
     }
 }
 
@@ -625,11 +641,11 @@ void DetectionRun::findRestoredSquares(const cv::Mat &image,
 {
     for (const aruco::Quad &rough :
          quadrefine::darkRectangles(outlines, image.size(), kSmallestReadable / 2.0)) {
-        if (overlapsAny(scaled(rough, 2.0), m_labelled) ||
+        if (decodedAt(scaled(rough, 2.0)) ||
             quadrefine::edgeContrast(image, rough) < kRestoredRoughContrast)
             continue;
         const aruco::Quad square = scaled(quadrefine::refine(image, rough), 2.0);
-        if (!overlapsAny(square, m_labelled))
+        if (!decodedAt(square))
             m_unread.push_back(square);
     }
 }
@@ -676,7 +692,7 @@ void DetectionRun::softDecodeUnread()
     std::vector<Place> places;
     for (size_t u = 0; u < m_unread.size(); ++u) {
         const aruco::Quad &q = m_unread[u];
-        if (!plausibleSquare(q, kSmallestReadable) || overlapsAny(q, m_labelled))
+        if (!plausibleSquare(q, kSmallestReadable) || decodedAt(q))
             continue;
         // A place is scored once; only a completed square with a covered corner may take over a
         // place whose rejected squares read nothing (they are the marker's inner parts).
@@ -722,7 +738,7 @@ void DetectionRun::softDecodeUnread()
         if (read) {
             addLabel(id, p.quad, confirmed ? LabelStatus::Auto : LabelStatus::Suggested, passes);
             m_labelled.push_back(p.quad);
-        } else if (p.hinted && !overlapsAny(p.quad, m_labelled)) {
+        } else if (p.hinted && !decodedAt(p.quad)) {
             addHint(flag::RejectedCandidates, p.quad);
         }
     }
@@ -751,18 +767,25 @@ void DetectionRun::findCutMarker()
         if (quadrefine::edgeContrast(m_gray, found) < kCutRoughFullContrast)
             continue; // the fit is the costly part
         // The completed square is a guess past the border: fitted to its visible edges, then a
-        // few sizes around it.
+        // few sizes around it, and where a whole side is hidden, a few depths across the cut
+        // (tuning seeds 1-12: 3 more frames with a cut marker flagged, none without one; the
+        // same depths on the restored half below, 2 more and 6 without: left out).
         const aruco::Quad fitted = quadrefine::refine(m_gray, found);
         const cv::Point2f centre = (fitted[0] + fitted[1] + fitted[2] + fitted[3]) * 0.25f;
+        std::vector<aruco::Quad> guesses;
         for (const float grow : {1.0f, 0.92f, 1.08f}) {
             aruco::Quad square = fitted;
             for (cv::Point2f &p : square)
                 p = centre + (p - centre) * grow;
+            guesses.push_back(square);
+        }
+        for (const aruco::Quad &deeper : cutmarkers::depthGuesses(fitted, m_gray.size()))
+            guesses.push_back(deeper);
+        for (const aruco::Quad &square : guesses)
             if (looksCut(m_gray, square, kCutRingSeparation)) {
                 addHint(flag::MarkerCut, square);
                 return;
             }
-        }
     }
     // Where motion blur was undone, the restored half image as well, fitted and read there: a
     // streaked cut marker shows its outline and cells only once restored (camera-set seeds 1-6:

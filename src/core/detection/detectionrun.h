@@ -63,6 +63,7 @@ private:
     void addLabel(int id, const aruco::Quad &quad, LabelStatus status, const QString &pass,
                   std::optional<bool> blurred = std::nullopt);
     bool constrainedToWhitelist() const;
+    bool decodedAt(const aruco::Quad &quad) const;
     void findClippedSquares();
     void findRestoredSquares(const cv::Mat &image,
                              const std::vector<std::vector<cv::Point>> &outlines);
@@ -94,6 +95,7 @@ private:
     std::vector<aruco::Quad> m_unread; // squares no pass decoded, full-size coordinates
     size_t m_firstClipped = std::numeric_limits<size_t>::max(); // m_unread's first clipped square
     std::vector<aruco::Quad> m_labelled;                        // places some pass decoded
+    std::vector<aruco::Quad> m_misread; // places a weak pass read as an ID outside the set
     std::vector<aruco::Quad> m_clipped; // completed squares with a corner covered, fitted
     struct PendingSuggestion {
         int id = 0;
