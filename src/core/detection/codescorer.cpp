@@ -167,12 +167,12 @@ std::vector<float> rotated(const std::vector<float> &inner, int bits, int shift)
 } // namespace
 
 CodeScore CodeScorer::score(const cv::Mat &gray, const Quad &quad, std::vector<double> *fitPerId,
-                            double minBorder) const
+                            double minBorder, double minRingSeparation) const
 {
     if (quad.size() != 4 || m_bits == 0)
         return {};
     return scoreCells(rectify(gray, quad, m_bits + 2), quad, fitPerId, minBorder,
-                      -std::numeric_limits<double>::infinity());
+                      minRingSeparation);
 }
 
 std::vector<CodeScore>

@@ -45,13 +45,14 @@ public:
     // image (a marker cut by the border): only the cells inside are compared, and with fewer
     // cells more codes fit alike, so the margin shrinks as it should.
     // `fitPerId`, if given, receives every ID's best fit (over the rotations). Below `minBorder`
-    // (borderDark) the codes are not compared at all (id stays -1): nothing marker-like to read.
+    // (borderDark) or `minRingSeparation` (ringSeparation) the codes are not compared at all (id
+    // stays -1): nothing marker-like to read.
     CodeScore score(const cv::Mat &gray, const Quad &quad, std::vector<double> *fitPerId = nullptr,
-                    double minBorder = 0) const;
+                    double minBorder = 0,
+                    double minRingSeparation = -std::numeric_limits<double>::infinity()) const;
     // The same once per area of `hiddenAreas` (where something in front may cover the marker,
     // tried in turn; an empty area hides nothing): the cells whose centres lie in it count as
-    // not visible, like cells outside the image. The square is rectified once for all. Below
-    // `minRingSeparation` (ringSeparation) the codes are not compared either.
+    // not visible, like cells outside the image. The square is rectified once for all.
     std::vector<CodeScore>
     scoreEachHidden(const cv::Mat &gray, const Quad &quad,
                     const std::vector<std::vector<cv::Point2f>> &hiddenAreas, double minBorder = 0,

@@ -779,8 +779,14 @@ void DetectionRun::findCutMarker()
                 p = centre + (p - centre) * grow;
             guesses.push_back(square);
         }
-        for (const aruco::Quad &deeper : cutmarkers::depthGuesses(fitted, m_gray.size()))
-            guesses.push_back(deeper);
+        // The depths only where the fitted square shows a marker's dark frame on an edge
+        // (seeds 1-12: the same frames flagged, a third of the guesses tried; its border is
+        // measured without comparing codes).
+        const std::vector<aruco::Quad> deeper = cutmarkers::depthGuesses(fitted, m_gray.size());
+        if (!deeper.empty() && quadrefine::edgeContrast(m_gray, fitted) >= kCutEdgeContrast &&
+            m_parts.scorer.score(m_gray, fitted, nullptr, std::numeric_limits<double>::infinity())
+                    .borderDark >= kCutBorder)
+            guesses.insert(guesses.end(), deeper.begin(), deeper.end());
         for (const aruco::Quad &square : guesses)
             if (looksCut(m_gray, square, kCutRingSeparation)) {
                 addHint(flag::MarkerCut, square);
@@ -871,7 +877,13 @@ bool DetectionRun::looksCut(const cv::Mat &image, const aruco::Quad &square,
     if (quadrefine::edgeContrast(image, square) < kCutEdgeContrast)
         return false; // the cheap test first: most squares off a marker's edge end here
     std::vector<double> fits;
-    const aruco::CodeScore read = m_parts.scorer.score(image, square, &fits);
+    // The codes are compared only past the rules' border and ring tests below; where the whole
+    // code is inside, its rule has no ring test and the square is scored again without it (few
+    // cut squares).
+    aruco::CodeScore read = m_parts.scorer.score(image, square, &fits,
+                                                 std::min(kSoftBorder, kCutBorder), ringSeparation);
+    if (read.id < 0 && read.visibleBits == m_parts.scorer.bitsPerMarker())
+        read = m_parts.scorer.score(image, square, &fits, kSoftBorder);
     // Only the black frame cut off (OpenCV keeps its squares off the border): the whole code is
     // inside and must read clearly as one of the set; with all codes allowed, squares on texture
     // at the border read as some code (an outdoor photo's paving did).
