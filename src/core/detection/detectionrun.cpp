@@ -199,10 +199,10 @@ constexpr double kCutClearBorder = 0.7;
 // up, squares of texture 0-145 (half of them under 40); separation 0.53 and up on all but two
 // cut markers, under 0.3 on 8 of 12 texture squares. Once squares were also completed along the
 // slanted sides, windows in a brick wall passed at 0.51-0.59; at 0.6 every frame 0.45 flagged
-// for a cut marker stays flagged (two for another reason). Seeds 1-12, with the depth guesses
-// across the cut: 30 flags one more frame with a cut marker (defocused, its outline at 35), none
-// without one; 20 and 25 the same as 30.
-constexpr double kCutEdgeContrast = 30;
+// for a cut marker stays flagged (two for another reason). (30: on tuning seeds 1-12 one more
+// frame with a cut marker flagged, none without one; on held-out seeds 101-803 none more with
+// one, two without: left at 40.)
+constexpr double kCutEdgeContrast = 40;
 // A rough square on the restored image is fitted only from this contrast up (seeds 1-6: every
 // cut marker found there starts above it; fitting them all cost 9 % of the robust passes' time).
 constexpr double kCutRoughContrast = 30;
@@ -779,16 +779,24 @@ void DetectionRun::findCutMarker()
                 p = centre + (p - centre) * grow;
             guesses.push_back(square);
         }
-        // The depths only where the fitted square shows a marker's dark frame on an edge
-        // (seeds 1-12: the same frames flagged, a third of the guesses tried; its border is
-        // measured without comparing codes).
-        const std::vector<aruco::Quad> deeper = cutmarkers::depthGuesses(fitted, m_gray.size());
-        if (!deeper.empty() && quadrefine::edgeContrast(m_gray, fitted) >= kCutEdgeContrast &&
-            m_parts.scorer.score(m_gray, fitted, nullptr, std::numeric_limits<double>::infinity())
-                    .borderDark >= kCutBorder)
-            guesses.insert(guesses.end(), deeper.begin(), deeper.end());
         for (const aruco::Quad &square : guesses)
-            if (looksCut(m_gray, square, kCutRingSeparation)) {
+            if (looksCut(m_gray, square, kCutRingSeparation, 0)) {
+                addHint(flag::MarkerCut, square);
+                return;
+            }
+        // The depths only where the fitted square shows a marker's dark frame on an edge (its
+        // border measured without comparing codes: seeds 1-12, the same frames flagged for a
+        // third of the guesses). A depth is one more freedom to fit some code: deep ones leave
+        // few cells inside, which several codes fit alike, so a guess must also read as one
+        // code clearly before the others (held-out seeds 101-803 before that rule: 1 more frame
+        // with a cut marker flagged, 4 more without, all at margin 0).
+        const std::vector<aruco::Quad> deeper = cutmarkers::depthGuesses(fitted, m_gray.size());
+        if (deeper.empty() || quadrefine::edgeContrast(m_gray, fitted) < kCutEdgeContrast ||
+            m_parts.scorer.score(m_gray, fitted, nullptr, std::numeric_limits<double>::infinity())
+                    .borderDark < kCutBorder)
+            continue;
+        for (const aruco::Quad &square : deeper)
+            if (looksCut(m_gray, square, kCutRingSeparation, kHintMargin)) {
                 addHint(flag::MarkerCut, square);
                 return;
             }
@@ -799,20 +807,20 @@ void DetectionRun::findCutMarker()
     if (!m_restored.empty())
         hintFittedOnRestored(cutmarkers::findCutSquares(m_restoredOutlines, m_restored.size(),
                                                         kSmallestReadable / 2.0),
-                             flag::MarkerCut, &DetectionRun::looksCut);
+                             flag::MarkerCut, &DetectionRun::looksCut, 0);
 }
 
 // The first of `roughSquares` on the restored half image that, fitted there, `looks` like a
-// marker (with the restored image's ring separation) is hinted for `reason`.
+// marker (with the restored image's ring separation and `minMargin`) is hinted for `reason`.
 void DetectionRun::hintFittedOnRestored(const std::vector<aruco::Quad> &roughSquares,
-                                        const char *reason, Looks looks)
+                                        const char *reason, Looks looks, double minMargin)
 {
     for (const aruco::Quad &rough : roughSquares) {
         if (overlapsAny(scaled(rough, 2.0), m_labelled) ||
             quadrefine::edgeContrast(m_restored, rough) < kCutRoughContrast)
             continue; // the fit is the costly part; restored textures give many rough squares
         const aruco::Quad fitted = quadrefine::refine(m_restored, rough);
-        if ((this->*looks)(m_restored, fitted, kCutRestoredRingSeparation)) {
+        if ((this->*looks)(m_restored, fitted, kCutRestoredRingSeparation, minMargin)) {
             addHint(reason, scaled(fitted, 2.0));
             return;
         }
@@ -829,7 +837,8 @@ void DetectionRun::findCoveredMarker()
     if (!reviewReasons().isEmpty())
         return;
     for (const aruco::Quad &square : m_clipped)
-        if (!overlapsAny(square, m_labelled) && looksCovered(m_gray, square, kCutRingSeparation)) {
+        if (!overlapsAny(square, m_labelled) &&
+            looksCovered(m_gray, square, kCutRingSeparation, kHintMargin)) {
             addHint(flag::MarkerCovered, square);
             return;
         }
@@ -839,7 +848,7 @@ void DetectionRun::findCoveredMarker()
     if (!m_restored.empty())
         hintFittedOnRestored(quadrefine::findClippedSquares(m_restoredOutlines, m_restored.size(),
                                                             kSmallestReadable / 2.0),
-                             flag::MarkerCovered, &DetectionRun::looksCovered);
+                             flag::MarkerCovered, &DetectionRun::looksCovered, kHintMargin);
 }
 
 // A square with a corner covered, on its marker's edge, whose cells outside one of its corners
@@ -848,7 +857,7 @@ void DetectionRun::findCoveredMarker()
 // and printed shapes with a corner hidden fit some code of the dictionary as well as a marker
 // does).
 bool DetectionRun::looksCovered(const cv::Mat &image, const aruco::Quad &square,
-                                double ringSeparation) const
+                                double ringSeparation, double minMargin) const
 {
     if (quadrefine::edgeContrast(image, square) < kCutEdgeContrast)
         return false;
@@ -860,7 +869,7 @@ bool DetectionRun::looksCovered(const cv::Mat &image, const aruco::Quad &square,
     for (const aruco::CodeScore &read :
          m_parts.scorer.scoreEachHidden(image, square, covers, kCutBorder, ringSeparation))
         if (read.id >= 0 && m_config.markers.allows(read.id) && read.fit >= kCutFit &&
-            read.margin >= kHintMargin && read.innerSpread >= kCutInnerSpread)
+            read.margin >= minMargin && read.innerSpread >= kCutInnerSpread)
             return true;
     return false;
 }
@@ -871,8 +880,8 @@ bool DetectionRun::looksCovered(const cv::Mat &image, const aruco::Quad &square,
 // is worth a look, to label or exclude). Either way on the marker's edge (its outline's
 // contrast), with every visible border cell darker than every visible margin cell: textures of
 // real photos fit some code too, but rarely with two clean levels and a sharp outline.
-bool DetectionRun::looksCut(const cv::Mat &image, const aruco::Quad &square,
-                            double ringSeparation) const
+bool DetectionRun::looksCut(const cv::Mat &image, const aruco::Quad &square, double ringSeparation,
+                            double minMargin) const
 {
     if (quadrefine::edgeContrast(image, square) < kCutEdgeContrast)
         return false; // the cheap test first: most squares off a marker's edge end here
@@ -890,7 +899,8 @@ bool DetectionRun::looksCut(const cv::Mat &image, const aruco::Quad &square,
     if (read.visibleBits == m_parts.scorer.bitsPerMarker())
         return constrainedToWhitelist() && softRead(read) && m_config.markers.allows(read.id);
     if (read.visibleBits < kCutVisibleBits || read.fit < kCutFit ||
-        read.ringSeparation < ringSeparation || read.innerSpread < kCutInnerSpread)
+        read.ringSeparation < ringSeparation || read.innerSpread < kCutInnerSpread ||
+        read.margin < minMargin)
         return false;
     double whitelistedFit = -2;
     for (size_t id = 0; id < fits.size(); ++id)

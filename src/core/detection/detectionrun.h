@@ -70,11 +70,16 @@ private:
     void softDecodeUnread();
     void findCutMarker();
     void findCoveredMarker();
-    using Looks = bool (DetectionRun::*)(const cv::Mat &, const aruco::Quad &, double) const;
+    // Whether a square on an image reads as a marker, with at least a ring separation and a
+    // lead of the best code over the others (CodeScore::ringSeparation, ::margin).
+    using Looks = bool (DetectionRun::*)(const cv::Mat &, const aruco::Quad &, double,
+                                         double) const;
     void hintFittedOnRestored(const std::vector<aruco::Quad> &roughSquares, const char *reason,
-                              Looks looks);
-    bool looksCut(const cv::Mat &image, const aruco::Quad &square, double ringSeparation) const;
-    bool looksCovered(const cv::Mat &image, const aruco::Quad &square, double ringSeparation) const;
+                              Looks looks, double minMargin);
+    bool looksCut(const cv::Mat &image, const aruco::Quad &square, double ringSeparation,
+                  double minMargin) const;
+    bool looksCovered(const cv::Mat &image, const aruco::Quad &square, double ringSeparation,
+                      double minMargin) const;
     void addHint(const char *reason, const aruco::Quad &quad);
     qsizetype hintCount(const char *reason) const;
     QStringList reviewReasons() const;
