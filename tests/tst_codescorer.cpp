@@ -216,6 +216,44 @@ private slots:
                 each[1].visibleBits); // the areas did not leak into each other
     }
 
+    // Below the border's darkness or the rings' separation asked for, the codes are not
+    // compared (no ID), but the measures that decide it are still given; at or under them the
+    // read is the ungated one.
+    void theGatesSkipOnlyTheComparison_data()
+    {
+        QTest::addColumn<double>("minBorder");
+        QTest::addColumn<double>("minRing"); // as a share of the read's own, +1 past it
+        QTest::addColumn<bool>("compared");
+        QTest::newRow("no gates") << 0.0 << -1e9 << true;
+        QTest::newRow("at its border and ring") << 1.0 << 1.0 << true;
+        QTest::newRow("past its border") << 1.01 << -1e9 << false;
+        QTest::newRow("past its ring") << 0.0 << 2.0 << false;
+    }
+    void theGatesSkipOnlyTheComparison()
+    {
+        QFETCH(double, minBorder);
+        QFETCH(double, minRing);
+        QFETCH(bool, compared);
+        const std::vector<cv::Point2f> corners{{250, 170}, {362, 178}, {355, 290}, {246, 284}};
+        const aruco::Quad quad(corners.begin(), corners.end());
+        const cv::Mat image = test::markerInScene(121, corners);
+        const aruco::CodeScorer scorer(originalDictionary());
+        const aruco::CodeScore whole = scorer.score(image, quad);
+        QCOMPARE(whole.id, 121);
+        QVERIFY(whole.ringSeparation > 0.5 && whole.borderDark > 0.5);
+        // Gates relative to the read's own measures: `minRing` 2 asks for twice its separation.
+        const double border = minBorder * whole.borderDark,
+                     ring = minRing < -1e8 ? minRing : minRing * whole.ringSeparation;
+        std::vector<double> fits;
+        const aruco::CodeScore gated = scorer.score(image, quad, &fits, border, ring);
+        QCOMPARE(gated.borderDark, whole.borderDark);
+        QCOMPARE(gated.ringSeparation, whole.ringSeparation);
+        QCOMPARE(gated.visibleBits, whole.visibleBits);
+        QCOMPARE(gated.id, compared ? whole.id : -1);
+        QCOMPARE(gated.fit, compared ? whole.fit : 0.0);
+        QCOMPARE(fits.empty(), !compared);
+    }
+
     // Nothing to read: a plain dark square (no pattern) and an empty patch give no ID.
     void aSquareWithoutPatternHasNoCode()
     {
