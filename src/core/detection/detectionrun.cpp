@@ -772,18 +772,15 @@ void DetectionRun::findCutMarker()
         // same depths on the restored half below, 2 more and 6 without: left out).
         const aruco::Quad fitted = quadrefine::refine(m_gray, found);
         const cv::Point2f centre = (fitted[0] + fitted[1] + fitted[2] + fitted[3]) * 0.25f;
-        std::vector<aruco::Quad> guesses;
         for (const float grow : {1.0f, 0.92f, 1.08f}) {
             aruco::Quad square = fitted;
             for (cv::Point2f &p : square)
                 p = centre + (p - centre) * grow;
-            guesses.push_back(square);
-        }
-        for (const aruco::Quad &square : guesses)
             if (looksCut(m_gray, square, kCutRingSeparation, 0)) {
                 addHint(flag::MarkerCut, square);
                 return;
             }
+        }
         // The depths only where the fitted square shows a marker's dark frame on an edge (its
         // border measured without comparing codes: seeds 1-12, the same frames flagged for a
         // third of the guesses). A depth is one more freedom to fit some code: deep ones leave

@@ -100,7 +100,9 @@ private:
     std::vector<aruco::Quad> m_unread; // squares no pass decoded, full-size coordinates
     size_t m_firstClipped = std::numeric_limits<size_t>::max(); // m_unread's first clipped square
     std::vector<aruco::Quad> m_labelled;                        // places some pass decoded
-    std::vector<aruco::Quad> m_misread; // places a weak pass read as an ID outside the set
+    // Places of misreads (a weak pass's ID outside the set, a small read too unclear to keep):
+    // no unread squares, but covered and cut markers are still looked for there.
+    std::vector<aruco::Quad> m_misread;
     std::vector<aruco::Quad> m_clipped; // completed squares with a corner covered, fitted
     struct PendingSuggestion {
         int id = 0;
