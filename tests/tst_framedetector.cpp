@@ -667,6 +667,57 @@ private slots:
         QCOMPARE(d.flags.contains("needs_review"), flagged || suggested);
     }
 
+    // Camera-set stills (tuning seeds) where a motion-blurred marker is read by no pass and its
+    // cells fit a whitelisted code about as well as the best code of the dictionary, without the
+    // lead soft decoding needs: the frame is flagged there (`rejected_candidates`), and nothing
+    // is labelled with a wrong ID. The first stills of a seed render as in the whole set.
+    void aBlurredMarkerWhoseCodeFitsAmongTheBestFlagsItsFrame_data()
+    {
+        QTest::addColumn<int>("seed");
+        QTest::addColumn<int>("still");
+        QTest::addColumn<int>("id");
+        QTest::newRow("seed 5, 111 streaked 17 px") << 5 << 29 << 111;
+        QTest::newRow("seed 9, 212 streaked 26 px") << 9 << 13 << 212;
+        QTest::newRow("seed 12, 121 partly covered, streaked 19 px") << 12 << 10 << 121;
+    }
+    void aBlurredMarkerWhoseCodeFitsAmongTheBestFlagsItsFrame()
+    {
+        QFETCH(int, seed);
+        QFETCH(int, still);
+        QFETCH(int, id);
+        CameraSetOptions options;
+        options.seed = quint64(seed);
+        options.frames = still;
+        options.sequences = 0;
+        // (opencv-doc, which scripts/install-deps.sh installs, holds the photographs.)
+        options.backgrounds = DemoGenerator::backgroundPhotos(
+            QStringLiteral("/usr/share/doc/opencv-doc/examples/data"));
+        QVERIFY(!options.backgrounds.isEmpty());
+        const QString dir = m_dir.filePath(QStringLiteral("camera-%1").arg(seed));
+        QString error;
+        const QList<DemoFrame> frames = DemoGenerator::generateCameraSet(dir, options, &error);
+        QVERIFY2(frames.size() >= still, qPrintable(error));
+        const DemoFrame &frame = frames[still - 1];
+        QCOMPARE(frame.condition, QStringLiteral("motion"));
+        const auto marker = std::find_if(frame.markers.cbegin(), frame.markers.cend(),
+                                         [&](const DemoMarker &m) { return m.id == id; });
+        QVERIFY(marker != frame.markers.cend());
+        std::vector<cv::Point2f> corners;
+        for (const QPointF &p : marker->corners)
+            corners.emplace_back(float(p.x()), float(p.y()));
+        const FrameDetection d = detectorFor(*MarkerSet::preset("rcll"), "robust")
+                                     ->detectFile(1, QDir(dir).filePath(frame.file));
+        QSet<int> truth;
+        for (const DemoMarker &m : frame.markers)
+            truth.insert(m.id);
+        for (const Label &l : d.labels) {
+            QVERIFY2(truth.contains(l.markerId), qPrintable(QString::number(l.markerId)));
+            QVERIFY2(l.markerId != id, "read after all: not tested");
+        }
+        QVERIFY2(hasHintOn(d, "rejected_candidates", corners), qPrintable(d.flags.join(u',')));
+        QVERIFY(d.flags.contains("needs_review"));
+    }
+
     // A marker with a covered corner beside one OpenCV reads, on a photograph: soft decoding reads
     // it on the images the frame gives. Only a blurred frame is restored for that (deconvolution),
     // a sharp one whose reads are sharp is not (its restorations would only ring its textures).

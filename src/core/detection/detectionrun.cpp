@@ -185,6 +185,13 @@ constexpr double kSoftBorder = 0.45;
 // Weaker, as evidence of a missed marker only (flag, no label).
 constexpr double kHintFit = 0.70;
 constexpr double kHintMargin = 0.03;
+// On a blurred frame a marker's cells fit several codes alike, so the whitelisted one need not
+// lead: enough that it fits this well, within kBlurredHintLead of the best code of the whole
+// dictionary, inside a dark border (tuning seeds 1-12: 4 of the 17 unflagged frames whose missed
+// marker has a square flagged, none of 896 frames without a miss; fit 0.72: 5 and 1).
+constexpr double kBlurredHintFit = 0.75;
+constexpr double kBlurredHintLead = 0.02;
+constexpr double kBlurredHintBorder = 0.55;
 // Below the smallest side, a plain read is kept only with a clear fit of its own code.
 constexpr double kSmallFit = 0.85;
 constexpr double kSmallMargin = 0.15; // DICT_ARUCO_ORIGINAL: a perfect read leads by about 0.2
@@ -253,6 +260,26 @@ bool softRead(const aruco::CodeScore &s)
 bool hint(const aruco::CodeScore &s)
 {
     return s.id >= 0 && s.fit >= kHintFit && s.margin >= kHintMargin && s.borderDark >= kSoftBorder;
+}
+
+// The best fit of a code of the set, from CodeScorer's fit per ID (-2 if none).
+double bestAllowedFit(const std::vector<double> &fitPerId, const MarkerSet &markers)
+{
+    double best = -2;
+    for (size_t id = 0; id < fitPerId.size(); ++id)
+        if (markers.allows(int(id)))
+            best = std::max(best, fitPerId[id]);
+    return best;
+}
+
+// `fitPerId` as CodeScorer gave it with `s` (filled whenever it compared the codes).
+bool blurredHint(const aruco::CodeScore &s, const std::vector<double> &fitPerId,
+                 const MarkerSet &markers)
+{
+    if (s.id < 0 || s.borderDark < kBlurredHintBorder)
+        return false;
+    const double allowedFit = bestAllowedFit(fitPerId, markers);
+    return allowedFit >= kBlurredHintFit && allowedFit >= s.fit - kBlurredHintLead;
 }
 } // namespace
 
@@ -663,7 +690,13 @@ void DetectionRun::softDecodeUnread()
         QStringList passes;
         bool foreign = false; // a clear read of a code outside the whitelist
         bool hinted = false;
+        // Evidence only, weaker still: it never takes a place from another square.
+        bool blurredHinted = false;
     };
+    // (Only where the whitelist is a small part of the dictionary: with all codes allowed, a
+    // square of texture fits some allowed code about as well as the best.)
+    const bool blurred = constrained && (m_frameBlurred || m_blurredMarker);
+    std::vector<double> fits;
     // Every image's reading of one square.
     const auto readPlace = [&](const aruco::Quad &q) {
         Place place{q, {}, {}, {}};
@@ -671,11 +704,12 @@ void DetectionRun::softDecodeUnread()
             const aruco::Quad inView = scaled(q, m_views[v].scale);
             if (shortestSide(inView) < kSmallestReadable / 2.0)
                 continue;
-            const aruco::CodeScore read =
-                m_parts.scorer.score(*m_views[v].image, inView, nullptr, kSoftBorder);
+            const aruco::CodeScore read = m_parts.scorer.score(
+                *m_views[v].image, inView, blurred ? &fits : nullptr, kSoftBorder);
             const bool whitelisted = m_config.markers.allows(read.id);
             // Unconstrained, a read is a hint only where it would have been a clear soft read.
             place.hinted |= whitelisted && (constrained ? hint(read) : softRead(read));
+            place.blurredHinted |= blurred && blurredHint(read, fits, m_config.markers);
             if (!softRead(read))
                 continue;
             if (!whitelisted) {
@@ -704,8 +738,10 @@ void DetectionRun::softDecodeUnread()
         Place place = readPlace(q);
         if (same == places.end())
             places.push_back(place);
-        else if (!place.ids.isEmpty() || place.hinted || place.foreign)
+        else if (!place.ids.isEmpty() || place.hinted || place.foreign) {
+            place.blurredHinted |= same->blurredHinted;
             *same = place;
+        }
     }
     for (const Place &p : places) {
         const bool read = constrained && p.ids.size() == 1 && !p.foreign;
@@ -738,7 +774,7 @@ void DetectionRun::softDecodeUnread()
         if (read) {
             addLabel(id, p.quad, confirmed ? LabelStatus::Auto : LabelStatus::Suggested, passes);
             m_labelled.push_back(p.quad);
-        } else if (p.hinted && !decodedAt(p.quad)) {
+        } else if ((p.hinted || p.blurredHinted) && !decodedAt(p.quad)) {
             addHint(flag::RejectedCandidates, p.quad);
         }
     }
@@ -899,10 +935,7 @@ bool DetectionRun::looksCut(const cv::Mat &image, const aruco::Quad &square, dou
         read.ringSeparation < ringSeparation || read.innerSpread < kCutInnerSpread ||
         read.margin < minMargin)
         return false;
-    double whitelistedFit = -2;
-    for (size_t id = 0; id < fits.size(); ++id)
-        if (m_config.markers.allows(int(id)))
-            whitelistedFit = std::max(whitelistedFit, fits[id]);
+    const double whitelistedFit = bestAllowedFit(fits, m_config.markers);
     return (whitelistedFit >= read.fit - 0.02 && read.borderDark >= kCutBorder) ||
            read.borderDark >= kCutClearBorder;
 }
