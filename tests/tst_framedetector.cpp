@@ -667,24 +667,34 @@ private slots:
         QCOMPARE(d.flags.contains("needs_review"), flagged || suggested);
     }
 
-    // Camera-set stills (tuning seeds) where a motion-blurred marker is read by no pass and its
-    // cells fit a whitelisted code about as well as the best code of the dictionary, without the
-    // lead soft decoding needs: the frame is flagged there (`rejected_candidates`), and nothing
-    // is labelled with a wrong ID. The first stills of a seed render as in the whole set.
-    void aBlurredMarkerWhoseCodeFitsAmongTheBestFlagsItsFrame_data()
+    // Camera-set stills where a blurred marker is read by no pass, and the frame is flagged
+    // there all the same (and nothing is labelled with a wrong ID):
+    // - its cells fit a whitelisted code about as well as the best code of the dictionary,
+    //   without the lead soft decoding needs (`rejected_candidates`; tuning seeds);
+    // - cut by the border, it shows a strong outline, every visible border cell darker than
+    //   every margin cell, and light and dark cells inside, but its few smeared cells fit no code
+    //   clearly (`marker_cut`; held-out seeds, whose first stills render fastest).
+    // The first stills of a seed render as in the whole set.
+    void aBlurredMarkerNoPassReadsFlagsItsFrameThere_data()
     {
         QTest::addColumn<int>("seed");
         QTest::addColumn<int>("still");
         QTest::addColumn<int>("id");
-        QTest::newRow("seed 5, 111 streaked 17 px") << 5 << 29 << 111;
-        QTest::newRow("seed 9, 212 streaked 26 px") << 9 << 13 << 212;
-        QTest::newRow("seed 12, 121 partly covered, streaked 19 px") << 12 << 10 << 121;
+        QTest::addColumn<QString>("reason");
+        const QString fits = QStringLiteral("rejected_candidates"),
+                      cut = QStringLiteral("marker_cut");
+        QTest::newRow("seed 5, 111 streaked 17 px") << 5 << 29 << 111 << fits;
+        QTest::newRow("seed 9, 212 streaked 26 px") << 9 << 13 << 212 << fits;
+        QTest::newRow("seed 12, 121 partly covered, streaked 19 px") << 12 << 10 << 121 << fits;
+        QTest::newRow("seed 803, 204 cut, streaked") << 803 << 8 << 204 << cut;
+        QTest::newRow("seed 603, 212 cut, defocused") << 603 << 34 << 212 << cut;
     }
-    void aBlurredMarkerWhoseCodeFitsAmongTheBestFlagsItsFrame()
+    void aBlurredMarkerNoPassReadsFlagsItsFrameThere()
     {
         QFETCH(int, seed);
         QFETCH(int, still);
         QFETCH(int, id);
+        QFETCH(QString, reason);
         CameraSetOptions options;
         options.seed = quint64(seed);
         options.frames = still;
@@ -698,7 +708,9 @@ private slots:
         const QList<DemoFrame> frames = DemoGenerator::generateCameraSet(dir, options, &error);
         QVERIFY2(frames.size() >= still, qPrintable(error));
         const DemoFrame &frame = frames[still - 1];
-        QCOMPARE(frame.condition, QStringLiteral("motion"));
+        QVERIFY2(frame.condition == QLatin1String("motion") ||
+                     frame.condition == QLatin1String("defocus"),
+                 qPrintable(frame.condition));
         const auto marker = std::find_if(frame.markers.cbegin(), frame.markers.cend(),
                                          [&](const DemoMarker &m) { return m.id == id; });
         QVERIFY(marker != frame.markers.cend());
@@ -714,7 +726,7 @@ private slots:
             QVERIFY2(truth.contains(l.markerId), qPrintable(QString::number(l.markerId)));
             QVERIFY2(l.markerId != id, "read after all: not tested");
         }
-        QVERIFY2(hasHintOn(d, "rejected_candidates", corners), qPrintable(d.flags.join(u',')));
+        QVERIFY2(hasHintOn(d, reason, corners), qPrintable(d.flags.join(u',')));
         QVERIFY(d.flags.contains("needs_review"));
     }
 
@@ -779,6 +791,13 @@ private slots:
         QTest::newRow("two corners cut off by one border")
             << std::vector<cv::Point2f>{{-32, 200}, {64, 244}, {4, 352}, {-84, 292}} << 0.0;
         QTest::newRow("a side inside, streaked 24 px") << sideInside << 24.0;
+        // Blurred frames: their cut squares count without a code that fits, on their outline,
+        // ring and cells alone.
+        QTest::newRow("a side inside, streaked 12 px") << sideInside << 12.0;
+        QTest::newRow("a corner inside, one side far past the border, streaked 12 px")
+            << std::vector<cv::Point2f>{{-3, 360}, {92, 392}, {45, 537}, {-52, 507}} << 12.0;
+        QTest::newRow("two corners cut off by one border, streaked 12 px")
+            << std::vector<cv::Point2f>{{-32, 200}, {64, 244}, {4, 352}, {-84, 292}} << 12.0;
     }
     void aFlatDarkSquareAtTheBorderIsNoCutMarker()
     {

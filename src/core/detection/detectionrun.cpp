@@ -227,6 +227,13 @@ constexpr double kCutRestoredRingSeparation = 0.3;
 // (Seeds 1-6, with the border's three-corner outlines searched too: at 0.5, 80 -> 56 frames
 // flagged without a miss, one frame with a cut marker lost; flat from 0.5 to 0.7.)
 constexpr double kCutInnerSpread = 0.5;
+// On a blurred frame the visible cells of a cut marker fit several codes alike, or none well:
+// a strong outline, every visible border cell darker than every margin cell, and light and dark
+// cells inside are enough (tuning seeds 1-12: 4 more frames with a cut marker flagged, 3 more
+// without a miss; held-out 101-803, scored once: 10 and 10; fresh 901-1003: 2 and 0).
+constexpr double kBlurredCutEdgeContrast = 80;
+constexpr double kBlurredCutBorder = 0.5;
+constexpr double kBlurredCutInnerSpread = 1.5;
 // A dark region of the restored half image is fitted only from this outline contrast up.
 constexpr double kRestoredRoughContrast = 30;
 // A completed square with a covered corner is fitted only where its outline has some contrast.
@@ -910,13 +917,15 @@ bool DetectionRun::looksCovered(const cv::Mat &image, const aruco::Quad &square,
 // Few cells of a cut square are visible, so several codes may fit alike: enough that a
 // whitelisted code is among the best, on a square with a dark frame and a light margin; or,
 // with a clearly dark frame, that some code fits the visible cells well (a cut marker of any ID
-// is worth a look, to label or exclude). Either way on the marker's edge (its outline's
-// contrast), with every visible border cell darker than every visible margin cell: textures of
-// real photos fit some code too, but rarely with two clean levels and a sharp outline.
+// is worth a look, to label or exclude); or, on a blurred frame, a strong outline around light
+// and dark cells (below). Either way on the marker's edge (its outline's contrast), with every
+// visible border cell darker than every visible margin cell: textures of real photos fit some
+// code too, but rarely with two clean levels and a sharp outline.
 bool DetectionRun::looksCut(const cv::Mat &image, const aruco::Quad &square, double ringSeparation,
                             double minMargin) const
 {
-    if (quadrefine::edgeContrast(image, square) < kCutEdgeContrast)
+    const double edgeContrast = quadrefine::edgeContrast(image, square);
+    if (edgeContrast < kCutEdgeContrast)
         return false; // the cheap test first: most squares off a marker's edge end here
     std::vector<double> fits;
     // The codes are compared only past the rules' border and ring tests below; where the whole
@@ -931,6 +940,10 @@ bool DetectionRun::looksCut(const cv::Mat &image, const aruco::Quad &square, dou
     // at the border read as some code (an outdoor photo's paving did).
     if (read.visibleBits == m_parts.scorer.bitsPerMarker())
         return constrainedToWhitelist() && softRead(read) && m_config.markers.allows(read.id);
+    if ((m_frameBlurred || m_blurredMarker) && edgeContrast >= kBlurredCutEdgeContrast &&
+        read.visibleBits >= kCutVisibleBits && read.borderDark >= kBlurredCutBorder &&
+        read.ringSeparation >= 0 && read.innerSpread >= kBlurredCutInnerSpread)
+        return true;
     if (read.visibleBits < kCutVisibleBits || read.fit < kCutFit ||
         read.ringSeparation < ringSeparation || read.innerSpread < kCutInnerSpread ||
         read.margin < minMargin)
