@@ -324,6 +324,13 @@ void DetectionRun::run()
             findRestoredSquares(m_restored, m_restoredOutlines);
             if (!m_refocused.empty())
                 findRestoredSquares(m_refocused, quadrefine::darkOutlines(m_refocused));
+            // The restored quarter as well, where a long streak leaves less ringing (tuning
+            // seeds 1-12: 3 more frames with a missed marker flagged, 2 markers more read, none
+            // more flagged without a miss; held-out 101-803 and fresh 901-1003, scored once: 6
+            // more flagged, 2 more read, 1 more flagged without a miss).
+            if (!m_restoredQuarter.empty())
+                findRestoredSquares(m_restoredQuarter, quadrefine::darkOutlines(m_restoredQuarter),
+                                    4.0);
         }
         softDecodeUnread();
         findCutMarker();
@@ -664,21 +671,22 @@ void DetectionRun::findClippedSquares()
     }
 }
 
-// Dark regions of a restored half image, as rectangles fitted to their edges there: a streaked
-// marker, restored, shows its light margin again, but ringing and its own light cells leave its
-// outline ragged, and OpenCV's polygon test drops it (seeds 701-703: 11 of the 12 unflagged
-// frames with a small blurred marker had such an outline). Handed to soft decoding like
-// OpenCV's rejected squares. (Seeds 1-6: the same on the restored quarter as well, 3 more frames
-// with a missed marker flagged and 2 without; on the half image, 2 and 2: left out.)
+// Dark regions of a restored image (`toFull`: its scale to the frame), as rectangles fitted to
+// their edges there: a streaked marker, restored, shows its light margin again, but ringing and
+// its own light cells leave its outline ragged, and OpenCV's polygon test drops it (seeds
+// 701-703: 11 of the 12 unflagged frames with a small blurred marker had such an outline).
+// Handed to soft decoding like OpenCV's rejected squares. (On the unrestored half image: seeds
+// 1-6, 2 more frames with a missed marker flagged and 2 without: left out.)
 void DetectionRun::findRestoredSquares(const cv::Mat &image,
-                                       const std::vector<std::vector<cv::Point>> &outlines)
+                                       const std::vector<std::vector<cv::Point>> &outlines,
+                                       double toFull)
 {
     for (const aruco::Quad &rough :
          quadrefine::darkRectangles(outlines, image.size(), kSmallestReadable / 2.0)) {
-        if (decodedAt(scaled(rough, 2.0)) ||
+        if (decodedAt(scaled(rough, toFull)) ||
             quadrefine::edgeContrast(image, rough) < kRestoredRoughContrast)
             continue;
-        const aruco::Quad square = scaled(quadrefine::refine(image, rough), 2.0);
+        const aruco::Quad square = scaled(quadrefine::refine(image, rough), toFull);
         if (!decodedAt(square))
             m_unread.push_back(square);
     }

@@ -66,7 +66,8 @@ private:
     bool decodedAt(const aruco::Quad &quad) const;
     void findClippedSquares();
     void findRestoredSquares(const cv::Mat &image,
-                             const std::vector<std::vector<cv::Point>> &outlines);
+                             const std::vector<std::vector<cv::Point>> &outlines,
+                             double toFull = 2.0);
     void softDecodeUnread();
     void findCutMarker();
     void findCoveredMarker();
