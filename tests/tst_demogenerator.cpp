@@ -164,6 +164,42 @@ private slots:
         QVERIFY(error.contains("notes.txt"));
     }
 
+    // The same seed gives the same frames whatever compiler built the generator (CI runs the
+    // tests built by GCC and by clang; a call's arguments are evaluated in an unspecified order,
+    // so no call may draw two of them from the generator). Camera-set seed 12's tenth still as
+    // GCC's build rendered it when the README's figures were measured.
+    void theCameraSetIsTheSameWhateverTheCompiler()
+    {
+        CameraSetOptions options;
+        options.seed = 12;
+        options.frames = 10;
+        options.sequences = 0;
+        // (opencv-doc, which scripts/install-deps.sh installs, holds the photographs.)
+        options.backgrounds = DemoGenerator::backgroundPhotos(
+            QStringLiteral("/usr/share/doc/opencv-doc/examples/data"));
+        QVERIFY(!options.backgrounds.isEmpty());
+        QString error;
+        const QList<DemoFrame> frames =
+            DemoGenerator::generateCameraSet(m_dir.filePath("seed12"), options, &error);
+        QVERIFY2(frames.size() == 10, qPrintable(error));
+        const DemoFrame &still = frames[9];
+        QCOMPARE(still.condition, QStringLiteral("motion"));
+        QVERIFY(qAbs(still.motionLength - 18.7289) < 1e-3);
+        QVERIFY(qAbs(still.motionAngle - 101.8384) < 1e-3);
+        const QList<std::pair<int, QPointF>> expected{
+            {121, {167.8132, 357.9925}}, {202, {482.7369, 259.6267}}, {241, {833.0124, 136.4101}}};
+        QCOMPARE(still.markers.size(), expected.size());
+        for (qsizetype i = 0; i < expected.size(); ++i) {
+            QCOMPARE(still.markers[i].id, expected[i].first);
+            const QPointF d = still.markers[i].corners[0] - expected[i].second;
+            QVERIFY2(qAbs(d.x()) < 1e-3 && qAbs(d.y()) < 1e-3,
+                     qPrintable(QStringLiteral("%1: %2, %3")
+                                    .arg(expected[i].first)
+                                    .arg(still.markers[i].corners[0].x())
+                                    .arg(still.markers[i].corners[0].y())));
+        }
+    }
+
     // Background photos are found by content and size, and images of markers, boards and
     // text are left out by their names.
     void backgroundPhotosLeaveMarkerImagesOut()

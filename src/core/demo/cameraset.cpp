@@ -89,8 +89,11 @@ std::vector<Placed> placeCameraMarkers(bool negative, cv::RNG &rng, cv::Size siz
          ++attempts) {
         const double side = cameraMarkerSide(rng);
         const bool isCut = m == markerCount + int(foreign);
-        cv::Point2f centre(float(rng.uniform(0.0, double(size.width))),
-                           float(rng.uniform(0.0, double(size.height))));
+        // Drawn one by one, y first: the order of a call's arguments is unspecified, and the
+        // same seed must give the same frames whatever the compiler (GCC drew y first).
+        const float cy = float(rng.uniform(0.0, double(size.height)));
+        const float cx = float(rng.uniform(0.0, double(size.width)));
+        cv::Point2f centre(cx, cy);
         if (isCut) { // across one edge, a quarter to two thirds of it outside
             const double inside = side * rng.uniform(-0.15, 0.25);
             switch (rng.uniform(0, 4)) {
@@ -147,8 +150,9 @@ RenderedFrame renderCameraStill(int i, cv::RNG &rng, cv::Size size, int dictiona
     const int distractors = rng.uniform(0, 3);
     for (int d = 0, attempts = 0; d < distractors && attempts < 200; ++attempts) {
         const double side = rng.uniform(40.0, 180.0);
-        const cv::Point2f centre(float(rng.uniform(0.0, double(size.width))),
-                                 float(rng.uniform(0.0, double(size.height))));
+        const float cy = float(rng.uniform(0.0, double(size.height))); // y first, as above
+        const float cx = float(rng.uniform(0.0, double(size.width)));
+        const cv::Point2f centre(cx, cy);
         const Quad q = makeQuad(rng, centre, side, 45, 40);
         const cv::Rect2f bounds = quadBounds(q, float(side * 0.3));
         if (!fits(bounds, taken, size))
