@@ -188,7 +188,8 @@ constexpr double kHintMargin = 0.03;
 // On a blurred frame a marker's cells fit several codes alike, so the whitelisted one need not
 // lead: enough that it fits this well, within kBlurredHintLead of the best code of the whole
 // dictionary, inside a dark border (tuning seeds 1-12: 4 of the 17 unflagged frames whose missed
-// marker has a square flagged, none of 896 frames without a miss; fit 0.72: 5 and 1).
+// marker has a square flagged, none of 896 frames without a miss; fit 0.72: 5 and 1; held-out
+// 101-803 and fresh 901-1003, scored once: 3 more with a miss, none without).
 constexpr double kBlurredHintFit = 0.75;
 constexpr double kBlurredHintLead = 0.02;
 constexpr double kBlurredHintBorder = 0.55;
