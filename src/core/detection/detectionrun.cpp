@@ -321,7 +321,7 @@ void DetectionRun::run()
             findClippedSquares();
         // Restoring a sharp frame makes textures ring into squares; only a blurred one's
         // restored dark regions are worth fitting.
-        if (m_frameBlurred || m_blurredMarker) {
+        if (blurred()) {
             findRestoredSquares(m_restored, m_restoredOutlines);
             if (!m_refocused.empty())
                 findRestoredSquares(m_refocused, quadrefine::darkOutlines(m_refocused));
@@ -711,7 +711,7 @@ void DetectionRun::softDecodeUnread()
     };
     // (Only where the whitelist is a small part of the dictionary: with all codes allowed, a
     // square of texture fits some allowed code about as well as the best.)
-    const bool blurred = constrained && (m_frameBlurred || m_blurredMarker);
+    const bool blurredAndConstrained = constrained && blurred();
     std::vector<double> fits;
     // Every image's reading of one square.
     const auto readPlace = [&](const aruco::Quad &q) {
@@ -721,11 +721,12 @@ void DetectionRun::softDecodeUnread()
             if (shortestSide(inView) < kSmallestReadable / 2.0)
                 continue;
             const aruco::CodeScore read = m_parts.scorer.score(
-                *m_views[v].image, inView, blurred ? &fits : nullptr, kSoftBorder);
+                *m_views[v].image, inView, blurredAndConstrained ? &fits : nullptr, kSoftBorder);
             const bool whitelisted = m_config.markers.allows(read.id);
             // Unconstrained, a read is a hint only where it would have been a clear soft read.
             place.hinted |= whitelisted && (constrained ? hint(read) : softRead(read));
-            place.blurredHinted |= blurred && blurredHint(read, fits, m_config.markers);
+            place.blurredHinted |=
+                blurredAndConstrained && blurredHint(read, fits, m_config.markers);
             if (!softRead(read))
                 continue;
             if (!whitelisted) {
@@ -949,7 +950,7 @@ bool DetectionRun::looksCut(const cv::Mat &image, const aruco::Quad &square, dou
     // at the border read as some code (an outdoor photo's paving did).
     if (read.visibleBits == m_parts.scorer.bitsPerMarker())
         return constrainedToWhitelist() && softRead(read) && m_config.markers.allows(read.id);
-    if ((m_frameBlurred || m_blurredMarker) && edgeContrast >= kBlurredCutEdgeContrast &&
+    if (blurred() && edgeContrast >= kBlurredCutEdgeContrast &&
         read.visibleBits >= kCutVisibleBits && read.borderDark >= kBlurredCutBorder &&
         read.ringSeparation >= 0 && read.innerSpread >= kBlurredCutInnerSpread)
         return true;
@@ -1009,7 +1010,7 @@ void DetectionRun::setFlags()
     const QStringList reasons = reviewReasons();
     if (!reasons.isEmpty())
         m_result.flags << QLatin1String(flag::NeedsReview) << reasons;
-    if (m_frameBlurred || m_blurredMarker)
+    if (blurred())
         m_result.flags << QLatin1String(flag::Blurred);
     if (!m_result.ignored.isEmpty())
         m_result.flags << QLatin1String(flag::IgnoredMarker);

@@ -64,6 +64,8 @@ private:
                   std::optional<bool> blurred = std::nullopt);
     bool constrainedToWhitelist() const;
     bool decodedAt(const aruco::Quad &quad) const;
+    // The frame as a whole, or a marker read in it, is blurred: what the `blurred` flag says.
+    bool blurred() const { return m_frameBlurred || m_blurredMarker; }
     void findClippedSquares();
     void findRestoredSquares(const cv::Mat &image,
                              const std::vector<std::vector<cv::Point>> &outlines,
