@@ -67,6 +67,7 @@ if(MARKERLABEL_FUZZ)
     add_compile_options(-fsanitize=fuzzer-no-link) # coverage for libFuzzer in all code it reaches
 endif()
 
+add_subdirectory(third_party)
 add_subdirectory(src)
 add_subdirectory(app)
 

@@ -25,7 +25,13 @@ install(FILES ${cli_man}.gz ${gui_man}.gz DESTINATION ${CMAKE_INSTALL_MANDIR}/ma
 # Debian's place: /usr/share/doc/<package>, with the licence as "copyright".
 set(doc_dir ${CMAKE_INSTALL_DATADIR}/doc/markerlabel)
 install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${doc_dir})
-install(FILES ${PROJECT_SOURCE_DIR}/LICENSE DESTINATION ${doc_dir} RENAME copyright)
+# The binaries carry PFFFT, whose licence asks for its notice in the documentation: after ours.
+file(READ ${PROJECT_SOURCE_DIR}/LICENSE project_licence)
+file(READ ${PROJECT_SOURCE_DIR}/third_party/pffft/COPYING pffft_licence)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/copyright
+     "MarkerLabel\n\n${project_licence}\n\nPFFFT (third_party/pffft), in the markerlabel and "
+     "markerlabel-cli binaries:\n\n${pffft_licence}")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/copyright DESTINATION ${doc_dir})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${doc_dir}/docs)
 
 set(CPACK_GENERATOR DEB)

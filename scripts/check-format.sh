@@ -3,7 +3,8 @@
 # clang-format 14) makes of it; `scripts/check-format.sh --fix` rewrites them in place.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-mapfile -t files < <(git ls-files '*.cpp' '*.h')
+# third_party/ is vendored as it came.
+mapfile -t files < <(git ls-files '*.cpp' '*.h' ':!third_party')
 if [ "${1:-}" = "--fix" ]; then
   clang-format -i "${files[@]}"
   exit 0

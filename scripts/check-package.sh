@@ -26,6 +26,9 @@ dpkg-deb -x "$deb" "$root"
 appstreamcli validate --no-net "$root"/usr/share/metainfo/io.github.markerlabel.MarkerLabel.metainfo.xml
 desktop-file-validate "$root"/usr/share/applications/io.github.markerlabel.MarkerLabel.desktop
 test -f "$root"/usr/share/icons/hicolor/scalable/apps/io.github.markerlabel.MarkerLabel.svg
+# The binaries carry PFFFT: its licence asks for its notice beside ours.
+grep -q "Julien Pommier" "$root"/usr/share/doc/markerlabel/copyright
+grep -q "MIT License" "$root"/usr/share/doc/markerlabel/copyright
 for page in "$root"/usr/share/man/man1/*.1.gz; do
   warnings=$(zcat "$page" | groff -man -Tutf8 -ww -z 2>&1 || true)
   if [ -n "$warnings" ]; then echo "$page: $warnings" >&2; exit 1; fi

@@ -22,6 +22,7 @@ qt_add_library(markerlabel_core STATIC
     detection/detectionrun.h detection/detectionrun.cpp
     detection/markersnap.h detection/markersnap.cpp
     detection/deblur.h detection/deblur.cpp
+    detection/realfft.h detection/realfft.cpp
     detection/blurmeasure.h detection/blurmeasure.cpp
     detection/codescorer.h detection/codescorer.cpp
     detection/cutmarkers.h detection/cutmarkers.cpp
@@ -65,6 +66,6 @@ target_include_directories(markerlabel_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(markerlabel_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(markerlabel_core
     PUBLIC Qt6::Core Qt6::Gui Qt6::Sql Qt6::Concurrent Qt6::Svg
-    PRIVATE ${OpenCV_LIBS} yaml-cpp PkgConfig::zstd PkgConfig::lz4 PkgConfig::deflate BZip2::BZip2 ZLIB::ZLIB)
+    PRIVATE ${OpenCV_LIBS} pffft yaml-cpp PkgConfig::zstd PkgConfig::lz4 PkgConfig::deflate BZip2::BZip2 ZLIB::ZLIB)
 target_compile_definitions(markerlabel_core PUBLIC
     MARKERLABEL_VERSION="${PROJECT_VERSION}")

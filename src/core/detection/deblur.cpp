@@ -1,24 +1,13 @@
 #include "detection/deblur.h"
 
+#include "detection/realfft.h"
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
 
 namespace markerlabel::deblur {
-
-namespace {
-// OpenCV transforms a real row of even length as a complex one of half the length; an odd
-// length gets no such halving. getOptimalDFTSize may pick an odd size (the half image's
-// 640 + padding: 675), so take the next even one (720: a third less time for 7 % more plane).
-int fastDftSize(int length)
-{
-    int size = cv::getOptimalDFTSize(length);
-    while (size % 2 != 0)
-        size = cv::getOptimalDFTSize(size + 1);
-    return size;
-}
-} // namespace
 
 std::optional<MotionEstimate> estimateMotion(const cv::Mat &gray, double minLength,
                                              double maxLength)
@@ -35,32 +24,24 @@ std::optional<MotionEstimate> estimateMotion(const cv::Mat &gray, double minLeng
     if (hanning.size() != image.size())
         cv::createHanningWindow(hanning, image.size(), CV_32F);
     image = image.mul(hanning);
-    const cv::Size size(fastDftSize(image.cols), fastDftSize(image.rows));
+    const RealFft2d &fft = RealFft2d::forSize(RealFft2d::fastSize(image.size()));
+    const cv::Size size = fft.size();
     cv::Mat padded, spectrum;
     cv::copyMakeBorder(image, padded, 0, size.height - image.rows, 0, size.width - image.cols,
                        cv::BORDER_CONSTANT, 0);
-    cv::dft(padded, spectrum, cv::DFT_COMPLEX_OUTPUT);
+    fft.forward(padded, spectrum, image.rows);
     cv::Mat planes[2];
     cv::split(spectrum, planes);
-    cv::Mat logMagnitude;
-    cv::magnitude(planes[0], planes[1], logMagnitude);
-    logMagnitude += 1.0f;
-    cv::log(logMagnitude, logMagnitude);
-    // The log spectrum is real and even, so its forward transform is the (scaled) cepstrum.
-    // Only offsets up to `reach` (and a neighbour) are read: transform the rows, then only the
-    // columns of those offsets (a tenth of them at half size; the whole transform took twice
-    // as long).
-    const int near = std::min(reach + 1, (size.width - 1) / 2);
-    cv::Mat rows;
-    cv::dft(logMagnitude, rows, cv::DFT_ROWS | cv::DFT_COMPLEX_OUTPUT);
-    cv::Mat columns(2 * near + 1, size.height, CV_32FC2); // column x - near, transposed
-    for (int y = 0; y < size.height; ++y) {
-        const cv::Vec2f *row = rows.ptr<cv::Vec2f>(y);
-        for (int dx = -near; dx <= near; ++dx)
-            columns.at<cv::Vec2f>(dx + near, y) = row[(dx + size.width) % size.width];
-    }
+    cv::magnitude(planes[0], planes[1], planes[0]);
+    planes[0] += 1.0f;
+    cv::log(planes[0], planes[0]);
+    planes[1].setTo(0);
+    cv::merge(planes, 2, spectrum);
+    // The log spectrum is real and even, so its inverse transform is the (scaled) cepstrum, real
+    // and even too. Only offsets up to `reach` (and a neighbour) down are read: only those rows
+    // are transformed back.
     cv::Mat cepstrum;
-    cv::dft(columns, cepstrum, cv::DFT_ROWS);
+    fft.inverse(spectrum, cepstrum, reach + 2);
 
     // Cepstrum at an offset from the origin; it is symmetric about the origin and periodic.
     auto value = [&](int dx, int dy) {
@@ -68,7 +49,7 @@ std::optional<MotionEstimate> estimateMotion(const cv::Mat &gray, double minLeng
             dx = -dx;
             dy = -dy;
         }
-        return double(cepstrum.at<cv::Vec2f>(dx + near, dy % size.height)[0]);
+        return double(cepstrum.at<float>(dy, (dx + size.width) % size.width));
     };
     // By that symmetry half the disc around the origin is enough.
     double deepest = 0;
@@ -123,18 +104,19 @@ WienerRestorer::WienerRestorer(const cv::Mat &gray, int largestKernel)
 {
     cv::Mat image, padded;
     gray.convertTo(image, CV_32F, 1.0 / 255.0);
-    const cv::Size size(fastDftSize(image.cols + 2 * m_pad), fastDftSize(image.rows + 2 * m_pad));
-    cv::copyMakeBorder(image, padded, m_pad, size.height - image.rows - m_pad, m_pad,
-                       size.width - image.cols - m_pad, cv::BORDER_REFLECT);
-    cv::dft(padded, m_spectrum, cv::DFT_COMPLEX_OUTPUT);
+    m_planeSize = RealFft2d::fastSize({image.cols + 2 * m_pad, image.rows + 2 * m_pad});
+    cv::copyMakeBorder(image, padded, m_pad, m_planeSize.height - image.rows - m_pad, m_pad,
+                       m_planeSize.width - image.cols - m_pad, cv::BORDER_REFLECT);
+    RealFft2d::forSize(m_planeSize).forward(padded, m_spectrum);
 }
 
 cv::Mat WienerRestorer::deconvolve(const cv::Mat &kernel, double noiseToSignal) const
 {
     CV_Assert(kernel.cols <= m_pad && kernel.rows <= m_pad);
-    const cv::Size size = m_spectrum.size();
+    const RealFft2d &fft = RealFft2d::forSize(m_planeSize);
+    const cv::Size size = m_planeSize;
     // The kernel on a periodic plane of the padded image's size, centred on the origin across
-    // and in its first rows down, so that the transform skips the empty rows (half its time).
+    // and in its first rows down, so that the transform skips the empty rows' row transforms.
     // That puts its centre `below` rows down, and the restored image as many rows up.
     const int below = kernel.rows / 2;
     cv::Mat psf = cv::Mat::zeros(size, CV_32F);
@@ -143,15 +125,15 @@ cv::Mat WienerRestorer::deconvolve(const cv::Mat &kernel, double noiseToSignal) 
             psf.at<float>(y, (x - kernel.cols / 2 + size.width) % size.width) =
                 kernel.at<float>(y, x);
     cv::Mat psfSpectrum;
-    cv::dft(psf, psfSpectrum, cv::DFT_COMPLEX_OUTPUT, kernel.rows);
+    fft.forward(psf, psfSpectrum, kernel.rows);
     // F = G conj(H) / (|H|^2 + NSR)
-    cv::Mat restoredSpectrum(size, CV_32FC2);
+    cv::Mat restoredSpectrum(m_spectrum.size(), CV_32FC2);
     const float nsr = float(noiseToSignal);
-    for (int y = 0; y < size.height; ++y) {
-        const cv::Vec2f *g = m_spectrum.ptr<cv::Vec2f>(y);
-        const cv::Vec2f *h = psfSpectrum.ptr<cv::Vec2f>(y);
-        cv::Vec2f *f = restoredSpectrum.ptr<cv::Vec2f>(y);
-        for (int x = 0; x < size.width; ++x) {
+    for (int u = 0; u < m_spectrum.rows; ++u) {
+        const cv::Vec2f *g = m_spectrum.ptr<cv::Vec2f>(u);
+        const cv::Vec2f *h = psfSpectrum.ptr<cv::Vec2f>(u);
+        cv::Vec2f *f = restoredSpectrum.ptr<cv::Vec2f>(u);
+        for (int x = 0; x < m_spectrum.cols; ++x) {
             const float hr = h[x][0], hi = h[x][1];
             const float denominator = hr * hr + hi * hi + nsr;
             const float gr = g[x][0], gi = g[x][1];
@@ -159,7 +141,7 @@ cv::Mat WienerRestorer::deconvolve(const cv::Mat &kernel, double noiseToSignal) 
         }
     }
     cv::Mat restored;
-    cv::dft(restoredSpectrum, restored, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_REAL_OUTPUT);
+    fft.inverse(restoredSpectrum, restored, m_pad - below + m_imageSize.height);
     cv::Mat result;
     restored(cv::Rect(m_pad, m_pad - below, m_imageSize.width, m_imageSize.height))
         .convertTo(result, CV_8U, 255.0);

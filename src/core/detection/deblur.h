@@ -40,7 +40,8 @@ public:
     cv::Mat deconvolve(const cv::Mat &kernel, double noiseToSignal) const;
 
 private:
-    cv::Mat m_spectrum;
+    cv::Mat m_spectrum; // RealFft2d's half spectrum of the padded image
+    cv::Size m_planeSize;
     cv::Size m_imageSize;
     int m_pad = 0;
 };
