@@ -85,17 +85,16 @@ private slots:
         QVERIFY(cv::norm(back, plane, cv::NORM_INF) < 1e-4);
     }
 
-    // Rows from `nonzeroRows` on are zeros, unread (a kernel's plane is zero below its rows).
-    void skipsTheZeroRows()
+    // A plane shorter than the transform stands for one with zero rows below (a kernel's plane
+    // is zero below its rows): the same spectrum.
+    void aShortPlaneHasZeroRowsBelow()
     {
         cv::Mat plane = randomPlane({384, 256}, 9);
-        cv::Mat garbage = plane.clone();
         plane.rowRange(31, plane.rows).setTo(0);
-        garbage.rowRange(31, garbage.rows).setTo(1e6); // would show if it were read
         const RealFft2d fft(plane.size());
         cv::Mat expected, spectrum;
         fft.forward(plane, expected);
-        fft.forward(garbage, spectrum, 31);
+        fft.forward(plane.rowRange(0, 31), spectrum);
         QCOMPARE(cv::norm(spectrum, expected, cv::NORM_INF), 0.0);
     }
 

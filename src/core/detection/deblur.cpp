@@ -27,9 +27,9 @@ std::optional<MotionEstimate> estimateMotion(const cv::Mat &gray, double minLeng
     const RealFft2d &fft = RealFft2d::forSize(RealFft2d::fastSize(image.size()));
     const cv::Size size = fft.size();
     cv::Mat padded, spectrum;
-    cv::copyMakeBorder(image, padded, 0, size.height - image.rows, 0, size.width - image.cols,
-                       cv::BORDER_CONSTANT, 0);
-    fft.forward(padded, spectrum, image.rows);
+    // (Zeros to the right; the zero rows below are the transform's.)
+    cv::copyMakeBorder(image, padded, 0, 0, 0, size.width - image.cols, cv::BORDER_CONSTANT, 0);
+    fft.forward(padded, spectrum);
     cv::Mat planes[2];
     cv::split(spectrum, planes);
     cv::magnitude(planes[0], planes[1], planes[0]);
@@ -119,13 +119,13 @@ cv::Mat WienerRestorer::deconvolve(const cv::Mat &kernel, double noiseToSignal) 
     // and in its first rows down, so that the transform skips the empty rows' row transforms.
     // That puts its centre `below` rows down, and the restored image as many rows up.
     const int below = kernel.rows / 2;
-    cv::Mat psf = cv::Mat::zeros(size, CV_32F);
+    cv::Mat psf = cv::Mat::zeros(kernel.rows, size.width, CV_32F); // the rest of the plane: zeros
     for (int y = 0; y < kernel.rows; ++y)
         for (int x = 0; x < kernel.cols; ++x)
             psf.at<float>(y, (x - kernel.cols / 2 + size.width) % size.width) =
                 kernel.at<float>(y, x);
     cv::Mat psfSpectrum;
-    fft.forward(psf, psfSpectrum, kernel.rows);
+    fft.forward(psf, psfSpectrum);
     // F = G conj(H) / (|H|^2 + NSR)
     cv::Mat restoredSpectrum(m_spectrum.size(), CV_32FC2);
     const float nsr = float(noiseToSignal);

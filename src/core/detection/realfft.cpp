@@ -73,12 +73,11 @@ RealFft2d::RealFft2d(cv::Size size)
 
 RealFft2d::~RealFft2d() = default;
 
-void RealFft2d::forward(const cv::Mat &plane, cv::Mat &spectrum, int nonzeroRows) const
+void RealFft2d::forward(const cv::Mat &plane, cv::Mat &spectrum) const
 {
-    CV_Assert(plane.type() == CV_32F && plane.size() == m_size);
+    CV_Assert(plane.type() == CV_32F && plane.cols == m_size.width && plane.rows <= m_size.height);
     const int width = m_size.width, height = m_size.height, half = width / 2;
-    if (nonzeroRows < 0 || nonzeroRows > height)
-        nonzeroRows = height;
+    const int nonzeroRows = plane.rows;
     // Each row's real transform, ordered as PFFFT gives it: frequencies 0 and width/2 (both
     // real) share the first complex slot, then frequencies 1 .. width/2 - 1.
     cv::Mat rows(height, half, CV_32FC2);

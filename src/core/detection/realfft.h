@@ -28,11 +28,12 @@ public:
 
     cv::Size size() const { return m_size; }
 
-    // The half spectrum of `plane` (CV_32F, size()), transposed: `spectrum` becomes CV_32FC2 of
-    // width/2 + 1 rows by height columns, row u holding horizontal frequency u at every vertical
-    // frequency v (the other half is its complex conjugate). Rows of `plane` from `nonzeroRows` on
-    // are taken as zero without being read.
-    void forward(const cv::Mat &plane, cv::Mat &spectrum, int nonzeroRows = -1) const;
+    // The half spectrum of `plane` (CV_32F, size().width wide), transposed: `spectrum` becomes
+    // CV_32FC2 of width/2 + 1 rows by height columns, row u holding horizontal frequency u at every
+    // vertical frequency v (the other half is its complex conjugate). A plane of fewer rows than
+    // size().height stands for one padded with zero rows below (a kernel's, a windowed image's):
+    // those rows are neither stored nor transformed.
+    void forward(const cv::Mat &plane, cv::Mat &spectrum) const;
     // The real plane (CV_32F, size()) whose half spectrum is `spectrum`, divided by its number of
     // pixels so that inverse(forward(p)) is p. Only rows below `rows` are computed; the others
     // are left zero.
