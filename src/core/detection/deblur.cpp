@@ -133,11 +133,11 @@ cv::Mat WienerRestorer::deconvolve(const cv::Mat &kernel, double noiseToSignal) 
         const cv::Vec2f *g = m_spectrum.ptr<cv::Vec2f>(u);
         const cv::Vec2f *h = psfSpectrum.ptr<cv::Vec2f>(u);
         cv::Vec2f *f = restoredSpectrum.ptr<cv::Vec2f>(u);
-        for (int x = 0; x < m_spectrum.cols; ++x) {
-            const float hr = h[x][0], hi = h[x][1];
+        for (int v = 0; v < m_spectrum.cols; ++v) { // (row u, column v: RealFft2d's layout)
+            const float hr = h[v][0], hi = h[v][1];
             const float denominator = hr * hr + hi * hi + nsr;
-            const float gr = g[x][0], gi = g[x][1];
-            f[x] = cv::Vec2f((gr * hr + gi * hi) / denominator, (gi * hr - gr * hi) / denominator);
+            const float gr = g[v][0], gi = g[v][1];
+            f[v] = cv::Vec2f((gr * hr + gi * hi) / denominator, (gi * hr - gr * hi) / denominator);
         }
     }
     cv::Mat restored;
