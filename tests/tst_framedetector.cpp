@@ -55,6 +55,55 @@ private:
     QTemporaryDir m_dir;
     QList<DemoFrame> m_demo;
 
+    // Still `still` of the camera set of `seed`, rendered into the test's directory (the first
+    // stills of a seed render as in the whole set): false where it could not be rendered.
+    bool renderCameraStill(int seed, int still, DemoFrame &frame, QString &file)
+    {
+        CameraSetOptions options;
+        options.seed = quint64(seed);
+        options.frames = still;
+        options.sequences = 0;
+        // (opencv-doc, which scripts/install-deps.sh installs, holds the photographs.)
+        options.backgrounds = DemoGenerator::backgroundPhotos(
+            QStringLiteral("/usr/share/doc/opencv-doc/examples/data"));
+        if (options.backgrounds.isEmpty())
+            return false;
+        const QString dir = m_dir.filePath(QStringLiteral("camera-%1").arg(seed));
+        QString error;
+        const QList<DemoFrame> frames = DemoGenerator::generateCameraSet(dir, options, &error);
+        if (frames.size() < still) {
+            qWarning("%s", qPrintable(error));
+            return false;
+        }
+        frame = frames[still - 1];
+        file = QDir(dir).filePath(frame.file);
+        return true;
+    }
+
+    // No pass reads marker `id` of `frame` (and nothing is labelled with an ID the frame does
+    // not hold), yet the frame is flagged with `reason` where the marker is.
+    void verifyUnreadAndFlaggedThere(const DemoFrame &frame, const QString &file, int id,
+                                     const QString &reason)
+    {
+        const auto marker = std::find_if(frame.markers.cbegin(), frame.markers.cend(),
+                                         [&](const DemoMarker &m) { return m.id == id; });
+        QVERIFY(marker != frame.markers.cend());
+        std::vector<cv::Point2f> corners;
+        for (const QPointF &p : marker->corners)
+            corners.emplace_back(float(p.x()), float(p.y()));
+        const FrameDetection d =
+            detectorFor(*MarkerSet::preset("rcll"), "robust")->detectFile(1, file);
+        QSet<int> truth;
+        for (const DemoMarker &m : frame.markers)
+            truth.insert(m.id);
+        for (const Label &l : d.labels) {
+            QVERIFY2(truth.contains(l.markerId), qPrintable(QString::number(l.markerId)));
+            QVERIFY2(l.markerId != id, "read after all: not tested");
+        }
+        QVERIFY2(hasHintOn(d, reason, corners), qPrintable(d.flags.join(u',')));
+        QVERIFY(d.flags.contains("needs_review"));
+    }
+
 private slots:
     void initTestCase()
     {
@@ -698,39 +747,40 @@ private slots:
         QFETCH(int, still);
         QFETCH(int, id);
         QFETCH(QString, reason);
-        CameraSetOptions options;
-        options.seed = quint64(seed);
-        options.frames = still;
-        options.sequences = 0;
-        // (opencv-doc, which scripts/install-deps.sh installs, holds the photographs.)
-        options.backgrounds = DemoGenerator::backgroundPhotos(
-            QStringLiteral("/usr/share/doc/opencv-doc/examples/data"));
-        QVERIFY(!options.backgrounds.isEmpty());
-        const QString dir = m_dir.filePath(QStringLiteral("camera-%1").arg(seed));
-        QString error;
-        const QList<DemoFrame> frames = DemoGenerator::generateCameraSet(dir, options, &error);
-        QVERIFY2(frames.size() >= still, qPrintable(error));
-        const DemoFrame &frame = frames[still - 1];
+        DemoFrame frame;
+        QString file;
+        QVERIFY(renderCameraStill(seed, still, frame, file));
         QVERIFY2(frame.condition == QLatin1String("motion") ||
                      frame.condition == QLatin1String("defocus"),
                  qPrintable(frame.condition));
+        verifyUnreadAndFlaggedThere(frame, file, id, reason);
+    }
+
+    // Camera-set stills where a cover in a grey of the scene reaches past the marker's light
+    // margin, so the marker's dark outline runs on into the scene's: flagged `marker_covered`
+    // where the marker is, found among the clearly dark regions only (held-out seeds 402 and
+    // 1203, sharp; tuning seed 12, streaked).
+    void aCoverJoiningTheSceneStillFlagsItsFrame_data()
+    {
+        QTest::addColumn<int>("seed");
+        QTest::addColumn<int>("still");
+        QTest::addColumn<int>("id");
+        QTest::newRow("seed 402, 202 sharp, 67 px") << 402 << 26 << 202;
+        QTest::newRow("seed 1203, 203 sharp, 37 px") << 1203 << 23 << 203;
+        QTest::newRow("seed 12, 104 streaked, 119 px") << 12 << 28 << 104;
+    }
+    void aCoverJoiningTheSceneStillFlagsItsFrame()
+    {
+        QFETCH(int, seed);
+        QFETCH(int, still);
+        QFETCH(int, id);
+        DemoFrame frame;
+        QString file;
+        QVERIFY(renderCameraStill(seed, still, frame, file));
         const auto marker = std::find_if(frame.markers.cbegin(), frame.markers.cend(),
                                          [&](const DemoMarker &m) { return m.id == id; });
-        QVERIFY(marker != frame.markers.cend());
-        std::vector<cv::Point2f> corners;
-        for (const QPointF &p : marker->corners)
-            corners.emplace_back(float(p.x()), float(p.y()));
-        const FrameDetection d = detectorFor(*MarkerSet::preset("rcll"), "robust")
-                                     ->detectFile(1, QDir(dir).filePath(frame.file));
-        QSet<int> truth;
-        for (const DemoMarker &m : frame.markers)
-            truth.insert(m.id);
-        for (const Label &l : d.labels) {
-            QVERIFY2(truth.contains(l.markerId), qPrintable(QString::number(l.markerId)));
-            QVERIFY2(l.markerId != id, "read after all: not tested");
-        }
-        QVERIFY2(hasHintOn(d, reason, corners), qPrintable(d.flags.join(u',')));
-        QVERIFY(d.flags.contains("needs_review"));
+        QVERIFY(marker != frame.markers.cend() && marker->occluded);
+        verifyUnreadAndFlaggedThere(frame, file, id, QStringLiteral("marker_covered"));
     }
 
     // A marker with a covered corner beside one OpenCV reads, on a photograph: soft decoding reads

@@ -239,6 +239,9 @@ constexpr double kBlurredCutInnerSpread = 1.5;
 constexpr double kRestoredRoughContrast = 30;
 // A completed square with a covered corner is fitted only where its outline has some contrast.
 constexpr double kClippedEdgeContrast = 10;
+// Clearly dark: this far below the local mean (grey levels), where the outlines that find
+// squares take 7.
+constexpr double kClearlyDarkBy = 30;
 
 aruco::Quad scaled(const aruco::Quad &q, double factor)
 {
@@ -899,6 +902,45 @@ void DetectionRun::findCoveredMarker()
         hintFittedOnRestored(quadrefine::findClippedSquares(m_restoredOutlines, m_restored.size(),
                                                             kSmallestReadable / 2.0),
                              flag::MarkerCovered, &DetectionRun::looksCovered, kHintMargin);
+    if (!hintCount(flag::MarkerCovered) && constrainedToWhitelist())
+        findCoveredOnClearlyDark();
+}
+
+// A grey cover is dark next to the light margin, so where it reaches past the margin the
+// marker's outline runs on into the scene's and no square is left to complete. Only clearly dark
+// pixels, the black frame and cells but not the cover, part them again (grey levels 20 and 45
+// below the local mean instead of 30 flagged fewer). Seeds 1-12 and 101-103, 401-403, 501-503,
+// 1201-1203: 11 more frames with a covered marker flagged (7 of them sharp), none without a
+// miss; the same on the quarter image or rectangles on the usual outlines added none.
+void DetectionRun::findCoveredOnClearlyDark()
+{
+    // Completed clipped squares and the least-area rectangles around the clearly dark regions of
+    // `image`: with the cover cut away, a marker's dark region is often the square less a notch
+    // too shallow for the clipped-square search, which the rectangle still follows.
+    const auto roughSquares = [](const cv::Mat &image) {
+        const auto outlines = quadrefine::darkOutlines(image, kClearlyDarkBy);
+        std::vector<aruco::Quad> rough =
+            quadrefine::findClippedSquares(outlines, image.size(), kSmallestReadable / 2.0);
+        for (aruco::Quad &q :
+             quadrefine::darkRectangles(outlines, image.size(), kSmallestReadable / 2.0))
+            rough.push_back(std::move(q));
+        return rough;
+    };
+    for (const aruco::Quad &q : roughSquares(m_half)) {
+        const aruco::Quad rough = scaled(q, 2.0);
+        if (overlapsAny(rough, m_labelled) ||
+            quadrefine::edgeContrast(m_gray, rough) < kClippedEdgeContrast)
+            continue;
+        const aruco::Quad square = quadrefine::refine(m_gray, rough);
+        if (!overlapsAny(square, m_labelled) &&
+            looksCovered(m_gray, square, kCutRingSeparation, kHintMargin)) {
+            addHint(flag::MarkerCovered, square);
+            return;
+        }
+    }
+    if (!m_restored.empty())
+        hintFittedOnRestored(roughSquares(m_restored), flag::MarkerCovered,
+                             &DetectionRun::looksCovered, kHintMargin);
 }
 
 // A square with a corner covered, on its marker's edge, whose cells outside one of its corners

@@ -73,6 +73,7 @@ private:
     void softDecodeUnread();
     void findCutMarker();
     void findCoveredMarker();
+    void findCoveredOnClearlyDark();
     // Whether a square on an image reads as a marker, with at least a ring separation and a
     // lead of the best code over the others (CodeScore::ringSeparation, ::margin).
     using Looks = bool (DetectionRun::*)(const cv::Mat &, const aruco::Quad &, double,

@@ -166,13 +166,13 @@ bool plausibleSquare(const aruco::Quad &quad, double minSide, double maxRatio)
            cv::isContourConvex(std::vector<cv::Point2f>(quad.begin(), quad.end()));
 }
 
-std::vector<std::vector<cv::Point>> darkOutlines(const cv::Mat &gray)
+std::vector<std::vector<cv::Point>> darkOutlines(const cv::Mat &gray, double darkerBy)
 {
     if (gray.cols < 16 || gray.rows < 16)
         return {};
     cv::Mat dark;
     cv::adaptiveThreshold(gray, dark, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY_INV, 23,
-                          7);
+                          darkerBy);
     std::vector<std::vector<cv::Point>> contours, outer;
     std::vector<cv::Vec4i> hierarchy;
     cv::findContours(dark, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE);

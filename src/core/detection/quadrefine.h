@@ -27,8 +27,9 @@ aruco::Quad refine(const cv::Mat &gray, const aruco::Quad &quad);
 
 // The outlines of the dark regions of `gray` (dark against the local mean, as OpenCV finds its
 // candidates, with its tuned pass's window), outer boundaries only: what the clipped-square and
-// the cut-square searches look at, traced once for both.
-std::vector<std::vector<cv::Point>> darkOutlines(const cv::Mat &gray);
+// the cut-square searches look at, traced once for both. `darkerBy`: how far below the local
+// mean a pixel must be to count as dark (7, OpenCV's default, takes in grey shapes as well).
+std::vector<std::vector<cv::Point>> darkOutlines(const cv::Mat &gray, double darkerBy = 7);
 
 // Squares with one corner covered, among `outlines` of an image of `size`: dark convex regions
 // whose hull has five corners, each completed by extending the two sides next to the clipped
