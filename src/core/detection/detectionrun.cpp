@@ -242,6 +242,12 @@ constexpr double kClippedEdgeContrast = 10;
 // Clearly dark: this far below the local mean (grey levels), where the outlines that find
 // squares take 7.
 constexpr double kClearlyDarkBy = 30;
+// A clearly dark square on a covered marker has a strong edge already before the fit, and the
+// fits are that search's cost: on the frame it fits from this contrast up, on the restored half
+// image from the next (at gates of 10 and 30 the search took twice the time; on seeds 1-1203 no
+// hint changes from 10 up to 40 on the frame and from 30 up to 45 on the restored image).
+constexpr double kClearlyDarkRoughContrast = 30;
+constexpr double kClearlyDarkRestoredRoughContrast = 45;
 
 aruco::Quad scaled(const aruco::Quad &q, double factor)
 {
@@ -860,17 +866,19 @@ void DetectionRun::findCutMarker()
     if (!m_restored.empty())
         hintFittedOnRestored(cutmarkers::findCutSquares(m_restoredOutlines, m_restored.size(),
                                                         kSmallestReadable / 2.0),
-                             flag::MarkerCut, &DetectionRun::looksCut, 0);
+                             flag::MarkerCut, &DetectionRun::looksCut, 0, kCutRoughContrast);
 }
 
-// The first of `roughSquares` on the restored half image that, fitted there, `looks` like a
-// marker (with the restored image's ring separation and `minMargin`) is hinted for `reason`.
+// The first of `roughSquares` on the restored half image that, fitted there from an outline
+// contrast of `minRoughContrast` up, `looks` like a marker (with the restored image's ring
+// separation and `minMargin`) is hinted for `reason`.
 void DetectionRun::hintFittedOnRestored(const std::vector<aruco::Quad> &roughSquares,
-                                        const char *reason, Looks looks, double minMargin)
+                                        const char *reason, Looks looks, double minMargin,
+                                        double minRoughContrast)
 {
     for (const aruco::Quad &rough : roughSquares) {
         if (overlapsAny(scaled(rough, 2.0), m_labelled) ||
-            quadrefine::edgeContrast(m_restored, rough) < kCutRoughContrast)
+            quadrefine::edgeContrast(m_restored, rough) < minRoughContrast)
             continue; // the fit is the costly part; restored textures give many rough squares
         const aruco::Quad fitted = quadrefine::refine(m_restored, rough);
         if ((this->*looks)(m_restored, fitted, kCutRestoredRingSeparation, minMargin)) {
@@ -901,7 +909,8 @@ void DetectionRun::findCoveredMarker()
     if (!m_restored.empty())
         hintFittedOnRestored(quadrefine::findClippedSquares(m_restoredOutlines, m_restored.size(),
                                                             kSmallestReadable / 2.0),
-                             flag::MarkerCovered, &DetectionRun::looksCovered, kHintMargin);
+                             flag::MarkerCovered, &DetectionRun::looksCovered, kHintMargin,
+                             kCutRoughContrast);
     if (!hintCount(flag::MarkerCovered) && constrainedToWhitelist())
         findCoveredOnClearlyDark();
 }
@@ -929,7 +938,7 @@ void DetectionRun::findCoveredOnClearlyDark()
     for (const aruco::Quad &q : roughSquares(m_half)) {
         const aruco::Quad rough = scaled(q, 2.0);
         if (overlapsAny(rough, m_labelled) ||
-            quadrefine::edgeContrast(m_gray, rough) < kClippedEdgeContrast)
+            quadrefine::edgeContrast(m_gray, rough) < kClearlyDarkRoughContrast)
             continue;
         const aruco::Quad square = quadrefine::refine(m_gray, rough);
         if (!overlapsAny(square, m_labelled) &&
@@ -940,7 +949,8 @@ void DetectionRun::findCoveredOnClearlyDark()
     }
     if (!m_restored.empty())
         hintFittedOnRestored(roughSquares(m_restored), flag::MarkerCovered,
-                             &DetectionRun::looksCovered, kHintMargin);
+                             &DetectionRun::looksCovered, kHintMargin,
+                             kClearlyDarkRestoredRoughContrast);
 }
 
 // A square with a corner covered, on its marker's edge, whose cells outside one of its corners

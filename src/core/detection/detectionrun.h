@@ -79,7 +79,7 @@ private:
     using Looks = bool (DetectionRun::*)(const cv::Mat &, const aruco::Quad &, double,
                                          double) const;
     void hintFittedOnRestored(const std::vector<aruco::Quad> &roughSquares, const char *reason,
-                              Looks looks, double minMargin);
+                              Looks looks, double minMargin, double minRoughContrast);
     bool looksCut(const cv::Mat &image, const aruco::Quad &square, double ringSeparation,
                   double minMargin) const;
     bool looksCovered(const cv::Mat &image, const aruco::Quad &square, double ringSeparation,
