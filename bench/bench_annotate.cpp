@@ -5,7 +5,10 @@
 //
 // Every round runs each of the four in turn, so a machine whose speed drifts during the run
 // (a shared host) slows all four alike; the ratios are given per round as well (median and
-// range), beside the ratios of the best rounds.
+// range), beside the ratios of the best rounds. So are the ratios of CPU time (all threads, user
+// and system), which a neighbour taking cores away from a loop does not lengthen; where they vary
+// between rounds as much as the wall-time ones, the host's speed itself varied. Where both loops
+// keep every core busy, the two ratios agree.
 //
 //   bench_annotate [--threads N] [--copies K] [--rounds R] [--python PATH]
 
@@ -37,6 +40,20 @@
 using namespace markerlabel;
 
 namespace {
+// Seconds of one loop: elapsed, and CPU time of all the process's threads.
+struct Seconds {
+    double wall = 0;
+    double cpu = 0;
+};
+
+double processCpuSeconds()
+{
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    const auto seconds = [](const timeval &t) { return double(t.tv_sec) + t.tv_usec / 1e6; };
+    return seconds(usage.ru_utime) + seconds(usage.ru_stime);
+}
+
 double plainLoopSeconds(const QStringList &files, int threads)
 {
     QThreadPool pool;
@@ -54,9 +71,9 @@ double plainLoopSeconds(const QStringList &files, int threads)
     return timer.nsecsElapsed() / 1e9;
 }
 
-// The Python loop's best round in seconds, or nothing where that Python lacks OpenCV.
-std::optional<double> pythonLoopSeconds(const QString &python, const QStringList &files,
-                                        const QString &listFile, int rounds)
+// The Python loop's best round, or nothing where that Python lacks OpenCV.
+std::optional<Seconds> pythonLoopSeconds(const QString &python, const QStringList &files,
+                                         const QString &listFile, int rounds)
 {
     QFile list(listFile);
     if (!list.open(QIODevice::WriteOnly | QIODevice::Text))
@@ -68,10 +85,11 @@ std::optional<double> pythonLoopSeconds(const QString &python, const QStringList
                            QString::number(rounds)});
     if (!process.waitForFinished(600'000) || process.exitCode() != 0)
         return std::nullopt;
-    bool ok = false;
-    const double seconds =
-        QString::fromUtf8(process.readAllStandardOutput()).split(u' ').value(0).toDouble(&ok);
-    return ok ? std::optional<double>(seconds) : std::nullopt;
+    const QStringList fields =
+        QString::fromUtf8(process.readAllStandardOutput()).trimmed().split(u' ');
+    bool wallOk = false, cpuOk = false;
+    const Seconds seconds{fields.value(0).toDouble(&wallOk), fields.value(2).toDouble(&cpuOk)};
+    return wallOk && cpuOk ? std::optional<Seconds>(seconds) : std::nullopt;
 }
 
 // "median M, L-H" of per-round ratios (L the lowest, H the highest).
@@ -88,8 +106,8 @@ QString medianAndRange(std::vector<double> values)
         .arg(values.back(), 0, 'f', 2);
 }
 
-double annotateSeconds(const QString &dir, const QStringList &inputs, int threads, int round,
-                       const QString &passes)
+Seconds annotateSeconds(const QString &dir, const QStringList &inputs, int threads, int round,
+                        const QString &passes)
 {
     ProjectStore store;
     QString error;
@@ -106,10 +124,11 @@ double annotateSeconds(const QString &dir, const QStringList &inputs, int thread
     QObject::connect(&job, &AnnotateJob::finished, &loop, &QEventLoop::quit);
     QElapsedTimer timer;
     timer.start();
+    const double cpuBefore = processCpuSeconds();
     job.start();
     if (job.isRunning())
         loop.exec();
-    return timer.nsecsElapsed() / 1e9;
+    return {timer.nsecsElapsed() / 1e9, processCpuSeconds() - cpuBefore};
 }
 } // namespace
 
@@ -150,21 +169,25 @@ int main(int argc, char *argv[])
     const QString listFile = dir.filePath(QStringLiteral("files.txt"));
     double bestLoop = 1e9, bestAnnotate = 1e9, bestRobust = 1e9;
     std::optional<double> bestPython;
-    std::vector<double> annotatePerPython, robustPerAnnotate; // per round
+    // Per round, of wall time and of CPU time.
+    std::vector<double> annotatePerPython, robustPerAnnotate, cpuAnnotatePerPython,
+        cpuRobustPerAnnotate;
     for (int round = 0; round < rounds; ++round) {
         bestLoop = std::min(bestLoop, plainLoopSeconds(files, threads));
-        const double annotate =
+        const Seconds annotate =
             annotateSeconds(dir.path(), inputs, threads, round, QStringLiteral("default"));
-        const double robust =
+        const Seconds robust =
             annotateSeconds(dir.path(), inputs, threads, round, QStringLiteral("robust"));
-        bestAnnotate = std::min(bestAnnotate, annotate);
-        bestRobust = std::min(bestRobust, robust);
-        robustPerAnnotate.push_back(robust / annotate);
+        bestAnnotate = std::min(bestAnnotate, annotate.wall);
+        bestRobust = std::min(bestRobust, robust.wall);
+        robustPerAnnotate.push_back(robust.wall / annotate.wall);
+        cpuRobustPerAnnotate.push_back(robust.cpu / annotate.cpu);
         // One round after one that warms the interpreter's pool (the best of the two).
-        if (const std::optional<double> pythonRound =
+        if (const std::optional<Seconds> pythonRound =
                 pythonLoopSeconds(python, files, listFile, 1)) {
-            bestPython = std::min(bestPython.value_or(1e9), *pythonRound);
-            annotatePerPython.push_back(*pythonRound / annotate);
+            bestPython = std::min(bestPython.value_or(1e9), pythonRound->wall);
+            annotatePerPython.push_back(pythonRound->wall / annotate.wall);
+            cpuAnnotatePerPython.push_back(pythonRound->cpu / annotate.cpu);
         }
     }
     const double loopFps = files.size() / bestLoop, annotateFps = files.size() / bestAnnotate;
@@ -180,15 +203,18 @@ int main(int argc, char *argv[])
         const double pythonFps = files.size() / *bestPython;
         std::printf("two-thread Python loop (IMREAD_GRAYSCALE + detectMarkers): %.1f frames/s\n",
                     pythonFps);
-        std::printf("ratio annotate / Python loop: %.2f (per round: %s)\n", annotateFps / pythonFps,
-                    qPrintable(medianAndRange(annotatePerPython)));
+        std::printf(
+            "ratio annotate / Python loop: %.2f (per round: %s; in CPU time per round: %s)\n",
+            annotateFps / pythonFps, qPrintable(medianAndRange(annotatePerPython)),
+            qPrintable(medianAndRange(cpuAnnotatePerPython)));
     } else {
         std::printf("two-thread Python loop: not run (%s has no OpenCV)\n", qPrintable(python));
     }
     std::printf("markerlabel annotate, robust passes: %.1f frames/s (%.2fx the single-pass time; "
-                "per round: %s)\n",
+                "per round: %s; in CPU time per round: %s)\n",
                 files.size() / bestRobust, bestRobust / bestAnnotate,
-                qPrintable(medianAndRange(robustPerAnnotate)));
+                qPrintable(medianAndRange(robustPerAnnotate)),
+                qPrintable(medianAndRange(cpuRobustPerAnnotate)));
     std::printf("peak RSS: %.0f MB\n", usage.ru_maxrss / 1024.0);
     return 0;
 }

@@ -1,6 +1,7 @@
 """The issue's reference loop: cv2.imread(..., IMREAD_GRAYSCALE) + cv2.aruco.detectMarkers on two
 threads, over the files listed (one per line) in argv[1]. Prints the best round's seconds of
-1 + argv[2] rounds (default 4 after the first, which warms the page cache and the pool).
+1 + argv[2] rounds (default 4 after the first, which warms the page cache and the pool), the
+markers found, and the CPU seconds (all threads) of the round with the least.
 Run by bench_annotate with Debian's /usr/bin/python3 (python3-opencv); not part of the product."""
 import sys
 import time
@@ -20,10 +21,11 @@ def detect(path):
 
 
 rounds = int(sys.argv[2]) if len(sys.argv) > 2 else 4
-best = float("inf")
+best = best_cpu = float("inf")
 for _ in range(1 + rounds):
-    start = time.perf_counter()
+    start, start_cpu = time.perf_counter(), time.process_time()
     with ThreadPoolExecutor(2) as pool:
         found = sum(pool.map(detect, files))
     best = min(best, time.perf_counter() - start)
-print(f"{best:.4f} {found}")
+    best_cpu = min(best_cpu, time.process_time() - start_cpu)
+print(f"{best:.4f} {found} {best_cpu:.4f}")

@@ -15,6 +15,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <functional>
+
 using namespace markerlabel;
 
 Q_DECLARE_METATYPE(std::vector<cv::Point2f>)
@@ -80,16 +82,13 @@ private:
         return true;
     }
 
-    // No pass reads marker `id` of `frame` (and nothing is labelled with an ID the frame does
-    // not hold), yet the frame is flagged with `reason` where the marker is.
-    void verifyUnreadAndFlaggedThere(const DemoFrame &frame, const QString &file, int id,
-                                     const QString &reason)
+    // No pass reads `marker` of `frame` (no label lies on it, and nothing is labelled with an ID
+    // the frame does not hold), yet the frame is flagged with `reason` where the marker is.
+    void verifyUnreadAndFlaggedThere(const DemoFrame &frame, const QString &file,
+                                     const DemoMarker &marker, const QString &reason)
     {
-        const auto marker = std::find_if(frame.markers.cbegin(), frame.markers.cend(),
-                                         [&](const DemoMarker &m) { return m.id == id; });
-        QVERIFY(marker != frame.markers.cend());
         std::vector<cv::Point2f> corners;
-        for (const QPointF &p : marker->corners)
+        for (const QPointF &p : marker.corners)
             corners.emplace_back(float(p.x()), float(p.y()));
         const FrameDetection d =
             detectorFor(*MarkerSet::preset("rcll"), "robust")->detectFile(1, file);
@@ -98,10 +97,26 @@ private:
             truth.insert(m.id);
         for (const Label &l : d.labels) {
             QVERIFY2(truth.contains(l.markerId), qPrintable(QString::number(l.markerId)));
-            QVERIFY2(l.markerId != id, "read after all: not tested");
+            const QPointF c = l.box.center();
+            QVERIFY2(cv::pointPolygonTest(corners, cv::Point2f(float(c.x()), float(c.y())), false) <
+                         0,
+                     "read after all: not tested");
         }
         QVERIFY2(hasHintOn(d, reason, corners), qPrintable(d.flags.join(u',')));
         QVERIFY(d.flags.contains("needs_review"));
+    }
+
+    // The marker `id` of `frame` that `matches` (the first; null if none).
+    static const DemoMarker *markerOf(
+        const DemoFrame &frame, int id,
+        const std::function<bool(const DemoMarker &)> &matches = [](const DemoMarker &) {
+            return true;
+        })
+    {
+        for (const DemoMarker &m : frame.markers)
+            if (m.id == id && matches(m))
+                return &m;
+        return nullptr;
     }
 
 private slots:
@@ -753,7 +768,9 @@ private slots:
         QVERIFY2(frame.condition == QLatin1String("motion") ||
                      frame.condition == QLatin1String("defocus"),
                  qPrintable(frame.condition));
-        verifyUnreadAndFlaggedThere(frame, file, id, reason);
+        const DemoMarker *marker = markerOf(frame, id);
+        QVERIFY(marker);
+        verifyUnreadAndFlaggedThere(frame, file, *marker, reason);
     }
 
     // Camera-set stills where a cover in a grey of the scene reaches past the marker's light
@@ -777,10 +794,9 @@ private slots:
         DemoFrame frame;
         QString file;
         QVERIFY(renderCameraStill(seed, still, frame, file));
-        const auto marker = std::find_if(frame.markers.cbegin(), frame.markers.cend(),
-                                         [&](const DemoMarker &m) { return m.id == id; });
-        QVERIFY(marker != frame.markers.cend() && marker->occluded);
-        verifyUnreadAndFlaggedThere(frame, file, id, QStringLiteral("marker_covered"));
+        const DemoMarker *marker = markerOf(frame, id);
+        QVERIFY(marker && marker->occluded);
+        verifyUnreadAndFlaggedThere(frame, file, *marker, QStringLiteral("marker_covered"));
     }
 
     // A marker with a covered corner beside one OpenCV reads, on a photograph: soft decoding reads
@@ -870,6 +886,33 @@ private slots:
         QCOMPARE(d.labels.first().markerId, 102);
         QVERIFY2(!d.flags.contains("marker_cut"), qPrintable(d.flags.join(u',')));
         QVERIFY2(!d.flags.contains("needs_review"), qPrintable(d.flags.join(u',')));
+    }
+
+    // Camera-set stills with a marker cut by the border whose visible cells fit no code, because
+    // no square completed from what is inside reaches its hidden corners (held-out seed 1201: a
+    // sharp 166 px marker with one corner inside and a third of one side; held-out seed 101: a
+    // defocused one). A clearly printed frame around light and dark cells still flags the frame
+    // there. Without that rule both rows are left unflagged.
+    void aClearlyPrintedCutMarkerFlagsItsFrameThoughNoCodeFits_data()
+    {
+        QTest::addColumn<int>("seed");
+        QTest::addColumn<int>("still");
+        QTest::addColumn<int>("id");
+        QTest::newRow("seed 1201, 141 sharp, a corner inside") << 1201 << 86 << 141;
+        QTest::newRow("seed 101, 131 defocused") << 101 << 75 << 131;
+    }
+    void aClearlyPrintedCutMarkerFlagsItsFrameThoughNoCodeFits()
+    {
+        QFETCH(int, seed);
+        QFETCH(int, still);
+        QFETCH(int, id);
+        DemoFrame frame;
+        QString file;
+        QVERIFY(renderCameraStill(seed, still, frame, file));
+        // (Seed 1201's still holds a second 141, whole and read: the cut one is the one tested.)
+        const DemoMarker *marker = markerOf(frame, id, [](const DemoMarker &m) { return m.cut; });
+        QVERIFY(marker);
+        verifyUnreadAndFlaggedThere(frame, file, *marker, QStringLiteral("marker_cut"));
     }
 
     // A streaked marker cut by the border next to one that is read: the cut square is found on

@@ -235,6 +235,16 @@ constexpr double kCutInnerSpread = 0.5;
 constexpr double kBlurredCutEdgeContrast = 80;
 constexpr double kBlurredCutBorder = 0.5;
 constexpr double kBlurredCutInnerSpread = 1.5;
+// On any frame, a clearly printed frame around light and dark cells: a sharp outline, a border
+// far darker than the margin, rings cleanly apart. Where only one corner is inside and a side
+// runs far past the border (camera-set seed 1201, CAM_0086: a 166 px marker, a third of one side
+// inside), no completed square matches the hidden corners, so no code fits the visible cells,
+// but the frame is plain to see. (Set on that frame; tuning seeds 1-12: no frame flagged more or
+// less, even at 0.7, 0.7 and 40; the held-out groups 101-1203, scored once: 2 more frames with a
+// missed marker flagged, none without.)
+constexpr double kClearFrameBorder = 0.8;
+constexpr double kClearFrameRingSeparation = 0.85;
+constexpr double kClearFrameEdgeContrast = 80;
 // A dark region of the restored half image is fitted only from this outline contrast up.
 constexpr double kRestoredRoughContrast = 30;
 // A completed square with a covered corner is fitted only where its outline has some contrast.
@@ -984,7 +994,8 @@ bool DetectionRun::looksCovered(const cv::Mat &image, const aruco::Quad &square,
 // whitelisted code is among the best, on a square with a dark frame and a light margin; or,
 // with a clearly dark frame, that some code fits the visible cells well (a cut marker of any ID
 // is worth a look, to label or exclude); or, on a blurred frame, a strong outline around light
-// and dark cells (below). Either way on the marker's edge (its outline's contrast), with every
+// and dark cells (below); or, on any frame, a clearly printed frame around light and dark cells
+// whatever code they fit. Either way on the marker's edge (its outline's contrast), with every
 // visible border cell darker than every visible margin cell: textures of real photos fit some
 // code too, but rarely with two clean levels and a sharp outline.
 bool DetectionRun::looksCut(const cv::Mat &image, const aruco::Quad &square, double ringSeparation,
@@ -1009,6 +1020,10 @@ bool DetectionRun::looksCut(const cv::Mat &image, const aruco::Quad &square, dou
     if (blurred() && edgeContrast >= kBlurredCutEdgeContrast &&
         read.visibleBits >= kCutVisibleBits && read.borderDark >= kBlurredCutBorder &&
         read.ringSeparation >= 0 && read.innerSpread >= kBlurredCutInnerSpread)
+        return true;
+    if (read.visibleBits >= kCutVisibleBits && edgeContrast >= kClearFrameEdgeContrast &&
+        read.borderDark >= kClearFrameBorder && read.ringSeparation >= kClearFrameRingSeparation &&
+        read.innerSpread >= kCutInnerSpread)
         return true;
     if (read.visibleBits < kCutVisibleBits || read.fit < kCutFit ||
         read.ringSeparation < ringSeparation || read.innerSpread < kCutInnerSpread ||
