@@ -773,30 +773,44 @@ private slots:
         verifyUnreadAndFlaggedThere(frame, file, *marker, reason);
     }
 
-    // Camera-set stills where a cover in a grey of the scene reaches past the marker's light
-    // margin, so the marker's dark outline runs on into the scene's: flagged `marker_covered`
-    // where the marker is, found among the clearly dark regions only (held-out seeds 402 and
-    // 1203, sharp; tuning seed 12, streaked).
-    void aCoverJoiningTheSceneStillFlagsItsFrame_data()
+    // Camera-set stills with a marker partly hidden, flagged where the marker is:
+    // - a cover in a grey of the scene reaches past the marker's light margin, so the marker's
+    //   dark outline runs on into the scene's: `marker_covered`, found among the clearly dark
+    //   regions only (held-out seeds 402 and 1203, sharp; tuning seed 12, streaked);
+    // - a marker cut by the border whose visible cells fit no code, because no square completed
+    //   from what is inside reaches its hidden corners (held-out seed 1201: a sharp 166 px marker
+    //   with one corner inside and a third of one side; held-out seed 101: a defocused one): a
+    //   clearly printed frame around light and dark cells still gives `marker_cut` (without that
+    //   rule both rows are left unflagged).
+    void aPartlyHiddenMarkerInACameraStillFlagsItsFrame_data()
     {
         QTest::addColumn<int>("seed");
         QTest::addColumn<int>("still");
         QTest::addColumn<int>("id");
-        QTest::newRow("seed 402, 202 sharp, 67 px") << 402 << 26 << 202;
-        QTest::newRow("seed 1203, 203 sharp, 37 px") << 1203 << 23 << 203;
-        QTest::newRow("seed 12, 104 streaked, 119 px") << 12 << 28 << 104;
+        QTest::addColumn<QString>("reason");
+        const QString covered = QStringLiteral("marker_covered"),
+                      cut = QStringLiteral("marker_cut");
+        QTest::newRow("seed 402, 202 covered, sharp, 67 px") << 402 << 26 << 202 << covered;
+        QTest::newRow("seed 1203, 203 covered, sharp, 37 px") << 1203 << 23 << 203 << covered;
+        QTest::newRow("seed 12, 104 covered, streaked, 119 px") << 12 << 28 << 104 << covered;
+        QTest::newRow("seed 1201, 141 cut, sharp, a corner inside") << 1201 << 86 << 141 << cut;
+        QTest::newRow("seed 101, 131 cut, defocused") << 101 << 75 << 131 << cut;
     }
-    void aCoverJoiningTheSceneStillFlagsItsFrame()
+    void aPartlyHiddenMarkerInACameraStillFlagsItsFrame()
     {
         QFETCH(int, seed);
         QFETCH(int, still);
         QFETCH(int, id);
+        QFETCH(QString, reason);
         DemoFrame frame;
         QString file;
         QVERIFY(renderCameraStill(seed, still, frame, file));
-        const DemoMarker *marker = markerOf(frame, id);
-        QVERIFY(marker && marker->occluded);
-        verifyUnreadAndFlaggedThere(frame, file, *marker, QStringLiteral("marker_covered"));
+        // (Seed 1201's still holds a second 141, whole and read: the cut one is the one tested.)
+        const bool cut = reason == QLatin1String("marker_cut");
+        const DemoMarker *marker =
+            markerOf(frame, id, [&](const DemoMarker &m) { return cut ? m.cut : m.occluded; });
+        QVERIFY(marker);
+        verifyUnreadAndFlaggedThere(frame, file, *marker, reason);
     }
 
     // A marker with a covered corner beside one OpenCV reads, on a photograph: soft decoding reads
@@ -886,33 +900,6 @@ private slots:
         QCOMPARE(d.labels.first().markerId, 102);
         QVERIFY2(!d.flags.contains("marker_cut"), qPrintable(d.flags.join(u',')));
         QVERIFY2(!d.flags.contains("needs_review"), qPrintable(d.flags.join(u',')));
-    }
-
-    // Camera-set stills with a marker cut by the border whose visible cells fit no code, because
-    // no square completed from what is inside reaches its hidden corners (held-out seed 1201: a
-    // sharp 166 px marker with one corner inside and a third of one side; held-out seed 101: a
-    // defocused one). A clearly printed frame around light and dark cells still flags the frame
-    // there. Without that rule both rows are left unflagged.
-    void aClearlyPrintedCutMarkerFlagsItsFrameThoughNoCodeFits_data()
-    {
-        QTest::addColumn<int>("seed");
-        QTest::addColumn<int>("still");
-        QTest::addColumn<int>("id");
-        QTest::newRow("seed 1201, 141 sharp, a corner inside") << 1201 << 86 << 141;
-        QTest::newRow("seed 101, 131 defocused") << 101 << 75 << 131;
-    }
-    void aClearlyPrintedCutMarkerFlagsItsFrameThoughNoCodeFits()
-    {
-        QFETCH(int, seed);
-        QFETCH(int, still);
-        QFETCH(int, id);
-        DemoFrame frame;
-        QString file;
-        QVERIFY(renderCameraStill(seed, still, frame, file));
-        // (Seed 1201's still holds a second 141, whole and read: the cut one is the one tested.)
-        const DemoMarker *marker = markerOf(frame, id, [](const DemoMarker &m) { return m.cut; });
-        QVERIFY(marker);
-        verifyUnreadAndFlaggedThere(frame, file, *marker, QStringLiteral("marker_cut"));
     }
 
     // A streaked marker cut by the border next to one that is read: the cut square is found on
