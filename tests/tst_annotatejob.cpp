@@ -89,10 +89,11 @@ private slots:
     {
         QTest::addColumn<quint64>("seed");
         QTest::addColumn<bool>("failuresLeft"); // frames no pass reads, whose flags are tested
-        // (Since the restored squares and the disc's deconvolution, every frame of seed 1 is
-        // read in full.)
+        // (From the restored squares and the disc's deconvolution until the restored half
+        // images' reads with the 13 px window only, every frame of seed 1 was read in full; now
+        // two large blurred markers, 94 and 159 px, are not.)
 #ifndef MARKERLABEL_SANITIZED // a memory error shows on one demo set as well as on three
-        QTest::addRow("seed 1") << quint64(1) << false; // the README's table: seeds 1-3
+        QTest::addRow("seed 1") << quint64(1) << true; // the README's table: seeds 1-3
         QTest::addRow("seed 2") << quint64(2) << true;
 #endif
         QTest::addRow("seed 3") << quint64(3) << true;

@@ -813,6 +813,69 @@ private slots:
         verifyUnreadAndFlaggedThere(frame, file, *marker, reason);
     }
 
+    // The plain pass reads the frame with OpenCV's 13 px thresholding window and the half image
+    // with the same window; a marker only the half image gives is read again on the frame around
+    // it with the 23 px window, so its label has the frame's corners, not the half image's
+    // doubled (2-3 px off on these). Camera-set stills whose marker the 13 px window misses.
+    void aMarkerReadAtHalfSizeIsLabelledAtTheFramesResolution_data()
+    {
+        QTest::addColumn<int>("seed");
+        QTest::addColumn<int>("still");
+        QTest::addColumn<int>("id");
+        QTest::newRow("seed 1, 204, 169 px") << 1 << 27 << 204;
+        QTest::newRow("seed 1, 131, 95 px") << 1 << 70 << 131;
+    }
+    void aMarkerReadAtHalfSizeIsLabelledAtTheFramesResolution()
+    {
+        QFETCH(int, seed);
+        QFETCH(int, still);
+        QFETCH(int, id);
+        DemoFrame frame;
+        QString file;
+        QVERIFY(renderCameraStill(seed, still, frame, file));
+        const cv::Mat gray = cv::imread(file.toStdString(), cv::IMREAD_GRAYSCALE);
+        QVERIFY(!gray.empty());
+        const int dictionary = *aruco::dictionaryId(QStringLiteral("DICT_ARUCO_ORIGINAL"));
+        const auto openCvRead = [&](int window,
+                                    const cv::Mat &image) -> std::optional<aruco::Quad> {
+            aruco::DetectorTuning tuning;
+            tuning.adaptiveThreshWinSizeMin = tuning.adaptiveThreshWinSizeMax = window;
+            std::vector<aruco::Quad> corners, rejected;
+            std::vector<int> ids;
+            aruco::Detector(dictionary, tuning).detect(image, corners, ids, rejected);
+            for (size_t i = 0; i < ids.size(); ++i)
+                if (ids[i] == id)
+                    return corners[i];
+            return std::nullopt;
+        };
+        // What makes the row: the frame's 13 px window misses the marker, the half image's reads
+        // it.
+        cv::Mat half;
+        cv::resize(gray, half, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+        QVERIFY(!openCvRead(13, gray));
+        QVERIFY(openCvRead(13, half));
+        const std::optional<aruco::Quad> wide = openCvRead(23, gray);
+        QVERIFY(wide);
+        const DemoMarker *marker = markerOf(frame, id);
+        QVERIFY(marker);
+        for (const char *passes : {"default", "robust"}) {
+            const FrameDetection d =
+                detectorFor(*MarkerSet::preset("rcll"), passes)->detectFile(1, file);
+            const auto label =
+                std::find_if(d.labels.cbegin(), d.labels.cend(), [&](const Label &l) {
+                    return l.markerId == id && iou(l.box, boundingBox(marker->corners)) >= 0.5;
+                });
+            QVERIFY2(label != d.labels.cend(), passes);
+            QCOMPARE(label->status, LabelStatus::Auto);
+            QCOMPARE(label->pass, QStringLiteral("default"));
+            for (int c = 0; c < 4; ++c)
+                QVERIFY2(
+                    QLineF(label->corners[c], QPointF((*wide)[size_t(c)].x, (*wide)[size_t(c)].y))
+                            .length() < 0.5,
+                    qPrintable(QStringLiteral("%1: corner %2").arg(QLatin1String(passes)).arg(c)));
+        }
+    }
+
     // A marker with a covered corner beside one OpenCV reads, on a photograph: soft decoding reads
     // it on the images the frame gives. Only a blurred frame is restored for that (deconvolution),
     // a sharp one whose reads are sharp is not (its restorations would only ring its textures).

@@ -723,8 +723,8 @@
         <translation>Robust: zusätzliche Durchläufe, wo Marker übersehen scheinen</translation>
     </message>
     <message>
-        <source>Default: plain OpenCV, for comparison</source>
-        <translation>Standard: nur OpenCV, zum Vergleich</translation>
+        <source>Default: OpenCV&apos;s detector alone, for comparison</source>
+        <translation>Standard: nur der Detektor von OpenCV, zum Vergleich</translation>
     </message>
     <message>
         <source> px</source>

@@ -59,7 +59,8 @@ struct AnnotateFlags {
     QCommandLineOption passes{
         QStringLiteral("passes"),
         QStringLiteral("robust (default): extra passes where markers look missed; "
-                       "default: plain OpenCV, for comparison."),
+                       "default: OpenCV's detector alone (on the frame and the half "
+                       "image), for comparison."),
         QStringLiteral("WHICH")};
     QCommandLineOption shard{
         QStringLiteral("shard"),

@@ -69,6 +69,7 @@ constexpr double kBlurredLabelEdge = 0.047;
 constexpr double kNoiseToSignal = 0.01;
 // The images the passes look at, in m_views' order: 0 full, 1 half, 2 restored half, 3 restored
 // quarter, and where the frame looks defocused the disc's restoration (m_refocusedView).
+constexpr int kHalfView = 1;
 constexpr int kRestoredHalfView = 2;
 constexpr int kRestoredQuarterView = 3;
 // A frame counts as defocused, and gets a disc's deconvolution as well, from this isotropy of its
@@ -197,6 +198,11 @@ constexpr double kBlurredHintBorder = 0.55;
 constexpr double kSmallFit = 0.85;
 constexpr double kSmallMargin = 0.15; // DICT_ARUCO_ORIGINAL: a perfect read leads by about 0.2
 constexpr int kSmallestReadable = 10;
+// Squares soft decoding scores at one place that reads nothing. Since the plain pass reads the
+// frame with the 13 px window only, the 23 px window's square no longer comes first at a small
+// blurred marker; three squares flag the real-photo ladders' defocused 24 px marker again
+// (held-out 101-1203: 3 more frames with a miss flagged, 7 more without; none over 10 %).
+constexpr int kSquaresPerPlace = 3;
 // A square cut by the border (camera-set seeds 1-3: about 36 frames with a cut marker, 3 without).
 constexpr int kCutVisibleBits = 6;
 constexpr double kCutFit = 0.85;
@@ -378,11 +384,75 @@ void DetectionRun::measure()
     m_result.signature = signatureOf(m_half);
 }
 
+// OpenCV on the frame with its 13 px window, and on the half image with the same window, which
+// there sees what a 26 px one sees on the frame. Together they read what the 13 and 23 px windows
+// read on the frame, and more, in 0.7 of the time (camera-set seeds 1-6, in Python's OpenCV:
+// 1,137 of 1,811 markers against 1,114, no misread more of a whitelisted ID). A marker read at
+// half size only is read again on the frame around it with the 23 px window, and that read, at
+// the frame's resolution, is the label; where that fails, the half image's read is a weak
+// pass's read (labelCandidates).
+void DetectionRun::readFrame(std::vector<int> &ids, std::vector<aruco::Quad> &rejected,
+                             std::vector<Candidate> &halfOnly)
+{
+    if (std::min(m_half.cols, m_half.rows) < 2 * kSmallestReadable) {
+        m_parts.plain.detect(m_gray, m_plainQuads, ids, rejected); // too small to halve
+        return;
+    }
+    m_parts.narrowWindow.detect(m_gray, m_plainQuads, ids, rejected);
+    m_halfRead = true;
+    std::vector<aruco::Quad> halfQuads, halfRejected;
+    std::vector<int> halfIds;
+    m_parts.narrowWindow.detect(m_half, halfQuads, halfIds, halfRejected);
+    const std::vector<aruco::Quad> frameQuads = m_plainQuads;
+    for (size_t i = 0; i < halfIds.size(); ++i) {
+        const aruco::Quad quad = scaled(halfQuads[i], 2.0);
+        if (overlapsAny(quad, frameQuads))
+            continue;
+        if (const std::optional<aruco::Quad> read = readOnFrameAround(quad, halfIds[i])) {
+            m_plainQuads.push_back(*read);
+            ids.push_back(halfIds[i]);
+        } else {
+            halfOnly.push_back({halfIds[i], quad, QStringLiteral("half"), false, kHalfView});
+        }
+    }
+    // The 23 px window's unread squares, which the frame no longer gives, from the half image.
+    for (const aruco::Quad &q : halfRejected)
+        rejected.push_back(scaled(q, 2.0));
+}
+
+// OpenCV's read of `id` on the frame around `quad`, with the window the frame was not read with.
+std::optional<aruco::Quad> DetectionRun::readOnFrameAround(const aruco::Quad &quad, int id) const
+{
+    const cv::Rect bounds = cv::boundingRect(quad);
+    // The light margin, and half the window beyond it (OpenCV also drops a square within 3 px
+    // of the image's edge).
+    const int pad = std::max(bounds.width, bounds.height) / 4 + 12;
+    const cv::Rect roi =
+        cv::Rect(bounds.x - pad, bounds.y - pad, bounds.width + 2 * pad, bounds.height + 2 * pad) &
+        cv::Rect(0, 0, m_gray.cols, m_gray.rows);
+    if (roi.width < 16 || roi.height < 16)
+        return std::nullopt;
+    std::vector<aruco::Quad> found, rejected;
+    std::vector<int> ids;
+    m_parts.wideWindow.detect(m_gray(roi), found, ids, rejected);
+    for (size_t i = 0; i < ids.size(); ++i) {
+        if (ids[i] != id)
+            continue;
+        aruco::Quad read = found[i];
+        for (cv::Point2f &p : read)
+            p += cv::Point2f(float(roi.x), float(roi.y));
+        if (quadIou(read, quad) >= 0.5)
+            return read;
+    }
+    return std::nullopt;
+}
+
 void DetectionRun::plainPass()
 {
     std::vector<aruco::Quad> rejected;
     std::vector<int> ids;
-    m_parts.plain.detect(m_gray, m_plainQuads, ids, rejected);
+    std::vector<Candidate> halfOnly;
+    readFrame(ids, rejected, halfOnly);
     // Blur: where OpenCV read markers, their own edges tell (cheap, and about the markers, not
     // the background); where it read none, the whole frame's directional blur.
     // (Only markers of the set count: a foreign marker says nothing about the frame's labels.)
@@ -400,6 +470,7 @@ void DetectionRun::plainPass()
     for (size_t i = 0; i < ids.size(); ++i)
         m_candidates.push_back(
             {ids[i], m_plainQuads[i], QStringLiteral("default"), true, 0, blurredRead[i]});
+    m_candidates.insert(m_candidates.end(), halfOnly.begin(), halfOnly.end());
     if (m_robust) // (what decides whether the robust passes run)
         for (const aruco::Quad &q : rejected)
             if (isMarkerLike(m_gray, q, kSmallestReadable) && !overlapsAny(q, m_plainQuads))
@@ -428,10 +499,11 @@ void DetectionRun::runPass(const aruco::Detector &detector, const cv::Mat &image
 void DetectionRun::robustPasses()
 {
     m_views.push_back({&m_half, 0.5, "soft_half"});
-    // (A second detector with wider thresholding windows on the half image, once here, read
-    // one marker less of 720 on the camera set's seeds 1-3 than without it, and one more of 292
-    // on demo seeds 1-2, at a tenth of the robust passes' time: dropped.)
-    runPass(m_parts.plain, m_half, 0.5, QStringLiteral("half"), 1);
+    // The plain pass read the half image with the 13 px window; its reads there are candidates
+    // already. (The 23 px window as well, once here, read 2 markers more of 2,863 on camera-set
+    // seeds 1-12, for 4 % of robust annotate's instructions on the demo: dropped.)
+    if (!m_halfRead)
+        runPass(m_parts.plain, m_half, 0.5, QStringLiteral("half"), kHalfView);
     // A frame whose reads are sharp, and sharp as a whole, has no blur to undo: its restorations
     // only ring its textures into squares. Where nothing was read the whole frame's measures may
     // miss a blurred marker on a plain scene, so such a frame is restored unless nothing in it
@@ -463,7 +535,7 @@ void DetectionRun::robustPasses()
             m_half, std::max({streak.cols, streak.rows, disc.cols, disc.rows}));
         m_restored = halfRestorer.deconvolve(streak, kNoiseToSignal);
         m_views.push_back({&m_restored, 0.5, "soft_deblurred_half"});
-        runPass(m_parts.plain, m_restored, 0.5, QStringLiteral("deblurred_half"),
+        runPass(m_parts.narrowWindow, m_restored, 0.5, QStringLiteral("deblurred_half"),
                 kRestoredHalfView);
         cv::resize(m_half, m_quarter, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
         m_restoredQuarter = deblur::wienerDeconvolve(
@@ -471,13 +543,13 @@ void DetectionRun::robustPasses()
             blur::motionKernel(std::max(1.0, motion->length / 2 - 1.5), motion->angleDegrees),
             kNoiseToSignal);
         m_views.push_back({&m_restoredQuarter, 0.25, "soft_deblurred_quarter"});
-        runPass(m_parts.quarterImage, m_restoredQuarter, 0.25, QStringLiteral("deblurred_quarter"),
+        runPass(m_parts.narrowWindow, m_restoredQuarter, 0.25, QStringLiteral("deblurred_quarter"),
                 kRestoredQuarterView);
         if (defocused) {
             m_refocused = halfRestorer.deconvolve(disc, kNoiseToSignal);
             m_refocusedView = int(m_views.size());
             m_views.push_back({&m_refocused, 0.5, "soft_refocused_half"});
-            runPass(m_parts.plain, m_refocused, 0.5, QStringLiteral("refocused_half"),
+            runPass(m_parts.narrowWindow, m_refocused, 0.5, QStringLiteral("refocused_half"),
                     m_refocusedView);
         }
     } catch (const cv::Exception &) {
@@ -731,6 +803,7 @@ void DetectionRun::softDecodeUnread()
         bool hinted = false;
         // Evidence only, weaker still: it never takes a place from another square.
         bool blurredHinted = false;
+        int tries = 1; // the squares scored here
     };
     // (Only where the whitelist is a small part of the dictionary: with all codes allowed, a
     // square of texture fits some allowed code about as well as the best.)
@@ -768,18 +841,23 @@ void DetectionRun::softDecodeUnread()
         const aruco::Quad &q = m_unread[u];
         if (!plausibleSquare(q, kSmallestReadable) || decodedAt(q))
             continue;
-        // A place is scored once; only a completed square with a covered corner may take over a
-        // place whose rejected squares read nothing (they are the marker's inner parts).
+        // A place that read nothing is scored again with its next squares, up to
+        // kSquaresPerPlace (the windows and images fit a blurred marker's outline differently);
+        // past that only a completed square with a covered corner may take over (the rejected
+        // squares are then the marker's inner parts).
         const auto same = std::find_if(places.begin(), places.end(),
                                        [&](const Place &p) { return quadIou(p.quad, q) >= 0.5; });
-        if (same != places.end() &&
-            (u < m_firstClipped || !same->ids.isEmpty() || same->hinted || same->foreign))
+        if (same != places.end() && ((u < m_firstClipped && same->tries >= kSquaresPerPlace) ||
+                                     !same->ids.isEmpty() || same->hinted || same->foreign))
             continue;
+        if (same != places.end())
+            ++same->tries;
         Place place = readPlace(q);
         if (same == places.end())
             places.push_back(place);
         else if (!place.ids.isEmpty() || place.hinted || place.foreign) {
             place.blurredHinted |= same->blurredHinted;
+            place.tries = same->tries;
             *same = place;
         }
     }

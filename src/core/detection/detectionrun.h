@@ -17,8 +17,9 @@ namespace markerlabel {
 // The detectors a FrameDetector owns, lent to one run. All are used read-only, so one set
 // serves many threads.
 struct DetectorParts {
-    const aruco::Detector &plain;        // OpenCV's defaults less the 3 px window
-    const aruco::Detector &quarterImage; // the restored quarter: the 13 px window only
+    const aruco::Detector &plain;        // OpenCV's defaults less the 3 px window (tiny frames)
+    const aruco::Detector &narrowWindow; // the 13 px window only
+    const aruco::Detector &wideWindow;   // the 23 px window only
     const aruco::CodeScorer &scorer;
     int dictionaryId = 0;
 };
@@ -51,6 +52,9 @@ public:
 private:
     void measure();
     void plainPass();
+    void readFrame(std::vector<int> &ids, std::vector<aruco::Quad> &rejected,
+                   std::vector<Candidate> &halfOnly);
+    std::optional<aruco::Quad> readOnFrameAround(const aruco::Quad &quad, int id) const;
     void robustPasses();
     void runPass(const aruco::Detector &detector, const cv::Mat &image, double scale,
                  const QString &name, int view);
@@ -118,6 +122,7 @@ private:
     std::vector<PendingSuggestion> m_pendingSuggestions; // one image's reads, until soft decoding
     std::vector<View> m_views;
     bool m_robust = false;
+    bool m_halfRead = false; // the plain pass read the half image (with the 13 px window)
     bool m_frameBlurred = false;
     bool m_readSharp = false; // OpenCV read markers of the set, none of them blurred
     int m_markerLike = 0;

@@ -36,7 +36,8 @@ QList<int> allMarkerIds(const QString &dictionary)
 struct FrameDetector::Impl {
     explicit Impl(int dictionary)
         : plain(dictionary, windows(13, 23))
-        , quarterImage(dictionary, windows(13, 13))
+        , narrowWindow(dictionary, windows(13, 13))
+        , wideWindow(dictionary, windows(23, 23))
         , scorer(dictionary)
         , dictionaryId(dictionary)
     {}
@@ -48,17 +49,21 @@ struct FrameDetector::Impl {
         t.adaptiveThreshWinSizeMax = largest;
         return t;
     }
-    // The frame, the half image and the restored half images: OpenCV's defaults less their
-    // smallest window (3 px), which traces noise, texture and ringing into a quarter of
-    // detection's time. Without it OpenCV reads no marker less and some more (a 3 px square near
-    // a marker's corner can push the marker's own square out as "too close"): on 4,320
-    // camera-set frames 5,431 markers instead of 5,424 (fewer on 2 frames, more on 9), the same
-    // on the real photos and chocclusion_original.jpg.
+    // A frame too small to halve: OpenCV's defaults less their smallest window (3 px), which
+    // traces noise, texture and ringing into a quarter of detection's time. Without it OpenCV
+    // reads no marker less and some more (a 3 px square near a marker's corner can push the
+    // marker's own square out as "too close"): on 4,320 camera-set frames 5,431 markers instead
+    // of 5,424 (fewer on 2 frames, more on 9), the same on the real photos and
+    // chocclusion_original.jpg.
     aruco::Detector plain;
-    // The restored quarter image: the 13 px window only. (The same on the half images as well
-    // was faster still, but lost large blurred markers, 94-159 px on the demo, whose cells are
-    // wider than 13 px at half size.)
-    aruco::Detector quarterImage;
+    // Every other image: the frame and the half image in the plain pass, the restored images in
+    // the robust passes. The 13 px window only; what the 23 px window reads on an image, the
+    // same window reads on the image at half size (the half image, the restored quarter).
+    // (The 23 px window as well on the restored half images read 2 markers more of 2,863 on
+    // camera-set seeds 1-12, for 8 % of robust annotate's instructions on the demo.)
+    aruco::Detector narrowWindow;
+    // The frame around a marker the plain pass read at half size only: the 23 px window.
+    aruco::Detector wideWindow;
     aruco::CodeScorer scorer;
     int dictionaryId = 0;
 };
@@ -164,8 +169,8 @@ FrameDetection FrameDetector::detectRegion(const cv::Mat &gray, const QRectF &re
 
 void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) const
 {
-    const DetectorParts parts{m_impl->plain, m_impl->quarterImage, m_impl->scorer,
-                              m_impl->dictionaryId};
+    const DetectorParts parts{m_impl->plain, m_impl->narrowWindow, m_impl->wideWindow,
+                              m_impl->scorer, m_impl->dictionaryId};
     DetectionRun(m_config, parts, gray, result).run();
 }
 

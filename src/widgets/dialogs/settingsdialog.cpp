@@ -79,7 +79,8 @@ QWidget *SettingsDialog::buildDetectionPage()
     m_passes->setObjectName(QStringLiteral("passesCombo"));
     m_passes->addItem(tr("Robust: extra passes where markers look missed"),
                       QStringLiteral("robust"));
-    m_passes->addItem(tr("Default: plain OpenCV, for comparison"), QStringLiteral("default"));
+    m_passes->addItem(tr("Default: OpenCV's detector alone, for comparison"),
+                      QStringLiteral("default"));
     m_passes->setCurrentIndex(std::max(0, m_passes->findData(config.passes)));
     m_minSide = new QSpinBox(page);
     m_minSide->setObjectName(QStringLiteral("minSideSpin"));
