@@ -337,7 +337,7 @@ void DetectionRun::run()
         robustPasses();
     labelCandidates();
     if (!m_robust) {
-        addPendingSuggestions(); // (none: OpenCV's reads of the frame are automatic labels)
+        addPendingSuggestions(); // (half-size reads the frame did not confirm)
     } else {
         m_halfMean = quadrefine::localMean(m_half);
         m_halfOutlines = quadrefine::darkOutlines(m_half, m_halfMean, quadrefine::kOpenCvDarkerBy);
