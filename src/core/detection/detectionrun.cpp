@@ -162,6 +162,14 @@ bool overlapsAny(const aruco::Quad &q, const std::vector<aruco::Quad> &found)
     return false;
 }
 
+// `bounds` grown by `pad` on every side, cut to an image of `size`.
+cv::Rect grownInside(const cv::Rect &bounds, int pad, cv::Size size)
+{
+    return cv::Rect(bounds.x - pad, bounds.y - pad, bounds.width + 2 * pad,
+                    bounds.height + 2 * pad) &
+           cv::Rect(cv::Point(), size);
+}
+
 cv::Rect2f boxOf(const aruco::Quad &q)
 {
     return cv::boundingRect(q);
@@ -426,10 +434,8 @@ std::optional<aruco::Quad> DetectionRun::readOnFrameAround(const aruco::Quad &qu
     const cv::Rect bounds = cv::boundingRect(quad);
     // The light margin, and half the window beyond it (OpenCV also drops a square within 3 px
     // of the image's edge).
-    const int pad = std::max(bounds.width, bounds.height) / 4 + 12;
     const cv::Rect roi =
-        cv::Rect(bounds.x - pad, bounds.y - pad, bounds.width + 2 * pad, bounds.height + 2 * pad) &
-        cv::Rect(0, 0, m_gray.cols, m_gray.rows);
+        grownInside(bounds, std::max(bounds.width, bounds.height) / 4 + 12, m_gray.size());
     if (roi.width < 16 || roi.height < 16)
         return std::nullopt;
     std::vector<aruco::Quad> found, rejected;
@@ -638,10 +644,8 @@ QString DetectionRun::readsOnFrameRestored(const aruco::Quad &quad, int id, int 
                : blur::defocusKernel(2 * kDefocusRadiusPerLength * m_motion->length);
     const double reach = 2 * (streak ? length : kernel.cols); // twice the kernel, for ringing
     const cv::Rect bounds = cv::boundingRect(quad);
-    const int pad = int(std::max(0.5 * std::max(bounds.width, bounds.height), reach));
-    const cv::Rect roi =
-        cv::Rect(bounds.x - pad, bounds.y - pad, bounds.width + 2 * pad, bounds.height + 2 * pad) &
-        cv::Rect(0, 0, m_gray.cols, m_gray.rows);
+    const cv::Rect roi = grownInside(
+        bounds, int(std::max(0.5 * std::max(bounds.width, bounds.height), reach)), m_gray.size());
     if (roi.width < 16 || roi.height < 16)
         return {};
     const cv::Mat restored = deblur::wienerDeconvolve(m_gray(roi), kernel, kNoiseToSignal);
