@@ -407,7 +407,6 @@ void DetectionRun::readFrame(std::vector<int> &ids, std::vector<aruco::Quad> &re
         return;
     }
     m_parts.narrowWindow.detect(m_gray, m_plainQuads, ids, rejected);
-    m_halfRead = true;
     std::vector<aruco::Quad> halfQuads, halfRejected;
     std::vector<int> halfIds;
     m_parts.narrowWindow.detect(m_half, halfQuads, halfIds, halfRejected);
@@ -505,11 +504,10 @@ void DetectionRun::runPass(const aruco::Detector &detector, const cv::Mat &image
 void DetectionRun::robustPasses()
 {
     m_views.push_back({&m_half, 0.5, "soft_half"});
-    // The plain pass read the half image with the 13 px window; its reads there are candidates
-    // already. (The 23 px window as well, once here, read 2 markers more of 2,863 on camera-set
-    // seeds 1-12, for 4 % of robust annotate's instructions on the demo: dropped.)
-    if (!m_halfRead)
-        runPass(m_parts.plain, m_half, 0.5, QStringLiteral("half"), kHalfView);
+    // The plain pass read the half image with the 13 px window (a frame big enough for these
+    // passes is big enough for that); its reads there are candidates already. (The 23 px window
+    // as well, once here, read 2 markers more of 2,863 on camera-set seeds 1-12, for 4 % of
+    // robust annotate's instructions on the demo: dropped.)
     // A frame whose reads are sharp, and sharp as a whole, has no blur to undo: its restorations
     // only ring its textures into squares. Where nothing was read the whole frame's measures may
     // miss a blurred marker on a plain scene, so such a frame is restored unless nothing in it

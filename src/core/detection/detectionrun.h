@@ -122,7 +122,6 @@ private:
     std::vector<PendingSuggestion> m_pendingSuggestions; // one image's reads, until soft decoding
     std::vector<View> m_views;
     bool m_robust = false;
-    bool m_halfRead = false; // the plain pass read the half image (with the 13 px window)
     bool m_frameBlurred = false;
     bool m_readSharp = false; // OpenCV read markers of the set, none of them blurred
     int m_markerLike = 0;
