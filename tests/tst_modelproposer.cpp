@@ -157,6 +157,38 @@ private slots:
                                 .arg(got.height())));
     }
 
+    // A marker of the dictionary outside the set looks like ours to a model that cannot read its
+    // cells (the camera-like set's foreign markers drew most of a small model's false
+    // model_sees_marker flags). The detector reads its code, so the box proposes nothing.
+    void aForeignMarkerProposesNothing_data()
+    {
+        QTest::addColumn<QRectF>("box");
+        QTest::addColumn<int>("modelId");
+        QTest::newRow("rough box, first ID") << kMarkerBox.adjusted(-9, 6, 7, -5) << idAt(0);
+        QTest::newRow("rough box, another ID") << kMarkerBox.adjusted(5, -8, -6, 9) << idAt(9);
+        QTest::newRow("loose box") << kMarkerBox.adjusted(-60, -60, 60, 60) << idAt(3);
+    }
+    void aForeignMarkerProposesNothing()
+    {
+        QFETCH(QRectF, box);
+        QFETCH(int, modelId);
+        constexpr int foreignId = 7; // DICT_ARUCO_ORIGINAL, not an RCLL ID
+        QVERIFY(!rcll().classFor(foreignId));
+        const QString image = m_dir.filePath(QStringLiteral("foreign.png"));
+        QVERIFY(cv::imwrite(image.toStdString(), test::imageWithMarker(foreignId, 120, 200, 150)));
+        const FrameProposals p = m_proposer->propose(
+            8, image, {}, {{modelId, box, 0.9, std::nullopt}}, ProposalOptions{});
+        QVERIFY2(p.error.isEmpty(), qPrintable(p.error));
+        QCOMPARE(p.suggestions.size(), 0);
+        QCOMPARE(p.flags, QStringList());
+        // The same box on an empty part of the frame is still a proposal: only the read decides.
+        const FrameProposals elsewhere = m_proposer->propose(
+            8, image, {}, {{modelId, box.translated(250, 190), 0.9, std::nullopt}},
+            ProposalOptions{});
+        QCOMPARE(elsewhere.suggestions.size(), 1);
+        QCOMPARE(elsewhere.flags, QStringList{QString::fromLatin1(flag::ModelSeesMarker)});
+    }
+
     // A pose model's keypoints (or an OBB model's corners) are the geometry of an unverified
     // proposal; verified ones come first; a second class at the same place is one proposal; an
     // earlier model suggestion is replaced.

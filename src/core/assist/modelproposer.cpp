@@ -31,6 +31,16 @@ const Label *bestReadIn(const FrameDetection &found, const QRectF &box)
     }
     return best;
 }
+
+// A marker outside the set read inside the box, by the same rule as bestReadIn.
+bool foreignReadIn(const FrameDetection &found, const QRectF &box)
+{
+    return std::any_of(found.ignored.cbegin(), found.ignored.cend(),
+                       [&box](const IgnoredMarker &m) {
+                           const QRectF read = boundingBox(m.corners);
+                           return box.contains(read.center()) && iou(read, box) > 0;
+                       });
+}
 } // namespace
 
 std::unique_ptr<ModelProposer> ModelProposer::create(const DetectorConfig &project, QString *error)
@@ -69,6 +79,11 @@ ModelProposer::Check ModelProposer::verify(const cv::Mat &gray, const Detection 
         result.markerId = read->markerId;
         result.corners = read->corners;
         result.pass = read->pass;
+        return result;
+    }
+    // A foreign marker looks like ours to a model that cannot read its cells; the detector can.
+    if (foreignReadIn(found, d.box)) {
+        result.foreign = true;
         return result;
     }
     // Then the one ID the model names: whitelist-constrained soft decoding reads blur that a
@@ -135,6 +150,8 @@ FrameProposals ModelProposer::propose(qint64 frameId, const QString &imagePath,
             gray = decoded.pixels;
         }
         const Check check = verify(gray, d);
+        if (check.foreign)
+            continue;
         // A loose box around a marker that is labelled already: the read is that label.
         const QRectF read = boundingBox(check.corners);
         const auto known = std::find_if(covering.cbegin(), covering.cend(), [&](const Label &l) {

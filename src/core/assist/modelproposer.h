@@ -31,8 +31,9 @@ struct ProposalOptions {
 // gives the exact corners (verified); another whitelisted ID gives that ID (corrected, and the
 // frame is flagged model_disagrees); nothing read keeps the model's geometry (unverified). A
 // detection that an existing label (or a rejected one) already covers proposes nothing; one
-// covered by a label of another ID flags model_disagrees. Thread-safe: propose() may run on many
-// threads at once.
+// covered by a label of another ID flags model_disagrees. A box around a marker the detector reads
+// as an ID outside the set (a foreign marker) proposes and flags nothing. Thread-safe: propose()
+// may run on many threads at once.
 class ModelProposer
 {
 public:
@@ -53,6 +54,7 @@ private:
         int markerId = 0;
         Corners corners{};
         QString pass;
+        bool foreign = false; // the box holds a marker the detector read as outside the set
     };
     Check verify(const cv::Mat &gray, const Detection &d) const;
 
