@@ -32,14 +32,12 @@ const Label *bestReadIn(const FrameDetection &found, const QRectF &box)
     return best;
 }
 
-// A marker outside the set read inside the box, by the same rule as bestReadIn.
+// A marker outside the set read inside the box: its centre lies in it, as for bestReadIn.
 bool foreignReadIn(const FrameDetection &found, const QRectF &box)
 {
-    return std::any_of(found.ignored.cbegin(), found.ignored.cend(),
-                       [&box](const IgnoredMarker &m) {
-                           const QRectF read = boundingBox(m.corners);
-                           return box.contains(read.center()) && iou(read, box) > 0;
-                       });
+    return std::any_of(
+        found.ignored.cbegin(), found.ignored.cend(),
+        [&box](const IgnoredMarker &m) { return box.contains(boundingBox(m.corners).center()); });
 }
 } // namespace
 
