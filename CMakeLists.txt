@@ -21,6 +21,9 @@ pkg_check_modules(zstd REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(lz4 REQUIRED IMPORTED_TARGET liblz4)
 # Frames from raw bag images are stored as PNG through libdeflate (3x OpenCV's PNG speed).
 pkg_check_modules(deflate REQUIRED IMPORTED_TARGET libdeflate)
+# Every frame's bytes are hashed as it is annotated (so an image changed later is caught at
+# export): XXH3 hashes at memory speed.
+pkg_check_modules(xxhash REQUIRED IMPORTED_TARGET libxxhash)
 find_package(BZip2 REQUIRED)
 find_package(ZLIB REQUIRED)
 qt_standard_project_setup()

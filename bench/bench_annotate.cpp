@@ -114,7 +114,9 @@ Seconds annotateSeconds(const QString &dir, const QStringList &inputs, int threa
     if (!store.open(QDir(dir).filePath(QStringLiteral("bench-%1-%2.mlproj").arg(passes).arg(round)),
                     ProjectStore::OpenMode::CreateIfMissing, &error))
         qFatal("%s", qPrintable(error));
-    store.addFrames(Importer({}).collect(inputs).frames);
+    const ImportResult imported = Importer({}).collect(inputs);
+    store.addSources(imported.sources);
+    store.addFrames(imported.frames);
     DetectorConfig config;
     config.markers = *MarkerSet::preset(QStringLiteral("rcll"));
     config.passes = passes;

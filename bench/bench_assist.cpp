@@ -83,7 +83,9 @@ int main(int argc, char **argv)
                     &error))
         qFatal("%s", qPrintable(error));
     store.setMarkerSet(*MarkerSet::preset(QStringLiteral("rcll")));
-    store.addFrames(Importer({}).collect({QDir(dir).filePath("cam")}).frames);
+    const ImportResult imported = Importer({}).collect({QDir(dir).filePath("cam")});
+    store.addSources(imported.sources);
+    store.addFrames(imported.frames);
     DetectorConfig config;
     config.markers = *MarkerSet::preset(QStringLiteral("rcll"));
     AnnotateJob annotate(&store, FrameDetector::create(config, &error),

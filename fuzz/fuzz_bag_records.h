@@ -26,7 +26,7 @@ inline void readAllRecords(BagStorageReader &reader)
             decodeRosImage(record.data, *type, c.serialization, &error);
         require(image || !error.isEmpty(), "an undecodable message has an error");
         if (image && *type == RosImageType::Raw) {
-            const cv::Mat pixels = rawImageToMat(*image, &error);
+            const cv::Mat pixels = rawImageToMat(*image, &error, 4000000);
             require(!pixels.empty() || !error.isEmpty(), "an unconvertible image has an error");
         }
         return true;

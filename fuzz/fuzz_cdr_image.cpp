@@ -27,7 +27,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             compressedImageSuffix(*image);
             if (type != RosImageType::Raw)
                 continue;
-            const cv::Mat pixels = rawImageToMat(*image, &error);
+            const cv::Mat pixels = rawImageToMat(*image, &error, 4000000);
             fuzz::require(pixels.empty() ? !error.isEmpty()
                                          : pixels.cols == int(image->width) &&
                                                pixels.rows == int(image->height),

@@ -10,11 +10,11 @@ packages=(
   clang libclang-rt-14-dev clang-format lld
   dpkg-dev file appstream desktop-file-utils groff-base
   strace libyaml-cpp-dev
-  libzstd-dev liblz4-dev libbz2-dev zlib1g-dev libdeflate-dev
+  libzstd-dev liblz4-dev libbz2-dev zlib1g-dev libdeflate-dev libxxhash-dev
   opencv-doc
 )
 # libzstd/liblz4/libbz2/zlib: the ROS bag readers' chunk compressions and MCAP's CRC;
-# libdeflate: the PNG frames written from raw bag images.
+# libdeflate: the PNG frames written from raw bag images; libxxhash: content hashes of frames.
 # lld: links the tests five times faster than ld.bfd.
 # strace: the export kill test stops the CLI at chosen file-system steps.
 # opencv-doc: its example photos are the camera-like frames' backgrounds (tst_markermodel, README).

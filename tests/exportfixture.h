@@ -19,7 +19,7 @@ inline bool makeReviewedProject(const QString &dir, const QString &file, Project
     if (!store.open(file, ProjectStore::OpenMode::CreateIfMissing, nullptr))
         return false;
     store.setMarkerSet(*MarkerSet::preset(QStringLiteral("rcll")));
-    store.addFrames(Importer({}).collect({dir + QStringLiteral("/demo")}).frames);
+    addImported(store, {dir + QStringLiteral("/demo")});
     DetectorConfig config;
     config.markers = *MarkerSet::preset(QStringLiteral("rcll"));
     AnnotateJob job(&store, FrameDetector::create(config, nullptr), store.framesToAnnotate(false),

@@ -3,6 +3,7 @@
 #include <QSignalSpy>
 
 #include "detection/arucoadapter.h"
+#include "media/importer.h"
 
 #include <QCryptographicHash>
 #include <QDir>
@@ -371,6 +372,18 @@ QList<CorpusFile> writeImageCorpus(const QString &dir)
         files.append({QStringLiteral("locked.png"), false, -1, QStringLiteral("cannot read")});
     }
     return files;
+}
+
+int addImported(ProjectStore &store, const QStringList &inputs)
+{
+    ImportOptions options;
+    options.framesDir = store.framesDir();
+    options.skipDir = store.framesDir();
+    options.knownSources = store.sources();
+    const ImportResult result = Importer(options).collect(inputs);
+    if (!store.addSources(result.sources))
+        return 0;
+    return store.addFrames(result.frames);
 }
 
 } // namespace markerlabel::test

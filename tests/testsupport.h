@@ -4,6 +4,7 @@
 
 #include "demo/demogenerator.h"
 #include "jobs/job.h"
+#include "project/projectstore.h"
 
 #include <QMap>
 #include <QString>
@@ -75,6 +76,9 @@ struct CornerErrors {
 CornerErrors cornerErrors(const std::vector<cv::Point2f> &found,
                           const std::vector<cv::Point2f> &truth, const cv::Rect &visible);
 bool runningAsRoot();
+// Imports `inputs` into `store` as ImportJob does, without its thread: their sources, then their
+// frames. Returns the frames added.
+int addImported(ProjectStore &store, const QStringList &inputs);
 // Starts `job` and waits (handling events) until it has finished; false on timeout.
 bool runToEnd(markerlabel::Job &job, int timeoutMs = 120000);
 

@@ -107,7 +107,7 @@ private slots:
         ProjectStore store;
         QVERIFY(store.open(dir.filePath("flags.mlproj"), ProjectStore::OpenMode::CreateIfMissing,
                            nullptr));
-        store.addFrames(Importer({}).collect({dir.filePath("demo")}).frames);
+        test::addImported(store, {dir.filePath("demo")});
         AnnotateJob job(&store, rcllDetector(), store.framesToAnnotate(false), 2);
         QSignalSpy finished(&job, &AnnotateJob::finished);
         job.start();
@@ -208,7 +208,7 @@ private slots:
                          test::encode(test::imageWithMarker(121, 100, 50, 50), ".png"));
         QVERIFY(store.open(m_dir.filePath("bad.mlproj"), ProjectStore::OpenMode::CreateIfMissing,
                            nullptr));
-        store.addFrames(Importer({}).collect({m_dir.filePath("bad")}).frames);
+        test::addImported(store, {m_dir.filePath("bad")});
         AnnotateJob job(&store, rcllDetector(), store.framesToAnnotate(false), 2);
         QSignalSpy failed(&job, &AnnotateJob::frameFailed);
         QSignalSpy finished(&job, &AnnotateJob::finished);

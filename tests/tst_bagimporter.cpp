@@ -178,7 +178,7 @@ private slots:
             for (int i = 0; i < ofTopic.size(); ++i) { // in time order, as the store lists them
                 const QJsonObject tf = truthFrames[i].toObject();
                 const BagOrigin &origin = *ofTopic[i].bag;
-                QCOMPARE(origin.bagPath, QFileInfo(bagPath(name)).absoluteFilePath());
+                QCOMPARE(origin.bagPath, QFileInfo(bagPath(name)).canonicalFilePath());
                 QCOMPARE(origin.timestampNs, tf.value("timestamp_ns").toInteger());
                 QCOMPARE(origin.stampNs, tf.value("header_stamp_ns").toInteger());
                 QCOMPARE(origin.frameId, tf.value("frame_id").toString());

@@ -382,6 +382,7 @@ private slots:
                              test::encode(test::imageWithMarker(101 + i % 2, 100, 50, 50), ".png"));
             frames.append({file, names[i], "", -1});
         }
+        store.addSources({Source{SourceKind::Folder, dir.path(), {}, {}}});
         store.addFrames(frames);
         ReviewSession session(&store);
         for (const Frame &f : store.frames()) {

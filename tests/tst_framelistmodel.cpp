@@ -32,6 +32,8 @@ private slots:
             FrameDetection d;
             d.frameId = all[i].id;
             d.ok = true;
+            d.width = 640;
+            d.height = 480;
             d.sharpness = (i * 37) % 1000; // a shuffled order
             if (i % 4 == 0)
                 d.flags = {"needs_review", "no_marker_found"};

@@ -95,7 +95,7 @@ private slots:
         ProjectStore store;
         QVERIFY(store.open(m_base, ProjectStore::OpenMode::CreateIfMissing, nullptr));
         QVERIFY(store.setMarkerSet(*MarkerSet::preset("rcll")));
-        store.addFrames(Importer({}).collect({m_dir.filePath("demo")}).frames);
+        test::addImported(store, {m_dir.filePath("demo")});
         DetectorConfig config;
         config.markers = *MarkerSet::preset("rcll");
         // OpenCV's defaults alone leave failures behind: frames in the review queue to work with.

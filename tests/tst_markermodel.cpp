@@ -105,7 +105,7 @@ private slots:
         QVERIFY(store.open(m_dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing,
                            nullptr));
         QVERIFY(store.setMarkerSet(*MarkerSet::preset(QStringLiteral("rcll"))));
-        store.addFrames(Importer({}).collect({m_dir.filePath("cam")}).frames);
+        test::addImported(store, {m_dir.filePath("cam")});
         DetectorConfig config;
         config.markers = *MarkerSet::preset(QStringLiteral("rcll"));
         // Plain OpenCV leaves blurred markers unread: the model's boxes lead the robust passes

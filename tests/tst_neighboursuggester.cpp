@@ -38,7 +38,7 @@ private slots:
         QVERIFY(m_store.open(m_dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing,
                              nullptr));
         m_store.setMarkerSet(*MarkerSet::preset("rcll"));
-        m_store.addFrames(Importer({}).collect({m_dir.filePath("demo")}).frames);
+        test::addImported(m_store, {m_dir.filePath("demo")});
         DetectorConfig config;
         config.markers = *MarkerSet::preset("rcll");
         // OpenCV's defaults leave gaps in both demo sequences to fill; the robust passes close

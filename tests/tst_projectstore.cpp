@@ -437,7 +437,8 @@ private slots:
         QString error;
         QVERIFY2(writeOldProject(
                      file, 5,
-                     {"INSERT INTO frames(id, path, display_name) VALUES(3, 'a.jpg', 'a.jpg')",
+                     {"INSERT INTO frames(id, path, display_name, width, height)"
+                      " VALUES(3, 'a.jpg', 'a.jpg', 640, 480)",
                       "INSERT INTO labels(id, frame_id, marker_id, class_index, x1, y1, x2, y2,"
                       " x3, y3, x4, y4, box_x, box_y, box_w, box_h, source, status, pass,"
                       " created_at) VALUES(41, 3, 101, 0, 1, 2, 11, 2, 11, 12, 1, 12, 1, 2,"

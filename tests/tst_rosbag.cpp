@@ -110,7 +110,7 @@ private slots:
                 topic.frameIds << image->frameId;
                 topic.dataHashes << sha1(image->data);
                 if (*type == RosImageType::Raw) {
-                    const cv::Mat pixels = rawImageToMat(*image, &why);
+                    const cv::Mat pixels = rawImageToMat(*image, &why, 100000000);
                     topic.pixelHashes << (pixels.empty() ? why.toUtf8() : bgr8Hash(pixels));
                 } else {
                     const cv::Mat raw(1, int(image->data.size()), CV_8U,
@@ -304,7 +304,7 @@ private slots:
         image.step = step;
         image.data = data;
         QString error;
-        const cv::Mat pixels = rawImageToMat(image, &error);
+        const cv::Mat pixels = rawImageToMat(image, &error, 100000000);
         QVERIFY2(!pixels.empty(), qPrintable(error));
         QCOMPARE(pixels.cols, width);
         QCOMPARE(pixels.rows, height);
@@ -313,7 +313,7 @@ private slots:
         if (encoding == "mono16") // big-endian 0x01 0x40 is 0x0140
             QCOMPARE(int(pixels.at<quint16>(1, 0)), 0x0140);
         image.data = QByteArrayView(data).first(step * (height - 1)); // one row short
-        QVERIFY(rawImageToMat(image, &error).empty());
+        QVERIFY(rawImageToMat(image, &error, 100000000).empty());
         QVERIFY2(error.contains("bytes"), qPrintable(error));
     }
 
@@ -326,7 +326,7 @@ private slots:
         const QByteArray data(8, '\0');
         image.data = data;
         QString error;
-        QVERIFY(rawImageToMat(image, &error).empty());
+        QVERIFY(rawImageToMat(image, &error, 100000000).empty());
         QVERIFY2(error.contains("'32FC1'") && error.contains("mono8"), qPrintable(error));
     }
 };

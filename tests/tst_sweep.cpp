@@ -4,6 +4,7 @@
 #include "exportfixture.h"
 #include "jobs/sweepjob.h"
 
+#include <QCryptographicHash>
 #include <QFile>
 #include <QImage>
 #include <QTemporaryDir>
@@ -218,13 +219,14 @@ private slots:
         QVERIFY2(runSweep(store, request, &result, &problems, &error), qPrintable(error));
         QCOMPARE(result.rows.size(), 8); // 6 thresholds, plain and robust OpenCV
         QCOMPARE(result.rows[7].method, QStringLiteral("opencv_robust"));
-        // Inference ran once per frame and is cached: a second sweep reads the cache.
+        // Inference ran once per frame and is cached under the model's content: a second sweep
+        // reads the cache.
         const qint64 cached = store.predictionSet("model", [&] {
-            const QFileInfo i(request.model);
-            return QStringLiteral("%1|%2|%3|floor=0.3")
-                .arg(i.absoluteFilePath())
-                .arg(i.size())
-                .arg(i.lastModified().toMSecsSinceEpoch());
+            QFile model(request.model);
+            model.open(QIODevice::ReadOnly);
+            return QStringLiteral("sha256=%1|floor=0.3")
+                .arg(QString::fromLatin1(
+                    QCryptographicHash::hash(model.readAll(), QCryptographicHash::Sha256).toHex()));
         }());
         QCOMPARE(int(store.framesWithPredictions(cached).size()), result.frames);
         request.frames = SweepFrames::Reviewed;

@@ -6,8 +6,10 @@ qt_add_library(markerlabel_core STATIC
     project/projectstore.h project/projectstore.cpp
     project/storesql.h project/storesql.cpp project/storeschema.cpp project/storeframes.cpp
     project/storelabels.cpp project/storepredictions.cpp project/storemerge.cpp
+    project/storesources.cpp
     project/reportwriter.h project/reportwriter.cpp
-    media/imageio.h media/imageio.cpp
+    media/imageio.h media/imageio.cpp media/imageheader.h media/imageheader.cpp
+    media/framewriter.h media/framewriter.cpp
     media/importer.h media/importer.cpp
     media/bagimporter.h media/bagimporter.cpp media/pngencoder.h media/pngencoder.cpp
     bag/bytecursor.h bag/decompress.h bag/decompress.cpp bag/rosimage.h bag/rosimage.cpp
@@ -52,9 +54,11 @@ qt_add_library(markerlabel_core STATIC
     files/outputfolder.h files/outputfolder.cpp
     files/filelock.h files/filelock.cpp
     files/outputguard.h files/outputguard.cpp
+    files/regularfile.h files/regularfile.cpp
+    files/contenthash.h files/contenthash.cpp
     export/exportmanifest.h export/exportmanifest.cpp
     export/datasetexporter.h export/datasetexporter.cpp export/datasetwriter.cpp
-    export/exportfolder.h export/exportfolder.cpp
+    export/exportfolder.h export/exportfolder.cpp export/framecheck.h export/framecheck.cpp
     export/yoloimporter.h export/yoloimporter.cpp
     evaluation/matching.h evaluation/matching.cpp
     evaluation/predictionreader.h evaluation/predictionreader.cpp
@@ -66,6 +70,6 @@ target_include_directories(markerlabel_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(markerlabel_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(markerlabel_core
     PUBLIC Qt6::Core Qt6::Gui Qt6::Sql Qt6::Concurrent Qt6::Svg
-    PRIVATE ${OpenCV_LIBS} pffft yaml-cpp PkgConfig::zstd PkgConfig::lz4 PkgConfig::deflate BZip2::BZip2 ZLIB::ZLIB)
+    PRIVATE ${OpenCV_LIBS} pffft yaml-cpp PkgConfig::zstd PkgConfig::lz4 PkgConfig::deflate PkgConfig::xxhash BZip2::BZip2 ZLIB::ZLIB)
 target_compile_definitions(markerlabel_core PUBLIC
     MARKERLABEL_VERSION="${PROJECT_VERSION}")

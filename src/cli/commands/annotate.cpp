@@ -269,6 +269,10 @@ int annotate(ProjectStore &store, std::shared_ptr<const FrameDetector> detector,
                                 .arg(problems.size()))
                  .arg(job.isCancelled() ? QStringLiteral("; interrupted: run again with --resume")
                                         : QString()));
+    if (summary.changedImages > 0)
+        printOut(QStringLiteral("%1 frames a person had reviewed have another image now: detected "
+                                "anew, flagged image_changed and back in review")
+                     .arg(summary.changedImages));
     if (job.isCancelled())
         return kInputsFailed;
     return problems.isEmpty() && failedThisRun == 0 ? kOk : kInputsFailed;

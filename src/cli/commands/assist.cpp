@@ -110,6 +110,8 @@ int runAssist(const QStringList &args)
                 s.frames, qPrintable(s.modelName), s.inferred, s.cached, s.failed, s.suggestions,
                 s.verified, s.corrected, s.unverified, s.seesMarker, s.disagrees,
                 s.inferenceSeconds, s.verificationSeconds);
+    for (const QString &note : s.notes)
+        printErr(QStringLiteral("markerlabel-cli assist: %1").arg(note));
     return s.failed > 0 ? kInputsFailed : kOk;
 }
 

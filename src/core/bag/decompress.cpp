@@ -1,7 +1,10 @@
 #include "bag/decompress.h"
 
+#include "files/regularfile.h"
+
+#include <QDir>
 #include <QFile>
-#include <QSaveFile>
+#include <QStorageInfo>
 
 #include <bzlib.h>
 #include <lz4frame.h>
@@ -9,6 +12,12 @@
 #include <zstd.h>
 
 #include <memory>
+
+#include <cerrno>
+#include <cstdlib>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 namespace markerlabel::decompress {
 
@@ -92,22 +101,73 @@ bool zstdFrame(QByteArrayView input, quint64 limit, QByteArray &output, QString 
     return true;
 }
 
-bool zstdFile(const QString &from, const QString &to, QString *error)
+UnnamedFile::~UnnamedFile()
 {
-    QFile in(from);
-    QSaveFile out(to);
-    if (!in.open(QIODevice::ReadOnly) || !out.open(QIODevice::WriteOnly)) {
-        *error = QStringLiteral("cannot decompress %1 to %2: %3")
-                     .arg(from, to, in.isOpen() ? out.errorString() : in.errorString());
-        return false;
+    if (m_fd >= 0)
+        ::close(m_fd);
+}
+
+QString UnnamedFile::path() const
+{
+    return QStringLiteral("/proc/self/fd/%1").arg(m_fd);
+}
+
+namespace {
+std::optional<UnnamedFile> makeUnnamedFile(QString *error)
+{
+    QByteArray pattern =
+        QFile::encodeName(QDir::temp().filePath(QStringLiteral("markerlabel-XXXXXX")));
+    const int fd = ::mkostemp(pattern.data(), O_CLOEXEC);
+    if (fd < 0) {
+        *error = QStringLiteral("cannot make a temporary file in %1: %2")
+                     .arg(QDir::tempPath(), systemErrorText(errno));
+        return std::nullopt;
     }
+    ::unlink(pattern.constData());
+    return UnnamedFile(fd);
+}
+
+bool writeAll(int fd, const char *data, size_t size)
+{
+    while (size > 0) {
+        const ssize_t n = ::write(fd, data, size);
+        if (n < 0 && errno == EINTR)
+            continue;
+        if (n <= 0)
+            return false;
+        data += n;
+        size -= size_t(n);
+    }
+    return true;
+}
+} // namespace
+
+std::optional<UnnamedFile> zstdToUnnamedFile(const QString &from, QString *error,
+                                             const std::function<bool(qint64)> &keepGoing)
+{
+    QFile in;
+    QString problem;
+    if (!openRegularFile(from, in, &problem)) {
+        *error = QStringLiteral("%1: %2").arg(from, problem);
+        return std::nullopt;
+    }
+    std::optional<UnnamedFile> out = makeUnnamedFile(error);
+    if (!out)
+        return std::nullopt;
+    const qint64 byRatio = kMaxFileRatio * in.size() + kFileRatioAllowance;
+    const qint64 byDisk =
+        std::max<qint64>(0, QStorageInfo(QDir::tempPath()).bytesAvailable() - kKeepFreeBytes);
+    const qint64 limit = std::min({byRatio, kMaxFileBytes, byDisk});
     std::unique_ptr<ZSTD_DStream, decltype(&ZSTD_freeDStream)> stream(ZSTD_createDStream(),
                                                                       ZSTD_freeDStream);
     QByteArray inBlock(qsizetype(ZSTD_DStreamInSize()), Qt::Uninitialized);
     QByteArray outBlock(qsizetype(ZSTD_DStreamOutSize()), Qt::Uninitialized);
     size_t last = 0;
     qint64 read = 0;
+    qint64 written = 0;
     while ((read = in.read(inBlock.data(), inBlock.size())) > 0) {
+        if (keepGoing && !keepGoing(in.pos()))
+            return std::nullopt;
         ZSTD_inBuffer input{inBlock.constData(), size_t(read), 0};
         while (input.pos < input.size) {
             ZSTD_outBuffer output{outBlock.data(), size_t(outBlock.size()), 0};
@@ -117,23 +177,36 @@ bool zstdFile(const QString &from, const QString &to, QString *error)
                              .arg(from)
                              .arg(in.pos())
                              .arg(QString::fromLatin1(ZSTD_getErrorName(last)));
-                return false;
+                return std::nullopt;
             }
-            if (out.write(outBlock.constData(), qint64(output.pos)) != qint64(output.pos)) {
-                *error = QStringLiteral("cannot write %1: %2").arg(to, out.errorString());
-                return false;
+            written += qint64(output.pos);
+            if (written > limit) {
+                *error =
+                    limit == byDisk
+                        ? QStringLiteral("%1 unpacks to more than the %2 MB free in %3; not read")
+                              .arg(from)
+                              .arg(byDisk >> 20)
+                              .arg(QDir::tempPath())
+                        : QStringLiteral("%1 unpacks to more than %2 MB (%3 times its %4 bytes); "
+                                         "not read: a damaged file, or a decompression bomb")
+                              .arg(from)
+                              .arg(limit >> 20)
+                              .arg(kMaxFileRatio)
+                              .arg(in.size());
+                return std::nullopt;
+            }
+            if (!writeAll(out->descriptor(), outBlock.constData(), output.pos)) {
+                *error = QStringLiteral("cannot unpack %1 into %2: %3")
+                             .arg(from, QDir::tempPath(), systemErrorText(errno));
+                return std::nullopt;
             }
         }
     }
     if (read < 0 || last != 0) {
         *error = QStringLiteral("%1: zstd data cut off at byte %2").arg(from).arg(in.pos());
-        return false;
+        return std::nullopt;
     }
-    if (!out.commit()) {
-        *error = QStringLiteral("cannot write %1: %2").arg(to, out.errorString());
-        return false;
-    }
-    return true;
+    return out;
 }
 
 bool lz4Frame(QByteArrayView input, quint64 expectedSize, QByteArray &output, QString *error)

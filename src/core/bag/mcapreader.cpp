@@ -66,6 +66,12 @@ public:
                 return true; // the summary repeats what the data section said
             bool keepGoing = true;
             if (opcode == kChunk || opcode == kSchema || opcode == kChannel || opcode == kMessage) {
+                if (length > decompress::kMaxBlockBytes)
+                    return fail(QStringLiteral("record at byte %1 is %2 bytes, more than the %3 "
+                                               "read at once (damaged?)")
+                                    .arg(position)
+                                    .arg(length)
+                                    .arg(decompress::kMaxBlockBytes));
                 m_content = m_device->read(qint64(length));
                 if (quint64(m_content.size()) != length)
                     return fail(QStringLiteral("cannot read %1 bytes at byte %2")

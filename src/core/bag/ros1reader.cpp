@@ -96,6 +96,12 @@ private:
                                            "the file; every complete record before it was read")
                                 .arg(position));
             }
+            if (n > decompress::kMaxBlockBytes)
+                return fail(QStringLiteral("the record at byte %1 is %2 bytes, more than the %3 "
+                                           "read at once (damaged?)")
+                                .arg(position)
+                                .arg(n)
+                                .arg(decompress::kMaxBlockBytes));
             *part = m_device->read(n);
             if (part->size() != qsizetype(n))
                 return fail(QStringLiteral("cannot read the record at byte %1").arg(position));

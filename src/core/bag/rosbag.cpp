@@ -1,15 +1,14 @@
 #include "bag/rosbag.h"
 
 #include "bag/decompress.h"
+#include "files/contenthash.h"
+#include "files/regularfile.h"
+#include "media/imageheader.h"
 
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
 #include <QSet>
-#include <QTemporaryDir>
-
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include <yaml-cpp/yaml.h>
 
@@ -24,20 +23,25 @@ QString storageSuffixOf(const QString &file) // "mcap", "db3", "bag" (a .zstd dr
     return name.section(u'.', -1);
 }
 
-// rosbag2's metadata.yaml: the storage files in order, the storage and compression, the span.
-struct Rosbag2Metadata {
-    QStringList files;
-    QString storage;
-    QString compressionMode;
-    QString compressionFormat;
-    std::optional<qint64> startNs;
-    std::optional<qint64> durationNs;
-};
-
 std::optional<Rosbag2Metadata> readMetadata(const QString &file, QString *error)
 {
+    // Read through the regular-file check first: YAML::LoadFile would wait forever on a FIFO.
+    constexpr qint64 kMaxMetadataBytes = 16 << 20;
+    QString problem;
+    const std::optional<QByteArray> text = readRegularFile(file, kMaxMetadataBytes, &problem);
+    if (!text) {
+        *error = QStringLiteral("%1: %2").arg(file, problem);
+        return std::nullopt;
+    }
+    return parseRosbag2Metadata(*text, file, error);
+}
+} // namespace
+
+std::optional<Rosbag2Metadata> parseRosbag2Metadata(const QByteArray &text, const QString &file,
+                                                    QString *error)
+{
     try {
-        const YAML::Node root = YAML::LoadFile(QFile::encodeName(file).toStdString());
+        const YAML::Node root = YAML::Load(text.toStdString());
         const YAML::Node info = root["rosbag2_bagfile_information"];
         if (!info.IsMap()) {
             *error = QStringLiteral("%1: no rosbag2_bagfile_information").arg(file);
@@ -65,7 +69,6 @@ std::optional<Rosbag2Metadata> readMetadata(const QString &file, QString *error)
         return std::nullopt;
     }
 }
-} // namespace
 
 QStringList RosBag::fileSuffixes()
 {
@@ -84,9 +87,10 @@ std::optional<RosBag> RosBag::open(const QString &path, QString *error)
 {
     const QFileInfo info(path);
     RosBag bag;
-    bag.m_path = info.absoluteFilePath();
+    // One spelling per bag: a trailing slash, "./" or a link would otherwise name a second bag.
+    bag.m_path = info.exists() ? info.canonicalFilePath() : info.absoluteFilePath();
     if (info.isDir()) {
-        const QString metadataFile = QDir(path).filePath(QStringLiteral("metadata.yaml"));
+        const QString metadataFile = QDir(bag.m_path).filePath(QStringLiteral("metadata.yaml"));
         const std::optional<Rosbag2Metadata> metadata = readMetadata(metadataFile, error);
         if (!metadata)
             return std::nullopt;
@@ -99,10 +103,20 @@ std::optional<RosBag> RosBag::open(const QString &path, QString *error)
         bag.m_messageCompression = metadata->compressionMode.toLower() == u"message";
         bag.m_startNs = metadata->startNs;
         bag.m_durationNs = metadata->durationNs;
+        const QDir folder(bag.m_path);
         for (const QString &file : metadata->files) {
-            const QString absolute = QDir(path).absoluteFilePath(file);
-            if (!QFileInfo::exists(absolute)) {
-                *error = QStringLiteral("%1 lists %2, which is missing").arg(metadataFile, file);
+            const QString absolute = QDir::cleanPath(folder.absoluteFilePath(file));
+            if (!absolute.startsWith(bag.m_path + u'/')) {
+                *error = QStringLiteral("%1 lists %2, which is outside the bag's folder; not read")
+                             .arg(metadataFile, file);
+                return std::nullopt;
+            }
+            const QString reason = notRegularFileReason(absolute);
+            if (!reason.isEmpty()) {
+                *error =
+                    QStringLiteral("%1 lists %2, which %3")
+                        .arg(metadataFile, file,
+                             reason == u"does not exist" ? QStringLiteral("is missing") : reason);
                 return std::nullopt;
             }
             bag.m_files << absolute;
@@ -111,9 +125,8 @@ std::optional<RosBag> RosBag::open(const QString &path, QString *error)
             *error = QStringLiteral("%1 lists no storage files").arg(metadataFile);
             return std::nullopt;
         }
-    } else if (!info.isFile()) {
-        *error = QStringLiteral("%1: %2").arg(
-            path, info.exists() ? QStringLiteral("not a file") : QStringLiteral("does not exist"));
+    } else if (const QString reason = notRegularFileReason(path); !reason.isEmpty()) {
+        *error = QStringLiteral("%1: %2").arg(path, reason);
         return std::nullopt;
     } else {
         bag.m_files << bag.m_path;
@@ -128,6 +141,15 @@ std::optional<RosBag> RosBag::open(const QString &path, QString *error)
                     : suffix == u"db3" ? Storage::Sqlite
                                        : Storage::Ros1;
     return bag;
+}
+
+std::optional<QByteArray> RosBag::identity(QString *error) const
+{
+    QString problem;
+    std::optional<QByteArray> id = recordingIdentity(m_files, &problem);
+    if (!id)
+        *error = QStringLiteral("%1: %2").arg(m_files.value(0, m_path), problem);
+    return id;
 }
 
 QString RosBag::name() const
@@ -160,57 +182,72 @@ bool RosBag::read(const Visitor &visit, QString *error, const Progress &progress
     for (const QString &file : m_files)
         total += QFileInfo(file).size();
     qint64 done = 0;
+    bool stopped = false;
     for (const QString &file : m_files) {
-        if (!readFile(file, visit, done, total, progress, error))
+        if (!readFile(file, visit, done, total, progress, error, stopped))
             return false;
+        if (stopped)
+            break;
         done += QFileInfo(file).size();
     }
     return true;
 }
 
 bool RosBag::readFile(const QString &file, const Visitor &visit, qint64 doneBefore, qint64 total,
-                      const Progress &progress, QString *error) const
+                      const Progress &progress, QString *error, bool &stopped) const
 {
-    // rosbag2 file compression: the whole storage file is one zstd stream.
-    QTemporaryDir plainDir;
+    // rosbag2 file compression: the whole storage file is one zstd stream, unpacked into a
+    // temporary file that has no name from the start (no exit, kill -9 included, leaves it).
+    std::optional<decompress::UnnamedFile> plain;
     QString storageFile = file;
     if (file.endsWith(QLatin1String(".zstd"), Qt::CaseInsensitive)) {
-        storageFile = plainDir.filePath(QFileInfo(file).completeBaseName());
-        if (!plainDir.isValid() || !decompress::zstdFile(file, storageFile, error))
+        plain = decompress::zstdToUnnamedFile(file, error, [&](qint64 compressedBytesRead) {
+            stopped = progress && !progress(doneBefore + compressedBytesRead, total);
+            return !stopped;
+        });
+        if (stopped)
+            return true;
+        if (!plain)
             return false;
+        storageFile = plain->path();
     }
     std::unique_ptr<BagStorageReader> reader;
     if (m_storage == Storage::Sqlite) {
         reader = makeSqliteReader(storageFile);
     } else {
-        auto device = std::make_unique<QFile>(storageFile);
-        if (!device->open(QIODevice::ReadOnly)) {
-            *error = QStringLiteral("%1: %2").arg(file, device->errorString());
+        auto device = std::make_unique<QFile>();
+        QString problem;
+        if (!openRegularFile(storageFile, *device, &problem)) {
+            *error = QStringLiteral("%1: %2").arg(file, problem);
             return false;
         }
         reader = m_storage == Storage::Mcap ? makeMcapReader(std::move(device))
                                             : makeRos1Reader(std::move(device));
     }
-    QByteArray plain;
+    QByteArray plainMessage;
     QString problem;
     const QString fileName = QFileInfo(file).fileName();
     const QString positionWord = reader->positionWord();
     const bool ok = reader->read([&](const BagRecord &record) {
         QByteArrayView data = record.data;
         if (m_messageCompression) {
-            if (!decompress::zstdFrame(data, decompress::kMaxBlockBytes, plain, &problem)) {
+            if (!decompress::zstdFrame(data, decompress::kMaxBlockBytes, plainMessage, &problem)) {
                 problem = QStringLiteral("%1 at %2 %3: message data: %4")
                               .arg(file, reader->positionWord())
                               .arg(record.position)
                               .arg(problem);
                 return false;
             }
-            data = plain;
+            data = plainMessage;
         }
-        if (progress) // cheap: callers throttle what they do with it
-            progress(doneBefore + reader->bytesRead(), total);
-        return visit(Message{reader->connections().at(record.connection), record.timestampNs, data,
-                             fileName, positionWord, record.position});
+        // Cheap: callers throttle what they do with it.
+        if (progress && !progress(doneBefore + reader->bytesRead(), total)) {
+            stopped = true;
+            return false;
+        }
+        stopped = !visit(Message{reader->connections().at(record.connection), record.timestampNs,
+                                 data, fileName, positionWord, record.position});
+        return !stopped;
     });
     if (!problem.isEmpty()) {
         *error = problem;
@@ -220,7 +257,7 @@ bool RosBag::readFile(const QString &file, const Visitor &visit, qint64 doneBefo
         *error = QStringLiteral("%1: %2").arg(file, reader->error());
         return false;
     }
-    if (progress)
+    if (progress && !stopped)
         progress(doneBefore + QFileInfo(file).size(), total);
     return true;
 }
@@ -267,10 +304,14 @@ ImageProbe probeImage(const BagConnection &connection, QByteArrayView data)
             QStringLiteral("format '%1': its data is no JPEG, PNG or TIFF file").arg(image->format);
         return probe;
     }
-    const cv::Mat raw(1, int(image->data.size()), CV_8U, const_cast<char *>(image->data.data()));
-    const cv::Mat decoded = cv::imdecode(raw, cv::IMREAD_UNCHANGED);
-    probe.width = decoded.cols;
-    probe.height = decoded.rows;
+    // The header tells the size: nothing is decoded (a header claiming 30000x30000 costs nothing).
+    const ImageHeaderInfo header = readImageHeader(image->data);
+    if (!header.ok()) {
+        probe.problem = header.error;
+        return probe;
+    }
+    probe.width = header.size.width();
+    probe.height = header.size.height();
     return probe;
 }
 
@@ -327,10 +368,11 @@ std::optional<QList<BagTopicInfo>> RosBag::topicsFromSummaries(QString *error) c
     QList<BagTopicInfo> topics;
     QHash<QString, qsizetype> index;
     for (const QString &file : m_files) {
-        QFile device(file);
+        QFile device;
+        QString problem;
         const std::optional<McapSummary> summary =
             file.endsWith(QLatin1String(".zstd"), Qt::CaseInsensitive) ||
-                    !device.open(QIODevice::ReadOnly)
+                    !openRegularFile(file, device, &problem)
                 ? std::nullopt
                 : readMcapSummary(device);
         if (!summary)

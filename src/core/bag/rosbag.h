@@ -24,6 +24,19 @@ struct BagTopicInfo {
     QString problem; // why its frames cannot be read (definition, serialization, first message)
 };
 
+// rosbag2's metadata.yaml: the storage files in order, the storage and compression, the span.
+struct Rosbag2Metadata {
+    QStringList files;
+    QString storage;
+    QString compressionMode;
+    QString compressionFormat;
+    std::optional<qint64> startNs;
+    std::optional<qint64> durationNs;
+};
+// Parses metadata.yaml's text; `file` names it in errors (with the line).
+std::optional<Rosbag2Metadata> parseRosbag2Metadata(const QByteArray &text, const QString &file,
+                                                    QString *error);
+
 // A bag's topics as the window lists them before an import.
 struct BagListing {
     QString bagPath; // absolute
@@ -46,8 +59,13 @@ public:
     // read or lists files that are missing.
     static std::optional<RosBag> open(const QString &path, QString *error);
 
-    QString path() const { return m_path; } // absolute
-    QString name() const;                   // the folder's or file's name, suffix dropped
+    // Canonical (links resolved, no trailing slash): `bag`, `bag/`, `./bag` and a link to it
+    // are one path.
+    QString path() const { return m_path; }
+    QString name() const; // the folder's or file's name, suffix dropped
+    // What tells this recording from another by content (recordingIdentity of its files): a
+    // copy has the same, a new recording saved under the same name another.
+    std::optional<QByteArray> identity(QString *error) const;
     QStringList files() const { return m_files; }
     QString formatName() const; // "rosbag2 MCAP", "rosbag2 SQLite", "ROS 1 bag 2.0"
     // From metadata.yaml, when the bag has one.
@@ -68,9 +86,11 @@ public:
         }
     };
     using Visitor = std::function<bool(const Message &)>; // false stops
-    using Progress = std::function<void(qint64 bytesDone, qint64 bytesTotal)>;
+    // Also called while a compressed storage file is unpacked; false stops.
+    using Progress = std::function<bool(qint64 bytesDone, qint64 bytesTotal)>;
     // Reads every message of every storage file. False and `error` (naming the file and the
-    // position) on damage; every message before it was visited.
+    // position) on damage; every message before it was visited. Stopped by the visitor or the
+    // progress, it returns true.
     bool read(const Visitor &visit, QString *error, const Progress &progress = {}) const;
     // Every topic with counts, time span and, for image topics, the first message's encoding
     // and size. Reads the whole bag.
@@ -83,7 +103,7 @@ public:
 private:
     std::optional<QList<BagTopicInfo>> topicsFromSummaries(QString *error) const;
     bool readFile(const QString &file, const Visitor &visit, qint64 doneBefore, qint64 total,
-                  const Progress &progress, QString *error) const;
+                  const Progress &progress, QString *error, bool &stopped) const;
     QString m_path;
     QStringList m_files;
     enum class Storage { Mcap, Sqlite, Ros1 } m_storage = Storage::Mcap;

@@ -182,7 +182,7 @@ QString supportedRawEncodings()
                           "uyvy yuv422 yuyv yuv422_yuy2");
 }
 
-cv::Mat rawImageToMat(const RosImageMessage &image, QString *error)
+cv::Mat rawImageToMat(const RosImageMessage &image, QString *error, qint64 maxPixels)
 {
     QString ignored;
     QString &why = error ? *error : ignored;
@@ -195,6 +195,14 @@ cv::Mat rawImageToMat(const RosImageMessage &image, QString *error)
     const quint64 rowBytes = quint64(image.width) * quint64(CV_ELEM_SIZE(layout->type));
     if (image.width == 0 || image.height == 0 || image.width > 65535 || image.height > 65535) {
         why = QStringLiteral("image of %1x%2 pixels").arg(image.width).arg(image.height);
+        return {};
+    }
+    if (qint64(image.width) * image.height > maxPixels) {
+        why = QStringLiteral("image is %1x%2 (%3 MP), over the %4 MP limit")
+                  .arg(image.width)
+                  .arg(image.height)
+                  .arg(qint64(image.width) * image.height / 1'000'000)
+                  .arg(maxPixels / 1'000'000);
         return {};
     }
     if (image.step < rowBytes ||
@@ -211,9 +219,15 @@ cv::Mat rawImageToMat(const RosImageMessage &image, QString *error)
     }
     const cv::Mat stored(int(image.height), int(image.width), layout->type,
                          const_cast<char *>(image.data.data()), size_t(image.step));
-    cv::Mat pixels = stored.clone(); // own, contiguous copy: the message buffer goes away
     const bool wide = CV_MAT_DEPTH(layout->type) == CV_16U;
-    if (wide && image.bigEndian != (QSysInfo::ByteOrder == QSysInfo::BigEndian)) {
+    const bool swap = wide && image.bigEndian != (QSysInfo::ByteOrder == QSysInfo::BigEndian);
+    if (layout->conversion >= 0 && !swap) { // converted straight from the message: one copy
+        cv::Mat converted;
+        cv::cvtColor(stored, converted, layout->conversion);
+        return converted;
+    }
+    cv::Mat pixels = stored.clone(); // own, contiguous copy: the message buffer goes away
+    if (swap) {
         auto *values = reinterpret_cast<quint16 *>(pixels.data);
         for (size_t i = 0, n = pixels.total() * size_t(pixels.channels()); i < n; ++i)
             values[i] = qbswap(values[i]);

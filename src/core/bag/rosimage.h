@@ -42,8 +42,8 @@ std::optional<RosImageMessage> decodeRosImage(QByteArrayView message, RosImageTy
 // The raw image as an 8- or 16-bit OpenCV image, without loss: colour as BGR (alpha dropped,
 // Bayer demosaiced as cv_bridge does, YUV 4:2:2 converted), grey as one channel, 16-bit kept
 // 16-bit in machine order. Empty (and `error`) for an encoding not supported or data shorter
-// than height × step.
-cv::Mat rawImageToMat(const RosImageMessage &image, QString *error);
+// than height × step, or over `maxPixels` (checked before anything is allocated).
+cv::Mat rawImageToMat(const RosImageMessage &image, QString *error, qint64 maxPixels);
 // The raw encodings rawImageToMat reads.
 QString supportedRawEncodings();
 

@@ -99,6 +99,7 @@ FrameDetection FrameDetector::detectFile(qint64 frameId, const QString &path) co
     FrameDetection result;
     result.frameId = frameId;
     DecodedImage decoded = decodeImage(path, true);
+    result.file = decoded.file;
     if (decoded.pixels.empty()) {
         result.error = decoded.error;
         return result;
@@ -109,11 +110,13 @@ FrameDetection FrameDetector::detectFile(qint64 frameId, const QString &path) co
     } catch (const cv::Exception &e) {
         result = FrameDetection{};
         result.frameId = frameId;
+        result.file = decoded.file;
         result.error =
             QStringLiteral("detection failed: %1").arg(QString::fromStdString(e.msg).trimmed());
     } catch (const std::exception &e) {
         result = FrameDetection{};
         result.frameId = frameId;
+        result.file = decoded.file;
         result.error = QStringLiteral("detection failed: %1").arg(QString::fromLocal8Bit(e.what()));
     }
     return result;

@@ -3,6 +3,7 @@
 // The plain records the layers pass to each other: frames to import, what detection found, the
 // review list's filters and sorts, counts. No behaviour and no dependency on the store.
 
+#include "domain/keywords.h"
 #include "domain/types.h"
 
 #include <QByteArray>
@@ -11,6 +12,25 @@
 #include <QStringList>
 
 namespace markerlabel {
+
+// What a person imported. Exports copy only frames that lie inside a source (or the project's
+// frames folder), and merge refuses a part whose frames lie outside its own sources.
+enum class SourceKind { Folder, Image, Video, Bag };
+constexpr std::array<std::pair<SourceKind, const char *>, 4> keywordTable(SourceKind)
+{
+    return {{{SourceKind::Folder, "folder"},
+             {SourceKind::Image, "image"},
+             {SourceKind::Video, "video"},
+             {SourceKind::Bag, "bag"}}};
+}
+struct Source {
+    SourceKind kind = SourceKind::Folder;
+    QString path;         // absolute and canonical
+    QByteArray identity;  // a video's or bag's recordingIdentity; empty for folders and images
+                          // (and for videos and bags of projects made before it was recorded)
+    QString framesFolder; // absolute: where a video's or bag's frames are written
+    bool operator==(const Source &) const = default;
+};
 
 // A frame to add to a project, as found by the importer.
 struct NewFrame {
@@ -21,11 +41,18 @@ struct NewFrame {
     std::optional<BagOrigin> bag = std::nullopt; // frames read from a ROS bag
 };
 
+// How a frame a person has touched (reviewed, labelled) stands when annotation runs again: its
+// image as it was (nothing is written), the same bytes under a new time (the identity is
+// refreshed), or another image (detected anew, back in the review queue).
+enum class ImageRecheck { None, Unchanged, SameBytes, Changed };
+
 // What auto-annotation found on one frame; written in one transaction.
 struct FrameDetection {
     qint64 frameId = 0;
     bool ok = false;
     QString error;
+    FileIdentity file; // the bytes the labels were read from
+    ImageRecheck recheck = ImageRecheck::None;
     int width = 0;
     int height = 0;
     double sharpness = -1;

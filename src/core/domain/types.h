@@ -97,6 +97,9 @@ inline constexpr auto MarkerCovered =
 // than the label at the same place (perhaps a wrong read).
 inline constexpr auto ModelSeesMarker = "model_sees_marker";
 inline constexpr auto ModelDisagrees = "model_disagrees";
+// The image file changed after a person reviewed or labelled the frame: detected anew, back in
+// the review queue (a person's labels kept, for the old image).
+inline constexpr auto ImageChanged = "image_changed";
 // Information, never a reason for review by itself: the frame is blurred (motion or defocus).
 // A blurred frame whose markers were all read is a hard example with exact labels.
 inline constexpr auto Blurred = "blurred";
@@ -105,12 +108,22 @@ inline constexpr auto Blurred = "blurred";
 // Where a frame read from a ROS bag came from. `timestampNs` is the bag's record time (MCAP
 // log_time, rosbag2 SQLite timestamp, ROS 1 record time), `stampNs` the image header's stamp.
 struct BagOrigin {
-    QString bagPath; // the bag as given: a rosbag2 folder, or one .mcap/.db3/.bag file
+    QString bagPath; // the bag, canonical: a rosbag2 folder, or one .mcap/.db3/.bag file
     QString topic;
     qint64 timestampNs = 0;
     qint64 stampNs = 0;
     QString frameId;
     bool operator==(const BagOrigin &) const = default;
+};
+
+// What an image file was when it was read: size and modification time, and a content hash of
+// its bytes. A file is unchanged when size and time are the same, or else its hash is.
+struct FileIdentity {
+    qint64 size = -1; // -1: not known (frames annotated before MarkerLabel recorded it)
+    qint64 mtimeNs = 0;
+    QByteArray hash; // contentHash: 32 hex digits
+    bool known() const { return size >= 0 && !hash.isEmpty(); }
+    bool operator==(const FileIdentity &) const = default;
 };
 
 struct Frame {
@@ -129,6 +142,7 @@ struct Frame {
     QString split;      // dataset split it was exported to or imported from, empty if none
     int labelCount = 0; // filled by queries that count labels
     std::optional<BagOrigin> bag; // set for frames imported from a ROS bag
+    FileIdentity file;            // the image as it was annotated (or imported with labels)
 };
 
 } // namespace markerlabel

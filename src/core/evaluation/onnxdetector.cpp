@@ -1,5 +1,6 @@
 #include "evaluation/onnxdetector.h"
 
+#include "files/regularfile.h"
 #include "media/cvimage.h"
 
 #include <QFile>
@@ -93,14 +94,30 @@ QMap<QString, QString> OnnxDetector::readMetadata(const QByteArray &onnx)
     return metadata;
 }
 
-QMap<int, QString> OnnxDetector::parseNames(const QString &pythonDict)
+QMap<int, QString> OnnxDetector::parseNames(const QString &pythonDict, QString *error)
 {
+    // A model has at most a few thousand classes; anything above is a damaged entry.
+    constexpr qint64 kMaxClassIndex = 1 << 16;
     QMap<int, QString> names;
     static const QRegularExpression entry(
-        QStringLiteral(R"re((\d+)\s*:\s*(?:'((?:[^'\\]|\\.)*)'|"((?:[^"\\]|\\.)*)"))re"));
+        QStringLiteral(R"re((-?\d+)\s*:\s*(?:'((?:[^'\\]|\\.)*)'|"((?:[^"\\]|\\.)*)"))re"));
     for (auto it = entry.globalMatch(pythonDict); it.hasNext();) {
         const QRegularExpressionMatch m = it.next();
-        names.insert(m.captured(1).toInt(), m.captured(2).isNull() ? m.captured(3) : m.captured(2));
+        bool ok = false;
+        const qint64 index = m.captured(1).toLongLong(&ok);
+        const QString why = !ok || index < 0 || index > kMaxClassIndex
+                                ? QStringLiteral("%1 is no class index (0 to %2)")
+                                      .arg(m.captured(1))
+                                      .arg(kMaxClassIndex)
+                            : names.contains(int(index))
+                                ? QStringLiteral("class %1 is named twice").arg(index)
+                                : QString();
+        if (!why.isEmpty()) {
+            if (error)
+                *error = QStringLiteral("its metadata 'names' is damaged: %1").arg(why);
+            return {};
+        }
+        names.insert(int(index), m.captured(2).isNull() ? m.captured(3) : m.captured(2));
     }
     return names;
 }
@@ -118,10 +135,13 @@ std::unique_ptr<OnnxDetector> OnnxDetector::load(const QString &path, QString *e
             *error = message;
         return nullptr;
     };
-    QFile file(path);
-    if (!file.open(QIODevice::ReadOnly))
-        return fail(QStringLiteral("cannot read model %1: %2").arg(path, file.errorString()));
-    const QByteArray bytes = file.readAll();
+    // A model file is read whole (OpenCV parses it from memory); a FIFO or device is refused.
+    constexpr qint64 kMaxModelBytes = 2LL << 30;
+    QString problem;
+    const std::optional<QByteArray> read = readRegularFile(path, kMaxModelBytes, &problem);
+    if (!read)
+        return fail(QStringLiteral("cannot read model %1: %2").arg(path, problem));
+    const QByteArray &bytes = *read;
     std::unique_ptr<OnnxDetector> detector(new OnnxDetector);
     detector->m_impl = std::make_unique<Impl>();
     detector->m_path = path;
@@ -136,7 +156,10 @@ std::unique_ptr<OnnxDetector> OnnxDetector::load(const QString &path, QString *e
     if (detector->m_impl->net.empty())
         return fail(QStringLiteral("%1: OpenCV loaded an empty network").arg(path));
     const QMap<QString, QString> metadata = readMetadata(bytes);
-    detector->m_names = parseNames(metadata.value(QStringLiteral("names")));
+    QString namesError;
+    detector->m_names = parseNames(metadata.value(QStringLiteral("names")), &namesError);
+    if (!namesError.isEmpty())
+        return fail(QStringLiteral("%1: %2").arg(path, namesError));
     QString layoutError;
     const std::optional<OutputLayout> layout = layoutFrom(metadata, &layoutError);
     if (!layout)
@@ -163,7 +186,7 @@ std::unique_ptr<OnnxDetector> OnnxDetector::load(const QString &path, QString *e
 }
 
 QList<ModelDetection> OnnxDetector::detect(const QString &imagePath, double minConfidence,
-                                           double nmsIou, QString *error)
+                                           double nmsIou, QString *error, QString *note)
 {
     auto fail = [&](const QString &message) {
         if (error)
@@ -199,7 +222,9 @@ QList<ModelDetection> OnnxDetector::detect(const QString &imagePath, double minC
     QString decodeError;
     std::optional<QList<ModelDetection>> detections =
         decodeOutput(out, int(m_names.size()), Letterbox{r, left, top}, minConfidence, nmsIou,
-                     &decodeError, m_layout);
+                     &decodeError, m_layout, note);
+    if (note && !note->isEmpty())
+        *note = QStringLiteral("%1: %2").arg(imagePath, *note);
     if (!detections)
         return fail(QStringLiteral("%1: %2").arg(m_path, decodeError));
     return *detections;
@@ -268,11 +293,18 @@ std::optional<ModelDetection> toDetection(const Candidate &c, const OutputLayout
 // x1 y1 x2 y2 score class [keypoints], OBB rows cx cy w h score class angle.
 QList<ModelDetection> decodeEndToEnd(const float *data, int rows, int width,
                                      const OutputLayout &layout, const ToImage &toImage,
-                                     double minConfidence)
+                                     double minConfidence, QString *note)
 {
     QList<ModelDetection> result;
     for (int i = 0; i < rows; ++i) {
-        const float *row = data + i * width;
+        if (result.size() >= OnnxDetector::kMaxDetections) {
+            if (note)
+                *note = QStringLiteral("the model gave more than %1 detections; the first %1 "
+                                       "were kept")
+                            .arg(OnnxDetector::kMaxDetections);
+            break;
+        }
+        const float *row = data + qsizetype(i) * width;
         // NaN fails every comparison: written so that it is skipped, like scores below the floor.
         if (!(row[4] >= minConfidence) || !std::isfinite(row[4]) || !finite(row, 4) ||
             !(row[5] >= 0) || !(row[5] < 1e6f))
@@ -293,53 +325,87 @@ QList<ModelDetection> decodeEndToEnd(const float *data, int rows, int width,
     return result;
 }
 
+// Greedy NMS per class in falling score: each candidate is compared only with the boxes kept so
+// far (at most kMaxDetections), so the work is linear in the candidates.
+QList<ModelDetection> suppress(QList<ModelDetection> candidates, double nmsIou)
+{
+    std::stable_sort(candidates.begin(), candidates.end(),
+                     [](const ModelDetection &x, const ModelDetection &y) {
+                         return x.confidence > y.confidence;
+                     });
+    QList<ModelDetection> kept;
+    for (const ModelDetection &c : candidates) {
+        const bool overlaps = std::any_of(kept.cbegin(), kept.cend(), [&](const ModelDetection &k) {
+            return k.classIndex == c.classIndex && iou(k.box, c.box) > nmsIou;
+        });
+        if (overlaps)
+            continue;
+        kept.append(c);
+        if (kept.size() >= OnnxDetector::kMaxDetections)
+            break;
+    }
+    return kept;
+}
+
 // Channel-first exports ([1, 4 + nc + extra, N]: per column cx cy w h, one score per class, then
-// the angle or the keypoints): the best class per candidate at or above the floor, then
-// per-class NMS on the boxes (for OBB the boxes around the rotated ones: markers do not overlap).
+// the angle or the keypoints): the best class per candidate at or above the floor, at most
+// kMaxCandidates of them (the best), then per-class NMS on the boxes (for OBB the boxes around
+// the rotated ones: markers do not overlap).
 QList<ModelDetection> decodeChannels(const float *data, int rows, int columns, int nc,
                                      const OutputLayout &layout, const ToImage &toImage,
-                                     double minConfidence, double nmsIou)
+                                     double minConfidence, double nmsIou, QString *note)
 {
-    QHash<int, std::vector<cv::Rect2d>> boxes;
-    QHash<int, std::vector<float>> scores;
-    QHash<int, QList<ModelDetection>> found;
     const int b = columns;
-    auto at = [&](int row, int j) { return data[row * b + j]; };
+    auto at = [&](int row, int j) { return data[qsizetype(row) * b + j]; };
+    struct Scored {
+        int column;
+        int classIndex;
+        float score;
+    };
+    std::vector<Scored> scored;
     for (int j = 0; j < b; ++j) {
-        Candidate c;
-        c.classIndex = -1;
+        Scored s{j, -1, 0};
         for (int k = 0; k < nc; ++k)
-            if (const float score = at(4 + k, j); score > c.score) {
-                c.score = score;
-                c.classIndex = k;
+            if (const float score = at(4 + k, j); score > s.score) {
+                s.score = score;
+                s.classIndex = k;
             }
-        if (c.classIndex < 0 || c.score < minConfidence || !std::isfinite(c.score))
-            continue;
+        if (s.classIndex >= 0 && s.score >= minConfidence && std::isfinite(s.score))
+            scored.push_back(s);
+    }
+    const size_t over = scored.size();
+    if (over > size_t(OnnxDetector::kMaxCandidates)) {
+        std::nth_element(scored.begin(), scored.begin() + OnnxDetector::kMaxCandidates,
+                         scored.end(),
+                         [](const Scored &x, const Scored &y) { return x.score > y.score; });
+        scored.resize(size_t(OnnxDetector::kMaxCandidates));
+    }
+    QList<ModelDetection> candidates;
+    candidates.reserve(qsizetype(scored.size()));
+    for (const Scored &s : scored) {
+        Candidate c;
+        c.classIndex = s.classIndex;
+        c.score = s.score;
+        const int j = s.column;
         c.cx = at(0, j), c.cy = at(1, j), c.w = at(2, j), c.h = at(3, j);
         if (layout.task == ModelTask::Obb)
             c.angle = at(4 + nc, j);
         for (int k = 4 + nc; layout.task == ModelTask::Pose && k < rows; ++k)
             c.keypoints.push_back(at(k, j));
-        const std::optional<ModelDetection> d = toDetection(c, layout, toImage);
-        if (!d)
-            continue;
-        boxes[c.classIndex].push_back(
-            cv::Rect2d(d->box.x(), d->box.y(), d->box.width(), d->box.height()));
-        scores[c.classIndex].push_back(c.score);
-        found[c.classIndex].append(*d);
+        if (const std::optional<ModelDetection> d = toDetection(c, layout, toImage))
+            candidates.append(*d);
     }
-    QList<ModelDetection> result;
-    for (auto it = boxes.cbegin(); it != boxes.cend(); ++it) {
-        std::vector<int> keep;
-        cv::dnn::NMSBoxes(it.value(), scores.value(it.key()), float(minConfidence), float(nmsIou),
-                          keep);
-        for (int k : keep)
-            result.append(found.value(it.key())[k]);
-    }
-    std::sort(result.begin(), result.end(), [](const ModelDetection &x, const ModelDetection &y) {
-        return x.confidence > y.confidence;
-    });
-    return result;
+    QList<ModelDetection> kept = suppress(std::move(candidates), nmsIou);
+    if (note && (over > size_t(OnnxDetector::kMaxCandidates) ||
+                 kept.size() >= OnnxDetector::kMaxDetections))
+        *note = QStringLiteral("the model gave %1 boxes over the confidence floor; the best %2 "
+                               "were kept after NMS (at most %3 a frame, from at most %4 "
+                               "candidates)")
+                    .arg(over)
+                    .arg(kept.size())
+                    .arg(OnnxDetector::kMaxDetections)
+                    .arg(OnnxDetector::kMaxCandidates);
+    return kept;
 }
 
 QString shapeOf(const cv::Mat &out)
@@ -399,11 +465,10 @@ std::optional<OutputLayout> OnnxDetector::layoutFrom(const QMap<QString, QString
     return layout;
 }
 
-std::optional<QList<ModelDetection>> OnnxDetector::decodeOutput(const cv::Mat &out, int nc,
-                                                                const Letterbox &letterbox,
-                                                                double minConfidence, double nmsIou,
-                                                                QString *error,
-                                                                const OutputLayout &layout)
+std::optional<QList<ModelDetection>>
+OnnxDetector::decodeOutput(const cv::Mat &out, int nc, const Letterbox &letterbox,
+                           double minConfidence, double nmsIou, QString *error,
+                           const OutputLayout &layout, QString *note)
 {
     auto fail = [&](const QString &message) -> std::optional<QList<ModelDetection>> {
         if (error)
@@ -425,14 +490,14 @@ std::optional<QList<ModelDetection>> OnnxDetector::decodeOutput(const cv::Mat &o
     const int extra = layout.extraRows();
     const int endToEndWidth = layout.task == ModelTask::Obb ? 7 : 6 + extra;
     if (b == endToEndWidth && (nc == 0 || a != 4 + nc + extra))
-        return decodeEndToEnd(data, a, b, layout, toImage, minConfidence);
+        return decodeEndToEnd(data, a, b, layout, toImage, minConfidence, note);
     if (a <= 4 + extra)
         return badShape();
     if (nc > 0 && a - 4 - extra != nc)
         return fail(QStringLiteral("the output has %1 classes but the model's names list %2")
                         .arg(a - 4 - extra)
                         .arg(nc));
-    return decodeChannels(data, a, b, a - 4 - extra, layout, toImage, minConfidence, nmsIou);
+    return decodeChannels(data, a, b, a - 4 - extra, layout, toImage, minConfidence, nmsIou, note);
 }
 
 } // namespace markerlabel

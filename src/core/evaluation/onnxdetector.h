@@ -56,14 +56,21 @@ public:
     QSize inputSize() const { return m_input; }
     QString path() const { return m_path; }
 
+    // What one frame's output may give, as Ultralytics' own NMS bounds it (max_nms, max_det):
+    // a model emitting 100,000 boxes costs linear time, and the cut is named in `note`.
+    static constexpr int kMaxCandidates = 30000; // the best boxes over the floor kept for NMS
+    static constexpr int kMaxDetections = 300;   // detections a frame keeps after NMS
+
     // Detections at or above `minConfidence` after NMS at `nmsIou`; on error an empty list and
-    // *error.
+    // *error. `note` says where the limits above cut the model's output.
     QList<ModelDetection> detect(const QString &imagePath, double minConfidence, double nmsIou,
-                                 QString *error);
+                                 QString *error, QString *note = nullptr);
 
     // Reads the metadata_props of an ONNX file (a protobuf) without a protobuf library.
     static QMap<QString, QString> readMetadata(const QByteArray &onnx);
-    static QMap<int, QString> parseNames(const QString &pythonDict);
+    // `{0: 'C-CS1-O', 1: ...}` as a map; empty with *error for an index that is no class index
+    // (negative, too large) or comes twice.
+    static QMap<int, QString> parseNames(const QString &pythonDict, QString *error = nullptr);
     // The layout the metadata names (`task`, `kpt_shape`); detect when it names none. A task this
     // reader does not decode (segment, classify) is nullopt with *error.
     static std::optional<OutputLayout> layoutFrom(const QMap<QString, QString> &metadata,
@@ -77,11 +84,10 @@ public:
     };
     // Decodes one output tensor of `classCount` classes (0: unknown) into image detections; a
     // shape it does not know is nullopt with *error. Any tensor content is safe.
-    static std::optional<QList<ModelDetection>> decodeOutput(const cv::Mat &output, int classCount,
-                                                             const Letterbox &letterbox,
-                                                             double minConfidence, double nmsIou,
-                                                             QString *error,
-                                                             const OutputLayout &layout = {});
+    static std::optional<QList<ModelDetection>>
+    decodeOutput(const cv::Mat &output, int classCount, const Letterbox &letterbox,
+                 double minConfidence, double nmsIou, QString *error,
+                 const OutputLayout &layout = {}, QString *note = nullptr);
 
 private:
     OnnxDetector() = default;

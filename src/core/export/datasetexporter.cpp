@@ -68,13 +68,19 @@ ExportPlan DatasetExporter::plan() const
     const QHash<qint64, QList<Label>> allLabels = m_store->labelsByFrame();
     QList<ExportItem> labelled, backgrounds;
     const QList<Frame> frames = m_store->frames();
+    const QList<Source> sources = m_store->sources();
     for (const Frame &frame : frames)
         plan.protectedPaths << m_store->absolutePath(frame.path);
     for (const Frame &frame : frames) {
         ExportItem item;
         item.frame = frame;
         item.source = m_store->absolutePath(frame.path);
-        QString why = leftOutBecause(frame);
+        // A frame whose path lies outside what was imported (a damaged or forged project part)
+        // would copy a file nobody chose into the dataset.
+        QString why = m_store->isInsideSources(item.source, sources)
+                          ? leftOutBecause(frame)
+                          : QStringLiteral("image lies outside the folders, videos and bags the "
+                                           "project was made from");
         if (why.isEmpty())
             why = takeLabels(allLabels.value(frame.id), plan.markers, &item);
         const bool reviewed = frame.reviewState == ReviewState::Reviewed ||
@@ -83,9 +89,11 @@ ExportPlan DatasetExporter::plan() const
             // Without a person's word an empty frame may hold a marker nobody labelled; as a
             // background image it would teach the model that markers are background.
             why = QStringLiteral("no labels and not confirmed negative");
-        if (!why.isEmpty())
+        if (!why.isEmpty()) {
             ++plan.leftOut[why];
-        else if (!item.labels.isEmpty())
+            if (!m_store->isInsideSources(item.source, sources))
+                plan.leftOutFiles << QStringLiteral("%1: %2").arg(item.source, why);
+        } else if (!item.labels.isEmpty())
             labelled.append(item);
         else
             backgrounds.append(item); // a person confirmed there is no marker
@@ -230,6 +238,8 @@ QString DatasetExporter::summaryText(const ExportPlan &plan, const ExportSummary
                       plan.split.backgrounds[2]);
     for (auto it = plan.leftOut.cbegin(); it != plan.leftOut.cend(); ++it)
         lines << QStringLiteral("left out: %1 frames, %2").arg(it.value()).arg(it.key());
+    for (const QString &file : plan.leftOutFiles)
+        lines << QStringLiteral("left out: %1").arg(file);
     QString header = QStringLiteral("%1").arg(QStringLiteral("class"), -14);
     for (Split s : {Split::Train, Split::Val, Split::Test})
         header += QStringLiteral("%1").arg(keyword(s), 8);

@@ -63,6 +63,7 @@ struct ExportPlan {
     QString projectFile;
     QList<ExportItem> items;
     QMap<QString, int> leftOut; // reason -> frames
+    QStringList leftOutFiles;   // "file: reason" where the reason is the file's own
     SplitResult split;
     MarkerSet markers;
     int labels = 0;

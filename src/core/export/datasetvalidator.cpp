@@ -1,5 +1,6 @@
 #include "export/datasetvalidator.h"
 
+#include "files/regularfile.h"
 #include "media/imageio.h"
 
 #include <QDir>
@@ -98,23 +99,25 @@ QStringList DatasetValidator::validate(const QString &datasetDir, YoloFormat for
 {
     Problems problems{{}, limit};
     const QDir root(datasetDir);
-    QFile yamlFile(root.filePath(QStringLiteral("data.yaml")));
-    if (!yamlFile.open(QIODevice::ReadOnly)) {
-        problems.add(QStringLiteral("%1: cannot read").arg(yamlFile.fileName()));
+    const QString yamlPath = root.filePath(QStringLiteral("data.yaml"));
+    QFile yamlFile;
+    QString problem;
+    if (!openRegularFile(yamlPath, yamlFile, &problem)) {
+        problems.add(QStringLiteral("%1: cannot read: %2").arg(yamlPath, problem));
         return problems.list;
     }
     QString error;
     const std::optional<YoloFormatIo::DataYaml> yaml =
         YoloFormatIo::readDataYaml(QString::fromUtf8(yamlFile.readAll()), &error);
     if (!yaml) {
-        problems.add(QStringLiteral("%1: %2").arg(yamlFile.fileName(), error));
+        problems.add(QStringLiteral("%1: %2").arg(yamlPath, error));
         return problems.list;
     }
     const int nc = int(yaml->names.size());
     for (const char *required : {"train", "val"})
         if (!yaml->splits.contains(QString::fromLatin1(required)))
-            problems.add(QStringLiteral("%1: no '%2' entry")
-                             .arg(yamlFile.fileName(), QString::fromLatin1(required)));
+            problems.add(
+                QStringLiteral("%1: no '%2' entry").arg(yamlPath, QString::fromLatin1(required)));
     const QDir base(yaml->path.isEmpty() ? root.path()
                                          : QDir(root.path()).absoluteFilePath(yaml->path));
     for (auto it = yaml->splits.cbegin(); it != yaml->splits.cend(); ++it) {

@@ -3,6 +3,7 @@
 #include "export/datasetvalidator.h"
 #include "export/exportfolder.h"
 #include "export/exportmanifest.h"
+#include "export/framecheck.h"
 #include "files/outputfolder.h"
 
 #include <QDateTime>
@@ -10,7 +11,6 @@
 #include <QDirIterator>
 #include <QFile>
 #include <QFileInfo>
-#include <QImageReader>
 #include <QSet>
 
 #include <algorithm>
@@ -20,21 +20,6 @@ namespace markerlabel {
 namespace {
 using namespace exportfolder;
 
-// Why `path` cannot go into a dataset any more, or empty: gone, empty, or not an image.
-QString unusableImage(const QString &path)
-{
-    const QFileInfo info(path);
-    if (!info.exists())
-        return QStringLiteral("image file is gone (moved or deleted since it was annotated)");
-    if (!info.isFile()) // a FIFO or a device would block or never end
-        return QStringLiteral("not a regular file");
-    if (info.size() == 0)
-        return QStringLiteral("image file is empty");
-    QImageReader reader(path);
-    if (!reader.canRead() || !reader.size().isValid())
-        return QStringLiteral("no longer an image Qt can read (%1)").arg(reader.errorString());
-    return {};
-}
 // Writes one export's files into an OutputFolder and records each file's identity for the manifest.
 class ExportWriter
 {
@@ -223,7 +208,7 @@ private:
         for (qsizetype i = 0; i < m_plan.items.size(); ++i) {
             const ExportItem &item = m_plan.items[i];
             // Only the header is read: a full decode would cost more than the copy.
-            if (const QString why = unusableImage(item.source); !why.isEmpty()) {
+            if (const QString why = imageNoLongerMatches(item.frame, item.source); !why.isEmpty()) {
                 m_s.skipped << QStringLiteral("%1: %2; left out").arg(item.source, why);
                 skippedFrames.insert(item.frame.id);
                 if (!tick())

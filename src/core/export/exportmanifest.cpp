@@ -1,6 +1,7 @@
 #include "export/exportmanifest.h"
 
 #include "export/yoloformat.h"
+#include "files/regularfile.h"
 
 #include <QDir>
 #include <QFile>
@@ -105,14 +106,15 @@ std::optional<ExportManifest> ExportManifest::fromJson(const QByteArray &bytes, 
 std::optional<ExportManifest> ExportManifest::read(const QString &folder, QString *error)
 {
     const QString path = folder + u'/' + QLatin1String(kFileName);
-    QFile file(path);
+    QFile file;
     const QFileInfo info(path);
     if (info.isSymLink() || (info.exists() && !info.isFile())) {
         if (error)
             *error = QStringLiteral("%1 is not a regular file").arg(path);
         return std::nullopt;
     }
-    if (!file.open(QIODevice::ReadOnly) || file.size() > kMaxBytes) {
+    QString problem;
+    if (!openRegularFile(path, file, &problem) || file.size() > kMaxBytes) {
         if (error)
             *error = QStringLiteral("%1 is not a MarkerLabel export (no readable %2)")
                          .arg(folder, QLatin1String(kFileName));
@@ -146,8 +148,9 @@ QSet<QString> ExportManifest::framesIn(const QString &split) const
 
 QMap<int, QString> ExportManifest::classNamesOf(const QString &folder)
 {
-    QFile yaml(QDir(folder).filePath(QStringLiteral("data.yaml")));
-    if (!yaml.open(QIODevice::ReadOnly))
+    QFile yaml;
+    QString problem;
+    if (!openRegularFile(QDir(folder).filePath(QStringLiteral("data.yaml")), yaml, &problem))
         return {};
     const std::optional<YoloFormatIo::DataYaml> parsed =
         YoloFormatIo::readDataYaml(QString::fromUtf8(yaml.readAll()), nullptr);

@@ -1,4 +1,5 @@
 #include "export/yoloformat.h"
+#include "files/regularfile.h"
 
 #include <QFile>
 
@@ -190,10 +191,11 @@ std::optional<YoloLabel> YoloFormatIo::parseLine(const QString &line, QSize size
 std::optional<QList<YoloFormatIo::TextLine>> YoloFormatIo::readTextLines(const QString &path,
                                                                          QString *error)
 {
-    QFile file(path);
-    if (!file.open(QIODevice::ReadOnly)) {
+    QFile file;
+    QString problem;
+    if (!openRegularFile(path, file, &problem)) {
         if (error)
-            *error = file.errorString();
+            *error = problem;
         return std::nullopt;
     }
     QList<TextLine> lines;

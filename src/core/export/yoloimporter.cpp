@@ -2,9 +2,11 @@
 
 #include "export/datasetsplitter.h"
 #include "export/yoloformat.h"
+#include "files/regularfile.h"
 #include "media/imageio.h"
 #include "media/naturalsort.h"
 
+#include <QBuffer>
 #include <QDir>
 #include <QDirIterator>
 #include <QFile>
@@ -15,14 +17,35 @@
 namespace markerlabel {
 
 namespace {
-QSize orientedSize(const QString &path)
+// An image of the dataset as it is on disk: its size as shown (EXIF orientation applied, as
+// detection and display see it), from the header alone, and its identity for the export check.
+struct DatasetImage {
+    QSize size;
+    FileIdentity file;
+    QString error;
+};
+
+DatasetImage readDatasetImage(const QString &path)
 {
-    QImageReader reader(path);
+    DatasetImage image;
+    const std::optional<QByteArray> bytes =
+        readRegularFile(path, kMaxImageFileBytes, &image.error, &image.file);
+    if (!bytes)
+        return image;
+    const ImageHeader header = checkImageFile(path, *bytes);
+    if (!header.ok) {
+        image.error = header.error;
+        return image;
+    }
+    image.size = header.size;
+    QBuffer buffer;
+    buffer.setData(*bytes);
+    buffer.open(QIODevice::ReadOnly);
+    QImageReader reader(&buffer);
     reader.setAutoTransform(true);
-    QSize size = reader.size();
     if (reader.transformation() & QImageIOHandler::TransformationRotate90)
-        size.transpose();
-    return size;
+        image.size.transpose();
+    return image;
 }
 } // namespace
 
@@ -43,13 +66,15 @@ QStringList imagesOf(const QString &entry, QStringList *problems)
     QStringList images;
     const QFileInfo info(entry);
     if (info.isFile() && entry.endsWith(QLatin1String(".txt"), Qt::CaseInsensitive)) {
-        QFile list(entry);
-        if (info.size() > YoloImporter::kMaxLabelFileBytes || !list.open(QIODevice::ReadOnly)) {
-            *problems << QStringLiteral("%1: cannot read the image list").arg(entry);
+        QString problem;
+        const std::optional<QByteArray> list =
+            readRegularFile(entry, YoloImporter::kMaxLabelFileBytes, &problem);
+        if (!list) {
+            *problems << QStringLiteral("%1: cannot read the image list: %2").arg(entry, problem);
             return images;
         }
         const QDir parent = info.absoluteDir();
-        for (const QByteArray &raw : list.readAll().split('\n'))
+        for (const QByteArray &raw : list->split('\n'))
             if (const QString line = QString::fromUtf8(raw).trimmed(); !line.isEmpty())
                 images << QDir::cleanPath(parent.absoluteFilePath(line));
         return images;
@@ -142,17 +167,15 @@ std::optional<YoloFormatIo::DataYaml> readDatasetDescription(const QDir &root, Q
     const QString yamlPath = root.filePath(QStringLiteral("data.yaml"));
     *base = root;
     if (QFileInfo::exists(yamlPath)) {
-        QFile file(yamlPath);
-        if (!QFileInfo(yamlPath).isFile() ||
-            QFileInfo(yamlPath).size() > YoloImporter::kMaxLabelFileBytes ||
-            !file.open(QIODevice::ReadOnly)) {
-            *error = QStringLiteral("cannot read %1 (not a regular file of at most 16 MB)")
-                         .arg(yamlPath);
+        QString message;
+        const std::optional<QByteArray> text =
+            readRegularFile(yamlPath, YoloImporter::kMaxLabelFileBytes, &message);
+        if (!text) {
+            *error = QStringLiteral("cannot read %1: %2").arg(yamlPath, message);
             return std::nullopt;
         }
-        QString message;
         const std::optional<YoloFormatIo::DataYaml> parsed =
-            YoloFormatIo::readDataYaml(QString::fromUtf8(file.readAll()), &message);
+            YoloFormatIo::readDataYaml(QString::fromUtf8(*text), &message);
         if (!parsed) {
             *error = QStringLiteral("%1: %2").arg(yamlPath, message);
             return std::nullopt;
@@ -177,13 +200,21 @@ std::optional<YoloFormatIo::DataYaml> readDatasetDescription(const QDir &root, Q
             }
         }
     } else {
-        QFile file(root.filePath(QStringLiteral("classes.txt")));
-        if (!QFileInfo(file.fileName()).isFile() || !file.open(QIODevice::ReadOnly)) {
-            *error = QStringLiteral("%1 has neither data.yaml nor classes.txt").arg(root.path());
+        const QString classesPath = root.filePath(QStringLiteral("classes.txt"));
+        QString problem;
+        const std::optional<QByteArray> classes =
+            QFileInfo::exists(classesPath)
+                ? readRegularFile(classesPath, YoloImporter::kMaxLabelFileBytes, &problem)
+                : std::nullopt;
+        if (!classes) {
+            *error =
+                problem.isEmpty()
+                    ? QStringLiteral("%1 has neither data.yaml nor classes.txt").arg(root.path())
+                    : QStringLiteral("cannot read %1: %2").arg(classesPath, problem);
             return std::nullopt;
         }
         int index = 0;
-        for (const QByteArray &line : file.read(YoloImporter::kMaxLabelFileBytes).split('\n'))
+        for (const QByteArray &line : classes->split('\n'))
             if (!line.trimmed().isEmpty())
                 yaml.names.insert(index++, QString::fromUtf8(line.trimmed()));
         for (const char *split : {"train", "val", "test"})
@@ -224,37 +255,42 @@ struct ImportRun {
     QHash<int, MarkerClass> classes;
     YoloImportSummary &s;
     const std::function<bool()> &keepGoing;
-    QSet<QString> known; // images already in the project
-    QString error;       // set: stop, nothing more is imported
+    QSet<QString> known;         // images already in the project
+    QSet<QString> sourceFolders; // recorded as sources in this run
+    QString error;               // set: stop, nothing more is imported
 
     enum class Added { No, Background, Labelled };
 
     // One image with its labels as a reviewed frame.
     Added addImage(const QString &image, const QString &imagesDir, const QString &split)
     {
-        if (!QFileInfo(image).isFile()) {
-            s.problems << QStringLiteral(
-                              "%1: not a regular file (a FIFO, device or broken link); not read")
-                              .arg(image);
-            return Added::No;
-        }
-        const QSize size = orientedSize(image);
-        if (!size.isValid()) {
-            s.problems << QStringLiteral("%1: image cannot be read").arg(image);
+        const DatasetImage read = readDatasetImage(image);
+        if (!read.size.isValid()) {
+            s.problems << QStringLiteral("%1: %2").arg(image, read.error);
             return Added::No;
         }
         QList<Label> labels;
-        const LabelRead read = readLabels(labelPathOf(image), size, classes, &labels, s);
-        if (read == LabelRead::Bad)
+        const LabelRead labelRead = readLabels(labelPathOf(image), read.size, classes, &labels, s);
+        if (labelRead == LabelRead::Bad)
             return Added::No;
+        // The image's folder is a source of the project: an export copies only such frames.
+        const QString folder = QFileInfo(image).absolutePath();
+        if (!sourceFolders.contains(folder)) {
+            if (!store->addSources({Source{SourceKind::Folder, folder, {}, {}}})) {
+                error = QStringLiteral("cannot record %1 in %2: %3")
+                            .arg(folder, store->filePath(), store->lastError());
+                return Added::No;
+            }
+            sourceFolders.insert(folder);
+        }
         NewFrame frame;
         frame.absolutePath = image;
         frame.displayName = QFileInfo(imagesDir).isDir() ? QDir(imagesDir).relativeFilePath(image)
                                                          : QFileInfo(image).fileName();
-        if (!store->addImportedFrame(frame, size.width(), size.height(),
-                                     labels.isEmpty() ? ReviewState::Negative
-                                                      : ReviewState::Reviewed,
-                                     splitFromString(split) ? split : QString(), labels)) {
+        if (!store->addImportedFrame(
+                frame, read.size.width(), read.size.height(),
+                labels.isEmpty() ? ReviewState::Negative : ReviewState::Reviewed,
+                splitFromString(split) ? split : QString(), labels, nullptr, read.file)) {
             error = QStringLiteral("cannot add %1 to %2: %3")
                         .arg(image, store->filePath(), store->lastError());
             return Added::No;
@@ -263,13 +299,13 @@ struct ImportRun {
         ++s.frames;
         s.labels += int(labels.size());
         s.backgrounds += labels.isEmpty() ? 1 : 0;
-        return read == LabelRead::Ok ? Added::Labelled : Added::Background;
+        return labelRead == LabelRead::Ok ? Added::Labelled : Added::Background;
     }
 
     // Every image of one split folder (or list file); false when the import must stop.
     bool addFolder(const QString &imagesDir, const QString &split)
     {
-        int withLabels = 0, images = 0;
+        int withLabels = 0, backgrounds = 0;
         for (const QString &image : imagesOf(imagesDir, &s.problems)) {
             if (keepGoing && !keepGoing()) {
                 error = QStringLiteral("interrupted after %1 frames; run again to import the rest")
@@ -280,18 +316,20 @@ struct ImportRun {
                 ++s.alreadyInProject;
                 continue;
             }
-            ++images;
             const Added added = addImage(image, imagesDir, split);
             if (!error.isEmpty())
                 return false;
             withLabels += added == Added::Labelled ? 1 : 0;
+            backgrounds += added == Added::Background ? 1 : 0;
         }
-        if (images > 0 && withLabels == 0)
-            s.notes << QStringLiteral("%1: no label file for any of its %2 images (no labels/ "
-                                      "folder beside images/?); "
-                                      "they were imported as reviewed backgrounds")
+        // Counted from what was imported: images left out (unreadable, bad labels) are named in
+        // the problems instead.
+        if (backgrounds > 0 && withLabels == 0)
+            s.notes << QStringLiteral("%1: no label file for any of its %2 imported images (no "
+                                      "labels/ folder beside images/?); they were imported as "
+                                      "reviewed backgrounds")
                            .arg(imagesDir)
-                           .arg(images);
+                           .arg(backgrounds);
         return true;
     }
 };
@@ -329,7 +367,7 @@ bool YoloImporter::import(ProjectStore *store, const QString &datasetDir,
     if (!store->markerSet())
         store->setMarkerSet(markers);
 
-    ImportRun run{store, *classes, s, keepGoing, {}, {}};
+    ImportRun run{store, *classes, s, keepGoing, {}, {}, {}};
     for (const Frame &f : store->frames())
         run.known.insert(store->absolutePath(f.path));
     int foundFolders = 0;

@@ -1,5 +1,7 @@
 #include "jobs/annotatejob.h"
 
+#include "files/contenthash.h"
+#include "files/regularfile.h"
 #include "review/neighboursuggester.h"
 #include "review/sequencebuilder.h"
 
@@ -19,12 +21,14 @@ constexpr qint64 kSaveAfterMs = 250;
 } // namespace
 
 AnnotateJob::AnnotateJob(ProjectStore *store, std::shared_ptr<const FrameDetector> detector,
-                         QList<Frame> frames, int threads, QObject *parent)
+                         QList<Frame> frames, int threads, QObject *parent, QList<Frame> recheck)
     : Job(tr("Annotating"), parent)
     , m_store(store)
     , m_detector(std::move(detector))
     , m_frames(std::move(frames))
+    , m_firstRecheck(m_frames.size())
 {
+    m_frames += recheck;
     m_pool.setMaxThreadCount(std::max(1, threads));
     for (const Frame &f : m_frames)
         m_names.insert(f.id, f.displayName);
@@ -66,8 +70,11 @@ void AnnotateJob::startNextChunk()
         return;
     QList<Task> tasks;
     const qsizetype end = std::min(m_frames.size(), m_next + kChunkSize);
-    for (; m_next < end; ++m_next)
-        tasks.append({m_frames[m_next].id, m_store->absolutePath(m_frames[m_next].path)});
+    for (; m_next < end; ++m_next) {
+        const Frame &f = m_frames[m_next];
+        tasks.append({f.id, m_store->absolutePath(f.path),
+                      m_next >= m_firstRecheck ? std::optional(f.file) : std::nullopt});
+    }
     auto *watcher = new QFutureWatcher<FrameDetection>(this);
     connect(watcher, &QFutureWatcher<FrameDetection>::resultsReadyAt, this,
             [this, watcher](int begin, int endIndex) { onResults(watcher, begin, endIndex); });
@@ -79,7 +86,7 @@ void AnnotateJob::startNextChunk()
         QtConcurrent::mapped(&m_pool, std::move(tasks), [detector](const Task &task) {
             // An exception leaving a mapped function would drop the rest of the chunk unreported.
             try {
-                return detector->detectFile(task.id, task.path);
+                return detectTask(*detector, task);
             } catch (...) {
                 FrameDetection failed;
                 failed.frameId = task.id;
@@ -87,6 +94,37 @@ void AnnotateJob::startNextChunk()
                 return failed;
             }
         }));
+}
+
+FrameDetection AnnotateJob::detectTask(const FrameDetector &detector, const Task &task)
+{
+    if (!task.recheck)
+        return detector.detectFile(task.id, task.path);
+    FrameDetection result;
+    result.frameId = task.id;
+    result.ok = true;
+    const FileIdentity &then = *task.recheck;
+    const std::optional<FileIdentity> now = statIdentity(task.path);
+    // A file that is gone stays as it was: the export names it, and nothing a person did is lost.
+    result.recheck = ImageRecheck::Unchanged;
+    if (!now || (now->size == then.size && now->mtimeNs == then.mtimeNs))
+        return result;
+    QString ignored;
+    const std::optional<QByteArray> hash = fileContentHash(task.path, &ignored);
+    if (!hash)
+        return result;
+    if (*hash == then.hash) {
+        result.recheck = ImageRecheck::SameBytes;
+        result.file = {now->size, now->mtimeNs, *hash};
+        return result;
+    }
+    result = detector.detectFile(task.id, task.path);
+    result.recheck = ImageRecheck::Changed;
+    if (result.ok)
+        for (const char *f : {flag::ImageChanged, flag::NeedsReview})
+            if (!result.flags.contains(QLatin1String(f)))
+                result.flags << QString::fromLatin1(f);
+    return result;
 }
 
 void AnnotateJob::onResults(QFutureWatcher<FrameDetection> *watcher, int begin, int end)
@@ -113,7 +151,10 @@ void AnnotateJob::saveUnsaved()
     QList<qint64> saved;
     for (const FrameDetection &d : batch) {
         ++m_done;
+        if (d.recheck == ImageRecheck::Unchanged || d.recheck == ImageRecheck::SameBytes)
+            continue;
         saved.append(d.frameId);
+        m_summary.changedImages += d.recheck == ImageRecheck::Changed ? 1 : 0;
         if (d.ok) {
             ++m_summary.processed;
             m_summary.labels += int(d.labels.size());

@@ -19,8 +19,9 @@ struct AnnotateSummary {
     int processed = 0;
     int failed = 0;
     int labels = 0;
-    int needsReview = 0; // frames the detector put in the review queue
-    int suggestions = 0; // propagated from neighbouring frames of sequences
+    int needsReview = 0;   // frames the detector put in the review queue
+    int suggestions = 0;   // propagated from neighbouring frames of sequences
+    int changedImages = 0; // touched frames whose image changed: detected anew, back in review
     bool cancelled = false;
     QString storeError; // set if writing to the project failed; the job stops then
 };
@@ -30,12 +31,16 @@ struct AnnotateSummary {
 // most the frames in flight. The job object lives on the store's thread; workers only get
 // (id, path) values and return FrameDetection values. At the end the frames are linked:
 // sequences rebuilt and suggestions made from neighbouring frames (linkFrames).
+// `recheck` frames (ones a person touched) are annotated again only if their image changed
+// since (size and time, then the bytes): then their person's labels stay, the detector's are
+// new, and the frame goes back to the review queue flagged image_changed.
 class AnnotateJob : public Job
 {
     Q_OBJECT
 public:
     AnnotateJob(ProjectStore *store, std::shared_ptr<const FrameDetector> detector,
-                QList<Frame> frames, int threads, QObject *parent = nullptr);
+                QList<Frame> frames, int threads, QObject *parent = nullptr,
+                QList<Frame> recheck = {});
     ~AnnotateJob() override;
 
     const AnnotateSummary &summary() const { return m_summary; }
@@ -57,7 +62,9 @@ private:
     struct Task {
         qint64 id;
         QString path;
+        std::optional<FileIdentity> recheck; // the image as it was when a person touched it
     };
+    static FrameDetection detectTask(const FrameDetector &detector, const Task &task);
     void startNextChunk();
     void onResults(QFutureWatcher<FrameDetection> *watcher, int begin, int end);
     void onChunkFinished(QFutureWatcher<FrameDetection> *watcher);
@@ -67,6 +74,7 @@ private:
     ProjectStore *m_store;
     std::shared_ptr<const FrameDetector> m_detector;
     QList<Frame> m_frames;
+    qsizetype m_firstRecheck = 0; // m_frames from here on are rechecks
     QHash<qint64, QString> m_names;
     QThreadPool m_pool;
     QList<QFutureWatcher<FrameDetection> *> m_active;

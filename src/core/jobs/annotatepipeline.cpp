@@ -54,9 +54,12 @@ void AnnotatePipeline::run()
 
 void AnnotatePipeline::annotate()
 {
+    // A full run also looks at the frames people touched: an image changed since goes back to
+    // review (its labels were for the old one).
     m_annotate = std::make_unique<AnnotateJob>(
         m_store, m_detector, m_store->framesToAnnotate(m_options.includeAnnotated),
-        m_options.threads);
+        m_options.threads, nullptr,
+        m_options.includeAnnotated ? m_store->framesTouchedByPeople() : QList<Frame>{});
     follow(m_annotate.get());
     connect(m_annotate.get(), &AnnotateJob::framesSaved, this, &AnnotatePipeline::framesSaved);
     connect(m_annotate.get(), &AnnotateJob::frameFailed, this, &AnnotatePipeline::frameFailed);

@@ -1,5 +1,7 @@
 #include "jobs/assistjob.h"
 
+#include "files/contenthash.h"
+
 #include "assist/modelproposer.h"
 #include "evaluation/onnxdetector.h"
 
@@ -19,21 +21,6 @@ constexpr qsizetype kChunkSize = 16;
 constexpr int kChunksInFlight = 2;
 // Inference keeps everything above this, so a later run at another threshold reuses the cache.
 constexpr double kInferenceFloor = 0.1;
-
-QString sha256Of(const QString &path, QString *error)
-{
-    QFile file(path);
-    if (!file.open(QIODevice::ReadOnly)) {
-        *error = QStringLiteral("cannot read %1: %2").arg(path, file.errorString());
-        return {};
-    }
-    QCryptographicHash hash(QCryptographicHash::Sha256);
-    if (!hash.addData(&file)) {
-        *error = QStringLiteral("cannot read %1").arg(path);
-        return {};
-    }
-    return QString::fromLatin1(hash.result().toHex());
-}
 
 // A pose model's four keypoints are the marker's corners in MarkerLabel's pose export order
 // (TL, TR, BR, BL); an OBB model gives its rotated box.
@@ -60,6 +47,7 @@ struct AssistJob::Outcome {
     QList<Detection> detections; // to cache, when inferred
     FrameProposals proposals;
     QString error;
+    QString note; // where the model's output was cut to its limits
     qint64 inferenceNs = 0;
     qint64 verificationNs = 0;
 };
@@ -93,13 +81,13 @@ struct AssistJob::Shared {
         idle.push_back(std::move(net));
     }
 
-    QList<Detection> infer(const QString &path, QString *error)
+    QList<Detection> infer(const QString &path, QString *error, QString *note)
     {
         std::unique_ptr<OnnxDetector> net = takeNetwork(error);
         if (!net)
             return {};
         QList<Detection> list;
-        for (const ModelDetection &d : net->detect(path, floor, nmsIou, error)) {
+        for (const ModelDetection &d : net->detect(path, floor, nmsIou, error, note)) {
             if (!markerOfClass.contains(d.classIndex)) {
                 *error = QStringLiteral("%1: the model output class %2, which has no name")
                              .arg(modelPath)
@@ -122,7 +110,7 @@ struct AssistJob::Shared {
             out.detections = *task.cached;
         } else {
             out.inferred = true;
-            out.detections = infer(task.path, &out.error);
+            out.detections = infer(task.path, &out.error, &out.note);
             out.inferenceNs = clock.nsecsElapsed();
             if (!out.error.isEmpty())
                 return out;
@@ -207,9 +195,13 @@ bool AssistJob::prepare(QString *error)
         return false;
     m_summary.modelName = QFileInfo(m_request.model).fileName();
     shared.options = {m_request.confidence, m_request.verifiedOnly, m_summary.modelName};
-    const QString hash = sha256Of(m_request.model, error);
-    if (hash.isEmpty())
+    QString problem;
+    const std::optional<QByteArray> sha = fileSha256(m_request.model, &problem);
+    if (!sha) {
+        *error = QStringLiteral("cannot read %1: %2").arg(m_request.model, problem);
         return false;
+    }
+    const QString hash = QString::fromLatin1(*sha);
     m_setId = m_store->predictionSet(
         QStringLiteral("assist"),
         QStringLiteral("sha256=%1|floor=%2|nms=%3").arg(hash).arg(shared.floor).arg(shared.nmsIou));
@@ -287,6 +279,8 @@ void AssistJob::onResults(QFutureWatcher<Outcome> *watcher, int begin, int end)
         ++m_done;
         m_summary.inferenceSeconds += o.inferenceNs / 1e9;
         m_summary.verificationSeconds += o.verificationNs / 1e9;
+        if (!o.note.isEmpty() && m_summary.notes.size() < AssistSummary::kMaxNotes)
+            m_summary.notes << o.note;
         if (!o.error.isEmpty()) {
             ++m_summary.failed;
             const std::optional<Frame> f = m_store->frame(o.frameId);

@@ -52,6 +52,9 @@ struct AssistSummary {
     double inferenceSeconds = 0;    // summed over threads
     double verificationSeconds = 0; // the detector inside the model's boxes, summed over threads
     QString modelName;
+    // Frames whose model output was cut to OnnxDetector's limits (the first few).
+    static constexpr int kMaxNotes = 5;
+    QStringList notes;
     bool cancelled = false;
 };
 

@@ -19,8 +19,8 @@ void ImportJob::run()
         options.framesDir = m_store->framesDir();
     if (options.skipDir.isEmpty())
         options.skipDir = m_store->framesDir();
-    if (options.videoFolders.isEmpty())
-        options.videoFolders = m_store->videoFrameFolders();
+    if (options.knownSources.isEmpty())
+        options.knownSources = m_store->sources();
     QStringList existing; // for the duplicate check on the worker
     for (const Frame &f : m_store->frames())
         existing << m_store->absolutePath(f.path);
@@ -37,6 +37,10 @@ void ImportJob::run()
         },
         [this](ImportResult result) {
             m_outcome.result = std::move(result);
+            // Sources first: no frame is ever stored without the source it lies in.
+            if (!m_store->addSources(m_outcome.result.sources))
+                return fail(tr("cannot record the inputs in %1: %2")
+                                .arg(m_store->filePath(), m_store->lastError()));
             m_outcome.added = m_store->addFrames(m_outcome.result.frames, &m_outcome.storeError);
             if (m_outcome.added == 0 && !m_outcome.result.frames.isEmpty() &&
                 !m_outcome.storeError.isEmpty())

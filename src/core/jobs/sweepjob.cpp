@@ -1,5 +1,7 @@
 #include "jobs/sweepjob.h"
 
+#include "files/contenthash.h"
+
 #include "detection/framedetector.h"
 #include "evaluation/onnxdetector.h"
 #include "evaluation/predictionreader.h"
@@ -15,30 +17,33 @@
 namespace markerlabel {
 
 namespace {
-QString fingerprintOfFile(const QString &path)
+// Cached predictions are keyed by content, never by name, size and time: a model or a
+// predictions file copied over with `cp -p` keeps all three.
+QString fingerprintOfModel(const QString &path, QString *error)
 {
-    const QFileInfo info(path);
-    return QStringLiteral("%1|%2|%3")
-        .arg(info.absoluteFilePath())
-        .arg(info.size())
-        .arg(info.lastModified().toMSecsSinceEpoch());
+    QString problem;
+    const std::optional<QByteArray> sha = fileSha256(path, &problem);
+    if (!sha) {
+        *error = QStringLiteral("cannot read model %1: %2").arg(path, problem);
+        return {};
+    }
+    return QStringLiteral("sha256=%1").arg(QString::fromLatin1(*sha));
 }
 
 QString fingerprintOfFolder(const QString &dir)
 {
-    QCryptographicHash hash(QCryptographicHash::Sha1);
     QStringList entries;
     QDirIterator it(dir, {QStringLiteral("*.txt")}, QDir::Files);
     while (it.hasNext()) {
-        const QFileInfo f(it.next());
-        entries << QStringLiteral("%1|%2|%3")
-                       .arg(f.fileName())
-                       .arg(f.size())
-                       .arg(f.lastModified().toMSecsSinceEpoch());
+        const QString file = it.next();
+        QString ignored;
+        entries << QStringLiteral("%1|%2").arg(
+            QFileInfo(file).fileName(),
+            QString::fromLatin1(fileContentHash(file, &ignored).value_or("unreadable")));
     }
     entries.sort();
-    hash.addData(entries.join(u'\n').toUtf8());
-    return QFileInfo(dir).absoluteFilePath() + u'|' + QString::fromLatin1(hash.result().toHex());
+    return QStringLiteral("content=%1")
+        .arg(QString::fromLatin1(contentHash(entries.join(u'\n').toUtf8())));
 }
 
 // Model class index -> marker ID, from class names (an integer name is the ID, otherwise a
@@ -54,8 +59,9 @@ QHash<int, int> classMap(const QMap<int, QString> &names, const MarkerSet &marke
 }
 
 // Runs on the worker: detections of one frame, or a problem with it (`fatal`: stop everything).
-using DetectFn =
-    std::function<QList<Detection>(const SweepFrame &, QString *frameError, bool *fatal)>;
+// `note` says where a model's output was cut to its limits.
+using DetectFn = std::function<QList<Detection>(const SweepFrame &, QString *frameError,
+                                                QString *note, bool *fatal)>;
 
 constexpr int kFlushMs = 40; // how often detections reach the cache and progress the view
 } // namespace
@@ -127,10 +133,12 @@ void SweepJob::run()
                 for (const SweepFrame &f : stage.todo) {
                     if (context.isCancelled())
                         return false;
-                    QString frameError;
+                    QString frameError, note;
                     bool fatal = false;
-                    const QList<Detection> list = stage.detect(f, &frameError, &fatal);
+                    const QList<Detection> list = stage.detect(f, &frameError, &note, &fatal);
                     QMutexLocker lock(&shared->mutex);
+                    if (!note.isEmpty())
+                        shared->problems << note;
                     if (fatal) {
                         shared->fatalError = frameError;
                         return false;
@@ -244,9 +252,11 @@ bool SweepJob::addModelStage(QString *error)
     Stage stage;
     stage.title = tr("Model inference");
     stage.isModel = true;
+    const QString fingerprint = fingerprintOfModel(m_request.model, error);
+    if (fingerprint.isEmpty())
+        return false;
     stage.setId = plan.modelSet = m_store->predictionSet(
-        QStringLiteral("model"),
-        fingerprintOfFile(m_request.model) + QStringLiteral("|floor=%1").arg(plan.floor));
+        QStringLiteral("model"), fingerprint + QStringLiteral("|floor=%1").arg(plan.floor));
     const QSet<qint64> cached = m_store->framesWithPredictions(stage.setId);
     for (const SweepFrame &f : plan.frames)
         if (!cached.contains(f.frameId))
@@ -255,11 +265,11 @@ bool SweepJob::addModelStage(QString *error)
     const QString modelPath = m_request.model;
     const double floor = plan.floor, nms = m_request.nmsIou;
     // The detector is used by the worker alone while the job runs.
-    stage.detect = [net, classes, paths, modelPath, floor, nms](const SweepFrame &f,
-                                                                QString *frameError, bool *fatal) {
+    stage.detect = [net, classes, paths, modelPath, floor,
+                    nms](const SweepFrame &f, QString *frameError, QString *note, bool *fatal) {
         QList<Detection> list;
         for (const ModelDetection &d :
-             net->detect(paths.value(f.frameId), floor, nms, frameError)) {
+             net->detect(paths.value(f.frameId), floor, nms, frameError, note)) {
             if (!classes.contains(d.classIndex)) {
                 *frameError = QStringLiteral("%1: the model output class %2, which has no name")
                                   .arg(modelPath)
@@ -303,7 +313,7 @@ bool SweepJob::addBaselineStages(QString *error)
             if (!cached.contains(f.frameId))
                 stage.todo << f;
         const QHash<qint64, QString> paths = plan.paths;
-        stage.detect = [openCv, paths](const SweepFrame &f, QString *, bool *) {
+        stage.detect = [openCv, paths](const SweepFrame &f, QString *, QString *, bool *) {
             QList<Detection> list;
             for (const Label &l : openCv->detectFile(f.frameId, paths.value(f.frameId)).labels)
                 if (l.status == LabelStatus::Auto)

@@ -1,23 +1,20 @@
 #include "media/bagimporter.h"
 
 #include "bag/rosbag.h"
+#include "files/regularfile.h"
+#include "media/framewriter.h"
+#include "media/imageheader.h"
+#include "media/imageio.h"
 #include "media/importer.h"
-#include "media/pngencoder.h"
 
 #include <QCryptographicHash>
 #include <QDir>
 #include <QFile>
 #include <QHash>
-#include <QSaveFile>
-#include <QThread>
-#include <QThreadPool>
-#include <QtConcurrent/QtConcurrentRun>
 
 #include <algorithm>
-#include <deque>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 namespace markerlabel {
 
@@ -37,65 +34,8 @@ QString topicFolderName(const QString &topic)
         slug += c.isLetterOrNumber() || c == u'-' ? c : QChar(u'_');
     while (slug.startsWith(u'_'))
         slug.remove(0, 1);
-    return QStringLiteral("%1-%2").arg(slug.left(80), shortHash(topic, 6));
+    return QStringLiteral("%1-%2").arg(fitToBytes(slug, 100), shortHash(topic, 6));
 }
-
-// Encodes and writes a bag's frames on every core while the bag is read on one, with at most
-// two frames per thread in flight (memory stays bounded); each frame's result comes back on
-// the reader's thread, in the order the frames were given.
-class FrameWriter
-{
-public:
-    struct Frame {
-        QString file;
-        cv::Mat pixels;   // a raw image: written as PNG
-        QByteArray bytes; // else these bytes as they are
-    };
-    using Done = std::function<void(const QString &error)>;
-
-    FrameWriter() { m_pool.setMaxThreadCount(std::max(1, QThread::idealThreadCount())); }
-    ~FrameWriter() { drain(); }
-
-    void submit(Frame frame, Done done)
-    {
-        while (m_pending.size() >= size_t(2 * m_pool.maxThreadCount()))
-            finishOldest();
-        m_pending.emplace_back(QtConcurrent::run(&m_pool, &FrameWriter::write, std::move(frame)),
-                               std::move(done));
-    }
-    void drain()
-    {
-        while (!m_pending.empty())
-            finishOldest();
-    }
-
-private:
-    static QString write(const Frame &frame)
-    {
-        if (QFileInfo::exists(frame.file)) // an earlier import of this bag wrote it
-            return {};
-        QByteArray bytes = frame.bytes;
-        if (!frame.pixels.empty()) {
-            bytes = encodePngFast(frame.pixels);
-            if (bytes.isEmpty())
-                return QStringLiteral("cannot encode %1 as PNG").arg(frame.file);
-        }
-        QSaveFile out(frame.file); // whole or not at all
-        if (!QDir().mkpath(QFileInfo(frame.file).absolutePath()) ||
-            !out.open(QIODevice::WriteOnly) || out.write(bytes) != bytes.size() || !out.commit())
-            return QStringLiteral("cannot write %1: %2").arg(frame.file, out.errorString());
-        return {};
-    }
-    void finishOldest()
-    {
-        auto [future, done] = std::move(m_pending.front());
-        m_pending.pop_front();
-        done(future.result());
-    }
-
-    QThreadPool m_pool;
-    std::deque<std::pair<QFuture<QString>, Done>> m_pending;
-};
 
 struct TopicState {
     bool refused = false;
@@ -104,8 +44,9 @@ struct TopicState {
     int failed = 0;
     QString firstFailure;
     QString folder;
-    qint64 lastTimestamp = -1;
-    int sameTimestamp = 0;
+    // How often each record time has come so far in the whole bag (window or not): the n-th
+    // message at a time already seen is stored as "<time>_<n>", wherever it lies in the bag.
+    QHash<qint64, int> seenTimes;
     int order = 0; // first seen
     QString type;
 };
@@ -125,16 +66,20 @@ public:
 
     void run()
     {
+        QString error;
+        const std::optional<QByteArray> identity = m_bag.identity(&error);
+        if (!identity)
+            return problem(error);
+        m_identity = *identity;
         if (!chooseWindow())
             return;
-        m_folder =
-            QDir(m_options.framesDir)
-                .filePath(QStringLiteral("%1-%2").arg(m_bag.name(), shortHash(m_bag.path(), 10)));
-        QString error;
+        m_folder = framesFolder();
+        m_result.sources << Source{SourceKind::Bag, m_bag.path(), m_identity, m_folder};
         const bool ok = m_bag.read([this](const RosBag::Message &m) { return visit(m); }, &error,
                                    [this](qint64 done, qint64 total) {
                                        m_bytesDone = done;
                                        m_bytesTotal = total;
+                                       return keepGoing();
                                    });
         m_writer.drain();
         if (!ok)
@@ -146,6 +91,23 @@ public:
 
 private:
     void problem(const QString &message) { m_result.problems.append({m_bag.path(), message}); }
+
+    // One folder per recording: the same bag under any name (a copy, a link) finds the folder
+    // it had, a new recording saved under an old name gets its own. A bag imported before its
+    // identity was recorded keeps its folder (its frames are checked by their bytes).
+    QString framesFolder() const
+    {
+        for (const Source &known : m_options.knownSources)
+            if (known.kind == SourceKind::Bag && known.identity == m_identity)
+                return known.framesFolder;
+        for (const Source &known : m_options.knownSources)
+            if (known.kind == SourceKind::Bag && known.identity.isEmpty() &&
+                known.path == m_bag.path())
+                return known.framesFolder;
+        return QDir(m_options.framesDir)
+            .filePath(QStringLiteral("%1-%2").arg(fitToBytes(m_bag.name(), 100),
+                                                  QString::fromLatin1(m_identity.left(10))));
+    }
 
     bool chooseWindow()
     {
@@ -211,12 +173,14 @@ private:
                 admitTopic(m, *it);
         }
         TopicState &topic = *it;
-        if (!wanted(m) || topic.refused || m.timestampNs < m_windowStart ||
-            m.timestampNs > m_windowEnd)
-            return keepGoing();
+        if (!wanted(m) || topic.refused)
+            return true;
+        const int repeat = topic.seenTimes[m.timestampNs]++;
+        if (m.timestampNs < m_windowStart || m.timestampNs > m_windowEnd)
+            return true;
         if (topic.messages++ % m_options.every == 0)
-            addFrame(m, topic);
-        return keepGoing();
+            addFrame(m, topic, repeat);
+        return true;
     }
 
     void admitTopic(const RosBag::Message &m, TopicState &topic)
@@ -237,7 +201,7 @@ private:
         }
     }
 
-    void addFrame(const RosBag::Message &m, TopicState &topic)
+    void addFrame(const RosBag::Message &m, TopicState &topic, int repeat)
     {
         const RosImageType type = *rosImageTypeOf(m.connection.type);
         QString error;
@@ -247,12 +211,16 @@ private:
         QString suffix;
         if (image && type == RosImageType::Compressed) {
             suffix = compressedImageSuffix(*image);
-            frame.bytes = image->data.toByteArray(); // byte for byte as recorded
             if (suffix.isEmpty())
                 error = QStringLiteral("format '%1': its data is no JPEG, PNG or TIFF file")
                             .arg(image->format);
+            else if (error = headerRefusal(image->data); !error.isEmpty())
+                suffix.clear();
+            else
+                frame.bytes = image->data.toByteArray(); // byte for byte as recorded
         } else if (image) {
-            frame.pixels = rawImageToMat(*image, &error); // PNG: lossless, also 16-bit
+            // PNG: lossless, also 16-bit.
+            frame.pixels = rawImageToMat(*image, &error, kMaxImagePixels);
             if (!frame.pixels.empty())
                 suffix = QStringLiteral("png");
             if (error.startsWith(
@@ -268,35 +236,51 @@ private:
                 topic.firstFailure = QStringLiteral("%1: %2").arg(m.where(), error);
             return;
         }
-        writeFrame(m, topic, *image, std::move(frame), suffix);
+        writeFrame(m, repeat, *image, std::move(frame), suffix);
     }
 
-    void writeFrame(const RosBag::Message &m, TopicState &topic, const RosImageMessage &image,
+    // A compressed frame whose header claims more than an image may have is never written: it
+    // would only be refused (or exhaust memory) when it is decoded.
+    static QString headerRefusal(QByteArrayView data)
+    {
+        const ImageHeaderInfo header = readImageHeader(data);
+        if (!header.ok())
+            return header.error;
+        const qint64 pixels = qint64(header.size.width()) * header.size.height();
+        if (pixels > kMaxImagePixels)
+            return QStringLiteral("image is %1x%2 (%3 MP), over the %4 MP limit")
+                .arg(header.size.width())
+                .arg(header.size.height())
+                .arg(pixels / 1'000'000)
+                .arg(kMaxImagePixels / 1'000'000);
+        return {};
+    }
+
+    void writeFrame(const RosBag::Message &m, int repeat, const RosImageMessage &image,
                     FrameWriter::Frame frame, const QString &suffix)
     {
-        topic.sameTimestamp = m.timestampNs == topic.lastTimestamp ? topic.sameTimestamp + 1 : 0;
-        topic.lastTimestamp = m.timestampNs;
-        const QString stem =
-            topic.sameTimestamp == 0
-                ? QString::number(m.timestampNs)
-                : QStringLiteral("%1_%2").arg(m.timestampNs).arg(topic.sameTimestamp);
+        const TopicState &topic = m_topics[m.connection.topic];
+        const QString stem = repeat == 0 ? QString::number(m.timestampNs)
+                                         : QStringLiteral("%1_%2").arg(m.timestampNs).arg(repeat);
         frame.file = QDir(topic.folder).filePath(stem + u'.' + suffix);
         NewFrame f;
         f.absolutePath = frame.file;
         f.displayName = QStringLiteral("%1%2 @ %3 s")
                             .arg(m_bag.name(), m.connection.topic)
                             .arg(double(m.timestampNs - *m_base) / 1e9, 0, 'f', 3);
-        f.groupKey = QStringLiteral("bag:%1|%2").arg(m_bag.path(), m.connection.topic);
+        f.groupKey =
+            QStringLiteral("bag:%1|%2").arg(QString::fromLatin1(m_identity), m.connection.topic);
         f.groupOrder = m.timestampNs;
         f.bag = BagOrigin{m_bag.path(), m.connection.topic, m.timestampNs, image.stampNs,
                           image.frameId};
-        m_writer.submit(std::move(frame), [this, f](const QString &error) {
+        m_writer.submit(std::move(frame), [this, f](const FrameWriter::Written &written) mutable {
             TopicState &state = m_topics[f.bag->topic]; // looked up: the hash may have grown
-            if (!error.isEmpty()) {
+            if (!written.error.isEmpty()) {
                 if (state.failed++ == 0)
-                    state.firstFailure = error;
+                    state.firstFailure = written.error;
                 return;
             }
+            f.absolutePath = written.file;
             m_result.frames.append(f);
             ++state.frames;
         });
@@ -357,6 +341,7 @@ private:
     ImportResult &m_result;
     const BagImporter::Progress &m_progress;
     qsizetype m_firstFrame;
+    QByteArray m_identity;
     QString m_folder;
     QHash<QString, TopicState> m_topics;
     FrameWriter m_writer;

@@ -20,13 +20,17 @@ struct BagImportOptions {
     // Shard i of n (1-based): the i-th of n equal slices of the bag's time span.
     int shardIndex = 1;
     int shardCount = 1;
-    QString framesDir; // the project's frames folder
+    QString framesDir;          // the project's frames folder
+    QList<Source> knownSources; // the project's (ProjectStore::sources())
 };
 
 // Imports the image topics of one ROS bag: each message's frame is written beside the project
 // (a CompressedImage byte for byte, a raw Image losslessly as PNG) under
-// <framesDir>/<bag>-<hash>/<topic>-<hash>/<record time ns>.<ext>, so a re-run finds its frames
-// and adds none twice. Frames come out in time order per topic, each with its BagOrigin.
+// <framesDir>/<bag>-<identity>/<topic>-<hash>/<record time ns>[_<n>].<ext>, where the identity
+// is the recording's content (RosBag::identity) and n counts the earlier messages of the topic
+// at the same record time, so a re-run (of a copy, through a link) finds its frames and adds
+// none twice, and repeated or non-monotonic times never share a file. Frames come out in time
+// order per topic, each with its BagOrigin; the bag itself is added to the result's sources.
 // A damaged bag keeps every frame before the damage and names it in a problem.
 class BagImporter
 {

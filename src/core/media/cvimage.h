@@ -2,6 +2,7 @@
 
 // The one cv::Mat <-> QImage boundary, and decoding for detection. Internal to src/core.
 
+#include "domain/types.h"
 #include "media/imageio.h"
 
 #include <opencv2/core.hpp>
@@ -11,6 +12,7 @@ namespace markerlabel {
 struct DecodedImage {
     cv::Mat pixels; // 8-bit, EXIF orientation applied; empty on error
     QString error;
+    FileIdentity file; // the bytes decoded (known once the file was read)
 };
 
 // Reads `path` and decodes it with OpenCV. `grayscale` decodes straight to one channel,

@@ -1,5 +1,8 @@
 #include "media/cvimage.h"
 
+#include "files/regularfile.h"
+#include "media/imageheader.h"
+
 #include <QBuffer>
 #include <QFile>
 #include <QFileInfo>
@@ -52,27 +55,11 @@ bool jpegHasEndMarker(const QByteArray &bytes)
     return false;
 }
 
-// PNG's size sits at a fixed place in IHDR; read it directly, so a file that is only a header
-// claiming a huge size is still measured.
-QSize pngSize(const QByteArray &bytes)
+bool readWholeFile(const QString &path, QByteArray *bytes, QString *error,
+                   FileIdentity *identity = nullptr)
 {
-    if (bytes.size() < 24 || !bytes.startsWith(QByteArray("\x89PNG\r\n\x1a\n", 8)) ||
-        bytes.mid(12, 4) != "IHDR")
-        return {};
-    auto be32 = [&](int at) {
-        return (quint32(uchar(bytes[at])) << 24) | (quint32(uchar(bytes[at + 1])) << 16) |
-               (quint32(uchar(bytes[at + 2])) << 8) | quint32(uchar(bytes[at + 3]));
-    };
-    const quint32 w = be32(16), h = be32(20);
-    if (w == 0 || h == 0 || w > 0x7FFFFFFF || h > 0x7FFFFFFF)
-        return {};
-    return QSize(int(w), int(h));
-}
-
-bool readWholeFile(const QString &path, QByteArray *bytes, QString *error)
-{
-    QFileInfo info(path);
-    if (!info.exists()) {
+    const QFileInfo info(path);
+    if (!info.exists() && !info.isSymLink()) {
         *error = QStringLiteral("file does not exist");
         return false;
     }
@@ -80,22 +67,23 @@ bool readWholeFile(const QString &path, QByteArray *bytes, QString *error)
         *error = QStringLiteral("is a folder, not an image");
         return false;
     }
-    if (!info.isFile()) { // a FIFO would block, a device never end
-        *error = QStringLiteral("not a regular file (a FIFO, device or socket); not read");
+    QString problem;
+    std::optional<QByteArray> read = readRegularFile(path, kMaxImageFileBytes, &problem, identity);
+    if (!read) {
+        if (!info.exists())
+            *error = QStringLiteral("broken symbolic link");
+        else if (!info.isFile()) // a FIFO would block, a device never end
+            *error = problem;
+        else if (info.size() > kMaxImageFileBytes)
+            *error =
+                QStringLiteral("file is %1 MB, more than the %2 MB an image may have; not read")
+                    .arg(info.size() >> 20)
+                    .arg(kMaxImageFileBytes >> 20);
+        else
+            *error = QStringLiteral("cannot read: %1").arg(problem);
         return false;
     }
-    if (info.size() > kMaxImageFileBytes) {
-        *error = QStringLiteral("file is %1 MB, more than the %2 MB an image may have; not read")
-                     .arg(info.size() >> 20)
-                     .arg(kMaxImageFileBytes >> 20);
-        return false;
-    }
-    QFile file(path);
-    if (!file.open(QIODevice::ReadOnly)) {
-        *error = QStringLiteral("cannot read: %1").arg(file.errorString());
-        return false;
-    }
-    *bytes = file.readAll();
+    *bytes = std::move(*read);
     return true;
 }
 } // namespace
@@ -112,15 +100,15 @@ ImageHeader checkImageFile(const QString &path, const QByteArray &bytes, qint64 
         header.error = QStringLiteral("truncated JPEG (no end-of-image marker)");
         return header;
     }
-    header.size = pngSize(bytes);
-    if (!header.size.isValid()) {
-        QBuffer buffer;
-        buffer.setData(bytes);
-        buffer.open(QIODevice::ReadOnly);
-        QImageReader reader(&buffer); // format by content, not by file name
-        header.size = reader.size();
+    // The size from the header alone, for every format: no decoder sees a file before it is
+    // known to fit.
+    const ImageHeaderInfo info = readImageHeader(bytes);
+    if (!info.ok()) {
+        header.error = info.error;
+        return header;
     }
-    if (header.size.isValid() && qint64(header.size.width()) * header.size.height() > maxPixels) {
+    header.size = info.size;
+    if (qint64(header.size.width()) * header.size.height() > maxPixels) {
         header.error = QStringLiteral("image is %1x%2 (%3 MP), over the %4 MP limit")
                            .arg(header.size.width())
                            .arg(header.size.height())
@@ -139,7 +127,7 @@ DecodedImage decodeWith(const QString &path, Decode decode, qint64 maxPixels)
 {
     DecodedImage result;
     QByteArray bytes;
-    if (!readWholeFile(path, &bytes, &result.error))
+    if (!readWholeFile(path, &bytes, &result.error, &result.file))
         return result;
     const ImageHeader header = checkImageFile(path, bytes, maxPixels);
     if (!header.ok) {

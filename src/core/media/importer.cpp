@@ -1,18 +1,20 @@
 #include "media/importer.h"
 
 #include "bag/rosbag.h"
+#include "files/contenthash.h"
+#include "files/regularfile.h"
 #include "media/bagimporter.h"
 #include "media/imageio.h"
 #include "media/naturalsort.h"
 
-#include <QCryptographicHash>
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
-#include <QSaveFile>
 #include <QSet>
 
 #include <algorithm>
+
+#include <dirent.h>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
@@ -27,6 +29,34 @@ QString seriesKey(const QFileInfo &info)
         return {};
     return QStringLiteral("series:%1/%2|%3").arg(info.absolutePath(), name.prefix, name.suffix);
 }
+
+// Qt lists only names it can decode as UTF-8; the others would vanish without a word. They are
+// found here from the raw bytes and named (as \xNN for the bytes that are not UTF-8).
+QStringList undecodableNames(const QString &folder)
+{
+    QStringList names;
+    DIR *dir = ::opendir(QFile::encodeName(folder).constData());
+    if (!dir)
+        return names;
+    while (const dirent *entry = ::readdir(dir)) {
+        const QByteArray raw(entry->d_name);
+        if (QString::fromUtf8(raw).toUtf8() == raw)
+            continue;
+        QString escaped;
+        for (const char byte : raw)
+            escaped += quint8(byte) < 0x80
+                           ? QString(QChar(byte))
+                           : QStringLiteral("\\x%1").arg(quint8(byte), 2, 16, QChar(u'0'));
+        names << escaped;
+    }
+    ::closedir(dir);
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+const QString kNotUtf8 =
+    QStringLiteral("its name is not valid UTF-8, which MarkerLabel cannot open by name; rename "
+                   "it (e.g. convmv -f latin1 -t utf8 --notest) to import it");
 
 NewFrame stillFrame(const QFileInfo &info, const QString &displayName)
 {
@@ -74,26 +104,33 @@ ImportResult Importer::collect(const QStringList &inputs, const Progress &progre
     ImportResult result;
     for (const QString &input : inputs) {
         const QFileInfo info(input);
+        // One spelling per input: "frames/", "./frames" and a link to it are the same source.
+        const QString path = info.exists() ? info.canonicalFilePath() : info.absoluteFilePath();
         if (info.exists() && RosBag::isBagPath(input)) {
-            bags << info.absoluteFilePath();
+            if (!bags.contains(path))
+                bags << path;
         } else if (!info.exists()) {
-            result.problems.append({input, info.isSymLink() ? QStringLiteral("broken symbolic link")
-                                                            : QStringLiteral("does not exist")});
+            result.problems.append(
+                {input, info.isSymLink() ? QStringLiteral("broken symbolic link")
+                        : input.contains(QChar::ReplacementCharacter)
+                            ? QStringLiteral("does not exist under this name: %1").arg(kNotUtf8)
+                            : QStringLiteral("does not exist")});
         } else if (info.isDir()) {
             ImportResult folder;
-            addFolder(info.absoluteFilePath(), folder);
+            addFolder(path, folder);
             result.problems += folder.problems;
             result.skippedFiles += folder.skippedFiles;
             result.notes += folder.notes;
+            result.sources << Source{SourceKind::Folder, path, {}, {}};
             for (const NewFrame &f : std::as_const(folder.frames))
                 units.append({{}, f});
+        } else if (const QString reason = notRegularFileReason(path); !reason.isEmpty()) {
+            result.problems.append({input, reason});
         } else if (hasVideoSuffix(input)) {
-            units.append({info.absoluteFilePath(), {}});
-        } else if (hasImageSuffix(input) && !info.isFile()) {
-            result.problems.append(
-                {input, QStringLiteral("not a regular file (a FIFO, device or socket); not read")});
+            units.append({path, {}});
         } else if (hasImageSuffix(input)) {
-            units.append({{}, stillFrame(info, info.fileName())});
+            result.sources << Source{SourceKind::Image, path, {}, {}};
+            units.append({{}, stillFrame(QFileInfo(path), info.fileName())});
         } else {
             result.problems.append(
                 {input,
@@ -142,6 +179,8 @@ void Importer::addFolder(const QString &root, ImportResult &result) const
             continue;
         visited.insert(canonical);
         QDir dir(dirPath);
+        for (const QString &name : undecodableNames(dirPath))
+            result.problems.append({QStringLiteral("%1/%2").arg(dirPath, name), kNotUtf8});
         // A dataset MarkerLabel exported (perhaps into this very input folder): its images are
         // copies of frames, and importing them would add every frame twice.
         if (QFileInfo::exists(dir.filePath(QStringLiteral("markerlabel-manifest.json")))) {
@@ -199,27 +238,34 @@ void Importer::addBag(const QString &path, ImportResult &result, const Progress 
     options.shardIndex = m_options.shardIndex;
     options.shardCount = m_options.shardCount;
     options.framesDir = m_options.framesDir;
+    options.knownSources = m_options.knownSources;
     BagImporter(options).import(path, result, progress);
 }
 
-// One folder per video file, named after it and its absolute path: two videos of the same name
-// in different folders never share (or reuse) each other's frames.
-QString Importer::framesFolderFor(const QFileInfo &video) const
+// One folder per recording, named after the video and its content: the same video under any
+// name (a copy, a link) finds the folder it had, a new recording saved under an old name gets
+// its own. A video imported before its identity was recorded keeps its folder.
+QString Importer::framesFolderFor(const QString &video, const QByteArray &identity) const
 {
-    const QString source = video.absoluteFilePath();
-    if (const auto known = m_options.videoFolders.constFind(source);
-        known != m_options.videoFolders.cend())
-        return *known;
-    const QByteArray digest =
-        QCryptographicHash::hash(QFile::encodeName(source), QCryptographicHash::Sha1)
-            .toHex()
-            .left(10);
+    for (const Source &known : m_options.knownSources)
+        if (known.kind == SourceKind::Video && known.identity == identity)
+            return known.framesFolder;
+    for (const Source &known : m_options.knownSources)
+        if (known.kind == SourceKind::Video && known.identity.isEmpty() && known.path == video)
+            return known.framesFolder;
     return QDir(m_options.framesDir)
-        .filePath(QStringLiteral("%1-%2").arg(video.fileName(), QString::fromLatin1(digest)));
+        .filePath(QStringLiteral("%1-%2").arg(fitToBytes(QFileInfo(video).fileName(), 100),
+                                              QString::fromLatin1(identity.left(10))));
 }
 
 void Importer::addVideo(const QString &path, ImportResult &result, const Progress &progress) const
 {
+    QString problem;
+    const std::optional<QByteArray> identity = recordingIdentity({path}, &problem);
+    if (!identity) {
+        result.problems.append({path, problem});
+        return;
+    }
     cv::VideoCapture capture;
     try {
         capture.open(path.toStdString());
@@ -231,14 +277,15 @@ void Importer::addVideo(const QString &path, ImportResult &result, const Progres
         return;
     }
     const QFileInfo info(path);
-    const QString outDir = framesFolderFor(info);
+    const QString outDir = framesFolderFor(path, *identity);
     if (!QDir().mkpath(outDir)) {
         result.problems.append(
             {path, QStringLiteral("cannot create %1 for its frames").arg(outDir)});
         return;
     }
+    result.sources << Source{SourceKind::Video, path, *identity, outDir};
     const int total = int(capture.get(cv::CAP_PROP_FRAME_COUNT));
-    const QString key = QStringLiteral("video:%1").arg(info.absoluteFilePath());
+    const QString key = QStringLiteral("video:%1").arg(QString::fromLatin1(*identity));
     cv::Mat image;
     std::vector<uchar> encoded;
     for (int index = 0;; ++index) {
@@ -253,16 +300,15 @@ void Importer::addVideo(const QString &path, ImportResult &result, const Progres
             continue;
         const QString name = QStringLiteral("frame_%1.jpg").arg(index, 6, 10, QChar(u'0'));
         const QString file = QDir(outDir).filePath(name);
-        if (!QFileInfo::exists(file)) { // an earlier, interrupted import may have written it
+        // An earlier import of this recording (its folder is the recording's own) wrote it.
+        if (!QFileInfo::exists(file)) {
             cv::imencode(".jpg", image, encoded, {cv::IMWRITE_JPEG_QUALITY, 95});
-            QSaveFile out(file); // written whole or not at all
-            if (!out.open(QIODevice::WriteOnly) ||
-                out.write(reinterpret_cast<const char *>(encoded.data()), qint64(encoded.size())) <
-                    0 ||
-                !out.commit()) {
-                result.problems.append(
-                    {path,
-                     QStringLiteral("cannot write frame %1: %2").arg(file, out.errorString())});
+            QString error;
+            if (!writeFileWhole(file,
+                                QByteArray(reinterpret_cast<const char *>(encoded.data()),
+                                           qsizetype(encoded.size())),
+                                &error)) {
+                result.problems.append({path, error});
                 return;
             }
         }

@@ -21,9 +21,9 @@ struct ImportOptions {
     // share one large collection and their projects be merged afterwards.
     int shardIndex = 1;
     int shardCount = 1;
-    // Videos already extracted by earlier runs: absolute video path -> its frames folder, so a
-    // re-run finds them (ProjectStore::videoFrameFolders()).
-    QHash<QString, QString> videoFolders;
+    // The project's sources so far (ProjectStore::sources()): a video or bag read before (the
+    // same content under any name) writes its frames into the folder it had.
+    QList<Source> knownSources;
     // ROS bags: the topics to read (empty: every image topic) and a time window in seconds from
     // the bag's start; `every` and the shard apply to bags too (a shard is a slice of time).
     QStringList bagTopics;
@@ -47,6 +47,7 @@ struct ImportProblem {
 
 struct ImportResult {
     QList<NewFrame> frames;
+    QList<Source> sources; // every input read (ProjectStore::addImport records them)
     QList<ImportProblem> problems;
     int skippedFiles = 0; // files in folders that are neither images nor videos
     QStringList notes; // what was left out on purpose (e.g. an export folder), said but no failure
@@ -68,7 +69,7 @@ private:
     void addFolder(const QString &root, ImportResult &result) const;
     void addVideo(const QString &path, ImportResult &result, const Progress &progress) const;
     void addBag(const QString &path, ImportResult &result, const Progress &progress) const;
-    QString framesFolderFor(const QFileInfo &video) const;
+    QString framesFolderFor(const QString &video, const QByteArray &identity) const;
     ImportOptions m_options;
 };
 

@@ -1,6 +1,7 @@
 #include "project/projectstore.h"
 
 #include "files/filelock.h"
+#include "files/regularfile.h"
 #include "project/storesql.h"
 
 #include <QAtomicInteger>
@@ -330,8 +331,9 @@ bool ProjectStore::isProjectFile(const QString &file)
         return false;
     if (info.size() == 0)
         return info.suffix().compare(QLatin1String("mlproj"), Qt::CaseInsensitive) == 0;
-    QFile f(file);
-    if (!f.open(QIODevice::ReadOnly))
+    QFile f;
+    QString problem;
+    if (!openRegularFile(file, f, &problem))
         return false;
     const QByteArray head = f.read(100);
     if (head.size() < 72 || !head.startsWith(QByteArray("SQLite format 3\0", 16)))

@@ -29,7 +29,7 @@ namespace markerlabel {
 class ProjectStore
 {
 public:
-    static constexpr int kSchemaVersion = 8;
+    static constexpr int kSchemaVersion = 9;
     static constexpr qint32 kApplicationId = 0x4D4C4250; // "MLBP"
 
     // ReadOnly: a second, read-only view of a project someone else (this process included) has
@@ -74,19 +74,27 @@ public:
     // Frames auto-annotation should (re)run on: pending or failed ones, or with
     // `includeDone` also finished ones that no person has touched.
     QList<Frame> framesToAnnotate(bool includeDone) const;
+    // Annotated frames a person has touched whose image identity is known: annotation checks
+    // whether their image changed since (AnnotateJob's recheck).
+    QList<Frame> framesTouchedByPeople() const;
 
     bool saveDetection(const FrameDetection &detection);
     bool saveDetections(const QList<FrameDetection> &detections);
 
     QList<FrameSignature> signatures() const;
-    // Videos imported so far: absolute video path -> the folder its frames were extracted to.
-    QHash<QString, QString> videoFrameFolders() const;
+
+    // What a person imported (paths absolute); recorded before the frames read from them.
+    QList<Source> sources() const;
+    bool addSources(const QList<Source> &sources);
+    // Whether a frame at `absolutePath` lies inside a source or the project's frames folder:
+    // only such frames are exported.
+    bool isInsideSources(const QString &absolutePath, const QList<Source> &sources) const;
     bool
     setSplits(const QHash<qint64, QString> &splits); // frame id -> "train" | "val" | "test" | ""
     // A frame that arrives already labelled (an imported dataset), in one transaction.
     bool addImportedFrame(const NewFrame &frame, int width, int height, ReviewState state,
                           const QString &split, const QList<Label> &labels,
-                          qint64 *frameId = nullptr);
+                          qint64 *frameId = nullptr, const FileIdentity &file = {});
     bool setSequences(const QList<SequenceAssignment> &assignments);
 
     bool setReviewState(qint64 frameId, ReviewState state);
@@ -159,12 +167,15 @@ private:
     bool openForWriting(const QString &database, const QString &folder, QString *message);
     bool checkHeader(QSqlDatabase &db, int *schemaVersion, QString *message);
     bool createOrMigrate(int fromVersion, QString *error);
-    bool readPart(const QString &partPath, MergeSummary *merged, QHash<qint64, QString> *rebased);
+    bool readPart(const QString &partPath, MergeSummary *merged, QHash<qint64, QString> *rebased,
+                  QList<Source> *sources);
     bool attachPart(QSqlDatabase &db, const QString &partPath);
     bool copyPart(QSqlDatabase &db, const QString &partPath, const QHash<qint64, QString> &rebased,
-                  MergeSummary *merged);
+                  const QList<Source> &sources, MergeSummary *merged);
     bool inTransaction(const std::function<bool()> &work);
     bool writeDetections(const QList<FrameDetection> &detections);
+    bool writeSources(const QList<Source> &sources);
+    bool recordSourcesOfOldFrames(QString *error);
     bool fail(const QString &message) const;
 
     QString m_connectionName;

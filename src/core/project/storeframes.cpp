@@ -107,6 +107,22 @@ QList<Frame> ProjectStore::framesToAnnotate(bool includeDone) const
     return result;
 }
 
+QList<Frame> ProjectStore::framesTouchedByPeople() const
+{
+    QList<Frame> result;
+    QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
+    q.setForwardOnly(true);
+    q.exec(
+        QStringLiteral("SELECT %1 FROM frames f WHERE f.detect_state = 'done' AND f.file_size >= 0"
+                       " AND (f.review_state <> 'unreviewed' OR EXISTS (SELECT 1 FROM labels l"
+                       " WHERE l.frame_id = f.id AND NOT (l.source = 'aruco' AND"
+                       " l.status = 'auto'))) ORDER BY f.id")
+            .arg(frameColumns()));
+    while (q.next())
+        result.append(frameFromQuery(q));
+    return result;
+}
+
 namespace {
 // The statements that write detections, prepared once per transaction: SQLite compiles each
 // prepare, seven per frame before, on the main thread beside the detecting workers.
@@ -119,10 +135,17 @@ struct DetectionStatements {
         , insertLabel(db)
         , insertIgnored(db)
         , insertHint(db)
+        , refresh(db)
+        , reopen(db)
     {
+        refresh.prepare(QStringLiteral("UPDATE frames SET file_mtime_ns = ? WHERE id = ?"));
+        // A person's review was of the old image: the frame goes back to the queue.
+        reopen.prepare(
+            QStringLiteral("UPDATE frames SET review_state = 'unreviewed' WHERE id = ?"));
         update.prepare(
             QStringLiteral("UPDATE frames SET width = ?, height = ?, sharpness = ?, signature = ?,"
                            " detect_state = ?, flags = ?, error = ?, rejected_candidates = ?,"
+                           " file_size = ?, file_mtime_ns = ?, file_hash = ?,"
                            " updated_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') WHERE id = ?"));
         // Replace only what the detector itself wrote before; people's labels stay.
         deleteLabels.prepare(QStringLiteral(
@@ -141,6 +164,13 @@ struct DetectionStatements {
     // Empty when written, else why not.
     QString write(const FrameDetection &d)
     {
+        if (d.recheck == ImageRecheck::Unchanged)
+            return {};
+        if (d.recheck == ImageRecheck::SameBytes) {
+            refresh.addBindValue(d.file.mtimeNs);
+            refresh.addBindValue(d.frameId);
+            return refresh.exec() ? QString() : refresh.lastError().text();
+        }
         update.addBindValue(d.width);
         update.addBindValue(d.height);
         update.addBindValue(d.sharpness);
@@ -149,11 +179,19 @@ struct DetectionStatements {
         update.addBindValue(notNull(d.flags.join(u',')));
         update.addBindValue(notNull(d.error));
         update.addBindValue(d.rejectedCandidates);
+        update.addBindValue(d.file.size);
+        update.addBindValue(d.file.mtimeNs);
+        update.addBindValue(notNull(QString::fromLatin1(d.file.hash)));
         update.addBindValue(d.frameId);
         if (!update.exec())
             return update.lastError().text();
         if (update.numRowsAffected() != 1)
             return QStringLiteral("frame %1 is not in the project").arg(d.frameId);
+        if (d.recheck == ImageRecheck::Changed) {
+            reopen.addBindValue(d.frameId);
+            if (!reopen.exec())
+                return reopen.lastError().text();
+        }
         for (QSqlQuery *del : {&deleteLabels, &deleteIgnored, &deleteHints}) {
             del->addBindValue(d.frameId);
             if (!del->exec())
@@ -182,7 +220,7 @@ struct DetectionStatements {
     }
 
     QSqlQuery update, deleteLabels, deleteIgnored, deleteHints, insertLabel, insertIgnored,
-        insertHint;
+        insertHint, refresh, reopen;
 };
 } // namespace
 
@@ -205,20 +243,6 @@ bool ProjectStore::saveDetection(const FrameDetection &detection)
 bool ProjectStore::saveDetections(const QList<FrameDetection> &detections)
 {
     return inTransaction([&] { return writeDetections(detections); });
-}
-
-QHash<QString, QString> ProjectStore::videoFrameFolders() const
-{
-    QHash<QString, QString> folders;
-    QSqlQuery q(QSqlDatabase::database(m_connectionName, false));
-    q.setForwardOnly(true);
-    if (!q.exec(QStringLiteral("SELECT group_key, min(path) FROM frames WHERE group_key LIKE "
-                               "'video:%' GROUP BY group_key")))
-        return folders;
-    while (q.next())
-        folders.insert(q.value(0).toString().mid(6),
-                       QFileInfo(absolutePath(q.value(1).toString())).absolutePath());
-    return folders;
 }
 
 QList<FrameSignature> ProjectStore::signatures() const
@@ -363,7 +387,7 @@ bool ProjectStore::setSplits(const QHash<qint64, QString> &splits)
 
 bool ProjectStore::addImportedFrame(const NewFrame &frame, int width, int height, ReviewState state,
                                     const QString &split, const QList<Label> &labels,
-                                    qint64 *frameId)
+                                    qint64 *frameId, const FileIdentity &file)
 {
     return inTransaction([&] {
         QSqlDatabase db = QSqlDatabase::database(m_connectionName, false);
@@ -390,6 +414,7 @@ bool ProjectStore::addImportedFrame(const NewFrame &frame, int width, int height
         d.width = width;
         d.height = height;
         d.labels = labels;
+        d.file = file;
         return writeDetections({d}); // the same label rows auto-annotation writes
     });
 }

@@ -41,10 +41,11 @@ bool ProjectStore::mergeFrom(const QString &file, MergeSummary *summary, QString
 
     MergeSummary merged;
     QHash<qint64, QString> rebased; // part frame id -> path stored in this project
-    if (!readPart(partPath, &merged, &rebased))
+    QList<Source> sources;          // the part's, absolute
+    if (!readPart(partPath, &merged, &rebased, &sources))
         return failed(m_lastError);
     QSqlDatabase db = QSqlDatabase::database(m_connectionName, false);
-    const bool ok = attachPart(db, partPath) && copyPart(db, partPath, rebased, &merged);
+    const bool ok = attachPart(db, partPath) && copyPart(db, partPath, rebased, sources, &merged);
     QSqlQuery(db).exec(QStringLiteral("DROP TABLE IF EXISTS temp.merge_map"));
     QSqlQuery(db).exec(QStringLiteral("DETACH DATABASE part"));
     if (!ok)
@@ -57,7 +58,7 @@ bool ProjectStore::mergeFrom(const QString &file, MergeSummary *summary, QString
 // Opening the part checks that it is a project of this schema version; its marker set and
 // detector must be ours (or become ours in an empty project).
 bool ProjectStore::readPart(const QString &partPath, MergeSummary *merged,
-                            QHash<qint64, QString> *rebased)
+                            QHash<qint64, QString> *rebased, QList<Source> *sources)
 {
     ProjectStore part;
     QString openError;
@@ -83,12 +84,32 @@ bool ProjectStore::readPart(const QString &partPath, MergeSummary *merged,
                                  m_filePath));
         }
     }
+    // A part is checked whole before anything is taken: a frame outside the part's own sources
+    // (a path leading elsewhere on this machine) or of no size (its labels would not normalise)
+    // refuses it, naming the frame.
+    *sources = part.sources();
     QSqlQuery q(QSqlDatabase::database(part.m_connectionName, false));
-    if (!q.exec(QStringLiteral("SELECT id, path FROM frames")))
+    q.setForwardOnly(true);
+    if (!q.exec(QStringLiteral("SELECT id, path, width, height, detect_state,"
+                               " (SELECT count(*) FROM labels l WHERE l.frame_id = f.id)"
+                               " FROM frames f")))
         return fail(QStringLiteral("%1: %2").arg(partPath, q.lastError().text()));
-    while (q.next())
-        rebased->insert(q.value(0).toLongLong(),
-                        storedPath(part.absolutePath(q.value(1).toString())));
+    while (q.next()) {
+        const QString path = part.absolutePath(q.value(1).toString());
+        if (!part.isInsideSources(path, *sources))
+            return fail(QStringLiteral("%1: frame %2 lies outside the part's own inputs and frames "
+                                       "folder; the part is damaged or was not made by "
+                                       "MarkerLabel, so nothing was merged")
+                            .arg(partPath, q.value(1).toString()));
+        const bool sized = q.value(2).toInt() > 0 && q.value(3).toInt() > 0;
+        if (!sized &&
+            (q.value(4).toString() == keyword(DetectState::Done) || q.value(5).toInt() > 0))
+            return fail(QStringLiteral("%1: frame %2 is annotated but has no size (%3x%4); the "
+                                       "part is damaged, so nothing was merged")
+                            .arg(partPath, q.value(1).toString(), q.value(2).toString(),
+                                 q.value(3).toString()));
+        rebased->insert(q.value(0).toLongLong(), storedPath(path));
+    }
     return true;
 }
 
@@ -110,9 +131,12 @@ bool ProjectStore::attachPart(QSqlDatabase &db, const QString &partPath)
 
 // The part's frames not already here, with their labels and ignored markers, in one transaction.
 bool ProjectStore::copyPart(QSqlDatabase &db, const QString &partPath,
-                            const QHash<qint64, QString> &rebased, MergeSummary *merged)
+                            const QHash<qint64, QString> &rebased, const QList<Source> &sources,
+                            MergeSummary *merged)
 {
     return inTransaction([&] {
+        if (!writeSources(sources))
+            return false;
         QSqlQuery w(db);
         auto run = [&](const QString &sql) {
             return w.exec(sql) ||
@@ -137,12 +161,13 @@ bool ProjectStore::copyPart(QSqlDatabase &db, const QString &partPath,
                 "INSERT INTO main.frames(path, display_name, group_key, group_order, width, "
                 "height, sharpness, signature,"
                 " review_state, detect_state, flags, error, rejected_candidates, split, "
-                "created_at, updated_at, bag, bag_topic, bag_time_ns, bag_stamp_ns, bag_frame_id)"
+                "created_at, updated_at, bag, bag_topic, bag_time_ns, bag_stamp_ns, bag_frame_id,"
+                " file_size, file_mtime_ns, file_hash)"
                 " SELECT m.path, f.display_name, f.group_key, f.group_order, f.width, f.height, "
                 "f.sharpness, f.signature,"
                 " f.review_state, f.detect_state, f.flags, f.error, f.rejected_candidates, "
                 "f.split, f.created_at, f.updated_at, f.bag, f.bag_topic, f.bag_time_ns,"
-                " f.bag_stamp_ns, f.bag_frame_id"
+                " f.bag_stamp_ns, f.bag_frame_id, f.file_size, f.file_mtime_ns, f.file_hash"
                 " FROM part.frames f JOIN merge_map m ON m.old_id = f.id ORDER BY f.id")))
             return false;
         merged->frames = w.numRowsAffected();

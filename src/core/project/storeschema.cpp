@@ -14,6 +14,20 @@ namespace markerlabel {
 using namespace storesql;
 
 namespace {
+QString labelFitsItsFrame(const QString &event)
+{
+    return QStringLiteral(
+               "CREATE TRIGGER labels_fit_%1 BEFORE %2 ON labels WHEN NOT EXISTS ("
+               "SELECT 1 FROM frames f WHERE f.id = NEW.frame_id AND f.width > 0 AND f.height > 0"
+               " AND NEW.box_x <= f.width AND NEW.box_y <= f.height"
+               " AND NEW.box_x + NEW.box_w >= 0 AND NEW.box_y + NEW.box_h >= 0"
+               " AND abs(NEW.box_x) < 1e9 AND abs(NEW.box_y) < 1e9"
+               " AND abs(NEW.box_w) < 1e9 AND abs(NEW.box_h) < 1e9)"
+               " BEGIN SELECT RAISE(ABORT, 'a label must overlap the image of a frame of known "
+               "size (its frame has no size, or the label lies outside the image)'); END")
+        .arg(event.toLower(), event);
+}
+
 // Schema history; migration i brings a file from version i to i + 1. A new project runs them all.
 const QStringList migrations[] = {
     // v1: frames, labels, settings.
@@ -149,6 +163,28 @@ const QStringList migrations[] = {
                        " x3 REAL NOT NULL, y3 REAL NOT NULL, x4 REAL NOT NULL, y4 REAL NOT NULL)"),
         QStringLiteral("CREATE INDEX review_hints_frame ON review_hints(frame_id)"),
     },
+    // v9: each frame's image as it was annotated (size, modification time, content hash), so an
+    // image changed since is left out of an export; and the sources a person imported (folders,
+    // images, videos, bags with their content identity and frames folder), so an export copies
+    // only frames inside them and a re-recording under an old name is told from the old one.
+    {
+        QStringLiteral("ALTER TABLE frames ADD COLUMN file_size INTEGER NOT NULL DEFAULT -1"),
+        QStringLiteral("ALTER TABLE frames ADD COLUMN file_mtime_ns INTEGER NOT NULL DEFAULT 0"),
+        QStringLiteral("ALTER TABLE frames ADD COLUMN file_hash TEXT NOT NULL DEFAULT ''"),
+        QStringLiteral("CREATE TABLE sources ("
+                       " id INTEGER PRIMARY KEY,"
+                       " kind TEXT NOT NULL CHECK (kind IN ('folder','image','video','bag')),"
+                       " path TEXT NOT NULL,"
+                       " identity TEXT NOT NULL DEFAULT '',"
+                       " frames_folder TEXT NOT NULL DEFAULT '',"
+                       " created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ','now')),"
+                       " UNIQUE(kind, path, identity))"),
+        // A label normalises into [0, 1] only on a frame of some size that its box overlaps:
+        // one that would not is refused here, by whichever path it comes (detection, an edit, a
+        // merged part), instead of being found by the dataset's validation.
+        labelFitsItsFrame(QStringLiteral("INSERT")),
+        labelFitsItsFrame(QStringLiteral("UPDATE")),
+    },
 };
 static_assert(std::size(migrations) == ProjectStore::kSchemaVersion);
 } // namespace
@@ -173,10 +209,56 @@ bool ProjectStore::createOrMigrate(int fromVersion, QString *error)
             }
         }
     }
+    if (fromVersion > 0 && fromVersion < 9 && !recordSourcesOfOldFrames(error)) {
+        db.rollback();
+        return false;
+    }
     if (!q.exec(QStringLiteral("PRAGMA application_id=%1").arg(kApplicationId)) ||
         !q.exec(QStringLiteral("PRAGMA user_version=%1").arg(kSchemaVersion)) || !db.commit()) {
         *error = q.lastError().text();
         db.rollback();
+        return false;
+    }
+    return true;
+}
+
+// A project from before sources were recorded: what its frames say of them. Bag frames lie in
+// <frames folder>/<bag>-<hash>/<topic>-<hash>/, video frames in <frames folder>/<video>-<hash>/,
+// and a still image's folder is where it was imported from.
+bool ProjectStore::recordSourcesOfOldFrames(QString *error)
+{
+    QSqlDatabase db = QSqlDatabase::database(m_connectionName, false);
+    QSqlQuery read(db);
+    read.setForwardOnly(true);
+    if (!read.exec(QStringLiteral("SELECT path, group_key, bag FROM frames"))) {
+        *error = read.lastError().text();
+        return false;
+    }
+    QList<Source> sources;
+    QSet<QString> seen;
+    while (read.next()) {
+        const QString frame = absolutePath(read.value(0).toString());
+        const QString groupKey = read.value(1).toString();
+        const QString bag = read.value(2).toString();
+        Source source;
+        if (!bag.isEmpty()) {
+            source = {SourceKind::Bag,
+                      bag,
+                      {},
+                      QFileInfo(QFileInfo(frame).absolutePath()).absolutePath()};
+        } else if (groupKey.startsWith(QLatin1String("video:"))) {
+            source = {SourceKind::Video, groupKey.mid(6), {}, QFileInfo(frame).absolutePath()};
+        } else {
+            source = {SourceKind::Folder, QFileInfo(frame).absolutePath(), {}, {}};
+        }
+        const QString key = keywordOf(source.kind) + u'|' + source.path;
+        if (!seen.contains(key)) {
+            seen.insert(key);
+            sources << source;
+        }
+    }
+    if (!writeSources(sources)) {
+        *error = m_lastError;
         return false;
     }
     return true;

@@ -1,4 +1,5 @@
 #include "project/storesql.h"
+#include "files/regularfile.h"
 
 #include <QFile>
 #include <QVariant>
@@ -58,7 +59,8 @@ QString frameColumns()
     return QStringLiteral(
         "f.id, f.path, f.display_name, f.width, f.height, f.sharpness, f.sequence_id,"
         " f.sequence_index, f.review_state, f.detect_state, f.flags, f.error, f.split, f.bag,"
-        " f.bag_topic, f.bag_time_ns, f.bag_stamp_ns, f.bag_frame_id");
+        " f.bag_topic, f.bag_time_ns, f.bag_stamp_ns, f.bag_frame_id, f.file_size,"
+        " f.file_mtime_ns, f.file_hash");
 }
 
 Frame frameFromQuery(const QSqlQuery &q)
@@ -80,6 +82,8 @@ Frame frameFromQuery(const QSqlQuery &q)
     if (!q.value(13).toString().isEmpty())
         f.bag = BagOrigin{q.value(13).toString(), q.value(14).toString(), q.value(15).toLongLong(),
                           q.value(16).toLongLong(), q.value(17).toString()};
+    f.file = FileIdentity{q.value(18).toLongLong(), q.value(19).toLongLong(),
+                          q.value(20).toString().toLatin1()};
     return f;
 }
 
@@ -130,9 +134,10 @@ void bindLabel(QSqlQuery &q, qint64 frameId, const Label &l)
 
 bool looksLikeSqlite(const QString &path, QString *error)
 {
-    QFile file(path);
-    if (!file.open(QIODevice::ReadOnly)) {
-        *error = QStringLiteral("cannot read project %1: %2").arg(path, file.errorString());
+    QFile file;
+    QString problem;
+    if (!openRegularFile(path, file, &problem)) {
+        *error = QStringLiteral("cannot read project %1: %2").arg(path, problem);
         return false;
     }
     const QByteArray head = file.read(16);

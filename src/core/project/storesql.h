@@ -15,7 +15,7 @@ extern QAtomicInteger<quint64> connectionCounter; // names of Qt Sql connections
 QString filterCondition(FrameFilter filter);
 QString sortClause(FrameSort sort);
 QString frameColumns();
-constexpr int kFrameColumnCount = 18; // frameColumns() reads this many; queries add theirs after
+constexpr int kFrameColumnCount = 21; // frameColumns() reads this many; queries add theirs after
 Frame frameFromQuery(const QSqlQuery &q);
 void bindCorners(QSqlQuery &q, const Corners &c);
 Corners cornersFromQuery(const QSqlQuery &q, int first);

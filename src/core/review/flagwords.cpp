@@ -47,6 +47,9 @@ const Words words[] = {
     {flag::MarkerCovered, QT_TRANSLATE_NOOP("FlagWords", "marker partly covered"),
      QT_TRANSLATE_NOOP("FlagWords",
                        "A marker-like square has a corner covered by something in front")},
+    {flag::ImageChanged, QT_TRANSLATE_NOOP("FlagWords", "image changed"),
+     QT_TRANSLATE_NOOP("FlagWords", "The image file changed after it was reviewed: the labels "
+                                    "kept are for the old image")},
     {flag::Blurred, QT_TRANSLATE_NOOP("FlagWords", "blurred"),
      QT_TRANSLATE_NOOP(
          "FlagWords",
