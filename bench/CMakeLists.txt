@@ -19,3 +19,11 @@ target_compile_definitions(bench_assist PRIVATE MARKERLABEL_SOURCE_DIR="${PROJEC
 qt_add_executable(bench_bagimport bench_bagimport.cpp)
 target_link_libraries(bench_bagimport PRIVATE markerlabel_core PkgConfig::zstd ZLIB::ZLIB ${OpenCV_LIBS})
 target_include_directories(bench_bagimport SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+# Uses the tests' bag writer: built with the tests.
+if(TARGET markerlabel_testsupport)
+    qt_add_executable(bench_hostile bench_hostile.cpp)
+    target_link_libraries(bench_hostile PRIVATE markerlabel_testsupport ${OpenCV_LIBS})
+    target_include_directories(bench_hostile SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+    add_dependencies(bench_hostile markerlabel-cli)
+endif()

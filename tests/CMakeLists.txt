@@ -1,6 +1,6 @@
 # One Qt Test per class. Core tests run GUI-less; widget tests on the offscreen platform.
-qt_add_library(markerlabel_testsupport STATIC testsupport.h testsupport.cpp)
-target_link_libraries(markerlabel_testsupport PUBLIC markerlabel_core Qt6::Test PRIVATE ${OpenCV_LIBS})
+qt_add_library(markerlabel_testsupport STATIC testsupport.h testsupport.cpp bagwriter.h bagwriter.cpp)
+target_link_libraries(markerlabel_testsupport PUBLIC markerlabel_core Qt6::Test PRIVATE ${OpenCV_LIBS} PkgConfig::zstd)
 target_include_directories(markerlabel_testsupport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(markerlabel_testsupport SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(markerlabel_testsupport PUBLIC
@@ -34,10 +34,13 @@ markerlabel_add_test(tst_layering)
 markerlabel_add_test(tst_markerset)
 markerlabel_add_test(tst_naturalsort)
 markerlabel_add_test(tst_imageio)
+markerlabel_add_test(tst_imageheader)
+markerlabel_add_test(tst_regularfile)
 markerlabel_add_test(tst_projectstore)
 markerlabel_add_test(tst_importer)
 markerlabel_add_test(tst_rosbag)
 markerlabel_add_test(tst_bagimporter)
+markerlabel_add_test(tst_sourceidentity)
 markerlabel_add_test(tst_pngencoder)
 target_link_libraries(tst_bagimporter PRIVATE PkgConfig::zstd PkgConfig::lz4) # to write compressed bags
 markerlabel_add_test(tst_duplicatefinder)
@@ -76,6 +79,8 @@ markerlabel_add_test(tst_cliapp)
 add_dependencies(tst_cliapp markerlabel-cli)
 markerlabel_add_test(tst_dataloss)
 add_dependencies(tst_dataloss markerlabel-cli)
+markerlabel_add_test(tst_hostileinputs)
+add_dependencies(tst_hostileinputs markerlabel-cli)
 # tst_dataloss starts the CLI hundreds of times (attacks on --out, kills): the sanitizer run
 # leaves it to the plain run (tst_cliapp drives the same commands there). Longest first.
 set_tests_properties(tst_dataloss PROPERTIES LABELS spawns-cli)

@@ -3,7 +3,7 @@
 #include <QSignalSpy>
 
 #include "detection/arucoadapter.h"
-#include "media/importer.h"
+#include "jobs/importjob.h"
 
 #include <QCryptographicHash>
 #include <QDir>
@@ -198,6 +198,36 @@ QByteArray pngHeaderClaiming(quint32 width, quint32 height)
     return png;
 }
 
+QByteArray imageClaiming(const char *extension, quint16 width, quint16 height)
+{
+    const cv::Mat small(64, 64, CV_8UC3, cv::Scalar(90, 140, 40));
+    std::vector<uchar> encoded;
+    cv::imencode(extension, small, encoded);
+    QByteArray bytes(reinterpret_cast<const char *>(encoded.data()), qsizetype(encoded.size()));
+    if (bytes.startsWith("\xff\xd8")) { // the SOF0 marker's height and width
+        const qsizetype sof = bytes.indexOf("\xff\xc0");
+        bytes[sof + 5] = char(height >> 8), bytes[sof + 6] = char(height & 0xff);
+        bytes[sof + 7] = char(width >> 8), bytes[sof + 8] = char(width & 0xff);
+        return bytes;
+    }
+    // TIFF (little-endian): the first IFD's ImageWidth and ImageLength entries.
+    auto le16 = [&](qsizetype at) {
+        return quint16(quint8(bytes[at]) | quint8(bytes[at + 1]) << 8);
+    };
+    const qsizetype ifd = qsizetype(le16(4)) | qsizetype(le16(6)) << 16;
+    for (int i = 0; i < le16(ifd); ++i) {
+        const qsizetype e = ifd + 2 + 12 * i;
+        const quint16 tag = le16(e), type = le16(e + 2);
+        if (tag != 256 && tag != 257)
+            continue;
+        const quint16 value = tag == 256 ? width : height;
+        bytes[e + 8] = char(value & 0xff), bytes[e + 9] = char(value >> 8);
+        if (type == 4)
+            bytes[e + 10] = bytes[e + 11] = 0;
+    }
+    return bytes;
+}
+
 cv::Mat imageWithMarker(int id, int side, int x, int y, int w, int h)
 {
     cv::Mat image(h, w, CV_8UC1, cv::Scalar(200));
@@ -376,14 +406,10 @@ QList<CorpusFile> writeImageCorpus(const QString &dir)
 
 int addImported(ProjectStore &store, const QStringList &inputs)
 {
-    ImportOptions options;
-    options.framesDir = store.framesDir();
-    options.skipDir = store.framesDir();
-    options.knownSources = store.sources();
-    const ImportResult result = Importer(options).collect(inputs);
-    if (!store.addSources(result.sources))
+    ImportJob job(&store, inputs, ImportOptions{});
+    if (!runToEnd(job) || job.hasFailed())
         return 0;
-    return store.addFrames(result.frames);
+    return job.outcome().added;
 }
 
 } // namespace markerlabel::test

@@ -47,6 +47,10 @@ QByteArray encode(const cv::Mat &image, const char *extension);
 QByteArray jpegWithExifOrientation(const cv::Mat &image, int orientation);
 // A valid-looking PNG header claiming width x height, with no pixel data behind it.
 QByteArray pngHeaderClaiming(quint32 width, quint32 height);
+// A real JPEG or TIFF (".jpg", ".tif"), as OpenCV writes it, whose header is changed to claim
+// width x height: a decoder that trusts the header allocates the whole image before it finds the
+// data short.
+QByteArray imageClaiming(const char *extension, quint16 width, quint16 height);
 // Renders DICT_ARUCO_ORIGINAL marker `id`, `side` px, on white, in a (w x h) grey image at (x, y).
 cv::Mat imageWithMarker(int id, int side, int x, int y, int w = 640, int h = 480);
 // Marker `id` of DICT_ARUCO_ORIGINAL printed on a light plate (a cell of margin), its corners at
@@ -76,8 +80,8 @@ struct CornerErrors {
 CornerErrors cornerErrors(const std::vector<cv::Point2f> &found,
                           const std::vector<cv::Point2f> &truth, const cv::Rect &visible);
 bool runningAsRoot();
-// Imports `inputs` into `store` as ImportJob does, without its thread: their sources, then their
-// frames. Returns the frames added.
+// Imports `inputs` into `store` through the real ImportJob (sources, frames, duplicates left
+// out), waiting for it. Returns the frames added.
 int addImported(ProjectStore &store, const QStringList &inputs);
 // Starts `job` and waits (handling events) until it has finished; false on timeout.
 bool runToEnd(markerlabel::Job &job, int timeoutMs = 120000);

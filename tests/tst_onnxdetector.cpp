@@ -317,6 +317,69 @@ private slots:
                  (QMap<int, QString>{{0, "a"}, {1, "b c"}, {10, "M-SS-I"}}));
         QVERIFY(OnnxDetector::parseNames("").isEmpty());
     }
+
+    // An index that is no class index is said, not read as class 0 ("names list 1").
+    void damagedNamesAreRefused_data()
+    {
+        QTest::addColumn<QString>("names");
+        QTest::addColumn<QString>("said");
+        QTest::newRow("overflowing") << "{99999999999: '102'}"
+                                     << "99999999999 is no class index";
+        QTest::newRow("negative") << "{0: '101', -1: '102'}"
+                                  << "-1 is no class index";
+        QTest::newRow("twice") << "{0: '101', 0: '102'}"
+                               << "class 0 is named twice";
+    }
+    void damagedNamesAreRefused()
+    {
+        QFETCH(QString, names);
+        QFETCH(QString, said);
+        QString error;
+        QVERIFY(OnnxDetector::parseNames(names, &error).isEmpty());
+        QVERIFY2(error.contains(said), qPrintable(error));
+    }
+
+    // A model that emits a box everywhere is decoded in linear time: the best candidates are
+    // kept for NMS and at most kMaxDetections after it, and the cut is named.
+    void aFloodOfBoxesIsCappedAndNamed_data()
+    {
+        QTest::addColumn<int>("boxes");
+        QTest::addColumn<bool>("endToEnd");
+        QTest::newRow("8,400 (one Ultralytics 640 output)") << 8400 << false;
+        QTest::newRow("100,000") << 100000 << false;
+        QTest::newRow("end to end, 10,000 rows") << 10000 << true;
+    }
+    void aFloodOfBoxesIsCappedAndNamed()
+    {
+        QFETCH(int, boxes);
+        QFETCH(bool, endToEnd);
+        // Non-overlapping 2x2 boxes on a grid, scores rising with the index (so the best are the
+        // last ones: the cut must keep those).
+        const int shape[] = {1, endToEnd ? boxes : 5, endToEnd ? 6 : boxes};
+        cv::Mat out(3, shape, CV_32F, cv::Scalar(0));
+        float *v = out.ptr<float>();
+        for (int j = 0; j < boxes; ++j) {
+            const float x = float(j % 300) * 4, y = float(j / 300) * 4;
+            const float score = 0.5f + 0.49f * float(j) / float(boxes);
+            if (endToEnd) {
+                float *row = v + qsizetype(j) * 6;
+                row[0] = x, row[1] = y, row[2] = x + 2, row[3] = y + 2, row[4] = score, row[5] = 0;
+            } else {
+                const float values[5] = {x + 1, y + 1, 2, 2, score};
+                for (int k = 0; k < 5; ++k)
+                    v[qsizetype(k) * boxes + j] = values[k];
+            }
+        }
+        QString error, note;
+        const auto detections = OnnxDetector::decodeOutput(out, 1, OnnxDetector::Letterbox{}, 0.3,
+                                                           0.45, &error, {}, &note);
+        QVERIFY2(detections, qPrintable(error));
+        QCOMPARE(detections->size(), OnnxDetector::kMaxDetections);
+        QVERIFY2(note.contains(QString::number(OnnxDetector::kMaxDetections)), qPrintable(note));
+        if (!endToEnd) // the best were kept, best first
+            QCOMPARE(float(detections->first().confidence),
+                     0.5f + 0.49f * float(boxes - 1) / float(boxes));
+    }
 };
 
 QTEST_GUILESS_MAIN(TestOnnxDetector)

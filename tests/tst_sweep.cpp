@@ -5,7 +5,9 @@
 #include "jobs/sweepjob.h"
 
 #include <QCryptographicHash>
+#include <QDateTime>
 #include <QFile>
+#include <QFileInfo>
 #include <QImage>
 #include <QTemporaryDir>
 #include <QTest>
@@ -232,6 +234,26 @@ private slots:
         request.frames = SweepFrames::Reviewed;
         QVERIFY(runSweep(store, request, &result, &problems, &error));
         QVERIFY(result.frames > 0);
+
+        // Another model copied over this one as `cp -p` does (same name, size and time) is
+        // another model: the cache keyed by content does not answer for it. This one has a
+        // class too many, so running it is what says so.
+        const QString model = dir.filePath("model.onnx");
+        QVERIFY(QFile::copy(request.model, model));
+        request.model = model;
+        request.frames = SweepFrames::Test;
+        QVERIFY2(runSweep(store, request, &result, &problems, &error), qPrintable(error));
+        const QString other = QStringLiteral(MARKERLABEL_TEST_DATA "/onnx/tiny_yolo_wrong_nc.onnx");
+        QCOMPARE(QFileInfo(other).size(), QFileInfo(model).size());
+        const QDateTime time = QFileInfo(model).lastModified();
+        QVERIFY(QFile::remove(model) && QFile::copy(other, model));
+        {
+            QFile touched(model);
+            QVERIFY(touched.open(QIODevice::ReadWrite) &&
+                    touched.setFileTime(time, QFileDevice::FileModificationTime));
+        }
+        QVERIFY(!runSweep(store, request, &result, &problems, &error));
+        QVERIFY2(error.contains("classes"), qPrintable(error));
     }
 };
 

@@ -6,6 +6,7 @@
 #include "jobs/annotatepipeline.h"
 #include "project/reportwriter.h"
 
+#include <QFileInfo>
 #include <QThread>
 
 namespace markerlabel::cli {
@@ -134,8 +135,9 @@ std::optional<AnnotateRequest> readRequest(const QCommandLineParser &parser, con
     r.resume = parser.isSet(f.resume);
     if (!parser.isSet(f.project))
         *problem = QStringLiteral("--project FILE is required");
-    else if (r.inputs.isEmpty() && !r.resume)
-        *problem = QStringLiteral("give at least one INPUT (or --resume)");
+    else if (r.inputs.isEmpty() && !r.resume && !QFileInfo::exists(parser.value(f.project)))
+        *problem = QStringLiteral("give at least one INPUT (without one, an existing project is "
+                                  "annotated again)");
     else if (parser.isSet(f.preset) && parser.isSet(f.ids))
         *problem = QStringLiteral("--preset and --ids exclude each other");
     if (!problem->isEmpty())
@@ -286,8 +288,10 @@ int runAnnotate(const QStringList &args)
     QCommandLineParser parser;
     parser.addPositionalArgument(QStringLiteral("INPUT"),
                                  QStringLiteral("Folders, images, videos or ROS bags (a rosbag2 "
-                                                "folder, .mcap, .db3, .bag) to import."),
-                                 QStringLiteral("INPUT..."));
+                                                "folder, .mcap, .db3, .bag) to import; without "
+                                                "one, the project's frames are annotated again "
+                                                "(images changed since are labelled anew)."),
+                                 QStringLiteral("[INPUT...]"));
     for (const QCommandLineOption &o : flags.all())
         parser.addOption(o);
     if (int code =

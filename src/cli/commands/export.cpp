@@ -217,7 +217,8 @@ int writeDataset(ProjectStore &store, const ExportOptions &options)
         printErr(skipped);
     printOut(QStringLiteral("dataset: %1")
                  .arg(QDir(options.outDir).absoluteFilePath(QStringLiteral("data.yaml"))));
-    return summary.skipped.isEmpty() ? kOk : kInputsFailed;
+    // A frame left out for its own file (changed, gone, outside the sources) is a failed input.
+    return summary.skipped.isEmpty() && plan.leftOutFiles.isEmpty() ? kOk : kInputsFailed;
 }
 } // namespace
 

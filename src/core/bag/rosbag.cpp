@@ -4,6 +4,7 @@
 #include "files/contenthash.h"
 #include "files/regularfile.h"
 #include "media/imageheader.h"
+#include "media/imageio.h"
 
 #include <QDir>
 #include <QFile>
@@ -47,13 +48,17 @@ std::optional<Rosbag2Metadata> parseRosbag2Metadata(const QByteArray &text, cons
             *error = QStringLiteral("%1: no rosbag2_bagfile_information").arg(file);
             return std::nullopt;
         }
+        // A key left empty ("compression_format:") is YAML's null: read as no text.
+        auto text = [](const YAML::Node &node) {
+            return node && node.IsScalar() ? QString::fromStdString(node.as<std::string>())
+                                           : QString();
+        };
         Rosbag2Metadata m;
         for (const YAML::Node &path : info["relative_file_paths"])
             m.files << QString::fromStdString(path.as<std::string>());
-        m.storage = QString::fromStdString(info["storage_identifier"].as<std::string>(""));
-        m.compressionMode = QString::fromStdString(info["compression_mode"].as<std::string>(""));
-        m.compressionFormat =
-            QString::fromStdString(info["compression_format"].as<std::string>(""));
+        m.storage = text(info["storage_identifier"]);
+        m.compressionMode = text(info["compression_mode"]);
+        m.compressionFormat = text(info["compression_format"]);
         if (const YAML::Node start = info["starting_time"];
             start && start.IsMap() && start["nanoseconds_since_epoch"])
             m.startNs = start["nanoseconds_since_epoch"].as<qint64>();
@@ -270,6 +275,19 @@ QString imageTopicRefusal(const BagConnection &connection, RosImageType type)
 }
 
 namespace {
+// Frames over the importer's pixel limit are refused one by one; bag-info says so up front.
+QString overTheLimit(const ImageProbe &probe)
+{
+    const qint64 pixels = qint64(probe.width) * probe.height;
+    if (pixels <= kMaxImagePixels)
+        return {};
+    return QStringLiteral("its frames are %1x%2 (%3 MP), over the %4 MP limit")
+        .arg(probe.width)
+        .arg(probe.height)
+        .arg(pixels / 1'000'000)
+        .arg(kMaxImagePixels / 1'000'000);
+}
+
 void takeProbe(BagTopicInfo &info, const ImageProbe &probe)
 {
     info.encoding = probe.encoding;
@@ -296,6 +314,7 @@ ImageProbe probeImage(const BagConnection &connection, QByteArrayView data)
         probe.encoding = image->encoding;
         probe.width = int(image->width);
         probe.height = int(image->height);
+        probe.problem = overTheLimit(probe);
         return probe;
     }
     probe.encoding = image->format;
@@ -312,6 +331,7 @@ ImageProbe probeImage(const BagConnection &connection, QByteArrayView data)
     }
     probe.width = header.size.width();
     probe.height = header.size.height();
+    probe.problem = overTheLimit(probe);
     return probe;
 }
 

@@ -26,8 +26,8 @@ QString imageNoLongerMatches(const Frame &frame, const QString &absolutePath)
     if (then.known() && !(now.size == then.size && now.mtimeNs == then.mtimeNs) &&
         now.hash != then.hash)
         return QStringLiteral("image changed since it was annotated (%1 bytes then, %2 now): its "
-                              "labels are for the old image; annotate the project again to "
-                              "label it anew%3")
+                              "labels are for the old image; annotate the project again "
+                              "(markerlabel-cli annotate --project FILE) to label it anew%3")
             .arg(then.size)
             .arg(now.size)
             .arg(frame.reviewState == ReviewState::Unreviewed
