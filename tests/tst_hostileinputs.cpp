@@ -14,6 +14,7 @@
 #include <QFile>
 #include <QFileInfo>
 #include <QProcess>
+#include <QScopeGuard>
 #include <QSet>
 #include <QSqlDatabase>
 #include <QSqlError>
@@ -488,6 +489,40 @@ private slots:
             test::runCli({"annotate", dir + u'/' + name, "--project", dir + "/p.mlproj"});
         QVERIFY2(run.code == 0, qPrintable(run.err));
         QCOMPARE(storedFrames(dir + "/p.mlproj").size(), 2);
+    }
+
+    // Frames written onto a full disk say so, with the frame's path; nothing half-written stays.
+    void aFullDiskIsSaidInWords()
+    {
+        if (!test::runningAsRoot())
+            QSKIP("mounting a small file system needs root");
+        const QString dir = fresh("full");
+        const QString small = dir + "/small";
+        QDir().mkpath(small);
+        if (QProcess::execute("mount", {"-t", "tmpfs", "-o", "size=3m", "tmpfs", small}) != 0)
+            QSKIP("cannot mount a tmpfs here");
+        auto unmount = qScopeGuard([&] { QProcess::execute("umount", {"-l", small}); });
+        QList<test::BagMessage> messages;
+        for (int i = 0; i < 6; ++i) { // noise compresses to nothing: about 1 MB a frame
+            cv::Mat noise(720, 1280, CV_8UC3);
+            cv::randu(noise, 0, 256);
+            messages.append(
+                {"/camera/compressed", "sensor_msgs/msg/CompressedImage", kStart + i * kStep,
+                 test::cdrCompressedImage(kStart + i * kStep, test::encode(noise, ".jpg"))});
+        }
+        test::writeBytes(dir + "/big.mcap", test::mcapFile(messages));
+        const test::CliRun run =
+            test::runCli({"annotate", dir + "/big.mcap", "--project", small + "/p.mlproj"});
+        QCOMPARE(run.code, 1);
+        QVERIFY2(run.err.contains("the disk is full") &&
+                     run.err.contains(small + "/p.mlproj.frames/"),
+                 qPrintable(run.err));
+        QVERIFY2(!run.err.contains("Unknown error"), qPrintable(run.err));
+        QDirIterator files(small, QDir::Files | QDir::Hidden, QDirIterator::Subdirectories);
+        while (files.hasNext()) {
+            const QString f = files.next();
+            QVERIFY2(!QFileInfo(f).fileName().startsWith(u'.'), qPrintable(f)); // no temporary left
+        }
     }
 
     // import-yolo says what it imported: a dataset whose images are all refused imports no
