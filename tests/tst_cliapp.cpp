@@ -446,7 +446,10 @@ private slots:
         QCOMPARE(report.value("errors").toArray().size(), 5);
         const QJsonArray images = report.value("images").toArray();
         QCOMPARE(images.size(), 1);
+        // The image as stored (relative to the report's root), and its name in the input folder.
         QCOMPARE(images[0].toObject().value("file").toString(),
+                 QStringLiteral("mixed/sub dir/Ärger mit Marker.jpg"));
+        QCOMPARE(images[0].toObject().value("display").toString(),
                  QStringLiteral("sub dir/Ärger mit Marker.jpg"));
         QCOMPARE(images[0].toObject().value("labels").toArray()[0].toObject().value("id").toInt(),
                  131);
@@ -462,12 +465,15 @@ private slots:
         QCOMPARE(r.code, 1);
         const QJsonObject report = readJson(path("corpus.json"));
         QMap<QString, QJsonObject> images;
+        // By the name inside the input folder ("display" where it differs from the stored path).
+        auto nameOf = [](const QJsonObject &o) {
+            return o.value("display").toString(o.value("file").toString());
+        };
         for (const QJsonValue &v : report.value("images").toArray())
-            images.insert(v.toObject().value("file").toString(), v.toObject());
+            images.insert(nameOf(v.toObject()), v.toObject());
         QStringList errors;
         for (const QJsonValue &v : report.value("errors").toArray())
-            errors << v.toObject().value("file").toString() + ": " +
-                          v.toObject().value("error").toString();
+            errors << nameOf(v.toObject()) + ": " + v.toObject().value("error").toString();
         int readable = 0;
         for (const test::CorpusFile &f : corpus) {
             if (!f.readable) {

@@ -578,10 +578,11 @@ private slots:
         QDir().mkpath(ds + "/images/train");
         QDir().mkpath(ds + "/labels/train");
         test::writeBytes(ds + "/classes.txt", "C-CS1-O\n");
+        int x = 200; // three images, not three copies of one (those would be one frame)
         for (const char *name : {"zero", "repeated", "other"})
             QVERIFY(
                 cv::imwrite(QStringLiteral("%1/images/train/%2.png").arg(ds, name).toStdString(),
-                            test::imageWithMarker(101, 120, 200, 150)));
+                            test::imageWithMarker(101, 120, x++, 150)));
         test::writeBytes(ds + "/labels/train/zero.txt", "0 0.5 0.5 0 0\n");
         QByteArray repeated;
         for (int i = 0; i < 1000; ++i)
@@ -613,11 +614,12 @@ private slots:
     void roboflowLayoutImports()
     {
         const QString ds = path("roboflow");
+        int x = 200; // three images, not three copies of one (those would be one frame)
         for (const char *split : {"train", "valid", "test"}) {
             QDir().mkpath(QStringLiteral("%1/%2/images").arg(ds, split));
             QDir().mkpath(QStringLiteral("%1/%2/labels").arg(ds, split));
             QVERIFY(cv::imwrite(QStringLiteral("%1/%2/images/a.jpg").arg(ds, split).toStdString(),
-                                test::imageWithMarker(101, 120, 200, 150)));
+                                test::imageWithMarker(101, 120, x++, 150)));
             test::writeBytes(QStringLiteral("%1/%2/labels/a.txt").arg(ds, split),
                              "0 0.406250 0.437500 0.187500 0.250000\n");
         }

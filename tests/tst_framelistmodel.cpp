@@ -56,6 +56,7 @@ private slots:
         manual.classIndex = 1;
         manual.source = LabelSource::Manual;
         manual.status = LabelStatus::Accepted;
+        manual.corners = {QPointF(20, 20), QPointF(30, 20), QPointF(30, 30), QPointF(20, 30)};
         QVERIFY(m_store.insertLabel(manual));
         Label suggestion = manual;
         suggestion.frameId = all[7].id;

@@ -9,6 +9,7 @@
 #include "files/contenthash.h"
 #include "project/projectstore.h"
 
+#include <QDateTime>
 #include <QDir>
 #include <QDirIterator>
 #include <QFile>
@@ -24,7 +25,9 @@
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
+#include <fcntl.h>
 #include <sys/stat.h>
 
 using namespace markerlabel;
@@ -351,6 +354,13 @@ private slots:
         QTest::newRow("no size") << "UPDATE frames SET width = -1, height = 0"
                                     " WHERE id = (SELECT min(id) FROM frames)"
                                  << "has no size";
+        // With a forged source beside it, the path is inside; what it lacks is the record of its
+        // image's content, without which no export could tell the image from its label's.
+        QTest::newRow("forged source, no identity")
+            << "INSERT INTO sources(kind, path) VALUES('folder', '../private-elsewhere');"
+               " UPDATE frames SET path = '../private-elsewhere/secret.png', file_size = -1"
+               " WHERE id = (SELECT min(id) FROM frames)"
+            << "no record of its image's content";
     }
     void mergeRefusesAPartThatLeavesItsTree()
     {
@@ -370,7 +380,8 @@ private slots:
             db.setDatabaseName(part);
             QVERIFY(db.open());
             QSqlQuery q(db);
-            QVERIFY2(q.exec(damage), qPrintable(q.lastError().text()));
+            for (const QString &statement : damage.split(u';'))
+                QVERIFY2(q.exec(statement), qPrintable(q.lastError().text()));
             db.close();
         }
         QSqlDatabase::removeDatabase("damage");
@@ -523,6 +534,237 @@ private slots:
             const QString f = files.next();
             QVERIFY2(!QFileInfo(f).fileName().startsWith(u'.'), qPrintable(f)); // no temporary left
         }
+    }
+
+    // A video saved again under its name, the same in its first MiB and different after: its new
+    // frames are imported, none taken for the old recording's files.
+    void aVideoReRecordedUnderItsNameIsImported()
+    {
+        const QString dir = fresh("video");
+        auto writeVideo = [&](const QString &file, int seed) {
+            cv::VideoWriter writer(file.toStdString(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
+                                   10, cv::Size(640, 360));
+            QVERIFY(writer.isOpened());
+            for (int i = 0; i < 40; ++i) { // strong noise: the first MiB holds a few frames
+                cv::Mat frame(360, 640, CV_8UC3);
+                cv::RNG rng(uint64(i < 30 ? i : seed * 100 + i));
+                rng.fill(frame, cv::RNG::UNIFORM, 0, 256);
+                writer.write(frame);
+            }
+        };
+        writeVideo(dir + "/a.avi", 2);
+        writeVideo(dir + "/b.avi", 3);
+        // The headers before the frames give sizes; make B's those of A, so that the first MiB
+        // is the same (the players read the frames by their index, at the end).
+        QByteArray bytesA, bytesB;
+        {
+            QFile a(dir + "/a.avi"), b(dir + "/b.avi");
+            QVERIFY(a.open(QIODevice::ReadOnly) && b.open(QIODevice::ReadOnly));
+            bytesA = a.readAll();
+            bytesB = b.readAll();
+        }
+        const qsizetype movi = bytesA.indexOf("movi") + 4;
+        QCOMPARE(bytesB.indexOf("movi") + 4, movi);
+        bytesB.replace(0, movi, bytesA.left(movi));
+        test::writeBytes(dir + "/b.avi", bytesB);
+        QCOMPARE(bytesA.left(1 << 20), bytesB.left(1 << 20));
+        const QString video = dir + "/rec.avi", project = dir + "/p.mlproj";
+        QVERIFY(QFile::copy(dir + "/a.avi", video));
+        QCOMPARE(test::runCli({"annotate", video, "--project", project}).code, 0);
+        QCOMPARE(storedFrames(project).size(), 40);
+        QVERIFY(QFile::remove(video) && QFile::copy(dir + "/b.avi", video));
+        const test::CliRun run = test::runCli({"annotate", video, "--project", project});
+        QVERIFY2(run.code == 0, qPrintable(run.err));
+        const StoredFrames stored = storedFrames(project);
+        QCOMPARE(stored.size(), 50); // the 10 frames that differ, beside the first recording's
+        QCOMPARE(stored.distinct().size(), 50);
+    }
+
+    // A bag still being recorded, imported again once it grew: only its new messages are added
+    // (the earlier ones are found, byte for byte, where the first import put them).
+    void aBagThatGrewAddsOnlyItsNewFrames()
+    {
+        const QString dir = fresh("grown");
+        QList<qint64> times;
+        for (int i = 0; i < 15; ++i)
+            times << kStart + i * kStep;
+        const QList<test::BagMessage> all = recording(times, 4);
+        const QString bag = dir + "/live.mcap", project = dir + "/p.mlproj";
+        test::writeBytes(bag, test::mcapFile(all.mid(0, 10)));
+        QCOMPARE(test::runCli({"annotate", bag, "--project", project}).code, 0);
+        test::writeBytes(bag, test::mcapFile(all));
+        QCOMPARE(test::runCli({"annotate", bag, "--project", project}).code, 0);
+        const StoredFrames stored = storedFrames(project);
+        QCOMPARE(stored.size(), 15);
+        QCOMPARE(stored.distinct(), hashesOf(all));
+    }
+
+    // A project made through a link to its folder is the same project under its real name: no
+    // frame twice, none "gone".
+    void aProjectThroughALinkedFolderIsOne()
+    {
+        const QString dir = fresh("linked");
+        QDir().mkpath(dir + "/real/imgs");
+        for (int i = 0; i < 4; ++i)
+            test::writeBytes(QStringLiteral("%1/real/imgs/f%2.jpg").arg(dir).arg(i),
+                             cameraFrame(i, 8));
+        QVERIFY(QFile::link(dir + "/real", dir + "/link"));
+        QCOMPARE(test::runCli({"annotate", dir + "/link/imgs", "--project", dir + "/link/p.mlproj"})
+                     .code,
+                 0);
+        QCOMPARE(test::runCli({"annotate", dir + "/real/imgs", "--project", dir + "/real/p.mlproj"})
+                     .code,
+                 0);
+        const StoredFrames stored = storedFrames(dir + "/real/p.mlproj");
+        QCOMPARE(stored.size(), 4);
+        QVERIFY(!stored.distinct().contains("gone"));
+        // Moved with its folder, it still finds every image.
+        QVERIFY(QDir().rename(dir + "/real", dir + "/moved"));
+        QVERIFY(!storedFrames(dir + "/moved/p.mlproj").distinct().contains("gone"));
+    }
+
+    // metadata.yaml that lists one file twice, or a link that leaves the bag's folder, is refused.
+    void aBagFolderListingAFileTwiceOrOutsideIsRefused_data()
+    {
+        QTest::addColumn<QString>("second");
+        QTest::addColumn<QString>("said");
+        QTest::newRow("twice") << "./x_0.mcap"
+                               << "twice";
+        QTest::newRow("a link out of the folder") << "outside.mcap"
+                                                  << "outside the bag's folder";
+    }
+    void aBagFolderListingAFileTwiceOrOutsideIsRefused()
+    {
+        QFETCH(QString, second);
+        QFETCH(QString, said);
+        const QString dir = fresh("listed");
+        test::writeRosbag2Folder(dir + "/bag", "x_0.mcap", test::mcapFile(recording({kStart}, 5)));
+        test::writeBytes(dir + "/elsewhere.mcap", test::mcapFile(recording({kStart + kStep}, 6)));
+        QVERIFY(QFile::link(dir + "/elsewhere.mcap", dir + "/bag/outside.mcap"));
+        QByteArray yaml;
+        QFile f(dir + "/bag/metadata.yaml");
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        yaml = f.readAll().replace("    - x_0.mcap\n",
+                                   "    - x_0.mcap\n    - " + second.toUtf8() + "\n");
+        f.close();
+        test::writeBytes(dir + "/bag/metadata.yaml", yaml);
+        const test::CliRun run =
+            test::runCli({"annotate", dir + "/bag", "--project", dir + "/p.mlproj"});
+        QCOMPARE(run.code, 1);
+        QVERIFY2(run.err.contains(second) && run.err.contains(said), qPrintable(run.err));
+        QCOMPARE(storedFrames(dir + "/p.mlproj").size(), 0);
+    }
+
+    // Parts made from copies of one folder and one bag merge into each image once.
+    void mergedCopiesOfOneSourceAreOneSource()
+    {
+        const QString dir = fresh("mergecopies");
+        QDir().mkpath(dir + "/a");
+        for (int i = 0; i < 4; ++i)
+            test::writeBytes(QStringLiteral("%1/a/f%2.jpg").arg(dir).arg(i), cameraFrame(i, 9));
+        QDir().mkpath(dir + "/b");
+        for (const QString &f : QDir(dir + "/a").entryList(QDir::Files))
+            QVERIFY(QFile::copy(dir + "/a/" + f, dir + "/b/" + f));
+        const QList<test::BagMessage> messages =
+            recording({kStart, kStart + kStep, kStart + 2 * kStep}, 10);
+        test::writeBytes(dir + "/run.mcap", test::mcapFile(messages));
+        QVERIFY(QFile::copy(dir + "/run.mcap", dir + "/copy.mcap"));
+        QCOMPARE(test::runCli(
+                     {"annotate", dir + "/a", dir + "/run.mcap", "--project", dir + "/1.mlproj"})
+                     .code,
+                 0);
+        QCOMPARE(test::runCli(
+                     {"annotate", dir + "/b", dir + "/copy.mcap", "--project", dir + "/2.mlproj"})
+                     .code,
+                 0);
+        const test::CliRun merged = test::runCli(
+            {"merge", dir + "/1.mlproj", dir + "/2.mlproj", "--project", dir + "/all.mlproj"});
+        QVERIFY2(merged.code == 0, qPrintable(merged.err));
+        const StoredFrames stored = storedFrames(dir + "/all.mlproj");
+        QCOMPARE(stored.size(), 4 + messages.size());
+        QCOMPARE(stored.distinct().size(), 4 + messages.size());
+    }
+
+    // A replacement of other proportions with the stored size and time is caught by its header.
+    void aReplacementOfOtherProportionsIsCaught()
+    {
+        const QString dir = fresh("transposed");
+        QDir().mkpath(dir + "/in");
+        auto bmp = [](int w, int h, int id) {
+            return test::encode(test::imageWithMarker(id, 60, 20, 20, w, h), ".bmp");
+        };
+        QDir().mkpath(dir + "/in/other"); // another camera: the export has a validation split
+        for (int i = 0; i < 3; ++i) {
+            test::writeBytes(QStringLiteral("%1/in/f%2.bmp").arg(dir).arg(i),
+                             bmp(320, 200, 101 + i));
+            test::writeBytes(QStringLiteral("%1/in/other/g%2.bmp").arg(dir).arg(i),
+                             bmp(320, 200, 111 + i));
+        }
+        const QString project = dir + "/p.mlproj";
+        QCOMPARE(test::runCli({"annotate", dir + "/in", "--project", project}).code, 0);
+        const QString victim = dir + "/in/f0.bmp";
+        struct stat before {};
+        QCOMPARE(::stat(QFile::encodeName(victim).constData(), &before), 0);
+        const QByteArray other = bmp(200, 320, 104);
+        QCOMPARE(other.size(), QFileInfo(victim).size());
+        test::writeBytes(victim, other);
+        // `touch -r`: the time as it was, to the nanosecond; only the header can tell now.
+        const timespec times[2] = {before.st_atim, before.st_mtim};
+        QCOMPARE(::utimensat(AT_FDCWD, QFile::encodeName(victim).constData(), times, 0), 0);
+        const test::CliRun out = test::runCli({"export", "--project", project, "--include", "all",
+                                               "--split", "0.5,0.5,0", "--out", dir + "/ds"});
+        QCOMPARE(out.code, 1);
+        QVERIFY2(out.err.contains("f0.bmp") && out.err.contains("200x320 now"),
+                 qPrintable(out.err));
+    }
+
+    // A project name that leaves no room for the files SQLite keeps beside it is said in words.
+    void aProjectNameTooLongForItsSideFilesIsSaid()
+    {
+        const QString dir = fresh("longproject");
+        const QString project = dir + u'/' + QString(244, u'p') + ".mlproj"; // 251 bytes
+        const test::CliRun run = test::runCli({"annotate", dir, "--project", project});
+        QCOMPARE(run.code, 1);
+        QVERIFY2(run.err.contains("251 bytes") && run.err.contains("at most 247"),
+                 qPrintable(run.err));
+    }
+
+    // A file name with a newline or a terminal escape is shown escaped: one message, one line.
+    void controlCharactersInNamesStayOnTheirLine()
+    {
+        const QString dir = fresh("control");
+        QDir().mkpath(dir + "/in");
+        test::writeBytes(dir + "/in/bad\nname\x1b[31m.jpg", QByteArray());
+        const test::CliRun run =
+            test::runCli({"annotate", dir + "/in", "--project", dir + "/p.mlproj"});
+        QCOMPARE(run.code, 1);
+        const QStringList lines = run.err.split(u'\n').filter("name");
+        QCOMPARE(lines.size(), 1);
+        QVERIFY2(lines[0].contains("bad\\x0aname\\x1b[31m.jpg") && lines[0].contains("empty file"),
+                 qPrintable(lines[0]));
+    }
+
+    // import-yolo: the same image in two splits (or already in the project) is one frame.
+    void importYoloImportsTheSameImageOnce()
+    {
+        const QString dir = fresh("yolodup");
+        for (const char *split : {"train", "val"}) {
+            QDir().mkpath(dir + QStringLiteral("/ds/images/") + split);
+            QDir().mkpath(dir + QStringLiteral("/ds/labels/") + split);
+            test::writeBytes(dir + QStringLiteral("/ds/images/%1/a.jpg").arg(split),
+                             cameraFrame(0, 12));
+            test::writeBytes(dir + QStringLiteral("/ds/labels/%1/a.txt").arg(split),
+                             "0 0.2 0.3 0.1 0.2\n");
+        }
+        test::writeBytes(dir + "/ds/labels/train/orphan.txt", "0 0.5 0.5 0.1 0.1\n");
+        test::writeBytes(dir + "/ds/data.yaml",
+                         "train: images/train\nval: images/val\nnames: {0: '101'}\n");
+        const test::CliRun run =
+            test::runCli({"import-yolo", dir + "/ds", "--project", dir + "/p.mlproj"});
+        QVERIFY2(run.err.contains("the same image as"), qPrintable(run.err));
+        QVERIFY2(run.err.contains("orphan.txt") && run.err.contains("without its image"),
+                 qPrintable(run.err));
+        QCOMPARE(storedFrames(dir + "/p.mlproj").size(), 1);
     }
 
     // import-yolo says what it imported: a dataset whose images are all refused imports no

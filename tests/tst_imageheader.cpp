@@ -51,6 +51,9 @@ private slots:
         QTest::newRow("pam") << encoded(".pam", 3, w, h) << "pnm" << QSize(w, h);
         QTest::newRow("pgm ascii with comment")
             << QByteArray("P2\n# made by hand\n53 37\n255\n1 2 3\n") << "pnm" << QSize(w, h);
+        // A comment ends at CR as well, as OpenCV's reader ends it: the size after it counts.
+        QTest::newRow("pgm comment ended by CR")
+            << QByteArray("P5\n#\r12000 12000\n30 30\n255\n") << "pnm" << QSize(12000, 12000);
         QTest::newRow("jp2") << encoded(".jp2", 3, w, h) << "jp2" << QSize(w, h);
         QTest::newRow("png header claiming 30000x30000")
             << test::pngHeaderClaiming(30000, 30000) << "png" << QSize(30000, 30000);
@@ -90,6 +93,21 @@ private slots:
         QTest::newRow("webp without a known chunk")
             << QByteArray("RIFF\0\0\0\0WEBPJUNK", 16) << "VP8";
         QTest::newRow("pnm without a size") << QByteArray("P6\n") << "width";
+        // Two sizes in one header: a decoder may take the other one.
+        QByteArray twice("II*\0\x08\0\0\0\x03\0", 10);
+        for (const quint32 value : {30000u, 640u}) {
+            const quint16 entry[2] = {256, 4};
+            const quint32 rest[2] = {1, value};
+            twice.append(reinterpret_cast<const char *>(entry), 4);
+            twice.append(reinterpret_cast<const char *>(rest), 8);
+        }
+        {
+            const quint16 entry[2] = {257, 4};
+            const quint32 rest[2] = {1, 640};
+            twice.append(reinterpret_cast<const char *>(entry), 4);
+            twice.append(reinterpret_cast<const char *>(rest), 8);
+        }
+        QTest::newRow("tiff giving its width twice") << twice + QByteArray(64, '\0') << "twice";
         QTest::newRow("jp2 without ihdr")
             << QByteArray("\0\0\0\x0cjP  \r\n\x87\n\0\0\0\x08junk", 20) << "ihdr";
     }

@@ -126,7 +126,7 @@ private slots:
         QList<Label> existing;
         if (existingId > 0)
             existing << labelAt(kMarkerBox, existingId, LabelStatus(existingStatus));
-        const ProposalOptions options{0.5, verifiedOnly, QStringLiteral("m.onnx")};
+        const ProposalOptions options{0.5, verifiedOnly, QStringLiteral("m.onnx"), QString()};
         const FrameProposals p = m_proposer->propose(
             7, m_image, existing, {{modelId, box, confidence, std::nullopt}}, options);
         QVERIFY2(p.error.isEmpty(), qPrintable(p.error));
@@ -204,8 +204,8 @@ private slots:
         };
         const Label earlier =
             labelAt(empty, idAt(3), LabelStatus::Suggested, LabelSource::Model); // last run's
-        const FrameProposals p = m_proposer->propose(3, m_image, {earlier}, detections,
-                                                     ProposalOptions{0.5, false, "m.onnx"});
+        const FrameProposals p = m_proposer->propose(
+            3, m_image, {earlier}, detections, ProposalOptions{0.5, false, "m.onnx", QString()});
         QCOMPARE(p.stale, QList<qint64>{earlier.id});
         QCOMPARE(p.suggestions.size(), 2);
         QCOMPARE(p.suggestions[0].check, ModelCheck::Verified);

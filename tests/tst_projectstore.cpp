@@ -29,6 +29,7 @@ FrameDetection detectionWithLabel(qint64 frameId, int markerId)
     d.width = 640;
     d.height = 480;
     d.sharpness = 123.5;
+    d.file = {4096, 1, QByteArray(32, 'a')}; // as read (merge takes only frames that have one)
     Label l;
     l.markerId = markerId;
     l.classIndex = 0;
@@ -574,6 +575,48 @@ private slots:
         QTest::newRow("frame of negative size") << -1 << 0 << 10.0 << false;
         QTest::newRow("right of the image") << 640 << 480 << 700.0 << false;
         QTest::newRow("infinitely far") << 640 << 480 << 1e300 << false;
+    }
+
+    // The same rule on the rows themselves, however they are written: one corner far off, a
+    // corner that is text, a label of no area.
+    void labelRowsThatCannotNormaliseAreRefused_data()
+    {
+        QTest::addColumn<QString>("corners"); // x1, y1, ..., y4 as SQL values
+        QTest::addColumn<bool>("stored");
+        QTest::newRow("inside") << "10, 10, 50, 10, 50, 50, 10, 50" << true;
+        QTest::newRow("one corner far off") << "1e300, 10, 50, 10, 50, 50, 10, 50" << false;
+        QTest::newRow("one corner minus infinity") << "-9e999, 10, 50, 10, 50, 50, 10, 50" << false;
+        QTest::newRow("a corner that is text") << "'x', 10, 50, 10, 50, 50, 10, 50" << false;
+        QTest::newRow("no area") << "10, 10, 10, 10, 10, 10, 10, 10" << false;
+    }
+    void labelRowsThatCannotNormaliseAreRefused()
+    {
+        QFETCH(QString, corners);
+        QFETCH(bool, stored);
+        QTemporaryDir dir;
+        ProjectStore store;
+        QVERIFY(
+            store.open(dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
+        store.addFrames({{dir.filePath("a.jpg"), "a.jpg", "", -1}});
+        QVERIFY(store.saveDetection(detectionWithLabel(store.frames().first().id, 101)));
+        store.close();
+        QSqlDatabase db = QSqlDatabase::addDatabase("QSQLITE", "rows");
+        db.setDatabaseName(dir.filePath("p.mlproj"));
+        QVERIFY(db.open());
+        QSqlQuery q(db);
+        const bool inserted =
+            q.exec(QStringLiteral(
+                       "INSERT INTO labels(frame_id, marker_id, class_index, x1, y1, x2, y2, x3,"
+                       " y3, x4, y4, box_x, box_y, box_w, box_h, source, status)"
+                       " SELECT id, 102, 1, %1, 10, 10, 40, 40, 'manual', 'accepted' FROM frames")
+                       .arg(corners));
+        QCOMPARE(inserted, stored);
+        if (!stored)
+            QVERIFY2(q.lastError().text().contains("must overlap the image"),
+                     qPrintable(q.lastError().text()));
+        db.close();
+        db = QSqlDatabase();
+        QSqlDatabase::removeDatabase("rows");
     }
     void labelsThatCannotNormaliseAreRefused()
     {

@@ -75,6 +75,8 @@ private slots:
     {
         QString error;
         const QString path = m_dir.filePath("out/deep/frame.png");
+        QVERIFY(!writeFileWhole(path, "png", &error)); // its folder must be there
+        QVERIFY2(makeFolders(m_dir.filePath("out/deep"), &error), qPrintable(error));
         QVERIFY2(writeFileWhole(path, "png", &error), qPrintable(error));
         QCOMPARE(test::filesUnder(m_dir.filePath("out")), QStringList{"deep/frame.png"});
         const QString longName = m_dir.filePath(QString(252, u'x') + ".png");

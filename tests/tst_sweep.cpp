@@ -254,6 +254,27 @@ private slots:
         }
         QVERIFY(!runSweep(store, request, &result, &problems, &error));
         QVERIFY2(error.contains("classes"), qPrintable(error));
+
+        // An image overwritten since it was annotated: its ground truth and cached detections
+        // are of the old image, so it is left out, by name.
+        request.model = QStringLiteral(MARKERLABEL_TEST_DATA "/onnx/tiny_yolo.onnx");
+        QVERIFY2(runSweep(store, request, &result, &problems, &error), qPrintable(error));
+        const int before = result.frames;
+        QStringList testImages;
+        QString changed;
+        for (const Frame &f : store.frames())
+            if (f.split == QLatin1String("test")) {
+                testImages << store.absolutePath(f.path);
+                if (changed.isEmpty())
+                    changed = f.displayName;
+            }
+        QVERIFY(testImages.size() >= 2);
+        QVERIFY(QFile::remove(testImages[0]) && QFile::copy(testImages[1], testImages[0]));
+        QVERIFY2(runSweep(store, request, &result, &problems, &error), qPrintable(error));
+        QCOMPARE(result.frames, before - 1);
+        QVERIFY2(
+            problems.join('\n').contains(changed + ": the image changed since it was annotated"),
+            qPrintable(problems.join('\n')));
     }
 };
 

@@ -110,7 +110,7 @@ private slots:
         test::writeBytes(dir.filePath("labels/train/x.txt"),
                          "0 0.5 0.5 0.1 0.2\n1 0.25 0.25 0.1 0.1\n");
         test::writeBytes(dir.filePath("images/train/y.png"),
-                         test::encode(cv::Mat(100, 200, CV_8UC3, cv::Scalar::all(5)), ".png"));
+                         test::encode(cv::Mat(100, 200, CV_8UC3, cv::Scalar::all(6)), ".png"));
         test::writeBytes(dir.filePath("labels/train/y.txt"), "0 0.5 0.5 0.1\n"); // a broken line
         ProjectStore store;
         QVERIFY(

@@ -14,9 +14,17 @@ namespace markerlabel::cli {
 std::atomic<bool> interrupted{false};
 QString *helpCapture = nullptr;
 
+// A message is one line: control characters a file or topic name brings (a newline, a terminal's
+// escape sequence) are shown as \xNN instead of acting.
 void printErr(const QString &text)
 {
-    std::fprintf(stderr, "%s\n", qPrintable(text));
+    QString line;
+    line.reserve(text.size());
+    for (const QChar c : text)
+        line += c.unicode() < 0x20 || c.unicode() == 0x7f
+                    ? QStringLiteral("\\x%1").arg(c.unicode(), 2, 16, QChar(u'0'))
+                    : QString(c);
+    std::fprintf(stderr, "%s\n", qPrintable(line));
 }
 void printOut(const QString &text)
 {

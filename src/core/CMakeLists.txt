@@ -6,7 +6,7 @@ qt_add_library(markerlabel_core STATIC
     project/projectstore.h project/projectstore.cpp
     project/storesql.h project/storesql.cpp project/storeschema.cpp project/storeframes.cpp
     project/storelabels.cpp project/storepredictions.cpp project/storemerge.cpp
-    project/storesources.cpp
+    project/storesources.cpp project/storewalk.cpp
     project/reportwriter.h project/reportwriter.cpp
     media/imageio.h media/imageio.cpp media/imageheader.h media/imageheader.cpp
     media/framewriter.h media/framewriter.cpp

@@ -208,6 +208,8 @@ int writeDataset(ProjectStore &store, const ExportOptions &options)
                                     "val; `sweep` evaluates on test)")
                          .arg(keyword(s)));
     if (job.hasFailed()) {
+        for (const QString &skipped : summary.skipped) // named on stderr whatever failed after
+            printErr(skipped);
         printErr(QStringLiteral("markerlabel-cli export: %1").arg(job.errorString()));
         for (const QString &p : summary.problems.mid(1))
             printErr(QStringLiteral("  %1").arg(p));
@@ -215,6 +217,8 @@ int writeDataset(ProjectStore &store, const ExportOptions &options)
     }
     for (const QString &skipped : summary.skipped)
         printErr(skipped);
+    for (const QString &file : plan.leftOutFiles)
+        printErr(QStringLiteral("left out: %1").arg(file));
     printOut(QStringLiteral("dataset: %1")
                  .arg(QDir(options.outDir).absoluteFilePath(QStringLiteral("data.yaml"))));
     // A frame left out for its own file (changed, gone, outside the sources) is a failed input.

@@ -175,6 +175,7 @@ FrameProposals ModelProposer::propose(qint64 frameId, const QString &imagePath,
         s.status = LabelStatus::Suggested;
         s.pass = check.pass;
         s.model = options.modelName;
+        s.modelSha256 = options.modelSha256;
         s.confidence = d.confidence;
         s.check = check.check;
         out.suggestions << s;

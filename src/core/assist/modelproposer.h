@@ -24,6 +24,7 @@ struct ProposalOptions {
     double confidence = 0.5;   // model detections below it are ignored
     bool verifiedOnly = false; // propose only what the detector confirmed (flags still set)
     QString modelName;         // shown with each proposal
+    QString modelSha256;       // and kept with it: the model by content
 };
 
 // Turns a model's detections (marker IDs already mapped from its classes) into suggestions for

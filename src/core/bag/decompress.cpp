@@ -113,17 +113,23 @@ QString UnnamedFile::path() const
 }
 
 namespace {
+// O_TMPFILE: the file never has a name. Where the file system cannot (some network file
+// systems), a named one, unlinked at once.
 std::optional<UnnamedFile> makeUnnamedFile(QString *error)
 {
-    QByteArray pattern =
-        QFile::encodeName(QDir::temp().filePath(QStringLiteral("markerlabel-XXXXXX")));
-    const int fd = ::mkostemp(pattern.data(), O_CLOEXEC);
+    const QByteArray folder = QFile::encodeName(QDir::tempPath());
+    int fd = ::open(folder.constData(), O_TMPFILE | O_RDWR | O_CLOEXEC, 0600);
+    if (fd < 0 && (errno == EOPNOTSUPP || errno == EISDIR || errno == EINVAL)) {
+        QByteArray pattern = folder + "/markerlabel-XXXXXX";
+        fd = ::mkostemp(pattern.data(), O_CLOEXEC);
+        if (fd >= 0)
+            ::unlink(pattern.constData());
+    }
     if (fd < 0) {
         *error = QStringLiteral("cannot make a temporary file in %1: %2")
                      .arg(QDir::tempPath(), systemErrorText(errno));
         return std::nullopt;
     }
-    ::unlink(pattern.constData());
     return UnnamedFile(fd);
 }
 

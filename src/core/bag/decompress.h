@@ -21,8 +21,8 @@ bool bzip2(QByteArrayView input, quint64 expectedSize, QByteArray &output, QStri
 // A zstd frame whose size only the frame itself tells (rosbag2 message compression); at most
 // `limit` bytes.
 bool zstdFrame(QByteArrayView input, quint64 limit, QByteArray &output, QString *error);
-// A temporary file without a name: unlinked as soon as it is made, so it is gone whatever ends
-// the process. Readers open it again through path() (/proc/self/fd/N).
+// A temporary file without a name (O_TMPFILE), so it is gone whatever ends the process. Readers
+// open it again through path() (/proc/self/fd/N).
 class UnnamedFile
 {
 public:

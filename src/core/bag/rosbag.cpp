@@ -49,16 +49,16 @@ std::optional<Rosbag2Metadata> parseRosbag2Metadata(const QByteArray &text, cons
             return std::nullopt;
         }
         // A key left empty ("compression_format:") is YAML's null: read as no text.
-        auto text = [](const YAML::Node &node) {
+        auto textOf = [](const YAML::Node &node) {
             return node && node.IsScalar() ? QString::fromStdString(node.as<std::string>())
                                            : QString();
         };
         Rosbag2Metadata m;
         for (const YAML::Node &path : info["relative_file_paths"])
             m.files << QString::fromStdString(path.as<std::string>());
-        m.storage = text(info["storage_identifier"]);
-        m.compressionMode = text(info["compression_mode"]);
-        m.compressionFormat = text(info["compression_format"]);
+        m.storage = textOf(info["storage_identifier"]);
+        m.compressionMode = textOf(info["compression_mode"]);
+        m.compressionFormat = textOf(info["compression_format"]);
         if (const YAML::Node start = info["starting_time"];
             start && start.IsMap() && start["nanoseconds_since_epoch"])
             m.startNs = start["nanoseconds_since_epoch"].as<qint64>();
@@ -110,10 +110,18 @@ std::optional<RosBag> RosBag::open(const QString &path, QString *error)
         bag.m_durationNs = metadata->durationNs;
         const QDir folder(bag.m_path);
         for (const QString &file : metadata->files) {
-            const QString absolute = QDir::cleanPath(folder.absoluteFilePath(file));
+            // By its real path: a link out of the folder is outside it, and a file listed twice
+            // (under two spellings) would be read twice.
+            const QFileInfo listed(folder.absoluteFilePath(file));
+            const QString absolute =
+                listed.exists() ? listed.canonicalFilePath() : QDir::cleanPath(listed.filePath());
             if (!absolute.startsWith(bag.m_path + u'/')) {
                 *error = QStringLiteral("%1 lists %2, which is outside the bag's folder; not read")
                              .arg(metadataFile, file);
+                return std::nullopt;
+            }
+            if (bag.m_files.contains(absolute)) {
+                *error = QStringLiteral("%1 lists %2 twice; not read").arg(metadataFile, file);
                 return std::nullopt;
             }
             const QString reason = notRegularFileReason(absolute);

@@ -1,6 +1,7 @@
 #include "domain/types.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace markerlabel {
 
@@ -78,6 +79,18 @@ QRectF boundingBox(const Corners &corners)
     auto [minY, maxY] =
         std::minmax({corners[0].y(), corners[1].y(), corners[2].y(), corners[3].y()});
     return QRectF(QPointF(minX, minY), QPointF(maxX, maxY));
+}
+
+bool fitsImage(const Corners &corners, int width, int height)
+{
+    if (width <= 0 || height <= 0)
+        return false;
+    for (const QPointF &p : corners)
+        if (!(std::abs(p.x()) < 1e9) || !(std::abs(p.y()) < 1e9)) // NaN fails too
+            return false;
+    const QRectF box = boundingBox(corners);
+    return box.width() > 0 && box.height() > 0 && box.right() >= 0 && box.bottom() >= 0 &&
+           box.left() <= width && box.top() <= height;
 }
 
 } // namespace markerlabel

@@ -39,6 +39,9 @@ std::optional<DetectState> detectStateFromString(const QString &text);
 using Corners = std::array<QPointF, 4>; // OpenCV order: TL, TR, BR, BL of the printed marker
 
 QRectF boundingBox(const Corners &corners);
+// Whether a label with these corners normalises into [0, 1] on an image of this size: finite
+// corners that span some area and overlap the image (what the store demands of every label).
+bool fitsImage(const Corners &corners, int width, int height);
 double iou(const QRectF &a, const QRectF &b); // intersection over union, 0 for empty boxes
 
 struct Label {
@@ -52,7 +55,8 @@ struct Label {
     LabelStatus status = LabelStatus::Auto;
     QString pass; // detector pass that found it, empty for manual labels
     // Model proposals: the model's name, its confidence and how the detector judged it.
-    QString model;
+    QString model;          // the model file's name
+    QString modelSha256;    // and its content: which model it was, whatever its name
     double confidence = -1; // < 0: not a model's
     ModelCheck check = ModelCheck::None;
     QString createdAt;

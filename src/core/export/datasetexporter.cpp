@@ -142,6 +142,9 @@ QString DatasetExporter::takeLabels(const QList<Label> &labels, const MarkerSet 
         const std::optional<MarkerClass> cls = markers.classFor(l.markerId);
         if (!cls)
             return QStringLiteral("a label outside the class map");
+        // The store refuses such labels; a project from before it did may still hold one.
+        if (!fitsImage(l.corners, frame.width, frame.height))
+            return QStringLiteral("a label that does not fit its image");
         Label mapped = l;
         mapped.classIndex = cls->classIndex;
         item->labels.append(mapped);
@@ -231,11 +234,18 @@ bool DatasetExporter::exportProject(ProjectStore *store, const ExportOptions &op
 QString DatasetExporter::summaryText(const ExportPlan &plan, const ExportSummary *summary)
 {
     QStringList lines;
-    lines << QStringLiteral("included: %1 images (%2 labels, %3 backgrounds)")
-                 .arg(plan.items.size())
+    // Frames left out as they were written (an image gone or changed) are not counted in.
+    const qsizetype leftWhileWriting = summary ? summary->skipped.size() : 0;
+    lines << QStringLiteral("included: %1 images (%2 labels, %3 backgrounds)%4")
+                 .arg(plan.items.size() - leftWhileWriting)
                  .arg(plan.labels)
                  .arg(plan.split.backgrounds[0] + plan.split.backgrounds[1] +
-                      plan.split.backgrounds[2]);
+                      plan.split.backgrounds[2])
+                 .arg(leftWhileWriting > 0
+                          ? QStringLiteral("; %1 more were planned but left out as they were "
+                                           "written (below)")
+                                .arg(leftWhileWriting)
+                          : QString());
     for (auto it = plan.leftOut.cbegin(); it != plan.leftOut.cend(); ++it)
         lines << QStringLiteral("left out: %1 frames, %2").arg(it.value()).arg(it.key());
     for (const QString &file : plan.leftOutFiles)

@@ -5,9 +5,25 @@
 #include "media/imageheader.h"
 #include "media/imageio.h"
 
+#include <QBuffer>
 #include <QFileInfo>
+#include <QImageIOHandler>
+#include <QImageReader>
 
 namespace markerlabel {
+
+bool imageChangedSince(const Frame &frame, const QString &absolutePath)
+{
+    if (!frame.file.known())
+        return false; // annotated before identities were recorded: nothing to compare
+    const std::optional<FileIdentity> now = statIdentity(absolutePath);
+    if (!now)
+        return true;
+    if (now->size == frame.file.size && now->mtimeNs == frame.file.mtimeNs)
+        return false;
+    QString ignored;
+    return fileContentHash(absolutePath, &ignored) != frame.file.hash;
+}
 
 QString imageNoLongerMatches(const Frame &frame, const QString &absolutePath)
 {
@@ -36,11 +52,19 @@ QString imageNoLongerMatches(const Frame &frame, const QString &absolutePath)
     const ImageHeaderInfo header = readImageHeader(*bytes);
     if (!header.ok())
         return QStringLiteral("no longer an image MarkerLabel can read (%1)").arg(header.error);
-    const QSize stored(frame.width, frame.height);
-    if (header.size != stored && header.size.transposed() != stored)
+    // As annotated: EXIF orientation applied (a quarter turn swaps the sides), as detection saw it.
+    QSize shown = header.size;
+    QBuffer buffer;
+    buffer.setData(*bytes);
+    buffer.open(QIODevice::ReadOnly);
+    QImageReader reader(&buffer);
+    reader.setAutoTransform(true);
+    if (reader.transformation() & QImageIOHandler::TransformationRotate90)
+        shown.transpose();
+    if (shown != QSize(frame.width, frame.height))
         return QStringLiteral("image is %1x%2 now, but was annotated at %3x%4")
-            .arg(header.size.width())
-            .arg(header.size.height())
+            .arg(shown.width())
+            .arg(shown.height())
             .arg(frame.width)
             .arg(frame.height);
     return {};

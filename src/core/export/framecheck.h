@@ -12,5 +12,9 @@ namespace markerlabel {
 // gives the stored size (either way round: EXIF may turn it). Returns why not, or empty.
 // Frames from before identities were recorded are checked by their size alone. Any thread.
 QString imageNoLongerMatches(const Frame &frame, const QString &absolutePath);
+// Only whether the image's bytes changed since (gone counts as changed): a stat where size and
+// time agree, the bytes hashed only where they do not. For the sweep and assist, whose cached
+// detections and ground truth are of the image as annotated.
+bool imageChangedSince(const Frame &frame, const QString &absolutePath);
 
 } // namespace markerlabel

@@ -255,9 +255,10 @@ struct ImportRun {
     QHash<int, MarkerClass> classes;
     YoloImportSummary &s;
     const std::function<bool()> &keepGoing;
-    QSet<QString> known;         // images already in the project
-    QSet<QString> sourceFolders; // recorded as sources in this run
-    QString error;               // set: stop, nothing more is imported
+    QSet<QString> known;                  // images already in the project
+    QHash<QByteArray, QString> byContent; // their content hashes -> one of them
+    QSet<QString> sourceFolders;          // recorded as sources in this run
+    QString error;                        // set: stop, nothing more is imported
 
     enum class Added { No, Background, Labelled };
 
@@ -267,6 +268,14 @@ struct ImportRun {
         const DatasetImage read = readDatasetImage(image);
         if (!read.size.isValid()) {
             s.problems << QStringLiteral("%1: %2").arg(image, read.error);
+            return Added::No;
+        }
+        // The same bytes as a frame the project has (a dataset copied into itself, an image in
+        // two splits): one frame, or the export would put it in two splits.
+        if (const auto same = byContent.constFind(read.file.hash); same != byContent.cend()) {
+            s.notes
+                << QStringLiteral("%1: the same image as %2; not imported again").arg(image, *same);
+            ++s.alreadyInProject;
             return Added::No;
         }
         QList<Label> labels;
@@ -296,17 +305,43 @@ struct ImportRun {
             return Added::No;
         }
         known.insert(QDir::cleanPath(image));
+        byContent.insert(read.file.hash, image);
         ++s.frames;
         s.labels += int(labels.size());
         s.backgrounds += labels.isEmpty() ? 1 : 0;
         return labelRead == LabelRead::Ok ? Added::Labelled : Added::Background;
     }
 
+    // Label files of a split folder that no image of it has: named, so none is lost unseen.
+    void nameLabelsWithoutImage(const QString &imagesDir, const QStringList &images)
+    {
+        if (!QFileInfo(imagesDir).isDir())
+            return;
+        const QString labelsDir =
+            QFileInfo(labelPathOf(imagesDir + QStringLiteral("/x.jpg"))).path();
+        if (labelsDir.isEmpty() || !QFileInfo(labelsDir).isDir())
+            return;
+        QSet<QString> expected;
+        for (const QString &image : images)
+            expected.insert(labelPathOf(image));
+        QStringList orphans;
+        QDirIterator it(labelsDir, {QStringLiteral("*.txt")}, QDir::Files,
+                        QDirIterator::Subdirectories);
+        while (it.hasNext())
+            if (const QString file = QDir::cleanPath(it.next()); !expected.contains(file))
+                orphans << file;
+        std::sort(orphans.begin(), orphans.end());
+        for (const QString &file : orphans)
+            s.notes << QStringLiteral("%1: a label file without its image; not read").arg(file);
+    }
+
     // Every image of one split folder (or list file); false when the import must stop.
     bool addFolder(const QString &imagesDir, const QString &split)
     {
         int withLabels = 0, backgrounds = 0;
-        for (const QString &image : imagesOf(imagesDir, &s.problems)) {
+        const QStringList images = imagesOf(imagesDir, &s.problems);
+        nameLabelsWithoutImage(imagesDir, images);
+        for (const QString &image : images) {
             if (keepGoing && !keepGoing()) {
                 error = QStringLiteral("interrupted after %1 frames; run again to import the rest")
                             .arg(s.frames);
@@ -367,9 +402,12 @@ bool YoloImporter::import(ProjectStore *store, const QString &datasetDir,
     if (!store->markerSet())
         store->setMarkerSet(markers);
 
-    ImportRun run{store, *classes, s, keepGoing, {}, {}, {}};
-    for (const Frame &f : store->frames())
+    ImportRun run{store, *classes, s, keepGoing, {}, {}, {}, {}};
+    for (const Frame &f : store->frames()) {
         run.known.insert(store->absolutePath(f.path));
+        if (f.file.known())
+            run.byContent.insert(f.file.hash, store->absolutePath(f.path));
+    }
     int foundFolders = 0;
     for (auto split = yaml->splits.cbegin(); split != yaml->splits.cend(); ++split) {
         for (const QString &entry : split.value()) {

@@ -166,6 +166,20 @@ QString systemErrorText(int code)
     }
 }
 
+bool makeFolders(const QString &folder, QString *error)
+{
+    if (QDir().mkpath(folder))
+        return true;
+    // mkpath says nothing of why: ask the first folder that is missing.
+    QString missing = folder;
+    while (!QFileInfo::exists(QFileInfo(missing).absolutePath()))
+        missing = QFileInfo(missing).absolutePath();
+    const int code = ::mkdir(QFile::encodeName(missing).constData(), 0777) == 0 ? EIO : errno;
+    *error = QStringLiteral("cannot make folder %1: %2")
+                 .arg(missing, code == ENAMETOOLONG ? nameTooLong(missing) : systemErrorText(code));
+    return false;
+}
+
 bool writeFileWhole(const QString &path, const QByteArray &bytes, QString *error)
 {
     auto failed = [&](int code) {
@@ -176,14 +190,6 @@ bool writeFileWhole(const QString &path, const QByteArray &bytes, QString *error
     const QFileInfo info(path);
     if (info.fileName().toUtf8().size() > NAME_MAX)
         return failed(ENAMETOOLONG);
-    if (!QDir().mkpath(info.absolutePath())) {
-        // mkpath says nothing of why: ask the first folder that is missing.
-        QString missing = info.absolutePath();
-        while (!QFileInfo::exists(QFileInfo(missing).absolutePath()))
-            missing = QFileInfo(missing).absolutePath();
-        const int code = ::mkdir(QFile::encodeName(missing).constData(), 0777) == 0 ? 0 : errno;
-        return failed(code == 0 ? EIO : code);
-    }
     // The temporary's name fits wherever the final one does: it is never longer than NAME_MAX.
     const QString stem = fitToBytes(info.fileName(), NAME_MAX - 14);
     const QString temporary =

@@ -32,9 +32,12 @@ std::optional<FileIdentity> statIdentity(const QString &path);
 // strerror's words, with what they mean for the common failures of a write.
 QString systemErrorText(int code);
 
-// Writes `bytes` to `path` whole or not at all: a new temporary beside it, synced, renamed into
-// place. `error` names the path and says why in words ("the disk is full", "the file name ... is
-// 261 bytes, more than the 255 a name may have").
+// Makes `folder` and its missing parents; `error` says why not, in words.
+bool makeFolders(const QString &folder, QString *error);
+
+// Writes `bytes` to `path` (whose folder must exist) whole or not at all: a new temporary beside
+// it, synced, renamed into place. `error` names the path and says why in words ("the disk is full",
+// "the file name ... is 261 bytes, more than the 255 a name may have").
 bool writeFileWhole(const QString &path, const QByteArray &bytes, QString *error);
 
 // The longest prefix of `name` whose UTF-8 encoding fits in `maxBytes` (no character cut).

@@ -1,5 +1,6 @@
 #include "jobs/assistjob.h"
 
+#include "export/framecheck.h"
 #include "files/contenthash.h"
 
 #include "assist/modelproposer.h"
@@ -39,6 +40,7 @@ struct AssistJob::Task {
     QString path;
     QList<Label> labels;
     std::optional<QList<Detection>> cached;
+    Frame frame; // its image's identity, checked before anything is proposed
 };
 
 struct AssistJob::Outcome {
@@ -104,6 +106,12 @@ struct AssistJob::Shared {
     {
         Outcome out;
         out.frameId = task.frameId;
+        // The frame's labels (and any cached detections) are of the image as annotated.
+        if (imageChangedSince(task.frame, task.path)) {
+            out.error = QStringLiteral("the image changed since it was annotated; annotate the "
+                                       "project again before assist");
+            return out;
+        }
         QElapsedTimer clock;
         clock.start();
         if (task.cached) {
@@ -193,8 +201,6 @@ bool AssistJob::prepare(QString *error)
     shared.proposer = ModelProposer::create(config, error);
     if (!shared.proposer)
         return false;
-    m_summary.modelName = QFileInfo(m_request.model).fileName();
-    shared.options = {m_request.confidence, m_request.verifiedOnly, m_summary.modelName};
     QString problem;
     const std::optional<QByteArray> sha = fileSha256(m_request.model, &problem);
     if (!sha) {
@@ -202,6 +208,8 @@ bool AssistJob::prepare(QString *error)
         return false;
     }
     const QString hash = QString::fromLatin1(*sha);
+    m_summary.modelName = QFileInfo(m_request.model).fileName();
+    shared.options = {m_request.confidence, m_request.verifiedOnly, m_summary.modelName, hash};
     m_setId = m_store->predictionSet(
         QStringLiteral("assist"),
         QStringLiteral("sha256=%1|floor=%2|nms=%3").arg(hash).arg(shared.floor).arg(shared.nmsIou));
@@ -243,7 +251,7 @@ void AssistJob::startNextChunk()
     const qsizetype end = std::min(m_frames.size(), m_next + kChunkSize);
     for (; m_next < end; ++m_next) {
         const Frame &f = m_frames[m_next];
-        Task task{f.id, m_store->absolutePath(f.path), m_store->labels(f.id), std::nullopt};
+        Task task{f.id, m_store->absolutePath(f.path), m_store->labels(f.id), std::nullopt, f};
         if (const auto it = m_cached.constFind(f.id); it != m_cached.cend())
             task.cached = it.value();
         tasks << task;

@@ -6,6 +6,7 @@
 #include "evaluation/onnxdetector.h"
 #include "evaluation/predictionreader.h"
 #include "export/exportmanifest.h"
+#include "export/framecheck.h"
 
 #include <QCryptographicHash>
 #include <QDateTime>
@@ -185,6 +186,13 @@ bool SweepJob::prepare(QString *error)
                                 : exportTest.contains(f.displayName);
         if (!wanted)
             continue;
+        // Its ground truth and any cached detections are of the image as annotated.
+        if (imageChangedSince(f, m_store->absolutePath(f.path))) {
+            m_problems << tr("%1: the image changed since it was annotated; left out of the "
+                             "evaluation (annotate the project again)")
+                              .arg(f.displayName);
+            continue;
+        }
         SweepFrame frame{f.id, f.displayName, f.sharpness, {}};
         for (const Label &l : allLabels.value(f.id)) {
             if (l.status != LabelStatus::Accepted)

@@ -74,6 +74,10 @@ public:
         if (!chooseWindow())
             return;
         m_folder = framesFolder();
+        for (const Source &known : m_options.knownSources)
+            if (known.kind == SourceKind::Bag && known.path == m_bag.path() &&
+                known.framesFolder != m_folder && !known.framesFolder.isEmpty())
+                m_earlierFolders << known.framesFolder;
         m_result.sources << Source{SourceKind::Bag, m_bag.path(), m_identity, m_folder};
         const bool ok = m_bag.read([this](const RosBag::Message &m) { return visit(m); }, &error,
                                    [this](qint64 done, qint64 total) {
@@ -186,6 +190,14 @@ private:
     void admitTopic(const RosBag::Message &m, TopicState &topic)
     {
         topic.folder = QDir(m_folder).filePath(topicFolderName(m.connection.topic));
+        // Two names that differ only in bytes that are not UTF-8 would read as one topic.
+        if (m.connection.topic.contains(QChar::ReplacementCharacter)) {
+            topic.refused = true;
+            problem(QStringLiteral("topic %1: its name is not valid UTF-8 (shown with U+FFFD); not "
+                                   "imported")
+                        .arg(m.connection.topic));
+            return;
+        }
         if (!rosImageTypeOf(m.connection.type)) {
             topic.refused = true;
             problem(QStringLiteral("topic %1 is %2, not sensor_msgs/Image or CompressedImage; not "
@@ -263,6 +275,9 @@ private:
         const QString stem = repeat == 0 ? QString::number(m.timestampNs)
                                          : QStringLiteral("%1_%2").arg(m.timestampNs).arg(repeat);
         frame.file = QDir(topic.folder).filePath(stem + u'.' + suffix);
+        const QString underFolder = QDir(m_folder).relativeFilePath(frame.file);
+        for (const QString &earlier : m_earlierFolders)
+            frame.earlierAt << QDir(earlier).filePath(underFolder);
         NewFrame f;
         f.absolutePath = frame.file;
         f.displayName = QStringLiteral("%1%2 @ %3 s")
@@ -343,6 +358,7 @@ private:
     qsizetype m_firstFrame;
     QByteArray m_identity;
     QString m_folder;
+    QStringList m_earlierFolders; // of earlier recordings under this bag's name
     QHash<QString, TopicState> m_topics;
     FrameWriter m_writer;
     std::optional<qint64> m_base;

@@ -53,7 +53,7 @@ void FrameWriter::submit(Frame frame, Done done)
                                   m_pending.size() >= size_t(2 * m_pool.maxThreadCount())))
         finishOldest();
     m_inFlight += bytes;
-    m_pending.push_back({QtConcurrent::run(&m_pool, &FrameWriter::write, std::move(frame)),
+    m_pending.push_back({QtConcurrent::run(&m_pool, &FrameWriter::writeOrFind, std::move(frame)),
                          std::move(done), bytes});
 }
 
@@ -63,7 +63,7 @@ void FrameWriter::drain()
         finishOldest();
 }
 
-FrameWriter::Written FrameWriter::write(const Frame &frame)
+FrameWriter::Written FrameWriter::writeOrFind(const Frame &frame)
 {
     QByteArray bytes = frame.bytes;
     if (!frame.pixels.empty()) {
@@ -71,6 +71,9 @@ FrameWriter::Written FrameWriter::write(const Frame &frame)
         if (bytes.isEmpty())
             return {frame.file, QStringLiteral("cannot encode %1 as PNG").arg(frame.file)};
     }
+    for (const QString &earlier : frame.earlierAt)
+        if (existingBytes(earlier, bytes.size()).value_or(QByteArray()) == bytes)
+            return {earlier, {}};
     QString target = frame.file;
     for (int attempt = 0; attempt < 2; ++attempt) {
         const std::optional<QByteArray> there = existingBytes(target, bytes.size());
@@ -81,7 +84,8 @@ FrameWriter::Written FrameWriter::write(const Frame &frame)
         target = contentNamed(frame.file, bytes);
     }
     QString error;
-    if (!writeFileWhole(target, bytes, &error))
+    if (!makeFolders(QFileInfo(target).absolutePath(), &error) ||
+        !writeFileWhole(target, bytes, &error))
         return {target, error};
     return {target, {}};
 }

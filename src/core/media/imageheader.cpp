@@ -131,8 +131,13 @@ ImageHeaderInfo tiff(const Bytes &b)
         const quint32 tag = u16(e), type = u16(e + 2);
         if (tag != 256 && tag != 257)
             continue;
-        const quint64 value = type == 3 ? u16(e + 8) : type == 4 ? u32(e + 8) : 0;
-        (tag == 256 ? width : height) = value;
+        quint64 &field = tag == 256 ? width : height;
+        // A decoder may take the first of two, this check the other: two are refused.
+        if (field != 0)
+            return damaged("tiff", QStringLiteral("gives %1 twice")
+                                       .arg(tag == 256 ? QStringLiteral("ImageWidth")
+                                                       : QStringLiteral("ImageLength")));
+        field = type == 3 ? u16(e + 8) : type == 4 ? u32(e + 8) : 0;
     }
     if (width == 0 || height == 0)
         return damaged("tiff", QStringLiteral("does not give ImageWidth and ImageLength"));
@@ -160,11 +165,13 @@ ImageHeaderInfo webp(const Bytes &b)
     return damaged("webp", QStringLiteral("has no VP8, VP8L or VP8X chunk first"));
 }
 
-// P1-P6: magic, width, height as decimal tokens ('#' comments run to the line's end); P7 (PAM):
-// WIDTH and HEIGHT lines before ENDHDR. Headers are short; only the first 4 KiB are read.
+// P1-P6: magic, width, height as decimal tokens ('#' comments run to the line's end, CR or LF,
+// as OpenCV's reader ends them); P7 (PAM): WIDTH and HEIGHT lines before ENDHDR. Headers are
+// short; only the first 4 KiB are read.
 ImageHeaderInfo pnm(QByteArrayView bytes)
 {
-    const QByteArray head = bytes.first(std::min<qsizetype>(bytes.size(), 4096)).toByteArray();
+    QByteArray head = bytes.first(std::min<qsizetype>(bytes.size(), 4096)).toByteArray();
+    head.replace('\r', '\n');
     QList<QByteArray> tokens;
     for (const QByteArray &line : head.split('\n')) {
         const qsizetype comment = line.indexOf('#');

@@ -13,6 +13,17 @@
 
 namespace markerlabel {
 
+namespace {
+// Behind the header check, OpenCV's own decoders refuse a larger image before they allocate it
+// (where a header says one size to the check and another to the decoder). imgcodecs reads the
+// limit once, at its first decode: set before main().
+const bool decoderLimitSet = [] {
+    if (qEnvironmentVariableIsEmpty("OPENCV_IO_MAX_IMAGE_PIXELS"))
+        qputenv("OPENCV_IO_MAX_IMAGE_PIXELS", QByteArray::number(kMaxImagePixels));
+    return true;
+}();
+} // namespace
+
 QStringList imageSuffixes()
 {
     return {QStringLiteral("jpg"),  QStringLiteral("jpeg"), QStringLiteral("png"),

@@ -4,6 +4,7 @@
 #include "files/contenthash.h"
 #include "files/regularfile.h"
 #include "media/bagimporter.h"
+#include "media/framewriter.h"
 #include "media/imageio.h"
 #include "media/naturalsort.h"
 
@@ -284,6 +285,10 @@ void Importer::addVideo(const QString &path, ImportResult &result, const Progres
         return;
     }
     result.sources << Source{SourceKind::Video, path, *identity, outDir};
+    QStringList earlierFolders; // of earlier recordings under this video's name
+    for (const Source &known : m_options.knownSources)
+        if (known.kind == SourceKind::Video && known.path == path && known.framesFolder != outDir)
+            earlierFolders << known.framesFolder;
     const int total = int(capture.get(cv::CAP_PROP_FRAME_COUNT));
     const QString key = QStringLiteral("video:%1").arg(QString::fromLatin1(*identity));
     cv::Mat image;
@@ -299,21 +304,22 @@ void Importer::addVideo(const QString &path, ImportResult &result, const Progres
         if (index % m_options.every != 0)
             continue;
         const QString name = QStringLiteral("frame_%1.jpg").arg(index, 6, 10, QChar(u'0'));
-        const QString file = QDir(outDir).filePath(name);
-        // An earlier import of this recording (its folder is the recording's own) wrote it.
-        if (!QFileInfo::exists(file)) {
-            cv::imencode(".jpg", image, encoded, {cv::IMWRITE_JPEG_QUALITY, 95});
-            QString error;
-            if (!writeFileWhole(file,
-                                QByteArray(reinterpret_cast<const char *>(encoded.data()),
-                                           qsizetype(encoded.size())),
-                                &error)) {
-                result.problems.append({path, error});
-                return;
-            }
+        // Encoded every time (the encoder gives the same bytes for the same frame): a file already
+        // there is this frame only if its bytes are these (FrameWriter), never taken on trust.
+        cv::imencode(".jpg", image, encoded, {cv::IMWRITE_JPEG_QUALITY, 95});
+        FrameWriter::Frame frame;
+        frame.file = QDir(outDir).filePath(name);
+        frame.bytes =
+            QByteArray(reinterpret_cast<const char *>(encoded.data()), qsizetype(encoded.size()));
+        for (const QString &earlier : earlierFolders)
+            frame.earlierAt << QDir(earlier).filePath(name);
+        const FrameWriter::Written written = FrameWriter::writeOrFind(frame);
+        if (!written.error.isEmpty()) {
+            result.problems.append({path, written.error});
+            return;
         }
         NewFrame f;
-        f.absolutePath = file;
+        f.absolutePath = written.file;
         f.displayName = QStringLiteral("%1/%2").arg(info.fileName(), name);
         f.groupKey = key;
         f.groupOrder = index;

@@ -16,6 +16,7 @@
 #include <QVariant>
 
 #include <cerrno>
+#include <climits>
 #include <cstring>
 // The store's lifecycle: open (lock, checks, migration), close, settings, counts, integrity.
 // Frames, labels, the schema, the prediction cache and merging have files of their own.
@@ -163,11 +164,26 @@ bool ProjectStore::open(const QString &file, OpenMode mode, QString *error)
         return false;
     };
     const QFileInfo info(file);
-    // Paths of frames are stored relative to the project as the user spells it; SQLite gets the
-    // file with its links resolved, so a link and its target share one -wal and -shm.
-    m_filePath = info.absoluteFilePath();
-    const QString database = info.exists() ? info.canonicalFilePath() : m_filePath;
+    // One spelling: the project with its links resolved. Frames are stored relative to its real
+    // folder (as inputs are read by their real paths), so the project opens alike under any name
+    // and moves with its folder; a link and its target share one -wal and -shm.
+    const QString folder = QFileInfo(info.absolutePath()).canonicalFilePath();
+    m_filePath = info.exists()      ? info.canonicalFilePath()
+                 : folder.isEmpty() ? info.absoluteFilePath()
+                                    : QDir(folder).filePath(info.fileName());
+    const QString database = m_filePath;
     databasePath = database;
+    // SQLite and MarkerLabel keep files beside the project under its name plus a suffix (-wal,
+    // -journal, .frames, .v9.bak): the name must leave room for the longest.
+    constexpr int kLongestSuffix = 8; // "-journal"
+    if (const qsizetype bytes = QFileInfo(m_filePath).fileName().toUtf8().size();
+        bytes > NAME_MAX - kLongestSuffix)
+        return failed(QStringLiteral("project %1: its name is %2 bytes; a project's file name may "
+                                     "have at most %3, for the files kept beside it (-wal, "
+                                     "-journal, .frames)")
+                          .arg(m_filePath)
+                          .arg(bytes)
+                          .arg(NAME_MAX - kLongestSuffix));
     const bool exists = info.exists();
     if (!exists && mode != OpenMode::CreateIfMissing)
         return failed(QStringLiteral("project %1 does not exist").arg(m_filePath));

@@ -134,6 +134,16 @@ public:
     // reason for review remains).
     bool saveProposals(const QList<FrameProposals> &batch);
 
+    // Every frame in import order with its labels, ignored markers and hints, in one pass of
+    // flat memory; `visit` returning false stops. False (lastError) if the store cannot be read.
+    struct FrameRecord {
+        Frame frame;
+        QList<Label> labels;
+        QList<IgnoredMarker> ignored;
+        QList<ReviewHint> hints;
+    };
+    bool forEachFrame(const std::function<bool(const FrameRecord &)> &visit) const;
+
     QList<Label> labels(qint64 frameId) const;
     QHash<qint64, QList<Label>> labelsByFrame() const; // every label in one query
     QList<IgnoredMarker> ignoredMarkers(qint64 frameId) const;

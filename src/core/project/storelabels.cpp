@@ -33,9 +33,9 @@ qint64 ProjectStore::insertLabel(const Label &label)
         // The common row, plus the id and creation time an undone delete brings back.
         q.prepare(QStringLiteral(
             "INSERT INTO labels(frame_id, marker_id, class_index, x1, y1, x2, y2, x3, y3, x4, y4,"
-            " box_x, box_y, box_w, box_h, source, status, pass, model, confidence, model_check, id,"
-            " created_at) VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?, coalesce(?, "
-            "strftime('%Y-%m-%dT%H:%M:%fZ','now')))"));
+            " box_x, box_y, box_w, box_h, source, status, pass, model, confidence, model_check,"
+            " model_sha256, id, created_at) VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,"
+            " coalesce(?, strftime('%Y-%m-%dT%H:%M:%fZ','now')))"));
         bindLabel(q, label.frameId, label);
         q.addBindValue(label.id > 0 ? QVariant(label.id) : QVariant());
         q.addBindValue(label.createdAt.isEmpty() ? QVariant() : QVariant(label.createdAt));
@@ -103,7 +103,15 @@ bool ProjectStore::replaceSuggestions(const QList<qint64> &stale, const QList<La
         }
         QSqlQuery ins(db);
         ins.prepare(insertLabelSql);
+        QHash<qint64, QSize> sizes;
         for (const Label &l : fresh) {
+            auto size = sizes.find(l.frameId);
+            if (size == sizes.end()) {
+                const std::optional<Frame> f = frame(l.frameId);
+                size = sizes.insert(l.frameId, f ? QSize(f->width, f->height) : QSize());
+            }
+            if (!labelFitsFrame(l, size->width(), size->height()))
+                continue;
             bindLabel(ins, l.frameId, l);
             if (!ins.exec())
                 return fail(ins.lastError().text());
@@ -144,14 +152,16 @@ bool ProjectStore::saveProposals(const QList<FrameProposals> &batch)
                 if (!del.exec())
                     return fail(del.lastError().text());
             }
+            const std::optional<Frame> f = frame(p.frameId);
+            if (!f)
+                continue;
             for (const Label &l : p.suggestions) {
+                if (!labelFitsFrame(l, f->width, f->height))
+                    continue;
                 bindLabel(ins, p.frameId, l);
                 if (!ins.exec())
                     return fail(ins.lastError().text());
             }
-            const std::optional<Frame> f = frame(p.frameId);
-            if (!f)
-                continue;
             QStringList all = f->flags;
             all.removeAll(QLatin1String(flag::ModelSeesMarker));
             all.removeAll(QLatin1String(flag::ModelDisagrees));

@@ -91,8 +91,8 @@ bool ProjectStore::readPart(const QString &partPath, MergeSummary *merged,
     QSqlQuery q(QSqlDatabase::database(part.m_connectionName, false));
     q.setForwardOnly(true);
     if (!q.exec(QStringLiteral("SELECT id, path, width, height, detect_state,"
-                               " (SELECT count(*) FROM labels l WHERE l.frame_id = f.id)"
-                               " FROM frames f")))
+                               " (SELECT count(*) FROM labels l WHERE l.frame_id = f.id),"
+                               " file_size, file_hash FROM frames f")))
         return fail(QStringLiteral("%1: %2").arg(partPath, q.lastError().text()));
     while (q.next()) {
         const QString path = part.absolutePath(q.value(1).toString());
@@ -108,6 +108,13 @@ bool ProjectStore::readPart(const QString &partPath, MergeSummary *merged,
                                        "part is damaged, so nothing was merged")
                             .arg(partPath, q.value(1).toString(), q.value(2).toString(),
                                  q.value(3).toString()));
+        // An annotated frame always has its image's identity: without it the export could not
+        // tell the image it labels from whatever lies at its path.
+        if (q.value(4).toString() == keyword(DetectState::Done) &&
+            (q.value(6).toLongLong() < 0 || q.value(7).toString().isEmpty()))
+            return fail(QStringLiteral("%1: frame %2 is annotated but has no record of its image's "
+                                       "content; the part is damaged, so nothing was merged")
+                            .arg(partPath, q.value(1).toString()));
         rebased->insert(q.value(0).toLongLong(), storedPath(path));
     }
     return true;
@@ -155,6 +162,16 @@ bool ProjectStore::copyPart(QSqlDatabase &db, const QString &partPath,
         if (!run(QStringLiteral(
                 "DELETE FROM merge_map WHERE path IN (SELECT path FROM main.frames)")))
             return false;
+        // The same image from a copy of a folder or bag another part read: a still by its bytes
+        // alone; a video or bag frame by its bytes at the same place in the same recording (a
+        // robot standing still records identical frames at different times, all of them kept).
+        if (!run(QStringLiteral(
+                "DELETE FROM merge_map WHERE old_id IN (SELECT f.id FROM part.frames f"
+                " WHERE f.file_hash <> '' AND EXISTS (SELECT 1 FROM main.frames x"
+                " WHERE x.file_hash = f.file_hash AND x.file_size = f.file_size"
+                " AND ((f.group_key NOT LIKE 'video:%' AND f.group_key NOT LIKE 'bag:%')"
+                " OR (x.group_key = f.group_key AND x.group_order = f.group_order))))")))
+            return false;
         merged->duplicates = int(rebased.size());
         // Sequences are rebuilt over all shards afterwards, so none are copied.
         if (!run(QStringLiteral(
@@ -179,11 +196,11 @@ bool ProjectStore::copyPart(QSqlDatabase &db, const QString &partPath,
                 "INSERT INTO main.labels(frame_id, marker_id, class_index, x1, y1, x2, y2, x3, y3, "
                 "x4, y4,"
                 " box_x, box_y, box_w, box_h, source, status, pass, created_at, updated_at, model,"
-                " confidence, model_check)"
+                " confidence, model_check, model_sha256)"
                 " SELECT m.new_id, l.marker_id, l.class_index, l.x1, l.y1, l.x2, l.y2, l.x3, l.y3, "
                 "l.x4, l.y4,"
                 " l.box_x, l.box_y, l.box_w, l.box_h, l.source, l.status, l.pass, l.created_at, "
-                "l.updated_at, l.model, l.confidence, l.model_check"
+                "l.updated_at, l.model, l.confidence, l.model_check, l.model_sha256"
                 " FROM part.labels l JOIN merge_map m ON m.old_id = l.frame_id ORDER BY l.id")))
             return false;
         merged->labels = w.numRowsAffected();

@@ -14,18 +14,31 @@ namespace markerlabel {
 using namespace storesql;
 
 namespace {
+// A label normalises into [0, 1] only when its corners are numbers that span some area and its
+// corners and box overlap the image of a frame of known size.
 QString labelFitsItsFrame(const QString &event)
 {
-    return QStringLiteral(
-               "CREATE TRIGGER labels_fit_%1 BEFORE %2 ON labels WHEN NOT EXISTS ("
-               "SELECT 1 FROM frames f WHERE f.id = NEW.frame_id AND f.width > 0 AND f.height > 0"
-               " AND NEW.box_x <= f.width AND NEW.box_y <= f.height"
-               " AND NEW.box_x + NEW.box_w >= 0 AND NEW.box_y + NEW.box_h >= 0"
-               " AND abs(NEW.box_x) < 1e9 AND abs(NEW.box_y) < 1e9"
-               " AND abs(NEW.box_w) < 1e9 AND abs(NEW.box_h) < 1e9)"
-               " BEGIN SELECT RAISE(ABORT, 'a label must overlap the image of a frame of known "
-               "size (its frame has no size, or the label lies outside the image)'); END")
-        .arg(event.toLower(), event);
+    QStringList checks{QStringLiteral("f.width > 0"), QStringLiteral("f.height > 0")};
+    for (const char *v :
+         {"x1", "y1", "x2", "y2", "x3", "y3", "x4", "y4", "box_x", "box_y", "box_w", "box_h"})
+        checks << QStringLiteral("typeof(NEW.%1) IN ('real', 'integer') AND abs(NEW.%1) < 1e9")
+                      .arg(QLatin1String(v));
+    checks << QStringLiteral("max(NEW.x1, NEW.x2, NEW.x3, NEW.x4) > min(NEW.x1, NEW.x2, NEW.x3, "
+                             "NEW.x4)")
+           << QStringLiteral("max(NEW.y1, NEW.y2, NEW.y3, NEW.y4) > min(NEW.y1, NEW.y2, NEW.y3, "
+                             "NEW.y4)")
+           << QStringLiteral("max(NEW.x1, NEW.x2, NEW.x3, NEW.x4) >= 0")
+           << QStringLiteral("min(NEW.x1, NEW.x2, NEW.x3, NEW.x4) <= f.width")
+           << QStringLiteral("max(NEW.y1, NEW.y2, NEW.y3, NEW.y4) >= 0")
+           << QStringLiteral("min(NEW.y1, NEW.y2, NEW.y3, NEW.y4) <= f.height")
+           << QStringLiteral("NEW.box_x <= f.width AND NEW.box_y <= f.height")
+           << QStringLiteral("NEW.box_x + NEW.box_w >= 0 AND NEW.box_y + NEW.box_h >= 0");
+    return QStringLiteral("CREATE TRIGGER labels_fit_%1 BEFORE %2 ON labels WHEN NOT EXISTS ("
+                          "SELECT 1 FROM frames f WHERE f.id = NEW.frame_id AND %3)"
+                          " BEGIN SELECT RAISE(ABORT, 'a label must overlap the image of a frame "
+                          "of known size (its frame has no size, or the label lies outside the "
+                          "image or spans no area)'); END")
+        .arg(event.toLower(), event, checks.join(QStringLiteral(" AND ")));
 }
 
 // Schema history; migration i brings a file from version i to i + 1. A new project runs them all.
@@ -164,13 +177,16 @@ const QStringList migrations[] = {
         QStringLiteral("CREATE INDEX review_hints_frame ON review_hints(frame_id)"),
     },
     // v9: each frame's image as it was annotated (size, modification time, content hash), so an
-    // image changed since is left out of an export; and the sources a person imported (folders,
+    // image changed since is left out of an export; a model proposal's model by content
+    // (SHA-256) beside its name; and the sources a person imported (folders,
     // images, videos, bags with their content identity and frames folder), so an export copies
     // only frames inside them and a re-recording under an old name is told from the old one.
     {
         QStringLiteral("ALTER TABLE frames ADD COLUMN file_size INTEGER NOT NULL DEFAULT -1"),
         QStringLiteral("ALTER TABLE frames ADD COLUMN file_mtime_ns INTEGER NOT NULL DEFAULT 0"),
         QStringLiteral("ALTER TABLE frames ADD COLUMN file_hash TEXT NOT NULL DEFAULT ''"),
+        QStringLiteral("ALTER TABLE labels ADD COLUMN model_sha256 TEXT NOT NULL DEFAULT ''"),
+        QStringLiteral("CREATE INDEX frames_file_hash ON frames(file_hash)"),
         QStringLiteral("CREATE TABLE sources ("
                        " id INTEGER PRIMARY KEY,"
                        " kind TEXT NOT NULL CHECK (kind IN ('folder','image','video','bag')),"

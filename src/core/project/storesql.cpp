@@ -108,10 +108,15 @@ QString notNull(const QString &text)
     return text.isNull() ? QStringLiteral("") : text;
 }
 
+bool labelFitsFrame(const Label &l, int width, int height)
+{
+    return fitsImage(l.corners, width, height);
+}
+
 const QString insertLabelSql = QStringLiteral(
     "INSERT INTO labels(frame_id, marker_id, class_index, x1, y1, x2, y2, x3, y3, x4, y4,"
-    " box_x, box_y, box_w, box_h, source, status, pass, model, confidence, model_check) "
-    "VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+    " box_x, box_y, box_w, box_h, source, status, pass, model, confidence, model_check,"
+    " model_sha256) VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
 
 void bindLabel(QSqlQuery &q, qint64 frameId, const Label &l)
 {
@@ -130,6 +135,7 @@ void bindLabel(QSqlQuery &q, qint64 frameId, const Label &l)
     q.addBindValue(notNull(l.model));
     q.addBindValue(l.confidence);
     q.addBindValue(keyword(l.check));
+    q.addBindValue(notNull(l.modelSha256));
 }
 
 bool looksLikeSqlite(const QString &path, QString *error)
@@ -170,12 +176,13 @@ Label labelFromQuery(const QSqlQuery &q)
     l.model = q.value(21).toString();
     l.confidence = q.value(22).toDouble();
     l.check = modelCheckFromString(q.value(23).toString()).value_or(ModelCheck::None);
+    l.modelSha256 = q.value(24).toString();
     return l;
 }
 
 const QString labelColumns =
     QStringLiteral("id, frame_id, marker_id, class_index, x1, y1, x2, y2, x3, y3, x4, y4,"
                    " box_x, box_y, box_w, box_h, source, status, pass, created_at, updated_at,"
-                   " model, confidence, model_check");
+                   " model, confidence, model_check, model_sha256");
 
 } // namespace markerlabel::storesql

@@ -21,6 +21,9 @@ void bindCorners(QSqlQuery &q, const Corners &c);
 Corners cornersFromQuery(const QSqlQuery &q, int first);
 // Qt binds a null QString as SQL NULL; the schema wants '' for "none".
 QString notNull(const QString &text);
+// What the labels_fit triggers demand (storeschema.cpp), for suggestions: one that cannot be
+// placed on its frame's image is left out, not a reason to fail the batch it came in.
+bool labelFitsFrame(const Label &l, int width, int height);
 // The one INSERT for label rows written by detection, import and suggestions.
 extern const QString insertLabelSql;
 void bindLabel(QSqlQuery &q, qint64 frameId, const Label &l);
