@@ -33,6 +33,10 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/copyright
      "markerlabel-cli binaries:\n\n${pffft_licence}")
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/copyright DESTINATION ${doc_dir})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${doc_dir}/docs)
+# The report's JSON Schema where programs look for data (documentation may be left out of an
+# install): /usr/share/markerlabel/report.schema.json.
+install(FILES ${PROJECT_SOURCE_DIR}/docs/formats/report.schema.json
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/markerlabel)
 
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME markerlabel)

@@ -15,7 +15,7 @@ prefix=$(mktemp -d)
 cmake --install "$build" --prefix "$prefix" >/dev/null
 for f in bin/markerlabel bin/markerlabel-cli share/applications/io.github.markerlabel.MarkerLabel.desktop \
          share/metainfo/io.github.markerlabel.MarkerLabel.metainfo.xml share/man/man1/markerlabel-cli.1.gz \
-         share/icons/hicolor/scalable/apps/io.github.markerlabel.MarkerLabel.svg share/doc/markerlabel/docs/user-guide.md; do
+         share/icons/hicolor/scalable/apps/io.github.markerlabel.MarkerLabel.svg share/doc/markerlabel/docs/user-guide.md share/markerlabel/report.schema.json; do
   test -e "$prefix/$f" || { echo "cmake --install did not install $f" >&2; exit 1; }
 done
 rm -rf "$prefix"

@@ -31,3 +31,14 @@ if [ ${#missing[@]} -gt 0 ]; then
   apt-get update -qq
   apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
+# The tests read MarkerLabel's files back with the ecosystem's own clients (tests/node: Foxglove's
+# MCAP library and schemas, the Ajv JSON Schema validator), at the versions package-lock.json pins.
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  if [ "$(id -u)" -ne 0 ]; then echo "run as root to install packages" >&2; exit 1; fi
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends nodejs npm
+fi
+clients="$(dirname "$0")/../tests/node"
+if [ ! -d "$clients/node_modules" ] || [ "$clients/package-lock.json" -nt "$clients/node_modules" ]; then
+  echo "installing the test clients in tests/node (npm ci)"
+  npm ci --prefix "$clients" --no-audit --no-fund --loglevel=error
+fi

@@ -81,6 +81,13 @@ markerlabel_add_test(tst_dataloss)
 add_dependencies(tst_dataloss markerlabel-cli)
 markerlabel_add_test(tst_hostileinputs)
 add_dependencies(tst_hostileinputs markerlabel-cli)
+# Read back by the ecosystem's own clients (tests/node: @mcap/core, Foxglove's schemas, Ajv),
+# which scripts/install-deps.sh installs with npm.
+markerlabel_add_test(tst_externalformats)
+add_dependencies(tst_externalformats markerlabel-cli)
+target_compile_definitions(tst_externalformats PRIVATE
+    MARKERLABEL_NODE_CLIENTS="${CMAKE_CURRENT_SOURCE_DIR}/node"
+    MARKERLABEL_REPORT_SCHEMA="${PROJECT_SOURCE_DIR}/docs/formats/report.schema.json")
 # tst_dataloss starts the CLI hundreds of times (attacks on --out, kills): the sanitizer run
 # leaves it to the plain run (tst_cliapp drives the same commands there). Longest first.
 set_tests_properties(tst_dataloss PROPERTIES LABELS spawns-cli)

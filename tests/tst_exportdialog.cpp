@@ -80,6 +80,45 @@ private slots:
         QCOMPARE(dialog.result(), int(QDialog::Accepted));
     }
 
+    // The Foxglove format: its preview counts the bag frames it would write, the dataset's
+    // options step aside, and Export writes one MCAP file per bag.
+    void exportsLabelsBackIntoTheRecording()
+    {
+        MARKERLABEL_REQUIRE_ROSBAGS();
+        ProjectStore store;
+        QVERIFY(store.open(m_dir.filePath("bags.mlproj"), ProjectStore::OpenMode::CreateIfMissing,
+                           nullptr));
+        QVERIFY(store.setMarkerSet(MarkerSet::fromIds("DICT_6X6_250", {23, 40, 62, 98, 124, 203})));
+        QVERIFY(test::addImported(store, {test::rosbagsDir() + "/r2_mono8_lz4.mcap",
+                                          m_dir.filePath("demo/stills")}) > 8);
+        DetectorConfig config;
+        config.markers = *store.markerSet();
+        AnnotateJob annotate(&store, FrameDetector::create(config, nullptr),
+                             store.framesToAnnotate(false), 2);
+        QVERIFY(test::runToEnd(annotate));
+        ExportDialog dialog(&store);
+        dialog.show();
+        QSignalSpy updated(&dialog, &ExportDialog::previewUpdated);
+        QVERIFY(updated.wait(10000));
+        auto *format = dialog.findChild<QComboBox *>("exportFormat");
+        format->setCurrentIndex(format->findData(-1));
+        QVERIFY(updated.wait(10000));
+        QVERIFY2(dialog.summaryText().contains("8 labelled frames</b> of 1 ROS bags"),
+                 qPrintable(dialog.summaryText()));
+        QVERIFY(!dialog.findChild<QComboBox *>("exportInclude")->isVisible());
+        QVERIFY(!dialog.findChild<QTableWidget *>("exportPreview")->isVisible());
+        dialog.setOutputDir(m_dir.filePath("foxglove"));
+        QSignalSpy finished(&dialog, &ExportDialog::exportFinished);
+        QTest::mouseClick(dialog.findChild<QPushButton *>("exportButton"), Qt::LeftButton);
+        QVERIFY(finished.wait(60000));
+        QVERIFY2(finished[0][0].toBool(), qPrintable(dialog.resultText()));
+        QVERIFY2(dialog.resultText().contains("1 file(s) for 1 bags, 8 annotation messages"),
+                 qPrintable(dialog.resultText()));
+        QCOMPARE(QDir(m_dir.filePath("foxglove")).entryList({"*.markerlabel.mcap"}).size(), 1);
+        if (qEnvironmentVariableIsSet("MARKERLABEL_SCREENSHOT_FOXGLOVE"))
+            dialog.grab().save(qEnvironmentVariable("MARKERLABEL_SCREENSHOT_FOXGLOVE"));
+    }
+
     // An empty split is said in the preview and asked about before a file is written.
     void anEmptySplitIsWarnedBeforeWriting()
     {

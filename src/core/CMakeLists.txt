@@ -39,7 +39,7 @@ qt_add_library(markerlabel_core STATIC
     jobs/importjob.h jobs/importjob.cpp
     jobs/annotatejob.h jobs/annotatejob.cpp
     jobs/annotatepipeline.h jobs/annotatepipeline.cpp
-    jobs/exportjob.h jobs/exportjob.cpp
+    jobs/exportjob.h jobs/exportjob.cpp jobs/foxgloveexportjob.h jobs/foxgloveexportjob.cpp
     jobs/sweepjob.h jobs/sweepjob.cpp
     jobs/assistjob.h jobs/assistjob.cpp
     assist/modelproposer.h assist/modelproposer.cpp
@@ -59,6 +59,7 @@ qt_add_library(markerlabel_core STATIC
     export/exportmanifest.h export/exportmanifest.cpp
     export/datasetexporter.h export/datasetexporter.cpp export/datasetwriter.cpp
     export/exportfolder.h export/exportfolder.cpp export/framecheck.h export/framecheck.cpp
+    export/mcapwriter.h export/mcapwriter.cpp export/foxgloveexporter.h export/foxgloveexporter.cpp
     export/yoloimporter.h export/yoloimporter.cpp
     evaluation/matching.h evaluation/matching.cpp
     evaluation/predictionreader.h evaluation/predictionreader.cpp

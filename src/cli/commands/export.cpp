@@ -2,6 +2,7 @@
 #include "progressprinter.h"
 
 #include "jobs/exportjob.h"
+#include "jobs/foxgloveexportjob.h"
 
 #include <QDir>
 
@@ -14,9 +15,17 @@ struct ExportFlags {
                                QStringLiteral("FILE")};
     QCommandLineOption out{QStringLiteral("out"), QStringLiteral("Dataset folder to write."),
                            QStringLiteral("DIR")};
-    QCommandLineOption format{QStringLiteral("format"),
-                              QStringLiteral("detect (default), obb or pose."),
-                              QStringLiteral("FORMAT"), QStringLiteral("detect")};
+    QCommandLineOption format{
+        QStringLiteral("format"),
+        QStringLiteral("detect (default), obb or pose: a YOLO dataset; foxglove: the labels back "
+                       "into each ROS bag's recording, an MCAP file per bag with a "
+                       "foxglove.ImageAnnotations message per labelled frame on <image "
+                       "topic>/annotations, for Foxglove's Image panel."),
+        QStringLiteral("FORMAT"), QStringLiteral("detect")};
+    QCommandLineOption withImages{
+        QStringLiteral("with-images"),
+        QStringLiteral("foxglove: also write the frames (as foxglove.CompressedImage, the "
+                       "recorded bytes), so the file stands alone.")};
     QCommandLineOption split{QStringLiteral("split"),
                              QStringLiteral("Train,val,test ratios (default 0.7,0.15,0.15)."),
                              QStringLiteral("R,R,R")};
@@ -63,8 +72,9 @@ struct ExportFlags {
 
     QList<QCommandLineOption> all() const
     {
-        return {project, out,           format, split, perClass,  seed,    include, includeFlagged,
-                augment, blurSynthesis, ranges, link,  negatives, resplit, force};
+        return {project, out,       format,         withImages, split,         perClass,
+                seed,    include,   includeFlagged, augment,    blurSynthesis, ranges,
+                link,    negatives, resplit,        force};
     }
 };
 
@@ -164,7 +174,8 @@ std::optional<ExportOptions> readOptions(const QCommandLineParser &parser, const
     if (const auto fmt = fromKeyword<YoloFormat>(parser.value(f.format)))
         options.format = *fmt;
     else
-        keepFirst(problem, QStringLiteral("--format takes %1").arg(keywordList<YoloFormat>()));
+        keepFirst(problem,
+                  QStringLiteral("--format takes %1, or foxglove").arg(keywordList<YoloFormat>()));
     if (const auto mode = fromKeyword<IncludeMode>(parser.value(f.include)))
         options.include = *mode;
     else
@@ -224,6 +235,32 @@ int writeDataset(ProjectStore &store, const ExportOptions &options)
     // A frame left out for its own file (changed, gone, outside the sources) is a failed input.
     return summary.skipped.isEmpty() && plan.leftOutFiles.isEmpty() ? kOk : kInputsFailed;
 }
+// The Foxglove export: says what it wrote and what it left out.
+int writeFoxglove(ProjectStore &store, const FoxgloveOptions &options)
+{
+    const QString cmd = QStringLiteral("export");
+    FoxgloveExportJob job(&store, options);
+    runJob(job, cmd);
+    const FoxgloveSummary &s = job.summary();
+    for (const QString &problem : s.problems)
+        printErr(problem);
+    if (job.hasFailed()) {
+        printErr(QStringLiteral("markerlabel-cli export: %1").arg(job.errorString()));
+        return kInputsFailed;
+    }
+    printOut(
+        QStringLiteral("wrote %1 files for %2 bags: %3 annotation messages (%4 labels)%5")
+            .arg(s.files.size())
+            .arg(s.bags)
+            .arg(s.messages)
+            .arg(s.labels)
+            .arg(options.withImages ? QStringLiteral(", %1 images").arg(s.images) : QString()));
+    for (const QString &file : s.files)
+        printOut(file);
+    if (job.isCancelled())
+        return kInputsFailed;
+    return s.problems.isEmpty() ? kOk : kInputsFailed;
+}
 } // namespace
 
 int runExport(const QStringList &args)
@@ -239,6 +276,18 @@ int runExport(const QStringList &args)
         return code;
     if (!parser.isSet(flags.project) || !parser.isSet(flags.out))
         return usageError(cmd, QStringLiteral("--project FILE and --out DIR are required"));
+    if (parser.value(flags.format) == u"foxglove") {
+        ProjectStore store;
+        QString error;
+        if (!store.open(parser.value(flags.project), ProjectStore::OpenMode::OpenExisting,
+                        &error)) {
+            printErr(QStringLiteral("markerlabel-cli export: %1").arg(error));
+            return kInputsFailed;
+        }
+        return writeFoxglove(store, {parser.value(flags.out), parser.isSet(flags.withImages)});
+    }
+    if (parser.isSet(flags.withImages))
+        return usageError(cmd, QStringLiteral("--with-images goes with --format foxglove"));
     QString problem;
     const std::optional<ExportOptions> options = readOptions(parser, flags, &problem);
     if (!options)

@@ -56,12 +56,16 @@ bool ProjectStore::forEachFrame(const std::function<bool(const FrameRecord &)> &
         db,
         QStringLiteral("SELECT frame_id, marker_id, x1, y1, x2, y2, x3, y3, x4, y4 FROM "
                        "ignored_markers ORDER BY frame_id, id"),
-        0, [](const QSqlQuery &q) { return IgnoredMarker{q.value(1).toInt(), cornersFromQuery(q, 2)}; });
+        0, [](const QSqlQuery &q) {
+            return IgnoredMarker{q.value(1).toInt(), cornersFromQuery(q, 2)};
+        });
     RowsByFrame<ReviewHint> hints(
         db,
         QStringLiteral("SELECT frame_id, reason, x1, y1, x2, y2, x3, y3, x4, y4 FROM "
                        "review_hints ORDER BY frame_id, id"),
-        0, [](const QSqlQuery &q) { return ReviewHint{q.value(1).toString(), cornersFromQuery(q, 2)}; });
+        0, [](const QSqlQuery &q) {
+            return ReviewHint{q.value(1).toString(), cornersFromQuery(q, 2)};
+        });
     QSqlQuery frames(db);
     frames.setForwardOnly(true);
     if (!frames.exec(QStringLiteral("SELECT %1 FROM frames f ORDER BY f.id").arg(frameColumns())))

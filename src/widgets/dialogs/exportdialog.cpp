@@ -5,6 +5,7 @@
 #include <QCoreApplication>
 #include <QDesktopServices>
 #include <QDialogButtonBox>
+#include <QDir>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QFormLayout>
@@ -32,9 +33,11 @@ ExportDialog::ExportDialog(ProjectStore *store, QWidget *parent)
     buildPreview();
     QHBoxLayout *buttons = buildButtons();
     auto *preview = new QVBoxLayout;
-    preview->addWidget(new QLabel(tr("<b>Preview</b>: labels per class and split"), this));
+    m_previewTitle = new QLabel(tr("<b>Preview</b>: labels per class and split"), this);
+    preview->addWidget(m_previewTitle);
     preview->addWidget(m_table, 1);
     preview->addWidget(m_summary);
+    preview->addStretch(); // holds the summary up under its title where there is no table
     auto *columns = new QHBoxLayout;
     columns->addLayout(form);
     columns->addLayout(preview, 1);
@@ -69,6 +72,11 @@ QFormLayout *ExportDialog::buildOptions()
     m_format->addItem(tr("detect: boxes"), int(YoloFormat::Detect));
     m_format->addItem(tr("obb: the 4 marker corners"), int(YoloFormat::Obb));
     m_format->addItem(tr("pose: box + 4 corner keypoints"), int(YoloFormat::Pose));
+    m_format->addItem(tr("Foxglove: the labels back into each ROS bag's recording"), -1);
+    m_withImages = new QCheckBox(tr("Also the frames, so the file stands alone"), this);
+    m_withImages->setObjectName(QStringLiteral("exportWithImages"));
+    m_withImages->setToolTip(tr("Without them, open each file together with its recording in "
+                                "Foxglove"));
     m_splitMode = new QComboBox(this);
     m_splitMode->addItem(tr("Ratios train,val,test"));
     m_splitMode->addItem(tr("Labels per class train,val,test"));
@@ -104,6 +112,7 @@ QFormLayout *ExportDialog::buildOptions()
     auto *form = new QFormLayout;
     form->addRow(tr("Folder"), outRow);
     form->addRow(tr("Format"), m_format);
+    form->addRow(QString(), m_withImages);
     form->addRow(tr("Split"), m_splitMode);
     form->addRow(QString(), m_splitValues);
     form->addRow(tr("Seed"), m_seed);
@@ -115,6 +124,9 @@ QFormLayout *ExportDialog::buildOptions()
     form->addRow(tr("Images"), m_link);
     form->addRow(QString(), m_resplit);
     form->addRow(QString(), m_force);
+    m_yoloOnly = {m_splitMode, m_splitValues, m_seed, m_include, m_flagged, m_negatives,
+                  m_augment,   m_blur,        m_link, m_resplit, m_force};
+    m_form = form;
     return form;
 }
 
@@ -148,8 +160,10 @@ QHBoxLayout *ExportDialog::buildButtons()
     m_openFolder->hide();
     connect(m_export, &QPushButton::clicked, this, &ExportDialog::startExport);
     connect(m_cancel, &QPushButton::clicked, this, [this] {
-        if (isExporting())
+        if (isExporting() && m_job)
             m_job->cancel();
+        else if (isExporting())
+            m_foxgloveJob->cancel();
         else if (!m_writtenTo.isEmpty())
             accept();
         else
@@ -178,6 +192,21 @@ void ExportDialog::connectPreview()
         if (std::exchange(m_previewAgain, false))
             runPreview();
     });
+    connect(&m_foxglovePreviewWatcher, &QFutureWatcher<FoxgloveExporter::Preview>::finished, this,
+            &ExportDialog::showFoxglovePreview);
+    // The Foxglove format takes its own few options; the dataset's mean nothing to it.
+    auto showFormat = [this] {
+        const bool foxglove = foxgloveChosen();
+        for (QWidget *w : std::as_const(m_yoloOnly))
+            m_form->setRowVisible(w, !foxglove);
+        m_form->setRowVisible(m_withImages, foxglove);
+        m_table->setVisible(!foxglove);
+        m_previewTitle->setText(foxglove ? tr("<b>Preview</b>: what goes back into the recordings")
+                                         : tr("<b>Preview</b>: labels per class and split"));
+        setWindowTitle(foxglove ? tr("Export Labels to Foxglove") : tr("Export YOLO Dataset"));
+    };
+    connect(m_format, &QComboBox::currentIndexChanged, this, showFormat);
+    showFormat();
     connect(m_splitMode, &QComboBox::currentIndexChanged, this, [this](int mode) {
         m_splitValues->setEnabled(mode != 2);
         m_splitValues->setText(mode == 0 ? QStringLiteral("0.7,0.15,0.15")
@@ -188,7 +217,7 @@ void ExportDialog::connectPreview()
     for (QSpinBox *b : {m_seed, m_augment, m_blur})
         connect(b, &QSpinBox::valueChanged, this, &ExportDialog::schedulePreview);
     connect(m_negatives, &QDoubleSpinBox::valueChanged, this, &ExportDialog::schedulePreview);
-    for (QCheckBox *c : {m_flagged, m_resplit})
+    for (QCheckBox *c : {m_flagged, m_resplit, m_withImages})
         connect(c, &QCheckBox::toggled, this, &ExportDialog::schedulePreview);
     connect(m_splitValues, &QLineEdit::textChanged, this, &ExportDialog::schedulePreview);
     runPreview();
@@ -197,7 +226,9 @@ void ExportDialog::connectPreview()
 ExportDialog::~ExportDialog()
 {
     m_job.reset(); // cancels a running export and waits for its worker
+    m_foxgloveJob.reset();
     m_previewWatcher.waitForFinished();
+    m_foxglovePreviewWatcher.waitForFinished();
 }
 
 void ExportDialog::setOutputDir(const QString &dir)
@@ -205,11 +236,16 @@ void ExportDialog::setOutputDir(const QString &dir)
     m_out->setText(dir);
 }
 
+bool ExportDialog::foxgloveChosen() const
+{
+    return m_format->currentData().toInt() < 0;
+}
+
 ExportOptions ExportDialog::options() const
 {
     ExportOptions o;
     o.outDir = m_out->text();
-    o.format = YoloFormat(m_format->currentData().toInt());
+    o.format = foxgloveChosen() ? YoloFormat::Detect : YoloFormat(m_format->currentData().toInt());
     o.split.seed = quint64(m_seed->value());
     const QStringList parts = m_splitValues->text().split(u',');
     if (m_splitMode->currentIndex() == 2) {
@@ -277,6 +313,12 @@ QStringList ExportDialog::emptySplits(const ExportPlan &plan) const
 
 void ExportDialog::runPreview()
 {
+    if (foxgloveChosen()) {
+        if (!m_foxglovePreviewWatcher.isRunning())
+            m_foxglovePreviewWatcher.setFuture(
+                QtConcurrent::run(&FoxgloveExporter::previewOf, m_store->filePath()));
+        return;
+    }
     if (m_previewWatcher.isRunning()) {
         m_previewAgain = true;
         return;
@@ -287,6 +329,8 @@ void ExportDialog::runPreview()
 
 void ExportDialog::showPreview()
 {
+    if (foxgloveChosen()) // a dataset's preview that came in after the format changed
+        return;
     const ExportPlan &plan = m_preview;
     QStringList rows;
     QList<std::array<int, kSplitCount>> values;
@@ -331,6 +375,8 @@ void ExportDialog::startExport()
 {
     if (isExporting())
         return;
+    if (foxgloveChosen())
+        return writeFoxglove();
     const QStringList empty = emptySplits(m_preview);
     if (empty.isEmpty())
         return writeExport();
@@ -368,7 +414,77 @@ void ExportDialog::writeExport()
 
 bool ExportDialog::isExporting() const
 {
-    return m_job && m_job->isRunning();
+    return (m_job && m_job->isRunning()) || (m_foxgloveJob && m_foxgloveJob->isRunning());
+}
+
+void ExportDialog::showFoxglovePreview()
+{
+    if (!foxgloveChosen())
+        return;
+    const FoxgloveExporter::Preview p = m_foxglovePreviewWatcher.result();
+    QStringList lines{tr("<b>%1 labelled frames</b> of %2 ROS bags, with %3 labels, would be "
+                         "written: an MCAP file per bag, a foxglove.ImageAnnotations message per "
+                         "frame on <i>image topic</i>/annotations.")
+                          .arg(p.frames)
+                          .arg(p.bags)
+                          .arg(p.labels)};
+    if (p.notFromBags > 0)
+        lines << tr("Left out: %1 labelled frames of folders and videos (no recording to go back "
+                    "to).")
+                     .arg(p.notFromBags);
+    m_summary->setText(lines.join(QStringLiteral("<br>")));
+    m_export->setEnabled(p.frames > 0 && !isExporting());
+    emit previewUpdated();
+}
+
+void ExportDialog::writeFoxglove()
+{
+    m_progress->setValue(0);
+    m_progress->show();
+    m_export->setEnabled(false);
+    m_result->setText(tr("Exporting…"));
+    m_foxgloveJob = std::make_unique<FoxgloveExportJob>(
+        m_store, FoxgloveOptions{m_out->text(), m_withImages->isChecked()});
+    connect(m_foxgloveJob.get(), &Job::progress, this, [this](int done, int total) {
+        m_progress->setRange(0, total);
+        m_progress->setValue(done);
+    });
+    connect(m_foxgloveJob.get(), &Job::finished, this, &ExportDialog::onFoxgloveDone);
+    m_foxgloveJob->start();
+}
+
+void ExportDialog::onFoxgloveDone()
+{
+    m_progress->hide();
+    const FoxgloveSummary &s = m_foxgloveJob->summary();
+    const QString folder = QDir(m_out->text()).absolutePath();
+    const bool ok = !m_foxgloveJob->hasFailed() && !m_foxgloveJob->isCancelled();
+    QStringList lines;
+    if (ok)
+        lines << tr("<b>Written:</b> %n file(s) for %1 bags, %2 annotation messages with %3 "
+                    "labels, to <b>%4</b>. Open each with its recording in Foxglove and choose "
+                    "the <i>…/annotations</i> topic in the Image panel.",
+                    nullptr, int(s.files.size()))
+                     .arg(s.bags)
+                     .arg(s.messages)
+                     .arg(s.labels)
+                     .arg(folder.toHtmlEscaped());
+    else
+        lines << tr("<span style='color:#c0392b'>Export failed: %1</span>")
+                     .arg(m_foxgloveJob->errorString().toHtmlEscaped());
+    if (!s.problems.isEmpty())
+        lines << tr("Left out: %1")
+                     .arg(s.problems.mid(0, 5).join(QStringLiteral("; ")).toHtmlEscaped());
+    m_result->setText(lines.join(QStringLiteral("<br>")));
+    if (ok) {
+        m_writtenTo = folder;
+        m_export->hide();
+        m_openFolder->show();
+        m_cancel->setText(tr("Close"));
+        m_cancel->setDefault(true);
+    }
+    m_export->setEnabled(true);
+    emit exportFinished(ok);
 }
 
 void ExportDialog::onExportDone()
