@@ -5,7 +5,9 @@ target_include_directories(markerlabel_testsupport PUBLIC ${CMAKE_CURRENT_SOURCE
 target_include_directories(markerlabel_testsupport SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(markerlabel_testsupport PUBLIC
     MARKERLABEL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-    MARKERLABEL_CLI="$<TARGET_FILE:markerlabel-cli>")
+    MARKERLABEL_CLI="$<TARGET_FILE:markerlabel-cli>"
+    MARKERLABEL_NODE_CLIENTS="${CMAKE_CURRENT_SOURCE_DIR}/node"
+    MARKERLABEL_REPORT_SCHEMA="${PROJECT_SOURCE_DIR}/docs/formats/report.schema.json")
 
 function(markerlabel_add_test name)
     cmake_parse_arguments(ARG "WIDGETS" "" "" ${ARGN})
@@ -85,9 +87,6 @@ add_dependencies(tst_hostileinputs markerlabel-cli)
 # which scripts/install-deps.sh installs with npm.
 markerlabel_add_test(tst_externalformats)
 add_dependencies(tst_externalformats markerlabel-cli)
-target_compile_definitions(tst_externalformats PRIVATE
-    MARKERLABEL_NODE_CLIENTS="${CMAKE_CURRENT_SOURCE_DIR}/node"
-    MARKERLABEL_REPORT_SCHEMA="${PROJECT_SOURCE_DIR}/docs/formats/report.schema.json")
 # tst_dataloss starts the CLI hundreds of times (attacks on --out, kills): the sanitizer run
 # leaves it to the plain run (tst_cliapp drives the same commands there). Longest first.
 set_tests_properties(tst_dataloss PROPERTIES LABELS spawns-cli)

@@ -101,6 +101,24 @@ CliRun runCli(const QStringList &args, int timeoutMs)
             QString::fromUtf8(p.readAllStandardError())};
 }
 
+QString reportSchemaProblems(const QString &report, bool lines)
+{
+    const QString clients = QStringLiteral(MARKERLABEL_NODE_CLIENTS);
+    if (!QFileInfo::exists(clients + QStringLiteral("/node_modules/ajv")))
+        return qEnvironmentVariableIsSet("CI")
+                   ? QStringLiteral("tests/node/node_modules is missing")
+                   : QString(); // a developer's machine without the clients: nothing to say
+    QProcess p;
+    p.setWorkingDirectory(clients);
+    QStringList args{QStringLiteral("validate_json.mjs"), QStringLiteral(MARKERLABEL_REPORT_SCHEMA)};
+    if (lines)
+        args << QStringLiteral("--lines");
+    p.start(QStringLiteral("node"), args << report);
+    if (!p.waitForFinished(60000))
+        return QStringLiteral("the validator did not finish");
+    return p.exitCode() == 0 ? QString() : QString::fromUtf8(p.readAllStandardOutput());
+}
+
 bool damageTablePage(const QString &project, const QString &table, bool zeroes)
 {
     int page = 0, pageSize = 0;

@@ -86,6 +86,11 @@ int addImported(ProjectStore &store, const QStringList &inputs);
 // Starts `job` and waits (handling events) until it has finished; false on timeout.
 bool runToEnd(markerlabel::Job &job, int timeoutMs = 120000);
 
+// What Ajv (tests/node) says of a report against docs/formats/report.schema.json: empty when it
+// is valid; with `lines`, a JSON Lines report. Fails the calling test on CI when the clients are
+// not installed, and says so otherwise.
+QString reportSchemaProblems(const QString &report, bool lines = false);
+
 // One run of the built markerlabel-cli: exit code (-1 crashed, -2 timed out and killed), output.
 struct CliRun {
     int code = -1;

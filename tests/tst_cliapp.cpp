@@ -250,6 +250,7 @@ private slots:
                            "rcll", "--jobs", "2", "--report", path("report.json")});
         QVERIFY2(r.code == 0, qPrintable(r.err));
         QVERIFY(r.err.contains("annotate:")); // plain progress lines when stderr is not a terminal
+        QCOMPARE(test::reportSchemaProblems(path("report.json")), QString());
         const QJsonObject report = readJson(path("report.json"));
         const QJsonArray images = report.value("images").toArray();
         QVERIFY(images.size() >= 60);
@@ -442,6 +443,7 @@ private slots:
         QCOMPARE(r.code, 1);
         for (const char *name : {"zero.jpg", "text.jpg", "bomb.png", "cut.jpg", "nowhere.png"})
             QVERIFY2(r.err.contains(name), name);
+        QCOMPARE(test::reportSchemaProblems(path("mixed.json")), QString());
         const QJsonObject report = readJson(path("mixed.json"));
         QCOMPARE(report.value("errors").toArray().size(), 5);
         const QJsonArray images = report.value("images").toArray();
@@ -463,6 +465,7 @@ private slots:
         const Run r = cli({"annotate", path("corpus"), "--project", path("corpus.mlproj"),
                            "--report", path("corpus.json")});
         QCOMPARE(r.code, 1);
+        QCOMPARE(test::reportSchemaProblems(path("corpus.json")), QString());
         const QJsonObject report = readJson(path("corpus.json"));
         QMap<QString, QJsonObject> images;
         // By the name inside the input folder ("display" where it differs from the stored path).

@@ -130,6 +130,10 @@ private slots:
         const QString out = dir.filePath("report.json");
         QString error;
         QVERIFY(ReportWriter::write(report, out, &error));
+        QCOMPARE(test::reportSchemaProblems(out), QString());
+        const QString lines = dir.filePath("report.jsonl");
+        QVERIFY(ReportWriter::writeLines(store, {{"/x/missing.jpg", "does not exist"}}, lines, &error));
+        QCOMPARE(test::reportSchemaProblems(lines, true), QString());
         QFile file(out);
         QVERIFY(file.open(QIODevice::ReadOnly));
         QCOMPARE(QJsonDocument::fromJson(file.readAll()).object(), report);
