@@ -12,6 +12,7 @@
 #include <QFileInfo>
 #include <QProcess>
 #include <QSqlDatabase>
+#include <QSqlError>
 #include <QSqlQuery>
 #include <QTest>
 #include <QtEndian>
@@ -101,6 +102,48 @@ CliRun runCli(const QStringList &args, int timeoutMs)
             QString::fromUtf8(p.readAllStandardError())};
 }
 
+FrameDetection detectionWithLabel(qint64 frameId, int markerId)
+{
+    FrameDetection d;
+    d.frameId = frameId;
+    d.ok = true;
+    d.width = 640;
+    d.height = 480;
+    d.sharpness = 123.5;
+    d.file = {4096, 1, QByteArray(32, 'a')}; // as read (merge takes only frames that have one)
+    Label l;
+    l.markerId = markerId;
+    l.classIndex = 0;
+    l.corners = {QPointF(10, 10), QPointF(50, 12), QPointF(48, 52), QPointF(9, 50)};
+    l.box = boundingBox(l.corners);
+    l.pass = QStringLiteral("default");
+    d.labels.append(l);
+    d.flags = {QStringLiteral("needs_review"), QStringLiteral("low_sharpness")};
+    return d;
+}
+bool writeOldProject(const QString &file, int version, const QStringList &statements,
+                     QString *error)
+{
+    if (!ProjectStore::createAtVersion(file, version, error))
+        return false;
+    const QString connection = QStringLiteral("old-v%1").arg(version);
+    bool ok = true;
+    {
+        QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), connection);
+        db.setDatabaseName(file);
+        ok = db.open();
+        QSqlQuery q(db);
+        for (const QString &sql : statements)
+            if (ok && !q.exec(sql)) {
+                *error = q.lastError().text();
+                ok = false;
+            }
+        db.close();
+    }
+    QSqlDatabase::removeDatabase(connection);
+    return ok;
+}
+
 QString reportSchemaProblems(const QString &report, bool lines)
 {
     const QString clients = QStringLiteral(MARKERLABEL_NODE_CLIENTS);
@@ -110,7 +153,8 @@ QString reportSchemaProblems(const QString &report, bool lines)
                    : QString(); // a developer's machine without the clients: nothing to say
     QProcess p;
     p.setWorkingDirectory(clients);
-    QStringList args{QStringLiteral("validate_json.mjs"), QStringLiteral(MARKERLABEL_REPORT_SCHEMA)};
+    QStringList args{QStringLiteral("validate_json.mjs"),
+                     QStringLiteral(MARKERLABEL_REPORT_SCHEMA)};
     if (lines)
         args << QStringLiteral("--lines");
     p.start(QStringLiteral("node"), args << report);

@@ -86,6 +86,13 @@ int addImported(ProjectStore &store, const QStringList &inputs);
 // Starts `job` and waits (handling events) until it has finished; false on timeout.
 bool runToEnd(markerlabel::Job &job, int timeoutMs = 120000);
 
+// A finished detection of `frameId` with one automatic label of `markerId` (640x480, flagged).
+FrameDetection detectionWithLabel(qint64 frameId, int markerId);
+// A project file at an older schema `version`, with `statements` run on it, as an older
+// MarkerLabel left it. False (and a message) if any step fails.
+bool writeOldProject(const QString &file, int version, const QStringList &statements,
+                     QString *error);
+
 // What Ajv (tests/node) says of a report against docs/formats/report.schema.json: empty when it
 // is valid; with `lines`, a JSON Lines report. Fails the calling test on CI when the clients are
 // not installed, and says so otherwise.

@@ -109,18 +109,18 @@ private slots:
             video.write(cv::imread(path("demo/sequence_a/" + f).toStdString()));
         video.release();
         const QString r = test::rosbagsDir();
-        const test::CliRun mixed = test::runCli(
-            {"annotate", path("demo/stills"), path("pass.avi"), r + "/r2_mcap_jpeg_png_zstd",
-             r + "/r2_jpeg_single.db3", r + "/r1_rgb8_jpeg_uncompressed.bag", "--project",
-             path("mixed.mlproj")});
+        const test::CliRun mixed =
+            test::runCli({"annotate", path("demo/stills"), path("pass.avi"),
+                          r + "/r2_mcap_jpeg_png_zstd", r + "/r2_jpeg_single.db3",
+                          r + "/r1_rgb8_jpeg_uncompressed.bag", "--project", path("mixed.mlproj")});
         QVERIFY2(mixed.code == 0, qPrintable(mixed.err));
         // Assisted: the model's proposals in the report.
-        QCOMPARE(test::runCli({"annotate", path("demo"), "--project", path("assisted.mlproj")}).code,
-                 0);
-        const test::CliRun assisted = test::runCli(
-            {"assist", "--project", path("assisted.mlproj"), "--model",
-             MARKERLABEL_TEST_DATA "/assist/marker_detector.onnx", "--frames", "all", "--conf",
-             "0.05"});
+        QCOMPARE(
+            test::runCli({"annotate", path("demo"), "--project", path("assisted.mlproj")}).code, 0);
+        const test::CliRun assisted =
+            test::runCli({"assist", "--project", path("assisted.mlproj"), "--model",
+                          MARKERLABEL_TEST_DATA "/assist/marker_detector.onnx", "--frames", "all",
+                          "--conf", "0.05"});
         QVERIFY2(assisted.code == 0, qPrintable(assisted.err));
         // Merged: two shards.
         for (const char *shard : {"1/2", "2/2"})
@@ -128,8 +128,8 @@ private slots:
                                    path(QStringLiteral("shard%1.mlproj").arg(shard[0]))})
                          .code,
                      0);
-        QCOMPARE(test::runCli({"merge", path("shard1.mlproj"), path("shard2.mlproj"),
-                               "--project", path("merged.mlproj")})
+        QCOMPARE(test::runCli({"merge", path("shard1.mlproj"), path("shard2.mlproj"), "--project",
+                               path("merged.mlproj")})
                      .code,
                  0);
     }
@@ -147,7 +147,8 @@ private slots:
         const QStringList reports = reportsOf(path(project + ".mlproj"), project);
         const Run json = run("node", {"validate_json.mjs", kSchema, reports[0]}, kClients);
         QVERIFY2(json.code == 0, qPrintable(json.out + json.err));
-        const Run lines = run("node", {"validate_json.mjs", kSchema, "--lines", reports[1]}, kClients);
+        const Run lines =
+            run("node", {"validate_json.mjs", kSchema, "--lines", reports[1]}, kClients);
         QVERIFY2(lines.code == 0, qPrintable(lines.out + lines.err));
         // Both layouts hold the same frames.
         const QJsonObject whole = readJson(reports[0]);
@@ -179,9 +180,10 @@ private slots:
     {
         QFETCH(QString, breakage);
         const QString broken = path("broken.json");
-        const Run python = run("python3", {"-c", QStringLiteral("import json\nr = json.load(open('%1'))\n%2\n"
-                                                                "json.dump(r, open('%3', 'w'))")
-                                                     .arg(path("assisted.json"), breakage, broken)});
+        const Run python =
+            run("python3", {"-c", QStringLiteral("import json\nr = json.load(open('%1'))\n%2\n"
+                                                 "json.dump(r, open('%3', 'w'))")
+                                      .arg(path("assisted.json"), breakage, broken)});
         QVERIFY2(python.code == 0, qPrintable(python.err));
         const Run v = run("node", {"validate_json.mjs", kSchema, broken}, kClients);
         QCOMPARE(v.code, 1);
@@ -191,14 +193,14 @@ private slots:
     // folders, the video's and every bag's, and finds it the size the report says.
     void aScriptWithOnlyJsonOpensEveryImage()
     {
-        const QString script = QStringLiteral(
-            "import json, os, struct, sys\n"
-            "r = json.load(open(sys.argv[1]))\n"
-            "opened = 0\n"
-            "for i in r['images']:\n"
-            "    with open(os.path.join(r['root'], i['file']), 'rb') as f:\n"
-            "        if len(f.read(16)) == 16: opened += 1\n"
-            "print(opened, len(r['images']))\n");
+        const QString script =
+            QStringLiteral("import json, os, struct, sys\n"
+                           "r = json.load(open(sys.argv[1]))\n"
+                           "opened = 0\n"
+                           "for i in r['images']:\n"
+                           "    with open(os.path.join(r['root'], i['file']), 'rb') as f:\n"
+                           "        if len(f.read(16)) == 16: opened += 1\n"
+                           "print(opened, len(r['images']))\n");
         const Run python = run("python3", {"-c", script, path("mixed.json")});
         QVERIFY2(python.code == 0, qPrintable(python.err));
         const QStringList counts = python.out.trimmed().split(u' ');
@@ -254,28 +256,31 @@ private slots:
         QFETCH(bool, withImages);
         const QString project = path("bags.mlproj");
         if (!QFileInfo::exists(project)) {
-            const test::CliRun annotated = test::runCli(QStringList{"annotate"} + imageBags() +
-                                                        QStringList{"--project", project,
-                                                                    "--dictionary", "DICT_6X6_250",
-                                                                    "--ids", "0-249"});
+            const test::CliRun annotated =
+                test::runCli(QStringList{"annotate"} + imageBags() +
+                             QStringList{"--project", project, "--dictionary", "DICT_6X6_250",
+                                         "--ids", "0-249"});
             QVERIFY2(annotated.code == 0, qPrintable(annotated.err));
         }
         const QString out = path(withImages ? "fox-images" : "fox");
-        QStringList exportArgs{"export", "--project", project, "--format", "foxglove", "--out", out};
+        QStringList exportArgs{"export",   "--project", project, "--format",
+                               "foxglove", "--out",     out};
         if (withImages)
             exportArgs << "--with-images";
         const test::CliRun exported = test::runCli(exportArgs);
         QVERIFY2(exported.code == 0, qPrintable(exported.err));
         // What the project says: each labelled bag frame, by bag, topic and record time.
-        QCOMPARE(test::runCli({"report", "--project", project, "--out", path("bags.json")}).code, 0);
+        QCOMPARE(test::runCli({"report", "--project", project, "--out", path("bags.json")}).code,
+                 0);
         QHash<QString, QJsonObject> expected; // "bag|topic|record ns" -> the image
         for (const QJsonValue &v : readJson(path("bags.json")).value("images").toArray()) {
             const QJsonObject image = v.toObject(), bag = image.value("bag").toObject();
             if (!image.value("labels").toArray().isEmpty())
-                expected.insert(QStringLiteral("%1|%2|%3").arg(bag.value("path").toString(),
-                                                              bag.value("topic").toString())
-                                    .arg(bag.value("timestamp_ns").toInteger()),
-                                image);
+                expected.insert(
+                    QStringLiteral("%1|%2|%3")
+                        .arg(bag.value("path").toString(), bag.value("topic").toString())
+                        .arg(bag.value("timestamp_ns").toInteger()),
+                    image);
         }
         QVERIFY(expected.size() >= 90);
         const QStringList files = QDir(out).entryList({"*.mcap"}, QDir::Files);
@@ -289,19 +294,23 @@ private slots:
         for (const QJsonValue &fv : QJsonDocument::fromJson(read.out.toUtf8()).array()) {
             const QJsonObject file = fv.toObject();
             QVERIFY(file.value("library").toString().startsWith("MarkerLabel"));
-            QCOMPARE(file.value("streamedMessages").toInt(), file.value("messages").toArray().size());
+            QCOMPARE(file.value("streamedMessages").toInt(),
+                     file.value("messages").toArray().size());
             QHash<QString, QString> imageTopicOf;
             for (const QJsonValue &cv : file.value("channels").toArray()) {
                 const QJsonObject c = cv.toObject();
                 QCOMPARE(c.value("messageEncoding").toString(), QStringLiteral("json"));
                 QCOMPARE(c.value("schemaEncoding").toString(), QStringLiteral("jsonschema"));
-                QVERIFY2(c.value("schemaMatchesPublished").toBool(), qPrintable(c.value("topic").toString()));
-                const QString imageTopic = c.value("metadata").toObject().value("markerlabel.image_topic").toString();
+                QVERIFY2(c.value("schemaMatchesPublished").toBool(),
+                         qPrintable(c.value("topic").toString()));
+                const QString imageTopic =
+                    c.value("metadata").toObject().value("markerlabel.image_topic").toString();
                 if (c.value("schemaName").toString() == u"foxglove.ImageAnnotations")
                     QCOMPARE(c.value("topic").toString(), imageTopic + "/annotations");
-                imageTopicOf.insert(c.value("topic").toString(),
-                                    c.value("metadata").toObject().value("markerlabel.bag").toString() +
-                                        u'|' + imageTopic);
+                imageTopicOf.insert(
+                    c.value("topic").toString(),
+                    c.value("metadata").toObject().value("markerlabel.bag").toString() + u'|' +
+                        imageTopic);
             }
             for (const QJsonValue &mv : file.value("messages").toArray()) {
                 const QJsonObject m = mv.toObject();
@@ -314,7 +323,8 @@ private slots:
                 const qint64 stampNs = image.value("bag").toObject().value("stamp_ns").toInteger();
                 const QJsonObject data = m.value("data").toObject();
                 const QJsonObject stamp = data.value("timestamp").toObject();
-                QCOMPARE(stamp.value("sec").toInteger() * 1'000'000'000 + stamp.value("nsec").toInteger(),
+                QCOMPARE(stamp.value("sec").toInteger() * 1'000'000'000 +
+                             stamp.value("nsec").toInteger(),
                          stampNs);
                 if (data.contains("format")) { // an image message
                     ++images;
@@ -331,11 +341,18 @@ private slots:
                     const QJsonArray points = polygon.value("points").toArray();
                     QCOMPARE(points.size(), 4);
                     for (int k = 0; k < 4; ++k) {
-                        QCOMPARE(points[k].toObject().value("x").toDouble(), corners[k].toArray()[0].toDouble());
-                        QCOMPARE(points[k].toObject().value("y").toDouble(), corners[k].toArray()[1].toDouble());
+                        QCOMPARE(points[k].toObject().value("x").toDouble(),
+                                 corners[k].toArray()[0].toDouble());
+                        QCOMPARE(points[k].toObject().value("y").toDouble(),
+                                 corners[k].toArray()[1].toDouble());
                     }
-                    QVERIFY(data.value("texts").toArray()[i].toObject().value("text").toString().startsWith(
-                        QString::number(labels[i].toObject().value("id").toInt())));
+                    QVERIFY(
+                        data.value("texts")
+                            .toArray()[i]
+                            .toObject()
+                            .value("text")
+                            .toString()
+                            .startsWith(QString::number(labels[i].toObject().value("id").toInt())));
                 }
             }
         }

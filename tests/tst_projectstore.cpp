@@ -21,50 +21,6 @@ QByteArray readAll(const QString &path)
     return f.readAll();
 }
 
-FrameDetection detectionWithLabel(qint64 frameId, int markerId)
-{
-    FrameDetection d;
-    d.frameId = frameId;
-    d.ok = true;
-    d.width = 640;
-    d.height = 480;
-    d.sharpness = 123.5;
-    d.file = {4096, 1, QByteArray(32, 'a')}; // as read (merge takes only frames that have one)
-    Label l;
-    l.markerId = markerId;
-    l.classIndex = 0;
-    l.corners = {QPointF(10, 10), QPointF(50, 12), QPointF(48, 52), QPointF(9, 50)};
-    l.box = boundingBox(l.corners);
-    l.pass = QStringLiteral("default");
-    d.labels.append(l);
-    d.flags = {QStringLiteral("needs_review"), QStringLiteral("low_sharpness")};
-    return d;
-}
-// A project file at an older schema `version`, with `statements` run on it, as an older
-// MarkerLabel left it. False (and a message) if any step fails.
-bool writeOldProject(const QString &file, int version, const QStringList &statements,
-                     QString *error)
-{
-    if (!ProjectStore::createAtVersion(file, version, error))
-        return false;
-    const QString connection = QStringLiteral("old-v%1").arg(version);
-    bool ok = true;
-    {
-        QSqlDatabase db = QSqlDatabase::addDatabase("QSQLITE", connection);
-        db.setDatabaseName(file);
-        ok = db.open();
-        QSqlQuery q(db);
-        for (const QString &sql : statements)
-            if (ok && !q.exec(sql)) {
-                *error = q.lastError().text();
-                ok = false;
-            }
-        db.close();
-    }
-    QSqlDatabase::removeDatabase(connection);
-    return ok;
-}
-
 // `part`, closed, merged into a new project `merged` that `whole` opens.
 bool mergeIntoNewProject(ProjectStore &part, const QString &merged, ProjectStore &whole,
                          QString *error)
@@ -133,7 +89,7 @@ private slots:
             QCOMPARE(store.addFrames({{dir.filePath("images/a.jpg"), "a.jpg", "", -1}}),
                      0); // no duplicates
             frameId = store.frames().first().id;
-            QVERIFY(store.saveDetection(detectionWithLabel(frameId, 101)));
+            QVERIFY(store.saveDetection(test::detectionWithLabel(frameId, 101)));
         }
         ProjectStore store;
         QVERIFY(store.open(file, ProjectStore::OpenMode::OpenExisting, nullptr));
@@ -182,8 +138,8 @@ private slots:
         store.addFrames(
             {{dir.filePath("a.jpg"), "a.jpg", "", -1}, {dir.filePath("b.jpg"), "b.jpg", "", -1}});
         const QList<Frame> frames = store.frames();
-        QVERIFY(store.saveDetection(detectionWithLabel(frames[0].id, 101)));
-        QVERIFY(store.saveDetection(detectionWithLabel(frames[1].id, 102)));
+        QVERIFY(store.saveDetection(test::detectionWithLabel(frames[0].id, 101)));
+        QVERIFY(store.saveDetection(test::detectionWithLabel(frames[1].id, 102)));
         QVERIFY(store.setReviewState(frames[1].id, ReviewState::Reviewed));
         // Only untouched frames are offered for re-annotation, and a second save replaces, not
         // adds.
@@ -191,7 +147,7 @@ private slots:
         QCOMPARE(again.size(), 1);
         QCOMPARE(again[0].id, frames[0].id);
         QVERIFY(store.framesToAnnotate(false).isEmpty());
-        QVERIFY(store.saveDetection(detectionWithLabel(frames[0].id, 103)));
+        QVERIFY(store.saveDetection(test::detectionWithLabel(frames[0].id, 103)));
         QCOMPARE(store.labels(frames[0].id).size(), 1);
         QCOMPARE(store.labels(frames[0].id)[0].markerId, 103);
     }
@@ -203,7 +159,7 @@ private slots:
         QTemporaryDir dir;
         const QString file = dir.filePath("v7.mlproj");
         QString error;
-        QVERIFY2(writeOldProject(
+        QVERIFY2(test::writeOldProject(
                      file, 7,
                      {"INSERT INTO frames(id, path, display_name) VALUES(4, 'a.jpg', 'a.jpg')"},
                      &error),
@@ -211,7 +167,7 @@ private slots:
         ProjectStore store;
         QVERIFY2(store.open(file, ProjectStore::OpenMode::OpenExisting, &error), qPrintable(error));
         QVERIFY(store.reviewHints(4).isEmpty());
-        FrameDetection d = detectionWithLabel(4, 101);
+        FrameDetection d = test::detectionWithLabel(4, 101);
         const ReviewHint cut{
             "marker_cut",
             {QPointF(600, 100), QPointF(700, 98), QPointF(702, 200), QPointF(601, 203)}};
@@ -246,14 +202,14 @@ private slots:
         const QList<Frame> frames = store.frames();
         QCOMPARE(frames.size(), 3);
         const Corners square{QPointF(1, 2), QPointF(30, 2), QPointF(30, 31), QPointF(1, 31)};
-        FrameDetection a = detectionWithLabel(frames[0].id, 101);
-        a.labels.append(detectionWithLabel(frames[0].id, 102).labels);
+        FrameDetection a = test::detectionWithLabel(frames[0].id, 101);
+        a.labels.append(test::detectionWithLabel(frames[0].id, 102).labels);
         a.hints = {{"marker_cut", square}};
-        FrameDetection b = detectionWithLabel(frames[1].id, 0);
+        FrameDetection b = test::detectionWithLabel(frames[1].id, 0);
         b.labels.clear();
         b.flags = {QStringLiteral("blurred")};
         b.ignored = {{7, square}};
-        FrameDetection c = detectionWithLabel(frames[2].id, 103);
+        FrameDetection c = test::detectionWithLabel(frames[2].id, 103);
         c.sharpness = 9.25;
         c.hints = {{"small_marker", square}, {"rejected_candidates", square}};
         QVERIFY2(store.saveDetections({a, b, c}), qPrintable(store.lastError()));
@@ -281,7 +237,7 @@ private slots:
         // Again, the other way round: the first frame loses its rows, the last gains some.
         a.labels.clear();
         a.hints.clear();
-        c.labels.append(detectionWithLabel(frames[2].id, 104).labels);
+        c.labels.append(test::detectionWithLabel(frames[2].id, 104).labels);
         QVERIFY2(store.saveDetections({c, a}), qPrintable(store.lastError()));
         QCOMPARE(ids(frames[0].id), QList<int>{});
         QVERIFY(store.reviewHints(frames[0].id).isEmpty());
@@ -299,11 +255,11 @@ private slots:
             store.open(dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
         store.addFrames({{dir.filePath("a.jpg"), "a.jpg", "", -1}});
         const qint64 id = store.frames().first().id;
-        QVERIFY(store.saveDetection(detectionWithLabel(id, 101)));
+        QVERIFY(store.saveDetection(test::detectionWithLabel(id, 101)));
         // The second detection in the batch names a frame that does not exist: all of it rolls
         // back.
-        QVERIFY(
-            !store.saveDetections({detectionWithLabel(id, 104), detectionWithLabel(id + 99, 105)}));
+        QVERIFY(!store.saveDetections(
+            {test::detectionWithLabel(id, 104), test::detectionWithLabel(id + 99, 105)}));
         QVERIFY(!store.lastError().isEmpty());
         QCOMPARE(store.labels(id).size(), 1);
         QCOMPARE(store.labels(id)[0].markerId, 101);
@@ -436,7 +392,7 @@ private slots:
         QTemporaryDir dir;
         const QString file = dir.filePath("v5.mlproj");
         QString error;
-        QVERIFY2(writeOldProject(
+        QVERIFY2(test::writeOldProject(
                      file, 5,
                      {"INSERT INTO frames(id, path, display_name, width, height)"
                       " VALUES(3, 'a.jpg', 'a.jpg', 640, 480)",
@@ -479,7 +435,7 @@ private slots:
         QTemporaryDir dir;
         const QString file = dir.filePath("v6.mlproj");
         QString error;
-        QVERIFY2(writeOldProject(
+        QVERIFY2(test::writeOldProject(
                      file, 6,
                      {"INSERT INTO frames(id, path, display_name) VALUES(3, 'a.jpg', 'a.jpg')"},
                      &error),
@@ -511,7 +467,7 @@ private slots:
         QTemporaryDir dir;
         const QString file = dir.filePath("old.mlproj");
         QString error;
-        QVERIFY2(writeOldProject(
+        QVERIFY2(test::writeOldProject(
                      file, 1, {"INSERT INTO frames(path, display_name) VALUES('a.jpg', 'a.jpg')"},
                      &error),
                  qPrintable(error));
@@ -523,132 +479,6 @@ private slots:
         QVERIFY(store.integrityCheck());
         ProjectStore backup;
         QVERIFY(backup.open(store.migrationBackup(), ProjectStore::OpenMode::OpenExisting, &error));
-    }
-
-    // A project from before sources were recorded: its frames tell them (a folder of stills, a
-    // video's and a bag's frames folders), so its frames stay inside its sources.
-    void anOlderProjectGetsTheSourcesItsFramesTell()
-    {
-        QTemporaryDir dir;
-        const QString file = dir.filePath("old.mlproj");
-        QString error;
-        QVERIFY2(writeOldProject(
-                     file, 8,
-                     {"INSERT INTO frames(path, display_name) VALUES('../photos/a.jpg', 'a.jpg')",
-                      "INSERT INTO frames(path, display_name, group_key) VALUES("
-                      "'old.mlproj.frames/run.mp4-0123456789/frame_000000.jpg', 'f', "
-                      "'video:/data/run.mp4')",
-                      "INSERT INTO frames(path, display_name, bag, bag_topic) VALUES("
-                      "'old.mlproj.frames/bag-0123456789/cam-abcdef/1.png', 'b', '/data/bag', "
-                      "'/cam')"},
-                     &error),
-                 qPrintable(error));
-        ProjectStore store;
-        QVERIFY2(store.open(file, ProjectStore::OpenMode::OpenExisting, &error), qPrintable(error));
-        const QList<Source> sources = store.sources();
-        QCOMPARE(sources.size(), 3);
-        QCOMPARE(sources[0],
-                 (Source{SourceKind::Folder, QDir::cleanPath(dir.filePath("../photos")), {}, {}}));
-        QCOMPARE(sources[1].kind, SourceKind::Video);
-        QCOMPARE(sources[1].path, QStringLiteral("/data/run.mp4"));
-        QCOMPARE(sources[1].framesFolder, dir.filePath("old.mlproj.frames/run.mp4-0123456789"));
-        QCOMPARE(sources[2].kind, SourceKind::Bag);
-        QCOMPARE(sources[2].framesFolder, dir.filePath("old.mlproj.frames/bag-0123456789"));
-        for (const Frame &f : store.frames())
-            QVERIFY2(store.isInsideSources(store.absolutePath(f.path), sources),
-                     qPrintable(f.path));
-        QVERIFY(!store.isInsideSources(dir.filePath("../elsewhere/x.jpg"), sources));
-        QVERIFY(!store.isInsideSources(dir.filePath("../photos-other/x.jpg"), sources));
-    }
-
-    // A label that would not normalise into [0, 1] never reaches the store, whichever way it
-    // comes: on a frame of no size, or wholly outside the image.
-    void labelsThatCannotNormaliseAreRefused_data()
-    {
-        QTest::addColumn<int>("width");
-        QTest::addColumn<int>("height");
-        QTest::addColumn<double>("x");
-        QTest::addColumn<bool>("stored");
-        QTest::newRow("inside") << 640 << 480 << 10.0 << true;
-        QTest::newRow("cut by the border") << 640 << 480 << 630.0 << true;
-        QTest::newRow("frame of no size") << 0 << 0 << 10.0 << false;
-        QTest::newRow("frame of negative size") << -1 << 0 << 10.0 << false;
-        QTest::newRow("right of the image") << 640 << 480 << 700.0 << false;
-        QTest::newRow("infinitely far") << 640 << 480 << 1e300 << false;
-    }
-
-    // The same rule on the rows themselves, however they are written: one corner far off, a
-    // corner that is text, a label of no area.
-    void labelRowsThatCannotNormaliseAreRefused_data()
-    {
-        QTest::addColumn<QString>("corners"); // x1, y1, ..., y4 as SQL values
-        QTest::addColumn<bool>("stored");
-        QTest::newRow("inside") << "10, 10, 50, 10, 50, 50, 10, 50" << true;
-        QTest::newRow("one corner far off") << "1e300, 10, 50, 10, 50, 50, 10, 50" << false;
-        QTest::newRow("one corner minus infinity") << "-9e999, 10, 50, 10, 50, 50, 10, 50" << false;
-        QTest::newRow("a corner that is text") << "'x', 10, 50, 10, 50, 50, 10, 50" << false;
-        QTest::newRow("no area") << "10, 10, 10, 10, 10, 10, 10, 10" << false;
-    }
-    void labelRowsThatCannotNormaliseAreRefused()
-    {
-        QFETCH(QString, corners);
-        QFETCH(bool, stored);
-        QTemporaryDir dir;
-        ProjectStore store;
-        QVERIFY(
-            store.open(dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
-        store.addFrames({{dir.filePath("a.jpg"), "a.jpg", "", -1}});
-        QVERIFY(store.saveDetection(detectionWithLabel(store.frames().first().id, 101)));
-        store.close();
-        QSqlDatabase db = QSqlDatabase::addDatabase("QSQLITE", "rows");
-        db.setDatabaseName(dir.filePath("p.mlproj"));
-        QVERIFY(db.open());
-        QSqlQuery q(db);
-        const bool inserted =
-            q.exec(QStringLiteral(
-                       "INSERT INTO labels(frame_id, marker_id, class_index, x1, y1, x2, y2, x3,"
-                       " y3, x4, y4, box_x, box_y, box_w, box_h, source, status)"
-                       " SELECT id, 102, 1, %1, 10, 10, 40, 40, 'manual', 'accepted' FROM frames")
-                       .arg(corners));
-        QCOMPARE(inserted, stored);
-        if (!stored)
-            QVERIFY2(q.lastError().text().contains("must overlap the image"),
-                     qPrintable(q.lastError().text()));
-        db.close();
-        db = QSqlDatabase();
-        QSqlDatabase::removeDatabase("rows");
-    }
-    void labelsThatCannotNormaliseAreRefused()
-    {
-        QFETCH(int, width);
-        QFETCH(int, height);
-        QFETCH(double, x);
-        QFETCH(bool, stored);
-        QTemporaryDir dir;
-        ProjectStore store;
-        QVERIFY(
-            store.open(dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
-        store.addFrames({{dir.filePath("a.jpg"), "a.jpg", "", -1}});
-        FrameDetection d = detectionWithLabel(store.frames().first().id, 101);
-        d.width = width;
-        d.height = height;
-        for (QPointF &p : d.labels.first().corners)
-            p.rx() += x;
-        d.labels.first().box = boundingBox(d.labels.first().corners);
-        QCOMPARE(store.saveDetection(d), stored);
-        QCOMPARE(store.labels(d.frameId).size(), stored ? 1 : 0);
-        if (!stored)
-            QVERIFY2(store.lastError().contains("must overlap the image"),
-                     qPrintable(store.lastError()));
-        if (width > 0) { // a person's edit is held to the same rule
-            Label l = d.labels.first();
-            l.frameId = d.frameId;
-            l.source = LabelSource::Manual;
-            if (stored)
-                QVERIFY(store.insertLabel(l) > 0);
-            else
-                QCOMPARE(store.insertLabel(l), 0);
-        }
     }
 
     void unusableLocations_data()

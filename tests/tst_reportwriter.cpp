@@ -132,7 +132,8 @@ private slots:
         QVERIFY(ReportWriter::write(report, out, &error));
         QCOMPARE(test::reportSchemaProblems(out), QString());
         const QString lines = dir.filePath("report.jsonl");
-        QVERIFY(ReportWriter::writeLines(store, {{"/x/missing.jpg", "does not exist"}}, lines, &error));
+        QVERIFY(
+            ReportWriter::writeLines(store, {{"/x/missing.jpg", "does not exist"}}, lines, &error));
         QCOMPARE(test::reportSchemaProblems(lines, true), QString());
         QFile file(out);
         QVERIFY(file.open(QIODevice::ReadOnly));

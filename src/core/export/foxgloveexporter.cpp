@@ -32,14 +32,20 @@ QJsonObject object(const QJsonObject &properties, const QStringList &required,
         o.insert(QStringLiteral("title"), title);
     return o;
 }
-QJsonObject number() { return {{"type", "number"}}; }
-QJsonObject arrayOf(const QJsonObject &items) { return {{"type", "array"}, {"items", items}}; }
+QJsonObject number()
+{
+    return {{"type", "number"}};
+}
+QJsonObject arrayOf(const QJsonObject &items)
+{
+    return {{"type", "array"}, {"items", items}};
+}
 QJsonObject timeSchema()
 {
-    return object({{"sec", QJsonObject{{"type", "integer"}, {"minimum", 0}}},
-                   {"nsec", QJsonObject{{"type", "integer"}, {"minimum", 0},
-                                        {"maximum", 999999999}}}},
-                  {}, QStringLiteral("time"));
+    return object(
+        {{"sec", QJsonObject{{"type", "integer"}, {"minimum", 0}}},
+         {"nsec", QJsonObject{{"type", "integer"}, {"minimum", 0}, {"maximum", 999999999}}}},
+        {}, QStringLiteral("time"));
 }
 QJsonObject colorSchema()
 {
@@ -53,9 +59,9 @@ QJsonObject pointSchema()
 }
 QJsonObject metadataSchema()
 {
-    return arrayOf(object({{"key", QJsonObject{{"type", "string"}}},
-                           {"value", QJsonObject{{"type", "string"}}}},
-                          {"key", "value"}, QStringLiteral("foxglove.KeyValuePair")));
+    return arrayOf(object(
+        {{"key", QJsonObject{{"type", "string"}}}, {"value", QJsonObject{{"type", "string"}}}},
+        {"key", "value"}, QStringLiteral("foxglove.KeyValuePair")));
 }
 
 // ---- colours by status, as the review window draws them (Okabe-Ito) ----
@@ -123,25 +129,24 @@ bool writeBag(const BagFrames &bag, const QString &file, const FoxgloveOptions &
         return false;
     }
     McapWriter mcap(out, QStringLiteral("%1 %2").arg(QLatin1String(FoxgloveExporter::kLibrary),
-                                                      QStringLiteral(MARKERLABEL_VERSION)));
+                                                     QStringLiteral(MARKERLABEL_VERSION)));
     const quint16 annotationsSchema =
         mcap.addSchema(QStringLiteral("foxglove.ImageAnnotations"), QStringLiteral("jsonschema"),
                        FoxgloveExporter::imageAnnotationsSchema());
-    const quint16 imageSchema =
-        options.withImages ? mcap.addSchema(QStringLiteral("foxglove.CompressedImage"),
-                                            QStringLiteral("jsonschema"),
-                                            FoxgloveExporter::compressedImageSchema())
-                           : 0;
+    const quint16 imageSchema = options.withImages
+                                    ? mcap.addSchema(QStringLiteral("foxglove.CompressedImage"),
+                                                     QStringLiteral("jsonschema"),
+                                                     FoxgloveExporter::compressedImageSchema())
+                                    : 0;
     for (auto topic = bag.byTopic.cbegin(); topic != bag.byTopic.cend(); ++topic) {
         const QMap<QString, QString> origin{{"markerlabel.bag", bag.path},
                                             {"markerlabel.image_topic", topic.key()}};
-        const quint16 annotations = mcap.addChannel(
-            annotationsSchema, topic.key() + QStringLiteral("/annotations"),
-            QStringLiteral("json"), origin);
-        const quint16 images =
-            options.withImages
-                ? mcap.addChannel(imageSchema, topic.key(), QStringLiteral("json"), origin)
-                : 0;
+        const quint16 annotations =
+            mcap.addChannel(annotationsSchema, topic.key() + QStringLiteral("/annotations"),
+                            QStringLiteral("json"), origin);
+        const quint16 images = options.withImages ? mcap.addChannel(imageSchema, topic.key(),
+                                                                    QStringLiteral("json"), origin)
+                                                  : 0;
         for (const ProjectStore::FrameRecord &r : topic.value()) {
             const BagOrigin &o = *r.frame.bag;
             const qint64 time = imageTime(o);
@@ -162,8 +167,7 @@ bool writeBag(const BagFrames &bag, const QString &file, const FoxgloveOptions &
                     ++s.images;
                 }
             }
-            const QJsonObject message =
-                FoxgloveExporter::annotationsOf(r.frame, r.labels, markers);
+            const QJsonObject message = FoxgloveExporter::annotationsOf(r.frame, r.labels, markers);
             mcap.addMessage(annotations, o.timestampNs, o.timestampNs,
                             QJsonDocument(message).toJson(QJsonDocument::Compact));
             ++s.messages;
@@ -182,12 +186,16 @@ bool writeBag(const BagFrames &bag, const QString &file, const FoxgloveOptions &
 
 QByteArray FoxgloveExporter::imageAnnotationsSchema()
 {
-    const QJsonObject circle = object(
-        {{"timestamp", timeSchema()}, {"position", pointSchema()}, {"diameter", number()},
-         {"thickness", number()}, {"fill_color", colorSchema()}, {"outline_color", colorSchema()},
-         {"metadata", metadataSchema()}},
-        {"timestamp", "position", "diameter", "thickness", "fill_color", "outline_color"},
-        QStringLiteral("foxglove.CircleAnnotation"));
+    const QJsonObject circle =
+        object({{"timestamp", timeSchema()},
+                {"position", pointSchema()},
+                {"diameter", number()},
+                {"thickness", number()},
+                {"fill_color", colorSchema()},
+                {"outline_color", colorSchema()},
+                {"metadata", metadataSchema()}},
+               {"timestamp", "position", "diameter", "thickness", "fill_color", "outline_color"},
+               QStringLiteral("foxglove.CircleAnnotation"));
     // 0 unknown, 1 points, 2 line loop (a closed polygon), 3 line strip, 4 line list
     const QJsonObject pointsType{{"type", "integer"}, {"minimum", 0}, {"maximum", 4}};
     const QJsonObject points = object({{"timestamp", timeSchema()},
@@ -201,20 +209,23 @@ QByteArray FoxgloveExporter::imageAnnotationsSchema()
                                       {"timestamp", "type", "points", "outline_color",
                                        "outline_colors", "fill_color", "thickness"},
                                       QStringLiteral("foxglove.PointsAnnotation"));
-    const QJsonObject text = object(
-        {{"timestamp", timeSchema()}, {"position", pointSchema()},
-         {"text", QJsonObject{{"type", "string"}}}, {"font_size", number()},
-         {"text_color", colorSchema()}, {"background_color", colorSchema()},
-         {"metadata", metadataSchema()}},
-        {"timestamp", "position", "text", "font_size", "text_color", "background_color"},
-        QStringLiteral("foxglove.TextAnnotation"));
-    QJsonObject schema = object({{"timestamp", timeSchema()},
-                                 {"circles", arrayOf(circle)},
-                                 {"points", arrayOf(points)},
-                                 {"texts", arrayOf(text)},
-                                 {"metadata", metadataSchema()}},
-                                {"circles", "points", "texts"},
-                                QStringLiteral("foxglove.ImageAnnotations"));
+    const QJsonObject text =
+        object({{"timestamp", timeSchema()},
+                {"position", pointSchema()},
+                {"text", QJsonObject{{"type", "string"}}},
+                {"font_size", number()},
+                {"text_color", colorSchema()},
+                {"background_color", colorSchema()},
+                {"metadata", metadataSchema()}},
+               {"timestamp", "position", "text", "font_size", "text_color", "background_color"},
+               QStringLiteral("foxglove.TextAnnotation"));
+    QJsonObject schema =
+        object({{"timestamp", timeSchema()},
+                {"circles", arrayOf(circle)},
+                {"points", arrayOf(points)},
+                {"texts", arrayOf(text)},
+                {"metadata", metadataSchema()}},
+               {"circles", "points", "texts"}, QStringLiteral("foxglove.ImageAnnotations"));
     schema.insert(QStringLiteral("description"),
                   QStringLiteral("Marker labels over a camera image, written by MarkerLabel"));
     return QJsonDocument(schema).toJson(QJsonDocument::Compact);
@@ -320,9 +331,9 @@ bool FoxgloveExporter::exportProject(const ProjectStore &store, const FoxgloveOp
     FoxgloveSummary &s = summary ? *summary : local;
     QMap<QString, BagFrames> bags;
     const bool read = store.forEachFrame([&](const ProjectStore::FrameRecord &r) {
-        const bool labelled =
-            std::any_of(r.labels.cbegin(), r.labels.cend(),
-                        [](const Label &l) { return l.status != LabelStatus::Rejected; });
+        const bool labelled = std::any_of(r.labels.cbegin(), r.labels.cend(), [](const Label &l) {
+            return l.status != LabelStatus::Rejected;
+        });
         if (!r.frame.bag || !labelled)
             return true;
         // Labels of an image that changed since would be drawn over another picture.

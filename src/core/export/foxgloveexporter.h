@@ -19,7 +19,7 @@ struct FoxgloveSummary {
     int bags = 0;
     int messages = 0; // annotation messages (one per labelled frame)
     int labels = 0;
-    int images = 0; // image messages, with withImages
+    int images = 0;       // image messages, with withImages
     QStringList problems; // frames left out ("file: reason"); the rest is written
     bool cancelled = false;
 };

@@ -92,8 +92,7 @@ void McapWriter::write(const QByteArray &bytes)
     m_position += quint64(bytes.size());
 }
 
-quint16 McapWriter::addSchema(const QString &name, const QString &encoding,
-                              const QByteArray &data)
+quint16 McapWriter::addSchema(const QString &name, const QString &encoding, const QByteArray &data)
 {
     const quint16 id = ++m_schemas;
     const QByteArray record =
@@ -229,18 +228,18 @@ bool McapWriter::finish()
         Content offsets;
         for (auto it = c.messageIndexOffsets.cbegin(); it != c.messageIndexOffsets.cend(); ++it)
             offsets.u16(it.key()).u64(it.value());
-        indexes += Content()
-                       .u64(quint64(c.start))
-                       .u64(quint64(c.end))
-                       .u64(c.offset)
-                       .u64(c.length)
-                       .bytes32(offsets.data())
-                       .u64(c.messageIndexLength)
-                       .text(c.compressedSize < c.uncompressedSize ? QStringLiteral("zstd")
-                                                                   : QString())
-                       .u64(c.compressedSize)
-                       .u64(c.uncompressedSize)
-                       .record(kChunkIndex);
+        indexes +=
+            Content()
+                .u64(quint64(c.start))
+                .u64(quint64(c.end))
+                .u64(c.offset)
+                .u64(c.length)
+                .bytes32(offsets.data())
+                .u64(c.messageIndexLength)
+                .text(c.compressedSize < c.uncompressedSize ? QStringLiteral("zstd") : QString())
+                .u64(c.compressedSize)
+                .u64(c.uncompressedSize)
+                .record(kChunkIndex);
     }
     summaryWrite(kChunkIndex, indexes);
     const quint64 offsetsStart = m_position;

@@ -2,8 +2,7 @@
 
 namespace markerlabel {
 
-FoxgloveExportJob::FoxgloveExportJob(ProjectStore *store, FoxgloveOptions options,
-                                     QObject *parent)
+FoxgloveExportJob::FoxgloveExportJob(ProjectStore *store, FoxgloveOptions options, QObject *parent)
     : Job(tr("Exporting to Foxglove"), parent)
     , m_store(store)
     , m_options(std::move(options))
