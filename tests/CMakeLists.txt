@@ -5,6 +5,7 @@ target_include_directories(markerlabel_testsupport PUBLIC ${CMAKE_CURRENT_SOURCE
 target_include_directories(markerlabel_testsupport SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(markerlabel_testsupport PUBLIC
     MARKERLABEL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    MARKERLABEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     MARKERLABEL_CLI="$<TARGET_FILE:markerlabel-cli>"
     MARKERLABEL_NODE_CLIENTS="${CMAKE_CURRENT_SOURCE_DIR}/node"
     MARKERLABEL_REPORT_SCHEMA="${PROJECT_SOURCE_DIR}/docs/formats/report.schema.json")
@@ -92,6 +93,7 @@ markerlabel_add_test(tst_externalformats)
 add_dependencies(tst_externalformats markerlabel-cli)
 # tst_dataloss starts the CLI hundreds of times (attacks on --out, kills): the sanitizer run
 # leaves it to the plain run (tst_cliapp drives the same commands there). Longest first.
+markerlabel_add_test(tst_readme)
 set_tests_properties(tst_dataloss PROPERTIES LABELS spawns-cli)
 set_tests_properties(tst_cliapp tst_dataloss PROPERTIES COST 200)
 markerlabel_add_test(tst_mainwindow WIDGETS)

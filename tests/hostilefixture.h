@@ -106,5 +106,4 @@ inline CliRun shell(const QString &command, const QString &dir)
             QString::fromUtf8(p.readAllStandardError())};
 }
 
-
 } // namespace markerlabel::test

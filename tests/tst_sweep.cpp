@@ -276,6 +276,59 @@ private slots:
             problems.join('\n').contains(changed + ": the image changed since it was annotated"),
             qPrintable(problems.join('\n')));
     }
+
+    // --export DIR judges the export's test split by the labels it holds, also automatic labels
+    // nobody reviewed (--include all): the robust detector wrote them, so it recognises them
+    // all, and nothing of the export counts as a false detection. A label line the data.yaml
+    // cannot name leaves its frame out, by file and line.
+    void anExportsTestSplitIsJudgedByItsLabelFiles()
+    {
+        QTemporaryDir dir;
+        ProjectStore store;
+        QVERIFY(test::makeReviewedProject(dir.path(), dir.filePath("p.mlproj"), store));
+        ExportOptions exportOptions;
+        exportOptions.outDir = dir.filePath("ds");
+        exportOptions.split.ratios = {0.4, 0.3, 0.3};
+        exportOptions.include = IncludeMode::All;
+        QString error;
+        QVERIFY2(DatasetExporter::exportProject(&store, exportOptions, nullptr, nullptr, &error),
+                 qPrintable(error));
+        int exportedLines = 0, labelFiles = 0;
+        QString someLabelFile;
+        for (const QString &file : test::filesUnder(dir.filePath("ds/labels/test"))) {
+            QFile f(dir.filePath("ds/labels/test/" + file));
+            QVERIFY(f.open(QIODevice::ReadOnly));
+            const int lines = int(f.readAll().trimmed().split('\n').size());
+            ++labelFiles;
+            if (f.size() > 0) {
+                exportedLines += lines;
+                someLabelFile = f.fileName();
+            }
+        }
+        QVERIFY(labelFiles > 1 && exportedLines > 0);
+        test::writePerfectPredictions(store, dir.filePath("preds"));
+        SweepRequest request;
+        request.predictionsDir = dir.filePath("preds");
+        request.frames = SweepFrames::Export;
+        request.exportDir = dir.filePath("ds");
+        SweepResult result;
+        QStringList problems;
+        QVERIFY2(runSweep(store, request, &result, &problems, &error), qPrintable(error));
+        QCOMPARE(result.frames, labelFiles);
+        QCOMPARE(result.truthLabels, exportedLines);
+        const SweepRow &robust = result.rows.last();
+        QCOMPARE(robust.method, QStringLiteral("opencv_robust"));
+        QCOMPARE(robust.counts.groundTruth, exportedLines);
+        QCOMPARE(robust.counts.recognitionRate(), 1.0);
+        QCOMPARE(robust.counts.misidentificationRate(), 0.0);
+
+        QVERIFY(QFile::remove(someLabelFile));
+        test::writeBytes(someLabelFile, "3 0.5 0.5 0.1 0.1\n99 0.5 0.5 0.1 0.1\n");
+        QVERIFY2(runSweep(store, request, &result, &problems, &error), qPrintable(error));
+        QCOMPARE(result.frames, labelFiles - 1);
+        QVERIFY2(problems.join('\n').contains(someLabelFile + ":2: class 99"),
+                 qPrintable(problems.join('\n')));
+    }
 };
 
 QTEST_MAIN(TestSweep)

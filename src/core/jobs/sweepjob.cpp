@@ -7,6 +7,7 @@
 #include "evaluation/predictionreader.h"
 #include "export/exportmanifest.h"
 #include "export/framecheck.h"
+#include "export/yoloformat.h"
 
 #include <QCryptographicHash>
 #include <QDateTime>
@@ -57,6 +58,40 @@ QHash<int, int> classMap(const QMap<int, QString> &names, const MarkerSet &marke
     for (const MarkerClass &c : markers.classes())
         map.insert(c.classIndex, c.markerId);
     return map;
+}
+
+// The ground truth an export's label file holds for one of its images (images/<split>/x.jpg ->
+// labels/<split>/x.txt, as Ultralytics pairs them), in the frame's pixels; nullopt with the
+// problem, naming the file and line, when it cannot be read.
+std::optional<QList<GroundTruthMarker>> exportedTruth(const QString &folder, const QString &image,
+                                                      QSize size, const QHash<int, int> &classes,
+                                                      QString *problem)
+{
+    QString relative = image;
+    relative.replace(0, int(qstrlen("images/")), QStringLiteral("labels/"));
+    const QString path =
+        QDir(folder).filePath(relative.left(relative.lastIndexOf(u'.')) + QStringLiteral(".txt"));
+    QString error;
+    const auto lines = YoloFormatIo::readTextLines(path, &error);
+    if (!lines) {
+        *problem = QStringLiteral("%1: %2").arg(path, error);
+        return std::nullopt;
+    }
+    QList<GroundTruthMarker> truth;
+    for (const YoloFormatIo::TextLine &line : *lines) {
+        const std::optional<YoloLabel> label = YoloFormatIo::parseLine(line.text, size, &error);
+        if (!label || !classes.contains(label->classIndex)) {
+            *problem = QStringLiteral("%1:%2: %3")
+                           .arg(path)
+                           .arg(line.number)
+                           .arg(label ? QStringLiteral("class %1 is not in the data.yaml's names")
+                                            .arg(label->classIndex)
+                                      : error);
+            return std::nullopt;
+        }
+        truth.append({classes.value(label->classIndex), boundingBox(label->corners)});
+    }
+    return truth;
 }
 
 // Runs on the worker: detections of one frame, or a problem with it (`fatal`: stop everything).
@@ -167,14 +202,22 @@ bool SweepJob::prepare(QString *error)
         return false;
     }
     plan.markers = m_store->markerSetOrDefault();
-    QSet<QString> exportTest;
+    QHash<QString, QString> exportTest; // frame -> its image in the export's test split
+    QHash<int, int> exportClasses;
     if (request.frames == SweepFrames::Export) {
         const std::optional<ExportManifest> manifest =
             ExportManifest::read(request.exportDir, error);
         if (!manifest)
             return false;
-        exportTest = manifest->framesIn(QStringLiteral("test"));
+        for (const ManifestImage &image : manifest->images)
+            if (image.split == QLatin1String("test") && image.augmentation.isEmpty())
+                exportTest.insert(image.frame, image.image);
         plan.exportNames = ExportManifest::classNamesOf(request.exportDir);
+        exportClasses = classMap(plan.exportNames, plan.markers, error);
+        if (exportClasses.isEmpty()) {
+            *error = QStringLiteral("%1: %2").arg(request.exportDir, *error);
+            return false;
+        }
     }
     const QHash<qint64, QList<Label>> allLabels = m_store->labelsByFrame();
     for (const Frame &f : m_store->frames()) {
@@ -194,18 +237,22 @@ bool SweepJob::prepare(QString *error)
             continue;
         }
         SweepFrame frame{f.id, f.displayName, f.sharpness, {}};
-        for (const Label &l : allLabels.value(f.id)) {
-            if (l.status != LabelStatus::Accepted)
+        if (request.frames == SweepFrames::Export) {
+            // The export's test split is judged by the labels it holds, as `yolo val` would.
+            QString problem;
+            const auto truth = exportedTruth(request.exportDir, exportTest.value(f.displayName),
+                                             QSize(f.width, f.height), exportClasses, &problem);
+            if (!truth) {
+                m_problems << problem + tr("; left out of the evaluation");
                 continue;
-            frame.truth.append({l.markerId, boundingBox(l.corners)});
-            ++plan.truthLabels;
-            // Pass lists name every pass that read it ("default+soft_half"); without "default",
-            // only the robust passes did.
-            const QStringList passes = l.pass.split(u'+');
-            plan.truthFromRobust +=
-                l.source == LabelSource::Aruco && !passes.contains(QLatin1String("default")) ? 1
-                                                                                             : 0;
+            }
+            frame.truth = *truth;
+        } else {
+            for (const Label &l : allLabels.value(f.id))
+                if (l.status == LabelStatus::Accepted)
+                    frame.truth.append({l.markerId, boundingBox(l.corners)});
         }
+        countTruth(frame, allLabels.value(f.id));
         plan.frames << frame;
         plan.predictionFrames.append({f.id, f.displayName, QSize(f.width, f.height)});
         plan.paths.insert(f.id, m_store->absolutePath(f.path));
@@ -214,6 +261,8 @@ bool SweepJob::prepare(QString *error)
         *error = request.frames == SweepFrames::Test
                      ? tr("no reviewed frames in a test split: export the project first, or use "
                           "--frames reviewed")
+                 : request.frames == SweepFrames::Export
+                     ? tr("%1: no frame of its test split is in the project").arg(request.exportDir)
                      : tr("no frames with reviewed ground truth to evaluate on");
         return false;
     }
@@ -221,6 +270,27 @@ bool SweepJob::prepare(QString *error)
         plan.floor = *std::min_element(request.options.thresholds.cbegin(),
                                        request.options.thresholds.cend());
     return true;
+}
+
+// Counts a frame's ground truth, and how much of it only the robust passes read: a truth marker
+// whose project label came from ArUco without the "default" pass (pass lists name every pass that
+// read it, "default+soft_half").
+void SweepJob::countTruth(const SweepFrame &frame, const QList<Label> &projectLabels)
+{
+    for (const GroundTruthMarker &truth : frame.truth) {
+        ++m_plan->truthLabels;
+        for (const Label &l : projectLabels) {
+            if (l.markerId != truth.markerId || l.status == LabelStatus::Rejected ||
+                l.status == LabelStatus::Suggested)
+                continue;
+            m_plan->truthFromRobust +=
+                l.source == LabelSource::Aruco &&
+                        !l.pass.split(u'+').contains(QLatin1String("default"))
+                    ? 1
+                    : 0;
+            break;
+        }
+    }
 }
 
 // The model's detections: inference on the frames the cache lacks, or a predictions folder read

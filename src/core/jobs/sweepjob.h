@@ -22,8 +22,8 @@ struct SweepRequest {
     QString model;          // an Ultralytics ONNX export, or
     QString predictionsDir; // a folder of `yolo predict save_txt=True save_conf=True` files
     SweepFrames frames = SweepFrames::Test;
-    QString exportDir; // with SweepFrames::Export: that export's test split; its data.yaml names
-                       // classes
+    QString exportDir; // with SweepFrames::Export: that export's test split, judged by its label
+                       // files; its data.yaml names the classes
     SweepOptions options;
     double nmsIou = 0.7; // Ultralytics' default
 };
@@ -50,6 +50,7 @@ private:
     struct Stage;
     struct Shared;
     bool prepare(QString *error);
+    void countTruth(const SweepFrame &frame, const QList<Label> &projectLabels);
     bool addModelStage(QString *error);
     bool addBaselineStages(QString *error);
     void flush();
