@@ -2,6 +2,7 @@
 qt_add_library(markerlabel_cli STATIC
     cliapp.h cliapp.cpp
     clicommon.h clicommon.cpp
+    commandline.h commandline.cpp
     commands/annotate.cpp commands/merge.cpp commands/report.cpp commands/export.cpp
     commands/importyolo.cpp commands/sweep.cpp commands/demo.cpp
     commands/assist.cpp commands/baginfo.cpp

@@ -411,7 +411,6 @@ void MainWindow::showRow(int row)
         if (r >= 0 && r < m_frames.rowCount())
             upcoming << m_store.absolutePath(m_frames.frameAt(r).path);
     m_images.prefetch(upcoming);
-    emit frameShown(frame.id);
 }
 
 void MainWindow::refreshCurrentLabels()

@@ -73,7 +73,6 @@ public:
     LabelPanel *labelPanel() const { return m_labelPanel; }
 
 signals:
-    void frameShown(qint64 frameId);
     void backgroundWorkFinished();
     void framesAnnotated(int done, int total);   // after the rows of a batch show its results
     void projectDamaged(const QString &message); // the open project failed its check and was closed

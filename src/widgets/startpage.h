@@ -14,7 +14,6 @@ class StartPage : public QWidget
 public:
     explicit StartPage(QWidget *parent = nullptr);
     void setRecent(const QStringList &projects);
-    QListWidget *recentList() const { return m_recent; }
 
 signals:
     void openProjectClicked();

@@ -1,4 +1,5 @@
 #include "clicommon.h"
+#include "commandline.h"
 
 #include "jobs/assistjob.h"
 
@@ -37,72 +38,46 @@ struct AssistFlags {
     }
 };
 
-std::optional<AssistRequest> readRequest(const QCommandLineParser &parser, const AssistFlags &f,
-                                         QString *problem)
+// The request from the command line; the problems are kept in `line`.
+AssistRequest readRequest(CommandLine &line, const AssistFlags &f)
 {
-    if (!parser.isSet(f.project) || !parser.isSet(f.model)) {
-        *problem = QStringLiteral("--project FILE and --model M.onnx are required");
-        return std::nullopt;
-    }
+    line.require({f.project, f.model});
     AssistRequest request;
-    request.model = parser.value(f.model);
-    request.verifiedOnly = parser.isSet(f.verifiedOnly);
-    const std::optional<AssistFrames> which = fromKeyword<AssistFrames>(parser.value(f.frames));
-    if (!which) {
-        *problem = QStringLiteral("--frames takes %1").arg(keywordList<AssistFrames>());
-        return std::nullopt;
-    }
-    request.frames = *which;
-    bool ok = false;
-    request.confidence = parser.value(f.confidence).toDouble(&ok);
-    if (!ok || request.confidence <= 0 || request.confidence > 1) {
-        *problem = QStringLiteral("--conf takes a confidence above 0 and at most 1");
-        return std::nullopt;
-    }
-    request.jobs = parser.value(f.jobs).toInt(&ok);
-    if (!ok || request.jobs < 1 || request.jobs > 64) {
-        *problem = QStringLiteral("--jobs takes a number from 1 to 64");
-        return std::nullopt;
-    }
+    request.model = line.value(f.model);
+    request.verifiedOnly = line.isSet(f.verifiedOnly);
+    request.frames = line.keyword<AssistFrames>(f.frames);
+    request.confidence = line.number(f.confidence, 0, 1, false);
+    request.jobs = line.integer(f.jobs, 1, 64);
     return request;
 }
 } // namespace
 
 int runAssist(const QStringList &args)
 {
-    const QString cmd = QStringLiteral("assist");
     const AssistFlags flags;
-    QCommandLineParser parser;
-    for (const QCommandLineOption &o : flags.all())
-        parser.addOption(o);
-    if (int code = parse(parser, cmd,
-                         QStringLiteral("Let a trained model propose labels where ArUco failed; "
-                                        "the proposals are suggestions a person accepts or "
-                                        "deletes."),
-                         args);
+    CommandLine line(QStringLiteral("assist"), flags.all());
+    if (int code = line.parse(QStringLiteral("Let a trained model propose labels where ArUco "
+                                             "failed; the proposals are suggestions a person "
+                                             "accepts or deletes."),
+                              args);
         code >= 0)
         return code;
-    QString error;
-    const std::optional<AssistRequest> request = readRequest(parser, flags, &error);
-    if (!request)
-        return usageError(cmd, error);
+    const AssistRequest request = readRequest(line, flags);
+    if (line.hasProblem())
+        return line.usageError();
     ProjectStore store;
-    if (!store.open(parser.value(flags.project), ProjectStore::OpenMode::OpenExisting, &error)) {
-        printErr(QStringLiteral("markerlabel-cli assist: %1").arg(error));
+    if (!line.openProject(flags.project, store))
         return kInputsFailed;
-    }
-    AssistJob job(&store, *request);
+    AssistJob job(&store, request);
     QObject::connect(&job, &AssistJob::frameFailed,
                      [](const QString &name, const QString &message) {
                          printErr(QStringLiteral("%1: %2").arg(name, message));
                      });
-    runJob(job, cmd);
+    runJob(job, QStringLiteral("assist"));
     const AssistSummary &s = job.summary();
-    if (job.hasFailed() || interrupted.load()) {
-        printErr(QStringLiteral("markerlabel-cli assist: %1")
-                     .arg(job.hasFailed() ? job.errorString() : QStringLiteral("interrupted")));
-        return kInputsFailed;
-    }
+    if (job.hasFailed() || interrupted.load())
+        return line.inputsFailed(job.hasFailed() ? job.errorString()
+                                                 : QStringLiteral("interrupted"));
     std::printf("assisted %d frames with %s (%d inferred, %d from the cache), %d failed\n"
                 "suggestions: %d (%d verified, %d with the detector's ID, %d unverified)\n"
                 "frames flagged: %d model_sees_marker, %d model_disagrees\n"

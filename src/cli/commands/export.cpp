@@ -1,10 +1,13 @@
 #include "clicommon.h"
+#include "commandline.h"
 #include "progressprinter.h"
 
 #include "jobs/exportjob.h"
 #include "jobs/foxgloveexportjob.h"
 
 #include <QDir>
+
+#include <limits>
 
 namespace markerlabel::cli {
 
@@ -93,42 +96,37 @@ QList<double> numbers(const QString &text, int count, bool integers, bool *ok)
     return values;
 }
 
-// --split or --per-class; false with the usage problem.
-bool readSplit(const QCommandLineParser &parser, const ExportFlags &f, SplitOptions *split,
-               QString *problem)
+// --split or --per-class; the problems are kept in `line`.
+SplitOptions readSplit(CommandLine &line, const ExportFlags &f)
 {
+    SplitOptions split;
     bool ok = false;
-    if (parser.isSet(f.split) && parser.isSet(f.perClass)) {
-        *problem = QStringLiteral("--split and --per-class exclude each other");
-        return false;
-    }
-    if (parser.isSet(f.split)) {
-        const QList<double> r = numbers(parser.value(f.split), 3, false, &ok);
-        if (!ok || r[0] + r[1] + r[2] <= 0 || r[1] <= 0) {
-            *problem = QStringLiteral(
-                "--split takes three non-negative ratios with val > 0, e.g. 0.7,0.15,0.15");
-            return false;
-        }
-        const double sum = r[0] + r[1] + r[2];
-        split->ratios = {r[0] / sum, r[1] / sum, r[2] / sum};
-    }
-    if (parser.isSet(f.perClass)) {
-        if (parser.value(f.perClass) == QLatin1String("paper")) {
-            split->perClass = SplitOptions::paperCounts();
+    if (line.isSet(f.split) && line.isSet(f.perClass))
+        line.fail(QStringLiteral("--split and --per-class exclude each other"));
+    if (line.isSet(f.split)) {
+        const QList<double> r = numbers(line.value(f.split), 3, false, &ok);
+        if (ok && r[0] + r[1] + r[2] > 0 && r[1] > 0) {
+            const double sum = r[0] + r[1] + r[2];
+            split.ratios = {r[0] / sum, r[1] / sum, r[2] / sum};
         } else {
-            const QList<double> c = numbers(parser.value(f.perClass), 3, true, &ok);
-            if (!ok || c[1] <= 0) {
-                *problem =
-                    QStringLiteral("--per-class takes three counts with val > 0, e.g. 130,25,200");
-                return false;
-            }
-            split->perClass = std::array<int, kSplitCount>{int(c[0]), int(c[1]), int(c[2])};
+            line.fail(QStringLiteral(
+                "--split takes three non-negative ratios with val > 0, e.g. 0.7,0.15,0.15"));
         }
     }
-    split->seed = parser.value(f.seed).toULongLong(&ok);
+    if (line.value(f.perClass) == QLatin1String("paper")) {
+        split.perClass = SplitOptions::paperCounts();
+    } else if (line.isSet(f.perClass)) {
+        const QList<double> c = numbers(line.value(f.perClass), 3, true, &ok);
+        if (ok && c[1] > 0)
+            split.perClass = std::array<int, kSplitCount>{int(c[0]), int(c[1]), int(c[2])};
+        else
+            line.fail(
+                QStringLiteral("--per-class takes three counts with val > 0, e.g. 130,25,200"));
+    }
+    split.seed = line.value(f.seed).toULongLong(&ok);
     if (!ok)
-        *problem = QStringLiteral("--seed takes a non-negative integer");
-    return ok;
+        line.fail(QStringLiteral("--seed takes a whole number of at least 0"));
+    return split;
 }
 
 // --augment-ranges K=V,...; false with the usage problem.
@@ -157,49 +155,26 @@ bool readAugmentRanges(const QString &text, AugmentOptions *a, QString *problem)
     return true;
 }
 
-// The first problem found is the one said.
-void keepFirst(QString *problem, const QString &text)
-{
-    if (problem->isEmpty())
-        *problem = text;
-}
-
-// The export's options from the command line; nullopt with the usage problem.
-std::optional<ExportOptions> readOptions(const QCommandLineParser &parser, const ExportFlags &f,
-                                         QString *problem)
+// The export's options from the command line; the problems are kept in `line`.
+ExportOptions readOptions(CommandLine &line, const ExportFlags &f)
 {
     ExportOptions options;
-    options.outDir = parser.value(f.out);
-    bool ok = false;
-    if (const auto fmt = fromKeyword<YoloFormat>(parser.value(f.format)))
-        options.format = *fmt;
-    else
-        keepFirst(problem,
-                  QStringLiteral("--format takes %1, or foxglove").arg(keywordList<YoloFormat>()));
-    if (const auto mode = fromKeyword<IncludeMode>(parser.value(f.include)))
-        options.include = *mode;
-    else
-        keepFirst(problem, QStringLiteral("--include takes %1").arg(keywordList<IncludeMode>()));
-    if (const auto mode = fromKeyword<LinkMode>(parser.value(f.link)))
-        options.link = *mode;
-    else
-        keepFirst(problem, QStringLiteral("--link takes %1").arg(keywordList<LinkMode>()));
-    options.augment = parser.value(f.augment).toInt(&ok);
-    if (!ok || options.augment < 0)
-        keepFirst(problem, QStringLiteral("--augment takes a non-negative integer"));
-    options.blurSynthesis = parser.value(f.blurSynthesis).toInt(&ok);
-    if (!ok || options.blurSynthesis < 0)
-        keepFirst(problem, QStringLiteral("--blur-synthesis takes a non-negative integer"));
-    options.negatives = parser.value(f.negatives).toDouble(&ok);
-    if (!ok || options.negatives < 0 || options.negatives > 1)
-        keepFirst(problem, QStringLiteral("--negatives takes a ratio from 0 to 1"));
-    if (!problem->isEmpty() || !readSplit(parser, f, &options.split, problem) ||
-        (parser.isSet(f.ranges) &&
-         !readAugmentRanges(parser.value(f.ranges), &options.augmentOptions, problem)))
-        return std::nullopt;
-    options.includeFlagged = parser.isSet(f.includeFlagged);
-    options.resplit = parser.isSet(f.resplit);
-    options.force = parser.isSet(f.force);
+    options.outDir = line.value(f.out);
+    options.format = line.keyword<YoloFormat>(f.format, QStringLiteral("foxglove"));
+    options.include = line.keyword<IncludeMode>(f.include);
+    options.link = line.keyword<LinkMode>(f.link);
+    constexpr int kAny = std::numeric_limits<int>::max();
+    options.augment = line.integer(f.augment, 0, kAny);
+    options.blurSynthesis = line.integer(f.blurSynthesis, 0, kAny);
+    options.negatives = line.number(f.negatives, 0, 1, true);
+    options.split = readSplit(line, f);
+    if (QString problem;
+        line.isSet(f.ranges) &&
+        !readAugmentRanges(line.value(f.ranges), &options.augmentOptions, &problem))
+        line.fail(problem);
+    options.includeFlagged = line.isSet(f.includeFlagged);
+    options.resplit = line.isSet(f.resplit);
+    options.force = line.isSet(f.force);
     return options;
 }
 
@@ -265,40 +240,25 @@ int writeFoxglove(ProjectStore &store, const FoxgloveOptions &options)
 
 int runExport(const QStringList &args)
 {
-    const QString cmd = QStringLiteral("export");
     const ExportFlags flags;
-    QCommandLineParser parser;
-    for (const QCommandLineOption &o : flags.all())
-        parser.addOption(o);
-    if (int code = parse(parser, cmd,
-                         QStringLiteral("Write an Ultralytics YOLO dataset from a project."), args);
+    CommandLine line(QStringLiteral("export"), flags.all());
+    if (int code =
+            line.parse(QStringLiteral("Write an Ultralytics YOLO dataset from a project."), args);
         code >= 0)
         return code;
-    if (!parser.isSet(flags.project) || !parser.isSet(flags.out))
-        return usageError(cmd, QStringLiteral("--project FILE and --out DIR are required"));
-    if (parser.value(flags.format) == u"foxglove") {
-        ProjectStore store;
-        QString error;
-        if (!store.open(parser.value(flags.project), ProjectStore::OpenMode::OpenExisting,
-                        &error)) {
-            printErr(QStringLiteral("markerlabel-cli export: %1").arg(error));
-            return kInputsFailed;
-        }
-        return writeFoxglove(store, {parser.value(flags.out), parser.isSet(flags.withImages)});
-    }
-    if (parser.isSet(flags.withImages))
-        return usageError(cmd, QStringLiteral("--with-images goes with --format foxglove"));
-    QString problem;
-    const std::optional<ExportOptions> options = readOptions(parser, flags, &problem);
-    if (!options)
-        return usageError(cmd, problem);
+    line.require({flags.project, flags.out});
+    const bool foxglove = line.value(flags.format) == u"foxglove";
+    if (!foxglove && line.isSet(flags.withImages))
+        line.fail(QStringLiteral("--with-images goes with --format foxglove"));
+    const ExportOptions options = foxglove ? ExportOptions{} : readOptions(line, flags);
+    if (line.hasProblem())
+        return line.usageError();
     ProjectStore store;
-    QString error;
-    if (!store.open(parser.value(flags.project), ProjectStore::OpenMode::OpenExisting, &error)) {
-        printErr(QStringLiteral("markerlabel-cli export: %1").arg(error));
+    if (!line.openProject(flags.project, store))
         return kInputsFailed;
-    }
-    return writeDataset(store, *options);
+    if (foxglove)
+        return writeFoxglove(store, {line.value(flags.out), line.isSet(flags.withImages)});
+    return writeDataset(store, options);
 }
 
 } // namespace markerlabel::cli

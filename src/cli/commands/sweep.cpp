@@ -1,4 +1,5 @@
 #include "clicommon.h"
+#include "commandline.h"
 #include "progressprinter.h"
 
 #include "evaluation/sweepplot.h"
@@ -48,44 +49,28 @@ struct SweepFlags {
     }
 };
 
-// nullopt with the usage problem.
-std::optional<SweepRequest> readRequest(const QCommandLineParser &parser, const SweepFlags &f,
-                                        QString *problem)
+// The request from the command line; the problems are kept in `line`.
+SweepRequest readRequest(CommandLine &line, const SweepFlags &f)
 {
-    if (!parser.isSet(f.project) || !parser.isSet(f.out)) {
-        *problem = QStringLiteral("--project FILE and --out DIR are required");
-        return std::nullopt;
-    }
-    if (parser.isSet(f.model) == parser.isSet(f.predictions)) {
-        *problem = QStringLiteral("give exactly one of --model and --predictions");
-        return std::nullopt;
-    }
+    line.require({f.project, f.out});
+    if (line.isSet(f.model) == line.isSet(f.predictions))
+        line.fail(QStringLiteral("give exactly one of --model and --predictions"));
     SweepRequest request;
-    request.model = parser.value(f.model);
-    request.predictionsDir = parser.value(f.predictions);
-    if (parser.isSet(f.exportDir)) {
+    request.model = line.value(f.model);
+    request.predictionsDir = line.value(f.predictions);
+    if (line.isSet(f.exportDir)) {
         request.frames = SweepFrames::Export;
-        request.exportDir = parser.value(f.exportDir);
-    } else if (const auto which = fromKeyword<SweepFrames>(parser.value(f.frames))) {
-        request.frames = *which;
+        request.exportDir = line.value(f.exportDir);
     } else {
-        *problem = QStringLiteral("--frames takes %1").arg(keywordList<SweepFrames>());
-        return std::nullopt;
+        request.frames = line.keyword<SweepFrames>(f.frames);
     }
-    const std::optional<QList<double>> values =
-        Sweep::parseThresholds(parser.value(f.thresholds), problem);
-    if (!values)
-        return std::nullopt;
-    request.options.thresholds = *values;
-    if (parser.isSet(f.ceiling)) {
-        bool ok = false;
-        const double rate = parser.value(f.ceiling).toDouble(&ok);
-        if (!ok || rate < 0 || rate > 1) {
-            *problem = QStringLiteral("--max-misidentification takes a rate from 0 to 1");
-            return std::nullopt;
-        }
-        request.options.maxMisidentification = rate;
-    }
+    QString problem;
+    if (const auto values = Sweep::parseThresholds(line.value(f.thresholds), &problem))
+        request.options.thresholds = *values;
+    else
+        line.fail(problem);
+    if (line.isSet(f.ceiling))
+        request.options.maxMisidentification = line.number(f.ceiling, 0, 1, true);
     return request;
 }
 
@@ -108,43 +93,31 @@ bool writeResults(const ProjectStore &store, const SweepResult &result, const QS
 
 int runSweep(const QStringList &args)
 {
-    const QString cmd = QStringLiteral("sweep");
     const SweepFlags flags;
-    QCommandLineParser parser;
-    for (const QCommandLineOption &o : flags.all())
-        parser.addOption(o);
-    if (int code =
-            parse(parser, cmd,
-                  QStringLiteral(
-                      "Recognition and misidentification rates against the confidence threshold, "
-                      "next to the OpenCV baseline."),
-                  args);
+    CommandLine line(QStringLiteral("sweep"), flags.all());
+    if (int code = line.parse(QStringLiteral("Recognition and misidentification rates against "
+                                             "the confidence threshold, next to the OpenCV "
+                                             "baseline."),
+                              args);
         code >= 0)
         return code;
-    QString error;
-    const std::optional<SweepRequest> request = readRequest(parser, flags, &error);
-    if (!request)
-        return usageError(cmd, error);
+    const SweepRequest request = readRequest(line, flags);
+    if (line.hasProblem())
+        return line.usageError();
     ProjectStore store;
-    if (!store.open(parser.value(flags.project), ProjectStore::OpenMode::OpenExisting, &error)) {
-        printErr(QStringLiteral("markerlabel-cli sweep: %1").arg(error));
+    if (!line.openProject(flags.project, store))
         return kInputsFailed;
-    }
-    SweepJob job(&store, *request);
-    runJob(job, cmd);
+    SweepJob job(&store, request);
+    runJob(job, QStringLiteral("sweep"));
     const SweepResult &result = job.result();
     for (const QString &p : job.problems())
         printErr(p);
-    if (job.hasFailed() || interrupted.load()) {
-        printErr(QStringLiteral("markerlabel-cli sweep: %1")
-                     .arg(job.hasFailed() ? job.errorString() : QStringLiteral("interrupted")));
-        return kInputsFailed;
-    }
-    const QString out = parser.value(flags.out);
-    if (!writeResults(store, result, out, &error)) {
-        printErr(QStringLiteral("markerlabel-cli sweep: %1").arg(error));
-        return kInputsFailed;
-    }
+    if (job.hasFailed() || interrupted.load())
+        return line.inputsFailed(job.hasFailed() ? job.errorString()
+                                                 : QStringLiteral("interrupted"));
+    const QString out = line.value(flags.out);
+    if (QString error; !writeResults(store, result, out, &error))
+        return line.inputsFailed(error);
     if (const QString warning = result.truthWarning(); !warning.isEmpty())
         printErr(QStringLiteral("markerlabel-cli sweep: warning: %1").arg(warning));
     std::fputs(qPrintable(Sweep::toCsv(result)), stdout);

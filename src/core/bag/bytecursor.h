@@ -23,7 +23,6 @@ public:
     qsizetype position() const { return m_position; }
     qsizetype remaining() const { return m_failed ? 0 : m_bytes.size() - m_position; }
     bool atEnd() const { return remaining() == 0; }
-    void setBigEndian(bool bigEndian) { m_bigEndian = bigEndian; }
 
     quint8 u8() { return quint8(take<quint8>()); }
     quint16 u16() { return take<quint16>(); }

@@ -38,7 +38,7 @@ struct DemoFrame {
 // Frames that look like a robot's camera: crops of real photographs as backgrounds, markers on
 // light plates in perspective, lighting gradients, sensor noise, JPEG, motion blur up to 30 px and
 // defocus up to radius 8, partial occlusion, markers cut by the image border, foreign IDs of the
-// same dictionary. For measuring the detector on data it was not tuned on (see README).
+// same dictionary. For measuring the detector on data it was not tuned on (see docs/detection.md).
 struct CameraSetOptions {
     quint64 seed = 1;
     int frames = 120;  // stills

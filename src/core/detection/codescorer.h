@@ -58,7 +58,6 @@ public:
     scoreEachHidden(const cv::Mat &gray, const Quad &quad,
                     const std::vector<std::vector<cv::Point2f>> &hiddenAreas, double minBorder = 0,
                     double minRingSeparation = -std::numeric_limits<double>::infinity()) const;
-    int cellsPerSide() const { return m_bits + 2; }
     int bitsPerMarker() const { return m_bits * m_bits; }
 
 private:

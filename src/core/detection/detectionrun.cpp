@@ -175,11 +175,14 @@ cv::Rect2f boxOf(const aruco::Quad &q)
     return cv::boundingRect(q);
 }
 
+// The domain's box IoU, on the quads' bounding boxes.
 double quadIou(const aruco::Quad &a, const aruco::Quad &b)
 {
-    const cv::Rect2f ra = boxOf(a), rb = boxOf(b);
-    const double inter = (ra & rb).area();
-    return inter / (ra.area() + rb.area() - inter);
+    const auto box = [](const aruco::Quad &q) {
+        const cv::Rect2f r = boxOf(q);
+        return QRectF(r.x, r.y, r.width, r.height);
+    };
+    return iou(box(a), box(b));
 }
 
 // Soft decoding (CodeScorer): the best code's correlation with the cell means, its lead over the

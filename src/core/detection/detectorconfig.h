@@ -19,7 +19,8 @@ struct DetectorConfig {
     int borderMargin = 8; // px; a marker this close to the edge may be cut off
     // "robust": OpenCV's detector, then (only where something looks missed) half-size and
     // deblurred passes and soft decoding that must agree on two images; "default": OpenCV's
-    // detector alone (its defaults less the 3 px thresholding window: FrameDetector::Impl).
+    // detector alone, with its 13 px thresholding window on the frame and the half image, a read
+    // of the half image alone read again on the frame with the 23 px window (FrameDetector::Impl).
     QString passes = QStringLiteral("robust");
 
     QJsonObject toJson() const;

@@ -168,7 +168,7 @@ bool plausibleSquare(const aruco::Quad &quad, double minSide, double maxRatio)
 }
 
 namespace {
-constexpr int kOutlineWindow = 23; // OpenCV's tuned pass's thresholding window
+constexpr int kOutlineWindow = 23; // the window of the plain pass's re-read on the frame
 }
 
 cv::Mat localMean(const cv::Mat &gray)

@@ -112,12 +112,6 @@ void EvaluationDialog::setSource(const QString &modelOrPredictions)
     m_source->setText(modelOrPredictions);
 }
 
-void EvaluationDialog::setGroundTruthExport(const QString &exportDir)
-{
-    m_frames->setCurrentIndex(m_frames->findData(int(SweepFrames::Export)));
-    m_exportDir->setText(exportDir);
-}
-
 QString EvaluationDialog::statusText() const
 {
     return m_status->text();

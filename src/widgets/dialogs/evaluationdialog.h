@@ -25,7 +25,6 @@ class EvaluationDialog : public QDialog
 public:
     EvaluationDialog(ProjectStore *store, QWidget *parent = nullptr);
     void setSource(const QString &modelOrPredictions);
-    void setGroundTruthExport(const QString &exportDir); // the test split of that export
     // Starts a sweep; false (with the reason shown) when it cannot start or fails at once.
     // sweepFinished() follows when it ran.
     bool runSweep();

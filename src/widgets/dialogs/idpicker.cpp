@@ -101,8 +101,7 @@ void IdPicker::takeCurrent()
     QListWidgetItem *item = m_list->currentItem();
     if (!item || item->isHidden())
         return;
-    m_picked = item->data(Qt::UserRole).toInt();
-    emit picked(m_picked);
+    emit picked(item->data(Qt::UserRole).toInt());
     accept();
 }
 

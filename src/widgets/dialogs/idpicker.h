@@ -21,7 +21,6 @@ public:
     void setCurrentId(int markerId);
     // Beside a rectangle (global coordinates), never over it: right, else left, else below.
     void placeBeside(const QRect &global);
-    int pickedId() const { return m_picked; }
 
 signals:
     void picked(int markerId);
@@ -36,7 +35,6 @@ private:
     MarkerSet m_markers;
     QLineEdit *m_input;
     QListWidget *m_list;
-    int m_picked = -1;
 };
 
 } // namespace markerlabel
