@@ -65,11 +65,11 @@ private slots:
         NewFrame video2{c, "v/c.jpg", "video:/v.mp4", 1};
         QStringList notes;
         const QList<NewFrame> kept =
-            DuplicateFinder::withoutDuplicates({a}, {still, video1, video2}, &notes);
+            DuplicateFinder::withoutDuplicates({{a, {}}}, {still, video1, video2}, &notes);
         QCOMPARE(kept.size(), 3);
         QVERIFY(notes.isEmpty());
         const QList<NewFrame> copies =
-            DuplicateFinder::withoutDuplicates({c}, {NewFrame{a, "a.jpg", {}, -1}}, &notes);
+            DuplicateFinder::withoutDuplicates({{c, {}}}, {NewFrame{a, "a.jpg", {}, -1}}, &notes);
         QVERIFY(copies.isEmpty());
         QCOMPARE(notes.size(), 1);
         QVERIFY(notes.first().contains("the same image as"));

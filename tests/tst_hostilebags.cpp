@@ -101,6 +101,68 @@ private slots:
         }
     }
 
+    // One recording that reaches the project under several identities (a bag given twice in one
+    // run, a split bag's folder and one of its files, a copy listing its files the other way
+    // round) adds each of its messages once, and leaves no second copy of a frame behind.
+    void oneRecordingUnderSeveralIdentitiesIsImportedOnce_data()
+    {
+        QTest::addColumn<QList<QStringList>>("runs"); // inputs of each annotate run, under dir
+        QTest::newRow("a file and its copy in one run")
+            << QList<QStringList>{{"split/bag_0.mcap", "copy.mcap"}};
+        QTest::newRow("a split bag, then its second file")
+            << QList<QStringList>{{"split"}, {"split/bag_1.mcap"}};
+        QTest::newRow("a split bag's second file, then the bag")
+            << QList<QStringList>{{"split/bag_1.mcap"}, {"split"}};
+        QTest::newRow("a copy that lists its files the other way round")
+            << QList<QStringList>{{"split"}, {"reversed"}};
+        QTest::newRow("both orders in one run") << QList<QStringList>{{"split", "reversed"}};
+    }
+    void oneRecordingUnderSeveralIdentitiesIsImportedOnce()
+    {
+        QFETCH(QList<QStringList>, runs);
+        const QString dir = fresh("identities");
+        QList<qint64> times;
+        for (int i = 0; i < 8; ++i)
+            times << kStart + i * kStep;
+        const QList<test::BagMessage> messages = recording(times, 3);
+        const QByteArray first = test::mcapFile(messages.mid(0, 4), test::McapChunks::Zstd),
+                         second = test::mcapFile(messages.mid(4), test::McapChunks::Zstd);
+        auto writeSplit = [&](const QString &folder, const QStringList &order) {
+            QDir().mkpath(folder);
+            test::writeBytes(folder + "/bag_0.mcap", first);
+            test::writeBytes(folder + "/bag_1.mcap", second);
+            test::writeBytes(folder + "/metadata.yaml",
+                             QStringLiteral("rosbag2_bagfile_information:\n  version: 5\n"
+                                            "  storage_identifier: mcap\n"
+                                            "  relative_file_paths:\n    - %1\n    - %2\n")
+                                 .arg(order.value(0), order.value(1))
+                                 .toUtf8());
+        };
+        writeSplit(dir + "/split", {"bag_0.mcap", "bag_1.mcap"});
+        writeSplit(dir + "/reversed", {"bag_1.mcap", "bag_0.mcap"});
+        test::writeBytes(dir + "/copy.mcap", first);
+        const QString project = dir + "/p.mlproj";
+        QSet<QByteArray> expected;
+        for (const QStringList &inputs : runs) {
+            QStringList args{"annotate"};
+            for (const QString &input : inputs) {
+                args << dir + u'/' + input;
+                const bool whole = !input.endsWith(".mcap");
+                for (const test::BagMessage &m :
+                     whole ? messages : input.endsWith("_1.mcap") ? messages.mid(4)
+                                                                   : messages.mid(0, 4))
+                    expected.insert(contentHash(m.data.mid(m.data.indexOf("\xff\xd8\xff"))));
+            }
+            const test::CliRun run = test::runCli(args + QStringList{"--project", project});
+            QVERIFY2(run.code == 0, qPrintable(run.err));
+            const StoredFrames stored = storedFrames(project);
+            QCOMPARE(stored.distinct(), expected);
+            QCOMPARE(stored.size(), expected.size());
+        }
+        // Every frame file in the frames folder is a frame of the project.
+        QCOMPARE(test::filesUnder(project + ".frames").size(), storedFrames(project).size());
+    }
+
     // A new recording saved under the old name (same sim-time stamps) is another source: its
     // frames are imported beside the first recording's, none taken for the other's.
     void aReRecordingUnderTheSameNameIsImported()

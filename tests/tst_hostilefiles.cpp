@@ -43,10 +43,18 @@ private slots:
     void initTestCase() { QVERIFY(m_dir.isValid()); }
 
     // An image overwritten after annotation by another of the same size is left out of the export
-    // by name; annotating again labels it anew; a reviewed one goes back to review.
+    // by name, also when its time is kept as `cp -p`, `rsync -a` and `tar` keep it; annotating
+    // again labels it anew; a reviewed one goes back to review.
+    void anOverwrittenImageIsLeftOutByName_data()
+    {
+        QTest::addColumn<bool>("timeKept");
+        QTest::newRow("new time") << false;
+        QTest::newRow("time kept") << true;
+    }
     void anOverwrittenImageIsLeftOutByName()
     {
-        const QString dir = fresh("overwritten");
+        QFETCH(bool, timeKept);
+        const QString dir = fresh(timeKept ? "overwritten-time-kept" : "overwritten");
         QDir().mkpath(dir + "/in");
         QDir().mkpath(dir + "/in/other");
         const int ids[3][2] = {{101, 102}, {111, 112}, {121, 122}};
@@ -69,7 +77,13 @@ private slots:
         const QString third = dir + "/in/IMG_0003.bmp";
         const QByteArray replacement = image(141, 142);
         QCOMPARE(replacement.size(), QFileInfo(third).size());
+        struct stat before {};
+        QCOMPARE(::stat(QFile::encodeName(third).constData(), &before), 0);
         test::writeBytes(third, replacement);
+        if (timeKept) {
+            const timespec times[2] = {before.st_atim, before.st_mtim};
+            QCOMPARE(::utimensat(AT_FDCWD, QFile::encodeName(third).constData(), times, 0), 0);
+        }
         const QStringList exportArgs{"export", "--project", project,     "--include",
                                      "all",    "--split",   "0.5,0.5,0", "--out"};
         const test::CliRun out = test::runCli(exportArgs + QStringList{dir + "/ds1"});
@@ -238,7 +252,7 @@ private slots:
         QCOMPARE(stored.distinct().size(), 4 + messages.size());
     }
 
-    // A replacement of other proportions with the stored size and time is caught by its header.
+    // A replacement of other proportions with the stored size and time is caught by its content.
     void aReplacementOfOtherProportionsIsCaught()
     {
         const QString dir = fresh("transposed");
@@ -261,13 +275,13 @@ private slots:
         const QByteArray other = bmp(200, 320, 104);
         QCOMPARE(other.size(), QFileInfo(victim).size());
         test::writeBytes(victim, other);
-        // `touch -r`: the time as it was, to the nanosecond; only the header can tell now.
+        // `touch -r`: the time as it was, to the nanosecond; only the content can tell now.
         const timespec times[2] = {before.st_atim, before.st_mtim};
         QCOMPARE(::utimensat(AT_FDCWD, QFile::encodeName(victim).constData(), times, 0), 0);
         const test::CliRun out = test::runCli({"export", "--project", project, "--include", "all",
                                                "--split", "0.5,0.5,0", "--out", dir + "/ds"});
         QCOMPARE(out.code, 1);
-        QVERIFY2(out.err.contains("f0.bmp") && out.err.contains("200x320 now"),
+        QVERIFY2(out.err.contains("f0.bmp") && out.err.contains("same size, other content"),
                  qPrintable(out.err));
     }
 

@@ -17,10 +17,10 @@ bool imageChangedSince(const Frame &frame, const QString &absolutePath)
     if (!frame.file.known())
         return false; // annotated before identities were recorded: nothing to compare
     const std::optional<FileIdentity> now = statIdentity(absolutePath);
-    if (!now)
+    if (!now || now->size != frame.file.size)
         return true;
-    if (now->size == frame.file.size && now->mtimeNs == frame.file.mtimeNs)
-        return false;
+    // Size and time alone do not tell: a copy with -p, rsync -a or tar keeps the time, and raw
+    // formats keep the size. The content decides (XXH3, a fraction of the decode it precedes).
     QString ignored;
     return fileContentHash(absolutePath, &ignored) != frame.file.hash;
 }
@@ -39,13 +39,13 @@ QString imageNoLongerMatches(const Frame &frame, const QString &absolutePath)
     if (bytes->isEmpty())
         return QStringLiteral("image file is empty");
     const FileIdentity &then = frame.file;
-    if (then.known() && !(now.size == then.size && now.mtimeNs == then.mtimeNs) &&
-        now.hash != then.hash)
-        return QStringLiteral("image changed since it was annotated (%1 bytes then, %2 now): its "
+    if (then.known() && now.hash != then.hash)
+        return QStringLiteral("image changed since it was annotated (%1): its "
                               "labels are for the old image; annotate the project again "
-                              "(markerlabel-cli annotate --project FILE) to label it anew%3")
-            .arg(then.size)
-            .arg(now.size)
+                              "(markerlabel-cli annotate --project FILE) to label it anew%2")
+            .arg(now.size == then.size
+                     ? QStringLiteral("same size, other content")
+                     : QStringLiteral("%1 bytes then, %2 now").arg(then.size).arg(now.size))
             .arg(frame.reviewState == ReviewState::Unreviewed
                      ? QString()
                      : QStringLiteral(", then review it again"));

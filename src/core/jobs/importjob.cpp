@@ -21,9 +21,9 @@ void ImportJob::run()
         options.skipDir = m_store->framesDir();
     if (options.knownSources.isEmpty())
         options.knownSources = m_store->sources();
-    QStringList existing; // for the duplicate check on the worker
+    QList<KnownFrame> existing; // for the duplicate check on the worker
     for (const Frame &f : m_store->frames())
-        existing << m_store->absolutePath(f.path);
+        existing.append({m_store->absolutePath(f.path), f.bag});
     const QStringList inputs = m_inputs;
     runOnWorker<ImportResult>(
         [options, inputs, existing](const JobContext &context) {

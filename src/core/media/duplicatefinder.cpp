@@ -60,10 +60,53 @@ QList<DuplicateFrame> DuplicateFinder::find(const QStringList &existing,
     return duplicates;
 }
 
-QList<NewFrame> DuplicateFinder::withoutDuplicates(const QStringList &existing,
+QList<DuplicateFrame> DuplicateFinder::repeatedBagMessages(const QList<KnownFrame> &existing,
+                                                          const QList<NewFrame> &frames)
+{
+    auto keyOf = [](const BagOrigin &bag) {
+        return QStringLiteral("%1|%2").arg(bag.topic).arg(bag.timestampNs);
+    };
+    QHash<QString, QStringList> byMessage; // topic and record time -> the files stored for it
+    for (const KnownFrame &f : existing)
+        if (f.bag)
+            byMessage[keyOf(*f.bag)] << f.absolutePath;
+    QSet<QString> known;
+    for (const KnownFrame &f : existing)
+        known.insert(f.absolutePath);
+    QHash<QString, QByteArray> hashes;
+    auto hashOf = [&](const QString &path) {
+        auto it = hashes.find(path);
+        if (it == hashes.end())
+            it = hashes.insert(path, contentHash(path));
+        return *it;
+    };
+    QList<DuplicateFrame> repeated;
+    for (const NewFrame &f : frames) {
+        if (!f.bag || known.contains(f.absolutePath))
+            continue; // a path already in the project is that frame
+        QStringList &same = byMessage[keyOf(*f.bag)];
+        QString original;
+        for (const QString &other : std::as_const(same))
+            if (other != f.absolutePath && !hashOf(f.absolutePath).isEmpty() &&
+                hashOf(other) == hashOf(f.absolutePath)) {
+                original = other;
+                break;
+            }
+        if (original.isEmpty())
+            same << f.absolutePath;
+        else
+            repeated.append({f.absolutePath, original});
+    }
+    return repeated;
+}
+
+QList<NewFrame> DuplicateFinder::withoutDuplicates(const QList<KnownFrame> &existingFrames,
                                                    const QList<NewFrame> &frames,
                                                    QStringList *notes)
 {
+    QStringList existing;
+    for (const KnownFrame &f : existingFrames)
+        existing << f.absolutePath;
     const QSet<QString> known(existing.cbegin(), existing.cend());
     QStringList stills;
     for (const NewFrame &f : frames)
@@ -75,6 +118,14 @@ QList<NewFrame> DuplicateFinder::withoutDuplicates(const QStringList &existing,
         dropped.insert(d.path);
         if (notes)
             *notes << QStringLiteral("%1: the same image as %2; not imported again")
+                          .arg(d.path, d.original);
+    }
+    for (const DuplicateFrame &d : repeatedBagMessages(existingFrames, frames)) {
+        dropped.insert(d.path);
+        // Written by this import and repeating a stored frame: nothing refers to it.
+        QFile::remove(d.path);
+        if (notes)
+            *notes << QStringLiteral("%1: the same bag message as %2; not imported again")
                           .arg(d.path, d.original);
     }
     if (dropped.isEmpty())
