@@ -148,9 +148,9 @@ private slots:
             for (const QString &input : inputs) {
                 args << dir + u'/' + input;
                 const bool whole = !input.endsWith(".mcap");
-                for (const test::BagMessage &m :
-                     whole ? messages : input.endsWith("_1.mcap") ? messages.mid(4)
-                                                                   : messages.mid(0, 4))
+                for (const test::BagMessage &m : whole                       ? messages
+                                                 : input.endsWith("_1.mcap") ? messages.mid(4)
+                                                                             : messages.mid(0, 4))
                     expected.insert(contentHash(m.data.mid(m.data.indexOf("\xff\xd8\xff"))));
             }
             const test::CliRun run = test::runCli(args + QStringList{"--project", project});

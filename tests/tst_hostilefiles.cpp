@@ -142,6 +142,16 @@ private slots:
             shell("$CLI annotate \"in/$(printf '\\334bung.jpg')\" --project q.mlproj", dir);
         QCOMPARE(direct.code, 1);
         QVERIFY2(direct.err.contains("not valid UTF-8"), qPrintable(direct.err));
+        // A project or an output named so would be another file's name: refused, nothing made.
+        const QStringList before = test::filesUnder(dir);
+        for (const char *command :
+             {"$CLI annotate in/ok.jpg --project \"$(printf 'p\\376.mlproj')\"",
+              "$CLI export --project p.mlproj --include all --out \"$(printf 'ex\\377')\""}) {
+            const test::CliRun refused = shell(QString::fromLatin1(command), dir);
+            QCOMPARE(refused.code, 2);
+            QVERIFY2(refused.err.contains("not valid UTF-8"), qPrintable(refused.err));
+        }
+        QCOMPARE(test::filesUnder(dir), before);
     }
 
     // A merged part whose frames lie outside its own tree, or have no size, is refused whole;
@@ -283,6 +293,43 @@ private slots:
         QCOMPARE(out.code, 1);
         QVERIFY2(out.err.contains("f0.bmp") && out.err.contains("same size, other content"),
                  qPrintable(out.err));
+    }
+
+    // Another marker set would relabel every frame of a project: refused, nothing changed,
+    // unless --relabel asks for it; the same set given again changes nothing.
+    void anotherMarkerSetRelabelsOnlyWhenAsked()
+    {
+        const QString dir = fresh("markerset");
+        QDir().mkpath(dir + "/in");
+        for (int i = 0; i < 2; ++i)
+            test::writeBytes(
+                QStringLiteral("%1/in/f%2.png").arg(dir).arg(i),
+                test::encode(test::imageWithMarker(101 + i, 80, 40, 40, 320, 200), ".png"));
+        test::writeBytes(dir + "/more.png",
+                         test::encode(test::imageWithMarker(103, 80, 40, 40, 320, 200), ".png"));
+        const QString project = dir + "/p.mlproj";
+        QCOMPARE(test::runCli({"annotate", dir + "/in", "--project", project}).code, 0);
+        auto labels = [&] {
+            ProjectStore store;
+            store.open(project, ProjectStore::OpenMode::ReadOnly, nullptr);
+            return store.counts().labels;
+        };
+        QCOMPARE(labels(), 2);
+        const test::CliRun refused = test::runCli(
+            {"annotate", dir + "/more.png", "--dictionary", "DICT_6X6_250", "--project", project});
+        QCOMPARE(refused.code, 2);
+        QVERIFY2(refused.err.contains("--relabel") && refused.err.contains("p.mlproj"),
+                 qPrintable(refused.err));
+        QCOMPARE(labels(), 2);
+        QCOMPARE(
+            test::runCli({"annotate", dir + "/more.png", "--preset", "rcll", "--project", project})
+                .code,
+            0);
+        QCOMPARE(labels(), 3);
+        const test::CliRun relabelled = test::runCli(
+            {"annotate", "--dictionary", "DICT_6X6_250", "--relabel", "--project", project});
+        QVERIFY2(relabelled.code == 0, qPrintable(relabelled.err));
+        QCOMPARE(labels(), 0); // the markers are of DICT_ARUCO_ORIGINAL
     }
 
     // A project name that leaves no room for the files SQLite keeps beside it is said in words.

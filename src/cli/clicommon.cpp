@@ -50,6 +50,15 @@ int parse(QCommandLineParser &parser, const QString &command, const QString &des
     withProgram[0] = QStringLiteral("markerlabel-cli %1").arg(command);
     if (!parser.parse(withProgram))
         return usageError(command, parser.errorText());
+    // An option's name of a file that is not UTF-8 reaches Qt with its bytes replaced: taken as
+    // it came, it would name another file (two such names, the same one).
+    for (const QString &name : parser.optionNames())
+        for (const QString &value : parser.values(name))
+            if (value.contains(QChar::ReplacementCharacter))
+                return usageError(command,
+                                  QStringLiteral("--%1 '%2': the name is not valid UTF-8, so it "
+                                                 "cannot be told from other names; rename it")
+                                      .arg(name, value));
     if (parser.isSet(help)) {
         // Qt names the program by argv[0]; the usage line should name the command.
         QString text = parser.helpText();

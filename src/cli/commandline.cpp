@@ -55,7 +55,8 @@ double CommandLine::number(const QCommandLineOption &option, double low, double 
     if (ok && (lowIncluded ? v >= low : v > low) && v <= high)
         return v;
     fail(QStringLiteral("%1 takes a number %2 %3 and at most %4")
-             .arg(name(option), lowIncluded ? QStringLiteral("of at least") : QStringLiteral("above"))
+             .arg(name(option),
+                  lowIncluded ? QStringLiteral("of at least") : QStringLiteral("above"))
              .arg(low)
              .arg(high));
     return low;

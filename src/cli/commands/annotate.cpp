@@ -70,10 +70,16 @@ struct AnnotateFlags {
                        "combine them with 'merge'."),
         QStringLiteral("i/n")};
 
+    QCommandLineOption relabel{
+        QStringLiteral("relabel"),
+        QStringLiteral("Label a project's frames anew for the marker set given, though they were "
+                       "labelled for another: their automatic labels of the old set go (labels "
+                       "a person accepted or drew stay).")};
+
     QList<QCommandLineOption> all() const
     {
-        return {project, dictionary, preset, ids, jobs,    report, resume,
-                every,   topic,      start,  end, minSide, passes, shard};
+        return {project, dictionary, preset, ids,     jobs,   report, resume, every,
+                topic,   start,      end,    minSide, passes, shard,  relabel};
     }
 };
 
@@ -90,6 +96,7 @@ struct AnnotateRequest {
     std::optional<int> minSide;
     QString passes;
     bool resume = false;
+    bool relabel = false;
 };
 
 // The marker set the options name, or nullopt for none given (problem set on a bad one).
@@ -133,6 +140,7 @@ std::optional<AnnotateRequest> readRequest(const QCommandLineParser &parser, con
     AnnotateRequest r;
     r.inputs = parser.positionalArguments();
     r.resume = parser.isSet(f.resume);
+    r.relabel = parser.isSet(f.relabel);
     if (!parser.isSet(f.project))
         *problem = QStringLiteral("--project FILE is required");
     else if (r.inputs.isEmpty() && !r.resume && !QFileInfo::exists(parser.value(f.project)))
@@ -188,6 +196,22 @@ std::shared_ptr<const FrameDetector> detectorFor(ProjectStore &store, const Anno
                                                  bool *usage)
 {
     const MarkerSet markers = r.markers.value_or(store.markerSetOrDefault());
+    // Another marker set relabels every frame the project has: only when asked to.
+    if (const std::optional<MarkerSet> before = store.markerSet();
+        before && *before != markers && store.frameCount() > 0 && !r.relabel) {
+        *usage = true;
+        usageError(QStringLiteral("annotate"),
+                   QStringLiteral("%1 is labelled for %2 (%3 classes); the marker set given "
+                                  "(%4, %5 classes) would label its %6 frames anew and drop "
+                                  "their automatic labels. Give --relabel for that, or annotate "
+                                  "into another project")
+                       .arg(store.filePath(), before->dictionary())
+                       .arg(before->classes().size())
+                       .arg(markers.dictionary())
+                       .arg(markers.classes().size())
+                       .arg(store.frameCount()));
+        return nullptr;
+    }
     DetectorConfig config = store.detectorConfig().value_or(DetectorConfig());
     config.markers = markers;
     if (r.minSide)

@@ -61,7 +61,7 @@ QList<DuplicateFrame> DuplicateFinder::find(const QStringList &existing,
 }
 
 QList<DuplicateFrame> DuplicateFinder::repeatedBagMessages(const QList<KnownFrame> &existing,
-                                                          const QList<NewFrame> &frames)
+                                                           const QList<NewFrame> &frames)
 {
     auto keyOf = [](const BagOrigin &bag) {
         return QStringLiteral("%1|%2").arg(bag.topic).arg(bag.timestampNs);
