@@ -6,6 +6,8 @@
 // against Foxglove's published schemas, timestamps and polygons against the project.
 #include "testsupport.h"
 
+#include "project/projectstore.h"
+
 #include <QCryptographicHash>
 #include <QDir>
 #include <QFile>
@@ -175,6 +177,23 @@ private slots:
         QTest::newRow("a model label without its confidence")
             << "l = [l for i in r['images'] for l in i['labels'] if l['source'] == 'model'][0]; "
                "del l['confidence']";
+        QTest::newRow("a model label taken for the detector's")
+            << "l = [l for i in r['images'] for l in i['labels'] if l['source'] == 'model'][0]; "
+               "l['status'] = 'auto'";
+        QTest::newRow("no detector record") << "del r['detector']";
+        QTest::newRow("a detector field nobody promised") << "r['detector']['foo'] = 1";
+        QTest::newRow("a marker set without its dictionary")
+            << "del r['detector']['markers']['dictionary']";
+        QTest::newRow("a project that is not absolute") << "r['project'] = 'p.mlproj'";
+        QTest::newRow("an absolute file") << "r['images'][0]['file'] = '/etc/passwd'";
+        QTest::newRow("an empty file") << "r['images'][0]['file'] = ''";
+        QTest::newRow("a negative ID") << "r['images'][0]['labels'][0]['id'] = -1";
+        QTest::newRow("a box of negative size")
+            << "r['images'][0]['labels'][0]['box'] = [0, 0, -5, -5]";
+        QTest::newRow("a flag nobody knows") << "r['images'][0]['flags'].append('looks_odd')";
+        QTest::newRow("a count by an ID that is no number")
+            << "r['summary']['labels_by_id']['abc'] = 1";
+        QTest::newRow("no count of missing images") << "del r['summary']['missing']";
     }
     void aReportThatBreaksItsPromisesFailsTheSchema()
     {
@@ -214,6 +233,55 @@ private slots:
             video += image.value("display").toString().startsWith("pass.avi/") ? 1 : 0;
         }
         QVERIFY(bag >= 26 && video > 0 && images.size() > bag + video);
+    }
+
+    // The schema's flags are the flags the product sets: one added to the code is added there.
+    void theSchemaKnowsEveryFlag()
+    {
+        const QJsonObject schema = readJson(kSchema);
+        QStringList listed;
+        for (const QJsonValue &v :
+             schema.value("$defs").toObject().value("flag").toObject().value("enum").toArray())
+            listed << v.toString();
+        QStringList set;
+        for (const char *f : flag::kAll)
+            set << QString::fromLatin1(f);
+        listed.sort();
+        set.sort();
+        QCOMPARE(listed, set);
+    }
+
+    // An image whose file is gone since it was annotated is not listed among the images (each of
+    // which opens) but named among the errors, and counted as missing.
+    void aFrameWhoseImageIsGoneIsAnErrorNotAnImage()
+    {
+        const QString dir = path("gone");
+        QDir().mkpath(dir + "/in");
+        for (int i = 0; i < 3; ++i)
+            test::writeBytes(QStringLiteral("%1/in/f%2.png").arg(dir).arg(i),
+                             test::encode(test::imageWithMarker(101 + i, 80, 40, 40, 320, 200),
+                                          ".png"));
+        const QString project = dir + "/p.mlproj";
+        QCOMPARE(test::runCli({"annotate", dir + "/in", "--project", project}).code, 0);
+        QVERIFY(QFile::remove(dir + "/in/f1.png"));
+        for (const bool lines : {false, true}) {
+            const QString out = dir + (lines ? "/r.jsonl" : "/r.json");
+            QStringList args{"report", "--project", project, "--out", out};
+            if (lines)
+                args << "--format" << "jsonl";
+            const test::CliRun run = test::runCli(args);
+            QVERIFY2(run.code == 0, qPrintable(run.err));
+            QCOMPARE(test::reportSchemaProblems(out, lines), QString());
+        }
+        const QJsonObject r = readJson(dir + "/r.json");
+        QCOMPARE(r.value("images").toArray().size(), 2);
+        for (const QJsonValue &v : r.value("images").toArray())
+            QVERIFY(QFileInfo::exists(dir + u'/' + v.toObject().value("file").toString()));
+        const QJsonArray errors = r.value("errors").toArray();
+        QCOMPARE(errors.size(), 1);
+        QVERIFY(errors[0].toObject().value("file").toString().endsWith("in/f1.png"));
+        QVERIFY(errors[0].toObject().value("error").toString().contains("gone"));
+        QCOMPARE(r.value("summary").toObject().value("missing").toInt(), 1);
     }
 
     // A model's proposals say how confident it was, how the detector judged them, and which
@@ -261,6 +329,13 @@ private slots:
                              QStringList{"--project", project, "--dictionary", "DICT_6X6_250",
                                          "--ids", "0-249"});
             QVERIFY2(annotated.code == 0, qPrintable(annotated.err));
+            // A person found no marker on one frame: its labels deleted, the frame negative.
+            ProjectStore store;
+            QVERIFY(store.open(project, ProjectStore::OpenMode::OpenExisting, nullptr));
+            const Frame first = store.frames().constFirst();
+            for (const Label &l : store.labels(first.id))
+                QVERIFY(store.deleteLabel(l.id));
+            QVERIFY(store.setReviewState(first.id, ReviewState::Negative));
         }
         const QString out = path(withImages ? "fox-images" : "fox");
         QStringList exportArgs{"export",   "--project", project, "--format",
@@ -269,20 +344,20 @@ private slots:
             exportArgs << "--with-images";
         const test::CliRun exported = test::runCli(exportArgs);
         QVERIFY2(exported.code == 0, qPrintable(exported.err));
-        // What the project says: each labelled bag frame, by bag, topic and record time.
+        // What the project says: each bag frame, by bag, topic and record time.
         QCOMPARE(test::runCli({"report", "--project", project, "--out", path("bags.json")}).code,
                  0);
         QHash<QString, QJsonObject> expected; // "bag|topic|record ns" -> the image
         for (const QJsonValue &v : readJson(path("bags.json")).value("images").toArray()) {
             const QJsonObject image = v.toObject(), bag = image.value("bag").toObject();
-            if (!image.value("labels").toArray().isEmpty())
-                expected.insert(
+            expected.insert(
                     QStringLiteral("%1|%2|%3")
                         .arg(bag.value("path").toString(), bag.value("topic").toString())
                         .arg(bag.value("timestamp_ns").toInteger()),
                     image);
         }
         QVERIFY(expected.size() >= 90);
+        int unlabelled = 0;
         const QStringList files = QDir(out).entryList({"*.mcap"}, QDir::Files);
         QCOMPARE(files.size(), imageBags().size());
         QStringList paths;
@@ -307,6 +382,8 @@ private slots:
                     c.value("metadata").toObject().value("markerlabel.image_topic").toString();
                 if (c.value("schemaName").toString() == u"foxglove.ImageAnnotations")
                     QCOMPARE(c.value("topic").toString(), imageTopic + "/annotations");
+                else // beside the recording's topic: opened together, each topic one schema
+                    QCOMPARE(c.value("topic").toString(), imageTopic + "/markerlabel_frames");
                 imageTopicOf.insert(
                     c.value("topic").toString(),
                     c.value("metadata").toObject().value("markerlabel.bag").toString() + u'|' +
@@ -334,17 +411,19 @@ private slots:
                 const QJsonArray labels = image.value("labels").toArray();
                 const QJsonArray polygons = data.value("points").toArray();
                 QCOMPARE(polygons.size(), labels.size());
+                unlabelled += labels.isEmpty() ? 1 : 0; // an empty message clears the outlines
                 for (int i = 0; i < labels.size(); ++i) {
                     const QJsonObject polygon = polygons[i].toObject();
                     QCOMPARE(polygon.value("type").toInt(), 2); // LINE_LOOP
                     const QJsonArray corners = labels[i].toObject().value("corners").toArray();
                     const QJsonArray points = polygon.value("points").toArray();
                     QCOMPARE(points.size(), 4);
+                    // Foxglove's origin is the top left pixel's corner, the report's its centre.
                     for (int k = 0; k < 4; ++k) {
                         QCOMPARE(points[k].toObject().value("x").toDouble(),
-                                 corners[k].toArray()[0].toDouble());
+                                 corners[k].toArray()[0].toDouble() + 0.5);
                         QCOMPARE(points[k].toObject().value("y").toDouble(),
-                                 corners[k].toArray()[1].toDouble());
+                                 corners[k].toArray()[1].toDouble() + 0.5);
                     }
                     QVERIFY(
                         data.value("texts")
@@ -356,7 +435,8 @@ private slots:
                 }
             }
         }
-        QCOMPARE(messages, expected.size()); // one per labelled frame, none twice
+        QCOMPARE(messages, expected.size()); // one per frame, none twice
+        QVERIFY(unlabelled >= 1);
         QCOMPARE(images, withImages ? messages : 0);
     }
 };

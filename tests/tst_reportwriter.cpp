@@ -25,6 +25,9 @@ private slots:
         NewFrame fromBag{dir.filePath("f/1.png"), "run/camera @ 0.000 s", "bag:/b|/camera", 1};
         fromBag.bag = BagOrigin{"/b", "/camera", 1700000000123456789, 1700000000123456001, "cam"};
         const NewFrame still{dir.filePath("a.jpg"), "a.jpg", "", -1};
+        QDir().mkpath(dir.filePath("f"));
+        for (const NewFrame &f : {fromBag, still}) // a report lists only images that are there
+            test::writeBytes(f.absolutePath, "an image");
         QCOMPARE(store.addFrames({fromBag, still}), 2);
         QList<FrameDetection> done;
         for (const Frame &f : store.frames()) {
@@ -60,6 +63,8 @@ private slots:
         QVERIFY(
             store.open(dir.filePath("p.mlproj"), ProjectStore::OpenMode::CreateIfMissing, nullptr));
         QVERIFY(store.setMarkerSet(*MarkerSet::preset("rcll")));
+        QDir().mkpath(dir.filePath("in"));
+        test::writeBytes(dir.filePath("in/a.jpg"), "an image");
         store.addFrames({{dir.filePath("in/a.jpg"), "in/a.jpg", "", -1},
                          {dir.filePath("in/b.jpg"), "in/b.jpg", "", -1},
                          {dir.filePath("in/c.jpg"), "in/c.jpg", "", -1}});

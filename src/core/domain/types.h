@@ -107,6 +107,13 @@ inline constexpr auto ImageChanged = "image_changed";
 // Information, never a reason for review by itself: the frame is blurred (motion or defocus).
 // A blurred frame whose markers were all read is a hard example with exact labels.
 inline constexpr auto Blurred = "blurred";
+// Every flag, as the report's schema lists them.
+inline constexpr std::array kAll{NeedsReview,         NoMarkerFound,   RejectedCandidates,
+                                 LowSharpness,        MarkerAtBorder,  IgnoredMarker,
+                                 FewerThanNeighbours, UncertainMarker, SmallMarker,
+                                 MarkerVanished,      UnreadableBlur,  MarkerCut,
+                                 MarkerCovered,       ModelSeesMarker, ModelDisagrees,
+                                 ImageChanged,        Blurred};
 } // namespace flag
 
 // Where a frame read from a ROS bag came from. `timestampNs` is the bag's record time (MCAP

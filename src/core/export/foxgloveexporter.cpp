@@ -144,9 +144,13 @@ bool writeBag(const BagFrames &bag, const QString &file, const FoxgloveOptions &
         const quint16 annotations =
             mcap.addChannel(annotationsSchema, topic.key() + QStringLiteral("/annotations"),
                             QStringLiteral("json"), origin);
-        const quint16 images = options.withImages ? mcap.addChannel(imageSchema, topic.key(),
-                                                                    QStringLiteral("json"), origin)
-                                                  : 0;
+        // Beside the recording's own topic, not on it: opened with the bag, one topic keeps one
+        // schema.
+        const quint16 images =
+            options.withImages
+                ? mcap.addChannel(imageSchema, topic.key() + QStringLiteral("/markerlabel_frames"),
+                                  QStringLiteral("json"), origin)
+                : 0;
         for (const ProjectStore::FrameRecord &r : topic.value()) {
             const BagOrigin &o = *r.frame.bag;
             const qint64 time = imageTime(o);
@@ -250,9 +254,11 @@ QJsonObject FoxgloveExporter::annotationsOf(const Frame &frame, const QList<Labe
     for (const Label &l : labels) {
         if (l.status == LabelStatus::Rejected)
             continue;
+        // Labels keep OpenCV's pixel centres at integers; Foxglove puts the origin at the top
+        // left pixel's top left corner.
         QJsonArray corners;
         for (const QPointF &p : l.corners)
-            corners.append(QJsonObject{{"x", p.x()}, {"y", p.y()}});
+            corners.append(QJsonObject{{"x", p.x() + 0.5}, {"y", p.y() + 0.5}});
         const QJsonObject c = colourOf(l);
         const QJsonArray metadata{
             QJsonObject{{"key", "id"}, {"value", QString::number(l.markerId)}},
@@ -308,12 +314,13 @@ FoxgloveExporter::Preview FoxgloveExporter::previewOf(const QString &projectFile
         const qsizetype labels =
             std::count_if(r.labels.cbegin(), r.labels.cend(),
                           [](const Label &l) { return l.status != LabelStatus::Rejected; });
-        if (labels == 0)
-            return true;
         if (!r.frame.bag) {
-            ++p.notFromBags;
+            p.notFromBags += labels > 0 ? 1 : 0;
             return true;
         }
+        if (r.frame.detectState != DetectState::Done &&
+            r.frame.reviewState == ReviewState::Unreviewed)
+            return true;
         bags.insert(r.frame.bag->bagPath);
         ++p.frames;
         p.labels += int(labels);
@@ -331,10 +338,11 @@ bool FoxgloveExporter::exportProject(const ProjectStore &store, const FoxgloveOp
     FoxgloveSummary &s = summary ? *summary : local;
     QMap<QString, BagFrames> bags;
     const bool read = store.forEachFrame([&](const ProjectStore::FrameRecord &r) {
-        const bool labelled = std::any_of(r.labels.cbegin(), r.labels.cend(), [](const Label &l) {
-            return l.status != LabelStatus::Rejected;
-        });
-        if (!r.frame.bag || !labelled)
+        // Every frame detection or a person has looked at, labelled or not: an empty message
+        // clears the previous frame's outlines in Foxglove, where none would leave them drawn.
+        const bool looked = r.frame.detectState == DetectState::Done ||
+                            r.frame.reviewState != ReviewState::Unreviewed;
+        if (!r.frame.bag || !looked)
             return true;
         // Labels of an image that changed since would be drawn over another picture.
         const QString path = store.absolutePath(r.frame.path);
@@ -353,8 +361,8 @@ bool FoxgloveExporter::exportProject(const ProjectStore &store, const FoxgloveOp
         return false;
     }
     if (bags.isEmpty()) {
-        *error = QStringLiteral("nothing to export: no labelled frame of a ROS bag in %1 (frames "
-                                "of folders and videos have no recording to go back to)")
+        *error = QStringLiteral("nothing to export: no annotated frame of a ROS bag in %1 "
+                                "(frames of folders and videos have no recording to go back to)")
                      .arg(store.filePath());
         return false;
     }

@@ -3,6 +3,7 @@
 #include "detection/framedetector.h"
 #include "files/regularfile.h"
 
+#include <QFileInfo>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QMap>
@@ -93,7 +94,8 @@ QJsonObject imageJson(const ProjectStore::FrameRecord &r, const MarkerSet &marke
 struct Tally {
     QMap<int, int> perId;
     QMap<QString, int> perFlag;
-    int annotated = 0, labels = 0, ignored = 0, needsReview = 0, pending = 0, failed = 0;
+    int annotated = 0, labels = 0, ignored = 0, needsReview = 0, pending = 0, failed = 0,
+        missing = 0;
 
     void add(const ProjectStore::FrameRecord &r)
     {
@@ -121,6 +123,7 @@ struct Tally {
                            {"annotated", annotated},
                            {"failed", failed + importProblems},
                            {"pending", pending},
+                           {"missing", missing},
                            {"labels", labels},
                            {"ignored_markers", ignored},
                            {"needs_review", needsReview},
@@ -137,8 +140,8 @@ QJsonObject header(const ProjectStore &store)
                      {"version", ReportWriter::kVersion},
                      {"project", store.filePath()},
                      {"root", store.projectDir().absolutePath()}};
-    if (const std::optional<QJsonObject> detector = store.detectorRecord())
-        head.insert(QStringLiteral("detector"), *detector);
+    const std::optional<QJsonObject> detector = store.detectorRecord();
+    head.insert(QStringLiteral("detector"), detector ? QJsonValue(*detector) : QJsonValue());
     return head;
 }
 
@@ -153,6 +156,16 @@ bool walk(const ProjectStore &store, Tally &tally,
         } else if (r.frame.detectState == DetectState::Failed) {
             ++tally.failed;
             QJsonObject error{{"error", r.frame.error}};
+            addFile(error, r.frame);
+            emitEntry(QStringLiteral("error"), error);
+        } else if (!QFileInfo::exists(store.absolutePath(r.frame.path))) {
+            // Every image listed opens; one whose file is gone is said, not listed.
+            ++tally.missing;
+            QJsonObject error{
+                {"error",
+                 QStringLiteral("image file is gone (moved or deleted since it was annotated); "
+                                "its %1 labels are not reported")
+                     .arg(r.labels.size())}};
             addFile(error, r.frame);
             emitEntry(QStringLiteral("error"), error);
         } else {
