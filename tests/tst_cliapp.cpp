@@ -711,6 +711,8 @@ private slots:
 
         const Run r = cli(QStringList{"merge", "--project", merged} << parts);
         QVERIFY2(r.code == 0, qPrintable(r.err));
+        // Each part says where its frames come from.
+        QCOMPARE(r.out.count("  from " + QFileInfo(path("demo")).canonicalFilePath() + '\n'), 3);
         ProjectStore all, whole;
         QVERIFY(all.open(merged, ProjectStore::OpenMode::OpenExisting, nullptr));
         QVERIFY(whole.open(path("demo.mlproj"), ProjectStore::OpenMode::ReadOnly, nullptr));

@@ -258,9 +258,9 @@ private slots:
         const QString dir = path("gone");
         QDir().mkpath(dir + "/in");
         for (int i = 0; i < 3; ++i)
-            test::writeBytes(QStringLiteral("%1/in/f%2.png").arg(dir).arg(i),
-                             test::encode(test::imageWithMarker(101 + i, 80, 40, 40, 320, 200),
-                                          ".png"));
+            test::writeBytes(
+                QStringLiteral("%1/in/f%2.png").arg(dir).arg(i),
+                test::encode(test::imageWithMarker(101 + i, 80, 40, 40, 320, 200), ".png"));
         const QString project = dir + "/p.mlproj";
         QCOMPARE(test::runCli({"annotate", dir + "/in", "--project", project}).code, 0);
         QVERIFY(QFile::remove(dir + "/in/f1.png"));
@@ -268,7 +268,8 @@ private slots:
             const QString out = dir + (lines ? "/r.jsonl" : "/r.json");
             QStringList args{"report", "--project", project, "--out", out};
             if (lines)
-                args << "--format" << "jsonl";
+                args << "--format"
+                     << "jsonl";
             const test::CliRun run = test::runCli(args);
             QVERIFY2(run.code == 0, qPrintable(run.err));
             QCOMPARE(test::reportSchemaProblems(out, lines), QString());
@@ -350,11 +351,10 @@ private slots:
         QHash<QString, QJsonObject> expected; // "bag|topic|record ns" -> the image
         for (const QJsonValue &v : readJson(path("bags.json")).value("images").toArray()) {
             const QJsonObject image = v.toObject(), bag = image.value("bag").toObject();
-            expected.insert(
-                    QStringLiteral("%1|%2|%3")
-                        .arg(bag.value("path").toString(), bag.value("topic").toString())
-                        .arg(bag.value("timestamp_ns").toInteger()),
-                    image);
+            expected.insert(QStringLiteral("%1|%2|%3")
+                                .arg(bag.value("path").toString(), bag.value("topic").toString())
+                                .arg(bag.value("timestamp_ns").toInteger()),
+                            image);
         }
         QVERIFY(expected.size() >= 90);
         int unlabelled = 0;

@@ -244,6 +244,42 @@ private slots:
         QVERIFY2(run.err.contains(fifo) && run.err.contains("FIFO"), qPrintable(run.err));
     }
 
+    // A device, or a loop, behind a link is said by the name it was given, with where it leads.
+    void aLinkIsNamedAsGiven()
+    {
+        const QString dir = fresh("links");
+        QVERIFY(QFile::link("/dev/zero", dir + "/zero.mcap"));
+        QVERIFY(QFile::link(dir + "/loop.jpg", dir + "/loop.jpg"));
+        const test::CliRun run = test::runCli(
+            {"annotate", dir + "/zero.mcap", dir + "/loop.jpg", "--project", dir + "/p.mlproj"});
+        QCOMPARE(run.code, 1);
+        QVERIFY2(run.err.contains("zero.mcap (a link to /dev/zero)") && run.err.contains("device"),
+                 qPrintable(run.err));
+        QVERIFY2(run.err.contains("loop.jpg: symbolic link loop"), qPrintable(run.err));
+    }
+
+    // A frame file a killed run was writing (its temporary beside it) is cleared by the next run;
+    // other files in the folder stay.
+    void aKilledWritersTemporaryIsClearedNextTime()
+    {
+        const QString dir = fresh("temporaries");
+        const QList<test::BagMessage> messages = recording({kStart, kStart + kStep}, 8);
+        test::writeBytes(dir + "/run.mcap", test::mcapFile(messages));
+        const QStringList args{"annotate", dir + "/run.mcap", "--project", dir + "/p.mlproj"};
+        QCOMPARE(test::runCli(args).code, 0);
+        const StoredFrames stored = storedFrames(dir + "/p.mlproj");
+        QCOMPARE(stored.size(), 2);
+        const QString topicFolder = QFileInfo(stored.paths.first()).absolutePath();
+        const QString temporary =
+            topicFolder + "/." + QFileInfo(stored.paths.first()).fileName() + ".a1b2c3";
+        test::writeBytes(temporary, "half a frame");
+        test::writeBytes(topicFolder + "/.notes", "someone's");
+        QCOMPARE(test::runCli(args).code, 0);
+        QVERIFY(!QFileInfo::exists(temporary));
+        QVERIFY(QFileInfo::exists(topicFolder + "/.notes"));
+        QCOMPARE(storedFrames(dir + "/p.mlproj").size(), 2);
+    }
+
     // rosbag2 file compression that unpacks 30000:1 is refused as a bomb before it fills the
     // disk, and leaves nothing in the temporary folder, killed or not.
     void aFileCompressionBombIsRefusedAndLeavesNothing()

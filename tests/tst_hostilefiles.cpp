@@ -332,6 +332,21 @@ private slots:
         QCOMPARE(labels(), 0); // the markers are of DICT_ARUCO_ORIGINAL
     }
 
+    // An output folder whose name is too long for the file system is said in words.
+    void anOutputNameTooLongIsSaidInWords()
+    {
+        const QString dir = fresh("longout");
+        QDir().mkpath(dir + "/in");
+        test::writeBytes(dir + "/in/a.png",
+                         test::encode(test::imageWithMarker(101, 80, 40, 40, 320, 200), ".png"));
+        QCOMPARE(test::runCli({"annotate", dir + "/in", "--project", dir + "/p.mlproj"}).code, 0);
+        const test::CliRun run =
+            test::runCli({"export", "--project", dir + "/p.mlproj", "--include", "all", "--out",
+                          dir + u'/' + QString(300, u'x')});
+        QCOMPARE(run.code, 1);
+        QVERIFY2(run.err.contains("300 bytes, more than the 255"), qPrintable(run.err));
+    }
+
     // A project name that leaves no room for the files SQLite keeps beside it is said in words.
     void aProjectNameTooLongForItsSideFilesIsSaid()
     {

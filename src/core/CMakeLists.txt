@@ -16,6 +16,7 @@ qt_add_library(markerlabel_core STATIC
     bag/bagstorage.h bag/mcapreader.cpp bag/ros1reader.cpp bag/sqlitereader.cpp
     bag/rosbag.h bag/rosbag.cpp
     media/naturalsort.h media/naturalsort.cpp
+    media/pixelbudget.h media/pixelbudget.cpp
     media/duplicatefinder.h media/duplicatefinder.cpp
     detection/arucoadapter.h detection/arucoadapter.cpp
     domain/markerset.h domain/markerset.cpp

@@ -60,6 +60,9 @@ int runMerge(const QStringList &args)
                 .arg(merged.duplicates
                          ? QStringLiteral(" (%1 frames were already there)").arg(merged.duplicates)
                          : QString()));
+        // A part names the files its frames are: a person sees where they come from.
+        for (const QString &source : merged.sourcePaths)
+            printOut(QStringLiteral("  from %1").arg(source));
     }
     QStringList missing;
     for (int i = 1; i <= shardCount; ++i)

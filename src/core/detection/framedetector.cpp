@@ -4,6 +4,7 @@
 #include "detection/codescorer.h"
 #include "detection/detectionrun.h"
 #include "media/cvimage.h"
+#include "media/pixelbudget.h"
 
 #include <opencv2/imgproc.hpp>
 
@@ -104,6 +105,10 @@ FrameDetection FrameDetector::detectFile(qint64 frameId, const QString &path) co
         result.error = decoded.error;
         return result;
     }
+    // Large frames wait for their share of the process's pixels: memory stays bounded however
+    // many workers run.
+    const PixelBudget::Lease lease =
+        PixelBudget::shared().acquire(qint64(decoded.pixels.cols) * decoded.pixels.rows);
     // OpenCV reports odd inputs by throwing; one frame's failure must never end a whole run.
     try {
         detectImage(decoded.pixels, result);

@@ -113,8 +113,9 @@ enum class FrameSort { ImportOrder, Name, Sequence, Sharpness };
 struct MergeSummary {
     int frames = 0;
     int labels = 0;
-    int duplicates = 0; // frames whose image was already in this project: left as they were
-    QString shard;      // the part's "i/n" from annotate --shard, empty if it was no shard
+    int duplicates = 0;      // frames whose image was already in this project: left as they were
+    QString shard;           // the part's "i/n" from annotate --shard, empty if it was no shard
+    QStringList sourcePaths; // where the part's frames come from: said, so a person sees them
 };
 
 struct ProjectCounts {

@@ -1,5 +1,7 @@
 #include "files/outputfolder.h"
 
+#include "files/regularfile.h"
+
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
@@ -103,10 +105,8 @@ bool OutputFolder::open(const QString &path, QString *error)
         *error = QStringLiteral("%1 exists and is not a folder").arg(m_path);
         return false;
     }
-    if (!info.exists() && !QDir().mkpath(m_path)) {
-        *error = QStringLiteral("cannot create folder %1").arg(m_path);
+    if (!info.exists() && !makeFolders(m_path, error))
         return false;
-    }
     m_root = ::open(encoded(m_path).constData(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
     if (m_root < 0) {
         *error = QStringLiteral("cannot open folder %1: %2").arg(m_path, systemError(errno));

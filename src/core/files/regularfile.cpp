@@ -6,6 +6,7 @@
 #include <QFile>
 #include <QFileInfo>
 #include <QRandomGenerator>
+#include <QRegularExpression>
 
 #include <cerrno>
 #include <climits>
@@ -212,6 +213,17 @@ bool writeFileWhole(const QString &path, const QByteArray &bytes, QString *error
         return failed(renameError);
     }
     return true;
+}
+
+int removeStaleTemporaries(const QString &folder)
+{
+    static const QRegularExpression temporary(QStringLiteral("^\\..+\\.[0-9a-f]{6}$"));
+    int removed = 0;
+    const QDir dir(folder);
+    for (const QString &name : dir.entryList(QDir::Files | QDir::Hidden | QDir::System))
+        if (temporary.match(name).hasMatch() && QFile::remove(dir.filePath(name)))
+            ++removed;
+    return removed;
 }
 
 QString fitToBytes(const QString &name, int maxBytes)

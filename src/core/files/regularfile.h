@@ -34,6 +34,10 @@ QString systemErrorText(int code);
 
 // Makes `folder` and its missing parents; `error` says why not, in words.
 bool makeFolders(const QString &folder, QString *error);
+// Removes from `folder` (not below it) the temporaries writeFileWhole makes beside a file
+// (".NAME.xxxxxx"), which only a writer killed mid-write leaves behind; for folders only
+// MarkerLabel writes in, under the project's lock. Returns how many it removed.
+int removeStaleTemporaries(const QString &folder);
 
 // Writes `bytes` to `path` (whose folder must exist) whole or not at all: a new temporary beside
 // it, synced, renamed into place. `error` names the path and says why in words ("the disk is full",

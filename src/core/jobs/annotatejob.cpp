@@ -107,13 +107,16 @@ FrameDetection AnnotateJob::detectTask(const FrameDetector &detector, const Task
     const std::optional<FileIdentity> now = statIdentity(task.path);
     // A file that is gone stays as it was: the export names it, and nothing a person did is lost.
     result.recheck = ImageRecheck::Unchanged;
-    if (!now || (now->size == then.size && now->mtimeNs == then.mtimeNs))
+    if (!now)
         return result;
+    // Size and time alone do not tell (cp -p, rsync -a and tar keep the time): the content does.
     QString ignored;
     const std::optional<QByteArray> hash = fileContentHash(task.path, &ignored);
     if (!hash)
         return result;
     if (*hash == then.hash) {
+        if (now->size == then.size && now->mtimeNs == then.mtimeNs)
+            return result;
         result.recheck = ImageRecheck::SameBytes;
         result.file = {now->size, now->mtimeNs, *hash};
         return result;

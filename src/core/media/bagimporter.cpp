@@ -190,6 +190,7 @@ private:
     void admitTopic(const RosBag::Message &m, TopicState &topic)
     {
         topic.folder = QDir(m_folder).filePath(topicFolderName(m.connection.topic));
+        removeStaleTemporaries(topic.folder); // of a run killed while it wrote a frame
         // Two names that differ only in bytes that are not UTF-8 would read as one topic.
         if (m.connection.topic.contains(QChar::ReplacementCharacter)) {
             topic.refused = true;

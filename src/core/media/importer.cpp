@@ -11,11 +11,14 @@
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
+#include <QHash>
 #include <QSet>
 
 #include <algorithm>
+#include <cerrno>
 
 #include <dirent.h>
+#include <sys/stat.h>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
@@ -101,7 +104,8 @@ ImportResult Importer::collect(const QStringList &inputs, const Progress &progre
         NewFrame still;
     };
     QList<Unit> units;
-    QStringList bags; // every shard reads each bag, for its slice of time
+    QStringList bags;                // every shard reads each bag, for its slice of time
+    QHash<QString, QString> givenAs; // a bag reached through a link -> the name it was given by
     ImportResult result;
     for (const QString &input : inputs) {
         const QFileInfo info(input);
@@ -110,9 +114,15 @@ ImportResult Importer::collect(const QStringList &inputs, const Progress &progre
         if (info.exists() && RosBag::isBagPath(input)) {
             if (!bags.contains(path))
                 bags << path;
+            if (info.isSymLink())
+                givenAs.insert(path, input);
         } else if (!info.exists()) {
+            struct stat st {};
+            const bool loop =
+                ::stat(QFile::encodeName(input).constData(), &st) != 0 && errno == ELOOP;
             result.problems.append(
-                {input, info.isSymLink() ? QStringLiteral("broken symbolic link")
+                {input, loop ? QStringLiteral("symbolic link loop (it leads back to itself)")
+                        : info.isSymLink() ? QStringLiteral("broken symbolic link")
                         : input.contains(QChar::ReplacementCharacter)
                             ? QStringLiteral("does not exist under this name: %1").arg(kNotUtf8)
                             : QStringLiteral("does not exist")});
@@ -144,7 +154,13 @@ ImportResult Importer::collect(const QStringList &inputs, const Progress &progre
     for (const QString &bag : std::as_const(bags)) {
         if (result.cancelled)
             break;
+        const qsizetype before = result.problems.size();
         addBag(bag, result, progress);
+        // Said by the name it was given, with where that leads.
+        if (const QString given = givenAs.value(bag); !given.isEmpty())
+            for (qsizetype i = before; i < result.problems.size(); ++i)
+                if (result.problems[i].file == bag)
+                    result.problems[i].file = QStringLiteral("%1 (a link to %2)").arg(given, bag);
     }
     const int count = std::max(1, m_options.shardCount);
     const int index = std::clamp(m_options.shardIndex, 1, count);

@@ -88,6 +88,8 @@ bool ProjectStore::readPart(const QString &partPath, MergeSummary *merged,
     // (a path leading elsewhere on this machine) or of no size (its labels would not normalise)
     // refuses it, naming the frame.
     *sources = part.sources();
+    for (const Source &s : std::as_const(*sources))
+        merged->sourcePaths << s.path;
     QSqlQuery q(QSqlDatabase::database(part.m_connectionName, false));
     q.setForwardOnly(true);
     if (!q.exec(QStringLiteral("SELECT id, path, width, height, detect_state,"
