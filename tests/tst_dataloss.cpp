@@ -1,6 +1,6 @@
 // Attacks on the promise that nothing a user owns is ever lost: the CLI driven the way users misuse
 // it (the same folder in and out, --force over foreign files, links, names, two processes, damaged
-// projects). Each test is a case from issue 12 and failed on the code before its fix.
+// projects). Each test is a case an outside attack found, and failed on the code before its fix.
 #include "files/outputfolder.h"
 #include "project/projectstore.h"
 #include "testsupport.h"

@@ -151,7 +151,7 @@ private slots:
             QCOMPARE(changed.markerId, 142);
             QCOMPARE(changed.classIndex, MarkerSet::preset("rcll")->classFor(142)->classIndex);
             QCOMPARE(changed.status, LabelStatus::Accepted);
-            // The person's label now, and the original read is kept (issue 14, bug 4).
+            // The person's label now, and the original read is kept.
             QCOMPARE(changed.source, LabelSource::Manual);
             QVERIFY2(
                 changed.pass.startsWith(QStringLiteral("corrected from %1 (").arg(target.markerId)),
