@@ -21,8 +21,8 @@ private slots:
         const qint64 hd = 1280 * 720;
         QTest::newRow("two camera frames") << hd << hd << true;
         QTest::newRow("a camera frame beside the largest image") << hd << kMaxImagePixels << false;
-        QTest::newRow("two halves of the budget") << kMaxImagePixels / 2 << kMaxImagePixels / 2
-                                                  << true;
+        QTest::newRow("two halves of the budget")
+            << kMaxImagePixels / 2 << kMaxImagePixels / 2 << true;
         QTest::newRow("a frame larger than the budget takes it whole")
             << 4 * kMaxImagePixels << qint64(1) << false;
         QTest::newRow("no pixels still hold a share") << qint64(0) << kMaxImagePixels << false;

@@ -296,9 +296,8 @@ private slots:
         QTest::keyClick(list(), Qt::Key_Tab);
         QTest::keyClick(list(), Qt::Key_Delete);
         QCOMPARE(storedLabels(frameId).size(), labels.size() - 1);
-        QVERIFY2(
-            m_window->statusBar()->currentMessage().startsWith("Deleted label"),
-            qPrintable(m_window->statusBar()->currentMessage()));
+        QVERIFY2(m_window->statusBar()->currentMessage().startsWith("Deleted label"),
+                 qPrintable(m_window->statusBar()->currentMessage()));
         QTest::keyClick(list(), Qt::Key_Z, Qt::ControlModifier);
         QCOMPARE(storedLabels(frameId).size(), labels.size());
         QVERIFY(m_window->statusBar()->currentMessage().startsWith("Undone:"));
