@@ -19,8 +19,9 @@ export QT_QPA_PLATFORM=offscreen
 export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 echo "== $(date +%T) sanitizer tests"
-# The test labelled spawns-cli (tst_dataloss) starts the CLI hundreds of times to attack its
-# files; it ran in the plain build just before, and tst_cliapp runs the same commands here.
+# The tests labelled spawns-cli (tst_dataloss, tst_misusedinputs) start the CLI hundreds of
+# times to attack its files; they ran in the plain build just before, and tst_cliapp runs the
+# same commands here.
 ctest --test-dir "$build" --output-on-failure -j "$(nproc)" --timeout 900 -LE spawns-cli
 
 echo "== $(date +%T) fuzzing"

@@ -84,8 +84,14 @@ markerlabel_add_test(tst_sweep)
 markerlabel_add_test(tst_demogenerator)
 markerlabel_add_test(tst_cliapp)
 add_dependencies(tst_cliapp markerlabel-cli)
+markerlabel_add_test(tst_cliusage)
+add_dependencies(tst_cliusage markerlabel-cli)
+markerlabel_add_test(tst_clibadinputs)
+add_dependencies(tst_clibadinputs markerlabel-cli)
 markerlabel_add_test(tst_dataloss)
 add_dependencies(tst_dataloss markerlabel-cli)
+markerlabel_add_test(tst_misusedinputs)
+add_dependencies(tst_misusedinputs markerlabel-cli)
 markerlabel_add_test(tst_hostilebags)
 add_dependencies(tst_hostilebags markerlabel-cli)
 markerlabel_add_test(tst_hostilefiles)
@@ -94,10 +100,13 @@ add_dependencies(tst_hostilefiles markerlabel-cli)
 # which scripts/install-deps.sh installs with npm.
 markerlabel_add_test(tst_externalformats)
 add_dependencies(tst_externalformats markerlabel-cli)
-# tst_dataloss starts the CLI hundreds of times (attacks on --out, kills): the sanitizer run
-# leaves it to the plain run (tst_cliapp drives the same commands there). Longest first.
+# The README's quick start, run as written.
 markerlabel_add_test(tst_readme)
-set_tests_properties(tst_dataloss PROPERTIES LABELS spawns-cli)
+add_dependencies(tst_readme markerlabel-cli)
+# tst_dataloss and tst_misusedinputs start the CLI hundreds of times (attacks on --out, kills):
+# the sanitizer run leaves them to the plain run (tst_cliapp drives the same commands there).
+# Longest first.
+set_tests_properties(tst_dataloss tst_misusedinputs PROPERTIES LABELS spawns-cli)
 set_tests_properties(tst_cliapp tst_dataloss PROPERTIES COST 200)
 # The window, by what is tested (mainwindowfixture.h: the annotated demo project and the window).
 markerlabel_add_test(tst_mainwindow WIDGETS)

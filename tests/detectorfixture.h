@@ -16,9 +16,9 @@
 #include <QSet>
 #include <QTemporaryDir>
 #include <QTest>
+#include <functional>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <functional>
 
 Q_DECLARE_METATYPE(std::vector<cv::Point2f>)
 
@@ -27,7 +27,7 @@ namespace markerlabel::test {
 // Whether `d` has a hint for `reason` whose centre lies on the marker at `corners`: the person
 // is shown where to look.
 inline bool hasHintOn(const FrameDetection &d, const QString &reason,
-               const std::vector<cv::Point2f> &corners)
+                      const std::vector<cv::Point2f> &corners)
 {
     for (const ReviewHint &h : d.hints) {
         const QPointF c = (h.corners[0] + h.corners[1] + h.corners[2] + h.corners[3]) / 4;
@@ -39,7 +39,7 @@ inline bool hasHintOn(const FrameDetection &d, const QString &reason,
 }
 
 inline std::unique_ptr<FrameDetector> detectorFor(const MarkerSet &markers,
-                                           const QString &passes = QStringLiteral("default"))
+                                                  const QString &passes = QStringLiteral("default"))
 {
     DetectorConfig config;
     config.markers = markers;
