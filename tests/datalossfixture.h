@@ -20,14 +20,13 @@
 #include <QSqlQuery>
 #include <QTemporaryDir>
 #include <QTest>
+#include <csignal>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
-#include <csignal>
 #include <sys/stat.h>
 #include <unistd.h>
 
 namespace markerlabel::test {
-
 
 using Run = test::CliRun;
 inline Run cli(const QStringList &args, int timeoutMs = 120000)
