@@ -20,9 +20,9 @@
 #include <QSqlQuery>
 #include <QTemporaryDir>
 #include <QTest>
+#include <lz4frame.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <lz4frame.h>
 #include <zstd.h>
 
 namespace markerlabel::test {
@@ -103,7 +103,6 @@ inline qsizetype summaryStart(const QByteArray &mcap)
     memcpy(&start, mcap.constData() + mcap.size() - 8 - 20, 8);
     return qsizetype(start);
 }
-
 
 class BagImporterFixture
 {

@@ -2,6 +2,8 @@
 // command's help and the manual page made from them.
 #include "cliappfixture.h"
 
+#include <QFile>
+
 using namespace markerlabel;
 using namespace markerlabel::test;
 
@@ -118,6 +120,14 @@ private slots:
                      qPrintable(command + ' ' + name));
         }
         QVERIFY(options >= (command == "bag-info" ? 1 : 2)); // bag-info has only --help
+        // docs/cli.md's option reference is this help, as printed
+        // (scripts/update-cli-reference.sh writes it).
+        QFile page(QStringLiteral(MARKERLABEL_SOURCE_DIR "/docs/cli.md"));
+        QVERIFY(page.open(QIODevice::ReadOnly));
+        QVERIFY2(
+            QString::fromUtf8(page.readAll())
+                .contains(QStringLiteral("### %1\n\n```text\n%2```").arg(command, help.out)),
+            qPrintable(command + ": docs/cli.md differs; run scripts/update-cli-reference.sh"));
     }
 
     void exportUsageErrors_data()

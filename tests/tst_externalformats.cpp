@@ -9,12 +9,15 @@
 #include "project/projectstore.h"
 
 #include <QCryptographicHash>
+#include <QDateTime>
 #include <QDir>
 #include <QFile>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QProcess>
+#include <QSqlDatabase>
+#include <QSqlQuery>
 #include <QTemporaryDir>
 #include <QTest>
 
@@ -194,6 +197,7 @@ private slots:
         QTest::newRow("a count by an ID that is no number")
             << "r['summary']['labels_by_id']['abc'] = 1";
         QTest::newRow("no count of missing images") << "del r['summary']['missing']";
+        QTest::newRow("no count of changed images") << "del r['summary']['changed']";
     }
     void aReportThatBreaksItsPromisesFailsTheSchema()
     {
@@ -251,8 +255,9 @@ private slots:
         QCOMPARE(listed, set);
     }
 
-    // An image whose file is gone since it was annotated is not listed among the images (each of
-    // which opens) but named among the errors, and counted as missing.
+    // An image whose file is gone since it was annotated, or is another image now, is not listed
+    // among the images (each of which opens and is what its labels were read from) but named
+    // among the errors, and counted.
     void aFrameWhoseImageIsGoneIsAnErrorNotAnImage()
     {
         const QString dir = path("gone");
@@ -283,6 +288,22 @@ private slots:
         QVERIFY(errors[0].toObject().value("file").toString().endsWith("in/f1.png"));
         QVERIFY(errors[0].toObject().value("error").toString().contains("gone"));
         QCOMPARE(r.value("summary").toObject().value("missing").toInt(), 1);
+        // Another image under the name of a frame, at another time: an error, not an image.
+        QFile::copy(dir + "/in/f2.png", dir + "/in/f1.png");
+        {
+            QFile replaced(dir + "/in/f1.png");
+            QVERIFY(replaced.open(QIODevice::ReadWrite));
+            QVERIFY(replaced.setFileTime(QDateTime::currentDateTime().addDays(1),
+                                         QFileDevice::FileModificationTime));
+        }
+        QCOMPARE(test::runCli({"report", "--project", project, "--out", dir + "/r2.json"}).code, 0);
+        QCOMPARE(test::reportSchemaProblems(dir + "/r2.json"), QString());
+        const QJsonObject changed = readJson(dir + "/r2.json");
+        QCOMPARE(changed.value("images").toArray().size(), 2);
+        QCOMPARE(changed.value("summary").toObject().value("changed").toInt(), 1);
+        QCOMPARE(changed.value("summary").toObject().value("missing").toInt(), 0);
+        QVERIFY(changed.value("errors").toArray()[0].toObject().value("error").toString().contains(
+            "changed since it was annotated"));
     }
 
     // A model's proposals say how confident it was, how the detector judged them, and which
@@ -309,6 +330,58 @@ private slots:
                 QCOMPARE(l.value("model").toObject().value("sha256").toString(), sha256);
             }
         QVERIFY(proposals > 0);
+    }
+
+    // Every frame of a bag has its message, so Foxglove never keeps the last frame's outlines: one
+    // not annotated yet or unreadable has an empty one; one whose stored copy is gone keeps its
+    // labels (they were read from the recorded message, which the bag still holds).
+    void everyFrameOfABagHasItsMessage()
+    {
+        const QString project = path("everyframe.mlproj");
+        const test::CliRun annotated =
+            test::runCli({"annotate", test::rosbagsDir() + "/r2_mono8_lz4.mcap", "--project",
+                          project, "--dictionary", "DICT_6X6_250"});
+        QVERIFY2(annotated.code == 0, qPrintable(annotated.err));
+        QList<Frame> frames;
+        {
+            ProjectStore store;
+            QVERIFY(store.open(project, ProjectStore::OpenMode::OpenExisting, nullptr));
+            frames = store.frames();
+            QVERIFY(frames.size() >= 4 && frames[2].labelCount > 0);
+            QVERIFY(QFile::remove(store.absolutePath(frames[2].path)));
+        }
+        { // The first frame as an interrupted run leaves it: not annotated yet.
+            QSqlDatabase db = QSqlDatabase::addDatabase("QSQLITE", "pending");
+            db.setDatabaseName(project);
+            QVERIFY(db.open());
+            QSqlQuery q(db);
+            QVERIFY(
+                q.exec(QStringLiteral("DELETE FROM labels WHERE frame_id = %1").arg(frames[0].id)));
+            QVERIFY(
+                q.exec(QStringLiteral("UPDATE frames SET detect_state = 'pending' WHERE id = %1")
+                           .arg(frames[0].id)));
+        }
+        QSqlDatabase::removeDatabase("pending");
+        const QString out = path("everyframe-fox");
+        const test::CliRun exported =
+            test::runCli({"export", "--project", project, "--format", "foxglove", "--out", out});
+        QVERIFY2(exported.code == 0, qPrintable(exported.err));
+        const QStringList files = QDir(out).entryList({"*.mcap"}, QDir::Files);
+        QCOMPARE(files.size(), 1);
+        const Run read = run("node", {"read_mcap.mjs", QDir(out).filePath(files[0])}, kClients);
+        QVERIFY2(read.code == 0, qPrintable(read.err));
+        QHash<qint64, int> polygonsAt; // record time -> outlines
+        for (const QJsonValue &m : QJsonDocument::fromJson(read.out.toUtf8())
+                                       .array()[0]
+                                       .toObject()
+                                       .value("messages")
+                                       .toArray())
+            polygonsAt.insert(
+                m.toObject().value("logTime").toString().toLongLong(),
+                int(m.toObject().value("data").toObject().value("points").toArray().size()));
+        QCOMPARE(polygonsAt.size(), frames.size());
+        QCOMPARE(polygonsAt.value(frames[0].bag->timestampNs, -1), 0);
+        QCOMPARE(polygonsAt.value(frames[2].bag->timestampNs, -1), frames[2].labelCount);
     }
 
     // Every image bag's labels back into a recording Foxglove opens: read with @mcap/core, one

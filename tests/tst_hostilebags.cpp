@@ -116,6 +116,8 @@ private slots:
         QTest::newRow("a copy that lists its files the other way round")
             << QList<QStringList>{{"split"}, {"reversed"}};
         QTest::newRow("both orders in one run") << QList<QStringList>{{"split", "reversed"}};
+        QTest::newRow("a copy with its topic renamed")
+            << QList<QStringList>{{"split/bag_0.mcap"}, {"renamed.mcap"}};
     }
     void oneRecordingUnderSeveralIdentitiesIsImportedOnce()
     {
@@ -141,6 +143,10 @@ private slots:
         writeSplit(dir + "/split", {"bag_0.mcap", "bag_1.mcap"});
         writeSplit(dir + "/reversed", {"bag_1.mcap", "bag_0.mcap"});
         test::writeBytes(dir + "/copy.mcap", first);
+        QList<test::BagMessage> renamed = messages.mid(0, 4);
+        for (test::BagMessage &m : renamed)
+            m.topic = QStringLiteral("/renamed/compressed");
+        test::writeBytes(dir + "/renamed.mcap", test::mcapFile(renamed, test::McapChunks::Zstd));
         const QString project = dir + "/p.mlproj";
         QSet<QByteArray> expected;
         for (const QStringList &inputs : runs) {
@@ -258,14 +264,32 @@ private slots:
         QVERIFY2(run.err.contains("loop.jpg: symbolic link loop"), qPrintable(run.err));
     }
 
-    // A frame file a killed run was writing (its temporary beside it) is cleared by the next run;
-    // other files in the folder stay.
+    // A frame file a killed run was writing (its temporary beside it) is cleared by the next run,
+    // of a bag or of a video; other files in the folder stay.
+    void aKilledWritersTemporaryIsClearedNextTime_data()
+    {
+        QTest::addColumn<QString>("input");
+        QTest::newRow("bag") << "run.mcap";
+        QTest::newRow("video") << "run.avi";
+    }
     void aKilledWritersTemporaryIsClearedNextTime()
     {
+        QFETCH(QString, input);
         const QString dir = fresh("temporaries");
-        const QList<test::BagMessage> messages = recording({kStart, kStart + kStep}, 8);
-        test::writeBytes(dir + "/run.mcap", test::mcapFile(messages));
-        const QStringList args{"annotate", dir + "/run.mcap", "--project", dir + "/p.mlproj"};
+        if (input.endsWith(".mcap")) {
+            test::writeBytes(dir + "/run.mcap",
+                             test::mcapFile(recording({kStart, kStart + kStep}, 8)));
+        } else {
+            cv::VideoWriter writer((dir + "/run.avi").toStdString(),
+                                   cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10,
+                                   cv::Size(640, 360));
+            QVERIFY(writer.isOpened());
+            for (int i = 0; i < 2; ++i)
+                writer.write(cv::imdecode(
+                    cv::Mat(1, int(cameraFrame(i, 8).size()), CV_8U, cameraFrame(i, 8).data()),
+                    cv::IMREAD_COLOR));
+        }
+        const QStringList args{"annotate", dir + u'/' + input, "--project", dir + "/p.mlproj"};
         QCOMPARE(test::runCli(args).code, 0);
         const StoredFrames stored = storedFrames(dir + "/p.mlproj");
         QCOMPARE(stored.size(), 2);

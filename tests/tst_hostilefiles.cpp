@@ -123,6 +123,16 @@ private slots:
         QCOMPARE(changed->reviewState, ReviewState::Unreviewed);
         QVERIFY(changed->flags.contains(QLatin1String(flag::ImageChanged)));
         QVERIFY(changed->flags.contains(QLatin1String(flag::NeedsReview)));
+        store.close();
+        // The labels a person gave the old image stay out, even with --include-flagged, until a
+        // person looks again.
+        const test::CliRun flagged =
+            test::runCli({"export", "--project", project, "--include", "all", "--include-flagged",
+                          "--split", "0.5,0.5,0", "--out", dir + "/ds3"});
+        QVERIFY2((flagged.out + flagged.err).contains("review it again"), qPrintable(flagged.err));
+        QDirIterator left(dir + "/ds3/labels", QDir::Files, QDirIterator::Subdirectories);
+        while (left.hasNext())
+            QVERIFY(!left.next().contains("IMG_0003"));
     }
 
     // File names that are not UTF-8 are named with their reason, in a folder and given directly.
@@ -142,11 +152,22 @@ private slots:
             shell("$CLI annotate \"in/$(printf '\\334bung.jpg')\" --project q.mlproj", dir);
         QCOMPARE(direct.code, 1);
         QVERIFY2(direct.err.contains("not valid UTF-8"), qPrintable(direct.err));
-        // A project or an output named so would be another file's name: refused, nothing made.
+        // Nor is a name that holds U+FFFD taken for it: that would be another file.
+        const test::CliRun sibling =
+            shell("mkdir \"im$(printf '\\357\\277\\275')\" \"im$(printf '\\377')\" && cp in/ok.jpg "
+                  "\"im$(printf '\\357\\277\\275')/\" && $CLI annotate \"im$(printf '\\377')\" "
+                  "--project s.mlproj",
+                  dir);
+        QCOMPARE(sibling.code, 1);
+        QVERIFY2(sibling.err.contains("not valid UTF-8"), qPrintable(sibling.err));
+        QVERIFY(!QFileInfo::exists(dir + "/s.mlproj")); // nothing imported: no project left
+        // A project, an output or a part named so would be another file's name: refused, nothing
+        // made.
         const QStringList before = test::filesUnder(dir);
         for (const char *command :
              {"$CLI annotate in/ok.jpg --project \"$(printf 'p\\376.mlproj')\"",
-              "$CLI export --project p.mlproj --include all --out \"$(printf 'ex\\377')\""}) {
+              "$CLI export --project p.mlproj --include all --out \"$(printf 'ex\\377')\"",
+              "$CLI merge \"$(printf 'pa\\377.mlproj')\" --project m.mlproj"}) {
             const test::CliRun refused = shell(QString::fromLatin1(command), dir);
             QCOMPARE(refused.code, 2);
             QVERIFY2(refused.err.contains("not valid UTF-8"), qPrintable(refused.err));

@@ -123,7 +123,7 @@ private slots:
             QCOMPARE(program, QStringLiteral("markerlabel-cli"));
             const test::CliRun result = test::runCli(args, 300000);
             if (args.contains(QLatin1String("foxglove"))) {
-                QVERIFY2(result.code != 0 && result.err.contains(QLatin1String("no annotated frame "
+                QVERIFY2(result.code != 0 && result.err.contains(QLatin1String("no frame "
                                                                                "of a ROS bag")),
                          qPrintable(command + u'\n' + result.err));
                 foxgloveLineWritesABagsLabels(args);

@@ -12,6 +12,12 @@
 namespace markerlabel::cli {
 
 std::atomic<bool> interrupted{false};
+
+namespace {
+const QString kNotUtf8Name =
+    QStringLiteral("the name is not valid UTF-8 (or holds U+FFFD, which stands in for bytes "
+                   "that are not), so it cannot be told from other names; rename it");
+} // namespace
 QString *helpCapture = nullptr;
 
 // A message is one line: control characters a file or topic name brings (a newline, a terminal's
@@ -56,9 +62,12 @@ int parse(QCommandLineParser &parser, const QString &command, const QString &des
         for (const QString &value : parser.values(name))
             if (value.contains(QChar::ReplacementCharacter))
                 return usageError(command,
-                                  QStringLiteral("--%1 '%2': the name is not valid UTF-8, so it "
-                                                 "cannot be told from other names; rename it")
-                                      .arg(name, value));
+                                  QStringLiteral("--%1 '%2': %3").arg(name, value, kNotUtf8Name));
+    // So does a file named as an argument; annotate names such inputs and goes on with the rest.
+    if (command != QLatin1String("annotate"))
+        for (const QString &value : parser.positionalArguments())
+            if (value.contains(QChar::ReplacementCharacter))
+                return usageError(command, QStringLiteral("'%1': %2").arg(value, kNotUtf8Name));
     if (parser.isSet(help)) {
         // Qt names the program by argv[0]; the usage line should name the command.
         QString text = parser.helpText();

@@ -331,6 +331,7 @@ int runAnnotate(const QStringList &args)
         return usageError(cmd, problem);
     ProjectStore store;
     QString error;
+    const bool existed = QFileInfo::exists(parser.value(flags.project));
     if (!store.open(parser.value(flags.project), ProjectStore::OpenMode::CreateIfMissing, &error)) {
         printErr(QStringLiteral("markerlabel-cli annotate: %1").arg(error));
         return kInputsFailed;
@@ -344,9 +345,13 @@ int runAnnotate(const QStringList &args)
     }
     bool usage = false;
     std::shared_ptr<const FrameDetector> detector = detectorFor(store, *request, &usage);
-    if (!detector)
+    if (!detector) {
+        discardIfEmptyAndNew(store, existed);
         return usage ? kUsage : kInputsFailed;
-    return annotate(store, std::move(detector), *request, reportFile);
+    }
+    const int code = annotate(store, std::move(detector), *request, reportFile);
+    discardIfEmptyAndNew(store, existed); // no input could be imported: no project to show for it
+    return code;
 }
 
 } // namespace markerlabel::cli

@@ -99,16 +99,14 @@ FrameDetection FrameDetector::detectFile(qint64 frameId, const QString &path) co
 {
     FrameDetection result;
     result.frameId = frameId;
-    DecodedImage decoded = decodeImage(path, true);
+    // Large frames wait for their share of the process's pixels before they are decoded: memory
+    // stays bounded however many workers run.
+    DecodedImage decoded = decodeImage(path, true, kMaxImagePixels, &PixelBudget::shared());
     result.file = decoded.file;
     if (decoded.pixels.empty()) {
         result.error = decoded.error;
         return result;
     }
-    // Large frames wait for their share of the process's pixels: memory stays bounded however
-    // many workers run.
-    const PixelBudget::Lease lease =
-        PixelBudget::shared().acquire(qint64(decoded.pixels.cols) * decoded.pixels.rows);
     // OpenCV reports odd inputs by throwing; one frame's failure must never end a whole run.
     try {
         detectImage(decoded.pixels, result);

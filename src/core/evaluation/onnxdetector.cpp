@@ -193,7 +193,7 @@ QList<ModelDetection> OnnxDetector::detect(const QString &imagePath, double minC
             *error = message;
         return QList<ModelDetection>();
     };
-    DecodedImage decoded = decodeImage(imagePath, false);
+    DecodedImage decoded = decodeImage(imagePath, false, kMaxImagePixels, &PixelBudget::shared());
     if (decoded.pixels.empty())
         return fail(QStringLiteral("%1: %2").arg(imagePath, decoded.error));
     const cv::Mat &image = decoded.pixels;

@@ -114,6 +114,10 @@ QString DatasetExporter::leftOutBecause(const Frame &frame) const
         return QStringLiteral("image could not be read");
     if (frame.detectState == DetectState::Pending && frame.reviewState == ReviewState::Unreviewed)
         return QStringLiteral("not annotated yet");
+    // A person's labels kept for an image that is another now: never out before a person looked
+    // again, --include-flagged or not.
+    if (!reviewed && frame.flags.contains(QLatin1String(flag::ImageChanged)))
+        return QStringLiteral("image changed since a person labelled it; review it again");
     if (m_options.include == IncludeMode::Reviewed && !reviewed)
         return QStringLiteral("not reviewed (--include reviewed)");
     if (!m_options.includeFlagged && !reviewed &&

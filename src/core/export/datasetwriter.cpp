@@ -4,6 +4,7 @@
 #include "export/exportfolder.h"
 #include "export/exportmanifest.h"
 #include "export/framecheck.h"
+#include "files/contenthash.h"
 #include "files/outputfolder.h"
 
 #include <QDateTime>
@@ -11,6 +12,7 @@
 #include <QDirIterator>
 #include <QFile>
 #include <QFileInfo>
+#include <QHash>
 #include <QSet>
 
 #include <algorithm>
@@ -38,8 +40,13 @@ public:
         written.append(ManifestFile{relative, true, false, st.size, st.mtimeNs});
         return true;
     }
-    bool image(const QString &source, const QString &relative)
+    // The image as written is the one annotated: the source may be replaced between its check
+    // and the copy (a same-size swap by rename). False with `changed` set when it was; the
+    // written file is gone again then.
+    bool image(const QString &source, const QString &relative, const QByteArray &annotatedHash,
+               bool *changed)
     {
+        *changed = false;
         bool ok = false;
         switch (m_options.link) {
         case LinkMode::Copy:
@@ -51,6 +58,13 @@ public:
         case LinkMode::Symlink:
             ok = m_folder.symlinkFile(QFileInfo(source).canonicalFilePath(), relative, &message);
             break;
+        }
+        if (ok && m_options.link != LinkMode::Symlink && !annotatedHash.isEmpty()) {
+            QString ignored;
+            if (fileContentHash(m_folder.filePath(relative), &ignored) != annotatedHash) {
+                *changed = true;
+                return m_folder.removeFile(relative, &message);
+            }
         }
         return ok && record(relative);
     }
@@ -216,8 +230,21 @@ private:
                 continue;
             }
             const QStringList files = filesOf(m_options, item, m_names[i]);
-            if (!m_writer.image(item.source, files[0]))
+            bool changed = false;
+            if (!m_writer.image(item.source, files[0],
+                                item.frame.file.known() ? item.frame.file.hash : QByteArray(),
+                                &changed))
                 return failed(m_writer.message);
+            if (changed) {
+                m_s.skipped << QStringLiteral("%1: image changed while it was exported; left out")
+                                   .arg(item.source);
+                skippedFrames.insert(item.frame.id);
+                if (!tick())
+                    break;
+                continue;
+            }
+            // Variants are made from the copy just checked, not from a source that may change.
+            m_exported.insert(item.frame.id, m_folder.filePath(files[0]));
             QStringList lines;
             for (const Label &l : item.labels)
                 lines << YoloFormatIo::formatLine(m_options.format, l.classIndex, l.corners,
@@ -256,6 +283,11 @@ private:
         return true;
     }
 
+    QString exported(const ExportItem &item) const
+    {
+        return m_exported.value(item.frame.id, item.source);
+    }
+
     // Augmented and blur-synthesised variants of labelled training images.
     bool writeVariants()
     {
@@ -268,7 +300,7 @@ private:
                     m_options.split.seed + quint64(k) * 7919, item.frame.id);
                 const ExportItem *other = partnerOf(t, key);
                 const std::optional<AugmentedImage> image = m_augmenter.augment(
-                    item.source, toAugment(item.labels), other ? other->source : QString(),
+                    exported(item), toAugment(item.labels), other ? exported(*other) : QString(),
                     other ? toAugment(other->labels) : QList<AugmentLabel>(), key, &message);
                 if (!image) { // this image could not be augmented; the others still are
                     m_s.skipped
@@ -287,7 +319,7 @@ private:
                     continue; // already blurred: more would not give a known-good hard example
                 }
                 const std::optional<AugmentedImage> image = m_augmenter.blurSynthesis(
-                    item.source, toAugment(item.labels),
+                    exported(item), toAugment(item.labels),
                     DatasetExporter::seededKey(m_options.split.seed + 104729 + quint64(k),
                                                item.frame.id),
                     &message);
@@ -378,6 +410,7 @@ private:
     const Augmenter m_augmenter;
     QList<QString> m_names;
     QList<qsizetype> m_trainLabelled;
+    QHash<qint64, QString> m_exported; // frame -> its image as exported
     int m_total = 0;
     int m_done = 0;
 };

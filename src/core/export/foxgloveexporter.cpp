@@ -1,8 +1,8 @@
 #include "export/foxgloveexporter.h"
 
 #include "export/datasetexporter.h"
-#include "export/framecheck.h"
 #include "export/mcapwriter.h"
+#include "files/contenthash.h"
 #include "files/outputfolder.h"
 #include "files/regularfile.h"
 #include "media/imageheader.h"
@@ -157,8 +157,12 @@ bool writeBag(const BagFrames &bag, const QString &file, const FoxgloveOptions &
             if (options.withImages) {
                 QString problem;
                 const QString path = store.absolutePath(r.frame.path);
-                const std::optional<QByteArray> bytes =
+                std::optional<QByteArray> bytes =
                     readRegularFile(path, kMaxImageFileBytes, &problem);
+                if (bytes && r.frame.file.known() && contentHash(*bytes) != r.frame.file.hash) {
+                    bytes.reset();
+                    problem = QStringLiteral("the stored frame changed since it was annotated");
+                }
                 if (!bytes) {
                     s.problems << QStringLiteral("%1: %2; its image left out").arg(path, problem);
                 } else {
@@ -318,9 +322,6 @@ FoxgloveExporter::Preview FoxgloveExporter::previewOf(const QString &projectFile
             p.notFromBags += labels > 0 ? 1 : 0;
             return true;
         }
-        if (r.frame.detectState != DetectState::Done &&
-            r.frame.reviewState == ReviewState::Unreviewed)
-            return true;
         bags.insert(r.frame.bag->bagPath);
         ++p.frames;
         p.labels += int(labels);
@@ -338,19 +339,12 @@ bool FoxgloveExporter::exportProject(const ProjectStore &store, const FoxgloveOp
     FoxgloveSummary &s = summary ? *summary : local;
     QMap<QString, BagFrames> bags;
     const bool read = store.forEachFrame([&](const ProjectStore::FrameRecord &r) {
-        // Every frame detection or a person has looked at, labelled or not: an empty message
-        // clears the previous frame's outlines in Foxglove, where none would leave them drawn.
-        const bool looked = r.frame.detectState == DetectState::Done ||
-                            r.frame.reviewState != ReviewState::Unreviewed;
-        if (!r.frame.bag || !looked)
+        // Every frame of a bag, labelled or not (not yet annotated, unreadable): an empty
+        // message clears the previous frame's outlines in Foxglove, where none would leave them
+        // drawn. The labels were read from the recorded message, which the bag still holds, so a
+        // stored copy of the frame that changed or went does not touch them (only --with-images).
+        if (!r.frame.bag)
             return true;
-        // Labels of an image that changed since would be drawn over another picture.
-        const QString path = store.absolutePath(r.frame.path);
-        if (imageChangedSince(r.frame, path)) {
-            s.problems << QStringLiteral("%1: the image changed since it was annotated; left out")
-                              .arg(path);
-            return true;
-        }
         BagFrames &bag = bags[r.frame.bag->bagPath];
         bag.path = r.frame.bag->bagPath;
         bag.byTopic[r.frame.bag->topic] << r;
@@ -361,8 +355,8 @@ bool FoxgloveExporter::exportProject(const ProjectStore &store, const FoxgloveOp
         return false;
     }
     if (bags.isEmpty()) {
-        *error = QStringLiteral("nothing to export: no annotated frame of a ROS bag in %1 "
-                                "(frames of folders and videos have no recording to go back to)")
+        *error = QStringLiteral("nothing to export: no frame of a ROS bag in %1 (frames of "
+                                "folders and videos have no recording to go back to)")
                      .arg(store.filePath());
         return false;
     }

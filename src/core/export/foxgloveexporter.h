@@ -47,7 +47,7 @@ public:
     // What an export would write, read from a read-only view of `projectFile` (any thread).
     struct Preview {
         int bags = 0;
-        int frames = 0; // annotated frames of bags: one message each, empty where unlabelled
+        int frames = 0; // frames of bags: one message each, empty where unlabelled
         int labels = 0;
         int notFromBags = 0; // labelled frames of folders and videos, which are not written
     };

@@ -29,20 +29,6 @@ QByteArray encoded(const QString &name)
     return QFile::encodeName(name);
 }
 
-bool writeAll(int fd, const char *data, qint64 size)
-{
-    while (size > 0) {
-        const ssize_t n = ::write(fd, data, size_t(size));
-        if (n < 0 && errno == EINTR)
-            continue;
-        if (n <= 0)
-            return false;
-        data += n;
-        size -= n;
-    }
-    return true;
-}
-
 qint64 nanoseconds(const timespec &t)
 {
     return qint64(t.tv_sec) * 1000000000LL + t.tv_nsec;

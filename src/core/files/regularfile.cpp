@@ -32,20 +32,6 @@ QString kindOf(mode_t mode)
     return QStringLiteral("is not a regular file; not read");
 }
 
-bool writeAll(int fd, const char *data, qint64 size)
-{
-    while (size > 0) {
-        const ssize_t n = ::write(fd, data, size_t(size));
-        if (n < 0 && errno == EINTR)
-            continue;
-        if (n <= 0)
-            return false;
-        data += n;
-        size -= n;
-    }
-    return true;
-}
-
 // The part of `path` a name-too-long error is about: its longest component.
 QString nameTooLong(const QString &path)
 {
@@ -64,6 +50,20 @@ QString nameTooLong(const QString &path)
         .arg(PATH_MAX);
 }
 } // namespace
+
+bool writeAll(int fd, const char *data, qint64 size)
+{
+    while (size > 0) {
+        const ssize_t n = ::write(fd, data, size_t(size));
+        if (n < 0 && errno == EINTR)
+            continue;
+        if (n <= 0)
+            return false;
+        data += n;
+        size -= n;
+    }
+    return true;
+}
 
 QString notRegularFileReason(const QString &path)
 {

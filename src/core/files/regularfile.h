@@ -34,6 +34,8 @@ QString systemErrorText(int code);
 
 // Makes `folder` and its missing parents; `error` says why not, in words.
 bool makeFolders(const QString &folder, QString *error);
+// Writes all `size` bytes to `fd`, across short writes and interrupted calls.
+bool writeAll(int fd, const char *data, qint64 size);
 // Removes from `folder` (not below it) the temporaries writeFileWhole makes beside a file
 // (".NAME.xxxxxx"), which only a writer killed mid-write leaves behind; for folders only
 // MarkerLabel writes in, under the project's lock. Returns how many it removed.

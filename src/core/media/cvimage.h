@@ -4,8 +4,11 @@
 
 #include "domain/types.h"
 #include "media/imageio.h"
+#include "media/pixelbudget.h"
 
 #include <opencv2/core.hpp>
+
+#include <memory>
 
 namespace markerlabel {
 
@@ -13,11 +16,16 @@ struct DecodedImage {
     cv::Mat pixels; // 8-bit, EXIF orientation applied; empty on error
     QString error;
     FileIdentity file; // the bytes decoded (known once the file was read)
+    // The pixels' share of a budget, held while the image lives (decodeImage with a budget).
+    std::shared_ptr<PixelBudget::Lease> lease;
 };
 
 // Reads `path` and decodes it with OpenCV. `grayscale` decodes straight to one channel,
 // which is what detection needs and is faster for JPEG.
-DecodedImage decodeImage(const QString &path, bool grayscale, qint64 maxPixels = kMaxImagePixels);
+// With a `budget`, its share is taken before decoding (by the header's size), so workers never
+// hold more decoded pixels than the budget; the lease goes with the image.
+DecodedImage decodeImage(const QString &path, bool grayscale, qint64 maxPixels = kMaxImagePixels,
+                         PixelBudget *budget = nullptr);
 // The same, to grey at half the width and height (rounded up). A JPEG is scaled while it is
 // decoded (its transform averages the pixels), several times faster than decoding it whole;
 // other formats are decoded whole and resized.

@@ -63,10 +63,9 @@ QList<DuplicateFrame> DuplicateFinder::find(const QStringList &existing,
 QList<DuplicateFrame> DuplicateFinder::repeatedBagMessages(const QList<KnownFrame> &existing,
                                                            const QList<NewFrame> &frames)
 {
-    auto keyOf = [](const BagOrigin &bag) {
-        return QStringLiteral("%1|%2").arg(bag.topic).arg(bag.timestampNs);
-    };
-    QHash<QString, QStringList> byMessage; // topic and record time -> the files stored for it
+    // By record time, not topic: a copy of a bag may name its topics anew.
+    auto keyOf = [](const BagOrigin &bag) { return bag.timestampNs; };
+    QHash<qint64, QStringList> byMessage; // record time -> the files stored for it
     for (const KnownFrame &f : existing)
         if (f.bag)
             byMessage[keyOf(*f.bag)] << f.absolutePath;

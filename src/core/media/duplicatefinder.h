@@ -35,9 +35,9 @@ public:
     static QList<NewFrame> withoutDuplicates(const QList<KnownFrame> &existing,
                                              const QList<NewFrame> &frames, QStringList *notes);
     // The frames of `frames` that are a bag message of `existing` (or of an earlier frame of
-    // `frames`) again: the same topic and record time, stored as the same bytes. One recording
-    // can reach a project under several identities (a split bag's folder and one of its files, a
-    // bag given twice, a bag that grew under another name); its messages must not.
+    // `frames`) again: the same record time, stored as the same bytes (whatever its topic). One
+    // recording can reach a project under several identities (a split bag's folder and one of its
+    // files, a bag given twice, a bag that grew under another name); its messages must not.
     static QList<DuplicateFrame> repeatedBagMessages(const QList<KnownFrame> &existing,
                                                      const QList<NewFrame> &frames);
 };

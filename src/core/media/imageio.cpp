@@ -134,7 +134,8 @@ ImageHeader checkImageFile(const QString &path, const QByteArray &bytes, qint64 
 namespace {
 enum class Decode { Colour, Grey, GreyHalved };
 
-DecodedImage decodeWith(const QString &path, Decode decode, qint64 maxPixels)
+DecodedImage decodeWith(const QString &path, Decode decode, qint64 maxPixels,
+                        PixelBudget *budget = nullptr)
 {
     DecodedImage result;
     QByteArray bytes;
@@ -145,6 +146,10 @@ DecodedImage decodeWith(const QString &path, Decode decode, qint64 maxPixels)
         result.error = header.error;
         return result;
     }
+    if (budget) // a header that does not tell the size takes the whole budget
+        result.lease = std::make_shared<PixelBudget::Lease>(budget->acquire(
+            header.size.isValid() ? qint64(header.size.width()) * header.size.height()
+                                  : budget->capacity()));
     try {
         const cv::Mat raw(1, int(bytes.size()), CV_8UC1, bytes.data());
         // A JPEG is scaled by its decoder; OpenCV would resize other formats with a size
@@ -173,9 +178,9 @@ DecodedImage decodeWith(const QString &path, Decode decode, qint64 maxPixels)
 }
 } // namespace
 
-DecodedImage decodeImage(const QString &path, bool grayscale, qint64 maxPixels)
+DecodedImage decodeImage(const QString &path, bool grayscale, qint64 maxPixels, PixelBudget *budget)
 {
-    return decodeWith(path, grayscale ? Decode::Grey : Decode::Colour, maxPixels);
+    return decodeWith(path, grayscale ? Decode::Grey : Decode::Colour, maxPixels, budget);
 }
 
 DecodedImage decodeHalvedGray(const QString &path, qint64 maxPixels)

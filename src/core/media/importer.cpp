@@ -61,6 +61,10 @@ QStringList undecodableNames(const QString &folder)
 const QString kNotUtf8 =
     QStringLiteral("its name is not valid UTF-8, which MarkerLabel cannot open by name; rename "
                    "it (e.g. convmv -f latin1 -t utf8 --notest) to import it");
+const QString kNotUtf8Argument =
+    QStringLiteral("its name is not valid UTF-8 or holds U+FFFD (which stands in for such "
+                   "bytes), so it cannot be told from other names; rename it (e.g. convmv -f "
+                   "latin1 -t utf8 --notest) to import it");
 
 NewFrame stillFrame(const QFileInfo &info, const QString &displayName)
 {
@@ -111,7 +115,10 @@ ImportResult Importer::collect(const QStringList &inputs, const Progress &progre
         const QFileInfo info(input);
         // One spelling per input: "frames/", "./frames" and a link to it are the same source.
         const QString path = info.exists() ? info.canonicalFilePath() : info.absoluteFilePath();
-        if (info.exists() && RosBag::isBagPath(input)) {
+        if (input.contains(QChar::ReplacementCharacter)) {
+            // Qt read bytes that are not UTF-8 as U+FFFD: the name may be another file's.
+            result.problems.append({input, kNotUtf8Argument});
+        } else if (info.exists() && RosBag::isBagPath(input)) {
             if (!bags.contains(path))
                 bags << path;
             if (info.isSymLink())
@@ -123,9 +130,7 @@ ImportResult Importer::collect(const QStringList &inputs, const Progress &progre
             result.problems.append(
                 {input, loop ? QStringLiteral("symbolic link loop (it leads back to itself)")
                         : info.isSymLink() ? QStringLiteral("broken symbolic link")
-                        : input.contains(QChar::ReplacementCharacter)
-                            ? QStringLiteral("does not exist under this name: %1").arg(kNotUtf8)
-                            : QStringLiteral("does not exist")});
+                                           : QStringLiteral("does not exist")});
         } else if (info.isDir()) {
             ImportResult folder;
             addFolder(path, folder);
@@ -295,6 +300,7 @@ void Importer::addVideo(const QString &path, ImportResult &result, const Progres
     }
     const QFileInfo info(path);
     const QString outDir = framesFolderFor(path, *identity);
+    removeStaleTemporaries(outDir); // of a run killed while it wrote a frame
     if (!QDir().mkpath(outDir)) {
         result.problems.append(
             {path, QStringLiteral("cannot create %1 for its frames").arg(outDir)});

@@ -1,6 +1,7 @@
 #include "project/reportwriter.h"
 
 #include "detection/framedetector.h"
+#include "files/contenthash.h"
 #include "files/regularfile.h"
 
 #include <QFileInfo>
@@ -95,7 +96,7 @@ struct Tally {
     QMap<int, int> perId;
     QMap<QString, int> perFlag;
     int annotated = 0, labels = 0, ignored = 0, needsReview = 0, pending = 0, failed = 0,
-        missing = 0;
+        missing = 0, changed = 0;
 
     void add(const ProjectStore::FrameRecord &r)
     {
@@ -124,6 +125,7 @@ struct Tally {
                            {"failed", failed + importProblems},
                            {"pending", pending},
                            {"missing", missing},
+                           {"changed", changed},
                            {"labels", labels},
                            {"ignored_markers", ignored},
                            {"needs_review", needsReview},
@@ -132,6 +134,22 @@ struct Tally {
                            {"flags", byFlag}};
     }
 };
+
+// Why an image that is there is not the one its labels were read from: its size or time differ
+// from the annotation's and so does its content (one stat per frame; the content is read only
+// then, so that a report of a million frames reads no image it need not). Empty if it is.
+QString imageChange(const Frame &frame, const QString &path)
+{
+    const std::optional<FileIdentity> now = statIdentity(path);
+    if (!now || !frame.file.known() ||
+        (now->size == frame.file.size && now->mtimeNs == frame.file.mtimeNs))
+        return {};
+    QString ignored;
+    const std::optional<QByteArray> hash = fileContentHash(path, &ignored);
+    return hash && *hash == frame.file.hash
+               ? QString()
+               : QStringLiteral("image changed since it was annotated");
+}
 
 // What a report says before its frames: what it is, the project, where its files lie.
 QJsonObject header(const ProjectStore &store)
@@ -156,6 +174,14 @@ bool walk(const ProjectStore &store, Tally &tally,
         } else if (r.frame.detectState == DetectState::Failed) {
             ++tally.failed;
             QJsonObject error{{"error", r.frame.error}};
+            addFile(error, r.frame);
+            emitEntry(QStringLiteral("error"), error);
+        } else if (const QString why = imageChange(r.frame, store.absolutePath(r.frame.path));
+                   !why.isEmpty()) {
+            ++tally.changed;
+            QJsonObject error{{"error", QStringLiteral("%1; its %2 labels are not reported")
+                                            .arg(why)
+                                            .arg(r.labels.size())}};
             addFile(error, r.frame);
             emitEntry(QStringLiteral("error"), error);
         } else if (!QFileInfo::exists(store.absolutePath(r.frame.path))) {
