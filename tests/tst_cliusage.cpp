@@ -25,6 +25,10 @@ private slots:
         QTest::newRow("no input") << QStringList{"annotate", "--project", "p.mlproj"} << "INPUT";
         QTest::newRow("bad ids") << QStringList{"annotate", "x", "--project", "p", "--ids", "5-1"}
                                  << "backwards";
+        QTest::newRow("ids the dictionary lacks")
+            << QStringList{"annotate", "x",     "--project",    "p",
+                           "--ids",    "0-300", "--dictionary", "DICT_6X6_250"}
+            << "DICT_6X6_250 has the IDs 0-249; 250 is none of them";
         QTest::newRow("bad preset")
             << QStringList{"annotate", "x", "--project", "p", "--preset", "nope"}
             << "unknown preset";

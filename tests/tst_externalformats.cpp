@@ -198,6 +198,8 @@ private slots:
             << "r['summary']['labels_by_id']['abc'] = 1";
         QTest::newRow("no count of missing images") << "del r['summary']['missing']";
         QTest::newRow("no count of changed images") << "del r['summary']['changed']";
+        QTest::newRow("an error of no kind")
+            << "r['errors'].append({'file': 'a.jpg', 'error': 'cannot decode'})";
     }
     void aReportThatBreaksItsPromisesFailsTheSchema()
     {
@@ -287,6 +289,7 @@ private slots:
         QCOMPARE(errors.size(), 1);
         QVERIFY(errors[0].toObject().value("file").toString().endsWith("in/f1.png"));
         QVERIFY(errors[0].toObject().value("error").toString().contains("gone"));
+        QCOMPARE(errors[0].toObject().value("kind").toString(), QStringLiteral("missing"));
         QCOMPARE(r.value("summary").toObject().value("missing").toInt(), 1);
         // Another image under the name of a frame, at another time: an error, not an image.
         QFile::copy(dir + "/in/f2.png", dir + "/in/f1.png");

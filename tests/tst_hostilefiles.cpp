@@ -368,6 +368,48 @@ private slots:
         QVERIFY2(run.err.contains("300 bytes, more than the 255"), qPrintable(run.err));
     }
 
+    // An export says which dictionary its IDs are of: imported into a new project it brings its
+    // marker set, into a project of another dictionary nothing (the IDs would be other markers).
+    void aDatasetKeepsTheDictionaryOfItsIds()
+    {
+        MARKERLABEL_REQUIRE_ROSBAGS();
+        const QString dir = fresh("dictionary");
+        const QString source = dir + "/six.mlproj";
+        QCOMPARE(
+            test::runCli({"annotate", test::rosbagsDir() + "/r2_mcap_jpeg_png_zstd", // two cameras
+                          "--dictionary", "DICT_6X6_250", "--project", source})
+                .code,
+            0);
+        const test::CliRun exported =
+            test::runCli({"export", "--project", source, "--include", "all", "--include-flagged",
+                          "--split", "0.5,0.5,0", "--out", dir + "/ds"});
+        QVERIFY2(exported.code == 0, qPrintable(exported.err));
+        const test::CliRun fresh =
+            test::runCli({"import-yolo", dir + "/ds", "--project", dir + "/new.mlproj"});
+        QVERIFY2(fresh.code == 0, qPrintable(fresh.err));
+        {
+            ProjectStore store;
+            QVERIFY(store.open(dir + "/new.mlproj", ProjectStore::OpenMode::ReadOnly, nullptr));
+            QCOMPARE(store.markerSet()->dictionary(), QStringLiteral("DICT_6X6_250"));
+            QVERIFY(store.counts().labels > 0);
+        }
+        QCOMPARE(test::runCli({"annotate", test::rosbagsDir() + "/r2_mono8_lz4.mcap",
+                               "--dictionary", "DICT_4X4_50", "--project", dir + "/four.mlproj"})
+                     .code,
+                 0);
+        const auto labelsOf = [](const QString &project) {
+            ProjectStore store;
+            store.open(project, ProjectStore::OpenMode::ReadOnly, nullptr);
+            return store.counts().labels;
+        };
+        const int before = labelsOf(dir + "/four.mlproj");
+        const test::CliRun other =
+            test::runCli({"import-yolo", dir + "/ds", "--project", dir + "/four.mlproj"});
+        QCOMPARE(other.code, 1);
+        QVERIFY2(other.err.contains("exported for DICT_6X6_250"), qPrintable(other.err));
+        QCOMPARE(labelsOf(dir + "/four.mlproj"), before);
+    }
+
     // A project name that leaves no room for the files SQLite keeps beside it is said in words.
     void aProjectNameTooLongForItsSideFilesIsSaid()
     {

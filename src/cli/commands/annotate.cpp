@@ -124,9 +124,19 @@ std::optional<MarkerSet> readMarkers(const QCommandLineParser &parser, const Ann
             *problem = QStringLiteral("--ids: %1").arg(*problem);
             return std::nullopt;
         }
-        return MarkerSet::fromIds(dictionaryName.isEmpty() ? QStringLiteral("DICT_ARUCO_ORIGINAL")
-                                                           : dictionaryName,
-                                  *list);
+        const QString dictionary =
+            dictionaryName.isEmpty() ? QStringLiteral("DICT_ARUCO_ORIGINAL") : dictionaryName;
+        // An ID the dictionary does not have would be a class no marker can ever fill.
+        const qsizetype size = allMarkerIds(dictionary).size();
+        for (const int id : *list)
+            if (id >= size) {
+                *problem = QStringLiteral("--ids: %1 has the IDs 0-%2; %3 is none of them")
+                               .arg(dictionary)
+                               .arg(size - 1)
+                               .arg(id);
+                return std::nullopt;
+            }
+        return MarkerSet::fromIds(dictionary, *list);
     }
     if (!dictionaryName.isEmpty())
         return MarkerSet::fromIds(dictionaryName, allMarkerIds(dictionaryName));

@@ -365,6 +365,7 @@ private:
         manifest.startedNs = m_startedNs;
         manifest.project = m_plan.projectFile;
         manifest.format = keyword(m_options.format);
+        manifest.dictionary = m_plan.markers.dictionary();
         manifest.files = m_writer.written;
         manifest.images = m_writer.images;
         QString message;

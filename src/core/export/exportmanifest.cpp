@@ -50,6 +50,7 @@ QByteArray ExportManifest::toJson() const
                            {"started_ns", QString::number(startedNs)},
                            {"project", project},
                            {"format", format},
+                           {"dictionary", dictionary},
                            {"files", paths},
                            {"file_identities", identities},
                            {"replanned", planned},
@@ -74,6 +75,7 @@ std::optional<ExportManifest> ExportManifest::fromJson(const QByteArray &bytes, 
     m.startedNs = root.value(QLatin1String("started_ns")).toString().toLongLong();
     m.project = root.value(QLatin1String("project")).toString();
     m.format = root.value(QLatin1String("format")).toString();
+    m.dictionary = root.value(QLatin1String("dictionary")).toString();
     const QJsonObject identities = root.value(QLatin1String("file_identities")).toObject();
     QSet<QString> replanned;
     for (const QJsonValue &v : root.value(QLatin1String("replanned")).toArray())

@@ -44,6 +44,7 @@ struct ExportManifest {
     qint64 startedNs = 0; // when the export that wrote it started (version 2)
     QString project;
     QString format;
+    QString dictionary; // the marker set's OpenCV dictionary: what the classes' IDs are IDs of
     QList<ManifestFile> files;
     QList<ManifestImage> images;
 

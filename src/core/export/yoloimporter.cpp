@@ -1,6 +1,8 @@
 #include "export/yoloimporter.h"
 
+#include "detection/framedetector.h"
 #include "export/datasetsplitter.h"
+#include "export/exportmanifest.h"
 #include "export/yoloformat.h"
 #include "files/regularfile.h"
 #include "media/imageio.h"
@@ -227,6 +229,49 @@ std::optional<YoloFormatIo::DataYaml> readDatasetDescription(const QDir &root, Q
 } // namespace
 
 namespace {
+// The marker set the dataset's labels are read for. A MarkerLabel export's manifest names the
+// dictionary its IDs belong to: into a project of another, nothing is imported (the IDs would
+// be taken for other markers); a project that names no set yet takes the dataset's (its IDs,
+// where the class names are IDs). Other datasets are read for the project's set, else RCLL's.
+std::optional<MarkerSet> markersFor(const ProjectStore &store, const QString &datasetDir,
+                                    const YoloFormatIo::DataYaml &yaml, QString *error)
+{
+    const std::optional<ExportManifest> manifest = ExportManifest::read(datasetDir, nullptr);
+    const QString dictionary = manifest ? manifest->dictionary : QString();
+    if (const std::optional<MarkerSet> own = store.markerSet()) {
+        if (!dictionary.isEmpty() && dictionary != own->dictionary()) {
+            *error = QStringLiteral("%1 was exported for %2 markers, but %3 is labelled for %4; "
+                                    "its IDs would be taken for other markers, so nothing was "
+                                    "imported (import it into a project of %2)")
+                         .arg(datasetDir, dictionary, store.filePath(), own->dictionary());
+            return std::nullopt;
+        }
+        return own;
+    }
+    const MarkerSet fallback = store.markerSetOrDefault();
+    if (dictionary.isEmpty() || dictionary == fallback.dictionary())
+        return fallback;
+    if (!isKnownDictionary(dictionary)) {
+        *error = QStringLiteral("%1 names the dictionary '%2', which OpenCV does not know; nothing "
+                                "was imported")
+                     .arg(datasetDir, dictionary);
+        return std::nullopt;
+    }
+    QList<int> ids;
+    for (const QString &name : yaml.names) {
+        bool isId = false;
+        const int id = name.toInt(&isId);
+        if (!isId || id < 0) {
+            *error = QStringLiteral("%1 was exported for %2 markers, but its class '%3' is no "
+                                    "marker ID; nothing was imported")
+                         .arg(datasetDir, dictionary, name);
+            return std::nullopt;
+        }
+        ids << id;
+    }
+    return MarkerSet::fromIds(dictionary, ids);
+}
+
 // Dataset class index -> project class: an integer name is the marker ID, any other a class
 // name of the project. nullopt (with the reason) when a class is not a marker of the project.
 std::optional<QHash<int, MarkerClass>> classMapOf(const QMap<int, QString> &names,
@@ -394,7 +439,10 @@ bool YoloImporter::import(ProjectStore *store, const QString &datasetDir,
         return fail(QStringLiteral("%1 names no split (train, val or test) and has no "
                                    "images/train, images/val or images/test")
                         .arg(datasetDir));
-    const MarkerSet markers = store->markerSetOrDefault();
+    const std::optional<MarkerSet> set = markersFor(*store, root.absolutePath(), *yaml, &message);
+    if (!set)
+        return fail(message);
+    const MarkerSet &markers = *set;
     const std::optional<QHash<int, MarkerClass>> classes =
         classMapOf(yaml->names, markers, datasetDir, &message);
     if (!classes)

@@ -173,13 +173,14 @@ bool walk(const ProjectStore &store, Tally &tally,
             ++tally.pending;
         } else if (r.frame.detectState == DetectState::Failed) {
             ++tally.failed;
-            QJsonObject error{{"error", r.frame.error}};
+            QJsonObject error{{"kind", "unreadable"}, {"error", r.frame.error}};
             addFile(error, r.frame);
             emitEntry(QStringLiteral("error"), error);
         } else if (const QString why = imageChange(r.frame, store.absolutePath(r.frame.path));
                    !why.isEmpty()) {
             ++tally.changed;
-            QJsonObject error{{"error", QStringLiteral("%1; its %2 labels are not reported")
+            QJsonObject error{{"kind", "changed"},
+                              {"error", QStringLiteral("%1; its %2 labels are not reported")
                                             .arg(why)
                                             .arg(r.labels.size())}};
             addFile(error, r.frame);
@@ -188,6 +189,7 @@ bool walk(const ProjectStore &store, Tally &tally,
             // Every image listed opens; one whose file is gone is said, not listed.
             ++tally.missing;
             QJsonObject error{
+                {"kind", "missing"},
                 {"error",
                  QStringLiteral("image file is gone (moved or deleted since it was annotated); "
                                 "its %1 labels are not reported")
@@ -204,7 +206,7 @@ bool walk(const ProjectStore &store, Tally &tally,
 
 QJsonObject problemJson(const ReportProblem &p)
 {
-    return QJsonObject{{"file", p.file}, {"error", p.message}};
+    return QJsonObject{{"file", p.file}, {"kind", "input"}, {"error", p.message}};
 }
 } // namespace
 
