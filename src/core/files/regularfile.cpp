@@ -127,15 +127,17 @@ std::optional<QByteArray> readRegularFile(const QString &path, qint64 maxBytes, 
         identity->size = qint64(st.st_size);
         identity->mtimeNs = nanoseconds(st.st_mtim);
     }
-    if (file.size() > maxBytes) {
-        *error = QStringLiteral("is %1 bytes, more than the %2 read for it")
-                     .arg(file.size())
-                     .arg(maxBytes);
+    const qint64 size = file.size();
+    if (size > maxBytes) {
+        *error =
+            QStringLiteral("is %1 bytes, more than the %2 read for it").arg(size).arg(maxBytes);
         return std::nullopt;
     }
-    QByteArray bytes = file.read(maxBytes + 1);
-    if (bytes.size() > maxBytes) { // grew while being read
-        *error = QStringLiteral("is more than the %1 bytes read for it").arg(maxBytes);
+    // As many bytes as the file has, and one more to see it grow: a buffer of the limit would
+    // cost its whole size wherever the allocator fills what it hands out.
+    QByteArray bytes = file.read(size + 1);
+    if (bytes.size() > size) {
+        *error = QStringLiteral("grew while it was read (%1 bytes when it was opened)").arg(size);
         return std::nullopt;
     }
     if (file.error() != QFileDevice::NoError) {
