@@ -15,6 +15,7 @@
 #include <QSet>
 #include <QSqlDatabase>
 #include <QSqlQuery>
+#include <QTemporaryDir>
 
 #include <opencv2/core.hpp>
 
@@ -105,5 +106,20 @@ inline CliRun shell(const QString &command, const QString &dir)
     return {p.exitCode(), QString::fromUtf8(p.readAllStandardOutput()),
             QString::fromUtf8(p.readAllStandardError())};
 }
+
+// A new folder per case inside one temporary folder, named after the case.
+class FreshFolders
+{
+protected:
+    QTemporaryDir m_dir;
+    int m_n = 0;
+
+    QString fresh(const QString &name)
+    {
+        const QString path = m_dir.filePath(QStringLiteral("%1-%2").arg(m_n++).arg(name));
+        QDir().mkpath(path);
+        return path;
+    }
+};
 
 } // namespace markerlabel::test

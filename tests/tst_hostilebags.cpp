@@ -25,20 +25,9 @@
 using namespace markerlabel;
 using namespace markerlabel::test;
 
-class TestHostileBags : public QObject
+class TestHostileBags : public QObject, protected FreshFolders
 {
     Q_OBJECT
-private:
-    QTemporaryDir m_dir;
-    int m_n = 0;
-
-    QString fresh(const QString &name)
-    {
-        const QString path = m_dir.filePath(QStringLiteral("%1-%2").arg(m_n++).arg(name));
-        QDir().mkpath(path);
-        return path;
-    }
-
 private slots:
     void initTestCase() { QVERIFY(m_dir.isValid()); }
 

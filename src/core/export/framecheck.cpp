@@ -5,10 +5,7 @@
 #include "media/imageheader.h"
 #include "media/imageio.h"
 
-#include <QBuffer>
 #include <QFileInfo>
-#include <QImageIOHandler>
-#include <QImageReader>
 
 namespace markerlabel {
 
@@ -52,15 +49,8 @@ QString imageNoLongerMatches(const Frame &frame, const QString &absolutePath)
     const ImageHeaderInfo header = readImageHeader(*bytes);
     if (!header.ok())
         return QStringLiteral("no longer an image MarkerLabel can read (%1)").arg(header.error);
-    // As annotated: EXIF orientation applied (a quarter turn swaps the sides), as detection saw it.
-    QSize shown = header.size;
-    QBuffer buffer;
-    buffer.setData(*bytes);
-    buffer.open(QIODevice::ReadOnly);
-    QImageReader reader(&buffer);
-    reader.setAutoTransform(true);
-    if (reader.transformation() & QImageIOHandler::TransformationRotate90)
-        shown.transpose();
+    // As annotated: EXIF orientation applied, as detection saw it.
+    const QSize shown = orientedSize(*bytes, header.size);
     if (shown != QSize(frame.width, frame.height))
         return QStringLiteral("image is %1x%2 now, but was annotated at %3x%4")
             .arg(shown.width())

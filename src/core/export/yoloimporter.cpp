@@ -8,12 +8,9 @@
 #include "media/imageio.h"
 #include "media/naturalsort.h"
 
-#include <QBuffer>
 #include <QDir>
 #include <QDirIterator>
 #include <QFile>
-#include <QImageIOHandler>
-#include <QImageReader>
 #include <QSet>
 
 namespace markerlabel {
@@ -39,14 +36,7 @@ DatasetImage readDatasetImage(const QString &path)
         image.error = header.error;
         return image;
     }
-    image.size = header.size;
-    QBuffer buffer;
-    buffer.setData(*bytes);
-    buffer.open(QIODevice::ReadOnly);
-    QImageReader reader(&buffer);
-    reader.setAutoTransform(true);
-    if (reader.transformation() & QImageIOHandler::TransformationRotate90)
-        image.size.transpose();
+    image.size = orientedSize(*bytes, header.size);
     return image;
 }
 } // namespace

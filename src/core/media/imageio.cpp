@@ -6,6 +6,7 @@
 #include <QBuffer>
 #include <QFile>
 #include <QFileInfo>
+#include <QImageIOHandler>
 #include <QImageReader>
 
 #include <opencv2/imgcodecs.hpp>
@@ -186,6 +187,18 @@ DecodedImage decodeImage(const QString &path, bool grayscale, qint64 maxPixels, 
 DecodedImage decodeHalvedGray(const QString &path, qint64 maxPixels)
 {
     return decodeWith(path, Decode::GreyHalved, maxPixels);
+}
+
+QSize orientedSize(const QByteArray &bytes, QSize stored)
+{
+    QBuffer buffer;
+    buffer.setData(bytes);
+    buffer.open(QIODevice::ReadOnly);
+    QImageReader reader(&buffer);
+    reader.setAutoTransform(true);
+    if (reader.transformation() & QImageIOHandler::TransformationRotate90)
+        stored.transpose();
+    return stored;
 }
 
 QImage loadDisplayImage(const QString &path, QString *error, qint64 maxPixels)

@@ -27,6 +27,10 @@ struct ImageHeader {
 ImageHeader checkImageFile(const QString &path, const QByteArray &bytes,
                            qint64 maxPixels = kMaxImagePixels);
 
+// `stored` (the header's size) as the image is shown and detected: EXIF orientation applied, so
+// a quarter turn swaps the sides.
+QSize orientedSize(const QByteArray &bytes, QSize stored);
+
 // The image as a person sees it: EXIF orientation applied, exactly as detection sees it.
 QImage loadDisplayImage(const QString &path, QString *error = nullptr,
                         qint64 maxPixels = kMaxImagePixels);
