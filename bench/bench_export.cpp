@@ -4,6 +4,8 @@
 
 #include "demo/demogenerator.h"
 #include "export/datasetexporter.h"
+#include "files/contenthash.h"
+#include "files/regularfile.h"
 #include "project/projectstore.h"
 
 #include <QCoreApplication>
@@ -40,6 +42,8 @@ int main(int argc, char *argv[])
     store.open(dir.filePath(QStringLiteral("p.mlproj")), ProjectStore::OpenMode::CreateIfMissing,
                &error);
     store.setMarkerSet(*MarkerSet::preset(QStringLiteral("rcll")));
+    // Recorded as the folder they were imported from: an export copies only frames of a source.
+    store.addSources({Source{SourceKind::Folder, dir.filePath(QStringLiteral("frames")), {}, {}}});
     QList<NewFrame> rows;
     for (const QString &s : sources)
         rows.append({s, QFileInfo(s).fileName(), QString(), -1});
@@ -52,6 +56,11 @@ int main(int argc, char *argv[])
         d.ok = true;
         d.width = 1280;
         d.height = 720;
+        // Each image's identity as annotate records it, so the export checks the content.
+        const QString image = store.absolutePath(store.frame(id)->path);
+        QString ignored;
+        d.file = statIdentity(image).value_or(FileIdentity{});
+        d.file.hash = fileContentHash(image, &ignored).value_or(QByteArray());
         for (int k = 0; k < 2; ++k) {
             Label l;
             l.markerId = 101 + k;
