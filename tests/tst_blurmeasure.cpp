@@ -1,4 +1,5 @@
 #include "detection/blurmeasure.h"
+#include "detection/detectionparams.h"
 #include "media/blur.h"
 #include "testsupport.h"
 
@@ -73,17 +74,17 @@ private slots:
         noisy.convertTo(image, CV_8U);
         const cv::Mat half = halved(image);
         const double value = blurmeasure::directionalBlur(half);
-        QVERIFY2((value > blurmeasure::kBlurredAbove) == blurred,
+        QVERIFY2((value > DetectionParams().gate.blurredFrame) == blurred,
                  qPrintable(QString::number(value)));
         // Stopping at the first blurred direction decides the same.
-        QCOMPARE(blurmeasure::blurredFrame(half), blurred);
+        QCOMPARE(blurmeasure::blurredFrame(half, DetectionParams().gate.blurredFrame), blurred);
     }
 
     void flatImageIsUnreadable()
     {
         const cv::Mat flat(200, 200, CV_8U, cv::Scalar(90));
         QCOMPARE(blurmeasure::directionalBlur(flat), 1.0);
-        QVERIFY(blurmeasure::blurredFrame(flat));
+        QVERIFY(blurmeasure::blurredFrame(flat, DetectionParams().gate.blurredFrame));
     }
 };
 

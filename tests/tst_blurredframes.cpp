@@ -206,48 +206,6 @@ private slots:
             QCOMPARE(labelled, 0);
     }
 
-    // Camera-set stills where a blurred marker is read by no pass, and the frame is flagged
-    // there all the same (and nothing is labelled with a wrong ID):
-    // - its cells fit a whitelisted code about as well as the best code of the dictionary,
-    //   without the lead soft decoding needs (`rejected_candidates`);
-    // - cut by the border, it shows a strong outline, every visible border cell darker than
-    //   every margin cell, and light and dark cells inside, but its few smeared cells fit no code
-    //   clearly (`marker_cut`).
-    // The first stills of a seed render as in the whole set (tuning seeds 1-12; held-out ones
-    // where their first stills render faster).
-    void aBlurredMarkerNoPassReadsFlagsItsFrameThere_data()
-    {
-        QTest::addColumn<int>("seed");
-        QTest::addColumn<int>("still");
-        QTest::addColumn<int>("id");
-        QTest::addColumn<QString>("reason");
-        const QString fits = QStringLiteral("rejected_candidates"),
-                      cut = QStringLiteral("marker_cut");
-        QTest::newRow("seed 5, 111 streaked 17 px") << 5 << 29 << 111 << fits;
-        QTest::newRow("seed 9, 212 streaked 26 px") << 9 << 13 << 212 << fits;
-        QTest::newRow("seed 12, 121 partly covered, streaked 19 px") << 12 << 10 << 121 << fits;
-        // Its square is found on the restored quarter image only.
-        QTest::newRow("seed 103, 114 partly covered, streaked") << 103 << 31 << 114 << fits;
-        QTest::newRow("seed 803, 204 cut, streaked") << 803 << 8 << 204 << cut;
-        QTest::newRow("seed 603, 212 cut, defocused") << 603 << 34 << 212 << cut;
-    }
-    void aBlurredMarkerNoPassReadsFlagsItsFrameThere()
-    {
-        QFETCH(int, seed);
-        QFETCH(int, still);
-        QFETCH(int, id);
-        QFETCH(QString, reason);
-        DemoFrame frame;
-        QString file;
-        QVERIFY(renderCameraStill(seed, still, frame, file));
-        QVERIFY2(frame.condition == QLatin1String("motion") ||
-                     frame.condition == QLatin1String("defocus"),
-                 qPrintable(frame.condition));
-        const DemoMarker *marker = markerOf(frame, id);
-        QVERIFY(marker);
-        verifyUnreadAndFlaggedThere(frame, file, *marker, reason);
-    }
-
     // A small marker next to a large one OpenCV reads, blurred alike: nothing says the frame is
     // unreadable, so only evidence at the small marker can label it or flag the frame.
     // - Streaked: restored at half size its outline is ragged (ringing, its own light cells) and

@@ -96,6 +96,38 @@ private slots:
         QCOMPARE(exportedImages, withMarker);
     }
 
+    // The detector's parameters from a file: recorded in the project with the rule set's
+    // version, kept by a later annotate without the option, and a bad file refused before any
+    // project is touched, named with the field.
+    void detectorParametersAreRecordedOrRefused()
+    {
+        test::writeBytes(path("params.json"), R"({"soft": {"fit": 0.83}, "cut": {"fit": 0.9}})");
+        const Run r = cli({"annotate", path("demo/stills/IMG_0001.jpg"), "--project",
+                           path("params.mlproj"), "--detector-params", path("params.json")});
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+        const auto recorded = [&] {
+            ProjectStore store;
+            store.open(path("params.mlproj"), ProjectStore::OpenMode::ReadOnly, nullptr);
+            return store.detectorRecord().value_or(QJsonObject());
+        };
+        QCOMPARE(recorded().value("rule_set").toInt(), kRuleSetVersion);
+        QCOMPARE(recorded().value("params")["soft"]["fit"].toDouble(), 0.83);
+        QCOMPARE(recorded().value("params")["soft"]["margin"].toDouble(),
+                 DetectionParams().soft.margin);
+        const Run again =
+            cli({"annotate", path("demo/stills/IMG_0002.jpg"), "--project", path("params.mlproj")});
+        QVERIFY2(again.code == 0, qPrintable(again.err));
+        QCOMPARE(recorded().value("params")["cut"]["fit"].toDouble(), 0.9);
+
+        test::writeBytes(path("bad-params.json"), R"({"soft": {"fit": 0.83, "lead": 2}})");
+        const Run bad = cli({"annotate", path("demo/stills/IMG_0003.jpg"), "--project",
+                             path("bad.mlproj"), "--detector-params", path("bad-params.json")});
+        QCOMPARE(bad.code, 2);
+        QVERIFY2(bad.err.contains(path("bad-params.json")) && bad.err.contains("soft.lead"),
+                 qPrintable(bad.err));
+        QVERIFY(!QFileInfo::exists(path("bad.mlproj")));
+    }
+
     void lockedProjectIsAClearError()
     {
         ProjectStore holder;

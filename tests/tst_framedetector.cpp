@@ -410,10 +410,10 @@ private slots:
     {
         DetectorConfig config;
         config.markers = *MarkerSet::preset("rcll");
-        config.minMarkerSide = 33;
+        config.params.plain.minMarkerSide = 33;
         const std::optional<DetectorConfig> back = DetectorConfig::fromJson(config.toJson());
         QVERIFY(back);
-        QCOMPARE(back->minMarkerSide, 33);
+        QCOMPARE(back->params.plain.minMarkerSide, 33);
         QCOMPARE(back->markers, config.markers);
         QCOMPARE(config.toJson().value("opencv").toString(), openCvVersion());
     }

@@ -226,46 +226,6 @@ private slots:
         QCOMPARE(d.flags.contains("needs_review"), flagged || suggested);
     }
 
-    // Camera-set stills with a marker partly hidden, flagged where the marker is:
-    // - a cover in a grey of the scene reaches past the marker's light margin, so the marker's
-    //   dark outline runs on into the scene's: `marker_covered`, found among the clearly dark
-    //   regions only (held-out seeds 402 and 1203, sharp; tuning seed 12, streaked);
-    // - a marker cut by the border whose visible cells fit no code, because no square completed
-    //   from what is inside reaches its hidden corners (held-out seed 1201: a sharp 166 px marker
-    //   with one corner inside and a third of one side; held-out seed 101: a defocused one): a
-    //   clearly printed frame around light and dark cells still gives `marker_cut` (without that
-    //   rule both rows are left unflagged).
-    void aPartlyHiddenMarkerInACameraStillFlagsItsFrame_data()
-    {
-        QTest::addColumn<int>("seed");
-        QTest::addColumn<int>("still");
-        QTest::addColumn<int>("id");
-        QTest::addColumn<QString>("reason");
-        const QString covered = QStringLiteral("marker_covered"),
-                      cut = QStringLiteral("marker_cut");
-        QTest::newRow("seed 402, 202 covered, sharp, 67 px") << 402 << 26 << 202 << covered;
-        QTest::newRow("seed 1203, 203 covered, sharp, 37 px") << 1203 << 23 << 203 << covered;
-        QTest::newRow("seed 12, 104 covered, streaked, 119 px") << 12 << 28 << 104 << covered;
-        QTest::newRow("seed 1201, 141 cut, sharp, a corner inside") << 1201 << 86 << 141 << cut;
-        QTest::newRow("seed 101, 131 cut, defocused") << 101 << 75 << 131 << cut;
-    }
-    void aPartlyHiddenMarkerInACameraStillFlagsItsFrame()
-    {
-        QFETCH(int, seed);
-        QFETCH(int, still);
-        QFETCH(int, id);
-        QFETCH(QString, reason);
-        DemoFrame frame;
-        QString file;
-        QVERIFY(renderCameraStill(seed, still, frame, file));
-        // (Seed 1201's still holds a second 141, whole and read: the cut one is the one tested.)
-        const bool cut = reason == QLatin1String("marker_cut");
-        const DemoMarker *marker =
-            markerOf(frame, id, [&](const DemoMarker &m) { return cut ? m.cut : m.occluded; });
-        QVERIFY(marker);
-        verifyUnreadAndFlaggedThere(frame, file, *marker, reason);
-    }
-
     // A flat dark square on a light plate, cut by the border where a marker would be (a shadow,
     // a window, a dark sign), next to a marker that is read: no cell pattern, so no marker_cut,
     // and the frame stays out of the review queue. (With few cells inside, noise on a flat

@@ -1,6 +1,8 @@
 // The layering of src/core, read off the source tree: the ground floor (domain, files) is the
 // bottom, and every include runs downwards — media → detection → project → review → export →
-// evaluation → jobs → demo. A new folder must be given its floor here before it can be used.
+// evaluation → jobs; demo (the generator of the demo data) stands beside project, on detection's
+// ArUco adapter and media's blur alone. A new folder must be given its floor here before it can
+// be used.
 #include <QDir>
 #include <QDirIterator>
 #include <QFile>
@@ -15,7 +17,7 @@ const QHash<QString, int> &floors()
     static const QHash<QString, int> f{{"domain", 0}, {"files", 0},     {"bag", 1},
                                        {"media", 1},  {"detection", 2}, {"project", 3},
                                        {"review", 4}, {"export", 5},    {"evaluation", 6},
-                                       {"assist", 7}, {"jobs", 8},      {"demo", 9}};
+                                       {"assist", 7}, {"jobs", 8},      {"demo", 3}};
     return f;
 }
 

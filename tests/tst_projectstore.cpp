@@ -52,7 +52,7 @@ private slots:
             QVERIFY(!store.detectorRecord());
             DetectorConfig config;
             config.markers = MarkerSet::fromIds("DICT_6X6_250", {1, 2, 3});
-            config.minMarkerSide = 14;
+            config.params.plain.minMarkerSide = 14;
             config.passes = "default";
             QVERIFY(store.setMarkerSet(config.markers));
             QVERIFY(store.setDetectorConfig(config));
@@ -62,7 +62,7 @@ private slots:
         QCOMPARE(store.markerSetOrDefault().whitelist(), (QList<int>{1, 2, 3}));
         const std::optional<DetectorConfig> config = store.detectorConfig();
         QVERIFY(config);
-        QCOMPARE(config->minMarkerSide, 14);
+        QCOMPARE(config->params.plain.minMarkerSide, 14);
         QCOMPARE(config->passes, QStringLiteral("default"));
         QCOMPARE(config->markers.dictionary(), QStringLiteral("DICT_6X6_250"));
         QVERIFY(store.detectorRecord()->value("opencv").toString().startsWith(

@@ -130,7 +130,7 @@ private slots:
             clickOk(dialog);
         }
         QCOMPARE(AppSettings::detectorDefaults().passes, QStringLiteral("default"));
-        QCOMPARE(AppSettings::detectorDefaults().minMarkerSide, 31);
+        QCOMPARE(AppSettings::detectorDefaults().params.plain.minMarkerSide, 31);
 
         test::makeDemo(m_dir.filePath("demo"));
         QDir().mkpath(m_dir.filePath("fresh"));

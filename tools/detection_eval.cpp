@@ -1,15 +1,17 @@
 // Developer tool: detection recall and wrong labels against ground truth, per condition, for
 // each detector setting — the numbers behind the README's detection table.
 //
-//   detection_eval [--passes default,robust] [--verbose] DIR...
+//   detection_eval [--passes default,robust] [--verbose] [--params FILE] [--off FAMILY,...]
+//                  [--ablation] [--totals] [--dump FILE] DIR...
+//   detection_eval --params-table
 //
 // DIR holds a ground_truth.json, either the demo generator's (conditions sharp / motion /
 // defocus / negative) or ../shared/realdata's (per file: dictionary and markers; condition
 // "real"). A found marker is an automatic label with the right ID and IoU >= 0.5; a wrong one is
 // an automatic label matching no marker. Suggestions are counted apart, right and wrong.
 
-#include "demo/demogenerator.h"
 #include "detection/framedetector.h"
+#include "evaltruth.h"
 #include "evaluation/matching.h"
 
 #include <QCommandLineParser>
@@ -20,35 +22,16 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QMap>
+#include <QTextStream>
 #include <QtConcurrent>
 
-#include "media/blur.h"
-
-#include <opencv2/imgcodecs.hpp>
-
 #include <cstdio>
+#include <numeric>
 
 using namespace markerlabel;
+using namespace markerlabel::eval;
 
 namespace {
-struct TruthMarker {
-    int id = 0;
-    QRectF box;
-    bool counted = true;    // false: outside the marker set, cut by the border or occluded: neither
-                            // found nor missed
-    bool hasBox = true;     // false: ground truth names the ID only
-    bool wantsLook = false; // a whitelisted marker cut by the border or occluded: its frame should
-                            // be flagged unless labelled
-    QString kind;           // "cut" or "occluded" for those
-};
-
-struct TruthFrame {
-    QString path;
-    QString condition;
-    QString dictionary;
-    QList<TruthMarker> markers;
-};
-
 struct Tally {
     int markers = 0, found = 0, wrong = 0, suggestedRight = 0, suggestedWrong = 0;
     int frames = 0, missedFrames = 0, flagged = 0, flaggedMissed = 0, foreignLabelled = 0;
@@ -65,109 +48,6 @@ struct Tally {
     QMap<QString, int> byPass; // right automatic labels by the pass that made them
 };
 
-QList<TruthFrame> readTruth(const QString &dir, QString *error)
-{
-    QFile file(QDir(dir).filePath(QStringLiteral("ground_truth.json")));
-    if (!file.open(QIODevice::ReadOnly)) {
-        *error = QStringLiteral("cannot read %1").arg(file.fileName());
-        return {};
-    }
-    const QJsonObject root = QJsonDocument::fromJson(file.readAll()).object();
-    QList<TruthFrame> frames;
-    if (root.contains(QLatin1String("frames"))) { // the demo generator's
-        const QList<DemoFrame> demo = DemoGenerator::readGroundTruth(dir, error);
-        for (const DemoFrame &f : demo) {
-            TruthFrame t{QDir(dir).filePath(f.file), f.condition, QStringLiteral("rcll"), {}};
-            for (const DemoMarker &m : f.markers)
-                t.markers.append({m.id, boundingBox(m.corners),
-                                  m.whitelisted && !m.cut && !m.occluded, true,
-                                  m.whitelisted && (m.cut || m.occluded),
-                                  m.cut        ? QStringLiteral("cut")
-                                  : m.occluded ? QStringLiteral("occluded")
-                                               : QString()});
-            frames.append(t);
-        }
-        return frames;
-    }
-    for (auto it = root.begin(); it != root.end(); ++it) { // ../shared/realdata's
-        const QJsonObject o = it.value().toObject();
-        if (!o.value(QLatin1String("markers")).isArray() ||
-            !QFile::exists(QDir(dir).filePath(it.key())))
-            continue;
-        if (!isKnownDictionary(o.value(QLatin1String("dictionary")).toString())) {
-            std::fprintf(stderr, "skipped %s: dictionary %s is not one of OpenCV's\n",
-                         qPrintable(it.key()),
-                         qPrintable(o.value(QLatin1String("dictionary")).toString()));
-            continue;
-        }
-        TruthFrame t{QDir(dir).filePath(it.key()),
-                     QStringLiteral("real"),
-                     o.value(QLatin1String("dictionary")).toString(),
-                     {}};
-        for (const QJsonValue &v : o.value(QLatin1String("markers")).toArray()) {
-            Corners c;
-            const QJsonArray corners = v.toObject().value(QLatin1String("corners")).toArray();
-            for (int i = 0; i < 4 && i < corners.size(); ++i)
-                c[i] =
-                    QPointF(corners[i].toArray()[0].toDouble(), corners[i].toArray()[1].toDouble());
-            t.markers.append({v.toObject().value(QLatin1String("id")).toInt(),
-                              boundingBox(c),
-                              true,
-                              corners.size() == 4,
-                              false,
-                              {}});
-        }
-        frames.append(t);
-    }
-    return frames;
-}
-
-// Blur ladders over real photographs: each photo motion-blurred 0..30 px at three angles and
-// defocused at radius 2..8, written losslessly to `dir`. Ground truth: the photo's own where it
-// has one, else what OpenCV's defaults read on the sharp photo.
-QList<TruthFrame> blurLadders(const QList<TruthFrame> &real, const QString &dir)
-{
-    QList<TruthFrame> ladder;
-    for (const TruthFrame &photo : real) {
-        cv::Mat image = cv::imread(photo.path.toStdString(), cv::IMREAD_COLOR);
-        if (image.empty())
-            continue;
-        TruthFrame truth = photo;
-        if (truth.markers.isEmpty()) { // no ground truth: the sharp photo's plain reads
-            DetectorConfig config;
-            config.markers = MarkerSet::fromIds(photo.dictionary, allMarkerIds(photo.dictionary));
-            config.passes = QStringLiteral("default");
-            QString error;
-            const auto detector = FrameDetector::create(config, &error);
-            for (const Label &l : detector->detectFile(0, photo.path).labels)
-                truth.markers.append({l.markerId, l.box, true, true, false, {}});
-            if (truth.markers.isEmpty())
-                continue;
-        }
-        auto add = [&](const QString &condition, const QString &suffix, const cv::Mat &blurred) {
-            TruthFrame f = truth;
-            f.condition = condition;
-            f.path = QDir(dir).filePath(QFileInfo(photo.path).completeBaseName() + suffix +
-                                        QStringLiteral(".png"));
-            cv::imwrite(f.path.toStdString(), blurred);
-            ladder.append(f);
-        };
-        for (int angle : {0, 60, 120})
-            for (int length : {6, 12, 18, 24, 30}) {
-                cv::Mat b = image.clone();
-                blur::motion(b, length, angle);
-                add(QStringLiteral("ladder_motion"),
-                    QStringLiteral("_m%1_%2").arg(length).arg(angle), b);
-            }
-        for (int radius : {2, 4, 6, 8}) {
-            cv::Mat b = image.clone();
-            blur::defocus(b, radius);
-            add(QStringLiteral("ladder_defocus"), QStringLiteral("_d%1").arg(radius), b);
-        }
-    }
-    return ladder;
-}
-
 bool isBlurredCondition(const QString &c)
 {
     return c == QLatin1String("motion") || c == QLatin1String("defocus") ||
@@ -182,8 +62,8 @@ QString setOf(const TruthFrame &f)
 }
 
 // Every frame's marker set with `passes`; empty (said on stderr) when one cannot be made.
-QMap<QString, std::shared_ptr<FrameDetector>> detectorsFor(const QList<TruthFrame> &frames,
-                                                           const QString &passes)
+QMap<QString, std::shared_ptr<FrameDetector>>
+detectorsFor(const QList<TruthFrame> &frames, const QString &passes, const DetectionParams &params)
 {
     QMap<QString, std::shared_ptr<FrameDetector>> detectors;
     for (const TruthFrame &f : frames) {
@@ -194,6 +74,7 @@ QMap<QString, std::shared_ptr<FrameDetector>> detectorsFor(const QList<TruthFram
                              ? *MarkerSet::preset(QStringLiteral("rcll"))
                              : MarkerSet::fromIds(f.dictionary, allMarkerIds(f.dictionary));
         config.passes = passes;
+        config.params = params;
         QString error;
         detectors.insert(setOf(f), FrameDetector::create(config, &error));
         if (!detectors.value(setOf(f))) {
@@ -278,7 +159,7 @@ void scoreFrame(const TruthFrame &f, const FrameDetection &d, Tally &t, bool ver
     }
 }
 
-void printTable(const QString &passes, const QMap<QString, Tally> &tallies)
+void printTable(const QString &passes, const QMap<QString, Tally> &tallies, bool totalsOnly)
 {
     std::printf("passes %s\n", qPrintable(passes));
     std::printf("  %-14s %7s %6s %7s %6s %7s %6s %7s  %6s %7s %7s %7s  by pass\n", "condition",
@@ -296,7 +177,8 @@ void printTable(const QString &passes, const QMap<QString, Tally> &tallies)
         QStringList byPass;
         for (auto p = t.byPass.cbegin(); p != t.byPass.cend(); ++p)
             byPass << QStringLiteral("%1=%2").arg(p.key()).arg(p.value());
-        print(qPrintable(it.key()), t, byPass.join(u' '));
+        if (!totalsOnly || it.key() == QLatin1String("sharp"))
+            print(qPrintable(it.key()), t, totalsOnly ? QString() : byPass.join(u' '));
         if (isBlurredCondition(it.key()) && !it.key().startsWith(QLatin1String("ladder_")))
             blurred.add(t);
         all.add(t);
@@ -316,35 +198,167 @@ void printTable(const QString &passes, const QMap<QString, Tally> &tallies)
         all.frames ? 100.0 * (all.flagged - all.flaggedMissed) / all.frames : 0.0, all.blurredFlag);
 }
 
-// The frames of every folder given (a real photo in two folders counts once), and the blur
-// ladders when asked for; empty when a folder cannot be read (said on stderr).
-std::optional<QList<TruthFrame>> readInputs(const QCommandLineParser &parser)
+QString cornersText(const Corners &corners)
 {
-    QList<TruthFrame> frames;
-    for (const QString &dir : parser.positionalArguments()) {
-        QString error;
-        const QList<TruthFrame> read = readTruth(dir, &error);
-        if (read.isEmpty()) {
-            std::fprintf(stderr, "%s: %s\n", qPrintable(dir),
-                         qPrintable(error.isEmpty() ? QStringLiteral("no frames") : error));
+    QStringList points;
+    for (const QPointF &p : corners)
+        points << QString::asprintf("%.4f,%.4f", p.x(), p.y());
+    return points.join(u' ');
+}
+
+// One block per frame: everything the detector decided, to the fourth decimal.
+bool dumpDetections(const QString &path, const QList<TruthFrame> &frames,
+                    const QList<FrameDetection> &detections)
+{
+    QFile file(path);
+    if (!file.open(QIODevice::WriteOnly | QIODevice::Truncate)) {
+        std::fprintf(stderr, "cannot write %s\n", qPrintable(path));
+        return false;
+    }
+    QTextStream out(&file);
+    for (qsizetype i = 0; i < frames.size(); ++i) {
+        const FrameDetection &d = detections[i];
+        out << frames[i].path << " sharpness " << QString::asprintf("%.4f", d.sharpness)
+            << " signature " << d.signature.toHex() << " flags " << d.flags.join(u',')
+            << " rejected " << d.rejectedCandidates << " error " << d.error << '\n';
+        for (const Label &l : d.labels)
+            out << "  label " << l.markerId << ' ' << int(l.status) << ' ' << l.pass << ' '
+                << cornersText(l.corners) << '\n';
+        for (const ReviewHint &h : d.hints)
+            out << "  hint " << h.reason << ' ' << cornersText(h.corners) << '\n';
+        for (const IgnoredMarker &m : d.ignored)
+            out << "  ignored " << m.markerId << ' ' << cornersText(m.corners) << '\n';
+    }
+    return true;
+}
+
+// The figures a rule is judged by, from one run's tallies.
+struct Summary {
+    double sharpRecall = 0, blurredRecall = 0, flagRecall = 0, flaggedWithoutMiss = 0;
+    int wrong = 0, foreign = 0;
+};
+
+Summary summarise(const QMap<QString, Tally> &tallies)
+{
+    Tally blurred, all;
+    for (auto it = tallies.cbegin(); it != tallies.cend(); ++it) {
+        if (isBlurredCondition(it.key()) && !it.key().startsWith(QLatin1String("ladder_")))
+            blurred.add(it.value());
+        all.add(it.value());
+    }
+    const Tally sharp = tallies.value(QStringLiteral("sharp"));
+    const auto share = [](int part, int whole) { return whole ? double(part) / whole : 1.0; };
+    return {share(sharp.found, sharp.markers),
+            share(blurred.found, blurred.markers),
+            share(all.flaggedMissed, all.missedFrames),
+            share(all.flagged - all.flaggedMissed, all.frames),
+            all.wrong,
+            all.foreignLabelled};
+}
+
+// Every frame through the detectors, scored; `times` gets the stages' times where given.
+std::optional<QMap<QString, Tally>> evaluate(const QList<TruthFrame> &frames, const QString &passes,
+                                             const DetectionParams &params,
+                                             const QCommandLineParser &parser,
+                                             StageTimes *times = nullptr)
+{
+    const QMap<QString, std::shared_ptr<FrameDetector>> detectors =
+        detectorsFor(frames, passes, params);
+    if (detectors.isEmpty())
+        return std::nullopt;
+    QList<FrameDetection> detections(frames.size());
+    std::vector<StageTimes> frameTimes(size_t(frames.size()));
+    QList<qsizetype> indices(frames.size());
+    std::iota(indices.begin(), indices.end(), 0);
+    QtConcurrent::blockingMap(indices, [&](qsizetype i) {
+        detections[i] =
+            detectors.value(setOf(frames[i]))
+                ->detectFile(0, frames[i].path, times ? &frameTimes[size_t(i)] : nullptr);
+    });
+    if (times)
+        for (const StageTimes &t : frameTimes)
+            times->add(t);
+    if (parser.isSet(QStringLiteral("dump")) &&
+        !dumpDetections(parser.value(QStringLiteral("dump")) + u'.' + passes, frames, detections))
+        return std::nullopt;
+    QMap<QString, Tally> tallies;
+    for (qsizetype i = 0; i < frames.size(); ++i)
+        scoreFrame(frames[i], detections[i], tallies[frames[i].condition],
+                   parser.isSet(QStringLiteral("verbose")) &&
+                       !parser.isSet(QStringLiteral("totals")));
+    return tallies;
+}
+
+void printTimes(const StageTimes &times)
+{
+    qint64 total = 0;
+    for (qint64 ns : times.nanoseconds)
+        total += ns;
+    std::printf("  time per frame by stage (%d frames, one thread's time):", times.frames);
+    const QStringList names = StageTimes::names();
+    for (int i = 0; i < StageTimes::Count; ++i)
+        std::printf(" %s %.2f ms (%.0f%%)", qPrintable(names[i]),
+                    1e-6 * double(times.nanoseconds[size_t(i)]) / std::max(1, times.frames),
+                    total ? 100.0 * double(times.nanoseconds[size_t(i)]) / double(total) : 0.0);
+    std::printf("\n");
+}
+
+// The robust passes with each rule family switched off in turn, against all on: a markdown table
+// of the changes (docs/detection.md keeps it).
+int printAblation(const QList<TruthFrame> &frames, const DetectionParams &params,
+                  const QCommandLineParser &parser)
+{
+    const std::optional<QMap<QString, Tally>> base =
+        evaluate(frames, QStringLiteral("robust"), params, parser);
+    if (!base)
+        return 1;
+    const Summary all = summarise(*base);
+    std::printf("| rule family switched off | sharp recall | blurred recall | wrong (foreign) | "
+                "flag recall | flagged without a miss |\n|---|---|---|---|---|---|\n");
+    std::printf("| none (all on) | %.3f | %.3f | %d (%d) | %.3f | %.1f %% |\n", all.sharpRecall,
+                all.blurredRecall, all.wrong, all.foreign, all.flagRecall,
+                100 * all.flaggedWithoutMiss);
+    for (const RuleFamily &family : ruleFamilies()) {
+        DetectionParams without = params;
+        without.off << QLatin1String(family.name);
+        const std::optional<QMap<QString, Tally>> tallies =
+            evaluate(frames, QStringLiteral("robust"), without, parser);
+        if (!tallies)
+            return 1;
+        const Summary s = summarise(*tallies);
+        std::printf("| `%s` | %+.3f | %+.3f | %+d (%+d) | %+.3f | %+.1f %% |\n", family.name,
+                    s.sharpRecall - all.sharpRecall, s.blurredRecall - all.blurredRecall,
+                    s.wrong - all.wrong, s.foreign - all.foreign, s.flagRecall - all.flagRecall,
+                    100 * (s.flaggedWithoutMiss - all.flaggedWithoutMiss));
+        std::fflush(stdout);
+    }
+    return 0;
+}
+
+// The parameters of --params FILE (defaults without it) less the families of --off.
+std::optional<DetectionParams> paramsOf(const QCommandLineParser &parser)
+{
+    DetectionParams params;
+    QString error;
+    if (parser.isSet(QStringLiteral("params"))) {
+        const std::optional<DetectionParams> read =
+            DetectionParams::fromFile(parser.value(QStringLiteral("params")), &error);
+        if (!read) {
+            std::fprintf(stderr, "%s\n", qPrintable(error));
             return std::nullopt;
         }
-        for (const TruthFrame &f : read) // the same photo in two folders counts once
-            if (f.condition != QLatin1String("real") ||
-                std::none_of(frames.cbegin(), frames.cend(), [&](const TruthFrame &g) {
-                    return QFileInfo(g.path).fileName() == QFileInfo(f.path).fileName();
-                }))
-                frames.append(f);
+        params = *read;
     }
-    if (parser.isSet(QStringLiteral("ladders"))) {
-        QList<TruthFrame> real;
-        for (const TruthFrame &f : frames)
-            if (f.condition == QLatin1String("real"))
-                real.append(f);
-        QDir().mkpath(parser.value(QStringLiteral("ladders")));
-        frames << blurLadders(real, parser.value(QStringLiteral("ladders")));
-    }
-    return frames;
+    QJsonObject json = params.toJson();
+    QJsonArray off = json.value(QLatin1String("off")).toArray();
+    for (const QString &family : parser.values(QStringLiteral("off")))
+        for (const QString &name : family.split(u',', Qt::SkipEmptyParts))
+            off.append(name);
+    json.insert(QStringLiteral("off"), off);
+    std::optional<DetectionParams> result = DetectionParams::fromJson(json, &error);
+    if (!result)
+        std::fprintf(stderr, "--off: %s\n", qPrintable(error));
+    return result;
 }
 } // namespace
 
@@ -353,44 +367,56 @@ int main(int argc, char **argv)
     QCoreApplication app(argc, argv);
     QCommandLineParser parser;
     parser.addHelpOption();
-    parser.addOption({QStringLiteral("passes"),
-                      QStringLiteral("Comma-separated detector settings."), QStringLiteral("LIST"),
-                      QStringLiteral("default,robust")});
-    parser.addOption({QStringLiteral("verbose"), QStringLiteral("One line per frame.")});
-    parser.addOption({QStringLiteral("ladders"),
-                      QStringLiteral("Add blur ladders of the real photos, written to DIR."),
-                      QStringLiteral("DIR")});
+    parser.addOptions({
+        {QStringLiteral("passes"), QStringLiteral("Comma-separated detector settings."),
+         QStringLiteral("LIST"), QStringLiteral("default,robust")},
+        {QStringLiteral("verbose"), QStringLiteral("One line per frame, and the stages' times.")},
+        {QStringLiteral("totals"),
+         QStringLiteral("Totals only: no line per condition or frame (a test range's report).")},
+        {QStringLiteral("ladders"),
+         QStringLiteral("Add blur ladders of the real photos, written to DIR."),
+         QStringLiteral("DIR")},
+        {QStringLiteral("dump"),
+         QStringLiteral("Write every frame's labels, hints and flags to FILE.PASSES, exactly (to "
+                        "compare two builds of the detector)."),
+         QStringLiteral("FILE")},
+        {QStringLiteral("params"), QStringLiteral("Detector parameters from a JSON file."),
+         QStringLiteral("FILE")},
+        {QStringLiteral("off"), QStringLiteral("Rule families to switch off, comma-separated."),
+         QStringLiteral("LIST")},
+        {QStringLiteral("ablation"),
+         QStringLiteral("The robust passes with each rule family off in turn: a table.")},
+        {QStringLiteral("params-table"),
+         QStringLiteral("Print the parameter table (markdown) and the rule families.")},
+    });
     parser.addPositionalArgument(QStringLiteral("DIR"),
                                  QStringLiteral("Folders with a ground_truth.json."));
     parser.process(app);
+    if (parser.isSet(QStringLiteral("params-table"))) {
+        std::printf("| parameter | default | unit | why |\n|---|---|---|---|\n%s\n\n",
+                    qPrintable(DetectionParams::fieldTable().join(u'\n')));
+        std::printf("| rule family | what it does |\n|---|---|\n");
+        for (const RuleFamily &family : ruleFamilies())
+            std::printf("| `%s` | %s |\n", family.name, family.what);
+        return 0;
+    }
+    const std::optional<DetectionParams> params = paramsOf(parser);
     const std::optional<QList<TruthFrame>> frames = readInputs(parser);
-    if (!frames)
+    if (!frames || !params)
         return 1;
     if (frames->isEmpty())
         parser.showHelp(2);
+    if (parser.isSet(QStringLiteral("ablation")))
+        return printAblation(*frames, *params, parser);
     for (const QString &passes : parser.value(QStringLiteral("passes")).split(u',')) {
-        const QMap<QString, std::shared_ptr<FrameDetector>> detectors =
-            detectorsFor(*frames, passes);
-        if (detectors.isEmpty())
+        StageTimes times;
+        const std::optional<QMap<QString, Tally>> tallies =
+            evaluate(*frames, passes, *params, parser, &times);
+        if (!tallies)
             return 1;
-        QList<FrameDetection> detections;
-        if (qEnvironmentVariableIsSet("ML_DEBUG_CAND")) { // one by one, with the frame's index
-            for (qsizetype i = 0; i < frames->size(); ++i) {
-                std::printf("FRAME %lld %s\n", qint64(i), qPrintable((*frames)[i].path));
-                std::fflush(stdout);
-                detections.append(
-                    detectors.value(setOf((*frames)[i]))->detectFile(i, (*frames)[i].path));
-            }
-        } else {
-            detections = QtConcurrent::blockingMapped(*frames, [&](const TruthFrame &f) {
-                return detectors.value(setOf(f))->detectFile(0, f.path);
-            });
-        }
-        QMap<QString, Tally> tallies;
-        for (qsizetype i = 0; i < frames->size(); ++i)
-            scoreFrame((*frames)[i], detections[i], tallies[(*frames)[i].condition],
-                       parser.isSet(QStringLiteral("verbose")));
-        printTable(passes, tallies);
+        printTable(passes, *tallies, parser.isSet(QStringLiteral("totals")));
+        if (parser.isSet(QStringLiteral("verbose")))
+            printTimes(times);
     }
     return 0;
 }

@@ -22,7 +22,12 @@ qt_add_library(markerlabel_core STATIC
     domain/markerset.h domain/markerset.cpp
     detection/detectorconfig.h detection/detectorconfig.cpp
     detection/framedetector.h detection/framedetector.cpp
+    detection/detectionparams.h detection/detectionparams.cpp
+    detection/detectionstages.h detection/stagetimes.h
     detection/detectionrun.h detection/detectionrun.cpp
+    detection/plainread.cpp detection/restoration.cpp detection/labelbook.cpp
+    detection/softdecoding.cpp detection/hiddenmarkers.cpp detection/reviewflags.cpp
+    detection/quadmeasures.h detection/quadmeasures.cpp
     detection/markersnap.h detection/markersnap.cpp
     detection/deblur.h detection/deblur.cpp
     detection/realfft.h detection/realfft.cpp

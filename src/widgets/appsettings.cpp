@@ -38,10 +38,10 @@ DetectorConfig detectorDefaults()
     bool ok = false;
     if (const int side = settings.value(QStringLiteral("minMarkerSide")).toInt(&ok);
         ok && side >= 1)
-        config.minMarkerSide = side;
+        config.params.plain.minMarkerSide = side;
     if (const double sharpness = settings.value(QStringLiteral("lowSharpness")).toDouble(&ok);
         ok && sharpness >= 0)
-        config.lowSharpness = sharpness;
+        config.params.gate.lowSharpness = sharpness;
     return config;
 }
 
@@ -50,8 +50,8 @@ void setDetectorDefaults(const DetectorConfig &config)
     QSettings settings;
     settings.beginGroup(QStringLiteral("detector"));
     settings.setValue(QStringLiteral("passes"), config.passes);
-    settings.setValue(QStringLiteral("minMarkerSide"), config.minMarkerSide);
-    settings.setValue(QStringLiteral("lowSharpness"), config.lowSharpness);
+    settings.setValue(QStringLiteral("minMarkerSide"), config.params.plain.minMarkerSide);
+    settings.setValue(QStringLiteral("lowSharpness"), config.params.gate.lowSharpness);
 }
 
 } // namespace markerlabel::AppSettings

@@ -461,7 +461,7 @@ void MainWindow::refreshCurrentLabels()
     QString tip = text + origin;
     if (!frame->flags.isEmpty())
         tip += QStringLiteral("<br><br>") +
-               FlagWords::explained(*frame, detectorConfigOf(m_store).lowSharpness)
+               FlagWords::explained(*frame, detectorConfigOf(m_store).params.gate.lowSharpness)
                    .toHtmlEscaped()
                    .replace(u'\n', QStringLiteral("<br>"));
     m_ui->frameInfo->setToolTip(tip);

@@ -63,6 +63,12 @@ struct AnnotateFlags {
                        "default: OpenCV's detector alone (on the frame and the half "
                        "image), for comparison."),
         QStringLiteral("WHICH")};
+    QCommandLineOption detectorParams{
+        QStringLiteral("detector-params"),
+        QStringLiteral("The detector's tuned values from a JSON file (groups of fields as in "
+                       "docs/detection.md; fields left out keep their defaults). Recorded in "
+                       "the project: a later annotate without it keeps them."),
+        QStringLiteral("FILE")};
     QCommandLineOption shard{
         QStringLiteral("shard"),
         QStringLiteral("Import only the i-th of n equal slices of the inputs (1-based; of a ROS "
@@ -78,8 +84,8 @@ struct AnnotateFlags {
 
     QList<QCommandLineOption> all() const
     {
-        return {project, dictionary, preset, ids,     jobs,   report, resume, every,
-                topic,   start,      end,    minSide, passes, shard,  relabel};
+        return {project, dictionary, preset, ids,     jobs,   report,         resume, every,
+                topic,   start,      end,    minSide, passes, detectorParams, shard,  relabel};
     }
 };
 
@@ -95,6 +101,7 @@ struct AnnotateRequest {
     std::optional<MarkerSet> markers; // given explicitly; else the project's, else RCLL
     std::optional<int> minSide;
     QString passes;
+    std::optional<DetectionParams> params;
     bool resume = false;
     bool relabel = false;
 };
@@ -194,6 +201,11 @@ std::optional<AnnotateRequest> readRequest(const QCommandLineParser &parser, con
         }
     }
     r.passes = parser.value(f.passes);
+    if (parser.isSet(f.detectorParams) &&
+        !(r.params = DetectionParams::fromFile(parser.value(f.detectorParams), problem))) {
+        *problem = QStringLiteral("--detector-params: %1").arg(*problem);
+        return std::nullopt;
+    }
     r.markers = readMarkers(parser, f, problem);
     if (!problem->isEmpty())
         return std::nullopt;
@@ -224,8 +236,10 @@ std::shared_ptr<const FrameDetector> detectorFor(ProjectStore &store, const Anno
     }
     DetectorConfig config = store.detectorConfig().value_or(DetectorConfig());
     config.markers = markers;
+    if (r.params)
+        config.params = *r.params;
     if (r.minSide)
-        config.minMarkerSide = *r.minSide;
+        config.params.plain.minMarkerSide = *r.minSide;
     if (!r.passes.isEmpty())
         config.passes = r.passes;
     QString error;

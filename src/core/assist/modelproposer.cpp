@@ -53,7 +53,8 @@ std::unique_ptr<ModelProposer> ModelProposer::create(const DetectorConfig &proje
     for (int id : project.markers.whitelist()) {
         DetectorConfig single = whitelist;
         single.markers = MarkerSet::fromIds(project.markers.dictionary(), {id});
-        single.minMarkerSide = std::min(single.minMarkerSide, 10); // the model says one is here
+        single.params.plain.minMarkerSide =
+            std::min(single.params.plain.minMarkerSide, 10); // the model says one is here
         std::shared_ptr<FrameDetector> detector = FrameDetector::create(single, error);
         if (!detector)
             return nullptr;

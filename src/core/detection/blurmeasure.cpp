@@ -54,9 +54,9 @@ double directionalBlur(const cv::Mat &gray, double enough)
     return worst;
 }
 
-bool blurredFrame(const cv::Mat &gray)
+bool blurredFrame(const cv::Mat &gray, double above)
 {
-    return directionalBlur(gray, kBlurredAbove) > kBlurredAbove;
+    return directionalBlur(gray, above) > above;
 }
 
 } // namespace markerlabel::blurmeasure

@@ -14,11 +14,8 @@ namespace markerlabel::blurmeasure {
 // at half size (noise averaged away). Stops at the first direction blurred more than `enough`.
 double directionalBlur(const cv::Mat &gray, double enough = 1.0);
 
-// Above this a frame counts as blurred (tuned on demo seed 1 and camera-set seeds 1-3;
-// docs/decisions.md).
-inline constexpr double kBlurredAbove = 0.45;
-
-// directionalBlur(gray) > kBlurredAbove, stopping at the first direction that shows it.
-bool blurredFrame(const cv::Mat &gray);
+// directionalBlur(gray) > `above` (DetectionParams::gate.blurredFrame), stopping at the first
+// direction that shows it.
+bool blurredFrame(const cv::Mat &gray, double above);
 
 } // namespace markerlabel::blurmeasure

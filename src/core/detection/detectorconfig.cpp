@@ -7,11 +7,13 @@ namespace markerlabel {
 QJsonObject DetectorConfig::toJson() const
 {
     return QJsonObject{{"markers", markers.toJson()},
-                       {"min_marker_side", minMarkerSide},
-                       {"low_sharpness", lowSharpness},
-                       {"border_margin", borderMargin},
+                       {"min_marker_side", params.plain.minMarkerSide},
+                       {"low_sharpness", params.gate.lowSharpness},
+                       {"border_margin", params.flags.borderMargin},
                        {"passes", passes},
-                       {"opencv", aruco::openCvVersion()}};
+                       {"opencv", aruco::openCvVersion()},
+                       {"rule_set", kRuleSetVersion},
+                       {"params", params.toJson()}};
 }
 
 std::optional<DetectorConfig> DetectorConfig::fromJson(const QJsonObject &json, QString *error)
@@ -22,10 +24,24 @@ std::optional<DetectorConfig> DetectorConfig::fromJson(const QJsonObject &json, 
     if (!markers)
         return std::nullopt;
     c.markers = *markers;
-    c.minMarkerSide = json.value(QLatin1String("min_marker_side")).toInt(c.minMarkerSide);
-    c.lowSharpness = json.value(QLatin1String("low_sharpness")).toDouble(c.lowSharpness);
-    c.borderMargin = json.value(QLatin1String("border_margin")).toInt(c.borderMargin);
     c.passes = json.value(QLatin1String("passes")).toString(c.passes);
+    if (json.contains(QLatin1String("params"))) {
+        QString problem;
+        const std::optional<DetectionParams> params =
+            DetectionParams::fromJson(json.value(QLatin1String("params")).toObject(), &problem);
+        if (!params) {
+            if (error)
+                *error = QStringLiteral("detector parameters: %1").arg(problem);
+            return std::nullopt;
+        }
+        c.params = *params;
+        return c;
+    }
+    DetectionParams &p = c.params;
+    p.plain.minMarkerSide =
+        json.value(QLatin1String("min_marker_side")).toInt(p.plain.minMarkerSide);
+    p.gate.lowSharpness = json.value(QLatin1String("low_sharpness")).toDouble(p.gate.lowSharpness);
+    p.flags.borderMargin = json.value(QLatin1String("border_margin")).toInt(p.flags.borderMargin);
     return c;
 }
 

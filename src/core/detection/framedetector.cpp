@@ -95,7 +95,8 @@ FrameDetector::FrameDetector(const DetectorConfig &config, int dictionaryId)
 
 FrameDetector::~FrameDetector() = default;
 
-FrameDetection FrameDetector::detectFile(qint64 frameId, const QString &path) const
+FrameDetection FrameDetector::detectFile(qint64 frameId, const QString &path,
+                                         StageTimes *times) const
 {
     FrameDetection result;
     result.frameId = frameId;
@@ -109,7 +110,7 @@ FrameDetection FrameDetector::detectFile(qint64 frameId, const QString &path) co
     }
     // OpenCV reports odd inputs by throwing; one frame's failure must never end a whole run.
     try {
-        detectImage(decoded.pixels, result);
+        detectImage(decoded.pixels, result, times);
     } catch (const cv::Exception &e) {
         result = FrameDetection{};
         result.frameId = frameId;
@@ -173,11 +174,12 @@ FrameDetection FrameDetector::detectRegion(const cv::Mat &gray, const QRectF &re
     return result;
 }
 
-void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result) const
+void FrameDetector::detectImage(const cv::Mat &gray, FrameDetection &result,
+                                StageTimes *times) const
 {
     const DetectorParts parts{m_impl->plain, m_impl->narrowWindow, m_impl->wideWindow,
                               m_impl->scorer, m_impl->dictionaryId};
-    DetectionRun(m_config, parts, gray, result).run();
+    runDetection(m_config, parts, gray, result, times);
 }
 
 } // namespace markerlabel

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "detection/detectorconfig.h"
+#include "detection/stagetimes.h"
 #include "domain/records.h"
 
 #include <memory>
@@ -26,7 +27,9 @@ public:
     ~FrameDetector();
 
     const DetectorConfig &config() const { return m_config; }
-    FrameDetection detectFile(qint64 frameId, const QString &path) const;
+    // `times`, where given, gets each stage's time added (one thread at a time per StageTimes).
+    FrameDetection detectFile(qint64 frameId, const QString &path,
+                              StageTimes *times = nullptr) const;
     // The same inside `region` of the image only (image coordinates, padded a little so a
     // marker's light margin is in); labels come back in the whole image's coordinates.
     FrameDetection detectRegion(const QString &path, const QRectF &region) const;
@@ -35,7 +38,9 @@ public:
 
 private:
     explicit FrameDetector(const DetectorConfig &config, int dictionaryId);
-    void detectImage(const cv::Mat &gray, FrameDetection &result) const; // may throw cv::Exception
+    // May throw cv::Exception.
+    void detectImage(const cv::Mat &gray, FrameDetection &result,
+                     StageTimes *times = nullptr) const;
     struct Impl;
     DetectorConfig m_config;
     std::unique_ptr<Impl> m_impl;

@@ -8,7 +8,8 @@ std::optional<Corners> find(const DetectorConfig &project, const QString &imageP
     DetectorConfig config = project;
     config.markers = MarkerSet::fromIds(project.markers.dictionary(), {markerId});
     config.passes = QStringLiteral("robust");
-    config.minMarkerSide = std::min(config.minMarkerSide, 10); // the person says a marker is here
+    config.params.plain.minMarkerSide =
+        std::min(config.params.plain.minMarkerSide, 10); // the person says a marker is here
     const std::unique_ptr<FrameDetector> detector = FrameDetector::create(config, error);
     if (!detector)
         return std::nullopt;

@@ -86,12 +86,12 @@ QWidget *SettingsDialog::buildDetectionPage()
     m_minSide->setObjectName(QStringLiteral("minSideSpin"));
     m_minSide->setRange(1, 1000);
     m_minSide->setSuffix(tr(" px"));
-    m_minSide->setValue(config.minMarkerSide);
+    m_minSide->setValue(config.params.plain.minMarkerSide);
     m_lowSharpness = new QDoubleSpinBox(page);
     m_lowSharpness->setObjectName(QStringLiteral("lowSharpnessSpin"));
     m_lowSharpness->setRange(0, 10000);
     m_lowSharpness->setDecimals(1);
-    m_lowSharpness->setValue(config.lowSharpness);
+    m_lowSharpness->setValue(config.params.gate.lowSharpness);
     auto *form = new QFormLayout(page);
     auto *note = new QLabel(
         tr("Used for projects that are annotated for the first time; a project keeps the settings "
@@ -131,8 +131,8 @@ void SettingsDialog::restoreDefaults()
             ->setKeySequence(Shortcuts::specs()[row].defaults.value(0));
     const DetectorConfig defaults;
     m_passes->setCurrentIndex(m_passes->findData(defaults.passes));
-    m_minSide->setValue(defaults.minMarkerSide);
-    m_lowSharpness->setValue(defaults.lowSharpness);
+    m_minSide->setValue(defaults.params.plain.minMarkerSide);
+    m_lowSharpness->setValue(defaults.params.gate.lowSharpness);
     m_theme->setCurrentIndex(m_theme->findData(int(Theme::System)));
 }
 
@@ -150,8 +150,8 @@ void SettingsDialog::save()
     }
     DetectorConfig detector = AppSettings::detectorDefaults();
     detector.passes = m_passes->currentData().toString();
-    detector.minMarkerSide = m_minSide->value();
-    detector.lowSharpness = m_lowSharpness->value();
+    detector.params.plain.minMarkerSide = m_minSide->value();
+    detector.params.gate.lowSharpness = m_lowSharpness->value();
     AppSettings::setDetectorDefaults(detector);
     const Theme theme = Theme(m_theme->currentData().toInt());
     const bool themeChanged = theme != AppSettings::theme();
