@@ -126,6 +126,38 @@ private slots:
         QVERIFY2(bad.err.contains(path("bad-params.json")) && bad.err.contains("soft.lead"),
                  qPrintable(bad.err));
         QVERIFY(!QFileInfo::exists(path("bad.mlproj")));
+
+        // Options that would record parameters the frames were not annotated with.
+        const Run resumed = cli({"annotate", "--project", path("params.mlproj"), "--resume",
+                                 "--detector-params", path("params.json")});
+        QCOMPARE(resumed.code, 2);
+        QVERIFY2(resumed.err.contains("--resume"), qPrintable(resumed.err));
+        const Run huge = cli({"annotate", path("demo/stills/IMG_0003.jpg"), "--project",
+                              path("huge.mlproj"), "--min-side", "20000"});
+        QCOMPARE(huge.code, 2);
+        QVERIFY(!QFileInfo::exists(path("huge.mlproj")));
+
+        // A record this build cannot read stops the run, named, and stays as it was.
+        {
+            ProjectStore store;
+            QVERIFY(
+                store.open(path("params.mlproj"), ProjectStore::OpenMode::OpenExisting, nullptr));
+            QJsonObject record = *store.detectorRecord();
+            record.insert("rule_set", kRuleSetVersion + 1);
+            QVERIFY(store.setSetting("detector", QString::fromUtf8(QJsonDocument(record).toJson(
+                                                     QJsonDocument::Compact))));
+        }
+        const Run newer =
+            cli({"annotate", path("demo/stills/IMG_0004.jpg"), "--project", path("params.mlproj")});
+        QCOMPARE(newer.code, 2);
+        QVERIFY2(newer.err.contains(path("params.mlproj")) && newer.err.contains("newer"),
+                 qPrintable(newer.err));
+        QCOMPARE(recorded().value("rule_set").toInt(), kRuleSetVersion + 1);
+        // A parameter file given anew replaces it.
+        const Run replaced = cli({"annotate", path("demo/stills/IMG_0004.jpg"), "--project",
+                                  path("params.mlproj"), "--detector-params", path("params.json")});
+        QVERIFY2(replaced.code == 0, qPrintable(replaced.err));
+        QCOMPARE(recorded().value("rule_set").toInt(), kRuleSetVersion);
     }
 
     void lockedProjectIsAClearError()

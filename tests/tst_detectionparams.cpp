@@ -1,8 +1,8 @@
 // The detector's one parameter set: every field round-trips through JSON, every field and every
 // rule family switched off changes the detector record a project keeps, bad files are refused
 // with the file and the field named, and switching a family off changes what the detector does.
-#include "detection/detectorconfig.h"
 #include "demo/demogenerator.h"
+#include "detection/detectorconfig.h"
 #include "detection/framedetector.h"
 #include "testsupport.h"
 
@@ -66,8 +66,8 @@ private slots:
         QCOMPARE(defaultRecord.value("rule_set").toInt(), kRuleSetVersion);
         QSet<QByteArray> records{QJsonDocument(defaultRecord).toJson()};
         for (const auto &[group, field, value] : fields) {
-            const QJsonObject json = withField(DetectionParams().toJson(), group, field,
-                                               otherValue(value));
+            const QJsonObject json =
+                withField(DetectionParams().toJson(), group, field, otherValue(value));
             QString error;
             const std::optional<DetectionParams> params = DetectionParams::fromJson(json, &error);
             QVERIFY2(params, qPrintable(group + '.' + field + ": " + error));
@@ -95,6 +95,20 @@ private slots:
         }
     }
 
+    // docs/detection.md's parameter table is the field table, as `detection_eval --params-table`
+    // prints it: every field with its default, unit, range and reason.
+    void theDocsTableIsTheFieldTable()
+    {
+        QFile page(QStringLiteral(MARKERLABEL_SOURCE_DIR "/docs/detection.md"));
+        QVERIFY(page.open(QIODevice::ReadOnly));
+        const QString text = QString::fromUtf8(page.readAll());
+        for (const QString &line : DetectionParams::fieldTable())
+            QVERIFY2(text.contains(line + u'\n'),
+                     qPrintable(line + "\nis not in docs/detection.md: paste the table of "
+                                       "detection_eval --params-table"));
+        QCOMPARE(DetectionParams::fieldTable().size(), allFields().size());
+    }
+
     // The three settings a person sets in the window are in the record's top level as well,
     // where report readers find them, and a record written before the parameters were recorded
     // takes them from there.
@@ -120,6 +134,44 @@ private slots:
         QCOMPARE(back->params.soft.fit, DetectionParams().soft.fit);
     }
 
+    // A record this build cannot trust is refused, not read as defaults: a newer rule set,
+    // parameters that are no object, top-level settings out of their range.
+    void anUntrustworthyRecordIsRefused_data()
+    {
+        QTest::addColumn<QString>("key");
+        QTest::addColumn<QJsonValue>("value");
+        QTest::addColumn<bool>("dropParams");
+        QTest::addColumn<QString>("named");
+        QTest::newRow("a newer rule set")
+            << "rule_set" << QJsonValue(kRuleSetVersion + 1) << false << "newer";
+        QTest::newRow("parameters as text")
+            << "params" << QJsonValue("soft") << false << "not an object";
+        QTest::newRow("parameters as null")
+            << "params" << QJsonValue(QJsonValue::Null) << false << "not an object";
+        QTest::newRow("an old record's side of 0")
+            << "min_marker_side" << QJsonValue(0) << true << "plain.min_marker_side";
+        QTest::newRow("an old record's side of 20000")
+            << "min_marker_side" << QJsonValue(20000) << true << "plain.min_marker_side";
+    }
+    void anUntrustworthyRecordIsRefused()
+    {
+        QFETCH(QString, key);
+        QFETCH(QJsonValue, value);
+        QFETCH(bool, dropParams);
+        QFETCH(QString, named);
+        DetectorConfig config;
+        config.markers = *MarkerSet::preset(QStringLiteral("rcll"));
+        QJsonObject record = config.toJson();
+        if (dropParams) {
+            record.remove("params");
+            record.remove("rule_set");
+        }
+        record.insert(key, value);
+        QString error;
+        QVERIFY(!DetectorConfig::fromJson(record, &error));
+        QVERIFY2(error.contains(named), qPrintable(error));
+    }
+
     void badParametersAreRefusedByName_data()
     {
         QTest::addColumn<QByteArray>("json");
@@ -128,13 +180,23 @@ private slots:
         QTest::newRow("unknown field") << QByteArray(R"({"soft": {"fitt": 0.8}})") << "soft.fitt";
         QTest::newRow("text for a number")
             << QByteArray(R"({"soft": {"fit": "0.8"}})") << "soft.fit";
-        QTest::newRow("out of range") << QByteArray(R"({"soft": {"border": 1.5}})")
-                                      << "soft.border";
+        QTest::newRow("out of range")
+            << QByteArray(R"({"soft": {"border": 1.5}})") << "soft.border";
         QTest::newRow("fraction for a count")
             << QByteArray(R"({"soft": {"squares_per_place": 2.5}})") << "soft.squares_per_place";
-        QTest::newRow("negative size") << QByteArray(R"({"plain": {"min_marker_side": -3}})")
-                                       << "plain.min_marker_side";
+        QTest::newRow("negative size")
+            << QByteArray(R"({"plain": {"min_marker_side": -3}})") << "plain.min_marker_side";
         QTest::newRow("a group that is no object") << QByteArray(R"({"cut": 3})") << "cut";
+        // A streak search past the image's size never ends; one place per overlap of 1.0 keeps
+        // every read apart (duplicate labels).
+        QTest::newRow("an endless streak search")
+            << QByteArray(R"({"restoration": {"longest_streak": 6e8}})")
+            << "restoration.longest_streak";
+        QTest::newRow("shortest streak above the longest")
+            << QByteArray(R"({"restoration": {"shortest_streak": 40, "longest_streak": 30}})")
+            << "shortest_streak";
+        QTest::newRow("one place per perfect overlap")
+            << QByteArray(R"({"plain": {"same_place_iou": 1.0}})") << "plain.same_place_iou";
         QTest::newRow("unknown family") << QByteArray(R"({"off": ["deblur"]})") << "deblur";
         QTest::newRow("families not a list") << QByteArray(R"({"off": "restoration"})") << "off";
     }

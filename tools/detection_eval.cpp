@@ -22,6 +22,7 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QMap>
+#include <QSet>
 #include <QTextStream>
 #include <QtConcurrent>
 
@@ -94,9 +95,15 @@ void scoreFrame(const TruthFrame &f, const FrameDetection &d, Tally &t, bool ver
     auto matches = [](const Label &l, const TruthMarker &m) {
         return m.id == l.markerId && (!m.hasBox || iou(l.box, m.box) >= 0.5);
     };
+    QSet<const TruthMarker *> taken; // a marker is found once: a second label of it is wrong
     for (const Label &l : d.labels) {
-        const auto match = std::find_if(f.markers.cbegin(), f.markers.cend(),
-                                        [&](const TruthMarker &m) { return matches(l, m); });
+        const bool automatic = l.status == LabelStatus::Auto;
+        const auto match =
+            std::find_if(f.markers.cbegin(), f.markers.cend(), [&](const TruthMarker &m) {
+                return matches(l, m) && !(automatic && taken.contains(&m));
+            });
+        if (automatic && match != f.markers.cend())
+            taken.insert(&*match);
         const bool right = match != f.markers.cend();
         const bool foreign =
             std::any_of(f.markers.cbegin(), f.markers.cend(), [&](const TruthMarker &m) {
@@ -260,7 +267,7 @@ Summary summarise(const QMap<QString, Tally> &tallies)
 std::optional<QMap<QString, Tally>> evaluate(const QList<TruthFrame> &frames, const QString &passes,
                                              const DetectionParams &params,
                                              const QCommandLineParser &parser,
-                                             StageTimes *times = nullptr)
+                                             StageTimes *times = nullptr, bool reported = true)
 {
     const QMap<QString, std::shared_ptr<FrameDetector>> detectors =
         detectorsFor(frames, passes, params);
@@ -278,13 +285,13 @@ std::optional<QMap<QString, Tally>> evaluate(const QList<TruthFrame> &frames, co
     if (times)
         for (const StageTimes &t : frameTimes)
             times->add(t);
-    if (parser.isSet(QStringLiteral("dump")) &&
+    if (reported && parser.isSet(QStringLiteral("dump")) &&
         !dumpDetections(parser.value(QStringLiteral("dump")) + u'.' + passes, frames, detections))
         return std::nullopt;
     QMap<QString, Tally> tallies;
     for (qsizetype i = 0; i < frames.size(); ++i)
         scoreFrame(frames[i], detections[i], tallies[frames[i].condition],
-                   parser.isSet(QStringLiteral("verbose")) &&
+                   reported && parser.isSet(QStringLiteral("verbose")) &&
                        !parser.isSet(QStringLiteral("totals")));
     return tallies;
 }
@@ -322,7 +329,7 @@ int printAblation(const QList<TruthFrame> &frames, const DetectionParams &params
         DetectionParams without = params;
         without.off << QLatin1String(family.name);
         const std::optional<QMap<QString, Tally>> tallies =
-            evaluate(frames, QStringLiteral("robust"), without, parser);
+            evaluate(frames, QStringLiteral("robust"), without, parser, nullptr, false);
         if (!tallies)
             return 1;
         const Summary s = summarise(*tallies);
@@ -357,7 +364,7 @@ std::optional<DetectionParams> paramsOf(const QCommandLineParser &parser)
     json.insert(QStringLiteral("off"), off);
     std::optional<DetectionParams> result = DetectionParams::fromJson(json, &error);
     if (!result)
-        std::fprintf(stderr, "--off: %s\n", qPrintable(error));
+        std::fprintf(stderr, "--%s\n", qPrintable(error));
     return result;
 }
 } // namespace
@@ -393,7 +400,7 @@ int main(int argc, char **argv)
                                  QStringLiteral("Folders with a ground_truth.json."));
     parser.process(app);
     if (parser.isSet(QStringLiteral("params-table"))) {
-        std::printf("| parameter | default | unit | why |\n|---|---|---|---|\n%s\n\n",
+        std::printf("| parameter | default | unit | range | why |\n|---|---|---|---|---|\n%s\n\n",
                     qPrintable(DetectionParams::fieldTable().join(u'\n')));
         std::printf("| rule family | what it does |\n|---|---|\n");
         for (const RuleFamily &family : ruleFamilies())

@@ -66,8 +66,9 @@ struct AnnotateFlags {
     QCommandLineOption detectorParams{
         QStringLiteral("detector-params"),
         QStringLiteral("The detector's tuned values from a JSON file (groups of fields as in "
-                       "docs/detection.md; fields left out keep their defaults). Recorded in "
-                       "the project: a later annotate without it keeps them."),
+                       "docs/detection.md). It replaces the whole recorded set: fields left "
+                       "out take their defaults; --min-side, where given, wins over the file. "
+                       "Recorded in the project: a later annotate without it keeps them."),
         QStringLiteral("FILE")};
     QCommandLineOption shard{
         QStringLiteral("shard"),
@@ -195,12 +196,17 @@ std::optional<AnnotateRequest> readRequest(const QCommandLineParser &parser, con
     }
     if (parser.isSet(f.minSide)) {
         r.minSide = parser.value(f.minSide).toInt(&ok);
-        if (!ok || *r.minSide < 1) {
-            *problem = QStringLiteral("--min-side takes a positive integer");
+        if (!ok || *r.minSide < 1 || *r.minSide > 10000) {
+            *problem = QStringLiteral("--min-side takes a whole number of pixels from 1 to 10000");
             return std::nullopt;
         }
     }
     r.passes = parser.value(f.passes);
+    if (r.resume && parser.isSet(f.detectorParams)) {
+        *problem = QStringLiteral("--resume finishes an earlier run with its detector; give "
+                                  "--detector-params without --resume to annotate anew");
+        return std::nullopt;
+    }
     if (parser.isSet(f.detectorParams) &&
         !(r.params = DetectionParams::fromFile(parser.value(f.detectorParams), problem))) {
         *problem = QStringLiteral("--detector-params: %1").arg(*problem);
@@ -234,7 +240,22 @@ std::shared_ptr<const FrameDetector> detectorFor(ProjectStore &store, const Anno
                        .arg(store.frameCount()));
         return nullptr;
     }
-    DetectorConfig config = store.detectorConfig().value_or(DetectorConfig());
+    // A record this build cannot read (damaged, or of a newer rule set) is never replaced by
+    // defaults behind the person's back: only a parameter file given anew replaces it.
+    QString recordProblem;
+    const std::optional<QJsonObject> record = store.detectorRecord();
+    std::optional<DetectorConfig> recorded =
+        record ? DetectorConfig::fromJson(*record, &recordProblem) : std::nullopt;
+    if (record && !recorded && !r.params) {
+        *usage = true;
+        usageError(QStringLiteral("annotate"),
+                   QStringLiteral("%1: its detector record cannot be read (%2); give "
+                                  "--detector-params FILE to replace it, or annotate into "
+                                  "another project")
+                       .arg(store.filePath(), recordProblem));
+        return nullptr;
+    }
+    DetectorConfig config = recorded.value_or(DetectorConfig());
     config.markers = markers;
     if (r.params)
         config.params = *r.params;

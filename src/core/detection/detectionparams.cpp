@@ -17,7 +17,7 @@ namespace markerlabel {
 namespace {
 // One field: where it lives in JSON, its unit, its range and why it has its value. The data each
 // value was chosen on, and what was measured against it, are in docs/decisions.md.
-template <typename T> struct Field {
+template<typename T> struct Field {
     const char *group;
     const char *name;
     T &value;
@@ -29,125 +29,155 @@ template <typename T> struct Field {
 
 constexpr double kAny = std::numeric_limits<double>::max();
 
-// Calls `visit(Field)` for every field of `p`, in the order of the docs' table.
-template <typename Params, typename Visit> void forEachField(Params &p, Visit &&visit)
-{
+// Hands every field of a `Params` (const or not) to `visit` as a Field.
+template<typename Params, typename Visit> struct FieldVisitor {
     using D = std::conditional_t<std::is_const_v<Params>, const double, double>;
     using I = std::conditional_t<std::is_const_v<Params>, const int, int>;
-    const auto d = [&](const char *g, const char *n, D &v, const char *unit, double lo, double hi,
-                       const char *why) { visit(Field<D>{g, n, v, unit, lo, hi, why}); };
-    const auto i = [&](const char *g, const char *n, I &v, const char *unit, double lo, double hi,
-                       const char *why) { visit(Field<I>{g, n, v, unit, lo, hi, why}); };
-    i("gate", "smallest_readable", p.gate.smallestReadable, "px", 4, 1000,
-      "no pass reads a marker whose shortest side is under it; a frame under four times it has no "
-      "half image");
-    d("gate", "low_sharpness", p.gate.lowSharpness, "Laplacian variance", 0, kAny,
-      "below it the robust passes run even on a frame whose reads look complete");
-    d("gate", "blurred_frame", p.gate.blurredFrame, "0..1", 0, 1,
-      "directional blur above which a frame with no read counts as blurred");
-    d("gate", "marker_like_border", p.gate.markerLikeBorder, "share of cells", 0, 1,
-      "a rejected square whose border is this dark may be an unread marker: the passes run");
-    d("gate", "marker_like_inner_min", p.gate.markerLikeInnerMin, "share of cells", 0, 1,
-      "a marker's inner cells mix dark and light: at least this share dark");
-    d("gate", "marker_like_inner_max", p.gate.markerLikeInnerMax, "share of cells", 0, 1,
-      "and at most this share");
-    i("plain", "min_marker_side", p.plain.minMarkerSide, "px", 1, 10000,
-      "OpenCV reads spurious IDs off small blobs: below it a read needs a clear fit of its code");
-    d("plain", "blurred_edge", p.plain.blurredEdge, "edge width / side", 0, 1,
-      "sharp markers measure up to 0.043 (0.30 of a cell), blurred readable ones mostly more");
-    d("plain", "small_fit", p.plain.smallFit, "correlation", -1, 1,
-      "a small read is kept where its own code fits its cells this well");
-    d("plain", "small_margin", p.plain.smallMargin, "correlation", 0, 2,
-      "and leads every other code by this much (a perfect read leads by about 0.2)");
-    d("plain", "same_place_iou", p.plain.samePlaceIou, "box IoU", 0, 1,
-      "two reads overlapping this much are one marker");
-    d("restoration", "noise_to_signal", p.restoration.noiseToSignal, "Wiener ratio", 1e-6, 1,
-      "0.003 rings on the cameras' noise, 0.03 leaves too much blur");
-    d("restoration", "shortest_streak", p.restoration.shortestStreak, "px at half size", 1, kAny,
-      "shorter streaks do not defeat thresholding");
-    d("restoration", "longest_streak", p.restoration.longestStreak, "px at half size", 1, kAny,
-      "the longest streak the cepstrum is searched for (60 px on the frame)");
-    d("restoration", "streak_overshoot", p.restoration.streakOvershoot, "px at half size", 0, kAny,
-      "the cepstrum's peak sits about a pixel beyond the streak");
-    d("restoration", "quarter_overshoot", p.restoration.quarterOvershoot, "px at quarter size", 0,
-      kAny, "the same at quarter size, where the half image's overshoot is halved and rounded");
-    d("restoration", "defocus_isotropy", p.restoration.defocusIsotropy, "0..1", 0, 1,
-      "a cepstrum dip this round is defocus: a disc's deconvolution as well");
-    d("restoration", "defocus_radius_per_length", p.restoration.defocusRadiusPerLength,
-      "disc radius / dip radius", 0, 4, "the cepstrum's ring sits at about the disc's diameter");
-    d("soft", "fit", p.soft.fit, "correlation", -1, 1,
-      "a soft read: the best code fits the cell means this well");
-    d("soft", "margin", p.soft.margin, "correlation", 0, 2,
-      "and leads the best other ID of the whole dictionary by this much");
-    d("soft", "border", p.soft.border, "0..1", 0, 1,
-      "inside a border this much darker than the light margin");
-    d("soft", "hint_fit", p.soft.hintFit, "correlation", -1, 1,
-      "a weaker fit of a whitelisted code flags the frame (no label)");
-    d("soft", "hint_margin", p.soft.hintMargin, "correlation", 0, 2, "its lead for that");
-    d("soft", "blurred_hint_fit", p.soft.blurredHintFit, "correlation", -1, 1,
-      "on a blurred frame a whitelisted code fitting this well flags the frame");
-    d("soft", "blurred_hint_lead", p.soft.blurredHintLead, "correlation", 0, 2,
-      "when within this of the dictionary's best code (blurred cells fit several codes alike)");
-    d("soft", "blurred_hint_border", p.soft.blurredHintBorder, "0..1", 0, 1,
-      "inside a border at least this dark");
-    i("soft", "squares_per_place", p.soft.squaresPerPlace, "squares", 1, 100,
-      "the windows and images fit a blurred outline differently: this many tries per place");
-    d("soft", "restored_rough_contrast", p.soft.restoredRoughContrast, "grey levels", 0, 255,
-      "a dark region of a restored image is fitted from this outline contrast up");
-    d("soft", "clipped_edge_contrast", p.soft.clippedEdgeContrast, "grey levels", 0, 255,
-      "a completed square with a covered corner is fitted from this contrast up");
-    i("soft", "whitelist_share", p.soft.whitelistShare, "dictionary size / whitelist", 1, 1000,
-      "soft reads only where the whitelist is this small a part of the dictionary: textures fit "
-      "some code of a whole dictionary");
-    i("cut", "visible_bits", p.cut.visibleBits, "inner cells", 1, 49,
-      "a cut square shows at least this many inner cells");
-    d("cut", "fit", p.cut.fit, "correlation", -1, 1, "and its best code fits them this well");
-    d("cut", "border", p.cut.border, "0..1", 0, 1,
-      "inside a border this dark, with a whitelisted code among the best");
-    d("cut", "clear_border", p.cut.clearBorder, "0..1", 0, 1,
-      "or a border this dark, whatever code fits best");
-    d("cut", "whitelisted_lead", p.cut.whitelistedLead, "correlation", 0, 2,
-      "among the best: within this of the best code");
-    d("cut", "edge_contrast", p.cut.edgeContrast, "grey levels", 0, 255,
-      "the square's outline against its margin: texture squares mostly under 40");
-    d("cut", "rough_contrast", p.cut.roughContrast, "grey levels", 0, 255,
-      "a rough square on a restored image is fitted from this contrast up");
-    d("cut", "rough_full_contrast", p.cut.roughFullContrast, "grey levels", 0, 255,
-      "the same on the frame, where squares are completed in more ways");
-    d("cut", "ring_separation", p.cut.ringSeparation, "ring separation", -kAny, 1,
-      "cut markers separate 0.53 and up, texture squares mostly under 0.3");
-    d("cut", "restored_ring_separation", p.cut.restoredRingSeparation, "ring separation", -kAny,
-      1, "restoration rings the border cells next to the margin: they separate less");
-    d("cut", "inner_spread", p.cut.innerSpread, "inner spread", 0, kAny,
-      "light and dark cells among the visible ones: a flat dark region fits some code by chance");
-    d("cut", "size_step", p.cut.sizeStep, "share of size", 0, 0.5,
-      "the fitted square is also tried this much smaller and larger");
-    d("cut", "blurred_edge_contrast", p.cut.blurredEdgeContrast, "grey levels", 0, 255,
-      "on a blurred frame a strong outline around light and dark cells is enough");
-    d("cut", "blurred_border", p.cut.blurredBorder, "0..1", 0, 1, "with a border this dark");
-    d("cut", "blurred_inner_spread", p.cut.blurredInnerSpread, "inner spread", 0, kAny,
-      "and inner cells this far apart");
-    d("cut", "clear_frame_border", p.cut.clearFrameBorder, "0..1", 0, 1,
-      "on any frame, a clearly printed frame: a border this dark");
-    d("cut", "clear_frame_ring_separation", p.cut.clearFrameRingSeparation, "ring separation",
-      -kAny, 1, "rings this cleanly apart");
-    d("cut", "clear_frame_edge_contrast", p.cut.clearFrameEdgeContrast, "grey levels", 0, 255,
-      "and an outline this sharp, whatever code the cells fit");
-    d("covered", "cover_along_sides", p.covered.coverAlongSides, "share of side", 0, 1,
-      "a cover reaches up to this far along the sides from its corner");
-    d("covered", "cover_to_centre", p.covered.coverToCentre, "share", 0, 1,
-      "and this far towards the centre");
-    d("covered", "cover_past_corner", p.covered.coverPastCorner, "share", 0, 2,
-      "and this far past the corner, over the margin");
-    d("covered", "clearly_dark_by", p.covered.clearlyDarkBy, "grey levels", 0, 255,
-      "clearly dark pixels part a marker from a grey cover that runs into the scene");
-    d("covered", "clearly_dark_rough_contrast", p.covered.clearlyDarkRoughContrast, "grey levels",
-      0, 255, "such a square is fitted on the frame from this contrast up");
-    d("covered", "clearly_dark_restored_rough_contrast",
-      p.covered.clearlyDarkRestoredRoughContrast, "grey levels", 0, 255,
-      "and on the restored half image from this one up");
-    i("flags", "border_margin", p.flags.borderMargin, "px", 0, 10000,
-      "a label this close to the edge may be of a cut marker: marker_at_border");
+    Visit &visit;
+    void d(const char *g, const char *n, D &v, const char *unit, double lo, double hi,
+           const char *why)
+    {
+        visit(Field<D>{g, n, v, unit, lo, hi, why});
+    }
+    void i(const char *g, const char *n, I &v, const char *unit, double lo, double hi,
+           const char *why)
+    {
+        visit(Field<I>{g, n, v, unit, lo, hi, why});
+    }
+};
+
+// The fields of the gate, the plain read and the restorations.
+template<typename Params, typename F> void passFields(Params &p, F &f)
+{
+    f.i("gate", "smallest_readable", p.gate.smallestReadable, "px", 4, 1000,
+        "the smallest square any search looks at (half of it at half size); a frame under four "
+        "times it has no robust passes");
+    f.d("gate", "low_sharpness", p.gate.lowSharpness, "Laplacian variance", 0, kAny,
+        "below it the robust passes run even on a frame whose reads look complete");
+    f.d("gate", "blurred_frame", p.gate.blurredFrame, "0..1", 0, 1,
+        "directional blur above which a frame with no read counts as blurred");
+    f.d("gate", "marker_like_border", p.gate.markerLikeBorder, "share of cells", 0, 1,
+        "a rejected square whose border is this dark may be an unread marker: the passes run");
+    f.d("gate", "marker_like_inner_min", p.gate.markerLikeInnerMin, "share of cells", 0, 1,
+        "a marker's inner cells mix dark and light: at least this share dark");
+    f.d("gate", "marker_like_inner_max", p.gate.markerLikeInnerMax, "share of cells", 0, 1,
+        "and at most this share");
+    f.i("plain", "min_marker_side", p.plain.minMarkerSide, "px", 1, 10000,
+        "OpenCV reads spurious IDs off small blobs: below it a read needs a clear fit of its code");
+    f.d("plain", "blurred_edge", p.plain.blurredEdge, "edge width / side", 0, 1,
+        "sharp markers measure up to 0.043 (0.30 of a cell), blurred readable ones mostly more");
+    f.d("plain", "small_fit", p.plain.smallFit, "correlation", -1, 1,
+        "a small read is kept where its own code fits its cells this well");
+    f.d("plain", "small_margin", p.plain.smallMargin, "correlation", 0, 2,
+        "and leads every other code by this much (a perfect read leads by about 0.2)");
+    f.d("plain", "same_place_iou", p.plain.samePlaceIou, "box IoU", 0.3, 0.9,
+        "two reads or squares overlapping this much are one place (one marker)");
+    f.d("restoration", "noise_to_signal", p.restoration.noiseToSignal, "Wiener ratio", 1e-6, 1,
+        "0.003 rings on the cameras' noise, 0.03 leaves too much blur");
+    f.d("restoration", "shortest_streak", p.restoration.shortestStreak, "px at half size", 1, 100,
+        "shorter streaks do not defeat thresholding");
+    f.d("restoration", "longest_streak", p.restoration.longestStreak, "px at half size", 1, 100,
+        "the longest streak the cepstrum is searched for (60 px on the frame)");
+    f.d("restoration", "streak_overshoot", p.restoration.streakOvershoot, "px at half size", 0,
+        kAny, "the cepstrum's peak sits about a pixel beyond the streak");
+    f.d("restoration", "quarter_overshoot", p.restoration.quarterOvershoot, "px at quarter size", 0,
+        kAny, "the same at quarter size, where the half image's overshoot is halved and rounded");
+    f.d("restoration", "defocus_isotropy", p.restoration.defocusIsotropy, "0..1", 0, 1,
+        "a cepstrum dip this round is defocus: a disc's deconvolution as well");
+    f.d("restoration", "defocus_radius_per_length", p.restoration.defocusRadiusPerLength,
+        "disc radius / dip radius", 0, 4, "the cepstrum's ring sits at about the disc's diameter");
+}
+
+// The fields of soft decoding.
+template<typename Params, typename F> void softFields(Params &p, F &f)
+{
+    f.d("soft", "fit", p.soft.fit, "correlation", -1, 1,
+        "a soft read: the best code fits the cell means this well");
+    f.d("soft", "margin", p.soft.margin, "correlation", 0, 2,
+        "and leads the best other ID of the whole dictionary by this much");
+    f.d("soft", "border", p.soft.border, "0..1", 0, 1,
+        "inside a border this much darker than the light margin");
+    f.d("soft", "hint_fit", p.soft.hintFit, "correlation", -1, 1,
+        "a weaker fit of a whitelisted code flags the frame (no label)");
+    f.d("soft", "hint_margin", p.soft.hintMargin, "correlation", 0, 2, "its lead for that");
+    f.d("soft", "blurred_hint_fit", p.soft.blurredHintFit, "correlation", -1, 1,
+        "on a blurred frame a whitelisted code fitting this well flags the frame");
+    f.d("soft", "blurred_hint_lead", p.soft.blurredHintLead, "correlation", 0, 2,
+        "when within this of the dictionary's best code (blurred cells fit several codes alike)");
+    f.d("soft", "blurred_hint_border", p.soft.blurredHintBorder, "0..1", 0, 1,
+        "inside a border at least this dark");
+    f.i("soft", "squares_per_place", p.soft.squaresPerPlace, "squares", 1, 100,
+        "the windows and images fit a blurred outline differently: this many tries per place");
+    f.d("soft", "restored_rough_contrast", p.soft.restoredRoughContrast, "grey levels", 0, 255,
+        "a dark region of a restored image is fitted from this outline contrast up");
+    f.d("soft", "clipped_edge_contrast", p.soft.clippedEdgeContrast, "grey levels", 0, 255,
+        "a completed square with a covered corner is fitted from this contrast up");
+    f.i("soft", "whitelist_share", p.soft.whitelistShare, "dictionary size / whitelist", 1, 1000,
+        "soft reads only where the whitelist is this small a part of the dictionary: textures fit "
+        "some code of a whole dictionary");
+}
+
+// The fields of the searches for hidden markers and of the flags.
+template<typename Params, typename F> void hiddenFields(Params &p, F &f)
+{
+    f.i("cut", "visible_bits", p.cut.visibleBits, "inner cells", 1, 49,
+        "a cut square shows at least this many inner cells");
+    f.d("cut", "fit", p.cut.fit, "correlation", -1, 1, "and its best code fits them this well");
+    f.d("cut", "border", p.cut.border, "0..1", 0, 1,
+        "inside a border this dark, with a whitelisted code among the best");
+    f.d("cut", "clear_border", p.cut.clearBorder, "0..1", 0, 1,
+        "or a border this dark, whatever code fits best");
+    f.d("cut", "whitelisted_lead", p.cut.whitelistedLead, "correlation", 0, 2,
+        "among the best: within this of the best code");
+    f.d("cut", "edge_contrast", p.cut.edgeContrast, "grey levels", 0, 255,
+        "the square's outline against its margin: texture squares mostly under 40");
+    f.d("cut", "rough_contrast", p.cut.roughContrast, "grey levels", 0, 255,
+        "a rough square on a restored image is fitted from this contrast up");
+    f.d("cut", "rough_full_contrast", p.cut.roughFullContrast, "grey levels", 0, 255,
+        "the same on the frame, where squares are completed in more ways");
+    f.d("cut", "ring_separation", p.cut.ringSeparation, "ring separation", -kAny, 1,
+        "cut markers separate 0.53 and up, texture squares mostly under 0.3");
+    f.d("cut", "restored_ring_separation", p.cut.restoredRingSeparation, "ring separation", -kAny,
+        1, "restoration rings the border cells next to the margin: they separate less");
+    f.d("cut", "inner_spread", p.cut.innerSpread, "inner spread", 0, kAny,
+        "light and dark cells among the visible ones: a flat dark region fits some code by chance");
+    f.d("cut", "size_step", p.cut.sizeStep, "share of size", 0, 0.5,
+        "the fitted square is also tried this much smaller and larger");
+    f.d("cut", "blurred_edge_contrast", p.cut.blurredEdgeContrast, "grey levels", 0, 255,
+        "on a blurred frame a strong outline around light and dark cells is enough");
+    f.d("cut", "blurred_border", p.cut.blurredBorder, "0..1", 0, 1, "with a border this dark");
+    f.d("cut", "blurred_inner_spread", p.cut.blurredInnerSpread, "inner spread", 0, kAny,
+        "and inner cells this far apart");
+    f.d("cut", "clear_frame_border", p.cut.clearFrameBorder, "0..1", 0, 1,
+        "on any frame, a clearly printed frame: a border this dark");
+    f.d("cut", "clear_frame_ring_separation", p.cut.clearFrameRingSeparation, "ring separation",
+        -kAny, 1, "rings this cleanly apart");
+    f.d("cut", "clear_frame_edge_contrast", p.cut.clearFrameEdgeContrast, "grey levels", 0, 255,
+        "and an outline this sharp, whatever code the cells fit");
+    f.d("covered", "cover_along_sides", p.covered.coverAlongSides, "share of side", 0, 1,
+        "a cover reaches up to this far along the sides from its corner");
+    f.d("covered", "cover_to_centre", p.covered.coverToCentre, "share", 0, 1,
+        "and this far towards the centre");
+    f.d("covered", "cover_past_corner", p.covered.coverPastCorner, "share", 0, 2,
+        "and this far past the corner, over the margin");
+    f.d("covered", "clearly_dark_by", p.covered.clearlyDarkBy, "grey levels", 0, 255,
+        "clearly dark pixels part a marker from a grey cover that runs into the scene");
+    f.d("covered", "clearly_dark_rough_contrast", p.covered.clearlyDarkRoughContrast, "grey levels",
+        0, 255, "such a square is fitted on the frame from this contrast up");
+    f.d("covered", "clearly_dark_restored_rough_contrast",
+        p.covered.clearlyDarkRestoredRoughContrast, "grey levels", 0, 255,
+        "and on the restored half image from this one up");
+    f.i("flags", "border_margin", p.flags.borderMargin, "px", 0, 10000,
+        "a label this close to the edge may be of a cut marker: marker_at_border");
+}
+
+// Calls `visit(Field)` for every field of `p`, in the order of the docs' table.
+template<typename Params, typename Visit> void forEachField(Params &p, Visit &&visit)
+{
+    FieldVisitor<Params, std::remove_reference_t<Visit>> f{visit};
+    passFields(p, f);
+    softFields(p, f);
+    hiddenFields(p, f);
 }
 
 bool readField(const QJsonObject &group, Field<double> f, QString *error)
@@ -156,10 +186,14 @@ bool readField(const QJsonObject &group, Field<double> f, QString *error)
     if (v.isUndefined())
         return true;
     if (!v.isDouble() || !(v.toDouble() >= f.lowest && v.toDouble() <= f.highest)) {
-        *error = QStringLiteral("%1.%2 takes a number from %3 to %4")
-                     .arg(QLatin1String(f.group), QLatin1String(f.name))
-                     .arg(f.lowest)
-                     .arg(f.highest);
+        *error =
+            QStringLiteral("%1.%2 takes a number from %3 to %4, not %5")
+                .arg(QLatin1String(f.group), QLatin1String(f.name))
+                .arg(f.lowest)
+                .arg(f.highest)
+                .arg(QString::fromUtf8(QJsonDocument(QJsonArray{v}).toJson(QJsonDocument::Compact))
+                         .mid(1)
+                         .chopped(1));
         return false;
     }
     f.value = v.toDouble();
@@ -173,10 +207,14 @@ bool readField(const QJsonObject &group, Field<int> f, QString *error)
         return true;
     const double n = v.toDouble(std::nan(""));
     if (!v.isDouble() || n != std::floor(n) || !(n >= f.lowest && n <= f.highest)) {
-        *error = QStringLiteral("%1.%2 takes a whole number from %3 to %4")
-                     .arg(QLatin1String(f.group), QLatin1String(f.name))
-                     .arg(f.lowest)
-                     .arg(f.highest);
+        *error =
+            QStringLiteral("%1.%2 takes a whole number from %3 to %4, not %5")
+                .arg(QLatin1String(f.group), QLatin1String(f.name))
+                .arg(f.lowest)
+                .arg(f.highest)
+                .arg(QString::fromUtf8(QJsonDocument(QJsonArray{v}).toJson(QJsonDocument::Compact))
+                         .mid(1)
+                         .chopped(1));
         return false;
     }
     f.value = int(n);
@@ -250,6 +288,8 @@ std::optional<DetectionParams> DetectionParams::fromJson(const QJsonObject &json
             if (problem.isEmpty())
                 readField(json.value(QLatin1String(f.group)).toObject(), f, &problem);
         });
+    if (problem.isEmpty() && p.restoration.shortestStreak > p.restoration.longestStreak)
+        problem = QStringLiteral("restoration.shortest_streak must not exceed longest_streak");
     if (problem.isEmpty() && json.contains(QLatin1String("off"))) {
         if (!json.value(QLatin1String("off")).isArray())
             problem = QStringLiteral("off must be a list of rule families");
@@ -257,9 +297,14 @@ std::optional<DetectionParams> DetectionParams::fromJson(const QJsonObject &json
             const bool known = std::any_of(
                 ruleFamilies().cbegin(), ruleFamilies().cend(),
                 [&](const RuleFamily &r) { return v.toString() == QLatin1String(r.name); });
+            QStringList names;
+            for (const RuleFamily &r : ruleFamilies())
+                names << QLatin1String(r.name);
             if (!known && problem.isEmpty())
-                problem = QStringLiteral("off: unknown rule family '%1'").arg(v.toString());
-            p.off << v.toString();
+                problem = QStringLiteral("off: unknown rule family '%1' (known: %2)")
+                              .arg(v.toString(), names.join(QStringLiteral(", ")));
+            if (!p.off.contains(v.toString()))
+                p.off << v.toString();
         }
     }
     if (!problem.isEmpty()) {
@@ -282,12 +327,9 @@ std::optional<DetectionParams> DetectionParams::fromFile(const QString &path, QS
     const QJsonDocument doc = QJsonDocument::fromJson(*bytes, &parseError);
     if (!doc.isObject()) {
         const qsizetype line = bytes->left(parseError.offset).count('\n') + 1;
-        *error = doc.isNull() ? QStringLiteral("%1:%2: %3")
-                                    .arg(path)
-                                    .arg(line)
-                                    .arg(parseError.errorString())
-                              : QStringLiteral("%1: not a JSON object of parameter groups")
-                                    .arg(path);
+        *error = doc.isNull()
+                     ? QStringLiteral("%1:%2: %3").arg(path).arg(line).arg(parseError.errorString())
+                     : QStringLiteral("%1: not a JSON object of parameter groups").arg(path);
         return std::nullopt;
     }
     std::optional<DetectionParams> params = fromJson(doc.object(), &problem);
@@ -301,10 +343,14 @@ QStringList DetectionParams::fieldTable()
     QStringList lines;
     const DetectionParams defaults;
     forEachField(defaults, [&](auto f) {
-        lines << QStringLiteral("| %1.%2 | %3 | %4 | %5 |")
+        const auto bound = [](double v) {
+            return std::abs(v) == kAny ? QStringLiteral("any") : QString::number(v);
+        };
+        lines << QStringLiteral("| %1.%2 | %3 | %4 | %5 to %6 | %7 |")
                      .arg(QLatin1String(f.group), QLatin1String(f.name))
                      .arg(f.value)
-                     .arg(QLatin1String(f.unit), QLatin1String(f.reason));
+                     .arg(QLatin1String(f.unit), bound(f.lowest), bound(f.highest),
+                          QLatin1String(f.reason));
     });
     return lines;
 }

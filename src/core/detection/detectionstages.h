@@ -73,8 +73,8 @@ struct Candidate {
     int id = 0;
     aruco::Quad quad; // frame coordinates
     QString pass;
-    bool plain = false; // found by OpenCV's detector on the full image
-    int view = 0; // the image the pass read: two detectors on one image are one view of it
+    bool plain = false;   // found by OpenCV's detector on the full image
+    int view = 0;         // the image the pass read: two detectors on one image are one view of it
     bool blurred = false; // a plain read's edges are blurred (measured once, in readPlain)
 };
 
@@ -90,7 +90,7 @@ struct PlainReads {
     std::vector<aruco::Quad> quads;    // the frame's reads (candidates' plain ones)
     std::vector<aruco::Quad> rejected; // OpenCV's unread squares, frame coordinates
     int markerLike = 0;                // rejected squares with a marker's layout (robust only)
-    bool readSharp = false;  // markers of the set read, none of them blurred
+    bool readSharp = false;            // markers of the set read, none of them blurred
     bool frameBlurred = false;
 };
 PlainReads readPlain(const StageContext &ctx, const FrameMeasures &measures, bool robust);
@@ -99,15 +99,16 @@ PlainReads readPlain(const StageContext &ctx, const FrameMeasures &measures, boo
 bool robustPassesWanted(const StageContext &ctx, const FrameMeasures &m, const PlainReads &plain);
 
 struct Restorations {
-    std::vector<View> views; // kFullView, then (robust) kHalfView, restored half, quarter, refocused
-    cv::Mat quarter;         // the half image halved again, where made
-    cv::Mat restored;        // the half image with the streak undone
+    std::vector<View>
+        views;        // kFullView, then (robust) kHalfView, restored half, quarter, refocused
+    cv::Mat quarter;  // the half image halved again, where made
+    cv::Mat restored; // the half image with the streak undone
     cv::Mat restoredQuarter;
-    cv::Mat refocused;       // the half image with defocus undone, where the frame looks defocused
-    int refocusedView = -1;  // its index in views
+    cv::Mat refocused;      // the half image with defocus undone, where the frame looks defocused
+    int refocusedView = -1; // its index in views
     std::optional<deblur::MotionEstimate> motion; // the streak undone at half size
-    std::vector<Candidate> candidates;   // the passes' reads on the restored images
-    std::vector<aruco::Quad> rejected;   // and their unread squares, frame coordinates
+    std::vector<Candidate> candidates;            // the passes' reads on the restored images
+    std::vector<aruco::Quad> rejected;            // and their unread squares, frame coordinates
 };
 // Only the full view where `run` is false (the robust passes are not wanted).
 Restorations restore(const StageContext &ctx, const FrameMeasures &m, const PlainReads &plain,

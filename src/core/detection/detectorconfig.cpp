@@ -25,23 +25,39 @@ std::optional<DetectorConfig> DetectorConfig::fromJson(const QJsonObject &json, 
         return std::nullopt;
     c.markers = *markers;
     c.passes = json.value(QLatin1String("passes")).toString(c.passes);
-    if (json.contains(QLatin1String("params"))) {
-        QString problem;
-        const std::optional<DetectionParams> params =
-            DetectionParams::fromJson(json.value(QLatin1String("params")).toObject(), &problem);
-        if (!params) {
-            if (error)
-                *error = QStringLiteral("detector parameters: %1").arg(problem);
-            return std::nullopt;
-        }
-        c.params = *params;
-        return c;
+    const auto fail = [&](const QString &problem) -> std::optional<DetectorConfig> {
+        if (error)
+            *error = problem;
+        return std::nullopt;
+    };
+    if (json.value(QLatin1String("rule_set")).toInt(0) > kRuleSetVersion)
+        return fail(QStringLiteral("the detector record is of rule set %1, newer than this "
+                                   "MarkerLabel's (%2)")
+                        .arg(json.value(QLatin1String("rule_set")).toInt())
+                        .arg(kRuleSetVersion));
+    const QJsonValue given = json.value(QLatin1String("params"));
+    if (!given.isUndefined() && !given.isObject())
+        return fail(QStringLiteral("detector parameters: not an object of groups"));
+    // A record without parameters names the three settings at its top level; they are checked
+    // as the parameters are.
+    QJsonObject params = given.toObject();
+    if (given.isUndefined()) {
+        const auto setting = [&](const char *group, const char *field) {
+            if (!json.contains(QLatin1String(field)))
+                return;
+            QJsonObject g = params.value(QLatin1String(group)).toObject();
+            g.insert(QLatin1String(field), json.value(QLatin1String(field)));
+            params.insert(QLatin1String(group), g);
+        };
+        setting("plain", "min_marker_side");
+        setting("gate", "low_sharpness");
+        setting("flags", "border_margin");
     }
-    DetectionParams &p = c.params;
-    p.plain.minMarkerSide =
-        json.value(QLatin1String("min_marker_side")).toInt(p.plain.minMarkerSide);
-    p.gate.lowSharpness = json.value(QLatin1String("low_sharpness")).toDouble(p.gate.lowSharpness);
-    p.flags.borderMargin = json.value(QLatin1String("border_margin")).toInt(p.flags.borderMargin);
+    QString problem;
+    const std::optional<DetectionParams> read = DetectionParams::fromJson(params, &problem);
+    if (!read)
+        return fail(QStringLiteral("detector parameters: %1").arg(problem));
+    c.params = *read;
     return c;
 }
 

@@ -194,9 +194,9 @@ void findCoveredOnClearlyDark(const StageContext &ctx, const FrameMeasures &m,
             quadrefine::edgeContrast(ctx.gray, rough) < p.clearlyDarkRoughContrast)
             continue;
         const aruco::Quad square = quadrefine::refine(ctx.gray, rough);
-        if (!book.labelledAt(square) && looksCovered(ctx, book, ctx.gray, square,
-                                                     ctx.params.cut.ringSeparation,
-                                                     ctx.params.soft.hintMargin)) {
+        if (!book.labelledAt(square) &&
+            looksCovered(ctx, book, ctx.gray, square, ctx.params.cut.ringSeparation,
+                         ctx.params.soft.hintMargin)) {
             book.addHint(flag::MarkerCovered, square);
             return;
         }
@@ -265,8 +265,7 @@ void findCoveredMarker(const StageContext &ctx, const FrameMeasures &m, const Re
                                                             ctx.params.gate.smallestReadable / 2.0),
                              flag::MarkerCovered, &looksCovered, minMargin,
                              ctx.params.cut.roughContrast, book);
-    if (!book.hintCount(flag::MarkerCovered) && ctx.constrained &&
-        ctx.on(rule::CoveredClearlyDark))
+    if (!book.hintCount(flag::MarkerCovered) && ctx.constrained && ctx.on(rule::CoveredClearlyDark))
         findCoveredOnClearlyDark(ctx, m, r, o, book);
 }
 

@@ -55,8 +55,8 @@ std::optional<aruco::Quad> readOnFrameAround(const StageContext &ctx, const aruc
 // windows read on the frame, and more, in 0.7 of the time. A marker read at half size only is
 // read again on the frame around it with the 23 px window, and that read, at the frame's
 // resolution, is the label; where that fails, the half image's read is a weak pass's read.
-void readFrame(const StageContext &ctx, const cv::Mat &half, PlainReads &out,
-               std::vector<int> &ids, std::vector<Candidate> &halfOnly)
+void readFrame(const StageContext &ctx, const cv::Mat &half, PlainReads &out, std::vector<int> &ids,
+               std::vector<Candidate> &halfOnly)
 {
     const int smallest = ctx.params.gate.smallestReadable;
     // Too small to halve (or the half image's read switched off): OpenCV's two windows.
@@ -104,9 +104,9 @@ PlainReads readPlain(const StageContext &ctx, const FrameMeasures &measures, boo
             plainBlurred |= blurredRead[i];
         }
     out.readSharp = anyAllowed && !plainBlurred;
-    out.frameBlurred = anyAllowed ? plainBlurred
-                                  : blurmeasure::blurredFrame(measures.half,
-                                                              ctx.params.gate.blurredFrame);
+    out.frameBlurred = anyAllowed
+                           ? plainBlurred
+                           : blurmeasure::blurredFrame(measures.half, ctx.params.gate.blurredFrame);
     for (size_t i = 0; i < ids.size(); ++i)
         out.candidates.push_back(
             {ids[i], out.quads[i], QStringLiteral("default"), true, kFullView, blurredRead[i]});

@@ -42,8 +42,8 @@ void restoreStreak(const StageContext &ctx, const FrameMeasures &m, bool frameBl
     if (!motion)
         return;
     r.motion = motion;
-    const cv::Mat streak = blur::motionKernel(std::max(1.0, motion->length - p.streakOvershoot),
-                                              motion->angleDegrees);
+    const cv::Mat streak =
+        blur::motionKernel(std::max(1.0, motion->length - p.streakOvershoot), motion->angleDegrees);
     // Defocus blurs every direction alike: the streak's deconvolution leaves it, a disc's undoes
     // it (the cepstrum's ring sits at about the disc's diameter).
     const bool defocused =
@@ -131,7 +131,8 @@ QString checkOnFrameRestored(const StageContext &ctx, const Restorations &r,
         pt -= cv::Point2f(float(roi.x), float(roi.y));
     const aruco::CodeScore check = ctx.parts.scorer.score(restored, local);
     const DetectionParams::SoftDecoding &s = ctx.params.soft;
-    if (check.id != id || check.fit < s.fit || check.margin < s.margin || check.borderDark < s.border)
+    if (check.id != id || check.fit < s.fit || check.margin < s.margin ||
+        check.borderDark < s.border)
         return {};
     return streak ? QStringLiteral("soft_deblurred_full") : QStringLiteral("soft_refocused_full");
 }

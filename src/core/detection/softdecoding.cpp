@@ -19,7 +19,8 @@ Outlines traceOutlines(const FrameMeasures &m, const Restorations &r)
     o.half = quadrefine::darkOutlines(m.half, o.halfMean, quadrefine::kOpenCvDarkerBy);
     if (!r.restored.empty()) {
         o.restoredMean = quadrefine::localMean(r.restored);
-        o.restored = quadrefine::darkOutlines(r.restored, o.restoredMean, quadrefine::kOpenCvDarkerBy);
+        o.restored =
+            quadrefine::darkOutlines(r.restored, o.restoredMean, quadrefine::kOpenCvDarkerBy);
     }
     return o;
 }
