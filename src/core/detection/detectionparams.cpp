@@ -180,44 +180,25 @@ template<typename Params, typename Visit> void forEachField(Params &p, Visit &&v
     hiddenFields(p, f);
 }
 
-bool readField(const QJsonObject &group, Field<double> f, QString *error)
+// Reads one field where `group` has it; a count must be a whole number.
+template<typename T> bool readField(const QJsonObject &group, Field<T> f, QString *error)
 {
     const QJsonValue v = group.value(QLatin1String(f.name));
     if (v.isUndefined())
         return true;
-    if (!v.isDouble() || !(v.toDouble() >= f.lowest && v.toDouble() <= f.highest)) {
-        *error =
-            QStringLiteral("%1.%2 takes a number from %3 to %4, not %5")
-                .arg(QLatin1String(f.group), QLatin1String(f.name))
-                .arg(f.lowest)
-                .arg(f.highest)
-                .arg(QString::fromUtf8(QJsonDocument(QJsonArray{v}).toJson(QJsonDocument::Compact))
-                         .mid(1)
-                         .chopped(1));
-        return false;
-    }
-    f.value = v.toDouble();
-    return true;
-}
-
-bool readField(const QJsonObject &group, Field<int> f, QString *error)
-{
-    const QJsonValue v = group.value(QLatin1String(f.name));
-    if (v.isUndefined())
-        return true;
+    constexpr bool whole = std::is_same_v<T, int>;
     const double n = v.toDouble(std::nan(""));
-    if (!v.isDouble() || n != std::floor(n) || !(n >= f.lowest && n <= f.highest)) {
-        *error =
-            QStringLiteral("%1.%2 takes a whole number from %3 to %4, not %5")
-                .arg(QLatin1String(f.group), QLatin1String(f.name))
-                .arg(f.lowest)
-                .arg(f.highest)
-                .arg(QString::fromUtf8(QJsonDocument(QJsonArray{v}).toJson(QJsonDocument::Compact))
-                         .mid(1)
-                         .chopped(1));
+    if (!v.isDouble() || (whole && n != std::floor(n)) || !(n >= f.lowest && n <= f.highest)) {
+        const QByteArray given = QJsonDocument(QJsonArray{v}).toJson(QJsonDocument::Compact);
+        *error = QStringLiteral("%1.%2 takes %3 from %4 to %5, not %6")
+                     .arg(QLatin1String(f.group), QLatin1String(f.name),
+                          whole ? QStringLiteral("a whole number") : QStringLiteral("a number"))
+                     .arg(f.lowest)
+                     .arg(f.highest)
+                     .arg(QString::fromUtf8(given.mid(1).chopped(1)));
         return false;
     }
-    f.value = int(n);
+    f.value = T(n);
     return true;
 }
 } // namespace

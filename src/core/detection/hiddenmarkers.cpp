@@ -16,16 +16,6 @@ namespace markerlabel {
 using namespace quads;
 
 namespace {
-// The best fit of a code of the set, from CodeScorer's fit per ID (-2 if none).
-double bestAllowedFit(const std::vector<double> &fitPerId, const MarkerSet &markers)
-{
-    double best = -2;
-    for (size_t id = 0; id < fitPerId.size(); ++id)
-        if (markers.allows(int(id)))
-            best = std::max(best, fitPerId[id]);
-    return best;
-}
-
 // Whether a square on an image reads as a marker, with at least a ring separation and a lead of
 // the best code over the others (CodeScore::ringSeparation, ::margin).
 using Looks = bool (*)(const StageContext &, const LabelBook &, const cv::Mat &,
@@ -59,9 +49,7 @@ bool looksCut(const StageContext &ctx, const LabelBook &book, const cv::Mat &ima
     // inside and must read clearly as one of the set; with all codes allowed, squares on texture
     // at the border read as some code.
     if (read.visibleBits == allBits)
-        return ctx.constrained && read.id >= 0 && read.fit >= soft.fit &&
-               read.margin >= soft.margin && read.borderDark >= soft.border &&
-               ctx.markers().allows(read.id);
+        return ctx.constrained && softRead(read, soft) && ctx.markers().allows(read.id);
     if (book.blurred() && ctx.on(rule::CutBlurred) && edgeContrast >= p.blurredEdgeContrast &&
         read.visibleBits >= p.visibleBits && read.borderDark >= p.blurredBorder &&
         read.ringSeparation >= 0 && read.innerSpread >= p.blurredInnerSpread)

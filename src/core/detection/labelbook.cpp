@@ -73,11 +73,6 @@ void LabelBook::addPendingSuggestions()
 }
 
 namespace {
-bool softRead(const aruco::CodeScore &s, const DetectionParams::SoftDecoding &p)
-{
-    return s.id >= 0 && s.fit >= p.fit && s.margin >= p.margin && s.borderDark >= p.border;
-}
-
 // For a place no plain read covers: the weaker passes must read the same ID on at least two
 // different images (half size, restored half, restored quarter) to make an automatic label; one
 // image alone makes a suggestion; passes that disagree make nothing (Rejected: no wrong IDs).

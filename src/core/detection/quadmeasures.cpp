@@ -145,6 +145,20 @@ bool isMarkerLike(const cv::Mat &gray, const aruco::Quad &q, const DetectionPara
            innerDark <= gate.markerLikeInnerMax * innerCells;
 }
 
+bool softRead(const aruco::CodeScore &s, const DetectionParams::SoftDecoding &p)
+{
+    return s.id >= 0 && s.fit >= p.fit && s.margin >= p.margin && s.borderDark >= p.border;
+}
+
+double bestAllowedFit(const std::vector<double> &fitPerId, const MarkerSet &markers)
+{
+    double best = -2;
+    for (size_t id = 0; id < fitPerId.size(); ++id)
+        if (markers.allows(int(id)))
+            best = std::max(best, fitPerId[id]);
+    return best;
+}
+
 // Halving averages sensor noise away (at full size noise made heavily blurred frames look sharp)
 // and keeps the edges of anything in focus.
 double sharpnessOf(const cv::Mat &half)

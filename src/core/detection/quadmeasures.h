@@ -4,7 +4,9 @@
 // src/core.
 
 #include "detection/arucoadapter.h"
+#include "detection/codescorer.h"
 #include "detection/detectionparams.h"
+#include "domain/markerset.h"
 #include "domain/types.h"
 
 #include <opencv2/core.hpp>
@@ -34,6 +36,12 @@ bool plausibleSquare(const aruco::Quad &q, double minSide);
 // A rejected quad with a marker's layout once rectified: a dark border around a mix of dark and
 // light cells.
 bool isMarkerLike(const cv::Mat &gray, const aruco::Quad &q, const DetectionParams::Gate &gate);
+
+// A soft read (CodeScorer): the best code fits the cells well, leads the best other ID of the
+// whole dictionary and sits inside a dark border (DetectionParams::soft).
+bool softRead(const aruco::CodeScore &s, const DetectionParams::SoftDecoding &p);
+// The best fit of a code of the set, from CodeScorer's fit per ID (-2 if none).
+double bestAllowedFit(const std::vector<double> &fitPerId, const MarkerSet &markers);
 
 // Variance of the Laplacian of the half-size image.
 double sharpnessOf(const cv::Mat &half);

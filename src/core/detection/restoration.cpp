@@ -130,9 +130,7 @@ QString checkOnFrameRestored(const StageContext &ctx, const Restorations &r,
     for (cv::Point2f &pt : local)
         pt -= cv::Point2f(float(roi.x), float(roi.y));
     const aruco::CodeScore check = ctx.parts.scorer.score(restored, local);
-    const DetectionParams::SoftDecoding &s = ctx.params.soft;
-    if (check.id != id || check.fit < s.fit || check.margin < s.margin ||
-        check.borderDark < s.border)
+    if (!softRead(check, ctx.params.soft) || check.id != id)
         return {};
     return streak ? QStringLiteral("soft_deblurred_full") : QStringLiteral("soft_refocused_full");
 }

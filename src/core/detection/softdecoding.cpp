@@ -96,24 +96,9 @@ UnreadSquares collectUnread(const StageContext &ctx, const FrameMeasures &m,
 }
 
 namespace {
-bool softRead(const aruco::CodeScore &s, const DetectionParams::SoftDecoding &p)
-{
-    return s.id >= 0 && s.fit >= p.fit && s.margin >= p.margin && s.borderDark >= p.border;
-}
-
 bool hint(const aruco::CodeScore &s, const DetectionParams::SoftDecoding &p)
 {
     return s.id >= 0 && s.fit >= p.hintFit && s.margin >= p.hintMargin && s.borderDark >= p.border;
-}
-
-// The best fit of a code of the set, from CodeScorer's fit per ID (-2 if none).
-double bestAllowedFit(const std::vector<double> &fitPerId, const MarkerSet &markers)
-{
-    double best = -2;
-    for (size_t id = 0; id < fitPerId.size(); ++id)
-        if (markers.allows(int(id)))
-            best = std::max(best, fitPerId[id]);
-    return best;
 }
 
 // On a blurred frame a marker's cells fit several codes alike, so the whitelisted one need not
