@@ -7,6 +7,18 @@
 using namespace markerlabel;
 using namespace markerlabel::test;
 
+namespace {
+// Every row: the seed and still of a camera-set frame, the marker's ID and the flag that
+// must point at it.
+void knownFrameColumns()
+{
+    QTest::addColumn<int>("seed");
+    QTest::addColumn<int>("still");
+    QTest::addColumn<int>("id");
+    QTest::addColumn<QString>("reason");
+}
+} // namespace
+
 class TestKnownFrames : public QObject, protected DetectorFixture
 {
     Q_OBJECT
@@ -22,10 +34,7 @@ private slots:
     //   clearly (`marker_cut`).
     void aBlurredMarkerNoPassReadsFlagsItsFrameThere_data()
     {
-        QTest::addColumn<int>("seed");
-        QTest::addColumn<int>("still");
-        QTest::addColumn<int>("id");
-        QTest::addColumn<QString>("reason");
+        knownFrameColumns();
         const QString fits = QStringLiteral("rejected_candidates"),
                       cut = QStringLiteral("marker_cut");
         QTest::newRow("seed 5, 111 streaked 17 px") << 5 << 29 << 111 << fits;
@@ -56,18 +65,15 @@ private slots:
     // Camera-set stills with a marker partly hidden, flagged where the marker is:
     // - a cover in a grey of the scene reaches past the marker's light margin, so the marker's
     //   dark outline runs on into the scene's: `marker_covered`, found among the clearly dark
-    //   regions only (held-out seeds 402 and 1203, sharp; tuning seed 12, streaked);
+    //   regions only (validation seeds 402 and 1203, sharp; tuning seed 12, streaked);
     // - a marker cut by the border whose visible cells fit no code, because no square completed
-    //   from what is inside reaches its hidden corners (held-out seed 1201: a sharp 166 px marker
-    //   with one corner inside and a third of one side; held-out seed 101: a defocused one): a
+    //   from what is inside reaches its hidden corners (validation seed 1201: a sharp 166 px marker
+    //   with one corner inside and a third of one side; validation seed 101: a defocused one): a
     //   clearly printed frame around light and dark cells still gives `marker_cut` (without that
     //   rule both rows are left unflagged).
     void aPartlyHiddenMarkerInACameraStillFlagsItsFrame_data()
     {
-        QTest::addColumn<int>("seed");
-        QTest::addColumn<int>("still");
-        QTest::addColumn<int>("id");
-        QTest::addColumn<QString>("reason");
+        knownFrameColumns();
         const QString covered = QStringLiteral("marker_covered"),
                       cut = QStringLiteral("marker_cut");
         QTest::newRow("seed 402, 202 covered, sharp, 67 px") << 402 << 26 << 202 << covered;

@@ -278,12 +278,13 @@ std::optional<DetectionParams> DetectionParams::fromJson(const QJsonObject &json
             const bool known = std::any_of(
                 ruleFamilies().cbegin(), ruleFamilies().cend(),
                 [&](const RuleFamily &r) { return v.toString() == QLatin1String(r.name); });
-            QStringList names;
-            for (const RuleFamily &r : ruleFamilies())
-                names << QLatin1String(r.name);
-            if (!known && problem.isEmpty())
+            if (!known && problem.isEmpty()) {
+                QStringList names;
+                for (const RuleFamily &r : ruleFamilies())
+                    names << QLatin1String(r.name);
                 problem = QStringLiteral("off: unknown rule family '%1' (known: %2)")
                               .arg(v.toString(), names.join(QStringLiteral(", ")));
+            }
             if (!p.off.contains(v.toString()))
                 p.off << v.toString();
         }
